@@ -1,0 +1,186 @@
+// Exported tracker functions: argument checks, then the C++ Tracker, all inside
+// the exception firewall. Every check names the argument it refuses.
+#include <cmath>
+#include <cstring>
+#include <new>
+
+#include "capi/firewall.h"
+#include "capi/handle.h"
+#include "common/error.h"
+#include "common/struct_size.h"
+
+namespace ft {
+const char* thread_last_error();
+}
+
+using ft::Error;
+using ft::format;
+using ft::guarded;
+
+namespace {
+
+void require_handle(const ft_tracker* tracker) {
+  if (tracker == nullptr || !tracker->impl) throw Error(FT_ERR_NULL_POINTER, "tracker handle is NULL");
+}
+
+void check_config(const ft_config& c) {
+  auto positive_or_zero = [](float v, const char* name) {
+    if (!std::isfinite(v) || v < 0.0f)
+      throw Error(FT_ERR_INVALID_ARGUMENT, format("config.%s = %g: must be a finite value >= 0", name, v));
+  };
+  positive_or_zero(c.focal_length_px, "focal_length_px");
+  positive_or_zero(c.principal_x, "principal_x");
+  positive_or_zero(c.principal_y, "principal_y");
+  if (!std::isfinite(c.interpupillary_mm) || c.interpupillary_mm < 30.0f || c.interpupillary_mm > 100.0f)
+    throw Error(FT_ERR_INVALID_ARGUMENT,
+                format("config.interpupillary_mm = %g: expected an adult or child IPD in 30..100 mm",
+                       c.interpupillary_mm));
+  if (c.motion_model != FT_MOTION_ZERO_ORDER && c.motion_model != FT_MOTION_CONSTANT_VELOCITY)
+    throw Error(FT_ERR_INVALID_ARGUMENT, format("config.motion_model = %d is not an ft_motion_model",
+                                                c.motion_model));
+  if (!std::isfinite(c.fading_alpha) || c.fading_alpha < 1.0f || c.fading_alpha > 2.0f)
+    throw Error(FT_ERR_INVALID_ARGUMENT,
+                format("config.fading_alpha = %g: must be in 1..2 (1 = no fading)", c.fading_alpha));
+  if (c.registration_frames < 1 || c.registration_frames > 100000)
+    throw Error(FT_ERR_INVALID_ARGUMENT,
+                format("config.registration_frames = %d: must be in 1..100000", c.registration_frames));
+  if (!std::isfinite(c.min_confidence) || c.min_confidence < 0.0f || c.min_confidence > 1.0f)
+    throw Error(FT_ERR_INVALID_ARGUMENT,
+                format("config.min_confidence = %g: must be in 0..1", c.min_confidence));
+  if (c.min_face_px < 16 || c.min_face_px > FT_MAX_DIMENSION)
+    throw Error(FT_ERR_INVALID_ARGUMENT, format("config.min_face_px = %d: must be in 16..%d",
+                                                c.min_face_px, FT_MAX_DIMENSION));
+  if (c.threading != FT_THREADING_SYNC && c.threading != FT_THREADING_ASYNC)
+    throw Error(FT_ERR_INVALID_ARGUMENT, format("config.threading = %d is not an ft_threading",
+                                                c.threading));
+}
+
+}  // namespace
+
+extern "C" {
+
+FT_API void ft_config_init(ft_config* config) {
+  if (config == nullptr) return;
+  std::memset(config, 0, sizeof(*config));
+  config->struct_size = sizeof(ft_config);
+  config->interpupillary_mm = 63.0f;
+  config->motion_model = FT_MOTION_ZERO_ORDER;
+  config->fading_alpha = 1.01f;
+  config->robust_landmarks = 0;
+  config->registration_frames = 60;
+  config->min_confidence = 0.5f;
+  config->min_face_px = 60;
+  config->threading = FT_THREADING_SYNC;
+}
+
+FT_API void ft_frame_init(ft_frame* frame) {
+  if (frame == nullptr) return;
+  std::memset(frame, 0, sizeof(*frame));
+  frame->struct_size = sizeof(ft_frame);
+}
+
+FT_API void ft_landmarks_init(ft_landmarks* landmarks) {
+  if (landmarks == nullptr) return;
+  std::memset(landmarks, 0, sizeof(*landmarks));
+  landmarks->struct_size = sizeof(ft_landmarks);
+  landmarks->count = FT_LANDMARK_COUNT;
+  for (auto& p : landmarks->points) p[0] = p[1] = NAN;
+}
+
+FT_API const char* ft_last_error(void) { return ft::thread_last_error(); }
+
+FT_API const char* ft_tracker_error(const ft_tracker* tracker) {
+  if (tracker == nullptr) return "tracker handle is NULL";
+  return tracker->last_error.c_str();
+}
+
+FT_API ft_status ft_create(const ft_config* config, ft_tracker** out) {
+  return guarded(nullptr, [&] {
+    if (out == nullptr) throw Error(FT_ERR_NULL_POINTER, "ft_create: out is NULL");
+    ft_config full;
+    ft_config_init(&full);
+    if (config != nullptr) {
+      ft::require_struct_size(config, "ft_config");
+      ft::read_struct_prefix(*config, full);
+    }
+    check_config(full);
+    auto handle = std::make_unique<ft_tracker>();
+    handle->impl = std::make_unique<ft::Tracker>(full);
+    *out = handle.release();
+  });
+}
+
+FT_API void ft_destroy(ft_tracker* tracker) {
+  if (tracker == nullptr) return;
+  guarded(nullptr, [&] { delete tracker; });
+}
+
+FT_API ft_status ft_push_frame(ft_tracker* tracker, const ft_frame* frame) {
+  std::string* err = tracker ? &tracker->last_error : nullptr;
+  return guarded(err, [&] {
+    require_handle(tracker);
+    ft::require_struct_size(frame, "ft_frame");
+    tracker->impl->push_frame(*frame);
+  });
+}
+
+FT_API ft_status ft_push_landmarks(ft_tracker* tracker, const ft_landmarks* landmarks) {
+  std::string* err = tracker ? &tracker->last_error : nullptr;
+  return guarded(err, [&] {
+    require_handle(tracker);
+    ft::require_struct_size(landmarks, "ft_landmarks");
+    if (landmarks->count != FT_LANDMARK_COUNT)
+      throw Error(FT_ERR_INVALID_ARGUMENT, format("landmarks.count = %d: must be %d (iBUG 68-point markup)",
+                                                  landmarks->count, FT_LANDMARK_COUNT));
+    if (landmarks->image_width <= 0 || landmarks->image_height <= 0 ||
+        landmarks->image_width > FT_MAX_DIMENSION || landmarks->image_height > FT_MAX_DIMENSION)
+      throw Error(FT_ERR_BAD_DIMENSIONS, format("landmarks image size %dx%d: must be in 1..%d",
+                                                landmarks->image_width, landmarks->image_height,
+                                                FT_MAX_DIMENSION));
+    tracker->impl->push_landmarks(*landmarks);
+  });
+}
+
+FT_API ft_status ft_get_state(ft_tracker* tracker, ft_state* state) {
+  std::string* err = tracker ? &tracker->last_error : nullptr;
+  return guarded(err, [&] {
+    require_handle(tracker);
+    ft::require_struct_size(state, "ft_state");
+    ft::write_struct_prefix(tracker->impl->state(), *state);
+  });
+}
+
+FT_API ft_status ft_get_stats(ft_tracker* tracker, ft_stats* stats) {
+  std::string* err = tracker ? &tracker->last_error : nullptr;
+  return guarded(err, [&] {
+    require_handle(tracker);
+    ft::require_struct_size(stats, "ft_stats");
+    ft::write_struct_prefix(tracker->impl->stats(), *stats);
+  });
+}
+
+FT_API ft_status ft_reset(ft_tracker* tracker) {
+  std::string* err = tracker ? &tracker->last_error : nullptr;
+  return guarded(err, [&] {
+    require_handle(tracker);
+    tracker->impl->reset();
+  });
+}
+
+FT_API ft_status ft_reset_registration(ft_tracker* tracker) {
+  std::string* err = tracker ? &tracker->last_error : nullptr;
+  return guarded(err, [&] {
+    require_handle(tracker);
+    tracker->impl->reset_registration();
+  });
+}
+
+FT_API ft_status ft_set_state_callback(ft_tracker* tracker, ft_state_callback callback, void* user_data) {
+  std::string* err = tracker ? &tracker->last_error : nullptr;
+  return guarded(err, [&] {
+    require_handle(tracker);
+    tracker->impl->set_state_callback(callback, user_data);
+  });
+}
+
+}  // extern "C"

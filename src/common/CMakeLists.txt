@@ -1,0 +1,1 @@
+target_sources(ft_core PRIVATE model_locator.cpp )

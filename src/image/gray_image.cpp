@@ -1,0 +1,111 @@
+#include "image/gray_image.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+
+namespace ft {
+
+namespace {
+
+bool is_planar_yuv(int32_t format) { return format == FT_PIXEL_NV12 || format == FT_PIXEL_I420; }
+
+const char* format_name(int32_t format) {
+  switch (format) {
+    case FT_PIXEL_GRAY8: return "GRAY8";
+    case FT_PIXEL_RGB24: return "RGB24";
+    case FT_PIXEL_BGR24: return "BGR24";
+    case FT_PIXEL_RGBA32: return "RGBA32";
+    case FT_PIXEL_BGRA32: return "BGRA32";
+    case FT_PIXEL_YUYV: return "YUYV";
+    case FT_PIXEL_NV12: return "NV12";
+    case FT_PIXEL_I420: return "I420";
+    default: return "unknown";
+  }
+}
+
+}  // namespace
+
+int bytes_per_pixel(int32_t format) {
+  switch (format) {
+    case FT_PIXEL_GRAY8: return 1;
+    case FT_PIXEL_RGB24:
+    case FT_PIXEL_BGR24: return 3;
+    case FT_PIXEL_RGBA32:
+    case FT_PIXEL_BGRA32: return 4;
+    case FT_PIXEL_YUYV: return 2;
+    case FT_PIXEL_NV12:
+    case FT_PIXEL_I420: return 1;
+    default: return 0;
+  }
+}
+
+size_t frame_byte_size(const ft_frame& frame) {
+  size_t first_plane = static_cast<size_t>(frame.stride) * static_cast<size_t>(frame.height);
+  if (frame.format == FT_PIXEL_NV12) return first_plane + first_plane / 2;  // UV: h/2 rows of stride
+  if (frame.format == FT_PIXEL_I420) return first_plane + 2 * (first_plane / 4);  // U, V: h/2 rows of stride/2
+  return first_plane;
+}
+
+void validate_frame(const ft_frame& frame) {
+  if (frame.data == nullptr) throw Error(FT_ERR_NULL_POINTER, "frame.data is NULL");
+  int bpp = bytes_per_pixel(frame.format);
+  if (bpp == 0)
+    throw Error(FT_ERR_UNSUPPORTED_FORMAT,
+                format("frame.format %d is not an ft_pixel_format (0..7)", frame.format));
+  if (frame.width <= 0 || frame.height <= 0)
+    throw Error(FT_ERR_BAD_DIMENSIONS,
+                format("frame size %dx%d: width and height must be positive", frame.width, frame.height));
+  if (frame.width > FT_MAX_DIMENSION || frame.height > FT_MAX_DIMENSION)
+    throw Error(FT_ERR_BAD_DIMENSIONS, format("frame size %dx%d exceeds the limit of %d pixels per side",
+                                              frame.width, frame.height, FT_MAX_DIMENSION));
+  bool needs_even_width = frame.format == FT_PIXEL_YUYV || is_planar_yuv(frame.format);
+  if (needs_even_width && frame.width % 2 != 0)
+    throw Error(FT_ERR_BAD_DIMENSIONS,
+                format("%s needs an even width, got %d", format_name(frame.format), frame.width));
+  if (is_planar_yuv(frame.format) && frame.height % 2 != 0)
+    throw Error(FT_ERR_BAD_DIMENSIONS,
+                format("%s needs an even height, got %d", format_name(frame.format), frame.height));
+  int64_t row_bytes = static_cast<int64_t>(frame.width) * bpp;
+  if (frame.stride < row_bytes)
+    throw Error(FT_ERR_BAD_STRIDE, format("frame.stride %d is smaller than one %s row of %lld bytes",
+                                          frame.stride, format_name(frame.format),
+                                          static_cast<long long>(row_bytes)));
+  // A stride far beyond a row is almost always a caller bug (e.g. bytes of the
+  // whole image passed as stride); refuse it rather than read far out of bounds.
+  if (frame.stride > 4 * FT_MAX_DIMENSION * 4)
+    throw Error(FT_ERR_BAD_STRIDE, format("frame.stride %d is absurdly large", frame.stride));
+  if (frame.format == FT_PIXEL_I420 && frame.stride % 2 != 0)
+    throw Error(FT_ERR_BAD_STRIDE, format("I420 needs an even stride (chroma rows are stride/2), got %d",
+                                          frame.stride));
+}
+
+cv::Mat to_gray(const ft_frame& frame, cv::Mat& scratch) {
+  void* data = const_cast<void*>(frame.data);  // cv::Mat wants non-const; we never write through it
+  size_t step = static_cast<size_t>(frame.stride);
+  switch (frame.format) {
+    case FT_PIXEL_GRAY8:
+    case FT_PIXEL_NV12:
+    case FT_PIXEL_I420:  // the Y plane of planar YUV is the gray image
+      return cv::Mat(frame.height, frame.width, CV_8UC1, data, step);
+    case FT_PIXEL_RGB24:
+      cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC3, data, step), scratch, cv::COLOR_RGB2GRAY);
+      return scratch;
+    case FT_PIXEL_BGR24:
+      cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC3, data, step), scratch, cv::COLOR_BGR2GRAY);
+      return scratch;
+    case FT_PIXEL_RGBA32:
+      cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC4, data, step), scratch, cv::COLOR_RGBA2GRAY);
+      return scratch;
+    case FT_PIXEL_BGRA32:
+      cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC4, data, step), scratch, cv::COLOR_BGRA2GRAY);
+      return scratch;
+    case FT_PIXEL_YUYV:
+      cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC2, data, step), scratch, cv::COLOR_YUV2GRAY_YUYV);
+      return scratch;
+    default:
+      throw Error(FT_ERR_UNSUPPORTED_FORMAT, format("frame.format %d is not supported", frame.format));
+  }
+}
+
+}  // namespace ft

@@ -1,0 +1,125 @@
+#include "tracker/tracker.h"
+
+#include <cstring>
+
+#include "common/error.h"
+#include "image/gray_image.h"
+
+namespace ft {
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+int64_t steady_now_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+Tracker::Tracker(const ft_config& config) : config_(config) {
+  if (config_.threading == FT_THREADING_ASYNC)
+    throw Error(FT_ERR_UNSUPPORTED, "config.threading = FT_THREADING_ASYNC is not available in this build yet");
+  std::memset(&published_, 0, sizeof(published_));
+  published_.struct_size = sizeof(ft_state);
+  std::memset(&stats_, 0, sizeof(stats_));
+  stats_.struct_size = sizeof(ft_stats);
+}
+
+Tracker::~Tracker() = default;
+
+int64_t Tracker::resolve_timestamp(int64_t timestamp_us) const {
+  return timestamp_us != 0 ? timestamp_us : steady_now_us();
+}
+
+ft_state Tracker::blank_state(int64_t timestamp_us) {
+  ft_state s;
+  std::memset(&s, 0, sizeof(s));
+  s.struct_size = sizeof(ft_state);
+  s.frame_index = ++frame_index_;
+  s.timestamp_us = timestamp_us;
+  s.tracking = FT_TRACKING_NONE;
+  s.quaternion[0] = 0.0f;  // no pose measured: every pose field stays zero
+  s.camera_status = FT_CAMERA_NONE;
+  return s;
+}
+
+void Tracker::push_frame(const ft_frame& frame) {
+  auto start = std::chrono::steady_clock::now();
+  validate_frame(frame);
+  int64_t timestamp = resolve_timestamp(frame.timestamp_us);
+  cv::Mat gray = to_gray(frame, gray_scratch_);
+  process_gray(gray, timestamp, ms_since(start));
+}
+
+void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, double convert_ms) {
+  (void)gray;
+  ft_state state = blank_state(timestamp_us);
+  ft_stats frame_stats{};
+  frame_stats.convert_ms = convert_ms;
+  // The landmark stage (src/landmarks) and the 3D kernel (src/kernel) plug in
+  // here; without them the state stays FT_TRACKING_NONE with zero fields.
+  frame_stats.total_ms = convert_ms;
+  publish(state, frame_stats);
+}
+
+void Tracker::push_landmarks(const ft_landmarks& landmarks) {
+  (void)landmarks;
+  throw Error(FT_ERR_UNSUPPORTED, "ft_push_landmarks: the 3D kernel is not part of this build yet");
+}
+
+void Tracker::publish(ft_state& state, const ft_stats& frame_stats) {
+  state.latency_us = steady_now_us() - state.timestamp_us;
+  if (state.latency_us < 0) state.latency_us = 0;  // caller timestamps on another clock
+  ft_state_callback callback;
+  void* user;
+  {
+    std::lock_guard<std::mutex> lock(publish_mutex_);
+    published_ = state;
+    stats_.frames_processed++;
+    stats_.convert_ms = frame_stats.convert_ms;
+    stats_.detect_ms = frame_stats.detect_ms;
+    stats_.landmarks_ms = frame_stats.landmarks_ms;
+    stats_.kernel_ms = frame_stats.kernel_ms;
+    stats_.total_ms = frame_stats.total_ms;
+    if (state.detected) stats_.detections++;
+    stats_.last_latency_us = state.latency_us;
+    latency_sum_us_ += static_cast<double>(state.latency_us);
+    stats_.mean_latency_us = latency_sum_us_ / static_cast<double>(stats_.frames_processed);
+    callback = callback_;
+    user = callback_user_;
+  }
+  if (callback != nullptr) callback(&state, user);
+}
+
+void Tracker::reset() {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  uint64_t index = published_.frame_index;
+  std::memset(&published_, 0, sizeof(published_));
+  published_.struct_size = sizeof(ft_state);
+  published_.frame_index = index;
+}
+
+void Tracker::reset_registration() {}
+
+void Tracker::set_state_callback(ft_state_callback callback, void* user_data) {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  callback_ = callback;
+  callback_user_ = user_data;
+}
+
+ft_state Tracker::state() const {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  return published_;
+}
+
+ft_stats Tracker::stats() const {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  return stats_;
+}
+
+}  // namespace ft

@@ -1,0 +1,65 @@
+// ft::Tracker - the per-frame loop tying the stages together.
+//
+// Represents: one tracked face stream. push_frame() validates and converts the
+// frame to gray (src/image), runs the landmark stage and the 3D kernel when they
+// are present, and publishes an ft_state. Data flows one way:
+// frame -> landmarks -> kernel -> state.
+// Requires: a config already checked by the C ABI layer.
+// Promises: state() returns the newest complete state (never a torn one) and a
+// state never carries a value no stage measured (unfilled fields stay zero).
+// Thread safety: push_frame/push_landmarks/reset* from one thread at a time;
+// state() and stats() from any thread at any time: they copy under a mutex
+// held only for the copy, never while a frame is processed.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+
+#include <opencv2/core.hpp>
+
+#include "facetrack.h"
+
+namespace ft {
+
+class Tracker {
+ public:
+  explicit Tracker(const ft_config& config);
+  ~Tracker();
+  Tracker(const Tracker&) = delete;
+  Tracker& operator=(const Tracker&) = delete;
+
+  void push_frame(const ft_frame& frame);
+  void push_landmarks(const ft_landmarks& landmarks);
+  void reset();
+  void reset_registration();
+  void set_state_callback(ft_state_callback callback, void* user_data);
+
+  ft_state state() const;
+  ft_stats stats() const;
+  const ft_config& config() const { return config_; }
+
+ private:
+  // Runs every stage after the image stage on one gray frame.
+  void process_gray(const cv::Mat& gray, int64_t timestamp_us, double convert_ms);
+  void publish(ft_state& state, const ft_stats& frame_stats);
+  int64_t resolve_timestamp(int64_t timestamp_us) const;
+  ft_state blank_state(int64_t timestamp_us);
+
+  ft_config config_;
+  cv::Mat gray_scratch_;
+  uint64_t frame_index_ = 0;
+
+  mutable std::mutex publish_mutex_;  // guards published_ and stats_ (copies only)
+  ft_state published_{};
+  ft_stats stats_{};
+  double latency_sum_us_ = 0.0;
+
+  ft_state_callback callback_ = nullptr;
+  void* callback_user_ = nullptr;
+};
+
+// Microseconds on the steady clock: the time base of "arrival time".
+int64_t steady_now_us();
+
+}  // namespace ft

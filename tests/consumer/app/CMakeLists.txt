@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(facetrack_consumer C)
+find_package(facetrack REQUIRED)
+add_executable(consumer consumer.c)
+target_link_libraries(consumer PRIVATE facetrack::facetrack)

@@ -1,0 +1,1 @@
+ft_add_gtest(test_gray_image SOURCES test_gray_image.cpp LABELS image)
