@@ -12,26 +12,26 @@ fuzz_seconds="${FT_FUZZ_SECONDS:-30}"
 step() { printf '\n=== %s\n' "$*"; }
 
 step "release build: full suite"
-ctest --test-dir "$build" -j"$jobs" --output-on-failure --timeout 900
+ctest --no-tests=error --test-dir "$build" -j"$jobs" --output-on-failure --timeout 900
 
 step "ASan+UBSan build: C and C++ tests"
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFT_SANITIZE=address,undefined \
       -DFT_BUILD_TOOLS=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-asan -j"$jobs" --output-on-failure -L 'unit|abi' --timeout 900
+  ctest --no-tests=error --test-dir build-asan -j"$jobs" --output-on-failure -L 'unit|abi' --timeout 900
 
 step "TSan build: threading tests"
 cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFT_SANITIZE=thread \
       -DFT_BUILD_TOOLS=OFF >/dev/null
 cmake --build build-tsan -j"$jobs"
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
-  ctest --test-dir build-tsan -j"$jobs" --output-on-failure -L tsan --timeout 900
+  ctest --no-tests=error --test-dir build-tsan -j"$jobs" --output-on-failure -L tsan --timeout 900
 
 step "libFuzzer (clang): ${fuzz_seconds}s per target"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DFT_BUILD_FUZZERS=ON -DFT_BUILD_TOOLS=OFF -DFT_FUZZ_SECONDS="$fuzz_seconds" >/dev/null
 cmake --build build-fuzz -j"$jobs"
-ctest --test-dir build-fuzz --output-on-failure -L fuzz
+ctest --no-tests=error --test-dir build-fuzz --output-on-failure -L fuzz
 
 step "all tests passed"

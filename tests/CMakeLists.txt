@@ -12,7 +12,10 @@ function(ft_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     FT_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data"
     FT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;${ARG_LABELS}")
+  # Tests are found by scanning the sources at configure time (TEST/TEST_F),
+  # so labels can be set on each one (the tsan and asan runs select by label).
+  gtest_add_tests(TARGET ${name} SOURCES ${ARG_SOURCES} TEST_LIST found)
+  set_tests_properties(${found} PROPERTIES LABELS "unit;${ARG_LABELS}" TIMEOUT 600)
 endfunction()
 
 foreach(dir capi image tracker abi fuzz consumer detect landmarks face3d kernel capture mouse bindings cli)

@@ -1,0 +1,11 @@
+# The `facetrack` CLI. Each subcommand is one file tools/cli/cmd_<name>.cpp;
+# add it to FT_CLI_SOURCES below.
+set(FT_CLI_SOURCES
+  cli/main.cpp
+)
+add_executable(facetrack_cli ${FT_CLI_SOURCES})
+set_target_properties(facetrack_cli PROPERTIES OUTPUT_NAME facetrack)
+target_include_directories(facetrack_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(facetrack_cli PRIVATE ft_core)
+target_compile_options(facetrack_cli PRIVATE ${FT_WARNINGS})
+install(TARGETS facetrack_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
