@@ -2,6 +2,7 @@
 # add it to FT_CLI_SOURCES below.
 set(FT_CLI_SOURCES
   cli/main.cpp
+  cli/state_csv.cpp
 )
 add_executable(facetrack_cli ${FT_CLI_SOURCES})
 set_target_properties(facetrack_cli PROPERTIES OUTPUT_NAME facetrack)
