@@ -71,6 +71,8 @@ if(BUILD_SHARED_LIBS)
   set_target_properties(facetrack PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/capi/facetrack.map)
 else()
   target_compile_definitions(facetrack INTERFACE FT_STATIC_DEFINE)
+  # C consumers of the static library link with a C linker: name the C++ runtime.
+  target_link_libraries(facetrack INTERFACE stdc++ m)
 endif()
 
 if(FT_BUILD_TOOLS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)

@@ -14,8 +14,8 @@ step() { printf '\n=== %s\n' "$*"; }
 step "release build: full suite"
 ctest --no-tests=error --test-dir "$build" -j"$jobs" --output-on-failure --timeout 900
 
-step "ASan+UBSan build: C and C++ tests"
-cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFT_SANITIZE=address,undefined \
+step "ASan+UBSan build (static library: BUILD_SHARED_LIBS=OFF): C and C++ tests"
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFT_SANITIZE=address,undefined -DBUILD_SHARED_LIBS=OFF \
       -DFT_BUILD_TOOLS=OFF >/dev/null
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \

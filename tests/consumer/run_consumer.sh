@@ -10,6 +10,8 @@ trap 'rm -rf "$work"' EXIT
 LD_LIBRARY_PATH="$work/prefix/lib:${LD_LIBRARY_PATH:-}" "$work/app/consumer"
 # pkg-config route
 libdir=$(ls -d "$work"/prefix/lib*/pkgconfig | head -1)
+static=""
+ls "$work"/prefix/lib*/libfacetrack.so >/dev/null 2>&1 || static="--static"
 cc -std=c99 -Wall -Werror "$src/app/consumer.c" -o "$work/consumer_pc" \
-   $(PKG_CONFIG_PATH="$libdir" pkg-config --cflags --libs facetrack)
+   $(PKG_CONFIG_PATH="$libdir" pkg-config $static --cflags --libs facetrack)
 LD_LIBRARY_PATH="$work/prefix/lib:${LD_LIBRARY_PATH:-}" "$work/consumer_pc"
