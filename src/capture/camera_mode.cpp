@@ -1,0 +1,107 @@
+#include "capture/camera_mode.h"
+
+#include <linux/videodev2.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "common/error.h"
+
+namespace ft {
+
+namespace {
+
+bool format_accepted(uint32_t fourcc, int32_t wanted) {
+  switch (wanted) {
+    case FT_CAMERA_FORMAT_YUYV: return fourcc == V4L2_PIX_FMT_YUYV;
+    case FT_CAMERA_FORMAT_MJPEG: return fourcc == V4L2_PIX_FMT_MJPEG;
+    default: return fourcc == V4L2_PIX_FMT_YUYV || fourcc == V4L2_PIX_FMT_MJPEG;
+  }
+}
+
+double size_cost(const CameraMode& m, const ModeRequest& r) {
+  double area = static_cast<double>(m.width) * m.height;
+  double wanted_area = static_cast<double>(r.width) * r.height;
+  double aspect = static_cast<double>(m.width) / m.height;
+  double wanted_aspect = static_cast<double>(r.width) / r.height;
+  return std::fabs(std::log(area / wanted_area)) + std::fabs(std::log(aspect / wanted_aspect));
+}
+
+// A tracker suffers more from too few frames than from too many.
+double fps_cost(const CameraMode& m, const ModeRequest& r) {
+  if (m.fps <= 0.0f || r.fps <= 0.0f) return 0.0;
+  double ratio = static_cast<double>(m.fps) / r.fps;
+  return ratio < 1.0 ? 2.0 * std::log(1.0 / ratio) : 0.25 * std::log(ratio);
+}
+
+double cost(const CameraMode& m, const ModeRequest& r) {
+  // Size dominates: a 10% size error outweighs any frame-rate difference within 2x.
+  double c = 10.0 * size_cost(m, r) + fps_cost(m, r);
+  // The small MJPEG penalty makes YUYV win ties (no JPEG decode per frame).
+  if (m.fourcc == V4L2_PIX_FMT_MJPEG && r.format == FT_CAMERA_FORMAT_ANY) c += 1e-3;
+  return c;
+}
+
+}  // namespace
+
+CameraMode choose_mode(const std::vector<CameraMode>& offered, const ModeRequest& request) {
+  const CameraMode* best = nullptr;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (const auto& m : offered) {
+    if (!format_accepted(m.fourcc, request.format) || m.width <= 0 || m.height <= 0) continue;
+    double c = cost(m, request);
+    if (c < best_cost) {
+      best_cost = c;
+      best = &m;
+    }
+  }
+  if (best == nullptr) {
+    std::string seen;
+    for (const auto& m : offered)
+      if (seen.find(fourcc_name(m.fourcc)) == std::string::npos) seen += " " + fourcc_name(m.fourcc);
+    const char* wanted = request.format == FT_CAMERA_FORMAT_YUYV    ? "YUYV"
+                         : request.format == FT_CAMERA_FORMAT_MJPEG ? "MJPEG"
+                                                                    : "YUYV or MJPEG";
+    throw Error(FT_ERR_UNSUPPORTED, format("the camera offers no %s mode (it offers:%s)", wanted,
+                                           seen.empty() ? " nothing" : seen.c_str()));
+  }
+  return *best;
+}
+
+int32_t camera_format_of(uint32_t fourcc) {
+  if (fourcc == V4L2_PIX_FMT_YUYV) return FT_CAMERA_FORMAT_YUYV;
+  if (fourcc == V4L2_PIX_FMT_MJPEG) return FT_CAMERA_FORMAT_MJPEG;
+  return FT_CAMERA_FORMAT_ANY;
+}
+
+ft_status status_for_errno(int err) {
+  switch (err) {
+    case ENOENT:
+    case ENXIO: return FT_ERR_NOT_FOUND;
+    case EACCES:
+    case EPERM: return FT_ERR_PERMISSION;
+    case EBUSY: return FT_ERR_BUSY;
+    case ENODEV: return FT_ERR_DEVICE_GONE;
+    case ETIMEDOUT: return FT_ERR_TIMEOUT;
+    default: return FT_ERR_DEVICE;
+  }
+}
+
+std::string describe_device_errno(int err, const std::string& path, const char* action) {
+  const char* hint = "";
+  switch (status_for_errno(err)) {
+    case FT_ERR_NOT_FOUND: hint = ": no such camera (is it plugged in? `ls /dev/video*` lists cameras)"; break;
+    case FT_ERR_PERMISSION:
+      hint = ": permission denied (add the user to the 'video' group: sudo usermod -aG video $USER, "
+             "then log in again)";
+      break;
+    case FT_ERR_BUSY: hint = ": the camera is in use by another program"; break;
+    case FT_ERR_DEVICE_GONE: hint = ": the camera was unplugged"; break;
+    default: break;
+  }
+  return format("%s %s failed (%s)%s", action, path.c_str(), std::strerror(err), hint);
+}
+
+}  // namespace ft

@@ -1,0 +1,38 @@
+// Capture-mode negotiation: which of the modes a camera offers is nearest to
+// what the caller asked for, and what an open() errno means to a user.
+//
+// Represents: the pure decisions of the V4L2 code, kept out of the ioctl calls
+// so they are unit-tested without a camera.
+// Requires: nothing. Promises: choose_mode() always returns one of `offered`
+// (throws FT_ERR_UNSUPPORTED when none has an acceptable format).
+// Thread safety: pure functions.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "capture/frame_source.h"
+
+namespace ft {
+
+struct ModeRequest {
+  int width = 640, height = 480;
+  float fps = 30.0f;
+  int32_t format = FT_CAMERA_FORMAT_ANY;  // ft_camera_format
+};
+
+// Nearest supported mode: the size closest in area and aspect ratio first, then
+// the frame rate (falling short of the request costs more than exceeding it).
+// FT_CAMERA_FORMAT_ANY prefers YUYV (no decode cost) when it reaches the
+// requested size and frame rate, and takes MJPEG otherwise.
+CameraMode choose_mode(const std::vector<CameraMode>& offered, const ModeRequest& request);
+
+// The ft_camera_format of a V4L2 fourcc (FT_CAMERA_FORMAT_ANY for others).
+int32_t camera_format_of(uint32_t fourcc);
+
+// Status for an errno from opening or configuring a device, and a message that
+// says what to do about it.
+ft_status status_for_errno(int err);
+std::string describe_device_errno(int err, const std::string& path, const char* action);
+
+}  // namespace ft

@@ -1,0 +1,139 @@
+#include "cli/frame_source.h"
+
+#include <sys/stat.h>
+
+#include <cctype>
+#include <chrono>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "capture/v4l2_camera.h"
+#include "common/clock.h"
+#include "common/error.h"
+
+namespace ft::cli {
+
+namespace {
+
+void set_view(InputFrame& out) {
+  ft_frame_init(&out.frame);
+  out.frame.data = out.bgr.data;
+  out.frame.width = out.bgr.cols;
+  out.frame.height = out.bgr.rows;
+  out.frame.stride = static_cast<int32_t>(out.bgr.step[0]);
+  out.frame.format = FT_PIXEL_BGR24;
+  out.frame.timestamp_us = out.capture_us;
+}
+
+class CameraInput : public FrameInput {
+ public:
+  CameraInput(const std::string& path, const InputOptions& o) : timeout_ms_(o.timeout_ms), camera_(options(path, o)) {
+    camera_.open();
+  }
+  bool next(InputFrame& out) override {
+    camera_.grab(captured_, timeout_ms_);
+    captured_.storage.copyTo(out.bgr);  // kColor decodes to BGR already
+    if (start_us_ == 0) start_us_ = captured_.frame.timestamp_us;
+    out.capture_us = captured_.frame.timestamp_us;
+    out.media_time_s = static_cast<double>(out.capture_us - start_us_) * 1e-6;
+    out.index = index_++;
+    set_view(out);
+    return true;
+  }
+  double fps() const override { return camera_.mode().fps; }
+  cv::Size size() const override { return {camera_.mode().width, camera_.mode().height}; }
+  int64_t frame_count() const override { return -1; }
+  std::string description() const override {
+    auto m = camera_.mode();
+    return format("camera %s (%s) %dx%d %s @ %.1f fps", path_.c_str(), camera_.name().c_str(), m.width, m.height,
+                  fourcc_name(m.fourcc).c_str(), m.fps);
+  }
+  std::vector<std::string> notes() const override { return camera_.notes(); }
+
+ private:
+  V4l2Options options(const std::string& path, const InputOptions& o) {
+    path_ = path;
+    V4l2Options v;
+    v.path = path;
+    v.request = {o.width, o.height, static_cast<float>(o.fps), o.format};
+    v.target = DecodeTarget::kColor;
+    return v;
+  }
+  std::string path_;
+  int timeout_ms_;
+  V4l2Camera camera_;
+  CapturedFrame captured_;
+  int64_t start_us_ = 0;
+  uint64_t index_ = 0;
+};
+
+class VideoFileInput : public FrameInput {
+ public:
+  explicit VideoFileInput(const std::string& path) : path_(path) {
+    bool pattern = path.find('%') != std::string::npos;
+    struct stat st {};
+    if (!pattern && ::stat(path.c_str(), &st) != 0)
+      throw Error(FT_ERR_NOT_FOUND, format("input '%s' does not exist", path.c_str()));
+    if (!capture_.open(path) || !capture_.isOpened())
+      throw Error(FT_ERR_IO, format("OpenCV cannot decode '%s' as a video or image sequence", path.c_str()));
+    fps_ = capture_.get(cv::CAP_PROP_FPS);
+    if (!std::isfinite(fps_) || fps_ <= 0.0 || fps_ > 1000.0) fps_ = 0.0;
+    count_ = static_cast<int64_t>(capture_.get(cv::CAP_PROP_FRAME_COUNT));
+    if (count_ <= 0) count_ = -1;
+    size_ = {static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH)),
+             static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT))};
+  }
+  bool next(InputFrame& out) override {
+    if (!capture_.read(decoded_) || decoded_.empty()) return false;
+    // The frame counts as captured once decoded: latency then covers the tracker only.
+    out.capture_us = steady_clock_us();
+    if (decoded_.channels() == 1) cv::cvtColor(decoded_, out.bgr, cv::COLOR_GRAY2BGR);
+    else if (decoded_.channels() == 4) cv::cvtColor(decoded_, out.bgr, cv::COLOR_BGRA2BGR);
+    else decoded_.copyTo(out.bgr);
+    out.index = index_++;
+    out.media_time_s = fps_ > 0.0 ? static_cast<double>(out.index) / fps_ : 0.0;
+    set_view(out);
+    return true;
+  }
+  double fps() const override { return fps_; }
+  cv::Size size() const override { return size_; }
+  int64_t frame_count() const override { return count_; }
+  std::string description() const override {
+    return format("video %s %dx%d @ %.2f fps, %lld frames", path_.c_str(), size_.width, size_.height, fps_,
+                  static_cast<long long>(count_));
+  }
+
+ private:
+  std::string path_;
+  cv::VideoCapture capture_;
+  cv::Mat decoded_;
+  double fps_ = 0.0;
+  int64_t count_ = -1;
+  cv::Size size_;
+  uint64_t index_ = 0;
+};
+
+bool all_digits(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+  return true;
+}
+
+}  // namespace
+
+bool FrameInput::is_camera_source(const std::string& source) {
+  return source.rfind("/dev/video", 0) == 0 || all_digits(source);
+}
+
+std::unique_ptr<FrameInput> FrameInput::open(const std::string& source, const InputOptions& options) {
+  if (is_camera_source(source)) {
+    std::string path = all_digits(source) ? "/dev/video" + source : source;
+    return std::make_unique<CameraInput>(path, options);
+  }
+  return std::make_unique<VideoFileInput>(source);
+}
+
+}  // namespace ft::cli

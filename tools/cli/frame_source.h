@@ -1,0 +1,56 @@
+// ft::cli::FrameInput - the frames a CLI command reads: a webcam (/dev/videoN
+// or a bare index) or a video file / image sequence through OpenCV.
+//
+// Represents: one input stream for `facetrack track`, `facetrack mouse`, ...
+// Requires: a source string; cameras need V4L2, files a decodable format
+// (anything OpenCV's VideoCapture opens; printf patterns such as img_%04d.png
+// read image sequences).
+// Promises: next() yields BGR frames in order with a capture time on the
+// steady clock (the tracker's latency clock) and the position in the stream;
+// open() throws ft::Error (FT_ERR_NOT_FOUND, FT_ERR_IO, a camera status) with a
+// message naming the source.
+// Thread safety: one thread.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "facetrack.h"
+
+namespace ft::cli {
+
+struct InputFrame {
+  cv::Mat bgr;              // the image, 8-bit BGR
+  ft_frame frame{};         // a view of bgr for ft_push_frame; timestamp_us = capture_us
+  int64_t capture_us = 0;   // steady clock at capture (camera: driver timestamp)
+  double media_time_s = 0;  // position in the stream
+  uint64_t index = 0;       // 0-based
+};
+
+struct InputOptions {
+  int width = 640, height = 480;  // camera mode request
+  int fps = 30;
+  int32_t format = FT_CAMERA_FORMAT_ANY;
+  int timeout_ms = 2000;
+};
+
+class FrameInput {
+ public:
+  virtual ~FrameInput() = default;
+  // Cameras: "/dev/videoN" or "N". Everything else is a file or pattern.
+  static std::unique_ptr<FrameInput> open(const std::string& source, const InputOptions& options = {});
+  static bool is_camera_source(const std::string& source);
+
+  virtual bool next(InputFrame& out) = 0;  // false at the end of a file
+  virtual double fps() const = 0;          // nominal rate (0 when unknown)
+  virtual cv::Size size() const = 0;
+  virtual int64_t frame_count() const = 0; // -1 for cameras and unknown lengths
+  virtual std::string description() const = 0;  // one line for the progress output
+  virtual std::vector<std::string> notes() const { return {}; }
+};
+
+}  // namespace ft::cli
