@@ -465,6 +465,27 @@ FT_API ft_status ft_mouse_update(ft_mouse *mouse, const ft_state *state, ft_mous
 FT_API ft_status ft_mouse_set_callback(ft_mouse *mouse, ft_mouse_callback callback,
                                        void *user_data);
 
+/* ---------------------------------------------------- struct sizes */
+/* Ids of the public structs, for ft_struct_size. Values are frozen; a new
+ * public struct gets the next id. */
+typedef enum ft_struct_id {
+  FT_STRUCT_FRAME = 0,         /* ft_frame */
+  FT_STRUCT_CONFIG = 1,        /* ft_config */
+  FT_STRUCT_STATE = 2,         /* ft_state */
+  FT_STRUCT_LANDMARKS = 3,     /* ft_landmarks */
+  FT_STRUCT_STATS = 4,         /* ft_stats */
+  FT_STRUCT_CAMERA_CONFIG = 5, /* ft_camera_config */
+  FT_STRUCT_CAMERA_INFO = 6,   /* ft_camera_info */
+  FT_STRUCT_MOUSE_CONFIG = 7,  /* ft_mouse_config */
+  FT_STRUCT_MOUSE_EVENT = 8,   /* ft_mouse_event */
+  FT_STRUCT_COUNT = 9
+} ft_struct_id;
+
+/* sizeof the public struct `which` (an ft_struct_id) as this library was built;
+ * 0 for an unknown id. Bindings compare it with their own layouts at load time.
+ * Thread safety: any thread, any time. */
+FT_API size_t ft_struct_size(int32_t which);
+
 #ifdef __cplusplus
 }
 #endif

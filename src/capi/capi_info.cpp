@@ -1,4 +1,5 @@
-// Exported functions that need no handle: version, status text, AU names.
+// Exported functions that need no handle: version, status text, AU names,
+// struct sizes (which the bindings check at load time).
 #include "facetrack.h"
 
 extern "C" {
@@ -38,6 +39,21 @@ FT_API const char* ft_au_name(int32_t index) {
       "right_eye_closed"};
   if (index < 0 || index >= FT_AU_COUNT) return nullptr;
   return kNames[index];
+}
+
+FT_API size_t ft_struct_size(int32_t which) {
+  switch (which) {
+    case FT_STRUCT_FRAME: return sizeof(ft_frame);
+    case FT_STRUCT_CONFIG: return sizeof(ft_config);
+    case FT_STRUCT_STATE: return sizeof(ft_state);
+    case FT_STRUCT_LANDMARKS: return sizeof(ft_landmarks);
+    case FT_STRUCT_STATS: return sizeof(ft_stats);
+    case FT_STRUCT_CAMERA_CONFIG: return sizeof(ft_camera_config);
+    case FT_STRUCT_CAMERA_INFO: return sizeof(ft_camera_info);
+    case FT_STRUCT_MOUSE_CONFIG: return sizeof(ft_mouse_config);
+    case FT_STRUCT_MOUSE_EVENT: return sizeof(ft_mouse_event);
+    default: return 0;
+  }
 }
 
 }  // extern "C"
