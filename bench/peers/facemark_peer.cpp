@@ -1,0 +1,323 @@
+// facemark_peer: trains and runs OpenCV contrib's FacemarkLBF and FacemarkKazemi as
+// peers of facetrack's own landmark regressor, on the same 300-W faces.
+//
+// Represents: a benchmark-only tool (never linked into libfacetrack). It trains both
+// peers on a folder of NAME.jpg + NAME.pts (300-W, 1-based), then fits them with an
+// OpenCV Haar detector in the loop and writes 1-based .pts plus per-face timings, so
+// the Python harness scores every peer with one NME implementation.
+// Requires: OpenCV 4 with the contrib face module, the Haar cascade from opencv-data.
+// Promises: fitting runs on one thread (cv::setNumThreads(1)); timings cover the
+// detector and the landmark fit separately, measured with a steady clock.
+// Thread safety: a single-threaded command-line program.
+#include <opencv2/core.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/face.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using Shape = std::vector<cv::Point2f>;
+
+namespace {
+
+constexpr int kPoints = 68;
+
+// ------------------------------------------------------------------ options
+struct Options {
+  std::map<std::string, std::string> values;
+  std::vector<std::string> positional;
+
+  std::string get(const std::string& key, const std::string& fallback = "") const {
+    auto it = values.find(key);
+    return it == values.end() ? fallback : it->second;
+  }
+  std::string need(const std::string& key) const {
+    auto it = values.find(key);
+    if (it == values.end()) throw std::runtime_error("missing option " + key);
+    return it->second;
+  }
+  int get_int(const std::string& key, int fallback) const {
+    return values.count(key) ? std::stoi(values.at(key)) : fallback;
+  }
+};
+
+Options parse(int argc, char** argv) {
+  Options o;
+  for (int i = 2; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.rfind("--", 0) == 0) {
+      if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
+      o.values[a] = argv[++i];
+    } else {
+      o.positional.push_back(a);
+    }
+  }
+  return o;
+}
+
+// ------------------------------------------------------------------ 300-W files
+// Reads a 300-W .pts file and returns 0-based points (the files are 1-based).
+Shape read_pts(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path.string());
+  std::string line;
+  Shape shape;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.find('{') != std::string::npos) { inside = true; continue; }
+    if (line.find('}') != std::string::npos) break;
+    if (!inside) continue;
+    std::istringstream xy(line);
+    float x = 0, y = 0;
+    if (xy >> x >> y) shape.emplace_back(x - 1.0f, y - 1.0f);
+  }
+  if (shape.size() != kPoints)
+    throw std::runtime_error(path.string() + ": expected 68 points, got " + std::to_string(shape.size()));
+  return shape;
+}
+
+void write_pts(const fs::path& path, const Shape& shape) {
+  std::ofstream out(path);
+  out << "version: 1\nn_points:  " << shape.size() << "\n{\n";
+  for (const auto& p : shape) out << (p.x + 1.0f) << ' ' << (p.y + 1.0f) << '\n';
+  out << "}\n";
+}
+
+std::vector<fs::path> images_in(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".jpg" || e.path().extension() == ".png") out.push_back(e.path());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// ------------------------------------------------------------------ detector
+// The Haar detector both peers use, at training and at fit time, so the face box
+// distribution is the same in both. Settings are those of FacemarkLBF's own
+// default detector (equalised gray, scale 1.05, 2 neighbours, min 30 px).
+cv::CascadeClassifier& cascade() {
+  static cv::CascadeClassifier c;
+  return c;
+}
+
+std::vector<cv::Rect> detect_faces(const cv::Mat& gray) {
+  cv::Mat eq;
+  cv::equalizeHist(gray, eq);
+  std::vector<cv::Rect> faces;
+  cascade().detectMultiScale(eq, faces, 1.05, 2, cv::CASCADE_SCALE_IMAGE, cv::Size(30, 30));
+  return faces;
+}
+
+bool detector_callback(cv::InputArray image, cv::OutputArray faces, void*) {
+  cv::Mat gray = image.getMat();
+  if (gray.channels() > 1) cv::cvtColor(gray, gray, cv::COLOR_BGR2GRAY);
+  cv::Mat(detect_faces(gray)).copyTo(faces);
+  return true;
+}
+
+// Of several detections, the one nearest the image centre: each test image is a crop
+// centred on its annotated face, and another person in the crop is not a landmark
+// error. The Python peers use the same rule.
+int pick_face(const std::vector<cv::Rect>& faces, cv::Size image) {
+  int best = -1;
+  double best_d2 = 0;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const double dx = faces[i].x + faces[i].width / 2.0 - image.width / 2.0;
+    const double dy = faces[i].y + faces[i].height / 2.0 - image.height / 2.0;
+    const double d2 = dx * dx + dy * dy;
+    if (best < 0 || d2 < best_d2) {
+      best = static_cast<int>(i);
+      best_d2 = d2;
+    }
+  }
+  return best;
+}
+
+void load_cascade(const Options& o) {
+  const std::string path = o.get("--cascade", "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml");
+  if (!cascade().load(path)) throw std::runtime_error("cannot load cascade " + path);
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+cv::Mat read_gray(const fs::path& p) {
+  cv::Mat img = cv::imread(p.string(), cv::IMREAD_GRAYSCALE);
+  if (img.empty()) throw std::runtime_error("cannot read image " + p.string());
+  return img;
+}
+
+// ------------------------------------------------------------------ models
+cv::Ptr<cv::face::Facemark> make_peer(const std::string& kind, const Options& o) {
+  if (kind == "lbf") {
+    cv::face::FacemarkLBF::Params p;
+    p.cascade_face = o.get("--cascade", "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml");
+    p.initShape_n = o.get_int("--init-shapes", p.initShape_n);
+    p.stages_n = o.get_int("--stages", p.stages_n);
+    p.tree_n = o.get_int("--trees", p.tree_n);
+    p.tree_depth = o.get_int("--tree-depth", p.tree_depth);
+    p.model_filename = o.get("--out", "lbf.model");
+    p.save_model = true;
+    p.verbose = true;
+    return cv::face::FacemarkLBF::create(p);
+  }
+  if (kind == "kazemi") {
+    cv::face::FacemarkKazemi::Params p;
+    auto k = cv::face::FacemarkKazemi::create(p);
+    k->setFaceDetector(detector_callback, nullptr);
+    return k;
+  }
+  throw std::runtime_error("unknown peer kind '" + kind + "' (lbf or kazemi)");
+}
+
+// ------------------------------------------------------------------ commands
+int cmd_train(const Options& o) {
+  const std::string kind = o.need("--kind");
+  const fs::path data = o.need("--data");
+  const std::string out = o.need("--out");
+  const int limit = o.get_int("--limit", 0);
+  load_cascade(o);
+  cv::setNumThreads(o.get_int("--threads", 1));
+  auto peer = make_peer(kind, o);
+
+  std::vector<cv::Mat> images;
+  std::vector<Shape> shapes;
+  for (const auto& img_path : images_in(data)) {
+    if (limit > 0 && static_cast<int>(images.size()) >= limit) break;
+    fs::path pts = img_path;
+    pts.replace_extension(".pts");
+    if (!fs::exists(pts)) continue;
+    images.push_back(read_gray(img_path));
+    shapes.push_back(read_pts(pts));
+  }
+  std::cerr << "train " << kind << ": " << images.size() << " faces from " << data << "\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  if (kind == "lbf") {
+    auto lbf = peer.dynamicCast<cv::face::FacemarkLBF>();
+    int kept = 0;
+    for (size_t i = 0; i < images.size(); ++i) kept += lbf->addTrainingSample(images[i], shapes[i]) ? 1 : 0;
+    std::cerr << "train lbf: " << kept << " faces kept (detector found the annotated face)\n";
+    lbf->training();
+  } else {
+    auto kaz = peer.dynamicCast<cv::face::FacemarkKazemi>();
+    const int side = o.get_int("--scale", 300);
+    if (!kaz->training(images, shapes, o.need("--config"), cv::Size(side, side), out))
+      throw std::runtime_error("FacemarkKazemi::training failed");
+  }
+  std::cerr << "train " << kind << ": done in " << ms_since(t0) / 60000.0 << " min -> " << out << "\n";
+  return 0;
+}
+
+// Fits every image in a folder: detector then landmarks. Writes OUT/NAME.pts (1-based)
+// for faces found, and a CSV of name,detect_ms,fit_ms (fit_ms empty when missed).
+int cmd_fit(const Options& o) {
+  const std::string kind = o.need("--kind");
+  const fs::path out = o.need("--out");
+  if (o.positional.empty()) throw std::runtime_error("fit: give an image folder");
+  load_cascade(o);
+  cv::setNumThreads(1);
+  auto peer = make_peer(kind, o);
+  peer->loadModel(o.need("--model"));
+  fs::create_directories(out);
+  std::ofstream csv(o.need("--times"));
+  csv << "name,detect_ms,fit_ms\n";
+  for (const auto& img_path : images_in(o.positional.front())) {
+    const cv::Mat gray = read_gray(img_path);
+    auto t0 = std::chrono::steady_clock::now();
+    const auto faces = detect_faces(gray);
+    const double detect_ms = ms_since(t0);
+    const int best = pick_face(faces, gray.size());
+    const std::string name = img_path.stem().string();
+    if (best < 0) {
+      std::cerr << kind << ": no face in " << img_path.filename().string() << "\n";
+      csv << name << ',' << detect_ms << ",\n";
+      continue;
+    }
+    std::vector<cv::Rect> one{faces[static_cast<size_t>(best)]};
+    std::vector<Shape> fitted;
+    t0 = std::chrono::steady_clock::now();
+    const bool ok = peer->fit(gray, one, fitted);
+    const double fit_ms = ms_since(t0);
+    if (!ok || fitted.empty() || fitted[0].size() != kPoints) {
+      csv << name << ',' << detect_ms << ",\n";
+      continue;
+    }
+    write_pts(out / (name + ".pts"), fitted[0]);
+    csv << name << ',' << detect_ms << ',' << fit_ms << '\n';
+  }
+  return 0;
+}
+
+// Tracking-mode loop on a video, the way OpenCV's facemark demos run: every frame is
+// converted to gray, the detector runs, and the peer fits the largest face. Prints
+// one line: frames, mean model ms/frame (fit only) and mean whole-loop ms/frame
+// (gray + detect + fit, decode excluded).
+int cmd_track(const Options& o) {
+  const std::string kind = o.need("--kind");
+  load_cascade(o);
+  cv::setNumThreads(1);
+  auto peer = make_peer(kind, o);
+  peer->loadModel(o.need("--model"));
+  cv::VideoCapture cap(o.need("--video"));
+  if (!cap.isOpened()) throw std::runtime_error("cannot open video " + o.need("--video"));
+  const int max_frames = o.get_int("--frames", 0);
+  cv::Mat frame, gray;
+  double model_ms = 0, loop_ms = 0;
+  int frames = 0, fitted_frames = 0;
+  while (cap.read(frame) && (max_frames <= 0 || frames < max_frames)) {
+    const auto t_loop = std::chrono::steady_clock::now();
+    cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
+    const auto faces = detect_faces(gray);
+    const int best = pick_face(faces, gray.size());
+    if (best >= 0) {
+      std::vector<cv::Rect> one{faces[static_cast<size_t>(best)]};
+      std::vector<Shape> fitted;
+      const auto t_fit = std::chrono::steady_clock::now();
+      if (peer->fit(gray, one, fitted)) ++fitted_frames;
+      model_ms += ms_since(t_fit);
+    }
+    loop_ms += ms_since(t_loop);
+    ++frames;
+  }
+  if (frames == 0) throw std::runtime_error("no frames decoded");
+  std::printf("frames=%d fitted=%d model_ms=%.4f loop_ms=%.4f\n", frames, fitted_frames,
+              model_ms / frames, loop_ms / frames);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << "usage: facemark_peer train|fit|track --kind lbf|kazemi [options]\n";
+    return 2;
+  }
+  try {
+    const std::string cmd = argv[1];
+    const Options o = parse(argc, argv);
+    if (cmd == "train") return cmd_train(o);
+    if (cmd == "fit") return cmd_fit(o);
+    if (cmd == "track") return cmd_track(o);
+    std::cerr << "unknown command " << cmd << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "facemark_peer: " << e.what() << "\n";
+    return 1;
+  }
+}
