@@ -347,6 +347,11 @@ typedef struct ft_camera_info {
   int32_t format;                /* ft_camera_format actually used */
   int32_t status;                /* ft_camera_status */
   char card[64];                 /* driver's device name, NUL-terminated */
+  /* appended in 0.1.0 */
+  uint64_t frames_captured;      /* frames read from the device since ft_camera_open */
+  uint32_t reconnects;           /* successful re-opens after an unplug */
+  ft_status last_fault;          /* latest capture fault (FT_ERR_TIMEOUT, FT_ERR_DEVICE_GONE, ...), FT_OK if none */
+  char fault_message[160];       /* its message, NUL-terminated; "" if none */
 } ft_camera_info;
 
 /* Sets struct_size and every default. Thread safety: any thread. */
@@ -464,6 +469,11 @@ FT_API ft_status ft_mouse_update(ft_mouse *mouse, const ft_state *state, ft_mous
 /* Installs (or with NULL removes) a callback called with every event. */
 FT_API ft_status ft_mouse_set_callback(ft_mouse *mouse, ft_mouse_callback callback,
                                        void *user_data);
+
+/* Message of the last failed call on this mouse, or of the last failed
+ * automatic update on the camera thread (a sink that went away); "" when none.
+ * Valid until the next call on the mouse. Thread safety: the app's thread. */
+FT_API const char *ft_mouse_error(ft_mouse *mouse);
 
 /* ---------------------------------------------------- struct sizes */
 /* Ids of the public structs, for ft_struct_size. Values are frozen; a new

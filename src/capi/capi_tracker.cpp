@@ -106,6 +106,7 @@ FT_API ft_status ft_create(const ft_config* config, ft_tracker** out) {
     check_config(full);
     auto handle = std::make_unique<ft_tracker>();
     handle->impl = std::make_unique<ft::Tracker>(full);
+    if (full.threading == FT_THREADING_ASYNC) handle->async = std::make_unique<ft::FrameWorker>(*handle->impl);
     *out = handle.release();
   });
 }
@@ -120,7 +121,11 @@ FT_API ft_status ft_push_frame(ft_tracker* tracker, const ft_frame* frame) {
   return guarded(err, [&] {
     require_handle(tracker);
     ft::require_struct_size(frame, "ft_frame");
-    tracker->impl->push_frame(*frame);
+    if (tracker->camera)
+      throw Error(FT_ERR_WRONG_STATE, "ft_push_frame: a camera is open on this tracker; its thread supplies the "
+                                      "frames (ft_camera_close first)");
+    if (tracker->async) tracker->async->submit_copy(*frame);
+    else tracker->impl->push_frame(*frame);
   });
 }
 
@@ -137,7 +142,9 @@ FT_API ft_status ft_push_landmarks(ft_tracker* tracker, const ft_landmarks* land
       throw Error(FT_ERR_BAD_DIMENSIONS, format("landmarks image size %dx%d: must be in 1..%d",
                                                 landmarks->image_width, landmarks->image_height,
                                                 FT_MAX_DIMENSION));
-    tracker->impl->push_landmarks(*landmarks);
+    if (tracker->camera)
+      throw Error(FT_ERR_WRONG_STATE, "ft_push_landmarks: a camera is open on this tracker (ft_camera_close first)");
+    tracker->exclusive([&](ft::Tracker& t) { t.push_landmarks(*landmarks); });
   });
 }
 
@@ -163,7 +170,7 @@ FT_API ft_status ft_reset(ft_tracker* tracker) {
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
     require_handle(tracker);
-    tracker->impl->reset();
+    tracker->exclusive([](ft::Tracker& t) { t.reset(); });
   });
 }
 
@@ -171,7 +178,7 @@ FT_API ft_status ft_reset_registration(ft_tracker* tracker) {
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
     require_handle(tracker);
-    tracker->impl->reset_registration();
+    tracker->exclusive([](ft::Tracker& t) { t.reset_registration(); });
   });
 }
 

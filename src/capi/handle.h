@@ -7,11 +7,28 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 
+#include "tracker/camera_pipeline.h"
+#include "tracker/frame_worker.h"
 #include "tracker/tracker.h"
 
 struct ft_tracker {
   std::unique_ptr<ft::Tracker> impl;
   std::string last_error;
+  // Declared after impl so they are destroyed first: their threads stop before
+  // the tracker goes. async: FT_THREADING_ASYNC; camera: while one is open.
+  std::unique_ptr<ft::FrameWorker> async;
+  std::unique_ptr<ft::CameraPipeline> camera;
+  std::mutex camera_mutex;  // guards the camera pointer against ft_camera_get_info from other threads
+
+  // Runs fn(Tracker&) while no worker thread processes a frame (reset,
+  // push_landmarks, ...); directly when there is no worker.
+  template <typename Fn>
+  void exclusive(Fn&& fn) {
+    if (camera) camera->worker().exclusive(fn);
+    else if (async) async->exclusive(fn);
+    else fn(*impl);
+  }
 };

@@ -4,7 +4,9 @@
 #include <libv4l2.h>
 #include <linux/videodev2.h>
 #include <sys/mman.h>
+#include <sys/ioctl.h>
 #include <sys/select.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -103,7 +105,9 @@ void V4l2Camera::open() {
 }
 
 void V4l2Camera::open_device() {
-  fd_ = v4l2_open(options_.path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
+  // Plain open first: errors then come from the kernel alone, and libv4l2 only
+  // wraps a descriptor already known to be a capture device (query_capabilities).
+  fd_ = ::open(options_.path.c_str(), O_RDWR | O_NONBLOCK | O_CLOEXEC);
   if (fd_ >= 0) return;
   int err = errno;
   // At open time "no such device" means the node exists without a camera behind it.
@@ -113,7 +117,11 @@ void V4l2Camera::open_device() {
 
 void V4l2Camera::query_capabilities() {
   v4l2_capability cap{};
-  if (xioctl(fd_, VIDIOC_QUERYCAP, &cap) == -1) {
+  int r;
+  do {
+    r = ::ioctl(fd_, VIDIOC_QUERYCAP, &cap);
+  } while (r == -1 && errno == EINTR);
+  if (r == -1) {
     int err = errno;
     if (err == ENOTTY || err == EINVAL)
       throw Error(FT_ERR_DEVICE, format("%s is not a V4L2 device", options_.path.c_str()));
@@ -127,6 +135,11 @@ void V4l2Camera::query_capabilities() {
                        options_.path.c_str()));
   if (!(caps & V4L2_CAP_STREAMING))
     throw Error(FT_ERR_UNSUPPORTED, format("%s does not support streaming I/O", options_.path.c_str()));
+  // From here on every call goes through libv4l2 (driver quirks, emulated controls).
+  int wrapped = v4l2_fd_open(fd_, 0);
+  if (wrapped == -1) fail("initialising libv4l2 on", errno);
+  fd_ = wrapped;
+  wrapped_ = true;
   card_.assign(reinterpret_cast<const char*>(cap.card), strnlen(reinterpret_cast<const char*>(cap.card), sizeof(cap.card)));
 }
 
@@ -268,7 +281,9 @@ void V4l2Camera::close() {
   }
   for (auto& b : buffers_) v4l2_munmap(b.start, b.length);
   buffers_.clear();
-  v4l2_close(fd_);
+  if (wrapped_) v4l2_close(fd_);
+  else ::close(fd_);
+  wrapped_ = false;
   fd_ = -1;
 }
 

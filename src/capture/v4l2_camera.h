@@ -75,6 +75,7 @@ class V4l2Camera : public FrameSource {
 
   V4l2Options options_;
   int fd_ = -1;
+  bool wrapped_ = false;  // fd_ is registered with libv4l2 (v4l2_close), else plain close
   std::vector<Buffer> buffers_;
   bool streaming_ = false;
   CameraMode mode_;

@@ -22,15 +22,20 @@ int64_t steady_now_us() {
 }
 
 Tracker::Tracker(const ft_config& config) : config_(config) {
-  if (config_.threading == FT_THREADING_ASYNC)
-    throw Error(FT_ERR_UNSUPPORTED, "config.threading = FT_THREADING_ASYNC is not available in this build yet");
+  // FT_THREADING_ASYNC is served by ft::FrameWorker around this class (src/capi
+  // creates it): the Tracker itself always processes on the calling thread.
   std::memset(&published_, 0, sizeof(published_));
   published_.struct_size = sizeof(ft_state);
   std::memset(&stats_, 0, sizeof(stats_));
   stats_.struct_size = sizeof(ft_stats);
 }
 
-Tracker::~Tracker() = default;
+Tracker::~Tracker() {
+  std::lock_guard<std::mutex> lock(observer_mutex_);
+  for (Observer& o : observers_)
+    if (o.on_detach) o.on_detach();
+  observers_.clear();
+}
 
 int64_t Tracker::resolve_timestamp(int64_t timestamp_us) const {
   return timestamp_us != 0 ? timestamp_us : steady_now_us();
@@ -44,7 +49,7 @@ ft_state Tracker::blank_state(int64_t timestamp_us) {
   s.timestamp_us = timestamp_us;
   s.tracking = FT_TRACKING_NONE;
   s.quaternion[0] = 0.0f;  // no pose measured: every pose field stays zero
-  s.camera_status = FT_CAMERA_NONE;
+  s.camera_status = camera_status_.load();
   return s;
 }
 
@@ -94,6 +99,28 @@ void Tracker::publish(ft_state& state, const ft_stats& frame_stats) {
     user = callback_user_;
   }
   if (callback != nullptr) callback(&state, user);
+  notify_observers(state);
+}
+
+void Tracker::notify_observers(const ft_state& state) {
+  std::lock_guard<std::mutex> lock(observer_mutex_);
+  for (Observer& o : observers_) o.on_state(state);
+}
+
+int Tracker::add_observer(StateObserver on_state, std::function<void()> on_detach) {
+  std::lock_guard<std::mutex> lock(observer_mutex_);
+  int id = next_observer_id_++;
+  observers_.push_back({id, std::move(on_state), std::move(on_detach)});
+  return id;
+}
+
+void Tracker::remove_observer(int id) {
+  std::lock_guard<std::mutex> lock(observer_mutex_);
+  for (auto it = observers_.begin(); it != observers_.end(); ++it)
+    if (it->id == id) {
+      observers_.erase(it);
+      return;
+    }
 }
 
 void Tracker::reset() {
@@ -102,6 +129,7 @@ void Tracker::reset() {
   std::memset(&published_, 0, sizeof(published_));
   published_.struct_size = sizeof(ft_state);
   published_.frame_index = index;
+  published_.camera_status = camera_status_.load();
 }
 
 void Tracker::reset_registration() {}
@@ -110,6 +138,17 @@ void Tracker::set_state_callback(ft_state_callback callback, void* user_data) {
   std::lock_guard<std::mutex> lock(publish_mutex_);
   callback_ = callback;
   callback_user_ = user_data;
+}
+
+void Tracker::set_camera_status(int32_t camera_status) {
+  camera_status_.store(camera_status);
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  published_.camera_status = camera_status;
+}
+
+void Tracker::count_dropped(uint64_t frames) {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  stats_.frames_dropped += frames;
 }
 
 ft_state Tracker::state() const {

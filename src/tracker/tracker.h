@@ -12,9 +12,12 @@
 // held only for the copy, never while a frame is processed.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <mutex>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -37,7 +40,24 @@ class Tracker {
 
   ft_state state() const;
   ft_stats stats() const;
+
+  // Camera side (src/tracker/camera_pipeline): the status every following state
+  // carries, also written into the published state at once so readers see a
+  // camera that is gone without waiting for a frame. Any thread.
+  void set_camera_status(int32_t camera_status);
+  // Frames replaced by a newer one before processing (ASYNC and camera workers). Any thread.
+  void count_dropped(uint64_t frames);
   const ft_config& config() const { return config_; }
+
+  // Internal observers (the head mouse, src/mouse): called on the processing
+  // thread after every published state, after the user's state callback.
+  // remove_observer() returns only once no call of that observer is running,
+  // so its owner may be freed right after. on_detach runs from ~Tracker for
+  // observers still registered. Observers must not add or remove observers.
+  // Any thread.
+  using StateObserver = std::function<void(const ft_state&)>;
+  int add_observer(StateObserver on_state, std::function<void()> on_detach);
+  void remove_observer(int id);
 
  private:
   // Runs every stage after the image stage on one gray frame.
@@ -55,8 +75,20 @@ class Tracker {
   ft_stats stats_{};
   double latency_sum_us_ = 0.0;
 
+  std::atomic<int32_t> camera_status_{FT_CAMERA_NONE};
+
   ft_state_callback callback_ = nullptr;
   void* callback_user_ = nullptr;
+
+  struct Observer {
+    int id;
+    StateObserver on_state;
+    std::function<void()> on_detach;
+  };
+  void notify_observers(const ft_state& state);
+  std::mutex observer_mutex_;  // guards observers_; held while they run
+  std::vector<Observer> observers_;
+  int next_observer_id_ = 1;
 };
 
 // Microseconds on the steady clock: the time base of "arrival time".

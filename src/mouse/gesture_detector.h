@@ -1,0 +1,81 @@
+// ft::GestureDetector - deliberate face gestures from animation units.
+//
+// Represents: the click gestures of a head mouse, each firing at most once per
+// occurrence:
+//  - long blink: both eyes closed for long_blink_ms;
+//  - wink left / right: that eye closed and the other open for wink_ms;
+//  - mouth open: jaw drop held for mouth_open_ms;
+//  - dwell: the pointer within dwell_radius_px for dwell_ms (armed again only
+//    after it leaves that radius, so a resting pointer clicks once, not forever).
+// An eye's closure is FT_AU_EYES_CLOSED (both lids) plus its own per-eye unit,
+// read through a hysteresis latch (on at eye_closed_on, off at eye_closed_off);
+// the jaw likewise with mouth_open_on / mouth_open_off. Short blinks (about
+// 100-250 ms) and speech (brief, partial jaw openings) stay below the durations
+// or the on-threshold. After an eye gesture fires, the eyes must both open
+// again before the next one can start (a long blink that ends with one eye
+// lingering is not also a wink).
+// Requires: a checked config; dt_s >= 0.
+// Promises: nothing fires while no face is usable; every timer restarts then.
+// Thread safety: none; the head mouse serialises calls.
+#pragma once
+
+#include "facetrack.h"
+
+namespace ft {
+
+enum class Gesture { None, LongBlink, WinkLeft, WinkRight, MouthOpen, Dwell };
+
+const char* gesture_name(Gesture g);
+
+// A two-threshold switch: on at >= on, off at <= off.
+class Hysteresis {
+ public:
+  Hysteresis(float on, float off) : on_(on), off_(off) {}
+  bool update(float value);
+  bool active() const { return active_; }
+  void reset() { active_ = false; }
+
+ private:
+  float on_, off_;
+  bool active_ = false;
+};
+
+struct GestureInput {
+  const float* au = nullptr;  // FT_AU_COUNT animation units of the state
+  double dt_s = 0;
+  bool usable = false;        // face tracked with enough confidence
+};
+
+class GestureDetector {
+ public:
+  explicit GestureDetector(const ft_mouse_config& config);
+  // Eyes and mouth; call once per state, before the pointer moves.
+  Gesture update_face(const GestureInput& in);
+  // Dwell, from the pointer position after this state's motion.
+  Gesture update_dwell(int x, int y, double dt_s, bool enabled);
+  // True while an eye or the mouth is closed/open: the pointer is held still
+  // so a click lands where the user aimed.
+  bool gesture_in_progress() const;
+  // After any click the dwell must be re-armed by moving away.
+  void disarm_dwell() { dwell_armed_ = false; }
+
+ private:
+  Gesture update_eyes(double dt_s);
+  Gesture update_mouth(double dt_s);
+  void reset();
+
+  ft_mouse_config config_;
+  Hysteresis left_eye_, right_eye_, mouth_;
+  Gesture eye_pose_ = Gesture::None;  // what the eyes are doing now
+  double eye_elapsed_s_ = 0;
+  bool eye_spent_ = false;
+  double mouth_elapsed_s_ = 0;
+  bool mouth_spent_ = false;
+  bool mouth_timing_ = false;
+  int dwell_x_ = 0, dwell_y_ = 0;
+  double dwell_elapsed_s_ = 0;
+  bool dwell_armed_ = false;
+  bool dwell_anchored_ = false;
+};
+
+}  // namespace ft

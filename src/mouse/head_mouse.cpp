@@ -1,0 +1,178 @@
+#include "mouse/head_mouse.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "common/error.h"
+#include "mouse/mouse_config.h"
+
+namespace ft {
+
+namespace {
+
+// A longer gap between states (a stall, a replay that jumps) counts as this
+// much, so neither the pointer nor a gesture timer leaps.
+constexpr double kMaxStepSeconds = 0.25;
+
+bool usable_state(const ft_state& s, float min_confidence) {
+  return s.tracking == FT_TRACKING_TRACKING && s.confidence >= min_confidence;
+}
+
+void check_state(const ft_state& s) {
+  if (s.tracking != FT_TRACKING_TRACKING) return;  // nothing of it is read
+  if (!std::isfinite(s.confidence)) throw Error(FT_ERR_INVALID_ARGUMENT, "state.confidence is not finite");
+  for (int i = 0; i < 2; ++i)
+    if (!std::isfinite(s.rotation_deg[i]))
+      throw Error(FT_ERR_INVALID_ARGUMENT, format("state.rotation_deg[%d] is not finite", i));
+  for (int i = 0; i < FT_AU_COUNT; ++i)
+    if (!std::isfinite(s.au[i])) throw Error(FT_ERR_INVALID_ARGUMENT, format("state.au[%d] is not finite", i));
+}
+
+}  // namespace
+
+HeadMouse::HeadMouse(const ft_mouse_config& config, std::unique_ptr<MouseSink> sink)
+    : config_(config), sink_(std::move(sink)), pointer_(config), gestures_(config) {
+  config_.hid_path = nullptr;  // used only to open the sink; the caller's string is not kept
+}
+
+std::unique_ptr<HeadMouse> HeadMouse::open(const ft_mouse_config& config) {
+  check_mouse_config(config);
+  return std::make_unique<HeadMouse>(config, open_mouse_sink(config));
+}
+
+double HeadMouse::step_seconds(int64_t timestamp_us) {
+  double dt = 0.0;
+  if (has_timestamp_ && timestamp_us > last_timestamp_us_)
+    dt = std::min(static_cast<double>(timestamp_us - last_timestamp_us_) * 1e-6, kMaxStepSeconds);
+  has_timestamp_ = true;
+  last_timestamp_us_ = timestamp_us;
+  return dt;
+}
+
+int32_t HeadMouse::action_for(Gesture g) const {
+  switch (g) {
+    case Gesture::LongBlink: return config_.long_blink_action;
+    case Gesture::WinkLeft: return config_.wink_left_action;
+    case Gesture::WinkRight: return config_.wink_right_action;
+    case Gesture::MouthOpen: return config_.mouth_open_action;
+    case Gesture::Dwell: return config_.dwell_action;
+    case Gesture::None: break;
+  }
+  return FT_ACTION_NONE;
+}
+
+void HeadMouse::apply(int32_t action, Outcome& out) {
+  bool allowed_while_paused = action == FT_ACTION_PAUSE_TOGGLE || action == FT_ACTION_RECENTER;
+  if (action == FT_ACTION_NONE || (paused_ && !allowed_while_paused)) return;
+  out.action = action;
+  PointerFrame& f = out.frame;
+  switch (action) {
+    case FT_ACTION_LEFT_CLICK:
+      if (held_ & FT_MOUSE_BUTTON_LEFT) {
+        held_ &= ~static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT);  // a click during a drag drops it
+      } else {
+        f.click_buttons = FT_MOUSE_BUTTON_LEFT;
+        f.click_count = 1;
+      }
+      break;
+    case FT_ACTION_RIGHT_CLICK:
+      f.click_buttons = FT_MOUSE_BUTTON_RIGHT;
+      f.click_count = 1;
+      break;
+    case FT_ACTION_DOUBLE_CLICK:
+      held_ &= ~static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT);
+      f.click_buttons = FT_MOUSE_BUTTON_LEFT;
+      f.click_count = 2;
+      break;
+    case FT_ACTION_DRAG_TOGGLE:
+      held_ ^= FT_MOUSE_BUTTON_LEFT;
+      break;
+    case FT_ACTION_PAUSE_TOGGLE:
+      paused_ = !paused_;
+      break;
+    case FT_ACTION_RECENTER:
+      pointer_.recenter();
+      break;
+    default:
+      break;
+  }
+  f.held_after = held_;
+  gestures_.disarm_dwell();
+}
+
+ft_mouse_event HeadMouse::to_event(const Outcome& out, bool frozen) const {
+  ft_mouse_event e;
+  std::memset(&e, 0, sizeof(e));
+  e.struct_size = sizeof(ft_mouse_event);
+  e.dx = out.frame.dx;
+  e.dy = out.frame.dy;
+  e.x = out.frame.x;
+  e.y = out.frame.y;
+  e.buttons = out.frame.held_after;
+  e.clicks = out.frame.click_buttons;
+  e.frozen = frozen ? 1 : 0;
+  e.paused = paused_ ? 1 : 0;
+  e.gesture = out.action;
+  return e;
+}
+
+ft_mouse_event HeadMouse::update(const ft_state& state) {
+  check_state(state);
+  ft_mouse_event event;
+  ft_mouse_callback callback;
+  void* user;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    double dt = step_seconds(state.timestamp_us);
+    bool usable = usable_state(state, config_.min_confidence);
+    Gesture face = gestures_.update_face({state.au, dt, usable});
+    PointerInput in;
+    in.yaw_deg = state.rotation_deg[0];
+    in.pitch_deg = state.rotation_deg[1];
+    in.dt_s = dt;
+    in.usable = usable;
+    in.hold = paused_ || gestures_.gesture_in_progress();
+    PointerMotion m = pointer_.update(in);
+    bool dwell_enabled = usable && !paused_ && !gestures_.gesture_in_progress();
+    Gesture dwell = gestures_.update_dwell(m.x, m.y, dt, dwell_enabled);
+
+    Outcome out;
+    out.frame.dx = m.dx;
+    out.frame.dy = m.dy;
+    out.frame.x = m.x;
+    out.frame.y = m.y;
+    out.frame.held_before = out.frame.held_after = held_;
+    apply(action_for(face != Gesture::None ? face : dwell), out);
+    event = to_event(out, !usable);
+    callback = callback_;
+    user = callback_user_;
+    if (sink_) sink_->emit(out.frame);
+  }
+  if (callback != nullptr) callback(&event, user);
+  return event;
+}
+
+void HeadMouse::recenter() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  pointer_.recenter();
+}
+
+void HeadMouse::set_callback(ft_mouse_callback callback, void* user_data) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  callback_ = callback;
+  callback_user_ = user_data;
+}
+
+void HeadMouse::release_buttons() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (held_ == 0) return;
+  PointerFrame f;
+  f.x = pointer_.x();
+  f.y = pointer_.y();
+  f.held_before = held_;
+  held_ = 0;
+  if (sink_) sink_->emit(f);
+}
+
+}  // namespace ft

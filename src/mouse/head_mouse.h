@@ -1,0 +1,68 @@
+// ft::HeadMouse - a pointer driven by head pose, with clicks from the face.
+//
+// Represents: one head mouse: PointerMapper (pose -> motion) + GestureDetector
+// (eyes, mouth, dwell -> gestures) + the configured action of each gesture
+// (click, double click, drag toggle, pause toggle, recentre) + an optional
+// output sink. Each update() takes one ft_state and yields one ft_mouse_event.
+// The pointer freezes while tracking is lost or confidence is below
+// min_confidence, and is held still while the pause toggle is on or an eye /
+// mouth gesture is in progress. While paused only the pause and recentre
+// actions are carried out, so the face cannot click by accident.
+// Requires: a config accepted by check_mouse_config().
+// Promises: a state with non-finite pose or units is refused with
+// FT_ERR_INVALID_ARGUMENT before anything changes; a sink failure is thrown as
+// its ft::Error after the mouse's own state has advanced. Buttons held by a
+// drag are released by release_buttons() and by the destructor (via the sink).
+// Thread safety: update(), recenter(), set_callback() and release_buttons()
+// may be called from different threads (e.g. the camera thread and the app's):
+// they are serialised by an internal mutex. The callback runs on the thread
+// calling update(), outside that mutex, so it may call recenter().
+#pragma once
+
+#include <memory>
+#include <mutex>
+
+#include "facetrack.h"
+#include "mouse/gesture_detector.h"
+#include "mouse/mouse_sink.h"
+#include "mouse/pointer_mapper.h"
+
+namespace ft {
+
+class HeadMouse {
+ public:
+  // sink may be null (poll / callback output only).
+  HeadMouse(const ft_mouse_config& config, std::unique_ptr<MouseSink> sink);
+  // Checks the config and opens the sink it names.
+  static std::unique_ptr<HeadMouse> open(const ft_mouse_config& config);
+
+  ft_mouse_event update(const ft_state& state);
+  void recenter();
+  void set_callback(ft_mouse_callback callback, void* user_data);
+  void release_buttons();
+
+ private:
+  struct Outcome {
+    PointerFrame frame;
+    int32_t action = FT_ACTION_NONE;
+  };
+  double step_seconds(int64_t timestamp_us);
+  int32_t action_for(Gesture g) const;
+  void apply(int32_t action, Outcome& out);
+  ft_mouse_event to_event(const Outcome& out, bool frozen) const;
+
+  ft_mouse_config config_;
+  std::unique_ptr<MouseSink> sink_;
+  PointerMapper pointer_;
+  GestureDetector gestures_;
+  uint32_t held_ = 0;
+  bool paused_ = false;
+  bool has_timestamp_ = false;
+  int64_t last_timestamp_us_ = 0;
+
+  std::mutex mutex_;
+  ft_mouse_callback callback_ = nullptr;
+  void* callback_user_ = nullptr;
+};
+
+}  // namespace ft

@@ -1,0 +1,30 @@
+// ft::MouseSink - where the pointer motion and clicks of a head mouse go.
+//
+// Represents: one opened output device (Linux uinput virtual pointer, or a HID
+// device receiving boot-protocol reports). The poll/callback output needs no
+// sink: open_mouse_sink() returns nullptr for FT_MOUSE_SINK_POLL.
+// Requires: a config already checked by check_mouse_config().
+// Promises: opening fails with ft::Error whose status is FT_ERR_NOT_FOUND,
+// FT_ERR_PERMISSION or FT_ERR_DEVICE and whose message says what is missing (the
+// kernel module, the access right, the device) and how to fix it; emit() throws
+// ft::Error(FT_ERR_DEVICE_GONE or FT_ERR_DEVICE) when the device stops accepting
+// output. The destructor releases every button it pressed and closes the device.
+// Thread safety: one thread at a time (the head mouse serialises its calls).
+#pragma once
+
+#include <memory>
+
+#include "facetrack.h"
+#include "mouse/pointer_frame.h"
+
+namespace ft {
+
+class MouseSink {
+ public:
+  virtual ~MouseSink() = default;
+  virtual void emit(const PointerFrame& frame) = 0;
+};
+
+std::unique_ptr<MouseSink> open_mouse_sink(const ft_mouse_config& config);
+
+}  // namespace ft

@@ -1,0 +1,90 @@
+#include "mouse/pointer_mapper.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ft {
+
+PointerMapper::PointerMapper(const ft_mouse_config& config) : config_(config) {
+  x_ = config_.screen_width / 2;
+  y_ = config_.screen_height / 2;
+  fx_ = x_;
+  fy_ = y_;
+}
+
+double PointerMapper::gain(double offset_deg) const {
+  double past = (std::fabs(offset_deg) - config_.dead_zone_deg) / config_.range_deg;
+  if (past <= 0.0) return 0.0;
+  double speed = config_.max_speed_px_s * std::pow(std::min(past, 1.0), config_.exponent);
+  return offset_deg < 0 ? -speed : speed;
+}
+
+void PointerMapper::take_neutral(const PointerInput& in) {
+  neutral_yaw_ = in.yaw_deg;
+  neutral_pitch_ = in.pitch_deg;
+  recenter_pending_ = false;
+  vx_ = vy_ = carry_x_ = carry_y_ = 0;
+  if (config_.mode == FT_MOUSE_ABSOLUTE) {
+    fx_ = config_.screen_width / 2;
+    fy_ = config_.screen_height / 2;
+  }
+}
+
+void PointerMapper::drift_neutral(const PointerInput& in) {
+  if (config_.auto_recenter_s <= 0.0f) return;
+  double k = 1.0 - std::exp(-in.dt_s / config_.auto_recenter_s);
+  neutral_yaw_ += (in.yaw_deg - neutral_yaw_) * k;
+  neutral_pitch_ += (in.pitch_deg - neutral_pitch_) * k;
+}
+
+PointerMotion PointerMapper::update(const PointerInput& in) {
+  if (!in.usable) {
+    vx_ = vy_ = carry_x_ = carry_y_ = 0;  // resume from rest, never with a stale velocity
+    return move_by(0, 0);
+  }
+  if (recenter_pending_) take_neutral(in);
+  drift_neutral(in);
+  // Rotations to the subject's left (yaw > 0) and up (pitch > 0) move the
+  // pointer left and up: screen x grows rightward, y downward.
+  double off_yaw = -(in.yaw_deg - neutral_yaw_);
+  double off_pitch = -(in.pitch_deg - neutral_pitch_);
+  if (in.hold) {
+    vx_ = vy_ = 0;
+    if (config_.mode == FT_MOUSE_ABSOLUTE) {
+      fx_ = x_;
+      fy_ = y_;
+    }
+    return move_by(0, 0);
+  }
+  return config_.mode == FT_MOUSE_ABSOLUTE ? move_absolute(off_yaw, off_pitch)
+                                           : move_relative(off_yaw, off_pitch, in.dt_s);
+}
+
+PointerMotion PointerMapper::move_relative(double off_yaw, double off_pitch, double dt_s) {
+  double c = smoothing_coefficient();
+  vx_ = c * vx_ + (1.0 - c) * gain(off_yaw);
+  vy_ = c * vy_ + (1.0 - c) * gain(off_pitch);
+  double mx = vx_ * dt_s + carry_x_, my = vy_ * dt_s + carry_y_;
+  double ix = std::trunc(mx), iy = std::trunc(my);
+  carry_x_ = mx - ix;
+  carry_y_ = my - iy;
+  return move_by(static_cast<int>(ix), static_cast<int>(iy));
+}
+
+PointerMotion PointerMapper::move_absolute(double off_yaw, double off_pitch) {
+  double w = config_.screen_width, h = config_.screen_height;
+  double tx = std::clamp(w / 2 + off_yaw / config_.absolute_span_deg[0] * w, 0.0, w - 1);
+  double ty = std::clamp(h / 2 + off_pitch / config_.absolute_span_deg[1] * h, 0.0, h - 1);
+  double c = smoothing_coefficient();
+  fx_ = c * fx_ + (1.0 - c) * tx;
+  fy_ = c * fy_ + (1.0 - c) * ty;
+  return move_by(static_cast<int>(std::lround(fx_)) - x_, static_cast<int>(std::lround(fy_)) - y_);
+}
+
+PointerMotion PointerMapper::move_by(int dx, int dy) {
+  x_ = std::clamp(x_ + dx, 0, config_.screen_width - 1);
+  y_ = std::clamp(y_ + dy, 0, config_.screen_height - 1);
+  return {dx, dy, x_, y_};
+}
+
+}  // namespace ft

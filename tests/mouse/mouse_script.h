@@ -1,0 +1,84 @@
+// Scripted state sequences for the head-mouse tests: a face at 25 fps whose
+// pose and animation units a test sets frame by frame.
+#pragma once
+
+#include <cstring>
+#include <vector>
+
+#include "common/error.h"
+#include "facetrack.h"
+#include "mouse/head_mouse.h"
+#include "mouse/mouse_config.h"
+
+namespace ft::test {
+
+constexpr int64_t kFrameUs = 40000;  // 25 fps, the bundled videos' rate
+
+inline ft_state face_state(int64_t t_us, float yaw, float pitch) {
+  ft_state s;
+  std::memset(&s, 0, sizeof(s));
+  s.struct_size = sizeof(s);
+  s.timestamp_us = t_us;
+  s.tracking = FT_TRACKING_TRACKING;
+  s.confidence = 0.9f;
+  s.rotation_deg[0] = yaw;
+  s.rotation_deg[1] = pitch;
+  return s;
+}
+
+// Drives a HeadMouse through states one frame apart and collects the events.
+class Script {
+ public:
+  explicit Script(const ft_mouse_config& c) : mouse_(c, nullptr) {}
+  // One frame with the face at (yaw, pitch) and the animation units in `au`.
+  ft_mouse_event frame(float yaw, float pitch, const std::vector<std::pair<int, float>>& au = {}) {
+    ft_state s = face_state(t_, yaw, pitch);
+    for (auto [index, value] : au) s.au[index] = value;
+    return push(s);
+  }
+  ft_mouse_event lost() {
+    ft_state s;
+    std::memset(&s, 0, sizeof(s));
+    s.struct_size = sizeof(s);
+    s.timestamp_us = t_;
+    s.tracking = FT_TRACKING_SEARCHING;
+    return push(s);
+  }
+  ft_mouse_event push(const ft_state& s) {
+    t_ += kFrameUs;
+    events_.push_back(mouse_.update(s));
+    return events_.back();
+  }
+  // n frames of the same face; returns the summed motion and every click.
+  ft_mouse_event hold(int n, float yaw, float pitch, const std::vector<std::pair<int, float>>& au = {}) {
+    ft_mouse_event sum{};
+    for (int i = 0; i < n; ++i) {
+      ft_mouse_event e = frame(yaw, pitch, au);
+      sum.dx += e.dx;
+      sum.dy += e.dy;
+      sum.clicks |= e.clicks;
+      sum.x = e.x;
+      sum.y = e.y;
+      sum.buttons = e.buttons;
+      sum.paused = e.paused;
+      if (e.gesture != FT_ACTION_NONE) sum.gesture = e.gesture;
+    }
+    return sum;
+  }
+  int count_gestures(int action) const {
+    int n = 0;
+    for (const auto& e : events_) n += e.gesture == action ? 1 : 0;
+    return n;
+  }
+  HeadMouse& mouse() { return mouse_; }
+
+ private:
+  HeadMouse mouse_;
+  int64_t t_ = 1000000;
+  std::vector<ft_mouse_event> events_;
+};
+
+// Frames that a closure of `ms` milliseconds covers at 25 fps.
+inline int frames_for_ms(int ms) { return (ms + static_cast<int>(kFrameUs / 1000) - 1) / static_cast<int>(kFrameUs / 1000); }
+
+}  // namespace ft::test

@@ -1,0 +1,176 @@
+// Click gestures on scripted states: long blink vs normal blink, winks, mouth,
+// hysteresis, pause, drag, dwell, and nothing without a face.
+#include <gtest/gtest.h>
+
+#include "mouse_script.h"
+
+namespace ft::test {
+namespace {
+
+using AU = std::vector<std::pair<int, float>>;
+const AU kOpen = {};
+const AU kBothClosed = {{FT_AU_EYES_CLOSED, 0.9f}};
+const AU kLeftClosed = {{FT_AU_LEFT_EYE_CLOSED, 0.9f}};
+const AU kRightClosed = {{FT_AU_RIGHT_EYE_CLOSED, 0.9f}};
+const AU kMouthOpen = {{FT_AU_JAW_DROP, 0.8f}};
+
+// Opens the eyes for a while, closes them for `ms`, opens them again.
+ft_mouse_event close_for(Script& s, int ms, const AU& closed) {
+  s.hold(5, 0, 0, kOpen);
+  ft_mouse_event during = s.hold(frames_for_ms(ms), 0, 0, closed);
+  ft_mouse_event after = s.hold(5, 0, 0, kOpen);
+  during.clicks |= after.clicks;
+  if (during.gesture == FT_ACTION_NONE) during.gesture = after.gesture;
+  return during;
+}
+
+TEST(MouseGestures, ANormalBlinkOf150msDoesNotClick) {
+  Script s(default_mouse_config());
+  ft_mouse_event e = close_for(s, 150, kBothClosed);
+  EXPECT_EQ(e.clicks, 0u);
+  EXPECT_EQ(e.gesture, FT_ACTION_NONE);
+}
+
+TEST(MouseGestures, ALongBlinkOf600msClicksOnce) {
+  Script s(default_mouse_config());
+  ft_mouse_event e = close_for(s, 600, kBothClosed);
+  EXPECT_EQ(e.clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);
+}
+
+TEST(MouseGestures, PerEyeClosuresTogetherAreABlinkNotAWink) {
+  Script s(default_mouse_config());
+  AU both = {{FT_AU_LEFT_EYE_CLOSED, 0.9f}, {FT_AU_RIGHT_EYE_CLOSED, 0.9f}};
+  close_for(s, 600, both);
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);   // the long blink
+  EXPECT_EQ(s.count_gestures(FT_ACTION_RIGHT_CLICK), 0);  // no wink right
+}
+
+TEST(MouseGestures, WinksClickTheirMappedButtons) {
+  Script s(default_mouse_config());
+  EXPECT_EQ(close_for(s, 400, kLeftClosed).clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
+  EXPECT_EQ(close_for(s, 400, kRightClosed).clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_RIGHT));
+  EXPECT_EQ(close_for(s, 150, kRightClosed).clicks, 0u);  // too short to be deliberate
+}
+
+TEST(MouseGestures, AWinkMappedToDoubleClickClicksLeftTwice) {
+  ft_mouse_config c = default_mouse_config();
+  c.wink_right_action = FT_ACTION_DOUBLE_CLICK;
+  Script s(c);
+  ft_mouse_event e = close_for(s, 400, kRightClosed);
+  EXPECT_EQ(e.gesture, FT_ACTION_DOUBLE_CLICK);
+  EXPECT_EQ(e.clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
+}
+
+TEST(MouseGestures, HysteresisKeepsAFlickeringClosureOneClosure) {
+  Script s(default_mouse_config());
+  // Hovers between the on (0.6) and off (0.35) thresholds: still closed.
+  for (int i = 0; i < 20; ++i) s.frame(0, 0, {{FT_AU_EYES_CLOSED, i % 2 ? 0.62f : 0.40f}});
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);
+}
+
+TEST(MouseGestures, ClosuresThatReopenEveryFrameNeverClick) {
+  Script s(default_mouse_config());
+  for (int i = 0; i < 40; ++i) s.frame(0, 0, {{FT_AU_EYES_CLOSED, i % 2 ? 0.9f : 0.2f}});
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 0);
+}
+
+TEST(MouseGestures, TalkingDoesNotTriggerTheMouthGesture) {
+  Script s(default_mouse_config());
+  // Syllables: the jaw opens for 120 ms, closes for 80 ms, for 4 s.
+  for (int i = 0; i < 100; ++i) s.frame(0, 0, {{FT_AU_JAW_DROP, (i % 5) < 3 ? 0.7f : 0.1f}});
+  // Partial openings below the on-threshold, held long.
+  s.hold(50, 0, 0, {{FT_AU_JAW_DROP, 0.45f}});
+  EXPECT_EQ(s.count_gestures(FT_ACTION_PAUSE_TOGGLE), 0);
+}
+
+TEST(MouseGestures, MouthOpenTogglesPauseWhichHoldsThePointerAndBlocksClicks) {
+  Script s(default_mouse_config());
+  s.frame(0, 0);
+  ft_mouse_event open = s.hold(frames_for_ms(500), -10.0f, 0, kMouthOpen);
+  EXPECT_EQ(open.paused, 1);
+  EXPECT_EQ(open.dx, 0);  // held while the mouth gesture was in progress
+  ft_mouse_event paused = s.hold(25, -10.0f, 0);
+  EXPECT_EQ(paused.dx, 0);
+  EXPECT_EQ(paused.paused, 1);
+  EXPECT_EQ(close_for(s, 600, kBothClosed).clicks, 0u);  // no clicks while paused
+  s.hold(frames_for_ms(500), 0, 0, kMouthOpen);
+  s.hold(5, 0, 0);
+  ft_mouse_event resumed = s.hold(25, -10.0f, 0);
+  EXPECT_EQ(resumed.paused, 0);
+  EXPECT_GT(resumed.dx, 0);
+}
+
+TEST(MouseGestures, ThePointerHoldsStillWhileAnEyeIsClosed) {
+  Script s(default_mouse_config());
+  s.frame(0, 0);
+  EXPECT_EQ(s.hold(10, -10.0f, 0, kLeftClosed).dx, 0);
+  EXPECT_GT(s.hold(10, -10.0f, 0, kOpen).dx, 0);
+}
+
+TEST(MouseGestures, DragToggleHoldsTheLeftButtonUntilRepeated) {
+  ft_mouse_config c = default_mouse_config();
+  c.long_blink_action = FT_ACTION_DRAG_TOGGLE;
+  Script s(c);
+  ft_mouse_event start = close_for(s, 600, kBothClosed);
+  EXPECT_EQ(start.buttons, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
+  EXPECT_EQ(start.clicks, 0u);
+  EXPECT_EQ(s.hold(10, -10.0f, 0).buttons, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
+  EXPECT_EQ(close_for(s, 600, kBothClosed).buttons, 0u);
+}
+
+TEST(MouseGestures, NothingFiresWithoutAFaceAndTimersRestartAfterALoss) {
+  Script s(default_mouse_config());
+  s.hold(frames_for_ms(300), 0, 0, kBothClosed);
+  s.lost();
+  s.hold(frames_for_ms(300), 0, 0, kBothClosed);  // 300 + 300 ms, but split by the loss
+  s.hold(5, 0, 0);
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 0);
+}
+
+ft_mouse_config dwell_config() {
+  ft_mouse_config c = default_mouse_config();
+  c.dwell_action = FT_ACTION_LEFT_CLICK;
+  c.dwell_ms = 1000;
+  c.smoothing = 0.0f;
+  return c;
+}
+
+TEST(MouseGestures, DwellClicksOnceAfterThePointerRests) {
+  Script s(dwell_config());
+  s.frame(0, 0);
+  EXPECT_EQ(s.hold(25, 0, 0).clicks, 0u) << "resting where it started is not a chosen spot";
+  s.hold(10, -10.0f, 0);                   // move somewhere
+  ft_mouse_event short_rest = s.hold(20, 0, 0);  // 800 ms still
+  EXPECT_EQ(short_rest.clicks, 0u);
+  ft_mouse_event long_rest = s.hold(10, 0, 0);  // past 1000 ms
+  EXPECT_EQ(long_rest.clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
+  s.hold(100, 0, 0);                            // resting on: no repeat
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);
+}
+
+TEST(MouseGestures, DwellNeedsAFace) {
+  Script s(dwell_config());
+  s.frame(0, 0);
+  s.hold(10, -10.0f, 0);
+  s.hold(15, 0, 0);                      // 600 ms still
+  for (int i = 0; i < 50; ++i) s.lost();  // the face goes away: no click
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 0);
+  s.hold(15, 0, 0);  // back, but the timer started over: 600 ms again
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 0);
+  s.hold(15, 0, 0);
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);
+}
+
+TEST(MouseGestures, RecenterGestureTakesTheCurrentPose) {
+  ft_mouse_config c = default_mouse_config();
+  c.mouth_open_action = FT_ACTION_RECENTER;
+  Script s(c);
+  s.frame(0, 0);
+  s.hold(frames_for_ms(500), -10.0f, 0, kMouthOpen);
+  s.hold(3, -10.0f, 0);
+  EXPECT_EQ(s.hold(25, -10.0f, 0).dx, 0);
+}
+
+}  // namespace
+}  // namespace ft::test

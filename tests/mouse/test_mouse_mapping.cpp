@@ -1,0 +1,173 @@
+// Pose -> pointer mapping on scripted states: dead zone, gain curve, speed
+// limit, direction, recentre, auto-recentre, absolute mode, smoothing lag,
+// freeze on loss and low confidence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "mouse_script.h"
+
+namespace ft::test {
+namespace {
+
+// A linear curve with no smoothing, so expected speeds are easy to state.
+ft_mouse_config linear_config() {
+  ft_mouse_config c = default_mouse_config();
+  c.dead_zone_deg = 2.0f;
+  c.range_deg = 10.0f;
+  c.exponent = 1.0f;
+  c.max_speed_px_s = 1000.0f;
+  c.smoothing = 0.0f;
+  c.screen_width = 100000;  // wide enough that no test motion reaches an edge
+  c.screen_height = 100000;
+  return c;
+}
+
+TEST(MouseMapping, InsideTheDeadZoneThePointerStaysStill) {
+  Script s(linear_config());
+  s.frame(0, 0);  // neutral
+  ft_mouse_event sum = s.hold(50, 1.9f, -1.9f);
+  EXPECT_EQ(sum.dx, 0);
+  EXPECT_EQ(sum.dy, 0);
+}
+
+TEST(MouseMapping, TurningLeftOrLookingUpMovesThePointerLeftOrUp) {
+  Script s(linear_config());
+  s.frame(0, 0);
+  ft_mouse_event left_up = s.hold(10, 6.0f, 6.0f);  // own left, up
+  EXPECT_LT(left_up.dx, 0);
+  EXPECT_LT(left_up.dy, 0);
+  ft_mouse_event right_down = s.hold(10, -6.0f, -6.0f);
+  EXPECT_GT(right_down.dx, 0);
+  EXPECT_GT(right_down.dy, 0);
+}
+
+TEST(MouseMapping, SpeedFollowsTheGainCurveAndStopsAtMaxSpeed) {
+  Script s(linear_config());
+  s.frame(0, 0);
+  // 25 frames = 1 s. 7 deg = 5 past the dead zone of a 10 deg range: half speed.
+  EXPECT_NEAR(s.hold(25, -7.0f, 0).dx, 500, 2);
+  EXPECT_NEAR(s.hold(25, -12.0f, 0).dx, 1000, 2);  // the whole range
+  EXPECT_NEAR(s.hold(25, -40.0f, 0).dx, 1000, 2);  // beyond it: clamped to max speed
+}
+
+TEST(MouseMapping, ExponentBendsTheCurve) {
+  ft_mouse_config c = linear_config();
+  c.exponent = 2.0f;
+  Script s(c);
+  s.frame(0, 0);
+  EXPECT_NEAR(s.hold(25, 0, -7.0f).dy, 250, 2);  // (0.5)^2 of max speed
+}
+
+TEST(MouseMapping, SlowSpeedsStillMoveThroughCarriedSubpixels) {
+  ft_mouse_config c = linear_config();
+  c.max_speed_px_s = 10.0f;  // 0.4 px per frame at full range
+  Script s(c);
+  s.frame(0, 0);
+  EXPECT_NEAR(s.hold(50, -12.0f, 0).dx, 20, 1);
+}
+
+TEST(MouseMapping, TheFirstTrackedPoseIsNeutralAndRecenterTakesANewOne) {
+  Script s(linear_config());
+  s.frame(10.0f, 5.0f);  // the user sits turned: that is neutral
+  EXPECT_EQ(s.hold(25, 10.0f, 5.0f).dx, 0);
+  EXPECT_LT(s.hold(25, 20.0f, 5.0f).dx, 0);  // turned 10 deg further
+  s.mouse().recenter();
+  ft_mouse_event after = s.hold(25, 20.0f, 5.0f);
+  EXPECT_EQ(after.dx, 0);
+  EXPECT_EQ(after.dy, 0);
+}
+
+TEST(MouseMapping, AutoRecenterDriftsNeutralTowardAHeldPose) {
+  ft_mouse_config c = linear_config();
+  c.auto_recenter_s = 1.0f;
+  Script drifting(c);
+  Script fixed(linear_config());
+  drifting.frame(0, 0);
+  fixed.frame(0, 0);
+  drifting.hold(125, -12.0f, 0);  // 5 s turned: neutral follows
+  fixed.hold(125, -12.0f, 0);
+  EXPECT_EQ(drifting.hold(25, -12.0f, 0).dx, 0);
+  EXPECT_NEAR(fixed.hold(25, -12.0f, 0).dx, 1000, 2);
+}
+
+TEST(MouseMapping, LosingTheFaceFreezesThePointerAndResumesWithoutAJump) {
+  Script s(linear_config());
+  s.frame(0, 0);
+  s.hold(10, -12.0f, 0);  // moving right at 40 px / frame
+  ft_mouse_event e = s.lost();
+  EXPECT_EQ(e.frozen, 1);
+  EXPECT_EQ(e.dx, 0);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(s.lost().dx, 0);
+  ft_mouse_event back = s.frame(-12.0f, 0);
+  EXPECT_EQ(back.frozen, 0);
+  EXPECT_LE(back.dx, 40);
+}
+
+TEST(MouseMapping, LowConfidenceFreezesThePointer) {
+  Script s(linear_config());
+  s.frame(0, 0);
+  ft_state weak = face_state(5000000, -12.0f, 0);
+  weak.confidence = 0.3f;  // below the default 0.5
+  ft_mouse_event e = s.push(weak);
+  EXPECT_EQ(e.frozen, 1);
+  EXPECT_EQ(e.dx, 0);
+}
+
+TEST(MouseMapping, SmoothingAddsAtMostOneFrameOfLag) {
+  for (float smoothing : {0.0f, 0.5f, 1.0f}) {
+    ft_mouse_config c = linear_config();
+    c.smoothing = smoothing;
+    Script s(c);
+    s.frame(0, 0);
+    // Step to full speed (40 px / frame); lag = motion missing / motion per frame.
+    int moved = s.hold(50, -12.0f, 0).dx;
+    double lag_frames = (50 * 40.0 - moved) / 40.0;
+    EXPECT_LE(lag_frames, 1.0 + 1.0 / 40) << "smoothing " << smoothing;
+    if (smoothing == 0.0f) {
+      EXPECT_LE(lag_frames, 1.0 / 40);
+    }
+    if (smoothing == 1.0f) {
+      EXPECT_GT(lag_frames, 0.5) << "smoothing must smooth";
+    }
+  }
+}
+
+TEST(MouseMapping, AbsoluteModeMapsTheSpanToTheScreen) {
+  ft_mouse_config c = default_mouse_config();
+  c.mode = FT_MOUSE_ABSOLUTE;
+  c.smoothing = 0.0f;
+  Script s(c);  // 1920x1080, 30 x 20 degrees
+  ft_mouse_event centre = s.frame(3.0f, -2.0f);
+  EXPECT_EQ(centre.x, 960);
+  EXPECT_EQ(centre.y, 540);
+  ft_mouse_event e = s.frame(3.0f - 7.5f, -2.0f - 5.0f);  // a quarter span right and down
+  EXPECT_EQ(e.x, 960 + 480);
+  EXPECT_EQ(e.y, 540 + 270);
+  EXPECT_EQ(e.dx, 480);
+  ft_mouse_event edge = s.frame(-60.0f, 40.0f);  // far off: clamped to the screen
+  EXPECT_EQ(edge.x, 1919);
+  EXPECT_EQ(edge.y, 0);
+  s.mouse().recenter();
+  ft_mouse_event re = s.frame(-60.0f, 40.0f);
+  EXPECT_EQ(re.x, 960);
+  EXPECT_EQ(re.y, 540);
+}
+
+TEST(MouseMapping, NonFiniteStateIsRefusedWithoutChangingAnything) {
+  Script s(linear_config());
+  s.frame(0, 0);
+  ft_state bad = face_state(9000000, NAN, 0);
+  try {
+    s.push(bad);
+    FAIL() << "a NaN yaw was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), FT_ERR_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(e.what()).find("rotation_deg[0]"), std::string::npos);
+  }
+  EXPECT_EQ(s.frame(0, 0).dx, 0);
+}
+
+}  // namespace
+}  // namespace ft::test

@@ -1,0 +1,125 @@
+// Output encoding: the HID boot-report bytes for every button and motion
+// combination, splitting and clamping of large motions, and the uinput event
+// sequence of motion, clicks and drags.
+#include <gtest/gtest.h>
+
+#include "mouse/hid_report.h"
+#include "mouse/uinput_sink.h"
+
+namespace ft {
+namespace {
+
+TEST(MouseReports, BootReportBytesForEveryButtonCombination) {
+  for (uint32_t buttons = 0; buttons < 8; ++buttons) {
+    BootReport r = boot_report(buttons, 0, 0);
+    EXPECT_EQ(r[0], buttons);
+    EXPECT_EQ(r[1], 0);
+    EXPECT_EQ(r[2], 0);
+  }
+  EXPECT_EQ(boot_report(FT_MOUSE_BUTTON_LEFT, 0, 0)[0], 0x01);
+  EXPECT_EQ(boot_report(FT_MOUSE_BUTTON_RIGHT, 0, 0)[0], 0x02);
+  EXPECT_EQ(boot_report(FT_MOUSE_BUTTON_MIDDLE, 0, 0)[0], 0x04);
+  EXPECT_EQ(boot_report(0xF8u | FT_MOUSE_BUTTON_LEFT, 0, 0)[0], 0x01) << "bits 3-7 must stay zero";
+}
+
+TEST(MouseReports, MotionIsTwosComplementAndClampedPerReport) {
+  EXPECT_EQ(boot_report(0, 5, -3), (BootReport{0x00, 0x05, 0xFD}));
+  EXPECT_EQ(boot_report(FT_MOUSE_BUTTON_RIGHT, -1, 1), (BootReport{0x02, 0xFF, 0x01}));
+  EXPECT_EQ(boot_report(0, 127, -127), (BootReport{0x00, 0x7F, 0x81}));
+  EXPECT_EQ(boot_report(0, 500, -500), (BootReport{0x00, 0x7F, 0x81}));
+}
+
+TEST(MouseReports, LargeMotionIsSplitOverReportsWithTheSameButtons) {
+  PointerStep s;
+  s.dx = 300;
+  s.dy = -50;
+  s.buttons = FT_MOUSE_BUTTON_LEFT;
+  std::vector<BootReport> r = boot_reports({s});
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r[0], (BootReport{0x01, 127, static_cast<uint8_t>(-50)}));
+  EXPECT_EQ(r[1], (BootReport{0x01, 127, 0}));
+  EXPECT_EQ(r[2], (BootReport{0x01, 46, 0}));
+}
+
+TEST(MouseReports, AWildMotionIsClampedToABoundedNumberOfReports) {
+  PointerStep s;
+  s.dx = -100000;
+  std::vector<BootReport> r = boot_reports({s});
+  ASSERT_EQ(r.size(), static_cast<size_t>(kMaxReportsPerStep));
+  for (const BootReport& b : r) EXPECT_EQ(b[1], 0x81);  // -127 each
+}
+
+TEST(MouseReports, AClickMovesFirstThenPressesAndReleases) {
+  PointerFrame f;
+  f.dx = 4;
+  f.dy = -2;
+  f.click_buttons = FT_MOUSE_BUTTON_RIGHT;
+  f.click_count = 1;
+  std::vector<BootReport> r = boot_reports(expand_steps(f));
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r[0], (BootReport{0x00, 4, 0xFE}));
+  EXPECT_EQ(r[1], (BootReport{0x02, 0, 0}));
+  EXPECT_EQ(r[2], (BootReport{0x00, 0, 0}));
+}
+
+TEST(MouseReports, DoubleClickAndDragSteps) {
+  PointerFrame dbl;
+  dbl.click_buttons = FT_MOUSE_BUTTON_LEFT;
+  dbl.click_count = 2;
+  std::vector<BootReport> r = boot_reports(expand_steps(dbl));
+  ASSERT_EQ(r.size(), 5u);
+  EXPECT_EQ(r[1][0], 1);
+  EXPECT_EQ(r[2][0], 0);
+  EXPECT_EQ(r[3][0], 1);
+  EXPECT_EQ(r[4][0], 0);
+
+  PointerFrame drag;
+  drag.held_after = FT_MOUSE_BUTTON_LEFT;
+  std::vector<PointerStep> steps = expand_steps(drag);
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_EQ(steps[1].buttons, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
+}
+
+TEST(MouseReports, UinputRelativeEventsForMotionAndClick) {
+  PointerFrame f;
+  f.dx = 3;
+  f.dy = -7;
+  f.click_buttons = FT_MOUSE_BUTTON_LEFT;
+  f.click_count = 1;
+  std::vector<input_event> e = uinput_events(expand_steps(f), FT_MOUSE_RELATIVE);
+  struct Want {
+    uint16_t type, code;
+    int value;
+  };
+  std::vector<Want> want = {{EV_REL, REL_X, 3},     {EV_REL, REL_Y, -7},   {EV_SYN, SYN_REPORT, 0},
+                            {EV_KEY, BTN_LEFT, 1},  {EV_SYN, SYN_REPORT, 0},
+                            {EV_KEY, BTN_LEFT, 0},  {EV_SYN, SYN_REPORT, 0}};
+  ASSERT_EQ(e.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(e[i].type, want[i].type) << i;
+    EXPECT_EQ(e[i].code, want[i].code) << i;
+    EXPECT_EQ(e[i].value, want[i].value) << i;
+  }
+}
+
+TEST(MouseReports, UinputIdleRelativeFrameWritesNothing) {
+  EXPECT_TRUE(uinput_events(expand_steps(PointerFrame{}), FT_MOUSE_RELATIVE).empty());
+}
+
+TEST(MouseReports, UinputAbsoluteEventsStateThePosition) {
+  PointerFrame f;
+  f.x = 100;
+  f.y = 200;
+  f.held_before = f.held_after = FT_MOUSE_BUTTON_LEFT;  // mid-drag: no key change
+  std::vector<input_event> e = uinput_events(expand_steps(f), FT_MOUSE_ABSOLUTE);
+  ASSERT_EQ(e.size(), 3u);
+  EXPECT_EQ(e[0].type, EV_ABS);
+  EXPECT_EQ(e[0].code, ABS_X);
+  EXPECT_EQ(e[0].value, 100);
+  EXPECT_EQ(e[1].code, ABS_Y);
+  EXPECT_EQ(e[1].value, 200);
+  EXPECT_EQ(e[2].type, EV_SYN);
+}
+
+}  // namespace
+}  // namespace ft
