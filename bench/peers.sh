@@ -5,7 +5,9 @@
 # and docs/peers_ced.png.
 #   bench/peers.sh [BUILD_DIR]      BUILD_DIR holds tools/facetrack (default: build)
 # PEERS_BUILD (default build-peers) keeps the peer tool, the trained peer models and
-# the raw results, outside git. PEERS_NO_TRAIN=1 skips training missing Facemark models.
+# the raw results, outside git. PEERS_NO_TRAIN=1 skips training missing Facemark models;
+# PEERS_PICK=largest|centre: which of several detections every peer keeps (default largest);
+# PEERS_FRAMES=N: only the first N frames of each video.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build}"
@@ -20,4 +22,4 @@ if [ "${PEERS_NO_TRAIN:-0}" != "1" ]; then bash bench/peers/train.sh "$peers_bui
 # One thread for every peer, so the ratios compare algorithms and not core counts.
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 OPENCV_FOR_THREADS_NUM=1
 python3 bench/peers/run_peers.py --build "$build" --peers-build "$peers_build" \
-  --command "bench/peers.sh $build" ${PEERS_FRAMES:+--frames "$PEERS_FRAMES"}
+  --command "bench/peers.sh $build" --pick "${PEERS_PICK:-largest}" ${PEERS_FRAMES:+--frames "$PEERS_FRAMES"}

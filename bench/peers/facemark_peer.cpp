@@ -130,27 +130,41 @@ bool detector_callback(cv::InputArray image, cv::OutputArray faces, void*) {
   return true;
 }
 
-// Of several detections, the one nearest the image centre: each test image is a crop
-// centred on its annotated face, and another person in the crop is not a landmark
-// error. The Python peers use the same rule.
+// Of several detections, the one the harness's rule keeps (--pick, as the Python peers):
+// "largest" (facetrack's own choice, the default) or "centre" (nearest the image centre,
+// where each test crop has its annotated face).
+std::string& pick_rule() {
+  static std::string rule = "largest";
+  return rule;
+}
+
 int pick_face(const std::vector<cv::Rect>& faces, cv::Size image) {
   int best = -1;
-  double best_d2 = 0;
+  double best_cost = 0;
   for (size_t i = 0; i < faces.size(); ++i) {
     const double dx = faces[i].x + faces[i].width / 2.0 - image.width / 2.0;
     const double dy = faces[i].y + faces[i].height / 2.0 - image.height / 2.0;
-    const double d2 = dx * dx + dy * dy;
-    if (best < 0 || d2 < best_d2) {
+    const double cost = pick_rule() == "centre" ? dx * dx + dy * dy : -static_cast<double>(faces[i].area());
+    if (best < 0 || cost < best_cost) {
       best = static_cast<int>(i);
-      best_d2 = d2;
+      best_cost = cost;
     }
   }
   return best;
 }
 
 void load_cascade(const Options& o) {
+  pick_rule() = o.get("--pick", "largest");
+  if (pick_rule() != "largest" && pick_rule() != "centre") throw std::runtime_error("--pick: largest or centre");
   const std::string path = o.get("--cascade", "/usr/share/opencv4/haarcascades/haarcascade_frontalface_alt2.xml");
   if (!cascade().load(path)) throw std::runtime_error("cannot load cascade " + path);
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -230,6 +244,7 @@ int cmd_fit(const Options& o) {
   const std::string kind = o.need("--kind");
   const fs::path out = o.need("--out");
   if (o.positional.empty()) throw std::runtime_error("fit: give an image folder");
+  const int repeat = std::max(1, o.get_int("--repeat", 1));
   load_cascade(o);
   cv::setNumThreads(1);
   auto peer = make_peer(kind, o);
@@ -250,10 +265,17 @@ int cmd_fit(const Options& o) {
       continue;
     }
     std::vector<cv::Rect> one{faces[static_cast<size_t>(best)]};
+    // The timed fit runs `--repeat` times; its median is kept, as the other peers do.
     std::vector<Shape> fitted;
-    t0 = std::chrono::steady_clock::now();
-    const bool ok = peer->fit(gray, one, fitted);
-    const double fit_ms = ms_since(t0);
+    std::vector<double> runs;
+    bool ok = true;
+    for (int r = 0; r < repeat; ++r) {
+      fitted.clear();
+      t0 = std::chrono::steady_clock::now();
+      ok = peer->fit(gray, one, fitted) && ok;
+      runs.push_back(ms_since(t0));
+    }
+    const double fit_ms = median(runs);
     if (!ok || fitted.empty() || fitted[0].size() != kPoints) {
       csv << name << ',' << detect_ms << ",\n";
       continue;
@@ -266,8 +288,8 @@ int cmd_fit(const Options& o) {
 
 // Tracking-mode loop on a video, the way OpenCV's facemark demos run: every frame is
 // converted to gray, the detector runs, and the peer fits the largest face. Prints
-// one line: frames, mean model ms/frame (fit only) and mean whole-loop ms/frame
-// (gray + detect + fit, decode excluded).
+// one line: frames, median model ms/frame (fit only) and median whole-loop ms/frame
+// (gray + detect + fit, decode excluded). Medians, because the machine is shared.
 int cmd_track(const Options& o) {
   const std::string kind = o.need("--kind");
   load_cascade(o);
@@ -278,7 +300,7 @@ int cmd_track(const Options& o) {
   if (!cap.isOpened()) throw std::runtime_error("cannot open video " + o.need("--video"));
   const int max_frames = o.get_int("--frames", 0);
   cv::Mat frame, gray;
-  double model_ms = 0, loop_ms = 0;
+  std::vector<double> model_ms, loop_ms;
   int frames = 0, fitted_frames = 0;
   while (cap.read(frame) && (max_frames <= 0 || frames < max_frames)) {
     const auto t_loop = std::chrono::steady_clock::now();
@@ -290,14 +312,14 @@ int cmd_track(const Options& o) {
       std::vector<Shape> fitted;
       const auto t_fit = std::chrono::steady_clock::now();
       if (peer->fit(gray, one, fitted)) ++fitted_frames;
-      model_ms += ms_since(t_fit);
+      model_ms.push_back(ms_since(t_fit));
     }
-    loop_ms += ms_since(t_loop);
+    loop_ms.push_back(ms_since(t_loop));
     ++frames;
   }
   if (frames == 0) throw std::runtime_error("no frames decoded");
-  std::printf("frames=%d fitted=%d model_ms=%.4f loop_ms=%.4f\n", frames, fitted_frames,
-              model_ms / frames, loop_ms / frames);
+  std::printf("frames=%d fitted=%d model_ms=%.4f loop_ms=%.4f\n", frames, fitted_frames, median(model_ms),
+              median(loop_ms));
   return 0;
 }
 

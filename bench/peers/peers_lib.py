@@ -98,6 +98,20 @@ def ced_curve(errors: list[float | None], threshold: float = FAIL_THRESHOLD, ste
     return xs, np.array(ys)
 
 
+# Which detection a peer keeps when its detector finds several faces. "largest" is what
+# facetrack's own `landmarks` command does, so it is the default for every peer;
+# "centre" keeps the one nearest the image centre, where each test crop has its
+# annotated face. bench/peers.sh sets it for the whole run (PEERS_PICK).
+PICK_RULE = "largest"
+
+
+def pick_face(boxes, shape):
+    if PICK_RULE == "centre":
+        h, w = shape[:2]
+        return min(boxes, key=lambda b: (b[0] + b[2] / 2 - w / 2) ** 2 + (b[1] + b[3] / 2 - h / 2) ** 2)
+    return max(boxes, key=lambda b: b[2] * b[3])
+
+
 def square_box(cx: float, cy: float, side: float) -> tuple[float, float, float, float]:
     return (cx - side / 2.0, cy - side / 2.0, side, side)
 
@@ -124,14 +138,12 @@ class DlibPeer:
 
     def detect(self, gray, rgb):
         """HOG at the image's own scale (no upsampling: the test faces are large); of
-        several detections, the one nearest the image centre, where each test crop
-        has its annotated face (another person in the crop is not a landmark error)."""
+        several detections, the one PICK_RULE chooses."""
         dets = self.detector(gray, 0)
         if len(dets) == 0:
             return None
-        h, w = gray.shape[:2]
-        d = min(dets, key=lambda r: (r.center().x - w / 2) ** 2 + (r.center().y - h / 2) ** 2)
-        return (d.left(), d.top(), d.width(), d.height())
+        boxes = [(d.left(), d.top(), d.width(), d.height()) for d in dets]
+        return pick_face(boxes, gray.shape)
 
     def fit(self, gray, rgb, box):
         x, y, w, h = box

@@ -41,10 +41,11 @@ def rel(p: Path) -> str:
 
 
 # ============================================================ still images
-def run_python_peer(peer, faces, detector, pred_dir: Path, refine: bool):
+def run_python_peer(peer, faces, detector, pred_dir: Path, refine: bool, repeat: int):
     """Runs one Python peer on every face. detector(gray, rgb) gives the first box;
     with refine, a second pass starts from the box of the peer's own first answer
-    (what its tracking loop does on the next frame)."""
+    (what its tracking loop does on the next frame). The timed model call runs
+    `repeat` times per face and its median is kept, as facetrack's bench does."""
     import cv2
     pred_dir.mkdir(parents=True, exist_ok=True)
     result = {}
@@ -60,12 +61,15 @@ def run_python_peer(peer, faces, detector, pred_dir: Path, refine: bool):
             continue
         if refine and isinstance(peer, pl.MediaPipePeer):
             mesh, _ = peer.fit(gray, rgb, box)
-            pts, ms = peer.fit_roi(rgb, peer.roi_from_mesh(mesh))
+            roi = peer.roi_from_mesh(mesh)
+            runs = [peer.fit_roi(rgb, roi) for _ in range(repeat)]
         else:
-            pts, ms = peer.fit(gray, rgb, box)
+            start = box
             if refine:
-                pts, ms = peer.fit(gray, rgb, peer.box_from_points(pts))
-        result[name] = {"pts": pts, "model_ms": ms, "detect_ms": detect_ms}
+                start = peer.box_from_points(peer.fit(gray, rgb, box)[0])
+            runs = [peer.fit(gray, rgb, start) for _ in range(repeat)]
+        pts = runs[0][0]
+        result[name] = {"pts": pts, "model_ms": float(np.median([ms for _, ms in runs])), "detect_ms": detect_ms}
     return result
 
 
@@ -79,13 +83,14 @@ def read_pred_dir(pred_dir: Path, faces, times: dict | None = None):
     return result
 
 
-def facemark_peer(kind: str, tool: Path, model: Path, faces_dir: Path, work: Path, faces):
+def facemark_peer(kind: str, tool: Path, model: Path, faces_dir: Path, work: Path, faces, repeat: int):
     pred = work / f"pred_{kind}"
     if pred.exists():
         shutil.rmtree(pred)
     times_csv = work / f"times_{kind}.csv"
     subprocess.run([str(tool), "fit", "--kind", kind, "--model", str(model), "--out", str(pred),
-                    "--times", str(times_csv), str(faces_dir)], check=True, stderr=subprocess.DEVNULL)
+                    "--times", str(times_csv), "--repeat", str(repeat), "--pick", pl.PICK_RULE,
+                    str(faces_dir)], check=True, stderr=subprocess.DEVNULL)
     times = {}
     for line in times_csv.read_text().splitlines()[1:]:
         name, det, fit = line.split(",")
@@ -130,10 +135,10 @@ def facetrack_landmarks(exe: Path, faces_dir: Path, work: Path, faces):
     return read_pred_dir(pred, faces, times), with_times
 
 
-def facetrack_speed(exe: Path, faces_dir: Path) -> dict:
+def facetrack_speed(exe: Path, faces_dir: Path, repeat: int) -> dict:
     """Single-core regression time per face from `facetrack bench-landmarks` (its own
-    detector box start, one timed run per face as for the other peers)."""
-    out = subprocess.run([str(exe), "bench-landmarks", "--data", str(faces_dir), "--repeat", "1"],
+    detector box start, median of `repeat` runs per face as for the other peers)."""
+    out = subprocess.run([str(exe), "bench-landmarks", "--data", str(faces_dir), "--repeat", str(repeat)],
                          capture_output=True, text=True, check=True).stdout
     figures = {}
     for key, pattern in (("model_ms_median", r"regression ms/face \(median\)\s+([0-9.]+)"),
@@ -188,7 +193,7 @@ def track_python_peer(peer, video: Path, detector, max_frames: int):
     import cv2
     cap = cv2.VideoCapture(str(video))
     frames = tracked = detections = 0
-    model_total = loop_total = 0.0
+    model_ms, loop_ms = [], []
     prev = None
     while max_frames <= 0 or frames < max_frames:
         ok, bgr = cap.read()
@@ -206,24 +211,24 @@ def track_python_peer(peer, video: Path, detector, max_frames: int):
         elif isinstance(peer, pl.MediaPipePeer):
             roi = peer.roi_from_mesh(prev) if prev is not None else peer.roi_from_box(box)
             pts, ms = peer.fit_roi(rgb, roi)
-            model_total += ms
+            model_ms.append(ms)
             pts = pts if peer.presence >= 0.5 else None
         else:
             start = peer.box_from_points(prev) if prev is not None else box
             pts, ms = peer.fit(gray, rgb, start)
-            model_total += ms
+            model_ms.append(ms)
             if prev is None and isinstance(peer, pl.DlibPeer):
                 peer.remember_detection(box, pts)
             if not inside(pts, gray.shape):
                 pts = None
-        loop_total += pl.now_ms() - t_loop
+        loop_ms.append(pl.now_ms() - t_loop)
         tracked += pts is not None
         prev = pts
         frames += 1
     if frames == 0:
         raise RuntimeError(f"no frames decoded from {video}")
     return {"frames": frames, "tracked": tracked, "detections": detections,
-            "model_ms": model_total / frames, "loop_ms": loop_total / frames}
+            "model_ms": float(np.median(model_ms)) if model_ms else None, "loop_ms": float(np.median(loop_ms))}
 
 
 def inside(pts, shape) -> bool:
@@ -235,7 +240,8 @@ def inside(pts, shape) -> bool:
 
 def track_facemark(kind: str, tool: Path, model: Path, video: Path, max_frames: int):
     out = subprocess.run([str(tool), "track", "--kind", kind, "--model", str(model), "--video", str(video),
-                          "--frames", str(max_frames)], check=True, capture_output=True, text=True).stdout
+                          "--frames", str(max_frames), "--pick", pl.PICK_RULE],
+                         check=True, capture_output=True, text=True).stdout
     vals = dict(kv.split("=") for kv in out.split())
     return {"frames": int(vals["frames"]), "tracked": int(vals["fitted"]), "detections": int(vals["frames"]),
             "model_ms": float(vals["model_ms"]), "loop_ms": float(vals["loop_ms"])}
@@ -307,7 +313,7 @@ def ced_plot(rows, path: Path):
         xs, ys = pl.ced_curve(r["errors"])
         ax.plot(xs, ys, label=f"{r['name']} (AUC {r['auc']:.3f})")
     ax.set_xlabel("NME (inter-ocular, outer eye corners)")
-    ax.set_ylabel("fraction of the 224 test faces")
+    ax.set_ylabel(f"fraction of the {len(rows[0]['errors'])} test faces")
     ax.set_title("CED on 300-W LFPW test, each peer with its detector")
     ax.set_xlim(0, pl.FAIL_THRESHOLD)
     ax.set_ylim(0, 1)
@@ -326,10 +332,14 @@ def main() -> int:
     ap.add_argument("--shared", default=str(ROOT.parent / "shared"))
     ap.add_argument("--doc", default=str(ROOT / "docs" / "peers.md"))
     ap.add_argument("--frames", type=int, default=0, help="max frames per video (0 = all)")
+    ap.add_argument("--pick", choices=("largest", "centre"), default="largest",
+                    help="which of several detections every peer keeps (facetrack keeps the largest)")
+    ap.add_argument("--repeat", type=int, default=3, help="timed model calls per face (median kept)")
     ap.add_argument("--command", default="bench/peers.sh", help="the command shown in the doc")
     args = ap.parse_args()
 
     pl.set_single_thread()
+    pl.PICK_RULE = args.pick
     shared = Path(args.shared)
     faces_dir = shared / "data" / "faces300w" / "test"
     faces = pl.test_faces(faces_dir)
@@ -366,34 +376,34 @@ def main() -> int:
         result, with_times = facetrack_landmarks(exe, faces_dir, work, faces)
         add("facetrack (SDM)", result, "68", all68, "own OpenCV cascade")
         if not with_times and facetrack_has(exe, "bench-landmarks"):
-            speed = facetrack_speed(exe, faces_dir)
+            speed = facetrack_speed(exe, faces_dir, args.repeat)
             rows[-1]["model_ms_median"] = speed.get("model_ms_median")
-            rows[-1]["model_ms_source"] = "facetrack bench-landmarks --repeat 1"
             crosscheck_speed.append(speed["text"])
         elif not with_times:
             notes.append("facetrack: no per-face times from its CLI in this build, so its ms/face is blank.")
     else:
         notes.append("facetrack: `facetrack landmarks` is not in this build yet, so facetrack has no row.")
 
-    add("dlib 68 (as shipped)", run_python_peer(dlib_peer, faces, hog, work / "pred_dlib", False),
+    rep = args.repeat
+    add("dlib 68 (as shipped)", run_python_peer(dlib_peer, faces, hog, work / "pred_dlib", False, rep),
         "68", all68, "dlib HOG")
     for kind, model_name, label in (("lbf", "lbf.model", "OpenCV FacemarkLBF (trained here)"),
                                     ("kazemi", "kazemi.dat", "OpenCV FacemarkKazemi (trained here)")):
         model = models / model_name
         if tool.exists() and model.exists():
-            add(label, facemark_peer(kind, tool, model, faces_dir, work, faces), "68", all68,
+            add(label, facemark_peer(kind, tool, model, faces_dir, work, faces, rep), "68", all68,
                 "OpenCV Haar alt2")
         else:
             notes.append(f"{label}: no trained model at {rel(model)} (bench/peers/train.sh trains it).")
-    add("OpenSeeFace model 0, HOG box", run_python_peer(osf, faces, hog, work / "pred_osf", False),
-        "66", list(range(66)), "dlib HOG")
-    add("OpenSeeFace model 0, own-landmark box", run_python_peer(osf, faces, hog, work / "pred_osf2", True),
-        "66", list(range(66)), "dlib HOG, then its own points")
+    python_peers = [(osf, "OpenSeeFace model 0", "box", "66", list(range(66)), "osf")]
     if mesh is not None:
-        add("MediaPipe face mesh, HOG ROI", run_python_peer(mesh, faces, hog, work / "pred_mesh", False),
-            "7 (mesh)", pl.MESH_7, "dlib HOG")
-        add("MediaPipe face mesh, own-landmark ROI", run_python_peer(mesh, faces, hog, work / "pred_mesh2", True),
-            "7 (mesh)", pl.MESH_7, "dlib HOG, then its own points")
+        python_peers.append((mesh, "MediaPipe face mesh", "ROI", "7 (mesh)", pl.MESH_7, "mesh"))
+    for peer, label, start, points, pred_idx, tag in python_peers:
+        add(f"{label}, HOG {start}", run_python_peer(peer, faces, hog, work / f"pred_{tag}", False, rep),
+            points, pred_idx, "dlib HOG")
+        add(f"{label}, own-landmark {start}",
+            run_python_peer(peer, faces, hog, work / f"pred_{tag}2", True, rep),
+            points, pred_idx, "dlib HOG, then its own points")
 
     # The same faces scored by facetrack's own evaluator, as a cross-check of this script.
     crosscheck = ""
@@ -444,7 +454,7 @@ def main() -> int:
     template = (Path(__file__).with_name("peers_template.md")).read_text()
     machine = f"{platform.machine()}, {platform.processor() or 'cpu'}, Python {platform.python_version()}"
     doc = (template.replace("{{DATE}}", summary["date"]).replace("{{COMMAND}}", args.command)
-           .replace("{{MACHINE}}", machine)
+           .replace("{{MACHINE}}", machine).replace("{{PICK}}", args.pick)
            .replace("{{VERSIONS}}", versions())
            .replace("{{LANDMARK_TABLE}}", landmark_table(rows, "facetrack (SDM)"))
            .replace("{{TRACKING_TABLE}}", tracking_table(runs, "facetrack"))

@@ -78,6 +78,22 @@ class Script {
   std::vector<ft_mouse_event> events_;
 };
 
+// A blank 64x48 gray frame (no face in it) for pushing through a tracker.
+struct BlankFrame {
+  std::vector<unsigned char> pixels = std::vector<unsigned char>(64 * 48, 100);
+  ft_frame frame{};
+  BlankFrame() {
+    ft_frame_init(&frame);
+    frame.data = pixels.data();
+    frame.width = 64;
+    frame.height = 48;
+    frame.stride = 64;
+    frame.format = FT_PIXEL_GRAY8;
+  }
+  BlankFrame(const BlankFrame&) = delete;
+  BlankFrame& operator=(const BlankFrame&) = delete;
+};
+
 // Frames that a closure of `ms` milliseconds covers at 25 fps.
 inline int frames_for_ms(int ms) { return (ms + static_cast<int>(kFrameUs / 1000) - 1) / static_cast<int>(kFrameUs / 1000); }
 

@@ -11,6 +11,7 @@
 #include "facetrack.h"
 #include "mouse/hid_sink.h"
 #include "mouse/uinput_sink.h"
+#include "mouse_script.h"
 
 namespace ft {
 namespace {
@@ -88,15 +89,8 @@ TEST(MouseSinks, AFailedSinkLeavesTheTrackerAndAPollMouseWorking) {
   EXPECT_EQ(ft_mouse_create(t, &c, &hid), FT_ERR_NOT_FOUND);
   EXPECT_TRUE(contains(ft_tracker_error(t), "1209:0001")) << ft_tracker_error(t);
 
-  std::vector<unsigned char> pixels(64 * 48, 100);
-  ft_frame f;
-  ft_frame_init(&f);
-  f.data = pixels.data();
-  f.width = 64;
-  f.height = 48;
-  f.stride = 64;
-  f.format = FT_PIXEL_GRAY8;
-  EXPECT_EQ(ft_push_frame(t, &f), FT_OK) << ft_tracker_error(t);
+  test::BlankFrame blank;
+  EXPECT_EQ(ft_push_frame(t, &blank.frame), FT_OK) << ft_tracker_error(t);
 
   ft_mouse_config poll;
   ft_mouse_config_init(&poll);
