@@ -278,7 +278,7 @@ def landmark_table(rows, ref_name):
     ref = next((r for r in rows if r["name"] == ref_name and r.get("model_ms_median")), None)
     ref_ms = ref["model_ms_median"] if ref else None
     lines = ["| peer | points scored | mean NME | median NME | fail @0.08 | AUC@0.08 | misses | "
-             "mean NME, 7 common points | model ms/face (median) | vs facetrack | detector | detector ms/face (median) |",
+             "mean NME, 7 common points | model ms/face (median) | time / facetrack's | detector | detector ms/face (median) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['name']} | {r['points']} | {fmt_pct(r['mean'])} | {fmt_pct(r['median'])} | "
@@ -288,9 +288,43 @@ def landmark_table(rows, ref_name):
     return "\n".join(lines)
 
 
+def targets_summary(rows, runs) -> str:
+    """Issue 3's landmark targets checked against this run's rows (no figure is typed in)."""
+    by = {r["name"]: r for r in rows}
+    ft = by.get("facetrack (SDM)")
+    if ft is None:
+        return "- facetrack has no row in this run (see the notes), so no target can be checked."
+    out = [f"- facetrack mean NME {fmt_pct(ft['mean'])} (target <= 3.50%): "
+           f"{'met' if ft['mean'] <= 0.035 else 'NOT met'}."]
+    for name in ("OpenCV FacemarkLBF (trained here)", "OpenCV FacemarkKazemi (trained here)"):
+        if name in by:
+            better = ft["mean"] < by[name]["mean"]
+            out.append(f"- better than {name.split(' (')[0]} ({fmt_pct(by[name]['mean'])}): "
+                       f"{'yes' if better else 'NO'}.")
+    dlib = by.get("dlib 68 (as shipped)")
+    if dlib:
+        out.append(f"- mean NME ratio facetrack / dlib: {ft['mean'] / dlib['mean']:.2f} "
+                   f"(dlib {fmt_pct(dlib['mean'])}; median ratio {ft['median'] / dlib['median']:.2f}).")
+    ms = ft.get("model_ms_median")
+    if ms:
+        out.append(f"- facetrack regression {ms:.3f} ms/face median (target <= 0.5 ms): "
+                   f"{'met' if ms <= 0.5 else 'NOT met'}.")
+        if dlib and dlib.get("model_ms_median"):
+            ratio = dlib["model_ms_median"] / ms
+            out.append(f"- dlib's predictor / facetrack's regression, same run: {ratio:.2f}x "
+                       f"(target >= 4x): {'met' if ratio >= 4 else 'NOT met'}.")
+    for video, peers in runs.items():
+        ref = peers.get("facetrack", {})
+        if "loop_ms" in ref:
+            faster = [n for n, r in peers.items() if n != "facetrack" and "loop_ms" in r and r["loop_ms"] < ref["loop_ms"]]
+            out.append(f"- {video}: facetrack whole loop {ref['loop_ms']:.3f} ms/frame; peers with a faster "
+                       f"whole loop: {', '.join(faster) if faster else 'none'}.")
+    return "\n".join(out)
+
+
 def tracking_table(runs, ref_name):
-    lines = ["| video | peer | frames | tracked | detector runs | model ms/frame | vs facetrack | "
-             "whole loop ms/frame | vs facetrack |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| video | peer | frames | tracked | detector runs | model ms/frame | time / facetrack's | "
+             "whole loop ms/frame | time / facetrack's |", "|---|---|---|---|---|---|---|---|---|"]
     for video, peers in runs.items():
         ref = peers.get(ref_name)
         for name, r in peers.items():
@@ -458,6 +492,7 @@ def main() -> int:
            .replace("{{VERSIONS}}", versions())
            .replace("{{LANDMARK_TABLE}}", landmark_table(rows, "facetrack (SDM)"))
            .replace("{{TRACKING_TABLE}}", tracking_table(runs, "facetrack"))
+           .replace("{{TARGETS}}", targets_summary(rows, runs))
            .replace("{{CROSSCHECK}}", crosscheck or "(facetrack eval-landmarks not available in this build)")
            .replace("{{NOTES}}", "\n".join(f"- {n}" for n in notes) or "- none"))
     Path(args.doc).write_text(doc)
