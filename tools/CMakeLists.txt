@@ -4,6 +4,8 @@ set(FT_CLI_SOURCES
   cli/main.cpp
   cli/state_csv.cpp
   cli/frame_source.cpp
+  cli/overlay.cpp
+  cli/cmd_track.cpp
 )
 add_executable(facetrack_cli ${FT_CLI_SOURCES})
 set_target_properties(facetrack_cli PROPERTIES OUTPUT_NAME facetrack)
