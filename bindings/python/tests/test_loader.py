@@ -69,3 +69,17 @@ def test_bad_facetrack_library_path_says_what_to_do():
                        env=env, capture_output=True, text=True)
     assert r.returncode != 0
     assert "FACETRACK_LIBRARY is set but does not load" in r.stderr
+
+
+def test_finds_a_library_copied_next_to_the_package(tmp_path):
+    import shutil
+    built = os.environ.get("FACETRACK_LIBRARY")
+    if not built:
+        pytest.skip("needs FACETRACK_LIBRARY to know which library to copy")
+    shutil.copytree(os.path.join(PKG_ROOT, "facetrack"), tmp_path / "facetrack")
+    shutil.copy(built, tmp_path / "facetrack" / "libfacetrack.so.0")
+    env = {k: v for k, v in os.environ.items() if k not in ("FACETRACK_LIBRARY", "LD_LIBRARY_PATH")}
+    r = subprocess.run([sys.executable, "-c", "import facetrack; print(facetrack.native_library().path)"],
+                       cwd=tmp_path, env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == str(tmp_path / "facetrack" / "libfacetrack.so.0")
