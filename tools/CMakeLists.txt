@@ -4,6 +4,7 @@ set(FT_CLI_SOURCES
   cli/main.cpp
   cli/state_csv.cpp
   cli/frame_source.cpp
+  cli/cmd_mouse.cpp
   cli/pnm_stream.cpp
   cli/cmd_decode.cpp
   cli/cmd_encode.cpp
