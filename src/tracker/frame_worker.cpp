@@ -48,7 +48,12 @@ void FrameWorker::submit_copy(const ft_frame& frame) {
   std::memcpy(spare_.storage.data, frame.data, bytes);
   spare_.frame = frame;
   spare_.frame.data = spare_.storage.data;
-  if (spare_.frame.timestamp_us == 0) spare_.frame.timestamp_us = steady_clock_us();
+  if (spare_.frame.timestamp_us == 0) {
+    // Arrival time, kept strictly increasing: the kernel refuses repeated timestamps.
+    int64_t now = steady_clock_us();
+    spare_.frame.timestamp_us = now > last_arrival_us_ ? now : last_arrival_us_ + 1;
+    last_arrival_us_ = spare_.frame.timestamp_us;
+  }
   spare_.skipped = 0;
   submit(spare_);
 }

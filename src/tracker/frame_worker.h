@@ -71,6 +71,7 @@ class FrameWorker {
 
   CapturedFrame current_;  // worker thread only
   CapturedFrame spare_;    // producer thread only (submit_copy)
+  int64_t last_arrival_us_ = 0;  // producer thread only
   std::mutex tracker_mutex_;
   std::thread thread_;     // last: starts after every member above exists
 };

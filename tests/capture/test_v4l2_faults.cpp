@@ -2,7 +2,6 @@
 // documented status and a message naming the device, and leaks no fd.
 #include <gtest/gtest.h>
 
-#include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -15,17 +14,11 @@
 #include "capture/v4l2_camera.h"
 #include "common/error.h"
 #include "facetrack.h"
+#include "process_probe.h"
 
 namespace {
 
-int open_fd_count() {
-  int n = 0;
-  DIR* d = opendir("/proc/self/fd");
-  if (d == nullptr) return -1;
-  while (readdir(d) != nullptr) ++n;
-  closedir(d);
-  return n;
-}
+using ft_test::open_fd_count;
 
 ft_status camera_open_status(const char* device, std::string* message = nullptr) {
   ft_tracker* t = nullptr;

@@ -4,11 +4,9 @@
 // Not timed: tiny frames keep it fast.
 #include <gtest/gtest.h>
 
-#include <dirent.h>
-#include <unistd.h>
-
 #include <cstdio>
 
+#include "../capture/process_probe.h"
 #include "camera_test_util.h"
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
@@ -21,23 +19,8 @@
 
 namespace {
 
-long rss_kb() {
-  std::FILE* f = std::fopen("/proc/self/statm", "r");
-  if (f == nullptr) return -1;
-  long pages_total = 0, pages_resident = 0;
-  int n = std::fscanf(f, "%ld %ld", &pages_total, &pages_resident);
-  std::fclose(f);
-  return n == 2 ? pages_resident * (sysconf(_SC_PAGESIZE) / 1024) : -1;
-}
-
-int open_fd_count() {
-  int n = 0;
-  DIR* d = opendir("/proc/self/fd");
-  if (d == nullptr) return -1;
-  while (readdir(d) != nullptr) ++n;
-  closedir(d);
-  return n;
-}
+using ft_test::open_fd_count;
+using ft_test::rss_kb;
 
 void expect_bounded_growth(long before_kb, long after_kb) {
 #ifdef FT_SANITIZED
