@@ -141,6 +141,32 @@ def draw_polyline(img, pts, color, thickness=1.0, closed=False):
         img[y0:y1, x0:x1][dist2 <= r * r] = color
 
 
+# A 3x5 pixel font for the labels (rows top to bottom, 3 bits each).
+_GLYPHS = {
+    "0": "111101101101111", "1": "010110010010111", "2": "111001111100111", "3": "111001111001111",
+    "4": "101101111001001", "5": "111100111001111", "6": "111100111101111", "7": "111001001001001",
+    "8": "111101111101111", "9": "111101111001111", "-": "000000111000000", "+": "000010111010000",
+    ".": "000000000000010", " ": "000000000000000", ":": "000010000010000", "A": "010101111101101",
+    "B": "110101110101110", "C": "011100100100011", "D": "110101101101110", "E": "111100110100111",
+    "F": "111100110100100", "G": "011100101101011", "H": "101101111101101", "I": "111010010010111",
+    "J": "001001001101010", "K": "101101110101101", "L": "100100100100111", "M": "101111111101101",
+    "N": "110101101101101", "O": "010101101101010", "P": "110101110100100", "R": "110101110101101",
+    "S": "011100010001110", "T": "111010010010010", "U": "101101101101111", "V": "101101101101010",
+    "W": "101101111111101", "Y": "101101010010010", "Z": "111001010100111",
+}
+
+
+def draw_text(img, text, x, y, colour, scale=2):
+    """Writes upper-case text with its top-left corner at (x, y)."""
+    for ch in text.upper():
+        bits = np.array([c == "1" for c in _GLYPHS.get(ch, _GLYPHS[" "])]).reshape(5, 3)
+        block = np.kron(bits, np.ones((scale, scale), bool))
+        h, w = block.shape
+        region = img[y:y + h, x:x + w]
+        region[block[:region.shape[0], :region.shape[1]]] = colour
+        x += 4 * scale
+
+
 def downsample(img, k):
     h, w = img.shape[0] // k, img.shape[1] // k
     return img[:h * k, :w * k].reshape(h, k, w, k, 3).mean(axis=(1, 3)).astype(np.uint8)
@@ -165,6 +191,8 @@ def overlay(frame, state):
         x, y, w, h = state.face_box
         draw_polyline(img, [(x, y), (x + w, y), (x + w, y + h), (x, y + h)], (250, 210, 60), 1.5, True)
     fill(img, disc_mask(img.shape, (12, 12), 6), colour)  # status light: green = tracking
+    label = {facetrack.Tracking.TRACKING: "TRACKING", facetrack.Tracking.SEARCHING: "SEARCHING"}
+    draw_text(img, f"{label.get(state.tracking, 'NO FACE MODEL')} {state.frame_index}", 24, 7, (255, 255, 255))
     return img
 
 
@@ -189,7 +217,8 @@ def on_face(x, y, lift=0.0):
 
 
 class Avatar:
-    """Renders the cartoon head for one state into a size x size RGB image."""
+    """Renders the cartoon head for one state: a sidebar with the numbers, then the
+    head, size pixels high."""
 
     def __init__(self, size, supersample=2):
         self.size, self.k = size, supersample
@@ -216,7 +245,26 @@ class Avatar:
             self._eye(img, R, side, float(np.clip(closed, 0, 1)), au)
         self._nose(img, R)
         self._mouth(img, R, au)
-        return downsample(img, self.k)
+        head = downsample(img, self.k)
+        return np.hstack([self._sidebar(state, au), head])
+
+    def _sidebar(self, state, au):
+        """The numbers behind the puppet: pose in degrees and the AUs that drive it."""
+        panel = np.empty((self.size, 104, 3), np.uint8)
+        panel[:] = BACKGROUND
+        if state.is_tracking:
+            for row, (name, value) in enumerate(zip(("YAW", "PITCH", "ROLL"), state.rotation_deg)):
+                draw_text(panel, f"{name} {value:+.0f}", 8, 10 + 14 * row, INK)
+        bars = (("JAW", au["jaw_drop"]), ("EYE L", au["left_eye_closed"]), ("EYE R", au["right_eye_closed"]),
+                ("BROW", au["outer_brow_raiser"]), ("WIDE", au["lip_stretcher"]))
+        y = self.size - 24 * len(bars) - 4
+        for name, value in bars:
+            draw_text(panel, name, 8, y, INK)
+            length = int(np.clip(value, 0, 1) * 86)
+            panel[y + 11:y + 17, 8:8 + 86] = (205, 212, 222)
+            panel[y + 11:y + 17, 8:8 + length] = LIP
+            y += 24
+        return panel
 
     def _head(self, img, R):
         """Ray-casts the head ellipsoid: per pixel, the front surface point in the head
