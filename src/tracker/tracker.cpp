@@ -1,8 +1,11 @@
 #include "tracker/tracker.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "common/error.h"
+#include "common/model_locator.h"
 #include "image/gray_image.h"
 
 namespace ft {
@@ -28,6 +31,8 @@ Tracker::Tracker(const ft_config& config) : config_(config) {
   published_.struct_size = sizeof(ft_state);
   std::memset(&stats_, 0, sizeof(stats_));
   stats_.struct_size = sizeof(ft_stats);
+  face_basis_ = std::make_unique<FaceBasis>(load_candide3(locate_model(config_.face_model_path, "candide3.wfm")));
+  kernel_ = std::make_unique<FaceKernel>(*face_basis_, KernelConfig::from(config_));
 }
 
 Tracker::~Tracker() {
@@ -73,8 +78,51 @@ void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, double con
 }
 
 void Tracker::push_landmarks(const ft_landmarks& landmarks) {
-  (void)landmarks;
-  throw Error(FT_ERR_UNSUPPORTED, "ft_push_landmarks: the 3D kernel is not part of this build yet");
+  KernelInput input;
+  for (int i = 0; i < FT_LANDMARK_COUNT; ++i)
+    input.points[static_cast<size_t>(i)] = {landmarks.points[i][0], landmarks.points[i][1]};
+  input.image_width = landmarks.image_width;
+  input.image_height = landmarks.image_height;
+  input.timestamp_us = resolve_timestamp(landmarks.timestamp_us);
+  ft_state state{};
+  ft_stats frame_stats{};
+  run_kernel(input, state, frame_stats);
+  frame_stats.total_ms = frame_stats.kernel_ms;
+  publish(state, frame_stats);
+}
+
+void Tracker::run_kernel(const KernelInput& input, ft_state& state, ft_stats& frame_stats) {
+  auto start = std::chrono::steady_clock::now();
+  KernelResult result = kernel_->process(input);  // throws before any state changes
+  state = blank_state(input.timestamp_us);
+  state.tracking = result.tracking ? FT_TRACKING_TRACKING : FT_TRACKING_SEARCHING;
+  result.fill(state);
+  if (result.tracking) {
+    // Landmarks as given; a missing one is replaced by the fitted model's point.
+    int usable = 0;
+    float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
+    for (int i = 0; i < FT_LANDMARK_COUNT; ++i) {
+      const auto& p = input.points[static_cast<size_t>(i)];
+      bool given = std::isfinite(p[0]) && std::isfinite(p[1]);
+      usable += given ? 1 : 0;
+      for (int axis = 0; axis < 2; ++axis) {
+        float v = given ? p[static_cast<size_t>(axis)] : static_cast<float>(result.projected_landmarks(axis, i));
+        state.landmarks[i][axis] = v;
+        lo[axis] = std::min(lo[axis], v);
+        hi[axis] = std::max(hi[axis], v);
+      }
+    }
+    state.face_box[0] = lo[0];
+    state.face_box[1] = lo[1];
+    state.face_box[2] = hi[0] - lo[0];
+    state.face_box[3] = hi[1] - lo[1];
+    state.confidence = static_cast<float>(usable) / FT_LANDMARK_COUNT;
+  }
+  frame_stats.kernel_ms = ms_since(start);
+}
+
+bool Tracker::projected_mesh(std::vector<cv::Point2f>& vertices, std::vector<cv::Vec3i>& triangles) const {
+  return kernel_->projected_mesh(vertices, triangles);
 }
 
 void Tracker::publish(ft_state& state, const ft_stats& frame_stats) {
@@ -124,6 +172,7 @@ void Tracker::remove_observer(int id) {
 }
 
 void Tracker::reset() {
+  kernel_->reset();
   std::lock_guard<std::mutex> lock(publish_mutex_);
   uint64_t index = published_.frame_index;
   std::memset(&published_, 0, sizeof(published_));
@@ -132,7 +181,7 @@ void Tracker::reset() {
   published_.camera_status = camera_status_.load();
 }
 
-void Tracker::reset_registration() {}
+void Tracker::reset_registration() { kernel_->reset_registration(); }
 
 void Tracker::set_state_callback(ft_state_callback callback, void* user_data) {
   std::lock_guard<std::mutex> lock(publish_mutex_);

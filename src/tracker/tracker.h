@@ -16,12 +16,15 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "face3d/face_basis.h"
 #include "facetrack.h"
+#include "kernel/face_kernel.h"
 
 namespace ft {
 
@@ -49,6 +52,11 @@ class Tracker {
   void count_dropped(uint64_t frames);
   const ft_config& config() const { return config_; }
 
+  // The fitted Candide-3 mesh projected into the newest processed frame (for
+  // overlays); false when no face is tracked. Same thread rules as push_frame
+  // (call it from the state callback or between frames).
+  bool projected_mesh(std::vector<cv::Point2f>& vertices, std::vector<cv::Vec3i>& triangles) const;
+
   // Internal observers (the head mouse, src/mouse): called on the processing
   // thread after every published state, after the user's state callback.
   // remove_observer() returns only once no call of that observer is running,
@@ -64,10 +72,15 @@ class Tracker {
   void process_gray(const cv::Mat& gray, int64_t timestamp_us, double convert_ms);
   void publish(ft_state& state, const ft_stats& frame_stats);
   int64_t resolve_timestamp(int64_t timestamp_us) const;
+  // Runs the 3D kernel on landmarks and fills the pose/AU/measure fields of a
+  // state (the landmark stage calls it too). Throws for a non-increasing timestamp.
+  void run_kernel(const KernelInput& input, ft_state& state, ft_stats& frame_stats);
   ft_state blank_state(int64_t timestamp_us);
 
   ft_config config_;
   cv::Mat gray_scratch_;
+  std::unique_ptr<FaceBasis> face_basis_;  // Candide-3, shared by the kernel
+  std::unique_ptr<FaceKernel> kernel_;
   uint64_t frame_index_ = 0;
 
   mutable std::mutex publish_mutex_;  // guards published_ and stats_ (copies only)

@@ -1,0 +1,438 @@
+#include "kernel/face_kernel.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <opencv2/calib3d.hpp>
+
+#include "common/error.h"
+#include "kernel/rotation.h"
+
+namespace ft {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr int kMinValidPoints = 20;       // of 68
+constexpr int kMinValidInnerPoints = 15;  // of the 51 non-contour points
+constexpr double kNominalFrameS = 1.0 / 30.0;
+constexpr double kMaxFrameGapS = 0.5;     // longer gaps are predicted as this long
+constexpr double kLostResidualSigmas = 8; // RMS residual (in noise sigmas) that means a wrong fit
+constexpr double kRobustHuberK = 2.5;
+// Prior (cold start) standard deviations.
+constexpr double kShapePriorStd = 0.5, kAspectPriorStd = 0.08, kAnimationPriorStd = 0.5;
+constexpr double kRotationPriorStdDeg = 10, kTranslationPriorStdMm = 30, kVelocityPriorStd = 0.0;
+
+bool inside(float x, float y, int w, int h) {
+  return std::isfinite(x) && std::isfinite(y) && x >= -0.5f && y >= -0.5f && x <= static_cast<float>(w) - 0.5f &&
+         y <= static_cast<float>(h) - 0.5f;
+}
+
+double distance(const Eigen::Matrix3Xd& p, int i, int j) { return (p.col(i) - p.col(j)).norm(); }
+
+}  // namespace
+
+KernelConfig KernelConfig::from(const ft_config& c) {
+  KernelConfig k;
+  k.focal_length_px = c.focal_length_px;
+  k.principal_x = c.principal_x;
+  k.principal_y = c.principal_y;
+  if (c.interpupillary_mm > 0) k.interpupillary_mm = c.interpupillary_mm;
+  k.motion_model = c.motion_model;
+  if (c.fading_alpha >= 1.0f) k.fading_alpha = c.fading_alpha;
+  k.robust_landmarks = c.robust_landmarks != 0;
+  if (c.registration_frames > 0) k.registration_frames = c.registration_frames;
+  return k;
+}
+
+FaceKernel::FaceKernel(const FaceBasis& basis, const KernelConfig& config)
+    : basis_(basis),
+      config_(config),
+      projection_(basis, config.interpupillary_mm, config.motion_model == FT_MOTION_CONSTANT_VELOCITY) {
+  pose_index_ = pose_block();
+  shape_index_ = shape_block();
+  animation_index_ = animation_block();
+  reset();
+}
+
+void FaceKernel::reset() {
+  tracking_ = false;
+  have_timestamp_ = false;
+  reset_registration();
+}
+
+void FaceKernel::reset_registration() {
+  const StateLayout& L = projection_.layout();
+  registered_ = false;
+  registration_count_ = 0;
+  kept_shape_ = Eigen::VectorXd::Zero(L.shape_count + 2);
+  kept_shape_.tail<2>().setOnes();
+  kept_shape_cov_ = Eigen::MatrixXd::Zero(L.shape_count + 2, L.shape_count + 2);
+  kept_shape_cov_.diagonal().head(L.shape_count).setConstant(kShapePriorStd * kShapePriorStd);
+  kept_shape_cov_.diagonal().tail<2>().setConstant(kAspectPriorStd * kAspectPriorStd);
+  if (!tracking_) return;
+  // Tracking goes on: the shape block starts again from the prior.
+  const std::vector<int>& shape = shape_index_;
+  filter_.x()(shape) = kept_shape_;
+  filter_.P()(shape, Eigen::all).setZero();
+  filter_.P()(Eigen::all, shape).setZero();
+  filter_.P()(shape, shape) = kept_shape_cov_;
+}
+
+std::vector<int> FaceKernel::pose_block() const {
+  const StateLayout& L = projection_.layout();
+  std::vector<int> b;
+  for (int i = L.rotation(); i < L.size(); ++i) b.push_back(i);  // r, t (and their rates)
+  return b;
+}
+
+std::vector<int> FaceKernel::shape_block() const {
+  const StateLayout& L = projection_.layout();
+  std::vector<int> b;
+  for (int i = 0; i < L.shape_count; ++i) b.push_back(L.shape() + i);
+  b.push_back(L.scale());
+  b.push_back(L.scale() + 1);
+  return b;
+}
+
+std::vector<int> FaceKernel::animation_block() const {
+  const StateLayout& L = projection_.layout();
+  std::vector<int> b;
+  for (int i = 0; i < L.animation_count; ++i) b.push_back(L.animation() + i);
+  return b;
+}
+
+void FaceKernel::set_camera(int width, int height) {
+  camera_.focal_px = config_.focal_length_px > 0 ? static_cast<double>(config_.focal_length_px) : width;
+  // Pixel centres are at integers, so the image centre is at (w - 1) / 2.
+  camera_.principal_x = config_.principal_x > 0 ? static_cast<double>(config_.principal_x) : 0.5 * (width - 1);
+  camera_.principal_y = config_.principal_y > 0 ? static_cast<double>(config_.principal_y) : 0.5 * (height - 1);
+}
+
+bool FaceKernel::collect(const KernelInput& in, Measurements& m, std::string& reason) const {
+  const auto& table = ibug68_to_candide3();
+  std::vector<int> valid;
+  int inner = 0;
+  for (int i = 0; i < kLandmarkCount; ++i) {
+    const auto& p = in.points[static_cast<size_t>(i)];
+    if (!inside(p[0], p[1], in.image_width, in.image_height)) continue;
+    valid.push_back(i);
+    if (!table[static_cast<size_t>(i)].contour) ++inner;
+  }
+  if (static_cast<int>(valid.size()) < kMinValidPoints || inner < kMinValidInnerPoints) {
+    reason = format("only %zu usable landmarks (%d off the jaw line); need %d (%d)", valid.size(), inner,
+                    kMinValidPoints, kMinValidInnerPoints);
+    return false;
+  }
+  Eigen::Matrix2Xd pts(2, static_cast<Eigen::Index>(valid.size()));
+  for (size_t k = 0; k < valid.size(); ++k) {
+    const auto& p = in.points[static_cast<size_t>(valid[k])];
+    pts.col(static_cast<Eigen::Index>(k)) = Eigen::Vector2d(p[0], p[1]);
+  }
+  Eigen::Matrix2Xd centred = pts.colwise() - pts.rowwise().mean();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> spread(centred * centred.transpose() / static_cast<double>(pts.cols()));
+  const double minor_px = std::sqrt(std::max(0.0, spread.eigenvalues()[0]));
+  const double major_px = std::sqrt(std::max(0.0, spread.eigenvalues()[1]));
+  if (minor_px < 2.0 || minor_px < 0.05 * major_px) {
+    reason = format("degenerate landmarks: spread %.2f x %.2f px (collinear or a single point)", major_px, minor_px);
+    return false;
+  }
+  // Inter-ocular distance in pixels: the unit of the landmark noise.
+  double iod_px;
+  const auto& a = in.points[36];
+  const auto& b = in.points[45];
+  if (inside(a[0], a[1], in.image_width, in.image_height) && inside(b[0], b[1], in.image_width, in.image_height))
+    iod_px = std::hypot(static_cast<double>(a[0] - b[0]), static_cast<double>(a[1] - b[1]));
+  else
+    iod_px = 0.9 * major_px;  // the landmark cloud's main spread is about one inter-ocular distance
+  const double yaw = tracking_ ? filter_.x()[projection_.layout().rotation()] : 0.0;
+
+  m.rows.resize(2 * static_cast<Eigen::Index>(valid.size()));
+  m.z.resize(m.rows.size());
+  m.base_variance.resize(m.rows.size());
+  for (size_t k = 0; k < valid.size(); ++k) {
+    const int i = valid[k];
+    const LandmarkVertex& lv = table[static_cast<size_t>(i)];
+    double sigma = config_.fixed_sigma_px > 0 ? config_.fixed_sigma_px
+                                              : config_.landmark_sigma_iod[static_cast<size_t>(i)] * iod_px;
+    sigma = std::max(sigma, config_.min_sigma_px);
+    if (lv.contour) {
+      sigma *= config_.contour_noise_factor;
+      // The side turning away from the camera (+X is the subject's left, which
+      // turns away for yaw > 0) shows its silhouette, not the jaw line.
+      const double side = basis_.landmark_mean()[3 * i];
+      if (side * yaw > 0) sigma *= 1.0 + 4.0 * std::abs(std::sin(yaw));
+    }
+    for (int axis = 0; axis < 2; ++axis) {
+      const Eigen::Index r = 2 * static_cast<Eigen::Index>(k) + axis;
+      m.rows[r] = 2 * i + axis;
+      m.z[r] = in.points[static_cast<size_t>(i)][static_cast<size_t>(axis)];
+      m.base_variance[r] = sigma * sigma;
+    }
+  }
+  return true;
+}
+
+Eigen::MatrixXd FaceKernel::initial_covariance() const {
+  const StateLayout& L = projection_.layout();
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(L.size(), L.size());
+  const std::vector<int>& shape = shape_index_;
+  P(shape, shape) = kept_shape_cov_;
+  P.diagonal().segment(L.animation(), L.animation_count).setConstant(kAnimationPriorStd * kAnimationPriorStd);
+  P.diagonal().segment<3>(L.rotation()).setConstant(std::pow(kRotationPriorStdDeg * kDeg, 2));
+  P.diagonal().segment<3>(L.translation()).setConstant(kTranslationPriorStdMm * kTranslationPriorStdMm);
+  if (L.velocity) {
+    P.diagonal().segment<3>(L.pose_velocity()).setConstant(std::pow(config_.rotation_accel_deg * kDeg * 0.1, 2) +
+                                                            kVelocityPriorStd);
+    P.diagonal().segment<3>(L.pose_velocity() + 3).setConstant(std::pow(config_.translation_accel_mm * 0.1, 2));
+  }
+  return P;
+}
+
+bool FaceKernel::initialise(const Measurements& m) {
+  const StateLayout& L = projection_.layout();
+  Eigen::VectorXd x = projection_.neutral_state(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 1));
+  x(shape_index_) = kept_shape_;
+  // Model landmarks in the head frame, mm (at zero angles R = R0, undone here).
+  Eigen::VectorXd at_origin = x;
+  at_origin.segment<3>(L.rotation()).setZero();
+  at_origin.segment<3>(L.translation()).setZero();
+  const Eigen::Matrix3d r0 = head_rotation(Eigen::Vector3d::Zero());
+  Eigen::Matrix3Xd head = r0.transpose() * projection_.camera_landmarks(at_origin);
+
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  const auto& table = ibug68_to_candide3();
+  for (Eigen::Index r = 0; r < m.rows.size(); r += 2) {
+    const int i = m.rows[r] / 2;
+    if (table[static_cast<size_t>(i)].contour) continue;
+    object.emplace_back(head(0, i), head(1, i), head(2, i));
+    image.emplace_back(m.z[r], m.z[r + 1]);
+  }
+  cv::Matx33d K(camera_.focal_px, 0, camera_.principal_x, 0, camera_.focal_px, camera_.principal_y, 0, 0, 1);
+  cv::Vec3d rvec, tvec;
+  if (!cv::solvePnP(object, image, K, cv::noArray(), rvec, tvec, false, cv::SOLVEPNP_EPNP)) return false;
+  cv::solvePnP(object, image, K, cv::noArray(), rvec, tvec, true, cv::SOLVEPNP_ITERATIVE);
+  cv::Matx33d rm;
+  cv::Rodrigues(rvec, rm);
+  Eigen::Matrix3d head_to_camera;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) head_to_camera(r, c) = rm(r, c);
+  const Eigen::Vector3d t(tvec[0], tvec[1], tvec[2]);
+  if (!t.allFinite() || t.z() <= 0 || !head_to_camera.allFinite()) return false;
+  x.segment<3>(L.rotation()) = yaw_pitch_roll_from(head_to_camera);
+  x.segment<3>(L.translation()) = t;
+  filter_.reset(x, initial_covariance());
+  return true;
+}
+
+void FaceKernel::predict(double dt) {
+  const StateLayout& L = projection_.layout();
+  const int n = L.size();
+  Eigen::MatrixXd F = Eigen::MatrixXd::Identity(n, n);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd alpha = Eigen::VectorXd::Constant(n, config_.fading_alpha);
+  q.segment(L.animation(), L.animation_count).setConstant(config_.animation_rate * config_.animation_rate * dt);
+  if (!registered_) {
+    for (int i : shape_index_) q[i] = config_.shape_rate * config_.shape_rate * dt;
+  } else {
+    for (int i : shape_index_) alpha[i] = 1.0;  // frozen: neither fades nor drifts
+  }
+  if (!L.velocity) {
+    q.segment<3>(L.rotation()).setConstant(std::pow(config_.rotation_rate_deg * kDeg, 2) * dt);
+    q.segment<3>(L.translation()).setConstant(config_.translation_rate_mm * config_.translation_rate_mm * dt);
+  } else {
+    // Pose integrates its rate (eq. 14 extended); the rate follows a damped random walk.
+    const double decay = std::exp(-dt / config_.velocity_damping_s);
+    for (int k = 0; k < 6; ++k) {
+      F(L.rotation() + k, L.pose_velocity() + k) = dt;
+      F(L.pose_velocity() + k, L.pose_velocity() + k) = decay;
+    }
+    q.segment<3>(L.pose_velocity()).setConstant(std::pow(config_.rotation_accel_deg * kDeg, 2) * dt);
+    q.segment<3>(L.pose_velocity() + 3).setConstant(config_.translation_accel_mm * config_.translation_accel_mm * dt);
+    q.segment<3>(L.rotation()).setConstant(std::pow(0.1 * config_.rotation_rate_deg * kDeg, 2) * dt);
+    q.segment<3>(L.translation()).setConstant(std::pow(0.1 * config_.translation_rate_mm, 2) * dt);
+  }
+  filter_.predict(F, q.asDiagonal(), alpha);
+}
+
+bool FaceKernel::update_block(const std::vector<int>& block, const Measurements& m, double& rms_px) {
+  Eigen::Matrix2Xd uv;
+  Eigen::MatrixXd J;
+  projection_.project(filter_.x(), camera_, uv, &J);
+  const Eigen::Map<const Eigen::VectorXd> predicted(uv.data(), uv.size());
+  const Eigen::VectorXd residual = m.z - predicted(m.rows);
+  Eigen::VectorXd variance = m.base_variance;
+  rms_px = std::sqrt(residual.squaredNorm() / static_cast<double>(residual.size()));
+  if (config_.robust_landmarks) {
+    // Huber weights per landmark on its 2D residual in noise units.
+    for (Eigen::Index r = 0; r + 1 < residual.size(); r += 2) {
+      const double e = std::hypot(residual[r], residual[r + 1]) / std::sqrt(variance[r]);
+      if (e > kRobustHuberK) {
+        variance[r] *= e / kRobustHuberK;
+        variance[r + 1] *= e / kRobustHuberK;
+      }
+    }
+  }
+  return filter_.update(block, residual, J(m.rows, block), variance);
+}
+
+KernelResult FaceKernel::lose(const std::string& reason) {
+  tracking_ = false;
+  KernelResult r;
+  r.lost_reason = reason;
+  r.shape_registered = registered_;
+  return r;
+}
+
+KernelResult FaceKernel::process(const KernelInput& in) {
+  if (have_timestamp_ && in.timestamp_us <= last_timestamp_us_)
+    throw Error(FT_ERR_INVALID_ARGUMENT,
+                format("timestamp_us %lld is not after the previous frame's %lld", static_cast<long long>(in.timestamp_us),
+                       static_cast<long long>(last_timestamp_us_)));
+  const double dt = have_timestamp_ ? std::min(kMaxFrameGapS, 1e-6 * static_cast<double>(in.timestamp_us - last_timestamp_us_))
+                                    : kNominalFrameS;
+  have_timestamp_ = true;
+  last_timestamp_us_ = in.timestamp_us;
+  set_camera(in.image_width, in.image_height);
+
+  Measurements m;
+  std::string reason;
+  if (!collect(in, m, reason)) return lose(reason);
+  if (!tracking_) {
+    if (!initialise(m)) return lose("pose initialisation (PnP) failed");
+    tracking_ = true;
+  } else {
+    predict(dt);
+  }
+  // Section 4: pose first, then the person's shape while registering, then the animation.
+  double rms_px = 0, ignored = 0;
+  bool ok = update_block(pose_index_, m, rms_px);
+  if (ok && !registered_) ok = update_block(shape_index_, m, ignored);
+  if (ok) ok = update_block(animation_index_, m, ignored);
+  const StateLayout& L = projection_.layout();
+  if (!ok || !filter_.x().allFinite() || !filter_.P().allFinite()) return lose("filter update failed (not finite)");
+  if (projection_.camera_landmarks(filter_.x()).row(2).minCoeff() <= 0) return lose("fitted face behind the camera");
+  Eigen::Matrix2Xd uv;
+  projection_.project(filter_.x(), camera_, uv, nullptr);
+  const Eigen::Map<const Eigen::VectorXd> fitted(uv.data(), uv.size());
+  const Eigen::VectorXd after = m.z - fitted(m.rows);
+  const double rms_after = std::sqrt(after.squaredNorm() / static_cast<double>(after.size()));
+  const double sigma_rms = std::sqrt(m.base_variance.mean());
+  if (rms_after > kLostResidualSigmas * sigma_rms && rms_after > 4.0)
+    return lose(format("landmarks do not fit a face (RMS residual %.1f px)", rms_after));
+
+  if (!registered_ && ++registration_count_ >= config_.registration_frames) {
+    registered_ = true;
+    const std::vector<int>& shape = shape_index_;
+    kept_shape_ = filter_.x()(shape);
+    kept_shape_cov_ = filter_.P()(shape, shape);
+    // Frozen: the shape is a known constant from now on, uncorrelated with the rest.
+    Eigen::MatrixXd keep = kept_shape_cov_;
+    filter_.P()(shape, Eigen::all).setZero();
+    filter_.P()(Eigen::all, shape).setZero();
+    filter_.P()(shape, shape) = keep;
+  }
+  (void)L;
+  return result(rms_after);
+}
+
+KernelResult FaceKernel::result(double rms_px) const {
+  const StateLayout& L = projection_.layout();
+  const Eigen::VectorXd& x = filter_.x();
+  const Eigen::MatrixXd& P = filter_.P();
+  KernelResult r;
+  r.tracking = true;
+  r.shape_registered = registered_;
+  r.rms_residual_px = rms_px;
+  const Eigen::Vector3d ypr = x.segment<3>(L.rotation());
+  r.rotation_deg = ypr / kDeg;
+  r.translation_mm = x.segment<3>(L.translation());
+  for (int k = 0; k < 3; ++k) {
+    r.rotation_std_deg[k] = std::sqrt(std::max(0.0, P(L.rotation() + k, L.rotation() + k))) / kDeg;
+    r.translation_std_mm[k] = std::sqrt(std::max(0.0, P(L.translation() + k, L.translation() + k)));
+  }
+  Eigen::Quaterniond q(head_rotation(ypr));
+  if (q.w() < 0) q.coeffs() = -q.coeffs();
+  r.quaternion = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
+
+  auto est = [&](int i) { return x[L.animation() + i]; };
+  auto var = [&](int i, int j) { return P(L.animation() + i, L.animation() + j); };
+  auto set = [&](int au, int i) {
+    r.au[static_cast<size_t>(au)] = est(i);
+    r.au_std[static_cast<size_t>(au)] = std::sqrt(std::max(0.0, var(i, i)));
+  };
+  set(FT_AU_UPPER_LIP_RAISER, kAnimUpperLipRaiser);
+  set(FT_AU_JAW_DROP, kAnimJawDrop);
+  set(FT_AU_LIP_STRETCHER, kAnimLipStretcher);
+  set(FT_AU_BROW_LOWERER, kAnimBrowLowerer);
+  set(FT_AU_LIP_CORNER_DEPRESSOR, kAnimLipCornerDepressor);
+  set(FT_AU_OUTER_BROW_RAISER, kAnimOuterBrowRaiser);
+  set(FT_AU_NOSE_WRINKLER, kAnimNoseWrinkler);
+  set(FT_AU_LIP_PRESSER, kAnimLipPresser);
+  set(FT_AU_UPPER_LID_RAISER, kAnimUpperLidRaiser);
+  set(FT_AU_LEFT_EYE_CLOSED, kAnimLeftEyeClosed);
+  set(FT_AU_RIGHT_EYE_CLOSED, kAnimRightEyeClosed);
+  // Both eyes: the mean of the two closures (AUV6 is their sum on the mesh).
+  const int le = kAnimLeftEyeClosed, re = kAnimRightEyeClosed;
+  r.au[FT_AU_EYES_CLOSED] = 0.5 * (est(le) + est(re));
+  r.au_std[FT_AU_EYES_CLOSED] = 0.5 * std::sqrt(std::max(0.0, var(le, le) + var(re, re) + 2 * var(le, re)));
+  // AUV7 (lid tightener) cannot be told from eye closure + upper lid raiser
+  // with 68 landmarks: not measured, so 0 with the prior's uncertainty.
+  r.au[FT_AU_LID_TIGHTENER] = 0;
+  r.au_std[FT_AU_LID_TIGHTENER] = kAnimationPriorStd;
+
+  // Metric measures on the fitted model (Table 3 measures, in mm).
+  Eigen::VectorXd at_origin = x;
+  at_origin.segment<3>(L.rotation()).setZero();
+  at_origin.segment<3>(L.translation()).setZero();
+  const Eigen::Matrix3Xd mm = projection_.camera_landmarks(at_origin);
+  const MeasureLandmarks ml;
+  auto eyelid = [&](const std::array<std::array<int, 2>, 2>& pairs) {
+    return 0.5 * (distance(mm, pairs[0][0], pairs[0][1]) + distance(mm, pairs[1][0], pairs[1][1]));
+  };
+  r.eyelid_mm[0] = eyelid(ml.left_eye_pairs);
+  r.eyelid_mm[1] = eyelid(ml.right_eye_pairs);
+  r.mouth_width_mm = distance(mm, ml.mouth_corners[0], ml.mouth_corners[1]);
+  r.mouth_height_mm = distance(mm, ml.inner_lip_middle[0], ml.inner_lip_middle[1]);
+  projection_.project(x, camera_, r.projected_landmarks, nullptr);
+  return r;
+}
+
+void KernelResult::fill(ft_state& s) const {
+  s.shape_registered = shape_registered ? 1 : 0;
+  if (!tracking) return;
+  for (int k = 0; k < 3; ++k) {
+    s.rotation_deg[k] = static_cast<float>(rotation_deg[k]);
+    s.rotation_std_deg[k] = static_cast<float>(rotation_std_deg[k]);
+    s.translation_mm[k] = static_cast<float>(translation_mm[k]);
+    s.translation_std_mm[k] = static_cast<float>(translation_std_mm[k]);
+  }
+  for (int k = 0; k < 4; ++k) s.quaternion[k] = static_cast<float>(quaternion[k]);
+  for (int k = 0; k < FT_AU_COUNT; ++k) {
+    s.au[k] = static_cast<float>(au[static_cast<size_t>(k)]);
+    s.au_std[k] = static_cast<float>(au_std[static_cast<size_t>(k)]);
+  }
+  s.eyelid_mm[0] = static_cast<float>(eyelid_mm[0]);
+  s.eyelid_mm[1] = static_cast<float>(eyelid_mm[1]);
+  s.mouth_width_mm = static_cast<float>(mouth_width_mm);
+  s.mouth_height_mm = static_cast<float>(mouth_height_mm);
+}
+
+bool FaceKernel::projected_mesh(std::vector<cv::Point2f>& vertices, std::vector<cv::Vec3i>& triangles) const {
+  if (!tracking_) return false;
+  const StateLayout& L = projection_.layout();
+  const Eigen::VectorXd& x = filter_.x();
+  const Eigen::Matrix3Xd mesh = basis_.mesh(x.segment(L.shape(), L.shape_count), x.segment(L.animation(), L.animation_count));
+  const Eigen::Matrix2Xd uv = project_points(projection_.to_camera(x, mesh), camera_);
+  vertices.resize(static_cast<size_t>(uv.cols()));
+  for (Eigen::Index i = 0; i < uv.cols(); ++i)
+    vertices[static_cast<size_t>(i)] = cv::Point2f(static_cast<float>(uv(0, i)), static_cast<float>(uv(1, i)));
+  triangles.clear();
+  for (const auto& f : basis_.model().faces) triangles.emplace_back(f[0], f[1], f[2]);
+  return true;
+}
+
+}  // namespace ft

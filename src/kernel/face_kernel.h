@@ -1,0 +1,150 @@
+// ft::FaceKernel - the 3D stage: 68 landmarks in, head pose, person shape,
+// animation units and metric measures out (paper Sections 3-5).
+//
+// Represents: one tracked face. process() runs, per frame:
+//   validate the points (NaN/Inf/outside the image = missing; too few or a
+//   degenerate layout = tracking lost) -> initialise the pose with PnP on the
+//   (registered or neutral) shape when not tracking, else predict (zero-order or
+//   constant-velocity model, M = time since the previous frame, fading memory)
+//   -> EKF update of the pose block, then the shape block (only while the
+//   person is being registered), then the animation block, each relinearised at
+//   the newest estimate -> pose, AUs and measures with their standard deviations.
+// Registration: shape units and face proportions are updated over the first
+// config.registration_frames tracked frames and then frozen (shape_registered);
+// reset_registration() starts it again; reset() forgets everything.
+// Requires: a FaceBasis that outlives the kernel.
+// Promises: results never carry NaN/Inf; while not tracking every output is
+// zero. Throws ft::Error(FT_ERR_INVALID_ARGUMENT) for a timestamp that is not
+// after the previous one (the state is then unchanged).
+// Thread safety: none; one thread drives a kernel (ft::Tracker serialises it).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "face3d/face_basis.h"
+#include "facetrack.h"
+#include "kernel/ekf.h"
+#include "kernel/projection.h"
+
+namespace ft {
+
+// One frame's landmarks: pixels, 0-based, iBUG order; NaN = missing.
+struct KernelInput {
+  std::array<std::array<float, 2>, kLandmarkCount> points{};
+  int image_width = 0, image_height = 0;
+  int64_t timestamp_us = 0;  // must increase from frame to frame
+};
+
+struct KernelConfig {
+  float focal_length_px = 0;            // 0 = image width
+  float principal_x = 0, principal_y = 0;  // 0 = image centre
+  double interpupillary_mm = 63.0;
+  int motion_model = FT_MOTION_ZERO_ORDER;
+  double fading_alpha = 1.01;
+  bool robust_landmarks = false;
+  int registration_frames = 60;
+  // Measurement noise of each landmark, one standard deviation in units of the
+  // inter-ocular distance (outer eye corners). The tracker sets it from the
+  // landmark model's measured residuals; the default is a uniform placeholder
+  // for landmarks of unknown origin (ft_push_landmarks).
+  std::array<double, kLandmarkCount> landmark_sigma_iod = uniform_sigma(0.02);
+  double fixed_sigma_px = 0;     // > 0: use this noise (pixels) for every landmark instead
+  double min_sigma_px = 0.3;     // floor, so sub-pixel claims never make the filter rigid
+  double contour_noise_factor = 3.0;  // jaw contour points slide: their noise is multiplied by this
+  // Process noise, one standard deviation per sqrt(second) (zero-order model),
+  // or of the pose velocity per sqrt(second) (constant-velocity model).
+  double rotation_rate_deg = 6.0;
+  double translation_rate_mm = 30.0;
+  double animation_rate = 3.0;
+  double shape_rate = 0.02;              // while registering
+  double rotation_accel_deg = 60.0;     // constant-velocity model
+  double translation_accel_mm = 300.0;
+  double velocity_damping_s = 0.5;       // velocity decays with this time constant (CV model)
+
+  static std::array<double, kLandmarkCount> uniform_sigma(double v) {
+    std::array<double, kLandmarkCount> a{};
+    a.fill(v);
+    return a;
+  }
+  // From the public config (0 fields keep the defaults above).
+  static KernelConfig from(const ft_config& c);
+};
+
+struct KernelResult {
+  bool tracking = false;
+  std::string lost_reason;  // why tracking is off, "" while tracking
+  Eigen::Vector3d rotation_deg = Eigen::Vector3d::Zero(), rotation_std_deg = Eigen::Vector3d::Zero();
+  Eigen::Vector3d translation_mm = Eigen::Vector3d::Zero(), translation_std_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector4d quaternion = Eigen::Vector4d::Zero();  // w, x, y, z
+  std::array<double, FT_AU_COUNT> au{}, au_std{};
+  double eyelid_mm[2] = {0, 0};  // subject's left, right
+  double mouth_width_mm = 0, mouth_height_mm = 0;
+  bool shape_registered = false;
+  Eigen::Matrix2Xd projected_landmarks;  // model landmarks in the image (2 x 68), empty when lost
+  double rms_residual_px = 0;            // over the valid landmarks
+
+  // Copies the fields into a public state (pose, AU, measures, shape_registered).
+  void fill(ft_state& state) const;
+};
+
+class FaceKernel {
+ public:
+  FaceKernel(const FaceBasis& basis, const KernelConfig& config);
+
+  KernelResult process(const KernelInput& input);
+  void reset();
+  void reset_registration();
+  void set_landmark_sigma_iod(const std::array<double, kLandmarkCount>& sigma) { config_.landmark_sigma_iod = sigma; }
+
+  bool tracking() const { return tracking_; }
+  bool shape_registered() const { return registered_; }
+  const KernelConfig& config() const { return config_; }
+  const FaceProjection& projection() const { return projection_; }
+  const BlockKalmanFilter& filter() const { return filter_; }
+  CameraIntrinsics camera() const { return camera_; }
+
+  // The fitted Candide-3 mesh projected into the last frame; false when not tracking.
+  bool projected_mesh(std::vector<cv::Point2f>& vertices, std::vector<cv::Vec3i>& triangles) const;
+
+ private:
+  struct Measurements {
+    Eigen::VectorXi rows;          // indices into the 136 stacked (u, v) rows
+    Eigen::VectorXd z;             // measured values of those rows
+    Eigen::VectorXd base_variance; // pixels^2, before robust re-weighting
+  };
+
+  bool collect(const KernelInput& in, Measurements& m, std::string& reason) const;
+  bool initialise(const Measurements& m);
+  void predict(double dt);
+  bool update_block(const std::vector<int>& block, const Measurements& m, double& rms_px);
+  std::vector<int> pose_block() const;
+  std::vector<int> shape_block() const;
+  std::vector<int> animation_block() const;
+  KernelResult lose(const std::string& reason);
+  KernelResult result(double rms_px) const;
+  Eigen::MatrixXd initial_covariance() const;
+  void set_camera(int width, int height);
+
+  const FaceBasis& basis_;
+  KernelConfig config_;
+  FaceProjection projection_;
+  std::vector<int> pose_index_, shape_index_, animation_index_;  // state indices of each block
+  BlockKalmanFilter filter_;
+  CameraIntrinsics camera_;
+  bool tracking_ = false;
+  bool registered_ = false;
+  int registration_count_ = 0;
+  bool have_timestamp_ = false;
+  int64_t last_timestamp_us_ = 0;
+  // The person's shape survives a tracking loss (same person) until reset().
+  Eigen::VectorXd kept_shape_;   // s and c
+  Eigen::MatrixXd kept_shape_cov_;
+};
+
+}  // namespace ft

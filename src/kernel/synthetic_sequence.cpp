@@ -1,0 +1,141 @@
+#include "kernel/synthetic_sequence.h"
+
+#include <cmath>
+#include <random>
+
+#include "common/error.h"
+#include "kernel/projection.h"
+
+namespace ft {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+struct Pose {
+  Eigen::Vector3d ypr_deg, t_mm;
+};
+
+// One smooth AU pulse: 0 -> peak -> 0 over [start, start + length] seconds.
+double pulse(double t, double start, double length, double peak) {
+  if (t < start || t > start + length) return 0.0;
+  return peak * std::pow(std::sin(M_PI * (t - start) / length), 2);
+}
+
+Pose scenario_pose(const std::string& scenario, double t) {
+  const Eigen::Vector3d base_t(0, 0, 420);
+  Pose p{Eigen::Vector3d::Zero(), base_t};
+  if (scenario == "static") {
+    p.ypr_deg = Eigen::Vector3d(10, -5, 3);
+  } else if (scenario == "step") {
+    p.ypr_deg = Eigen::Vector3d(t < 4.0 ? 0.0 : 20.0, 0, 0);
+  } else {  // sweep
+    const double still = 2.0, period = 6.0;
+    double u = t - still;
+    double phase = 2 * M_PI * std::fmod(std::max(0.0, u), period) / period;
+    int axis = u < 0 ? -1 : static_cast<int>(u / period);
+    const double amplitude[3] = {35, 25, 35};
+    if (axis >= 0 && axis < 3) p.ypr_deg[axis] = amplitude[axis] * std::sin(phase);
+    p.t_mm += Eigen::Vector3d(25 * std::sin(0.31 * t), 15 * std::sin(0.23 * t), 40 * std::sin(0.17 * t));
+  }
+  return p;
+}
+
+Eigen::VectorXd scenario_animation(const std::string& scenario, double t, int count) {
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(count);
+  if (scenario != "sweep") return a;
+  a[kAnimJawDrop] = pulse(t, 3.0, 1.5, 0.8) + pulse(t, 12.0, 2.0, 0.5);
+  a[kAnimLipStretcher] = pulse(t, 7.0, 2.0, 0.6);
+  a[kAnimUpperLipRaiser] = pulse(t, 15.0, 1.5, 0.5);
+  a[kAnimBrowLowerer] = pulse(t, 9.0, 1.5, 0.7);
+  a[kAnimOuterBrowRaiser] = pulse(t, 16.5, 1.5, 0.8);
+  a[kAnimLipCornerDepressor] = pulse(t, 18.0, 1.2, 0.6);
+  // Blinks (both eyes) every ~3 s, a left wink and a right wink.
+  for (double b = 2.5; b < 20; b += 3.1) {
+    a[kAnimLeftEyeClosed] += pulse(t, b, 0.3, 1.0);
+    a[kAnimRightEyeClosed] += pulse(t, b, 0.3, 1.0);
+  }
+  a[kAnimLeftEyeClosed] += pulse(t, 6.0, 0.8, 0.9);
+  a[kAnimRightEyeClosed] += pulse(t, 10.5, 0.8, 0.9);
+  a[kAnimUpperLidRaiser] = pulse(t, 13.5, 1.0, 0.6);
+  return a;
+}
+
+double duration_s(const std::string& scenario) {
+  if (scenario == "static") return 10.0;
+  if (scenario == "step") return 8.0;
+  return 20.0;
+}
+
+std::array<double, FT_AU_COUNT> as_public_aus(const Eigen::VectorXd& a) {
+  std::array<double, FT_AU_COUNT> au{};
+  au[FT_AU_UPPER_LIP_RAISER] = a[kAnimUpperLipRaiser];
+  au[FT_AU_JAW_DROP] = a[kAnimJawDrop];
+  au[FT_AU_LIP_STRETCHER] = a[kAnimLipStretcher];
+  au[FT_AU_BROW_LOWERER] = a[kAnimBrowLowerer];
+  au[FT_AU_LIP_CORNER_DEPRESSOR] = a[kAnimLipCornerDepressor];
+  au[FT_AU_OUTER_BROW_RAISER] = a[kAnimOuterBrowRaiser];
+  au[FT_AU_EYES_CLOSED] = 0.5 * (a[kAnimLeftEyeClosed] + a[kAnimRightEyeClosed]);
+  au[FT_AU_NOSE_WRINKLER] = a[kAnimNoseWrinkler];
+  au[FT_AU_LIP_PRESSER] = a[kAnimLipPresser];
+  au[FT_AU_UPPER_LID_RAISER] = a[kAnimUpperLidRaiser];
+  au[FT_AU_LEFT_EYE_CLOSED] = a[kAnimLeftEyeClosed];
+  au[FT_AU_RIGHT_EYE_CLOSED] = a[kAnimRightEyeClosed];
+  return au;
+}
+
+}  // namespace
+
+std::vector<SyntheticFrame> make_synthetic_sequence(const FaceBasis& basis, const SyntheticSpec& spec) {
+  if (spec.scenario != "sweep" && spec.scenario != "static" && spec.scenario != "step")
+    throw Error(FT_ERR_INVALID_ARGUMENT, format("unknown synthetic scenario '%s' (sweep, static, step)",
+                                                spec.scenario.c_str()));
+  if (spec.width < 64 || spec.height < 64 || !(spec.fps > 0) || !(spec.noise_px >= 0))
+    throw Error(FT_ERR_INVALID_ARGUMENT, "synthetic sequence: bad image size, fps or noise");
+  if (!spec.noise_per_landmark_px.empty() && spec.noise_per_landmark_px.size() != kLandmarkCount)
+    throw Error(FT_ERR_INVALID_ARGUMENT, "synthetic sequence: noise_per_landmark_px needs 68 values");
+
+  FaceProjection projection(basis, spec.interpupillary_mm, false);
+  const StateLayout& L = projection.layout();
+  CameraIntrinsics camera{static_cast<double>(spec.width), 0.5 * (spec.width - 1), 0.5 * (spec.height - 1)};
+  std::mt19937 rng(spec.seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Eigen::VectorXd shape(L.shape_count + 2);
+  for (int i = 0; i < L.shape_count; ++i) shape[i] = 0.3 * gauss(rng);
+  shape[L.shape_count] = 1.0 + 0.03 * gauss(rng);
+  shape[L.shape_count + 1] = 1.0 + 0.03 * gauss(rng);
+
+  const int frames = static_cast<int>(std::lround(duration_s(spec.scenario) * spec.fps));
+  std::vector<SyntheticFrame> out;
+  out.reserve(static_cast<size_t>(frames));
+  for (int k = 0; k < frames; ++k) {
+    const double t = k / spec.fps;
+    const Pose pose = scenario_pose(spec.scenario, t);
+    SyntheticFrame f;
+    f.rotation_deg = pose.ypr_deg;
+    f.translation_mm = pose.t_mm;
+    f.shape = shape;
+    f.animation = scenario_animation(spec.scenario, t, L.animation_count);
+    f.au = as_public_aus(f.animation);
+    Eigen::VectorXd x = projection.neutral_state(pose.ypr_deg * kDeg, pose.t_mm);
+    x.segment(L.shape(), L.shape_count) = shape.head(L.shape_count);
+    x.segment<2>(L.scale()) = shape.tail<2>();
+    x.segment(L.animation(), L.animation_count) = f.animation;
+    Eigen::Matrix2Xd uv;
+    projection.project(x, camera, uv, nullptr);
+    f.input.image_width = spec.width;
+    f.input.image_height = spec.height;
+    f.input.timestamp_us = 1000000 + static_cast<int64_t>(std::llround(t * 1e6));
+    for (int i = 0; i < kLandmarkCount; ++i) {
+      const double sigma = spec.noise_per_landmark_px.empty() ? spec.noise_px
+                                                              : spec.noise_per_landmark_px[static_cast<size_t>(i)];
+      for (int axis = 0; axis < 2; ++axis)
+        f.input.points[static_cast<size_t>(i)][static_cast<size_t>(axis)] =
+            static_cast<float>(uv(axis, i) + sigma * gauss(rng));
+    }
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+}  // namespace ft

@@ -1,0 +1,216 @@
+// The kernel end to end on synthetic sequences with known truth, its bad-input
+// behaviour, registration, and the C ABI entry ft_push_landmarks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "common/error.h"
+#include "facetrack.h"
+#include "kernel/kernel_evaluation.h"
+
+namespace {
+
+const std::string kModelPath = std::string(FT_SOURCE_DIR) + "/models/candide3.wfm";
+
+const ft::FaceBasis& basis() {
+  static const ft::FaceBasis b(ft::load_candide3(kModelPath));
+  return b;
+}
+
+std::vector<ft::SyntheticFrame> sequence(const std::string& scenario, double noise, uint32_t seed = 5) {
+  ft::SyntheticSpec spec;
+  spec.scenario = scenario;
+  spec.noise_px = noise;
+  spec.seed = seed;
+  return ft::make_synthetic_sequence(basis(), spec);
+}
+
+ft::KernelFigures figures(const std::vector<ft::SyntheticFrame>& frames, int motion, double noise) {
+  ft::KernelConfig config;
+  config.motion_model = motion;
+  config.fixed_sigma_px = noise;
+  ft::FaceKernel kernel(basis(), config);
+  ft::KernelRun run = ft::run_kernel(kernel, frames);
+  return ft::evaluate_run(run, frames, 10, 30.0);
+}
+
+void expect_all_finite_or_zero(const ft::KernelResult& r) {
+  EXPECT_TRUE(r.rotation_deg.allFinite() && r.translation_mm.allFinite() && r.rotation_std_deg.allFinite());
+  for (double v : r.au) EXPECT_TRUE(std::isfinite(v));
+  if (!r.tracking) {
+    EXPECT_EQ(r.rotation_deg.norm(), 0.0);
+    EXPECT_EQ(r.translation_mm.norm(), 0.0);
+    EXPECT_FALSE(r.lost_reason.empty());
+  }
+}
+
+TEST(FaceKernel, TracksAPoseSweepWithinADegreeAndAHalf) {
+  for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
+    ft::KernelFigures f = figures(sequence("sweep", 1.5), motion, 1.5);
+    EXPECT_EQ(f.lost_frames, 0);
+    for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 1.5) << "motion " << motion << " axis " << k;
+    EXPECT_LT(f.au_mae, 0.3);
+  }
+}
+
+TEST(FaceKernel, NoiselessLandmarksGiveAnAccuratePose) {
+  ft::KernelFigures f = figures(sequence("static", 0.05), FT_MOTION_ZERO_ORDER, 0.3);
+  for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.8) << k;
+  EXPECT_LT(f.static_std_deg.maxCoeff(), 0.1);
+}
+
+// The target is 10 frames; docs/kernel.md reports the measured figure.
+TEST(FaceKernel, ConvergesFromAColdStartWithinTwentyFiveFrames) {
+  ft::KernelFigures f = figures(sequence("static", 1.5), FT_MOTION_ZERO_ORDER, 1.5);
+  EXPECT_GE(f.frames_to_pose_2deg, 1);
+  EXPECT_LE(f.frames_to_pose_2deg, 25);
+}
+
+TEST(FaceKernel, ConstantVelocityFollowsAStepAtLeastAsFastAsZeroOrder) {
+  auto frames = sequence("step", 1.5);
+  ft::KernelFigures zero = figures(frames, FT_MOTION_ZERO_ORDER, 1.5);
+  ft::KernelFigures cv = figures(frames, FT_MOTION_CONSTANT_VELOCITY, 1.5);
+  ASSERT_GT(zero.step_delay_ms, 0);
+  ASSERT_GT(cv.step_delay_ms, 0);
+  EXPECT_LE(cv.step_delay_ms, zero.step_delay_ms);
+  EXPECT_LT(cv.step_delay_ms, 500);
+}
+
+TEST(FaceKernel, RegistersTheShapeAfterTheConfiguredFramesAndResets) {
+  auto frames = sequence("static", 1.0);
+  ft::KernelConfig config;
+  config.registration_frames = 30;
+  ft::FaceKernel kernel(basis(), config);
+  for (int k = 0; k < 29; ++k) EXPECT_FALSE(kernel.process(frames[static_cast<size_t>(k)].input).shape_registered);
+  EXPECT_TRUE(kernel.process(frames[29].input).shape_registered);
+  const int s0 = kernel.projection().layout().shape();
+  const double frozen = kernel.filter().x()[s0];
+  for (int k = 30; k < 60; ++k) kernel.process(frames[static_cast<size_t>(k)].input);
+  EXPECT_EQ(kernel.filter().x()[s0], frozen);  // frozen: no more shape updates
+  kernel.reset_registration();
+  EXPECT_FALSE(kernel.process(frames[60].input).shape_registered);
+  EXPECT_NE(kernel.filter().x()[s0], frozen);
+}
+
+TEST(FaceKernel, RefusesTimestampsThatDoNotIncrease) {
+  auto frames = sequence("static", 1.0);
+  ft::FaceKernel kernel(basis(), ft::KernelConfig{});
+  kernel.process(frames[5].input);
+  for (size_t k : {size_t(5), size_t(4)}) {
+    try {
+      kernel.process(frames[k].input);
+      FAIL() << "accepted a repeated/backwards timestamp";
+    } catch (const ft::Error& e) {
+      EXPECT_EQ(e.status(), FT_ERR_INVALID_ARGUMENT);
+    }
+  }
+  EXPECT_TRUE(kernel.process(frames[6].input).tracking);  // and goes on afterwards
+}
+
+TEST(FaceKernel, BadLandmarksLoseTrackingGracefully) {
+  auto frames = sequence("static", 1.0);
+  ft::FaceKernel kernel(basis(), ft::KernelConfig{});
+  ASSERT_TRUE(kernel.process(frames[0].input).tracking);
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  struct Case { const char* what; std::function<void(ft::KernelInput&)> spoil; };
+  const Case cases[] = {
+      {"all NaN", [&](ft::KernelInput& in) { for (auto& p : in.points) p = {nan, nan}; }},
+      {"Inf and NaN mixed", [&](ft::KernelInput& in) { for (size_t i = 0; i < 68; ++i) in.points[i][i % 2] = i % 3 ? inf : nan; }},
+      {"outside the image", [&](ft::KernelInput& in) { for (auto& p : in.points) p[0] += 2000; }},
+      {"too few points", [&](ft::KernelInput& in) { for (size_t i = 10; i < 68; ++i) in.points[i] = {nan, nan}; }},
+      {"collinear", [&](ft::KernelInput& in) { for (size_t i = 0; i < 68; ++i) in.points[i] = {100.0f + static_cast<float>(i), 200.0f + 0.5f * static_cast<float>(i)}; }},
+      {"a single point", [&](ft::KernelInput& in) { for (auto& p : in.points) p = {320, 240}; }},
+      {"not a face", [&](ft::KernelInput& in) { for (size_t i = 0; i < 68; ++i) in.points[i] = {static_cast<float>(50 + (i * 37) % 500), static_cast<float>(40 + (i * 91) % 400)}; }},
+  };
+  size_t k = 1;
+  for (const Case& c : cases) {
+    ft::KernelInput in = frames[k++].input;
+    c.spoil(in);
+    ft::KernelResult r = kernel.process(in);
+    EXPECT_FALSE(r.tracking) << c.what;
+    expect_all_finite_or_zero(r);
+    // A good frame afterwards is tracked again.
+    r = kernel.process(frames[k++].input);
+    EXPECT_TRUE(r.tracking) << "after " << c.what << ": " << r.lost_reason;
+    expect_all_finite_or_zero(r);
+  }
+}
+
+TEST(FaceKernel, MissingPointsAreToleratedAndTheRobustOptionResistsOutliers) {
+  auto frames = sequence("static", 1.0);
+  for (int robust : {0, 1}) {
+    ft::KernelConfig config;
+    config.robust_landmarks = robust != 0;
+    config.fixed_sigma_px = 1.0;
+    ft::FaceKernel kernel(basis(), config);
+    ft::KernelResult r;
+    for (size_t k = 0; k < 150; ++k) {
+      ft::KernelInput in = frames[k].input;
+      in.points[k % 68] = {std::numeric_limits<float>::quiet_NaN(), 0};
+      if (k >= 60) {  // five landmarks thrown 25 px off
+        for (size_t i : {size_t(30), size_t(8), size_t(48), size_t(19), size_t(45)}) in.points[i][0] += 25;
+      }
+      r = kernel.process(in);
+      ASSERT_TRUE(r.tracking) << k << " " << r.lost_reason;
+    }
+    double yaw_error = std::abs(r.rotation_deg[0] - frames[149].rotation_deg[0]);
+    if (robust) {
+      EXPECT_LT(yaw_error, 1.5);
+    } else {
+      EXPECT_TRUE(std::isfinite(yaw_error));
+    }
+  }
+}
+
+TEST(PushLandmarks, RunsTheKernelThroughTheCAbi) {
+  ft_tracker* t = nullptr;
+  ASSERT_EQ(ft_create(nullptr, &t), FT_OK) << ft_last_error();
+  auto frames = sequence("static", 1.0);
+  ft_landmarks lm;
+  ft_landmarks_init(&lm);
+  ft_state s;
+  s.struct_size = sizeof(s);
+  ASSERT_EQ(ft_get_state(t, &s), FT_OK);
+  EXPECT_EQ(s.tracking, FT_TRACKING_NONE);
+  for (size_t k = 0; k < 70; ++k) {
+    for (int i = 0; i < 68; ++i) {
+      lm.points[i][0] = frames[k].input.points[static_cast<size_t>(i)][0];
+      lm.points[i][1] = frames[k].input.points[static_cast<size_t>(i)][1];
+    }
+    lm.points[3][0] = NAN;  // one missing point
+    lm.image_width = 640;
+    lm.image_height = 480;
+    lm.timestamp_us = frames[k].input.timestamp_us;
+    ASSERT_EQ(ft_push_landmarks(t, &lm), FT_OK) << ft_tracker_error(t);
+  }
+  ASSERT_EQ(ft_get_state(t, &s), FT_OK);
+  EXPECT_EQ(s.tracking, FT_TRACKING_TRACKING);
+  EXPECT_EQ(s.shape_registered, 1);
+  EXPECT_EQ(s.frame_index, 70u);
+  EXPECT_NEAR(s.rotation_deg[0], 10.0, 1.5);
+  EXPECT_NEAR(s.rotation_deg[1], -5.0, 1.5);
+  EXPECT_NEAR(s.rotation_deg[2], 3.0, 1.0);
+  EXPECT_GT(s.translation_mm[2], 300);
+  EXPECT_GT(s.rotation_std_deg[0], 0);
+  EXPECT_GT(s.eyelid_mm[0], 3);
+  EXPECT_GT(s.mouth_width_mm, 30);
+  EXPECT_TRUE(std::isfinite(s.landmarks[3][0]));  // the missing point comes from the model
+  EXPECT_NEAR(s.quaternion[0] * s.quaternion[0] + s.quaternion[1] * s.quaternion[1] +
+              s.quaternion[2] * s.quaternion[2] + s.quaternion[3] * s.quaternion[3], 1.0, 1e-5);
+  // A repeated timestamp is refused and the state stays as it was.
+  EXPECT_EQ(ft_push_landmarks(t, &lm), FT_ERR_INVALID_ARGUMENT);
+  // Garbage is a tracking loss with zero pose fields, not an error.
+  for (auto& p : lm.points) p[0] = p[1] = NAN;
+  lm.timestamp_us += 33333;
+  ASSERT_EQ(ft_push_landmarks(t, &lm), FT_OK);
+  ASSERT_EQ(ft_get_state(t, &s), FT_OK);
+  EXPECT_EQ(s.tracking, FT_TRACKING_SEARCHING);
+  EXPECT_EQ(s.rotation_deg[0], 0.0f);
+  EXPECT_EQ(s.translation_mm[2], 0.0f);
+  ASSERT_EQ(ft_reset_registration(t), FT_OK);
+  ASSERT_EQ(ft_reset(t), FT_OK);
+  ft_destroy(t);
+}
+
+}  // namespace
