@@ -19,17 +19,26 @@ namespace Facetrack
             return c;
         }
 
-        /// <summary>A mouse bound to `tracker` (null: driven only by Update). config.hid_path
-        /// must stay IntPtr.Zero here; use NativeMethods directly for a HID path.</summary>
-        public HeadMouse(Tracker tracker, ft_mouse_config config)
+        /// <summary>A mouse bound to `tracker` (null: driven only by Update). hidPath, when
+        /// given, replaces config.hid_path (the HID sink's device; copied by the library).</summary>
+        public HeadMouse(Tracker tracker, ft_mouse_config config, string hidPath = null)
         {
             Native.EnsureCompatible();
             MouseHandle created = null;
             ft_mouse_config c = config;
-            int status = Native.Optional("ft_mouse_create", () => tracker != null
-                ? NativeMethods.ft_mouse_create(tracker.Handle, ref c, out created)
-                : NativeMethods.ft_mouse_create(IntPtr.Zero, ref c, out created));
-            FacetrackException.Check(status, null);
+            IntPtr path = Native.AllocUtf8(hidPath);
+            if (hidPath != null) c.hid_path = path;
+            try
+            {
+                int status = Native.Optional("ft_mouse_create", () => tracker != null
+                    ? NativeMethods.ft_mouse_create(tracker.Handle, ref c, out created)
+                    : NativeMethods.ft_mouse_create(IntPtr.Zero, ref c, out created));
+                FacetrackException.Check(status, null);
+            }
+            finally
+            {
+                Native.FreeUtf8(path);
+            }
             handle = created;
         }
 

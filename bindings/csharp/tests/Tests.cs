@@ -202,6 +202,16 @@ static class Tests
         }
     }
 
+    public static void Test_hid_mouse_on_a_missing_device_names_the_problem()
+    {
+        ft_mouse_config c = HeadMouse.DefaultConfig();
+        c.sink = NativeMethods.FT_MOUSE_SINK_HID;
+        var e = Throws(() => new HeadMouse(null, c, "/dev/facetrack-no-such-hidraw").Dispose());
+        Assert(e.Status == NativeMethods.FT_ERR_NOT_FOUND || e.Status == NativeMethods.FT_ERR_PERMISSION ||
+               e.Status == NativeMethods.FT_ERR_DEVICE, "status " + e.Status);
+        Assert(e.Message.Length > 0, "message");
+    }
+
     public static void Test_disposed_tracker_refuses_calls()
     {
         var t = new Tracker();

@@ -168,6 +168,13 @@ def test_poll_mouse_freezes_without_a_face():
         assert len(seen) == 1
 
 
+def test_hid_mouse_on_a_missing_device_names_the_problem():
+    with pytest.raises(facetrack.Error) as e:
+        facetrack.Mouse(sink="hid", hid_path="/dev/facetrack-no-such-hidraw")
+    assert e.value.status in (n.FT_ERR_NOT_FOUND, n.FT_ERR_PERMISSION, n.FT_ERR_DEVICE), e.value
+    assert e.value.message
+
+
 def test_closed_tracker_refuses_calls():
     t = facetrack.Tracker()
     t.close()
