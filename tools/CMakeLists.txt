@@ -3,6 +3,9 @@
 set(FT_CLI_SOURCES
   cli/main.cpp
   cli/state_csv.cpp
+  cli/cmd_fit.cpp
+  cli/cmd_synth.cpp
+  cli/cmd_kernel_eval.cpp
   cli/frame_source.cpp
   cli/cmd_mouse.cpp
   cli/pnm_stream.cpp

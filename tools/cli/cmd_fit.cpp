@@ -1,0 +1,92 @@
+// `facetrack fit`: runs the 3D kernel on landmarks from a CSV file (through the
+// public C ABI, ft_push_landmarks) and writes one ft_state row per frame.
+//   LM.csv: header, then frame,timestamp_us,x0,y0,...,x67,y67 (empty = missing)
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include <stdexcept>
+
+#include "cli/command.h"
+#include "cli/state_csv.h"
+#include "common/error.h"
+#include "facetrack.h"
+
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+float parse_coordinate(const std::string& cell, size_t line_no) {
+  if (cell.empty()) return NAN;
+  char* end = nullptr;
+  float v = std::strtof(cell.c_str(), &end);
+  if (end == cell.c_str() || *end != '\0')
+    throw ft::cli::UsageError(ft::format("line %zu: '%s' is not a number", line_no, cell.c_str()));
+  return v;
+}
+
+int run_fit(int argc, char** argv) {
+  ft::cli::Args args(argc, argv, {"--in", "--out", "--width", "--height", "--focal", "--motion", "--ipd"});
+  if (args.has("--help") || !args.has("--in") || !args.has("--out") || !args.has("--width") || !args.has("--height")) {
+    std::printf("usage: facetrack fit --in LM.csv --out STATES.csv --width W --height H [--focal F]\n"
+                "                     [--motion zero|cv] [--robust] [--ipd MM]\n");
+    return args.has("--help") ? 0 : 2;
+  }
+  ft_config config;
+  ft_config_init(&config);
+  config.focal_length_px = static_cast<float>(args.get_double("--focal", 0));
+  config.interpupillary_mm = static_cast<float>(args.get_double("--ipd", 63));
+  config.motion_model = args.get("--motion", "zero") == "cv" ? FT_MOTION_CONSTANT_VELOCITY : FT_MOTION_ZERO_ORDER;
+  config.robust_landmarks = args.has("--robust") ? 1 : 0;
+  ft_tracker* tracker = nullptr;
+  if (ft_create(&config, &tracker) != FT_OK) throw ft::Error(FT_ERR_INVALID_ARGUMENT, ft_last_error());
+  std::unique_ptr<ft_tracker, void (*)(ft_tracker*)> guard(tracker, ft_destroy);
+
+  std::ifstream in(args.get("--in"));
+  if (!in) throw ft::Error(FT_ERR_IO, "cannot read " + args.get("--in"));
+  ft::cli::StateCsvWriter out(args.get("--out"));
+  std::string line;
+  std::getline(in, line);  // header
+  size_t line_no = 1, frames = 0, tracked = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    std::vector<std::string> cells = split(line);
+    if (cells.size() != 2 + 2 * FT_LANDMARK_COUNT)
+      throw ft::cli::UsageError(ft::format("line %zu: %zu columns, expected %d", line_no, cells.size(),
+                                           2 + 2 * FT_LANDMARK_COUNT));
+    ft_landmarks lm;
+    ft_landmarks_init(&lm);
+    lm.image_width = static_cast<int32_t>(args.get_int("--width", 0));
+    lm.image_height = static_cast<int32_t>(args.get_int("--height", 0));
+    lm.timestamp_us = std::strtoll(cells[1].c_str(), nullptr, 10);
+    for (int i = 0; i < FT_LANDMARK_COUNT; ++i) {
+      lm.points[i][0] = parse_coordinate(cells[static_cast<size_t>(2 + 2 * i)], line_no);
+      lm.points[i][1] = parse_coordinate(cells[static_cast<size_t>(3 + 2 * i)], line_no);
+    }
+    if (ft_push_landmarks(tracker, &lm) != FT_OK)
+      throw ft::Error(FT_ERR_INVALID_ARGUMENT, ft::format("line %zu: %s", line_no, ft_tracker_error(tracker)));
+    ft_state state;
+    state.struct_size = sizeof(state);
+    ft_get_state(tracker, &state);
+    out.write(state);
+    ++frames;
+    tracked += state.tracking == FT_TRACKING_TRACKING ? 1 : 0;
+  }
+  out.flush();
+  std::fprintf(stderr, "fit: %zu frames, %zu tracked\n", frames, tracked);
+  return 0;
+}
+
+}  // namespace
+
+FT_REGISTER_COMMAND("fit", "fit the 3D face model to landmarks from a CSV file (LM.csv -> STATES.csv)", run_fit);
