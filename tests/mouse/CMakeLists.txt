@@ -14,5 +14,6 @@ endif()
 # stages built) are reported as skipped, not passed.
 set_tests_properties(MouseSinks.UinputOnThisMachine PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 if(TARGET facetrack_cli)
-  set_tests_properties(MouseCli.PointerFollowsTheHeadOnTrackedFrames PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  set_tests_properties(MouseCli.PointerFollowsTheHeadOnTrackedFrames MouseCli.AMissingSinkFailsWithItsReason
+                       PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endif()

@@ -2,6 +2,8 @@
 // line per frame of the video, and - on frames where a face is tracked - the
 // pointer moving the way the head turns.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <sstream>
@@ -93,6 +95,20 @@ TEST(MouseCli, PointerFollowsTheHeadOnTrackedFrames) {
   EXPECT_GT(moved, 0) << "the pointer never moved on a video of a moving head";
   EXPECT_GT(agree, 10);
   EXPECT_GE(agree, 9 * disagree) << "agree " << agree << " disagree " << disagree;
+}
+
+TEST(MouseCli, AMissingSinkFailsWithItsReason) {
+  if (::access("/dev/uinput", F_OK) == 0) GTEST_SKIP() << "/dev/uinput exists here";
+  std::string command = std::string(FT_CLI_PATH) + " mouse " + kVideo + " --sink uinput 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string output;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) output += buffer;
+  int status = pclose(pipe);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(output.find("modprobe uinput"), std::string::npos) << output;
+  EXPECT_NE(output.find("(not found)"), std::string::npos) << output;
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // The pointer follows the head, the face clicks (see docs/mouse.md). With
 // --sink print each frame becomes one line `frame dx dy buttons` on stdout, so
 // behaviour on a recorded video can be checked and plotted.
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,6 +18,11 @@
 #include "mouse/mouse_config.h"
 
 namespace {
+
+// Ctrl-C ends the loop so the mouse is destroyed properly: a drag's held
+// button is released on the sink rather than left down on a HID bridge.
+volatile std::sig_atomic_t g_stop = 0;
+void request_stop(int) { g_stop = 1; }
 
 constexpr const char* kUsage =
     "usage: facetrack mouse SOURCE --sink uinput|hid:VID:PID|hid:/dev/hidrawN|print\n"
@@ -101,11 +107,12 @@ void parse_pair(const std::string& text, char sep, double& a, double& b, const c
   throw ft::cli::UsageError(std::string(flag) + ": '" + text + "' is not two numbers separated by '" + sep + "'");
 }
 
-ft_mouse_config mouse_config_from(const ft::cli::Args& args, bool& print) {
+// sink_spec must outlive the config: hid_path points into it.
+ft_mouse_config mouse_config_from(const ft::cli::Args& args, const std::string& sink_spec, bool& print) {
   ft_mouse_config c;
   ft_mouse_config_init(&c);
   if (!args.has("--sink")) throw ft::cli::UsageError(std::string("--sink is required\n") + kUsage);
-  print = parse_sink(args.get("--sink"), c);
+  print = parse_sink(sink_spec, c);
   const std::string mode = args.get("--mode", "relative");
   if (mode != "relative" && mode != "absolute") throw ft::cli::UsageError("--mode must be relative or absolute");
   c.mode = mode == "absolute" ? FT_MOUSE_ABSOLUTE : FT_MOUSE_RELATIVE;
@@ -133,8 +140,12 @@ ft_mouse_config mouse_config_from(const ft::cli::Args& args, bool& print) {
   return c;
 }
 
-void check(ft_status s, const std::string& what, const char* detail) {
-  if (s != FT_OK) throw ft::Error(s, what + ": " + detail);
+// The message is read only after the call: as an argument beside the call it
+// could be read first (unspecified order) and name the previous failure.
+template <typename Call, typename Message>
+void check(Call call, const char* what, Message message) {
+  ft_status s = call();
+  if (s != FT_OK) throw ft::Error(s, std::string(what) + ": " + message());
 }
 
 struct Handles {
@@ -167,7 +178,7 @@ int run_mouse(int argc, char** argv) {
   if (args.positional().size() != 1) throw ft::cli::UsageError(std::string("one SOURCE is required\n") + kUsage);
   bool print = false;
   const std::string sink_spec = args.get("--sink");  // outlives the config's hid_path
-  ft_mouse_config mouse_config = mouse_config_from(args, print);
+  ft_mouse_config mouse_config = mouse_config_from(args, sink_spec, print);
   const bool pose = args.has("--pose");
   const long max_frames = args.get_int("--max-frames", -1);
 
@@ -185,24 +196,29 @@ int run_mouse(int argc, char** argv) {
   if (!face_model.empty()) config.face_model_path = face_model.c_str();
   if (!detector.empty()) config.detector_path = detector.c_str();
   Handles h;
-  check(ft_create(&config, &h.tracker), "creating the tracker", ft_last_error());
-  check(ft_mouse_create(h.tracker, &mouse_config, &h.mouse), "opening the mouse output", ft_last_error());
+  check([&] { return ft_create(&config, &h.tracker); }, "creating the tracker", ft_last_error);
+  check([&] { return ft_mouse_create(h.tracker, &mouse_config, &h.mouse); }, "opening the mouse output",
+        ft_last_error);
   std::unique_ptr<ft::cli::StateCsvWriter> csv;
   if (args.has("--csv")) csv = std::make_unique<ft::cli::StateCsvWriter>(args.get("--csv"));
 
+  auto tracker_error = [&] { return ft_tracker_error(h.tracker); };
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
   ft::cli::InputFrame in;
   long frames = 0;
-  while ((max_frames < 0 || frames < max_frames) && input->next(in)) {
-    check(ft_push_frame(h.tracker, &in.frame), "processing a frame", ft_tracker_error(h.tracker));
+  while (!g_stop && (max_frames < 0 || frames < max_frames) && input->next(in)) {
+    check([&] { return ft_push_frame(h.tracker, &in.frame); }, "processing a frame", tracker_error);
     ft_state s;
     s.struct_size = sizeof(s);
-    check(ft_get_state(h.tracker, &s), "reading the state", ft_tracker_error(h.tracker));
+    check([&] { return ft_get_state(h.tracker, &s); }, "reading the state", tracker_error);
     if (csv) csv->write(s);
     // A file is replayed at its own frame times, not at the speed it decodes.
     if (!camera) s.timestamp_us = std::llround(in.media_time_s * 1e6);
     ft_mouse_event e;
     e.struct_size = sizeof(e);
-    check(ft_mouse_update(h.mouse, &s, &e), "updating the mouse", ft_mouse_error(h.mouse));
+    check([&] { return ft_mouse_update(h.mouse, &s, &e); }, "updating the mouse",
+          [&] { return ft_mouse_error(h.mouse); });
     if (print) print_line(s, e, pose);
     ++frames;
   }
