@@ -161,6 +161,40 @@ static class Tests
         }
     }
 
+    // A 300-W .pts file (1-based) as 0-based x0, y0, x1, y1, ...
+    static float[] ReadPts(string path)
+    {
+        string text = System.IO.File.ReadAllText(path);
+        int open = text.IndexOf('{'), close = text.IndexOf('}');
+        string[] tokens = text.Substring(open + 1, close - open - 1).Split(
+            new[] { ' ', '\n', '\r', '\t' }, StringSplitOptions.RemoveEmptyEntries);
+        var xy = new float[tokens.Length];
+        for (int i = 0; i < tokens.Length; i++)
+            xy[i] = float.Parse(tokens[i], System.Globalization.CultureInfo.InvariantCulture) - 1;
+        return xy;
+    }
+
+    public static void Test_push_landmarks_of_a_real_face_gives_a_tracked_pose()
+    {
+        string pts = Environment.GetEnvironmentVariable("FT_FACE_PTS");
+        Assert(pts != null && System.IO.File.Exists(pts), "FT_FACE_PTS names a 300-W .pts file: " + pts);
+        float[] xy = ReadPts(pts);
+        Assert(xy.Length == 136, "68 points");
+        using (var t = new Tracker())
+        {
+            for (int i = 0; i < 10; i++) t.PushLandmarks(xy, 448, 448, (i + 1) * 40000);
+            FaceState s = t.GetState();
+            Assert(s.IsTracking && s.FrameIndex == 10, "tracking after 10 frames: " + s.Tracking);
+            foreach (float a in new[] { s.Yaw, s.Pitch, s.Roll })
+                Assert(!float.IsNaN(a) && Math.Abs(a) < 45, "near-frontal angle " + a);
+            float q = 0;
+            foreach (float c in s.Quaternion) q += c * c;
+            Assert(Math.Abs(q - 1) < 1e-4, "unit quaternion");
+            Assert(s.TranslationMm[2] > 0, "in front of the camera");
+            Assert(s.RotationStdDeg[0] > 0, "uncertainty reported");
+        }
+    }
+
     public static void Test_camera_on_a_missing_device_fails_cleanly()
     {
         using (var t = new Tracker())

@@ -1,4 +1,5 @@
 """The friendly layer against the real library: frames in, states out, errors."""
+import os
 import threading
 
 import numpy as np
@@ -138,6 +139,33 @@ def test_push_landmarks_checks_its_input():
         with pytest.raises(facetrack.Error) as e:
             t.push_landmarks(np.zeros((68, 2)), (0, 480))
         assert e.value.status == n.FT_ERR_BAD_DIMENSIONS
+
+
+FACE_PTS = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "shared", "data", "faces300w", "test",
+                        "lfpw_image_0001.pts")
+
+
+def read_pts(path):
+    """A 300-W .pts file as 0-based (68, 2) pixel coordinates."""
+    with open(path) as f:
+        body = f.read().split("{")[1].split("}")[0]
+    return np.array(body.split(), np.float32).reshape(68, 2) - 1
+
+
+def test_push_landmarks_of_a_real_face_gives_a_tracked_pose():
+    if not os.path.exists(FACE_PTS):
+        pytest.skip("../shared/data/faces300w is not on this machine")
+    points = read_pts(FACE_PTS)
+    with facetrack.Tracker() as t:
+        for i in range(10):
+            t.push_landmarks(points, (448, 448), timestamp_us=(i + 1) * 40000)
+        s = t.state()
+    assert s.is_tracking and s.frame_index == 10
+    assert np.all(np.isfinite(s.rotation_deg)) and np.all(np.abs(s.rotation_deg) < 45)  # a near-frontal face
+    assert abs(np.linalg.norm(s.quaternion) - 1) < 1e-4
+    assert s.translation_mm[2] > 0  # in front of the camera
+    assert np.all(s.rotation_std_deg > 0) and np.all(np.isfinite(s.au_std))
+    assert set(s.aus) == set(facetrack.au_names())
 
 
 def test_camera_on_a_missing_device_fails_cleanly():
