@@ -323,11 +323,40 @@ int cmd_track(const Options& o) {
   return 0;
 }
 
+// The image scaled to 480 rows (at most 640 columns) on a mid-gray 640x480 frame: the
+// webcam-sized input on which facetrack's `bench-landmarks` times its detector.
+cv::Mat vga_frame(const cv::Mat& gray) {
+  cv::Mat frame(480, 640, CV_8UC1, cv::Scalar(128));
+  const double s = std::min(480.0 / gray.rows, 640.0 / gray.cols);
+  cv::Mat scaled;
+  cv::resize(gray, scaled, cv::Size(), s, s, cv::INTER_LINEAR);
+  scaled.copyTo(frame(cv::Rect((640 - scaled.cols) / 2, (480 - scaled.rows) / 2, scaled.cols, scaled.rows)));
+  return frame;
+}
+
+// Times the Haar detector (the Facemark peers' detector) on the 640x480 frame of every
+// image. Prints one line: frames, found (frames with a face) and the median ms.
+int cmd_detect_vga(const Options& o) {
+  if (o.positional.empty()) throw std::runtime_error("detect-vga: give an image folder");
+  load_cascade(o);
+  cv::setNumThreads(1);
+  std::vector<double> runs;
+  int found = 0;
+  for (const auto& img_path : images_in(o.positional.front())) {
+    const cv::Mat frame = vga_frame(read_gray(img_path));
+    const auto t0 = std::chrono::steady_clock::now();
+    found += detect_faces(frame).empty() ? 0 : 1;
+    runs.push_back(ms_since(t0));
+  }
+  std::printf("frames=%zu found=%d detect_ms=%.4f\n", runs.size(), found, median(runs));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: facemark_peer train|fit|track --kind lbf|kazemi [options]\n";
+    std::cerr << "usage: facemark_peer train|fit|track|detect-vga [--kind lbf|kazemi] [options]\n";
     return 2;
   }
   try {
@@ -336,6 +365,7 @@ int main(int argc, char** argv) {
     if (cmd == "train") return cmd_train(o);
     if (cmd == "fit") return cmd_fit(o);
     if (cmd == "track") return cmd_track(o);
+    if (cmd == "detect-vga") return cmd_detect_vga(o);
     std::cerr << "unknown command " << cmd << "\n";
     return 2;
   } catch (const std::exception& e) {

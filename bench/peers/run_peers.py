@@ -322,6 +322,52 @@ def targets_summary(rows, runs) -> str:
     return "\n".join(out)
 
 
+def vga_frame(gray):
+    """The image scaled to 480 rows (at most 640 columns) on a mid-gray 640x480 frame, as
+    facetrack's `bench-landmarks` and `facemark_peer detect-vga` build it."""
+    import cv2
+    s = min(480.0 / gray.shape[0], 640.0 / gray.shape[1])
+    scaled = cv2.resize(gray, None, fx=s, fy=s, interpolation=cv2.INTER_LINEAR)
+    frame = np.full((480, 640), 128, np.uint8)
+    y0, x0 = (480 - scaled.shape[0]) // 2, (640 - scaled.shape[1]) // 2
+    frame[y0:y0 + scaled.shape[0], x0:x0 + scaled.shape[1]] = scaled
+    return frame
+
+
+def detection_speed(faces, dlib_peer, tool: Path, faces_dir: Path, facetrack: dict | None):
+    """Median detector time on 640x480 frames made from the test images, per detector."""
+    import cv2
+    rows = []
+    if facetrack and facetrack.get("detect_vga_ms"):
+        rows.append({"name": "facetrack (own OpenCV cascade, tuned)", "ms": facetrack["detect_vga_ms"],
+                     "found": None})
+    times, found = [], 0
+    for _name, img, _gt in faces:
+        frame = vga_frame(cv2.imread(str(img), cv2.IMREAD_GRAYSCALE))
+        t0 = pl.now_ms()
+        found += dlib_peer.detect(frame, None) is not None
+        times.append(pl.now_ms() - t0)
+    rows.append({"name": "dlib HOG (dlib, OpenSeeFace and MediaPipe rows)", "ms": float(np.median(times)),
+                 "found": found})
+    if tool.exists():
+        out = subprocess.run([str(tool), "detect-vga", str(faces_dir)], capture_output=True, text=True,
+                             check=True).stdout
+        vals = dict(kv.split("=") for kv in out.split())
+        rows.append({"name": "OpenCV Haar alt2, FacemarkLBF's settings (Facemark rows)",
+                     "ms": float(vals["detect_ms"]), "found": int(vals["found"])})
+    return rows
+
+
+def detection_table(rows, total: int) -> str:
+    ref = rows[0]["ms"] if rows and rows[0]["name"].startswith("facetrack") else None
+    lines = ["| detector | frames with a face | median ms per 640x480 frame | time / facetrack's |",
+             "|---|---|---|---|"]
+    for r in rows:
+        found = "-" if r["found"] is None else f"{r['found']} of {total}"
+        lines.append(f"| {r['name']} | {found} | {r['ms']:.2f} | {fmt_ratio(r['ms'], ref)} |")
+    return "\n".join(lines)
+
+
 def tracking_table(runs, ref_name):
     lines = ["| video | peer | frames | tracked | detector runs | model ms/frame | time / facetrack's | "
              "whole loop ms/frame | time / facetrack's |", "|---|---|---|---|---|---|---|---|---|"]
@@ -368,6 +414,8 @@ def main() -> int:
     ap.add_argument("--frames", type=int, default=0, help="max frames per video (0 = all)")
     ap.add_argument("--pick", choices=("largest", "centre"), default="largest",
                     help="which of several detections every peer keeps (facetrack keeps the largest)")
+    ap.add_argument("--facemark-frames", type=int, default=250,
+                    help="frames per video for the Facemark peers, which detect on every frame")
     ap.add_argument("--repeat", type=int, default=3, help="timed model calls per face (median kept)")
     ap.add_argument("--command", default="bench/peers.sh", help="the command shown in the doc")
     args = ap.parse_args()
@@ -405,12 +453,14 @@ def main() -> int:
               f"model {fmt_ms(s['model_ms_median'])} ms/face", flush=True)
 
     crosscheck_speed: list[str] = []
+    ft_speed = None
     pred_gt = {"68": all68, "66": pl.OSF_TO_IBUG, "7 (mesh)": pl.IBUG_7}
     if facetrack_has(exe, "landmarks"):
         result, with_times = facetrack_landmarks(exe, faces_dir, work, faces)
         add("facetrack (SDM)", result, "68", all68, "own OpenCV cascade")
         if not with_times and facetrack_has(exe, "bench-landmarks"):
             speed = facetrack_speed(exe, faces_dir, args.repeat)
+            ft_speed = speed
             rows[-1]["model_ms_median"] = speed.get("model_ms_median")
             crosscheck_speed.append(speed["text"])
         elif not with_times:
@@ -447,6 +497,7 @@ def main() -> int:
         crosscheck = (out.stdout + out.stderr).strip()
     crosscheck = "\n\n".join([crosscheck] + crosscheck_speed).strip()
 
+    detectors = detection_speed(faces, dlib_peer, tool, faces_dir, ft_speed)
     ced_path = Path(args.doc).with_name("peers_ced.png")
     ced_plot([r for r in rows if r["points"] != "7 (mesh)"], ced_path)
 
@@ -469,7 +520,10 @@ def main() -> int:
         runs[label]["dlib 68"] = track_python_peer(pl.DlibPeer(), video, hog, args.frames)
         for kind, model_name, name in (("lbf", "lbf.model", "FacemarkLBF"), ("kazemi", "kazemi.dat", "FacemarkKazemi")):
             if tool.exists() and (models / model_name).exists():
-                runs[label][name] = track_facemark(kind, tool, models / model_name, video, args.frames)
+                # Their loop runs the Haar detector on every frame: a prefix of the video
+                # is enough for a median and keeps the run short.
+                cap = min(args.frames, args.facemark_frames) if args.frames > 0 else args.facemark_frames
+                runs[label][name] = track_facemark(kind, tool, models / model_name, video, cap)
         runs[label]["OpenSeeFace model 0"] = track_python_peer(osf, video, hog, args.frames)
         if mesh is not None:
             runs[label]["MediaPipe face mesh"] = track_python_peer(mesh, video, hog, args.frames)
@@ -483,6 +537,7 @@ def main() -> int:
 
     # ---------------------------------------------------------- outputs
     summary = {"date": dt.datetime.now().isoformat(timespec="seconds"), "rows": rows, "tracking": runs,
+               "detectors": detectors,
                "notes": notes, "crosscheck": crosscheck}
     (work / "peers.json").write_text(json.dumps(summary, indent=1, default=lambda o: None))
     template = (Path(__file__).with_name("peers_template.md")).read_text()
@@ -493,6 +548,7 @@ def main() -> int:
            .replace("{{LANDMARK_TABLE}}", landmark_table(rows, "facetrack (SDM)"))
            .replace("{{TRACKING_TABLE}}", tracking_table(runs, "facetrack"))
            .replace("{{TARGETS}}", targets_summary(rows, runs))
+           .replace("{{DETECTION_TABLE}}", detection_table(detectors, len(faces)))
            .replace("{{CROSSCHECK}}", crosscheck or "(facetrack eval-landmarks not available in this build)")
            .replace("{{NOTES}}", "\n".join(f"- {n}" for n in notes) or "- none"))
     Path(args.doc).write_text(doc)
