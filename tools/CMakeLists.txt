@@ -8,6 +8,7 @@ set(FT_CLI_SOURCES
   cli/cmd_kernel_eval.cpp
   cli/frame_source.cpp
   cli/cmd_mouse.cpp
+  cli/state_csv_reader.cpp
   cli/pnm_stream.cpp
   cli/cmd_decode.cpp
   cli/cmd_encode.cpp

@@ -5,6 +5,15 @@
 
 namespace ft {
 
+namespace {
+// A neutral pose is the mean over this long: one frame's noise (or a filter
+// still settling) does not become a permanent offset.
+constexpr double kNeutralWindowS = 0.3;
+
+// Angles are compared on the circle: a pose near +-180 deg must not jump by 360.
+double wrap_deg(double a) { return std::remainder(a, 360.0); }
+}  // namespace
+
 PointerMapper::PointerMapper(const ft_mouse_config& config) : config_(config) {
   x_ = config_.screen_width / 2;
   y_ = config_.screen_height / 2;
@@ -19,35 +28,50 @@ double PointerMapper::gain(double offset_deg) const {
   return offset_deg < 0 ? -speed : speed;
 }
 
-void PointerMapper::take_neutral(const PointerInput& in) {
-  neutral_yaw_ = in.yaw_deg;
-  neutral_pitch_ = in.pitch_deg;
-  recenter_pending_ = false;
+bool PointerMapper::collect_neutral(const PointerInput& in) {
+  if (!collecting_) {
+    collecting_ = true;
+    first_yaw_ = in.yaw_deg;
+    first_pitch_ = in.pitch_deg;
+    sum_yaw_ = sum_pitch_ = collected_s_ = 0;
+    samples_ = 0;
+  } else {
+    collected_s_ += in.dt_s;
+  }
+  sum_yaw_ += wrap_deg(in.yaw_deg - first_yaw_);
+  sum_pitch_ += wrap_deg(in.pitch_deg - first_pitch_);
+  ++samples_;
+  if (collected_s_ + 1e-9 < kNeutralWindowS) return true;
+  neutral_yaw_ = first_yaw_ + sum_yaw_ / samples_;
+  neutral_pitch_ = first_pitch_ + sum_pitch_ / samples_;
+  recenter_pending_ = collecting_ = false;
   vx_ = vy_ = carry_x_ = carry_y_ = 0;
   if (config_.mode == FT_MOUSE_ABSOLUTE) {
     fx_ = config_.screen_width / 2;
     fy_ = config_.screen_height / 2;
   }
+  return false;
 }
 
 void PointerMapper::drift_neutral(const PointerInput& in) {
   if (config_.auto_recenter_s <= 0.0f) return;
   double k = 1.0 - std::exp(-in.dt_s / config_.auto_recenter_s);
-  neutral_yaw_ += (in.yaw_deg - neutral_yaw_) * k;
-  neutral_pitch_ += (in.pitch_deg - neutral_pitch_) * k;
+  neutral_yaw_ += wrap_deg(in.yaw_deg - neutral_yaw_) * k;
+  neutral_pitch_ += wrap_deg(in.pitch_deg - neutral_pitch_) * k;
 }
 
 PointerMotion PointerMapper::update(const PointerInput& in) {
   if (!in.usable) {
     vx_ = vy_ = carry_x_ = carry_y_ = 0;  // resume from rest, never with a stale velocity
+    collecting_ = false;                   // a neutral is averaged over unbroken tracking
     return move_by(0, 0);
   }
-  if (recenter_pending_) take_neutral(in);
+  if (recenter_pending_ && collect_neutral(in)) return move_by(0, 0);
   drift_neutral(in);
   // Rotations to the subject's left (yaw > 0) and up (pitch > 0) move the
   // pointer left and up: screen x grows rightward, y downward.
-  double off_yaw = -(in.yaw_deg - neutral_yaw_);
-  double off_pitch = -(in.pitch_deg - neutral_pitch_);
+  double off_yaw = -wrap_deg(in.yaw_deg - neutral_yaw_);
+  double off_pitch = -wrap_deg(in.pitch_deg - neutral_pitch_);
   if (in.hold) {
     vx_ = vy_ = 0;
     if (config_.mode == FT_MOUSE_ABSOLUTE) {

@@ -6,8 +6,8 @@
 // Absolute mode: the rotation away from neutral maps linearly to a screen
 // position (absolute_span_deg covers the whole screen), centre = neutral.
 // Turning to one's own left or looking up moves the pointer left or up.
-// The neutral is the first usable pose, or the pose at the next usable frame
-// after recenter(); with auto_recenter_s > 0 it drifts slowly toward the
+// The neutral is the mean pose over the first 0.3 s of unbroken tracking, or
+// over the 0.3 s after recenter() (the pointer holds still meanwhile); with auto_recenter_s > 0 it drifts slowly toward the
 // current pose (users slide in their chairs). Smoothing is one pole on the
 // velocity (relative) or position (absolute) with coefficient smoothing / 2,
 // so its mean lag is at most one frame. Sub-pixel motion is carried over so
@@ -44,7 +44,8 @@ class PointerMapper {
 
  private:
   double gain(double offset_deg) const;
-  void take_neutral(const PointerInput& in);
+  // Averages the pose into a new neutral; true while still collecting.
+  bool collect_neutral(const PointerInput& in);
   void drift_neutral(const PointerInput& in);
   PointerMotion move_relative(double off_yaw, double off_pitch, double dt_s);
   PointerMotion move_absolute(double off_yaw, double off_pitch);
@@ -54,6 +55,9 @@ class PointerMapper {
   ft_mouse_config config_;
   bool recenter_pending_ = true;
   double neutral_yaw_ = 0, neutral_pitch_ = 0;
+  bool collecting_ = false;
+  double first_yaw_ = 0, first_pitch_ = 0, sum_yaw_ = 0, sum_pitch_ = 0, collected_s_ = 0;
+  int samples_ = 0;
   double vx_ = 0, vy_ = 0;            // smoothed velocity, px/s (relative)
   double carry_x_ = 0, carry_y_ = 0;  // sub-pixel motion not yet sent
   double fx_ = 0, fy_ = 0;            // smoothed position (absolute)

@@ -36,6 +36,8 @@ class Script {
     for (auto [index, value] : au) s.au[index] = value;
     return push(s);
   }
+  // Holds still long enough for the neutral pose to be taken (0.3 s window).
+  ft_mouse_event settle(float yaw, float pitch) { return hold(10, yaw, pitch); }
   ft_mouse_event lost() {
     ft_state s;
     std::memset(&s, 0, sizeof(s));

@@ -100,11 +100,12 @@ TEST(MouseCapi, NullAndUndersizedArguments) {
 TEST(MouseCapi, EventWritesOnlyWhatTheCallersStructCovers) {
   ft_mouse* m = make_mouse();
   ft_state s = tracked(1000, 0);
-  ASSERT_EQ(ft_mouse_update(m, &s, nullptr), FT_OK);  // out may be NULL
+  for (int i = 0; i < 10; ++i, s.timestamp_us += 40000)  // the neutral pose takes 0.3 s
+    ASSERT_EQ(ft_mouse_update(m, &s, nullptr), FT_OK);   // out may be NULL
   std::vector<unsigned char> buffer(sizeof(ft_mouse_event) + 16, 0xAB);
   auto* e = reinterpret_cast<ft_mouse_event*>(buffer.data());
   e->struct_size = static_cast<uint32_t>(buffer.size());
-  s = tracked(41000, -20.0f);
+  s = tracked(s.timestamp_us, -20.0f);
   ASSERT_EQ(ft_mouse_update(m, &s, e), FT_OK);
   EXPECT_GT(e->dx, 0);
   EXPECT_EQ(e->struct_size, buffer.size());

@@ -86,7 +86,7 @@ TEST(MouseGestures, TalkingDoesNotTriggerTheMouthGesture) {
 
 TEST(MouseGestures, MouthOpenTogglesPauseWhichHoldsThePointerAndBlocksClicks) {
   Script s(default_mouse_config());
-  s.frame(0, 0);
+  s.settle(0, 0);
   ft_mouse_event open = s.hold(frames_for_ms(500), -10.0f, 0, kMouthOpen);
   EXPECT_EQ(open.paused, 1);
   EXPECT_EQ(open.dx, 0);  // held while the mouth gesture was in progress
@@ -103,7 +103,7 @@ TEST(MouseGestures, MouthOpenTogglesPauseWhichHoldsThePointerAndBlocksClicks) {
 
 TEST(MouseGestures, ThePointerHoldsStillWhileAnEyeIsClosed) {
   Script s(default_mouse_config());
-  s.frame(0, 0);
+  s.settle(0, 0);
   EXPECT_EQ(s.hold(10, -10.0f, 0, kLeftClosed).dx, 0);
   EXPECT_GT(s.hold(10, -10.0f, 0, kOpen).dx, 0);
 }
@@ -138,7 +138,7 @@ ft_mouse_config dwell_config() {
 
 TEST(MouseGestures, DwellClicksOnceAfterThePointerRests) {
   Script s(dwell_config());
-  s.frame(0, 0);
+  s.settle(0, 0);
   EXPECT_EQ(s.hold(25, 0, 0).clicks, 0u) << "resting where it started is not a chosen spot";
   s.hold(10, -10.0f, 0);                   // move somewhere
   ft_mouse_event short_rest = s.hold(20, 0, 0);  // 800 ms still
@@ -151,7 +151,7 @@ TEST(MouseGestures, DwellClicksOnceAfterThePointerRests) {
 
 TEST(MouseGestures, DwellNeedsAFace) {
   Script s(dwell_config());
-  s.frame(0, 0);
+  s.settle(0, 0);
   s.hold(10, -10.0f, 0);
   s.hold(15, 0, 0);                      // 600 ms still
   for (int i = 0; i < 50; ++i) s.lost();  // the face goes away: no click
@@ -166,7 +166,7 @@ TEST(MouseGestures, RecenterGestureTakesTheCurrentPose) {
   ft_mouse_config c = default_mouse_config();
   c.mouth_open_action = FT_ACTION_RECENTER;
   Script s(c);
-  s.frame(0, 0);
+  s.settle(0, 0);
   s.hold(frames_for_ms(500), -10.0f, 0, kMouthOpen);
   s.hold(3, -10.0f, 0);
   EXPECT_EQ(s.hold(25, -10.0f, 0).dx, 0);

@@ -26,7 +26,7 @@ ft_mouse_config linear_config() {
 
 TEST(MouseMapping, InsideTheDeadZoneThePointerStaysStill) {
   Script s(linear_config());
-  s.frame(0, 0);  // neutral
+  s.settle(0, 0);  // neutral
   ft_mouse_event sum = s.hold(50, 1.9f, -1.9f);
   EXPECT_EQ(sum.dx, 0);
   EXPECT_EQ(sum.dy, 0);
@@ -34,7 +34,7 @@ TEST(MouseMapping, InsideTheDeadZoneThePointerStaysStill) {
 
 TEST(MouseMapping, TurningLeftOrLookingUpMovesThePointerLeftOrUp) {
   Script s(linear_config());
-  s.frame(0, 0);
+  s.settle(0, 0);
   ft_mouse_event left_up = s.hold(10, 6.0f, 6.0f);  // own left, up
   EXPECT_LT(left_up.dx, 0);
   EXPECT_LT(left_up.dy, 0);
@@ -45,7 +45,7 @@ TEST(MouseMapping, TurningLeftOrLookingUpMovesThePointerLeftOrUp) {
 
 TEST(MouseMapping, SpeedFollowsTheGainCurveAndStopsAtMaxSpeed) {
   Script s(linear_config());
-  s.frame(0, 0);
+  s.settle(0, 0);
   // 25 frames = 1 s. 7 deg = 5 past the dead zone of a 10 deg range: half speed.
   EXPECT_NEAR(s.hold(25, -7.0f, 0).dx, 500, 2);
   EXPECT_NEAR(s.hold(25, -12.0f, 0).dx, 1000, 2);  // the whole range
@@ -56,7 +56,7 @@ TEST(MouseMapping, ExponentBendsTheCurve) {
   ft_mouse_config c = linear_config();
   c.exponent = 2.0f;
   Script s(c);
-  s.frame(0, 0);
+  s.settle(0, 0);
   EXPECT_NEAR(s.hold(25, 0, -7.0f).dy, 250, 2);  // (0.5)^2 of max speed
 }
 
@@ -64,13 +64,13 @@ TEST(MouseMapping, SlowSpeedsStillMoveThroughCarriedSubpixels) {
   ft_mouse_config c = linear_config();
   c.max_speed_px_s = 10.0f;  // 0.4 px per frame at full range
   Script s(c);
-  s.frame(0, 0);
+  s.settle(0, 0);
   EXPECT_NEAR(s.hold(50, -12.0f, 0).dx, 20, 1);
 }
 
 TEST(MouseMapping, TheFirstTrackedPoseIsNeutralAndRecenterTakesANewOne) {
   Script s(linear_config());
-  s.frame(10.0f, 5.0f);  // the user sits turned: that is neutral
+  s.settle(10.0f, 5.0f);  // the user sits turned: that is neutral
   EXPECT_EQ(s.hold(25, 10.0f, 5.0f).dx, 0);
   EXPECT_LT(s.hold(25, 20.0f, 5.0f).dx, 0);  // turned 10 deg further
   s.mouse().recenter();
@@ -79,13 +79,26 @@ TEST(MouseMapping, TheFirstTrackedPoseIsNeutralAndRecenterTakesANewOne) {
   EXPECT_EQ(after.dy, 0);
 }
 
+TEST(MouseMapping, NeutralIsTheMeanOfTheFirstFramesNotOneNoisyFrame) {
+  Script s(linear_config());
+  for (int i = 0; i < 10; ++i) s.frame(i % 2 ? 3.0f : -3.0f, 0);  // jitter around 0
+  EXPECT_EQ(s.hold(25, 0, 0).dx, 0);  // the first frame alone (-3 deg) would be past the dead zone
+}
+
+TEST(MouseMapping, AnglesWrapAroundTheCircle) {
+  Script s(linear_config());
+  s.settle(179.0f, 0);
+  // -177 is 4 deg past 179, not 356 deg back: 2 deg past the dead zone = 200 px/s, leftward.
+  EXPECT_NEAR(s.hold(25, -177.0f, 0).dx, -200, 2);
+}
+
 TEST(MouseMapping, AutoRecenterDriftsNeutralTowardAHeldPose) {
   ft_mouse_config c = linear_config();
   c.auto_recenter_s = 1.0f;
   Script drifting(c);
   Script fixed(linear_config());
-  drifting.frame(0, 0);
-  fixed.frame(0, 0);
+  drifting.settle(0, 0);
+  fixed.settle(0, 0);
   drifting.hold(125, -12.0f, 0);  // 5 s turned: neutral follows
   fixed.hold(125, -12.0f, 0);
   EXPECT_EQ(drifting.hold(25, -12.0f, 0).dx, 0);
@@ -94,7 +107,7 @@ TEST(MouseMapping, AutoRecenterDriftsNeutralTowardAHeldPose) {
 
 TEST(MouseMapping, LosingTheFaceFreezesThePointerAndResumesWithoutAJump) {
   Script s(linear_config());
-  s.frame(0, 0);
+  s.settle(0, 0);
   s.hold(10, -12.0f, 0);  // moving right at 40 px / frame
   ft_mouse_event e = s.lost();
   EXPECT_EQ(e.frozen, 1);
@@ -107,7 +120,7 @@ TEST(MouseMapping, LosingTheFaceFreezesThePointerAndResumesWithoutAJump) {
 
 TEST(MouseMapping, LowConfidenceFreezesThePointer) {
   Script s(linear_config());
-  s.frame(0, 0);
+  s.settle(0, 0);
   ft_state weak = face_state(5000000, -12.0f, 0);
   weak.confidence = 0.3f;  // below the default 0.5
   ft_mouse_event e = s.push(weak);
@@ -120,7 +133,7 @@ TEST(MouseMapping, SmoothingAddsAtMostOneFrameOfLag) {
     ft_mouse_config c = linear_config();
     c.smoothing = smoothing;
     Script s(c);
-    s.frame(0, 0);
+    s.settle(0, 0);
     // Step to full speed (40 px / frame); lag = motion missing / motion per frame.
     int moved = s.hold(50, -12.0f, 0).dx;
     double lag_frames = (50 * 40.0 - moved) / 40.0;
@@ -139,7 +152,7 @@ TEST(MouseMapping, AbsoluteModeMapsTheSpanToTheScreen) {
   c.mode = FT_MOUSE_ABSOLUTE;
   c.smoothing = 0.0f;
   Script s(c);  // 1920x1080, 30 x 20 degrees
-  ft_mouse_event centre = s.frame(3.0f, -2.0f);
+  ft_mouse_event centre = s.settle(3.0f, -2.0f);
   EXPECT_EQ(centre.x, 960);
   EXPECT_EQ(centre.y, 540);
   ft_mouse_event e = s.frame(3.0f - 7.5f, -2.0f - 5.0f);  // a quarter span right and down
@@ -150,14 +163,14 @@ TEST(MouseMapping, AbsoluteModeMapsTheSpanToTheScreen) {
   EXPECT_EQ(edge.x, 1919);
   EXPECT_EQ(edge.y, 0);
   s.mouse().recenter();
-  ft_mouse_event re = s.frame(-60.0f, 40.0f);
+  ft_mouse_event re = s.settle(-60.0f, 40.0f);
   EXPECT_EQ(re.x, 960);
   EXPECT_EQ(re.y, 540);
 }
 
 TEST(MouseMapping, NonFiniteStateIsRefusedWithoutChangingAnything) {
   Script s(linear_config());
-  s.frame(0, 0);
+  s.settle(0, 0);
   ft_state bad = face_state(9000000, NAN, 0);
   try {
     s.push(bad);

@@ -13,6 +13,7 @@
 #include "cli/command.h"
 #include "cli/frame_source.h"
 #include "cli/state_csv.h"
+#include "cli/state_csv_reader.h"
 #include "common/error.h"
 #include "facetrack.h"
 #include "mouse/mouse_config.h"
@@ -29,9 +30,10 @@ constexpr const char* kUsage =
     "         [--mode relative|absolute] [--click GESTURE=ACTION[,GESTURE=ACTION...]] [--dwell-ms MS]\n"
     "         [--dead-zone DEG] [--range DEG] [--exponent E] [--max-speed PX_PER_S] [--smoothing 0..1]\n"
     "         [--span YAW_DEG,PITCH_DEG] [--screen WxH] [--auto-recenter SECONDS] [--min-confidence C]\n"
-    "         [--pose] [--csv STATES.csv] [--max-frames N] [--focal F]\n"
+    "         [--pose] [--csv STATES.csv] [--max-frames N] [--focal F] [--fps R]\n"
     "         [--landmark-model M] [--face-model M] [--detector XML]\n"
-    "  SOURCE   /dev/videoN (or N) for a webcam, or a video file (replayed at its own frame times)\n"
+    "  SOURCE   /dev/videoN (or N) for a webcam, a video file (replayed at its own frame times), or a\n"
+    "           STATES.csv of `facetrack fit/track` (replayed states; --fps R spaces rows without times)\n"
     "  --sink   uinput: a virtual pointer moves this machine's cursor (needs /dev/uinput, docs/mouse.md)\n"
     "           hid:VID:PID or hid:PATH: boot-protocol reports to a HID bridge\n"
     "           print: one line per frame on stdout: frame dx dy buttons\n"
@@ -148,15 +150,6 @@ void check(Call call, const char* what, Message message) {
   if (s != FT_OK) throw ft::Error(s, std::string(what) + ": " + message());
 }
 
-struct Handles {
-  ft_tracker* tracker = nullptr;
-  ft_mouse* mouse = nullptr;
-  ~Handles() {
-    ft_mouse_destroy(mouse);  // releases a held drag button before the tracker goes
-    ft_destroy(tracker);
-  }
-};
-
 void print_line(const ft_state& s, const ft_mouse_event& e, bool pose) {
   std::printf("%llu %d %d %u", static_cast<unsigned long long>(s.frame_index), e.dx, e.dy, e.buttons | e.clicks);
   if (pose)
@@ -165,11 +158,89 @@ void print_line(const ft_state& s, const ft_mouse_event& e, bool pose) {
   std::printf("\n");
 }
 
+bool is_states_file(const std::string& source) {
+  return source.size() > 4 && source.compare(source.size() - 4, 4, ".csv") == 0;
+}
+
+// Where the states come from: a webcam or video through a tracker, or the rows
+// of a STATES.csv (replayed states: the mouse needs no image).
+class StateInput {
+ public:
+  virtual ~StateInput() { ft_destroy(tracker_); }
+  virtual bool next(ft_state& s) = 0;
+  ft_tracker* tracker() const { return tracker_; }
+
+ protected:
+  ft_tracker* tracker_ = nullptr;
+};
+
+class TrackedInput : public StateInput {
+ public:
+  TrackedInput(const std::string& source, const ft::cli::Args& args)
+      : camera_(ft::cli::FrameInput::is_camera_source(source)), input_(ft::cli::FrameInput::open(source)) {
+    std::fprintf(stderr, "input: %s\n", input_->description().c_str());
+    ft_config config;
+    ft_config_init(&config);
+    config.focal_length_px = static_cast<float>(args.get_double("--focal", 0.0));
+    const std::string landmark_model = args.get("--landmark-model"), face_model = args.get("--face-model"),
+                      detector = args.get("--detector");
+    if (!landmark_model.empty()) config.landmark_model_path = landmark_model.c_str();
+    if (!face_model.empty()) config.face_model_path = face_model.c_str();
+    if (!detector.empty()) config.detector_path = detector.c_str();
+    check([&] { return ft_create(&config, &tracker_); }, "creating the tracker", ft_last_error);
+    if (args.has("--csv")) csv_ = std::make_unique<ft::cli::StateCsvWriter>(args.get("--csv"));
+  }
+  ~TrackedInput() override {
+    if (csv_) csv_->flush();
+  }
+  bool next(ft_state& s) override {
+    if (!input_->next(frame_)) return false;
+    auto error = [&] { return ft_tracker_error(tracker_); };
+    check([&] { return ft_push_frame(tracker_, &frame_.frame); }, "processing a frame", error);
+    s.struct_size = sizeof(s);
+    check([&] { return ft_get_state(tracker_, &s); }, "reading the state", error);
+    if (csv_) csv_->write(s);
+    // A file is replayed at its own frame times, not at the speed it decodes.
+    if (!camera_) s.timestamp_us = std::llround(frame_.media_time_s * 1e6);
+    return true;
+  }
+
+ private:
+  bool camera_;
+  std::unique_ptr<ft::cli::FrameInput> input_;
+  std::unique_ptr<ft::cli::StateCsvWriter> csv_;
+  ft::cli::InputFrame frame_;
+};
+
+class ReplayInput : public StateInput {
+ public:
+  ReplayInput(const std::string& path, double fps) : reader_(path), frame_us_(1e6 / fps) {
+    std::fprintf(stderr, "input: states %s (replayed)\n", path.c_str());
+  }
+  bool next(ft_state& s) override {
+    if (!reader_.next(s)) return false;
+    // Rows without capture times are spaced at the nominal frame rate.
+    if (s.timestamp_us == 0) s.timestamp_us = std::llround(static_cast<double>(s.frame_index) * frame_us_);
+    return true;
+  }
+
+ private:
+  ft::cli::StateCsvReader reader_;
+  double frame_us_;
+};
+
+std::unique_ptr<StateInput> open_input(const std::string& source, const ft::cli::Args& args) {
+  if (!is_states_file(source)) return std::make_unique<TrackedInput>(source, args);
+  double fps = args.get_double("--fps", 25.0);
+  if (!(fps > 0)) throw ft::cli::UsageError("--fps must be positive");
+  return std::make_unique<ReplayInput>(source, fps);
+}
+
 int run_mouse(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--sink", "--mode", "--click", "--dwell-ms", "--dead-zone", "--range", "--exponent",
                       "--max-speed", "--smoothing", "--span", "--screen", "--auto-recenter", "--min-confidence",
-                      "--csv", "--max-frames", "--focal", "--landmark-model", "--face-model", "--detector"});
+                      "--csv", "--max-frames", "--focal", "--fps", "--landmark-model", "--face-model", "--detector"});
   if (args.has("--help") || args.has("-h")) {
     std::printf("%s", kUsage);
     return 0;
@@ -182,47 +253,24 @@ int run_mouse(int argc, char** argv) {
   const bool pose = args.has("--pose");
   const long max_frames = args.get_int("--max-frames", -1);
 
-  const std::string source = args.positional()[0];
-  const bool camera = ft::cli::FrameInput::is_camera_source(source);
-  auto input = ft::cli::FrameInput::open(source);
-  std::fprintf(stderr, "input: %s\n", input->description().c_str());
-
-  ft_config config;
-  ft_config_init(&config);
-  config.focal_length_px = static_cast<float>(args.get_double("--focal", 0.0));
-  const std::string landmark_model = args.get("--landmark-model"), face_model = args.get("--face-model"),
-                    detector = args.get("--detector");
-  if (!landmark_model.empty()) config.landmark_model_path = landmark_model.c_str();
-  if (!face_model.empty()) config.face_model_path = face_model.c_str();
-  if (!detector.empty()) config.detector_path = detector.c_str();
-  Handles h;
-  check([&] { return ft_create(&config, &h.tracker); }, "creating the tracker", ft_last_error);
-  check([&] { return ft_mouse_create(h.tracker, &mouse_config, &h.mouse); }, "opening the mouse output",
+  std::unique_ptr<StateInput> input = open_input(args.positional()[0], args);
+  ft_mouse* mouse = nullptr;
+  check([&] { return ft_mouse_create(input->tracker(), &mouse_config, &mouse); }, "opening the mouse output",
         ft_last_error);
-  std::unique_ptr<ft::cli::StateCsvWriter> csv;
-  if (args.has("--csv")) csv = std::make_unique<ft::cli::StateCsvWriter>(args.get("--csv"));
+  // Destroyed before the input's tracker: a held drag button is released first.
+  std::unique_ptr<ft_mouse, void (*)(ft_mouse*)> owned(mouse, ft_mouse_destroy);
 
-  auto tracker_error = [&] { return ft_tracker_error(h.tracker); };
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  ft::cli::InputFrame in;
   long frames = 0;
-  while (!g_stop && (max_frames < 0 || frames < max_frames) && input->next(in)) {
-    check([&] { return ft_push_frame(h.tracker, &in.frame); }, "processing a frame", tracker_error);
-    ft_state s;
-    s.struct_size = sizeof(s);
-    check([&] { return ft_get_state(h.tracker, &s); }, "reading the state", tracker_error);
-    if (csv) csv->write(s);
-    // A file is replayed at its own frame times, not at the speed it decodes.
-    if (!camera) s.timestamp_us = std::llround(in.media_time_s * 1e6);
+  ft_state s;
+  while (!g_stop && (max_frames < 0 || frames < max_frames) && input->next(s)) {
     ft_mouse_event e;
     e.struct_size = sizeof(e);
-    check([&] { return ft_mouse_update(h.mouse, &s, &e); }, "updating the mouse",
-          [&] { return ft_mouse_error(h.mouse); });
+    check([&] { return ft_mouse_update(mouse, &s, &e); }, "updating the mouse", [&] { return ft_mouse_error(mouse); });
     if (print) print_line(s, e, pose);
     ++frames;
   }
-  if (csv) csv->flush();
   std::fprintf(stderr, "frames: %ld\n", frames);
   return 0;
 }

@@ -1,0 +1,38 @@
+// ft::cli::StateCsvReader - reads back the STATES.csv that StateCsvWriter writes
+// (`facetrack fit --out`, `facetrack track --csv`, `facetrack mouse --csv`).
+//
+// Represents: an open CSV file of ft_state rows. Columns are found by their
+// header names, so files with more or fewer appended columns read the same;
+// frame, tracking, yaw, pitch and roll are required, every other field read
+// here (timestamp_us, confidence, translation, the AUs by ft_au_name) is
+// optional and stays zero when absent (confidence then counts as 1 on tracked
+// rows: a file without it claims nothing about it).
+// Requires: a readable path. Promises: throws ft::Error(FT_ERR_IO) naming the
+// path when it cannot open it, and FT_ERR_INVALID_ARGUMENT naming the line and
+// column for a malformed cell. Thread safety: one thread per reader.
+#pragma once
+
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "facetrack.h"
+
+namespace ft::cli {
+
+class StateCsvReader {
+ public:
+  explicit StateCsvReader(const std::string& path);
+  bool next(ft_state& out);  // false at the end of the file
+
+ private:
+  float number(const std::vector<std::string>& cells, const std::string& column, float fallback) const;
+
+  std::string path_;
+  std::ifstream in_;
+  std::map<std::string, size_t> columns_;
+  size_t line_no_ = 1;
+};
+
+}  // namespace ft::cli
