@@ -1,5 +1,6 @@
 #include "mouse/gesture_detector.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ft {
@@ -46,8 +47,8 @@ Gesture GestureDetector::update_face(const GestureInput& in) {
     reset();
     return Gesture::None;
   }
-  left_eye_.update(in.au[FT_AU_EYES_CLOSED] + in.au[FT_AU_LEFT_EYE_CLOSED]);
-  right_eye_.update(in.au[FT_AU_EYES_CLOSED] + in.au[FT_AU_RIGHT_EYE_CLOSED]);
+  left_eye_.update(std::max(in.au[FT_AU_EYES_CLOSED], in.au[FT_AU_LEFT_EYE_CLOSED]));
+  right_eye_.update(std::max(in.au[FT_AU_EYES_CLOSED], in.au[FT_AU_RIGHT_EYE_CLOSED]));
   mouth_.update(in.au[FT_AU_JAW_DROP]);
   Gesture eyes = update_eyes(in.dt_s);
   Gesture jaw = update_mouth(in.dt_s);

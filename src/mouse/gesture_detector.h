@@ -7,8 +7,10 @@
 //  - mouth open: jaw drop held for mouth_open_ms;
 //  - dwell: the pointer within dwell_radius_px for dwell_ms (armed again only
 //    after it leaves that radius, so a resting pointer clicks once, not forever).
-// An eye's closure is FT_AU_EYES_CLOSED (both lids) plus its own per-eye unit,
-// read through a hysteresis latch (on at eye_closed_on, off at eye_closed_off);
+// An eye's closure is the larger of FT_AU_EYES_CLOSED (both lids) and its own
+// per-eye unit (a fit may put a closure in either; the larger counts it once,
+// where a sum would double the noise of two units that move together), read
+// through a hysteresis latch (on at eye_closed_on, off at eye_closed_off);
 // the jaw likewise with mouth_open_on / mouth_open_off. Short blinks (about
 // 100-250 ms) and speech (brief, partial jaw openings) stay below the durations
 // or the on-threshold. After an eye gesture fires, the eyes must both open

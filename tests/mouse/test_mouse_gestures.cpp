@@ -46,6 +46,14 @@ TEST(MouseGestures, PerEyeClosuresTogetherAreABlinkNotAWink) {
   EXPECT_EQ(s.count_gestures(FT_ACTION_RIGHT_CLICK), 0);  // no wink right
 }
 
+TEST(MouseGestures, BothEyesAndPerEyeUnitsCountOnceNotSummed) {
+  Script s(default_mouse_config());
+  // Two units that move together at 0.35 each: 0.7 summed, but no eye is closed.
+  s.hold(frames_for_ms(800), 0, 0, {{FT_AU_EYES_CLOSED, 0.35f}, {FT_AU_LEFT_EYE_CLOSED, 0.35f}});
+  s.hold(5, 0, 0);
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 0);
+}
+
 TEST(MouseGestures, WinksClickTheirMappedButtons) {
   Script s(default_mouse_config());
   EXPECT_EQ(close_for(s, 400, kLeftClosed).clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));

@@ -29,7 +29,7 @@ StateCsvReader::StateCsvReader(const std::string& path) : path_(path), in_(path)
   std::getline(in_, header);
   std::vector<std::string> names = split_cells(header);
   for (size_t i = 0; i < names.size(); ++i) columns_[names[i]] = i;
-  for (const char* required : {"frame", "tracking", "yaw", "pitch", "roll"})
+  for (const char* required : {"frame", "yaw", "pitch", "roll"})
     if (columns_.count(required) == 0)
       throw Error(FT_ERR_INVALID_ARGUMENT,
                   format("%s: no '%s' column: not a STATES.csv file", path.c_str(), required));
@@ -59,7 +59,7 @@ bool StateCsvReader::next(ft_state& out) {
   std::memset(&s, 0, sizeof(s));
   s.struct_size = sizeof(s);
   s.frame_index = static_cast<uint64_t>(number(cells, "frame", 0));
-  s.tracking = static_cast<int32_t>(number(cells, "tracking", 0));
+  s.tracking = static_cast<int32_t>(number(cells, "tracking", FT_TRACKING_TRACKING));
   auto it = columns_.find("timestamp_us");  // too large for a float's precision
   if (it != columns_.end() && it->second < cells.size())
     s.timestamp_us = std::strtoll(cells[it->second].c_str(), nullptr, 10);
