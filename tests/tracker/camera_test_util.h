@@ -7,6 +7,8 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include "capi/capi_camera.h"
@@ -20,7 +22,9 @@ inline ft_tracker* make_tracker(int32_t threading = FT_THREADING_SYNC) {
   ft_config_init(&c);
   c.threading = threading;
   ft_tracker* t = nullptr;
-  EXPECT_EQ(ft_create(&c, &t), FT_OK) << ft_last_error();
+  ft_status s = ft_create(&c, &t);
+  // Thrown, so the test stops here (gtest reports it) instead of using a NULL handle.
+  if (s != FT_OK) throw std::runtime_error(std::string("ft_create failed: ") + ft_last_error());
   return t;
 }
 

@@ -65,6 +65,9 @@ TEST(CameraThreads, AsyncPushWhileReading) {
       ft_state s = ft_test::state_of(t);
       if (s.frame_index < last) backwards++;
       last = s.frame_index;
+      // A render loop reads once per tick; a reader spinning with no pause at
+      // all could starve the writer of the publish mutex under TSan.
+      std::this_thread::yield();
     }
   };
   std::thread r1(reader), r2(reader);

@@ -9,6 +9,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "capi/handle.h"
 #include "cli/command.h"
 #include "cli/frame_source.h"
 #include "cli/overlay.h"
@@ -146,6 +147,7 @@ int run_track(int argc, char** argv) {
 
   Totals totals;
   ft::cli::InputFrame in;
+  ft::cli::OverlayMesh mesh;
   auto start = std::chrono::steady_clock::now();
   while ((max_frames < 0 || static_cast<long>(totals.frames) < max_frames) && input->next(in)) {
     check(ft_push_frame(tracker.t, &in.frame), tracker.t, "processing a frame");
@@ -159,7 +161,9 @@ int run_track(int argc, char** argv) {
     if (csv) csv->write(s);
     if (!overlay_path.empty()) {
       if (!overlay.isOpened()) overlay = open_overlay(overlay_path, input->fps(), in.bgr.size());
-      draw_overlay(in.bgr, s, st, ft::cli::intrinsics_for(config, in.bgr.size()), nullptr);
+      // The CLI pushes synchronously, so reading the tracker's mesh between frames is safe.
+      bool have_mesh = tracker.t->impl->projected_mesh(mesh.vertices, mesh.triangles);
+      draw_overlay(in.bgr, s, st, ft::cli::intrinsics_for(config, in.bgr.size()), have_mesh ? &mesh : nullptr);
       overlay.write(in.bgr);
     }
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

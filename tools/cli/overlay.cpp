@@ -66,17 +66,17 @@ void draw_axes(cv::Mat& img, const ft_state& s, const Intrinsics& k) {
 }
 
 void draw_au_bars(cv::Mat& img, const ft_state& s) {
-  const int x0 = 8, bar_w = 70, row_h = 12;
+  const int x0 = 6, bar_w = 48, row_h = 9;
   int y0 = img.rows - row_h * FT_AU_COUNT - 6;
   for (int i = 0; i < FT_AU_COUNT; ++i) {
     int y = y0 + i * row_h;
     float v = std::clamp(s.au[i], -1.0f, 1.0f), sd = std::min(std::fabs(s.au_std[i]), 1.0f);
     int zero = x0 + bar_w / 2, end = zero + cvRound(v * bar_w / 2);
-    cv::rectangle(img, {x0, y + 2}, {x0 + bar_w, y + row_h - 2}, {60, 60, 60}, cv::FILLED);
-    cv::rectangle(img, {std::min(zero, end), y + 2}, {std::max(zero, end), y + row_h - 2}, {0, 200, 255}, cv::FILLED);
+    cv::rectangle(img, {x0, y + 1}, {x0 + bar_w, y + row_h - 1}, {60, 60, 60}, cv::FILLED);
+    cv::rectangle(img, {std::min(zero, end), y + 1}, {std::max(zero, end), y + row_h - 1}, {0, 200, 255}, cv::FILLED);
     int lo = end - cvRound(sd * bar_w / 2), hi = end + cvRound(sd * bar_w / 2);
     cv::line(img, {lo, y + row_h / 2}, {hi, y + row_h / 2}, {255, 255, 255}, 1);
-    cv::putText(img, ft_au_name(i), {x0 + bar_w + 4, y + row_h - 2}, cv::FONT_HERSHEY_PLAIN, 0.75, kTextColor, 1,
+    cv::putText(img, ft_au_name(i), {x0 + bar_w + 4, y + row_h - 2}, cv::FONT_HERSHEY_PLAIN, 0.6, kTextColor, 1,
                 cv::LINE_AA);
   }
 }
@@ -95,7 +95,7 @@ void draw_status(cv::Mat& img, const ft_state& s, const ft_stats& st) {
     int thick = pass == 0 ? 3 : 1;
     cv::putText(img, line1, {8, 16}, cv::FONT_HERSHEY_PLAIN, 1.0, c, thick, cv::LINE_AA);
     cv::putText(img, line2, {8, 32}, cv::FONT_HERSHEY_PLAIN, 0.9, c, thick, cv::LINE_AA);
-    if (s.tracking == FT_TRACKING_TRACKING) {
+    if (s.tracking == FT_TRACKING_TRACKING && s.translation_mm[2] > 0.0f) {
       char line3[160];
       std::snprintf(line3, sizeof(line3), "yaw %+.1f pitch %+.1f roll %+.1f deg  z %.0f mm", s.rotation_deg[0],
                     s.rotation_deg[1], s.rotation_deg[2], s.translation_mm[2]);
