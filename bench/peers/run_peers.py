@@ -69,6 +69,8 @@ def run_python_peer(peer, faces, detector, pred_dir: Path, refine: bool, repeat:
                 start = peer.box_from_points(peer.fit(gray, rgb, box)[0])
             runs = [peer.fit(gray, rgb, start) for _ in range(repeat)]
         pts = runs[0][0]
+        if len(pts) == pl.N_POINTS:  # 68-point answers are kept for facetrack's evaluator
+            pl.write_pts(pred_dir / f"{name}.pts", pts)
         result[name] = {"pts": pts, "model_ms": float(np.median([ms for _, ms in runs])), "detect_ms": detect_ms}
     return result
 
@@ -98,6 +100,11 @@ def facemark_peer(kind: str, tool: Path, model: Path, faces_dir: Path, work: Pat
     return read_pred_dir(pred, faces, times)
 
 
+def last_line(text: str | None) -> str:
+    lines = [line for line in (text or "").splitlines() if line.strip()]
+    return lines[-1].strip() if lines else "no message"
+
+
 def facetrack_cli(build: Path) -> Path | None:
     exe = build / "tools" / "facetrack"
     return exe if exe.exists() else None
@@ -122,7 +129,7 @@ def facetrack_landmarks(exe: Path, faces_dir: Path, work: Path, faces):
     with_times = "--times" in (help_text.stdout + help_text.stderr)
     if with_times:
         cmd += ["--times", str(times_csv)]
-    subprocess.run(cmd + [str(faces_dir)], check=True, stderr=subprocess.DEVNULL, stdout=subprocess.DEVNULL)
+    subprocess.run(cmd + [str(faces_dir)], check=True, capture_output=True, text=True)
     times = {}
     if with_times and times_csv.exists():
         rows = times_csv.read_text().splitlines()
@@ -254,8 +261,8 @@ def track_facetrack(tool: Path, video: Path, max_frames: int):
                          check=True).stdout
     stats = {k: float(v) for k, v in (kv.split("=") for kv in out.split())}
     if stats["tracked"] == 0:
-        raise RuntimeError(f"facetrack tracked none of {int(stats['frames'])} frames: its landmark stage "
-                           "is not wired into ft_push_frame in this build")
+        raise RuntimeError(f"facetrack tracked none of {int(stats['frames'])} frames (no landmark model "
+                           "found, or no landmark stage in ft_push_frame in this build)")
     return stats
 
 
@@ -455,8 +462,15 @@ def main() -> int:
     crosscheck_speed: list[str] = []
     ft_speed = None
     pred_gt = {"68": all68, "66": pl.OSF_TO_IBUG, "7 (mesh)": pl.IBUG_7}
+    landmarks_ok = False
     if facetrack_has(exe, "landmarks"):
-        result, with_times = facetrack_landmarks(exe, faces_dir, work, faces)
+        try:
+            result, with_times = facetrack_landmarks(exe, faces_dir, work, faces)
+            landmarks_ok = True
+        except subprocess.CalledProcessError as e:
+            notes.append(f"facetrack: `facetrack landmarks` failed in this build (exit {e.returncode}: "
+                         f"{last_line(e.stderr)}), so facetrack has no row.")
+    if landmarks_ok:
         add("facetrack (SDM)", result, "68", all68, "own OpenCV cascade")
         if not with_times and facetrack_has(exe, "bench-landmarks"):
             speed = facetrack_speed(exe, faces_dir, args.repeat)
@@ -465,7 +479,7 @@ def main() -> int:
             crosscheck_speed.append(speed["text"])
         elif not with_times:
             notes.append("facetrack: no per-face times from its CLI in this build, so its ms/face is blank.")
-    else:
+    elif not facetrack_has(exe, "landmarks"):
         notes.append("facetrack: `facetrack landmarks` is not in this build yet, so facetrack has no row.")
 
     rep = args.repeat
@@ -489,13 +503,18 @@ def main() -> int:
             run_python_peer(peer, faces, hog, work / f"pred_{tag}2", True, rep),
             points, pred_idx, "dlib HOG, then its own points")
 
-    # The same faces scored by facetrack's own evaluator, as a cross-check of this script.
-    crosscheck = ""
-    if facetrack_has(exe, "eval-landmarks") and (work / "pred_facetrack").exists():
-        out = subprocess.run([str(exe), "eval-landmarks", "--pred", str(work / "pred_facetrack"),
-                              "--gt", str(faces_dir)], capture_output=True, text=True)
-        crosscheck = (out.stdout + out.stderr).strip()
-    crosscheck = "\n\n".join([crosscheck] + crosscheck_speed).strip()
+    # The 68-point predictions scored again by facetrack's own evaluator, as a cross-check
+    # of this script's metrics (the two implementations share no code).
+    checks = []
+    if facetrack_has(exe, "eval-landmarks"):
+        for tag in ("facetrack", "dlib", "lbf", "kazemi"):
+            pred = work / f"pred_{tag}"
+            if pred.exists():
+                out = subprocess.run([str(exe), "eval-landmarks", "--pred", str(pred), "--gt", str(faces_dir)],
+                                     capture_output=True, text=True)
+                checks.append(f"$ facetrack eval-landmarks --pred {rel(pred)} --gt {rel(faces_dir)}\n"
+                              + (out.stdout + out.stderr).strip())
+    crosscheck = "\n\n".join(checks + crosscheck_speed).strip()
 
     detectors = detection_speed(faces, dlib_peer, tool, faces_dir, ft_speed)
     ced_path = Path(args.doc).with_name("peers_ced.png")
