@@ -15,6 +15,10 @@ namespace {
 // much, so neither the pointer nor a gesture timer leaps.
 constexpr double kMaxStepSeconds = 0.25;
 
+// Face gestures count only while the pose commands less than this share of
+// max_speed_px_s (relative mode).
+constexpr double kSteeringFraction = 0.25;
+
 bool usable_state(const ft_state& s, float min_confidence) {
   return s.tracking == FT_TRACKING_TRACKING && s.confidence >= min_confidence;
 }
@@ -126,7 +130,12 @@ ft_mouse_event HeadMouse::update(const ft_state& state) {
     std::lock_guard<std::mutex> lock(mutex_);
     double dt = step_seconds(state.timestamp_us);
     bool usable = usable_state(state, config_.min_confidence);
-    Gesture face = gestures_.update_face({state.au, dt, usable});
+    // While the head steers the pointer fast, the face is not clicking: the
+    // user aims first. This also keeps a fit's pose/expression cross-talk at
+    // large rotations from clicking or stalling the pointer.
+    bool steering = pointer_.commanded_speed(state.rotation_deg[0], state.rotation_deg[1]) >
+                    kSteeringFraction * config_.max_speed_px_s;
+    Gesture face = gestures_.update_face({state.au, dt, usable && !steering});
     PointerInput in;
     in.yaw_deg = state.rotation_deg[0];
     in.pitch_deg = state.rotation_deg[1];

@@ -6,8 +6,10 @@
 // output sink. Each update() takes one ft_state and yields one ft_mouse_event.
 // The pointer freezes while tracking is lost or confidence is below
 // min_confidence, and is held still while the pause toggle is on or an eye /
-// mouth gesture is in progress. While paused only the pause and recentre
-// actions are carried out, so the face cannot click by accident.
+// mouth gesture is in progress. Face gestures count only while the head is not
+// steering the pointer fast (relative mode: the pose commands under a quarter
+// of max_speed_px_s). While paused only the pause and recentre actions are
+// carried out, so the face cannot click by accident.
 // Requires: a config accepted by check_mouse_config().
 // Promises: a state with non-finite pose or units is refused with
 // FT_ERR_INVALID_ARGUMENT before anything changes; a sink failure is thrown as

@@ -53,6 +53,11 @@ bool PointerMapper::collect_neutral(const PointerInput& in) {
   return false;
 }
 
+double PointerMapper::commanded_speed(double yaw_deg, double pitch_deg) const {
+  if (config_.mode != FT_MOUSE_RELATIVE || recenter_pending_) return 0.0;
+  return std::hypot(gain(wrap_deg(yaw_deg - neutral_yaw_)), gain(wrap_deg(pitch_deg - neutral_pitch_)));
+}
+
 void PointerMapper::drift_neutral(const PointerInput& in) {
   if (config_.auto_recenter_s <= 0.0f) return;
   double k = 1.0 - std::exp(-in.dt_s / config_.auto_recenter_s);

@@ -39,6 +39,9 @@ class PointerMapper {
   explicit PointerMapper(const ft_mouse_config& config);
   PointerMotion update(const PointerInput& in);
   void recenter() { recenter_pending_ = true; }
+  // Relative mode: how fast the pose asks the pointer to move, px/s (0 before
+  // a neutral is known, and always 0 in absolute mode).
+  double commanded_speed(double yaw_deg, double pitch_deg) const;
   int x() const { return x_; }
   int y() const { return y_; }
 

@@ -95,7 +95,7 @@ TEST(MouseGestures, TalkingDoesNotTriggerTheMouthGesture) {
 TEST(MouseGestures, MouthOpenTogglesPauseWhichHoldsThePointerAndBlocksClicks) {
   Script s(default_mouse_config());
   s.settle(0, 0);
-  ft_mouse_event open = s.hold(frames_for_ms(500), -10.0f, 0, kMouthOpen);
+  ft_mouse_event open = s.hold(frames_for_ms(500), -5.0f, 0, kMouthOpen);  // aiming slowly
   EXPECT_EQ(open.paused, 1);
   EXPECT_EQ(open.dx, 0);  // held while the mouth gesture was in progress
   ft_mouse_event paused = s.hold(25, -10.0f, 0);
@@ -112,8 +112,19 @@ TEST(MouseGestures, MouthOpenTogglesPauseWhichHoldsThePointerAndBlocksClicks) {
 TEST(MouseGestures, ThePointerHoldsStillWhileAnEyeIsClosed) {
   Script s(default_mouse_config());
   s.settle(0, 0);
-  EXPECT_EQ(s.hold(10, -10.0f, 0, kLeftClosed).dx, 0);
-  EXPECT_GT(s.hold(10, -10.0f, 0, kOpen).dx, 0);
+  EXPECT_EQ(s.hold(10, -5.0f, 0, kLeftClosed).dx, 0);
+  EXPECT_GT(s.hold(10, -5.0f, 0, kOpen).dx, 0);
+}
+
+TEST(MouseGestures, GesturesDoNotCountWhileTheHeadSteersThePointerFast) {
+  Script s(default_mouse_config());
+  s.settle(0, 0);
+  // Turned far (full speed): a 600 ms closure is cross-talk or a blink on the way, not a click.
+  ft_mouse_event fast = s.hold(frames_for_ms(600), -20.0f, 0, kBothClosed);
+  EXPECT_EQ(fast.clicks, 0u);
+  EXPECT_GT(fast.dx, 0) << "nor does it stall the pointer";
+  s.hold(10, 0, 0);
+  EXPECT_EQ(close_for(s, 600, kBothClosed).clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));  // at rest it does
 }
 
 TEST(MouseGestures, DragToggleHoldsTheLeftButtonUntilRepeated) {
@@ -175,9 +186,9 @@ TEST(MouseGestures, RecenterGestureTakesTheCurrentPose) {
   c.mouth_open_action = FT_ACTION_RECENTER;
   Script s(c);
   s.settle(0, 0);
-  s.hold(frames_for_ms(500), -10.0f, 0, kMouthOpen);
-  s.hold(3, -10.0f, 0);
-  EXPECT_EQ(s.hold(25, -10.0f, 0).dx, 0);
+  s.hold(frames_for_ms(500), -5.0f, 0, kMouthOpen);
+  s.hold(10, -5.0f, 0);  // the new neutral is averaged
+  EXPECT_EQ(s.hold(25, -5.0f, 0).dx, 0);
 }
 
 }  // namespace
