@@ -17,3 +17,4 @@ if(TARGET facetrack_cli)
   set_tests_properties(MouseCli.PointerFollowsTheHeadOnTrackedFrames MouseCli.AMissingSinkFailsWithItsReason
                        PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endif()
+ft_add_gtest(test_mouse_camera SOURCES test_mouse_camera.cpp LABELS "mouse;tsan")
