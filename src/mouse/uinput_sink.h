@@ -29,6 +29,9 @@ Error uinput_open_error(int err, const std::string& path);
 class UinputSink : public MouseSink {
  public:
   UinputSink(const std::string& path, int mode, int screen_width, int screen_height);
+  // Adopts a descriptor that is already a created device (tests: a pipe, to
+  // read back what is written). Closed by the destructor.
+  UinputSink(int fd, int mode) : path_("fd " + std::to_string(fd)), mode_(mode), fd_(fd) {}
   ~UinputSink() override;
   UinputSink(const UinputSink&) = delete;
   UinputSink& operator=(const UinputSink&) = delete;

@@ -1,7 +1,11 @@
 // Output encoding: the HID boot-report bytes for every button and motion
 // combination, splitting and clamping of large motions, and the uinput event
 // sequence of motion, clicks and drags.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <csignal>
 
 #include "mouse/hid_report.h"
 #include "mouse/uinput_sink.h"
@@ -119,6 +123,69 @@ TEST(MouseReports, UinputAbsoluteEventsStateThePosition) {
   EXPECT_EQ(e[1].code, ABS_Y);
   EXPECT_EQ(e[1].value, 200);
   EXPECT_EQ(e[2].type, EV_SYN);
+}
+
+}  // namespace
+}  // namespace ft
+
+namespace ft {
+namespace {
+
+std::vector<input_event> read_events(int fd) {
+  std::vector<input_event> out(64);
+  ssize_t n = ::read(fd, out.data(), out.size() * sizeof(input_event));
+  out.resize(n > 0 ? static_cast<size_t>(n) / sizeof(input_event) : 0);
+  return out;
+}
+
+bool same_events(const std::vector<input_event>& a, const std::vector<input_event>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i].type != b[i].type || a[i].code != b[i].code || a[i].value != b[i].value) return false;
+  return true;
+}
+
+TEST(MouseReports, UinputSinkWritesTheEventsAndReleasesADragOnClose) {
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  PointerFrame click;
+  click.dx = -5;
+  click.click_buttons = FT_MOUSE_BUTTON_RIGHT;
+  click.click_count = 1;
+  PointerFrame drag;
+  drag.held_after = FT_MOUSE_BUTTON_LEFT;
+  {
+    UinputSink sink(fds[1], FT_MOUSE_RELATIVE);
+    sink.emit(click);
+    EXPECT_TRUE(same_events(read_events(fds[0]), uinput_events(expand_steps(click), FT_MOUSE_RELATIVE)));
+    sink.emit(drag);
+    read_events(fds[0]);
+  }  // closing with the left button down releases it
+  std::vector<input_event> release = read_events(fds[0]);
+  ASSERT_EQ(release.size(), 2u);
+  EXPECT_EQ(release[0].type, EV_KEY);
+  EXPECT_EQ(release[0].code, BTN_LEFT);
+  EXPECT_EQ(release[0].value, 0);
+  EXPECT_EQ(release[1].type, EV_SYN);
+  ::close(fds[0]);
+}
+
+TEST(MouseReports, UinputSinkThatStopsAcceptingThrowsADeviceError) {
+  std::signal(SIGPIPE, SIG_IGN);  // the write fails with EPIPE instead of killing the test
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  ::close(fds[0]);
+  UinputSink sink(fds[1], FT_MOUSE_RELATIVE);
+  PointerFrame f;
+  f.dx = 1;
+  try {
+    sink.emit(f);
+    FAIL() << "a write to a dead device succeeded";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.status(), FT_ERR_DEVICE);
+    EXPECT_NE(std::string(e.what()).find("writing to"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
