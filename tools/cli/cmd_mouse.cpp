@@ -262,6 +262,7 @@ int run_mouse(int argc, char** argv) {
 
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
+  if (print) std::setvbuf(stdout, nullptr, _IOLBF, 0);  // live: each frame's line as it happens
   long frames = 0;
   ft_state s;
   while (!g_stop && (max_frames < 0 || frames < max_frames) && input->next(s)) {
