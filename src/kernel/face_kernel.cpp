@@ -21,6 +21,7 @@ constexpr double kNominalFrameS = 1.0 / 30.0;
 constexpr double kMaxFrameGapS = 0.5;     // longer gaps are predicted as this long
 constexpr double kLostResidualSigmas = 8; // RMS residual (in noise sigmas) that means a wrong fit
 constexpr double kRobustHuberK = 2.5;
+constexpr double kMaxManeuverFading = 1e4;  // bounds the adaptive fading factor
 // Prior (cold start) standard deviations.
 constexpr double kShapePriorStd = 0.5, kAspectPriorStd = 0.08, kAnimationPriorStd = 0.5;
 constexpr double kRotationPriorStdDeg = 10, kTranslationPriorStdMm = 30, kVelocityPriorStd = 0.0;
@@ -101,6 +102,13 @@ std::vector<int> FaceKernel::animation_block() const {
   const StateLayout& L = projection_.layout();
   std::vector<int> b;
   for (int i = 0; i < L.animation_count; ++i) b.push_back(L.animation() + i);
+  return b;
+}
+
+std::vector<int> FaceKernel::joint_block() const {
+  std::vector<int> b = pose_index_;
+  if (!registered_) b.insert(b.end(), shape_index_.begin(), shape_index_.end());
+  b.insert(b.end(), animation_index_.begin(), animation_index_.end());
   return b;
 }
 
@@ -279,6 +287,43 @@ bool FaceKernel::update_block(const std::vector<int>& block, const Measurements&
   return filter_.update(block, residual, J(m.rows, block), variance);
 }
 
+double FaceKernel::fade_pose_on_maneuver(const Measurements& m) {
+  // The pose correction delta this frame alone asks for (least squares over
+  // the 6 pose states; the other states' predicted uncertainty counts as
+  // measurement noise) has covariance C + P_pose when the motion model holds.
+  const StateLayout& L = projection_.layout();
+  Eigen::Matrix2Xd uv;
+  Eigen::MatrixXd J;
+  projection_.project(filter_.x(), camera_, uv, &J);
+  const Eigen::Map<const Eigen::VectorXd> predicted(uv.data(), uv.size());
+  const Eigen::VectorXd innovation = m.z - predicted(m.rows);
+  std::vector<int> pose;
+  for (int i = L.rotation(); i < L.translation() + 3; ++i) pose.push_back(i);
+  std::vector<int> other = joint_block();
+  other.erase(other.begin(), other.begin() + static_cast<std::ptrdiff_t>(pose_index_.size()));
+  const Eigen::MatrixXd H_pose = J(m.rows, pose);
+  const Eigen::MatrixXd H_other = J(m.rows, other);
+  Eigen::MatrixXd noise = H_other * filter_.P()(other, other) * H_other.transpose();
+  noise.diagonal() += m.base_variance;
+  const Eigen::LDLT<Eigen::MatrixXd> noise_ldlt(noise);
+  const Eigen::MatrixXd whitened = noise_ldlt.solve(H_pose);
+  const Eigen::Matrix<double, 6, 6> information = H_pose.transpose() * whitened;
+  const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> info_ldlt(information);
+  const Eigen::Matrix<double, 6, 1> delta = info_ldlt.solve(whitened.transpose() * innovation);
+  const Eigen::Matrix<double, 6, 6> spread =
+      info_ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity()) + filter_.P()(pose, pose);
+  const double d2 = delta.dot(spread.ldlt().solve(delta));
+  if (!std::isfinite(d2) || d2 <= config_.maneuver_gate_chi2) return 1.0;
+  // Fade the pose rows (and the pose rates) by d^2: the prior then no longer
+  // outweighs the frame's evidence of motion.
+  const double fading = std::min(d2, kMaxManeuverFading);
+  std::vector<int> faded = pose_index_;
+  const double root = std::sqrt(fading);
+  filter_.P()(faded, Eigen::all) *= root;
+  filter_.P()(Eigen::all, faded) *= root;
+  return fading;
+}
+
 KernelResult FaceKernel::lose(const std::string& reason) {
   tracking_ = false;
   KernelResult r;
@@ -306,12 +351,18 @@ KernelResult FaceKernel::process(const KernelInput& in) {
     tracking_ = true;
   } else {
     predict(dt);
+    last_pose_fading_ = config_.maneuver_gate_chi2 > 0 ? fade_pose_on_maneuver(m) : 1.0;
   }
-  // Section 4: pose first, then the person's shape while registering, then the animation.
   double rms_px = 0, ignored = 0;
-  bool ok = update_block(pose_index_, m, rms_px);
-  if (ok && !registered_) ok = update_block(shape_index_, m, ignored);
-  if (ok) ok = update_block(animation_index_, m, ignored);
+  bool ok;
+  if (config_.alternating_updates) {
+    // Section 4: pose first, then the person's shape while registering, then the animation.
+    ok = update_block(pose_index_, m, rms_px);
+    if (ok && !registered_) ok = update_block(shape_index_, m, ignored);
+    if (ok) ok = update_block(animation_index_, m, ignored);
+  } else {
+    ok = update_block(joint_block(), m, rms_px);
+  }
   const StateLayout& L = projection_.layout();
   if (!ok || !filter_.x().allFinite() || !filter_.P().allFinite()) return lose("filter update failed (not finite)");
   if (projection_.camera_landmarks(filter_.x()).row(2).minCoeff() <= 0) return lose("fitted face behind the camera");

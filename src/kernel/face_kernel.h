@@ -57,15 +57,44 @@ struct KernelConfig {
   double fixed_sigma_px = 0;     // > 0: use this noise (pixels) for every landmark instead
   double min_sigma_px = 0.3;     // floor, so sub-pixel claims never make the filter rigid
   double contour_noise_factor = 3.0;  // jaw contour points slide: their noise is multiplied by this
+  // How each frame's landmarks update the state (docs/kernel.md, "Filter"):
+  // false (default): one EKF update of pose, shape (while registering) and
+  //   animation together, so the frame's evidence is counted once;
+  // true: the paper's alternating strategy (Section 4), one EKF update per
+  //   block in the order pose -> shape -> animation, each relinearised and
+  //   each using the whole frame again.
+  bool alternating_updates = false;
+  // Adaptive fading memory (beyond the paper; 0 = off): before the update, the
+  // pose correction the frame asks for is tested against the predicted pose
+  // covariance; when its chi-square (6 dof) exceeds this gate (16.8 = 1 % false
+  // alarms) the head moved more than the motion model expects, and the pose
+  // rows of P fade by that chi-square for this frame (alpha_k = d^2 instead of
+  // alpha). This lets the process noise below be small (little jitter) without
+  // lag on real motion.
+  double maneuver_gate_chi2 = 16.8;
   // Process noise, one standard deviation per sqrt(second) (zero-order model),
   // or of the pose velocity per sqrt(second) (constant-velocity model).
-  double rotation_rate_deg = 6.0;
-  double translation_rate_mm = 30.0;
-  double animation_rate = 3.0;
+  double rotation_rate_deg = 0.05;
+  double translation_rate_mm = 1.0;
+  double animation_rate = 0.5;
   double shape_rate = 0.02;              // while registering
-  double rotation_accel_deg = 60.0;     // constant-velocity model
-  double translation_accel_mm = 300.0;
+  double rotation_accel_deg = 0.3;       // constant-velocity model
+  double translation_accel_mm = 3.0;
   double velocity_damping_s = 0.5;       // velocity decays with this time constant (CV model)
+
+  // The paper's filter as the previous kernel version ran it: alternating
+  // block updates, fixed fading memory, the process noise tuned for it.
+  static KernelConfig paper_filter() {
+    KernelConfig k;
+    k.alternating_updates = true;
+    k.maneuver_gate_chi2 = 0;
+    k.rotation_rate_deg = 6.0;
+    k.translation_rate_mm = 30.0;
+    k.animation_rate = 3.0;
+    k.rotation_accel_deg = 60.0;
+    k.translation_accel_mm = 300.0;
+    return k;
+  }
 
   static std::array<double, kLandmarkCount> uniform_sigma(double v) {
     std::array<double, kLandmarkCount> a{};
@@ -103,6 +132,7 @@ class FaceKernel {
   void set_landmark_sigma_iod(const std::array<double, kLandmarkCount>& sigma) { config_.landmark_sigma_iod = sigma; }
 
   bool tracking() const { return tracking_; }
+  double last_pose_fading() const { return last_pose_fading_; }  // 1 = no manoeuvre on the last frame
   bool shape_registered() const { return registered_; }
   const KernelConfig& config() const { return config_; }
   const FaceProjection& projection() const { return projection_; }
@@ -123,9 +153,13 @@ class FaceKernel {
   bool initialise(const Measurements& m);
   void predict(double dt);
   bool update_block(const std::vector<int>& block, const Measurements& m, double& rms_px);
+  // Adaptive fading: widens the pose covariance when the frame's landmarks show
+  // more motion than predicted; returns the fading factor used (1 = none).
+  double fade_pose_on_maneuver(const Measurements& m);
   std::vector<int> pose_block() const;
   std::vector<int> shape_block() const;
   std::vector<int> animation_block() const;
+  std::vector<int> joint_block() const;  // pose, shape while registering, animation
   KernelResult lose(const std::string& reason);
   KernelResult result(double rms_px) const;
   Eigen::MatrixXd initial_covariance() const;
@@ -140,6 +174,7 @@ class FaceKernel {
   bool tracking_ = false;
   bool registered_ = false;
   int registration_count_ = 0;
+  double last_pose_fading_ = 1.0;
   bool have_timestamp_ = false;
   int64_t last_timestamp_us_ = 0;
   // The person's shape survives a tracking loss (same person) until reset().

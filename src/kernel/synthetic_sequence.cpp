@@ -94,6 +94,8 @@ std::vector<SyntheticFrame> make_synthetic_sequence(const FaceBasis& basis, cons
     throw Error(FT_ERR_INVALID_ARGUMENT, "synthetic sequence: bad image size, fps or noise");
   if (!spec.noise_per_landmark_px.empty() && spec.noise_per_landmark_px.size() != kLandmarkCount)
     throw Error(FT_ERR_INVALID_ARGUMENT, "synthetic sequence: noise_per_landmark_px needs 68 values");
+  if (!spec.noise_per_landmark_iod.empty() && spec.noise_per_landmark_iod.size() != kLandmarkCount)
+    throw Error(FT_ERR_INVALID_ARGUMENT, "synthetic sequence: noise_per_landmark_iod needs 68 values");
 
   FaceProjection projection(basis, spec.interpupillary_mm, false);
   const StateLayout& L = projection.layout();
@@ -126,9 +128,12 @@ std::vector<SyntheticFrame> make_synthetic_sequence(const FaceBasis& basis, cons
     f.input.image_width = spec.width;
     f.input.image_height = spec.height;
     f.input.timestamp_us = 1000000 + static_cast<int64_t>(std::llround(t * 1e6));
+    const double iod_px = (uv.col(36) - uv.col(45)).norm();
     for (int i = 0; i < kLandmarkCount; ++i) {
-      const double sigma = spec.noise_per_landmark_px.empty() ? spec.noise_px
-                                                              : spec.noise_per_landmark_px[static_cast<size_t>(i)];
+      const size_t li = static_cast<size_t>(i);
+      const double sigma = !spec.noise_per_landmark_iod.empty() ? spec.noise_per_landmark_iod[li] * iod_px
+                           : !spec.noise_per_landmark_px.empty() ? spec.noise_per_landmark_px[li]
+                                                                 : spec.noise_px;
       for (int axis = 0; axis < 2; ++axis)
         f.input.points[static_cast<size_t>(i)][static_cast<size_t>(axis)] =
             static_cast<float>(uv(axis, i) + sigma * gauss(rng));

@@ -33,7 +33,10 @@ struct SyntheticSpec {
   int width = 640, height = 480;
   double fps = 30;
   double noise_px = 1.5;                       // used when noise_per_landmark is empty
-  std::vector<double> noise_per_landmark_px;   // 68 sigmas, e.g. measured residuals
+  std::vector<double> noise_per_landmark_px;   // 68 sigmas in pixels
+  // 68 sigmas in inter-ocular distances (outer eye corners, measured on each
+  // frame's true projection), e.g. the landmark model's measured residuals.
+  std::vector<double> noise_per_landmark_iod;
   uint32_t seed = 1;
   double interpupillary_mm = 63;
 };

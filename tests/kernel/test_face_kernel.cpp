@@ -26,8 +26,8 @@ std::vector<ft::SyntheticFrame> sequence(const std::string& scenario, double noi
   return ft::make_synthetic_sequence(basis(), spec);
 }
 
-ft::KernelFigures figures(const std::vector<ft::SyntheticFrame>& frames, int motion, double noise) {
-  ft::KernelConfig config;
+ft::KernelFigures figures(const std::vector<ft::SyntheticFrame>& frames, int motion, double noise,
+                          ft::KernelConfig config = ft::KernelConfig{}) {
   config.motion_model = motion;
   config.fixed_sigma_px = noise;
   ft::FaceKernel kernel(basis(), config);
@@ -45,36 +45,71 @@ void expect_all_finite_or_zero(const ft::KernelResult& r) {
   }
 }
 
-TEST(FaceKernel, TracksAPoseSweepWithinADegreeAndAHalf) {
+// Issue 4 targets at 1.5 px (seed 5; docs/kernel.md reports seeds 1-8).
+TEST(FaceKernel, TracksAPoseSweepWithinOneDegreePerAxis) {
   for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
     ft::KernelFigures f = figures(sequence("sweep", 1.5), motion, 1.5);
     EXPECT_EQ(f.lost_frames, 0);
-    for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 1.5) << "motion " << motion << " axis " << k;
-    EXPECT_LT(f.au_mae, 0.3);
+    for (int k = 0; k < 3; ++k) EXPECT_LE(f.pose_mae_deg[k], 1.0) << "motion " << motion << " axis " << k;
+    EXPECT_LT(f.au_mae, 0.2);
   }
+}
+
+TEST(FaceKernel, HoldsAStillHeadWithinATenthOfADegree) {
+  ft::KernelFigures f = figures(sequence("static", 1.5), FT_MOTION_ZERO_ORDER, 1.5);
+  for (int k = 0; k < 3; ++k) EXPECT_LE(f.static_std_deg[k], 0.1) << k;
+  for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.5) << k;
 }
 
 TEST(FaceKernel, NoiselessLandmarksGiveAnAccuratePose) {
   ft::KernelFigures f = figures(sequence("static", 0.05), FT_MOTION_ZERO_ORDER, 0.3);
-  for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.8) << k;
-  EXPECT_LT(f.static_std_deg.maxCoeff(), 0.1);
+  for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.3) << k;
+  EXPECT_LT(f.static_std_deg.maxCoeff(), 0.05);
 }
 
-// The issue's target is 10 frames; docs/kernel.md reports the measured figure.
-TEST(FaceKernel, ConvergesFromAColdStartWithinTwentyFiveFrames) {
+TEST(FaceKernel, ConvergesFromAColdStartWithinTenFrames) {
   ft::KernelFigures f = figures(sequence("static", 1.5), FT_MOTION_ZERO_ORDER, 1.5);
   EXPECT_GE(f.frames_to_pose_2deg, 1);
-  EXPECT_LE(f.frames_to_pose_2deg, 25);
+  EXPECT_LE(f.frames_to_pose_2deg, 10);
 }
 
-TEST(FaceKernel, ConstantVelocityFollowsAStepAtLeastAsFastAsZeroOrder) {
+TEST(FaceKernel, FollowsAStepWithinAFewFramesWithEitherMotionModel) {
   auto frames = sequence("step", 1.5);
-  ft::KernelFigures zero = figures(frames, FT_MOTION_ZERO_ORDER, 1.5);
-  ft::KernelFigures cv = figures(frames, FT_MOTION_CONSTANT_VELOCITY, 1.5);
-  ASSERT_GT(zero.step_delay_ms, 0);
-  ASSERT_GT(cv.step_delay_ms, 0);
-  EXPECT_LE(cv.step_delay_ms, zero.step_delay_ms);
-  EXPECT_LT(cv.step_delay_ms, 500);
+  for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
+    ft::KernelFigures f = figures(frames, motion, 1.5);
+    ASSERT_GT(f.step_delay_ms, 0) << motion;
+    EXPECT_LE(f.step_delay_ms, 100) << motion;
+  }
+}
+
+// The adaptive fading fires on the step's frame and rarely on a still head;
+// without it (the gate off) the same process noise lags the step badly.
+TEST(FaceKernel, AdaptiveFadingFiresOnMotionNotOnNoise) {
+  auto frames = sequence("step", 1.5);
+  ft::KernelConfig config;
+  config.fixed_sigma_px = 1.5;
+  ft::FaceKernel kernel(basis(), config);
+  int fired_still = 0;
+  double fading_at_step = 0;
+  for (size_t k = 0; k < frames.size(); ++k) {
+    kernel.process(frames[k].input);
+    const bool step = k > 0 && frames[k].rotation_deg[0] != frames[k - 1].rotation_deg[0];
+    if (step) fading_at_step = kernel.last_pose_fading();
+    else if (k < 110 && kernel.last_pose_fading() > 1.0) ++fired_still;
+  }
+  EXPECT_GT(fading_at_step, 100.0);
+  EXPECT_LE(fired_still, 5);  // 1 % false alarms expected of ~110 still frames
+  config.maneuver_gate_chi2 = 0;
+  ft::KernelFigures off = figures(frames, FT_MOTION_ZERO_ORDER, 1.5, config);
+  EXPECT_GT(off.step_delay_ms, 1000);
+}
+
+// The paper's filter (alternating block updates, fixed fading) stays available.
+TEST(FaceKernel, PaperFilterOptionTracksTheSweep) {
+  ft::KernelFigures f =
+      figures(sequence("sweep", 1.5), FT_MOTION_ZERO_ORDER, 1.5, ft::KernelConfig::paper_filter());
+  EXPECT_EQ(f.lost_frames, 0);
+  for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 2.0) << k;
 }
 
 TEST(FaceKernel, RegistersTheShapeAfterTheConfiguredFramesAndResets) {

@@ -18,27 +18,94 @@
 
 namespace {
 
-void synthetic_report(const ft::FaceBasis& basis, uint32_t seed) {
-  std::printf("scenario noise_px motion  yaw_mae pitch_mae roll_mae au_mae  std_yaw std_pitch std_roll  "
+ft::KernelConfig filter_config(bool paper, int motion, double noise) {
+  ft::KernelConfig config = paper ? ft::KernelConfig::paper_filter() : ft::KernelConfig{};
+  config.motion_model = motion;
+  config.fixed_sigma_px = noise;  // the kernel is told the synthetic noise level
+  return config;
+}
+
+ft::KernelFigures run_one(const ft::FaceBasis& basis, const ft::SyntheticSpec& spec, const ft::KernelConfig& config) {
+  auto frames = ft::make_synthetic_sequence(basis, spec);
+  ft::FaceKernel kernel(basis, config);
+  return ft::evaluate_run(ft::run_kernel(kernel, frames), frames, 10, spec.fps);
+}
+
+// Per-seed rows for every scenario, noise and motion model; with several seeds
+// also the mean and the worst seed of each figure, and the targets
+// checked against the worst seed.
+void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t last_seed, bool paper,
+                      const std::vector<double>& residual_iod) {
+  std::printf("filter: %s\n", paper ? "paper (alternating block updates, fixed fading memory)"
+                                     : "default (joint update, adaptive fading on manoeuvres)");
+  std::printf("scenario noise_px motion seed  yaw_mae pitch_mae roll_mae au_mae  std_yaw std_pitch std_roll  "
               "conv_frames step_ms lost\n");
+  const std::vector<double> noises = residual_iod.empty() ? std::vector<double>{0.5, 1.5, 3.0}
+                                                               : std::vector<double>{-1.0};
+  struct Worst { Eigen::Vector3d mae = Eigen::Vector3d::Zero(), std = Eigen::Vector3d::Zero(); int conv = 0; };
+  Worst sweep_15, static_15;
   for (const char* scenario : {"sweep", "static", "step"})
-    for (double noise : {0.5, 1.5, 3.0})
+    for (double noise : noises)
       for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
-        ft::SyntheticSpec spec;
-        spec.scenario = scenario;
-        spec.noise_px = noise;
-        spec.seed = seed;
-        auto frames = ft::make_synthetic_sequence(basis, spec);
-        ft::KernelConfig config;
-        config.motion_model = motion;
-        config.fixed_sigma_px = noise;
-        ft::FaceKernel kernel(basis, config);
-        ft::KernelFigures f = ft::evaluate_run(ft::run_kernel(kernel, frames), frames, 10, spec.fps);
-        std::printf("%-8s %8.1f %-6s %8.3f %9.3f %8.3f %6.3f %8.3f %9.3f %8.3f %12d %7.0f %4d\n", scenario, noise,
-                    motion ? "cv" : "zero", f.pose_mae_deg[0], f.pose_mae_deg[1], f.pose_mae_deg[2], f.au_mae,
-                    f.static_std_deg[0], f.static_std_deg[1], f.static_std_deg[2], f.frames_to_pose_2deg,
-                    f.step_delay_ms, f.lost_frames);
+        ft::KernelFigures mean;
+        mean.step_delay_ms = 0;
+        Worst worst;
+        const int seeds = static_cast<int>(last_seed - first_seed + 1);
+        for (uint32_t seed = first_seed; seed <= last_seed; ++seed) {
+          ft::SyntheticSpec spec;
+          spec.scenario = scenario;
+          spec.seed = seed;
+          double sigma = noise;
+          if (noise < 0) {  // per-landmark noise: the kernel gets the same sigmas, as the tracker does
+            spec.noise_per_landmark_iod = residual_iod;
+            sigma = 0;
+          } else {
+            spec.noise_px = noise;
+          }
+          ft::KernelConfig config = filter_config(paper, motion, sigma);
+          if (noise < 0)
+            for (size_t i = 0; i < residual_iod.size(); ++i) config.landmark_sigma_iod[i] = residual_iod[i];
+          ft::KernelFigures f = run_one(basis, spec, config);
+          std::printf("%-8s %8s %-6s %4u %8.3f %9.3f %8.3f %6.3f %8.3f %9.3f %8.3f %12d %7.0f %4d\n", scenario,
+                      noise < 0 ? "resid" : ft::format("%.1f", noise).c_str(), motion ? "cv" : "zero", seed,
+                      f.pose_mae_deg[0], f.pose_mae_deg[1], f.pose_mae_deg[2], f.au_mae, f.static_std_deg[0],
+                      f.static_std_deg[1], f.static_std_deg[2], f.frames_to_pose_2deg, f.step_delay_ms, f.lost_frames);
+          mean.pose_mae_deg += f.pose_mae_deg / seeds;
+          mean.static_std_deg += f.static_std_deg / seeds;
+          mean.au_mae += f.au_mae / seeds;
+          mean.step_delay_ms += f.step_delay_ms / seeds;
+          mean.lost_frames += f.lost_frames;
+          worst.mae = worst.mae.cwiseMax(f.pose_mae_deg);
+          worst.std = worst.std.cwiseMax(f.static_std_deg);
+          // A run that never settles counts as the whole sequence.
+          worst.conv = std::max(worst.conv, f.frames_to_pose_2deg < 0 ? 100000 : f.frames_to_pose_2deg);
+        }
+        if (seeds > 1) {
+          const char* motion_name = motion ? "cv" : "zero";
+          std::printf("%-8s %8s %-6s mean %8.3f %9.3f %8.3f %6.3f %8.3f %9.3f %8.3f %12s %7.0f %4d\n", scenario,
+                      noise < 0 ? "resid" : ft::format("%.1f", noise).c_str(), motion_name, mean.pose_mae_deg[0],
+                      mean.pose_mae_deg[1], mean.pose_mae_deg[2], mean.au_mae, mean.static_std_deg[0],
+                      mean.static_std_deg[1], mean.static_std_deg[2], "", mean.step_delay_ms, mean.lost_frames);
+          const bool settles = std::string(scenario) == "static";  // the other scenarios keep moving
+          std::printf("%-8s %8s %-6s max  %8.3f %9.3f %8.3f %6s %8.3f %9.3f %8.3f %12s\n", scenario,
+                      noise < 0 ? "resid" : ft::format("%.1f", noise).c_str(), motion_name, worst.mae[0], worst.mae[1],
+                      worst.mae[2], "", worst.std[0], worst.std[1], worst.std[2],
+                      settles ? ft::format("%d", worst.conv).c_str() : "-");
+        }
+        if (motion == FT_MOTION_ZERO_ORDER && (noise == 1.5 || noise < 0)) {
+          if (std::string(scenario) == "sweep") sweep_15 = worst;
+          if (std::string(scenario) == "static") static_15 = worst;
+        }
       }
+  auto verdict = [](bool ok) { return ok ? "met" : "MISSED"; };
+  std::printf("targets (%s, zero-order, worst of seeds %u-%u):\n", residual_iod.empty() ? "1.5 px" : "residual noise",
+              first_seed, last_seed);
+  std::printf("  sweep MAE <= 1.0 deg per axis: %.3f %.3f %.3f  %s\n", sweep_15.mae[0], sweep_15.mae[1], sweep_15.mae[2],
+              verdict(sweep_15.mae.maxCoeff() <= 1.0));
+  std::printf("  static std <= 0.1 deg: %.3f %.3f %.3f  %s\n", static_15.std[0], static_15.std[1], static_15.std[2],
+              verdict(static_15.std.maxCoeff() <= 0.1));
+  std::printf("  cold start within 2 deg in <= 10 frames (static): %d  %s\n", static_15.conv,
+              verdict(static_15.conv <= 10));
 }
 
 bool read_pts(const std::string& path, std::array<std::array<float, 2>, 68>& pts) {
@@ -68,7 +135,7 @@ std::array<double, 3> measures(const std::array<std::array<float, 2>, 68>& p) {
   return {eyelid, dist(p, m.mouth_corners[0], m.mouth_corners[1]), dist(p, m.inner_lip_middle[0], m.inner_lip_middle[1])};
 }
 
-void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std::string& pose_csv) {
+void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std::string& pose_csv, bool paper) {
   DIR* d = opendir(dir.c_str());
   if (d == nullptr) throw ft::Error(FT_ERR_IO, "cannot open " + dir);
   std::vector<std::string> names;
@@ -79,7 +146,7 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
   closedir(d);
   std::sort(names.begin(), names.end());
   std::FILE* poses = pose_csv.empty() ? nullptr : std::fopen(pose_csv.c_str(), "w");
-  if (poses) std::fprintf(poses, "face,yaw,pitch,roll,rms_px,eyelid_err_px,mouth_w_err_px,mouth_h_err_px\n");
+  if (poses) std::fprintf(poses, "face,yaw,pitch,roll,rms_px,eyelid_err_px,mouth_w_err_px,mouth_h_err_px\n");  // err = fit - truth
   std::array<double, 3> sum{};
   int count = 0;
   for (const auto& name : names) {
@@ -87,7 +154,7 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
     if (!read_pts(dir + "/" + name + ".pts", gt)) continue;
     cv::Mat img = cv::imread(dir + "/" + name + ".jpg", cv::IMREAD_GRAYSCALE);
     if (img.empty()) continue;
-    ft::KernelConfig config;
+    ft::KernelConfig config = paper ? ft::KernelConfig::paper_filter() : ft::KernelConfig{};
     config.fixed_sigma_px = 1.0;
     config.registration_frames = 30;
     ft::FaceKernel kernel(basis, config);
@@ -109,24 +176,37 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
     ++count;
     if (poses)
       std::fprintf(poses, "%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n", name.c_str(), r.rotation_deg[0], r.rotation_deg[1],
-                   r.rotation_deg[2], r.rms_residual_px, std::abs(a[0] - b[0]), std::abs(a[1] - b[1]), std::abs(a[2] - b[2]));
+                   r.rotation_deg[2], r.rms_residual_px, b[0] - a[0], b[1] - a[1], b[2] - a[2]);
   }
   if (poses) std::fclose(poses);
   std::printf("table3 faces=%d (of %zu) eyelid_mae_px=%.3f mouth_width_mae_px=%.3f mouth_height_mae_px=%.3f\n", count,
               names.size(), sum[0] / std::max(1, count), sum[1] / std::max(1, count), sum[2] / std::max(1, count));
 }
 
+// "A" or "A-B" -> [A, B].
+std::pair<uint32_t, uint32_t> parse_seeds(const std::string& text) {
+  const size_t dash = text.find('-');
+  const long a = std::strtol(text.c_str(), nullptr, 10);
+  const long b = dash == std::string::npos ? a : std::strtol(text.c_str() + dash + 1, nullptr, 10);
+  if (a < 0 || b < a || b - a > 1000) throw ft::cli::UsageError("--seeds wants N or A-B with A <= B");
+  return {static_cast<uint32_t>(a), static_cast<uint32_t>(b)};
+}
+
 int run_eval(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed"});
+  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds"});
   if (args.has("--help")) {
-    std::printf("usage: facetrack kernel-eval [--seed N] [--faces DIR_WITH_PTS [--poses POSES.csv]]\n");
+    std::printf("usage: facetrack kernel-eval [--seed N | --seeds A-B] [--paper-filter]\n"
+                "       facetrack kernel-eval --faces DIR_WITH_PTS [--poses POSES.csv] [--paper-filter]\n");
     return 0;
   }
+  const bool paper = args.has("--paper-filter");
   ft::FaceBasis basis(ft::load_candide3(ft::locate_model(nullptr, "candide3.wfm")));
-  if (args.has("--faces"))
-    faces_report(basis, args.get("--faces"), args.get("--poses"));
-  else
-    synthetic_report(basis, static_cast<uint32_t>(args.get_int("--seed", 1)));
+  if (args.has("--faces")) {
+    faces_report(basis, args.get("--faces"), args.get("--poses"), paper);
+    return 0;
+  }
+  auto seeds = parse_seeds(args.has("--seeds") ? args.get("--seeds") : ft::format("%d", args.get_int("--seed", 1)));
+  synthetic_report(basis, seeds.first, seeds.second, paper, {});
   return 0;
 }
 
