@@ -236,7 +236,8 @@ class Avatar:
         n = self.size * self.k
         img = np.empty((n, n, 3), np.uint8)
         img[:] = BACKGROUND
-        R = quaternion_matrix(state.quaternion) if state.is_tracking else R0
+        has_pose = state.is_tracking and np.linalg.norm(state.quaternion) > 0.5
+        R = quaternion_matrix(state.quaternion) if has_pose else R0
         au = state.aus if state.is_tracking else {k: 0.0 for k in state.aus}
         self._head(img, R)
         for side in (+1, -1):  # +1: subject's left eye (head +X)
