@@ -120,12 +120,14 @@ FT_API ft_status ft_camera_close(ft_tracker* tracker) {
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
     require_handle(tracker);
-    if (!tracker->camera) throw Error(FT_ERR_WRONG_STATE, "ft_camera_close: no camera is open on this tracker");
-    if (tracker->camera->worker().on_worker_thread())
-      throw Error(FT_ERR_WRONG_STATE, "ft_camera_close: called from the state callback (the camera's own thread)");
     std::unique_ptr<ft::CameraPipeline> closing;
     {
+      // Under the lock: a misplaced call from the state callback may run while
+      // the owner thread is still storing the pipeline it just started.
       std::lock_guard<std::mutex> lock(tracker->camera_mutex);
+      if (!tracker->camera) throw Error(FT_ERR_WRONG_STATE, "ft_camera_close: no camera is open on this tracker");
+      if (tracker->camera->worker().on_worker_thread())
+        throw Error(FT_ERR_WRONG_STATE, "ft_camera_close: called from the state callback (the camera's own thread)");
       closing = std::move(tracker->camera);
     }
     closing.reset();  // joins the threads outside the lock

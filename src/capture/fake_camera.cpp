@@ -17,7 +17,7 @@ CameraMode FakeCamera::mode() const {
 }
 
 void FakeCamera::open() {
-  opens_++;
+  counters_->opens++;
   if (script_.open_error != FT_OK) throw Error(script_.open_error, "fake camera: scripted open failure");
   if (unplugged_) {
     if (reopen_failures_left_ > 0) {
@@ -33,7 +33,7 @@ void FakeCamera::open() {
 void FakeCamera::close() {
   if (!open_) return;
   open_ = false;
-  closes_++;
+  counters_->closes++;
 }
 
 void FakeCamera::pace() {
@@ -45,7 +45,7 @@ void FakeCamera::pace() {
 
 void FakeCamera::grab(CapturedFrame& out, int timeout_ms) {
   if (!open_) throw Error(FT_ERR_WRONG_STATE, "fake camera: grab() before open()");
-  uint64_t done = delivered_.load();
+  uint64_t done = counters_->delivered.load();
   if (script_.unplug_after >= 0 && !unplugged_ && done == static_cast<uint64_t>(script_.unplug_after)) {
     unplugged_ = true;
     script_.unplug_after = -1;  // one unplug per script
@@ -72,7 +72,7 @@ void FakeCamera::grab(CapturedFrame& out, int timeout_ms) {
   out.set_view(FT_PIXEL_GRAY8, steady_clock_us() - script_.capture_delay_us);
   out.sequence = sequence_;
   out.skipped = skipped;
-  delivered_++;
+  counters_->delivered++;
 }
 
 }  // namespace ft

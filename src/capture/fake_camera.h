@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 
 #include "capture/frame_source.h"
 
@@ -42,9 +43,16 @@ class FakeCamera : public FrameSource {
   CameraMode mode() const override;
   std::string name() const override { return "facetrack fake camera"; }
 
-  uint64_t delivered() const { return delivered_.load(); }
-  int opens() const { return opens_.load(); }
-  int closes() const { return closes_.load(); }
+  // What the camera did; shared so a test can still read it after the pipeline
+  // that owns the camera has destroyed it.
+  struct Counters {
+    std::atomic<uint64_t> delivered{0};
+    std::atomic<int> opens{0}, closes{0};
+  };
+  std::shared_ptr<const Counters> counters() const { return counters_; }
+  uint64_t delivered() const { return counters_->delivered.load(); }
+  int opens() const { return counters_->opens.load(); }
+  int closes() const { return counters_->closes.load(); }
 
  private:
   void pace();
@@ -56,8 +64,7 @@ class FakeCamera : public FrameSource {
   int reopen_failures_left_ = 0;
   uint64_t sequence_ = 0;
   int64_t next_frame_us_ = 0;
-  std::atomic<uint64_t> delivered_{0};
-  std::atomic<int> opens_{0}, closes_{0};
+  std::shared_ptr<Counters> counters_ = std::make_shared<Counters>();
 };
 
 }  // namespace ft

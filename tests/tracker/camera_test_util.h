@@ -28,14 +28,17 @@ inline ft_tracker* make_tracker(int32_t threading = FT_THREADING_SYNC) {
   return t;
 }
 
-// Starts the fake camera; returns a pointer to it for its counters (owned by the tracker).
-inline ft::FakeCamera* start_fake(ft_tracker* t, ft::FakeCameraScript script, int reconnect_ms = 20,
-                                  int timeout_ms = 200) {
+using FakeCounters = std::shared_ptr<const ft::FakeCamera::Counters>;
+
+// Starts the fake camera on the tracker (which then owns it); returns its
+// counters, valid also after ft_camera_close.
+inline FakeCounters start_fake(ft_tracker* t, ft::FakeCameraScript script, int reconnect_ms = 20,
+                               int timeout_ms = 200) {
   auto cam = std::make_unique<ft::FakeCamera>(script);
-  ft::FakeCamera* raw = cam.get();
-  raw->open();
+  FakeCounters counters = cam->counters();
+  cam->open();
   ft::start_camera(*t, std::move(cam), {reconnect_ms, timeout_ms});
-  return raw;
+  return counters;
 }
 
 inline ft_stats stats_of(ft_tracker* t) {

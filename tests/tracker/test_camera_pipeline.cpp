@@ -93,11 +93,11 @@ TEST(CameraPipeline, NewestFrameWinsAndDropsAreCounted) {
             FT_OK);
   ft::FakeCameraScript script;
   script.drop_every = 10;  // the "driver" loses every 10th frame as well
-  ft::FakeCamera* cam = start_fake(t, script);
-  ASSERT_TRUE(wait_for([&] { return cam->delivered() >= 2000; }));
+  auto cam = start_fake(t, script);
+  ASSERT_TRUE(wait_for([&] { return cam->delivered.load() >= 2000; }));
   ASSERT_EQ(ft_camera_close(t), FT_OK);
   ft_stats st = stats_of(t);
-  double delivered = static_cast<double>(cam->delivered());
+  double delivered = static_cast<double>(cam->delivered.load());
   double processed = static_cast<double>(st.frames_processed), dropped = static_cast<double>(st.frames_dropped);
   EXPECT_EQ(static_cast<uint64_t>(calls.load()), st.frames_processed);
   EXPECT_LT(processed, delivered / 4);  // the consumer could not keep up: most frames were replaced
@@ -115,7 +115,7 @@ TEST(CameraPipeline, UnplugReconnectsAndStateSaysSoMeanwhile) {
   script.fps = 500;
   script.unplug_after = 30;
   script.failed_reopens = 3;
-  ft::FakeCamera* cam = start_fake(t, script, /*reconnect_ms=*/40);
+  auto cam = start_fake(t, script, /*reconnect_ms=*/40);
   ASSERT_TRUE(wait_for([&] { return state_of(t).camera_status == FT_CAMERA_RECONNECTING; }));
   ft_camera_info gone = info_of(t);
   EXPECT_EQ(gone.status, FT_CAMERA_RECONNECTING);
@@ -127,9 +127,9 @@ TEST(CameraPipeline, UnplugReconnectsAndStateSaysSoMeanwhile) {
   ASSERT_TRUE(wait_for([&] { return state_of(t).camera_status == FT_CAMERA_STREAMING; }));
   uint64_t after = stats_of(t).frames_processed;
   ASSERT_TRUE(wait_for([&] { return stats_of(t).frames_processed > after + 10; }));
-  EXPECT_EQ(cam->opens(), 1 + 3 + 1);  // the first open, three failed retries, the successful one
+  EXPECT_EQ(cam->opens.load(), 1 + 3 + 1);  // the first open, three failed retries, the successful one
   ASSERT_EQ(ft_camera_close(t), FT_OK);
-  EXPECT_EQ(cam->closes(), 2);  // at the unplug and at close
+  EXPECT_EQ(cam->closes.load(), 2);  // at the unplug and at close
   ft_destroy(t);
 }
 

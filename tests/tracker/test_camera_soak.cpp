@@ -41,14 +41,14 @@ TEST(CameraSoak, HundredThousandCameraFrames) {
   script.height = 24;
   script.drop_every = 50;
   script.unplug_after = static_cast<int64_t>(total / 2);  // one reconnect in the middle
-  ft::FakeCamera* cam = ft_test::start_fake(t, script, /*reconnect_ms=*/10);
-  ASSERT_TRUE(ft_test::wait_for([&] { return cam->delivered() >= warmup; }, 60000));
+  auto cam = ft_test::start_fake(t, script, /*reconnect_ms=*/10);
+  ASSERT_TRUE(ft_test::wait_for([&] { return cam->delivered.load() >= warmup; }, 60000));
   long rss_before = rss_kb();
-  ASSERT_TRUE(ft_test::wait_for([&] { return cam->delivered() >= total; }, 600000));
+  ASSERT_TRUE(ft_test::wait_for([&] { return cam->delivered.load() >= total; }, 600000));
   ASSERT_EQ(ft_camera_close(t), FT_OK);
   long rss_after = rss_kb();
   ft_stats st = ft_test::stats_of(t);
-  EXPECT_GE(st.frames_processed + st.frames_dropped + 1, cam->delivered());
+  EXPECT_GE(st.frames_processed + st.frames_dropped + 1, cam->delivered.load());
   EXPECT_GT(st.frames_processed, 0u);
   expect_bounded_growth(rss_before, rss_after);
   ft_destroy(t);
@@ -86,8 +86,8 @@ TEST(CameraSoak, OpenCloseCyclesLeakNoFd) {
   int fds_before = open_fd_count();
   long rss_before = rss_kb();
   for (int i = 0; i < 300; ++i) {
-    ft::FakeCamera* cam = ft_test::start_fake(t, {});
-    ASSERT_TRUE(ft_test::wait_for([&] { return cam->delivered() >= 3; }));
+    auto cam = ft_test::start_fake(t, {});
+    ASSERT_TRUE(ft_test::wait_for([&] { return cam->delivered.load() >= 3; }));
     ASSERT_EQ(ft_camera_close(t), FT_OK);
   }
   EXPECT_EQ(open_fd_count(), fds_before);

@@ -18,7 +18,8 @@ TEST(CameraThreads, ReadersDuringCaptureProcessingAndReconnect) {
   script.unplug_after = 200;
   script.failed_reopens = 2;
   script.drop_every = 7;
-  ft::FakeCamera* cam = ft_test::start_fake(t, script, /*reconnect_ms=*/10);
+  script.capture_delay_us = 1000;
+  auto cam = ft_test::start_fake(t, script, /*reconnect_ms=*/10);
   std::atomic<bool> done{false};
   std::atomic<int> bad{0}, backwards{0}, reads{0};
   std::atomic<bool> saw_reconnecting{false};
@@ -29,7 +30,9 @@ TEST(CameraThreads, ReadersDuringCaptureProcessingAndReconnect) {
       s.struct_size = sizeof(s);
       ASSERT_EQ(ft_get_state(t, &s), FT_OK);
       if (s.frame_index < last) backwards++;
-      if (s.frame_index > 0 && (s.timestamp_us <= 0 || s.latency_us < 0)) bad++;
+      // Fields of one frame agree: a reset state is all zero, a frame's state carries
+      // its timestamp and at least the camera's 1 ms capture delay as latency.
+      if (s.timestamp_us == 0 ? s.latency_us != 0 : s.latency_us < 1000) bad++;
       if (s.camera_status == FT_CAMERA_RECONNECTING) saw_reconnecting = true;
       if (s.camera_status < FT_CAMERA_NONE || s.camera_status > FT_CAMERA_RECONNECTING) bad++;
       last = s.frame_index;
@@ -43,7 +46,7 @@ TEST(CameraThreads, ReadersDuringCaptureProcessingAndReconnect) {
     }
   };
   std::thread r1(reader), r2(reader);
-  ASSERT_TRUE(ft_test::wait_for([&] { return cam->delivered() >= 600 && cam->opens() >= 4; }, 60000));
+  ASSERT_TRUE(ft_test::wait_for([&] { return cam->delivered.load() >= 600 && cam->opens.load() >= 4; }, 60000));
   done = true;
   r1.join();
   r2.join();
