@@ -94,6 +94,7 @@ int main(int argc, char** argv) {
               "detect_ms=%.4f kernel_ms=%.4f convert_ms=%.4f\n",
               frames, tracked, static_cast<unsigned long long>(stats.detections), median(landmarks_ms),
               median(total_ms), median(push_ms), median(detect_ms), median(kernel_ms), median(convert_ms));
+  std::fflush(stdout);  // the figures are out even if tearing the tracker down fails
   ft_destroy(tracker);
   return 0;
 }
