@@ -2,6 +2,10 @@
 # add it to FT_CLI_SOURCES below.
 set(FT_CLI_SOURCES
   cli/main.cpp
+  cli/cmd_bench_landmarks.cpp
+  cli/cmd_eval_landmarks.cpp
+  cli/cmd_landmarks.cpp
+  cli/cmd_train.cpp
   cli/state_csv.cpp
   cli/cmd_fit.cpp
   cli/cmd_synth.cpp

@@ -33,6 +33,7 @@ Tracker::Tracker(const ft_config& config) : config_(config) {
   stats_.struct_size = sizeof(ft_stats);
   face_basis_ = std::make_unique<FaceBasis>(load_candide3(locate_model(config_.face_model_path, "candide3.wfm")));
   kernel_ = std::make_unique<FaceKernel>(*face_basis_, KernelConfig::from(config_));
+  landmarks_ = make_landmark_tracker(config_);
 }
 
 Tracker::~Tracker() {
@@ -67,14 +68,32 @@ void Tracker::push_frame(const ft_frame& frame) {
 }
 
 void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, double convert_ms) {
-  (void)gray;
   ft_state state = blank_state(timestamp_us);
   ft_stats frame_stats{};
   frame_stats.convert_ms = convert_ms;
-  // The landmark stage (src/landmarks) and the 3D kernel (src/kernel) plug in
-  // here; without them the state stays FT_TRACKING_NONE with zero fields.
-  frame_stats.total_ms = convert_ms;
+  LandmarkTiming timing;
+  LandmarkResult landmarks = landmarks_->process(gray, &timing);
+  frame_stats.detect_ms = timing.detect_ms;
+  frame_stats.landmarks_ms = timing.landmarks_ms;
+  fill_landmarks(landmarks, state);
+  // The 3D kernel (src/kernel) plugs in here: landmarks.points when landmarks.found.
+  frame_stats.total_ms = convert_ms + timing.detect_ms + timing.landmarks_ms;
   publish(state, frame_stats);
+}
+
+void Tracker::fill_landmarks(const LandmarkResult& result, ft_state& state) {
+  state.detected = result.detected ? 1 : 0;
+  state.tracking = result.found ? FT_TRACKING_TRACKING : FT_TRACKING_SEARCHING;
+  if (!result.found) return;  // every landmark field stays zero
+  for (int i = 0; i < FT_LANDMARK_COUNT; ++i) {
+    state.landmarks[i][0] = result.points[static_cast<size_t>(i)].x;
+    state.landmarks[i][1] = result.points[static_cast<size_t>(i)].y;
+  }
+  state.face_box[0] = result.box.x;
+  state.face_box[1] = result.box.y;
+  state.face_box[2] = result.box.width;
+  state.face_box[3] = result.box.height;
+  state.confidence = result.confidence;
 }
 
 void Tracker::push_landmarks(const ft_landmarks& landmarks) {
@@ -173,6 +192,7 @@ void Tracker::remove_observer(int id) {
 
 void Tracker::reset() {
   kernel_->reset();
+  landmarks_->reset();
   std::lock_guard<std::mutex> lock(publish_mutex_);
   uint64_t index = published_.frame_index;
   std::memset(&published_, 0, sizeof(published_));

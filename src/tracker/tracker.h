@@ -25,6 +25,7 @@
 #include "face3d/face_basis.h"
 #include "facetrack.h"
 #include "kernel/face_kernel.h"
+#include "landmarks/landmark_tracker.h"
 
 namespace ft {
 
@@ -76,11 +77,15 @@ class Tracker {
   // state (the landmark stage calls it too). Throws for a non-increasing timestamp.
   void run_kernel(const KernelInput& input, ft_state& state, ft_stats& frame_stats);
   ft_state blank_state(int64_t timestamp_us);
+  // Copies the landmark stage's output (points, box, confidence, detected,
+  // SEARCHING/TRACKING) into a state.
+  static void fill_landmarks(const LandmarkResult& result, ft_state& state);
 
   ft_config config_;
   cv::Mat gray_scratch_;
   std::unique_ptr<FaceBasis> face_basis_;  // Candide-3, shared by the kernel
   std::unique_ptr<FaceKernel> kernel_;
+  std::unique_ptr<LandmarkTracker> landmarks_;  // detector + SDM (src/detect, src/landmarks)
   uint64_t frame_index_ = 0;
 
   mutable std::mutex publish_mutex_;  // guards published_ and stats_ (copies only)

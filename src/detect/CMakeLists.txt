@@ -1,0 +1,1 @@
+target_sources(ft_core PRIVATE face_detector.cpp)

@@ -1,0 +1,57 @@
+// FaceDetector - finds faces for (re)initialising the landmark stage.
+//
+// Represents: an OpenCV cascade (Debian's opencv-data under /usr/share/opencv4
+// by default) run for speed: the image is first reduced so that the smallest
+// face searched (min_face_px) maps to the cascade's window, then searched at
+// scale steps of `coarse_step`, and only when that finds nothing again at the
+// finer `scale_step`; with a hint (the last face box) only the region around it
+// is searched first, and the whole frame only when that fails.
+// Requires: a CV_8UC1 image. Options checked at construction: a missing or
+// unreadable cascade throws ft::Error (FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL).
+// Promises: boxes in the input image's pixels, largest first.
+// Thread safety: detect() is not reentrant (the cascade keeps scratch state);
+// use one detector per thread.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/objdetect.hpp>
+
+namespace ft {
+
+struct DetectorOptions {
+  std::string cascade_path;  // empty = default_cascade_path()
+  int min_face_px = 60;
+  double scale_step = 1.1;   // the fallback search
+  double coarse_step = 1.2;  // the first search; 0 = search only at scale_step
+  int min_neighbors = 3;
+};
+
+// The default cascade: a frontal-face Haar cascade from opencv-data.
+std::string default_cascade_path();
+// Full path of a cascade given by file name, looked up in opencv-data's folders.
+std::string cascade_path_for(const std::string& file_name);
+
+class FaceDetector {
+ public:
+  explicit FaceDetector(const DetectorOptions& options);
+  std::vector<cv::Rect> detect(const cv::Mat& gray);
+  // Searches around `hint` (grown by `grow` on each side, in box sizes) first.
+  std::vector<cv::Rect> detect_near(const cv::Mat& gray, const cv::Rect& hint, float grow = 0.75f);
+  const DetectorOptions& options() const { return options_; }
+  const std::string& cascade_file_name() const { return cascade_name_; }
+
+ private:
+  std::vector<cv::Rect> search(const cv::Mat& gray, const cv::Rect& region, int min_face_px);
+  std::vector<cv::Rect> search_at(const cv::Rect& region, double reduce, double step);
+
+  DetectorOptions options_;
+  std::string cascade_name_;
+  cv::CascadeClassifier cascade_;
+  cv::Size window_;
+  cv::Mat small_;
+};
+
+}  // namespace ft

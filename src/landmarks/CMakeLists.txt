@@ -1,0 +1,14 @@
+target_sources(ft_core PRIVATE
+  descriptor.cpp
+  hot_loops.cpp
+  landmark_tracker.cpp
+  pts_io.cpp
+  sdm_model.cpp
+  sdm_regressor.cpp
+  sdm_trainer.cpp
+  shape.cpp
+  shape_features.cpp)
+# The descriptor's gradient loops vectorise only when sqrt need not set errno and
+# selects need not preserve FP traps; neither changes a computed value.
+set_source_files_properties(descriptor.cpp TARGET_DIRECTORY ft_core PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -1,0 +1,35 @@
+// The landmark stage's hot loops, compiled twice on x86-64: for CPUs with AVX2
+// and FMA, and for plain x86-64 (SSE2); the faster one is chosen once at run
+// time from the CPU's feature flags (cpu_has_avx2_fma). Elsewhere one portable
+// version.
+//
+// Represents: plain blocked loops the compiler vectorises: the descriptor
+// projection and the stage's linear update (descriptor.cpp dispatches its own
+// loops the same way). Results agree between the versions to float rounding.
+// Thread safety: pure functions.
+#pragma once
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define FT_HAVE_AVX2_PATH 1
+#define FT_TARGET_AVX2 __attribute__((target("avx2,fma")))
+#define FT_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define FT_HAVE_AVX2_PATH 0
+#define FT_TARGET_AVX2
+#define FT_ALWAYS_INLINE inline
+#endif
+
+namespace ft {
+
+// True on x86-64 CPUs with AVX2 and FMA (checked once).
+bool cpu_has_avx2_fma();
+
+// phi[p][j] = sum_k (descriptors[p][k] - mean[k]) * basis_t[k][j] for `points`
+// descriptors of `length` values; basis_t is length x dims, row-major.
+void project_rows(const float* descriptors, const float* mean, const float* basis_t, int points, int length,
+                  int dims, float* phi);
+
+// out[j] += sum_k phi[k] * weights[k][j]: weights is features x outputs, row-major.
+void accumulate_linear(const float* phi, const float* weights, int features, int outputs, float* out);
+
+}  // namespace ft

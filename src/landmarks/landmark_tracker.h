@@ -1,0 +1,74 @@
+// LandmarkTracker - the landmark stage of the per-frame loop: detector for
+// (re)initialisation plus the SDM regressor in tracking mode.
+//
+// Represents: one face stream. With a face from the previous frame, the next
+// frame starts from the reference shape similarity-aligned to that face and no
+// detector runs; when the confidence drops below min_confidence the face is
+// lost and the detector searches (first around the last box, then the frame).
+// Requires: a loaded model and detector (constructed by the caller).
+// Promises: LandmarkResult.points are finite; when found is false they are
+// zero, box and confidence too (the library never reports unmeasured values).
+// residual_std_iod() is the per-landmark, per-axis residual standard deviation
+// measured on held-out training faces, in inter-ocular distances: the
+// measurement noise the 3D kernel can use.
+// Thread safety: process()/reset() from one thread at a time.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "detect/face_detector.h"
+#include "facetrack.h"
+#include "landmarks/sdm_regressor.h"
+
+namespace ft {
+
+struct LandmarkResult {
+  bool found = false;     // a face is tracked on this frame
+  bool detected = false;  // the detector ran on this frame
+  std::array<cv::Point2f, kShapePoints> points{};
+  cv::Rect2f box;         // box of the points
+  float confidence = 0.0f;
+};
+
+struct LandmarkTiming {
+  double detect_ms = 0.0, landmarks_ms = 0.0;
+};
+
+class LandmarkTracker {
+ public:
+  LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector, float min_confidence);
+
+  LandmarkResult process(const cv::Mat& gray, LandmarkTiming* timing = nullptr);
+  void reset();  // forget the face: the next frame detects anew
+
+  bool tracking() const { return previous_.has_value(); }
+  const std::array<float, kShapePoints>& residual_std_iod() const { return model_->residual_std_iod; }
+  const SdmModel& model() const { return *model_; }
+
+ private:
+  std::optional<FitResult> fit_accepted(const cv::Mat& gray, const Shape& start);
+
+  std::shared_ptr<const SdmModel> model_;
+  SdmRegressor regressor_;
+  FaceDetector detector_;
+  float min_confidence_;
+  std::optional<Shape> previous_;
+  std::optional<cv::Rect> last_box_;
+  int frames_without_face_ = 0;  // after a few, the last box says nothing any more
+};
+
+// The model's detector settings, with the cascade it was fitted with unless
+// `override_path` names another one.
+DetectorOptions detector_options_for(const SdmModel& model, const char* override_path, int min_face_px);
+
+// The landmark stage as ft_create configures it: the model from
+// config.landmark_model_path (NULL = the bundled landmarks68.ftlm), the
+// detector from config.detector_path (NULL = the cascade the model was fitted
+// with). Throws FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL with a message naming the file.
+std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config);
+
+}  // namespace ft

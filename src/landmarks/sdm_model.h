@@ -1,0 +1,77 @@
+// SdmModel - a trained landmark model and its file format (.ftlm).
+//
+// Represents: everything inference needs. The normalised face frame; the mapping
+// from a detector box to the starting shape (box_shape, fitted on the boxes the
+// detector gave on the training faces); T stages, each a shared PCA projection
+// of the per-point 128-value descriptor (whitened, to `dims` values) followed by
+// the linear update delta = W [phi; 1] of the normalised shape (paper eq. 2-3);
+// the confidence classifier on the last stage's features; the per-landmark
+// residual standard deviation measured on held-out faces; free-form metadata.
+//
+// File layout (little-endian): "FTLM" | u32 version | u64 payload bytes |
+// u64 FNV-1a checksum of the payload | payload. load_model() refuses a missing
+// file (FT_ERR_NOT_FOUND), and a truncated file, wrong magic, unknown version,
+// bad checksum or inconsistent/non-finite contents (FT_ERR_BAD_MODEL), each with
+// a message naming the file and the problem. save_model() writes a temporary
+// file and renames it into place.
+// Thread safety: a loaded model is immutable and can be shared by threads.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "landmarks/shape.h"
+#include "landmarks/shape_features.h"
+
+namespace ft {
+
+constexpr uint32_t kModelVersion = 1;
+constexpr const char* kDefaultLandmarkModel = "landmarks68.ftlm";
+
+struct SdmStage {
+  int cell = 4;                                   // descriptor cell size, canvas pixels
+  FaceFrame frame;                                // this stage's canvas (coarse stages use a smaller one)
+  Eigen::VectorXf pca_mean;                       // kDescriptorSize
+  // Both stored input-major (the layout the hot loops stream through).
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> pca_basis;  // 128 x dims
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> weights;    // (68 * dims) x 136
+  Eigen::VectorXf bias;                           // 136
+
+  int dims() const { return static_cast<int>(pca_basis.cols()); }
+  int feature_size() const { return kShapePoints * dims(); }
+};
+
+struct ConfidenceClassifier {
+  Eigen::VectorXf weights;  // on the last stage's features
+  float bias = 0.0f;
+  float logistic_a = 1.0f, logistic_b = 0.0f;  // p = 1 / (1 + exp(-(a * score + b)))
+};
+
+struct SdmModel {
+  std::vector<std::pair<std::string, std::string>> metadata;
+  FaceFrame frame;                 // the finest stage's canvas: sets the prepared image's scale
+  Shape box_shape;                 // start shape in detector-box units: (p - box.tl) / box.width
+  std::string detector_cascade;    // cascade file name the box mapping was fitted with
+  int detector_min_face_px = 60;
+  std::vector<SdmStage> stages;
+  ConfidenceClassifier confidence;
+  std::array<float, kShapePoints> residual_std_iod{};  // per axis, in inter-ocular distances
+
+  std::string meta(const std::string& key) const;
+  void set_meta(const std::string& key, const std::string& value);
+};
+
+std::string serialize_model(const SdmModel& model);
+SdmModel parse_model(const std::string& bytes, const std::string& name_for_errors);
+
+SdmModel load_model(const std::string& path);
+void save_model(const SdmModel& model, const std::string& path);
+
+uint64_t fnv1a64(const char* data, size_t size);
+
+}  // namespace ft

@@ -1,0 +1,64 @@
+#include "landmarks/sdm_regressor.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.h"
+#include "landmarks/hot_loops.h"
+
+namespace ft {
+
+void project_descriptors(const SdmStage& stage, const float* descriptors, float* phi) {
+  project_rows(descriptors, stage.pca_mean.data(), stage.pca_basis.data(), kShapePoints, kDescriptorSize,
+               stage.dims(), phi);
+}
+
+Shape apply_stage(const SdmStage& stage, const StageInput& input, const float* phi) {
+  Shape moved = input.corners;
+  as_vector(moved) += stage.bias;
+  accumulate_linear(phi, stage.weights.data(), stage.feature_size(), 2 * kShapePoints, &moved[0].x);
+  return transform(input.to_canvas.inverse(), moved);
+}
+
+float confidence_of(const ConfidenceClassifier& c, const float* phi) {
+  Eigen::Map<const Eigen::VectorXf> features(phi, c.weights.size());
+  float score = c.weights.dot(features) + c.bias;
+  float z = std::clamp(c.logistic_a * score + c.logistic_b, -30.0f, 30.0f);
+  return 1.0f / (1.0f + std::exp(-z));
+}
+
+Shape shape_in_box(const Shape& box_shape, const cv::Rect2f& box) {
+  Shape s;
+  for (int i = 0; i < kShapePoints; ++i)
+    s[i] = {box.x + box_shape[i].x * box.width, box.y + box_shape[i].y * box.width};
+  return s;
+}
+
+Shape aligned_reference(const FaceFrame& frame, const Shape& previous) {
+  return transform(estimate_similarity(frame.reference, previous), frame.reference);
+}
+
+SdmRegressor::SdmRegressor(std::shared_ptr<const SdmModel> model) : model_(std::move(model)) {
+  if (!model_ || model_->stages.empty()) throw Error(FT_ERR_BAD_MODEL, "landmark model has no stages");
+  int max_features = 0;
+  for (const auto& s : model_->stages) max_features = std::max(max_features, s.feature_size());
+  descriptors_.resize(static_cast<size_t>(kShapePoints) * kDescriptorSize);
+  phi_.resize(static_cast<size_t>(max_features));
+}
+
+FitResult SdmRegressor::fit(const cv::Mat& gray, const Shape& start) {
+  const SdmModel& m = *model_;
+  PreparedFace face = prepare_face(gray, start, m.frame);
+  FitResult r;
+  r.shape = start;
+  for (const auto& stage : m.stages) {
+    StageInput in = describe_shape(face, r.shape, stage.frame, stage.cell, scratch_, descriptors_.data());
+    project_descriptors(stage, descriptors_.data(), phi_.data());
+    r.shape = apply_stage(stage, in, phi_.data());
+  }
+  // phi_ still holds the last stage's features: the classifier's input.
+  r.confidence = confidence_of(m.confidence, phi_.data());
+  return r;
+}
+
+}  // namespace ft

@@ -1,0 +1,54 @@
+// SdmRegressor - runs a trained cascade on one face: S_t = S_{t-1} + [phi, 1] W_t.
+//
+// Represents: inference with an SdmModel. fit() takes a start shape (from a
+// detector box, or from the previous frame's shape in tracking mode), prepares
+// the face region once, then runs every stage: describe the 68 points in the
+// normalised frame, project each descriptor with the stage's PCA basis, apply
+// the stage's linear update in the normalised frame and map back. The
+// confidence is the calibrated linear classifier on the last stage's features.
+// Requires: a CV_8UC1 image and a finite start shape.
+// Promises: a finite shape (the normalised update is bounded by the canvas),
+// confidence in [0, 1].
+// Thread safety: one fit() at a time per instance (it owns scratch buffers);
+// the shared model is immutable, so one instance per thread is fine.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "landmarks/sdm_model.h"
+
+namespace ft {
+
+struct FitResult {
+  Shape shape;
+  float confidence = 0.0f;
+};
+
+// The stage's features: the PCA projection of each point's descriptor (phi).
+void project_descriptors(const SdmStage& stage, const float* descriptors, float* phi);
+
+// The new shape (source image pixels) after applying the stage's update.
+Shape apply_stage(const SdmStage& stage, const StageInput& input, const float* phi);
+
+float confidence_of(const ConfidenceClassifier& c, const float* phi);
+
+// Start shape for a detector box (the learned box -> shape mapping).
+Shape shape_in_box(const Shape& box_shape, const cv::Rect2f& box);
+
+// Tracking-mode start: the reference shape similarity-aligned to a previous shape.
+Shape aligned_reference(const FaceFrame& frame, const Shape& previous);
+
+class SdmRegressor {
+ public:
+  explicit SdmRegressor(std::shared_ptr<const SdmModel> model);
+  FitResult fit(const cv::Mat& gray, const Shape& start);
+  const SdmModel& model() const { return *model_; }
+
+ private:
+  std::shared_ptr<const SdmModel> model_;
+  FeatureScratch scratch_;
+  std::vector<float> descriptors_, phi_;
+};
+
+}  // namespace ft

@@ -1,0 +1,760 @@
+#include "landmarks/sdm_trainer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <exception>
+#include <fstream>
+#include <mutex>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <thread>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "common/error.h"
+#include "landmarks/pts_io.h"
+#include "landmarks/sdm_regressor.h"
+
+namespace ft {
+
+namespace {
+
+using RowMatF = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+constexpr int kShapeDims = 2 * kShapePoints;
+constexpr float kPi = 3.14159265f;
+
+// ------------------------------------------------------------ threading
+
+// Runs fn(i, thread) for i in [0, n) on `threads` threads; rethrows the first error.
+template <typename Fn>
+void parallel_for(int n, int threads, Fn fn) {
+  std::atomic<int> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto worker = [&](int tid) {
+    try {
+      for (int i = next++; i < n; i = next++) fn(i, tid);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = n;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  worker(0);
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+// ------------------------------------------------------------ data
+
+struct Face {
+  std::string name;
+  cv::Mat gray;
+  Shape truth;
+  std::optional<cv::Rect> matched;  // the detection on this face, if any
+  std::optional<cv::Rect> largest;  // the largest detection (what inference would use)
+};
+
+struct Sample {
+  int face = 0;
+  Shape start, current;
+  PreparedFace prepared;
+};
+
+// Deterministic random stream per (seed, a, b): independent of thread timing.
+std::mt19937 rng_for(uint32_t seed, uint32_t a, uint32_t b) {
+  std::seed_seq seq{seed, a, b, 0x5eedu};
+  return std::mt19937(seq);
+}
+
+cv::Mat load_gray(const std::string& path) {
+  cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  if (img.empty()) throw Error(FT_ERR_IO, format("%s: unreadable image", path.c_str()));
+  return img;
+}
+
+std::optional<cv::Rect> match_detection(const std::vector<cv::Rect>& found, const Shape& truth) {
+  cv::Rect2f g = bounding_box(truth);
+  cv::Point2f gc(g.x + g.width / 2, g.y + g.height / 2);
+  float side = std::max(g.width, g.height);
+  std::optional<cv::Rect> best;
+  float best_d = 0.3f * side;
+  for (const auto& d : found) {
+    cv::Point2f dc = (cv::Point2f(d.tl()) + cv::Point2f(d.br())) * 0.5f;
+    float dist = std::hypot(dc.x - gc.x, dc.y - gc.y);
+    float ratio = static_cast<float>(d.width) / side;
+    if (dist < best_d && ratio > 0.6f && ratio < 2.5f) {
+      best_d = dist;
+      best = d;
+    }
+  }
+  return best;
+}
+
+// ------------------------------------------------------------ geometry of the starts
+
+// The box (x, y, width) that places box_shape closest to the truth (least squares).
+cv::Rect2f ideal_box(const Shape& box_shape, const Shape& truth) {
+  cv::Point2f mm(0, 0), gm(0, 0);
+  for (int i = 0; i < kShapePoints; ++i) {
+    mm += box_shape[i];
+    gm += truth[i];
+  }
+  mm *= 1.0f / kShapePoints;
+  gm *= 1.0f / kShapePoints;
+  double num = 0, den = 0;
+  for (int i = 0; i < kShapePoints; ++i) {
+    cv::Point2f m = box_shape[i] - mm, g = truth[i] - gm;
+    num += m.x * g.x + m.y * g.y;
+    den += m.x * m.x + m.y * m.y;
+  }
+  float w = static_cast<float>(num / den);
+  cv::Point2f tl = gm - w * mm;
+  return {tl.x, tl.y, w, w};
+}
+
+struct BoxError {
+  float dx, dy, log_scale;  // detection relative to the ideal box, in box widths
+};
+
+cv::Rect2f perturb_box(const cv::Rect2f& ideal, const BoxError& e) {
+  float w = ideal.width * std::exp(e.log_scale);
+  return {ideal.x + e.dx * ideal.width, ideal.y + e.dy * ideal.width, w, w};
+}
+
+Shape generalised_procrustes_mean(const std::vector<Face>& faces, float iod) {
+  Shape mean = faces.front().truth;
+  for (int iter = 0; iter < 6; ++iter) {
+    Eigen::VectorXd acc = Eigen::VectorXd::Zero(kShapeDims);
+    for (const auto& f : faces) acc += as_vector(transform(estimate_similarity(f.truth, mean), f.truth)).cast<double>();
+    acc /= static_cast<double>(faces.size());
+    Shape next;
+    as_vector(next) = acc.cast<float>();
+    // Normalise: eye line horizontal, inter-ocular distance = iod, centroid at 0.
+    cv::Point2f eye = next[kRightEyeOuter] - next[kLeftEyeOuter];
+    float angle = std::atan2(eye.y, eye.x);
+    float s = iod / inter_ocular(next);
+    Similarity upright;
+    upright.a = s * std::cos(-angle);
+    upright.b = s * std::sin(-angle);
+    next = transform(upright, next);
+    cv::Point2f c(0, 0);
+    for (const auto& p : next) c += p;
+    c *= 1.0f / kShapePoints;
+    for (auto& p : next) p -= c;
+    mean = next;
+  }
+  return mean;
+}
+
+// The canvas of one stage: the mean shape at `iod` pixels between the outer eye
+// corners, with a margin of a whole patch plus room to drift.
+FaceFrame make_frame(const Shape& unit_mean, float iod, int cell) {
+  FaceFrame frame;
+  Similarity scale;
+  scale.a = iod;
+  Shape mean = transform(scale, unit_mean);
+  cv::Rect2f box = bounding_box(mean);
+  float margin = static_cast<float>(2 * cell) + 0.15f * iod;
+  Similarity shift;
+  shift.tx = margin - box.x;
+  shift.ty = margin - box.y;
+  frame.reference = transform(shift, mean);
+  frame.canvas_width = static_cast<int>(std::ceil(box.width + 2 * margin));
+  frame.canvas_height = static_cast<int>(std::ceil(box.height + 2 * margin));
+  return frame;
+}
+
+// ------------------------------------------------------------ linear algebra
+
+// Whitened PCA basis of descriptors (rows: principal directions / sqrt(variance)).
+void fit_pca(const std::vector<float>& descriptors, int dims, SdmStage& stage) {
+  const Eigen::Index n = static_cast<Eigen::Index>(descriptors.size() / kDescriptorSize);
+  Eigen::Map<const RowMatF> d(descriptors.data(), n, kDescriptorSize);
+  Eigen::VectorXd mean = d.cast<double>().colwise().mean().transpose();
+  Eigen::MatrixXd centred = d.cast<double>().rowwise() - mean.transpose();
+  Eigen::MatrixXd cov = (centred.transpose() * centred) / static_cast<double>(std::max<Eigen::Index>(n - 1, 1));
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
+  const Eigen::VectorXd& values = eig.eigenvalues();  // ascending
+  double floor = 1e-4 * std::max(values(kDescriptorSize - 1), 1e-12);
+  stage.pca_mean = mean.cast<float>();
+  stage.pca_basis.resize(kDescriptorSize, dims);
+  for (int k = 0; k < dims; ++k) {
+    int idx = kDescriptorSize - 1 - k;
+    stage.pca_basis.col(k) = (eig.eigenvectors().col(idx) / std::sqrt(std::max(values(idx), floor))).cast<float>();
+  }
+}
+
+// Ridge regression of Y on [X, 1]: returns W (features x outputs) and the bias.
+// X^T X is accumulated over row blocks (float products, double sums) on `threads`.
+void ridge(const RowMatF& x, const RowMatF& y, double lambda, int threads, RowMatF& weights,
+           Eigen::VectorXf& bias) {
+  const Eigen::Index n = x.rows(), f = x.cols(), o = y.cols();
+  Eigen::VectorXd xm = x.cast<double>().colwise().mean().transpose();
+  Eigen::VectorXd ym = y.cast<double>().colwise().mean().transpose();
+  Eigen::RowVectorXf xmf = xm.cast<float>().transpose(), ymf = ym.cast<float>().transpose();
+  constexpr Eigen::Index kBlock = 2048;
+  const int blocks = static_cast<int>((n + kBlock - 1) / kBlock);
+  std::vector<Eigen::MatrixXd> xtx(static_cast<size_t>(threads), Eigen::MatrixXd::Zero(f, f));
+  std::vector<Eigen::MatrixXd> xty(static_cast<size_t>(threads), Eigen::MatrixXd::Zero(f, o));
+  parallel_for(blocks, threads, [&](int b, int tid) {
+    Eigen::Index r0 = b * kBlock, rows = std::min(kBlock, n - r0);
+    Eigen::MatrixXf xc = x.middleRows(r0, rows).rowwise() - xmf;
+    Eigen::MatrixXf yc = y.middleRows(r0, rows).rowwise() - ymf;
+    Eigen::MatrixXf g(f, f);
+    g.setZero();
+    g.selfadjointView<Eigen::Lower>().rankUpdate(xc.transpose());
+    xtx[static_cast<size_t>(tid)].triangularView<Eigen::Lower>() += g.cast<double>();
+    xty[static_cast<size_t>(tid)] += (xc.transpose() * yc).cast<double>();
+  });
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(f, f), rhs = Eigen::MatrixXd::Zero(f, o);
+  for (int t = 0; t < threads; ++t) {
+    a += xtx[static_cast<size_t>(t)];
+    rhs += xty[static_cast<size_t>(t)];
+  }
+  a.diagonal().array() += lambda * static_cast<double>(n);
+  Eigen::MatrixXd w = a.selfadjointView<Eigen::Lower>().llt().solve(rhs);  // f x o
+  weights = w.cast<float>();
+  bias = (ym - w.transpose() * xm).cast<float>();
+}
+
+// 1-D logistic regression p = sigmoid(a s + b) by Newton's method.
+void fit_logistic(const std::vector<float>& scores, const std::vector<float>& labels, float& a, float& b) {
+  double pa = 1.0, pb = 0.0;
+  for (int iter = 0; iter < 50; ++iter) {
+    double g0 = 0, g1 = 0, h00 = 1e-6, h01 = 0, h11 = 1e-6;
+    for (size_t i = 0; i < scores.size(); ++i) {
+      double z = std::clamp(pa * scores[i] + pb, -30.0, 30.0);
+      double p = 1.0 / (1.0 + std::exp(-z));
+      double r = p - labels[i], w = p * (1 - p);
+      g0 += r * scores[i];
+      g1 += r;
+      h00 += w * scores[i] * scores[i];
+      h01 += w * scores[i];
+      h11 += w;
+    }
+    double det = h00 * h11 - h01 * h01;
+    if (std::fabs(det) < 1e-18) break;
+    double da = (h11 * g0 - h01 * g1) / det, db = (h00 * g1 - h01 * g0) / det;
+    pa -= da;
+    pb -= db;
+    if (std::fabs(da) + std::fabs(db) < 1e-9) break;
+  }
+  a = static_cast<float>(pa);
+  b = static_cast<float>(pb);
+}
+
+std::string utc_now() {
+  std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string join_ints(const std::vector<int>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + std::to_string(v[i]);
+  return s;
+}
+
+// ------------------------------------------------------------ the trainer
+
+class Trainer {
+ public:
+  explicit Trainer(const TrainOptions& o) : opt_(o) {}
+
+  SdmModel run(TrainReport& report);
+
+ private:
+  void log(const std::string& line) const {
+    if (opt_.log) opt_.log(line);
+  }
+  void progress(int done, int total) const {
+    if (opt_.progress) opt_.progress(done, total);
+  }
+  void load_faces();
+  void detect_faces();
+  bool load_detection_cache(const std::string& key, const std::vector<Face*>& faces,
+                            std::vector<std::vector<cv::Rect>>& found) const;
+  void save_detection_cache(const std::string& key, const std::vector<Face*>& faces,
+                            const std::vector<std::vector<cv::Rect>>& found) const;
+  void fit_box_mapping();
+  void make_samples();
+  float mean_nme(const std::vector<Sample>& samples) const;
+  void train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_features);
+  void run_stages(const std::vector<SdmStage>& stages, std::vector<Sample>& samples, RowMatF* last_features) const;
+  void train_confidence(const RowMatF& last_features);
+  void measure_holdout(TrainReport& report);
+
+  TrainOptions opt_;
+  std::vector<Face> train_, holdout_;  // train_ holds each face and then its mirror image
+  std::vector<BoxError> box_errors_;
+  std::vector<Sample> samples_;
+  Shape unit_mean_;  // Procrustes mean shape, inter-ocular distance 1, centred at 0
+  SdmModel model_;
+};
+
+void Trainer::load_faces() {
+  auto list = list_annotated_faces(opt_.data_dir);
+  std::vector<Face> all(list.size());
+  parallel_for(static_cast<int>(list.size()), opt_.threads, [&](int i, int) {
+    all[i].name = list[i].name;
+    all[i].gray = load_gray(list[i].image_path);
+    all[i].truth = read_pts(list[i].pts_path);
+  });
+  for (size_t i = 0; i < all.size(); ++i) {
+    bool held = opt_.holdout_every > 0 && i % static_cast<size_t>(opt_.holdout_every) == 0;
+    (held ? holdout_ : train_).push_back(std::move(all[i]));
+  }
+  size_t originals = train_.size();
+  for (size_t i = 0; i < originals; ++i) {
+    Face m;
+    m.name = train_[i].name + "#mirror";
+    cv::flip(train_[i].gray, m.gray, 1);
+    m.truth = mirror_shape(train_[i].truth, m.gray.cols);
+    train_.push_back(std::move(m));
+  }
+  log(format("faces: %zu training (+ %zu mirrored), %zu held out", originals, originals, holdout_.size()));
+}
+
+void Trainer::detect_faces() {
+  // The detector runs on the original images only: a mirrored face gets the
+  // mirrored boxes (the cascade is nearly symmetric; half the cost).
+  size_t originals = train_.size() / 2;
+  std::vector<Face*> all;
+  for (size_t i = 0; i < originals; ++i) all.push_back(&train_[i]);
+  for (auto& f : holdout_) all.push_back(&f);
+  std::vector<std::vector<cv::Rect>> found(all.size());
+  FaceDetector probe(opt_.detector);
+  std::string key = format("facetrack-detections v1 %s %d %g %g", probe.cascade_file_name().c_str(),
+                           opt_.detector.min_face_px, opt_.detector.scale_step, opt_.detector.coarse_step);
+  if (!load_detection_cache(key, all, found)) {
+    std::vector<std::unique_ptr<FaceDetector>> detectors;
+    for (int t = 0; t < opt_.threads; ++t) detectors.push_back(std::make_unique<FaceDetector>(opt_.detector));
+    std::atomic<int> done{0};
+    parallel_for(static_cast<int>(all.size()), opt_.threads, [&](int i, int tid) {
+      found[static_cast<size_t>(i)] = detectors[static_cast<size_t>(tid)]->detect(all[static_cast<size_t>(i)]->gray);
+      int d = ++done;
+      if (tid == 0) progress(d, static_cast<int>(all.size()));
+    });
+    progress(static_cast<int>(all.size()), static_cast<int>(all.size()));
+    save_detection_cache(key, all, found);
+  }
+  for (size_t i = 0; i < all.size(); ++i) {
+    Face& f = *all[i];
+    if (!found[i].empty()) f.largest = found[i].front();
+    f.matched = match_detection(found[i], f.truth);
+    if (i < originals) {
+      Face& m = train_[originals + i];
+      std::vector<cv::Rect> mirrored;
+      for (const auto& r : found[i]) mirrored.emplace_back(f.gray.cols - r.x - r.width, r.y, r.width, r.height);
+      if (!mirrored.empty()) m.largest = mirrored.front();
+      m.matched = match_detection(mirrored, m.truth);
+    }
+  }
+  int matched = 0;
+  for (const auto& f : train_) matched += f.matched ? 1 : 0;
+  log(format("detector %s: found the face on %d of %zu training images (mirrors included)",
+             probe.cascade_file_name().c_str(), matched, train_.size()));
+  model_.detector_cascade = probe.cascade_file_name();
+  model_.detector_min_face_px = opt_.detector.min_face_px;
+}
+
+// Optional cache of the detector's boxes (TrainOptions::detection_cache), valid
+// only for the same detector settings and the same face names.
+bool Trainer::load_detection_cache(const std::string& key, const std::vector<Face*>& faces,
+                                   std::vector<std::vector<cv::Rect>>& found) const {
+  if (opt_.detection_cache.empty()) return false;
+  std::ifstream in(opt_.detection_cache);
+  std::string header;
+  if (!in || !std::getline(in, header) || header != key) return false;
+  for (size_t i = 0; i < faces.size(); ++i) {
+    std::string name;
+    size_t n = 0;
+    if (!(in >> name >> n) || name != faces[i]->name || n > 1000) return false;
+    found[i].resize(n);
+    for (auto& r : found[i])
+      if (!(in >> r.x >> r.y >> r.width >> r.height)) return false;
+  }
+  log("detections read from " + opt_.detection_cache);
+  return true;
+}
+
+void Trainer::save_detection_cache(const std::string& key, const std::vector<Face*>& faces,
+                                   const std::vector<std::vector<cv::Rect>>& found) const {
+  if (opt_.detection_cache.empty()) return;
+  std::ofstream out(opt_.detection_cache);
+  out << key << "\n";
+  for (size_t i = 0; i < faces.size(); ++i) {
+    out << faces[i]->name << " " << found[i].size();
+    for (const auto& r : found[i]) out << " " << r.x << " " << r.y << " " << r.width << " " << r.height;
+    out << "\n";
+  }
+}
+
+void Trainer::fit_box_mapping() {
+  Eigen::VectorXd acc = Eigen::VectorXd::Zero(kShapeDims);
+  int n = 0;
+  for (const auto& f : train_) {
+    if (!f.matched) continue;
+    const cv::Rect& d = *f.matched;
+    Shape s;
+    for (int i = 0; i < kShapePoints; ++i)
+      s[i] = {(f.truth[i].x - static_cast<float>(d.x)) / static_cast<float>(d.width),
+              (f.truth[i].y - static_cast<float>(d.y)) / static_cast<float>(d.width)};
+    acc += as_vector(s).cast<double>();
+    ++n;
+  }
+  if (n < 10) throw Error(FT_ERR_INVALID_ARGUMENT, format("the detector found only %d training faces", n));
+  as_vector(model_.box_shape) = (acc / n).cast<float>();
+  for (const auto& f : train_) {
+    if (!f.matched) continue;
+    cv::Rect2f ideal = ideal_box(model_.box_shape, f.truth);
+    const cv::Rect& d = *f.matched;
+    box_errors_.push_back({(static_cast<float>(d.x) - ideal.x) / ideal.width,
+                           (static_cast<float>(d.y) - ideal.y) / ideal.width,
+                           std::log(static_cast<float>(d.width) / ideal.width)});
+  }
+  double sx = 0, sy = 0, ss = 0;
+  for (const auto& e : box_errors_) {
+    sx += e.dx * e.dx;
+    sy += e.dy * e.dy;
+    ss += e.log_scale * e.log_scale;
+  }
+  double m = static_cast<double>(box_errors_.size());
+  log(format("box -> shape mapping fitted on %d detections; detector error rms: x %.3f, y %.3f, log-scale %.3f", n,
+             std::sqrt(sx / m), std::sqrt(sy / m), std::sqrt(ss / m)));
+}
+
+void Trainer::make_samples() {
+  const int faces = static_cast<int>(train_.size());
+  const int L = opt_.augment;
+  samples_.resize(static_cast<size_t>(faces) * L);
+  parallel_for(faces, opt_.threads, [&](int fi, int) {
+    const Face& f = train_[static_cast<size_t>(fi)];
+    cv::Rect2f ideal = ideal_box(model_.box_shape, f.truth);
+    for (int l = 0; l < L; ++l) {
+      std::mt19937 rng = rng_for(opt_.seed, static_cast<uint32_t>(fi), static_cast<uint32_t>(l));
+      std::normal_distribution<float> gauss(0.0f, 1.0f);
+      std::uniform_int_distribution<size_t> pick_error(0, box_errors_.size() - 1);
+      std::uniform_int_distribution<int> pick_face(0, faces - 1);
+      BoxError e = box_errors_[pick_error(rng)];
+      e.dx += 0.02f * gauss(rng);
+      e.dy += 0.02f * gauss(rng);
+      e.log_scale += 0.03f * gauss(rng);
+      cv::Rect2f box = perturb_box(ideal, e);
+      Shape start;
+      if (l == 0 && f.matched) {
+        start = shape_in_box(model_.box_shape, cv::Rect2f(*f.matched));  // exactly what inference sees
+      } else if (l < (6 * L + 9) / 10) {
+        start = shape_in_box(model_.box_shape, box);
+      } else if (l < (8 * L + 9) / 10) {
+        // Another face's shape, expressed in its own ideal box, placed in this box.
+        const Face& other = train_[static_cast<size_t>(pick_face(rng))];
+        cv::Rect2f ob = ideal_box(model_.box_shape, other.truth);
+        Shape in_box;
+        for (int i = 0; i < kShapePoints; ++i)
+          in_box[i] = {(other.truth[i].x - ob.x) / ob.width, (other.truth[i].y - ob.y) / ob.width};
+        start = shape_in_box(in_box, box);
+      } else {
+        // Tracking mode: the reference aligned to the face, moved as between two frames.
+        Similarity to_face = estimate_similarity(model_.frame.reference, f.truth);
+        float iod = inter_ocular(f.truth);
+        float rot = 0.08f * gauss(rng), sc = std::exp(0.05f * gauss(rng));
+        Similarity motion;
+        motion.a = sc * std::cos(rot);
+        motion.b = sc * std::sin(rot);
+        cv::Point2f c = bounding_box(f.truth).tl() + cv::Point2f(bounding_box(f.truth).size()) * 0.5f;
+        cv::Point2f moved = motion.apply(c);
+        motion.tx = c.x - moved.x + 0.05f * iod * gauss(rng);
+        motion.ty = c.y - moved.y + 0.05f * iod * gauss(rng);
+        start = transform(to_face.then(motion), model_.frame.reference);
+      }
+      Sample& s = samples_[static_cast<size_t>(fi) * L + l];
+      s.face = fi;
+      s.start = s.current = start;
+      s.prepared = prepare_face(f.gray, start, model_.frame);
+    }
+  });
+}
+
+float Trainer::mean_nme(const std::vector<Sample>& samples) const {
+  double sum = 0;
+  for (const auto& s : samples) sum += nme(s.current, train_[static_cast<size_t>(s.face)].truth);
+  return static_cast<float>(sum / static_cast<double>(samples.size()));
+}
+
+void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_features) {
+  SdmStage stage;
+  stage.cell = opt_.cells[static_cast<size_t>(t)];
+  stage.frame = make_frame(unit_mean_, opt_.iods[static_cast<size_t>(t)], stage.cell);
+  const int n = static_cast<int>(samples.size());
+  std::vector<FeatureScratch> scratch(static_cast<size_t>(opt_.threads));
+  std::vector<std::vector<float>> desc(static_cast<size_t>(opt_.threads),
+                                       std::vector<float>(kShapePoints * kDescriptorSize));
+  // PCA basis from an evenly spaced subset of the starts.
+  const int pca_samples = std::min(n, 1500);
+  std::vector<float> pca_data(static_cast<size_t>(pca_samples) * kShapePoints * kDescriptorSize);
+  parallel_for(pca_samples, opt_.threads, [&](int i, int tid) {
+    const Sample& s = samples[static_cast<size_t>(static_cast<int64_t>(i) * n / pca_samples)];
+    describe_shape(s.prepared, s.current, stage.frame, stage.cell, scratch[static_cast<size_t>(tid)],
+                   &pca_data[static_cast<size_t>(i) * kShapePoints * kDescriptorSize]);
+  });
+  fit_pca(pca_data, opt_.pca_dims, stage);
+  pca_data = {};
+  // Features and normalised residual targets of every start.
+  RowMatF x(n, stage.feature_size()), y(n, kShapeDims);
+  std::vector<StageInput> inputs(static_cast<size_t>(n));
+  std::atomic<int> done{0};
+  parallel_for(n, opt_.threads, [&](int i, int tid) {
+    Sample& s = samples[static_cast<size_t>(i)];
+    float* d = desc[static_cast<size_t>(tid)].data();
+    StageInput in = describe_shape(s.prepared, s.current, stage.frame, stage.cell, scratch[static_cast<size_t>(tid)], d);
+    project_descriptors(stage, d, x.row(i).data());
+    Shape target = transform(in.to_canvas, train_[static_cast<size_t>(s.face)].truth);
+    y.row(i) = (as_vector(target) - as_vector(in.corners)).transpose();
+    inputs[static_cast<size_t>(i)] = in;
+    int k = ++done;
+    if (tid == 0 && k % 512 < opt_.threads) progress(k, n);
+  });
+  progress(n, n);
+  ridge(x, y, opt_.lambda, opt_.threads, stage.weights, stage.bias);
+  parallel_for(n, opt_.threads, [&](int i, int) {
+    samples[static_cast<size_t>(i)].current = apply_stage(stage, inputs[static_cast<size_t>(i)], x.row(i).data());
+  });
+  if (keep_features != nullptr) *keep_features = std::move(x);
+  model_.stages.push_back(std::move(stage));
+}
+
+// Runs trained stages on samples (no training), keeping the last stage's features.
+void Trainer::run_stages(const std::vector<SdmStage>& stages, std::vector<Sample>& samples, RowMatF* last) const {
+  std::vector<FeatureScratch> scratch(static_cast<size_t>(opt_.threads));
+  std::vector<std::vector<float>> desc(static_cast<size_t>(opt_.threads),
+                                       std::vector<float>(kShapePoints * kDescriptorSize));
+  const int n = static_cast<int>(samples.size());
+  last->resize(n, stages.back().feature_size());
+  parallel_for(n, opt_.threads, [&](int i, int tid) {
+    Sample& s = samples[static_cast<size_t>(i)];
+    std::vector<float> phi(static_cast<size_t>(stages.back().feature_size()));
+    for (size_t t = 0; t < stages.size(); ++t) {
+      float* d = desc[static_cast<size_t>(tid)].data();
+      StageInput in = describe_shape(s.prepared, s.current, stages[t].frame, stages[t].cell, scratch[static_cast<size_t>(tid)], d);
+      phi.resize(static_cast<size_t>(stages[t].feature_size()));
+      project_descriptors(stages[t], d, phi.data());
+      if (t + 1 == stages.size()) last->row(i) = Eigen::Map<Eigen::RowVectorXf>(phi.data(), static_cast<Eigen::Index>(phi.size()));
+      s.current = apply_stage(stages[t], in, phi.data());
+    }
+  });
+}
+
+void Trainer::train_confidence(const RowMatF& positives_features) {
+  // Probes: starts far from the face or on the background, run through the cascade
+  // like real inputs; labelled by where their last-stage input actually sits.
+  const int faces = static_cast<int>(train_.size() / 2);  // originals only
+  const int per_face = 3;
+  std::vector<Sample> probes(static_cast<size_t>(faces) * per_face);
+  parallel_for(faces, opt_.threads, [&](int fi, int) {
+    const Face& f = train_[static_cast<size_t>(fi)];
+    for (int k = 0; k < per_face; ++k) {
+      std::mt19937 rng = rng_for(opt_.seed ^ 0xc0ffeeu, static_cast<uint32_t>(fi), static_cast<uint32_t>(k));
+      std::uniform_real_distribution<float> u(0.0f, 1.0f);
+      float iod = inter_ocular(f.truth);
+      Similarity to_face = estimate_similarity(model_.frame.reference, f.truth);
+      Similarity move;
+      if (k == 0) {  // displaced and rescaled near the face
+        float dir = 2 * kPi * u(rng), dist = (0.5f + u(rng)) * iod, sc = std::exp(u(rng) - 0.5f);
+        float rot = (u(rng) - 0.5f) * 1.2f;
+        move.a = sc * std::cos(rot);
+        move.b = sc * std::sin(rot);
+        cv::Point2f c = f.truth[30];
+        cv::Point2f m = move.apply(c);
+        move.tx = c.x - m.x + dist * std::cos(dir);
+        move.ty = c.y - m.y + dist * std::sin(dir);
+      } else {  // a small face somewhere on the background
+        float sc = 0.3f + 0.4f * u(rng);
+        move.a = sc;
+        cv::Point2f target(u(rng) * static_cast<float>(f.gray.cols), u(rng) * static_cast<float>(f.gray.rows));
+        cv::Point2f m = move.apply(f.truth[30]);
+        move.tx = target.x - m.x;
+        move.ty = target.y - m.y;
+      }
+      Sample& s = probes[static_cast<size_t>(fi) * per_face + k];
+      s.face = fi;
+      s.start = s.current = transform(to_face.then(move), model_.frame.reference);
+      s.prepared = prepare_face(f.gray, s.start, model_.frame);
+    }
+  });
+  RowMatF probe_features;
+  run_stages(model_.stages, probes, &probe_features);
+  // Class 1: the training starts (their last-stage inputs) that sit on the face.
+  std::vector<std::pair<const float*, float>> rows;
+  const int fsize = static_cast<int>(positives_features.cols());
+  // Labels follow where the final shape ends: on the face (< 0.08) or far off (> 0.25).
+  int positives = 0, negatives = 0;
+  auto add = [&](const Sample& s, const float* features) {
+    float e = nme(s.current, train_[static_cast<size_t>(s.face)].truth);
+    if (e > 0.25f) {
+      rows.emplace_back(features, 0.0f);
+      ++negatives;
+    } else if (e < 0.08f) {
+      rows.emplace_back(features, 1.0f);
+      ++positives;
+    }
+  };
+  for (int i = 0; i < static_cast<int>(samples_.size()); i += 3)
+    add(samples_[static_cast<size_t>(i)], positives_features.row(i).data());
+  for (int i = 0; i < static_cast<int>(probes.size()); ++i) add(probes[static_cast<size_t>(i)], probe_features.row(i).data());
+  RowMatF x(static_cast<Eigen::Index>(rows.size()), fsize), y(static_cast<Eigen::Index>(rows.size()), 1);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    x.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::RowVectorXf>(rows[i].first, fsize);
+    y(static_cast<Eigen::Index>(i), 0) = rows[i].second;
+  }
+  RowMatF w;
+  Eigen::VectorXf b;
+  ridge(x, y, 0.1, opt_.threads, w, b);
+  model_.confidence.weights = w.col(0);
+  model_.confidence.bias = b(0);
+  std::vector<float> scores(rows.size()), labels(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    scores[i] = model_.confidence.weights.dot(x.row(static_cast<Eigen::Index>(i)).transpose()) + model_.confidence.bias;
+    labels[i] = rows[i].second;
+  }
+  fit_logistic(scores, labels, model_.confidence.logistic_a, model_.confidence.logistic_b);
+  int right = 0;
+  for (size_t i = 0; i < rows.size(); ++i)
+    right += ((confidence_of(model_.confidence, rows[i].first) >= 0.5f) == (labels[i] > 0.5f)) ? 1 : 0;
+  log(format("confidence classifier: %d aligned, %d misaligned samples; %.1f%% classified right", positives,
+             negatives, 100.0 * right / static_cast<double>(rows.size())));
+}
+
+void Trainer::measure_holdout(TrainReport& report) {
+  model_.residual_std_iod.fill(0.0f);
+  if (holdout_.empty()) return;
+  auto shared = std::make_shared<const SdmModel>(model_);
+  std::vector<std::optional<Shape>> fitted(holdout_.size());
+  parallel_for(static_cast<int>(holdout_.size()), opt_.threads, [&](int i, int) {
+    const Face& f = holdout_[static_cast<size_t>(i)];
+    if (!f.largest) return;
+    SdmRegressor regressor(shared);
+    fitted[static_cast<size_t>(i)] = regressor.fit(f.gray, shape_in_box(model_.box_shape, cv::Rect2f(*f.largest))).shape;
+  });
+  std::array<double, kShapePoints> sq{};
+  double nme_sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < holdout_.size(); ++i) {
+    if (!fitted[i]) continue;
+    const Shape& truth = holdout_[i].truth;
+    float iod = inter_ocular(truth);
+    for (int p = 0; p < kShapePoints; ++p) {
+      cv::Point2f d = ((*fitted[i])[p] - truth[p]) * (1.0f / iod);
+      sq[static_cast<size_t>(p)] += 0.5 * (d.x * d.x + d.y * d.y);
+    }
+    nme_sum += nme(*fitted[i], truth);
+    ++n;
+  }
+  report.holdout_faces = static_cast<int>(holdout_.size());
+  report.holdout_missed = static_cast<int>(holdout_.size()) - n;
+  if (n == 0) return;
+  for (int p = 0; p < kShapePoints; ++p)
+    model_.residual_std_iod[static_cast<size_t>(p)] = static_cast<float>(std::sqrt(sq[static_cast<size_t>(p)] / n));
+  report.holdout_nme = static_cast<float>(nme_sum / n);
+  log(format("held-out faces: %d fitted (%d without a detection), mean NME %.2f%%", n, report.holdout_missed,
+             100.0 * report.holdout_nme));
+}
+
+SdmModel Trainer::run(TrainReport& report) {
+  auto t0 = std::chrono::steady_clock::now();
+  if (opt_.stages < 1 || opt_.stages > 16) throw Error(FT_ERR_INVALID_ARGUMENT, "stages must be in 1..16");
+  if (opt_.augment < 1 || opt_.augment > 100) throw Error(FT_ERR_INVALID_ARGUMENT, "augment must be in 1..100");
+  if (!(opt_.lambda >= 0.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "lambda must be >= 0");
+  if (opt_.threads < 1 || opt_.threads > 64) throw Error(FT_ERR_INVALID_ARGUMENT, "threads must be in 1..64");
+  if (opt_.pca_dims < 1 || opt_.pca_dims > kDescriptorSize)
+    throw Error(FT_ERR_INVALID_ARGUMENT, "pca dimensions must be in 1..128");
+  if (opt_.cells.empty()) opt_.cells = default_cells(opt_.stages);
+  if (opt_.iods.empty()) opt_.iods = default_iods(opt_.stages);
+  if (static_cast<int>(opt_.cells.size()) != opt_.stages || static_cast<int>(opt_.iods.size()) != opt_.stages)
+    throw Error(FT_ERR_INVALID_ARGUMENT, "one cell size and one canvas scale per stage are needed");
+  for (float iod : opt_.iods)
+    if (!(iod >= 8.0f && iod <= 200.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "canvas inter-ocular distances must be in 8..200 px");
+  for (int c : opt_.cells)
+    if (c < 1 || c > kMaxCell) throw Error(FT_ERR_INVALID_ARGUMENT, "cell sizes must be in 1..16");
+
+  load_faces();
+  unit_mean_ = generalised_procrustes_mean(train_, 1.0f);
+  size_t finest = static_cast<size_t>(std::max_element(opt_.iods.begin(), opt_.iods.end()) - opt_.iods.begin());
+  model_.frame = make_frame(unit_mean_, opt_.iods[finest], opt_.cells[finest]);
+  log("detecting faces");
+  detect_faces();
+  fit_box_mapping();
+  make_samples();
+  report.start_train_nme = mean_nme(samples_);
+  log(format("%zu training starts, mean NME %.2f%%", samples_.size(), 100.0 * report.start_train_nme));
+  RowMatF last_features;
+  for (int t = 0; t < opt_.stages; ++t) {
+    log(format("stage %d/%d (cell %d px)", t + 1, opt_.stages, opt_.cells[static_cast<size_t>(t)]));
+    // The last stage's inputs are kept for the confidence classifier.
+    for (auto& s : samples_) s.start = s.current;
+    train_stage(t, samples_, t + 1 == opt_.stages ? &last_features : nullptr);
+    report.stage_train_nme.push_back(mean_nme(samples_));
+    log(format("stage %d/%d: training NME %.2f%%", t + 1, opt_.stages, 100.0 * report.stage_train_nme.back()));
+  }
+  train_confidence(last_features);
+  measure_holdout(report);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  model_.set_meta("format", "facetrack SDM 68-point landmark model");
+  model_.set_meta("train_data", opt_.data_dir);
+  model_.set_meta("train_faces", std::to_string(train_.size() / 2) + " (+ mirrored)");
+  model_.set_meta("holdout_faces", std::to_string(holdout_.size()));
+  model_.set_meta("holdout_nme", format("%.4f", report.holdout_nme));
+  model_.set_meta("date", utc_now());
+  model_.set_meta("stages", std::to_string(opt_.stages));
+  model_.set_meta("augment", std::to_string(opt_.augment));
+  model_.set_meta("lambda", format("%g", opt_.lambda));
+  model_.set_meta("pca_dims", std::to_string(opt_.pca_dims));
+  model_.set_meta("cells", join_ints(opt_.cells));
+  std::vector<int> iods(opt_.iods.begin(), opt_.iods.end());
+  model_.set_meta("canvas_iods", join_ints(iods));
+  model_.set_meta("seed", std::to_string(opt_.seed));
+  model_.set_meta("threads", std::to_string(opt_.threads));
+  model_.set_meta("detector", model_.detector_cascade);
+  model_.set_meta("train_seconds", format("%.0f", report.seconds));
+  model_.set_meta("command", opt_.command_line);
+  model_.set_meta("terms", "trained on iBUG 300-W annotations: research use only, no commercial products");
+  return std::move(model_);
+}
+
+}  // namespace
+
+std::vector<int> default_cells(int stages) {
+  static const int schedule[] = {4, 4, 4, 3, 3, 3, 3, 3};
+  std::vector<int> cells;
+  for (int t = 0; t < stages; ++t) cells.push_back(schedule[std::min(t, 7)]);
+  return cells;
+}
+
+std::vector<float> default_iods(int stages) {
+  static const float schedule[] = {24, 28, 32, 32, 32, 32, 32, 32};
+  std::vector<float> iods;
+  for (int t = 0; t < stages; ++t) iods.push_back(schedule[std::min(t, 7)]);
+  return iods;
+}
+
+SdmModel train_sdm(const TrainOptions& options, TrainReport* report) {
+  TrainReport local;
+  Trainer trainer(options);
+  return trainer.run(report != nullptr ? *report : local);
+}
+
+}  // namespace ft

@@ -1,0 +1,65 @@
+// The SDM trainer: fits an SdmModel on a directory of annotated faces.
+//
+// Represents: the paper's training (Sensors 2016, Section 2, eq. 1-6):
+//  1. the detector runs on every training face; the box -> start-shape mapping
+//     is the mean of the true shapes in the coordinates of the boxes it found;
+//  2. every face and its mirror image get `augment` starts (eq. 1): the
+//     detector's own box, boxes perturbed by the detector's measured error,
+//     other faces' shapes in such boxes, and tracking-mode starts (the
+//     reference shape aligned to the truth, with frame-to-frame motion);
+//  3. for each stage: a PCA basis of the descriptors, then the ridge regression
+//     (eq. 3) of the normalised shape residual on [phi, 1], accumulating X^T X
+//     in blocks; the starts move on by the learned update;
+//  4. the confidence classifier: least squares on the last stage's features of
+//     starts that converged (label 1) or ended far off / on background (label
+//     0), then a logistic calibration of its score;
+//  5. the per-landmark residual standard deviation, and the NME, on the
+//     held-out faces (every holdout_every-th face by name, never trained on).
+// Requires: a readable directory of NAME.{jpg,png} + NAME.pts (68 points).
+// Promises: deterministic for a given seed and thread count; throws ft::Error on
+// unreadable images or malformed .pts files (naming the file).
+// Thread safety: reentrant; uses `threads` worker threads internally.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "detect/face_detector.h"
+#include "landmarks/sdm_model.h"
+
+namespace ft {
+
+struct TrainOptions {
+  std::string data_dir;
+  int stages = 5;
+  int augment = 10;          // L: starts per face and per mirror image
+  float lambda = 0.05f;      // ridge strength, relative to the sample count (features are whitened)
+  int threads = 2;
+  uint32_t seed = 1;
+  int holdout_every = 10;    // 0 = train on every face, no held-out measurements
+  int pca_dims = 32;
+  std::vector<int> cells;    // descriptor cell size per stage (canvas px); empty = default schedule
+  std::vector<float> iods;   // canvas scale per stage: inter-ocular distance in canvas px; empty = default
+  DetectorOptions detector;
+  std::string detection_cache;  // optional file keeping the detector's boxes between runs
+  std::string command_line;  // recorded in the model's metadata
+  std::function<void(const std::string&)> log;      // one line per event
+  std::function<void(int done, int total)> progress;  // within the current step
+};
+
+struct TrainReport {
+  std::vector<float> stage_train_nme;  // mean NME of the training starts after each stage
+  float start_train_nme = 0.0f;
+  float holdout_nme = 0.0f;
+  int holdout_faces = 0, holdout_missed = 0;
+  double seconds = 0.0;
+};
+
+SdmModel train_sdm(const TrainOptions& options, TrainReport* report = nullptr);
+
+// Default schedules, coarse to fine.
+std::vector<int> default_cells(int stages);
+std::vector<float> default_iods(int stages);
+
+}  // namespace ft

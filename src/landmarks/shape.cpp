@@ -1,0 +1,137 @@
+#include "landmarks/shape.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ft {
+
+float Similarity::scale() const { return std::sqrt(a * a + b * b); }
+
+float Similarity::angle_rad() const { return std::atan2(b, a); }
+
+Similarity Similarity::inverse() const {
+  float d = a * a + b * b;
+  Similarity inv;
+  inv.a = a / d;
+  inv.b = -b / d;
+  inv.tx = -(inv.a * tx - inv.b * ty);
+  inv.ty = -(inv.b * tx + inv.a * ty);
+  return inv;
+}
+
+Similarity Similarity::then(const Similarity& next) const {
+  Similarity c;
+  c.a = next.a * a - next.b * b;
+  c.b = next.b * a + next.a * b;
+  cv::Point2f t = next.apply({tx, ty});
+  c.tx = t.x;
+  c.ty = t.y;
+  return c;
+}
+
+Shape transform(const Similarity& t, const Shape& s) {
+  Shape out;
+  for (int i = 0; i < kShapePoints; ++i) out[i] = t.apply(s[i]);
+  return out;
+}
+
+Similarity estimate_similarity(const Shape& from, const Shape& to) {
+  // Closed form: centre both, then a = sum(x.x' + y.y') / |x|^2, b = sum(x.y' - y.x') / |x|^2.
+  double fx = 0, fy = 0, tx = 0, ty = 0;
+  for (int i = 0; i < kShapePoints; ++i) {
+    fx += from[i].x;
+    fy += from[i].y;
+    tx += to[i].x;
+    ty += to[i].y;
+  }
+  fx /= kShapePoints;
+  fy /= kShapePoints;
+  tx /= kShapePoints;
+  ty /= kShapePoints;
+  double sa = 0, sb = 0, norm = 0;
+  for (int i = 0; i < kShapePoints; ++i) {
+    double x = from[i].x - fx, y = from[i].y - fy;
+    double u = to[i].x - tx, v = to[i].y - ty;
+    sa += x * u + y * v;
+    sb += x * v - y * u;
+    norm += x * x + y * y;
+  }
+  Similarity s;
+  if (norm <= 1e-12) {  // degenerate source: pure translation
+    s.tx = static_cast<float>(tx - fx);
+    s.ty = static_cast<float>(ty - fy);
+    return s;
+  }
+  s.a = static_cast<float>(sa / norm);
+  s.b = static_cast<float>(sb / norm);
+  s.tx = static_cast<float>(tx - (s.a * fx - s.b * fy));
+  s.ty = static_cast<float>(ty - (s.b * fx + s.a * fy));
+  return s;
+}
+
+const std::array<int, kShapePoints>& mirror_index() {
+  static const std::array<int, kShapePoints> map = [] {
+    std::array<int, kShapePoints> m{};
+    for (int i = 0; i < kShapePoints; ++i) m[i] = i;
+    auto pair = [&](int i, int j) {
+      m[i] = j;
+      m[j] = i;
+    };
+    for (int i = 0; i < 8; ++i) pair(i, 16 - i);        // jaw
+    for (int i = 0; i < 5; ++i) pair(17 + i, 26 - i);   // brows
+    pair(31, 35);                                        // nostrils
+    pair(32, 34);
+    for (int i = 0; i < 4; ++i) pair(36 + i, 45 - i);   // eyes, upper lids and corners
+    pair(40, 47);                                        // lower lids
+    pair(41, 46);
+    for (int i = 0; i < 3; ++i) pair(48 + i, 54 - i);   // outer lips, top
+    pair(55, 59);                                        // outer lips, bottom
+    pair(56, 58);
+    pair(60, 64);                                        // inner lips
+    pair(61, 63);
+    pair(65, 67);
+    return m;
+  }();
+  return map;
+}
+
+Shape mirror_shape(const Shape& s, int image_width) {
+  const auto& m = mirror_index();
+  Shape out;
+  float w1 = static_cast<float>(image_width - 1);
+  for (int i = 0; i < kShapePoints; ++i) out[m[i]] = {w1 - s[i].x, s[i].y};
+  return out;
+}
+
+float inter_ocular(const Shape& s) {
+  cv::Point2f d = s[kLeftEyeOuter] - s[kRightEyeOuter];
+  return std::sqrt(d.x * d.x + d.y * d.y);
+}
+
+float nme(const Shape& predicted, const Shape& truth) {
+  double sum = 0;
+  for (int i = 0; i < kShapePoints; ++i) {
+    cv::Point2f d = predicted[i] - truth[i];
+    sum += std::sqrt(static_cast<double>(d.x) * d.x + static_cast<double>(d.y) * d.y);
+  }
+  return static_cast<float>(sum / kShapePoints / std::max(inter_ocular(truth), 1e-6f));
+}
+
+cv::Rect2f bounding_box(const Shape& s) {
+  float x0 = s[0].x, x1 = s[0].x, y0 = s[0].y, y1 = s[0].y;
+  for (const auto& p : s) {
+    x0 = std::min(x0, p.x);
+    x1 = std::max(x1, p.x);
+    y0 = std::min(y0, p.y);
+    y1 = std::max(y1, p.y);
+  }
+  return {x0, y0, x1 - x0, y1 - y0};
+}
+
+bool is_finite(const Shape& s) {
+  for (const auto& p : s)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;
+  return true;
+}
+
+}  // namespace ft

@@ -1,0 +1,61 @@
+// Shape - 68 landmark points (iBUG 300-W order) and the 2D similarity
+// transforms that normalise them.
+//
+// Represents: a face shape in image pixels (0-based, pixel centres at integers)
+// as a fixed array of cv::Point2f, stored contiguously as x0,y0,x1,y1,... so it
+// can be viewed as a 136-vector (as_vector). Similarity is p -> [a -b; b a] p + t.
+// Promises: estimate_similarity() is the least-squares (Umeyama, no reflection)
+// fit; mirror_shape() applies the 68-point left/right index map for a
+// horizontally flipped image.
+// Thread safety: value types and pure functions.
+#pragma once
+
+#include <array>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+namespace ft {
+
+constexpr int kShapePoints = 68;  // iBUG 300-W markup (FT_LANDMARK_COUNT)
+constexpr int kLeftEyeOuter = 36;   // 0-based; inter-ocular distance = |p36 - p45|
+constexpr int kRightEyeOuter = 45;
+
+using Shape = std::array<cv::Point2f, kShapePoints>;
+
+inline Eigen::Map<Eigen::VectorXf> as_vector(Shape& s) { return {&s[0].x, 2 * kShapePoints}; }
+inline Eigen::Map<const Eigen::VectorXf> as_vector(const Shape& s) { return {&s[0].x, 2 * kShapePoints}; }
+
+struct Similarity {
+  float a = 1.0f, b = 0.0f, tx = 0.0f, ty = 0.0f;
+
+  cv::Point2f apply(cv::Point2f p) const { return {a * p.x - b * p.y + tx, b * p.x + a * p.y + ty}; }
+  float scale() const;
+  float angle_rad() const;
+  Similarity inverse() const;
+  Similarity then(const Similarity& next) const;  // next(this(p))
+  cv::Matx23f matrix() const { return {a, -b, tx, b, a, ty}; }
+};
+
+Shape transform(const Similarity& t, const Shape& s);
+
+// Least-squares similarity mapping `from` onto `to`.
+Similarity estimate_similarity(const Shape& from, const Shape& to);
+
+// Index of each point's mirror partner (e.g. 36 <-> 45, 48 <-> 54).
+const std::array<int, kShapePoints>& mirror_index();
+
+// The shape as seen in the image flipped left-right (width in pixels).
+Shape mirror_shape(const Shape& s, int image_width);
+
+float inter_ocular(const Shape& s);
+
+// Mean point-to-point error normalised by the inter-ocular distance of truth.
+float nme(const Shape& predicted, const Shape& truth);
+
+cv::Rect2f bounding_box(const Shape& s);
+
+// True when every coordinate is finite.
+bool is_finite(const Shape& s);
+
+}  // namespace ft

@@ -1,0 +1,50 @@
+// Shape-indexed features of one SDM stage, shared by training and inference so
+// both see exactly the same pixels.
+//
+// Represents: (1) PreparedFace: the image region around a starting shape,
+// resampled once (INTER_AREA) to about the scale of the normalised frame so the
+// per-stage warps never alias; (2) describe_shape(): for a current shape, the
+// similarity T to the reference shape, the face warped into the canvas by T, and
+// one 128-value descriptor per landmark at the canvas pixel corner nearest to
+// each normalised point. The corners are returned: a stage regresses the
+// offset from those corners (not from the unrounded points), so rounding to the
+// pixel grid costs no accuracy.
+// Requires: a CV_8UC1 image; a finite shape.
+// Thread safety: FeatureScratch belongs to one thread; functions are reentrant.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "landmarks/descriptor.h"
+#include "landmarks/shape.h"
+
+namespace ft {
+
+// Geometry of the normalised frame: the reference (mean) shape in canvas pixels.
+struct FaceFrame {
+  Shape reference;
+  int canvas_width = 0, canvas_height = 0;
+};
+
+struct PreparedFace {
+  cv::Mat image;              // CV_8UC1; may borrow the source image's memory
+  Similarity image_to_local;  // source image pixels -> pixels of `image`
+};
+
+PreparedFace prepare_face(const cv::Mat& gray, const Shape& start, const FaceFrame& frame);
+
+struct FeatureScratch {
+  cv::Mat canvas;
+  OrientationPlanes planes;
+};
+
+struct StageInput {
+  Similarity to_canvas;  // source image -> canvas
+  Shape corners;         // canvas pixel corners the descriptors sit on (x.5 values)
+};
+
+// Fills descriptors (kShapePoints x kDescriptorSize floats, row per point).
+StageInput describe_shape(const PreparedFace& face, const Shape& shape, const FaceFrame& frame, int cell,
+                          FeatureScratch& scratch, float* descriptors);
+
+}  // namespace ft

@@ -1,0 +1,99 @@
+// The landmark stage with the shipped model on a real face: detection, then
+// tracking mode re-using the previous shape (no detector run), loss on a blank
+// frame, reset; and the accuracy of a single fit against the annotation.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <memory>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "landmarks/landmark_tracker.h"
+#include "landmarks/pts_io.h"
+
+namespace {
+
+const std::string kFace = std::string(FT_SOURCE_DIR) + "/../shared/data/faces300w/test/lfpw_image_0001";
+
+std::shared_ptr<const ft::SdmModel> shipped_model() {
+  static auto model = std::make_shared<const ft::SdmModel>(
+      ft::load_model(std::string(FT_SOURCE_DIR) + "/models/" + ft::kDefaultLandmarkModel));
+  return model;
+}
+
+ft::LandmarkTracker make_tracker() {
+  auto model = shipped_model();
+  return ft::LandmarkTracker(model, ft::detector_options_for(*model, nullptr, 60), 0.5f);
+}
+
+cv::Mat face_image() {
+  cv::Mat img = cv::imread(kFace + ".jpg", cv::IMREAD_GRAYSCALE);
+  EXPECT_FALSE(img.empty()) << kFace;
+  return img;
+}
+
+TEST(LandmarkTracker, DetectsThenTracksFromThePreviousShape) {
+  ft::LandmarkTracker tracker = make_tracker();
+  cv::Mat img = face_image();
+  ft::Shape truth = ft::read_pts(kFace + ".pts");
+  ft::LandmarkResult first = tracker.process(img);
+  ASSERT_TRUE(first.found);
+  EXPECT_TRUE(first.detected);
+  EXPECT_GE(first.confidence, 0.5f);
+  EXPECT_LT(ft::nme(first.points, truth), 0.08f);
+
+  // Same face moved by a few pixels: tracking mode starts from the previous
+  // shape, the detector does not run, and the points follow the motion.
+  cv::Mat moved;
+  cv::Matx23f shift(1, 0, 6, 0, 1, -4);
+  cv::warpAffine(img, moved, shift, img.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  ft::LandmarkResult second = tracker.process(moved);
+  ASSERT_TRUE(second.found);
+  EXPECT_FALSE(second.detected);
+  EXPECT_TRUE(tracker.tracking());
+  ft::Shape truth_moved = truth;
+  for (auto& p : truth_moved) p += cv::Point2f(6, -4);
+  EXPECT_LT(ft::nme(second.points, truth_moved), 0.08f);
+}
+
+TEST(LandmarkTracker, LosesTheFaceOnABlankFrameAndDetectsAfterReset) {
+  ft::LandmarkTracker tracker = make_tracker();
+  cv::Mat img = face_image();
+  ASSERT_TRUE(tracker.process(img).found);
+  cv::Mat blank(img.size(), CV_8UC1, cv::Scalar(128));
+  ft::LandmarkResult lost = tracker.process(blank);
+  EXPECT_FALSE(lost.found);
+  EXPECT_TRUE(lost.detected);  // confidence fell, so the detector searched
+  EXPECT_EQ(lost.confidence, 0.0f);
+  for (const auto& p : lost.points) EXPECT_EQ(p, cv::Point2f(0, 0));
+  EXPECT_FALSE(tracker.tracking());
+
+  ASSERT_TRUE(tracker.process(img).found);
+  tracker.reset();
+  EXPECT_FALSE(tracker.tracking());
+  EXPECT_TRUE(tracker.process(img).detected);
+}
+
+TEST(LandmarkTracker, ConfidenceSeparatesFaceFromMisplacedShape) {
+  auto model = shipped_model();
+  ft::SdmRegressor regressor(model);
+  cv::Mat img = face_image();
+  ft::Shape truth = ft::read_pts(kFace + ".pts");
+  ft::FitResult on_face = regressor.fit(img, ft::aligned_reference(model->frame, truth));
+  // The same shape moved to the image corner, at a third of the size.
+  ft::Similarity off;
+  off.a = 0.33f;
+  ft::Shape corner = ft::transform(off, ft::aligned_reference(model->frame, truth));
+  ft::FitResult off_face = regressor.fit(img, corner);
+  EXPECT_GT(on_face.confidence, 0.5f);
+  EXPECT_LT(off_face.confidence, 0.5f);
+}
+
+TEST(LandmarkTracker, ResidualStdComesFromTheModel) {
+  ft::LandmarkTracker tracker = make_tracker();
+  for (int i = 0; i < ft::kShapePoints; ++i)
+    EXPECT_EQ(tracker.residual_std_iod()[i], shipped_model()->residual_std_iod[i]);
+}
+
+}  // namespace

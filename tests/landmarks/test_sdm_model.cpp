@@ -1,0 +1,168 @@
+// The .ftlm model file: round trip, and every refusal the loader promises.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "common/error.h"
+#include "landmarks/sdm_model.h"
+
+namespace {
+
+ft::SdmModel small_model() {
+  std::mt19937 rng(7);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  ft::SdmModel m;
+  m.set_meta("train_data", "unit test");
+  m.set_meta("stages", "2");
+  m.frame.canvas_width = 100;
+  m.frame.canvas_height = 110;
+  for (int i = 0; i < ft::kShapePoints; ++i) {
+    m.frame.reference[i] = {g(rng) * 10 + 50, g(rng) * 10 + 55};
+    m.box_shape[i] = {g(rng) * 0.1f + 0.5f, g(rng) * 0.1f + 0.5f};
+    m.residual_std_iod[i] = 0.01f * static_cast<float>(i + 1);
+  }
+  m.detector_cascade = "haarcascade_frontalface_alt2.xml";
+  m.detector_min_face_px = 48;
+  for (int t = 0; t < 2; ++t) {
+    ft::SdmStage s;
+    s.cell = 5 - t;
+    s.frame = m.frame;
+    s.frame.canvas_width = 60 + t;
+    s.pca_mean = Eigen::VectorXf::Random(ft::kDescriptorSize);
+    s.pca_basis = decltype(s.pca_basis)::Random(ft::kDescriptorSize, 6);
+    s.weights = decltype(s.weights)::Random(ft::kShapePoints * 6, 2 * ft::kShapePoints);
+    s.bias = Eigen::VectorXf::Random(2 * ft::kShapePoints);
+    m.stages.push_back(s);
+  }
+  m.confidence.weights = Eigen::VectorXf::Random(ft::kShapePoints * 6);
+  m.confidence.bias = 0.25f;
+  m.confidence.logistic_a = 3.0f;
+  m.confidence.logistic_b = -1.0f;
+  return m;
+}
+
+ft_status status_of(const std::string& bytes, std::string* message = nullptr) {
+  try {
+    ft::parse_model(bytes, "test.ftlm");
+  } catch (const ft::Error& e) {
+    if (message) *message = e.what();
+    return e.status();
+  }
+  return FT_OK;
+}
+
+// Rewrites the header checksum so a payload edit reaches the payload parser.
+void fix_checksum(std::string& bytes) {
+  uint64_t sum = ft::fnv1a64(bytes.data() + 24, bytes.size() - 24);
+  std::memcpy(&bytes[16], &sum, 8);
+}
+
+TEST(SdmModel, RoundTripKeepsEveryField) {
+  ft::SdmModel m = small_model();
+  ft::SdmModel back = ft::parse_model(ft::serialize_model(m), "mem");
+  EXPECT_EQ(back.meta("train_data"), "unit test");
+  EXPECT_EQ(back.frame.canvas_width, 100);
+  EXPECT_EQ(back.frame.canvas_height, 110);
+  EXPECT_EQ(back.detector_cascade, m.detector_cascade);
+  EXPECT_EQ(back.detector_min_face_px, 48);
+  ASSERT_EQ(back.stages.size(), 2u);
+  for (size_t t = 0; t < 2; ++t) {
+    EXPECT_EQ(back.stages[t].cell, m.stages[t].cell);
+    EXPECT_EQ(back.stages[t].frame.canvas_width, 60 + static_cast<int>(t));
+    EXPECT_EQ(back.stages[t].pca_basis, m.stages[t].pca_basis);
+    EXPECT_EQ(back.stages[t].weights, m.stages[t].weights);
+    EXPECT_EQ(back.stages[t].bias, m.stages[t].bias);
+    EXPECT_EQ(back.stages[t].pca_mean, m.stages[t].pca_mean);
+  }
+  EXPECT_EQ(back.confidence.weights, m.confidence.weights);
+  EXPECT_EQ(back.confidence.logistic_a, 3.0f);
+  EXPECT_EQ(back.residual_std_iod, m.residual_std_iod);
+  for (int i = 0; i < ft::kShapePoints; ++i) EXPECT_EQ(back.frame.reference[i], m.frame.reference[i]);
+}
+
+TEST(SdmModel, SaveAndLoadThroughAFile) {
+  std::string path = (std::filesystem::temp_directory_path() / "ft_test_model.ftlm").string();
+  ft::save_model(small_model(), path);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  EXPECT_EQ(ft::load_model(path).stages.size(), 2u);
+  std::filesystem::remove(path);
+}
+
+TEST(SdmModel, RefusesMissingFile) {
+  try {
+    ft::load_model("/nonexistent/model.ftlm");
+    FAIL() << "loaded a missing file";
+  } catch (const ft::Error& e) {
+    EXPECT_EQ(e.status(), FT_ERR_NOT_FOUND);
+    EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos);
+  }
+}
+
+TEST(SdmModel, RefusesTruncatedFiles) {
+  std::string bytes = ft::serialize_model(small_model());
+  for (size_t cut : {size_t{0}, size_t{3}, size_t{23}, size_t{24}, bytes.size() / 2, bytes.size() - 1}) {
+    std::string msg;
+    EXPECT_EQ(status_of(bytes.substr(0, cut), &msg), FT_ERR_BAD_MODEL) << "cut at " << cut;
+    EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
+  }
+}
+
+TEST(SdmModel, RefusesWrongMagic) {
+  std::string bytes = ft::serialize_model(small_model());
+  bytes[0] = 'X';
+  std::string msg;
+  EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
+  EXPECT_NE(msg.find("magic"), std::string::npos) << msg;
+}
+
+TEST(SdmModel, RefusesUnknownVersion) {
+  std::string bytes = ft::serialize_model(small_model());
+  uint32_t v = ft::kModelVersion + 1;
+  std::memcpy(&bytes[4], &v, 4);
+  std::string msg;
+  EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
+  EXPECT_NE(msg.find("version 2"), std::string::npos) << msg;
+}
+
+TEST(SdmModel, RefusesBadChecksum) {
+  std::string bytes = ft::serialize_model(small_model());
+  bytes[bytes.size() / 2] ^= 0x40;
+  std::string msg;
+  EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
+  EXPECT_NE(msg.find("checksum"), std::string::npos) << msg;
+}
+
+TEST(SdmModel, RefusesInconsistentPayloadEvenWithAValidChecksum) {
+  ft::SdmModel m = small_model();
+  m.stages[0].bias(3) = std::numeric_limits<float>::quiet_NaN();
+  std::string msg;
+  EXPECT_EQ(status_of(ft::serialize_model(m), &msg), FT_ERR_BAD_MODEL);
+  EXPECT_NE(msg.find("non-finite"), std::string::npos) << msg;
+
+  std::string bytes = ft::serialize_model(small_model());
+  bytes += "junk";
+  uint64_t size = bytes.size() - 24;
+  std::memcpy(&bytes[8], &size, 8);
+  fix_checksum(bytes);
+  EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
+  EXPECT_NE(msg.find("after the last section"), std::string::npos) << msg;
+}
+
+TEST(SdmModel, ShippedModelLoadsAndIsSmall) {
+  std::string path = std::string(FT_SOURCE_DIR) + "/models/" + ft::kDefaultLandmarkModel;
+  ASSERT_TRUE(std::filesystem::exists(path)) << path;
+  EXPECT_LE(std::filesystem::file_size(path), 12u << 20);
+  ft::SdmModel m = ft::load_model(path);
+  EXPECT_GE(m.stages.size(), 4u);
+  EXPECT_NE(m.meta("command").find("train"), std::string::npos);
+  EXPECT_NE(m.meta("train_data").find("faces300w/train"), std::string::npos);
+  for (float s : m.residual_std_iod) {
+    EXPECT_GT(s, 0.0f);
+    EXPECT_LT(s, 0.2f);
+  }
+}
+
+}  // namespace

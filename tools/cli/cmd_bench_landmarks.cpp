@@ -1,0 +1,141 @@
+// `facetrack bench-landmarks`: accuracy and single-core speed of the landmark
+// stage on an annotated test directory, with the shipped detector in the loop.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cli/landmark_cli_common.h"
+#include "common/error.h"
+#include "landmarks/pts_io.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
+    "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM, NME against the .pts; the median\n"
+    "  per-face time of all regression stages (one core, median of N runs per face); the median\n"
+    "  detector time on 640x480 frames made from the images; the tracking-mode time.\n";
+
+// CPU time of this thread: the cost on one core, robust to other processes
+// sharing the machine (wall time is reported next to it).
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+struct Timer {
+  std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();
+  double cpu = thread_cpu_ms();
+  void stop_into(std::vector<double>& wall_ms, std::vector<double>& cpu_ms) const {
+    wall_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall).count());
+    cpu_ms.push_back(thread_cpu_ms() - cpu);
+  }
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+// The image scaled to 480 rows (at most 640 columns) centred on a 640x480 gray frame.
+cv::Mat vga_frame(const cv::Mat& gray) {
+  cv::Mat frame(480, 640, CV_8UC1, cv::Scalar(128));
+  double s = std::min(480.0 / gray.rows, 640.0 / gray.cols);
+  cv::Mat scaled;
+  cv::resize(gray, scaled, cv::Size(), s, s, cv::INTER_LINEAR);
+  scaled.copyTo(frame(cv::Rect((640 - scaled.cols) / 2, (480 - scaled.rows) / 2, scaled.cols, scaled.rows)));
+  return frame;
+}
+
+int run_bench(int argc, char** argv) {
+  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat"});
+  if (args.has("--help")) {
+    std::printf("%s", kUsage);
+    return 0;
+  }
+  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
+  if (!args.has("--data")) throw ft::cli::UsageError(std::string("--data is required\n") + kUsage);
+  const int repeat = static_cast<int>(std::max(1L, args.get_int("--repeat", 5)));
+  cv::setNumThreads(1);  // one core, as the targets are stated
+  auto model = ft::cli::load_landmark_model(args);
+  ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
+  ft::SdmRegressor regressor(model);
+  std::vector<double> errors, confidence;
+  std::vector<double> fit_ms, fit_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
+  int misses = 0;
+  auto faces = ft::list_annotated_faces(args.get("--data"));
+  for (const auto& face : faces) {
+    cv::Mat gray = cv::imread(face.image_path, cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) throw ft::Error(FT_ERR_IO, ft::format("%s: unreadable image", face.image_path.c_str()));
+    ft::Shape truth = ft::read_pts(face.pts_path);
+    cv::Mat vga = vga_frame(gray);
+    Timer t_detect;
+    detector.detect(vga);
+    t_detect.stop_into(detect_ms, detect_cpu);
+    auto found = detector.detect(gray);
+    if (found.empty()) {
+      ++misses;
+      continue;
+    }
+    ft::Shape start = ft::shape_in_box(model->box_shape, cv::Rect2f(found.front()));
+    std::vector<double> wall, cpu;
+    ft::FitResult fit;
+    for (int r = 0; r < repeat; ++r) {
+      Timer t;
+      fit = regressor.fit(gray, start);
+      t.stop_into(wall, cpu);
+    }
+    fit_ms.push_back(median(wall));
+    fit_cpu.push_back(median(cpu));
+    errors.push_back(ft::nme(fit.shape, truth));
+    confidence.push_back(fit.confidence);
+    ft::Shape track_start = ft::aligned_reference(model->frame, fit.shape);
+    wall.clear();
+    cpu.clear();
+    for (int r = 0; r < repeat; ++r) {
+      Timer t;
+      regressor.fit(gray, track_start);
+      t.stop_into(wall, cpu);
+    }
+    track_ms.push_back(median(wall));
+    track_cpu.push_back(median(cpu));
+  }
+  std::vector<double> sorted = errors;
+  std::sort(sorted.begin(), sorted.end());
+  long fails = std::count_if(errors.begin(), errors.end(), [](double e) { return e > 0.08; }) + misses;
+  std::printf("# facetrack");
+  for (int i = 0; i < argc; ++i) std::printf(" %s", argv[i]);
+  std::printf("\n# model: %s, trained %s\n", model->meta("command").c_str(), model->meta("date").c_str());
+  std::printf("faces                        %zu (%d without a detection)\n", faces.size(), misses);
+  std::printf("mean NME                     %.2f%%\n", 100 * mean(errors));
+  std::printf("median NME                   %.2f%%\n", 100 * median(errors));
+  std::printf("failure rate @0.08           %.2f%% (misses count as failures)\n",
+              100.0 * static_cast<double>(fails) / static_cast<double>(faces.size()));
+  std::printf("mean confidence              %.3f\n", mean(confidence));
+  std::printf("# times: median over faces, CPU time of the one thread (wall time in brackets)\n");
+  std::printf("regression ms/face           %.3f  (%.3f)  %zu stages, from the detector box\n", median(fit_cpu),
+              median(fit_ms), model->stages.size());
+  std::printf("tracking-mode ms/face        %.3f  (%.3f)  from the previous shape\n", median(track_cpu),
+              median(track_ms));
+  std::printf("detection ms on 640x480      %.2f  (%.2f)  min face %d px, %s\n", median(detect_cpu),
+              median(detect_ms), detector.options().min_face_px, detector.cascade_file_name().c_str());
+  std::printf("detection ms on 640x480 mean %.2f  (%.2f)\n", mean(detect_cpu), mean(detect_ms));
+  return 0;
+}
+
+}  // namespace
+
+FT_REGISTER_COMMAND("bench-landmarks", "landmark accuracy (NME) and speed on an annotated directory", run_bench);

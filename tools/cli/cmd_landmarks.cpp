@@ -1,0 +1,91 @@
+// `facetrack landmarks`: detector + SDM regressor on images, one 300-W .pts per face.
+#include <cstdio>
+#include <filesystem>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli/landmark_cli_common.h"
+#include "common/error.h"
+#include "landmarks/pts_io.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: facetrack landmarks --out OUTDIR [--model MODEL] [--detector CASCADE.xml] [--min-face PX]\n"
+    "                           [--init-from-pts] IMAGE_OR_DIR...\n"
+    "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
+    "  without a face gets no file and a line on stderr. --init-from-pts starts from the box of\n"
+    "  NAME.pts next to the image instead of running the detector (protocol comparisons).\n";
+
+namespace fs = std::filesystem;
+
+// The reference shape placed so its bounding box is the box of the given points.
+ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& points) {
+  cv::Rect2f ref = ft::bounding_box(model.frame.reference), box = ft::bounding_box(points);
+  ft::Shape s;
+  for (int i = 0; i < ft::kShapePoints; ++i)
+    s[i] = {box.x + (model.frame.reference[i].x - ref.x) * box.width / ref.width,
+            box.y + (model.frame.reference[i].y - ref.y) * box.height / ref.height};
+  return s;
+}
+
+int run_landmarks(int argc, char** argv) {
+  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face"});
+  if (args.has("--help")) {
+    std::printf("%s", kUsage);
+    return 0;
+  }
+  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
+  if (!args.has("--out") || args.positional().empty()) throw ft::cli::UsageError(std::string("--out and at least one image are required\n") + kUsage);
+  std::vector<std::string> images;
+  for (const auto& p : args.positional()) {
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      for (auto& i : ft::list_images(p)) images.push_back(i);
+    } else {
+      images.push_back(p);
+    }
+  }
+  auto model = ft::cli::load_landmark_model(args);
+  ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
+  ft::SdmRegressor regressor(model);
+  const std::string out = args.get("--out");
+  fs::create_directories(out);
+  const bool from_pts = args.has("--init-from-pts");
+  int written = 0, failed = 0;
+  for (const auto& path : images) {
+    cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) {
+      std::fprintf(stderr, "%s: unreadable image, skipped\n", path.c_str());
+      ++failed;
+      continue;
+    }
+    ft::Shape start;
+    if (from_pts) {
+      std::string pts = fs::path(path).replace_extension(".pts").string();
+      try {
+        start = start_from_points_box(*model, ft::read_pts(pts));
+      } catch (const ft::Error& e) {
+        std::fprintf(stderr, "%s: %s, skipped\n", path.c_str(), e.what());
+        ++failed;
+        continue;
+      }
+    } else {
+      auto faces = detector.detect(gray);
+      if (faces.empty()) {
+        std::fprintf(stderr, "%s: no face found\n", path.c_str());
+        continue;
+      }
+      start = ft::shape_in_box(model->box_shape, cv::Rect2f(faces.front()));
+    }
+    ft::FitResult fit = regressor.fit(gray, start);
+    ft::write_pts((fs::path(out) / (ft::stem_of(path) + ".pts")).string(), fit.shape);
+    ++written;
+  }
+  std::fprintf(stderr, "%d of %zu images: landmarks written to %s\n", written, images.size(), out.c_str());
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+FT_REGISTER_COMMAND("landmarks", "68 landmarks on images (detector + SDM), written as .pts", run_landmarks);

@@ -1,0 +1,90 @@
+// `facetrack train`: fits the SDM landmark model on a directory of annotated faces.
+#include <cstdio>
+#include <sstream>
+
+#include <opencv2/core.hpp>
+
+#include "cli/command.h"
+#include "common/error.h"
+#include "landmarks/sdm_trainer.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: facetrack train --data DIR [--out MODEL] [--stages T] [--augment L] [--lambda X]\n"
+    "                       [--threads N] [--seed S] [--holdout-every K] [--pca-dims D]\n"
+    "                       [--cells C1,C2,...] [--iods I1,I2,...] [--detector CASCADE.xml] [--min-face PX]\n"
+    "                       [--detections CACHE.txt]\n"
+    "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
+    "  0 = none) is held out to measure the per-landmark residual and NME. --cells: descriptor\n"
+    "  cell size per stage; --iods: each stage's canvas scale (inter-ocular distance, px).\n";
+
+std::vector<int> parse_cells(const std::string& text) {
+  std::vector<int> cells;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    long v = std::strtol(item.c_str(), &end, 10);
+    if (end == item.c_str() || *end != '\0') throw ft::cli::UsageError("--cells: '" + item + "' is not an integer");
+    cells.push_back(static_cast<int>(v));
+  }
+  return cells;
+}
+
+void draw_progress(int done, int total) {
+  if (total <= 0) return;
+  int width = 40, filled = static_cast<int>(static_cast<long>(width) * done / total);
+  std::fprintf(stderr, "\r  [%s%s] %3d%%", std::string(static_cast<size_t>(filled), '#').c_str(),
+               std::string(static_cast<size_t>(width - filled), ' ').c_str(), 100 * done / total);
+  if (done >= total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+int run_train(int argc, char** argv) {
+  ft::cli::Args args(argc, argv,
+                     {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every",
+                      "--pca-dims", "--cells", "--iods", "--detector", "--min-face", "--detections"});
+  if (args.has("--help")) {
+    std::printf("%s", kUsage);
+    return 0;
+  }
+  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
+  if (!args.has("--data")) throw ft::cli::UsageError(std::string("--data is required\n") + kUsage);
+  ft::TrainOptions o;
+  o.data_dir = args.get("--data");
+  o.stages = static_cast<int>(args.get_int("--stages", o.stages));
+  o.augment = static_cast<int>(args.get_int("--augment", o.augment));
+  o.lambda = static_cast<float>(args.get_double("--lambda", o.lambda));
+  o.threads = static_cast<int>(args.get_int("--threads", o.threads));
+  o.seed = static_cast<uint32_t>(args.get_int("--seed", o.seed));
+  o.holdout_every = static_cast<int>(args.get_int("--holdout-every", o.holdout_every));
+  o.pca_dims = static_cast<int>(args.get_int("--pca-dims", o.pca_dims));
+  if (args.has("--cells")) o.cells = parse_cells(args.get("--cells"));
+  if (args.has("--iods")) {
+    for (int v : parse_cells(args.get("--iods"))) o.iods.push_back(static_cast<float>(v));
+  }
+  o.detector.cascade_path = args.get("--detector");
+  o.detector.min_face_px = static_cast<int>(args.get_int("--min-face", o.detector.min_face_px));
+  o.detection_cache = args.get("--detections");
+  std::string out = args.get("--out", "landmarks68.ftlm");
+  o.command_line = "facetrack";
+  for (int i = 0; i < argc; ++i) o.command_line += std::string(" ") + argv[i];
+  o.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  o.progress = draw_progress;
+  cv::setNumThreads(1);  // the trainer runs its own worker threads
+  ft::TrainReport report;
+  ft::SdmModel model = ft::train_sdm(o, &report);
+  ft::save_model(model, out);
+  std::printf("training NME: start %.2f%%", 100.0 * report.start_train_nme);
+  for (size_t t = 0; t < report.stage_train_nme.size(); ++t)
+    std::printf(", stage %zu %.2f%%", t + 1, 100.0 * report.stage_train_nme[t]);
+  std::printf("\nheld-out: %d faces, %d missed by the detector, mean NME %.2f%%\n", report.holdout_faces,
+              report.holdout_missed, 100.0 * report.holdout_nme);
+  std::printf("wrote %s in %.0f s\n", out.c_str(), report.seconds);
+  return 0;
+}
+
+}  // namespace
+
+FT_REGISTER_COMMAND("train", "train the SDM landmark model on annotated faces", run_train);

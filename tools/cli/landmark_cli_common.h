@@ -1,0 +1,30 @@
+// Helpers shared by the landmark subcommands (landmarks, bench-landmarks):
+// loading the model and detector the same way the tracker does.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "cli/command.h"
+#include "common/model_locator.h"
+#include "landmarks/landmark_tracker.h"
+
+namespace ft::cli {
+
+inline std::shared_ptr<const SdmModel> load_landmark_model(const Args& args) {
+  std::string given = args.get("--model");
+  std::string path = locate_model(given.empty() ? nullptr : given.c_str(), kDefaultLandmarkModel);
+  if (path.empty()) path = kDefaultLandmarkModel;  // load_model names it in the not-found message
+  return std::make_shared<const SdmModel>(load_model(path));
+}
+
+inline DetectorOptions detector_from_args(const Args& args, const SdmModel& model) {
+  std::string cascade = args.get("--detector");
+  DetectorOptions o = detector_options_for(model, cascade.empty() ? nullptr : cascade.c_str(),
+                                           static_cast<int>(args.get_int("--min-face", model.detector_min_face_px)));
+  o.scale_step = args.get_double("--scale-step", o.scale_step);
+  o.coarse_step = args.get_double("--coarse-step", o.coarse_step);
+  return o;
+}
+
+}  // namespace ft::cli
