@@ -1,6 +1,7 @@
 // `facetrack track SOURCE`: runs the tracker on a webcam or a video file, prints
 // progress and a timing summary, and writes STATES.csv rows and an overlay video.
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -28,7 +29,13 @@ constexpr const char* kUsage =
     "  --overlay  video with landmarks, mesh, pose axes and AU bars (.mp4 or .avi)\n"
     "  --focal    focal length in pixels (default: the image width)\n"
     "  --threads  OpenCV worker threads (1 = single core, as the benchmarks run)\n"
-    "  Camera mode options pick the nearest mode the camera offers; the chosen one is printed.\n";
+    "  Camera mode options pick the nearest mode the camera offers; the chosen one is printed.\n"
+    "  Ctrl-C stops a webcam session and still finalises the CSV and the overlay video.\n";
+
+// Ctrl-C ends a webcam session cleanly: the loop stops and the overlay video
+// and CSV are finalised (an mp4 cut off mid-write does not play).
+volatile std::sig_atomic_t g_interrupted = 0;
+void on_interrupt(int) { g_interrupted = 1; }
 
 struct Totals {
   uint64_t frames = 0, tracked = 0, detections = 0, no_model = 0;
@@ -149,7 +156,9 @@ int run_track(int argc, char** argv) {
   ft::cli::InputFrame in;
   ft::cli::OverlayMesh mesh;
   auto start = std::chrono::steady_clock::now();
-  while ((max_frames < 0 || static_cast<long>(totals.frames) < max_frames) && input->next(in)) {
+  g_interrupted = 0;
+  auto previous_handler = std::signal(SIGINT, on_interrupt);
+  while (!g_interrupted && (max_frames < 0 || static_cast<long>(totals.frames) < max_frames) && input->next(in)) {
     check(ft_push_frame(tracker.t, &in.frame), tracker.t, "processing a frame");
     ft_state s;
     s.struct_size = sizeof(s);
@@ -169,6 +178,7 @@ int run_track(int argc, char** argv) {
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (!quiet && (in.index % 10 == 0)) print_progress(in, input->frame_count(), s, st, static_cast<double>(totals.frames) / wall);
   }
+  std::signal(SIGINT, previous_handler);
   double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!quiet) std::fprintf(stderr, "\n");
   if (csv) csv->flush();
