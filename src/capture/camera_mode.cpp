@@ -14,11 +14,8 @@ namespace ft {
 namespace {
 
 bool format_accepted(uint32_t fourcc, int32_t wanted) {
-  switch (wanted) {
-    case FT_CAMERA_FORMAT_YUYV: return fourcc == V4L2_PIX_FMT_YUYV;
-    case FT_CAMERA_FORMAT_MJPEG: return fourcc == V4L2_PIX_FMT_MJPEG;
-    default: return fourcc == V4L2_PIX_FMT_YUYV || fourcc == V4L2_PIX_FMT_MJPEG;
-  }
+  int32_t f = camera_format_of(fourcc);
+  return f != FT_CAMERA_FORMAT_ANY && (wanted == FT_CAMERA_FORMAT_ANY || wanted == f);
 }
 
 double size_cost(const CameraMode& m, const ModeRequest& r) {
@@ -40,7 +37,7 @@ double cost(const CameraMode& m, const ModeRequest& r) {
   // Size dominates: a 10% size error outweighs any frame-rate difference within 2x.
   double c = 10.0 * size_cost(m, r) + fps_cost(m, r);
   // The small MJPEG penalty makes YUYV win ties (no JPEG decode per frame).
-  if (m.fourcc == V4L2_PIX_FMT_MJPEG && r.format == FT_CAMERA_FORMAT_ANY) c += 1e-3;
+  if (camera_format_of(m.fourcc) == FT_CAMERA_FORMAT_MJPEG && r.format == FT_CAMERA_FORMAT_ANY) c += 1e-3;
   return c;
 }
 
@@ -72,7 +69,8 @@ CameraMode choose_mode(const std::vector<CameraMode>& offered, const ModeRequest
 
 int32_t camera_format_of(uint32_t fourcc) {
   if (fourcc == V4L2_PIX_FMT_YUYV) return FT_CAMERA_FORMAT_YUYV;
-  if (fourcc == V4L2_PIX_FMT_MJPEG) return FT_CAMERA_FORMAT_MJPEG;
+  // Some cameras call their motion-JPEG stream "JPEG"; the bytes are the same.
+  if (fourcc == V4L2_PIX_FMT_MJPEG || fourcc == V4L2_PIX_FMT_JPEG) return FT_CAMERA_FORMAT_MJPEG;
   return FT_CAMERA_FORMAT_ANY;
 }
 

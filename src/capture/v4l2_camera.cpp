@@ -317,7 +317,7 @@ bool V4l2Camera::decode(const v4l2_buffer& buf, CapturedFrame& out) {
   const auto* data = static_cast<const uint8_t*>(buffers_[buf.index].start);
   size_t used = std::min<size_t>(buf.bytesused, buffers_[buf.index].length);
   int64_t stamp = capture_time_us(buf);
-  if (mode_.fourcc == V4L2_PIX_FMT_MJPEG)
+  if (camera_format_of(mode_.fourcc) == FT_CAMERA_FORMAT_MJPEG)
     return decode_mjpeg(data, used, mode_.width, mode_.height, options_.target, stamp, out);
   return decode_yuyv(data, used, mode_.width, mode_.height, bytes_per_line_, options_.target, stamp, out);
 }

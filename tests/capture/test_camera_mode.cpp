@@ -85,6 +85,15 @@ TEST(CameraMode, ErrnoMapsToDocumentedStatus) {
   EXPECT_NE(ft::describe_device_errno(EBUSY, "/dev/video0", "opening").find("another program"), std::string::npos);
 }
 
+TEST(CameraMode, JpegFourccCountsAsMjpeg) {
+  std::vector<CameraMode> offered = {{V4L2_PIX_FMT_JPEG, 640, 480, 30}, {kYuyv, 640, 480, 15}};
+  CameraMode m = ft::choose_mode(offered, {640, 480, 30, FT_CAMERA_FORMAT_MJPEG});
+  EXPECT_EQ(m.fourcc, static_cast<uint32_t>(V4L2_PIX_FMT_JPEG));
+  EXPECT_EQ(ft::camera_format_of(V4L2_PIX_FMT_JPEG), FT_CAMERA_FORMAT_MJPEG);
+  EXPECT_EQ(ft::choose_mode(offered, {640, 480, 30, FT_CAMERA_FORMAT_ANY}).fourcc,
+            static_cast<uint32_t>(V4L2_PIX_FMT_JPEG));  // YUYV only reaches 15 fps here
+}
+
 TEST(CameraMode, FourccNames) {
   EXPECT_EQ(ft::fourcc_name(kYuyv), "YUYV");
   EXPECT_EQ(ft::fourcc_name(kMjpg), "MJPG");
