@@ -27,8 +27,12 @@ constexpr std::array<LandmarkVertex, kLandmarkCount> kTable = {{
     V(53), V(98), V(106), V(56), V(108), V(100),
     // 42-47: left eye: inner corner, upper lid (inner, outer), outer corner, lower lid (outer, inner)
     V(23), V(105), V(97), V(20), V(99), V(107),
-    // 48-59: outer lip from the right corner, over the upper lip, back under the lower lip
-    V(64), V(80), V(66), V(7), V(33), V(79), V(31), V(85), B(85, 8, 0.5), V(8), B(8, 86, 0.5), V(86),
+    // 48-59: outer lip from the right corner, over the upper lip, back under the lower lip.
+    // The outer corners sit 30 % of the way from Candide's lip corner (64/31)
+    // to its inner corner (89/88): fitted to 1/8 of the 300-W training faces,
+    // the model's corner vertices gave a mouth ~4 px wider than annotated
+    // (docs/kernel.md, Table 3; the test faces were not used to pick it).
+    B(64, 89, 0.3), V(80), V(66), V(7), V(33), V(79), B(31, 88, 0.3), V(85), B(85, 8, 0.5), V(8), B(8, 86, 0.5), V(86),
     // 60-67: inner lip from the right corner, upper then lower
     V(89), V(82), V(87), V(81), V(88), V(83), V(40), V(84),
 }};

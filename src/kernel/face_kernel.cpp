@@ -22,6 +22,10 @@ constexpr double kMaxFrameGapS = 0.5;     // longer gaps are predicted as this l
 constexpr double kLostResidualSigmas = 8; // RMS residual (in noise sigmas) that means a wrong fit
 constexpr double kRobustHuberK = 2.5;
 constexpr double kMaxManeuverFading = 1e4;  // bounds the adaptive fading factor
+// The manoeuvre test measures the landmark noise actually seen (post-fit
+// residuals of quiet frames, averaged over ~20 frames), so that a wrong
+// assumed noise level neither hides motion nor raises false alarms.
+constexpr double kNoiseScaleRate = 0.05, kMinNoiseScale = 0.05, kMaxNoiseScale = 100.0;
 // Prior (cold start) standard deviations.
 constexpr double kShapePriorStd = 0.5, kAspectPriorStd = 0.08, kAnimationPriorStd = 0.5;
 constexpr double kRotationPriorStdDeg = 10, kTranslationPriorStdMm = 30, kVelocityPriorStd = 0.0;
@@ -304,7 +308,7 @@ double FaceKernel::fade_pose_on_maneuver(const Measurements& m) {
   const Eigen::MatrixXd H_pose = J(m.rows, pose);
   const Eigen::MatrixXd H_other = J(m.rows, other);
   Eigen::MatrixXd noise = H_other * filter_.P()(other, other) * H_other.transpose();
-  noise.diagonal() += m.base_variance;
+  noise.diagonal() += noise_scale_ * m.base_variance;
   const Eigen::LDLT<Eigen::MatrixXd> noise_ldlt(noise);
   const Eigen::MatrixXd whitened = noise_ldlt.solve(H_pose);
   const Eigen::Matrix<double, 6, 6> information = H_pose.transpose() * whitened;
@@ -322,6 +326,28 @@ double FaceKernel::fade_pose_on_maneuver(const Measurements& m) {
   filter_.P()(faded, Eigen::all) *= root;
   filter_.P()(Eigen::all, faded) *= root;
   return fading;
+}
+
+void FaceKernel::learn_noise_scale(const Measurements& m, const Eigen::VectorXd& residual_after) {
+  // Post-fit chi-square per degree of freedom over the inner (non-jaw)
+  // landmarks: 1 when their assumed noise is right. The jaw's noise carries a
+  // deliberate allowance for sliding (contour_noise_factor), not a measured
+  // level, so it is left out. The fit used up about one degree of freedom per
+  // updated state.
+  const auto& table = ibug68_to_candide3();
+  double chi2 = 0;
+  Eigen::Index rows = 0;
+  for (Eigen::Index r = 0; r < residual_after.size(); ++r) {
+    if (table[static_cast<size_t>(m.rows[r] / 2)].contour) continue;
+    chi2 += residual_after[r] * residual_after[r] / m.base_variance[r];
+    ++rows;
+  }
+  const double used = static_cast<double>(joint_block().size()) * static_cast<double>(rows) /
+                      static_cast<double>(residual_after.size());
+  const double dof = std::max(0.5 * static_cast<double>(rows), static_cast<double>(rows) - used);
+  const double ratio = chi2 / dof;
+  if (!std::isfinite(ratio) || rows == 0) return;
+  noise_scale_ = std::clamp((1.0 - kNoiseScaleRate) * noise_scale_ + kNoiseScaleRate * ratio, kMinNoiseScale, kMaxNoiseScale);
 }
 
 KernelResult FaceKernel::lose(const std::string& reason) {
@@ -346,6 +372,7 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   Measurements m;
   std::string reason;
   if (!collect(in, m, reason)) return lose(reason);
+  const bool cold = !tracking_;
   if (!tracking_) {
     if (!initialise(m)) return lose("pose initialisation (PnP) failed");
     tracking_ = true;
@@ -374,6 +401,8 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   const double sigma_rms = std::sqrt(m.base_variance.mean());
   if (rms_after > kLostResidualSigmas * sigma_rms && rms_after > 4.0)
     return lose(format("landmarks do not fit a face (RMS residual %.1f px)", rms_after));
+  if (cold) noise_scale_ = 1.0;
+  if (last_pose_fading_ == 1.0) learn_noise_scale(m, after);
 
   if (!registered_ && ++registration_count_ >= config_.registration_frames) {
     registered_ = true;

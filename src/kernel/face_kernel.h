@@ -156,6 +156,8 @@ class FaceKernel {
   // Adaptive fading: widens the pose covariance when the frame's landmarks show
   // more motion than predicted; returns the fading factor used (1 = none).
   double fade_pose_on_maneuver(const Measurements& m);
+  // Tracks the ratio of the seen to the assumed landmark noise (variance) for the manoeuvre test.
+  void learn_noise_scale(const Measurements& m, const Eigen::VectorXd& residual_after);
   std::vector<int> pose_block() const;
   std::vector<int> shape_block() const;
   std::vector<int> animation_block() const;
@@ -175,6 +177,7 @@ class FaceKernel {
   bool registered_ = false;
   int registration_count_ = 0;
   double last_pose_fading_ = 1.0;
+  double noise_scale_ = 1.0;  // seen / assumed landmark noise variance (manoeuvre test only)
   bool have_timestamp_ = false;
   int64_t last_timestamp_us_ = 0;
   // The person's shape survives a tracking loss (same person) until reset().

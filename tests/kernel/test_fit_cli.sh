@@ -43,7 +43,7 @@ case "$case_name" in
     paste -d, <(column "$out/truth.csv" yaw | head -255) <(column "$out/states.csv" yaw) > "$out/yaw.csv"
     awk -F, '{ e = $1 - $2; if (e < 0) e = -e; s += e; if (e > m) m = e; if ($1 > hi) hi = $1; if ($2 > fhi) fhi = $2; if ($1 < lo) lo = $1; if ($2 < flo) flo = $2 }
              END { printf "yaw MAE %.3f max %.3f truth [%.1f, %.1f] fit [%.1f, %.1f]\n", s / NR, m, lo, hi, flo, fhi;
-                   if (s / NR > 2.0 || m > 6.0 || fhi < 33 || flo > -33) exit 1 }' "$out/yaw.csv" || fail "yaw does not follow the truth"
+                   if (s / NR > 1.5 || m > 5.0 || fhi < 33 || flo > -33) exit 1 }' "$out/yaw.csv" || fail "yaw does not follow the truth"
     ;;
   fit_bad_input)
     "$bin" synth --out "$out/lm.csv" --scenario static --noise 1.0 --seed 1
