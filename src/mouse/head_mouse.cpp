@@ -19,8 +19,15 @@ constexpr double kMaxStepSeconds = 0.25;
 // max_speed_px_s (relative mode).
 constexpr double kSteeringFraction = 0.25;
 
+// A tracked state without a measured pose (landmarks only, no 3D stage) has an
+// all-zero quaternion: it cannot steer the pointer.
+bool has_pose(const ft_state& s) {
+  const float* q = s.quaternion;
+  return q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0.5f;
+}
+
 bool usable_state(const ft_state& s, float min_confidence) {
-  return s.tracking == FT_TRACKING_TRACKING && s.confidence >= min_confidence;
+  return s.tracking == FT_TRACKING_TRACKING && s.confidence >= min_confidence && has_pose(s);
 }
 
 void check_state(const ft_state& s) {

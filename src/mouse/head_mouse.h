@@ -4,8 +4,8 @@
 // (eyes, mouth, dwell -> gestures) + the configured action of each gesture
 // (click, double click, drag toggle, pause toggle, recentre) + an optional
 // output sink. Each update() takes one ft_state and yields one ft_mouse_event.
-// The pointer freezes while tracking is lost or confidence is below
-// min_confidence, and is held still while the pause toggle is on or an eye /
+// The pointer freezes while tracking is lost, confidence is below
+// min_confidence or the state carries no pose (zero quaternion), and is held still while the pause toggle is on or an eye /
 // mouth gesture is in progress. Face gestures count only while the head is not
 // steering the pointer fast (relative mode: the pose commands under a quarter
 // of max_speed_px_s). While paused only the pause and recentre actions are

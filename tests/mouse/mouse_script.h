@@ -23,6 +23,7 @@ inline ft_state face_state(int64_t t_us, float yaw, float pitch) {
   s.confidence = 0.9f;
   s.rotation_deg[0] = yaw;
   s.rotation_deg[1] = pitch;
+  s.quaternion[0] = 1.0f;  // a measured pose (its exact value is not read by the mouse)
   return s;
 }
 

@@ -27,6 +27,7 @@ ft_state tracked(int64_t t_us, float yaw) {
   s.tracking = FT_TRACKING_TRACKING;
   s.confidence = 1.0f;
   s.rotation_deg[0] = yaw;
+  s.quaternion[0] = 1.0f;
   return s;
 }
 

@@ -128,6 +128,16 @@ TEST(MouseMapping, LowConfidenceFreezesThePointer) {
   EXPECT_EQ(e.dx, 0);
 }
 
+TEST(MouseMapping, ATrackedStateWithoutAPoseFreezesThePointer) {
+  Script s(linear_config());
+  s.settle(0, 0);
+  ft_state landmarks_only = face_state(9000000, -12.0f, 0);
+  std::memset(landmarks_only.quaternion, 0, sizeof(landmarks_only.quaternion));
+  ft_mouse_event e = s.push(landmarks_only);
+  EXPECT_EQ(e.frozen, 1);
+  EXPECT_EQ(e.dx, 0);
+}
+
 TEST(MouseMapping, SmoothingAddsAtMostOneFrameOfLag) {
   for (float smoothing : {0.0f, 0.5f, 1.0f}) {
     ft_mouse_config c = linear_config();

@@ -70,6 +70,10 @@ bool StateCsvReader::next(ft_state& out) {
     s.rotation_deg[i] = number(cells, angles[i], 0);
     s.translation_mm[i] = number(cells, position[i], 0);
   }
+  const char* quaternion[4] = {"qw", "qx", "qy", "qz"};
+  for (int i = 0; i < 4; ++i) s.quaternion[i] = number(cells, quaternion[i], 0);
+  bool pose_columns_only = columns_.count("qw") == 0;  // e.g. TRUTH.csv: every row has a pose
+  if (pose_columns_only && s.tracking == FT_TRACKING_TRACKING) s.quaternion[0] = 1.0f;
   for (int i = 0; i < FT_AU_COUNT; ++i) s.au[i] = number(cells, ft_au_name(i), 0);
   out = s;
   return true;

@@ -4,10 +4,11 @@
 // Represents: an open CSV file of ft_state rows. Columns are found by their
 // header names, so files with more or fewer appended columns read the same;
 // frame, yaw, pitch and roll are required; every other field read here
-// (tracking, timestamp_us, confidence, translation, the AUs by ft_au_name) is
+// (tracking, timestamp_us, confidence, translation, quaternion, the AUs by ft_au_name) is
 // optional: without a tracking column every row counts as tracked (e.g. the
 // TRUTH.csv of `facetrack synth`), without confidence a tracked row counts as
-// confident, and the rest stays zero.
+// confident, without qw..qz a tracked row counts as having a pose (qw = 1: its
+// yaw/pitch/roll are given), and the rest stays zero.
 // Requires: a readable path. Promises: throws ft::Error(FT_ERR_IO) naming the
 // path when it cannot open it, and FT_ERR_INVALID_ARGUMENT naming the line and
 // column for a malformed cell. Thread safety: one thread per reader.
