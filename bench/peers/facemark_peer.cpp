@@ -252,8 +252,16 @@ int cmd_fit(const Options& o) {
   fs::create_directories(out);
   std::ofstream csv(o.need("--times"));
   csv << "name,detect_ms,fit_ms\n";
+  // FacemarkKazemi is trained on images resized to --scale x --scale and its fit is not
+  // scale-free: as OpenCV's own Kazemi sample does, each image is resized to that size
+  // before detection and fit, and the points are mapped back to the original image.
+  const int side = kind == "kazemi" ? o.get_int("--scale", 300) : 0;
   for (const auto& img_path : images_in(o.positional.front())) {
-    const cv::Mat gray = read_gray(img_path);
+    const cv::Mat original = read_gray(img_path);
+    cv::Mat gray = original;
+    if (side > 0) cv::resize(original, gray, cv::Size(side, side), 0, 0, cv::INTER_LINEAR);
+    const float back_x = static_cast<float>(original.cols) / static_cast<float>(gray.cols);
+    const float back_y = static_cast<float>(original.rows) / static_cast<float>(gray.rows);
     auto t0 = std::chrono::steady_clock::now();
     const auto faces = detect_faces(gray);
     const double detect_ms = ms_since(t0);
@@ -280,6 +288,7 @@ int cmd_fit(const Options& o) {
       csv << name << ',' << detect_ms << ",\n";
       continue;
     }
+    for (auto& p : fitted[0]) p = cv::Point2f(p.x * back_x, p.y * back_y);
     write_pts(out / (name + ".pts"), fitted[0]);
     csv << name << ',' << detect_ms << ',' << fit_ms << '\n';
   }
