@@ -563,6 +563,7 @@ def main() -> int:
     machine = f"{platform.machine()}, {platform.processor() or 'cpu'}, Python {platform.python_version()}"
     doc = (template.replace("{{DATE}}", summary["date"]).replace("{{COMMAND}}", args.command)
            .replace("{{MACHINE}}", machine).replace("{{PICK}}", args.pick)
+           .replace("{{FACETRACK_SOURCE}}", facetrack_source(Path(args.build)))
            .replace("{{VERSIONS}}", versions())
            .replace("{{LANDMARK_TABLE}}", landmark_table(rows, "facetrack (SDM)"))
            .replace("{{TRACKING_TABLE}}", tracking_table(runs, "facetrack"))
@@ -573,6 +574,23 @@ def main() -> int:
     Path(args.doc).write_text(doc)
     print(f"peers: wrote {rel(Path(args.doc))}, {rel(ced_path)} and {rel(work / 'peers.json')}")
     return 0
+
+
+def facetrack_source(build: Path) -> str:
+    """Which commit the measured facetrack was built from, and whether its tree was clean."""
+    cache = build / "CMakeCache.txt"
+    if not cache.exists():
+        return "facetrack build not found"
+    m = re.search(r"^CMAKE_HOME_DIRECTORY:INTERNAL=(.*)$", cache.read_text(), re.M)
+    if not m:
+        return "facetrack source unknown"
+    src = m.group(1)
+    rev = subprocess.run(["git", "-C", src, "rev-parse", "--short", "HEAD"], capture_output=True, text=True)
+    dirty = subprocess.run(["git", "-C", src, "status", "--porcelain", "--untracked-files=no"],
+                           capture_output=True, text=True).stdout.strip()
+    if rev.returncode != 0:
+        return "facetrack source is not a git checkout"
+    return f"facetrack built from commit {rev.stdout.strip()}" + (" plus uncommitted changes" if dirty else "")
 
 
 def versions() -> str:
