@@ -109,16 +109,7 @@ void HidSink::open_by_id(uint16_t vendor_id, uint16_t product_id) {
 }
 
 HidSink::~HidSink() {
-  if (held_ != 0) {
-    PointerFrame release;
-    release.held_before = held_;
-    release.held_after = 0;
-    try {
-      emit(release);
-    } catch (...) {
-      // The device is gone: nothing is left to release.
-    }
-  }
+  release_buttons_quietly(held_);
   hid_close(device_);
 }
 

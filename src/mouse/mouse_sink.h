@@ -23,6 +23,19 @@ class MouseSink {
  public:
   virtual ~MouseSink() = default;
   virtual void emit(const PointerFrame& frame) = 0;
+
+ protected:
+  // For destructors: lets go of the buttons still down; a device that is
+  // already gone has nothing left to release, so failures are swallowed.
+  void release_buttons_quietly(uint32_t held) noexcept {
+    if (held == 0) return;
+    PointerFrame release;
+    release.held_before = held;
+    try {
+      emit(release);
+    } catch (...) {
+    }
+  }
 };
 
 std::unique_ptr<MouseSink> open_mouse_sink(const ft_mouse_config& config);

@@ -129,16 +129,7 @@ void UinputSink::configure(int screen_width, int screen_height) {
 }
 
 UinputSink::~UinputSink() {
-  if (held_ != 0) {
-    PointerFrame release;
-    release.held_before = held_;
-    release.held_after = 0;
-    try {
-      emit(release);
-    } catch (...) {
-      // Closing the device below releases its keys in the kernel anyway.
-    }
-  }
+  release_buttons_quietly(held_);  // destroying the device would release them too, less promptly
   ::ioctl(fd_, UI_DEV_DESTROY);
   ::close(fd_);
 }
