@@ -7,7 +7,7 @@
 // the Python harness scores every peer with one NME implementation.
 // Requires: OpenCV 4 with the contrib face module, the Haar cascade from opencv-data.
 // Promises: fitting runs on one thread (cv::setNumThreads(1)); timings cover the
-// detector and the landmark fit separately, measured with a steady clock.
+// detector and the landmark fit separately, in CPU time of that thread.
 // Thread safety: a single-threaded command-line program.
 #include <opencv2/core.hpp>
 #include <opencv2/core/utility.hpp>
@@ -18,7 +18,7 @@
 #include <opencv2/videoio.hpp>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -167,9 +167,15 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-double ms_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+// CPU time of the calling thread, in ms: with cv::setNumThreads(1) OpenCV computes on
+// it, and unlike wall time it is not inflated by other jobs on a shared machine.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
 }
+
+double ms_since(double t0) { return thread_cpu_ms() - t0; }
 
 cv::Mat read_gray(const fs::path& p) {
   cv::Mat img = cv::imread(p.string(), cv::IMREAD_GRAYSCALE);
@@ -221,7 +227,7 @@ int cmd_train(const Options& o) {
     shapes.push_back(read_pts(pts));
   }
   std::cerr << "train " << kind << ": " << images.size() << " faces from " << data << "\n";
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = thread_cpu_ms();
   if (kind == "lbf") {
     auto lbf = peer.dynamicCast<cv::face::FacemarkLBF>();
     int kept = 0;
@@ -234,7 +240,8 @@ int cmd_train(const Options& o) {
     if (!kaz->training(images, shapes, o.need("--config"), cv::Size(side, side), out))
       throw std::runtime_error("FacemarkKazemi::training failed");
   }
-  std::cerr << "train " << kind << ": done in " << ms_since(t0) / 60000.0 << " min -> " << out << "\n";
+  std::cerr << "train " << kind << ": done in " << ms_since(t0) / 60000.0 << " CPU min of the main thread -> " << out
+            << "\n";
   return 0;
 }
 
@@ -262,7 +269,7 @@ int cmd_fit(const Options& o) {
     if (side > 0) cv::resize(original, gray, cv::Size(side, side), 0, 0, cv::INTER_LINEAR);
     const float back_x = static_cast<float>(original.cols) / static_cast<float>(gray.cols);
     const float back_y = static_cast<float>(original.rows) / static_cast<float>(gray.rows);
-    auto t0 = std::chrono::steady_clock::now();
+    double t0 = thread_cpu_ms();
     const auto faces = detect_faces(gray);
     const double detect_ms = ms_since(t0);
     const int best = pick_face(faces, gray.size());
@@ -279,7 +286,7 @@ int cmd_fit(const Options& o) {
     bool ok = true;
     for (int r = 0; r < repeat; ++r) {
       fitted.clear();
-      t0 = std::chrono::steady_clock::now();
+      t0 = thread_cpu_ms();
       ok = peer->fit(gray, one, fitted) && ok;
       runs.push_back(ms_since(t0));
     }
@@ -312,14 +319,14 @@ int cmd_track(const Options& o) {
   std::vector<double> model_ms, loop_ms;
   int frames = 0, fitted_frames = 0;
   while (cap.read(frame) && (max_frames <= 0 || frames < max_frames)) {
-    const auto t_loop = std::chrono::steady_clock::now();
+    const double t_loop = thread_cpu_ms();
     cv::cvtColor(frame, gray, cv::COLOR_BGR2GRAY);
     const auto faces = detect_faces(gray);
     const int best = pick_face(faces, gray.size());
     if (best >= 0) {
       std::vector<cv::Rect> one{faces[static_cast<size_t>(best)]};
       std::vector<Shape> fitted;
-      const auto t_fit = std::chrono::steady_clock::now();
+      const double t_fit = thread_cpu_ms();
       if (peer->fit(gray, one, fitted)) ++fitted_frames;
       model_ms.push_back(ms_since(t_fit));
     }
@@ -353,7 +360,7 @@ int cmd_detect_vga(const Options& o) {
   int found = 0;
   for (const auto& img_path : images_in(o.positional.front())) {
     const cv::Mat frame = vga_frame(read_gray(img_path));
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = thread_cpu_ms();
     found += detect_faces(frame).empty() ? 0 : 1;
     runs.push_back(ms_since(t0));
   }

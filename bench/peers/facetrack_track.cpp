@@ -5,16 +5,17 @@
 // (decode is not timed), pushes it as BGR24 in FT_THREADING_SYNC mode, and after each
 // frame reads ft_get_stats (per-stage times of that frame) and ft_get_state.
 // Promises: one line on stdout, key=value pairs: frames, tracked (frames whose state is
-// TRACKING), detections (detector runs), model_ms (median ft_stats.landmarks_ms),
-// loop_ms (median ft_stats.total_ms), push_ms (median wall time of ft_push_frame,
-// which also covers the state publication), and the other stages' medians. Medians
-// over frames, as for the peers, because the machine is shared.
+// TRACKING), detections (detector runs), model_ms (median ft_stats.landmarks_ms, the
+// library's own wall-clock figure), total_ms (median ft_stats.total_ms, wall), loop_ms
+// (median CPU time of the calling thread in ft_push_frame, the whole pipeline including
+// the state publication: the figure comparable to the peers' CPU-time loops), and the
+// other stages' medians. Medians over frames, because the machine is shared.
 // Thread safety: a single-threaded program; the tracker runs synchronously.
 #include <opencv2/core/utility.hpp>
 #include <opencv2/videoio.hpp>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -23,6 +24,14 @@
 #include "facetrack.h"
 
 namespace {
+
+// CPU time of the calling thread: in FT_THREADING_SYNC mode the whole pipeline runs on
+// it, and on a shared machine CPU time is not inflated by other jobs as wall time is.
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) / 1e6;
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -72,9 +81,9 @@ int main(int argc, char** argv) {
     frame.stride = static_cast<int32_t>(bgr.step[0]);
     frame.format = FT_PIXEL_BGR24;
     frame.timestamp_us = static_cast<int64_t>(frames) * 40000;
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = thread_cpu_ms();
     if (ft_push_frame(tracker, &frame) != FT_OK) return fail("ft_push_frame", tracker);
-    push_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    push_ms.push_back(thread_cpu_ms() - t0);
     if (ft_get_stats(tracker, &stats) != FT_OK) return fail("ft_get_stats", tracker);
     if (ft_get_state(tracker, &state) != FT_OK) return fail("ft_get_state", tracker);
     landmarks_ms.push_back(stats.landmarks_ms);
@@ -90,7 +99,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "facetrack_track: no frames decoded\n");
     return 1;
   }
-  std::printf("frames=%ld tracked=%ld detections=%llu model_ms=%.4f loop_ms=%.4f push_ms=%.4f "
+  std::printf("frames=%ld tracked=%ld detections=%llu model_ms=%.4f total_ms=%.4f loop_ms=%.4f "
               "detect_ms=%.4f kernel_ms=%.4f convert_ms=%.4f\n",
               frames, tracked, static_cast<unsigned long long>(stats.detections), median(landmarks_ms),
               median(total_ms), median(push_ms), median(detect_ms), median(kernel_ms), median(convert_ms));

@@ -38,7 +38,11 @@ MESH_7 = [m for _, m in ANATOMICAL_7]
 
 
 def now_ms() -> float:
-    return time.perf_counter_ns() / 1e6
+    """CPU time of the calling thread, in ms. Every peer runs on one thread (checked:
+    ONNX Runtime with one intra-op thread, LiteRT with one thread, dlib and OpenCV with
+    setNumThreads(1) compute on the caller's thread), and on a shared machine CPU time
+    is not inflated by other jobs taking the core, as wall time is."""
+    return time.thread_time_ns() / 1e6
 
 
 # --------------------------------------------------------------------- 300-W files

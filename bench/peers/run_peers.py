@@ -148,7 +148,8 @@ def facetrack_speed(exe: Path, faces_dir: Path, repeat: int) -> dict:
     out = subprocess.run([str(exe), "bench-landmarks", "--data", str(faces_dir), "--repeat", str(repeat)],
                          capture_output=True, text=True, check=True).stdout
     figures = {}
-    for key, pattern in (("model_ms_median", r"regression ms/face \(median\)\s+([0-9.]+)"),
+    # The first figure of each line is the thread's CPU time (wall time follows in brackets).
+    for key, pattern in (("model_ms_median", r"regression ms/face(?: \(median\))?\s+([0-9.]+)"),
                          ("track_ms_median", r"tracking-mode ms/face\s+([0-9.]+)"),
                          ("detect_vga_ms", r"detection ms on 640x480\s+([0-9.]+)"),
                          ("mean_nme_own", r"mean NME\s+([0-9.]+)%")):
@@ -260,6 +261,8 @@ def track_facetrack(tool: Path, video: Path, max_frames: int):
     out = subprocess.run([str(tool), str(video), str(max_frames)], capture_output=True, text=True,
                          check=True).stdout
     stats = {k: float(v) for k, v in (kv.split("=") for kv in out.split())}
+    if stats.get("kernel_ms", 0.0) == 0.0:
+        stats["note"] = "kernel_ms is 0: the 3D kernel does not run in ft_push_frame in this build"
     if stats["tracked"] == 0:
         raise RuntimeError(f"facetrack tracked none of {int(stats['frames'])} frames (no landmark model "
                            "found, or no landmark stage in ft_push_frame in this build)")
@@ -533,6 +536,8 @@ def main() -> int:
         if ft_tool.exists():
             try:
                 runs[label]["facetrack"] = track_facetrack(ft_tool, video, args.frames)
+                if "note" in runs[label]["facetrack"]:
+                    notes.append(f"facetrack on {label}: {runs[label]['facetrack']['note']}.")
             except (RuntimeError, subprocess.CalledProcessError) as e:
                 runs[label]["facetrack"] = {"error": str(e)}
                 notes.append(f"facetrack tracking on {label}: {e}")
