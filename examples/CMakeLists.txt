@@ -22,6 +22,11 @@ find_program(FT_PYTHON3 python3)
 find_program(FT_MCS mcs)
 find_program(FT_MONO mono)
 
+# The avatar's drawing follows the state (pose signs, eyelids, mouth): no library needed.
+add_test(NAME example.python_avatar_puppet
+         COMMAND ${FT_PYTHON3} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_avatar.py)
+set_tests_properties(example.python_avatar_puppet PROPERTIES LABELS "examples")
+
 # avatar.py writes the side-by-side video and a still, then the test decodes the
 # video again to check it holds every input frame.
 set(avatar_out ${CMAKE_CURRENT_BINARY_DIR}/avatar)

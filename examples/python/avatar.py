@@ -282,14 +282,17 @@ class Avatar:
         disc = qb * qb - 4 * qa * qc
         head = disc >= 0
         z = (-qb - np.sqrt(np.maximum(disc, 0))) / (2 * qa)  # nearer intersection: smaller z
-        cam = np.stack([u, v, z], axis=-1)
-        local = cam @ R  # back into the head frame (R is orthonormal)
-        normal = cam @ A
-        normal /= np.linalg.norm(normal, axis=-1, keepdims=True) + 1e-9
-        light = np.array([0.35, -0.45, -0.82])  # from the upper left, in front of the face
-        shade = 0.72 + 0.28 * np.clip(normal @ light, 0, 1)
-        hairline = 0.62 + 0.12 * np.cos(2.2 * local[..., 0]) - 0.25 * np.clip(-local[..., 2], 0, 1)
-        hair = head & ((local[..., 1] > hairline) | (local[..., 2] < -0.2))
+        # Head-frame point (R^T p) and the normal (A p) of each pixel's surface point,
+        # per component: cheaper than stacking 3-vectors per pixel.
+        lx = R[0, 0] * u + R[1, 0] * v + R[2, 0] * z
+        ly = R[0, 1] * u + R[1, 1] * v + R[2, 1] * z
+        lz = R[0, 2] * u + R[1, 2] * v + R[2, 2] * z
+        nx, ny, nz = (A[i, 0] * u + A[i, 1] * v + A[i, 2] * z for i in range(3))
+        light = (0.35, -0.45, -0.82)  # from the upper left, in front of the face
+        lambert = (nx * light[0] + ny * light[1] + nz * light[2]) / (np.sqrt(nx * nx + ny * ny + nz * nz) + 1e-9)
+        shade = 0.72 + 0.28 * np.clip(lambert, 0, 1)
+        hairline = 0.62 + 0.12 * np.cos(2.2 * lx) - 0.25 * np.clip(-lz, 0, 1)
+        hair = head & ((ly > hairline) | (lz < -0.2))
         colour = np.where(hair[..., None], np.array(HAIR, np.float32), np.array(SKIN, np.float32))
         region = img[y0:y1, x0:x1]
         region[head] = (colour * shade[..., None])[head].astype(np.uint8)
