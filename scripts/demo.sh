@@ -14,5 +14,8 @@ echo "demo: one state per frame (pose, AUs, measures, uncertainties): $out/cap12
 if grep -q "^note: no frame produced face-model output" "$out/summary.txt"; then
   echo "demo: this build's tracker lacks the landmark and/or 3D kernel stage, so the overlay"
   echo "      shows the frames and timing only; pose, landmarks and AUs stay empty."
+elif grep -q "^note: landmarks were tracked but no frame got a 3D pose" "$out/summary.txt"; then
+  echo "demo: the landmark stage runs but the 3D kernel does not run on frames in this build:"
+  echo "      the overlay shows landmarks only; pose, mesh and AUs stay empty."
 fi
 echo "demo: with a webcam: $build/tools/facetrack track /dev/video0 --overlay live.mp4 (docs/camera.md)"

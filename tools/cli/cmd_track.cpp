@@ -38,7 +38,7 @@ volatile std::sig_atomic_t g_interrupted = 0;
 void on_interrupt(int) { g_interrupted = 1; }
 
 struct Totals {
-  uint64_t frames = 0, tracked = 0, detections = 0, no_model = 0;
+  uint64_t frames = 0, tracked = 0, detections = 0, no_model = 0, posed = 0;
   double convert_ms = 0, detect_ms = 0, landmarks_ms = 0, kernel_ms = 0, total_ms = 0;
   double latency_us = 0, max_latency_us = 0;
 
@@ -47,6 +47,7 @@ struct Totals {
     if (s.tracking == FT_TRACKING_TRACKING) ++tracked;
     if (s.detected) ++detections;
     if (s.tracking == FT_TRACKING_NONE) ++no_model;
+    if (s.tracking == FT_TRACKING_TRACKING && s.translation_mm[2] > 0.0f) ++posed;
     convert_ms += st.convert_ms;
     detect_ms += st.detect_ms;
     landmarks_ms += st.landmarks_ms;
@@ -109,6 +110,9 @@ void print_summary(const Totals& t, double wall_s) {
   if (t.no_model == t.frames)
     std::printf("note: no frame produced face-model output (tracking = none): this build's tracker lacks the "
                 "landmark and/or 3D kernel stage, so the overlay shows frames and timing only\n");
+  else if (t.tracked > 0 && t.posed == 0)
+    std::printf("note: landmarks were tracked but no frame got a 3D pose: this build's tracker does not run the "
+                "3D kernel on frames, so pose, AUs and measures stay empty\n");
 }
 
 int run_track(int argc, char** argv) {

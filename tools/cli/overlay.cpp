@@ -119,8 +119,10 @@ void draw_overlay(cv::Mat& bgr, const ft_state& state, const ft_stats& stats, co
   if (state.tracking == FT_TRACKING_TRACKING) {
     if (mesh != nullptr) draw_mesh(bgr, *mesh);
     draw_landmarks(bgr, state);
-    draw_axes(bgr, state, camera);
-    draw_au_bars(bgr, state);
+    if (state.translation_mm[2] > 0.0f) {  // a pose was fitted (not just landmarks)
+      draw_axes(bgr, state, camera);
+      draw_au_bars(bgr, state);
+    }
   }
   draw_status(bgr, state, stats);
 }
