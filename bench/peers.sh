@@ -21,5 +21,6 @@ if [ "${PEERS_NO_TRAIN:-0}" != "1" ]; then bash bench/peers/train.sh "$peers_bui
 
 # One thread for every peer, so the ratios compare algorithms and not core counts.
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 OPENCV_FOR_THREADS_NUM=1
+settings="$(env | grep '^PEERS_' | sort | tr '\n' ' ' || true)"
 python3 bench/peers/run_peers.py --build "$build" --peers-build "$peers_build" \
-  --command "bench/peers.sh $build" --pick "${PEERS_PICK:-largest}" ${PEERS_FRAMES:+--frames "$PEERS_FRAMES"}
+  --command "${settings}bench/peers.sh $build" --pick "${PEERS_PICK:-largest}" ${PEERS_FRAMES:+--frames "$PEERS_FRAMES"}
