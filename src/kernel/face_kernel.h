@@ -129,6 +129,9 @@ class FaceKernel {
   KernelResult process(const KernelInput& input);
   void reset();
   void reset_registration();
+  // The landmark stage lost the face: the next frame starts cold (PnP); the
+  // person's registered shape is kept.
+  void landmarks_lost() { tracking_ = false; }
   void set_landmark_sigma_iod(const std::array<double, kLandmarkCount>& sigma) { config_.landmark_sigma_iod = sigma; }
 
   bool tracking() const { return tracking_; }

@@ -76,8 +76,24 @@ void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, double con
   frame_stats.detect_ms = timing.detect_ms;
   frame_stats.landmarks_ms = timing.landmarks_ms;
   fill_landmarks(landmarks, state);
-  // The 3D kernel (src/kernel) plugs in here: landmarks.points when landmarks.found.
-  frame_stats.total_ms = convert_ms + timing.detect_ms + timing.landmarks_ms;
+  if (landmarks.found) {
+    KernelInput input;
+    for (int i = 0; i < FT_LANDMARK_COUNT; ++i)
+      input.points[static_cast<size_t>(i)] = {landmarks.points[static_cast<size_t>(i)].x,
+                                              landmarks.points[static_cast<size_t>(i)].y};
+    input.image_width = gray.cols;
+    input.image_height = gray.rows;
+    input.timestamp_us = timestamp_us;
+    // The landmark model's measured residuals are this stage's noise (R of the EKF).
+    std::array<double, kLandmarkCount> sigma_iod{};
+    for (size_t i = 0; i < sigma_iod.size(); ++i) sigma_iod[i] = landmarks_->residual_std_iod()[i];
+    kernel_->set_landmark_sigma_iod(sigma_iod);
+    fill_kernel(run_kernel(input, frame_stats), state);
+  } else {
+    kernel_->landmarks_lost();
+    state.shape_registered = kernel_->shape_registered() ? 1 : 0;  // the person is kept
+  }
+  frame_stats.total_ms = convert_ms + timing.detect_ms + timing.landmarks_ms + frame_stats.kernel_ms;
   publish(state, frame_stats);
 }
 
@@ -103,19 +119,35 @@ void Tracker::push_landmarks(const ft_landmarks& landmarks) {
   input.image_width = landmarks.image_width;
   input.image_height = landmarks.image_height;
   input.timestamp_us = resolve_timestamp(landmarks.timestamp_us);
-  ft_state state{};
   ft_stats frame_stats{};
-  run_kernel(input, state, frame_stats);
+  kernel_->set_landmark_sigma_iod(KernelConfig().landmark_sigma_iod);  // unknown origin: the default
+  KernelResult result = run_kernel(input, frame_stats);
+  ft_state state = blank_state(input.timestamp_us);
+  fill_kernel(result, state);
+  fill_pushed_landmarks(result, input, state);
   frame_stats.total_ms = frame_stats.kernel_ms;
   publish(state, frame_stats);
 }
 
-void Tracker::run_kernel(const KernelInput& input, ft_state& state, ft_stats& frame_stats) {
+KernelResult Tracker::run_kernel(const KernelInput& input, ft_stats& frame_stats) {
   auto start = std::chrono::steady_clock::now();
   KernelResult result = kernel_->process(input);  // throws before any state changes
-  state = blank_state(input.timestamp_us);
+  frame_stats.kernel_ms = ms_since(start);
+  return result;
+}
+
+void Tracker::fill_kernel(const KernelResult& result, ft_state& state) {
   state.tracking = result.tracking ? FT_TRACKING_TRACKING : FT_TRACKING_SEARCHING;
+  if (!result.tracking) {
+    // No 3D fit: nothing below is measured (the landmarks did not fit a face).
+    std::memset(state.landmarks, 0, sizeof(state.landmarks));
+    std::memset(state.face_box, 0, sizeof(state.face_box));
+    state.confidence = 0.0f;
+  }
   result.fill(state);
+}
+
+void Tracker::fill_pushed_landmarks(const KernelResult& result, const KernelInput& input, ft_state& state) {
   if (result.tracking) {
     // Landmarks as given; a missing one is replaced by the fitted model's point.
     int usable = 0;
@@ -137,7 +169,6 @@ void Tracker::run_kernel(const KernelInput& input, ft_state& state, ft_stats& fr
     state.face_box[3] = hi[1] - lo[1];
     state.confidence = static_cast<float>(usable) / FT_LANDMARK_COUNT;
   }
-  frame_stats.kernel_ms = ms_since(start);
 }
 
 bool Tracker::projected_mesh(std::vector<cv::Point2f>& vertices, std::vector<cv::Vec3i>& triangles) const {

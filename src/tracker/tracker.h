@@ -73,9 +73,16 @@ class Tracker {
   void process_gray(const cv::Mat& gray, int64_t timestamp_us, double convert_ms);
   void publish(ft_state& state, const ft_stats& frame_stats);
   int64_t resolve_timestamp(int64_t timestamp_us) const;
-  // Runs the 3D kernel on landmarks and fills the pose/AU/measure fields of a
-  // state (the landmark stage calls it too). Throws for a non-increasing timestamp.
-  void run_kernel(const KernelInput& input, ft_state& state, ft_stats& frame_stats);
+  // Runs the 3D kernel on landmarks (from ft_push_landmarks or the landmark
+  // stage, with the noise of their origin) and times it. Throws for a
+  // non-increasing timestamp, before anything changes.
+  KernelResult run_kernel(const KernelInput& input, ft_stats& frame_stats);
+  // Fills the pose/AU/measure fields of this frame's state from a kernel
+  // result; a kernel that lost the face leaves SEARCHING with every field zero.
+  static void fill_kernel(const KernelResult& result, ft_state& state);
+  // ft_push_landmarks: the given points (missing ones from the fit), their box
+  // and the share of points given as the confidence.
+  static void fill_pushed_landmarks(const KernelResult& result, const KernelInput& input, ft_state& state);
   ft_state blank_state(int64_t timestamp_us);
   // Copies the landmark stage's output (points, box, confidence, detected,
   // SEARCHING/TRACKING) into a state.

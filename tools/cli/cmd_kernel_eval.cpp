@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <dirent.h>
 #include <fstream>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +16,7 @@
 #include "common/error.h"
 #include "common/model_locator.h"
 #include "kernel/kernel_evaluation.h"
+#include "landmarks/sdm_model.h"
 
 namespace {
 
@@ -193,9 +195,10 @@ std::pair<uint32_t, uint32_t> parse_seeds(const std::string& text) {
 }
 
 int run_eval(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds"});
+  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds", "--residual-noise"});
   if (args.has("--help")) {
     std::printf("usage: facetrack kernel-eval [--seed N | --seeds A-B] [--paper-filter]\n"
+                "                             [--residual-noise LANDMARK_MODEL.ftlm]  (noise = its measured residuals)\n"
                 "       facetrack kernel-eval --faces DIR_WITH_PTS [--poses POSES.csv] [--paper-filter]\n");
     return 0;
   }
@@ -206,7 +209,17 @@ int run_eval(int argc, char** argv) {
     return 0;
   }
   auto seeds = parse_seeds(args.has("--seeds") ? args.get("--seeds") : ft::format("%d", args.get_int("--seed", 1)));
-  synthetic_report(basis, seeds.first, seeds.second, paper, {});
+  std::vector<double> residual_iod;
+  if (args.has("--residual-noise")) {
+    // Noise drawn from the landmark model's measured per-landmark residuals.
+    const ft::SdmModel model = ft::load_model(args.get("--residual-noise"));
+    residual_iod.assign(model.residual_std_iod.begin(), model.residual_std_iod.end());
+    std::printf("landmark noise: %s residuals, %.4f-%.4f IOD (mean %.4f)\n", args.get("--residual-noise").c_str(),
+                *std::min_element(residual_iod.begin(), residual_iod.end()),
+                *std::max_element(residual_iod.begin(), residual_iod.end()),
+                std::accumulate(residual_iod.begin(), residual_iod.end(), 0.0) / static_cast<double>(residual_iod.size()));
+  }
+  synthetic_report(basis, seeds.first, seeds.second, paper, residual_iod);
   return 0;
 }
 

@@ -1,0 +1,115 @@
+// The 3D kernel behind ft_push_frame: after the landmark stage finds a face,
+// the tracker fits Candide-3 to its points (noise = the landmark model's
+// measured residuals); the pose agrees with a fit to the annotated points of
+// the same face; a frame without a face reports SEARCHING with zero pose.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "facetrack.h"
+
+namespace {
+
+const std::string kFace = std::string(FT_SOURCE_DIR) + "/../shared/data/faces300w/test/lfpw_image_0001";
+
+struct Handle {
+  ft_tracker* t = nullptr;
+  ~Handle() { ft_destroy(t); }
+};
+
+ft_state state_of(ft_tracker* t) {
+  ft_state s;
+  s.struct_size = sizeof(s);
+  EXPECT_EQ(ft_get_state(t, &s), FT_OK);
+  return s;
+}
+
+// A colour image as the camera would hand it over (BGR, 3 bytes per pixel).
+ft_state push_bgr(ft_tracker* t, const cv::Mat& bgr, int64_t ts) {
+  ft_frame frame;
+  ft_frame_init(&frame);
+  frame.format = FT_PIXEL_BGR24;
+  frame.width = bgr.cols;
+  frame.height = bgr.rows;
+  frame.stride = static_cast<int32_t>(bgr.step[0]);
+  frame.data = bgr.data;
+  frame.timestamp_us = ts;
+  const int status = ft_push_frame(t, &frame);
+  EXPECT_EQ(status, FT_OK) << ft_tracker_error(t);
+  return state_of(t);
+}
+
+// The annotated 68 points (300-W .pts, 1-based) as ft_landmarks.
+bool annotated(const std::string& pts_path, int width, int height, ft_landmarks& lm) {
+  ft_landmarks_init(&lm);
+  std::ifstream in(pts_path);
+  std::string word;
+  while (in >> word && word != "{") {
+  }
+  for (auto& p : lm.points) {
+    if (!(in >> p[0] >> p[1])) return false;
+    p[0] -= 1.0f;
+    p[1] -= 1.0f;
+  }
+  lm.image_width = width;
+  lm.image_height = height;
+  return true;
+}
+
+TEST(TrackerKernel, PushFrameFitsTheModelToTheLandmarkStagesPoints) {
+  cv::Mat img = cv::imread(kFace + ".jpg", cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty()) << kFace;
+  Handle frames, points;
+  ASSERT_EQ(ft_create(nullptr, &frames.t), FT_OK) << ft_last_error();
+  ASSERT_EQ(ft_create(nullptr, &points.t), FT_OK) << ft_last_error();
+  ft_landmarks lm;
+  ASSERT_TRUE(annotated(kFace + ".pts", img.cols, img.rows, lm));
+
+  ft_state s{};
+  for (int k = 0; k < 70; ++k) {  // the still face as a 30 fps sequence
+    const int64_t ts = 1000000 + 33333LL * k;
+    s = push_bgr(frames.t, img, ts);
+    ASSERT_EQ(s.tracking, FT_TRACKING_TRACKING) << "frame " << k;
+    lm.timestamp_us = ts;
+    ASSERT_EQ(ft_push_landmarks(points.t, &lm), FT_OK) << ft_tracker_error(points.t);
+  }
+  const ft_state truth = state_of(points.t);
+  ASSERT_EQ(truth.tracking, FT_TRACKING_TRACKING);
+  EXPECT_EQ(s.shape_registered, 1);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_TRUE(std::isfinite(s.rotation_deg[k]));
+    EXPECT_NEAR(s.rotation_deg[k], truth.rotation_deg[k], 6.0) << "axis " << k;
+    EXPECT_GT(s.rotation_std_deg[k], 0.0f) << k;
+  }
+  EXPECT_NEAR(s.translation_mm[2], truth.translation_mm[2], 0.15f * truth.translation_mm[2]);
+  EXPECT_GT(s.mouth_width_mm, 20.0f);
+  EXPECT_GT(s.confidence, 0.5f);  // the landmark stage's confidence, kept
+  ft_stats st;
+  st.struct_size = sizeof(st);
+  ASSERT_EQ(ft_get_stats(frames.t, &st), FT_OK);
+  EXPECT_GT(st.kernel_ms, 0.0);
+  EXPECT_GE(st.total_ms, st.kernel_ms + st.landmarks_ms);
+
+  // No face: the landmark stage searches and every pose field is zero.
+  cv::Mat blank(img.size(), CV_8UC3, cv::Scalar(128, 128, 128));
+  s = push_bgr(frames.t, blank, 1000000 + 33333LL * 70);
+  EXPECT_EQ(s.tracking, FT_TRACKING_SEARCHING);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(s.rotation_deg[k], 0.0f);
+    EXPECT_EQ(s.translation_mm[k], 0.0f);
+    EXPECT_EQ(s.rotation_std_deg[k], 0.0f);
+  }
+  EXPECT_EQ(s.quaternion[0], 0.0f);
+  EXPECT_EQ(s.mouth_width_mm, 0.0f);
+  EXPECT_EQ(s.shape_registered, 1);  // the person is kept across a loss
+  // The face again: a cold start, tracked on its first frame.
+  s = push_bgr(frames.t, img, 1000000 + 33333LL * 71);
+  EXPECT_EQ(s.tracking, FT_TRACKING_TRACKING);
+  EXPECT_NEAR(s.rotation_deg[0], truth.rotation_deg[0], 8.0);
+}
+
+}  // namespace
