@@ -1,8 +1,33 @@
 #!/bin/sh
-# Reprints the 3D kernel's verification figures of docs/kernel.md.
-# usage: bench/kernel.sh [BUILD_DIR]   (default: build)
+# Reprints every figure of docs/kernel.md, each after the command that makes it.
+# usage: bench/kernel.sh [BUILD_DIR]   (default: build; run from the project root)
 set -e
 BUILD=${1:-build}
-"$BUILD/tools/facetrack" kernel-eval --seed 1
-"$BUILD/tools/facetrack" kernel-eval --faces ../shared/data/faces300w/test --poses "$BUILD/kernel_300w_poses.csv"
-echo "per-face poses: $BUILD/kernel_300w_poses.csv"
+FT="$BUILD/tools/facetrack"
+run() { echo; echo "\$ $*"; "$@"; }
+
+# Synthetic protocol (640x480, face ~200 px, 30 fps), default filter, seeds 1-8:
+# per-seed rows, mean and worst seed, and the issue 4 targets checked (worst seed).
+run "$FT" kernel-eval --seeds 1-8
+# The paper's filter (alternating block updates, fixed fading memory), same seeds.
+run "$FT" kernel-eval --seeds 1-8 --paper-filter
+# Noise drawn from the landmark model's measured residuals (the tracker's R).
+run "$FT" kernel-eval --seeds 1-8 --residual-noise models/landmarks68.ftlm
+# The paper's Table 3 on the 300-W test ground truth, both filters.
+run "$FT" kernel-eval --faces ../shared/data/faces300w/test --poses "$BUILD/kernel_300w_poses.csv"
+echo "per-face poses and signed errors (fit - annotation): $BUILD/kernel_300w_poses.csv"
+awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "mouth_w_err_px") c = i; next } { s += $c; ++n }
+         END { printf "mouth width signed mean error %+.2f px over %d faces\n", s / n, n }' "$BUILD/kernel_300w_poses.csv"
+run "$FT" kernel-eval --faces ../shared/data/faces300w/test --paper-filter
+
+# facetrack fit on a synthetic sweep (its default noise model: 0.02 IOD per landmark).
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+for seed in 1 2 3; do
+  "$FT" synth --out "$tmp/lm.csv" --truth "$tmp/truth.csv" --scenario sweep --noise 1.5 --seed $seed
+  "$FT" fit --in "$tmp/lm.csv" --out "$tmp/states.csv" --width 640 --height 480 2> /dev/null
+  echo "fit, sweep seed $seed: $(paste -d, "$tmp/truth.csv" "$tmp/states.csv" | awk -F, '
+    NR == 1 { for (i = 1; i <= NF; ++i) { if ($i == "yaw") y[++n] = i; if ($i == "pitch") p[++m] = i; if ($i == "roll") r[++k] = i }; next }
+    NR > 11 { for (a = 0; a < 3; ++a) { c = a == 0 ? y[1] : a == 1 ? p[1] : r[1]; d = a == 0 ? y[2] : a == 1 ? p[2] : r[2];
+                                        e = $c - $d; s[a] += e < 0 ? -e : e }; ++rows }
+    END { printf "MAE yaw %.3f pitch %.3f roll %.3f deg over frames >= 10", s[0] / rows, s[1] / rows, s[2] / rows }')"
+done
