@@ -111,7 +111,9 @@ void write_stage(Writer& w, const SdmStage& s) {
   w.u32(static_cast<uint32_t>(s.dims()));
   w.floats(s.pca_mean.data(), kDescriptorSize);
   w.floats(s.pca_basis.data(), static_cast<size_t>(s.pca_basis.size()));
+  w.u32(static_cast<uint32_t>(s.rank()));
   w.floats(s.weights.data(), static_cast<size_t>(s.weights.size()));
+  w.floats(s.out_basis.data(), static_cast<size_t>(s.out_basis.size()));
   w.floats(s.bias.data(), 2 * kShapePoints);
 }
 
@@ -124,8 +126,11 @@ SdmStage read_stage(Reader& r) {
   r.floats(s.pca_mean.data(), kDescriptorSize, "PCA mean");
   s.pca_basis.resize(kDescriptorSize, dims);
   r.floats(s.pca_basis.data(), static_cast<size_t>(s.pca_basis.size()), "PCA basis");
-  s.weights.resize(kShapePoints * dims, 2 * kShapePoints);
+  int rank = static_cast<int>(r.count("stage rank", 1, 2 * kShapePoints));
+  s.weights.resize(kShapePoints * dims, rank);
   r.floats(s.weights.data(), static_cast<size_t>(s.weights.size()), "stage weights");
+  s.out_basis.resize(rank, 2 * kShapePoints);
+  r.floats(s.out_basis.data(), static_cast<size_t>(s.out_basis.size()), "stage output basis");
   s.bias.resize(2 * kShapePoints);
   r.floats(s.bias.data(), 2 * kShapePoints, "stage bias");
   return s;

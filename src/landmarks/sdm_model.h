@@ -5,7 +5,9 @@
 // detector gave on the training faces); T stages, each a shared PCA projection
 // of the per-point 128-value descriptor (whitened, to `dims` values) followed by
 // the linear update delta = W [phi; 1] of the normalised shape (paper eq. 2-3);
-// the confidence classifier on the last stage's features; the per-landmark
+// the update is reduced-rank: W = weights * out_basis, rank r << 136 (shape
+// updates live in a low-dimensional space), which keeps the model small and
+// each stage's weights in cache; the confidence classifier on the last stage's features; the per-landmark
 // residual standard deviation measured on held-out faces; free-form metadata.
 //
 // File layout (little-endian): "FTLM" | u32 version | u64 payload bytes |
@@ -39,11 +41,13 @@ struct SdmStage {
   Eigen::VectorXf pca_mean;                       // kDescriptorSize
   // Both stored input-major (the layout the hot loops stream through).
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> pca_basis;  // 128 x dims
-  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> weights;    // (68 * dims) x 136
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> weights;    // (68 * dims) x rank
+  Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out_basis;  // rank x 136
   Eigen::VectorXf bias;                           // 136
 
   int dims() const { return static_cast<int>(pca_basis.cols()); }
   int feature_size() const { return kShapePoints * dims(); }
+  int rank() const { return static_cast<int>(out_basis.rows()); }
 };
 
 struct ConfidenceClassifier {

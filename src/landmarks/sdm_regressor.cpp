@@ -14,9 +14,11 @@ void project_descriptors(const SdmStage& stage, const float* descriptors, float*
 }
 
 Shape apply_stage(const SdmStage& stage, const StageInput& input, const float* phi) {
+  float reduced[2 * kShapePoints] = {};
+  accumulate_linear(phi, stage.weights.data(), stage.feature_size(), stage.rank(), reduced);
   Shape moved = input.corners;
   as_vector(moved) += stage.bias;
-  accumulate_linear(phi, stage.weights.data(), stage.feature_size(), 2 * kShapePoints, &moved[0].x);
+  accumulate_linear(reduced, stage.out_basis.data(), stage.rank(), 2 * kShapePoints, &moved[0].x);
   return transform(input.to_canvas.inverse(), moved);
 }
 

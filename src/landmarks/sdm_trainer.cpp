@@ -227,6 +227,19 @@ void ridge(const RowMatF& x, const RowMatF& y, double lambda, int threads, RowMa
   bias = (ym - w.transpose() * xm).cast<float>();
 }
 
+// Reduced-rank update: the top `rank` principal directions V of the fitted
+// updates X W (uncentred second moment); W ~ (W V) V^T.
+void reduce_rank(const RowMatF& x, const RowMatF& w, int rank, SdmStage& stage) {
+  Eigen::MatrixXf fitted = x * w;  // n x 136
+  Eigen::MatrixXd moment = (fitted.transpose() * fitted).cast<double>();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(moment);
+  const int outputs = static_cast<int>(w.cols());
+  Eigen::MatrixXf v(outputs, rank);
+  for (int k = 0; k < rank; ++k) v.col(k) = eig.eigenvectors().col(outputs - 1 - k).cast<float>();
+  stage.weights = w * v;
+  stage.out_basis = v.transpose();
+}
+
 // 1-D logistic regression p = sigmoid(a s + b) by Newton's method.
 void fit_logistic(const std::vector<float>& scores, const std::vector<float>& labels, float& a, float& b) {
   double pa = 1.0, pb = 0.0;
@@ -529,7 +542,9 @@ void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_fea
     if (tid == 0 && k % 512 < opt_.threads) progress(k, n);
   });
   progress(n, n);
-  ridge(x, y, opt_.lambda, opt_.threads, stage.weights, stage.bias);
+  RowMatF full;
+  ridge(x, y, opt_.lambda, opt_.threads, full, stage.bias);
+  reduce_rank(x, full, opt_.rank, stage);
   parallel_for(n, opt_.threads, [&](int i, int) {
     samples[static_cast<size_t>(i)].current = apply_stage(stage, inputs[static_cast<size_t>(i)], x.row(i).data());
   });
@@ -679,6 +694,7 @@ SdmModel Trainer::run(TrainReport& report) {
   if (opt_.augment < 1 || opt_.augment > 100) throw Error(FT_ERR_INVALID_ARGUMENT, "augment must be in 1..100");
   if (!(opt_.lambda >= 0.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "lambda must be >= 0");
   if (opt_.threads < 1 || opt_.threads > 64) throw Error(FT_ERR_INVALID_ARGUMENT, "threads must be in 1..64");
+  if (opt_.rank < 1 || opt_.rank > 2 * kShapePoints) throw Error(FT_ERR_INVALID_ARGUMENT, "rank must be in 1..136");
   if (opt_.pca_dims < 1 || opt_.pca_dims > kDescriptorSize)
     throw Error(FT_ERR_INVALID_ARGUMENT, "pca dimensions must be in 1..128");
   if (opt_.cells.empty()) opt_.cells = default_cells(opt_.stages);
@@ -723,6 +739,7 @@ SdmModel Trainer::run(TrainReport& report) {
   model_.set_meta("augment", std::to_string(opt_.augment));
   model_.set_meta("lambda", format("%g", opt_.lambda));
   model_.set_meta("pca_dims", std::to_string(opt_.pca_dims));
+  model_.set_meta("rank", std::to_string(opt_.rank));
   model_.set_meta("cells", join_ints(opt_.cells));
   std::vector<int> iods(opt_.iods.begin(), opt_.iods.end());
   model_.set_meta("canvas_iods", join_ints(iods));

@@ -39,6 +39,7 @@ struct TrainOptions {
   uint32_t seed = 1;
   int holdout_every = 10;    // 0 = train on every face, no held-out measurements
   int pca_dims = 32;
+  int rank = 40;             // rank of each stage's update (<= 136)
   std::vector<int> cells;    // descriptor cell size per stage (canvas px); empty = default schedule
   std::vector<float> iods;   // canvas scale per stage: inter-ocular distance in canvas px; empty = default
   DetectorOptions detector;

@@ -33,7 +33,8 @@ ft::SdmModel small_model() {
     s.frame.canvas_width = 60 + t;
     s.pca_mean = Eigen::VectorXf::Random(ft::kDescriptorSize);
     s.pca_basis = decltype(s.pca_basis)::Random(ft::kDescriptorSize, 6);
-    s.weights = decltype(s.weights)::Random(ft::kShapePoints * 6, 2 * ft::kShapePoints);
+    s.weights = decltype(s.weights)::Random(ft::kShapePoints * 6, 5);
+    s.out_basis = decltype(s.out_basis)::Random(5, 2 * ft::kShapePoints);
     s.bias = Eigen::VectorXf::Random(2 * ft::kShapePoints);
     m.stages.push_back(s);
   }
@@ -74,6 +75,7 @@ TEST(SdmModel, RoundTripKeepsEveryField) {
     EXPECT_EQ(back.stages[t].frame.canvas_width, 60 + static_cast<int>(t));
     EXPECT_EQ(back.stages[t].pca_basis, m.stages[t].pca_basis);
     EXPECT_EQ(back.stages[t].weights, m.stages[t].weights);
+    EXPECT_EQ(back.stages[t].out_basis, m.stages[t].out_basis);
     EXPECT_EQ(back.stages[t].bias, m.stages[t].bias);
     EXPECT_EQ(back.stages[t].pca_mean, m.stages[t].pca_mean);
   }

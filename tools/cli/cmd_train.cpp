@@ -12,7 +12,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack train --data DIR [--out MODEL] [--stages T] [--augment L] [--lambda X]\n"
-    "                       [--threads N] [--seed S] [--holdout-every K] [--pca-dims D]\n"
+    "                       [--threads N] [--seed S] [--holdout-every K] [--pca-dims D] [--rank R]\n"
     "                       [--cells C1,C2,...] [--iods I1,I2,...] [--detector CASCADE.xml] [--min-face PX]\n"
     "                       [--detections CACHE.txt]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
@@ -44,7 +44,7 @@ void draw_progress(int done, int total) {
 int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every",
-                      "--pca-dims", "--cells", "--iods", "--detector", "--min-face", "--detections"});
+                      "--pca-dims", "--rank", "--cells", "--iods", "--detector", "--min-face", "--detections"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -60,6 +60,7 @@ int run_train(int argc, char** argv) {
   o.seed = static_cast<uint32_t>(args.get_int("--seed", o.seed));
   o.holdout_every = static_cast<int>(args.get_int("--holdout-every", o.holdout_every));
   o.pca_dims = static_cast<int>(args.get_int("--pca-dims", o.pca_dims));
+  o.rank = static_cast<int>(args.get_int("--rank", o.rank));
   if (args.has("--cells")) o.cells = parse_cells(args.get("--cells"));
   if (args.has("--iods")) {
     for (int v : parse_cells(args.get("--iods"))) o.iods.push_back(static_cast<float>(v));
