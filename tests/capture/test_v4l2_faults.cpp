@@ -128,11 +128,23 @@ TEST(V4l2Faults, FailedOpensLeakNoFd) {
   std::string file = temp_file("x");
   int before = open_fd_count();
   ASSERT_GT(before, 0);
+  // One tracker (creating one loads the models); the camera opens are what is repeated.
+  ft_tracker* t = nullptr;
+  ASSERT_EQ(ft_create(nullptr, &t), FT_OK) << ft_last_error();
+  auto open_status = [&](const char* device) {
+    ft_camera_config c;
+    ft_camera_config_init(&c);
+    c.device = device;
+    return ft_camera_open(t, &c);
+  };
+  int with_tracker = open_fd_count();
   for (int i = 0; i < 300; ++i) {
-    EXPECT_EQ(camera_open_status("/dev/video_facetrack_missing"), FT_ERR_NOT_FOUND);
-    EXPECT_EQ(camera_open_status("/dev/null"), FT_ERR_DEVICE);  // opened, then refused
-    EXPECT_EQ(camera_open_status(file.c_str()), FT_ERR_DEVICE);
+    EXPECT_EQ(open_status("/dev/video_facetrack_missing"), FT_ERR_NOT_FOUND);
+    EXPECT_EQ(open_status("/dev/null"), FT_ERR_DEVICE);  // opened, then refused
+    EXPECT_EQ(open_status(file.c_str()), FT_ERR_DEVICE);
   }
+  EXPECT_EQ(open_fd_count(), with_tracker);
+  ft_destroy(t);
   EXPECT_EQ(open_fd_count(), before);
   unlink(file.c_str());
 }
