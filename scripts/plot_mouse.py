@@ -40,6 +40,18 @@ def gestures(rows):
     return [(r["frame"], r["gesture"]) for r in rows if r["gesture"] != "none"]
 
 
+def follows_yaw(rows):
+    """Frames whose dx agrees with the turn away from neutral (the mean yaw of
+    the first 5 tracked frames), as the ctest MouseCli checks."""
+    tracked = [r for r in rows if r["tracking"] == 2]
+    if not tracked:
+        return 0, 0
+    neutral = sum(r["yaw"] for r in tracked[:5]) / len(tracked[:5])
+    moving = [r for r in tracked if abs(r["yaw"] - neutral) >= 4.0 and r["dx"] != 0]
+    agree = sum((r["yaw"] - neutral > 0) == (r["dx"] < 0) for r in moving)
+    return agree, len(moving)
+
+
 def plot(rows, fps, title, out, truth=None):
     t = [r["frame"] / fps for r in rows]
     nan = float("nan")
@@ -102,6 +114,9 @@ def main():
     print(f"frames {len(rows)}  tracked {n_tracked}  gestures {n_gestures}  "
           f"sum|dx| {sum(abs(r['dx']) for r in rows)}  sum|dy| {sum(abs(r['dy']) for r in rows)}")
     print("gestures (frame, action):", gestures(rows) or "none")
+    agree, moving = follows_yaw(rows)
+    print(f"sideways moving frames with the head over 4 deg from neutral: {moving}, "
+          f"moved the way the head turned: {agree}")
     if truth:
         print("gestures from the truth:", gestures(truth) or "none")
         moving = [(r, q) for r, q in zip(rows, truth) if q["dx"] != 0]

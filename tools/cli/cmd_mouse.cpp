@@ -195,13 +195,15 @@ class TrackedInput : public StateInput {
   }
   bool next(ft_state& s) override {
     if (!input_->next(frame_)) return false;
+    // A file is replayed at its own frame times, not at the speed it decodes,
+    // so the filter (which steps by the time between frames) and the mouse
+    // give the same result on every run. (+1: 0 would mean "arrival time".)
+    if (!camera_) frame_.frame.timestamp_us = std::llround(frame_.media_time_s * 1e6) + 1;
     auto error = [&] { return ft_tracker_error(tracker_); };
     check([&] { return ft_push_frame(tracker_, &frame_.frame); }, "processing a frame", error);
     s.struct_size = sizeof(s);
     check([&] { return ft_get_state(tracker_, &s); }, "reading the state", error);
     if (csv_) csv_->write(s);
-    // A file is replayed at its own frame times, not at the speed it decodes.
-    if (!camera_) s.timestamp_us = std::llround(frame_.media_time_s * 1e6);
     return true;
   }
 
