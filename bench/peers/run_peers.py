@@ -433,6 +433,8 @@ def main() -> int:
                     help="which of several detections every peer keeps (facetrack keeps the largest)")
     ap.add_argument("--facemark-frames", type=int, default=250,
                     help="frames per video for the Facemark peers, which detect on every frame")
+    ap.add_argument("--render-only", action="store_true",
+                    help="rewrite the doc from the last run's peers.json (after a template edit)")
     ap.add_argument("--repeat", type=int, default=3, help="timed model calls per face (median kept)")
     ap.add_argument("--command", default="bench/peers.sh", help="the command shown in the doc")
     args = ap.parse_args()
@@ -440,6 +442,9 @@ def main() -> int:
     # Paths are used relative to the project root, so that what the doc quotes (the
     # commands facetrack echoes, for instance) names no directory of this machine.
     os.chdir(ROOT)
+    if args.render_only:  # the template changed: re-render the last run's figures
+        render(json.loads((Path(args.peers_build) / "results" / "peers.json").read_text()), Path(args.doc))
+        return 0
     pl.set_single_thread()
     pl.PICK_RULE = args.pick
     shared = Path(args.shared)
@@ -507,7 +512,10 @@ def main() -> int:
             add(label, facemark_peer(kind, tool, model, faces_dir, work, faces, rep), "68", all68,
                 "OpenCV Haar alt2")
         else:
-            notes.append(f"{label}: no trained model at {rel(model)} (bench/peers/train.sh trains it).")
+            log = models / f"train_{kind}.log"
+            state = (f"its training (log {rel(log)}) had not finished when this run started"
+                     if log.exists() else "bench/peers/train.sh trains it")
+            notes.append(f"{label}: no trained model at {rel(model)}: {state}.")
     python_peers = [(osf, "OpenSeeFace model 0", "box", "66", list(range(66)), "osf")]
     if mesh is not None:
         python_peers.append((mesh, "MediaPipe face mesh", "ROI", "7 (mesh)", pl.MESH_7, "mesh"))
@@ -573,24 +581,40 @@ def main() -> int:
 
     # ---------------------------------------------------------- outputs
     summary = {"date": dt.datetime.now().isoformat(timespec="seconds"), "rows": rows, "tracking": runs,
-               "detectors": detectors,
-               "notes": notes, "crosscheck": crosscheck}
+               "detectors": detectors, "notes": notes, "crosscheck": crosscheck, "faces": len(faces),
+               "command": args.command, "pick": args.pick, "facetrack_source": facetrack_source(Path(args.build)),
+               "machine": machine_text(), "versions": versions()}
     (work / "peers.json").write_text(json.dumps(summary, indent=1, default=lambda o: None))
+    render(summary, Path(args.doc))
+    print(f"peers: wrote {rel(Path(args.doc))}, {rel(ced_path)} and {rel(work / 'peers.json')}")
+    return 0
+
+
+def render(summary: dict, doc_path: Path) -> None:
+    """docs/peers.md from the template and one run's figures (peers.json), nothing else."""
+    rows, runs = summary["rows"], summary["tracking"]
+    notes = summary["notes"]
     template = (Path(__file__).with_name("peers_template.md")).read_text()
-    machine = f"{platform.machine()}, {platform.processor() or 'cpu'}, Python {platform.python_version()}"
-    doc = (template.replace("{{DATE}}", summary["date"]).replace("{{COMMAND}}", args.command)
-           .replace("{{MACHINE}}", machine).replace("{{PICK}}", args.pick)
-           .replace("{{FACETRACK_SOURCE}}", facetrack_source(Path(args.build)))
-           .replace("{{VERSIONS}}", versions())
+    doc = (template.replace("{{DATE}}", summary["date"]).replace("{{COMMAND}}", summary["command"])
+           .replace("{{MACHINE}}", summary["machine"]).replace("{{PICK}}", summary["pick"])
+           .replace("{{FACETRACK_SOURCE}}", summary["facetrack_source"])
+           .replace("{{VERSIONS}}", summary["versions"])
            .replace("{{LANDMARK_TABLE}}", landmark_table(rows, "facetrack (SDM)"))
            .replace("{{TRACKING_TABLE}}", tracking_table(runs, "facetrack"))
            .replace("{{TARGETS}}", targets_summary(rows, runs))
-           .replace("{{DETECTION_TABLE}}", detection_table(detectors, len(faces)))
-           .replace("{{CROSSCHECK}}", crosscheck or "(facetrack eval-landmarks not available in this build)")
+           .replace("{{DETECTION_TABLE}}", detection_table(summary["detectors"], summary["faces"]))
+           .replace("{{CROSSCHECK}}", summary["crosscheck"] or "(facetrack eval-landmarks not available in this build)")
            .replace("{{NOTES}}", without_abs_paths("\n".join(f"- {n}" for n in notes) or "- none")))
-    Path(args.doc).write_text(doc)
-    print(f"peers: wrote {rel(Path(args.doc))}, {rel(ced_path)} and {rel(work / 'peers.json')}")
-    return 0
+    doc_path.write_text(doc)
+
+
+def machine_text() -> str:
+    model = "unknown CPU"
+    cpuinfo = Path("/proc/cpuinfo")
+    if cpuinfo.exists():
+        m = re.search(r"^model name\s*:\s*(.*)$", cpuinfo.read_text(), re.M)
+        model = m.group(1).strip() if m else model
+    return f"{platform.machine()}, {model}, {os.cpu_count()} logical CPUs, Python {platform.python_version()}"
 
 
 def facetrack_source(build: Path) -> str:
