@@ -5,10 +5,12 @@
 //   validate the points (NaN/Inf/outside the image = missing; too few or a
 //   degenerate layout = tracking lost) -> initialise the pose with PnP on the
 //   (registered or neutral) shape when not tracking, else predict (zero-order or
-//   constant-velocity model, M = time since the previous frame, fading memory)
-//   -> EKF update of the pose block, then the shape block (only while the
-//   person is being registered), then the animation block, each relinearised at
-//   the newest estimate -> pose, AUs and measures with their standard deviations.
+//   constant-velocity model, M = time since the previous frame, fading memory;
+//   the pose fades further when a chi-square test finds more motion than the
+//   model predicts) -> one EKF update of pose, shape (only while the person is
+//   being registered) and animation together (or, with alternating_updates,
+//   the paper's pose -> shape -> animation block updates, each relinearised)
+//   -> pose, AUs and measures with their standard deviations.
 // Registration: shape units and face proportions are updated over the first
 // config.registration_frames tracked frames and then frozen (shape_registered);
 // reset_registration() starts it again; reset() forgets everything.
