@@ -24,14 +24,14 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 step "TSan build: threading tests"
 cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFT_SANITIZE=thread \
       -DFT_BUILD_TOOLS=OFF >/dev/null
-cmake --build build-tsan -j"$jobs"
+cmake --build build-tsan -j"$jobs" --target tsan_tests
 TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
   ctest --no-tests=error --test-dir build-tsan -j"$jobs" --output-on-failure -L tsan --timeout 900
 
 step "libFuzzer (clang): ${fuzz_seconds}s per target"
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
       -DFT_BUILD_FUZZERS=ON -DFT_BUILD_TOOLS=OFF -DFT_FUZZ_SECONDS="$fuzz_seconds" >/dev/null
-cmake --build build-fuzz -j"$jobs"
+cmake --build build-fuzz -j"$jobs" --target fuzz_targets
 ctest --no-tests=error --test-dir build-fuzz --output-on-failure -L fuzz
 
 step "all tests passed"

@@ -16,6 +16,9 @@ function(ft_add_gtest name)
   # so labels can be set on each one (the tsan and asan runs select by label).
   gtest_add_tests(TARGET ${name} SOURCES ${ARG_SOURCES} TEST_LIST found)
   set_tests_properties(${found} PROPERTIES LABELS "unit;${ARG_LABELS}" TIMEOUT 600)
+  if("tsan" IN_LIST ARG_LABELS)
+    set_property(GLOBAL APPEND PROPERTY FT_TSAN_TARGETS ${name})
+  endif()
 endfunction()
 
 foreach(dir capi image tracker abi fuzz consumer detect landmarks face3d kernel capture mouse bindings cli)
@@ -23,3 +26,13 @@ foreach(dir capi image tracker abi fuzz consumer detect landmarks face3d kernel 
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# Build only what a sanitizer pass runs (scripts/run-tests.sh): the TSan pass
+# builds `tsan_tests`, the libFuzzer pass `fuzz_targets`, not the whole tree.
+get_property(tsan_targets GLOBAL PROPERTY FT_TSAN_TARGETS)
+add_custom_target(tsan_tests DEPENDS ${tsan_targets})
+get_property(fuzz_targets GLOBAL PROPERTY FT_FUZZ_TARGETS)
+add_custom_target(fuzz_targets)
+if(fuzz_targets)
+  add_dependencies(fuzz_targets ${fuzz_targets})
+endif()
