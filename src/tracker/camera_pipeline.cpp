@@ -84,6 +84,9 @@ void CameraPipeline::grab_one(CapturedFrame& frame, int& waited_ms) {
 void CameraPipeline::reconnect() {
   source_->close();
   // The tracked face belongs to the old stream; the state shows the camera gone.
+  // A frame still waiting is dropped first, and the reset waits for one in flight,
+  // so nothing from the old stream is published after it.
+  worker_.discard_pending();
   worker_.exclusive([](Tracker& t) { t.reset(); });
   set_status(FT_CAMERA_RECONNECTING);
   while (sleep_unless_stopped(timing_.reconnect_interval_ms)) {

@@ -63,6 +63,17 @@ void FrameWorker::wait_idle() {
   idle_.wait(lock, [this] { return (!has_pending_ && !busy_) || stop_; });
 }
 
+void FrameWorker::discard_pending() {
+  bool dropped;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    dropped = has_pending_;
+    has_pending_ = false;
+    if (!busy_) idle_.notify_all();
+  }
+  if (dropped) tracker_.count_dropped(1);
+}
+
 void FrameWorker::run() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {

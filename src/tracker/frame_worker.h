@@ -54,6 +54,10 @@ class FrameWorker {
   // Blocks until every submitted frame has been processed or dropped. Any thread.
   void wait_idle();
 
+  // Drops the frame waiting in the mailbox, if any (counted as dropped): after
+  // an unplug, a frame from the old stream must not be published later. Any thread.
+  void discard_pending();
+
   // True on the worker thread itself (inside the state callback).
   bool on_worker_thread() const { return std::this_thread::get_id() == thread_.get_id(); }
 

@@ -122,7 +122,9 @@ TEST(CameraPipeline, UnplugReconnectsAndStateSaysSoMeanwhile) {
   EXPECT_TRUE(gone.last_fault == FT_ERR_DEVICE_GONE || gone.last_fault == FT_ERR_NOT_FOUND) << gone.last_fault;
   EXPECT_GT(std::strlen(gone.fault_message), 0u);
   ft_state during = state_of(t);
-  EXPECT_EQ(during.tracking, FT_TRACKING_NONE);  // the tracker was reset: nothing stale is reported
+  if (during.camera_status == FT_CAMERA_RECONNECTING) {  // (not yet back, which takes >= 4 x 40 ms)
+    EXPECT_EQ(during.tracking, FT_TRACKING_NONE);       // the tracker was reset: nothing stale is reported
+  }
   ASSERT_TRUE(wait_for([&] { return info_of(t).reconnects == 1; }));
   ASSERT_TRUE(wait_for([&] { return state_of(t).camera_status == FT_CAMERA_STREAMING; }));
   uint64_t after = stats_of(t).frames_processed;
