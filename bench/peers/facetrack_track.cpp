@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
     frame.height = bgr.rows;
     frame.stride = static_cast<int32_t>(bgr.step[0]);
     frame.format = FT_PIXEL_BGR24;
-    frame.timestamp_us = static_cast<int64_t>(frames) * 40000;
+    frame.timestamp_us = static_cast<int64_t>(frames + 1) * 40000;  // 25 fps; 0 would mean "arrival time"
     const double t0 = thread_cpu_ms();
     if (ft_push_frame(tracker, &frame) != FT_OK) return fail("ft_push_frame", tracker);
     push_ms.push_back(thread_cpu_ms() - t0);
