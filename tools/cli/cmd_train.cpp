@@ -1,5 +1,6 @@
 // `facetrack train`: fits the SDM landmark model on a directory of annotated faces.
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include <opencv2/core.hpp>
@@ -69,8 +70,14 @@ int run_train(int argc, char** argv) {
   o.detector.min_face_px = static_cast<int>(args.get_int("--min-face", o.detector.min_face_px));
   o.detection_cache = args.get("--detections");
   std::string out = args.get("--out", "landmarks68.ftlm");
+  // The recorded command keeps only the file name of --out: where the model was
+  // written is no training parameter, and a machine's paths do not belong in it.
   o.command_line = "facetrack";
-  for (int i = 0; i < argc; ++i) o.command_line += std::string(" ") + argv[i];
+  for (int i = 0; i < argc; ++i) {
+    std::string arg = argv[i];
+    bool out_value = i > 0 && std::string(argv[i - 1]) == "--out";
+    o.command_line += " " + (out_value ? std::filesystem::path(arg).filename().string() : arg);
+  }
   o.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   o.progress = draw_progress;
   cv::setNumThreads(1);  // the trainer runs its own worker threads
