@@ -19,6 +19,9 @@ echo "per-face poses and signed errors (fit - annotation): $BUILD/kernel_300w_po
 awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "mouth_w_err_px") c = i; next } { s += $c; ++n }
          END { printf "mouth width signed mean error %+.2f px over %d faces\n", s / n, n }' "$BUILD/kernel_300w_poses.csv"
 run "$FT" kernel-eval --faces ../shared/data/faces300w/test --paper-filter
+# The previous protocol: 1 px for every face.
+run "$FT" kernel-eval --faces ../shared/data/faces300w/test --sigma-px 1
+run "$FT" kernel-eval --faces ../shared/data/faces300w/test --sigma-px 1 --paper-filter
 
 # facetrack fit on a synthetic sweep (its default noise model: 0.02 IOD per landmark).
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

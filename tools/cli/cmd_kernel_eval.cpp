@@ -137,7 +137,8 @@ std::array<double, 3> measures(const std::array<std::array<float, 2>, 68>& p) {
   return {eyelid, dist(p, m.mouth_corners[0], m.mouth_corners[1]), dist(p, m.inner_lip_middle[0], m.inner_lip_middle[1])};
 }
 
-void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std::string& pose_csv, bool paper) {
+void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std::string& pose_csv, bool paper,
+                  double sigma_px) {
   DIR* d = opendir(dir.c_str());
   if (d == nullptr) throw ft::Error(FT_ERR_IO, "cannot open " + dir);
   std::vector<std::string> names;
@@ -157,7 +158,9 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
     cv::Mat img = cv::imread(dir + "/" + name + ".jpg", cv::IMREAD_GRAYSCALE);
     if (img.empty()) continue;
     ft::KernelConfig config = paper ? ft::KernelConfig::paper_filter() : ft::KernelConfig{};
-    config.fixed_sigma_px = 1.0;
+    // Annotations are landmarks of unknown origin: the noise ft_push_landmarks
+    // assumes for them (0.02 IOD per landmark), unless --sigma-px fixes it.
+    config.fixed_sigma_px = sigma_px;
     config.registration_frames = 30;
     ft::FaceKernel kernel(basis, config);
     ft::KernelInput in;
@@ -195,17 +198,17 @@ std::pair<uint32_t, uint32_t> parse_seeds(const std::string& text) {
 }
 
 int run_eval(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds", "--residual-noise"});
+  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds", "--residual-noise", "--sigma-px"});
   if (args.has("--help")) {
     std::printf("usage: facetrack kernel-eval [--seed N | --seeds A-B] [--paper-filter]\n"
                 "                             [--residual-noise LANDMARK_MODEL.ftlm]  (noise = its measured residuals)\n"
-                "       facetrack kernel-eval --faces DIR_WITH_PTS [--poses POSES.csv] [--paper-filter]\n");
+                "       facetrack kernel-eval --faces DIR_WITH_PTS [--poses POSES.csv] [--paper-filter] [--sigma-px S]\n");
     return 0;
   }
   const bool paper = args.has("--paper-filter");
   ft::FaceBasis basis(ft::load_candide3(ft::locate_model(nullptr, "candide3.wfm")));
   if (args.has("--faces")) {
-    faces_report(basis, args.get("--faces"), args.get("--poses"), paper);
+    faces_report(basis, args.get("--faces"), args.get("--poses"), paper, args.get_double("--sigma-px", 0.0));
     return 0;
   }
   auto seeds = parse_seeds(args.has("--seeds") ? args.get("--seeds") : ft::format("%d", args.get_int("--seed", 1)));
