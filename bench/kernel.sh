@@ -11,6 +11,11 @@ run() { echo; echo "\$ $*"; "$@"; }
 run "$FT" kernel-eval --seeds 1-8
 # The paper's filter (alternating block updates, fixed fading memory), same seeds.
 run "$FT" kernel-eval --seeds 1-8 --paper-filter
+# Each default change alone: the alternating updates with the new noise and gate,
+# the joint update with the paper's noise and no gate, the new noise without the gate.
+run "$FT" kernel-eval --seeds 1-8 --update alternating
+run "$FT" kernel-eval --seeds 1-8 --paper-filter --update joint
+run "$FT" kernel-eval --seeds 1-8 --gate 0
 # Noise drawn from the landmark model's measured residuals (the tracker's R).
 run "$FT" kernel-eval --seeds 1-8 --residual-noise models/landmarks68.ftlm
 # The paper's Table 3 on the 300-W test ground truth, both filters.

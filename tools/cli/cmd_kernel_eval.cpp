@@ -20,8 +20,8 @@
 
 namespace {
 
-ft::KernelConfig filter_config(bool paper, int motion, double noise) {
-  ft::KernelConfig config = paper ? ft::KernelConfig::paper_filter() : ft::KernelConfig{};
+ft::KernelConfig filter_config(const ft::KernelConfig& base, int motion, double noise) {
+  ft::KernelConfig config = base;
   config.motion_model = motion;
   config.fixed_sigma_px = noise;  // the kernel is told the synthetic noise level
   return config;
@@ -36,10 +36,11 @@ ft::KernelFigures run_one(const ft::FaceBasis& basis, const ft::SyntheticSpec& s
 // Per-seed rows for every scenario, noise and motion model; with several seeds
 // also the mean and the worst seed of each figure, and the targets
 // checked against the worst seed.
-void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t last_seed, bool paper,
+void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t last_seed, const ft::KernelConfig& base,
                       const std::vector<double>& residual_iod) {
-  std::printf("filter: %s\n", paper ? "paper (alternating block updates, fixed fading memory)"
-                                     : "default (joint update, adaptive fading on manoeuvres)");
+  std::printf("filter: %s updates, manoeuvre gate %g (0 = off), process noise %g deg/sqrt(s), %g mm/sqrt(s), "
+              "AU %g/sqrt(s)\n", base.alternating_updates ? "alternating block" : "joint", base.maneuver_gate_chi2,
+              base.rotation_rate_deg, base.translation_rate_mm, base.animation_rate);
   std::printf("scenario noise_px motion seed  yaw_mae pitch_mae roll_mae au_mae  std_yaw std_pitch std_roll  "
               "conv_frames step_ms lost\n");
   const std::vector<double> noises = residual_iod.empty() ? std::vector<double>{0.5, 1.5, 3.0}
@@ -64,7 +65,7 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
           } else {
             spec.noise_px = noise;
           }
-          ft::KernelConfig config = filter_config(paper, motion, sigma);
+          ft::KernelConfig config = filter_config(base, motion, sigma);
           if (noise < 0)
             for (size_t i = 0; i < residual_iod.size(); ++i) config.landmark_sigma_iod[i] = residual_iod[i];
           ft::KernelFigures f = run_one(basis, spec, config);
@@ -137,7 +138,7 @@ std::array<double, 3> measures(const std::array<std::array<float, 2>, 68>& p) {
   return {eyelid, dist(p, m.mouth_corners[0], m.mouth_corners[1]), dist(p, m.inner_lip_middle[0], m.inner_lip_middle[1])};
 }
 
-void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std::string& pose_csv, bool paper,
+void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std::string& pose_csv, const ft::KernelConfig& base,
                   double sigma_px) {
   DIR* d = opendir(dir.c_str());
   if (d == nullptr) throw ft::Error(FT_ERR_IO, "cannot open " + dir);
@@ -157,7 +158,7 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
     if (!read_pts(dir + "/" + name + ".pts", gt)) continue;
     cv::Mat img = cv::imread(dir + "/" + name + ".jpg", cv::IMREAD_GRAYSCALE);
     if (img.empty()) continue;
-    ft::KernelConfig config = paper ? ft::KernelConfig::paper_filter() : ft::KernelConfig{};
+    ft::KernelConfig config = base;
     // Annotations are landmarks of unknown origin: the noise ft_push_landmarks
     // assumes for them (0.02 IOD per landmark), unless --sigma-px fixes it.
     config.fixed_sigma_px = sigma_px;
@@ -198,17 +199,25 @@ std::pair<uint32_t, uint32_t> parse_seeds(const std::string& text) {
 }
 
 int run_eval(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds", "--residual-noise", "--sigma-px"});
+  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds", "--residual-noise", "--sigma-px", "--update", "--gate"});
   if (args.has("--help")) {
-    std::printf("usage: facetrack kernel-eval [--seed N | --seeds A-B] [--paper-filter]\n"
+    std::printf("usage: facetrack kernel-eval [--seed N | --seeds A-B] [FILTER]\n"
                 "                             [--residual-noise LANDMARK_MODEL.ftlm]  (noise = its measured residuals)\n"
-                "       facetrack kernel-eval --faces DIR_WITH_PTS [--poses POSES.csv] [--paper-filter] [--sigma-px S]\n");
+                "       facetrack kernel-eval --faces DIR_WITH_PTS [--poses POSES.csv] [--sigma-px S] [FILTER]\n"
+                "FILTER: [--paper-filter] (alternating updates, no gate, the paper's process noise)\n"
+                "        [--update joint|alternating] [--gate CHI2] (override one piece; gate 0 = off)\n");
     return 0;
   }
-  const bool paper = args.has("--paper-filter");
+  ft::KernelConfig base = args.has("--paper-filter") ? ft::KernelConfig::paper_filter() : ft::KernelConfig{};
+  if (args.has("--update")) {
+    const std::string update = args.get("--update");
+    if (update != "joint" && update != "alternating") throw ft::cli::UsageError("--update wants joint or alternating");
+    base.alternating_updates = update == "alternating";
+  }
+  if (args.has("--gate")) base.maneuver_gate_chi2 = args.get_double("--gate", 0.0);
   ft::FaceBasis basis(ft::load_candide3(ft::locate_model(nullptr, "candide3.wfm")));
   if (args.has("--faces")) {
-    faces_report(basis, args.get("--faces"), args.get("--poses"), paper, args.get_double("--sigma-px", 0.0));
+    faces_report(basis, args.get("--faces"), args.get("--poses"), base, args.get_double("--sigma-px", 0.0));
     return 0;
   }
   auto seeds = parse_seeds(args.has("--seeds") ? args.get("--seeds") : ft::format("%d", args.get_int("--seed", 1)));
@@ -222,7 +231,7 @@ int run_eval(int argc, char** argv) {
                 *std::max_element(residual_iod.begin(), residual_iod.end()),
                 std::accumulate(residual_iod.begin(), residual_iod.end(), 0.0) / static_cast<double>(residual_iod.size()));
   }
-  synthetic_report(basis, seeds.first, seeds.second, paper, residual_iod);
+  synthetic_report(basis, seeds.first, seeds.second, base, residual_iod);
   return 0;
 }
 
