@@ -23,4 +23,4 @@ add_test(NAME bindings.csharp
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_csharp_tests.sh ${CMAKE_SOURCE_DIR}/bindings/csharp
                  ${CMAKE_CURRENT_BINARY_DIR} ${FT_MCS} ${FT_MONO})
 set_tests_properties(bindings.csharp PROPERTIES LABELS "bindings" TIMEOUT 300
-  ENVIRONMENT "FACETRACK_LIBRARY=$<TARGET_FILE:facetrack>;FT_FACE_PTS=${CMAKE_SOURCE_DIR}/../shared/data/faces300w/test/lfpw_image_0001.pts")
+  ENVIRONMENT "FACETRACK_LIBRARY=$<TARGET_FILE:facetrack>;FT_FACE_PTS=${CMAKE_SOURCE_DIR}/tests/data/lfpw_image_0001.pts")

@@ -14,7 +14,7 @@
 
 namespace {
 
-const std::string kFace = std::string(FT_SOURCE_DIR) + "/../shared/data/faces300w/test/lfpw_image_0001";
+const std::string kFace = std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001";
 
 std::shared_ptr<const ft::SdmModel> shipped_model() {
   static auto model = std::make_shared<const ft::SdmModel>(

@@ -14,7 +14,7 @@
 
 namespace {
 
-const std::string kFace = std::string(FT_SOURCE_DIR) + "/../shared/data/faces300w/test/lfpw_image_0001.jpg";
+const std::string kFace = std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001.jpg";
 
 struct Handle {
   ft_tracker* t = nullptr;

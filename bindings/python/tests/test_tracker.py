@@ -141,8 +141,7 @@ def test_push_landmarks_checks_its_input():
         assert e.value.status == n.FT_ERR_BAD_DIMENSIONS
 
 
-FACE_PTS = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "shared", "data", "faces300w", "test",
-                        "lfpw_image_0001.pts")
+FACE_PTS = os.path.join(os.path.dirname(__file__), "..", "..", "..", "tests", "data", "lfpw_image_0001.pts")
 
 
 def read_pts(path):
@@ -153,8 +152,6 @@ def read_pts(path):
 
 
 def test_push_landmarks_of_a_real_face_gives_a_tracked_pose():
-    if not os.path.exists(FACE_PTS):
-        pytest.skip("../shared/data/faces300w is not on this machine")
     points = read_pts(FACE_PTS)
     with facetrack.Tracker() as t:
         for i in range(10):
