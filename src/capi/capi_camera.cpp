@@ -15,12 +15,9 @@
 using ft::Error;
 using ft::format;
 using ft::guarded;
+using ft::require_handle;
 
 namespace {
-
-void require_handle(const ft_tracker* tracker) {
-  if (tracker == nullptr || !tracker->impl) throw Error(FT_ERR_NULL_POINTER, "tracker handle is NULL");
-}
 
 void check_range(int32_t value, int32_t lo, int32_t hi, const char* name, const char* meaning = "") {
   if (value < lo || value > hi)

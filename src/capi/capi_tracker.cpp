@@ -16,12 +16,9 @@ const char* thread_last_error();
 using ft::Error;
 using ft::format;
 using ft::guarded;
+using ft::require_handle;
 
 namespace {
-
-void require_handle(const ft_tracker* tracker) {
-  if (tracker == nullptr || !tracker->impl) throw Error(FT_ERR_NULL_POINTER, "tracker handle is NULL");
-}
 
 void check_config(const ft_config& c) {
   auto positive_or_zero = [](float v, const char* name) {

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <string>
 
+#include "common/error.h"
 #include "tracker/camera_pipeline.h"
 #include "tracker/frame_worker.h"
 #include "tracker/tracker.h"
@@ -32,3 +33,12 @@ struct ft_tracker {
     else fn(*impl);
   }
 };
+
+namespace ft {
+
+// Every exported function on a handle starts with this check.
+inline void require_handle(const ft_tracker* tracker) {
+  if (tracker == nullptr || !tracker->impl) throw Error(FT_ERR_NULL_POINTER, "tracker handle is NULL");
+}
+
+}  // namespace ft
