@@ -34,6 +34,8 @@ Tracker::Tracker(const ft_config& config) : config_(config) {
   face_basis_ = std::make_unique<FaceBasis>(load_candide3(locate_model(config_.face_model_path, "candide3.wfm")));
   kernel_ = std::make_unique<FaceKernel>(*face_basis_, KernelConfig::from(config_));
   landmarks_ = make_landmark_tracker(config_);
+  // The landmark model's measured residuals are the image stage's noise (R of the EKF).
+  for (size_t i = 0; i < image_sigma_iod_.size(); ++i) image_sigma_iod_[i] = landmarks_->residual_std_iod()[i];
 }
 
 Tracker::~Tracker() {
@@ -53,8 +55,7 @@ ft_state Tracker::blank_state(int64_t timestamp_us) {
   s.struct_size = sizeof(ft_state);
   s.frame_index = ++frame_index_;
   s.timestamp_us = timestamp_us;
-  s.tracking = FT_TRACKING_NONE;
-  s.quaternion[0] = 0.0f;  // no pose measured: every pose field stays zero
+  s.tracking = FT_TRACKING_NONE;  // memset left every pose field zero: nothing measured yet
   s.camera_status = camera_status_.load();
   return s;
 }
@@ -84,10 +85,7 @@ void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, double con
     input.image_width = gray.cols;
     input.image_height = gray.rows;
     input.timestamp_us = timestamp_us;
-    // The landmark model's measured residuals are this stage's noise (R of the EKF).
-    std::array<double, kLandmarkCount> sigma_iod{};
-    for (size_t i = 0; i < sigma_iod.size(); ++i) sigma_iod[i] = landmarks_->residual_std_iod()[i];
-    kernel_->set_landmark_sigma_iod(sigma_iod);
+    kernel_->set_landmark_sigma_iod(image_sigma_iod_);
     fill_kernel(run_kernel(input, frame_stats), state);
   } else {
     kernel_->landmarks_lost();

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <atomic>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -93,6 +94,7 @@ class Tracker {
   std::unique_ptr<FaceBasis> face_basis_;  // Candide-3, shared by the kernel
   std::unique_ptr<FaceKernel> kernel_;
   std::unique_ptr<LandmarkTracker> landmarks_;  // detector + SDM (src/detect, src/landmarks)
+  std::array<double, kLandmarkCount> image_sigma_iod_{};  // landmark noise of frames (fixed per model)
   uint64_t frame_index_ = 0;
 
   mutable std::mutex publish_mutex_;  // guards published_ and stats_ (copies only)
