@@ -25,7 +25,7 @@ struct DetectorOptions {
   std::string cascade_path;  // empty = default_cascade_path()
   int min_face_px = 60;
   double scale_step = 1.1;   // the fallback search
-  double coarse_step = 1.2;  // the first search; 0 = search only at scale_step
+  double coarse_step = 1.3;  // the first search; 0 = search only at scale_step
   int min_neighbors = 3;
 };
 

@@ -43,6 +43,24 @@ std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config) 
       model, detector_options_for(*model, config.detector_path, config.min_face_px), config.min_confidence);
 }
 
+DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
+                                float min_confidence, int max_candidates) {
+  DetectionFit result;
+  const Shape& box_shape = regressor.model().box_shape;
+  for (const cv::Rect& box : boxes) {
+    if (result.tried >= max_candidates) break;
+    FitResult fit = regressor.fit(gray, shape_in_box(box_shape, cv::Rect2f(box)));
+    ++result.tried;
+    if (!result.first) result.first = fit;
+    if (is_finite(fit.shape) && fit.confidence >= min_confidence) {
+      result.accepted = fit;
+      result.accepted_box = result.tried - 1;
+      break;
+    }
+  }
+  return result;
+}
+
 LandmarkTracker::LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector,
                                  float min_confidence)
     : model_(model), regressor_(model), detector_(detector), min_confidence_(min_confidence) {}
@@ -73,7 +91,7 @@ LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* tim
     std::vector<cv::Rect> faces = last_box_ ? detector_.detect_near(gray, *last_box_) : detector_.detect(gray);
     auto t2 = std::chrono::steady_clock::now();
     t.detect_ms = ms_between(t1, t2);
-    if (!faces.empty()) fit = fit_accepted(gray, shape_in_box(model_->box_shape, cv::Rect2f(faces.front())));
+    fit = fit_first_accepted(regressor_, gray, faces, min_confidence_).accepted;
     t.landmarks_ms += ms_between(t2, std::chrono::steady_clock::now());
   }
   if (fit) {

@@ -61,6 +61,20 @@ class LandmarkTracker {
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more
 };
 
+// Detection mode, shared by the tracker and the landmark commands: fits the
+// detector's boxes in order (largest first, at most max_candidates) and keeps
+// the first fit the confidence classifier accepts, so a false positive bigger
+// than the real face (or a fit that failed) is not reported as the face.
+struct DetectionFit {
+  std::optional<FitResult> accepted;
+  int tried = 0;                   // boxes fitted
+  int accepted_box = -1;           // index of the accepted fit's box
+  std::optional<FitResult> first;  // the fit of the largest box, accepted or not
+};
+constexpr int kMaxDetectionCandidates = 3;
+DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
+                                float min_confidence, int max_candidates = kMaxDetectionCandidates);
+
 // The model's detector settings, with the cascade it was fitted with unless
 // `override_path` names another one.
 DetectorOptions detector_options_for(const SdmModel& model, const char* override_path, int min_face_px);

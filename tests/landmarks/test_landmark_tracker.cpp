@@ -97,3 +97,35 @@ TEST(LandmarkTracker, ResidualStdComesFromTheModel) {
 }
 
 }  // namespace
+
+// Detection mode keeps the first box whose fit the confidence classifier
+// accepts: a larger false positive on the background must not become the face.
+TEST(LandmarkTracker, DetectionSkipsABoxWhoseFitIsRejected) {
+  auto model = shipped_model();
+  ft::SdmRegressor regressor(model);
+  cv::Mat img = face_image();
+  ft::Shape truth = ft::read_pts(kFace + ".pts");
+  ft::FaceDetector detector(ft::detector_options_for(*model, nullptr, 60));
+  std::vector<cv::Rect> boxes = detector.detect(img);
+  ASSERT_FALSE(boxes.empty());
+  // A flat gray image the size of the face box, pasted on the image's corner,
+  // stands in for a false positive; it is listed first, as the largest box.
+  cv::Rect real = boxes.front();
+  cv::Mat canvas(img.rows + real.height + 20, img.cols + real.width + 20, CV_8UC1, cv::Scalar(128));
+  img.copyTo(canvas(cv::Rect(0, 0, img.cols, img.rows)));
+  cv::Rect fake(img.cols + 10, img.rows + 10, real.width, real.height);
+  std::vector<cv::Rect> candidates = {fake, real};
+
+  ft::DetectionFit gated = ft::fit_first_accepted(regressor, canvas, candidates, 0.5f);
+  ASSERT_TRUE(gated.accepted.has_value());
+  EXPECT_EQ(gated.tried, 2);
+  EXPECT_EQ(gated.accepted_box, 1);
+  EXPECT_LT(gated.first->confidence, 0.5f);  // the fake box's fit was looked at and refused
+  EXPECT_LT(ft::nme(gated.accepted->shape, truth), 0.08f);
+
+  // With no confidence test the largest box wins, whatever is in it.
+  ft::DetectionFit ungated = ft::fit_first_accepted(regressor, canvas, candidates, 0.0f);
+  EXPECT_EQ(ungated.accepted_box, 0);
+  // And a candidate limit of one never looks past the first box.
+  EXPECT_FALSE(ft::fit_first_accepted(regressor, canvas, candidates, 0.5f, 1).accepted.has_value());
+}

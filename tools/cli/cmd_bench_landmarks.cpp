@@ -16,7 +16,9 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
-    "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM, NME against the .pts; the median\n"
+    "                                [--min-confidence C]\n"
+    "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
+    "  first, the first fit with confidence >= C, default 0.5), NME against the .pts; the median\n"
     "  per-face time of all regression stages (one core, median of N runs per face); the median\n"
     "  detector time on 640x480 frames made from the images; the tracking-mode time.\n";
 
@@ -61,7 +63,7 @@ cv::Mat vga_frame(const cv::Mat& gray) {
 }
 
 int run_bench(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat"});
+  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -69,13 +71,15 @@ int run_bench(int argc, char** argv) {
   if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
   if (!args.has("--data")) throw ft::cli::UsageError(std::string("--data is required\n") + kUsage);
   const int repeat = static_cast<int>(std::max(1L, args.get_int("--repeat", 5)));
+  const float min_confidence = ft::cli::min_confidence_from_args(args);
   cv::setNumThreads(1);  // one core, as the targets are stated
   auto model = ft::cli::load_landmark_model(args);
   ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
   ft::SdmRegressor regressor(model);
   std::vector<double> errors, confidence;
   std::vector<double> fit_ms, fit_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
-  int misses = 0;
+  std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
+  int misses = 0, rejected = 0;
   auto faces = ft::list_annotated_faces(args.get("--data"));
   for (const auto& face : faces) {
     cv::Mat gray = cv::imread(face.image_path, cv::IMREAD_GRAYSCALE);
@@ -85,14 +89,22 @@ int run_bench(int argc, char** argv) {
     Timer t_detect;
     detector.detect(vga);
     t_detect.stop_into(detect_ms, detect_cpu);
-    auto found = detector.detect(gray);
-    if (found.empty()) {
+    auto boxes = detector.detect(gray);
+    if (boxes.empty()) {
       ++misses;
       continue;
     }
-    ft::Shape start = ft::shape_in_box(model->box_shape, cv::Rect2f(found.front()));
+    // Detection mode as the tracker runs it (boxes largest first, the first accepted fit),
+    // timed for the accepted box's fit alone.
+    ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, boxes, min_confidence);
+    all_errors.push_back(ft::nme(found.first->shape, truth));
+    if (!found.accepted) {
+      ++rejected;
+      continue;
+    }
+    ft::FitResult fit = *found.accepted;
+    ft::Shape start = ft::shape_in_box(model->box_shape, cv::Rect2f(boxes[static_cast<size_t>(found.accepted_box)]));
     std::vector<double> wall, cpu;
-    ft::FitResult fit;
     for (int r = 0; r < repeat; ++r) {
       Timer t;
       fit = regressor.fit(gray, start);
@@ -115,14 +127,16 @@ int run_bench(int argc, char** argv) {
   }
   std::vector<double> sorted = errors;
   std::sort(sorted.begin(), sorted.end());
-  long fails = std::count_if(errors.begin(), errors.end(), [](double e) { return e > 0.08; }) + misses;
+  long fails = std::count_if(errors.begin(), errors.end(), [](double e) { return e > 0.08; }) + misses + rejected;
   std::printf("# facetrack");
   for (int i = 0; i < argc; ++i) std::printf(" %s", argv[i]);
   std::printf("\n# model: %s, trained %s\n", model->meta("command").c_str(), model->meta("date").c_str());
-  std::printf("faces                        %zu (%d without a detection)\n", faces.size(), misses);
-  std::printf("mean NME                     %.2f%%\n", 100 * mean(errors));
+  std::printf("faces                        %zu (%d without a detection, %d fits rejected by confidence < %.2f)\n",
+              faces.size(), misses, rejected, min_confidence);
+  std::printf("mean NME                     %.2f%%  (accepted fits)\n", 100 * mean(errors));
+  std::printf("mean NME, rejected kept      %.2f%%  (largest box's fit on every detected face)\n", 100 * mean(all_errors));
   std::printf("median NME                   %.2f%%\n", 100 * median(errors));
-  std::printf("failure rate @0.08           %.2f%% (misses count as failures)\n",
+  std::printf("failure rate @0.08           %.2f%% (misses and rejections count as failures)\n",
               100.0 * static_cast<double>(fails) / static_cast<double>(faces.size()));
   std::printf("mean confidence              %.3f\n", mean(confidence));
   std::printf("# times: median over faces, CPU time of the one thread (wall time in brackets)\n");

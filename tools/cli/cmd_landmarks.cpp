@@ -12,10 +12,12 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack landmarks --out OUTDIR [--model MODEL] [--detector CASCADE.xml] [--min-face PX]\n"
-    "                           [--init-from-pts] IMAGE_OR_DIR...\n"
+    "                           [--min-confidence C] [--init-from-pts] IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
-    "  without a face gets no file and a line on stderr. --init-from-pts starts from the box of\n"
-    "  NAME.pts next to the image instead of running the detector (protocol comparisons).\n";
+    "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
+    "  are fitted largest first and the first fit with confidence >= C (default 0.5, 0 = keep the\n"
+    "  largest box's fit) is the face. --init-from-pts starts from the box of NAME.pts next to the\n"
+    "  image instead of running the detector (protocol comparisons; no confidence test).\n";
 
 namespace fs = std::filesystem;
 
@@ -30,7 +32,7 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 }
 
 int run_landmarks(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face"});
+  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -52,6 +54,7 @@ int run_landmarks(int argc, char** argv) {
   const std::string out = args.get("--out");
   fs::create_directories(out);
   const bool from_pts = args.has("--init-from-pts");
+  const float min_confidence = ft::cli::min_confidence_from_args(args);
   int written = 0, failed = 0;
   for (const auto& path : images) {
     cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -60,11 +63,11 @@ int run_landmarks(int argc, char** argv) {
       ++failed;
       continue;
     }
-    ft::Shape start;
+    ft::FitResult fit;
     if (from_pts) {
       std::string pts = fs::path(path).replace_extension(".pts").string();
       try {
-        start = start_from_points_box(*model, ft::read_pts(pts));
+        fit = regressor.fit(gray, start_from_points_box(*model, ft::read_pts(pts)));
       } catch (const ft::Error& e) {
         std::fprintf(stderr, "%s: %s, skipped\n", path.c_str(), e.what());
         ++failed;
@@ -76,9 +79,14 @@ int run_landmarks(int argc, char** argv) {
         std::fprintf(stderr, "%s: no face found\n", path.c_str());
         continue;
       }
-      start = ft::shape_in_box(model->box_shape, cv::Rect2f(faces.front()));
+      ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, faces, min_confidence);
+      if (!found.accepted) {
+        std::fprintf(stderr, "%s: no face accepted (%d detector box%s fitted, largest's confidence %.3f < %.2f)\n",
+                     path.c_str(), found.tried, found.tried == 1 ? "" : "es", found.first->confidence, min_confidence);
+        continue;
+      }
+      fit = *found.accepted;
     }
-    ft::FitResult fit = regressor.fit(gray, start);
     ft::write_pts((fs::path(out) / (ft::stem_of(path) + ".pts")).string(), fit.shape);
     ++written;
   }

@@ -11,6 +11,8 @@
 
 namespace ft::cli {
 
+constexpr double kDefaultMinConfidence = 0.5;  // ft_config.min_confidence's default
+
 inline std::shared_ptr<const SdmModel> load_landmark_model(const Args& args) {
   std::string given = args.get("--model");
   std::string path = locate_model(given.empty() ? nullptr : given.c_str(), kDefaultLandmarkModel);
@@ -25,6 +27,13 @@ inline DetectorOptions detector_from_args(const Args& args, const SdmModel& mode
   o.scale_step = args.get_double("--scale-step", o.scale_step);
   o.coarse_step = args.get_double("--coarse-step", o.coarse_step);
   return o;
+}
+
+// The confidence below which a fit is rejected: ft_config's default unless --min-confidence.
+inline float min_confidence_from_args(const Args& args) {
+  double c = args.get_double("--min-confidence", kDefaultMinConfidence);
+  if (!(c >= 0.0 && c <= 1.0)) throw UsageError("--min-confidence must be in 0..1");
+  return static_cast<float>(c);
 }
 
 }  // namespace ft::cli

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# End-to-end test of `facetrack landmarks` and `facetrack eval-landmarks` on the
+# bundled test face: the .pts contract (300-W format, 1-based, one file per face),
+# images without a face or unreadable, and the evaluator's counting of misses and
+# malformed predictions.
+# usage: test_landmarks_cli.sh FACETRACK_BINARY TEST_DATA_DIR CASE
+set -euo pipefail
+bin="$1"; data="$2"; case_name="$3"
+out="$(mktemp -d)"; trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+face="$data/lfpw_image_0001"
+
+case "$case_name" in
+  writes_pts)
+    mkdir "$out/in"
+    cp "$face.jpg" "$out/in/a.jpg"
+    "$bin" landmarks --out "$out/pred" "$out/in" 2> "$out/err" || fail "exit $?: $(cat "$out/err")"
+    [ -s "$out/pred/a.pts" ] || fail "no a.pts"
+    head -3 "$out/pred/a.pts" | grep -q "^n_points: *68" || fail "header: $(head -3 "$out/pred/a.pts")"
+    [ "$(sed -n '/{/,/}/p' "$out/pred/a.pts" | grep -c '^[0-9.-]* [0-9.-]*$')" -eq 68 ] || fail "not 68 point rows"
+    # Evaluated against the annotation, the detector + SDM lands on the face.
+    cp "$face.pts" "$out/in/a.pts"
+    "$bin" eval-landmarks --pred "$out/pred" --gt "$out/in" --plot "$out/ced.png" > "$out/eval"
+    grep -q "^faces 1  predicted 1  missed 0" "$out/eval" || fail "eval: $(cat "$out/eval")"
+    nme=$(sed -n 's/^mean NME \([0-9.]*\)%.*/\1/p' "$out/eval")
+    awk -v e="$nme" 'BEGIN { exit !(e < 8.0) }' || fail "NME $nme% on the bundled face"
+    [ -s "$out/ced.png" ] || fail "no CED plot"
+    ;;
+  no_face_and_unreadable)
+    mkdir "$out/in"
+    python3 - "$out/in/blank.png" <<'PY' 2>/dev/null || printf 'P5\n320 240\n255\n' > "$out/in/blank.pgm"
+import sys, zlib, struct
+w, h = 320, 240
+raw = b''.join(b'\x00' + b'\x80' * w for _ in range(h))
+def chunk(t, d): return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d) & 0xffffffff)
+png = b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', w, h, 8, 0, 0, 0, 0)) + chunk(b'IDAT', zlib.compress(raw)) + chunk(b'IEND', b'')
+open(sys.argv[1], 'wb').write(png)
+PY
+    echo "not an image" > "$out/in/broken.jpg"
+    cp "$face.jpg" "$out/in/a.jpg"
+    set +e; "$bin" landmarks --out "$out/pred" "$out/in" 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 1 ] || fail "an unreadable image must give exit 1, got $rc"
+    grep -q "broken.jpg: unreadable image" "$out/err" || fail "unreadable message: $(cat "$out/err")"
+    grep -q "blank.*: no face" "$out/err" || fail "no-face message: $(cat "$out/err")"
+    [ -s "$out/pred/a.pts" ] || fail "the readable face was not written"
+    [ ! -e "$out/pred/blank.pts" ] && [ ! -e "$out/pred/broken.pts" ] || fail "a file for an image without a face"
+    [ "$(ls "$out/pred" | wc -l)" -eq 1 ] || fail "stray files: $(ls "$out/pred")"
+    ;;
+  eval_counts_misses)
+    mkdir "$out/gt" "$out/pred"
+    for n in a b c; do cp "$face.pts" "$out/gt/$n.pts"; done
+    cp "$face.pts" "$out/pred/a.pts"                          # perfect
+    sed 's/^n_points: *68/n_points: 67/' "$face.pts" > "$out/pred/b.pts"  # wrong point count
+    "$bin" eval-landmarks --pred "$out/pred" --gt "$out/gt" > "$out/eval" 2> "$out/err"
+    grep -q "^faces 3  predicted 1  missed 2" "$out/eval" || fail "eval: $(cat "$out/eval")"
+    grep -q "mean NME 0.00%" "$out/eval" || fail "perfect prediction: $(cat "$out/eval")"
+    grep -q "failure rate @0.08 66.67%" "$out/eval" || fail "misses are failures: $(cat "$out/eval")"
+    grep -q "b.pts.*counted as a miss" "$out/err" || fail "malformed prediction message: $(cat "$out/err")"
+    set +e; "$bin" eval-landmarks --pred "$out/pred" --gt "$out/none" 2> "$out/err2"; rc=$?; set -e
+    [ "$rc" -ne 0 ] || fail "a missing --gt directory must fail"
+    grep -q "not a directory" "$out/err2" || fail "message: $(cat "$out/err2")"
+    ;;
+  *) fail "unknown case $case_name" ;;
+esac
+echo "ok: $case_name"
