@@ -49,8 +49,28 @@ SdmRegressor::SdmRegressor(std::shared_ptr<const SdmModel> model) : model_(std::
 }
 
 FitResult SdmRegressor::fit(const cv::Mat& gray, const Shape& start) {
+  return run_stages(prepare_face(gray, start, model_->frame), start);
+}
+
+FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& first) {
+  if (!is_finite(first.shape)) return first;
+  // The flipped view works in the prepared region's pixels: flipping the region
+  // (not the whole image) is cheap, and a similarity cannot express the flip.
+  PreparedFace face = prepare_face(gray, first.shape, model_->frame);
+  cv::flip(face.image, flipped_, 1);
+  PreparedFace mirrored{flipped_, Similarity{}};
+  const int width = flipped_.cols;
+  Shape local = mirror_shape(transform(face.image_to_local, first.shape), width);
+  FitResult second = run_stages(mirrored, aligned_reference(model_->frame, local));
+  Shape back = transform(face.image_to_local.inverse(), mirror_shape(second.shape, width));
+  FitResult r;
+  for (int i = 0; i < kShapePoints; ++i) r.shape[i] = 0.5f * (first.shape[i] + back[i]);
+  r.confidence = std::min(first.confidence, second.confidence);
+  return r;
+}
+
+FitResult SdmRegressor::run_stages(const PreparedFace& face, const Shape& start) {
   const SdmModel& m = *model_;
-  PreparedFace face = prepare_face(gray, start, m.frame);
   FitResult r;
   r.shape = start;
   for (const auto& stage : m.stages) {

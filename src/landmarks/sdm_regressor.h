@@ -43,11 +43,19 @@ class SdmRegressor {
  public:
   explicit SdmRegressor(std::shared_ptr<const SdmModel> model);
   FitResult fit(const cv::Mat& gray, const Shape& start);
+  // The cascade once more on the face region flipped left-right, started from
+  // `first` (a fit on this image, mirrored), and the two shapes averaged: two
+  // views of the face whose errors are only partly shared. Costs one fit();
+  // the confidence is the lower of the two.
+  FitResult mirror_refine(const cv::Mat& gray, const FitResult& first);
   const SdmModel& model() const { return *model_; }
 
  private:
+  FitResult run_stages(const PreparedFace& face, const Shape& start);
+
   std::shared_ptr<const SdmModel> model_;
   FeatureScratch scratch_;
+  cv::Mat flipped_;
   std::vector<float> descriptors_, phi_;
 };
 

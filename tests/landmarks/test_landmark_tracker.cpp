@@ -129,3 +129,23 @@ TEST(LandmarkTracker, DetectionSkipsABoxWhoseFitIsRejected) {
   // And a candidate limit of one never looks past the first box.
   EXPECT_FALSE(ft::fit_first_accepted(regressor, canvas, candidates, 0.5f, 1).accepted.has_value());
 }
+
+// The mirrored view works in the flipped face region's pixels and maps back:
+// a slip in that mapping (a missing flip, the wrong index map, an offset) moves
+// the refined shape far from both the first fit and the annotation.
+TEST(LandmarkTracker, MirrorRefinementStaysOnTheFace) {
+  auto model = shipped_model();
+  ft::SdmRegressor regressor(model);
+  cv::Mat img = face_image();
+  ft::Shape truth = ft::read_pts(kFace + ".pts");
+  ft::FaceDetector detector(ft::detector_options_for(*model, nullptr, 60));
+  std::vector<cv::Rect> boxes = detector.detect(img);
+  ASSERT_FALSE(boxes.empty());
+  ft::FitResult first = regressor.fit(img, ft::shape_in_box(model->box_shape, cv::Rect2f(boxes.front())));
+  ft::FitResult refined = regressor.mirror_refine(img, first);
+  ASSERT_TRUE(ft::is_finite(refined.shape));
+  EXPECT_LT(ft::nme(refined.shape, truth), 0.08f);
+  EXPECT_LT(ft::nme(refined.shape, first.shape), 0.03f);  // two views of one face agree closely
+  EXPECT_GT(ft::nme(refined.shape, first.shape), 0.0f);   // but the second view is a real second fit
+  EXPECT_LE(refined.confidence, first.confidence);
+}

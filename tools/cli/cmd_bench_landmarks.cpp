@@ -16,9 +16,10 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
-    "                                [--min-confidence C]\n"
+    "                                [--min-confidence C] [--mirror 0|1]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
-    "  first, the first fit with confidence >= C, default 0.5), NME against the .pts; the median\n"
+    "  first, the first fit with confidence >= C, default 0.5, refined by the mirrored view unless\n"
+    "  --mirror 0), NME against the .pts; the median\n"
     "  per-face time of all regression stages (one core, median of N runs per face); the median\n"
     "  detector time on 640x480 frames made from the images; the tracking-mode time.\n";
 
@@ -62,8 +63,21 @@ cv::Mat vga_frame(const cv::Mat& gray) {
   return frame;
 }
 
+// Runs `work` `repeat` times and appends the median wall and CPU milliseconds.
+template <typename Work>
+void time_median(int repeat, std::vector<double>& wall_ms, std::vector<double>& cpu_ms, Work work) {
+  std::vector<double> wall, cpu;
+  for (int r = 0; r < repeat; ++r) {
+    Timer t;
+    work();
+    t.stop_into(wall, cpu);
+  }
+  wall_ms.push_back(median(wall));
+  cpu_ms.push_back(median(cpu));
+}
+
 int run_bench(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence"});
+  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--mirror"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -72,12 +86,13 @@ int run_bench(int argc, char** argv) {
   if (!args.has("--data")) throw ft::cli::UsageError(std::string("--data is required\n") + kUsage);
   const int repeat = static_cast<int>(std::max(1L, args.get_int("--repeat", 5)));
   const float min_confidence = ft::cli::min_confidence_from_args(args);
+  const bool mirror = args.get_int("--mirror", 1) != 0;
   cv::setNumThreads(1);  // one core, as the targets are stated
   auto model = ft::cli::load_landmark_model(args);
   ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
   ft::SdmRegressor regressor(model);
   std::vector<double> errors, confidence;
-  std::vector<double> fit_ms, fit_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
+  std::vector<double> fit_ms, fit_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
   std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
   int misses = 0, rejected = 0;
   auto faces = ft::list_annotated_faces(args.get("--data"));
@@ -96,34 +111,23 @@ int run_bench(int argc, char** argv) {
     }
     // Detection mode as the tracker runs it (boxes largest first, the first accepted fit),
     // timed for the accepted box's fit alone.
-    ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, boxes, min_confidence);
+    ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, boxes, min_confidence, ft::kMaxDetectionCandidates, mirror);
     all_errors.push_back(ft::nme(found.first->shape, truth));
     if (!found.accepted) {
       ++rejected;
       continue;
     }
     ft::FitResult fit = *found.accepted;
-    ft::Shape start = ft::shape_in_box(model->box_shape, cv::Rect2f(boxes[static_cast<size_t>(found.accepted_box)]));
-    std::vector<double> wall, cpu;
-    for (int r = 0; r < repeat; ++r) {
-      Timer t;
-      fit = regressor.fit(gray, start);
-      t.stop_into(wall, cpu);
-    }
-    fit_ms.push_back(median(wall));
-    fit_cpu.push_back(median(cpu));
     errors.push_back(ft::nme(fit.shape, truth));
     confidence.push_back(fit.confidence);
+    // Times of the pieces, each the median of `repeat` runs: one cascade from the
+    // accepted box, the mirrored view on top of it, one cascade from the previous shape.
+    ft::Shape start = ft::shape_in_box(model->box_shape, cv::Rect2f(boxes[static_cast<size_t>(found.accepted_box)]));
+    ft::FitResult one = regressor.fit(gray, start);
+    time_median(repeat, fit_ms, fit_cpu, [&] { regressor.fit(gray, start); });
+    if (mirror) time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one); });
     ft::Shape track_start = ft::aligned_reference(model->frame, fit.shape);
-    wall.clear();
-    cpu.clear();
-    for (int r = 0; r < repeat; ++r) {
-      Timer t;
-      regressor.fit(gray, track_start);
-      t.stop_into(wall, cpu);
-    }
-    track_ms.push_back(median(wall));
-    track_cpu.push_back(median(cpu));
+    time_median(repeat, track_ms, track_cpu, [&] { regressor.fit(gray, track_start); });
   }
   std::vector<double> sorted = errors;
   std::sort(sorted.begin(), sorted.end());
@@ -140,8 +144,11 @@ int run_bench(int argc, char** argv) {
               100.0 * static_cast<double>(fails) / static_cast<double>(faces.size()));
   std::printf("mean confidence              %.3f\n", mean(confidence));
   std::printf("# times: median over faces, CPU time of the one thread (wall time in brackets)\n");
-  std::printf("regression ms/face           %.3f  (%.3f)  %zu stages, from the detector box\n", median(fit_cpu),
-              median(fit_ms), model->stages.size());
+  std::printf("regression ms/face           %.3f  (%.3f)  one cascade (%zu stages) from the detector box\n",
+              median(fit_cpu), median(fit_ms), model->stages.size());
+  if (mirror)
+    std::printf("mirrored view ms/face        %.3f  (%.3f)  added in detection mode (--mirror 1)\n", median(mirror_cpu),
+                median(mirror_ms));
   std::printf("tracking-mode ms/face        %.3f  (%.3f)  from the previous shape\n", median(track_cpu),
               median(track_ms));
   std::printf("detection ms on 640x480      %.2f  (%.2f)  min face %d px, %s\n", median(detect_cpu),

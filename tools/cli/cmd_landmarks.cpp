@@ -12,11 +12,12 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack landmarks --out OUTDIR [--model MODEL] [--detector CASCADE.xml] [--min-face PX]\n"
-    "                           [--min-confidence C] [--init-from-pts] IMAGE_OR_DIR...\n"
+    "                           [--min-confidence C] [--mirror 0|1] [--init-from-pts] IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
     "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
     "  are fitted largest first and the first fit with confidence >= C (default 0.5, 0 = keep the\n"
-    "  largest box's fit) is the face. --init-from-pts starts from the box of NAME.pts next to the\n"
+    "  largest box's fit) is the face, refined by a second fit on the mirrored face region and\n"
+    "  averaged (--mirror 0: one fit). --init-from-pts starts from the box of NAME.pts next to the\n"
     "  image instead of running the detector (protocol comparisons; no confidence test).\n";
 
 namespace fs = std::filesystem;
@@ -32,7 +33,7 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 }
 
 int run_landmarks(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence"});
+  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--mirror"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -55,6 +56,7 @@ int run_landmarks(int argc, char** argv) {
   fs::create_directories(out);
   const bool from_pts = args.has("--init-from-pts");
   const float min_confidence = ft::cli::min_confidence_from_args(args);
+  const bool mirror = args.get_int("--mirror", 1) != 0;
   int written = 0, failed = 0;
   for (const auto& path : images) {
     cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -79,7 +81,7 @@ int run_landmarks(int argc, char** argv) {
         std::fprintf(stderr, "%s: no face found\n", path.c_str());
         continue;
       }
-      ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, faces, min_confidence);
+      ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, faces, min_confidence, ft::kMaxDetectionCandidates, mirror);
       if (!found.accepted) {
         std::fprintf(stderr, "%s: no face accepted (%d detector box%s fitted, largest's confidence %.3f < %.2f)\n",
                      path.c_str(), found.tried, found.tried == 1 ? "" : "es", found.first->confidence, min_confidence);
