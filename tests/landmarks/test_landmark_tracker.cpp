@@ -33,6 +33,11 @@ cv::Mat face_image() {
   return img;
 }
 
+std::vector<cv::Rect> detected_boxes(const ft::SdmModel& model, const cv::Mat& img) {
+  ft::FaceDetector detector(ft::detector_options_for(model, nullptr, 60));
+  return detector.detect(img);
+}
+
 TEST(LandmarkTracker, DetectsThenTracksFromThePreviousShape) {
   ft::LandmarkTracker tracker = make_tracker();
   cv::Mat img = face_image();
@@ -105,8 +110,7 @@ TEST(LandmarkTracker, DetectionSkipsABoxWhoseFitIsRejected) {
   ft::SdmRegressor regressor(model);
   cv::Mat img = face_image();
   ft::Shape truth = ft::read_pts(kFace + ".pts");
-  ft::FaceDetector detector(ft::detector_options_for(*model, nullptr, 60));
-  std::vector<cv::Rect> boxes = detector.detect(img);
+  std::vector<cv::Rect> boxes = detected_boxes(*model, img);
   ASSERT_FALSE(boxes.empty());
   // A flat gray image the size of the face box, pasted on the image's corner,
   // stands in for a false positive; it is listed first, as the largest box.
@@ -138,8 +142,7 @@ TEST(LandmarkTracker, MirrorRefinementStaysOnTheFace) {
   ft::SdmRegressor regressor(model);
   cv::Mat img = face_image();
   ft::Shape truth = ft::read_pts(kFace + ".pts");
-  ft::FaceDetector detector(ft::detector_options_for(*model, nullptr, 60));
-  std::vector<cv::Rect> boxes = detector.detect(img);
+  std::vector<cv::Rect> boxes = detected_boxes(*model, img);
   ASSERT_FALSE(boxes.empty());
   ft::FitResult first = regressor.fit(img, ft::shape_in_box(model->box_shape, cv::Rect2f(boxes.front())));
   ft::FitResult refined = regressor.mirror_refine(img, first);
