@@ -37,6 +37,18 @@ bool inside(float x, float y, int w, int h) {
 
 double distance(const Eigen::Matrix3Xd& p, int i, int j) { return (p.col(i) - p.col(j)).norm(); }
 
+// Unit direction of the jaw line (iBUG 0-16) at contour landmark i, from its
+// measured neighbours on the line; zero when they are missing or coincide.
+Eigen::Vector2d jaw_direction(const KernelInput& in, int i) {
+  constexpr int kFirstJaw = 0, kLastJaw = 16;
+  const auto& a = in.points[static_cast<size_t>(std::max(kFirstJaw, i - 1))];
+  const auto& b = in.points[static_cast<size_t>(std::min(kLastJaw, i + 1))];
+  if (!inside(a[0], a[1], in.image_width, in.image_height) || !inside(b[0], b[1], in.image_width, in.image_height))
+    return Eigen::Vector2d::Zero();
+  const Eigen::Vector2d d(static_cast<double>(b[0] - a[0]), static_cast<double>(b[1] - a[1]));
+  return d.norm() > 1.0 ? Eigen::Vector2d(d / d.norm()) : Eigen::Vector2d::Zero();
+}
+
 }  // namespace
 
 KernelConfig KernelConfig::from(const ft_config& c) {
@@ -72,6 +84,8 @@ void FaceKernel::reset_registration() {
   const StateLayout& L = projection_.layout();
   registered_ = false;
   registration_count_ = 0;
+  registration_history_.clear();
+  registered_at_frame_ = 0;
   kept_shape_ = Eigen::VectorXd::Zero(L.shape_count + 2);
   kept_shape_.tail<2>().setOnes();
   kept_shape_cov_ = Eigen::MatrixXd::Zero(L.shape_count + 2, L.shape_count + 2);
@@ -164,27 +178,49 @@ bool FaceKernel::collect(const KernelInput& in, Measurements& m, std::string& re
   m.rows.resize(2 * static_cast<Eigen::Index>(valid.size()));
   m.z.resize(m.rows.size());
   m.base_variance.resize(m.rows.size());
+  m.along = Eigen::Matrix2Xd::Zero(2, static_cast<Eigen::Index>(valid.size()));
   for (size_t k = 0; k < valid.size(); ++k) {
     const int i = valid[k];
     const LandmarkVertex& lv = table[static_cast<size_t>(i)];
     double sigma = config_.fixed_sigma_px > 0 ? config_.fixed_sigma_px
                                               : config_.landmark_sigma_iod[static_cast<size_t>(i)] * iod_px;
     sigma = std::max(sigma, config_.min_sigma_px);
+    double sigma_along = sigma;
     if (lv.contour) {
-      sigma *= config_.contour_noise_factor;
       // The side turning away from the camera (+X is the subject's left, which
       // turns away for yaw > 0) shows its silhouette, not the jaw line.
       const double side = basis_.landmark_mean()[3 * i];
-      if (side * yaw > 0) sigma *= 1.0 + 4.0 * std::abs(std::sin(yaw));
+      const double away = side * yaw > 0 ? 1.0 + 4.0 * std::abs(std::sin(yaw)) : 1.0;
+      const Eigen::Vector2d along = jaw_direction(in, i);
+      if (along.isZero()) {  // no neighbour to tell the direction: the larger noise both ways
+        sigma *= config_.contour_noise_factor * away;
+        sigma_along = sigma;
+      } else {
+        m.along.col(static_cast<Eigen::Index>(k)) = along;
+        sigma_along = sigma * config_.contour_noise_factor * away;
+        sigma *= config_.contour_normal_noise_factor * away;
+      }
     }
     for (int axis = 0; axis < 2; ++axis) {
       const Eigen::Index r = 2 * static_cast<Eigen::Index>(k) + axis;
       m.rows[r] = 2 * i + axis;
       m.z[r] = in.points[static_cast<size_t>(i)][static_cast<size_t>(axis)];
-      m.base_variance[r] = sigma * sigma;
     }
+    m.base_variance[2 * static_cast<Eigen::Index>(k)] = sigma * sigma;  // (u or across the jaw)
+    m.base_variance[2 * static_cast<Eigen::Index>(k) + 1] = sigma_along * sigma_along;  // (v or along it)
   }
   return true;
+}
+
+void FaceKernel::Measurements::to_noise_frame(Eigen::Ref<Eigen::MatrixXd> rows_uv) const {
+  for (Eigen::Index k = 0; k < along.cols(); ++k) {
+    const Eigen::Vector2d t = along.col(k);
+    if (t.isZero()) continue;
+    // (across, along) = [n^T; t^T] (u, v), n = t rotated by 90 degrees.
+    Eigen::Matrix2d to;
+    to << -t.y(), t.x(), t.x(), t.y();
+    rows_uv.middleRows<2>(2 * k) = (to * rows_uv.middleRows<2>(2 * k)).eval();
+  }
 }
 
 Eigen::MatrixXd FaceKernel::initial_covariance() const {
@@ -275,20 +311,23 @@ bool FaceKernel::update_block(const std::vector<int>& block, const Measurements&
   Eigen::MatrixXd J;
   projection_.project(filter_.x(), camera_, uv, &J);
   const Eigen::Map<const Eigen::VectorXd> predicted(uv.data(), uv.size());
-  const Eigen::VectorXd residual = m.z - predicted(m.rows);
+  Eigen::VectorXd residual = m.z - predicted(m.rows);
+  Eigen::MatrixXd H = J(m.rows, block);
+  m.to_noise_frame(residual);
+  m.to_noise_frame(H);
   Eigen::VectorXd variance = m.base_variance;
   rms_px = std::sqrt(residual.squaredNorm() / static_cast<double>(residual.size()));
   if (config_.robust_landmarks) {
     // Huber weights per landmark on its 2D residual in noise units.
     for (Eigen::Index r = 0; r + 1 < residual.size(); r += 2) {
-      const double e = std::hypot(residual[r], residual[r + 1]) / std::sqrt(variance[r]);
+      const double e = std::sqrt(residual[r] * residual[r] / variance[r] + residual[r + 1] * residual[r + 1] / variance[r + 1]);
       if (e > kRobustHuberK) {
         variance[r] *= e / kRobustHuberK;
         variance[r + 1] *= e / kRobustHuberK;
       }
     }
   }
-  return filter_.update(block, residual, J(m.rows, block), variance);
+  return filter_.update(block, residual, H, variance);
 }
 
 double FaceKernel::fade_pose_on_maneuver(const Measurements& m) {
@@ -300,13 +339,16 @@ double FaceKernel::fade_pose_on_maneuver(const Measurements& m) {
   Eigen::MatrixXd J;
   projection_.project(filter_.x(), camera_, uv, &J);
   const Eigen::Map<const Eigen::VectorXd> predicted(uv.data(), uv.size());
-  const Eigen::VectorXd innovation = m.z - predicted(m.rows);
+  Eigen::VectorXd innovation = m.z - predicted(m.rows);
   std::vector<int> pose;
   for (int i = L.rotation(); i < L.translation() + 3; ++i) pose.push_back(i);
   std::vector<int> other = joint_block();
   other.erase(other.begin(), other.begin() + static_cast<std::ptrdiff_t>(pose_index_.size()));
-  const Eigen::MatrixXd H_pose = J(m.rows, pose);
-  const Eigen::MatrixXd H_other = J(m.rows, other);
+  Eigen::MatrixXd H_pose = J(m.rows, pose);
+  Eigen::MatrixXd H_other = J(m.rows, other);
+  m.to_noise_frame(innovation);
+  m.to_noise_frame(H_pose);
+  m.to_noise_frame(H_other);
   Eigen::MatrixXd noise = H_other * filter_.P()(other, other) * H_other.transpose();
   noise.diagonal() += noise_scale_ * m.base_variance;
   const Eigen::LDLT<Eigen::MatrixXd> noise_ldlt(noise);
@@ -314,13 +356,13 @@ double FaceKernel::fade_pose_on_maneuver(const Measurements& m) {
   const Eigen::Matrix<double, 6, 6> information = H_pose.transpose() * whitened;
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> info_ldlt(information);
   const Eigen::Matrix<double, 6, 1> delta = info_ldlt.solve(whitened.transpose() * innovation);
-  const Eigen::Matrix<double, 6, 6> spread =
-      info_ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity()) + filter_.P()(pose, pose);
-  const double d2 = delta.dot(spread.ldlt().solve(delta));
+  const Eigen::Matrix<double, 6, 6> frame_cov = info_ldlt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  const Eigen::Matrix<double, 6, 6> pose_cov = filter_.P()(pose, pose);
+  auto chi2 = [&](double fading) { return delta.dot((frame_cov + fading * pose_cov).ldlt().solve(delta)); };
+  const double d2 = chi2(1.0);
   if (!std::isfinite(d2) || d2 <= config_.maneuver_gate_chi2) return 1.0;
-  // Fade the pose rows (and the pose rates) by d^2: the prior then no longer
-  // outweighs the frame's evidence of motion.
-  const double fading = std::min(d2, kMaxManeuverFading);
+  const double fading = config_.maneuver_fading == KernelConfig::ManeuverFading::kChi2 ? std::min(d2, kMaxManeuverFading)
+                                                                         : consistent_fading(chi2);
   std::vector<int> faded = pose_index_;
   const double root = std::sqrt(fading);
   filter_.P()(faded, Eigen::all) *= root;
@@ -348,6 +390,20 @@ void FaceKernel::learn_noise_scale(const Measurements& m, const Eigen::VectorXd&
   const double ratio = chi2 / dof;
   if (!std::isfinite(ratio) || rows == 0) return;
   noise_scale_ = std::clamp((1.0 - kNoiseScaleRate) * noise_scale_ + kNoiseScaleRate * ratio, kMinNoiseScale, kMaxNoiseScale);
+}
+
+double FaceKernel::consistent_fading(const std::function<double(double)>& chi2) {
+  // chi2(fading) decreases with the fading; find where it meets its mean (6
+  // dof), bisecting on log(fading): a false alarm just over the gate then
+  // fades little, a real manoeuvre as much as it needs.
+  constexpr double kPoseDof = 6;
+  if (chi2(kMaxManeuverFading) >= kPoseDof) return kMaxManeuverFading;
+  double lo = 0, hi = std::log(kMaxManeuverFading);
+  for (int k = 0; k < 30; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (chi2(std::exp(mid)) > kPoseDof ? lo : hi) = mid;
+  }
+  return std::exp(hi);
 }
 
 KernelResult FaceKernel::lose(const std::string& reason) {
@@ -404,19 +460,60 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   if (cold) noise_scale_ = 1.0;
   if (last_pose_fading_ == 1.0) learn_noise_scale(m, after);
 
-  if (!registered_ && ++registration_count_ >= config_.registration_frames) {
-    registered_ = true;
-    const std::vector<int>& shape = shape_index_;
-    kept_shape_ = filter_.x()(shape);
-    kept_shape_cov_ = filter_.P()(shape, shape);
-    // Frozen: the shape is a known constant from now on, uncorrelated with the rest.
-    Eigen::MatrixXd keep = kept_shape_cov_;
-    filter_.P()(shape, Eigen::all).setZero();
-    filter_.P()(Eigen::all, shape).setZero();
-    filter_.P()(shape, shape) = keep;
+  if (!registered_) {
+    ++registration_count_;
+    if (registration_converged(m) || registration_count_ >= config_.registration_frames) freeze_shape();
   }
   (void)L;
   return result(rms_after);
+}
+
+bool FaceKernel::registration_converged(const Measurements& m) {
+  // How far the shape's remaining uncertainty, and this frame's change of it,
+  // move the landmarks, in units of each landmark's noise: once both are a
+  // small fraction of the noise for a while, more frames would not change the
+  // fitted face noticeably.
+  Eigen::Matrix2Xd uv;
+  Eigen::MatrixXd J;
+  projection_.project(filter_.x(), camera_, uv, &J);
+  Eigen::MatrixXd H = J(m.rows, shape_index_);
+  m.to_noise_frame(H);
+  // The shape's covariance given the other states (their Schur complement):
+  // what trades against the pose (size against distance, say) is not left
+  // undetermined by the landmarks once the pose is known.
+  std::vector<int> other = pose_index_;
+  other.insert(other.end(), animation_index_.begin(), animation_index_.end());
+  const Eigen::MatrixXd& P = filter_.P();
+  const Eigen::MatrixXd cross = P(shape_index_, other);
+  const Eigen::MatrixXd given =
+      P(shape_index_, shape_index_) - cross * P(other, other).ldlt().solve(cross.transpose());
+  const Eigen::VectorXd spread = (H * given).cwiseProduct(H).rowwise().sum();
+  const double rows = static_cast<double>(m.rows.size());
+  const double uncertainty = std::sqrt((spread.array() / m.base_variance.array()).sum() / rows);
+  // History over the window: the uncertainty then, and the shape then.
+  const int window = std::max(1, config_.registration_window);
+  registration_history_.push_back({uncertainty, filter_.x()(shape_index_)});
+  if (static_cast<int>(registration_history_.size()) <= window) return false;
+  registration_history_.pop_front();
+  const RegistrationSample& then = registration_history_.front();
+  const Eigen::VectorXd moved = H * (filter_.x()(shape_index_) - then.shape) / window;
+  const double change = std::sqrt((moved.array().square() / m.base_variance.array()).sum() / rows);
+  const double shrink = 1.0 - uncertainty / then.uncertainty;
+  return shrink < config_.registration_shrink_tolerance && change < config_.registration_change_tolerance &&
+         std::isfinite(shrink + change);
+}
+
+void FaceKernel::freeze_shape() {
+  registered_ = true;
+  registered_at_frame_ = registration_count_;
+  const std::vector<int>& shape = shape_index_;
+  kept_shape_ = filter_.x()(shape);
+  kept_shape_cov_ = filter_.P()(shape, shape);
+  // Frozen: the shape is a known constant from now on, uncorrelated with the rest.
+  Eigen::MatrixXd keep = kept_shape_cov_;
+  filter_.P()(shape, Eigen::all).setZero();
+  filter_.P()(Eigen::all, shape).setZero();
+  filter_.P()(shape, shape) = keep;
 }
 
 KernelResult FaceKernel::result(double rms_px) const {

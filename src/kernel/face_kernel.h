@@ -11,8 +11,12 @@
 //   being registered) and animation together (or, with alternating_updates,
 //   the paper's pose -> shape -> animation block updates, each relinearised)
 //   -> pose, AUs and measures with their standard deviations.
-// Registration: shape units and face proportions are updated over the first
-// config.registration_frames tracked frames and then frozen (shape_registered);
+// Registration: shape units and face proportions are updated while tracking
+// until they have converged - over the last config.registration_window frames
+// their uncertainty, projected into the image, stopped shrinking and their
+// change moved the landmarks little against the landmark noise - or at most
+// for config.registration_frames tracked frames; then they are frozen
+// (shape_registered);
 // reset_registration() starts it again; reset() forgets everything.
 // Requires: a FaceBasis that outlives the kernel.
 // Promises: results never carry NaN/Inf; while not tracking every output is
@@ -23,6 +27,8 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,7 +56,16 @@ struct KernelConfig {
   int motion_model = FT_MOTION_ZERO_ORDER;
   double fading_alpha = 1.01;
   bool robust_landmarks = false;
-  int registration_frames = 60;
+  int registration_frames = 60;          // upper bound: frozen after this many tracked frames anyway
+  // Convergence test (docs/kernel.md, "Registration"), in the image and in
+  // units of each landmark's noise (RMS over the landmarks): over the last
+  // registration_window frames the displacement the shape's uncertainty
+  // allows (given the pose) shrank by less than this fraction - the frames no
+  // longer teach the filter about the shape - and the shape moved the
+  // landmarks by less than this per frame on average.
+  int registration_window = 10;
+  double registration_shrink_tolerance = 0.01;
+  double registration_change_tolerance = 0.02;
   // Measurement noise of each landmark, one standard deviation in units of the
   // inter-ocular distance (outer eye corners). The tracker sets it from the
   // landmark model's measured residuals; the default is a uniform placeholder
@@ -58,7 +73,12 @@ struct KernelConfig {
   std::array<double, kLandmarkCount> landmark_sigma_iod = uniform_sigma(0.02);
   double fixed_sigma_px = 0;     // > 0: use this noise (pixels) for every landmark instead
   double min_sigma_px = 0.3;     // floor, so sub-pixel claims never make the filter rigid
-  double contour_noise_factor = 3.0;  // jaw contour points slide: their noise is multiplied by this
+  // Jaw contour points (iBUG 0-16) slide along the jaw line as the head turns,
+  // so their error lies mostly along the contour: each one's noise is split
+  // into the direction along the jaw line (x contour_noise_factor) and across
+  // it (x contour_normal_noise_factor), both grown on the side turning away.
+  double contour_noise_factor = 3.0;
+  double contour_normal_noise_factor = 1.5;
   // How each frame's landmarks update the state (docs/kernel.md, "Filter"):
   // false (default): one EKF update of pose, shape (while registering) and
   //   animation together, so the frame's evidence is counted once;
@@ -74,13 +94,18 @@ struct KernelConfig {
   // alpha). This lets the process noise below be small (little jitter) without
   // lag on real motion.
   double maneuver_gate_chi2 = 16.8;
+  // How much a manoeuvre fades the pose: kConsistent (default) by the factor
+  // that brings the test statistic down to its mean (6), so a false alarm just
+  // over the gate costs little memory; kChi2 by the statistic d^2 itself.
+  enum class ManeuverFading { kConsistent, kChi2 };
+  ManeuverFading maneuver_fading = ManeuverFading::kConsistent;
   // Process noise, one standard deviation per sqrt(second) (zero-order model),
   // or of the pose velocity per sqrt(second) (constant-velocity model).
-  double rotation_rate_deg = 0.05;
+  double rotation_rate_deg = 0.03;
   double translation_rate_mm = 1.0;
   double animation_rate = 0.5;
   double shape_rate = 0.02;              // while registering
-  double rotation_accel_deg = 0.3;       // constant-velocity model
+  double rotation_accel_deg = 0.05;      // constant-velocity model
   double translation_accel_mm = 3.0;
   double velocity_damping_s = 0.5;       // velocity decays with this time constant (CV model)
 
@@ -139,6 +164,9 @@ class FaceKernel {
   bool tracking() const { return tracking_; }
   double last_pose_fading() const { return last_pose_fading_; }  // 1 = no manoeuvre on the last frame
   bool shape_registered() const { return registered_; }
+  // The tracked frame (1-based, counted from the start of registration) on
+  // which the shape froze; 0 while registering.
+  int registered_at_frame() const { return registered_at_frame_; }
   const KernelConfig& config() const { return config_; }
   const FaceProjection& projection() const { return projection_; }
   const BlockKalmanFilter& filter() const { return filter_; }
@@ -151,7 +179,14 @@ class FaceKernel {
   struct Measurements {
     Eigen::VectorXi rows;          // indices into the 136 stacked (u, v) rows
     Eigen::VectorXd z;             // measured values of those rows
-    Eigen::VectorXd base_variance; // pixels^2, before robust re-weighting
+    Eigen::VectorXd base_variance; // pixels^2, before robust re-weighting, in the noise frame below
+    // Per landmark (pairs of rows): the unit direction along the jaw line of a
+    // contour point, whose two rows then mean (across, along) the contour
+    // instead of (u, v); zero for the other landmarks.
+    Eigen::Matrix2Xd along;
+    // Residuals or Jacobian rows (one row per entry of `rows`), in place, from
+    // image (u, v) into that noise frame.
+    void to_noise_frame(Eigen::Ref<Eigen::MatrixXd> rows_uv) const;
   };
 
   bool collect(const KernelInput& in, Measurements& m, std::string& reason) const;
@@ -161,6 +196,8 @@ class FaceKernel {
   // Adaptive fading: widens the pose covariance when the frame's landmarks show
   // more motion than predicted; returns the fading factor used (1 = none).
   double fade_pose_on_maneuver(const Measurements& m);
+  // The fading that makes chi2(fading) equal to the pose's 6 degrees of freedom.
+  static double consistent_fading(const std::function<double(double)>& chi2);
   // Tracks the ratio of the seen to the assumed landmark noise (variance) for the manoeuvre test.
   void learn_noise_scale(const Measurements& m, const Eigen::VectorXd& residual_after);
   std::vector<int> pose_block() const;
@@ -170,6 +207,10 @@ class FaceKernel {
   KernelResult lose(const std::string& reason);
   KernelResult result(double rms_px) const;
   Eigen::MatrixXd initial_covariance() const;
+  // The registration convergence test after this frame's update; true when
+  // the shape may freeze now.
+  bool registration_converged(const Measurements& m);
+  void freeze_shape();
   void set_camera(int width, int height);
 
   const FaceBasis& basis_;
@@ -180,7 +221,13 @@ class FaceKernel {
   CameraIntrinsics camera_;
   bool tracking_ = false;
   bool registered_ = false;
-  int registration_count_ = 0;
+  int registration_count_ = 0;   // tracked frames since registration started
+  struct RegistrationSample {
+    double uncertainty;     // the shape's image uncertainty (noise units) on that frame
+    Eigen::VectorXd shape;  // s and c after that frame's update
+  };
+  std::deque<RegistrationSample> registration_history_;  // the last registration_window + 1 frames
+  int registered_at_frame_ = 0;   // registration_count_ when the shape froze (0 = not yet)
   double last_pose_fading_ = 1.0;
   double noise_scale_ = 1.0;  // seen / assumed landmark noise variance (manoeuvre test only)
   bool have_timestamp_ = false;

@@ -11,12 +11,14 @@ KernelRun run_kernel(FaceKernel& kernel, const std::vector<SyntheticFrame>& fram
     run.results.push_back(kernel.process(f.input));
     if (!run.results.back().tracking) ++run.lost_frames;
   }
+  run.registered_at_frame = kernel.registered_at_frame();
   return run;
 }
 
 KernelFigures evaluate_run(const KernelRun& run, const std::vector<SyntheticFrame>& frames, int first, double fps) {
   KernelFigures fig;
   fig.lost_frames = run.lost_frames;
+  fig.registered_at_frame = run.registered_at_frame;
   const int n = static_cast<int>(frames.size());
   int counted = 0, au_counted = 0;
   for (int k = first; k < n; ++k) {

@@ -16,6 +16,7 @@ namespace ft {
 struct KernelRun {
   std::vector<KernelResult> results;  // one per frame
   int lost_frames = 0;
+  int registered_at_frame = 0;  // FaceKernel::registered_at_frame() after the run
 };
 
 KernelRun run_kernel(FaceKernel& kernel, const std::vector<SyntheticFrame>& frames);
@@ -27,6 +28,7 @@ struct KernelFigures {
   int frames_to_pose_2deg = -1;    // first frame after which every frame is within 2 deg of the end value... (static only)
   double step_delay_ms = -1;       // time to 90 % of the step (step only)
   int lost_frames = 0;
+  int registered_at_frame = 0;     // tracked frame on which the shape froze (0 = never)
 };
 
 // `first`: frames before it are left out of the MAE (registration warm-up).

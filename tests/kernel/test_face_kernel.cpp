@@ -112,20 +112,44 @@ TEST(FaceKernel, PaperFilterOptionTracksTheSweep) {
   for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 2.0) << k;
 }
 
-TEST(FaceKernel, RegistersTheShapeAfterTheConfiguredFramesAndResets) {
+// Registration ends when the shape has converged (docs/kernel.md), not after a
+// fixed count: on a still head it flips after the test's window has filled and
+// well before the 60-frame bound; reset_registration starts it again.
+TEST(FaceKernel, RegistersTheShapeWhenItConvergesAndResets) {
   auto frames = sequence("static", 1.0);
   ft::KernelConfig config;
-  config.registration_frames = 30;
+  config.fixed_sigma_px = 1.0;
   ft::FaceKernel kernel(basis(), config);
-  for (int k = 0; k < 29; ++k) EXPECT_FALSE(kernel.process(frames[static_cast<size_t>(k)].input).shape_registered);
-  EXPECT_TRUE(kernel.process(frames[29].input).shape_registered);
+  int flipped = 0;
+  for (int k = 0; k < 60 && flipped == 0; ++k)
+    if (kernel.process(frames[static_cast<size_t>(k)].input).shape_registered) flipped = k + 1;
+  EXPECT_GT(flipped, config.registration_window);  // not on the first frames
+  EXPECT_LT(flipped, config.registration_frames);  // converged, not stopped by the bound
+  EXPECT_EQ(kernel.registered_at_frame(), flipped);
   const int s0 = kernel.projection().layout().shape();
   const double frozen = kernel.filter().x()[s0];
-  for (int k = 30; k < 60; ++k) kernel.process(frames[static_cast<size_t>(k)].input);
+  for (int k = flipped; k < flipped + 30; ++k) kernel.process(frames[static_cast<size_t>(k)].input);
   EXPECT_EQ(kernel.filter().x()[s0], frozen);  // frozen: no more shape updates
   kernel.reset_registration();
-  EXPECT_FALSE(kernel.process(frames[60].input).shape_registered);
+  EXPECT_FALSE(kernel.process(frames[flipped + 30].input).shape_registered);
   EXPECT_NE(kernel.filter().x()[s0], frozen);
+  EXPECT_EQ(kernel.registered_at_frame(), 0);
+}
+
+// A shape that keeps changing (two people alternating every 5 frames) never
+// passes the convergence test: registration stops only at the bound.
+TEST(FaceKernel, RegistrationOfAShapeThatKeepsChangingStopsAtTheBound) {
+  auto a = sequence("static", 1.0, 5), b = sequence("static", 1.0, 6);
+  ft::KernelConfig config;
+  config.fixed_sigma_px = 1.0;
+  config.registration_frames = 60;
+  ft::FaceKernel kernel(basis(), config);
+  for (size_t k = 0; k < 60; ++k) {
+    ft::KernelResult r = kernel.process((k / 5) % 2 ? b[k].input : a[k].input);
+    ASSERT_TRUE(r.tracking) << k << " " << r.lost_reason;
+    EXPECT_EQ(r.shape_registered, k == 59) << k;
+  }
+  EXPECT_EQ(kernel.registered_at_frame(), 60);
 }
 
 TEST(FaceKernel, RefusesTimestampsThatDoNotIncrease) {

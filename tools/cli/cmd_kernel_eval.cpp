@@ -42,11 +42,14 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
               "AU %g/sqrt(s)\n", base.alternating_updates ? "alternating block" : "joint", base.maneuver_gate_chi2,
               base.rotation_rate_deg, base.translation_rate_mm, base.animation_rate);
   std::printf("scenario noise_px motion seed  yaw_mae pitch_mae roll_mae au_mae  std_yaw std_pitch std_roll  "
-              "conv_frames step_ms lost\n");
+              "conv_frames step_ms lost reg_frame\n");
   const std::vector<double> noises = residual_iod.empty() ? std::vector<double>{0.5, 1.5, 3.0}
                                                                : std::vector<double>{-1.0};
-  struct Worst { Eigen::Vector3d mae = Eigen::Vector3d::Zero(), std = Eigen::Vector3d::Zero(); int conv = 0; };
-  Worst sweep_15, static_15;
+  struct Worst {
+    Eigen::Vector3d mae = Eigen::Vector3d::Zero(), std = Eigen::Vector3d::Zero();
+    int conv = 0, reg_first = 1000000, reg_last = 0;
+  };
+  Worst sweep_15, static_15, registration;
   for (const char* scenario : {"sweep", "static", "step"})
     for (double noise : noises)
       for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
@@ -69,10 +72,11 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
           if (noise < 0)
             for (size_t i = 0; i < residual_iod.size(); ++i) config.landmark_sigma_iod[i] = residual_iod[i];
           ft::KernelFigures f = run_one(basis, spec, config);
-          std::printf("%-8s %8s %-6s %4u %8.3f %9.3f %8.3f %6.3f %8.3f %9.3f %8.3f %12d %7.0f %4d\n", scenario,
+          std::printf("%-8s %8s %-6s %4u %8.3f %9.3f %8.3f %6.3f %8.3f %9.3f %8.3f %12d %7.0f %4d %9d\n", scenario,
                       noise < 0 ? "resid" : ft::format("%.1f", noise).c_str(), motion ? "cv" : "zero", seed,
                       f.pose_mae_deg[0], f.pose_mae_deg[1], f.pose_mae_deg[2], f.au_mae, f.static_std_deg[0],
-                      f.static_std_deg[1], f.static_std_deg[2], f.frames_to_pose_2deg, f.step_delay_ms, f.lost_frames);
+                      f.static_std_deg[1], f.static_std_deg[2], f.frames_to_pose_2deg, f.step_delay_ms, f.lost_frames,
+                      f.registered_at_frame);
           mean.pose_mae_deg += f.pose_mae_deg / seeds;
           mean.static_std_deg += f.static_std_deg / seeds;
           mean.au_mae += f.au_mae / seeds;
@@ -82,6 +86,9 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
           worst.std = worst.std.cwiseMax(f.static_std_deg);
           // A run that never settles counts as the whole sequence.
           worst.conv = std::max(worst.conv, f.frames_to_pose_2deg < 0 ? 100000 : f.frames_to_pose_2deg);
+          // Never registered counts as later than any frame.
+          worst.reg_first = std::min(worst.reg_first, f.registered_at_frame > 0 ? f.registered_at_frame : 1000000);
+          worst.reg_last = std::max(worst.reg_last, f.registered_at_frame > 0 ? f.registered_at_frame : 1000000);
         }
         if (seeds > 1) {
           const char* motion_name = motion ? "cv" : "zero";
@@ -98,6 +105,8 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
         if (motion == FT_MOTION_ZERO_ORDER && (noise == 1.5 || noise < 0)) {
           if (std::string(scenario) == "sweep") sweep_15 = worst;
           if (std::string(scenario) == "static") static_15 = worst;
+          registration.reg_first = std::min(registration.reg_first, worst.reg_first);
+          registration.reg_last = std::max(registration.reg_last, worst.reg_last);
         }
       }
   auto verdict = [](bool ok) { return ok ? "met" : "MISSED"; };
@@ -109,6 +118,47 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
               verdict(static_15.std.maxCoeff() <= 0.1));
   std::printf("  cold start within 2 deg in <= 10 frames (static): %d  %s\n", static_15.conv,
               verdict(static_15.conv <= 10));
+  std::printf("  shape registered (converged) in <= 60 frames, every scenario: frames %d-%d  %s\n",
+              registration.reg_first, registration.reg_last, verdict(registration.reg_last <= 60));
+}
+
+// The jitter/lag trade-off of both motion models over their process noise:
+// each model's pose process noise (zero-order: rotation and translation rate;
+// constant velocity: their accelerations) scaled by each factor, with the
+// manoeuvre gate as configured. Jitter = static std (1.5 px), lag = 20 deg
+// step delay and the sweep MAE (a moving head), mean and worst over the seeds.
+void tradeoff_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t last_seed, const ft::KernelConfig& base) {
+  std::printf("tradeoff: 1.5 px, seeds %u-%u, manoeuvre gate %g; noise = factor x the model's default\n", first_seed,
+              last_seed, base.maneuver_gate_chi2);
+  std::printf("motion factor rot_noise  static_std_mean static_std_max  step_ms_mean step_ms_max  sweep_mae_max\n");
+  const int seeds = static_cast<int>(last_seed - first_seed + 1);
+  for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY})
+    for (double factor : {0.25, 0.5, 1.0, 2.0, 4.0, 8.0}) {
+      ft::KernelConfig config = filter_config(base, motion, 1.5);
+      config.rotation_rate_deg *= factor;
+      config.translation_rate_mm *= factor;
+      config.rotation_accel_deg *= factor;
+      config.translation_accel_mm *= factor;
+      double std_mean = 0, std_max = 0, step_mean = 0, step_max = 0, sweep_max = 0;
+      for (uint32_t seed = first_seed; seed <= last_seed; ++seed) {
+        ft::SyntheticSpec spec;
+        spec.seed = seed;
+        spec.scenario = "static";
+        const double jitter = run_one(basis, spec, config).static_std_deg.maxCoeff();
+        spec.scenario = "step";
+        const double step = run_one(basis, spec, config).step_delay_ms;
+        spec.scenario = "sweep";
+        const double sweep = run_one(basis, spec, config).pose_mae_deg.maxCoeff();
+        std_mean += jitter / seeds;
+        std_max = std::max(std_max, jitter);
+        step_mean += step / seeds;
+        step_max = std::max(step_max, step < 0 ? 1e9 : step);
+        sweep_max = std::max(sweep_max, sweep);
+      }
+      std::printf("%-6s %6.2f %9.4f %16.3f %14.3f %13.0f %11.0f %14.3f\n", motion ? "cv" : "zero", factor,
+                  motion ? config.rotation_accel_deg : config.rotation_rate_deg, std_mean, std_max, step_mean, step_max,
+                  sweep_max);
+    }
 }
 
 bool read_pts(const std::string& path, std::array<std::array<float, 2>, 68>& pts) {
@@ -200,9 +250,11 @@ std::pair<uint32_t, uint32_t> parse_seeds(const std::string& text) {
 
 int run_eval(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds", "--residual-noise", "--sigma-px", "--update", "--gate"});
+  // Flags without a value: --paper-filter, --tradeoff.
   if (args.has("--help")) {
     std::printf("usage: facetrack kernel-eval [--seed N | --seeds A-B] [FILTER]\n"
                 "                             [--residual-noise LANDMARK_MODEL.ftlm]  (noise = its measured residuals)\n"
+                "       facetrack kernel-eval --tradeoff [--seeds A-B] [FILTER]  (jitter/lag over the process noise)\n"
                 "       facetrack kernel-eval --faces DIR_WITH_PTS [--poses POSES.csv] [--sigma-px S] [FILTER]\n"
                 "FILTER: [--paper-filter] (alternating updates, no gate, the paper's process noise)\n"
                 "        [--update joint|alternating] [--gate CHI2] (override one piece; gate 0 = off)\n");
@@ -230,6 +282,10 @@ int run_eval(int argc, char** argv) {
                 *std::min_element(residual_iod.begin(), residual_iod.end()),
                 *std::max_element(residual_iod.begin(), residual_iod.end()),
                 std::accumulate(residual_iod.begin(), residual_iod.end(), 0.0) / static_cast<double>(residual_iod.size()));
+  }
+  if (args.has("--tradeoff")) {
+    tradeoff_report(basis, seeds.first, seeds.second, base);
+    return 0;
   }
   synthetic_report(basis, seeds.first, seeds.second, base, residual_iod);
   return 0;
