@@ -6,9 +6,16 @@ BUILD=${1:-build}
 FT="$BUILD/tools/facetrack"
 run() { echo; echo "\$ $*"; "$@"; }
 
-# Synthetic protocol (640x480, face ~200 px, 30 fps), default filter, seeds 1-8:
-# per-seed rows, mean and worst seed, and the issue 4 targets checked (worst seed).
+# Synthetic protocol (640x480, face ~200 px, 30 fps), default filter, seeds 1-8
+# (held out: the filter was tuned on seeds 9-24): per-seed rows (with the frame
+# on which the shape registered), mean and worst seed, and the issue 4 targets.
 run "$FT" kernel-eval --seeds 1-8
+# The tuning seeds.
+run "$FT" kernel-eval --seeds 9-24
+# Jitter/lag trade-off of both motion models over their process noise, with and
+# without the manoeuvre gate (tuning seeds).
+run "$FT" kernel-eval --tradeoff --seeds 9-24
+run "$FT" kernel-eval --tradeoff --seeds 9-24 --gate 0
 # The paper's filter (alternating block updates, fixed fading memory), same seeds.
 run "$FT" kernel-eval --seeds 1-8 --paper-filter
 # Each default change alone: the alternating updates with the new noise and gate,
