@@ -157,6 +157,7 @@ def facetrack_speed(exe: Path, faces_dir: Path, repeat: int) -> dict:
     figures = {}
     # The first figure of each line is the thread's CPU time (wall time follows in brackets).
     for key, pattern in (("model_ms_median", r"regression ms/face(?: \(median\))?\s+([0-9.]+)"),
+                         ("mirror_ms_median", r"mirrored view ms/face\s+([0-9.]+)"),
                          ("track_ms_median", r"tracking-mode ms/face\s+([0-9.]+)"),
                          ("detect_vga_ms", r"detection ms on 640x480\s+([0-9.]+)"),
                          ("mean_nme_own", r"mean NME\s+([0-9.]+)%")):
@@ -322,14 +323,18 @@ def targets_summary(rows, runs) -> str:
     if dlib:
         out.append(f"- mean NME ratio facetrack / dlib: {ft['mean'] / dlib['mean']:.2f} "
                    f"(dlib {fmt_pct(dlib['mean'])}; median ratio {ft['median'] / dlib['median']:.2f}).")
-    ms = ft.get("model_ms_median")
-    if ms:
-        out.append(f"- facetrack regression {ms:.3f} ms/face median (target <= 0.5 ms): "
+    for label, key in (("detection mode (one cascade + the mirrored view, the NME above)", "model_ms_median"),
+                       ("one cascade from the detector box", "one_cascade_ms"),
+                       ("tracking mode (one cascade from the previous shape, the per-frame cost)", "track_ms")):
+        ms = ft.get(key)
+        if not ms:
+            continue
+        out.append(f"- facetrack {label}: {ms:.3f} ms/face median (target <= 0.5 ms): "
                    f"{'met' if ms <= 0.5 else 'NOT met'}.")
         if dlib and dlib.get("model_ms_median"):
             ratio = dlib["model_ms_median"] / ms
-            out.append(f"- dlib's predictor / facetrack's regression, same run: {ratio:.2f}x "
-                       f"(target >= 4x): {'met' if ratio >= 4 else 'NOT met'}.")
+            out.append(f"  dlib's predictor / this, same run: {ratio:.2f}x (target >= 4x): "
+                       f"{'met' if ratio >= 4 else 'NOT met'}.")
     for video, peers in runs.items():
         ref = peers.get("facetrack", {})
         if "loop_ms" in ref:
@@ -493,7 +498,11 @@ def main() -> int:
         if not with_times and facetrack_has(exe, "bench-landmarks"):
             speed = facetrack_speed(exe, faces_dir, args.repeat)
             ft_speed = speed
-            rows[-1]["model_ms_median"] = speed.get("model_ms_median")
+            # The NME above is detection mode's (one cascade + the mirrored view): its time is both.
+            one = speed.get("model_ms_median")
+            rows[-1]["one_cascade_ms"] = one
+            rows[-1]["track_ms"] = speed.get("track_ms_median")
+            rows[-1]["model_ms_median"] = one + speed.get("mirror_ms_median", 0.0) if one else None
             print(f"peers: facetrack regression {fmt_ms(speed.get('model_ms_median'))} ms/face "
                   "(facetrack bench-landmarks)", flush=True)
             crosscheck_speed.append(speed["text"])

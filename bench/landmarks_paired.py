@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Paired comparison of landmark predictions on the same faces.
+
+usage: bench/landmarks_paired.py GT_DIR PRED_DIR [PRED_DIR ...]
+
+Every PRED_DIR holds NAME.pts files (as `facetrack landmarks` writes them) for
+faces of GT_DIR. Only faces predicted in every directory are compared, so the
+differences are paired: per face, NME(this) - NME(first), averaged, with its
+standard error. On ~200 faces the unpaired spread of a mean NME is ~0.15
+points, the paired one ~0.03, which is what makes small changes decidable.
+NME: mean point-to-point error over the 68 points / outer-eye-corner distance.
+"""
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def read_pts(path: Path) -> np.ndarray:
+    text = path.read_text()
+    body = text.split("{", 1)[1].split("}", 1)[0].split()
+    return np.array(body, dtype=float).reshape(-1, 2)
+
+
+def nme(pred: np.ndarray, truth: np.ndarray) -> float:
+    iod = np.linalg.norm(truth[36] - truth[45])
+    return float(np.mean(np.linalg.norm(pred - truth, axis=1)) / iod)
+
+
+def main() -> int:
+    if len(sys.argv) < 3:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    gt = Path(sys.argv[1])
+    dirs = [Path(d) for d in sys.argv[2:]]
+    names = sorted(p.name for p in gt.glob("*.pts"))
+    common = [n for n in names if all((d / n).is_file() for d in dirs)]
+    if not common:
+        print("no face is predicted in every directory", file=sys.stderr)
+        return 1
+    truth = {n: read_pts(gt / n) for n in common}
+    errors = {d: np.array([nme(read_pts(d / n), truth[n]) for n in common]) for d in dirs}
+    base = errors[dirs[0]]
+    print(f"faces {len(common)} (of {len(names)}) predicted in all {len(dirs)} directories")
+    print(f"{'predictions':40s} {'mean NME':>9s} {'median':>8s}  {'paired difference to the first':s}")
+    for d in dirs:
+        e = errors[d]
+        diff = e - base
+        se = diff.std(ddof=1) / np.sqrt(len(diff)) if len(diff) > 1 else 0.0
+        print(f"{str(d):40s} {100 * e.mean():8.3f}% {100 * np.median(e):7.3f}%  "
+              f"{100 * diff.mean():+.3f} +- {100 * se:.3f} points")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
