@@ -361,8 +361,13 @@ double FaceKernel::fade_pose_on_maneuver(const Measurements& m) {
   auto chi2 = [&](double fading) { return delta.dot((frame_cov + fading * pose_cov).ldlt().solve(delta)); };
   const double d2 = chi2(1.0);
   if (!std::isfinite(d2) || d2 <= config_.maneuver_gate_chi2) return 1.0;
-  const double fading = config_.maneuver_fading == KernelConfig::ManeuverFading::kChi2 ? std::min(d2, kMaxManeuverFading)
-                                                                         : consistent_fading(chi2);
+  // The consistent factor is capped at d^2 (the kChi2 rule): where the
+  // statistic is dominated by a direction the pose is sure of, bringing it
+  // down to its mean would inflate every pose direction, and a noise false
+  // alarm then jumped the pitch by 2.5 deg at 3 px (docs/kernel.md).
+  const double fading = std::min(d2, config_.maneuver_fading == KernelConfig::ManeuverFading::kChi2
+                                         ? kMaxManeuverFading
+                                         : consistent_fading(chi2));
   std::vector<int> faded = pose_index_;
   const double root = std::sqrt(fading);
   filter_.P()(faded, Eigen::all) *= root;

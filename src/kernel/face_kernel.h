@@ -96,7 +96,8 @@ struct KernelConfig {
   double maneuver_gate_chi2 = 16.8;
   // How much a manoeuvre fades the pose: kConsistent (default) by the factor
   // that brings the test statistic down to its mean (6), so a false alarm just
-  // over the gate costs little memory; kChi2 by the statistic d^2 itself.
+  // over the gate costs little memory, but never more than d^2; kChi2 by the
+  // statistic d^2 itself.
   enum class ManeuverFading { kConsistent, kChi2 };
   ManeuverFading maneuver_fading = ManeuverFading::kConsistent;
   // Process noise, one standard deviation per sqrt(second) (zero-order model),

@@ -73,6 +73,15 @@ TEST(FaceKernel, ConvergesFromAColdStartWithinTenFrames) {
   EXPECT_LE(f.frames_to_pose_2deg, 10);
 }
 
+// Seed 6 at 3 px draws a noise false alarm of the manoeuvre test on frame 75;
+// fading the pose by more than d^2 there jumped the pitch 2.5 deg out of the
+// band (settled only at frame 77). The fading is capped at d^2.
+TEST(FaceKernel, ANoiseFalseAlarmDoesNotThrowAStillHeadOutOfTheTwoDegreeBand) {
+  ft::KernelFigures f = figures(sequence("static", 3.0, 6), FT_MOTION_ZERO_ORDER, 3.0);
+  EXPECT_GE(f.frames_to_pose_2deg, 1);
+  EXPECT_LE(f.frames_to_pose_2deg, 10);
+}
+
 TEST(FaceKernel, FollowsAStepWithinAFewFramesWithEitherMotionModel) {
   auto frames = sequence("step", 1.5);
   for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
