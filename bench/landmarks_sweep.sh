@@ -58,3 +58,7 @@ python3 bench/landmarks_paired.py "$held" $(for n in $names; do echo "$out/pred_
 echo "# with the mirrored view (--mirror 1, detection mode), paired against the first line's one cascade"
 first=$(echo "$names" | head -1)
 python3 bench/landmarks_paired.py "$held" "$out/pred_${first}_m0" $(for n in $names; do echo "$out/pred_${n}_m1"; done)
+echo "# one cascade's time on the held-out faces, the models one after the other in this run"
+for n in $names; do
+  printf '%-10s %s\n' "$n" "$("$exe" bench-landmarks --data "$held" --model "$out/$n.ftlm" --mirror 0 --repeat 3 | grep '^regression ms/face')"
+done
