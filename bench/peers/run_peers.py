@@ -258,7 +258,8 @@ def track_facemark(kind: str, tool: Path, model: Path, video: Path, max_frames: 
     out = subprocess.run([str(tool), "track", "--kind", kind, "--model", str(model), "--video", str(video),
                           "--frames", str(max_frames), "--pick", pl.PICK_RULE],
                          check=True, capture_output=True, text=True).stdout
-    vals = dict(kv.split("=") for kv in out.split())
+    # FacemarkLBF prints "loading data from : MODEL" on stdout when it loads: keep key=value tokens only.
+    vals = dict(kv.split("=", 1) for kv in out.split() if "=" in kv)
     return {"frames": int(vals["frames"]), "tracked": int(vals["fitted"]), "detections": int(vals["frames"]),
             "model_ms": float(vals["model_ms"]), "loop_ms": float(vals["loop_ms"])}
 
