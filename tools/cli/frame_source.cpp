@@ -1,14 +1,17 @@
 #include "cli/frame_source.h"
 
 #include <sys/stat.h>
+#include <time.h>
 
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "capture/reconnecting_source.h"
 #include "capture/v4l2_camera.h"
 #include "common/clock.h"
 #include "common/error.h"
@@ -27,13 +30,35 @@ void set_view(InputFrame& out) {
   out.frame.timestamp_us = out.capture_us;
 }
 
+// Sleeps ms milliseconds unless a signal handler runs meanwhile (Ctrl-C in
+// `track` and `mouse`, whose handlers end the loop): then asks to stop waiting.
+bool sleep_unless_signalled(int ms) {
+  timespec left{ms / 1000, static_cast<long>(ms % 1000) * 1000000L};
+  return ::nanosleep(&left, &left) == 0;
+}
+
+// A webcam that rides out an unplug: the reconnect is announced on stderr and
+// the next frame comes from the re-opened device, on the same steady clock.
 class CameraInput : public FrameInput {
  public:
-  CameraInput(const std::string& path, const InputOptions& o) : timeout_ms_(o.timeout_ms), camera_(options(path, o)) {
-    camera_.open();
+  CameraInput(const std::string& path, const InputOptions& o) : path_(path), timeout_ms_(o.timeout_ms) {
+    auto camera = std::make_unique<V4l2Camera>(options(path, o));
+    camera_ = camera.get();
+    source_ = std::make_unique<ReconnectingSource>(
+        std::move(camera), ReconnectPolicy{kRetryMs, -1}, [this](const ReconnectNotice& n) { announce(n); },
+        [this](int ms) {
+          stopped_ = !sleep_unless_signalled(ms);
+          return !stopped_;
+        });
+    source_->open();  // a camera missing at start is an error, not an outage
   }
   bool next(InputFrame& out) override {
-    camera_.grab(captured_, timeout_ms_);
+    try {
+      source_->grab(captured_, timeout_ms_);
+    } catch (const Error&) {
+      if (stopped_) return false;  // Ctrl-C while waiting for the camera: end of stream
+      throw;
+    }
     captured_.storage.copyTo(out.bgr);  // kColor decodes to BGR already
     if (start_us_ == 0) start_us_ = captured_.frame.timestamp_us;
     out.capture_us = captured_.frame.timestamp_us;
@@ -42,28 +67,41 @@ class CameraInput : public FrameInput {
     set_view(out);
     return true;
   }
-  double fps() const override { return camera_.mode().fps; }
-  cv::Size size() const override { return {camera_.mode().width, camera_.mode().height}; }
+  double fps() const override { return camera_->mode().fps; }
+  cv::Size size() const override { return {camera_->mode().width, camera_->mode().height}; }
   int64_t frame_count() const override { return -1; }
   std::string description() const override {
-    auto m = camera_.mode();
-    return format("camera %s (%s) %dx%d %s @ %.1f fps", path_.c_str(), camera_.name().c_str(), m.width, m.height,
+    auto m = camera_->mode();
+    return format("camera %s (%s) %dx%d %s @ %.1f fps", path_.c_str(), camera_->name().c_str(), m.width, m.height,
                   fourcc_name(m.fourcc).c_str(), m.fps);
   }
-  std::vector<std::string> notes() const override { return camera_.notes(); }
+  std::vector<std::string> notes() const override { return camera_->notes(); }
 
  private:
-  V4l2Options options(const std::string& path, const InputOptions& o) {
-    path_ = path;
+  static constexpr int kRetryMs = 1000;
+
+  static V4l2Options options(const std::string& path, const InputOptions& o) {
     V4l2Options v;
     v.path = path;
     v.request = {o.width, o.height, static_cast<float>(o.fps), o.format};
     v.target = DecodeTarget::kColor;
     return v;
   }
+  // One line each way; the leading newline ends a `\r` progress line.
+  void announce(const ReconnectNotice& n) const {
+    if (n.event == ReconnectEvent::kLost)
+      std::fprintf(stderr, "\ncamera %s lost: %s; reconnecting every %d s (Ctrl-C to stop)\n", path_.c_str(),
+                   n.message.c_str(), kRetryMs / 1000);
+    else
+      std::fprintf(stderr, "camera %s is back (%s, %d attempt%s)\n", path_.c_str(), n.message.c_str(), n.attempts,
+                   n.attempts == 1 ? "" : "s");
+  }
+
   std::string path_;
   int timeout_ms_;
-  V4l2Camera camera_;
+  V4l2Camera* camera_ = nullptr;  // owned by source_
+  std::unique_ptr<ReconnectingSource> source_;
+  bool stopped_ = false;
   CapturedFrame captured_;
   int64_t start_us_ = 0;
   uint64_t index_ = 0;

@@ -8,7 +8,10 @@
 // Promises: next() yields BGR frames in order with a capture time on the
 // steady clock (the tracker's latency clock) and the position in the stream;
 // open() throws ft::Error (FT_ERR_NOT_FOUND, FT_ERR_IO, a camera status) with a
-// message naming the source.
+// message naming the source. A camera unplugged mid-stream is re-opened every
+// second (one stderr line when lost, one when back) and next() then goes on with
+// the same index and clock; a signal handler running meanwhile (Ctrl-C) makes
+// next() return false. Camera timeouts still throw.
 // Thread safety: one thread.
 #pragma once
 
