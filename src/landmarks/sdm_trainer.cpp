@@ -76,6 +76,52 @@ std::mt19937 rng_for(uint32_t seed, uint32_t a, uint32_t b) {
   return std::mt19937(seq);
 }
 
+// Starts that should not end on the face, one of four kinds per k (k % 4): 0
+// displaced and rescaled near the face; 1, 2 a small face somewhere on the
+// background; 3 a part of the face taken for a whole one (a detector false
+// positive on the chin, mouth or an eye: a face a quarter to 0.6 of its size on
+// one of its own points). For the first `faces` faces, `per_face` each.
+std::vector<Sample> make_probes(const std::vector<Face>& from, int faces, int per_face, uint32_t seed,
+                                const FaceFrame& frame, int threads) {
+  std::vector<Sample> probes(static_cast<size_t>(faces) * per_face);
+  parallel_for(faces, threads, [&](int fi, int) {
+    const Face& f = from[static_cast<size_t>(fi)];
+    for (int k = 0; k < per_face; ++k) {
+      std::mt19937 rng = rng_for(seed, static_cast<uint32_t>(fi), static_cast<uint32_t>(k));
+      std::uniform_real_distribution<float> u(0.0f, 1.0f);
+      float iod = inter_ocular(f.truth);
+      Similarity to_face = estimate_similarity(frame.reference, f.truth);
+      Similarity move;
+      const int kind = k % 4;
+      if (kind == 0) {
+        float dir = 2 * kPi * u(rng), dist = (0.5f + u(rng)) * iod, sc = std::exp(u(rng) - 0.5f);
+        float rot = (u(rng) - 0.5f) * 1.2f;
+        move.a = sc * std::cos(rot);
+        move.b = sc * std::sin(rot);
+        cv::Point2f c = f.truth[30];
+        cv::Point2f m = move.apply(c);
+        move.tx = c.x - m.x + dist * std::cos(dir);
+        move.ty = c.y - m.y + dist * std::sin(dir);
+      } else {
+        const bool on_face = kind == 3;
+        float sc = on_face ? 0.25f + 0.35f * u(rng) : 0.3f + 0.4f * u(rng);
+        move.a = sc;
+        cv::Point2f target =
+            on_face ? f.truth[static_cast<size_t>(std::min(kShapePoints - 1, static_cast<int>(u(rng) * kShapePoints)))]
+                    : cv::Point2f(u(rng) * static_cast<float>(f.gray.cols), u(rng) * static_cast<float>(f.gray.rows));
+        cv::Point2f m = move.apply(f.truth[30]);
+        move.tx = target.x - m.x;
+        move.ty = target.y - m.y;
+      }
+      Sample& s = probes[static_cast<size_t>(fi) * per_face + k];
+      s.face = fi;
+      s.start = s.current = transform(to_face.then(move), frame.reference);
+      s.prepared = prepare_face(f.gray, s.start, frame);
+    }
+  });
+  return probes;
+}
+
 cv::Mat load_gray(const std::string& path) {
   cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
   if (img.empty()) throw Error(FT_ERR_IO, format("%s: unreadable image", path.c_str()));
@@ -309,6 +355,7 @@ class Trainer {
   void run_stages(const std::vector<SdmStage>& stages, std::vector<Sample>& samples, RowMatF* last_features) const;
   void train_confidence(const RowMatF& last_features);
   void measure_holdout(TrainReport& report);
+  void check_confidence_on_holdout(const std::vector<std::optional<Shape>>& fitted) const;
 
   TrainOptions opt_;
   std::vector<Face> train_, holdout_;  // train_ holds each face and then its mirror image
@@ -574,42 +621,12 @@ void Trainer::run_stages(const std::vector<SdmStage>& stages, std::vector<Sample
 }
 
 void Trainer::train_confidence(const RowMatF& positives_features) {
-  // Probes: starts far from the face or on the background, run through the cascade
-  // like real inputs; labelled by where their last-stage input actually sits.
+  // Probes: starts far from the face, on the background or on a part of the face,
+  // run through the cascade like real inputs; labelled by where their last-stage
+  // input actually sits.
   const int faces = static_cast<int>(train_.size() / 2);  // originals only
-  const int per_face = 3;
-  std::vector<Sample> probes(static_cast<size_t>(faces) * per_face);
-  parallel_for(faces, opt_.threads, [&](int fi, int) {
-    const Face& f = train_[static_cast<size_t>(fi)];
-    for (int k = 0; k < per_face; ++k) {
-      std::mt19937 rng = rng_for(opt_.seed ^ 0xc0ffeeu, static_cast<uint32_t>(fi), static_cast<uint32_t>(k));
-      std::uniform_real_distribution<float> u(0.0f, 1.0f);
-      float iod = inter_ocular(f.truth);
-      Similarity to_face = estimate_similarity(model_.frame.reference, f.truth);
-      Similarity move;
-      if (k == 0) {  // displaced and rescaled near the face
-        float dir = 2 * kPi * u(rng), dist = (0.5f + u(rng)) * iod, sc = std::exp(u(rng) - 0.5f);
-        float rot = (u(rng) - 0.5f) * 1.2f;
-        move.a = sc * std::cos(rot);
-        move.b = sc * std::sin(rot);
-        cv::Point2f c = f.truth[30];
-        cv::Point2f m = move.apply(c);
-        move.tx = c.x - m.x + dist * std::cos(dir);
-        move.ty = c.y - m.y + dist * std::sin(dir);
-      } else {  // a small face somewhere on the background
-        float sc = 0.3f + 0.4f * u(rng);
-        move.a = sc;
-        cv::Point2f target(u(rng) * static_cast<float>(f.gray.cols), u(rng) * static_cast<float>(f.gray.rows));
-        cv::Point2f m = move.apply(f.truth[30]);
-        move.tx = target.x - m.x;
-        move.ty = target.y - m.y;
-      }
-      Sample& s = probes[static_cast<size_t>(fi) * per_face + k];
-      s.face = fi;
-      s.start = s.current = transform(to_face.then(move), model_.frame.reference);
-      s.prepared = prepare_face(f.gray, s.start, model_.frame);
-    }
-  });
+  const int per_face = 4;
+  std::vector<Sample> probes = make_probes(train_, faces, per_face, opt_.seed ^ 0xc0ffeeu, model_.frame, opt_.threads);
   RowMatF probe_features;
   run_stages(model_.stages, probes, &probe_features);
   // Class 1: the training starts (their last-stage inputs) that sit on the face.
@@ -686,6 +703,37 @@ void Trainer::measure_holdout(TrainReport& report) {
   report.holdout_nme = static_cast<float>(nme_sum / n);
   log(format("held-out faces: %d fitted (%d without a detection), mean NME %.2f%%", n, report.holdout_missed,
              100.0 * report.holdout_nme));
+  check_confidence_on_holdout(fitted);
+}
+
+// The confidence classifier on faces it never saw: how many good held-out fits
+// it would reject, and how many probes that end off the face (each kind of
+// make_probes) it would accept at the default threshold 0.5.
+void Trainer::check_confidence_on_holdout(const std::vector<std::optional<Shape>>& fitted) const {
+  auto shared = std::make_shared<const SdmModel>(model_);
+  int good = 0, good_rejected = 0;
+  for (size_t i = 0; i < holdout_.size(); ++i) {
+    const Face& f = holdout_[i];
+    if (!fitted[i] || nme(*fitted[i], f.truth) >= 0.08f) continue;
+    SdmRegressor regressor(shared);
+    ++good;
+    if (regressor.fit(f.gray, shape_in_box(model_.box_shape, cv::Rect2f(*f.largest))).confidence < 0.5f) ++good_rejected;
+  }
+  constexpr int kKinds = 4;
+  std::vector<Sample> probes = make_probes(holdout_, static_cast<int>(holdout_.size()), kKinds, opt_.seed ^ 0xbadfaceu,
+                                           model_.frame, opt_.threads);
+  RowMatF features;
+  run_stages(model_.stages, probes, &features);
+  std::array<int, kKinds> off{}, accepted{};
+  for (size_t i = 0; i < probes.size(); ++i) {
+    if (nme(probes[i].current, holdout_[static_cast<size_t>(probes[i].face)].truth) <= 0.25f) continue;
+    const size_t kind = i % kKinds;
+    ++off[kind];
+    if (confidence_of(model_.confidence, features.row(static_cast<Eigen::Index>(i)).data()) >= 0.5f) ++accepted[kind];
+  }
+  log(format("confidence on held-out faces: %d of %d good fits rejected; probes ending off the face accepted: "
+             "near %d/%d, background %d/%d, part of the face %d/%d",
+             good_rejected, good, accepted[0], off[0], accepted[1] + accepted[2], off[1] + off[2], accepted[3], off[3]));
 }
 
 SdmModel Trainer::run(TrainReport& report) {
