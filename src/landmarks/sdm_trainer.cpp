@@ -355,7 +355,7 @@ class Trainer {
   void run_stages(const std::vector<SdmStage>& stages, std::vector<Sample>& samples, RowMatF* last_features) const;
   void train_confidence(const RowMatF& last_features);
   void measure_holdout(TrainReport& report);
-  void check_confidence_on_holdout(const std::vector<std::optional<Shape>>& fitted) const;
+  void check_confidence_on_holdout(const std::vector<std::optional<FitResult>>& fitted) const;
 
   TrainOptions opt_;
   std::vector<Face> train_, holdout_;  // train_ holds each face and then its mirror image
@@ -674,12 +674,12 @@ void Trainer::measure_holdout(TrainReport& report) {
   model_.residual_std_iod.fill(0.0f);
   if (holdout_.empty()) return;
   auto shared = std::make_shared<const SdmModel>(model_);
-  std::vector<std::optional<Shape>> fitted(holdout_.size());
+  std::vector<std::optional<FitResult>> fitted(holdout_.size());
   parallel_for(static_cast<int>(holdout_.size()), opt_.threads, [&](int i, int) {
     const Face& f = holdout_[static_cast<size_t>(i)];
     if (!f.largest) return;
     SdmRegressor regressor(shared);
-    fitted[static_cast<size_t>(i)] = regressor.fit(f.gray, shape_in_box(model_.box_shape, cv::Rect2f(*f.largest))).shape;
+    fitted[static_cast<size_t>(i)] = regressor.fit(f.gray, shape_in_box(model_.box_shape, cv::Rect2f(*f.largest)));
   });
   std::array<double, kShapePoints> sq{};
   double nme_sum = 0;
@@ -689,10 +689,10 @@ void Trainer::measure_holdout(TrainReport& report) {
     const Shape& truth = holdout_[i].truth;
     float iod = inter_ocular(truth);
     for (int p = 0; p < kShapePoints; ++p) {
-      cv::Point2f d = ((*fitted[i])[p] - truth[p]) * (1.0f / iod);
+      cv::Point2f d = (fitted[i]->shape[p] - truth[p]) * (1.0f / iod);
       sq[static_cast<size_t>(p)] += 0.5 * (d.x * d.x + d.y * d.y);
     }
-    nme_sum += nme(*fitted[i], truth);
+    nme_sum += nme(fitted[i]->shape, truth);
     ++n;
   }
   report.holdout_faces = static_cast<int>(holdout_.size());
@@ -709,15 +709,12 @@ void Trainer::measure_holdout(TrainReport& report) {
 // The confidence classifier on faces it never saw: how many good held-out fits
 // it would reject, and how many probes that end off the face (each kind of
 // make_probes) it would accept at the default threshold 0.5.
-void Trainer::check_confidence_on_holdout(const std::vector<std::optional<Shape>>& fitted) const {
-  auto shared = std::make_shared<const SdmModel>(model_);
+void Trainer::check_confidence_on_holdout(const std::vector<std::optional<FitResult>>& fitted) const {
   int good = 0, good_rejected = 0;
   for (size_t i = 0; i < holdout_.size(); ++i) {
-    const Face& f = holdout_[i];
-    if (!fitted[i] || nme(*fitted[i], f.truth) >= 0.08f) continue;
-    SdmRegressor regressor(shared);
+    if (!fitted[i] || nme(fitted[i]->shape, holdout_[i].truth) >= 0.08f) continue;
     ++good;
-    if (regressor.fit(f.gray, shape_in_box(model_.box_shape, cv::Rect2f(*f.largest))).confidence < 0.5f) ++good_rejected;
+    if (fitted[i]->confidence < 0.5f) ++good_rejected;
   }
   constexpr int kKinds = 4;
   std::vector<Sample> probes = make_probes(holdout_, static_cast<int>(holdout_.size()), kKinds, opt_.seed ^ 0xbadfaceu,
