@@ -4,7 +4,9 @@
 // Represents: one face stream. With a face from the previous frame, the next
 // frame starts from the reference shape similarity-aligned to that face and no
 // detector runs; when the confidence drops below min_confidence the face is
-// lost and the detector searches (first around the last box, then the frame).
+// lost and the detector searches (first around the last box, then the frame);
+// its boxes are fitted largest first, the first accepted fit is the face, and
+// that fit is refined with the mirrored view (fit_first_accepted below).
 // Requires: a loaded model and detector (constructed by the caller).
 // Promises: LandmarkResult.points are finite; when found is false they are
 // zero, box and confidence too (the library never reports unmeasured values).
