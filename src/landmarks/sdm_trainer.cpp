@@ -76,11 +76,12 @@ std::mt19937 rng_for(uint32_t seed, uint32_t a, uint32_t b) {
   return std::mt19937(seq);
 }
 
-// Starts that should not end on the face, one of four kinds per k (k % 4): 0
+// Starts that should not end on the face, one of four kinds per k (k % kProbeKinds): 0
 // displaced and rescaled near the face; 1, 2 a small face somewhere on the
 // background; 3 a part of the face taken for a whole one (a detector false
 // positive on the chin, mouth or an eye: a face a quarter to 0.6 of its size on
 // one of its own points). For the first `faces` faces, `per_face` each.
+constexpr int kProbeKinds = 4;
 std::vector<Sample> make_probes(const std::vector<Face>& from, int faces, int per_face, uint32_t seed,
                                 const FaceFrame& frame, int threads) {
   std::vector<Sample> probes(static_cast<size_t>(faces) * per_face);
@@ -92,7 +93,7 @@ std::vector<Sample> make_probes(const std::vector<Face>& from, int faces, int pe
       float iod = inter_ocular(f.truth);
       Similarity to_face = estimate_similarity(frame.reference, f.truth);
       Similarity move;
-      const int kind = k % 4;
+      const int kind = k % kProbeKinds;
       if (kind == 0) {
         float dir = 2 * kPi * u(rng), dist = (0.5f + u(rng)) * iod, sc = std::exp(u(rng) - 0.5f);
         float rot = (u(rng) - 0.5f) * 1.2f;
@@ -625,7 +626,7 @@ void Trainer::train_confidence(const RowMatF& positives_features) {
   // run through the cascade like real inputs; labelled by where their last-stage
   // input actually sits.
   const int faces = static_cast<int>(train_.size() / 2);  // originals only
-  const int per_face = 4;
+  const int per_face = kProbeKinds;  // one of each kind per face
   std::vector<Sample> probes = make_probes(train_, faces, per_face, opt_.seed ^ 0xc0ffeeu, model_.frame, opt_.threads);
   RowMatF probe_features;
   run_stages(model_.stages, probes, &probe_features);
@@ -716,15 +717,14 @@ void Trainer::check_confidence_on_holdout(const std::vector<std::optional<FitRes
     ++good;
     if (fitted[i]->confidence < 0.5f) ++good_rejected;
   }
-  constexpr int kKinds = 4;
-  std::vector<Sample> probes = make_probes(holdout_, static_cast<int>(holdout_.size()), kKinds, opt_.seed ^ 0xbadfaceu,
+  std::vector<Sample> probes = make_probes(holdout_, static_cast<int>(holdout_.size()), kProbeKinds, opt_.seed ^ 0xbadfaceu,
                                            model_.frame, opt_.threads);
   RowMatF features;
   run_stages(model_.stages, probes, &features);
-  std::array<int, kKinds> off{}, accepted{};
+  std::array<int, kProbeKinds> off{}, accepted{};
   for (size_t i = 0; i < probes.size(); ++i) {
     if (nme(probes[i].current, holdout_[static_cast<size_t>(probes[i].face)].truth) <= 0.25f) continue;
-    const size_t kind = i % kKinds;
+    const size_t kind = i % kProbeKinds;
     ++off[kind];
     if (confidence_of(model_.confidence, features.row(static_cast<Eigen::Index>(i)).data()) >= 0.5f) ++accepted[kind];
   }
