@@ -1,4 +1,5 @@
 target_sources(ft_core PRIVATE
+  canvas_warp.cpp
   descriptor.cpp
   hot_loops.cpp
   landmark_tracker.cpp

@@ -14,11 +14,9 @@ namespace {
 constexpr float kTwoPi = 6.283185307179586f;
 
 // Per patch offset (column or row): the Gaussian weight times the tent weight of
-// each of the 4 cells, and the span of offsets where each cell's weight is not
-// zero. Depends only on the cell size.
+// each of the 4 cells (zero outside the cell's tent). Depends only on the cell size.
 struct AxisWeights {
   float w[4][4 * kMaxCell];
-  int begin[4], end[4];
 };
 
 AxisWeights make_axis_weights(int cell) {
@@ -26,17 +24,11 @@ AxisWeights make_axis_weights(int cell) {
   const float c = static_cast<float>(cell);
   const float sigma = 2.0f * c;
   for (int j = 0; j < 4; ++j) {
-    a.begin[j] = 4 * cell;
-    a.end[j] = 0;
     for (int i = 0; i < 4 * cell; ++i) {
       float u = static_cast<float>(i) - 2.0f * c + 0.5f;  // pixel centre relative to the patch centre
       float g = std::exp(-u * u / (2.0f * sigma * sigma));
       float tent = std::max(0.0f, 1.0f - std::fabs(u / c + 1.5f - static_cast<float>(j)));  // cell j centred at j
       a.w[j][i] = g * tent;
-      if (tent > 0.0f) {
-        a.begin[j] = std::min(a.begin[j], i);
-        a.end[j] = i + 1;
-      }
     }
   }
   return a;
@@ -67,15 +59,34 @@ FT_ALWAYS_INLINE void add_scaled8(float* acc, const float* v, float w) {
   std::memcpy(acc, &a, sizeof(a));
 }
 
-// acc = sum over i in [begin, end) of weights[i] * the 8 bins of pixel i.
-FT_ALWAYS_INLINE void weighted_sum8(const float* rows, const float* weights, int begin, int end, float* acc) {
-  Bins8 a = {0, 0, 0, 0, 0, 0, 0, 0};
-  for (int i = begin; i < end; ++i) {
-    Bins8 b;
-    std::memcpy(&b, rows + static_cast<size_t>(i) * kOrientationBins, sizeof(b));
-    a += weights[i] * b;
+// The 4 cell columns' weighted sums of one patch row over pixels [begin, end):
+// sums[cx] = sum_i weights[cx][i] * the 8 bins of pixel i (weights are zero
+// outside a column's span). All four columns in one pass, two pixels per step:
+// eight independent accumulator chains, so the multiply-adds are bound by
+// throughput, not by the latency of one running sum (which made the one-column,
+// one-chain version four times slower).
+FT_ALWAYS_INLINE void row_cell_sums(const float* rows, const float (*weights)[4 * kMaxCell], int begin, int end,
+                                    float (*sums)[kOrientationBins]) {
+  Bins8 even[4] = {}, odd[4] = {};
+  int i = begin;
+  for (; i + 2 <= end; i += 2) {
+    Bins8 p, q;
+    std::memcpy(&p, rows + static_cast<size_t>(i) * kOrientationBins, sizeof(p));
+    std::memcpy(&q, rows + static_cast<size_t>(i + 1) * kOrientationBins, sizeof(q));
+    for (int cx = 0; cx < 4; ++cx) {
+      even[cx] += weights[cx][i] * p;
+      odd[cx] += weights[cx][i + 1] * q;
+    }
   }
-  std::memcpy(acc, &a, sizeof(a));
+  if (i < end) {
+    Bins8 p;
+    std::memcpy(&p, rows + static_cast<size_t>(i) * kOrientationBins, sizeof(p));
+    for (int cx = 0; cx < 4; ++cx) even[cx] += weights[cx][i] * p;
+  }
+  for (int cx = 0; cx < 4; ++cx) {
+    Bins8 s = even[cx] + odd[cx];
+    std::memcpy(sums[cx], &s, sizeof(s));
+  }
 }
 
 // Sum of squares of a descriptor, eight lanes at a time.
@@ -99,10 +110,13 @@ FT_ALWAYS_INLINE float sum_of_squares(const float* d) {
   return s;
 }
 
-FT_ALWAYS_INLINE void weighted_sum8(const float* rows, const float* weights, int begin, int end, float* acc) {
-  float a[kOrientationBins] = {};
-  for (int i = begin; i < end; ++i) add_scaled8(a, rows + static_cast<size_t>(i) * kOrientationBins, weights[i]);
-  std::copy(a, a + kOrientationBins, acc);
+FT_ALWAYS_INLINE void row_cell_sums(const float* rows, const float (*weights)[4 * kMaxCell], int begin, int end,
+                                    float (*sums)[kOrientationBins]) {
+  for (int cx = 0; cx < 4; ++cx) {
+    std::fill(sums[cx], sums[cx] + kOrientationBins, 0.0f);
+    for (int i = begin; i < end; ++i)
+      add_scaled8(sums[cx], rows + static_cast<size_t>(i) * kOrientationBins, weights[cx][i]);
+  }
 }
 #endif
 
@@ -121,30 +135,87 @@ FT_ALWAYS_INLINE float angle_of(float y, float x) {
   return r >= kTwoPi ? r - kTwoPi : r;
 }
 
-// Gradient magnitude and angle (in bins) of one canvas row (branch-free, vectorised).
-FT_ALWAYS_INLINE void gradient_row_body(const uint8_t* __restrict up, const uint8_t* __restrict row, const uint8_t* __restrict down,
-                  int w, float* __restrict mag, float* __restrict angle) {
+// Pixels per step of the gradient loop: one AVX register of floats.
+constexpr int kLanes = 8;
+
+// Gradient magnitude and angle (in bins) of pixels [begin, end) of one row, from
+// the three float rows around it. Whole steps of kLanes pixels, so the compiler
+// emits one vector loop and no scalar tail (on ~130-pixel rows the tail had cost
+// as much as the vector part): the rows must be readable from begin - 1 to
+// end + kLanes, and mag/angle writable up to end + kLanes.
+FT_ALWAYS_INLINE void gradient_row_body(const float* __restrict up, const float* __restrict row,
+                                        const float* __restrict down, int begin, int end, float* __restrict mag,
+                                        float* __restrict angle) {
   const float to_bins = static_cast<float>(kOrientationBins) / kTwoPi;
-  for (int x = 1; x + 1 < w; ++x) {
-    float gx = static_cast<float>(row[x + 1]) - static_cast<float>(row[x - 1]);
-    float gy = static_cast<float>(down[x]) - static_cast<float>(up[x]);
-    mag[x] = std::sqrt(gx * gx + gy * gy);
-    angle[x] = angle_of(gy, gx) * to_bins;
+  const int steps = (end - begin + kLanes - 1) / kLanes;
+  for (int step = 0; step < steps; ++step) {
+    const int x0 = begin + step * kLanes;
+    for (int k = 0; k < kLanes; ++k) {
+      const int x = x0 + k;
+      float gx = row[x + 1] - row[x - 1];
+      float gy = down[x] - up[x];
+      mag[x] = std::sqrt(gx * gx + gy * gy);
+      angle[x] = angle_of(gy, gx) * to_bins;
+    }
   }
 }
 
 #if FT_HAVE_AVX2_PATH
-FT_TARGET_AVX2 void gradient_row_avx2(const uint8_t* up, const uint8_t* row, const uint8_t* down, int w, float* mag,
-                                      float* angle) {
-  gradient_row_body(up, row, down, w, mag, angle);
+FT_TARGET_AVX2 void gradient_row_avx2(const float* up, const float* row, const float* down, int begin, int end,
+                                      float* mag, float* angle) {
+  gradient_row_body(up, row, down, begin, end, mag, angle);
 }
 #endif
 
-void gradient_row(const uint8_t* up, const uint8_t* row, const uint8_t* down, int w, float* mag, float* angle) {
+void gradient_row(const float* up, const float* row, const float* down, int begin, int end, float* mag,
+                  float* angle) {
 #if FT_HAVE_AVX2_PATH
-  if (cpu_has_avx2_fma()) return gradient_row_avx2(up, row, down, w, mag, angle);
+  if (cpu_has_avx2_fma()) return gradient_row_avx2(up, row, down, begin, end, mag, angle);
 #endif
-  gradient_row_body(up, row, down, w, mag, angle);
+  gradient_row_body(up, row, down, begin, end, mag, angle);
+}
+
+// Splits each pixel's magnitude between its two nearest orientation bins:
+// bin o gets mag * max(0, 1 - d) with d the circular distance (in bins) from
+// the pixel's angle to o. All 8 bins of a pixel at once in one vector, written
+// whole, so no zeroing pass and no scattered scalar stores.
+FT_ALWAYS_INLINE void split_row_body(const float* __restrict mag, const float* __restrict angle, int w,
+                                     float* __restrict out) {
+#if defined(__GNUC__)
+  const Bins8 bins = {0, 1, 2, 3, 4, 5, 6, 7};
+  const Bins8 zero = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (int x = 0; x < w; ++x) {
+    Bins8 d = angle[x] - bins;
+    d = d < zero ? -d : d;
+    Bins8 wrapped = static_cast<float>(kOrientationBins) - d;
+    d = wrapped < d ? wrapped : d;
+    Bins8 weight = 1.0f - d;
+    weight = weight > zero ? weight : zero;
+    Bins8 v = mag[x] * weight;
+    std::memcpy(out + static_cast<size_t>(x) * kOrientationBins, &v, sizeof(v));
+  }
+#else
+  for (int x = 0; x < w; ++x) {
+    for (int o = 0; o < kOrientationBins; ++o) {
+      float d = std::fabs(angle[x] - static_cast<float>(o));
+      d = std::min(d, static_cast<float>(kOrientationBins) - d);
+      out[static_cast<size_t>(x) * kOrientationBins + o] = mag[x] * std::max(0.0f, 1.0f - d);
+    }
+  }
+#endif
+}
+
+#if FT_HAVE_AVX2_PATH
+FT_TARGET_AVX2 void split_row_avx2(const float* mag, const float* angle, int w, float* out) {
+  split_row_body(mag, angle, w, out);
+}
+#endif
+
+void split_row(const float* mag, const float* angle, int w, float* out) {
+#if FT_HAVE_AVX2_PATH
+  if (cpu_has_avx2_fma()) return split_row_avx2(mag, angle, w, out);
+#endif
+  split_row_body(mag, angle, w, out);
 }
 
 }  // namespace
@@ -153,31 +224,39 @@ float fast_angle(float y, float x) { return angle_of(y, x); }
 
 void OrientationPlanes::compute(const cv::Mat& canvas) {
   CV_Assert(canvas.type() == CV_8UC1);
-  width_ = canvas.cols;
-  height_ = canvas.rows;
-  const int w = width_;  // a local: the stores below must not be thought to alias it
-  data_.resize(static_cast<size_t>(w) * height_ * kOrientationBins);
-  magnitude_.resize(static_cast<size_t>(w));
-  angle_.resize(static_cast<size_t>(w));
-  const size_t row_floats = static_cast<size_t>(w) * kOrientationBins;
-  // The 1-pixel rim has no central difference: zero magnitude.
-  std::fill_n(data_.begin(), row_floats, 0.0f);
-  if (height_ > 1) std::fill_n(data_.begin() + static_cast<std::ptrdiff_t>((height_ - 1) * row_floats), row_floats, 0.0f);
+  const size_t stride = static_cast<size_t>(canvas.cols) + kCanvasPad;
+  whole_canvas_.assign(static_cast<size_t>(canvas.rows) * stride, 0.0f);
+  for (int y = 0; y < canvas.rows; ++y) {
+    const uint8_t* src = canvas.ptr<uint8_t>(y);
+    float* dst = whole_canvas_.data() + static_cast<size_t>(y) * stride;
+    for (int x = 0; x < canvas.cols; ++x) dst[x] = static_cast<float>(src[x]);
+  }
+  CanvasSpans all;
+  all.cover(interior(canvas.cols, canvas.rows));
+  // The rim is never read by describe_point; zero it so pixel() is defined everywhere.
+  data_.assign(static_cast<size_t>(canvas.cols) * canvas.rows * kOrientationBins, 0.0f);
+  compute(whole_canvas_.data(), stride, canvas.cols, canvas.rows, all);
+}
+
+void OrientationPlanes::compute(const float* canvas, size_t stride, int width, int height, const CanvasSpans& spans) {
+  CV_Assert(stride >= static_cast<size_t>(width) + kCanvasPad);
+  width_ = width;
+  height_ = height;
+  const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
+  if (data_.size() < pixels * kOrientationBins) data_.resize(pixels * kOrientationBins);
+  magnitude_.resize(static_cast<size_t>(width) + kCanvasPad);
+  angle_.resize(static_cast<size_t>(width) + kCanvasPad);
   float* __restrict mag = magnitude_.data();
   float* __restrict angle = angle_.data();
-  for (int y = 1; y + 1 < height_; ++y) {
-    gradient_row(canvas.ptr<uint8_t>(y - 1), canvas.ptr<uint8_t>(y), canvas.ptr<uint8_t>(y + 1), w, mag, angle);
-    mag[0] = mag[w - 1] = 0.0f;
-    angle[0] = angle[w - 1] = 0.0f;
-    float* out = &data_[static_cast<size_t>(y) * row_floats];
-    std::fill_n(out, row_floats, 0.0f);
-    for (int x = 0; x < w; ++x) {
-      float b = angle[x];
-      int b0 = static_cast<int>(b);
-      float f = b - static_cast<float>(b0);
-      float* px = out + static_cast<size_t>(x) * kOrientationBins;
-      px[b0 & (kOrientationBins - 1)] += mag[x] - mag[x] * f;
-      px[(b0 + 1) & (kOrientationBins - 1)] += mag[x] * f;
+  const int last_row = std::min(height - 1, spans.rows());
+  for (int y = 1; y < last_row; ++y) {
+    const float* row = canvas + static_cast<size_t>(y) * stride;
+    float* out = &data_[static_cast<size_t>(y) * width * kOrientationBins];
+    for (const Span* s = spans.begin(y); s != spans.end(y); ++s) {
+      const int begin = std::max(s->begin, 1), end = std::min(s->end, width - 1);
+      if (begin >= end) continue;
+      gradient_row(row - stride, row, row + stride, begin, end, mag, angle);
+      split_row(mag + begin, angle + begin, end - begin, out + static_cast<size_t>(begin) * kOrientationBins);
     }
   }
 }
@@ -211,14 +290,13 @@ FT_ALWAYS_INLINE void describe_body(const OrientationPlanes& planes, int corner_
   float hist[4][4][kOrientationBins] = {};
   for (int r = r_begin; r < r_end; ++r) {
     const float* row = planes.pixel(x0, y0 + r);
-    // Cell column cx collects its span of the row with one fixed 8-bin
-    // accumulator: a plain vectorised weighted sum, then spread over the rows.
-    for (int cx = 0; cx < 4; ++cx) {
-      float acc[kOrientationBins];
-      weighted_sum8(row, w.w[cx], std::max(i_begin, w.begin[cx]), std::min(i_end, w.end[cx]), acc);
-      for (int cy = 0; cy < 4; ++cy)
-        if (w.w[cy][r] != 0.0f) add_scaled8(hist[cy][cx], acc, w.w[cy][r]);
-    }
+    // The row's sum for each cell column, then spread over the cell rows it
+    // belongs to (separable weights).
+    float sums[4][kOrientationBins];
+    row_cell_sums(row, w.w, i_begin, i_end, sums);
+    for (int cy = 0; cy < 4; ++cy)
+      if (w.w[cy][r] != 0.0f)
+        for (int cx = 0; cx < 4; ++cx) add_scaled8(hist[cy][cx], sums[cx], w.w[cy][r]);
   }
   std::copy(&hist[0][0][0], &hist[0][0][0] + kDescriptorSize, out);
   normalise_body(out);

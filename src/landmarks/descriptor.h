@@ -19,10 +19,13 @@
 // are reentrant.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
+
+#include "landmarks/canvas_warp.h"
 
 namespace ft {
 
@@ -33,7 +36,13 @@ constexpr float kDescriptorClip = 0.2f;
 
 class OrientationPlanes {
  public:
-  void compute(const cv::Mat& canvas);  // CV_8UC1
+  // Every interior pixel of a CV_8UC1 canvas.
+  void compute(const cv::Mat& canvas);
+  // Only the pixels of `spans` (clipped to the interior) of a float canvas of
+  // width x height, row stride `stride` >= width + kCanvasPad floats; the
+  // spans' pixels and their 4 neighbours must hold samples. Other pixels keep
+  // what they held: describe_point() must only read inside the spans.
+  void compute(const float* canvas, size_t stride, int width, int height, const CanvasSpans& spans);
   // The 8 bin values of pixel (x, y); rows are contiguous.
   const float* pixel(int x, int y) const {
     return &data_[(static_cast<size_t>(y) * width_ + x) * kOrientationBins];
@@ -42,13 +51,16 @@ class OrientationPlanes {
   int height() const { return height_; }
 
  private:
-  std::vector<float> data_, magnitude_, angle_;
+  std::vector<float> data_, magnitude_, angle_, whole_canvas_;
   int width_ = 0, height_ = 0;
 };
 
 // Descriptor of the patch centred on the pixel corner (corner_x + 0.5,
 // corner_y + 0.5), i.e. between pixels corner_x and corner_x + 1.
 void describe_point(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out);
+
+// The canvas pixels that have a central difference: all but the 1-pixel rim.
+inline cv::Rect interior(int width, int height) { return {1, 1, std::max(0, width - 2), std::max(0, height - 2)}; }
 
 // Normalise-clip-normalise in place (the SIFT recipe against illumination change).
 void normalise_descriptor(float* d);

@@ -57,6 +57,7 @@ FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& firs
   // The flipped view works in the prepared region's pixels: flipping the region
   // (not the whole image) is cheap, and a similarity cannot express the flip.
   PreparedFace face = prepare_face(gray, first.shape, model_->frame);
+  flipped_ = image_with_margin(face.image.size(), flipped_storage_);
   cv::flip(face.image, flipped_, 1);
   PreparedFace mirrored{flipped_, Similarity{}};
   const int width = flipped_.cols;

@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "landmarks/canvas_warp.h"
+
 namespace ft {
 
 namespace {
@@ -49,7 +51,9 @@ PreparedFace prepare_face(const cv::Mat& gray, const Shape& start, const FaceFra
   }
   cv::Rect whole(0, 0, roi.cols / factor * factor, roi.rows / factor * factor);
   const float k = 1.0f / static_cast<float>(factor);
-  cv::resize(roi(whole), out.image, cv::Size(whole.width / factor, whole.height / factor), 0, 0, cv::INTER_AREA);
+  cv::Mat storage;
+  out.image = image_with_margin(cv::Size(whole.width / factor, whole.height / factor), storage);
+  cv::resize(roi(whole), out.image, out.image.size(), 0, 0, cv::INTER_AREA);
   // Area averaging by k maps pixel centres as x' = (x + 0.5) * k - 0.5.
   Similarity down;
   down.a = k;
@@ -62,19 +66,26 @@ StageInput describe_shape(const PreparedFace& face, const Shape& shape, const Fa
                           FeatureScratch& scratch, float* descriptors) {
   StageInput in;
   in.to_canvas = estimate_similarity(shape, frame.reference);
-  Similarity local_to_canvas = face.image_to_local.inverse().then(in.to_canvas);
-  cv::warpAffine(face.image, scratch.canvas, local_to_canvas.matrix(),
-                 cv::Size(frame.canvas_width, frame.canvas_height), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  scratch.planes.compute(scratch.canvas);
+  const int w = frame.canvas_width, h = frame.canvas_height;
+  // Clamp far-off points so the integer conversion stays defined; their patch is then empty.
+  const float limit = static_cast<float>(4 * std::max(w, h));
+  int corner_x[kShapePoints], corner_y[kShapePoints];
   for (int i = 0; i < kShapePoints; ++i) {
     cv::Point2f q = in.to_canvas.apply(shape[i]);
-    // Clamp far-off points so the integer conversion stays defined; their patch is then empty.
-    float limit = static_cast<float>(4 * std::max(frame.canvas_width, frame.canvas_height));
-    int cx = static_cast<int>(std::floor(std::clamp(q.x, -limit, limit)));
-    int cy = static_cast<int>(std::floor(std::clamp(q.y, -limit, limit)));
-    in.corners[i] = {static_cast<float>(cx) + 0.5f, static_cast<float>(cy) + 0.5f};
-    describe_point(scratch.planes, cx, cy, cell, descriptors + static_cast<size_t>(i) * kDescriptorSize);
+    corner_x[i] = static_cast<int>(std::floor(std::clamp(q.x, -limit, limit)));
+    corner_y[i] = static_cast<int>(std::floor(std::clamp(q.y, -limit, limit)));
+    in.corners[i] = {static_cast<float>(corner_x[i]) + 0.5f, static_cast<float>(corner_y[i]) + 0.5f};
   }
+  // The descriptors read their patches' pixels; the gradients also the 1-pixel rim around them.
+  scratch.described.build(corner_x, corner_y, kShapePoints, 2 * cell, 0, interior(w, h));
+  scratch.warped.build(corner_x, corner_y, kShapePoints, 2 * cell, 1, cv::Rect(0, 0, w, h));
+  const size_t stride = static_cast<size_t>(w) + kCanvasPad;
+  if (scratch.canvas.size() < stride * static_cast<size_t>(h)) scratch.canvas.resize(stride * static_cast<size_t>(h));
+  warp_spans(face.image, in.to_canvas.inverse().then(face.image_to_local), scratch.warped, scratch.canvas.data(),
+             stride);
+  scratch.planes.compute(scratch.canvas.data(), stride, w, h, scratch.described);
+  for (int i = 0; i < kShapePoints; ++i)
+    describe_point(scratch.planes, corner_x[i], corner_y[i], cell, descriptors + static_cast<size_t>(i) * kDescriptorSize);
   return in;
 }
 

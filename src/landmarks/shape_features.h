@@ -4,9 +4,9 @@
 // Represents: (1) PreparedFace: the image region around a starting shape,
 // resampled once (INTER_AREA) to about the scale of the normalised frame so the
 // per-stage warps never alias; (2) describe_shape(): for a current shape, the
-// similarity T to the reference shape, the face warped into the canvas by T, and
-// one 128-value descriptor per landmark at the canvas pixel corner nearest to
-// each normalised point. The corners are returned: a stage regresses the
+// similarity T to the reference shape, the face warped by T into the part of the
+// canvas the patches cover (canvas_warp.h), and one 128-value descriptor per
+// landmark at the canvas pixel corner nearest to each normalised point. The corners are returned: a stage regresses the
 // offset from those corners (not from the unrounded points), so rounding to the
 // pixel grid costs no accuracy.
 // Requires: a CV_8UC1 image; a finite shape.
@@ -34,7 +34,8 @@ struct PreparedFace {
 PreparedFace prepare_face(const cv::Mat& gray, const Shape& start, const FaceFrame& frame);
 
 struct FeatureScratch {
-  cv::Mat canvas;
+  std::vector<float> canvas;  // canvas_height x (canvas_width + kCanvasPad), only the warped spans hold samples
+  CanvasSpans warped, described;
   OrientationPlanes planes;
 };
 

@@ -1,0 +1,209 @@
+#include "landmarks/canvas_warp.h"
+
+#include <algorithm>
+#include <cstdint>
+
+#include "landmarks/hot_loops.h"
+
+#if FT_HAVE_AVX2_PATH
+#include <immintrin.h>
+#endif
+
+namespace ft {
+
+namespace {
+
+// Bits of pixels [begin, end) within the 64-pixel word that starts at pixel `base`.
+uint64_t bits_between(int begin, int end, int base) {
+  const int lo = std::clamp(begin - base, 0, 64), hi = std::clamp(end - base, 0, 64);
+  if (lo >= hi) return 0;
+  const uint64_t upto_hi = hi == 64 ? ~uint64_t{0} : (uint64_t{1} << hi) - 1;
+  return upto_hi & ~((uint64_t{1} << lo) - 1);
+}
+
+int lowest_set_bit(uint64_t v) {  // v != 0
+#if defined(__GNUC__)
+  return __builtin_ctzll(v);
+#else
+  int n = 0;
+  while (!(v & 1)) v >>= 1, ++n;
+  return n;
+#endif
+}
+
+}  // namespace
+
+// Appends the runs of set bits of one row as spans (runs may cross words).
+void CanvasSpans::append_runs(const uint64_t* row, int words) {
+  bool open = false;
+  for (int k = 0; k < words; ++k) {
+    uint64_t w = row[k];
+    int pos = 0;  // bits below pos are done
+    while (pos < 64) {
+      // Looking for the next start when closed (a set bit), the next end when open (a clear bit).
+      uint64_t look = (open ? ~w : w) & (pos == 0 ? ~uint64_t{0} : ~((uint64_t{1} << pos) - 1));
+      if (look == 0) break;
+      const int at = lowest_set_bit(look);
+      if (open) {
+        spans_.back().end = 64 * k + at;
+      } else {
+        spans_.push_back({64 * k + at, 64 * k + 64});
+      }
+      open = !open;
+      pos = at;
+    }
+    if (open) spans_.back().end = 64 * k + 64;
+  }
+}
+
+void CanvasSpans::build(const int* corner_x, const int* corner_y, int count, int half, int grow,
+                        const cv::Rect& clip) {
+  // Each row as a bit set of its covered pixels: the squares are OR-ed in with
+  // no data-dependent branches (a per-row merge of the sorted squares had cost
+  // as much as the warp), then each row's runs of ones are read off.
+  const int rows = std::max(0, clip.y + clip.height);
+  const int words = (std::max(0, clip.x + clip.width) + 63) / 64;
+  bits_.assign(static_cast<size_t>(rows) * words, 0);
+  std::vector<uint64_t>& row_mask = mask_;
+  row_mask.assign(static_cast<size_t>(words), 0);
+  const int side = 2 * (half + grow);
+  for (int i = 0; i < count; ++i) {
+    cv::Rect r = cv::Rect(corner_x[i] - half + 1 - grow, corner_y[i] - half + 1 - grow, side, side) & clip;
+    if (r.empty()) continue;
+    for (int k = 0; k < words; ++k) row_mask[static_cast<size_t>(k)] = bits_between(r.x, r.x + r.width, 64 * k);
+    for (int y = r.y; y < r.y + r.height; ++y) {
+      uint64_t* row = bits_.data() + static_cast<size_t>(y) * words;
+      for (int k = 0; k < words; ++k) row[k] |= row_mask[static_cast<size_t>(k)];
+    }
+  }
+  first_.assign(static_cast<size_t>(rows) + 1, 0);
+  spans_.clear();
+  for (int y = 0; y < rows; ++y) {
+    first_[static_cast<size_t>(y)] = static_cast<int>(spans_.size());
+    append_runs(bits_.data() + static_cast<size_t>(y) * words, words);
+  }
+  first_[static_cast<size_t>(rows)] = static_cast<int>(spans_.size());
+}
+
+void CanvasSpans::cover(const cv::Rect& clip) {
+  const int rows = clip.y + clip.height;
+  first_.assign(static_cast<size_t>(rows) + 1, 0);
+  spans_.clear();
+  for (int y = 0; y < rows; ++y) {
+    first_[static_cast<size_t>(y)] = static_cast<int>(spans_.size());
+    if (y >= clip.y && clip.width > 0) spans_.push_back({clip.x, clip.x + clip.width});
+  }
+  first_[static_cast<size_t>(rows)] = static_cast<int>(spans_.size());
+}
+
+int CanvasSpans::pixels() const {
+  int n = 0;
+  for (const Span& s : spans_) n += s.end - s.begin;
+  return n;
+}
+
+namespace {
+
+// One canvas row's samples: the source point moves by (a, b) per canvas pixel
+// from (sx0, sy0) at x = 0. Coordinates are clamped to the image (border
+// replicated; a NaN becomes 0), then bilinear.
+void warp_row_scalar(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin, int end, float* out) {
+  const float max_x = static_cast<float>(image.cols - 1), max_y = static_cast<float>(image.rows - 1);
+  const size_t step = image.step[0];
+  for (int x = begin; x < end; ++x) {
+    float sx = a * static_cast<float>(x) + sx0, sy = b * static_cast<float>(x) + sy0;
+    sx = sx > 0.0f ? sx : 0.0f;
+    sy = sy > 0.0f ? sy : 0.0f;
+    sx = std::min(sx, max_x);
+    sy = std::min(sy, max_y);
+    const int ix = std::min(static_cast<int>(sx), image.cols - 2), iy = std::min(static_cast<int>(sy), image.rows - 2);
+    const float fx = sx - static_cast<float>(ix), fy = sy - static_cast<float>(iy);
+    const uint8_t* p = image.ptr<uint8_t>(iy) + ix;
+    const uint8_t* q = p + step;
+    const float top = static_cast<float>(p[0]) + fx * (static_cast<float>(p[1]) - static_cast<float>(p[0]));
+    const float bottom = static_cast<float>(q[0]) + fx * (static_cast<float>(q[1]) - static_cast<float>(q[0]));
+    out[x] = top + fy * (bottom - top);
+  }
+}
+
+#if FT_HAVE_AVX2_PATH
+// The same, eight pixels per step: each pixel's two horizontal neighbours come
+// from one 32-bit gather per image row. Reads up to 2 bytes past the right end of
+// the image's last row (the caller checks that this memory exists) and writes
+// up to 7 floats past `end`.
+FT_TARGET_AVX2 void warp_row_avx2(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin, int end,
+                                  float* out) {
+  const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256 max_x = _mm256_set1_ps(static_cast<float>(image.cols - 1));
+  const __m256 max_y = _mm256_set1_ps(static_cast<float>(image.rows - 1));
+  const __m256i last_ix = _mm256_set1_epi32(image.cols - 2), last_iy = _mm256_set1_epi32(image.rows - 2);
+  const __m256i step = _mm256_set1_epi32(static_cast<int>(image.step[0]));
+  const __m256i low_byte = _mm256_set1_epi32(0xff);
+  const __m256 va = _mm256_set1_ps(a), vb = _mm256_set1_ps(b);
+  const __m256 vsx0 = _mm256_set1_ps(sx0), vsy0 = _mm256_set1_ps(sy0);
+  const int* top_row = reinterpret_cast<const int*>(image.data);
+  const int* bottom_row = reinterpret_cast<const int*>(image.data + image.step[0]);
+  for (int x = begin; x < end; x += 8) {
+    const __m256 xs = _mm256_add_ps(_mm256_set1_ps(static_cast<float>(x)), lanes);
+    // max_ps(v, 0) returns 0 for a NaN v (its second operand).
+    __m256 sx = _mm256_min_ps(_mm256_max_ps(_mm256_fmadd_ps(va, xs, vsx0), zero), max_x);
+    __m256 sy = _mm256_min_ps(_mm256_max_ps(_mm256_fmadd_ps(vb, xs, vsy0), zero), max_y);
+    const __m256i ix = _mm256_min_epi32(_mm256_cvttps_epi32(sx), last_ix);
+    const __m256i iy = _mm256_min_epi32(_mm256_cvttps_epi32(sy), last_iy);
+    const __m256 fx = _mm256_sub_ps(sx, _mm256_cvtepi32_ps(ix));
+    const __m256 fy = _mm256_sub_ps(sy, _mm256_cvtepi32_ps(iy));
+    const __m256i offset = _mm256_add_epi32(_mm256_mullo_epi32(iy, step), ix);
+    const __m256i top = _mm256_i32gather_epi32(top_row, offset, 1);
+    const __m256i bottom = _mm256_i32gather_epi32(bottom_row, offset, 1);
+    const __m256 p00 = _mm256_cvtepi32_ps(_mm256_and_si256(top, low_byte));
+    const __m256 p01 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(top, 8), low_byte));
+    const __m256 p10 = _mm256_cvtepi32_ps(_mm256_and_si256(bottom, low_byte));
+    const __m256 p11 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(bottom, 8), low_byte));
+    const __m256 t = _mm256_fmadd_ps(fx, _mm256_sub_ps(p01, p00), p00);
+    const __m256 u = _mm256_fmadd_ps(fx, _mm256_sub_ps(p11, p10), p10);
+    _mm256_storeu_ps(out + x, _mm256_fmadd_ps(fy, _mm256_sub_ps(u, t), t));
+  }
+}
+#endif
+
+// True when a 4-byte read at the last sample position stays inside the image's
+// allocation (views into a larger image, or buffers made with a margin).
+bool gathers_stay_inside(const cv::Mat& image) {
+  const uint8_t* last = image.ptr<uint8_t>(image.rows - 1) + (image.cols - 2);
+  return last + 4 <= image.dataend;
+}
+
+}  // namespace
+
+cv::Mat image_with_margin(cv::Size size, cv::Mat& storage) {
+  if (storage.rows != size.height + 1 || storage.cols != size.width || storage.type() != CV_8UC1)
+    storage.create(size.height + 1, size.width, CV_8UC1);
+  return storage.rowRange(0, size.height);
+}
+
+void warp_spans(const cv::Mat& image, const Similarity& canvas_to_image, const CanvasSpans& spans, float* canvas,
+                size_t stride) {
+  CV_Assert(image.type() == CV_8UC1 && image.cols >= 2 && image.rows >= 2);
+  const float a = canvas_to_image.a, b = canvas_to_image.b;
+#if FT_HAVE_AVX2_PATH
+  const bool vector = cpu_has_avx2_fma() && gathers_stay_inside(image) &&
+                      image.step[0] * static_cast<size_t>(image.rows) < (size_t{1} << 30);
+#endif
+  for (int y = 0; y < spans.rows(); ++y) {
+    const float fy = static_cast<float>(y);
+    const float sx0 = canvas_to_image.tx - b * fy, sy0 = canvas_to_image.ty + a * fy;
+    float* out = canvas + static_cast<size_t>(y) * stride;
+    for (const Span* s = spans.begin(y); s != spans.end(y); ++s) {
+#if FT_HAVE_AVX2_PATH
+      if (vector) {
+        warp_row_avx2(image, sx0, sy0, a, b, s->begin, s->end, out);
+        continue;
+      }
+#endif
+      warp_row_scalar(image, sx0, sy0, a, b, s->begin, s->end, out);
+    }
+  }
+}
+
+}  // namespace ft

@@ -1,0 +1,68 @@
+// The part of a stage's canvas its descriptors read, and the face warped into
+// just that part.
+//
+// Represents: CanvasSpans, for each canvas row, the merged x-intervals covered
+// by the descriptor patches of the current points (squares of 4*cell pixels
+// around each point's pixel corner, optionally grown by a rim); and
+// warp_spans(), which fills those pixels of a float canvas with bilinear samples
+// of the prepared image (border replicated, as cv::warpAffine with
+// BORDER_REPLICATE). The patches cover 40-70% of a stage's canvas (the cheeks,
+// forehead and margins are read by no patch), so the warp and the orientation
+// planes skip the rest: together they were 60% of a fit.
+// Requires: a CV_8UC1 image at least 2x2; the canvas buffer at least
+// height x stride floats with stride >= width + kCanvasPad (the vector loops may
+// write up to kCanvasPad - 1 floats past a span's end).
+// Promises: spans of one row are sorted, disjoint and not adjacent; every
+// pixel of every patch (clipped to the canvas, or to `clip`) lies in a span.
+// Thread safety: CanvasSpans is a value owned by one thread; functions are reentrant.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "landmarks/shape.h"
+
+namespace ft {
+
+constexpr int kCanvasPad = 16;
+
+struct Span {
+  int begin, end;  // [begin, end)
+};
+
+class CanvasSpans {
+ public:
+  // The union of the squares [x - half + 1, x + half] x [y - half + 1, y + half]
+  // around each corner (x, y), grown by `grow` pixels each side and clipped to
+  // `clip` (canvas pixels).
+  void build(const int* corner_x, const int* corner_y, int count, int half, int grow, const cv::Rect& clip);
+  // Every pixel of `clip` (a whole-canvas computation).
+  void cover(const cv::Rect& clip);
+
+  int rows() const { return static_cast<int>(first_.size()) - 1; }  // canvas rows 0 .. rows()-1
+  const Span* begin(int y) const { return spans_.data() + first_[static_cast<size_t>(y)]; }
+  const Span* end(int y) const { return spans_.data() + first_[static_cast<size_t>(y) + 1]; }
+  int pixels() const;
+
+ private:
+  void append_runs(const uint64_t* row, int words);
+
+  std::vector<int> first_;  // rows + 1 offsets into spans_
+  std::vector<Span> spans_;
+  std::vector<uint64_t> bits_, mask_;  // build()'s scratch: covered pixels per row, one square's row
+};
+
+// A CV_8UC1 image of `size` in `storage` (re-allocated only when its size
+// differs), whose allocation extends one row past the image: warp_spans()
+// takes its vector path on such images (on others only when the memory after
+// the last row happens to belong to the allocation, e.g. a view into a frame).
+cv::Mat image_with_margin(cv::Size size, cv::Mat& storage);
+
+// canvas[y * stride + x] = image sampled at canvas_to_image(x, y) for every
+// pixel (x, y) of `spans`.
+void warp_spans(const cv::Mat& image, const Similarity& canvas_to_image, const CanvasSpans& spans, float* canvas,
+                size_t stride);
+
+}  // namespace ft
