@@ -28,7 +28,12 @@ constexpr double kMaxManeuverFading = 1e4;  // bounds the adaptive fading factor
 constexpr double kNoiseScaleRate = 0.05, kMinNoiseScale = 0.05, kMaxNoiseScale = 100.0;
 // Prior (cold start) standard deviations.
 constexpr double kShapePriorStd = 0.5, kAspectPriorStd = 0.08, kAnimationPriorStd = 0.5;
-constexpr double kRotationPriorStdDeg = 10, kTranslationPriorStdMm = 30, kVelocityPriorStd = 0.0;
+constexpr double kRotationPriorStdDeg = 10, kTranslationPriorStdMm = 30;
+// Constant-velocity model: a head is assumed still when found; a turn already
+// under way is picked up by the manoeuvre test (the rate boost). Free rates
+// during the first frames would let a slow pose drift stand in for the
+// shape the registration is still learning.
+constexpr double kRatePriorStdDegS = 0.005, kRatePriorStdMmS = 0.3;
 
 bool inside(float x, float y, int w, int h) {
   return std::isfinite(x) && std::isfinite(y) && x >= -0.5f && y >= -0.5f && x <= static_cast<float>(w) - 0.5f &&
@@ -232,9 +237,8 @@ Eigen::MatrixXd FaceKernel::initial_covariance() const {
   P.diagonal().segment<3>(L.rotation()).setConstant(std::pow(kRotationPriorStdDeg * kDeg, 2));
   P.diagonal().segment<3>(L.translation()).setConstant(kTranslationPriorStdMm * kTranslationPriorStdMm);
   if (L.velocity) {
-    P.diagonal().segment<3>(L.pose_velocity()).setConstant(std::pow(config_.rotation_accel_deg * kDeg * 0.1, 2) +
-                                                            kVelocityPriorStd);
-    P.diagonal().segment<3>(L.pose_velocity() + 3).setConstant(std::pow(config_.translation_accel_mm * 0.1, 2));
+    P.diagonal().segment<3>(L.pose_velocity()).setConstant(std::pow(kRatePriorStdDegS * kDeg, 2));
+    P.diagonal().segment<3>(L.pose_velocity() + 3).setConstant(kRatePriorStdMmS * kRatePriorStdMmS);
   }
   return P;
 }
@@ -280,30 +284,43 @@ void FaceKernel::predict(double dt) {
   const StateLayout& L = projection_.layout();
   const int n = L.size();
   Eigen::MatrixXd F = Eigen::MatrixXd::Identity(n, n);
-  Eigen::VectorXd q = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd alpha = Eigen::VectorXd::Constant(n, config_.fading_alpha);
-  q.segment(L.animation(), L.animation_count).setConstant(config_.animation_rate * config_.animation_rate * dt);
+  Q.diagonal().segment(L.animation(), L.animation_count).setConstant(config_.animation_rate * config_.animation_rate * dt);
   if (!registered_) {
-    for (int i : shape_index_) q[i] = config_.shape_rate * config_.shape_rate * dt;
+    for (int i : shape_index_) Q(i, i) = config_.shape_rate * config_.shape_rate * dt;
   } else {
     for (int i : shape_index_) alpha[i] = 1.0;  // frozen: neither fades nor drifts
   }
+  const double rotation_var = std::pow(config_.rotation_rate_deg * kDeg, 2) * dt;
+  const double translation_var = config_.translation_rate_mm * config_.translation_rate_mm * dt;
   if (!L.velocity) {
-    q.segment<3>(L.rotation()).setConstant(std::pow(config_.rotation_rate_deg * kDeg, 2) * dt);
-    q.segment<3>(L.translation()).setConstant(config_.translation_rate_mm * config_.translation_rate_mm * dt);
+    Q.diagonal().segment<3>(L.rotation()).setConstant(rotation_var);
+    Q.diagonal().segment<3>(L.translation()).setConstant(translation_var);
   } else {
-    // Pose integrates its rate (eq. 14 extended); the rate follows a damped random walk.
-    const double decay = std::exp(-dt / config_.velocity_damping_s);
+    // Pose integrates its rate (eq. 14 extended); the rate is driven by white
+    // acceleration noise of density q, which over dt gives the exact
+    // discretisation q [dt^3/3, dt^2/2; dt^2/2, dt] on each (pose, rate) pair.
+    // (exact without damping; with it the rate decays towards zero, a
+    // first-order Gauss-Markov rate, and the block is the usual approximation).
+    // The fading memory stands for unmodelled pose drift, so by default it
+    // leaves the rates alone: fading them too shortens the memory of a rate
+    // and makes a still head jitter more (docs/kernel.md).
+    const double decay = config_.velocity_damping_s > 0 ? std::exp(-dt / config_.velocity_damping_s) : 1.0;
+    const double pose_fraction2 = config_.cv_pose_noise_fraction * config_.cv_pose_noise_fraction;
     for (int k = 0; k < 6; ++k) {
-      F(L.rotation() + k, L.pose_velocity() + k) = dt;
-      F(L.pose_velocity() + k, L.pose_velocity() + k) = decay;
+      const int p = L.rotation() + k, v = L.pose_velocity() + k;
+      const double q = k < 3 ? std::pow(config_.rotation_accel_deg * kDeg, 2)
+                             : config_.translation_accel_mm * config_.translation_accel_mm;
+      F(p, v) = dt;
+      F(v, v) = decay;
+      Q(p, p) = q * dt * dt * dt / 3.0 + pose_fraction2 * (k < 3 ? rotation_var : translation_var);
+      Q(p, v) = Q(v, p) = q * dt * dt / 2.0;
+      Q(v, v) = q * dt;
+      if (!config_.fade_rates) alpha[v] = 1.0;
     }
-    q.segment<3>(L.pose_velocity()).setConstant(std::pow(config_.rotation_accel_deg * kDeg, 2) * dt);
-    q.segment<3>(L.pose_velocity() + 3).setConstant(config_.translation_accel_mm * config_.translation_accel_mm * dt);
-    q.segment<3>(L.rotation()).setConstant(std::pow(0.1 * config_.rotation_rate_deg * kDeg, 2) * dt);
-    q.segment<3>(L.translation()).setConstant(std::pow(0.1 * config_.translation_rate_mm, 2) * dt);
   }
-  filter_.predict(F, q.asDiagonal(), alpha);
+  filter_.predict(F, Q, alpha);
 }
 
 bool FaceKernel::update_block(const std::vector<int>& block, const Measurements& m, double& rms_px) {
@@ -330,7 +347,7 @@ bool FaceKernel::update_block(const std::vector<int>& block, const Measurements&
   return filter_.update(block, residual, H, variance);
 }
 
-double FaceKernel::fade_pose_on_maneuver(const Measurements& m) {
+double FaceKernel::fade_pose_on_maneuver(const Measurements& m, double dt) {
   // The pose correction delta this frame alone asks for (least squares over
   // the 6 pose states; the other states' predicted uncertainty counts as
   // measurement noise) has covariance C + P_pose when the motion model holds.
@@ -360,7 +377,10 @@ double FaceKernel::fade_pose_on_maneuver(const Measurements& m) {
   const Eigen::Matrix<double, 6, 6> pose_cov = filter_.P()(pose, pose);
   auto chi2 = [&](double fading) { return delta.dot((frame_cov + fading * pose_cov).ldlt().solve(delta)); };
   const double d2 = chi2(1.0);
+  const bool maneuver_before = maneuver_before_;
+  maneuver_before_ = false;
   if (!std::isfinite(d2) || d2 <= config_.maneuver_gate_chi2) return 1.0;
+  maneuver_before_ = true;
   // The consistent factor is capped at d^2 (the kChi2 rule): where the
   // statistic is dominated by a direction the pose is sure of, bringing it
   // down to its mean would inflate every pose direction, and a noise false
@@ -370,8 +390,20 @@ double FaceKernel::fade_pose_on_maneuver(const Measurements& m) {
                                          : consistent_fading(chi2));
   std::vector<int> faded = pose_index_;
   const double root = std::sqrt(fading);
+  const Eigen::VectorXd pose_var = filter_.P().diagonal().segment<6>(L.rotation());
   filter_.P()(faded, Eigen::all) *= root;
   filter_.P()(Eigen::all, faded) *= root;
+  if (L.velocity && config_.maneuver_rate_boost > 0 && (maneuver_before || !config_.rate_boost_needs_repeat)) {
+    // Fading alone multiplies the rates' variance, which on a head that was
+    // still is near zero, so a turn's rate would be learnt only slowly. The
+    // unexpected pose change, if a change of rate made it, happened within
+    // the frame: the rate may have changed by that much over dt. Only when
+    // the test fires twice in a row: a lone noise false alarm (1 %) that
+    // freed the rates let a still head wander (docs/kernel.md).
+    for (int k = 0; k < 6; ++k)
+      filter_.P()(L.pose_velocity() + k, L.pose_velocity() + k) +=
+          config_.maneuver_rate_boost * (fading - 1.0) * pose_var[k] / (dt * dt);
+  }
   return fading;
 }
 
@@ -437,9 +469,10 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   if (!tracking_) {
     if (!initialise(m)) return lose("pose initialisation (PnP) failed");
     tracking_ = true;
+    maneuver_before_ = false;
   } else {
     predict(dt);
-    last_pose_fading_ = config_.maneuver_gate_chi2 > 0 ? fade_pose_on_maneuver(m) : 1.0;
+    last_pose_fading_ = config_.maneuver_gate_chi2 > 0 ? fade_pose_on_maneuver(m, dt) : 1.0;
   }
   double rms_px = 0, ignored = 0;
   bool ok;

@@ -106,9 +106,24 @@ struct KernelConfig {
   double translation_rate_mm = 1.0;
   double animation_rate = 0.5;
   double shape_rate = 0.02;              // while registering
-  double rotation_accel_deg = 0.05;      // constant-velocity model
+  // Constant-velocity model (docs/kernel.md, "Constant velocity"): each pose
+  // coordinate keeps the zero-order random walk above (times
+  // cv_pose_noise_fraction) and gains a rate driven by white acceleration
+  // noise of these densities (per second per sqrt(second)), discretised
+  // exactly; the rates persist (velocity_damping_s = 0) unless given a decay
+  // time constant, and the fading memory alpha leaves them alone unless
+  // fade_rates. Their uncertainty grows on manoeuvres: when the manoeuvre test
+  // fires (on two frames in a row, unless !rate_boost_needs_repeat) the rates
+  // get maneuver_rate_boost x the pose variance the fading added, over dt^2
+  // (a change of pose that unexpected, made by a change of rate within the
+  // frame).
+  double rotation_accel_deg = 0.002;
   double translation_accel_mm = 3.0;
-  double velocity_damping_s = 0.5;       // velocity decays with this time constant (CV model)
+  double velocity_damping_s = 0;
+  double cv_pose_noise_fraction = 1.0;
+  bool fade_rates = false;
+  double maneuver_rate_boost = 1.0;
+  bool rate_boost_needs_repeat = true;
 
   // The paper's filter as the previous kernel version ran it: alternating
   // block updates, fixed fading memory, the process noise tuned for it.
@@ -196,7 +211,7 @@ class FaceKernel {
   bool update_block(const std::vector<int>& block, const Measurements& m, double& rms_px);
   // Adaptive fading: widens the pose covariance when the frame's landmarks show
   // more motion than predicted; returns the fading factor used (1 = none).
-  double fade_pose_on_maneuver(const Measurements& m);
+  double fade_pose_on_maneuver(const Measurements& m, double dt);
   // The fading that makes chi2(fading) equal to the pose's 6 degrees of freedom.
   static double consistent_fading(const std::function<double(double)>& chi2);
   // Tracks the ratio of the seen to the assumed landmark noise (variance) for the manoeuvre test.
@@ -230,6 +245,7 @@ class FaceKernel {
   std::deque<RegistrationSample> registration_history_;  // the last registration_window + 1 frames
   int registered_at_frame_ = 0;   // registration_count_ when the shape froze (0 = not yet)
   double last_pose_fading_ = 1.0;
+  bool maneuver_before_ = false;  // the manoeuvre test fired on the previous frame
   double noise_scale_ = 1.0;  // seen / assumed landmark noise variance (manoeuvre test only)
   bool have_timestamp_ = false;
   int64_t last_timestamp_us_ = 0;

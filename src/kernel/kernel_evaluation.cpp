@@ -5,6 +5,54 @@
 
 namespace ft {
 
+namespace {
+
+// The yaw turn of a "ramp" sequence: the frames [first, last] on which the
+// truth moves, when it moves by the same amount on each (less than 5 deg: a
+// step is not a turn); false otherwise.
+bool constant_rate_turn(const std::vector<SyntheticFrame>& frames, int& first, int& last, double& per_frame) {
+  first = last = -1;
+  for (int k = 1; k < static_cast<int>(frames.size()); ++k) {
+    const double d = frames[static_cast<size_t>(k)].rotation_deg[0] - frames[static_cast<size_t>(k - 1)].rotation_deg[0];
+    if (std::abs(d) < 1e-9) continue;
+    if (first < 0) {
+      first = k;
+      per_frame = d;
+    }
+    last = k;
+  }
+  if (first < 0 || last - first < 4 || std::abs(per_frame) >= 5.0) return false;
+  // The last moving frame may be a partial one (the turn ends between frames).
+  for (int k = first + 1; k < last; ++k) {
+    const double d = frames[static_cast<size_t>(k)].rotation_deg[0] - frames[static_cast<size_t>(k - 1)].rotation_deg[0];
+    if (std::abs(d - per_frame) > 1e-6 * std::abs(per_frame)) return false;
+  }
+  return true;
+}
+
+void measure_ramp(const KernelRun& run, const std::vector<SyntheticFrame>& frames, double fps, KernelFigures& fig) {
+  int first = -1, last = -1;
+  double per_frame = 0;
+  if (!constant_rate_turn(frames, first, last, per_frame)) return;
+  double lag = 0;
+  int count = 0;
+  for (int k = (first + last) / 2; k < last; ++k) {
+    const KernelResult& r = run.results[static_cast<size_t>(k)];
+    if (!r.tracking) continue;
+    lag += frames[static_cast<size_t>(k)].rotation_deg[0] - r.rotation_deg[0];
+    ++count;
+  }
+  if (count == 0) return;
+  fig.ramp_lag_ms = 1000.0 * lag / count / (per_frame * fps);
+  const double end = frames[static_cast<size_t>(last)].rotation_deg[0];
+  const double sign = per_frame > 0 ? 1.0 : -1.0;
+  fig.ramp_overshoot_deg = 0;
+  for (size_t k = static_cast<size_t>(last); k < frames.size(); ++k)
+    if (run.results[k].tracking) fig.ramp_overshoot_deg = std::max(fig.ramp_overshoot_deg, sign * (run.results[k].rotation_deg[0] - end));
+}
+
+}  // namespace
+
 KernelRun run_kernel(FaceKernel& kernel, const std::vector<SyntheticFrame>& frames) {
   KernelRun run;
   for (const auto& f : frames) {
@@ -88,6 +136,7 @@ KernelFigures evaluate_run(const KernelRun& run, const std::vector<SyntheticFram
     }
     break;
   }
+  measure_ramp(run, frames, fps, fig);
   return fig;
 }
 

@@ -27,6 +27,11 @@ struct KernelFigures {
   Eigen::Vector3d static_std_deg = Eigen::Vector3d::Zero();  // std over the second half
   int frames_to_pose_2deg = -1;    // first frame after which every frame is within 2 deg of the end value... (static only)
   double step_delay_ms = -1;       // time to 90 % of the step (step only)
+  // A constant-rate yaw turn (ramp only): the estimate's delay behind the
+  // truth, mean(truth - estimate) / rate over the turn's second half, and how
+  // far it runs past the end of the turn after the head stops (>= 0).
+  double ramp_lag_ms = -1;
+  double ramp_overshoot_deg = -1;
   int lost_frames = 0;
   int registered_at_frame = 0;     // tracked frame on which the shape froze (0 = never)
 };

@@ -1,5 +1,6 @@
 #include "kernel/synthetic_sequence.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -11,6 +12,9 @@ namespace ft {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+
+// The "ramp" scenario: yaw turns at a constant rate from -36 to +36 degrees.
+constexpr double kRampStartS = 2.0, kRampRateDegS = 60.0, kRampEndDeg = 36.0;
 
 struct Pose {
   Eigen::Vector3d ypr_deg, t_mm;
@@ -29,6 +33,8 @@ Pose scenario_pose(const std::string& scenario, double t) {
     p.ypr_deg = Eigen::Vector3d(10, -5, 3);
   } else if (scenario == "step") {
     p.ypr_deg = Eigen::Vector3d(t < 4.0 ? 0.0 : 20.0, 0, 0);
+  } else if (scenario == "ramp") {
+    p.ypr_deg = Eigen::Vector3d(std::clamp(-kRampEndDeg + kRampRateDegS * (t - kRampStartS), -kRampEndDeg, kRampEndDeg), 0, 0);
   } else {  // sweep
     const double still = 2.0, period = 6.0;
     double u = t - still;
@@ -64,6 +70,7 @@ Eigen::VectorXd scenario_animation(const std::string& scenario, double t, int co
 double duration_s(const std::string& scenario) {
   if (scenario == "static") return 10.0;
   if (scenario == "step") return 8.0;
+  if (scenario == "ramp") return 6.0;
   return 20.0;
 }
 
@@ -87,8 +94,8 @@ std::array<double, FT_AU_COUNT> as_public_aus(const Eigen::VectorXd& a) {
 }  // namespace
 
 std::vector<SyntheticFrame> make_synthetic_sequence(const FaceBasis& basis, const SyntheticSpec& spec) {
-  if (spec.scenario != "sweep" && spec.scenario != "static" && spec.scenario != "step")
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("unknown synthetic scenario '%s' (sweep, static, step)",
+  if (spec.scenario != "sweep" && spec.scenario != "static" && spec.scenario != "step" && spec.scenario != "ramp")
+    throw Error(FT_ERR_INVALID_ARGUMENT, format("unknown synthetic scenario '%s' (sweep, static, step, ramp)",
                                                 spec.scenario.c_str()));
   if (spec.width < 64 || spec.height < 64 || !(spec.fps > 0) || !(spec.noise_px >= 0))
     throw Error(FT_ERR_INVALID_ARGUMENT, "synthetic sequence: bad image size, fps or noise");

@@ -9,6 +9,9 @@
 //             mouth, brows) and a slow translation drift
 //   "static": a still head at yaw 10, pitch -5, roll 3 for 10 s, neutral face
 //   "step":   still for 4 s, then yaw jumps by +20 degrees and stays 4 s
+//   "ramp":   still at yaw -36 for 2 s, then a constant-rate turn at 60 deg/s
+//             to +36 (1.2 s), held there to 6 s, neutral face (the lag of a
+//             motion model on a steady turn, which a step does not show)
 // The person's shape (14 SUs ~ N(0, 0.3^2), face proportions ~ N(1, 0.03^2)) is
 // drawn from the seed. The face is ~200 px wide at 640x480 (focal = width).
 // The jaw points come from the model's fixed contour blend, which is kinder

@@ -35,6 +35,9 @@ ft::KernelFigures figures(const std::vector<ft::SyntheticFrame>& frames, int mot
   return ft::evaluate_run(run, frames, 10, 30.0);
 }
 
+// Ungated settings of about the same still-head jitter (docs/kernel.md).
+constexpr double kUngatedZeroRotationDeg = 0.96, kUngatedCvAccelDeg = 2.048;
+
 void expect_all_finite_or_zero(const ft::KernelResult& r) {
   EXPECT_TRUE(r.rotation_deg.allFinite() && r.translation_mm.allFinite() && r.rotation_std_deg.allFinite());
   for (double v : r.au) EXPECT_TRUE(std::isfinite(v));
@@ -56,9 +59,11 @@ TEST(FaceKernel, TracksAPoseSweepWithinOneDegreePerAxis) {
 }
 
 TEST(FaceKernel, HoldsAStillHeadWithinATenthOfADegree) {
-  ft::KernelFigures f = figures(sequence("static", 1.5), FT_MOTION_ZERO_ORDER, 1.5);
-  for (int k = 0; k < 3; ++k) EXPECT_LE(f.static_std_deg[k], 0.1) << k;
-  for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.5) << k;
+  for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
+    ft::KernelFigures f = figures(sequence("static", 1.5), motion, 1.5);
+    for (int k = 0; k < 3; ++k) EXPECT_LE(f.static_std_deg[k], 0.1) << "motion " << motion << " axis " << k;
+    for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.5) << "motion " << motion << " axis " << k;
+  }
 }
 
 TEST(FaceKernel, NoiselessLandmarksGiveAnAccuratePose) {
@@ -89,6 +94,75 @@ TEST(FaceKernel, FollowsAStepWithinAFewFramesWithEitherMotionModel) {
     ASSERT_GT(f.step_delay_ms, 0) << motion;
     EXPECT_LE(f.step_delay_ms, 100) << motion;
   }
+}
+
+// The ramp figures on a made-up estimate: two frames behind the truth is
+// 66.7 ms at 30 fps; running 1 deg past the end of the turn is the overshoot.
+TEST(KernelEvaluation, MeasuresTheDelayOnASteadyTurnAndTheOvershoot) {
+  const auto ramp = sequence("ramp", 0.0);
+  ft::KernelRun run;
+  for (size_t k = 0; k < ramp.size(); ++k) {
+    ft::KernelResult r;
+    r.tracking = true;
+    r.rotation_deg = ramp[k < 2 ? 0 : k - 2].rotation_deg;
+    run.results.push_back(r);
+  }
+  ft::KernelFigures f = ft::evaluate_run(run, ramp, 10, 30.0);
+  EXPECT_NEAR(f.ramp_lag_ms, 2000.0 / 30.0, 1e-6);
+  EXPECT_NEAR(f.ramp_overshoot_deg, 0.0, 1e-9);
+  run.results[run.results.size() - 20].rotation_deg[0] += 1.0;
+  EXPECT_NEAR(ft::evaluate_run(run, ramp, 10, 30.0).ramp_overshoot_deg, 1.0, 1e-9);
+  // Not a turn: no ramp figures.
+  const auto step = sequence("step", 0.0);
+  EXPECT_LT(ft::evaluate_run(ft::KernelRun{std::vector<ft::KernelResult>(step.size()), 0, 0}, step, 10, 30.0).ramp_lag_ms, 0);
+}
+
+// The constant-velocity model's point (issue 4): less lag for the same
+// jitter. On a steady 60 deg/s turn (the "ramp") a zero-order filter trails
+// the head by rate x its time constant; a constant-velocity filter learns the
+// rate and does not. Means over seeds 1-4: one seed's delay carries its
+// pose bias at large yaw too (a few ms either way).
+struct LagAndJitter {
+  double ramp_lag_ms = 0, still_std_deg = 0;
+  int lost_frames = 0;
+};
+
+LagAndJitter mean_lag_and_jitter(int motion, const ft::KernelConfig& config) {
+  LagAndJitter m;
+  constexpr int kSeeds = 4;
+  for (uint32_t seed = 1; seed <= kSeeds; ++seed) {
+    const ft::KernelFigures ramp = figures(sequence("ramp", 1.5, seed), motion, 1.5, config);
+    m.ramp_lag_ms += ramp.ramp_lag_ms / kSeeds;
+    m.lost_frames += ramp.lost_frames;
+    m.still_std_deg += figures(sequence("static", 1.5, seed), motion, 1.5, config).static_std_deg.maxCoeff() / kSeeds;
+  }
+  return m;
+}
+
+// With the manoeuvre gate (the default settings) the zero-order filter's
+// delay is what is left after its fading; the two jitter alike on a still head.
+TEST(FaceKernel, ConstantVelocityLagsLessOnASteadyTurnForTheSameJitter) {
+  const LagAndJitter zero = mean_lag_and_jitter(FT_MOTION_ZERO_ORDER, ft::KernelConfig{});
+  const LagAndJitter cv = mean_lag_and_jitter(FT_MOTION_CONSTANT_VELOCITY, ft::KernelConfig{});
+  EXPECT_EQ(cv.lost_frames, 0);
+  EXPECT_LE(cv.still_std_deg, 1.15 * zero.still_std_deg);
+  ASSERT_GT(zero.ramp_lag_ms, 5.0);
+  EXPECT_LT(std::abs(cv.ramp_lag_ms), 0.5 * zero.ramp_lag_ms);
+}
+
+// The same without the gate, where only the motion model follows the turn:
+// zero-order rotation noise and constant-velocity acceleration noise of about
+// the same still-head jitter (docs/kernel.md, the ungated trade-off).
+TEST(FaceKernel, WithoutTheGateConstantVelocityStillLagsLessForTheSameJitter) {
+  ft::KernelConfig zero_config, cv_config;
+  zero_config.maneuver_gate_chi2 = cv_config.maneuver_gate_chi2 = 0;
+  zero_config.rotation_rate_deg = kUngatedZeroRotationDeg;
+  cv_config.rotation_accel_deg = kUngatedCvAccelDeg;
+  const LagAndJitter zero = mean_lag_and_jitter(FT_MOTION_ZERO_ORDER, zero_config);
+  const LagAndJitter cv = mean_lag_and_jitter(FT_MOTION_CONSTANT_VELOCITY, cv_config);
+  EXPECT_LE(cv.still_std_deg, 1.15 * zero.still_std_deg);
+  ASSERT_GT(zero.ramp_lag_ms, 20.0);
+  EXPECT_LT(std::abs(cv.ramp_lag_ms), 0.5 * zero.ramp_lag_ms);
 }
 
 // The adaptive fading fires on the step's frame and rarely on a still head;

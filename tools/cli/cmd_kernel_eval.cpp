@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <dirent.h>
 #include <fstream>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -27,6 +28,38 @@ ft::KernelConfig filter_config(const ft::KernelConfig& base, int motion, double 
   return config;
 }
 
+// --config KEY=VALUE[,KEY=VALUE...]: the filter settings an experiment may
+// change, by their KernelConfig names (bools as 0/1).
+void apply_config(ft::KernelConfig& c, const std::string& list) {
+  const std::map<std::string, double*> numbers = {
+      {"fading_alpha", &c.fading_alpha},
+      {"maneuver_gate_chi2", &c.maneuver_gate_chi2},
+      {"rotation_rate_deg", &c.rotation_rate_deg},
+      {"translation_rate_mm", &c.translation_rate_mm},
+      {"rotation_accel_deg", &c.rotation_accel_deg},
+      {"translation_accel_mm", &c.translation_accel_mm},
+      {"velocity_damping_s", &c.velocity_damping_s},
+      {"cv_pose_noise_fraction", &c.cv_pose_noise_fraction},
+      {"maneuver_rate_boost", &c.maneuver_rate_boost}};
+  const std::map<std::string, bool*> flags = {{"fade_rates", &c.fade_rates},
+                                              {"rate_boost_needs_repeat", &c.rate_boost_needs_repeat}};
+  size_t start = 0;
+  while (start < list.size()) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    const std::string item = list.substr(start, comma - start);
+    start = comma + 1;
+    const size_t eq = item.find('=');
+    char* end = nullptr;
+    const double value = eq == std::string::npos ? 0 : std::strtod(item.c_str() + eq + 1, &end);
+    if (eq == std::string::npos || end == item.c_str() + eq + 1 || *end != '\0')
+      throw ft::cli::UsageError("--config wants KEY=NUMBER[,KEY=NUMBER...], got '" + item + "'");
+    const std::string key = item.substr(0, eq);
+    if (numbers.count(key)) *numbers.at(key) = value;
+    else if (flags.count(key)) *flags.at(key) = value != 0;
+    else throw ft::cli::UsageError("--config: unknown setting '" + key + "'");
+  }
+}
+
 ft::KernelFigures run_one(const ft::FaceBasis& basis, const ft::SyntheticSpec& spec, const ft::KernelConfig& config) {
   auto frames = ft::make_synthetic_sequence(basis, spec);
   ft::FaceKernel kernel(basis, config);
@@ -37,12 +70,12 @@ ft::KernelFigures run_one(const ft::FaceBasis& basis, const ft::SyntheticSpec& s
 // also the mean and the worst seed of each figure, and the targets
 // checked against the worst seed.
 void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t last_seed, const ft::KernelConfig& base,
-                      const std::vector<double>& residual_iod) {
+                      const std::vector<double>& residual_iod, const std::vector<int>& motions) {
   std::printf("filter: %s updates, manoeuvre gate %g (0 = off), process noise %g deg/sqrt(s), %g mm/sqrt(s), "
               "AU %g/sqrt(s)\n", base.alternating_updates ? "alternating block" : "joint", base.maneuver_gate_chi2,
               base.rotation_rate_deg, base.translation_rate_mm, base.animation_rate);
   std::printf("scenario noise_px motion seed  yaw_mae pitch_mae roll_mae au_mae  std_yaw std_pitch std_roll  "
-              "conv_frames step_ms lost reg_frame\n");
+              "conv_frames step_ms lost reg_frame ramp_ms overshoot\n");
   const std::vector<double> noises = residual_iod.empty() ? std::vector<double>{0.5, 1.5, 3.0}
                                                                : std::vector<double>{-1.0};
   struct Worst {
@@ -50,11 +83,16 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
     int conv = 0, reg_first = 1000000, reg_last = 0;
   };
   Worst sweep_15, static_15, registration;
-  for (const char* scenario : {"sweep", "static", "step"})
+  // Means at 1.5 px (or the residual noise) per motion model, for the
+  // constant-velocity model's claim: less lag for the same jitter.
+  std::map<int, double> still_std, ramp_lag;
+  for (const char* scenario : {"sweep", "static", "step", "ramp"})
     for (double noise : noises)
-      for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
+      for (int motion : motions) {
         ft::KernelFigures mean;
         mean.step_delay_ms = 0;
+        mean.ramp_lag_ms = 0;
+        mean.ramp_overshoot_deg = 0;
         Worst worst;
         const int seeds = static_cast<int>(last_seed - first_seed + 1);
         for (uint32_t seed = first_seed; seed <= last_seed; ++seed) {
@@ -72,15 +110,17 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
           if (noise < 0)
             for (size_t i = 0; i < residual_iod.size(); ++i) config.landmark_sigma_iod[i] = residual_iod[i];
           ft::KernelFigures f = run_one(basis, spec, config);
-          std::printf("%-8s %8s %-6s %4u %8.3f %9.3f %8.3f %6.3f %8.3f %9.3f %8.3f %12d %7.0f %4d %9d\n", scenario,
-                      noise < 0 ? "resid" : ft::format("%.1f", noise).c_str(), motion ? "cv" : "zero", seed,
+          std::printf("%-8s %8s %-6s %4u %8.3f %9.3f %8.3f %6.3f %8.3f %9.3f %8.3f %12d %7.0f %4d %9d %7.1f %9.2f\n",
+                      scenario, noise < 0 ? "resid" : ft::format("%.1f", noise).c_str(), motion ? "cv" : "zero", seed,
                       f.pose_mae_deg[0], f.pose_mae_deg[1], f.pose_mae_deg[2], f.au_mae, f.static_std_deg[0],
                       f.static_std_deg[1], f.static_std_deg[2], f.frames_to_pose_2deg, f.step_delay_ms, f.lost_frames,
-                      f.registered_at_frame);
+                      f.registered_at_frame, f.ramp_lag_ms, f.ramp_overshoot_deg);
           mean.pose_mae_deg += f.pose_mae_deg / seeds;
           mean.static_std_deg += f.static_std_deg / seeds;
           mean.au_mae += f.au_mae / seeds;
           mean.step_delay_ms += f.step_delay_ms / seeds;
+          mean.ramp_lag_ms += f.ramp_lag_ms / seeds;
+          mean.ramp_overshoot_deg = std::max(mean.ramp_overshoot_deg, f.ramp_overshoot_deg);
           mean.lost_frames += f.lost_frames;
           worst.mae = worst.mae.cwiseMax(f.pose_mae_deg);
           worst.std = worst.std.cwiseMax(f.static_std_deg);
@@ -92,15 +132,21 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
         }
         if (seeds > 1) {
           const char* motion_name = motion ? "cv" : "zero";
-          std::printf("%-8s %8s %-6s mean %8.3f %9.3f %8.3f %6.3f %8.3f %9.3f %8.3f %12s %7.0f %4d\n", scenario,
-                      noise < 0 ? "resid" : ft::format("%.1f", noise).c_str(), motion_name, mean.pose_mae_deg[0],
-                      mean.pose_mae_deg[1], mean.pose_mae_deg[2], mean.au_mae, mean.static_std_deg[0],
-                      mean.static_std_deg[1], mean.static_std_deg[2], "", mean.step_delay_ms, mean.lost_frames);
+          // (the overshoot column of the mean row is the worst seed's)
+          std::printf("%-8s %8s %-6s mean %8.3f %9.3f %8.3f %6.3f %8.3f %9.3f %8.3f %12s %7.0f %4d %9s %7.1f %9.2f\n",
+                      scenario, noise < 0 ? "resid" : ft::format("%.1f", noise).c_str(), motion_name,
+                      mean.pose_mae_deg[0], mean.pose_mae_deg[1], mean.pose_mae_deg[2], mean.au_mae,
+                      mean.static_std_deg[0], mean.static_std_deg[1], mean.static_std_deg[2], "", mean.step_delay_ms,
+                      mean.lost_frames, "", mean.ramp_lag_ms, mean.ramp_overshoot_deg);
           const bool settles = std::string(scenario) == "static";  // the other scenarios keep moving
           std::printf("%-8s %8s %-6s max  %8.3f %9.3f %8.3f %6s %8.3f %9.3f %8.3f %12s\n", scenario,
                       noise < 0 ? "resid" : ft::format("%.1f", noise).c_str(), motion_name, worst.mae[0], worst.mae[1],
                       worst.mae[2], "", worst.std[0], worst.std[1], worst.std[2],
                       settles ? ft::format("%d", worst.conv).c_str() : "-");
+        }
+        if (noise == 1.5 || noise < 0) {
+          if (std::string(scenario) == "static") still_std[motion] = mean.static_std_deg.maxCoeff();
+          if (std::string(scenario) == "ramp") ramp_lag[motion] = mean.ramp_lag_ms;
         }
         if (motion == FT_MOTION_ZERO_ORDER && (noise == 1.5 || noise < 0)) {
           if (std::string(scenario) == "sweep") sweep_15 = worst;
@@ -110,6 +156,16 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
         }
       }
   auto verdict = [](bool ok) { return ok ? "met" : "MISSED"; };
+  if (still_std.size() == 2) {
+    // "Less lag for the same jitter": the constant-velocity model's mean
+    // static std at most 10 % above the zero-order one's, and its mean delay
+    // on the 60 deg/s turn under half of it.
+    const int zo = FT_MOTION_ZERO_ORDER, cv = FT_MOTION_CONSTANT_VELOCITY;
+    std::printf("constant velocity vs zero-order (mean of seeds %u-%u): static std (worst axis) %.3f vs %.3f deg, "
+                "ramp delay %.1f vs %.1f ms  %s\n", first_seed, last_seed, still_std[cv], still_std[zo], ramp_lag[cv],
+                ramp_lag[zo], verdict(still_std[cv] <= 1.1 * still_std[zo] && ramp_lag[cv] < 0.5 * ramp_lag[zo]));
+  }
+  if (sweep_15.mae.isZero()) return;  // the zero-order model was not run
   std::printf("targets (%s, zero-order, worst of seeds %u-%u):\n", residual_iod.empty() ? "1.5 px" : "residual noise",
               first_seed, last_seed);
   std::printf("  sweep MAE <= 1.0 deg per axis: %.3f %.3f %.3f  %s\n", sweep_15.mae[0], sweep_15.mae[1], sweep_15.mae[2],
@@ -122,24 +178,36 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
               registration.reg_first, registration.reg_last, verdict(registration.reg_last <= 60));
 }
 
-// The jitter/lag trade-off of both motion models over their process noise:
-// each model's pose process noise (zero-order: rotation and translation rate;
-// constant velocity: their accelerations) scaled by each factor, with the
-// manoeuvre gate as configured. Jitter = static std (1.5 px), lag = 20 deg
-// step delay and the sweep MAE (a moving head), mean and worst over the seeds.
-void tradeoff_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t last_seed, const ft::KernelConfig& base) {
-  std::printf("tradeoff: 1.5 px, seeds %u-%u, manoeuvre gate %g; noise = factor x the model's default\n", first_seed,
-              last_seed, base.maneuver_gate_chi2);
-  std::printf("motion factor rot_noise  static_std_mean static_std_max  step_ms_mean step_ms_max  sweep_mae_max\n");
+// The jitter/lag trade-off of both motion models over their process noise,
+// with the manoeuvre gate as configured: the zero-order model's rotation and
+// translation rates scaled by each factor; the constant-velocity model's
+// accelerations scaled by each factor (its pose random walk kept at the
+// default), over a wider range because without the gate only a large
+// acceleration noise lets it learn a turn's rate. Jitter = static std
+// (1.5 px), lag = 20 deg step delay, the delay on a 60 deg/s turn (ramp; with
+// its overshoot when the head stops) and the sweep MAE (a moving head), mean
+// and worst over the seeds.
+void tradeoff_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t last_seed, const ft::KernelConfig& base,
+                     const std::vector<int>& motions) {
+  std::printf("tradeoff: 1.5 px, seeds %u-%u, manoeuvre gate %g; noise = factor x the model's default "
+              "(zero: rotation rate %g deg/sqrt(s); cv: rotation acceleration %g deg/s/sqrt(s), pose noise kept)\n",
+              first_seed, last_seed, base.maneuver_gate_chi2, base.rotation_rate_deg, base.rotation_accel_deg);
+  std::printf("motion factor rot_noise  static_std_mean static_std_max  step_ms_mean step_ms_max  ramp_ms_mean "
+              "ramp_ms_max overshoot_max  sweep_mae_max\n");
   const int seeds = static_cast<int>(last_seed - first_seed + 1);
-  for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY})
-    for (double factor : {0.25, 0.5, 1.0, 2.0, 4.0, 8.0}) {
+  for (int motion : motions)
+    for (double factor : motion == FT_MOTION_ZERO_ORDER ? std::vector<double>{0.25, 0.5, 1, 2, 4, 8, 32, 128}
+                                                        : std::vector<double>{0.25, 1, 4, 16, 64, 256, 1024, 4096}) {
       ft::KernelConfig config = filter_config(base, motion, 1.5);
-      config.rotation_rate_deg *= factor;
-      config.translation_rate_mm *= factor;
-      config.rotation_accel_deg *= factor;
-      config.translation_accel_mm *= factor;
-      double std_mean = 0, std_max = 0, step_mean = 0, step_max = 0, sweep_max = 0;
+      if (motion == FT_MOTION_ZERO_ORDER) {
+        config.rotation_rate_deg *= factor;
+        config.translation_rate_mm *= factor;
+      } else {
+        config.rotation_accel_deg *= factor;
+        config.translation_accel_mm *= factor;
+      }
+      double std_mean = 0, std_max = 0, step_mean = 0, step_max = 0, ramp_mean = 0, ramp_max = 0, overshoot_max = 0,
+             sweep_max = 0;
       for (uint32_t seed = first_seed; seed <= last_seed; ++seed) {
         ft::SyntheticSpec spec;
         spec.seed = seed;
@@ -147,17 +215,22 @@ void tradeoff_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t l
         const double jitter = run_one(basis, spec, config).static_std_deg.maxCoeff();
         spec.scenario = "step";
         const double step = run_one(basis, spec, config).step_delay_ms;
+        spec.scenario = "ramp";
+        const ft::KernelFigures ramp = run_one(basis, spec, config);
         spec.scenario = "sweep";
         const double sweep = run_one(basis, spec, config).pose_mae_deg.maxCoeff();
         std_mean += jitter / seeds;
         std_max = std::max(std_max, jitter);
         step_mean += step / seeds;
         step_max = std::max(step_max, step < 0 ? 1e9 : step);
+        ramp_mean += ramp.ramp_lag_ms / seeds;
+        ramp_max = std::max(ramp_max, ramp.ramp_lag_ms);
+        overshoot_max = std::max(overshoot_max, ramp.ramp_overshoot_deg);
         sweep_max = std::max(sweep_max, sweep);
       }
-      std::printf("%-6s %6.2f %9.4f %16.3f %14.3f %13.0f %11.0f %14.3f\n", motion ? "cv" : "zero", factor,
-                  motion ? config.rotation_accel_deg : config.rotation_rate_deg, std_mean, std_max, step_mean, step_max,
-                  sweep_max);
+      std::printf("%-6s %7.2f %9.4f %15.3f %14.3f %13.0f %11.0f %13.1f %11.1f %13.2f %14.3f\n", motion ? "cv" : "zero",
+                  factor, motion ? config.rotation_accel_deg : config.rotation_rate_deg, std_mean, std_max, step_mean,
+                  step_max, ramp_mean, ramp_max, overshoot_max, sweep_max);
     }
 }
 
@@ -249,7 +322,8 @@ std::pair<uint32_t, uint32_t> parse_seeds(const std::string& text) {
 }
 
 int run_eval(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds", "--residual-noise", "--sigma-px", "--update", "--gate"});
+  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds", "--residual-noise", "--sigma-px", "--update", "--gate",
+                                      "--motion", "--config"});
   // Flags without a value: --paper-filter, --tradeoff.
   if (args.has("--help")) {
     std::printf("usage: facetrack kernel-eval [--seed N | --seeds A-B] [FILTER]\n"
@@ -257,7 +331,10 @@ int run_eval(int argc, char** argv) {
                 "       facetrack kernel-eval --tradeoff [--seeds A-B] [FILTER]  (jitter/lag over the process noise)\n"
                 "       facetrack kernel-eval --faces DIR_WITH_PTS [--poses POSES.csv] [--sigma-px S] [FILTER]\n"
                 "FILTER: [--paper-filter] (alternating updates, no gate, the paper's process noise)\n"
-                "        [--update joint|alternating] [--gate CHI2] (override one piece; gate 0 = off)\n");
+                "        [--update joint|alternating] [--gate CHI2] (override one piece; gate 0 = off)\n"
+                "        [--motion zero|cv|both] (synthetic and --tradeoff: which motion models; default both)\n"
+                "        [--config KEY=VALUE,...] (KernelConfig settings by name, e.g. velocity_damping_s=0.5,\n"
+                "         fade_rates=1, maneuver_rate_boost=0, rotation_accel_deg=0.05; bools as 0/1)\n");
     return 0;
   }
   ft::KernelConfig base = args.has("--paper-filter") ? ft::KernelConfig::paper_filter() : ft::KernelConfig{};
@@ -267,6 +344,12 @@ int run_eval(int argc, char** argv) {
     base.alternating_updates = update == "alternating";
   }
   if (args.has("--gate")) base.maneuver_gate_chi2 = args.get_double("--gate", 0.0);
+  if (args.has("--config")) apply_config(base, args.get("--config"));
+  const std::string motion = args.get("--motion", "both");
+  if (motion != "zero" && motion != "cv" && motion != "both") throw ft::cli::UsageError("--motion wants zero, cv or both");
+  std::vector<int> motions;
+  if (motion != "cv") motions.push_back(FT_MOTION_ZERO_ORDER);
+  if (motion != "zero") motions.push_back(FT_MOTION_CONSTANT_VELOCITY);
   ft::FaceBasis basis(ft::load_candide3(ft::locate_model(nullptr, "candide3.wfm")));
   if (args.has("--faces")) {
     faces_report(basis, args.get("--faces"), args.get("--poses"), base, args.get_double("--sigma-px", 0.0));
@@ -284,10 +367,10 @@ int run_eval(int argc, char** argv) {
                 std::accumulate(residual_iod.begin(), residual_iod.end(), 0.0) / static_cast<double>(residual_iod.size()));
   }
   if (args.has("--tradeoff")) {
-    tradeoff_report(basis, seeds.first, seeds.second, base);
+    tradeoff_report(basis, seeds.first, seeds.second, base, motions);
     return 0;
   }
-  synthetic_report(basis, seeds.first, seeds.second, base, residual_iod);
+  synthetic_report(basis, seeds.first, seeds.second, base, residual_iod, motions);
   return 0;
 }
 
