@@ -1,6 +1,7 @@
 #include "landmarks/hot_loops.h"
 
 #include <algorithm>
+#include <cstring>
 
 namespace ft {
 
@@ -50,13 +51,70 @@ FT_ALWAYS_INLINE void project_body(const float* descriptors, const float* mean, 
   }
 }
 
+#if defined(__GNUC__)
+// Eight floats as one value (GCC/clang vector extension): one AVX register in
+// the AVX2 build, two SSE registers in the default one. Loads and stores go
+// through memcpy, never through a function returning one (that would change
+// the ABI between the two builds).
+typedef float Floats8 __attribute__((vector_size(32)));
+
+// 32 outputs of two points at once: eight accumulators, each updated once per
+// input value, so the multiply-adds of one input overlap instead of waiting on
+// each other, and each basis row is loaded once for both points.
+FT_ALWAYS_INLINE void project_two_points_32(const float* d0, const float* d1, const float* mean, const float* basis_t,
+                                            int length, int dims, int j0, float* out0, float* out1) {
+  Floats8 a0 = {}, a1 = {}, a2 = {}, a3 = {}, b0 = {}, b1 = {}, b2 = {}, b3 = {};
+  for (int k = 0; k < length; ++k) {
+    const float c0 = d0[k] - mean[k], c1 = d1[k] - mean[k];
+    const float* row = basis_t + static_cast<long>(k) * dims + j0;
+    Floats8 v0, v1, v2, v3;
+    std::memcpy(&v0, row, sizeof(v0));
+    std::memcpy(&v1, row + 8, sizeof(v1));
+    std::memcpy(&v2, row + 16, sizeof(v2));
+    std::memcpy(&v3, row + 24, sizeof(v3));
+    a0 += c0 * v0, a1 += c0 * v1, a2 += c0 * v2, a3 += c0 * v3;
+    b0 += c1 * v0, b1 += c1 * v1, b2 += c1 * v2, b3 += c1 * v3;
+  }
+  std::memcpy(out0 + j0, &a0, sizeof(a0));
+  std::memcpy(out0 + j0 + 8, &a1, sizeof(a1));
+  std::memcpy(out0 + j0 + 16, &a2, sizeof(a2));
+  std::memcpy(out0 + j0 + 24, &a3, sizeof(a3));
+  std::memcpy(out1 + j0, &b0, sizeof(b0));
+  std::memcpy(out1 + j0 + 8, &b1, sizeof(b1));
+  std::memcpy(out1 + j0 + 16, &b2, sizeof(b2));
+  std::memcpy(out1 + j0 + 24, &b3, sizeof(b3));
+}
+
+// The pairs of points through project_two_points_32 when dims is a multiple of
+// 32 (the shipped models use 32); otherwise, and for an odd last point, project_body.
+FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean, const float* basis_t, int points,
+                                      int length, int dims, float* phi) {
+  if (dims % 32 != 0) return project_body(descriptors, mean, basis_t, points, length, dims, phi);
+  int p = 0;
+  for (; p + 2 <= points; p += 2) {
+    const float* d0 = descriptors + static_cast<long>(p) * length;
+    float* out0 = phi + static_cast<long>(p) * dims;
+    for (int j0 = 0; j0 < dims; j0 += 32)
+      project_two_points_32(d0, d0 + length, mean, basis_t, length, dims, j0, out0, out0 + dims);
+  }
+  if (p < points)
+    project_body(descriptors + static_cast<long>(p) * length, mean, basis_t, points - p, length, dims,
+                 phi + static_cast<long>(p) * dims);
+}
+#else
+FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean, const float* basis_t, int points,
+                                      int length, int dims, float* phi) {
+  project_blocked(descriptors, mean, basis_t, points, length, dims, phi);
+}
+#endif
+
 #if FT_HAVE_AVX2_PATH
 FT_TARGET_AVX2 void accumulate_avx2(const float* phi, const float* weights, int features, int outputs, float* out) {
   accumulate_body(phi, weights, features, outputs, out);
 }
 FT_TARGET_AVX2 void project_avx2(const float* descriptors, const float* mean, const float* basis_t, int points,
                                  int length, int dims, float* phi) {
-  project_body(descriptors, mean, basis_t, points, length, dims, phi);
+  project_blocked(descriptors, mean, basis_t, points, length, dims, phi);
 }
 #endif
 
@@ -83,7 +141,7 @@ void project_rows(const float* descriptors, const float* mean, const float* basi
 #if FT_HAVE_AVX2_PATH
   if (cpu_has_avx2_fma()) return project_avx2(descriptors, mean, basis_t, points, length, dims, phi);
 #endif
-  project_body(descriptors, mean, basis_t, points, length, dims, phi);
+  project_blocked(descriptors, mean, basis_t, points, length, dims, phi);
 }
 
 }  // namespace ft

@@ -1,5 +1,6 @@
 ft_add_gtest(test_descriptor SOURCES test_descriptor.cpp LABELS landmarks)
 ft_add_gtest(test_canvas_warp SOURCES test_canvas_warp.cpp LABELS landmarks)
+ft_add_gtest(test_hot_loops SOURCES test_hot_loops.cpp LABELS landmarks)
 ft_add_gtest(test_pts_io SOURCES test_pts_io.cpp LABELS landmarks)
 ft_add_gtest(test_sdm_model SOURCES test_sdm_model.cpp LABELS landmarks)
 ft_add_gtest(test_landmark_tracker SOURCES test_landmark_tracker.cpp LABELS landmarks)

@@ -1,0 +1,42 @@
+// The hot loops (projection onto the PCA basis, the linear update) against
+// plain Eigen products, on the blocked path (dims a multiple of 32, pairs of
+// points) and the general one (other dims, an odd last point).
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+
+#include "landmarks/hot_loops.h"
+
+namespace {
+
+using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+void expect_projection_matches(int points, int length, int dims) {
+  RowMat descriptors = RowMat::Random(points, length);
+  Eigen::RowVectorXf mean = Eigen::RowVectorXf::Random(length);
+  RowMat basis_t = RowMat::Random(length, dims);
+  RowMat phi(points, dims);
+  ft::project_rows(descriptors.data(), mean.data(), basis_t.data(), points, length, dims, phi.data());
+  RowMat expected = (descriptors.rowwise() - mean) * basis_t;
+  EXPECT_LT((phi - expected).cwiseAbs().maxCoeff(), 1e-3f) << points << " points, dims " << dims;
+}
+
+TEST(HotLoops, ProjectionMatchesTheMatrixProduct) {
+  expect_projection_matches(68, 128, 32);  // the shipped models: blocked path
+  expect_projection_matches(67, 128, 64);  // blocked pairs plus an odd last point
+  expect_projection_matches(68, 128, 20);  // general path
+  expect_projection_matches(1, 16, 32);
+}
+
+TEST(HotLoops, LinearUpdateAddsTheProduct) {
+  for (int features : {2176, 7, 1}) {
+    Eigen::RowVectorXf phi = Eigen::RowVectorXf::Random(features);
+    RowMat weights = RowMat::Random(features, 40);
+    Eigen::RowVectorXf out = Eigen::RowVectorXf::Random(40);
+    Eigen::RowVectorXf expected = out + phi * weights;
+    ft::accumulate_linear(phi.data(), weights.data(), features, 40, out.data());
+    EXPECT_LT((out - expected).cwiseAbs().maxCoeff(), 1e-2f) << features << " features";
+  }
+}
+
+}  // namespace
