@@ -14,9 +14,12 @@ namespace {
 constexpr float kTwoPi = 6.283185307179586f;
 
 // Per patch offset (column or row): the Gaussian weight times the tent weight of
-// each of the 4 cells (zero outside the cell's tent). Depends only on the cell size.
+// each of the 4 cells (zero outside the cell's tent). Depends only on the cell
+// size. Segment k (0..4) is the run of offsets where only cells k-1 and k can
+// have weight: [segment_begin[k], segment_begin[k + 1]).
 struct AxisWeights {
   float w[4][4 * kMaxCell];
+  int segment_begin[6];
 };
 
 AxisWeights make_axis_weights(int cell) {
@@ -30,6 +33,12 @@ AxisWeights make_axis_weights(int cell) {
       float tent = std::max(0.0f, 1.0f - std::fabs(u / c + 1.5f - static_cast<float>(j)));  // cell j centred at j
       a.w[j][i] = g * tent;
     }
+  }
+  // Offset i sits at u = (i + 0.5) / cell - 0.5 in cell units: segment floor(u) + 1.
+  for (int k = 0; k <= 5; ++k) a.segment_begin[k] = 4 * cell;
+  for (int i = 4 * cell - 1; i >= 0; --i) {
+    const int k = static_cast<int>(std::floor((static_cast<float>(i) + 0.5f) / c - 0.5f)) + 1;
+    for (int j = 0; j <= k; ++j) a.segment_begin[j] = i;
   }
   return a;
 }
@@ -89,6 +98,66 @@ FT_ALWAYS_INLINE void row_cell_sums(const float* rows, const float (*weights)[4 
   }
 }
 
+// Four rows' accumulators of one cell column, as named values: GCC keeps
+// these in registers where it spilled an indexed array to the stack.
+struct FourRows {
+  Bins8 r0, r1, r2, r3;
+};
+
+// One segment of four patch rows at once: `left` collects cell column K-1,
+// `right` column K (the only two with weight there). Four rows give eight
+// independent accumulator chains with two multiply-adds per loaded value,
+// where a single row needed all four columns' (mostly zero) weights to keep
+// enough chains busy.
+template <int K>
+FT_ALWAYS_INLINE void segment_of_four_rows(const float* const* rows, const float (*weights)[4 * kMaxCell], int begin,
+                                           int end, FourRows& left, FourRows& right) {
+  const float *p0 = rows[0], *p1 = rows[1], *p2 = rows[2], *p3 = rows[3];
+  for (int i = begin; i < end; ++i) {
+    const size_t at = static_cast<size_t>(i) * kOrientationBins;
+    Bins8 v0, v1, v2, v3;
+    std::memcpy(&v0, p0 + at, sizeof(v0));
+    std::memcpy(&v1, p1 + at, sizeof(v1));
+    std::memcpy(&v2, p2 + at, sizeof(v2));
+    std::memcpy(&v3, p3 + at, sizeof(v3));
+    if constexpr (K >= 1) {
+      const float wl = weights[K - 1][i];
+      left.r0 += wl * v0, left.r1 += wl * v1, left.r2 += wl * v2, left.r3 += wl * v3;
+    }
+    if constexpr (K <= 3) {
+      const float wr = weights[K][i];
+      right.r0 += wr * v0, right.r1 += wr * v1, right.r2 += wr * v2, right.r3 += wr * v3;
+    }
+  }
+}
+
+FT_ALWAYS_INLINE void store_column(const FourRows& acc, int cx, float (*sums)[4][kOrientationBins]) {
+  std::memcpy(sums[0][cx], &acc.r0, sizeof(acc.r0));
+  std::memcpy(sums[1][cx], &acc.r1, sizeof(acc.r1));
+  std::memcpy(sums[2][cx], &acc.r2, sizeof(acc.r2));
+  std::memcpy(sums[3][cx], &acc.r3, sizeof(acc.r3));
+}
+
+// sums[q][cx] = the weighted sum of cell column cx over pixels [begin, end) of rows[q], q = 0..3.
+FT_ALWAYS_INLINE void four_rows_cell_sums(const float* const* rows, const float (*weights)[4 * kMaxCell],
+                                          const int* segment_begin, int begin, int end,
+                                          float (*sums)[4][kOrientationBins]) {
+  auto lo = [&](int k) { return std::max(segment_begin[k], begin); };
+  auto hi = [&](int k) { return std::min(segment_begin[k + 1], end); };
+  FourRows a{}, b{};
+  segment_of_four_rows<0>(rows, weights, lo(0), hi(0), a, b);  // b: column 0
+  segment_of_four_rows<1>(rows, weights, lo(1), hi(1), b, a);  // a: column 1
+  store_column(b, 0, sums);
+  b = FourRows{};
+  segment_of_four_rows<2>(rows, weights, lo(2), hi(2), a, b);  // b: column 2
+  store_column(a, 1, sums);
+  a = FourRows{};
+  segment_of_four_rows<3>(rows, weights, lo(3), hi(3), b, a);  // a: column 3
+  store_column(b, 2, sums);
+  segment_of_four_rows<4>(rows, weights, lo(4), hi(4), a, b);
+  store_column(a, 3, sums);
+}
+
 // Sum of squares of a descriptor, eight lanes at a time.
 FT_ALWAYS_INLINE float sum_of_squares(const float* d) {
   Bins8 a = {0, 0, 0, 0, 0, 0, 0, 0};
@@ -117,6 +186,12 @@ FT_ALWAYS_INLINE void row_cell_sums(const float* rows, const float (*weights)[4 
     for (int i = begin; i < end; ++i)
       add_scaled8(sums[cx], rows + static_cast<size_t>(i) * kOrientationBins, weights[cx][i]);
   }
+}
+
+FT_ALWAYS_INLINE void four_rows_cell_sums(const float* const* rows, const float (*weights)[4 * kMaxCell],
+                                          const int* /*segment_begin*/, int begin, int end,
+                                          float (*sums)[4][kOrientationBins]) {
+  for (int q = 0; q < 4; ++q) row_cell_sums(rows[q], weights, begin, end, sums[q]);
 }
 #endif
 
@@ -287,18 +362,29 @@ FT_ALWAYS_INLINE void describe_body(const OrientationPlanes& planes, int corner_
   // Only the rows/columns inside the canvas interior carry gradients.
   const int i_begin = std::max(0, 1 - x0), i_end = std::min(side, planes.width() - 1 - x0);
   const int r_begin = std::max(0, 1 - y0), r_end = std::min(side, planes.height() - 1 - y0);
-  float hist[4][4][kOrientationBins] = {};
-  for (int r = r_begin; r < r_end; ++r) {
-    const float* row = planes.pixel(x0, y0 + r);
-    // The row's sum for each cell column, then spread over the cell rows it
-    // belongs to (separable weights).
-    float sums[4][kOrientationBins];
-    row_cell_sums(row, w.w, i_begin, i_end, sums);
+  // The histogram is built in place in `out`: layout (cy * 4 + cx) * 8 + bin.
+  std::fill(out, out + kDescriptorSize, 0.0f);
+  auto hist = reinterpret_cast<float (*)[4][kOrientationBins]>(out);
+  // Each row's sum for each cell column, then spread over the cell rows the row
+  // belongs to (separable weights); four rows at a time while there are four.
+  auto spread = [&](int r, const float (*sums)[kOrientationBins]) {
     for (int cy = 0; cy < 4; ++cy)
       if (w.w[cy][r] != 0.0f)
         for (int cx = 0; cx < 4; ++cx) add_scaled8(hist[cy][cx], sums[cx], w.w[cy][r]);
+  };
+  int r = r_begin;
+  for (; r + 4 <= r_end; r += 4) {
+    const float* rows[4];
+    for (int q = 0; q < 4; ++q) rows[q] = planes.pixel(x0, y0 + r + q);
+    float sums[4][4][kOrientationBins];
+    four_rows_cell_sums(rows, w.w, w.segment_begin, i_begin, i_end, sums);
+    for (int q = 0; q < 4; ++q) spread(r + q, sums[q]);
   }
-  std::copy(&hist[0][0][0], &hist[0][0][0] + kDescriptorSize, out);
+  for (; r < r_end; ++r) {
+    float sums[4][kOrientationBins];
+    row_cell_sums(planes.pixel(x0, y0 + r), w.w, i_begin, i_end, sums);
+    spread(r, sums);
+  }
   normalise_body(out);
 }
 
