@@ -76,17 +76,50 @@ void CanvasSpans::build(const int* corner_x, const int* corner_y, int count, int
       for (int k = 0; k < words; ++k) row[k] |= row_mask[static_cast<size_t>(k)];
     }
   }
+  words_ = words;
+  spans_from_bits(rows);
+}
+
+void CanvasSpans::grow_from(const CanvasSpans& inner, int width, int height) {
+  const int words = (width + 63) / 64;
+  const int inner_rows = inner.rows();
+  CV_Assert(inner.words_ <= words && inner_rows <= height);
+  words_ = words;
+  bits_.assign(static_cast<size_t>(height) * words, 0);
+  auto inner_word = [&](int y, int k) -> uint64_t {
+    if (y < 0 || y >= inner_rows || k < 0 || k >= inner.words_) return 0;
+    return inner.bits_[static_cast<size_t>(y) * inner.words_ + k];
+  };
+  for (int y = 0; y < height; ++y) {
+    uint64_t* row = bits_.data() + static_cast<size_t>(y) * words;
+    for (int k = 0; k < words; ++k) {
+      const uint64_t here = inner_word(y, k);
+      const uint64_t left_neighbours = (here << 1) | (inner_word(y, k - 1) >> 63);
+      const uint64_t right_neighbours = (here >> 1) | (inner_word(y, k + 1) << 63);
+      row[k] = here | left_neighbours | right_neighbours | inner_word(y - 1, k) | inner_word(y + 1, k);
+    }
+    if (width % 64) row[words - 1] &= (uint64_t{1} << (width % 64)) - 1;
+  }
+  spans_from_bits(height);
+}
+
+void CanvasSpans::spans_from_bits(int rows) {
   first_.assign(static_cast<size_t>(rows) + 1, 0);
   spans_.clear();
   for (int y = 0; y < rows; ++y) {
     first_[static_cast<size_t>(y)] = static_cast<int>(spans_.size());
-    append_runs(bits_.data() + static_cast<size_t>(y) * words, words);
+    append_runs(bits_.data() + static_cast<size_t>(y) * words_, words_);
   }
   first_[static_cast<size_t>(rows)] = static_cast<int>(spans_.size());
 }
 
 void CanvasSpans::cover(const cv::Rect& clip) {
   const int rows = clip.y + clip.height;
+  words_ = (clip.x + clip.width + 63) / 64;
+  bits_.assign(static_cast<size_t>(rows) * words_, 0);
+  for (int y = clip.y; y < rows; ++y)
+    for (int k = 0; k < words_; ++k)
+      bits_[static_cast<size_t>(y) * words_ + k] = bits_between(clip.x, clip.x + clip.width, 64 * k);
   first_.assign(static_cast<size_t>(rows) + 1, 0);
   spans_.clear();
   for (int y = 0; y < rows; ++y) {

@@ -12,8 +12,9 @@
 // Requires: a CV_8UC1 image at least 2x2; the canvas buffer at least
 // height x stride floats with stride >= width + kCanvasPad (the vector loops may
 // write up to kCanvasPad - 1 floats past a span's end).
-// Promises: spans of one row are sorted, disjoint and not adjacent; every
-// pixel of every patch (clipped to the canvas, or to `clip`) lies in a span.
+// Promises: spans of one row are sorted, disjoint and not adjacent; build()
+// covers exactly the squares (clipped to `clip`), grow_from() exactly its
+// input's pixels and their 4 neighbours (clipped to the canvas).
 // Thread safety: CanvasSpans is a value owned by one thread; functions are reentrant.
 #pragma once
 
@@ -38,6 +39,9 @@ class CanvasSpans {
   // around each corner (x, y), grown by `grow` pixels each side and clipped to
   // `clip` (canvas pixels).
   void build(const int* corner_x, const int* corner_y, int count, int half, int grow, const cv::Rect& clip);
+  // The pixels of `inner` (built by build()) and their 4 neighbours, in a
+  // canvas of width x height: what the gradients of inner's pixels read.
+  void grow_from(const CanvasSpans& inner, int width, int height);
   // Every pixel of `clip` (a whole-canvas computation).
   void cover(const cv::Rect& clip);
 
@@ -48,10 +52,12 @@ class CanvasSpans {
 
  private:
   void append_runs(const uint64_t* row, int words);
+  void spans_from_bits(int rows);
 
   std::vector<int> first_;  // rows + 1 offsets into spans_
   std::vector<Span> spans_;
-  std::vector<uint64_t> bits_, mask_;  // build()'s scratch: covered pixels per row, one square's row
+  std::vector<uint64_t> bits_, mask_;  // covered pixels per row (words_ per row), one square's row
+  int words_ = 0;
 };
 
 // A CV_8UC1 image of `size` in `storage` (re-allocated only when its size

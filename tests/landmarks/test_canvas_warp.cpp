@@ -85,6 +85,20 @@ TEST(CanvasSpans, CoverExactlyTheUnionOfThePatchesOnce) {
   }
 }
 
+TEST(CanvasSpans, GrowFromAddsTheFourNeighbours) {
+  const int w = 150, h = 97;
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    Corners c = random_corners(68, w, h, seed);
+    ft::CanvasSpans inner, grown;
+    inner.build(c.x.data(), c.y.data(), 68, 6, 0, ft::interior(w, h));
+    grown.grow_from(inner, w, h);
+    cv::Mat expected;
+    cv::dilate(covered_pixels(inner, w, h), expected, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
+    EXPECT_EQ(grown.rows(), h);
+    EXPECT_EQ(cv::countNonZero(covered_pixels(grown, w, h) != expected), 0) << "seed " << seed;
+  }
+}
+
 TEST(CanvasSpans, NoPointsNoSpans) {
   ft::CanvasSpans spans;
   spans.build(nullptr, nullptr, 0, 8, 1, cv::Rect(0, 0, 40, 30));
