@@ -16,6 +16,18 @@ run "$FT" kernel-eval --seeds 9-24
 # without the manoeuvre gate (tuning seeds).
 run "$FT" kernel-eval --tradeoff --seeds 9-24
 run "$FT" kernel-eval --tradeoff --seeds 9-24 --gate 0
+# The constant-velocity model's settings before 4c53a21 (docs/kernel.md,
+# "Constant velocity"), over the same range, and each new piece put back alone.
+OLD_CV=velocity_damping_s=0.5,cv_pose_noise_fraction=0.1,fade_rates=1,maneuver_rate_boost=0,rotation_accel_deg=0.05
+run "$FT" kernel-eval --tradeoff --seeds 9-24 --motion cv --config $OLD_CV
+run "$FT" kernel-eval --tradeoff --seeds 9-24 --motion cv --config $OLD_CV --gate 0
+for setting in velocity_damping_s=0.5 fade_rates=1 maneuver_rate_boost=0 rate_boost_needs_repeat=0 \
+               cv_pose_noise_fraction=0.1 rotation_accel_deg=0.05 $OLD_CV; do
+  echo; echo "\$ $FT kernel-eval --seeds 9-24 --motion cv --config $setting  (1.5 px mean/max rows)"
+  "$FT" kernel-eval --seeds 9-24 --motion cv --config $setting | grep -E "^(static|ramp|sweep|step) +1.5 cv +(mean|max)"
+done
+# The still head's pitch bias with a longer registration (300 frames, no convergence test).
+run "$FT" kernel-eval --seeds 9-24 --motion zero --config registration_frames=300,registration_shrink_tolerance=-10
 # The paper's filter (alternating block updates, fixed fading memory), same seeds.
 run "$FT" kernel-eval --seeds 1-8 --paper-filter
 # Each default change alone: the alternating updates with the new noise and gate,

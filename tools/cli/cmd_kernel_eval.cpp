@@ -29,7 +29,7 @@ ft::KernelConfig filter_config(const ft::KernelConfig& base, int motion, double 
 }
 
 // --config KEY=VALUE[,KEY=VALUE...]: the filter settings an experiment may
-// change, by their KernelConfig names (bools as 0/1).
+// change, by their KernelConfig names (bools as 0/1, counts truncated).
 void apply_config(ft::KernelConfig& c, const std::string& list) {
   const std::map<std::string, double*> numbers = {
       {"fading_alpha", &c.fading_alpha},
@@ -40,7 +40,11 @@ void apply_config(ft::KernelConfig& c, const std::string& list) {
       {"translation_accel_mm", &c.translation_accel_mm},
       {"velocity_damping_s", &c.velocity_damping_s},
       {"cv_pose_noise_fraction", &c.cv_pose_noise_fraction},
-      {"maneuver_rate_boost", &c.maneuver_rate_boost}};
+      {"maneuver_rate_boost", &c.maneuver_rate_boost},
+      {"registration_shrink_tolerance", &c.registration_shrink_tolerance},
+      {"registration_change_tolerance", &c.registration_change_tolerance}};
+  const std::map<std::string, int*> counts = {{"registration_frames", &c.registration_frames},
+                                              {"registration_window", &c.registration_window}};
   const std::map<std::string, bool*> flags = {{"fade_rates", &c.fade_rates},
                                               {"rate_boost_needs_repeat", &c.rate_boost_needs_repeat}};
   size_t start = 0;
@@ -56,6 +60,7 @@ void apply_config(ft::KernelConfig& c, const std::string& list) {
     const std::string key = item.substr(0, eq);
     if (numbers.count(key)) *numbers.at(key) = value;
     else if (flags.count(key)) *flags.at(key) = value != 0;
+    else if (counts.count(key)) *counts.at(key) = static_cast<int>(value);
     else throw ft::cli::UsageError("--config: unknown setting '" + key + "'");
   }
 }
