@@ -6,9 +6,9 @@
 // around each point's pixel corner, optionally grown by a rim); and
 // warp_spans(), which fills those pixels of a float canvas with bilinear samples
 // of the prepared image (border replicated, as cv::warpAffine with
-// BORDER_REPLICATE). The patches cover 40-70% of a stage's canvas (the cheeks,
-// forehead and margins are read by no patch), so the warp and the orientation
-// planes skip the rest: together they were 60% of a fit.
+// BORDER_REPLICATE). The patches leave a third to two thirds of a stage's canvas
+// unread (cheeks, forehead, margins; `facetrack bench-landmarks` prints the
+// share per stage), so the warp and the orientation planes skip it.
 // Requires: a CV_8UC1 image at least 2x2; the canvas buffer at least
 // height x stride floats with stride >= width + kCanvasPad (the vector loops may
 // write up to kCanvasPad - 1 floats past a span's end).

@@ -21,7 +21,8 @@ constexpr const char* kUsage =
     "  first, the first fit with confidence >= C, default 0.5, refined by the mirrored view unless\n"
     "  --mirror 0), NME against the .pts; the median\n"
     "  per-face time of all regression stages (one core, median of N runs per face); the median\n"
-    "  detector time on 640x480 frames made from the images; the tracking-mode time.\n";
+    "  detector time on 640x480 frames made from the images; the tracking-mode time; the time of\n"
+    "  each stage's steps and the share of its canvas it samples.\n";
 
 // CPU time of this thread: the cost on one core, robust to other processes
 // sharing the machine (wall time is reported next to it).
@@ -76,6 +77,62 @@ void time_median(int repeat, std::vector<double>& wall_ms, std::vector<double>& 
   cpu_ms.push_back(median(cpu));
 }
 
+// Per stage of the cascade: the median CPU ms of its three steps and the share
+// of its canvas that was sampled (what the sparse warp saves).
+struct StageSteps {
+  std::vector<double> features, projection, update, sampled, described;
+};
+
+// Runs the cascade from `start` `repeat` times step by step, as SdmRegressor::fit does.
+void time_stages(const ft::SdmModel& model, const cv::Mat& gray, const ft::Shape& start, int repeat,
+                 std::vector<StageSteps>& steps) {
+  steps.resize(model.stages.size());
+  ft::FeatureScratch scratch;
+  std::vector<float> descriptors(static_cast<size_t>(ft::kShapePoints) * ft::kDescriptorSize);
+  std::vector<std::vector<double>> f(model.stages.size()), p(model.stages.size()), u(model.stages.size());
+  for (int r = 0; r < repeat; ++r) {
+    ft::PreparedFace face = ft::prepare_face(gray, start, model.frame);
+    ft::Shape shape = start;
+    for (size_t k = 0; k < model.stages.size(); ++k) {
+      const ft::SdmStage& stage = model.stages[k];
+      std::vector<float> phi(static_cast<size_t>(stage.feature_size()));
+      std::vector<double> unused;
+      Timer t_features;
+      ft::StageInput in = ft::describe_shape(face, shape, stage.frame, stage.cell, scratch, descriptors.data());
+      t_features.stop_into(unused, f[k]);
+      Timer t_projection;
+      ft::project_descriptors(stage, descriptors.data(), phi.data());
+      t_projection.stop_into(unused, p[k]);
+      Timer t_update;
+      shape = ft::apply_stage(stage, in, phi.data());
+      t_update.stop_into(unused, u[k]);
+      if (r == 0) {
+        const double canvas = static_cast<double>(stage.frame.canvas_width) * stage.frame.canvas_height;
+        steps[k].sampled.push_back(scratch.warped.pixels() / canvas);
+        steps[k].described.push_back(scratch.described.pixels() / canvas);
+      }
+    }
+  }
+  for (size_t k = 0; k < model.stages.size(); ++k) {
+    steps[k].features.push_back(median(f[k]));
+    steps[k].projection.push_back(median(p[k]));
+    steps[k].update.push_back(median(u[k]));
+  }
+}
+
+void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>& steps) {
+  std::printf("# per stage, from the detector box: median over faces of the CPU ms of each step "
+              "(features: sparse warp, gradients, descriptors), mean share of the canvas sampled / described\n");
+  for (size_t k = 0; k < steps.size(); ++k) {
+    const ft::SdmStage& stage = model.stages[k];
+    std::printf("stage %zu  canvas %dx%d cell %d  sampled %.0f%% described %.0f%%  features %.3f  projection %.3f  "
+                "update %.3f\n",
+                k + 1, stage.frame.canvas_width, stage.frame.canvas_height, stage.cell, 100 * mean(steps[k].sampled),
+                100 * mean(steps[k].described), median(steps[k].features), median(steps[k].projection),
+                median(steps[k].update));
+  }
+}
+
 int run_bench(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--mirror"});
   if (args.has("--help")) {
@@ -95,6 +152,7 @@ int run_bench(int argc, char** argv) {
   std::vector<double> fit_ms, fit_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
   std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
   int misses = 0, rejected = 0;
+  std::vector<StageSteps> stage_steps;
   auto faces = ft::list_annotated_faces(args.get("--data"));
   for (const auto& face : faces) {
     cv::Mat gray = cv::imread(face.image_path, cv::IMREAD_GRAYSCALE);
@@ -128,6 +186,7 @@ int run_bench(int argc, char** argv) {
     if (mirror) time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one); });
     ft::Shape track_start = ft::aligned_reference(model->frame, fit.shape);
     time_median(repeat, track_ms, track_cpu, [&] { regressor.fit(gray, track_start); });
+    time_stages(*model, gray, start, repeat, stage_steps);
   }
   std::vector<double> sorted = errors;
   std::sort(sorted.begin(), sorted.end());
@@ -154,6 +213,7 @@ int run_bench(int argc, char** argv) {
   std::printf("detection ms on 640x480      %.2f  (%.2f)  min face %d px, %s\n", median(detect_cpu),
               median(detect_ms), detector.options().min_face_px, detector.cascade_file_name().c_str());
   std::printf("detection ms on 640x480 mean %.2f  (%.2f)\n", mean(detect_cpu), mean(detect_ms));
+  print_stage_steps(*model, stage_steps);
   return 0;
 }
 
