@@ -2,7 +2,7 @@
 # End-to-end test of `facetrack synth` and `facetrack fit`: a short synthetic
 # sequence with known truth goes through the fit (ft_push_landmarks), and the
 # STATES.csv must have the issue's columns, one row per frame, and a yaw that
-# follows the truth.
+# follows the truth; and the options of `facetrack kernel-eval`.
 # usage: test_fit_cli.sh FACETRACK_BINARY CASE
 set -euo pipefail
 bin="$1"; case_name="$2"
@@ -54,6 +54,21 @@ case "$case_name" in
     grep -q "line 4" "$out/err" || fail "message does not name the line: $(cat "$out/err")"
     set +e; "$bin" fit --in "$out/none.csv" --out "$out/s.csv" --width 640 --height 480 2> "$out/err"; rc=$?; set -e
     [ "$rc" -ne 0 ] || fail "a missing input was accepted"
+    ;;
+  kernel_eval_options)
+    # --motion picks the models, --config sets KernelConfig fields by name,
+    # and the ramp scenario's delay is reported.
+    "$bin" kernel-eval --seed 2 --motion cv --config velocity_damping_s=0.5,fade_rates=1 > "$out/eval"
+    grep -q '^ramp  *1.5 cv  *2 ' "$out/eval" || fail "no constant-velocity ramp row: $(head -5 "$out/eval")"
+    grep -q ' zero ' "$out/eval" && fail "--motion cv ran the zero-order model"
+    head -2 "$out/eval" | grep -q 'ramp_ms overshoot' || fail "no ramp columns"
+    for bad in bogus=1 velocity_damping_s= velocity_damping_s=x; do
+      set +e; "$bin" kernel-eval --seed 2 --config "$bad" > /dev/null 2> "$out/err"; rc=$?; set -e
+      [ "$rc" -eq 2 ] || fail "--config $bad: exit $rc"
+      grep -q -- "--config" "$out/err" || fail "--config $bad: $(cat "$out/err")"
+    done
+    set +e; "$bin" kernel-eval --seed 2 --motion sideways > /dev/null 2>&1; rc=$?; set -e
+    [ "$rc" -eq 2 ] || fail "--motion sideways: exit $rc"
     ;;
   *) fail "unknown case $case_name" ;;
 esac

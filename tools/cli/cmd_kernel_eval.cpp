@@ -164,11 +164,13 @@ void synthetic_report(const ft::FaceBasis& basis, uint32_t first_seed, uint32_t 
   if (still_std.size() == 2) {
     // "Less lag for the same jitter": the constant-velocity model's mean
     // static std at most 10 % above the zero-order one's, and its mean delay
-    // on the 60 deg/s turn under half of it.
+    // on the 60 deg/s turn under half of the zero-order one's, in size (a
+    // negative delay is a pose bias, not a lead).
     const int zo = FT_MOTION_ZERO_ORDER, cv = FT_MOTION_CONSTANT_VELOCITY;
     std::printf("constant velocity vs zero-order (mean of seeds %u-%u): static std (worst axis) %.3f vs %.3f deg, "
                 "ramp delay %.1f vs %.1f ms  %s\n", first_seed, last_seed, still_std[cv], still_std[zo], ramp_lag[cv],
-                ramp_lag[zo], verdict(still_std[cv] <= 1.1 * still_std[zo] && ramp_lag[cv] < 0.5 * ramp_lag[zo]));
+                ramp_lag[zo], verdict(still_std[cv] <= 1.1 * still_std[zo] && ramp_lag[zo] > 0 &&
+                              std::abs(ramp_lag[cv]) < 0.5 * ramp_lag[zo]));
   }
   if (sweep_15.mae.isZero()) return;  // the zero-order model was not run
   std::printf("targets (%s, zero-order, worst of seeds %u-%u):\n", residual_iod.empty() ? "1.5 px" : "residual noise",
