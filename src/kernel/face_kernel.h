@@ -7,9 +7,11 @@
 //   (registered or neutral) shape when not tracking, else predict (zero-order or
 //   constant-velocity model, M = time since the previous frame, fading memory;
 //   the pose fades further when a chi-square test finds more motion than the
-//   model predicts) -> one EKF update of pose, shape (only while the person is
-//   being registered) and animation together (or, with alternating_updates,
-//   the paper's pose -> shape -> animation block updates, each relinearised)
+//   model predicts, and the constant-velocity model's rates become uncertain
+//   when it does so twice in a row) -> one EKF update of pose, shape (only
+//   while the person is being registered) and animation together (or, with
+//   alternating_updates, the paper's pose -> shape -> animation block
+//   updates, each relinearised)
 //   -> pose, AUs and measures with their standard deviations.
 // Registration: shape units and face proportions are updated while tracking
 // until they have converged - over the last config.registration_window frames
