@@ -52,6 +52,9 @@ FaceBasis::FaceBasis(CandideModel model) : model_(std::move(model)) {
   mean_lm_ = landmark_rows(mean_full_);
   shape_lm_ = landmark_rows(shape_full_);
   anim_lm_ = landmark_rows(anim_full_);
+  slide_mean_ = corner_slide_rows(mean_full_);
+  slide_shape_ = corner_slide_rows(shape_full_);
+  slide_anim_ = corner_slide_rows(anim_full_);
   Eigen::MatrixXd mean_as_matrix = mean_full_;
   pupil_l_ = vertex_mean(mean_as_matrix, left_pupil_vertices()).col(0);
   pupil_r_ = vertex_mean(mean_as_matrix, right_pupil_vertices()).col(0);
@@ -76,6 +79,15 @@ Eigen::MatrixXd FaceBasis::landmark_rows(const Eigen::MatrixXd& full) const {
   for (int i = 0; i < kLandmarkCount; ++i) {
     const LandmarkVertex& lv = table[static_cast<size_t>(i)];
     out.middleRows(3 * i, 3) = (1.0 - lv.w) * full.middleRows(3 * lv.a, 3) + lv.w * full.middleRows(3 * lv.b, 3);
+  }
+  return out;
+}
+
+Eigen::MatrixXd FaceBasis::corner_slide_rows(const Eigen::MatrixXd& full) const {
+  Eigen::MatrixXd out(3 * kMouthCorners.size(), full.cols());
+  for (size_t j = 0; j < kMouthCorners.size(); ++j) {
+    const LandmarkVertex& lv = ibug68_to_candide3()[static_cast<size_t>(kMouthCorners[j])];
+    out.middleRows(3 * static_cast<Eigen::Index>(j), 3) = full.middleRows(3 * lv.b, 3) - full.middleRows(3 * lv.a, 3);
   }
   return out;
 }

@@ -63,6 +63,15 @@ class FaceBasis {
   const Eigen::MatrixXd& landmark_shape() const { return shape_lm_; }
   const Eigen::MatrixXd& landmark_animation() const { return anim_lm_; }
 
+  // The outer mouth corners (iBUG 48, 54) sit on a blend of Candide's lip
+  // corner and inner corner vertices (correspondence.cpp). A view-dependent
+  // shift dw of that blend weight moves corner j (0: iBUG 48, 1: iBUG 54) by
+  // dw * (slide_mean + slide_shape s + slide_anim a), rows 3*j + axis.
+  static constexpr std::array<int, 2> kMouthCorners = {{48, 54}};
+  const Eigen::VectorXd& corner_slide_mean() const { return slide_mean_; }
+  const Eigen::MatrixXd& corner_slide_shape() const { return slide_shape_; }
+  const Eigen::MatrixXd& corner_slide_animation() const { return slide_anim_; }
+
   // Pupil centres (model units) and their derivative with respect to s (3 x ns).
   Eigen::Vector3d left_pupil(const Eigen::VectorXd& s) const { return pupil_l_ + pupil_l_s_ * s; }
   Eigen::Vector3d right_pupil(const Eigen::VectorXd& s) const { return pupil_r_ + pupil_r_s_ * s; }
@@ -73,12 +82,15 @@ class FaceBasis {
   Eigen::VectorXd dense_unit(const DeformationUnit& unit) const;
   void add_animation(const std::string& name, const Eigen::VectorXd& column, int index);
   Eigen::MatrixXd landmark_rows(const Eigen::MatrixXd& full) const;
+  Eigen::MatrixXd corner_slide_rows(const Eigen::MatrixXd& full) const;
 
   CandideModel model_;
   Eigen::VectorXd mean_full_;
   Eigen::MatrixXd shape_full_, anim_full_;
   Eigen::VectorXd mean_lm_;
   Eigen::MatrixXd shape_lm_, anim_lm_;
+  Eigen::VectorXd slide_mean_;
+  Eigen::MatrixXd slide_shape_, slide_anim_;
   Eigen::Vector3d pupil_l_, pupil_r_;
   Eigen::Matrix3Xd pupil_l_s_, pupil_r_s_;
   std::vector<std::string> animation_names_, shape_names_;

@@ -252,7 +252,8 @@ bool FaceKernel::initialise(const Measurements& m) {
   at_origin.segment<3>(L.rotation()).setZero();
   at_origin.segment<3>(L.translation()).setZero();
   const Eigen::Matrix3d r0 = head_rotation(Eigen::Vector3d::Zero());
-  Eigen::Matrix3Xd head = r0.transpose() * projection_.camera_landmarks(at_origin);
+  // (The table's corners: the view-dependent shift is for a known pose.)
+  Eigen::Matrix3Xd head = r0.transpose() * projection_.camera_landmarks(at_origin, false);
 
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
@@ -451,6 +452,13 @@ KernelResult FaceKernel::lose(const std::string& reason) {
   return r;
 }
 
+void FaceKernel::slide_far_mouth_corner() {
+  // +X (iBUG 54's side, the subject's left) turns away for yaw > 0.
+  const double yaw = filter_.x()[projection_.layout().rotation()];
+  const double shift = -config_.mouth_corner_far_slide * std::abs(std::sin(yaw));
+  projection_.set_corner_shift(yaw > 0 ? Eigen::Vector2d(0, shift) : Eigen::Vector2d(shift, 0));
+}
+
 KernelResult FaceKernel::process(const KernelInput& in) {
   if (have_timestamp_ && in.timestamp_us <= last_timestamp_us_)
     throw Error(FT_ERR_INVALID_ARGUMENT,
@@ -472,6 +480,9 @@ KernelResult FaceKernel::process(const KernelInput& in) {
     maneuver_before_ = false;
   } else {
     predict(dt);
+  }
+  slide_far_mouth_corner();
+  if (!cold) {
     last_pose_fading_ = config_.maneuver_gate_chi2 > 0 ? fade_pose_on_maneuver(m, dt) : 1.0;
   }
   double rms_px = 0, ignored = 0;
@@ -603,7 +614,7 @@ KernelResult FaceKernel::result(double rms_px) const {
   Eigen::VectorXd at_origin = x;
   at_origin.segment<3>(L.rotation()).setZero();
   at_origin.segment<3>(L.translation()).setZero();
-  const Eigen::Matrix3Xd mm = projection_.camera_landmarks(at_origin);
+  const Eigen::Matrix3Xd mm = projection_.camera_landmarks(at_origin, false);  // the physical corners
   const MeasureLandmarks ml;
   auto eyelid = [&](const std::array<std::array<int, 2>, 2>& pairs) {
     return 0.5 * (distance(mm, pairs[0][0], pairs[0][1]) + distance(mm, pairs[1][0], pairs[1][1]));

@@ -13,6 +13,10 @@
 //   alternating_updates, the paper's pose -> shape -> animation block
 //   updates, each relinearised)
 //   -> pose, AUs and measures with their standard deviations.
+// Before the update the outer mouth corner on the side turning away slides
+// outward along its blend line by config.mouth_corner_far_slide * |sin yaw|
+// (FaceProjection::set_corner_shift): seen turned, that corner's annotation is
+// where the lip outline ends. The metric measures use the unshifted corners.
 // Registration: shape units and face proportions are updated while tracking
 // until they have converged - over the last config.registration_window frames
 // their uncertainty, projected into the image, stopped shrinking and their
@@ -81,6 +85,13 @@ struct KernelConfig {
   // it (x contour_normal_noise_factor), both grown on the side turning away.
   double contour_noise_factor = 3.0;
   double contour_normal_noise_factor = 1.5;
+  // The outer mouth corner on the side turning away is seen where the lip
+  // outline ends, outward of Candide's corner (measured on the 300-W training
+  // faces, docs/kernel.md "Table 3"): its blend weight (30 % towards the inner
+  // corner, correspondence.cpp) is lowered by this times |sin yaw| each frame,
+  // from the pose before the update (0.6 picked on all 2012 training faces
+  // from 0-0.8). 0 = the fixed blends.
+  double mouth_corner_far_slide = 0.6;
   // How each frame's landmarks update the state (docs/kernel.md, "Filter"):
   // false (default): one EKF update of pose, shape (while registering) and
   //   animation together, so the frame's evidence is counted once;
@@ -210,6 +221,8 @@ class FaceKernel {
   bool collect(const KernelInput& in, Measurements& m, std::string& reason) const;
   bool initialise(const Measurements& m);
   void predict(double dt);
+  // Sets the far mouth corner's blend shift from the current pose estimate.
+  void slide_far_mouth_corner();
   bool update_block(const std::vector<int>& block, const Measurements& m, double& rms_px);
   // Adaptive fading: widens the pose covariance when the frame's landmarks show
   // more motion than predicted; returns the fading factor used (1 = none).

@@ -34,9 +34,21 @@ Eigen::Matrix3Xd FaceProjection::to_camera(const Eigen::VectorXd& x, const Eigen
   return (rc * model_points).colwise() + Eigen::Vector3d(x.segment<3>(layout_.translation()));
 }
 
-Eigen::Matrix3Xd FaceProjection::camera_landmarks(const Eigen::VectorXd& x) const {
-  return to_camera(x, basis_.landmarks(x.segment(layout_.shape(), layout_.shape_count),
-                                       x.segment(layout_.animation(), layout_.animation_count)));
+Eigen::Matrix3Xd FaceProjection::model_landmarks(const Eigen::VectorXd& x, bool view_dependent) const {
+  const Eigen::VectorXd s = x.segment(layout_.shape(), layout_.shape_count);
+  const Eigen::VectorXd a = x.segment(layout_.animation(), layout_.animation_count);
+  Eigen::Matrix3Xd model = basis_.landmarks(s, a);
+  if (!view_dependent) return model;
+  const Eigen::VectorXd slide =
+      basis_.corner_slide_mean() + basis_.corner_slide_shape() * s + basis_.corner_slide_animation() * a;
+  for (size_t j = 0; j < FaceBasis::kMouthCorners.size(); ++j)
+    model.col(FaceBasis::kMouthCorners[j]) += corner_shift_[static_cast<Eigen::Index>(j)] *
+                                              slide.segment<3>(3 * static_cast<Eigen::Index>(j));
+  return model;
+}
+
+Eigen::Matrix3Xd FaceProjection::camera_landmarks(const Eigen::VectorXd& x, bool view_dependent) const {
+  return to_camera(x, model_landmarks(x, view_dependent));
 }
 
 Eigen::Matrix2Xd project_points(const Eigen::Matrix3Xd& p, const CameraIntrinsics& camera) {
@@ -55,7 +67,7 @@ void FaceProjection::project(const Eigen::VectorXd& x, const CameraIntrinsics& c
   const Eigen::VectorXd a = x.segment(L.animation(), L.animation_count);
   const Eigen::Vector3d ypr = x.segment<3>(L.rotation());
   const Eigen::Vector2d c = x.segment<2>(L.scale());
-  const Eigen::Matrix3Xd model = basis_.landmarks(s, a);
+  const Eigen::Matrix3Xd model = model_landmarks(x);
   const Eigen::Matrix3d rot = head_rotation(ypr);
   const Eigen::Vector3d aspect(1.0, c[0], c[1]);
   const Eigen::Vector3d pupil_delta = basis_.left_pupil(s) - basis_.right_pupil(s);
@@ -90,6 +102,13 @@ void FaceProjection::project(const Eigen::VectorXd& x, const CameraIntrinsics& c
     rows.middleCols(L.shape(), L.shape_count) =
         dpi_rc * shape.middleRows(3 * i, 3) + (dpi * (r_aspect * b)) * dk_ds;
     rows.middleCols(L.animation(), L.animation_count) = dpi_rc * anim.middleRows(3 * i, 3);
+    for (size_t j = 0; j < FaceBasis::kMouthCorners.size(); ++j) {
+      if (FaceBasis::kMouthCorners[j] != i) continue;
+      const Eigen::Index row = 3 * static_cast<Eigen::Index>(j);
+      const double dw = corner_shift_[static_cast<Eigen::Index>(j)];
+      rows.middleCols(L.shape(), L.shape_count) += dw * dpi_rc * basis_.corner_slide_shape().middleRows(row, 3);
+      rows.middleCols(L.animation(), L.animation_count) += dw * dpi_rc * basis_.corner_slide_animation().middleRows(row, 3);
+    }
     rows.col(L.scale()) = dpi * (rot * Eigen::Vector3d(0, k * b.y(), 0));
     rows.col(L.scale() + 1) = dpi * (rot * Eigen::Vector3d(0, 0, k * b.z()));
     const Eigen::Vector3d scaled = k * aspect.cwiseProduct(b);

@@ -56,8 +56,17 @@ class FaceProjection {
   // Millimetres per model unit for shape s (the metric scale k(s)).
   double mm_per_unit(const Eigen::VectorXd& s) const;
 
-  // Landmarks in the camera frame (3 x 68, mm).
-  Eigen::Matrix3Xd camera_landmarks(const Eigen::VectorXd& x) const;
+  // View-dependent shift of the two outer mouth corners' blend weights
+  // (FaceBasis::kMouthCorners order), a parameter of h(x) like the camera:
+  // the kernel sets it per frame from the pose (FaceKernel), 0 = the table's
+  // fixed blends.
+  void set_corner_shift(const Eigen::Vector2d& dw) { corner_shift_ = dw; }
+  const Eigen::Vector2d& corner_shift() const { return corner_shift_; }
+
+  // Landmarks in the model (model units) and camera frame (3 x 68, mm), with
+  // the corner shift unless view_dependent is false.
+  Eigen::Matrix3Xd model_landmarks(const Eigen::VectorXd& x, bool view_dependent = true) const;
+  Eigen::Matrix3Xd camera_landmarks(const Eigen::VectorXd& x, bool view_dependent = true) const;
   // Any model-unit points (e.g. the whole mesh) in the camera frame, mm.
   Eigen::Matrix3Xd to_camera(const Eigen::VectorXd& x, const Eigen::Matrix3Xd& model_points) const;
 
@@ -71,6 +80,7 @@ class FaceProjection {
   const FaceBasis& basis_;
   double ipd_mm_;
   StateLayout layout_;
+  Eigen::Vector2d corner_shift_ = Eigen::Vector2d::Zero();
 };
 
 // Pinhole projection of camera-frame points (no Jacobian).

@@ -72,6 +72,34 @@ TEST(FaceKernel, NoiselessLandmarksGiveAnAccuratePose) {
   EXPECT_LT(f.static_std_deg.maxCoeff(), 0.05);
 }
 
+// Table 3 (docs/kernel.md): on the side turning away the annotated mouth
+// corner lies outward of Candide's, so that corner's blend slides outward by
+// mouth_corner_far_slide * |sin yaw| and the one on the near side stays.
+TEST(FaceKernel, TheFarMouthCornerSlidesOutwardWithYaw) {
+  const ft::KernelConfig defaults;
+  ASSERT_GT(defaults.mouth_corner_far_slide, 0.0);
+  std::vector<ft::SyntheticFrame> frames = sequence("static", 0.05);  // yaw 10 degrees
+  frames.resize(20);
+  ft::KernelConfig config;
+  config.fixed_sigma_px = 0.3;
+  ft::FaceKernel kernel(basis(), config);
+  ft::run_kernel(kernel, frames);
+  const double yaw = kernel.filter().x()[kernel.projection().layout().rotation()];
+  ASSERT_GT(yaw, 5 * M_PI / 180);
+  // iBUG 54 (index 1) is on the subject's left, which turns away for yaw > 0;
+  // the shift comes from the pose before the last update, hence the tolerance.
+  const Eigen::Vector2d shift = kernel.projection().corner_shift();
+  EXPECT_NEAR(shift[1], -defaults.mouth_corner_far_slide * std::abs(std::sin(yaw)), 1e-3);
+  EXPECT_EQ(shift[0], 0.0);
+  // The shifted corner is further from the mouth's middle in the image than the table's blend.
+  ft::FaceProjection fixed = kernel.projection();
+  fixed.set_corner_shift(Eigen::Vector2d::Zero());
+  Eigen::Matrix2Xd uv_fixed, uv_slid;
+  fixed.project(kernel.filter().x(), kernel.camera(), uv_fixed, nullptr);
+  kernel.projection().project(kernel.filter().x(), kernel.camera(), uv_slid, nullptr);
+  EXPECT_GT((uv_slid.col(54) - uv_slid.col(51)).norm(), (uv_fixed.col(54) - uv_fixed.col(51)).norm() + 0.5);
+}
+
 TEST(FaceKernel, ConvergesFromAColdStartWithinTenFrames) {
   ft::KernelFigures f = figures(sequence("static", 1.5), FT_MOTION_ZERO_ORDER, 1.5);
   EXPECT_GE(f.frames_to_pose_2deg, 1);

@@ -49,6 +49,7 @@ TEST_P(ProjectionJacobian, MatchesCentralDifferencesInEveryBlock) {
   x.segment(L.shape(), L.shape_count) = 0.3 * Eigen::VectorXd::Random(L.shape_count);
   x.segment(L.animation(), L.animation_count) = 0.4 * Eigen::VectorXd::Random(L.animation_count).cwiseAbs();
   x.segment<2>(L.scale()) = Eigen::Vector2d(1.05, 0.93);
+  projection.set_corner_shift({-0.3, 0.2});  // the mouth corners' view-dependent blend, as the kernel sets it
 
   Eigen::Matrix2Xd uv;
   Eigen::MatrixXd J;

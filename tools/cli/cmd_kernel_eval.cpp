@@ -42,7 +42,12 @@ void apply_config(ft::KernelConfig& c, const std::string& list) {
       {"cv_pose_noise_fraction", &c.cv_pose_noise_fraction},
       {"maneuver_rate_boost", &c.maneuver_rate_boost},
       {"registration_shrink_tolerance", &c.registration_shrink_tolerance},
-      {"registration_change_tolerance", &c.registration_change_tolerance}};
+      {"registration_change_tolerance", &c.registration_change_tolerance},
+      {"animation_rate", &c.animation_rate},
+      {"shape_rate", &c.shape_rate},
+      {"contour_noise_factor", &c.contour_noise_factor},
+      {"contour_normal_noise_factor", &c.contour_normal_noise_factor},
+      {"mouth_corner_far_slide", &c.mouth_corner_far_slide}};
   const std::map<std::string, int*> counts = {{"registration_frames", &c.registration_frames},
                                               {"registration_window", &c.registration_window}};
   const std::map<std::string, bool*> flags = {{"fade_rates", &c.fade_rates},
@@ -280,7 +285,7 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
   closedir(d);
   std::sort(names.begin(), names.end());
   std::FILE* poses = pose_csv.empty() ? nullptr : std::fopen(pose_csv.c_str(), "w");
-  if (poses) std::fprintf(poses, "face,yaw,pitch,roll,rms_px,eyelid_err_px,mouth_w_err_px,mouth_h_err_px\n");  // err = fit - truth
+  if (poses) std::fprintf(poses, "face,yaw,pitch,roll,rms_px,eyelid_err_px,mouth_w_err_px,mouth_h_err_px,c48_dx,c48_dy,c54_dx,c54_dy\n");  // err = fit - truth
   std::array<double, 3> sum{};
   int count = 0;
   for (const auto& name : names) {
@@ -311,8 +316,9 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
     for (int k = 0; k < 3; ++k) sum[static_cast<size_t>(k)] += std::abs(a[static_cast<size_t>(k)] - b[static_cast<size_t>(k)]);
     ++count;
     if (poses)
-      std::fprintf(poses, "%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n", name.c_str(), r.rotation_deg[0], r.rotation_deg[1],
-                   r.rotation_deg[2], r.rms_residual_px, b[0] - a[0], b[1] - a[1], b[2] - a[2]);
+      std::fprintf(poses, "%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n", name.c_str(), r.rotation_deg[0],
+                   r.rotation_deg[1], r.rotation_deg[2], r.rms_residual_px, b[0] - a[0], b[1] - a[1], b[2] - a[2],
+                   fit[48][0] - gt[48][0], fit[48][1] - gt[48][1], fit[54][0] - gt[54][0], fit[54][1] - gt[54][1]);
   }
   if (poses) std::fclose(poses);
   std::printf("table3 faces=%d (of %zu) eyelid_mae_px=%.3f mouth_width_mae_px=%.3f mouth_height_mae_px=%.3f\n", count,
