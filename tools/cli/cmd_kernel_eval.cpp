@@ -273,6 +273,38 @@ std::array<double, 3> measures(const std::array<std::array<float, 2>, 68>& p) {
   return {eyelid, dist(p, m.mouth_corners[0], m.mouth_corners[1]), dist(p, m.inner_lip_middle[0], m.inner_lip_middle[1])};
 }
 
+// Signed mouth-width error and each corner's error along the annotated mouth
+// line (positive = fitted corner outward), by fitted yaw: shows whether the
+// corner on the side turning away (iBUG 54 for yaw > 0) is where it misses.
+struct YawBins {
+  static constexpr double kEdges[] = {-1e9, -30, -20, -10, 0, 10, 20, 30, 1e9};
+  static constexpr int kCount = 8;
+  std::array<double, kCount> n{}, width{}, far{}, near{};
+
+  void add(double yaw, const std::array<std::array<float, 2>, 68>& gt, const std::array<std::array<float, 2>, 68>& fit,
+           double width_error) {
+    int k = 0;
+    while (k + 1 < kCount && yaw >= kEdges[k + 1]) ++k;
+    const Eigen::Vector2d g48(gt[48][0], gt[48][1]), g54(gt[54][0], gt[54][1]);
+    const Eigen::Vector2d out = (g54 - g48).normalized();  // outward at 54
+    const double o54 = (Eigen::Vector2d(fit[54][0], fit[54][1]) - g54).dot(out);
+    const double o48 = -(Eigen::Vector2d(fit[48][0], fit[48][1]) - g48).dot(out);
+    const size_t i = static_cast<size_t>(k);
+    n[i] += 1;
+    width[i] += width_error;
+    far[i] += yaw > 0 ? o54 : o48;
+    near[i] += yaw > 0 ? o48 : o54;
+  }
+  void print() const {
+    std::printf("yaw_bin_deg faces signed_width_px far_corner_out_px near_corner_out_px\n");
+    for (size_t i = 0; i < kCount; ++i) {
+      if (n[i] == 0) continue;
+      std::printf("[%4.0f,%4.0f) %5.0f %15.2f %17.2f %18.2f\n", std::max(-90.0, kEdges[i]), std::min(90.0, kEdges[i + 1]), n[i],
+                  width[i] / n[i], far[i] / n[i], near[i] / n[i]);
+    }
+  }
+};
+
 void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std::string& pose_csv, const ft::KernelConfig& base,
                   double sigma_px) {
   DIR* d = opendir(dir.c_str());
@@ -288,6 +320,7 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
   if (poses) std::fprintf(poses, "face,yaw,pitch,roll,rms_px,eyelid_err_px,mouth_w_err_px,mouth_h_err_px,c48_dx,c48_dy,c54_dx,c54_dy\n");  // err = fit - truth
   std::array<double, 3> sum{};
   int count = 0;
+  YawBins bins;
   for (const auto& name : names) {
     std::array<std::array<float, 2>, 68> gt{};
     if (!read_pts(dir + "/" + name + ".pts", gt)) continue;
@@ -315,6 +348,7 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
     auto a = measures(gt), b = measures(fit);
     for (int k = 0; k < 3; ++k) sum[static_cast<size_t>(k)] += std::abs(a[static_cast<size_t>(k)] - b[static_cast<size_t>(k)]);
     ++count;
+    bins.add(r.rotation_deg[0], gt, fit, b[1] - a[1]);
     if (poses)
       std::fprintf(poses, "%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n", name.c_str(), r.rotation_deg[0],
                    r.rotation_deg[1], r.rotation_deg[2], r.rms_residual_px, b[0] - a[0], b[1] - a[1], b[2] - a[2],
@@ -323,6 +357,7 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
   if (poses) std::fclose(poses);
   std::printf("table3 faces=%d (of %zu) eyelid_mae_px=%.3f mouth_width_mae_px=%.3f mouth_height_mae_px=%.3f\n", count,
               names.size(), sum[0] / std::max(1, count), sum[1] / std::max(1, count), sum[2] / std::max(1, count));
+  bins.print();
 }
 
 // "A" or "A-B" -> [A, B].
