@@ -37,6 +37,12 @@ run "$FT" kernel-eval --seeds 1-8 --paper-filter --update joint
 run "$FT" kernel-eval --seeds 1-8 --gate 0
 # Noise drawn from the landmark model's measured residuals (the tracker's R).
 run "$FT" kernel-eval --seeds 1-8 --residual-noise models/landmarks68.ftlm
+# Table 3 on the 300-W *train* ground truth (where the far mouth corner's slide
+# was chosen, docs/kernel.md "Table 3"): with it, without it, and its range.
+run "$FT" kernel-eval --faces ../shared/data/faces300w/train
+for k in 0 0.5 0.7; do
+  run "$FT" kernel-eval --faces ../shared/data/faces300w/train --config mouth_corner_far_slide=$k
+done
 # The paper's Table 3 on the 300-W test ground truth, both filters.
 run "$FT" kernel-eval --faces ../shared/data/faces300w/test --poses "$BUILD/kernel_300w_poses.csv"
 echo "per-face poses and signed errors (fit - annotation): $BUILD/kernel_300w_poses.csv"
