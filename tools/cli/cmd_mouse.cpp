@@ -200,6 +200,8 @@ class TrackedInput : public StateInput {
     // give the same result on every run. (+1: 0 would mean "arrival time".)
     if (!camera_) frame_.frame.timestamp_us = std::llround(frame_.media_time_s * 1e6) + 1;
     auto error = [&] { return ft_tracker_error(tracker_); };
+    if (frame_.after_outage)
+      check([&] { return ft_reset(tracker_); }, "resetting the tracker after the camera came back", error);
     check([&] { return ft_push_frame(tracker_, &frame_.frame); }, "processing a frame", error);
     s.struct_size = sizeof(s);
     check([&] { return ft_get_state(tracker_, &s); }, "reading the state", error);

@@ -163,6 +163,7 @@ int run_track(int argc, char** argv) {
   g_interrupted = 0;
   auto previous_handler = std::signal(SIGINT, on_interrupt);
   while (!g_interrupted && (max_frames < 0 || static_cast<long>(totals.frames) < max_frames) && input->next(in)) {
+    if (in.after_outage) check(ft_reset(tracker.t), tracker.t, "resetting the tracker after the camera came back");
     check(ft_push_frame(tracker.t, &in.frame), tracker.t, "processing a frame");
     ft_state s;
     s.struct_size = sizeof(s);

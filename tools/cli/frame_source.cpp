@@ -64,6 +64,8 @@ class CameraInput : public FrameInput {
     out.capture_us = captured_.frame.timestamp_us;
     out.media_time_s = static_cast<double>(out.capture_us - start_us_) * 1e-6;
     out.index = index_++;
+    out.after_outage = source_->reconnects() != outages_seen_;
+    outages_seen_ = source_->reconnects();
     set_view(out);
     return true;
   }
@@ -105,6 +107,7 @@ class CameraInput : public FrameInput {
   CapturedFrame captured_;
   int64_t start_us_ = 0;
   uint64_t index_ = 0;
+  int outages_seen_ = 0;
 };
 
 class VideoFileInput : public FrameInput {

@@ -32,6 +32,10 @@ struct InputFrame {
   int64_t capture_us = 0;   // steady clock at capture (camera: driver timestamp)
   double media_time_s = 0;  // position in the stream
   uint64_t index = 0;       // 0-based
+  // Camera: the first frame from a device re-opened after an unplug. The face
+  // the tracker holds belongs to the old stream: reset it, as the library's
+  // camera pipeline does.
+  bool after_outage = false;
 };
 
 struct InputOptions {
