@@ -1,6 +1,7 @@
 #include "landmarks/hot_loops.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 
 namespace ft {
@@ -118,11 +119,19 @@ FT_TARGET_AVX2 void project_avx2(const float* descriptors, const float* mean, co
 }
 #endif
 
+bool portable_loops_requested() {
+  const char* v = std::getenv("FT_PORTABLE_LOOPS");
+  return v != nullptr && v[0] != '\0' && v[0] != '0';
+}
+
 }  // namespace
 
 bool cpu_has_avx2_fma() {
 #if FT_HAVE_AVX2_PATH
-  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  // FT_PORTABLE_LOOPS=1 in the environment takes the portable loops even on an
+  // AVX2 CPU: how the tests cover the code other CPUs run.
+  static const bool has = !portable_loops_requested() && __builtin_cpu_supports("avx2") &&
+                          __builtin_cpu_supports("fma");
   return has;
 #else
   return false;

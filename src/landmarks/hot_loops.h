@@ -21,7 +21,8 @@
 
 namespace ft {
 
-// True on x86-64 CPUs with AVX2 and FMA (checked once).
+// True on x86-64 CPUs with AVX2 and FMA (checked once), unless the environment
+// sets FT_PORTABLE_LOOPS=1 (tests use it to run the portable loops).
 bool cpu_has_avx2_fma();
 
 // phi[p][j] = sum_k (descriptors[p][k] - mean[k]) * basis_t[k][j] for `points`

@@ -6,3 +6,11 @@ ft_add_gtest(test_sdm_model SOURCES test_sdm_model.cpp LABELS landmarks)
 ft_add_gtest(test_landmark_tracker SOURCES test_landmark_tracker.cpp LABELS landmarks)
 ft_add_fuzzer(fuzz_landmark_model fuzz_landmark_model.cpp)
 ft_add_gtest(test_tracker_landmarks SOURCES test_tracker_landmarks.cpp LABELS landmarks LIBS facetrack)
+
+# The portable (non-AVX2) loops, which the CPUs here never take: the same tests
+# with the AVX2 path switched off.
+foreach(t test_descriptor test_canvas_warp test_hot_loops)
+  add_test(NAME ${t}.portable_loops COMMAND ${t})
+  set_tests_properties(${t}.portable_loops PROPERTIES ENVIRONMENT FT_PORTABLE_LOOPS=1 LABELS "unit;landmarks"
+                       TIMEOUT 600)
+endforeach()
