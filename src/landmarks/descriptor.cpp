@@ -252,11 +252,25 @@ void gradient_row(const float* up, const float* row, const float* down, int begi
 
 // Splits each pixel's magnitude between its two nearest orientation bins:
 // bin o gets mag * max(0, 1 - d) with d the circular distance (in bins) from
-// the pixel's angle to o. All 8 bins of a pixel at once in one vector, written
-// whole, so no zeroing pass and no scattered scalar stores.
-FT_ALWAYS_INLINE void split_row_body(const float* __restrict mag, const float* __restrict angle, int w,
-                                     float* __restrict out) {
-#if defined(__GNUC__)
+// the pixel's angle to o. Every bin is written, so no zeroing pass and no
+// scattered stores. The portable version: a plain loop.
+FT_ALWAYS_INLINE void split_row_scalar(const float* __restrict mag, const float* __restrict angle, int w,
+                                       float* __restrict out) {
+  for (int x = 0; x < w; ++x) {
+    for (int o = 0; o < kOrientationBins; ++o) {
+      float d = std::fabs(angle[x] - static_cast<float>(o));
+      d = std::min(d, static_cast<float>(kOrientationBins) - d);
+      out[static_cast<size_t>(x) * kOrientationBins + o] = mag[x] * std::max(0.0f, 1.0f - d);
+    }
+  }
+}
+
+#if FT_HAVE_AVX2_PATH
+// The AVX2 build: all 8 bins of a pixel in one register. (Split into SSE halves
+// the vector selects ran slower than the plain loop above, which the portable
+// build keeps.)
+FT_TARGET_AVX2 void split_row_avx2(const float* __restrict mag, const float* __restrict angle, int w,
+                                   float* __restrict out) {
   const Bins8 bins = {0, 1, 2, 3, 4, 5, 6, 7};
   const Bins8 zero = {0, 0, 0, 0, 0, 0, 0, 0};
   for (int x = 0; x < w; ++x) {
@@ -269,20 +283,6 @@ FT_ALWAYS_INLINE void split_row_body(const float* __restrict mag, const float* _
     Bins8 v = mag[x] * weight;
     std::memcpy(out + static_cast<size_t>(x) * kOrientationBins, &v, sizeof(v));
   }
-#else
-  for (int x = 0; x < w; ++x) {
-    for (int o = 0; o < kOrientationBins; ++o) {
-      float d = std::fabs(angle[x] - static_cast<float>(o));
-      d = std::min(d, static_cast<float>(kOrientationBins) - d);
-      out[static_cast<size_t>(x) * kOrientationBins + o] = mag[x] * std::max(0.0f, 1.0f - d);
-    }
-  }
-#endif
-}
-
-#if FT_HAVE_AVX2_PATH
-FT_TARGET_AVX2 void split_row_avx2(const float* mag, const float* angle, int w, float* out) {
-  split_row_body(mag, angle, w, out);
 }
 #endif
 
@@ -290,7 +290,7 @@ void split_row(const float* mag, const float* angle, int w, float* out) {
 #if FT_HAVE_AVX2_PATH
   if (cpu_has_avx2_fma()) return split_row_avx2(mag, angle, w, out);
 #endif
-  split_row_body(mag, angle, w, out);
+  split_row_scalar(mag, angle, w, out);
 }
 
 }  // namespace

@@ -88,6 +88,7 @@ FT_ALWAYS_INLINE void project_two_points_32(const float* d0, const float* d1, co
 
 // The pairs of points through project_two_points_32 when dims is a multiple of
 // 32 (the shipped models use 32); otherwise, and for an odd last point, project_body.
+// The AVX2 path only: split into SSE halves, the pairs ran 6x slower than project_body.
 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean, const float* basis_t, int points,
                                       int length, int dims, float* phi) {
   if (dims % 32 != 0) return project_body(descriptors, mean, basis_t, points, length, dims, phi);
@@ -101,11 +102,6 @@ FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mea
   if (p < points)
     project_body(descriptors + static_cast<long>(p) * length, mean, basis_t, points - p, length, dims,
                  phi + static_cast<long>(p) * dims);
-}
-#else
-FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean, const float* basis_t, int points,
-                                      int length, int dims, float* phi) {
-  project_blocked(descriptors, mean, basis_t, points, length, dims, phi);
 }
 #endif
 
@@ -150,7 +146,7 @@ void project_rows(const float* descriptors, const float* mean, const float* basi
 #if FT_HAVE_AVX2_PATH
   if (cpu_has_avx2_fma()) return project_avx2(descriptors, mean, basis_t, points, length, dims, phi);
 #endif
-  project_blocked(descriptors, mean, basis_t, points, length, dims, phi);
+  project_body(descriptors, mean, basis_t, points, length, dims, phi);
 }
 
 }  // namespace ft
