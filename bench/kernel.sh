@@ -37,11 +37,21 @@ run "$FT" kernel-eval --seeds 1-8 --paper-filter --update joint
 run "$FT" kernel-eval --seeds 1-8 --gate 0
 # Noise drawn from the landmark model's measured residuals (the tracker's R).
 run "$FT" kernel-eval --seeds 1-8 --residual-noise models/landmarks68.ftlm
-# Table 3 on the 300-W *train* ground truth (where the far mouth corner's slide
-# was chosen, docs/kernel.md "Table 3"): with it, without it, and its range.
-run "$FT" kernel-eval --faces ../shared/data/faces300w/train
-for k in 0 0.5 0.7; do
-  run "$FT" kernel-eval --faces ../shared/data/faces300w/train --config mouth_corner_far_slide=$k
+# Table 3 on the 300-W *train* ground truth (where the mouth corners were
+# chosen, docs/kernel.md "Table 3"): the corner blend W and the far corner's
+# slide K chosen together on the even half, then both halves with the choice
+# and with the previous (0.3, 0.6); f201e8e's slide range at W = 0.3.
+TRAIN=../shared/data/faces300w/train
+for wk in 0.3:0.4 0.3:0.6 0.3:0.8 0.325:0.7 0.325:0.8 0.35:0.4 0.35:0.6 0.35:0.7 0.35:0.8 0.35:0.9 0.35:1.0 \
+          0.375:0.8 0.375:0.9 0.4:0.4 0.4:0.6 0.4:0.8 0.4:0.9 0.4:1.0 0.45:0.4 0.45:0.6 0.45:0.8; do
+  config=mouth_corner_blend=${wk%:*},mouth_corner_far_slide=${wk#*:}
+  echo "even half, $config: $("$FT" kernel-eval --faces $TRAIN --every 2 --offset 0 --config $config | head -1)"
+done
+run "$FT" kernel-eval --faces $TRAIN --every 2 --offset 1
+run "$FT" kernel-eval --faces $TRAIN --every 2 --offset 1 --config mouth_corner_blend=0.3,mouth_corner_far_slide=0.6
+run "$FT" kernel-eval --faces $TRAIN
+for k in 0 0.5 0.6 0.7; do
+  run "$FT" kernel-eval --faces $TRAIN --config mouth_corner_blend=0.3,mouth_corner_far_slide=$k
 done
 # The paper's Table 3 on the 300-W test ground truth, both filters.
 run "$FT" kernel-eval --faces ../shared/data/faces300w/test --poses "$BUILD/kernel_300w_poses.csv"

@@ -28,11 +28,13 @@ constexpr std::array<LandmarkVertex, kLandmarkCount> kTable = {{
     // 42-47: left eye: inner corner, upper lid (inner, outer), outer corner, lower lid (outer, inner)
     V(23), V(105), V(97), V(20), V(99), V(107),
     // 48-59: outer lip from the right corner, over the upper lip, back under the lower lip.
-    // The outer corners sit 30 % of the way from Candide's lip corner (64/31)
-    // to its inner corner (89/88): fitted to 1/8 of the 300-W training faces,
-    // the model's corner vertices gave a mouth ~4 px wider than annotated
+    // The outer corners sit 37.5 % of the way from Candide's lip corner
+    // (64/31) to its inner corner (89/88): the model's corner vertices gave a
+    // mouth ~4 px wider than annotated; the weight was picked together with
+    // the far corner's slide (KernelConfig::mouth_corner_far_slide) on the
+    // even half of the 300-W training faces and checked on the odd half
     // (docs/kernel.md, Table 3; the test faces were not used to pick it).
-    B(64, 89, 0.3), V(80), V(66), V(7), V(33), V(79), B(31, 88, 0.3), V(85), B(85, 8, 0.5), V(8), B(8, 86, 0.5), V(86),
+    B(64, 89, 0.375), V(80), V(66), V(7), V(33), V(79), B(31, 88, 0.375), V(85), B(85, 8, 0.5), V(8), B(8, 86, 0.5), V(86),
     // 60-67: inner lip from the right corner, upper then lower
     V(89), V(82), V(87), V(81), V(88), V(83), V(40), V(84),
 }};

@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "common/error.h"
+#include "face3d/correspondence.h"
 #include "kernel/rotation.h"
 
 namespace ft {
@@ -456,7 +457,12 @@ void FaceKernel::slide_far_mouth_corner() {
   // +X (iBUG 54's side, the subject's left) turns away for yaw > 0.
   const double yaw = filter_.x()[projection_.layout().rotation()];
   const double shift = -config_.mouth_corner_far_slide * std::abs(std::sin(yaw));
-  projection_.set_corner_shift(yaw > 0 ? Eigen::Vector2d(0, shift) : Eigen::Vector2d(shift, 0));
+  Eigen::Vector2d dw = yaw > 0 ? Eigen::Vector2d(0, shift) : Eigen::Vector2d(shift, 0);
+  if (config_.mouth_corner_blend >= 0)
+    for (size_t j = 0; j < FaceBasis::kMouthCorners.size(); ++j)
+      dw[static_cast<Eigen::Index>(j)] +=
+          config_.mouth_corner_blend - ibug68_to_candide3()[static_cast<size_t>(FaceBasis::kMouthCorners[j])].w;
+  projection_.set_corner_shift(dw);
 }
 
 KernelResult FaceKernel::process(const KernelInput& in) {

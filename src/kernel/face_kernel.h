@@ -87,11 +87,17 @@ struct KernelConfig {
   double contour_normal_noise_factor = 1.5;
   // The outer mouth corner on the side turning away is seen where the lip
   // outline ends, outward of Candide's corner (measured on the 300-W training
-  // faces, docs/kernel.md "Table 3"): its blend weight (30 % towards the inner
-  // corner, correspondence.cpp) is lowered by this times |sin yaw| each frame,
-  // from the pose before the update (0.6 picked on all 2012 training faces
-  // from 0-0.8). 0 = the fixed blends.
-  double mouth_corner_far_slide = 0.6;
+  // faces, docs/kernel.md "Table 3"): its blend weight (37.5 % towards the
+  // inner corner, correspondence.cpp) is lowered by this times |sin yaw| each
+  // frame, from the pose before the update (0.9 picked with that weight on
+  // the even half of the 2012 training faces, checked on the odd half).
+  // 0 = the fixed blends.
+  double mouth_corner_far_slide = 0.9;
+  // Experiments only: both outer mouth corners' base blend weight (Candide's
+  // lip corner towards its inner corner) instead of the table's
+  // (correspondence.cpp), applied as a shift of the table's weight, so the
+  // far corner's slide starts from it. < 0 = the table's weight.
+  double mouth_corner_blend = -1;
   // How each frame's landmarks update the state (docs/kernel.md, "Filter"):
   // false (default): one EKF update of pose, shape (while registering) and
   //   animation together, so the frame's evidence is counted once;

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/error.h"
+#include "face3d/correspondence.h"
 #include "facetrack.h"
 #include "kernel/kernel_evaluation.h"
 
@@ -70,6 +71,27 @@ TEST(FaceKernel, NoiselessLandmarksGiveAnAccuratePose) {
   ft::KernelFigures f = figures(sequence("static", 0.05), FT_MOTION_ZERO_ORDER, 0.3);
   for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.3) << k;
   EXPECT_LT(f.static_std_deg.maxCoeff(), 0.05);
+}
+
+// Table 3 (docs/kernel.md): the mouth corners' base blend and the far
+// corner's slide were chosen together on the even half of the 300-W training
+// faces (kernel-eval --faces --every 2 --offset 0) and beat the previous
+// (0.3, 0.6) on the odd half; a change of either must be re-chosen that way.
+TEST(FaceKernel, MouthCornerSettingsAreTheOnesChosenOnTrain) {
+  const ft::KernelConfig defaults;
+  EXPECT_EQ(defaults.mouth_corner_far_slide, 0.9);
+  EXPECT_LT(defaults.mouth_corner_blend, 0.0);  // the table's weight
+  for (int corner : ft::FaceBasis::kMouthCorners)
+    EXPECT_EQ(ft::ibug68_to_candide3()[static_cast<size_t>(corner)].w, 0.375) << corner;
+  // The experiment key moves both corners' base weight from the table's.
+  std::vector<ft::SyntheticFrame> frames = sequence("static", 0.05);
+  frames.resize(5);
+  ft::KernelConfig config;
+  config.fixed_sigma_px = 0.3;
+  config.mouth_corner_blend = 0.3;
+  ft::FaceKernel kernel(basis(), config);
+  ft::run_kernel(kernel, frames);
+  EXPECT_NEAR(kernel.projection().corner_shift()[0], 0.3 - 0.375, 1e-12);  // the near corner (yaw > 0)
 }
 
 // Table 3 (docs/kernel.md): on the side turning away the annotated mouth

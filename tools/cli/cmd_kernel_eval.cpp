@@ -47,7 +47,8 @@ void apply_config(ft::KernelConfig& c, const std::string& list) {
       {"shape_rate", &c.shape_rate},
       {"contour_noise_factor", &c.contour_noise_factor},
       {"contour_normal_noise_factor", &c.contour_normal_noise_factor},
-      {"mouth_corner_far_slide", &c.mouth_corner_far_slide}};
+      {"mouth_corner_far_slide", &c.mouth_corner_far_slide},
+      {"mouth_corner_blend", &c.mouth_corner_blend}};
   const std::map<std::string, int*> counts = {{"registration_frames", &c.registration_frames},
                                               {"registration_window", &c.registration_window}};
   const std::map<std::string, bool*> flags = {{"fade_rates", &c.fade_rates},
@@ -306,7 +307,7 @@ struct YawBins {
 };
 
 void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std::string& pose_csv, const ft::KernelConfig& base,
-                  double sigma_px) {
+                  double sigma_px, int every, int offset) {
   DIR* d = opendir(dir.c_str());
   if (d == nullptr) throw ft::Error(FT_ERR_IO, "cannot open " + dir);
   std::vector<std::string> names;
@@ -316,6 +317,12 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
   }
   closedir(d);
   std::sort(names.begin(), names.end());
+  // --every K --offset J: the faces whose index in name order is J mod K, so
+  // a setting can be chosen on one part of a set and checked on the rest.
+  std::vector<std::string> picked;
+  for (size_t i = 0; i < names.size(); ++i)
+    if (static_cast<int>(i % static_cast<size_t>(every)) == offset) picked.push_back(names[i]);
+  names.swap(picked);
   std::FILE* poses = pose_csv.empty() ? nullptr : std::fopen(pose_csv.c_str(), "w");
   if (poses) std::fprintf(poses, "face,yaw,pitch,roll,rms_px,eyelid_err_px,mouth_w_err_px,mouth_h_err_px,c48_dx,c48_dy,c54_dx,c54_dy\n");  // err = fit - truth
   std::array<double, 3> sum{};
@@ -370,7 +377,7 @@ std::pair<uint32_t, uint32_t> parse_seeds(const std::string& text) {
 }
 
 int run_eval(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--seed", "--seeds", "--residual-noise", "--sigma-px", "--update", "--gate",
+  ft::cli::Args args(argc, argv, {"--faces", "--poses", "--every", "--offset", "--seed", "--seeds", "--residual-noise", "--sigma-px", "--update", "--gate",
                                       "--motion", "--config"});
   // Flags without a value: --paper-filter, --tradeoff.
   if (args.has("--help")) {
@@ -378,6 +385,7 @@ int run_eval(int argc, char** argv) {
                 "                             [--residual-noise LANDMARK_MODEL.ftlm]  (noise = its measured residuals)\n"
                 "       facetrack kernel-eval --tradeoff [--seeds A-B] [FILTER]  (jitter/lag over the process noise)\n"
                 "       facetrack kernel-eval --faces DIR_WITH_PTS [--poses POSES.csv] [--sigma-px S] [FILTER]\n"
+                "                             [--every K --offset J]  (only the faces J, J+K, ... in name order)\n"
                 "FILTER: [--paper-filter] (alternating updates, no gate, the paper's process noise)\n"
                 "        [--update joint|alternating] [--gate CHI2] (override one piece; gate 0 = off)\n"
                 "        [--motion zero|cv|both] (synthetic and --tradeoff: which motion models; default both)\n"
@@ -400,7 +408,9 @@ int run_eval(int argc, char** argv) {
   if (motion != "zero") motions.push_back(FT_MOTION_CONSTANT_VELOCITY);
   ft::FaceBasis basis(ft::load_candide3(ft::locate_model(nullptr, "candide3.wfm")));
   if (args.has("--faces")) {
-    faces_report(basis, args.get("--faces"), args.get("--poses"), base, args.get_double("--sigma-px", 0.0));
+    const int every = static_cast<int>(args.get_int("--every", 1)), offset = static_cast<int>(args.get_int("--offset", 0));
+    if (every < 1 || offset < 0 || offset >= every) throw ft::cli::UsageError("--every K --offset J wants K >= 1, 0 <= J < K");
+    faces_report(basis, args.get("--faces"), args.get("--poses"), base, args.get_double("--sigma-px", 0.0), every, offset);
     return 0;
   }
   auto seeds = parse_seeds(args.has("--seeds") ? args.get("--seeds") : ft::format("%d", args.get_int("--seed", 1)));
