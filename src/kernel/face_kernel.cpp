@@ -501,7 +501,6 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   } else {
     ok = update_block(joint_block(), m, rms_px);
   }
-  const StateLayout& L = projection_.layout();
   if (!ok || !filter_.x().allFinite() || !filter_.P().allFinite()) return lose("filter update failed (not finite)");
   if (projection_.camera_landmarks(filter_.x()).row(2).minCoeff() <= 0) return lose("fitted face behind the camera");
   Eigen::Matrix2Xd uv;
@@ -519,8 +518,8 @@ KernelResult FaceKernel::process(const KernelInput& in) {
     ++registration_count_;
     if (registration_converged(m) || registration_count_ >= config_.registration_frames) freeze_shape();
   }
-  (void)L;
-  return result(rms_after);
+  // (Neither the noise scale nor the freeze moves the state: uv is still its projection.)
+  return result(rms_after, uv);
 }
 
 bool FaceKernel::registration_converged(const Measurements& m) {
@@ -571,7 +570,7 @@ void FaceKernel::freeze_shape() {
   filter_.P()(shape, shape) = keep;
 }
 
-KernelResult FaceKernel::result(double rms_px) const {
+KernelResult FaceKernel::result(double rms_px, const Eigen::Matrix2Xd& projected) const {
   const StateLayout& L = projection_.layout();
   const Eigen::VectorXd& x = filter_.x();
   const Eigen::MatrixXd& P = filter_.P();
@@ -629,7 +628,7 @@ KernelResult FaceKernel::result(double rms_px) const {
   r.eyelid_mm[1] = eyelid(ml.right_eye_pairs);
   r.mouth_width_mm = distance(mm, ml.mouth_corners[0], ml.mouth_corners[1]);
   r.mouth_height_mm = distance(mm, ml.inner_lip_middle[0], ml.inner_lip_middle[1]);
-  projection_.project(x, camera_, r.projected_landmarks, nullptr);
+  r.projected_landmarks = projected;
   return r;
 }
 

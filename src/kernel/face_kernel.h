@@ -242,7 +242,8 @@ class FaceKernel {
   std::vector<int> animation_block() const;
   std::vector<int> joint_block() const;  // pose, shape while registering, animation
   KernelResult lose(const std::string& reason);
-  KernelResult result(double rms_px) const;
+  // The published result; `projected` is the current state's landmark projection.
+  KernelResult result(double rms_px, const Eigen::Matrix2Xd& projected) const;
   Eigen::MatrixXd initial_covariance() const;
   // The registration convergence test after this frame's update; true when
   // the shape may freeze now.

@@ -56,24 +56,21 @@ void CanvasSpans::append_runs(const uint64_t* row, int words) {
   }
 }
 
-void CanvasSpans::build(const int* corner_x, const int* corner_y, int count, int half, int grow,
-                        const cv::Rect& clip) {
+void CanvasSpans::build(const int* corner_x, const int* corner_y, int count, int half, const cv::Rect& clip) {
   // Each row as a bit set of its covered pixels: the squares are OR-ed in with
   // no data-dependent branches (a per-row merge of the sorted squares had cost
   // as much as the warp), then each row's runs of ones are read off.
   const int rows = std::max(0, clip.y + clip.height);
   const int words = (std::max(0, clip.x + clip.width) + 63) / 64;
   bits_.assign(static_cast<size_t>(rows) * words, 0);
-  std::vector<uint64_t>& row_mask = mask_;
-  row_mask.assign(static_cast<size_t>(words), 0);
-  const int side = 2 * (half + grow);
+  mask_.assign(static_cast<size_t>(words), 0);
   for (int i = 0; i < count; ++i) {
-    cv::Rect r = cv::Rect(corner_x[i] - half + 1 - grow, corner_y[i] - half + 1 - grow, side, side) & clip;
+    cv::Rect r = cv::Rect(corner_x[i] - half + 1, corner_y[i] - half + 1, 2 * half, 2 * half) & clip;
     if (r.empty()) continue;
-    for (int k = 0; k < words; ++k) row_mask[static_cast<size_t>(k)] = bits_between(r.x, r.x + r.width, 64 * k);
+    for (int k = 0; k < words; ++k) mask_[static_cast<size_t>(k)] = bits_between(r.x, r.x + r.width, 64 * k);
     for (int y = r.y; y < r.y + r.height; ++y) {
       uint64_t* row = bits_.data() + static_cast<size_t>(y) * words;
-      for (int k = 0; k < words; ++k) row[k] |= row_mask[static_cast<size_t>(k)];
+      for (int k = 0; k < words; ++k) row[k] |= mask_[static_cast<size_t>(k)];
     }
   }
   words_ = words;
@@ -120,13 +117,7 @@ void CanvasSpans::cover(const cv::Rect& clip) {
   for (int y = clip.y; y < rows; ++y)
     for (int k = 0; k < words_; ++k)
       bits_[static_cast<size_t>(y) * words_ + k] = bits_between(clip.x, clip.x + clip.width, 64 * k);
-  first_.assign(static_cast<size_t>(rows) + 1, 0);
-  spans_.clear();
-  for (int y = 0; y < rows; ++y) {
-    first_[static_cast<size_t>(y)] = static_cast<int>(spans_.size());
-    if (y >= clip.y && clip.width > 0) spans_.push_back({clip.x, clip.x + clip.width});
-  }
-  first_[static_cast<size_t>(rows)] = static_cast<int>(spans_.size());
+  spans_from_bits(rows);
 }
 
 int CanvasSpans::pixels() const {

@@ -36,9 +36,8 @@ struct Span {
 class CanvasSpans {
  public:
   // The union of the squares [x - half + 1, x + half] x [y - half + 1, y + half]
-  // around each corner (x, y), grown by `grow` pixels each side and clipped to
-  // `clip` (canvas pixels).
-  void build(const int* corner_x, const int* corner_y, int count, int half, int grow, const cv::Rect& clip);
+  // around each corner (x, y), clipped to `clip` (canvas pixels).
+  void build(const int* corner_x, const int* corner_y, int count, int half, const cv::Rect& clip);
   // The pixels of `inner` (built by build()) and their 4 neighbours, in a
   // canvas of width x height: what the gradients of inner's pixels read.
   void grow_from(const CanvasSpans& inner, int width, int height);

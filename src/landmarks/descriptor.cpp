@@ -301,11 +301,8 @@ void OrientationPlanes::compute(const cv::Mat& canvas) {
   CV_Assert(canvas.type() == CV_8UC1);
   const size_t stride = static_cast<size_t>(canvas.cols) + kCanvasPad;
   whole_canvas_.assign(static_cast<size_t>(canvas.rows) * stride, 0.0f);
-  for (int y = 0; y < canvas.rows; ++y) {
-    const uint8_t* src = canvas.ptr<uint8_t>(y);
-    float* dst = whole_canvas_.data() + static_cast<size_t>(y) * stride;
-    for (int x = 0; x < canvas.cols; ++x) dst[x] = static_cast<float>(src[x]);
-  }
+  cv::Mat as_float(canvas.rows, canvas.cols, CV_32FC1, whole_canvas_.data(), stride * sizeof(float));
+  canvas.convertTo(as_float, CV_32F);
   CanvasSpans all;
   all.cover(interior(canvas.cols, canvas.rows));
   // The rim is never read by describe_point; zero it so pixel() is defined everywhere.

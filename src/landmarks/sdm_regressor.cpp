@@ -57,10 +57,10 @@ FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& firs
   // The flipped view works in the prepared region's pixels: flipping the region
   // (not the whole image) is cheap, and a similarity cannot express the flip.
   PreparedFace face = prepare_face(gray, first.shape, model_->frame);
-  flipped_ = image_with_margin(face.image.size(), flipped_storage_);
-  cv::flip(face.image, flipped_, 1);
-  PreparedFace mirrored{flipped_, Similarity{}};
-  const int width = flipped_.cols;
+  cv::Mat flipped = image_with_margin(face.image.size(), flipped_storage_);
+  cv::flip(face.image, flipped, 1);
+  PreparedFace mirrored{flipped, Similarity{}};
+  const int width = flipped.cols;
   Shape local = mirror_shape(transform(face.image_to_local, first.shape), width);
   FitResult second = run_stages(mirrored, aligned_reference(model_->frame, local));
   Shape back = transform(face.image_to_local.inverse(), mirror_shape(second.shape, width));

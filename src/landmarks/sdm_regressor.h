@@ -55,7 +55,7 @@ class SdmRegressor {
 
   std::shared_ptr<const SdmModel> model_;
   FeatureScratch scratch_;
-  cv::Mat flipped_, flipped_storage_;  // the mirrored view (flipped_ is a view into the storage)
+  cv::Mat flipped_storage_;  // holds the mirrored view, reused between fits
   std::vector<float> descriptors_, phi_;
 };
 

@@ -77,7 +77,7 @@ StageInput describe_shape(const PreparedFace& face, const Shape& shape, const Fa
     in.corners[i] = {static_cast<float>(corner_x[i]) + 0.5f, static_cast<float>(corner_y[i]) + 0.5f};
   }
   // The descriptors read their patches' pixels; the gradients also those pixels' neighbours.
-  scratch.described.build(corner_x, corner_y, kShapePoints, 2 * cell, 0, interior(w, h));
+  scratch.described.build(corner_x, corner_y, kShapePoints, 2 * cell, interior(w, h));
   scratch.warped.grow_from(scratch.described, w, h);
   const size_t stride = static_cast<size_t>(w) + kCanvasPad;
   if (scratch.canvas.size() < stride * static_cast<size_t>(h)) scratch.canvas.resize(stride * static_cast<size_t>(h));

@@ -6,9 +6,9 @@
 // per-stage warps never alias; (2) describe_shape(): for a current shape, the
 // similarity T to the reference shape, the face warped by T into the part of the
 // canvas the patches cover (canvas_warp.h), and one 128-value descriptor per
-// landmark at the canvas pixel corner nearest to each normalised point. The corners are returned: a stage regresses the
-// offset from those corners (not from the unrounded points), so rounding to the
-// pixel grid costs no accuracy.
+// landmark at the canvas pixel corner nearest to each normalised point. The
+// corners are returned: a stage regresses the offset from those corners (not
+// from the unrounded points), so rounding to the pixel grid costs no accuracy.
 // Requires: a CV_8UC1 image; a finite shape.
 // Thread safety: FeatureScratch belongs to one thread; functions are reentrant.
 #pragma once

@@ -65,18 +65,18 @@ TEST(CanvasSpans, CoverExactlyTheUnionOfThePatchesOnce) {
   const int w = 150, h = 97;  // three 64-pixel words per row, runs crossing word boundaries
   for (unsigned seed = 1; seed <= 5; ++seed) {
     Corners c = random_corners(68, w, h, seed);
-    for (int grow : {0, 1}) {
-      const int half = 2 * static_cast<int>(seed % 3 + 2);
-      const cv::Rect clip = grow ? cv::Rect(0, 0, w, h) : ft::interior(w, h);
+    for (const bool whole : {false, true}) {  // clipped to the interior or the whole canvas, odd and even halves
+      const int half = 2 * static_cast<int>(seed % 3 + 2) + (whole ? 1 : 0);
+      const cv::Rect clip = whole ? cv::Rect(0, 0, w, h) : ft::interior(w, h);
       ft::CanvasSpans spans;
-      spans.build(c.x.data(), c.y.data(), 68, half, grow, clip);
+      spans.build(c.x.data(), c.y.data(), 68, half, clip);
       cv::Mat expected = cv::Mat::zeros(h, w, CV_8UC1);
       for (int i = 0; i < 68; ++i) {
-        cv::Rect r(c.x[i] - half + 1 - grow, c.y[i] - half + 1 - grow, 2 * (half + grow), 2 * (half + grow));
+        cv::Rect r(c.x[i] - half + 1, c.y[i] - half + 1, 2 * half, 2 * half);
         expected(r & clip).setTo(1);
       }
       cv::Mat got = covered_pixels(spans, w, h);
-      EXPECT_EQ(cv::countNonZero(got != expected), 0) << "seed " << seed << " grow " << grow;
+      EXPECT_EQ(cv::countNonZero(got != expected), 0) << "seed " << seed << " half " << half;
       EXPECT_EQ(spans.pixels(), cv::countNonZero(expected));
       for (int y = 0; y < spans.rows(); ++y)
         for (const ft::Span* s = spans.begin(y); s + 1 < spans.end(y); ++s)
@@ -90,7 +90,7 @@ TEST(CanvasSpans, GrowFromAddsTheFourNeighbours) {
   for (unsigned seed = 1; seed <= 3; ++seed) {
     Corners c = random_corners(68, w, h, seed);
     ft::CanvasSpans inner, grown;
-    inner.build(c.x.data(), c.y.data(), 68, 6, 0, ft::interior(w, h));
+    inner.build(c.x.data(), c.y.data(), 68, 6, ft::interior(w, h));
     grown.grow_from(inner, w, h);
     cv::Mat expected;
     cv::dilate(covered_pixels(inner, w, h), expected, cv::getStructuringElement(cv::MORPH_CROSS, cv::Size(3, 3)));
@@ -101,7 +101,7 @@ TEST(CanvasSpans, GrowFromAddsTheFourNeighbours) {
 
 TEST(CanvasSpans, NoPointsNoSpans) {
   ft::CanvasSpans spans;
-  spans.build(nullptr, nullptr, 0, 8, 1, cv::Rect(0, 0, 40, 30));
+  spans.build(nullptr, nullptr, 0, 8, cv::Rect(0, 0, 40, 30));
   EXPECT_EQ(spans.rows(), 30);
   EXPECT_EQ(spans.pixels(), 0);
 }
@@ -138,7 +138,7 @@ TEST(WarpSpans, VectorAndScalarPathsAgree) {
   cv::Mat exact = with_margin.clone();  // nothing after its last row: scalar path
   Corners c = random_corners(68, 90, 90, 11);
   ft::CanvasSpans spans;
-  spans.build(c.x.data(), c.y.data(), 68, 6, 1, cv::Rect(0, 0, 90, 90));
+  spans.build(c.x.data(), c.y.data(), 68, 7, cv::Rect(0, 0, 90, 90));
   ft::Similarity t = rotation_about(-31.0f, 0.9f, 45.0f, 45.0f, 40.0f, 30.0f);
   const size_t stride = 90 + ft::kCanvasPad;
   std::vector<float> a(stride * 90, -1.0f), b(stride * 90, -1.0f);
@@ -177,7 +177,7 @@ TEST(OrientationPlanes, SpansOnlyMatchTheWholeCanvasInsideTheSpans) {
     for (int x = 0; x < w; ++x) canvas[y * stride + x] = canvas8.at<uint8_t>(y, x);
   Corners c = random_corners(68, w, h, 4);
   ft::CanvasSpans described;
-  described.build(c.x.data(), c.y.data(), 68, 8, 0, ft::interior(w, h));
+  described.build(c.x.data(), c.y.data(), 68, 8, ft::interior(w, h));
   ft::OrientationPlanes sparse, whole;
   sparse.compute(canvas.data(), stride, w, h, described);
   whole.compute(canvas8);
