@@ -1,9 +1,11 @@
 // The hot loops (projection onto the PCA basis, the linear update) against
 // plain Eigen products, on the blocked path (dims a multiple of 32, pairs of
-// points) and the general one (other dims, an odd last point).
+// points) and the general one (other dims, an odd last point), and the update
+// from half-float weights against the product with the same weights as floats.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 
 #include "landmarks/hot_loops.h"
 
@@ -29,13 +31,35 @@ TEST(HotLoops, ProjectionMatchesTheMatrixProduct) {
 }
 
 TEST(HotLoops, LinearUpdateAddsTheProduct) {
-  for (int features : {2176, 7, 1}) {
-    Eigen::RowVectorXf phi = Eigen::RowVectorXf::Random(features);
-    RowMat weights = RowMat::Random(features, 40);
-    Eigen::RowVectorXf out = Eigen::RowVectorXf::Random(40);
-    Eigen::RowVectorXf expected = out + phi * weights;
-    ft::accumulate_linear(phi.data(), weights.data(), features, 40, out.data());
-    EXPECT_LT((out - expected).cwiseAbs().maxCoeff(), 1e-2f) << features << " features";
+  // Output widths of the shipped models (rank 40 or 64, 136 coordinates) and
+  // ones that leave 8-wide and single-column tails.
+  for (int outputs : {40, 64, 136, 13, 3}) {
+    for (int features : {2176, 7, 1}) {
+      Eigen::RowVectorXf phi = Eigen::RowVectorXf::Random(features);
+      RowMat weights = RowMat::Random(features, outputs);
+      Eigen::RowVectorXf out = Eigen::RowVectorXf::Random(outputs);
+      Eigen::RowVectorXf expected = out + phi * weights;
+      ft::accumulate_linear(phi.data(), weights.data(), features, outputs, out.data());
+      EXPECT_LT((out - expected).cwiseAbs().maxCoeff(), 1e-2f) << features << " features, " << outputs << " outputs";
+    }
+  }
+}
+
+TEST(HotLoops, HalfWeightUpdateAddsTheProductOfTheRoundedWeights) {
+  for (int outputs : {40, 64, 136, 13, 3}) {
+    for (int features : {2176, 7, 1}) {
+      Eigen::RowVectorXf phi = Eigen::RowVectorXf::Random(features);
+      RowMat weights = RowMat::Random(features, outputs);
+      cv::Mat halves;
+      cv::Mat(features, outputs, CV_32F, weights.data()).convertTo(halves, CV_16F);
+      cv::Mat rounded(features, outputs, CV_32F, weights.data());  // the floats now hold the halves' values
+      halves.convertTo(rounded, CV_32F);
+      Eigen::RowVectorXf out = Eigen::RowVectorXf::Random(outputs);
+      Eigen::RowVectorXf expected = out + phi * weights;
+      ft::accumulate_linear_half(phi.data(), halves.ptr<uint16_t>(), weights.data(), features, outputs, out.data());
+      // Float summation error only (the unrounded weights would be ~1e-2 off).
+      EXPECT_LT((out - expected).cwiseAbs().maxCoeff(), 1e-3f) << features << " features, " << outputs << " outputs";
+    }
   }
 }
 
