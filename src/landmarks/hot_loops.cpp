@@ -64,31 +64,33 @@ FT_ALWAYS_INLINE void project_body(const float* descriptors, const float* mean, 
 // the ABI between the two builds).
 typedef float Floats8 __attribute__((vector_size(32)));
 
-// 32 outputs of two points at once: eight accumulators, each updated once per
-// input value, so the multiply-adds of one input overlap instead of waiting on
-// each other, and each basis row is loaded once for both points.
-FT_ALWAYS_INLINE void project_two_points_32(const float* d0, const float* d1, const float* mean, const float* basis_t,
-                                            int length, int dims, int j0, float* out0, float* out1) {
-  Floats8 a0 = {}, a1 = {}, a2 = {}, a3 = {}, b0 = {}, b1 = {}, b2 = {}, b3 = {};
+#if FT_HAVE_AVX2_PATH
+// 8N outputs (N <= 4) of two points at once (compiled for AVX2 only, like the update below): 2N accumulators, each updated
+// once per input value, so the multiply-adds of one input overlap instead of
+// waiting on each other, and each basis row is loaded once for both points.
+// (The unroll pragmas keep the accumulators in registers; without them GCC 12
+// kept them on the stack and the projection ran 2x slower.)
+template <int N>
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* d0, const float* d1, const float* mean, const float* basis_t,
+                                         int length, int dims, int j0, float* out0, float* out1) {
+  Floats8 a[N] = {}, b[N] = {};
+#pragma GCC unroll 1
   for (int k = 0; k < length; ++k) {
     const float c0 = d0[k] - mean[k], c1 = d1[k] - mean[k];
     const float* row = basis_t + static_cast<long>(k) * dims + j0;
-    Floats8 v0, v1, v2, v3;
-    std::memcpy(&v0, row, sizeof(v0));
-    std::memcpy(&v1, row + 8, sizeof(v1));
-    std::memcpy(&v2, row + 16, sizeof(v2));
-    std::memcpy(&v3, row + 24, sizeof(v3));
-    a0 += c0 * v0, a1 += c0 * v1, a2 += c0 * v2, a3 += c0 * v3;
-    b0 += c1 * v0, b1 += c1 * v1, b2 += c1 * v2, b3 += c1 * v3;
+#pragma GCC unroll 4
+    for (int v = 0; v < N; ++v) {
+      Floats8 x;
+      std::memcpy(&x, row + 8 * v, sizeof(x));
+      a[v] += c0 * x;
+      b[v] += c1 * x;
+    }
   }
-  std::memcpy(out0 + j0, &a0, sizeof(a0));
-  std::memcpy(out0 + j0 + 8, &a1, sizeof(a1));
-  std::memcpy(out0 + j0 + 16, &a2, sizeof(a2));
-  std::memcpy(out0 + j0 + 24, &a3, sizeof(a3));
-  std::memcpy(out1 + j0, &b0, sizeof(b0));
-  std::memcpy(out1 + j0 + 8, &b1, sizeof(b1));
-  std::memcpy(out1 + j0 + 16, &b2, sizeof(b2));
-  std::memcpy(out1 + j0 + 24, &b3, sizeof(b3));
+#pragma GCC unroll 4
+  for (int v = 0; v < N; ++v) {
+    std::memcpy(out0 + j0 + 8 * v, &a[v], sizeof(a[v]));
+    std::memcpy(out1 + j0 + 8 * v, &b[v], sizeof(b[v]));
+  }
 }
 
 // out[j0 .. j0 + 8N) += phi . weights[:, j0 .. j0 + 8N): the accumulators stay in
@@ -97,7 +99,6 @@ FT_ALWAYS_INLINE void project_two_points_32(const float* d0, const float* d1, co
 // this in a micro-benchmark). Up to 4 vectors, two sets (even and odd inputs)
 // so consecutive multiply-adds do not wait on each other; from 5 to 8 one set
 // is already enough chains to fill the vector units.
-#if FT_HAVE_AVX2_PATH
 // Eight weights, or one, as floats: from floats, or from IEEE half floats
 // (F16C). These and the blocked update below are compiled for AVX2 + F16C only
 // (the AVX2 path is their one user).
@@ -178,25 +179,33 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_blocked(const float* phi, const 
   }
 }
 
-#endif  // FT_HAVE_AVX2_PATH
-
-// The pairs of points through project_two_points_32 when dims is a multiple of
-// 32 (the shipped models use 32); otherwise, and for an odd last point, project_body.
-// The AVX2 path only: split into SSE halves, the pairs ran 6x slower than project_body.
-FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean, const float* basis_t, int points,
+// The pairs of points through project_two_points, 32 outputs at a time, then
+// the last 8, 16 or 24, when dims is a multiple of 8; otherwise, and for an
+// odd last point, project_body. The AVX2 path only: split into SSE halves, the
+// pairs ran 6x slower than project_body.
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean, const float* basis_t, int points,
                                       int length, int dims, float* phi) {
-  if (dims % 32 != 0) return project_body(descriptors, mean, basis_t, points, length, dims, phi);
+  if (dims % 8 != 0) return project_body(descriptors, mean, basis_t, points, length, dims, phi);
   int p = 0;
   for (; p + 2 <= points; p += 2) {
     const float* d0 = descriptors + static_cast<long>(p) * length;
+    const float* d1 = d0 + length;
     float* out0 = phi + static_cast<long>(p) * dims;
-    for (int j0 = 0; j0 < dims; j0 += 32)
-      project_two_points_32(d0, d0 + length, mean, basis_t, length, dims, j0, out0, out0 + dims);
+    float* out1 = out0 + dims;
+    int j0 = 0;
+    for (; j0 + 32 <= dims; j0 += 32) project_two_points<4>(d0, d1, mean, basis_t, length, dims, j0, out0, out1);
+    switch ((dims - j0) / 8) {
+      case 3: project_two_points<3>(d0, d1, mean, basis_t, length, dims, j0, out0, out1); break;
+      case 2: project_two_points<2>(d0, d1, mean, basis_t, length, dims, j0, out0, out1); break;
+      case 1: project_two_points<1>(d0, d1, mean, basis_t, length, dims, j0, out0, out1); break;
+      default: break;
+    }
   }
   if (p < points)
     project_body(descriptors + static_cast<long>(p) * length, mean, basis_t, points - p, length, dims,
                  phi + static_cast<long>(p) * dims);
 }
+#endif  // FT_HAVE_AVX2_PATH
 #endif
 
 #if FT_HAVE_AVX2_PATH

@@ -1,5 +1,5 @@
 // The hot loops (projection onto the PCA basis, the linear update) against
-// plain Eigen products, on the blocked path (dims a multiple of 32, pairs of
+// plain Eigen products, on the blocked path (dims a multiple of 8, pairs of
 // points) and the general one (other dims, an odd last point), and the update
 // from half-float weights against the product with the same weights as floats.
 #include <gtest/gtest.h>
@@ -26,7 +26,9 @@ void expect_projection_matches(int points, int length, int dims) {
 TEST(HotLoops, ProjectionMatchesTheMatrixProduct) {
   expect_projection_matches(68, 128, 32);  // the shipped models: blocked path
   expect_projection_matches(67, 128, 64);  // blocked pairs plus an odd last point
-  expect_projection_matches(68, 128, 20);  // general path
+  expect_projection_matches(68, 128, 24);  // blocked, a 24-output block
+  expect_projection_matches(68, 128, 40);  // blocked, 32 then 8
+  expect_projection_matches(68, 128, 20);  // general path (not a multiple of 8)
   expect_projection_matches(1, 16, 32);
 }
 
