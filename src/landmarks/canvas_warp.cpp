@@ -33,27 +33,27 @@ int lowest_set_bit(uint64_t v) {  // v != 0
 
 }  // namespace
 
-// Appends the runs of set bits of one row as spans (runs may cross words).
+// Appends the runs of set bits of one row as spans (runs may cross words): the
+// bits where the row changes value (w XOR w shifted by one) are the runs'
+// starts and ends, alternately, one count-trailing-zeros each.
 void CanvasSpans::append_runs(const uint64_t* row, int words) {
   bool open = false;
+  uint64_t carry = 0;  // the bit before this word's first
   for (int k = 0; k < words; ++k) {
-    uint64_t w = row[k];
-    int pos = 0;  // bits below pos are done
-    while (pos < 64) {
-      // Looking for the next start when closed (a set bit), the next end when open (a clear bit).
-      uint64_t look = (open ? ~w : w) & (pos == 0 ? ~uint64_t{0} : ~((uint64_t{1} << pos) - 1));
-      if (look == 0) break;
-      const int at = lowest_set_bit(look);
-      if (open) {
-        spans_.back().end = 64 * k + at;
-      } else {
-        spans_.push_back({64 * k + at, 64 * k + 64});
-      }
+    const uint64_t w = row[k];
+    uint64_t edges = w ^ ((w << 1) | carry);
+    carry = w >> 63;
+    while (edges != 0) {
+      const int at = 64 * k + lowest_set_bit(edges);
+      edges &= edges - 1;
+      if (open)
+        spans_.back().end = at;
+      else
+        spans_.push_back({at, at});
       open = !open;
-      pos = at;
     }
-    if (open) spans_.back().end = 64 * k + 64;
   }
+  if (open) spans_.back().end = 64 * words;
 }
 
 void CanvasSpans::build(const int* corner_x, const int* corner_y, int count, int half, const cv::Rect& clip) {

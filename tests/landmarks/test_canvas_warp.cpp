@@ -99,6 +99,20 @@ TEST(CanvasSpans, GrowFromAddsTheFourNeighbours) {
   }
 }
 
+TEST(CanvasSpans, RunsEndingOnAWordBoundary) {
+  for (const int x0 : {0, 63, 64, 65}) {  // runs starting at, before and after a word boundary
+    ft::CanvasSpans spans;
+    spans.cover(cv::Rect(x0, 1, 128 - x0, 2));  // every run ends with the last bit of the second word
+    ASSERT_EQ(spans.rows(), 3);
+    EXPECT_EQ(spans.begin(0), spans.end(0));
+    for (int y = 1; y < 3; ++y) {
+      ASSERT_EQ(spans.end(y) - spans.begin(y), 1) << "x0 " << x0;
+      EXPECT_EQ(spans.begin(y)->begin, x0);
+      EXPECT_EQ(spans.begin(y)->end, 128);
+    }
+  }
+}
+
 TEST(CanvasSpans, NoPointsNoSpans) {
   ft::CanvasSpans spans;
   spans.build(nullptr, nullptr, 0, 8, cv::Rect(0, 0, 40, 30));
