@@ -349,6 +349,26 @@ bool FaceKernel::update_block(const std::vector<int>& block, const Measurements&
   return filter_.update(block, residual, H, variance);
 }
 
+Eigen::MatrixXd solve_landmark_noise(const Eigen::VectorXd& diagonal, const Eigen::MatrixXd& H, const Eigen::MatrixXd& P,
+                                     const Eigen::MatrixXd& X) {
+  // N = D + H P H^T is m x m (m up to 136 rows) but of low rank over D: with
+  // P = F F^T (F from P's eigen-decomposition, P may be singular, e.g. frozen
+  // states) and G = H F, Woodbury's identity gives
+  //   N^-1 X = D^-1 X - D^-1 G (I + G^T D^-1 G)^-1 G^T D^-1 X,
+  // one k x k solve (k = P's size, ~20) instead of an m x m factorisation,
+  // which had been three quarters of the kernel's time per frame.
+  const Eigen::VectorXd inv_d = diagonal.cwiseInverse();
+  const Eigen::MatrixXd inv_d_x = inv_d.asDiagonal() * X;
+  if (P.size() == 0) return inv_d_x;
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(P);
+  const Eigen::MatrixXd F = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
+  const Eigen::MatrixXd G = H * F;
+  const Eigen::MatrixXd inv_d_g = inv_d.asDiagonal() * G;
+  Eigen::MatrixXd inner = G.transpose() * inv_d_g;
+  inner.diagonal().array() += 1.0;
+  return inv_d_x - inv_d_g * inner.ldlt().solve(G.transpose() * inv_d_x);
+}
+
 double FaceKernel::fade_pose_on_maneuver(const Measurements& m, double dt) {
   // The pose correction delta this frame alone asks for (least squares over
   // the 6 pose states; the other states' predicted uncertainty counts as
@@ -368,10 +388,8 @@ double FaceKernel::fade_pose_on_maneuver(const Measurements& m, double dt) {
   m.to_noise_frame(innovation);
   m.to_noise_frame(H_pose);
   m.to_noise_frame(H_other);
-  Eigen::MatrixXd noise = H_other * filter_.P()(other, other) * H_other.transpose();
-  noise.diagonal() += noise_scale_ * m.base_variance;
-  const Eigen::LDLT<Eigen::MatrixXd> noise_ldlt(noise);
-  const Eigen::MatrixXd whitened = noise_ldlt.solve(H_pose);
+  const Eigen::MatrixXd whitened =
+      solve_landmark_noise(noise_scale_ * m.base_variance, H_other, filter_.P()(other, other), H_pose);
   const Eigen::Matrix<double, 6, 6> information = H_pose.transpose() * whitened;
   const Eigen::LDLT<Eigen::Matrix<double, 6, 6>> info_ldlt(information);
   const Eigen::Matrix<double, 6, 1> delta = info_ldlt.solve(whitened.transpose() * innovation);

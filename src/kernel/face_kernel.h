@@ -184,6 +184,12 @@ struct KernelResult {
   void fill(ft_state& state) const;
 };
 
+// (D + H P H^T)^-1 X for a positive diagonal D (given as its diagonal), an m x k H,
+// a k x k covariance P (positive semi-definite) and X with m rows, by
+// Woodbury's identity (no m x m factorisation). Exposed for its test.
+Eigen::MatrixXd solve_landmark_noise(const Eigen::VectorXd& diagonal, const Eigen::MatrixXd& H, const Eigen::MatrixXd& P,
+                                     const Eigen::MatrixXd& X);
+
 class FaceKernel {
  public:
   FaceKernel(const FaceBasis& basis, const KernelConfig& config);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Cholesky>
+
 #include "common/error.h"
 #include "face3d/correspondence.h"
 #include "facetrack.h"
@@ -403,6 +405,31 @@ TEST(PushLandmarks, RunsTheKernelThroughTheCAbi) {
   ASSERT_EQ(ft_reset_registration(t), FT_OK);
   ASSERT_EQ(ft_reset(t), FT_OK);
   ft_destroy(t);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(LandmarkNoise, WoodburySolveMatchesTheDenseFactorisation) {
+  // The maneuver test's (D + H P H^T)^-1 X, against an m x m LDLT; P of full
+  // rank, singular (a frozen block) and empty.
+  for (const int rank : {20, 12, 0}) {
+    const int m = 136, k = 20;
+    Eigen::VectorXd d = Eigen::VectorXd::Random(m).cwiseAbs().array() + 0.5;
+    Eigen::MatrixXd H = Eigen::MatrixXd::Random(m, rank == 0 ? 0 : k) * 30.0;
+    Eigen::MatrixXd P(H.cols(), H.cols());
+    if (rank > 0) {
+      Eigen::MatrixXd A = Eigen::MatrixXd::Random(k, rank) * 0.1;
+      P = A * A.transpose();
+    }
+    Eigen::MatrixXd X = Eigen::MatrixXd::Random(m, 6);
+    Eigen::MatrixXd N = H * P * H.transpose();
+    N.diagonal() += d;
+    const Eigen::MatrixXd expected = N.ldlt().solve(X);
+    const Eigen::MatrixXd got = ft::solve_landmark_noise(d, H, P, X);
+    EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.cwiseAbs().maxCoeff()) << "rank " << rank;
+  }
 }
 
 }  // namespace
