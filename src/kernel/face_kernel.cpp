@@ -325,13 +325,17 @@ void FaceKernel::predict(double dt) {
   filter_.predict(F, Q, alpha);
 }
 
-bool FaceKernel::update_block(const std::vector<int>& block, const Measurements& m, double& rms_px) {
-  Eigen::Matrix2Xd uv;
-  Eigen::MatrixXd J;
-  projection_.project(filter_.x(), camera_, uv, &J);
-  const Eigen::Map<const Eigen::VectorXd> predicted(uv.data(), uv.size());
+FaceKernel::Linearisation FaceKernel::linearise() const {
+  Linearisation l;
+  projection_.project(filter_.x(), camera_, l.uv, &l.J);
+  return l;
+}
+
+bool FaceKernel::update_block(const std::vector<int>& block, const Measurements& m, const Linearisation& at,
+                              double& rms_px) {
+  const Eigen::Map<const Eigen::VectorXd> predicted(at.uv.data(), at.uv.size());
   Eigen::VectorXd residual = m.z - predicted(m.rows);
-  Eigen::MatrixXd H = J(m.rows, block);
+  Eigen::MatrixXd H = at.J(m.rows, block);
   m.to_noise_frame(residual);
   m.to_noise_frame(H);
   Eigen::VectorXd variance = m.base_variance;
@@ -369,22 +373,19 @@ Eigen::MatrixXd solve_landmark_noise(const Eigen::VectorXd& diagonal, const Eige
   return inv_d_x - inv_d_g * inner.ldlt().solve(G.transpose() * inv_d_x);
 }
 
-double FaceKernel::fade_pose_on_maneuver(const Measurements& m, double dt) {
+double FaceKernel::fade_pose_on_maneuver(const Measurements& m, const Linearisation& at, double dt) {
   // The pose correction delta this frame alone asks for (least squares over
   // the 6 pose states; the other states' predicted uncertainty counts as
   // measurement noise) has covariance C + P_pose when the motion model holds.
   const StateLayout& L = projection_.layout();
-  Eigen::Matrix2Xd uv;
-  Eigen::MatrixXd J;
-  projection_.project(filter_.x(), camera_, uv, &J);
-  const Eigen::Map<const Eigen::VectorXd> predicted(uv.data(), uv.size());
+  const Eigen::Map<const Eigen::VectorXd> predicted(at.uv.data(), at.uv.size());
   Eigen::VectorXd innovation = m.z - predicted(m.rows);
   std::vector<int> pose;
   for (int i = L.rotation(); i < L.translation() + 3; ++i) pose.push_back(i);
   std::vector<int> other = joint_block();
   other.erase(other.begin(), other.begin() + static_cast<std::ptrdiff_t>(pose_index_.size()));
-  Eigen::MatrixXd H_pose = J(m.rows, pose);
-  Eigen::MatrixXd H_other = J(m.rows, other);
+  Eigen::MatrixXd H_pose = at.J(m.rows, pose);
+  Eigen::MatrixXd H_other = at.J(m.rows, other);
   m.to_noise_frame(innovation);
   m.to_noise_frame(H_pose);
   m.to_noise_frame(H_other);
@@ -506,18 +507,21 @@ KernelResult FaceKernel::process(const KernelInput& in) {
     predict(dt);
   }
   slide_far_mouth_corner();
+  // The predicted state's linearisation serves the manoeuvre test (which moves
+  // only P) and the first update.
+  const Linearisation predicted = linearise();
   if (!cold) {
-    last_pose_fading_ = config_.maneuver_gate_chi2 > 0 ? fade_pose_on_maneuver(m, dt) : 1.0;
+    last_pose_fading_ = config_.maneuver_gate_chi2 > 0 ? fade_pose_on_maneuver(m, predicted, dt) : 1.0;
   }
   double rms_px = 0, ignored = 0;
   bool ok;
   if (config_.alternating_updates) {
     // Section 4: pose first, then the person's shape while registering, then the animation.
-    ok = update_block(pose_index_, m, rms_px);
-    if (ok && !registered_) ok = update_block(shape_index_, m, ignored);
-    if (ok) ok = update_block(animation_index_, m, ignored);
+    ok = update_block(pose_index_, m, predicted, rms_px);
+    if (ok && !registered_) ok = update_block(shape_index_, m, linearise(), ignored);
+    if (ok) ok = update_block(animation_index_, m, linearise(), ignored);
   } else {
-    ok = update_block(joint_block(), m, rms_px);
+    ok = update_block(joint_block(), m, predicted, rms_px);
   }
   if (!ok || !filter_.x().allFinite() || !filter_.P().allFinite()) return lose("filter update failed (not finite)");
   if (projection_.camera_landmarks(filter_.x()).row(2).minCoeff() <= 0) return lose("fitted face behind the camera");

@@ -235,10 +235,18 @@ class FaceKernel {
   void predict(double dt);
   // Sets the far mouth corner's blend shift from the current pose estimate.
   void slide_far_mouth_corner();
-  bool update_block(const std::vector<int>& block, const Measurements& m, double& rms_px);
+  // The landmarks' projection of the current state and its Jacobian (2 rows per landmark).
+  struct Linearisation {
+    Eigen::Matrix2Xd uv;
+    Eigen::MatrixXd J;
+  };
+  Linearisation linearise() const;
+  // One EKF update of `block`, linearised at `at` (the current state's linearisation).
+  bool update_block(const std::vector<int>& block, const Measurements& m, const Linearisation& at, double& rms_px);
   // Adaptive fading: widens the pose covariance when the frame's landmarks show
-  // more motion than predicted; returns the fading factor used (1 = none).
-  double fade_pose_on_maneuver(const Measurements& m, double dt);
+  // more motion than predicted (at the predicted state, linearised by `at`);
+  // returns the fading factor used (1 = none). Moves P only, never x.
+  double fade_pose_on_maneuver(const Measurements& m, const Linearisation& at, double dt);
   // The fading that makes chi2(fading) equal to the pose's 6 degrees of freedom.
   static double consistent_fading(const std::function<double(double)>& chi2);
   // Tracks the ratio of the seen to the assumed landmark noise (variance) for the manoeuvre test.
