@@ -407,10 +407,6 @@ TEST(PushLandmarks, RunsTheKernelThroughTheCAbi) {
   ft_destroy(t);
 }
 
-}  // namespace
-
-namespace {
-
 TEST(LandmarkNoise, WoodburySolveMatchesTheDenseFactorisation) {
   // The maneuver test's (D + H P H^T)^-1 X, against an m x m LDLT; P of full
   // rank, singular (a frozen block) and empty.
