@@ -64,7 +64,7 @@ typedef float Floats8 __attribute__((vector_size(32)));
 // once per input value, so the multiply-adds of one input overlap instead of
 // waiting on each other, and each basis row is loaded once for both points.
 // (The unroll pragmas keep the accumulators in registers; without them GCC 12
-// kept them on the stack and the projection ran 2x slower.)
+// kept the arrays on the stack.)
 template <int N>
 FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* d0, const float* d1, const float* mean,
                                                         const float* basis_t, int length, int dims, int j0,
