@@ -60,6 +60,16 @@ PY
     [ "$rc" -ne 0 ] || fail "a missing --gt directory must fail"
     grep -q "not a directory" "$out/err2" || fail "message: $(cat "$out/err2")"
     ;;
+  unknown_options)
+    # A mistyped option is an error (exit 2, named on stderr), whichever way its value is given.
+    for cmd in "train --data $data --stage 5" "train --data $data --stage=5" "landmarks --out $out/p --mirro 0 $face.png" \
+               "eval-landmarks --pred $out --gt $out --plott x.png" "train --data $data --help=1"; do
+      set +e; "$bin" $cmd > /dev/null 2> "$out/err"; rc=$?; set -e
+      [ "$rc" -eq 2 ] || fail "'$cmd' exit $rc"
+      grep -q "unknown option\|takes no value" "$out/err" || fail "'$cmd' message: $(cat "$out/err")"
+    done
+    [ ! -e "$out/p" ] || fail "nothing is written after a usage error"
+    ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "ok: $case_name"

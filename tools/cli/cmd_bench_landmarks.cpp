@@ -139,7 +139,6 @@ int run_bench(int argc, char** argv) {
     std::printf("%s", kUsage);
     return 0;
   }
-  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
   if (!args.has("--data")) throw ft::cli::UsageError(std::string("--data is required\n") + kUsage);
   const int repeat = static_cast<int>(std::max(1L, args.get_int("--repeat", 5)));
   const float min_confidence = ft::cli::min_confidence_from_args(args);

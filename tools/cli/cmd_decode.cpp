@@ -19,12 +19,12 @@ constexpr const char* kUsage =
     "  decodes every frame and prints how many there were.\n";
 
 int run_decode(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--max-frames"});
+  ft::cli::Args args(argc, argv, {"--max-frames"},
+                     {"--info", "--gray", "--count"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
   }
-  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
   if (args.positional().size() != 1) throw ft::cli::UsageError(std::string("one SOURCE is required\n") + kUsage);
   auto input = ft::cli::FrameInput::open(args.positional()[0]);
   if (args.has("--info")) {

@@ -37,7 +37,6 @@ int run_encode(int argc, char** argv) {
     std::printf("%s", kUsage);
     return 0;
   }
-  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
   if (args.positional().size() != 1) throw ft::cli::UsageError(std::string("one OUTPUT is required\n") + kUsage);
   const std::string out = args.positional()[0];
   const double fps = args.get_double("--fps", 30.0);

@@ -67,7 +67,6 @@ int run_eval(int argc, char** argv) {
     std::printf("%s", kUsage);
     return 0;
   }
-  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
   if (!args.has("--pred") || !args.has("--gt")) throw ft::cli::UsageError(std::string("--pred and --gt are required\n") + kUsage);
   const double limit = args.get_double("--threshold", 0.08);
   const std::string gt_dir = args.get("--gt"), pred_dir = args.get("--pred");

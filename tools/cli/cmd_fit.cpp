@@ -35,7 +35,8 @@ float parse_coordinate(const std::string& cell, size_t line_no) {
 }
 
 int run_fit(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--in", "--out", "--width", "--height", "--focal", "--motion", "--ipd"});
+  ft::cli::Args args(argc, argv, {"--in", "--out", "--width", "--height", "--focal", "--motion", "--ipd"},
+                     {"--robust"});
   if (args.has("--help") || !args.has("--in") || !args.has("--out") || !args.has("--width") || !args.has("--height")) {
     std::printf("usage: facetrack fit --in LM.csv --out STATES.csv --width W --height H [--focal F]\n"
                 "                     [--motion zero|cv] [--robust] [--ipd MM]\n");

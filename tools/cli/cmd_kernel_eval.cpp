@@ -378,8 +378,8 @@ std::pair<uint32_t, uint32_t> parse_seeds(const std::string& text) {
 
 int run_eval(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--faces", "--poses", "--every", "--offset", "--seed", "--seeds", "--residual-noise", "--sigma-px", "--update", "--gate",
-                                      "--motion", "--config"});
-  // Flags without a value: --paper-filter, --tradeoff.
+                                      "--motion", "--config"},
+                     {"--paper-filter", "--tradeoff"});
   if (args.has("--help")) {
     std::printf("usage: facetrack kernel-eval [--seed N | --seeds A-B] [FILTER]\n"
                 "                             [--residual-noise LANDMARK_MODEL.ftlm]  (noise = its measured residuals)\n"

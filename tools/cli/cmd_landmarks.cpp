@@ -33,12 +33,12 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 }
 
 int run_landmarks(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--mirror"});
+  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--mirror"},
+                     {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
   }
-  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
   if (!args.has("--out") || args.positional().empty()) throw ft::cli::UsageError(std::string("--out and at least one image are required\n") + kUsage);
   std::vector<std::string> images;
   for (const auto& p : args.positional()) {

@@ -244,12 +244,12 @@ int run_mouse(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--sink", "--mode", "--click", "--dwell-ms", "--dead-zone", "--range", "--exponent",
                       "--max-speed", "--smoothing", "--span", "--screen", "--auto-recenter", "--min-confidence",
-                      "--csv", "--max-frames", "--focal", "--fps", "--landmark-model", "--face-model", "--detector"});
+                      "--csv", "--max-frames", "--focal", "--fps", "--landmark-model", "--face-model", "--detector"},
+                     {"--pose"});
   if (args.has("--help") || args.has("-h")) {
     std::printf("%s", kUsage);
     return 0;
   }
-  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
   if (args.positional().size() != 1) throw ft::cli::UsageError(std::string("one SOURCE is required\n") + kUsage);
   bool print = false;
   const std::string sink_spec = args.get("--sink");  // outlives the config's hid_path

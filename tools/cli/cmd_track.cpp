@@ -118,12 +118,12 @@ void print_summary(const Totals& t, double wall_s) {
 int run_track(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--csv", "--overlay", "--max-frames", "--focal", "--width", "--height", "--fps", "--format",
-                      "--threads", "--landmark-model", "--face-model", "--detector"});
+                      "--threads", "--landmark-model", "--face-model", "--detector"},
+                     {"--quiet"});
   if (args.has("--help") || args.has("-h")) {
     std::printf("%s", kUsage);
     return 0;
   }
-  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
   if (args.positional().size() != 1) throw ft::cli::UsageError(std::string("one SOURCE is required\n") + kUsage);
   const long max_frames = args.get_int("--max-frames", -1);
   const double focal = args.get_double("--focal", 0.0);

@@ -50,7 +50,6 @@ int run_train(int argc, char** argv) {
     std::printf("%s", kUsage);
     return 0;
   }
-  if (!args.unknown().empty()) throw ft::cli::UsageError("unknown option " + args.unknown().front());
   if (!args.has("--data")) throw ft::cli::UsageError(std::string("--data is required\n") + kUsage);
   ft::TrainOptions o;
   o.data_dir = args.get("--data");

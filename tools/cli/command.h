@@ -16,19 +16,20 @@ namespace ft::cli {
 
 class Args {
  public:
-  // flags_with_values: the --options that take a value; all others are booleans.
-  Args(int argc, char** argv, const std::vector<std::string>& flags_with_values);
+  // flags_with_values: the --options that take a value; switches: those that
+  // take none (--help is always one). Any other --option throws UsageError, so
+  // a mistyped option is reported instead of silently ignored.
+  Args(int argc, char** argv, const std::vector<std::string>& flags_with_values,
+       const std::vector<std::string>& switches = {});
   bool has(const std::string& flag) const;
   std::string get(const std::string& flag, const std::string& fallback = "") const;
   double get_double(const std::string& flag, double fallback) const;
   long get_int(const std::string& flag, long fallback) const;
   const std::vector<std::string>& positional() const { return positional_; }
-  // Flags given but not known to the command; commands report them as errors.
-  const std::vector<std::string>& unknown() const { return unknown_; }
 
  private:
   std::map<std::string, std::string> values_;
-  std::vector<std::string> positional_, unknown_;
+  std::vector<std::string> positional_;
 };
 
 struct Command {

@@ -1,4 +1,5 @@
 // Entry point of the `facetrack` CLI: dispatches to the registered subcommands.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -15,14 +16,14 @@ std::map<std::string, Command>& registry() {
   return commands;
 }
 
-Args::Args(int argc, char** argv, const std::vector<std::string>& flags_with_values) {
-  auto takes_value = [&](const std::string& f) {
-    for (const auto& v : flags_with_values)
-      if (v == f) return true;
-    return false;
+Args::Args(int argc, char** argv, const std::vector<std::string>& flags_with_values,
+           const std::vector<std::string>& switches) {
+  auto listed = [](const std::vector<std::string>& list, const std::string& f) {
+    return std::find(list.begin(), list.end(), f) != list.end();
   };
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
+    if (a == "-h") a = "--help";
     if (a.rfind("--", 0) != 0 || a == "--") {
       positional_.push_back(a);
       continue;
@@ -34,19 +35,17 @@ Args::Args(int argc, char** argv, const std::vector<std::string>& flags_with_val
       name = a.substr(0, eq);
       value = a.substr(eq + 1);
     }
-    if (takes_value(name)) {
+    if (listed(flags_with_values, name)) {
       if (!inline_value) {
         if (i + 1 >= argc) throw UsageError(name + " needs a value");
         value = argv[++i];
       }
       values_[name] = value;
-    } else if (!inline_value) {
+    } else if (name == "--help" || listed(switches, name)) {
+      if (inline_value) throw UsageError(name + " takes no value");
       values_[name] = "1";
-      if (name != "--help" && name != "-h") {
-        // Booleans are declared by commands through has(); unknown ones are caught there.
-      }
     } else {
-      unknown_.push_back(name);
+      throw UsageError("unknown option " + name + " (--help lists the options)");
     }
   }
 }
