@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Trains one landmark model per line of a config file and compares them on the
 # trainer's held-out faces (every 10th training face by name, never trained on),
-# paired, with and without the mirrored view. Never looks at the test set: this is
+# paired, with and without the mirrored view, as they are and reduced to webcam
+# size (bench/landmarks_small_faces.py). Never looks at the test set: this is
 # how the shipped settings are chosen (docs/landmarks.md, "What was tried").
 #   bench/landmarks_sweep.sh [CONFIGS] [BUILD_DIR] [OUT_DIR]
 # CONFIGS: lines "NAME train-options..." (default bench/landmarks_sweep.txt); the
@@ -32,17 +33,25 @@ for pts in $(ls "$train_dir"/*.pts | sort); do
   fi
   i=$((i + 1))
 done
+# The same faces reduced to webcam size (40-90 px between the outer eye corners;
+# the training faces' median is 123 px): bench/landmarks_small_faces.py.
+small="$out/heldout_small"
+rm -rf "$small"
+python3 bench/landmarks_small_faces.py "$held" "$small" > /dev/null
 
 train_one() {
   local name="$1"; shift
-  /usr/bin/time -v "$exe" train --data "$train_dir" --out "$out/$name.ftlm" --threads 1 "$@" > "$out/$name.log" 2>&1
+  # The detector's boxes are the same for every line: found once, then read from the cache.
+  /usr/bin/time -v "$exe" train --data "$train_dir" --out "$out/$name.ftlm" --threads 1 \
+    --detections "$out/detections.txt" "$@" > "$out/$name.log" 2>&1
   for m in 0 1; do
-    rm -rf "$out/pred_${name}_m$m"
+    rm -rf "$out/pred_${name}_m$m" "$out/small_${name}_m$m"
     "$exe" landmarks --min-confidence 0 --mirror $m --model "$out/$name.ftlm" --out "$out/pred_${name}_m$m" "$held" 2> /dev/null
+    "$exe" landmarks --min-confidence 0 --mirror $m --model "$out/$name.ftlm" --out "$out/small_${name}_m$m" "$small" 2> /dev/null
   done
 }
 export -f train_one
-export exe out train_dir held
+export exe out train_dir held small
 grep -v '^\s*\(#\|$\)' "$configs" | xargs -P2 -L1 bash -c 'train_one "$@"' _
 
 names=$(grep -v '^\s*\(#\|$\)' "$configs" | awk '{print $1}')
@@ -58,6 +67,10 @@ python3 bench/landmarks_paired.py "$held" $(for n in $names; do echo "$out/pred_
 echo "# with the mirrored view (--mirror 1, detection mode), paired against the first line's one cascade"
 first=$(echo "$names" | head -1)
 python3 bench/landmarks_paired.py "$held" "$out/pred_${first}_m0" $(for n in $names; do echo "$out/pred_${n}_m1"; done)
+echo "# the held-out faces at webcam size, one cascade (--mirror 0), paired"
+python3 bench/landmarks_paired.py "$small" $(for n in $names; do echo "$out/small_${n}_m0"; done)
+echo "# the held-out faces at webcam size, with the mirrored view (--mirror 1), paired against the first line's one cascade"
+python3 bench/landmarks_paired.py "$small" "$out/small_${first}_m0" $(for n in $names; do echo "$out/small_${n}_m1"; done)
 echo "# one cascade's time on the held-out faces, the models one after the other in this run"
 for n in $names; do
   printf '%-10s %s\n' "$n" "$("$exe" bench-landmarks --data "$held" --model "$out/$n.ftlm" --mirror 0 --repeat 3 | grep '^regression ms/face')"

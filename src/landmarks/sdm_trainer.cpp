@@ -6,12 +6,15 @@
 #include <cmath>
 #include <ctime>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <numeric>
 #include <optional>
 #include <random>
 #include <thread>
+
+#include <unistd.h>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -350,6 +353,7 @@ class Trainer {
   void save_detection_cache(const std::string& key, const std::vector<Face*>& faces,
                             const std::vector<std::vector<cv::Rect>>& found) const;
   void fit_box_mapping();
+  void add_small_faces();
   void make_samples();
   float mean_nme(const std::vector<Sample>& samples) const;
   void train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_features);
@@ -363,6 +367,8 @@ class Trainer {
   std::vector<BoxError> box_errors_;
   std::vector<Sample> samples_;
   Shape unit_mean_;  // Procrustes mean shape, inter-ocular distance 1, centred at 0
+  int originals_ = 0;        // train_ holds originals_ faces, their mirrors, then (optionally) reduced copies
+  int full_size_faces_ = 0;  // originals and mirrors
   SdmModel model_;
 };
 
@@ -379,6 +385,7 @@ void Trainer::load_faces() {
     (held ? holdout_ : train_).push_back(std::move(all[i]));
   }
   size_t originals = train_.size();
+  originals_ = static_cast<int>(originals);
   for (size_t i = 0; i < originals; ++i) {
     Face m;
     m.name = train_[i].name + "#mirror";
@@ -455,13 +462,25 @@ bool Trainer::load_detection_cache(const std::string& key, const std::vector<Fac
 void Trainer::save_detection_cache(const std::string& key, const std::vector<Face*>& faces,
                                    const std::vector<std::vector<cv::Rect>>& found) const {
   if (opt_.detection_cache.empty()) return;
-  std::ofstream out(opt_.detection_cache);
-  out << key << "\n";
-  for (size_t i = 0; i < faces.size(); ++i) {
-    out << faces[i]->name << " " << found[i].size();
-    for (const auto& r : found[i]) out << " " << r.x << " " << r.y << " " << r.width << " " << r.height;
-    out << "\n";
+  // Written aside and renamed into place: trainings running side by side may
+  // share one cache, and a reader must never see half a file.
+  std::string tmp = opt_.detection_cache + format(".%d.tmp", static_cast<int>(::getpid()));
+  {
+    std::ofstream out(tmp);
+    out << key << "\n";
+    for (size_t i = 0; i < faces.size(); ++i) {
+      out << faces[i]->name << " " << found[i].size();
+      for (const auto& r : found[i]) out << " " << r.x << " " << r.y << " " << r.width << " " << r.height;
+      out << "\n";
+    }
+    if (!out.flush()) {
+      log("cannot write the detection cache " + opt_.detection_cache);
+      return;
+    }
   }
+  std::error_code ec;
+  std::filesystem::rename(tmp, opt_.detection_cache, ec);
+  if (ec) log("cannot write the detection cache " + opt_.detection_cache + ": " + ec.message());
 }
 
 void Trainer::fit_box_mapping() {
@@ -500,11 +519,16 @@ void Trainer::fit_box_mapping() {
 
 void Trainer::make_samples() {
   const int faces = static_cast<int>(train_.size());
-  const int L = opt_.augment;
-  samples_.resize(static_cast<size_t>(faces) * L);
+  // Full-size faces (and mirrors) get `augment` starts each, their reduced copies `small_starts`.
+  std::vector<size_t> first(static_cast<size_t>(faces) + 1, 0);
+  for (int fi = 0; fi < faces; ++fi)
+    first[static_cast<size_t>(fi) + 1] =
+        first[static_cast<size_t>(fi)] + static_cast<size_t>(fi < full_size_faces_ ? opt_.augment : opt_.small_starts);
+  samples_.resize(first.back());
   parallel_for(faces, opt_.threads, [&](int fi, int) {
     const Face& f = train_[static_cast<size_t>(fi)];
     cv::Rect2f ideal = ideal_box(model_.box_shape, f.truth);
+    const int L = static_cast<int>(first[static_cast<size_t>(fi) + 1] - first[static_cast<size_t>(fi)]);
     for (int l = 0; l < L; ++l) {
       std::mt19937 rng = rng_for(opt_.seed, static_cast<uint32_t>(fi), static_cast<uint32_t>(l));
       std::normal_distribution<float> gauss(0.0f, 1.0f);
@@ -542,12 +566,57 @@ void Trainer::make_samples() {
         motion.ty = c.y - moved.y + 0.05f * iod * gauss(rng);
         start = transform(to_face.then(motion), model_.frame.reference);
       }
-      Sample& s = samples_[static_cast<size_t>(fi) * L + l];
+      Sample& s = samples_[first[static_cast<size_t>(fi)] + static_cast<size_t>(l)];
       s.face = fi;
       s.start = s.current = start;
       s.prepared = prepare_face(f.gray, start, model_.frame);
     }
   });
+}
+
+// Webcam-size copies: training faces are large (median 123 px between the outer
+// eye corners) while a face before a 640x480 webcam spans about 40-90 px, and a
+// canvas at 64 px then holds less detail than the training faces show it. Each
+// face (and mirror) larger than a target drawn from [small_iod_lo, small_iod_hi]
+// gets a copy reduced by area averaging to that size, with its truth and boxes.
+void Trainer::add_small_faces() {
+  if (opt_.small_starts <= 0) return;
+  const int n = static_cast<int>(train_.size());
+  std::vector<std::optional<Face>> small(static_cast<size_t>(n));
+  parallel_for(n, opt_.threads, [&](int fi, int) {
+    const Face& f = train_[static_cast<size_t>(fi)];
+    std::mt19937 rng = rng_for(opt_.seed ^ 0x5a11u, static_cast<uint32_t>(fi), 0);
+    float target = std::uniform_real_distribution<float>(opt_.small_iod_lo, opt_.small_iod_hi)(rng);
+    float k = target / inter_ocular(f.truth);
+    if (!(k < 0.95f)) return;
+    Face c;
+    c.name = f.name + "#small";
+    cv::Size size(std::max(1, static_cast<int>(std::lround(f.gray.cols * k))),
+                  std::max(1, static_cast<int>(std::lround(f.gray.rows * k))));
+    cv::resize(f.gray, c.gray, size, 0, 0, cv::INTER_AREA);
+    const float kx = static_cast<float>(size.width) / static_cast<float>(f.gray.cols);
+    const float ky = static_cast<float>(size.height) / static_cast<float>(f.gray.rows);
+    // Area averaging maps pixel centres as x' = (x + 0.5) k - 0.5.
+    for (int i = 0; i < kShapePoints; ++i)
+      c.truth[i] = {(f.truth[i].x + 0.5f) * kx - 0.5f, (f.truth[i].y + 0.5f) * ky - 0.5f};
+    auto scaled = [&](const std::optional<cv::Rect>& r) -> std::optional<cv::Rect> {
+      if (!r) return std::nullopt;
+      return cv::Rect(static_cast<int>(std::lround(r->x * kx)), static_cast<int>(std::lround(r->y * ky)),
+                      std::max(1, static_cast<int>(std::lround(r->width * kx))),
+                      std::max(1, static_cast<int>(std::lround(r->height * ky))));
+    };
+    c.matched = scaled(f.matched);
+    c.largest = scaled(f.largest);
+    small[static_cast<size_t>(fi)] = std::move(c);
+  });
+  int added = 0;
+  for (auto& c : small)
+    if (c) {
+      train_.push_back(std::move(*c));
+      ++added;
+    }
+  log(format("%d webcam-size copies (%g-%g px between the outer eye corners), %d starts each", added,
+             opt_.small_iod_lo, opt_.small_iod_hi, opt_.small_starts));
 }
 
 float Trainer::mean_nme(const std::vector<Sample>& samples) const {
@@ -625,7 +694,7 @@ void Trainer::train_confidence(const RowMatF& positives_features) {
   // Probes: starts far from the face, on the background or on a part of the face,
   // run through the cascade like real inputs; labelled by where their last-stage
   // input actually sits.
-  const int faces = static_cast<int>(train_.size() / 2);  // originals only
+  const int faces = originals_;  // originals only
   const int per_face = kProbeKinds;  // one of each kind per face
   std::vector<Sample> probes = make_probes(train_, faces, per_face, opt_.seed ^ 0xc0ffeeu, model_.frame, opt_.threads);
   RowMatF probe_features;
@@ -739,6 +808,10 @@ SdmModel Trainer::run(TrainReport& report) {
   if (opt_.augment < 1 || opt_.augment > 100) throw Error(FT_ERR_INVALID_ARGUMENT, "augment must be in 1..100");
   if (!(opt_.lambda >= 0.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "lambda must be >= 0");
   if (opt_.threads < 1 || opt_.threads > 64) throw Error(FT_ERR_INVALID_ARGUMENT, "threads must be in 1..64");
+  if (opt_.small_starts < 0 || opt_.small_starts > 100)
+    throw Error(FT_ERR_INVALID_ARGUMENT, "starts on the webcam-size copies must be in 0..100");
+  if (!(opt_.small_iod_lo >= 8.0f && opt_.small_iod_hi >= opt_.small_iod_lo))
+    throw Error(FT_ERR_INVALID_ARGUMENT, "the webcam-size copies' eye distances must satisfy 8 <= lo <= hi");
   if (opt_.rank < 1 || opt_.rank > 2 * kShapePoints) throw Error(FT_ERR_INVALID_ARGUMENT, "rank must be in 1..136");
   if (opt_.pca_dims < 1 || opt_.pca_dims > kDescriptorSize)
     throw Error(FT_ERR_INVALID_ARGUMENT, "pca dimensions must be in 1..128");
@@ -758,6 +831,8 @@ SdmModel Trainer::run(TrainReport& report) {
   log("detecting faces");
   detect_faces();
   fit_box_mapping();
+  full_size_faces_ = static_cast<int>(train_.size());
+  add_small_faces();
   make_samples();
   report.start_train_nme = mean_nme(samples_);
   log(format("%zu training starts, mean NME %.2f%%", samples_.size(), 100.0 * report.start_train_nme));
@@ -776,7 +851,10 @@ SdmModel Trainer::run(TrainReport& report) {
 
   model_.set_meta("format", "facetrack SDM 68-point landmark model");
   model_.set_meta("train_data", opt_.data_dir);
-  model_.set_meta("train_faces", std::to_string(train_.size() / 2) + " (+ mirrored)");
+  model_.set_meta("train_faces", std::to_string(originals_) + " (+ mirrored)");
+  if (opt_.small_starts > 0)
+    model_.set_meta("small_faces", format("every face also reduced to %g-%g px between the outer eye corners, %d starts each",
+                                          opt_.small_iod_lo, opt_.small_iod_hi, opt_.small_starts));
   model_.set_meta("holdout_faces", std::to_string(holdout_.size()));
   model_.set_meta("holdout_nme", format("%.4f", report.holdout_nme));
   model_.set_meta("date", utc_now());

@@ -7,6 +7,8 @@
 //     detector's own box, boxes perturbed by the detector's measured error,
 //     other faces' shapes in such boxes, and tracking-mode starts (the
 //     reference shape aligned to the truth, with frame-to-frame motion);
+//     optionally (small_starts > 0) also a copy of each face reduced to webcam
+//     size (40-90 px between the outer eye corners) with small_starts starts;
 //  3. for each stage: a PCA basis of the descriptors, then the ridge regression
 //     (eq. 3) of the normalised shape residual on [phi, 1], accumulating X^T X
 //     in blocks; the starts move on by the learned update;
@@ -40,6 +42,8 @@ struct TrainOptions {
   int holdout_every = 10;    // 0 = train on every face, no held-out measurements
   int pca_dims = 32;
   int rank = 40;             // rank of each stage's update (<= 136)
+  int small_starts = 0;      // starts on a webcam-size copy of each face (0 = no copies)
+  float small_iod_lo = 40.0f, small_iod_hi = 90.0f;  // the copies' outer-eye-corner distance, px
   std::vector<int> cells;    // descriptor cell size per stage (canvas px); empty = default schedule
   std::vector<float> iods;   // canvas scale per stage: inter-ocular distance in canvas px; empty = default
   DetectorOptions detector;

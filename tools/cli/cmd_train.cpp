@@ -15,10 +15,12 @@ constexpr const char* kUsage =
     "usage: facetrack train --data DIR [--out MODEL] [--stages T] [--augment L] [--lambda X]\n"
     "                       [--threads N] [--seed S] [--holdout-every K] [--pca-dims D] [--rank R]\n"
     "                       [--cells C1,C2,...] [--iods I1,I2,...] [--detector CASCADE.xml] [--min-face PX]\n"
-    "                       [--detections CACHE.txt]\n"
+    "                       [--small-starts K] [--small-iod LO,HI] [--detections CACHE.txt]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none) is held out to measure the per-landmark residual and NME. --cells: descriptor\n"
-    "  cell size per stage; --iods: each stage's canvas scale (inter-ocular distance, px).\n";
+    "  cell size per stage; --iods: each stage's canvas scale (inter-ocular distance, px).\n"
+    "  --small-starts K: K more starts on a copy of each face reduced to webcam size, LO-HI px\n"
+    "  between the outer eye corners (--small-iod, default 40,90).\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -45,7 +47,7 @@ void draw_progress(int done, int total) {
 int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every",
-                      "--pca-dims", "--rank", "--cells", "--iods", "--detector", "--min-face", "--detections"});
+                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--cells", "--iods", "--detector", "--min-face", "--detections"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -61,6 +63,14 @@ int run_train(int argc, char** argv) {
   o.holdout_every = static_cast<int>(args.get_int("--holdout-every", o.holdout_every));
   o.pca_dims = static_cast<int>(args.get_int("--pca-dims", o.pca_dims));
   o.rank = static_cast<int>(args.get_int("--rank", o.rank));
+  o.small_starts = static_cast<int>(args.get_int("--small-starts", o.small_starts));
+  if (args.has("--small-iod")) {
+    std::vector<int> range = parse_cells(args.get("--small-iod"));
+    if (range.size() != 2 || range[0] < 8 || range[1] < range[0])
+      throw ft::cli::UsageError("--small-iod wants LO,HI with 8 <= LO <= HI");
+    o.small_iod_lo = static_cast<float>(range[0]);
+    o.small_iod_hi = static_cast<float>(range[1]);
+  }
   if (args.has("--cells")) o.cells = parse_cells(args.get("--cells"));
   if (args.has("--iods")) {
     for (int v : parse_cells(args.get("--iods"))) o.iods.push_back(static_cast<float>(v));
