@@ -1,0 +1,180 @@
+// The trainer on a tiny data set: twelve views of the one annotated test face
+// (rotated, scaled, shifted and re-lit copies, written to a temporary folder),
+// trained with small settings so a run takes a second. Checks what the CLI
+// promises a retraining user: the same seed and thread count give the same
+// model, every stage lowers the training error, the options are validated, and
+// unreadable images or malformed .pts files are reported by name.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <unistd.h>
+
+#include "common/error.h"
+#include "landmarks/pts_io.h"
+#include "landmarks/sdm_trainer.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kFace = std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001";
+constexpr int kViews = 12;
+
+// Writes kViews transformed copies of the test face (image + .pts) into dir.
+void write_views(const fs::path& dir) {
+  cv::Mat gray = cv::imread(kFace + ".jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(gray.empty());
+  ft::Shape truth = ft::read_pts(kFace + ".pts");
+  fs::create_directories(dir);
+  for (int k = 0; k < kViews; ++k) {
+    const double angle = (k - 5.5) * 1.6, scale = 0.85 + 0.027 * k;
+    cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(gray.cols / 2.0f, gray.rows / 2.0f), angle, scale);
+    m.at<double>(0, 2) += 3.0 * ((k * 7) % 5 - 2);
+    m.at<double>(1, 2) += 3.0 * ((k * 3) % 5 - 2);
+    cv::Mat view;
+    cv::warpAffine(gray, view, m, gray.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    view.convertTo(view, -1, 0.8 + 0.03 * k, 10.0 - k);
+    ft::Shape moved;
+    for (int i = 0; i < ft::kShapePoints; ++i) {
+      const cv::Point2f p = truth[i];
+      moved[i] = {static_cast<float>(m.at<double>(0, 0) * p.x + m.at<double>(0, 1) * p.y + m.at<double>(0, 2)),
+                  static_cast<float>(m.at<double>(1, 0) * p.x + m.at<double>(1, 1) * p.y + m.at<double>(1, 2))};
+    }
+    const std::string name = (dir / ("view_" + std::to_string(10 + k))).string();
+    ASSERT_TRUE(cv::imwrite(name + ".png", view));
+    ft::write_pts(name + ".pts", moved);
+  }
+}
+
+class SdmTrainerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("facetrack_trainer_" + std::to_string(::getpid()));
+    write_views(dir_);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  static ft::TrainOptions small_options() {
+    ft::TrainOptions o;
+    o.data_dir = dir_.string();
+    o.stages = 2;
+    o.augment = 3;
+    o.lambda = 1.0f;
+    o.threads = 2;
+    o.holdout_every = 4;  // 3 of the 12 views held out
+    o.pca_dims = 8;
+    o.rank = 10;
+    o.cells = {4, 3};
+    o.iods = {24, 32};
+    return o;
+  }
+
+  // The model's bytes without the entries that differ between identical runs.
+  static std::string bytes_without_clock(ft::SdmModel m) {
+    m.set_meta("date", "");
+    m.set_meta("train_seconds", "");
+    return ft::serialize_model(m);
+  }
+
+  static fs::path dir_;
+};
+
+fs::path SdmTrainerTest::dir_;
+
+TEST_F(SdmTrainerTest, SameSeedAndThreadsGiveTheSameModel) {
+  ft::TrainReport first_report;
+  ft::SdmModel first = ft::train_sdm(small_options(), &first_report);
+  ft::SdmModel again = ft::train_sdm(small_options());
+  EXPECT_EQ(bytes_without_clock(first), bytes_without_clock(again));
+  ft::TrainOptions other = small_options();
+  other.seed = 2;
+  EXPECT_NE(bytes_without_clock(ft::train_sdm(other)), bytes_without_clock(first));
+  EXPECT_EQ(first.stages.size(), 2u);
+  EXPECT_EQ(first.meta("stages"), "2");
+  EXPECT_EQ(first.meta("seed"), "1");
+}
+
+TEST_F(SdmTrainerTest, EveryStageLowersTheTrainingError) {
+  ft::TrainReport report;
+  ft::train_sdm(small_options(), &report);
+  ASSERT_EQ(report.stage_train_nme.size(), 2u);
+  EXPECT_LT(report.stage_train_nme[0], report.start_train_nme);
+  EXPECT_LT(report.stage_train_nme[1], report.stage_train_nme[0]);
+  EXPECT_EQ(report.holdout_faces, 3);
+  EXPECT_GT(report.holdout_nme, 0.0f);
+  EXPECT_LT(report.holdout_nme, 0.5f);  // the held-out views are views of a training face
+}
+
+TEST_F(SdmTrainerTest, WebcamSizeCopiesAddStartsAndAreRecorded) {
+  ft::TrainOptions o = small_options();
+  std::vector<std::string> lines;
+  o.log = [&](const std::string& line) { lines.push_back(line); };
+  ft::TrainReport plain_report, small_report;
+  ft::SdmModel plain = ft::train_sdm(o, &plain_report);
+  o.small_starts = 2;
+  o.small_iod_lo = 30.0f;
+  o.small_iod_hi = 40.0f;  // the views span 70-110 px: every one is reduced
+  lines.clear();
+  ft::SdmModel small = ft::train_sdm(o, &small_report);
+  bool logged = false;
+  for (const auto& l : lines) logged = logged || l.find("18 webcam-size copies") != std::string::npos;
+  EXPECT_TRUE(logged) << "9 training views and their mirrors, each reduced once";
+  EXPECT_NE(small.meta("small_faces").find("30-40 px"), std::string::npos) << small.meta("small_faces");
+  EXPECT_TRUE(plain.meta("small_faces").empty());
+  EXPECT_NE(small_report.start_train_nme, plain_report.start_train_nme);
+}
+
+TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
+  auto status_of = [](const ft::TrainOptions& o) {
+    try {
+      ft::train_sdm(o);
+    } catch (const ft::Error& e) {
+      return e.status();
+    }
+    return FT_OK;
+  };
+  auto with = [&](auto change) {
+    ft::TrainOptions o = small_options();
+    o.data_dir = "/nonexistent";  // an option error must come first
+    change(o);
+    return status_of(o);
+  };
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.stages = 0; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.rank = 137; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_iod_hi = 20.0f; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.iods = {24}; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions&) {}), FT_ERR_NOT_FOUND);
+}
+
+TEST_F(SdmTrainerTest, NamesAnUnreadableImageOrAMalformedPtsFile) {
+  const fs::path bad = dir_.parent_path() / (dir_.filename().string() + "_bad");
+  fs::remove_all(bad);
+  fs::copy(dir_, bad);
+  auto message_of = [&]() -> std::string {
+    ft::TrainOptions o = small_options();
+    o.data_dir = bad.string();
+    try {
+      ft::train_sdm(o);
+    } catch (const ft::Error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::ofstream(bad / "view_15.png", std::ios::trunc) << "not a png";
+  EXPECT_NE(message_of().find("view_15.png"), std::string::npos);
+  fs::copy_file(dir_ / "view_15.png", bad / "view_15.png", fs::copy_options::overwrite_existing);
+  std::ofstream(bad / "view_17.pts", std::ios::trunc) << "version: 1\nn_points: 3\n{\n1 2\n3 4\n5 6\n}\n";
+  EXPECT_NE(message_of().find("view_17.pts"), std::string::npos);
+  fs::remove_all(bad);
+}
+
+}  // namespace
