@@ -56,6 +56,24 @@ PY
     grep -q "mean NME 0.00%" "$out/eval" || fail "perfect prediction: $(cat "$out/eval")"
     grep -q "failure rate @0.08 66.67%" "$out/eval" || fail "misses are failures: $(cat "$out/eval")"
     grep -q "b.pts.*counted as a miss" "$out/err" || fail "malformed prediction message: $(cat "$out/err")"
+    grep -q "by region, mean NME:  jaw 0.00%  brows 0.00%  nose 0.00%  eyes 0.00%  mouth 0.00%" "$out/eval" \
+      || fail "regions: $(cat "$out/eval")"
+    # A prediction moved 2 px right: the NME is 2 px over the normalising distance, per convention.
+    awk '/^[0-9.-]+ [0-9.-]+$/ { printf "%.3f %s\n", $1 + 2, $2; next } { print }' "$face.pts" > "$out/pred/c.pts"
+    "$bin" eval-landmarks --pred "$out/pred" --gt "$out/gt" > "$out/outer" 2> /dev/null
+    "$bin" eval-landmarks --pred "$out/pred" --gt "$out/gt" --norm pupils > "$out/pupils" 2> /dev/null
+    python3 - "$face.pts" "$out/outer" "$out/pupils" <<'PY' || fail "normalisation: $(cat "$out/outer" "$out/pupils")"
+import re, sys
+pts = [tuple(map(float, l.split())) for l in open(sys.argv[1]) if re.match(r"^[0-9.-]+ [0-9.-]+$", l.strip())]
+dist = lambda a, b: ((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2) ** 0.5
+centre = lambda i: (sum(p[0] for p in pts[i:i + 6]) / 6, sum(p[1] for p in pts[i:i + 6]) / 6)
+for path, norm in ((sys.argv[2], dist(pts[36], pts[45])), (sys.argv[3], dist(centre(36), centre(42)))):
+    mean = float(re.search(r"mean NME ([0-9.]+)%", open(path).read()).group(1))
+    expected = 100 * (0 + 2 / norm) / 2  # faces a (perfect) and c (2 px off)
+    assert abs(mean - expected) < 0.006, (path, mean, expected)
+PY
+    set +e; "$bin" eval-landmarks --pred "$out/pred" --gt "$out/gt" --norm box 2> /dev/null; rc=$?; set -e
+    [ "$rc" -eq 2 ] || fail "--norm box exit $rc"
     set +e; "$bin" eval-landmarks --pred "$out/pred" --gt "$out/none" 2> "$out/err2"; rc=$?; set -e
     [ "$rc" -ne 0 ] || fail "a missing --gt directory must fail"
     grep -q "not a directory" "$out/err2" || fail "message: $(cat "$out/err2")"

@@ -1,6 +1,8 @@
 // `facetrack eval-landmarks`: NME statistics of predicted .pts against ground truth.
 #include <algorithm>
+#include <array>
 #include <cstdio>
+#include <iterator>
 #include <filesystem>
 #include <limits>
 
@@ -15,11 +17,36 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack eval-landmarks --pred DIR --gt DIR [--plot ced.png] [--threshold 0.08]\n"
-    "  NME = mean point error / inter-ocular distance (outer eye corners, points 37 and 46).\n"
+    "                                [--norm outer|pupils]\n"
+    "  NME = mean point error / inter-ocular distance: outer eye corners (points 37 and 46,\n"
+    "  the 300-W convention; default) or the eyes' centres (--norm pupils, the mean of each\n"
+    "  eye's 6 points, the inter-pupil convention of older papers). Also the mean NME of\n"
+    "  each region of the markup (jaw, brows, nose, eyes, mouth).\n"
     "  Every NAME.pts in --gt counts; a missing or unreadable prediction is a miss, which\n"
     "  counts as a failure in the failure rate and the AUC.\n";
 
 namespace fs = std::filesystem;
+
+// The regions of the 68-point markup, as 0-based point ranges [first, last].
+struct Region {
+  const char* name;
+  int first, last;
+};
+constexpr Region kRegions[] = {{"jaw", 0, 16}, {"brows", 17, 26}, {"nose", 27, 35}, {"eyes", 36, 47}, {"mouth", 48, 67}};
+
+cv::Point2f eye_centre(const ft::Shape& s, int first) {
+  cv::Point2f c(0, 0);
+  for (int i = first; i < first + 6; ++i) c += s[i];
+  return c * (1.0f / 6.0f);
+}
+
+// Each point's error over the normalising distance of the ground truth.
+std::array<double, ft::kShapePoints> point_errors(const ft::Shape& predicted, const ft::Shape& truth, bool pupils) {
+  const double norm = pupils ? cv::norm(eye_centre(truth, 36) - eye_centre(truth, 42)) : ft::inter_ocular(truth);
+  std::array<double, ft::kShapePoints> e{};
+  for (int i = 0; i < ft::kShapePoints; ++i) e[static_cast<size_t>(i)] = cv::norm(predicted[i] - truth[i]) / std::max(norm, 1e-6);
+  return e;
+}
 
 // Area under the cumulative error distribution up to `limit`, normalised to 1.
 double auc(const std::vector<double>& errors_with_misses, double limit) {
@@ -62,13 +89,16 @@ void plot_ced(const std::vector<double>& errors, double limit, const std::string
 }
 
 int run_eval(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--pred", "--gt", "--plot", "--threshold"});
+  ft::cli::Args args(argc, argv, {"--pred", "--gt", "--plot", "--threshold", "--norm"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
   }
   if (!args.has("--pred") || !args.has("--gt")) throw ft::cli::UsageError(std::string("--pred and --gt are required\n") + kUsage);
   const double limit = args.get_double("--threshold", 0.08);
+  const std::string norm = args.get("--norm", "outer");
+  if (norm != "outer" && norm != "pupils") throw ft::cli::UsageError("--norm takes outer or pupils");
+  const bool pupils = norm == "pupils";
   const std::string gt_dir = args.get("--gt"), pred_dir = args.get("--pred");
   for (const auto& d : {gt_dir, pred_dir}) {
     std::error_code ec;
@@ -80,6 +110,7 @@ int run_eval(int argc, char** argv) {
   std::sort(gts.begin(), gts.end());
   if (gts.empty()) throw ft::Error(FT_ERR_NOT_FOUND, ft::format("%s: no .pts files", gt_dir.c_str()));
   std::vector<double> predicted, all;
+  std::array<double, std::size(kRegions)> region_sums{};
   int misses = 0;
   for (const auto& g : gts) {
     ft::Shape truth = ft::read_pts(g.string());  // a bad ground-truth file is an error, not a miss
@@ -91,7 +122,15 @@ int run_eval(int argc, char** argv) {
       continue;
     }
     try {
-      double e = ft::nme(ft::read_pts(p.string()), truth);
+      const auto errors = point_errors(ft::read_pts(p.string()), truth, pupils);
+      double e = 0;
+      for (double v : errors) e += v;
+      e /= ft::kShapePoints;
+      for (size_t r = 0; r < std::size(kRegions); ++r) {
+        double sum = 0;
+        for (int i = kRegions[r].first; i <= kRegions[r].last; ++i) sum += errors[static_cast<size_t>(i)];
+        region_sums[r] += sum / (kRegions[r].last - kRegions[r].first + 1);
+      }
       predicted.push_back(e);
       all.push_back(e);
     } catch (const ft::Error& err) {
@@ -110,7 +149,12 @@ int run_eval(int argc, char** argv) {
     size_t n = sorted.size();
     double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
     std::printf("mean NME %.2f%%  median NME %.2f%%  (over predicted faces)\n", 100 * mean, 100 * median);
+    std::printf("by region, mean NME:");
+    for (size_t r = 0; r < std::size(kRegions); ++r)
+      std::printf("  %s %.2f%%", kRegions[r].name, 100 * region_sums[r] / static_cast<double>(predicted.size()));
+    std::printf("\n");
   }
+  if (pupils) std::printf("normalised by the distance of the eyes' centres (--norm pupils)\n");
   auto failures = std::count_if(all.begin(), all.end(), [limit](double v) { return v > limit; });
   std::printf("failure rate @%.2f %.2f%%  AUC@%.2f %.4f  (over all faces; a miss is a failure)\n", limit,
               100.0 * static_cast<double>(failures) / static_cast<double>(all.size()), limit, auc(all, limit));
