@@ -381,7 +381,8 @@ void Trainer::load_faces() {
     all[i].truth = read_pts(list[i].pts_path);
   });
   for (size_t i = 0; i < all.size(); ++i) {
-    bool held = opt_.holdout_every > 0 && i % static_cast<size_t>(opt_.holdout_every) == 0;
+    bool held = opt_.holdout_every > 0 &&
+                i % static_cast<size_t>(opt_.holdout_every) == static_cast<size_t>(opt_.holdout_offset);
     (held ? holdout_ : train_).push_back(std::move(all[i]));
   }
   size_t originals = train_.size();
@@ -808,6 +809,10 @@ SdmModel Trainer::run(TrainReport& report) {
   if (opt_.augment < 1 || opt_.augment > 100) throw Error(FT_ERR_INVALID_ARGUMENT, "augment must be in 1..100");
   if (!(opt_.lambda >= 0.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "lambda must be >= 0");
   if (opt_.threads < 1 || opt_.threads > 64) throw Error(FT_ERR_INVALID_ARGUMENT, "threads must be in 1..64");
+  if (opt_.holdout_every < 0 || opt_.holdout_offset < 0 ||
+      (opt_.holdout_every > 0 && opt_.holdout_offset >= opt_.holdout_every) ||
+      (opt_.holdout_every == 0 && opt_.holdout_offset != 0))
+    throw Error(FT_ERR_INVALID_ARGUMENT, "the held-out offset must be in 0..holdout_every-1");
   if (opt_.small_starts < 0 || opt_.small_starts > 100)
     throw Error(FT_ERR_INVALID_ARGUMENT, "starts on the webcam-size copies must be in 0..100");
   if (!(opt_.small_iod_lo >= 8.0f && opt_.small_iod_hi >= opt_.small_iod_lo))
@@ -856,6 +861,9 @@ SdmModel Trainer::run(TrainReport& report) {
     model_.set_meta("small_faces", format("every face also reduced to %g-%g px between the outer eye corners, %d starts each",
                                           opt_.small_iod_lo, opt_.small_iod_hi, opt_.small_starts));
   model_.set_meta("holdout_faces", std::to_string(holdout_.size()));
+  if (opt_.holdout_offset != 0)
+    model_.set_meta("holdout", format("faces %d, %d + K, ... by name, K = %d", opt_.holdout_offset,
+                                      opt_.holdout_offset, opt_.holdout_every));
   model_.set_meta("holdout_nme", format("%.4f", report.holdout_nme));
   model_.set_meta("date", utc_now());
   model_.set_meta("stages", std::to_string(opt_.stages));

@@ -16,7 +16,8 @@
 //     starts that converged (label 1) or ended far off / on background (label
 //     0), then a logistic calibration of its score;
 //  5. the per-landmark residual standard deviation, and the NME, on the
-//     held-out faces (every holdout_every-th face by name, never trained on).
+//     held-out faces (every holdout_every-th face by name from holdout_offset,
+//     never trained on; other offsets give the folds of a cross-validation).
 // Requires: a readable directory of NAME.{jpg,png} + NAME.pts (68 points).
 // Promises: deterministic for a given seed and thread count; throws ft::Error on
 // unreadable images or malformed .pts files (naming the file).
@@ -40,6 +41,7 @@ struct TrainOptions {
   int threads = 2;
   uint32_t seed = 1;
   int holdout_every = 10;    // 0 = train on every face, no held-out measurements
+  int holdout_offset = 0;    // hold out faces offset, offset + holdout_every, ... (by name)
   int pca_dims = 32;
   int rank = 40;             // rank of each stage's update (<= 136)
   int small_starts = 0;      // starts on a webcam-size copy of each face (0 = no copies)

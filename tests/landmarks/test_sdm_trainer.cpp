@@ -113,6 +113,16 @@ TEST_F(SdmTrainerTest, EveryStageLowersTheTrainingError) {
   EXPECT_LT(report.holdout_nme, 0.5f);  // the held-out views are views of a training face
 }
 
+TEST_F(SdmTrainerTest, AHeldOutOffsetHoldsOutOtherFaces) {
+  ft::TrainOptions o = small_options();
+  o.holdout_offset = 1;  // views 11, 15, 19 instead of 10, 14, 18
+  ft::TrainReport report;
+  ft::SdmModel fold = ft::train_sdm(o, &report);
+  EXPECT_EQ(report.holdout_faces, 3);
+  EXPECT_NE(fold.meta("holdout").find("faces 1, 1 + K"), std::string::npos) << fold.meta("holdout");
+  EXPECT_NE(bytes_without_clock(fold), bytes_without_clock(ft::train_sdm(small_options())));
+}
+
 TEST_F(SdmTrainerTest, WebcamSizeCopiesAddStartsAndAreRecorded) {
   ft::TrainOptions o = small_options();
   std::vector<std::string> lines;
@@ -152,6 +162,13 @@ TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_iod_hi = 20.0f; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.iods = {24}; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.holdout_offset = 4; }), FT_ERR_INVALID_ARGUMENT);  // every 4th
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.holdout_offset = -1; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) {
+              o.holdout_every = 0;
+              o.holdout_offset = 1;
+            }),
+            FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions&) {}), FT_ERR_NOT_FOUND);
 }
 

@@ -13,11 +13,13 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack train --data DIR [--out MODEL] [--stages T] [--augment L] [--lambda X]\n"
-    "                       [--threads N] [--seed S] [--holdout-every K] [--pca-dims D] [--rank R]\n"
+    "                       [--threads N] [--seed S] [--holdout-every K] [--holdout-offset J]\n"
+    "                       [--pca-dims D] [--rank R]\n"
     "                       [--cells C1,C2,...] [--iods I1,I2,...] [--detector CASCADE.xml] [--min-face PX]\n"
     "                       [--small-starts K] [--small-iod LO,HI] [--detections CACHE.txt]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
-    "  0 = none) is held out to measure the per-landmark residual and NME. --cells: descriptor\n"
+    "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
+    "  residual and NME. --cells: descriptor\n"
     "  cell size per stage; --iods: each stage's canvas scale (inter-ocular distance, px).\n"
     "  --small-starts K: K more starts on a copy of each face reduced to webcam size, LO-HI px\n"
     "  between the outer eye corners (--small-iod, default 40,90).\n";
@@ -46,7 +48,7 @@ void draw_progress(int done, int total) {
 
 int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
-                     {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every",
+                     {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
                       "--pca-dims", "--rank", "--small-starts", "--small-iod", "--cells", "--iods", "--detector", "--min-face", "--detections"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -61,6 +63,7 @@ int run_train(int argc, char** argv) {
   o.threads = static_cast<int>(args.get_int("--threads", o.threads));
   o.seed = static_cast<uint32_t>(args.get_int("--seed", o.seed));
   o.holdout_every = static_cast<int>(args.get_int("--holdout-every", o.holdout_every));
+  o.holdout_offset = static_cast<int>(args.get_int("--holdout-offset", o.holdout_offset));
   o.pca_dims = static_cast<int>(args.get_int("--pca-dims", o.pca_dims));
   o.rank = static_cast<int>(args.get_int("--rank", o.rank));
   o.small_starts = static_cast<int>(args.get_int("--small-starts", o.small_starts));

@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# Cross-validation of landmark model settings on the training faces: each line of
+# a config file is trained once per fold (fold J holds out faces J, J+10, J+20, ...
+# by name: `facetrack train --holdout-offset J`), run on the faces that fold held
+# out, and the predictions of all folds are pooled. The paired comparison then
+# covers FOLDS x ~185 faces instead of the ~185 of one held-out set
+# (bench/landmarks_sweep.sh), and the LFPW part of them, the test set's kind, is
+# compared on its own. Never looks at the test set.
+#   bench/landmarks_cv.sh CONFIGS [BUILD_DIR] [OUT_DIR] [FOLDS]
+# CONFIGS: lines "NAME train-options..." as for landmarks_sweep.sh (the first line
+# is the baseline); FOLDS: the offsets to run (default "0 1 2 3 4"). Two trainings
+# run at a time, one thread each: about 1.5 minutes of one core per line and fold.
+set -euo pipefail
+export LC_ALL=C  # name order as the trainer sorts (bytes)
+cd "$(dirname "$0")/.."
+configs="$1"
+build="${2:-build}"
+out="${3:-$build/landmark_cv}"
+folds="${4:-0 1 2 3 4}"
+train_dir=../shared/data/faces300w/train
+exe="$build/tools/facetrack"
+mkdir -p "$out"
+
+# Each fold's held-out faces, linked into one directory per fold and into the pool.
+rm -rf "$out"/heldout_f* "$out/gt_pool" "$out/gt_pool_lfpw"
+mkdir -p "$out/gt_pool" "$out/gt_pool_lfpw"
+for j in $folds; do mkdir -p "$out/heldout_f$j"; done
+i=0
+for pts in $(ls "$train_dir"/*.pts | sort); do
+  name=$(basename "$pts" .pts)
+  img=$(ls "$train_dir/$name".jpg "$train_dir/$name".png 2>/dev/null | head -1 || true)
+  [ -n "$img" ] || continue
+  j=$((i % 10))
+  if [ -d "$out/heldout_f$j" ]; then
+    for f in "$img" "$pts"; do
+      abs="$(cd "$(dirname "$f")" && pwd)/$(basename "$f")"
+      ln -s "$abs" "$out/heldout_f$j/"
+      case "$f" in *.pts)
+        ln -s "$abs" "$out/gt_pool/"
+        case "$name" in lfpw_*) ln -s "$abs" "$out/gt_pool_lfpw/" ;; esac ;;
+      esac
+    done
+  fi
+  i=$((i + 1))
+done
+
+train_fold() {
+  local j="$1" name="$2"; shift 2
+  local model="$out/${name}_f$j.ftlm"
+  "$exe" train --data "$train_dir" --out "$model" --threads 1 --holdout-every 10 --holdout-offset "$j" \
+    --detections "$out/detections_f$j.txt" "$@" > "$out/${name}_f$j.log" 2>&1
+  for m in 0 1; do
+    rm -rf "$out/pred_${name}_f${j}_m$m"
+    "$exe" landmarks --min-confidence 0 --mirror $m --model "$model" --out "$out/pred_${name}_f${j}_m$m" \
+      "$out/heldout_f$j" 2> /dev/null
+  done
+}
+export -f train_fold
+export exe out train_dir
+for j in $folds; do
+  grep -v '^\s*\(#\|$\)' "$configs" | sed "s/^/$j /"
+done | xargs -P2 -L1 bash -c 'train_fold "$@"' _
+
+names=$(grep -v '^\s*\(#\|$\)' "$configs" | awk '{print $1}')
+for n in $names; do
+  for m in 0 1; do
+    rm -rf "$out/pool_${n}_m$m" && mkdir -p "$out/pool_${n}_m$m"
+    for j in $folds; do
+      for p in "$out/pred_${n}_f${j}_m$m"/*.pts; do
+        [ -e "$p" ] && ln -s "$(cd "$(dirname "$p")" && pwd)/$(basename "$p")" "$out/pool_${n}_m$m/"
+      done
+    done
+  done
+done
+first=$(echo "$names" | head -1)
+echo "# bench/landmarks_cv.sh $configs, folds $folds: trainer's held-out NME per fold (one cascade)"
+for n in $names; do
+  printf '%-12s' "$n"
+  for j in $folds; do
+    printf ' %s' "$(tr '\r' '\n' < "$out/${n}_f$j.log" | sed -n 's/^held-out: .*mean NME //p')"
+  done
+  printf '   %s\n' "$(grep "^$n " "$configs" | cut -d' ' -f2-)"
+done
+for subset in gt_pool gt_pool_lfpw; do
+  label="all pooled held-out faces"
+  [ "$subset" = gt_pool_lfpw ] && label="their LFPW faces only"
+  echo "# $label, one cascade (--mirror 0), paired"
+  python3 bench/landmarks_paired.py "$out/$subset" $(for n in $names; do echo "$out/pool_${n}_m0"; done)
+  echo "# $label, with the mirrored view (--mirror 1), paired against the first line's mirrored view"
+  python3 bench/landmarks_paired.py "$out/$subset" $(for n in $names; do echo "$out/pool_${n}_m1"; done)
+done
