@@ -25,21 +25,16 @@ mkdir -p "$out"
 rm -rf "$out"/heldout_f* "$out/gt_pool" "$out/gt_pool_lfpw"
 mkdir -p "$out/gt_pool" "$out/gt_pool_lfpw"
 for j in $folds; do mkdir -p "$out/heldout_f$j"; done
+data="$(cd "$train_dir" && pwd)"
 i=0
-for pts in $(ls "$train_dir"/*.pts | sort); do
+for pts in $(ls "$data"/*.pts | sort); do
   name=$(basename "$pts" .pts)
-  img=$(ls "$train_dir/$name".jpg "$train_dir/$name".png 2>/dev/null | head -1 || true)
-  [ -n "$img" ] || continue
+  if [ -e "$data/$name.jpg" ]; then img="$data/$name.jpg"; elif [ -e "$data/$name.png" ]; then img="$data/$name.png"; else continue; fi
   j=$((i % 10))
   if [ -d "$out/heldout_f$j" ]; then
-    for f in "$img" "$pts"; do
-      abs="$(cd "$(dirname "$f")" && pwd)/$(basename "$f")"
-      ln -s "$abs" "$out/heldout_f$j/"
-      case "$f" in *.pts)
-        ln -s "$abs" "$out/gt_pool/"
-        case "$name" in lfpw_*) ln -s "$abs" "$out/gt_pool_lfpw/" ;; esac ;;
-      esac
-    done
+    ln -s "$img" "$pts" "$out/heldout_f$j/"
+    ln -s "$pts" "$out/gt_pool/"
+    case "$name" in lfpw_*) ln -s "$pts" "$out/gt_pool_lfpw/" ;; esac
   fi
   i=$((i + 1))
 done
@@ -66,8 +61,9 @@ for n in $names; do
   for m in 0 1; do
     rm -rf "$out/pool_${n}_m$m" && mkdir -p "$out/pool_${n}_m$m"
     for j in $folds; do
-      for p in "$out/pred_${n}_f${j}_m$m"/*.pts; do
-        [ -e "$p" ] && ln -s "$(cd "$(dirname "$p")" && pwd)/$(basename "$p")" "$out/pool_${n}_m$m/"
+      pred="$(cd "$out/pred_${n}_f${j}_m$m" && pwd)"
+      for p in "$pred"/*.pts; do
+        if [ -e "$p" ]; then ln -s "$p" "$out/pool_${n}_m$m/"; fi
       done
     done
   done
