@@ -4,6 +4,11 @@
 #include <cstdlib>
 #include <cstring>
 
+#if FT_HAVE_AVX2_PATH
+#include <immintrin.h>
+#endif
+
+
 namespace ft {
 
 namespace {
@@ -60,15 +65,14 @@ FT_ALWAYS_INLINE void project_body(const float* descriptors, const float* mean, 
 typedef float Floats8 __attribute__((vector_size(32)));
 
 #if FT_HAVE_AVX2_PATH
-// 8N outputs (N <= 4) of two points at once: 2N accumulators, each updated
+// 8N outputs (N <= 4) of two points at once (compiled for AVX2 only, like the update below): 2N accumulators, each updated
 // once per input value, so the multiply-adds of one input overlap instead of
 // waiting on each other, and each basis row is loaded once for both points.
 // (The unroll pragmas keep the accumulators in registers; without them GCC 12
 // kept the arrays on the stack.)
 template <int N>
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* d0, const float* d1, const float* mean,
-                                                        const float* basis_t, int length, int dims, int j0,
-                                                        float* out0, float* out1) {
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* d0, const float* d1, const float* mean, const float* basis_t,
+                                         int length, int dims, int j0, float* out0, float* out1) {
   Floats8 a[N] = {}, b[N] = {};
 #pragma GCC unroll 1
   for (int k = 0; k < length; ++k) {
@@ -89,13 +93,98 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* d0, const f
   }
 }
 
+// out[j0 .. j0 + 8N) += phi . weights[:, j0 .. j0 + 8N): the accumulators stay in
+// registers for the whole pass (the row-by-row loop above stores and reloads
+// `out` every four inputs, a store-to-load chain that made it ~3x slower than
+// this in a micro-benchmark). Up to 4 vectors, two sets (even and odd inputs)
+// so consecutive multiply-adds do not wait on each other; from 5 to 8 one set
+// is already enough chains to fill the vector units.
+// Eight weights, or one, as floats: from floats, or from IEEE half floats
+// (F16C). These and the blocked update below are compiled for AVX2 + F16C only
+// (the AVX2 path is their one user).
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void load8(const float* p, Floats8& v) { std::memcpy(&v, p, sizeof(v)); }
+FT_TARGET_AVX2 FT_ALWAYS_INLINE float load1(const float* p) { return *p; }
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void load8(const uint16_t* p, Floats8& v) {
+  const __m256 x = _mm256_cvtph_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+  std::memcpy(&v, &x, sizeof(v));
+}
+FT_TARGET_AVX2 FT_ALWAYS_INLINE float load1(const uint16_t* p) { return _cvtsh_ss(*p); }
+
+template <int N, typename Weight>
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_columns(const float* phi, const Weight* weights, int features, int outputs, int j0,
+                                         float* out) {
+  constexpr int kSets = N <= 4 ? 2 : 1;
+  Floats8 acc[kSets][N] = {};
+  int k = 0;
+  for (; k + kSets <= features; k += kSets) {
+    for (int set = 0; set < kSets; ++set) {
+      const float c = phi[k + set];
+      const Weight* w = weights + static_cast<long>(k + set) * outputs + j0;
+      for (int v = 0; v < N; ++v) {
+        Floats8 x;
+        load8(w + 8 * v, x);
+        acc[set][v] += c * x;
+      }
+    }
+  }
+  for (; k < features; ++k) {
+    const float c = phi[k];
+    const Weight* w = weights + static_cast<long>(k) * outputs + j0;
+    for (int v = 0; v < N; ++v) {
+      Floats8 x;
+      load8(w + 8 * v, x);
+      acc[0][v] += c * x;
+    }
+  }
+  for (int v = 0; v < N; ++v) {
+    Floats8 o;
+    std::memcpy(&o, out + j0 + 8 * v, sizeof(o));
+    for (int set = 0; set < kSets; ++set) o += acc[set][v];
+    std::memcpy(out + j0 + 8 * v, &o, sizeof(o));
+  }
+}
+
+// Columns [j0, j0 + 8 * vectors), vectors in 1..8, in one pass.
+template <typename Weight>
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_vectors(const float* phi, const Weight* weights, int features, int outputs, int j0,
+                                         int vectors, float* out) {
+  switch (vectors) {
+    case 1: return accumulate_columns<1>(phi, weights, features, outputs, j0, out);
+    case 2: return accumulate_columns<2>(phi, weights, features, outputs, j0, out);
+    case 3: return accumulate_columns<3>(phi, weights, features, outputs, j0, out);
+    case 4: return accumulate_columns<4>(phi, weights, features, outputs, j0, out);
+    case 5: return accumulate_columns<5>(phi, weights, features, outputs, j0, out);
+    case 6: return accumulate_columns<6>(phi, weights, features, outputs, j0, out);
+    case 7: return accumulate_columns<7>(phi, weights, features, outputs, j0, out);
+    default: return accumulate_columns<8>(phi, weights, features, outputs, j0, out);
+  }
+}
+
+// Up to 64 columns (the shipped ranks, 40 and 64) in a single pass, so the
+// weights stream through once, row after row; wider outputs in passes of 64;
+// the last < 8 columns one by one. The AVX2 path only, like project_blocked.
+template <typename Weight>
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_blocked(const float* phi, const Weight* weights, int features, int outputs,
+                                         float* out) {
+  int j0 = 0;
+  while (outputs - j0 >= 8) {
+    const int vectors = std::min(8, (outputs - j0) / 8);
+    accumulate_vectors(phi, weights, features, outputs, j0, vectors, out);
+    j0 += 8 * vectors;
+  }
+  for (; j0 < outputs; ++j0) {
+    float sum = 0.0f;
+    for (int k = 0; k < features; ++k) sum += phi[k] * load1(weights + static_cast<long>(k) * outputs + j0);
+    out[j0] += sum;
+  }
+}
+
 // The pairs of points through project_two_points, 32 outputs at a time, then
 // the last 8, 16 or 24, when dims is a multiple of 8; otherwise, and for an
 // odd last point, project_body. The AVX2 path only: split into SSE halves, the
 // pairs ran 6x slower than project_body.
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean,
-                                                     const float* basis_t, int points, int length, int dims,
-                                                     float* phi) {
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean, const float* basis_t, int points,
+                                      int length, int dims, float* phi) {
   if (dims % 8 != 0) return project_body(descriptors, mean, basis_t, points, length, dims, phi);
   int p = 0;
   for (; p + 2 <= points; p += 2) {
@@ -121,7 +210,11 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, c
 
 #if FT_HAVE_AVX2_PATH
 FT_TARGET_AVX2 void accumulate_avx2(const float* phi, const float* weights, int features, int outputs, float* out) {
-  accumulate_body(phi, weights, features, outputs, out);
+  accumulate_blocked(phi, weights, features, outputs, out);
+}
+FT_TARGET_AVX2 void accumulate_half_avx2(const float* phi, const uint16_t* weights, int features, int outputs,
+                                         float* out) {
+  accumulate_blocked(phi, weights, features, outputs, out);
 }
 FT_TARGET_AVX2 void project_avx2(const float* descriptors, const float* mean, const float* basis_t, int points,
                                  int length, int dims, float* phi) {
@@ -141,7 +234,7 @@ bool cpu_has_avx2_fma() {
   // FT_PORTABLE_LOOPS=1 in the environment takes the portable loops even on an
   // AVX2 CPU: how the tests cover the code other CPUs run.
   static const bool has = !portable_loops_requested() && __builtin_cpu_supports("avx2") &&
-                          __builtin_cpu_supports("fma");
+                          __builtin_cpu_supports("fma") && __builtin_cpu_supports("f16c");
   return has;
 #else
   return false;
@@ -152,6 +245,15 @@ void accumulate_linear(const float* phi, const float* weights, int features, int
 #if FT_HAVE_AVX2_PATH
   if (cpu_has_avx2_fma()) return accumulate_avx2(phi, weights, features, outputs, out);
 #endif
+  accumulate_body(phi, weights, features, outputs, out);
+}
+
+void accumulate_linear_half(const float* phi, const uint16_t* weights_half, const float* weights, int features,
+                            int outputs, float* out) {
+#if FT_HAVE_AVX2_PATH
+  if (cpu_has_avx2_fma()) return accumulate_half_avx2(phi, weights_half, features, outputs, out);
+#endif
+  (void)weights_half;
   accumulate_body(phi, weights, features, outputs, out);
 }
 

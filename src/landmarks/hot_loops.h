@@ -11,7 +11,7 @@
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define FT_HAVE_AVX2_PATH 1
-#define FT_TARGET_AVX2 __attribute__((target("avx2,fma")))
+#define FT_TARGET_AVX2 __attribute__((target("avx2,fma,f16c")))
 #define FT_ALWAYS_INLINE inline __attribute__((always_inline))
 #else
 #define FT_HAVE_AVX2_PATH 0
@@ -19,10 +19,13 @@
 #define FT_ALWAYS_INLINE inline
 #endif
 
+#include <cstdint>
+
 namespace ft {
 
-// True on x86-64 CPUs with AVX2 and FMA (checked once), unless the environment
-// sets FT_PORTABLE_LOOPS=1 (tests use it to run the portable loops).
+// True on x86-64 CPUs with AVX2, FMA and F16C (checked once; every AVX2 CPU
+// has F16C), unless the environment sets FT_PORTABLE_LOOPS=1 (tests use it to
+// run the portable loops).
 bool cpu_has_avx2_fma();
 
 // phi[p][j] = sum_k (descriptors[p][k] - mean[k]) * basis_t[k][j] for `points`
@@ -32,5 +35,14 @@ void project_rows(const float* descriptors, const float* mean, const float* basi
 
 // out[j] += sum_k phi[k] * weights[k][j]: weights is features x outputs, row-major.
 void accumulate_linear(const float* phi, const float* weights, int features, int outputs, float* out);
+
+// The same product with the weights given twice: as floats and as IEEE half
+// floats (the same matrix, rounded). The AVX2 path streams the halves: a stage's
+// weights (68 x 32 x rank floats, 0.35-0.56 MB) do not stay in cache from one
+// frame to the next, so reading them from memory was a quarter of a cascade,
+// and half the bytes take about half the time. The portable path uses the
+// floats; the two agree to the halves' rounding (relative 2^-11 per weight).
+void accumulate_linear_half(const float* phi, const uint16_t* weights_half, const float* weights, int features,
+                            int outputs, float* out);
 
 }  // namespace ft

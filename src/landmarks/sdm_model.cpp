@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <opencv2/core.hpp>
+
 #include "common/error.h"
 
 namespace ft {
@@ -133,6 +135,7 @@ SdmStage read_stage(Reader& r) {
   r.floats(s.out_basis.data(), static_cast<size_t>(s.out_basis.size()), "stage output basis");
   s.bias.resize(2 * kShapePoints);
   r.floats(s.bias.data(), 2 * kShapePoints, "stage bias");
+  if (!pack_half_weights(s)) r.fail("stage weights beyond the half-float range");
   return s;
 }
 
@@ -203,6 +206,20 @@ void SdmModel::set_meta(const std::string& key, const std::string& value) {
       return;
     }
   metadata.emplace_back(key, value);
+}
+
+bool pack_half_weights(SdmStage& stage) {
+  stage.weights_half.clear();
+  if (stage.weights.size() == 0) return true;
+  if (stage.weights.cwiseAbs().maxCoeff() > 65504.0f) return false;
+  cv::Mat floats(static_cast<int>(stage.weights.rows()), static_cast<int>(stage.weights.cols()), CV_32F,
+                 stage.weights.data());
+  cv::Mat halves;
+  floats.convertTo(halves, CV_16F);
+  CV_Assert(halves.isContinuous());
+  const uint16_t* bits = halves.ptr<uint16_t>();
+  stage.weights_half.assign(bits, bits + halves.total());
+  return true;
 }
 
 uint64_t fnv1a64(const char* data, size_t size) {

@@ -44,6 +44,9 @@ struct SdmStage {
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> weights;    // (68 * dims) x rank
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> out_basis;  // rank x 136
   Eigen::VectorXf bias;                           // 136
+  // `weights` as IEEE half floats, what the AVX2 update streams (hot_loops.h,
+  // accumulate_linear_half); filled by pack_half_weights(), not stored in the file.
+  std::vector<uint16_t> weights_half;
 
   int dims() const { return static_cast<int>(pca_basis.cols()); }
   int feature_size() const { return kShapePoints * dims(); }
@@ -69,6 +72,11 @@ struct SdmModel {
   std::string meta(const std::string& key) const;
   void set_meta(const std::string& key, const std::string& value);
 };
+
+// Fills stage.weights_half from stage.weights; false (and weights_half empty)
+// if a weight is beyond the half-float range (|w| > 65504), which no trained
+// stage comes near.
+bool pack_half_weights(SdmStage& stage);
 
 std::string serialize_model(const SdmModel& model);
 SdmModel parse_model(const std::string& bytes, const std::string& name_for_errors);

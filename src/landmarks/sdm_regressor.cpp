@@ -15,7 +15,11 @@ void project_descriptors(const SdmStage& stage, const float* descriptors, float*
 
 Shape apply_stage(const SdmStage& stage, const StageInput& input, const float* phi) {
   float reduced[2 * kShapePoints] = {};
-  accumulate_linear(phi, stage.weights.data(), stage.feature_size(), stage.rank(), reduced);
+  if (stage.weights_half.size() == static_cast<size_t>(stage.weights.size()))
+    accumulate_linear_half(phi, stage.weights_half.data(), stage.weights.data(), stage.feature_size(), stage.rank(),
+                           reduced);
+  else  // a stage built in memory and never packed (tests)
+    accumulate_linear(phi, stage.weights.data(), stage.feature_size(), stage.rank(), reduced);
   Shape moved = input.corners;
   as_vector(moved) += stage.bias;
   accumulate_linear(reduced, stage.out_basis.data(), stage.rank(), 2 * kShapePoints, &moved[0].x);

@@ -663,6 +663,8 @@ void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_fea
   RowMatF full;
   ridge(x, y, opt_.lambda, opt_.threads, full, stage.bias);
   reduce_rank(x, full, opt_.rank, stage);
+  // The training error and the held-out figures are then those of the loaded model.
+  if (!pack_half_weights(stage)) throw Error(FT_ERR_INTERNAL, "stage weights beyond the half-float range");
   parallel_for(n, opt_.threads, [&](int i, int) {
     samples[static_cast<size_t>(i)].current = apply_stage(stage, inputs[static_cast<size_t>(i)], x.row(i).data());
   });

@@ -1,9 +1,11 @@
 // The hot loops (projection onto the PCA basis, the linear update) against
 // plain Eigen products, on the blocked path (dims a multiple of 8, pairs of
-// points) and the general one (other dims, an odd last point).
+// points) and the general one (other dims, an odd last point), and the update
+// from half-float weights against the product with the same weights as floats.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 
 #include "landmarks/hot_loops.h"
 
@@ -41,6 +43,24 @@ TEST(HotLoops, LinearUpdateAddsTheProduct) {
       Eigen::RowVectorXf expected = out + phi * weights;
       ft::accumulate_linear(phi.data(), weights.data(), features, outputs, out.data());
       EXPECT_LT((out - expected).cwiseAbs().maxCoeff(), 1e-2f) << features << " features, " << outputs << " outputs";
+    }
+  }
+}
+
+TEST(HotLoops, HalfWeightUpdateAddsTheProductOfTheRoundedWeights) {
+  for (int outputs : {40, 64, 136, 13, 3}) {
+    for (int features : {2176, 7, 1}) {
+      Eigen::RowVectorXf phi = Eigen::RowVectorXf::Random(features);
+      RowMat weights = RowMat::Random(features, outputs);
+      cv::Mat halves;
+      cv::Mat(features, outputs, CV_32F, weights.data()).convertTo(halves, CV_16F);
+      cv::Mat rounded(features, outputs, CV_32F, weights.data());  // the floats now hold the halves' values
+      halves.convertTo(rounded, CV_32F);
+      Eigen::RowVectorXf out = Eigen::RowVectorXf::Random(outputs);
+      Eigen::RowVectorXf expected = out + phi * weights;
+      ft::accumulate_linear_half(phi.data(), halves.ptr<uint16_t>(), weights.data(), features, outputs, out.data());
+      // Float summation error only (the unrounded weights would be ~1e-2 off).
+      EXPECT_LT((out - expected).cwiseAbs().maxCoeff(), 1e-3f) << features << " features, " << outputs << " outputs";
     }
   }
 }

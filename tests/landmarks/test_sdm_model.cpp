@@ -1,5 +1,6 @@
 // The .ftlm model file: round trip, and every refusal the loader promises.
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
 
 #include <cstring>
 #include <filesystem>
@@ -75,6 +76,13 @@ TEST(SdmModel, RoundTripKeepsEveryField) {
     EXPECT_EQ(back.stages[t].frame.canvas_width, 60 + static_cast<int>(t));
     EXPECT_EQ(back.stages[t].pca_basis, m.stages[t].pca_basis);
     EXPECT_EQ(back.stages[t].weights, m.stages[t].weights);
+    // The half-float copy the AVX2 update streams: every weight, within half rounding.
+    ASSERT_EQ(back.stages[t].weights_half.size(), static_cast<size_t>(m.stages[t].weights.size()));
+    cv::Mat halves(1, static_cast<int>(back.stages[t].weights_half.size()), CV_16F, back.stages[t].weights_half.data());
+    cv::Mat floats;
+    halves.convertTo(floats, CV_32F);
+    for (int i = 0; i < floats.cols; ++i)
+      ASSERT_NEAR(floats.at<float>(i), back.stages[t].weights.data()[i], 1e-3f) << "weight " << i;
     EXPECT_EQ(back.stages[t].out_basis, m.stages[t].out_basis);
     EXPECT_EQ(back.stages[t].bias, m.stages[t].bias);
     EXPECT_EQ(back.stages[t].pca_mean, m.stages[t].pca_mean);
@@ -135,6 +143,15 @@ TEST(SdmModel, RefusesBadChecksum) {
   std::string msg;
   EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
   EXPECT_NE(msg.find("checksum"), std::string::npos) << msg;
+}
+
+TEST(SdmModel, RefusesWeightsBeyondTheHalfFloatRange) {
+  ft::SdmModel m = small_model();
+  m.stages[1].weights(3, 2) = 7.0e4f;  // finite, but no half float holds it
+  std::string msg;
+  EXPECT_EQ(status_of(ft::serialize_model(m), &msg), FT_ERR_BAD_MODEL);
+  EXPECT_NE(msg.find("half-float range"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("test.ftlm"), std::string::npos) << msg;
 }
 
 TEST(SdmModel, RefusesInconsistentPayloadEvenWithAValidChecksum) {
