@@ -39,8 +39,8 @@ void accumulate_linear(const float* phi, const float* weights, int features, int
 // The same product with the weights given twice: as floats and as IEEE half
 // floats (the same matrix, rounded). The AVX2 path streams the halves: a stage's
 // weights (68 x 32 x rank floats, 0.35-0.56 MB) do not stay in cache from one
-// frame to the next, so reading them from memory was a quarter of a cascade,
-// and half the bytes take about half the time. The portable path uses the
+// frame to the next, so the update waits on memory, and halves are half the
+// bytes (docs/landmarks.md has the timings). The portable path uses the
 // floats; the two agree to the halves' rounding (relative 2^-11 per weight).
 void accumulate_linear_half(const float* phi, const uint16_t* weights_half, const float* weights, int features,
                             int outputs, float* out);
