@@ -5,6 +5,7 @@
 #include <cstring>
 
 #if FT_HAVE_AVX2_PATH
+#include <cpuid.h>
 #include <immintrin.h>
 #endif
 
@@ -222,6 +223,15 @@ FT_TARGET_AVX2 void project_avx2(const float* descriptors, const float* mean, co
 }
 #endif
 
+#if FT_HAVE_AVX2_PATH
+// F16C (CPUID leaf 1, ECX bit 29), read directly: clang's __builtin_cpu_supports
+// does not know "f16c".
+bool cpu_has_f16c() {
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  return __get_cpuid(1, &eax, &ebx, &ecx, &edx) != 0 && (ecx & bit_F16C) != 0;
+}
+#endif
+
 bool portable_loops_requested() {
   const char* v = std::getenv("FT_PORTABLE_LOOPS");
   return v != nullptr && v[0] != '\0' && v[0] != '0';
@@ -234,7 +244,7 @@ bool cpu_has_avx2_fma() {
   // FT_PORTABLE_LOOPS=1 in the environment takes the portable loops even on an
   // AVX2 CPU: how the tests cover the code other CPUs run.
   static const bool has = !portable_loops_requested() && __builtin_cpu_supports("avx2") &&
-                          __builtin_cpu_supports("fma") && __builtin_cpu_supports("f16c");
+                          __builtin_cpu_supports("fma") && cpu_has_f16c();
   return has;
 #else
   return false;
