@@ -24,19 +24,10 @@ mkdir -p "$out"
 # Each fold's held-out faces, linked into one directory per fold and into the pool.
 rm -rf "$out"/heldout_f* "$out/gt_pool" "$out/gt_pool_lfpw"
 mkdir -p "$out/gt_pool" "$out/gt_pool_lfpw"
-for j in $folds; do mkdir -p "$out/heldout_f$j"; done
-data="$(cd "$train_dir" && pwd)"
-i=0
-for pts in $(ls "$data"/*.pts | sort); do
-  name=$(basename "$pts" .pts)
-  if [ -e "$data/$name.jpg" ]; then img="$data/$name.jpg"; elif [ -e "$data/$name.png" ]; then img="$data/$name.png"; else continue; fi
-  j=$((i % 10))
-  if [ -d "$out/heldout_f$j" ]; then
-    ln -s "$img" "$pts" "$out/heldout_f$j/"
-    ln -s "$pts" "$out/gt_pool/"
-    case "$name" in lfpw_*) ln -s "$pts" "$out/gt_pool_lfpw/" ;; esac
-  fi
-  i=$((i + 1))
+for j in $folds; do
+  bash bench/link_heldout.sh "$train_dir" "$out/heldout_f$j" "$j"
+  cp -P "$out/heldout_f$j"/*.pts "$out/gt_pool/"
+  cp -P "$out/heldout_f$j"/lfpw_*.pts "$out/gt_pool_lfpw/"
 done
 
 train_fold() {

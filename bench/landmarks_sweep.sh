@@ -21,18 +21,7 @@ mkdir -p "$out"
 # The held-out faces, linked into one directory: the trainer holds out index % 10 == 0
 # of the annotated faces sorted by name (the held-out NME it prints is checked below).
 held="$out/heldout"
-rm -rf "$held" && mkdir -p "$held"
-i=0
-for pts in $(ls "$train_dir"/*.pts | sort); do
-  name=$(basename "$pts" .pts)
-  img=$(ls "$train_dir/$name".jpg "$train_dir/$name".png 2>/dev/null | head -1 || true)
-  [ -n "$img" ] || continue
-  if [ $((i % 10)) -eq 0 ]; then
-    ln -s "$(cd "$(dirname "$img")" && pwd)/$(basename "$img")" "$held/"
-    ln -s "$(cd "$(dirname "$pts")" && pwd)/$(basename "$pts")" "$held/"
-  fi
-  i=$((i + 1))
-done
+bash bench/link_heldout.sh "$train_dir" "$held"
 # The same faces reduced to webcam size (40-90 px between the outer eye corners;
 # the training faces' median is 123 px): bench/landmarks_small_faces.py.
 small="$out/heldout_small"
