@@ -9,7 +9,6 @@
 #include <immintrin.h>
 #endif
 
-
 namespace ft {
 
 namespace {

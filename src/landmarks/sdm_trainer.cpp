@@ -367,8 +367,9 @@ class Trainer {
   std::vector<BoxError> box_errors_;
   std::vector<Sample> samples_;
   Shape unit_mean_;  // Procrustes mean shape, inter-ocular distance 1, centred at 0
-  int originals_ = 0;        // train_ holds originals_ faces, their mirrors, then (optionally) reduced copies
-  int full_size_faces_ = 0;  // originals and mirrors
+  // train_ holds originals_ faces, then their mirrors, then (optionally) reduced copies.
+  int originals_ = 0;
+  bool is_full_size(int face) const { return face < 2 * originals_; }
   SdmModel model_;
 };
 
@@ -524,7 +525,7 @@ void Trainer::make_samples() {
   std::vector<size_t> first(static_cast<size_t>(faces) + 1, 0);
   for (int fi = 0; fi < faces; ++fi)
     first[static_cast<size_t>(fi) + 1] =
-        first[static_cast<size_t>(fi)] + static_cast<size_t>(fi < full_size_faces_ ? opt_.augment : opt_.small_starts);
+        first[static_cast<size_t>(fi)] + static_cast<size_t>(is_full_size(fi) ? opt_.augment : opt_.small_starts);
   samples_.resize(first.back());
   parallel_for(faces, opt_.threads, [&](int fi, int) {
     const Face& f = train_[static_cast<size_t>(fi)];
@@ -838,7 +839,6 @@ SdmModel Trainer::run(TrainReport& report) {
   log("detecting faces");
   detect_faces();
   fit_box_mapping();
-  full_size_faces_ = static_cast<int>(train_.size());
   add_small_faces();
   make_samples();
   report.start_train_nme = mean_nme(samples_);

@@ -19,8 +19,8 @@ constexpr const char* kUsage =
     "                       [--small-starts K] [--small-iod LO,HI] [--detections CACHE.txt]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
-    "  residual and NME. --cells: descriptor\n"
-    "  cell size per stage; --iods: each stage's canvas scale (inter-ocular distance, px).\n"
+    "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
+    "  scale (inter-ocular distance, px).\n"
     "  --small-starts K: K more starts on a copy of each face reduced to webcam size, LO-HI px\n"
     "  between the outer eye corners (--small-iod, default 40,90).\n";
 
