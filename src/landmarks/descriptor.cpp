@@ -346,13 +346,19 @@ FT_ALWAYS_INLINE bool scale_to_unit(float* d) {
   return true;
 }
 
-FT_ALWAYS_INLINE void normalise_body(float* d) {
+FT_ALWAYS_INLINE void normalise_body(float* d, DescriptorNorm norm) {
   if (!scale_to_unit(d)) return;
   for (int i = 0; i < kDescriptorSize; ++i) d[i] = std::min(d[i], kDescriptorClip);
   scale_to_unit(d);
+  if (norm == DescriptorNorm::kRootSift) {
+    // The values are >= 0 (weighted gradient magnitudes) and not all zero here.
+    for (int i = 0; i < kDescriptorSize; ++i) d[i] = std::sqrt(d[i]);
+    scale_to_unit(d);
+  }
 }
 
-FT_ALWAYS_INLINE void describe_body(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out) {
+FT_ALWAYS_INLINE void describe_body(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out,
+                                    DescriptorNorm norm) {
   const AxisWeights& w = axis_weights(cell);
   const int side = 4 * cell;
   const int x0 = corner_x + 1 - 2 * cell, y0 = corner_y + 1 - 2 * cell;
@@ -382,24 +388,26 @@ FT_ALWAYS_INLINE void describe_body(const OrientationPlanes& planes, int corner_
     row_cell_sums(planes.pixel(x0, y0 + r), w.w, i_begin, i_end, sums);
     spread(r, sums);
   }
-  normalise_body(out);
+  normalise_body(out, norm);
 }
 
 #if FT_HAVE_AVX2_PATH
-FT_TARGET_AVX2 void describe_avx2(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out) {
-  describe_body(planes, corner_x, corner_y, cell, out);
+FT_TARGET_AVX2 void describe_avx2(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out,
+                                  DescriptorNorm norm) {
+  describe_body(planes, corner_x, corner_y, cell, out, norm);
 }
 #endif
 
 }  // namespace
 
-void describe_point(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out) {
+void describe_point(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out,
+                    DescriptorNorm norm) {
 #if FT_HAVE_AVX2_PATH
-  if (cpu_has_avx2_fma()) return describe_avx2(planes, corner_x, corner_y, cell, out);
+  if (cpu_has_avx2_fma()) return describe_avx2(planes, corner_x, corner_y, cell, out, norm);
 #endif
-  describe_body(planes, corner_x, corner_y, cell, out);
+  describe_body(planes, corner_x, corner_y, cell, out, norm);
 }
 
-void normalise_descriptor(float* d) { normalise_body(d); }
+void normalise_descriptor(float* d, DescriptorNorm norm) { normalise_body(d, norm); }
 
 }  // namespace ft

@@ -10,7 +10,8 @@
 // 4*cell x 4*cell pixels around a pixel corner into the 4x4 spatial cells with
 // trilinear weights (a tent of one cell width in x and in y, times the linear
 // orientation split) and a Gaussian window (sigma = 2 * cell, half the patch),
-// and normalises: L2, clip at 0.2, L2 again.
+// and normalises: L2, clip at 0.2, L2 again (DescriptorNorm::kSift), optionally
+// followed by the square root of every value (kRootSift, see below).
 // Requires: cell in 1..kMaxCell. Pixels outside the canvas (or on its 1-pixel
 // rim, where no central difference exists) contribute nothing.
 // Promises: finite output; an all-zero descriptor for a flat patch (no NaN).
@@ -33,6 +34,15 @@ constexpr int kDescriptorSize = 128;
 constexpr int kOrientationBins = 8;
 constexpr int kMaxCell = 16;
 constexpr float kDescriptorClip = 0.2f;
+
+// How a descriptor's binned values are normalised. kSift: L2, clip at 0.2, L2
+// (Lowe's recipe against illumination change). kRootSift: then the square root
+// of every value and L2 again, so that a dot product of two descriptors becomes
+// the Hellinger kernel of the histograms: a linear regressor on these features
+// weighs a change in a weak bin more, one in a dominant bin less (Arandjelovic &
+// Zisserman 2012). Stored per stage in the model file.
+enum class DescriptorNorm : uint32_t { kSift = 0, kRootSift = 1 };
+constexpr uint32_t kDescriptorNormCount = 2;
 
 class OrientationPlanes {
  public:
@@ -57,13 +67,15 @@ class OrientationPlanes {
 
 // Descriptor of the patch centred on the pixel corner (corner_x + 0.5,
 // corner_y + 0.5), i.e. between pixels corner_x and corner_x + 1.
-void describe_point(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out);
+void describe_point(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out,
+                    DescriptorNorm norm = DescriptorNorm::kSift);
 
 // The canvas pixels that have a central difference: all but the 1-pixel rim.
 inline cv::Rect interior(int width, int height) { return {1, 1, std::max(0, width - 2), std::max(0, height - 2)}; }
 
-// Normalise-clip-normalise in place (the SIFT recipe against illumination change).
-void normalise_descriptor(float* d);
+// Normalise-clip-normalise in place (the SIFT recipe against illumination
+// change), then for kRootSift the square root and L2 again.
+void normalise_descriptor(float* d, DescriptorNorm norm = DescriptorNorm::kSift);
 
 // atan2 in [0, 2pi) to within 2.1e-4 rad (1/3000 of a bin), branch-free so loops over it vectorise.
 float fast_angle(float y, float x);

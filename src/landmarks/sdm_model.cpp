@@ -107,8 +107,13 @@ FaceFrame read_frame(Reader& r) {
   return f;
 }
 
-void write_stage(Writer& w, const SdmStage& s) {
+void write_stage(Writer& w, const SdmStage& s, uint32_t version) {
   w.u32(static_cast<uint32_t>(s.cell));
+  if (version >= 2) {
+    w.u32(static_cast<uint32_t>(s.norm));
+  } else if (s.norm != DescriptorNorm::kSift) {
+    throw Error(FT_ERR_UNSUPPORTED, "model format version 1 cannot hold a stage with RootSIFT descriptors");
+  }
   write_frame(w, s.frame);
   w.u32(static_cast<uint32_t>(s.dims()));
   w.floats(s.pca_mean.data(), kDescriptorSize);
@@ -119,9 +124,11 @@ void write_stage(Writer& w, const SdmStage& s) {
   w.floats(s.bias.data(), 2 * kShapePoints);
 }
 
-SdmStage read_stage(Reader& r) {
+SdmStage read_stage(Reader& r, uint32_t version) {
   SdmStage s;
   s.cell = static_cast<int>(r.count("stage cell size", 1, kMaxCell));
+  if (version >= 2)
+    s.norm = static_cast<DescriptorNorm>(r.count("stage descriptor normalisation", 0, kDescriptorNormCount - 1));
   s.frame = read_frame(r);
   int dims = static_cast<int>(r.count("stage PCA dimensions", 1, kDescriptorSize));
   s.pca_mean.resize(kDescriptorSize);
@@ -139,7 +146,7 @@ SdmStage read_stage(Reader& r) {
   return s;
 }
 
-std::string serialize_payload(const SdmModel& m) {
+std::string serialize_payload(const SdmModel& m, uint32_t version) {
   Writer w;
   w.u32(static_cast<uint32_t>(m.metadata.size()));
   for (const auto& [k, v] : m.metadata) {
@@ -152,7 +159,7 @@ std::string serialize_payload(const SdmModel& m) {
   w.str(m.detector_cascade);
   w.u32(static_cast<uint32_t>(m.detector_min_face_px));
   w.u32(static_cast<uint32_t>(m.stages.size()));
-  for (const auto& s : m.stages) write_stage(w, s);
+  for (const auto& s : m.stages) write_stage(w, s, version);
   w.u32(static_cast<uint32_t>(m.confidence.weights.size()));
   w.floats(m.confidence.weights.data(), static_cast<size_t>(m.confidence.weights.size()));
   w.f32(m.confidence.bias);
@@ -162,7 +169,7 @@ std::string serialize_payload(const SdmModel& m) {
   return std::move(w.bytes());
 }
 
-SdmModel parse_payload(Reader& r) {
+SdmModel parse_payload(Reader& r, uint32_t version) {
   SdmModel m;
   uint32_t n_meta = r.count("metadata entries", 0, kMaxMetadata);
   for (uint32_t i = 0; i < n_meta; ++i) {
@@ -176,7 +183,7 @@ SdmModel parse_payload(Reader& r) {
   m.detector_cascade = r.str("detector cascade name");
   m.detector_min_face_px = static_cast<int>(r.count("detector min face", 8, 16384));
   uint32_t n_stages = r.count("stage count", 1, kMaxStages);
-  for (uint32_t i = 0; i < n_stages; ++i) m.stages.push_back(read_stage(r));
+  for (uint32_t i = 0; i < n_stages; ++i) m.stages.push_back(read_stage(r, version));
   uint32_t n_conf = r.count("confidence weights", 0, kShapePoints * kDescriptorSize);
   if (n_conf != static_cast<uint32_t>(m.stages.back().feature_size()))
     r.fail(format("confidence classifier has %u weights, the last stage gives %d features", n_conf,
@@ -231,11 +238,14 @@ uint64_t fnv1a64(const char* data, size_t size) {
   return h;
 }
 
-std::string serialize_model(const SdmModel& model) {
-  std::string payload = serialize_payload(model);
+std::string serialize_model(const SdmModel& model, uint32_t version) {
+  if (version < kOldestModelVersion || version > kModelVersion)
+    throw Error(FT_ERR_UNSUPPORTED, format("cannot write model format version %u (this build writes %u-%u)", version,
+                                           kOldestModelVersion, kModelVersion));
+  std::string payload = serialize_payload(model, version);
   Writer header;
   header.bytes().append(kMagic, 4);
-  header.u32(kModelVersion);
+  header.u32(version);
   header.pod(static_cast<uint64_t>(payload.size()));
   header.pod(fnv1a64(payload.data(), payload.size()));
   return header.bytes() + payload;
@@ -250,16 +260,16 @@ SdmModel parse_model(const std::string& bytes, const std::string& name) {
   std::memcpy(&version, bytes.data() + 4, 4);
   std::memcpy(&size, bytes.data() + 8, 8);
   std::memcpy(&checksum, bytes.data() + 16, 8);
-  if (version != kModelVersion)
-    r.fail(format("format version %u, this build reads version %u (retrain or update facetrack)", version,
-                  kModelVersion));
+  if (version < kOldestModelVersion || version > kModelVersion)
+    r.fail(format("format version %u, this build reads versions %u-%u (retrain or update facetrack)", version,
+                  kOldestModelVersion, kModelVersion));
   if (size != bytes.size() - kHeaderSize)
     r.fail(format("truncated or padded: header says %llu payload bytes, file has %zu",
                   static_cast<unsigned long long>(size), bytes.size() - kHeaderSize));
   const char* payload = bytes.data() + kHeaderSize;
   if (fnv1a64(payload, bytes.size() - kHeaderSize) != checksum) r.fail("checksum mismatch (corrupted file)");
   Reader body(payload, bytes.size() - kHeaderSize, name);
-  return parse_payload(body);
+  return parse_payload(body, version);
 }
 
 SdmModel load_model(const std::string& path) {

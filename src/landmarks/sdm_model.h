@@ -32,11 +32,15 @@
 
 namespace ft {
 
-constexpr uint32_t kModelVersion = 1;
+// Version 2 added each stage's descriptor normalisation; version 1 files (all
+// kSift) still load.
+constexpr uint32_t kModelVersion = 2;
+constexpr uint32_t kOldestModelVersion = 1;
 constexpr const char* kDefaultLandmarkModel = "landmarks68.ftlm";
 
 struct SdmStage {
   int cell = 4;                                   // descriptor cell size, canvas pixels
+  DescriptorNorm norm = DescriptorNorm::kSift;    // how the stage's descriptors are normalised
   FaceFrame frame;                                // this stage's canvas (coarse stages use a smaller one)
   Eigen::VectorXf pca_mean;                       // kDescriptorSize
   // Both stored input-major (the layout the hot loops stream through).
@@ -78,7 +82,10 @@ struct SdmModel {
 // stage comes near.
 bool pack_half_weights(SdmStage& stage);
 
-std::string serialize_model(const SdmModel& model);
+// `version` may name an older format, for facetrack builds that read only
+// that one; contents it cannot hold (a kRootSift stage in version 1) are
+// refused with FT_ERR_UNSUPPORTED.
+std::string serialize_model(const SdmModel& model, uint32_t version = kModelVersion);
 SdmModel parse_model(const std::string& bytes, const std::string& name_for_errors);
 
 SdmModel load_model(const std::string& path);

@@ -79,7 +79,7 @@ FitResult SdmRegressor::run_stages(const PreparedFace& face, const Shape& start)
   FitResult r;
   r.shape = start;
   for (const auto& stage : m.stages) {
-    StageInput in = describe_shape(face, r.shape, stage.frame, stage.cell, scratch_, descriptors_.data());
+    StageInput in = describe_shape(face, r.shape, stage.frame, stage.cell, stage.norm, scratch_, descriptors_.data());
     project_descriptors(stage, descriptors_.data(), phi_.data());
     r.shape = apply_stage(stage, in, phi_.data());
   }

@@ -630,6 +630,7 @@ float Trainer::mean_nme(const std::vector<Sample>& samples) const {
 void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_features) {
   SdmStage stage;
   stage.cell = opt_.cells[static_cast<size_t>(t)];
+  stage.norm = opt_.descriptor_norm;
   stage.frame = make_frame(unit_mean_, opt_.iods[static_cast<size_t>(t)], stage.cell);
   const int n = static_cast<int>(samples.size());
   std::vector<FeatureScratch> scratch(static_cast<size_t>(opt_.threads));
@@ -640,7 +641,7 @@ void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_fea
   std::vector<float> pca_data(static_cast<size_t>(pca_samples) * kShapePoints * kDescriptorSize);
   parallel_for(pca_samples, opt_.threads, [&](int i, int tid) {
     const Sample& s = samples[static_cast<size_t>(static_cast<int64_t>(i) * n / pca_samples)];
-    describe_shape(s.prepared, s.current, stage.frame, stage.cell, scratch[static_cast<size_t>(tid)],
+    describe_shape(s.prepared, s.current, stage.frame, stage.cell, stage.norm, scratch[static_cast<size_t>(tid)],
                    &pca_data[static_cast<size_t>(i) * kShapePoints * kDescriptorSize]);
   });
   fit_pca(pca_data, opt_.pca_dims, stage);
@@ -652,7 +653,8 @@ void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_fea
   parallel_for(n, opt_.threads, [&](int i, int tid) {
     Sample& s = samples[static_cast<size_t>(i)];
     float* d = desc[static_cast<size_t>(tid)].data();
-    StageInput in = describe_shape(s.prepared, s.current, stage.frame, stage.cell, scratch[static_cast<size_t>(tid)], d);
+    StageInput in =
+        describe_shape(s.prepared, s.current, stage.frame, stage.cell, stage.norm, scratch[static_cast<size_t>(tid)], d);
     project_descriptors(stage, d, x.row(i).data());
     Shape target = transform(in.to_canvas, train_[static_cast<size_t>(s.face)].truth);
     y.row(i) = (as_vector(target) - as_vector(in.corners)).transpose();
@@ -685,7 +687,8 @@ void Trainer::run_stages(const std::vector<SdmStage>& stages, std::vector<Sample
     std::vector<float> phi(static_cast<size_t>(stages.back().feature_size()));
     for (size_t t = 0; t < stages.size(); ++t) {
       float* d = desc[static_cast<size_t>(tid)].data();
-      StageInput in = describe_shape(s.prepared, s.current, stages[t].frame, stages[t].cell, scratch[static_cast<size_t>(tid)], d);
+      StageInput in = describe_shape(s.prepared, s.current, stages[t].frame, stages[t].cell, stages[t].norm,
+                                     scratch[static_cast<size_t>(tid)], d);
       phi.resize(static_cast<size_t>(stages[t].feature_size()));
       project_descriptors(stages[t], d, phi.data());
       if (t + 1 == stages.size()) last->row(i) = Eigen::Map<Eigen::RowVectorXf>(phi.data(), static_cast<Eigen::Index>(phi.size()));

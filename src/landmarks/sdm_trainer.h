@@ -48,6 +48,7 @@ struct TrainOptions {
   float small_iod_lo = 40.0f, small_iod_hi = 90.0f;  // the copies' outer-eye-corner distance, px
   std::vector<int> cells;    // descriptor cell size per stage (canvas px); empty = default schedule
   std::vector<float> iods;   // canvas scale per stage: inter-ocular distance in canvas px; empty = default
+  DescriptorNorm descriptor_norm = DescriptorNorm::kSift;  // every stage's
   DetectorOptions detector;
   std::string detection_cache;  // optional file keeping the detector's boxes between runs
   std::string command_line;  // recorded in the model's metadata

@@ -63,7 +63,7 @@ PreparedFace prepare_face(const cv::Mat& gray, const Shape& start, const FaceFra
 }
 
 StageInput describe_shape(const PreparedFace& face, const Shape& shape, const FaceFrame& frame, int cell,
-                          FeatureScratch& scratch, float* descriptors) {
+                          DescriptorNorm norm, FeatureScratch& scratch, float* descriptors) {
   StageInput in;
   in.to_canvas = estimate_similarity(shape, frame.reference);
   const int w = frame.canvas_width, h = frame.canvas_height;
@@ -85,7 +85,8 @@ StageInput describe_shape(const PreparedFace& face, const Shape& shape, const Fa
              stride);
   scratch.planes.compute(scratch.canvas.data(), stride, w, h, scratch.described);
   for (int i = 0; i < kShapePoints; ++i)
-    describe_point(scratch.planes, corner_x[i], corner_y[i], cell, descriptors + static_cast<size_t>(i) * kDescriptorSize);
+    describe_point(scratch.planes, corner_x[i], corner_y[i], cell, descriptors + static_cast<size_t>(i) * kDescriptorSize,
+                   norm);
   return in;
 }
 

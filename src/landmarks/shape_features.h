@@ -46,6 +46,6 @@ struct StageInput {
 
 // Fills descriptors (kShapePoints x kDescriptorSize floats, row per point).
 StageInput describe_shape(const PreparedFace& face, const Shape& shape, const FaceFrame& frame, int cell,
-                          FeatureScratch& scratch, float* descriptors);
+                          DescriptorNorm norm, FeatureScratch& scratch, float* descriptors);
 
 }  // namespace ft

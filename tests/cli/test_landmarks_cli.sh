@@ -87,6 +87,8 @@ PY
       grep -q "unknown option\|takes no value" "$out/err" || fail "'$cmd' message: $(cat "$out/err")"
     done
     [ ! -e "$out/p" ] || fail "nothing is written after a usage error"
+    set +e; "$bin" train --data "$data" --descriptor surf > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "sift or rootsift" "$out/err" || fail "--descriptor surf: exit $rc, $(cat "$out/err")"
     ;;
   *) fail "unknown case $case_name" ;;
 esac

@@ -1,6 +1,6 @@
 // libFuzzer target: arbitrary bytes through the landmark model parser. Half of
-// the inputs get a valid header checksum, so mutations reach the payload
-// parser too. Anything but a model or an ft::Error (a crash, another exception,
+// the inputs get a valid header (of either readable version) and checksum, so
+// mutations reach the payload parser too. Anything but a model or an ft::Error (a crash, another exception,
 // a sanitizer report) is a bug.
 #include <cstdint>
 #include <cstring>
@@ -15,7 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
   if (fix && bytes.size() >= 24) {
     std::memcpy(&bytes[0], "FTLM", 4);
-    uint32_t version = ft::kModelVersion;
+    // Both readable formats: version 1 payloads lack the stages' descriptor normalisation.
+    uint32_t version = (data[0] & 2) != 0 ? ft::kOldestModelVersion : ft::kModelVersion;
     std::memcpy(&bytes[4], &version, 4);
     uint64_t payload = bytes.size() - 24;
     std::memcpy(&bytes[8], &payload, 8);

@@ -18,7 +18,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Literal definition: every patch pixel, std::atan2, the 2D Gaussian, the tent
 // weight of every one of the 16 cells, the linear split between two bins.
-std::vector<float> slow_descriptor(const cv::Mat& canvas, int corner_x, int corner_y, int cell) {
+std::vector<float> slow_descriptor(const cv::Mat& canvas, int corner_x, int corner_y, int cell,
+                                   ft::DescriptorNorm norm) {
   std::vector<double> hist(ft::kDescriptorSize, 0.0);
   const double c = cell, sigma = 2.0 * c;
   for (int py = corner_y + 1 - 2 * cell; py <= corner_y + 2 * cell; ++py) {
@@ -54,6 +55,10 @@ std::vector<float> slow_descriptor(const cv::Mat& canvas, int corner_x, int corn
   normalise();
   for (double& h : hist) h = std::min(h, double(ft::kDescriptorClip));
   normalise();
+  if (norm == ft::DescriptorNorm::kRootSift) {
+    for (double& h : hist) h = std::sqrt(h);
+    normalise();
+  }
   return std::vector<float>(hist.begin(), hist.end());
 }
 
@@ -68,18 +73,24 @@ cv::Mat textured_canvas(int w, int h, unsigned seed) {
   return img;
 }
 
-void expect_matches_reference(const cv::Mat& canvas, int x, int y, int cell) {
+void expect_matches_reference(const cv::Mat& canvas, int x, int y, int cell,
+                              ft::DescriptorNorm norm = ft::DescriptorNorm::kSift) {
   ft::OrientationPlanes planes;
   planes.compute(canvas);
   std::vector<float> fast(ft::kDescriptorSize);
-  ft::describe_point(planes, x, y, cell, fast.data());
-  std::vector<float> slow = slow_descriptor(canvas, x, y, cell);
-  double norm = 0;
+  ft::describe_point(planes, x, y, cell, fast.data(), norm);
+  std::vector<float> slow = slow_descriptor(canvas, x, y, cell, norm);
+  // RootSIFT values are compared squared: the square root is steep near zero, so
+  // a 1e-8 bin (the fast angle's 2e-4 rad error leaking into a neighbour bin)
+  // would differ by 1e-4 from an exact zero.
+  const bool root = norm == ft::DescriptorNorm::kRootSift;
+  double squares = 0;
   for (int i = 0; i < ft::kDescriptorSize; ++i) {
-    EXPECT_NEAR(fast[i], slow[i], 2e-4) << "value " << i << " at corner " << x << "," << y << " cell " << cell;
-    norm += fast[i] * fast[i];
+    EXPECT_NEAR(root ? fast[i] * fast[i] : fast[i], root ? slow[i] * slow[i] : slow[i], 2e-4)
+        << "value " << i << " at corner " << x << "," << y << " cell " << cell;
+    squares += fast[i] * fast[i];
   }
-  EXPECT_NEAR(norm, 1.0, 1e-3);
+  EXPECT_NEAR(squares, 1.0, 1e-3);
 }
 
 TEST(Descriptor, MatchesSlowReferenceInside) {
@@ -96,15 +107,43 @@ TEST(Descriptor, MatchesSlowReferenceAcrossTheBorder) {
   expect_matches_reference(canvas, 61, 60, 5);  // patch mostly right of and below it
 }
 
+TEST(Descriptor, RootSiftMatchesSlowReference) {
+  cv::Mat canvas = textured_canvas(96, 80, 3);
+  const auto root = ft::DescriptorNorm::kRootSift;
+  expect_matches_reference(canvas, 40, 38, 4, root);
+  expect_matches_reference(canvas, 30, 50, 3, root);
+  expect_matches_reference(canvas, 2, 3, 4, root);
+}
+
+TEST(Descriptor, RootSiftIsTheRootOfTheSiftDescriptor) {
+  // Same patch, both normalisations: the second is the square root of the
+  // first, rescaled to unit length (so it is no copy of the first either).
+  cv::Mat canvas = textured_canvas(96, 80, 4);
+  ft::OrientationPlanes planes;
+  planes.compute(canvas);
+  std::vector<float> sift(ft::kDescriptorSize), root(ft::kDescriptorSize);
+  ft::describe_point(planes, 44, 40, 4, sift.data(), ft::DescriptorNorm::kSift);
+  ft::describe_point(planes, 44, 40, 4, root.data(), ft::DescriptorNorm::kRootSift);
+  double sum = 0, largest_change = 0;
+  for (float v : sift) sum += v;
+  for (int i = 0; i < ft::kDescriptorSize; ++i) {
+    EXPECT_NEAR(root[i], std::sqrt(sift[i] / sum), 1e-5) << "value " << i;
+    largest_change = std::max(largest_change, std::fabs(double(root[i]) - sift[i]));
+  }
+  EXPECT_GT(largest_change, 0.01);
+}
+
 TEST(Descriptor, FlatPatchGivesZerosNotNaN) {
   cv::Mat flat(64, 64, CV_8UC1, cv::Scalar(77));
   ft::OrientationPlanes planes;
   planes.compute(flat);
-  std::vector<float> d(ft::kDescriptorSize, -1.0f);
-  ft::describe_point(planes, 30, 30, 4, d.data());
-  for (float v : d) EXPECT_EQ(v, 0.0f);
-  ft::describe_point(planes, -500, 900, 4, d.data());  // entirely outside the canvas
-  for (float v : d) EXPECT_EQ(v, 0.0f);
+  for (auto norm : {ft::DescriptorNorm::kSift, ft::DescriptorNorm::kRootSift}) {
+    std::vector<float> d(ft::kDescriptorSize, -1.0f);
+    ft::describe_point(planes, 30, 30, 4, d.data(), norm);
+    for (float v : d) EXPECT_EQ(v, 0.0f);
+    ft::describe_point(planes, -500, 900, 4, d.data(), norm);  // entirely outside the canvas
+    for (float v : d) EXPECT_EQ(v, 0.0f);
+  }
 }
 
 TEST(Descriptor, FastAngleAgreesWithAtan2) {

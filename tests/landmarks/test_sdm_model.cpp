@@ -30,6 +30,7 @@ ft::SdmModel small_model() {
   for (int t = 0; t < 2; ++t) {
     ft::SdmStage s;
     s.cell = 5 - t;
+    s.norm = t == 0 ? ft::DescriptorNorm::kSift : ft::DescriptorNorm::kRootSift;
     s.frame = m.frame;
     s.frame.canvas_width = 60 + t;
     s.pca_mean = Eigen::VectorXf::Random(ft::kDescriptorSize);
@@ -73,6 +74,7 @@ TEST(SdmModel, RoundTripKeepsEveryField) {
   ASSERT_EQ(back.stages.size(), 2u);
   for (size_t t = 0; t < 2; ++t) {
     EXPECT_EQ(back.stages[t].cell, m.stages[t].cell);
+    EXPECT_EQ(back.stages[t].norm, m.stages[t].norm);
     EXPECT_EQ(back.stages[t].frame.canvas_width, 60 + static_cast<int>(t));
     EXPECT_EQ(back.stages[t].pca_basis, m.stages[t].pca_basis);
     EXPECT_EQ(back.stages[t].weights, m.stages[t].weights);
@@ -91,6 +93,41 @@ TEST(SdmModel, RoundTripKeepsEveryField) {
   EXPECT_EQ(back.confidence.logistic_a, 3.0f);
   EXPECT_EQ(back.residual_std_iod, m.residual_std_iod);
   for (int i = 0; i < ft::kShapePoints; ++i) EXPECT_EQ(back.frame.reference[i], m.frame.reference[i]);
+}
+
+TEST(SdmModel, ReadsVersionOneFiles) {
+  // Version 1 had no per-stage descriptor normalisation: every stage is kSift.
+  ft::SdmModel m = small_model();
+  m.stages[1].norm = ft::DescriptorNorm::kSift;
+  std::string v1 = ft::serialize_model(m, 1);
+  uint32_t version;
+  std::memcpy(&version, &v1[4], 4);
+  EXPECT_EQ(version, 1u);
+  EXPECT_EQ(v1.size() + 4 * m.stages.size(), ft::serialize_model(m).size());
+  ft::SdmModel back = ft::parse_model(v1, "v1.ftlm");
+  ASSERT_EQ(back.stages.size(), 2u);
+  for (const auto& s : back.stages) EXPECT_EQ(s.norm, ft::DescriptorNorm::kSift);
+  EXPECT_EQ(back.stages[1].weights, m.stages[1].weights);
+}
+
+TEST(SdmModel, RefusesToWriteWhatAFormatCannotHold) {
+  ft::SdmModel m = small_model();  // stage 2 is kRootSift
+  for (uint32_t version : {1u, 0u, ft::kModelVersion + 1}) {
+    try {
+      ft::serialize_model(m, version);
+      ADD_FAILURE() << "wrote version " << version;
+    } catch (const ft::Error& e) {
+      EXPECT_EQ(e.status(), FT_ERR_UNSUPPORTED) << e.what();
+    }
+  }
+}
+
+TEST(SdmModel, RefusesAnUnknownDescriptorNormalisation) {
+  ft::SdmModel m = small_model();
+  m.stages[0].norm = static_cast<ft::DescriptorNorm>(7);
+  std::string msg;
+  EXPECT_EQ(status_of(ft::serialize_model(m), &msg), FT_ERR_BAD_MODEL);
+  EXPECT_NE(msg.find("descriptor normalisation = 7"), std::string::npos) << msg;
 }
 
 TEST(SdmModel, SaveAndLoadThroughAFile) {
@@ -134,7 +171,7 @@ TEST(SdmModel, RefusesUnknownVersion) {
   std::memcpy(&bytes[4], &v, 4);
   std::string msg;
   EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
-  EXPECT_NE(msg.find("version 2"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("version " + std::to_string(v)), std::string::npos) << msg;
 }
 
 TEST(SdmModel, RefusesBadChecksum) {

@@ -142,6 +142,20 @@ TEST_F(SdmTrainerTest, WebcamSizeCopiesAddStartsAndAreRecorded) {
   EXPECT_NE(small_report.start_train_nme, plain_report.start_train_nme);
 }
 
+TEST_F(SdmTrainerTest, RootSiftIsUsedAndRecordedInEveryStage) {
+  ft::TrainOptions o = small_options();
+  o.descriptor_norm = ft::DescriptorNorm::kRootSift;
+  ft::TrainReport report;
+  ft::SdmModel root = ft::train_sdm(o, &report);
+  ft::SdmModel back = ft::parse_model(ft::serialize_model(root), "root.ftlm");
+  ASSERT_EQ(back.stages.size(), 2u);
+  for (const auto& s : back.stages) EXPECT_EQ(s.norm, ft::DescriptorNorm::kRootSift);
+  ft::SdmModel plain = ft::train_sdm(small_options());
+  for (const auto& s : plain.stages) EXPECT_EQ(s.norm, ft::DescriptorNorm::kSift);
+  EXPECT_NE(root.stages[0].pca_mean, plain.stages[0].pca_mean);  // trained on other features
+  EXPECT_LT(report.holdout_nme, 0.5f);
+}
+
 TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   auto status_of = [](const ft::TrainOptions& o) {
     try {

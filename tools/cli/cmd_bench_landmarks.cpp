@@ -98,7 +98,7 @@ void time_stages(const ft::SdmModel& model, const cv::Mat& gray, const ft::Shape
       std::vector<float> phi(static_cast<size_t>(stage.feature_size()));
       std::vector<double> unused;
       Timer t_features;
-      ft::StageInput in = ft::describe_shape(face, shape, stage.frame, stage.cell, scratch, descriptors.data());
+      ft::StageInput in = ft::describe_shape(face, shape, stage.frame, stage.cell, stage.norm, scratch, descriptors.data());
       t_features.stop_into(unused, f[k]);
       Timer t_projection;
       ft::project_descriptors(stage, descriptors.data(), phi.data());
