@@ -168,6 +168,16 @@ FT_ALWAYS_INLINE float sum_of_squares(const float* d) {
   }
   return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
 }
+
+FT_ALWAYS_INLINE float sum_of_values(const float* d) {
+  Bins8 a = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (int i = 0; i < kDescriptorSize; i += kOrientationBins) {
+    Bins8 b;
+    std::memcpy(&b, d + i, sizeof(b));
+    a += b;
+  }
+  return ((a[0] + a[1]) + (a[2] + a[3])) + ((a[4] + a[5]) + (a[6] + a[7]));
+}
 #else
 FT_ALWAYS_INLINE void add_scaled8(float* acc, const float* v, float w) {
   for (int o = 0; o < kOrientationBins; ++o) acc[o] += w * v[o];
@@ -176,6 +186,12 @@ FT_ALWAYS_INLINE void add_scaled8(float* acc, const float* v, float w) {
 FT_ALWAYS_INLINE float sum_of_squares(const float* d) {
   float s = 0.0f;
   for (int i = 0; i < kDescriptorSize; ++i) s += d[i] * d[i];
+  return s;
+}
+
+FT_ALWAYS_INLINE float sum_of_values(const float* d) {
+  float s = 0.0f;
+  for (int i = 0; i < kDescriptorSize; ++i) s += d[i];
   return s;
 }
 
@@ -349,12 +365,16 @@ FT_ALWAYS_INLINE bool scale_to_unit(float* d) {
 FT_ALWAYS_INLINE void normalise_body(float* d, DescriptorNorm norm) {
   if (!scale_to_unit(d)) return;
   for (int i = 0; i < kDescriptorSize; ++i) d[i] = std::min(d[i], kDescriptorClip);
-  scale_to_unit(d);
   if (norm == DescriptorNorm::kRootSift) {
-    // The values are >= 0 (weighted gradient magnitudes) and not all zero here.
-    for (int i = 0; i < kDescriptorSize; ++i) d[i] = std::sqrt(d[i]);
-    scale_to_unit(d);
+    // The square roots of the clipped values v at unit L2 length: sqrt(v / sum v).
+    // kSift's last step, rescaling v, would cancel here, so it is skipped (two
+    // passes fewer). The values are >= 0 (weighted
+    // gradient magnitudes) and, after the first step, some of them > 0.
+    const float inv = 1.0f / sum_of_values(d);
+    for (int i = 0; i < kDescriptorSize; ++i) d[i] = std::sqrt(d[i] * inv);
+    return;
   }
+  scale_to_unit(d);
 }
 
 FT_ALWAYS_INLINE void describe_body(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out,
