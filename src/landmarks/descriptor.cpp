@@ -368,8 +368,8 @@ FT_ALWAYS_INLINE void normalise_body(float* d, DescriptorNorm norm) {
   if (norm == DescriptorNorm::kRootSift) {
     // The square roots of the clipped values v at unit L2 length: sqrt(v / sum v).
     // kSift's last step, rescaling v, would cancel here, so it is skipped (two
-    // passes fewer). The values are >= 0 (weighted
-    // gradient magnitudes) and, after the first step, some of them > 0.
+    // passes fewer). The values are >= 0 (weighted gradient magnitudes) and,
+    // after the first step, some of them > 0.
     const float inv = 1.0f / sum_of_values(d);
     for (int i = 0; i < kDescriptorSize; ++i) d[i] = std::sqrt(d[i] * inv);
     return;
