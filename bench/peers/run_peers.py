@@ -448,6 +448,8 @@ def main() -> int:
     # Paths are used relative to the project root, so that what the doc quotes (the
     # commands facetrack echoes, for instance) names no directory of this machine.
     os.chdir(ROOT)
+    # The source state before this run writes anything (its CED plot lands in docs/).
+    source = facetrack_source(Path(args.build))
     if args.render_only:  # the template changed: re-render the last run's figures
         render(json.loads((Path(args.peers_build) / "results" / "peers.json").read_text()), Path(args.doc))
         return 0
@@ -592,7 +594,7 @@ def main() -> int:
     # ---------------------------------------------------------- outputs
     summary = {"date": dt.datetime.now().isoformat(timespec="seconds"), "rows": rows, "tracking": runs,
                "detectors": detectors, "notes": notes, "crosscheck": crosscheck, "faces": len(faces),
-               "command": args.command, "pick": args.pick, "facetrack_source": facetrack_source(Path(args.build)),
+               "command": args.command, "pick": args.pick, "facetrack_source": source,
                "machine": machine_text(), "versions": versions()}
     (work / "peers.json").write_text(json.dumps(summary, indent=1, default=lambda o: None))
     render(summary, Path(args.doc))
