@@ -14,7 +14,7 @@ endif()
 # stages built) are reported as skipped, not passed.
 set_tests_properties(MouseSinks.UinputOnThisMachine PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 if(TARGET facetrack_cli)
-  set_tests_properties(MouseCli.PointerFollowsTheHeadOnTrackedFrames MouseCli.AMissingSinkFailsWithItsReason
-                       PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  set_tests_properties(MouseCli.PointerFollowsTheHeadOnTrackedFrames MouseCli.NoEyeClickOnTheBundledClip
+                       MouseCli.AMissingSinkFailsWithItsReason PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endif()
 ft_add_gtest(test_mouse_camera SOURCES test_mouse_camera.cpp LABELS "mouse;tsan")

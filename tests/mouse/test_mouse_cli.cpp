@@ -126,6 +126,19 @@ TEST(MouseCli, PointerFollowsTheHeadOnTrackedFrames) {
     GTEST_SKIP() << "no tracked frame with a pose: the image stages do not feed the 3D kernel in this build";
 }
 
+TEST(MouseCli, NoEyeClickOnTheBundledClip) {
+  // Nobody in the clip holds an eye shut, so an eye gesture here is a click the
+  // user never made. A landmark model that moved the 3D kernel's closure unit
+  // past eye_closed_on while the eye was open (docs/landmarks.md, "RootSIFT")
+  // clicked once; the shipped one must not. mouth=none: the mouth gestures of
+  // the clip are real.
+  std::vector<Line> lines = parse_pose_lines(run_mouse(kVideo, "--pose --click mouth=none"));
+  bool any_pose = false;
+  for (const Line& l : lines) any_pose = any_pose || (l.tracking == 2 && (l.yaw != 0.0 || l.pitch != 0.0));
+  if (!any_pose) GTEST_SKIP() << "no tracked frame with a pose: the image stages do not feed the 3D kernel";
+  for (const Line& l : lines) EXPECT_EQ(l.gesture, "none") << "frame " << l.frame;
+}
+
 TEST(MouseCli, PointerFollowsTheKernelPoseOfASyntheticHeadSweep) {
   char dir[] = "/tmp/ft_mouse_cli_XXXXXX";
   ASSERT_NE(mkdtemp(dir), nullptr);
