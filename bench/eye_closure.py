@@ -2,6 +2,7 @@
 """How each landmark model drives the eye-closure units on the real videos.
 
 usage: bench/eye_closure.py [--build BUILD_DIR] MODEL.ftlm [MODEL.ftlm ...]
+       bench/eye_closure.py [--build BUILD_DIR] --synthetic [--seed N]
 
 For every model and every video (the bundled clip and the shared ones), runs
 `facetrack track VIDEO --csv` and prints, per eye, the largest closure the head
@@ -10,6 +11,13 @@ frames reach the mouse's default `eye_closed_on` (0.6), and at those frames the
 fitted eyelid opening (mm) and the upper-lid raiser. A landmark change that
 pushes an open eye over 0.6 for long enough makes a click nobody asked for:
 compare models before shipping one (docs/landmarks.md, "RootSIFT").
+
+--synthetic instead runs a synthetic head sweep with known eye closures
+(`facetrack synth --scenario sweep`, 1.5 px landmark noise) through the 3D
+kernel (`facetrack fit`) and prints, on the frames where the truth closes an eye
+by 0.5 or more, the true closure, the fitted closure unit, the fitted upper-lid
+raiser and the fitted eyelid opening against its median on open frames: which
+of the kernel's outputs follows a closure.
 """
 import argparse
 import csv
@@ -47,21 +55,60 @@ def report(rows):
         if over:
             lids = [float(rows[i][lid]) for i in over]
             raiser = [float(rows[i]["upper_lid_raiser"]) for i in over]
+            # The eye's opening on frames the latch reads open (below eye_closed_off, 0.35).
+            open_lids = sorted(float(r[lid]) for r, c in zip(rows, closure) if c < 0.35)
+            open_mm = open_lids[len(open_lids) // 2]
             text += (f" (frames {over[0]}-{over[-1]}; there eyelid opening {min(lids):.1f}-{max(lids):.1f} mm, "
+                     f"{min(lids) / open_mm:.2f}-{max(lids) / open_mm:.2f} of its open median {open_mm:.1f} mm; "
                      f"upper lid raiser {min(raiser):.2f}-{max(raiser):.2f})")
         lines.append(text)
     return lines
 
 
+def synthetic(cli, seed, tmp):
+    lm, truth_csv, states_csv = (Path(tmp) / n for n in ("lm.csv", "truth.csv", "states.csv"))
+    subprocess.run([str(cli), "synth", "--scenario", "sweep", "--seed", str(seed), "--out", str(lm),
+                    "--truth", str(truth_csv)], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run([str(cli), "fit", "--in", str(lm), "--out", str(states_csv), "--width", "640", "--height", "480",
+                    "--focal", "640"], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    with open(truth_csv, newline="") as f:
+        truth = list(csv.DictReader(f))
+    with open(states_csv, newline="") as f:
+        fit = list(csv.DictReader(f))
+    print(f"synthetic sweep, seed {seed}, {len(fit)} frames: frames where the truth closes an eye by >= 0.5")
+    for eye, own, lid in (("left", "left_eye_closed", "eyelid_left_mm"), ("right", "right_eye_closed", "eyelid_right_mm")):
+        def true_closure(r):
+            return max(float(r["eyes_closed"]), float(r[own]))
+        open_lids = sorted(float(fit[i][lid]) for i, r in enumerate(truth[:len(fit)]) if true_closure(r) == 0.0)
+        open_mm = open_lids[len(open_lids) // 2]
+        print(f"  {eye} eye (fitted opening on open frames, median {open_mm:.1f} mm):")
+        for i, r in enumerate(truth[:len(fit)]):
+            c = true_closure(r)
+            if c < 0.5:
+                continue
+            f = fit[i]
+            print(f"    frame {i}: true closure {c:.2f}; fitted closure unit "
+                  f"{max(float(f['eyes_closed']), float(f[own])):.2f}, upper lid raiser "
+                  f"{float(f['upper_lid_raiser']):.2f}, eyelid opening {float(f[lid]):.1f} mm "
+                  f"({float(f[lid]) / open_mm:.2f} of open)")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default="build")
-    ap.add_argument("models", nargs="+")
+    ap.add_argument("--synthetic", action="store_true")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("models", nargs="*")
     args = ap.parse_args()
     cli = Path(args.build) / "tools" / "facetrack"
     if not cli.exists():
         sys.exit(f"bench/eye_closure.py: {cli} not built")
+    if args.synthetic == bool(args.models):
+        sys.exit("bench/eye_closure.py: give models, or --synthetic")
     with tempfile.TemporaryDirectory() as tmp:
+        if args.synthetic:
+            synthetic(cli, args.seed, tmp)
+            return 0
         for model in args.models:
             for video in videos():
                 rows = track(cli, video, model, Path(tmp) / "states.csv")

@@ -48,6 +48,23 @@ case "$case_name" in
     set +e; "$bin" track "$clip" --format h264 2> /dev/null; rc=$?; set -e
     [ "$rc" -eq 2 ] || fail "bad format exit $rc"
     ;;
+  file_frame_times)
+    # A file is filtered at its own frame times (the clip is 25 fps), not at the
+    # speed it decodes, so two runs give the same states; only the measured
+    # latency differs.
+    "$bin" track "$clip" --max-frames 60 --csv "$out/a.csv" --quiet > /dev/null
+    "$bin" track "$clip" --max-frames 60 --csv "$out/b.csv" --quiet > /dev/null
+    col=$(head -1 "$out/a.csv" | tr ',' '\n' | grep -n '^latency_us$' | cut -d: -f1)
+    [ -n "$col" ] || fail "no latency_us column"
+    cut -d, -f"$col" --complement "$out/a.csv" > "$out/a.cut"
+    cut -d, -f"$col" --complement "$out/b.csv" > "$out/b.cut"
+    cmp -s "$out/a.cut" "$out/b.cut" || fail "two runs on the same file gave different states"
+    ts=$(head -1 "$out/a.csv" | tr ',' '\n' | grep -n '^timestamp_us$' | cut -d: -f1)
+    [ "$(sed -n 2p "$out/a.csv" | cut -d, -f"$ts")" = "1" ] || fail "first frame's timestamp"
+    [ "$(sed -n 61p "$out/a.csv" | cut -d, -f"$ts")" = "2360001" ] || fail "60th frame's timestamp: $(sed -n 61p "$out/a.csv" | cut -d, -f"$ts")"
+    lat=$(sed -n 61p "$out/a.csv" | cut -d, -f"$col")
+    [ "$lat" -ge 0 ] && [ "$lat" -lt 10000000 ] || fail "latency $lat us is not a capture-to-state delay"
+    ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "ok: $case_name"

@@ -14,6 +14,7 @@
 #include "cli/frame_source.h"
 #include "cli/state_csv.h"
 #include "cli/state_csv_reader.h"
+#include "common/clock.h"
 #include "common/error.h"
 #include "facetrack.h"
 #include "mouse/mouse_config.h"
@@ -177,7 +178,7 @@ class StateInput {
 class TrackedInput : public StateInput {
  public:
   TrackedInput(const std::string& source, const ft::cli::Args& args)
-      : camera_(ft::cli::FrameInput::is_camera_source(source)), input_(ft::cli::FrameInput::open(source)) {
+      : input_(ft::cli::FrameInput::open(source)) {
     std::fprintf(stderr, "input: %s\n", input_->description().c_str());
     ft_config config;
     ft_config_init(&config);
@@ -194,23 +195,22 @@ class TrackedInput : public StateInput {
     if (csv_) csv_->flush();
   }
   bool next(ft_state& s) override {
+    // A file's frames carry their own frame times (FrameInput), so the filter
+    // and the mouse give the same result on every run.
     if (!input_->next(frame_)) return false;
-    // A file is replayed at its own frame times, not at the speed it decodes,
-    // so the filter (which steps by the time between frames) and the mouse
-    // give the same result on every run. (+1: 0 would mean "arrival time".)
-    if (!camera_) frame_.frame.timestamp_us = std::llround(frame_.media_time_s * 1e6) + 1;
     auto error = [&] { return ft_tracker_error(tracker_); };
     if (frame_.after_outage)
       check([&] { return ft_reset(tracker_); }, "resetting the tracker after the camera came back", error);
     check([&] { return ft_push_frame(tracker_, &frame_.frame); }, "processing a frame", error);
     s.struct_size = sizeof(s);
     check([&] { return ft_get_state(tracker_, &s); }, "reading the state", error);
+    // The tracker's latency is against the frame's timestamp, a video time for files.
+    s.latency_us = ft::steady_clock_us() - frame_.capture_us;
     if (csv_) csv_->write(s);
     return true;
   }
 
  private:
-  bool camera_;
   std::unique_ptr<ft::cli::FrameInput> input_;
   std::unique_ptr<ft::cli::StateCsvWriter> csv_;
   ft::cli::InputFrame frame_;

@@ -112,6 +112,9 @@ class CameraInput : public FrameInput {
 
 class VideoFileInput : public FrameInput {
  public:
+  // Image sequences (and some containers) give no frame rate.
+  static constexpr double kAssumedFps = 30.0;
+
   explicit VideoFileInput(const std::string& path) : path_(path) {
     bool pattern = path.find('%') != std::string::npos;
     struct stat st {};
@@ -134,8 +137,12 @@ class VideoFileInput : public FrameInput {
     else if (decoded_.channels() == 4) cv::cvtColor(decoded_, out.bgr, cv::COLOR_BGRA2BGR);
     else decoded_.copyTo(out.bgr);
     out.index = index_++;
-    out.media_time_s = fps_ > 0.0 ? static_cast<double>(out.index) / fps_ : 0.0;
+    out.media_time_s = static_cast<double>(out.index) / (fps_ > 0.0 ? fps_ : kAssumedFps);
     set_view(out);
+    // The filter steps by the time between frames: decoded at 2000 fps, a 30 fps
+    // video would otherwise be filtered as 2000 fps footage, differently on each
+    // run. (+1: 0 would mean "arrival time".)
+    out.frame.timestamp_us = std::llround(out.media_time_s * 1e6) + 1;
     return true;
   }
   double fps() const override { return fps_; }

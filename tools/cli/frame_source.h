@@ -6,7 +6,11 @@
 // (anything OpenCV's VideoCapture opens; printf patterns such as img_%04d.png
 // read image sequences).
 // Promises: next() yields BGR frames in order with a capture time on the
-// steady clock (the tracker's latency clock) and the position in the stream;
+// steady clock (the tracker's latency clock) and the position in the stream.
+// The frame's timestamp is the capture time for a camera, and the position in
+// the stream for a file (at 30 fps if the file gives no rate): a file is
+// filtered at its own frame times, not at the speed it decodes, and every run
+// on it gives the same states;
 // open() throws ft::Error (FT_ERR_NOT_FOUND, FT_ERR_IO, a camera status) with a
 // message naming the source. A camera unplugged mid-stream is re-opened every
 // second (one stderr line when lost, one when back) and next() then goes on with
@@ -28,9 +32,9 @@ namespace ft::cli {
 
 struct InputFrame {
   cv::Mat bgr;              // the image, 8-bit BGR
-  ft_frame frame{};         // a view of bgr for ft_push_frame; timestamp_us = capture_us
+  ft_frame frame{};         // a view of bgr for ft_push_frame (timestamp: see above)
   int64_t capture_us = 0;   // steady clock at capture (camera: driver timestamp)
-  double media_time_s = 0;  // position in the stream
+  double media_time_s = 0;  // position in the stream (files without a rate: at 30 fps)
   uint64_t index = 0;       // 0-based
   // Camera: the first frame from a device re-opened after an unplug. The face
   // the tracker holds belongs to the old stream: reset it, as the library's
