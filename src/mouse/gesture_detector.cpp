@@ -17,6 +17,21 @@ const char* gesture_name(Gesture g) {
   return "none";
 }
 
+void EyeOpening::update(float mm, bool latch_on, double dt_s) {
+  if (mm <= 0.0f || latch_on) return;  // no measure, or an eye that may be closing
+  if (open_mm_ <= 0.0) {
+    open_mm_ = mm;
+    return;
+  }
+  const double k = std::min(1.0, dt_s / kOpenAverageS);
+  open_mm_ += k * (static_cast<double>(mm) - open_mm_);
+}
+
+bool EyeOpening::confirms_closed(float mm) const {
+  if (mm <= 0.0f) return true;  // no opening in this state: the latch decides alone
+  return open_mm_ > 0.0 && static_cast<double>(mm) <= kClosedOpeningFraction * open_mm_;
+}
+
 bool Hysteresis::update(float value) {
   if (!active_ && value >= on_) active_ = true;
   else if (active_ && value <= off_) active_ = false;
@@ -33,13 +48,16 @@ void GestureDetector::reset() {
   left_eye_.reset();
   right_eye_.reset();
   mouth_.reset();
+  left_opening_.reset();
+  right_opening_.reset();
   eye_pose_ = Gesture::None;
   eye_elapsed_s_ = mouth_elapsed_s_ = dwell_elapsed_s_ = 0;
   eye_spent_ = mouth_spent_ = mouth_timing_ = false;
 }
 
 bool GestureDetector::gesture_in_progress() const {
-  return left_eye_.active() || right_eye_.active() || mouth_.active();
+  return eye_closed(left_eye_, left_opening_, left_mm_) || eye_closed(right_eye_, right_opening_, right_mm_) ||
+         mouth_.active();
 }
 
 Gesture GestureDetector::update_face(const GestureInput& in) {
@@ -49,6 +67,10 @@ Gesture GestureDetector::update_face(const GestureInput& in) {
   }
   left_eye_.update(std::max(in.au[FT_AU_EYES_CLOSED], in.au[FT_AU_LEFT_EYE_CLOSED]));
   right_eye_.update(std::max(in.au[FT_AU_EYES_CLOSED], in.au[FT_AU_RIGHT_EYE_CLOSED]));
+  left_mm_ = in.eyelid_mm != nullptr ? in.eyelid_mm[0] : 0.0f;
+  right_mm_ = in.eyelid_mm != nullptr ? in.eyelid_mm[1] : 0.0f;
+  left_opening_.update(left_mm_, left_eye_.active(), in.dt_s);
+  right_opening_.update(right_mm_, right_eye_.active(), in.dt_s);
   mouth_.update(in.au[FT_AU_JAW_DROP]);
   Gesture eyes = update_eyes(in.dt_s);
   Gesture jaw = update_mouth(in.dt_s);
@@ -56,7 +78,8 @@ Gesture GestureDetector::update_face(const GestureInput& in) {
 }
 
 Gesture GestureDetector::update_eyes(double dt_s) {
-  bool left = left_eye_.active(), right = right_eye_.active();
+  bool left = eye_closed(left_eye_, left_opening_, left_mm_);
+  bool right = eye_closed(right_eye_, right_opening_, right_mm_);
   Gesture pose = left && right ? Gesture::LongBlink
                  : left        ? Gesture::WinkLeft
                  : right       ? Gesture::WinkRight

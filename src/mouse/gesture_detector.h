@@ -10,8 +10,8 @@
 // An eye's closure is the larger of FT_AU_EYES_CLOSED (both lids) and its own
 // per-eye unit (a fit may put a closure in either; the larger counts it once,
 // where a sum would double the noise of two units that move together), read
-// through a hysteresis latch (on at eye_closed_on, off at eye_closed_off);
-// the jaw likewise with mouth_open_on / mouth_open_off. Short blinks (about
+// through a hysteresis latch (on at eye_closed_on, off at eye_closed_off),
+// and confirmed by the eye's fitted lid opening (EyeOpening below); the jaw likewise with mouth_open_on / mouth_open_off. Short blinks (about
 // 100-250 ms) and speech (brief, partial jaw openings) stay below the durations
 // or the on-threshold. After an eye gesture fires, the eyes must both open
 // again before the next one can start (a long blink that ends with one eye
@@ -42,8 +42,33 @@ class Hysteresis {
   bool active_ = false;
 };
 
+// An eye's fitted lid opening (ft_state.eyelid_mm) against its own open-eye
+// opening, averaged over the frames its latch reads open (time constant
+// kOpenAverageS). The closure units alone can say "closed" for an open eye: the
+// 3D fit can raise the closure unit and the upper-lid raiser together and leave
+// the lid where it is (docs/landmarks.md, "RootSIFT": 2.4 s of an open eye read
+// as closed on the bundled clip with one landmark model). The opening has no such
+// freedom, and falls to a quarter to a half of the open one on the synthetic
+// sweep's full closures (bench/eye_closure.py --synthetic). An eye counts as
+// closed only while its latch is on and its opening is at most
+// kClosedOpeningFraction of the open one. A state without an opening (<= 0 mm,
+// e.g. a replayed CSV without those columns) leaves the latch alone in charge.
+class EyeOpening {
+ public:
+  static constexpr double kOpenAverageS = 2.0;
+  static constexpr double kClosedOpeningFraction = 0.7;
+  void update(float mm, bool latch_on, double dt_s);
+  // False while no open-eye opening has been seen yet, unless there is no measure at all.
+  bool confirms_closed(float mm) const;
+  void reset() { open_mm_ = 0.0; }
+
+ private:
+  double open_mm_ = 0.0;  // 0: none seen yet
+};
+
 struct GestureInput {
   const float* au = nullptr;  // FT_AU_COUNT animation units of the state
+  const float* eyelid_mm = nullptr;  // the state's eyelid_mm[2] (subject's left, right); may be null
   double dt_s = 0;
   bool usable = false;        // face tracked with enough confidence
 };
@@ -67,7 +92,13 @@ class GestureDetector {
   void reset();
 
   ft_mouse_config config_;
+  bool eye_closed(const Hysteresis& latch, const EyeOpening& opening, float mm) const {
+    return latch.active() && opening.confirms_closed(mm);
+  }
+
   Hysteresis left_eye_, right_eye_, mouth_;
+  EyeOpening left_opening_, right_opening_;
+  float left_mm_ = 0.0f, right_mm_ = 0.0f;  // this state's openings
   Gesture eye_pose_ = Gesture::None;  // what the eyes are doing now
   double eye_elapsed_s_ = 0;
   bool eye_spent_ = false;

@@ -142,7 +142,7 @@ ft_mouse_event HeadMouse::update(const ft_state& state) {
     // large rotations from clicking or stalling the pointer.
     bool steering = pointer_.commanded_speed(state.rotation_deg[0], state.rotation_deg[1]) >
                     kSteeringFraction * config_.max_speed_px_s;
-    Gesture face = gestures_.update_face({state.au, dt, usable && !steering});
+    Gesture face = gestures_.update_face({state.au, state.eyelid_mm, dt, usable && !steering});
     PointerInput in;
     in.yaw_deg = state.rotation_deg[0];
     in.pitch_deg = state.rotation_deg[1];

@@ -35,6 +35,8 @@ class Script {
   ft_mouse_event frame(float yaw, float pitch, const std::vector<std::pair<int, float>>& au = {}) {
     ft_state s = face_state(t_, yaw, pitch);
     for (auto [index, value] : au) s.au[index] = value;
+    s.eyelid_mm[0] = eyelid_mm_[0];
+    s.eyelid_mm[1] = eyelid_mm_[1];
     return push(s);
   }
   // Holds still long enough for the neutral pose to be taken (0.3 s window).
@@ -74,9 +76,15 @@ class Script {
     return n;
   }
   HeadMouse& mouse() { return mouse_; }
+  // The fitted lid openings of the following frames (0: the state carries none).
+  void set_eyelids(float left_mm, float right_mm) {
+    eyelid_mm_[0] = left_mm;
+    eyelid_mm_[1] = right_mm;
+  }
 
  private:
   HeadMouse mouse_;
+  float eyelid_mm_[2] = {0.0f, 0.0f};
   int64_t t_ = 1000000;
   std::vector<ft_mouse_event> events_;
 };

@@ -116,6 +116,51 @@ TEST(MouseGestures, ThePointerHoldsStillWhileAnEyeIsClosed) {
   EXPECT_GT(s.hold(10, -5.0f, 0, kOpen).dx, 0);
 }
 
+TEST(MouseGestures, AClosureUnitOnAnOpenLidDoesNotClickNorHoldThePointer) {
+  // The 3D fit can read an open eye as closed (closure and upper-lid raiser
+  // raised together): the fitted lid opening stays at its open value, and
+  // that vetoes the latch.
+  Script s(default_mouse_config());
+  s.set_eyelids(7.0f, 7.0f);
+  s.settle(0, 0);
+  s.hold(5, 0, 0, kOpen);
+  ft_mouse_event e = s.hold(frames_for_ms(1500), 0, 0, kRightClosed);
+  s.hold(5, 0, 0, kOpen);
+  EXPECT_EQ(s.count_gestures(FT_ACTION_RIGHT_CLICK), 0);
+  EXPECT_EQ(e.clicks, 0u);
+  s.set_eyelids(7.0f, 6.5f);  // 0.93 of the open opening: still open
+  s.hold(frames_for_ms(1500), 0, 0, kBothClosed);
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 0);
+  // The pointer is not held still by a closure the lids deny.
+  s.set_eyelids(7.0f, 7.0f);
+  ft_mouse_event moving = s.hold(10, 20, 0, kRightClosed);
+  EXPECT_NE(moving.dx, 0);
+}
+
+TEST(MouseGestures, AClosureTheLidsConfirmStillClicks) {
+  Script s(default_mouse_config());
+  s.set_eyelids(7.0f, 7.0f);
+  s.settle(0, 0);
+  s.hold(10, 0, 0, kOpen);  // the open-eye opening: 7 mm
+  s.set_eyelids(7.0f, 2.0f);  // the right lid down to 0.29 of it
+  ft_mouse_event e = s.hold(frames_for_ms(400), 0, 0, kRightClosed);
+  s.set_eyelids(7.0f, 7.0f);
+  s.hold(5, 0, 0, kOpen);
+  EXPECT_EQ(e.clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_RIGHT));
+  s.set_eyelids(2.5f, 2.0f);  // both
+  s.hold(frames_for_ms(600), 0, 0, kBothClosed);
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);
+}
+
+TEST(MouseGestures, NoOpenEyeSeenYetMeansNoEyeClick) {
+  // A tracker that starts on closed-looking eyes has no open-eye opening to
+  // compare with: no eye gesture until the eyes have been seen open.
+  Script s(default_mouse_config());
+  s.set_eyelids(2.0f, 2.0f);
+  s.hold(frames_for_ms(800), 0, 0, kBothClosed);
+  EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 0);
+}
+
 TEST(MouseGestures, GesturesDoNotCountWhileTheHeadSteersThePointerFast) {
   Script s(default_mouse_config());
   s.settle(0, 0);
