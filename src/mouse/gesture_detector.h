@@ -10,10 +10,11 @@
 // An eye's closure is the larger of FT_AU_EYES_CLOSED (both lids) and its own
 // per-eye unit (a fit may put a closure in either; the larger counts it once,
 // where a sum would double the noise of two units that move together), read
-// through a hysteresis latch (on at eye_closed_on, off at eye_closed_off),
-// and confirmed by the eye's fitted lid opening (EyeOpening below); the jaw likewise with mouth_open_on / mouth_open_off. Short blinks (about
-// 100-250 ms) and speech (brief, partial jaw openings) stay below the durations
-// or the on-threshold. After an eye gesture fires, the eyes must both open
+// through a hysteresis latch (on at eye_closed_on, off at eye_closed_off) and
+// confirmed by the eye's fitted lid opening (EyeOpening below); the jaw through
+// a latch with mouth_open_on / mouth_open_off. Short blinks (about 100-250 ms)
+// and speech (brief, partial jaw openings) stay below the durations or the
+// on-threshold. After an eye gesture fires, the eyes must both open
 // again before the next one can start (a long blink that ends with one eye
 // lingering is not also a wink).
 // Requires: a checked config; dt_s >= 0.
@@ -91,11 +92,12 @@ class GestureDetector {
   Gesture update_mouth(double dt_s);
   void reset();
 
-  ft_mouse_config config_;
-  bool eye_closed(const Hysteresis& latch, const EyeOpening& opening, float mm) const {
+  // An eye is closed for the gestures when its latch is on and its lid agrees.
+  static bool eye_closed(const Hysteresis& latch, const EyeOpening& opening, float mm) {
     return latch.active() && opening.confirms_closed(mm);
   }
 
+  ft_mouse_config config_;
   Hysteresis left_eye_, right_eye_, mouth_;
   EyeOpening left_opening_, right_opening_;
   float left_mm_ = 0.0f, right_mm_ = 0.0f;  // this state's openings
