@@ -427,7 +427,9 @@ typedef struct ft_mouse_config {
   int32_t wink_right_action;     /* default FT_ACTION_RIGHT_CLICK */
   int32_t mouth_open_ms;         /* jaw drop held at least this long; default 400 */
   int32_t mouth_open_action;     /* default FT_ACTION_PAUSE_TOGGLE */
-  float eye_closed_on, eye_closed_off;  /* hysteresis on per-eye closure AU; default 0.6 / 0.35 */
+  /* Hysteresis on the per-eye closure AU; default 0.6 / 0.35. A closed latch counts only while
+   * that eye's eyelid_mm is at most 0.7 of its open-eye opening (docs/mouse.md). */
+  float eye_closed_on, eye_closed_off;
   float mouth_open_on, mouth_open_off;  /* hysteresis on jaw-drop AU; default 0.5 / 0.3 */
 } ft_mouse_config;
 
