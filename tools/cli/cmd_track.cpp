@@ -12,10 +12,10 @@
 
 #include "capi/handle.h"
 #include "cli/command.h"
-#include "common/clock.h"
 #include "cli/frame_source.h"
 #include "cli/overlay.h"
 #include "cli/state_csv.h"
+#include "common/clock.h"
 #include "common/error.h"
 #include "facetrack.h"
 
@@ -43,9 +43,7 @@ struct Totals {
   double convert_ms = 0, detect_ms = 0, landmarks_ms = 0, kernel_ms = 0, total_ms = 0;
   double latency_us = 0, max_latency_us = 0;
 
-  // latency_us: from capture to the state read back, measured here: for a file the
-  // frame's timestamp is its time in the video, not a time on the steady clock.
-  void add(const ft_state& s, const ft_stats& st, double latency) {
+  void add(const ft_state& s, const ft_stats& st) {
     ++frames;
     if (s.tracking == FT_TRACKING_TRACKING) ++tracked;
     if (s.detected) ++detections;
@@ -56,8 +54,8 @@ struct Totals {
     landmarks_ms += st.landmarks_ms;
     kernel_ms += st.kernel_ms;
     total_ms += st.total_ms;
-    latency_us += latency;
-    max_latency_us = std::max(max_latency_us, latency);
+    latency_us += static_cast<double>(s.latency_us);
+    max_latency_us = std::max(max_latency_us, static_cast<double>(s.latency_us));
   }
 };
 
@@ -86,13 +84,13 @@ cv::VideoWriter open_overlay(const std::string& path, double fps, cv::Size size)
 }
 
 void print_progress(const ft::cli::InputFrame& in, int64_t count, const ft_state& s, const ft_stats& st,
-                    double latency_us, double fps) {
+                    double fps) {
   char total[32] = "";
   if (count > 0) std::snprintf(total, sizeof(total), "/%lld", static_cast<long long>(count));
   std::fprintf(stderr, "\rframe %llu%s  %5.1f fps  %-9s  latency %6.1f ms  det %5.1f lm %5.1f kf %5.1f ms ",
                static_cast<unsigned long long>(in.index + 1), total, fps,
                s.tracking == FT_TRACKING_TRACKING ? "tracking" : s.tracking == FT_TRACKING_SEARCHING ? "searching" : "no-model",
-               latency_us / 1000.0, st.detect_ms, st.landmarks_ms, st.kernel_ms);
+               static_cast<double>(s.latency_us) / 1000.0, st.detect_ms, st.landmarks_ms, st.kernel_ms);
 }
 
 void print_summary(const Totals& t, double wall_s) {
@@ -174,9 +172,10 @@ int run_track(int argc, char** argv) {
     st.struct_size = sizeof(st);
     check(ft_get_state(tracker.t, &s), tracker.t, "reading the state");
     check(ft_get_stats(tracker.t, &st), tracker.t, "reading the stats");
-    s.latency_us = ft::steady_clock_us() - in.capture_us;  // the tracker's is against a video time for files
-    const double latency_us = static_cast<double>(s.latency_us);
-    totals.add(s, st, latency_us);
+    // Capture to state, measured here: the tracker's own figure is against the
+    // frame's timestamp, which for a file is its time in the video.
+    s.latency_us = ft::steady_clock_us() - in.capture_us;
+    totals.add(s, st);
     if (csv) csv->write(s);
     if (!overlay_path.empty()) {
       if (!overlay.isOpened()) overlay = open_overlay(overlay_path, input->fps(), in.bgr.size());
@@ -186,7 +185,7 @@ int run_track(int argc, char** argv) {
       overlay.write(in.bgr);
     }
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!quiet && (in.index % 10 == 0)) print_progress(in, input->frame_count(), s, st, latency_us, static_cast<double>(totals.frames) / wall);
+    if (!quiet && (in.index % 10 == 0)) print_progress(in, input->frame_count(), s, st, static_cast<double>(totals.frames) / wall);
   }
   std::signal(SIGINT, previous_handler);
   double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
