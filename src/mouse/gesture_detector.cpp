@@ -17,8 +17,10 @@ const char* gesture_name(Gesture g) {
   return "none";
 }
 
-void EyeOpening::update(float mm, bool latch_on, double dt_s) {
-  if (mm <= 0.0f || latch_on) return;  // no measure, or an eye that may be closing
+void Eye::update(float closure, float mm, double dt_s) {
+  latch_.update(closure);
+  mm_ = mm;
+  if (mm <= 0.0f || latch_.active()) return;  // no measure, or an eye that may be closing
   if (open_mm_ <= 0.0) {
     open_mm_ = mm;
     return;
@@ -27,9 +29,16 @@ void EyeOpening::update(float mm, bool latch_on, double dt_s) {
   open_mm_ += k * (static_cast<double>(mm) - open_mm_);
 }
 
-bool EyeOpening::confirms_closed(float mm) const {
-  if (mm <= 0.0f) return true;  // no opening in this state: the latch decides alone
-  return open_mm_ > 0.0 && static_cast<double>(mm) <= kClosedOpeningFraction * open_mm_;
+bool Eye::closed() const {
+  if (!latch_.active()) return false;
+  if (mm_ <= 0.0f) return true;  // no opening in this state: the latch decides alone
+  return open_mm_ > 0.0 && static_cast<double>(mm_) <= kClosedOpeningFraction * open_mm_;
+}
+
+void Eye::reset() {
+  latch_.reset();
+  open_mm_ = 0.0;
+  mm_ = 0.0f;
 }
 
 bool Hysteresis::update(float value) {
@@ -48,16 +57,13 @@ void GestureDetector::reset() {
   left_eye_.reset();
   right_eye_.reset();
   mouth_.reset();
-  left_opening_.reset();
-  right_opening_.reset();
   eye_pose_ = Gesture::None;
   eye_elapsed_s_ = mouth_elapsed_s_ = dwell_elapsed_s_ = 0;
   eye_spent_ = mouth_spent_ = mouth_timing_ = false;
 }
 
 bool GestureDetector::gesture_in_progress() const {
-  return eye_closed(left_eye_, left_opening_, left_mm_) || eye_closed(right_eye_, right_opening_, right_mm_) ||
-         mouth_.active();
+  return left_eye_.closed() || right_eye_.closed() || mouth_.active();
 }
 
 Gesture GestureDetector::update_face(const GestureInput& in) {
@@ -65,12 +71,10 @@ Gesture GestureDetector::update_face(const GestureInput& in) {
     reset();
     return Gesture::None;
   }
-  left_eye_.update(std::max(in.au[FT_AU_EYES_CLOSED], in.au[FT_AU_LEFT_EYE_CLOSED]));
-  right_eye_.update(std::max(in.au[FT_AU_EYES_CLOSED], in.au[FT_AU_RIGHT_EYE_CLOSED]));
-  left_mm_ = in.eyelid_mm != nullptr ? in.eyelid_mm[0] : 0.0f;
-  right_mm_ = in.eyelid_mm != nullptr ? in.eyelid_mm[1] : 0.0f;
-  left_opening_.update(left_mm_, left_eye_.active(), in.dt_s);
-  right_opening_.update(right_mm_, right_eye_.active(), in.dt_s);
+  const float left_mm = in.eyelid_mm != nullptr ? in.eyelid_mm[0] : 0.0f;
+  const float right_mm = in.eyelid_mm != nullptr ? in.eyelid_mm[1] : 0.0f;
+  left_eye_.update(std::max(in.au[FT_AU_EYES_CLOSED], in.au[FT_AU_LEFT_EYE_CLOSED]), left_mm, in.dt_s);
+  right_eye_.update(std::max(in.au[FT_AU_EYES_CLOSED], in.au[FT_AU_RIGHT_EYE_CLOSED]), right_mm, in.dt_s);
   mouth_.update(in.au[FT_AU_JAW_DROP]);
   Gesture eyes = update_eyes(in.dt_s);
   Gesture jaw = update_mouth(in.dt_s);
@@ -78,8 +82,7 @@ Gesture GestureDetector::update_face(const GestureInput& in) {
 }
 
 Gesture GestureDetector::update_eyes(double dt_s) {
-  bool left = eye_closed(left_eye_, left_opening_, left_mm_);
-  bool right = eye_closed(right_eye_, right_opening_, right_mm_);
+  bool left = left_eye_.closed(), right = right_eye_.closed();
   Gesture pose = left && right ? Gesture::LongBlink
                  : left        ? Gesture::WinkLeft
                  : right       ? Gesture::WinkRight

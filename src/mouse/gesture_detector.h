@@ -11,7 +11,7 @@
 // per-eye unit (a fit may put a closure in either; the larger counts it once,
 // where a sum would double the noise of two units that move together), read
 // through a hysteresis latch (on at eye_closed_on, off at eye_closed_off) and
-// confirmed by the eye's fitted lid opening (EyeOpening below); the jaw through
+// confirmed by the eye's fitted lid opening (class Eye below); the jaw through
 // a latch with mouth_open_on / mouth_open_off. Short blinks (about 100-250 ms)
 // and speech (brief, partial jaw openings) stay below the durations or the
 // on-threshold. After an eye gesture fires, the eyes must both open
@@ -43,9 +43,10 @@ class Hysteresis {
   bool active_ = false;
 };
 
-// An eye's fitted lid opening (ft_state.eyelid_mm) against its own open-eye
-// opening, averaged over the frames its latch reads open (time constant
-// kOpenAverageS). The closure units alone can say "closed" for an open eye: the
+// One eye: the latch on its closure unit, confirmed by its fitted lid opening
+// (ft_state.eyelid_mm) against its own open-eye opening, averaged over the frames
+// its latch reads open (time constant kOpenAverageS). The closure units alone
+// can say "closed" for an open eye: the
 // 3D fit can raise the closure unit and the upper-lid raiser together and leave
 // the lid where it is (docs/landmarks.md, "RootSIFT": 2.4 s of an open eye read
 // as closed on the bundled clip with one landmark model). The opening has no such
@@ -54,17 +55,22 @@ class Hysteresis {
 // closed only while its latch is on and its opening is at most
 // kClosedOpeningFraction of the open one. A state without an opening (<= 0 mm,
 // e.g. a replayed CSV without those columns) leaves the latch alone in charge.
-class EyeOpening {
+class Eye {
  public:
   static constexpr double kOpenAverageS = 2.0;
   static constexpr double kClosedOpeningFraction = 0.7;
-  void update(float mm, bool latch_on, double dt_s);
-  // False while no open-eye opening has been seen yet, unless there is no measure at all.
-  bool confirms_closed(float mm) const;
-  void reset() { open_mm_ = 0.0; }
+  Eye(float closed_on, float closed_off) : latch_(closed_on, closed_off) {}
+  // closure: the eye's closure unit; mm: its fitted lid opening (<= 0: none).
+  void update(float closure, float mm, double dt_s);
+  // The latch is on and the lid agrees; never before an open eye was seen,
+  // unless the state carries no opening at all.
+  bool closed() const;
+  void reset();
 
  private:
+  Hysteresis latch_;
   double open_mm_ = 0.0;  // 0: none seen yet
+  float mm_ = 0.0f;       // this state's opening
 };
 
 struct GestureInput {
@@ -92,15 +98,9 @@ class GestureDetector {
   Gesture update_mouth(double dt_s);
   void reset();
 
-  // An eye is closed for the gestures when its latch is on and its lid agrees.
-  static bool eye_closed(const Hysteresis& latch, const EyeOpening& opening, float mm) {
-    return latch.active() && opening.confirms_closed(mm);
-  }
-
   ft_mouse_config config_;
-  Hysteresis left_eye_, right_eye_, mouth_;
-  EyeOpening left_opening_, right_opening_;
-  float left_mm_ = 0.0f, right_mm_ = 0.0f;  // this state's openings
+  Eye left_eye_, right_eye_;
+  Hysteresis mouth_;
   Gesture eye_pose_ = Gesture::None;  // what the eyes are doing now
   double eye_elapsed_s_ = 0;
   bool eye_spent_ = false;
