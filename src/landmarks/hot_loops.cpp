@@ -65,14 +65,16 @@ FT_ALWAYS_INLINE void project_body(const float* descriptors, const float* mean, 
 typedef float Floats8 __attribute__((vector_size(32)));
 
 #if FT_HAVE_AVX2_PATH
-// 8N outputs (N <= 4) of two points at once (compiled for AVX2 only, like the update below): 2N accumulators, each updated
-// once per input value, so the multiply-adds of one input overlap instead of
-// waiting on each other, and each basis row is loaded once for both points.
+// 8N outputs (N <= 4) of two points at once (compiled for AVX2 only, like the
+// update below): 2N accumulators, each updated once per input value, so the
+// multiply-adds of one input overlap instead of waiting on each other, and each
+// basis row is loaded once for both points.
 // (The unroll pragmas keep the accumulators in registers; without them GCC 12
 // kept the arrays on the stack.)
 template <int N>
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* d0, const float* d1, const float* mean, const float* basis_t,
-                                         int length, int dims, int j0, float* out0, float* out1) {
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* d0, const float* d1, const float* mean,
+                                                        const float* basis_t, int length, int dims, int j0,
+                                                        float* out0, float* out1) {
   Floats8 a[N] = {}, b[N] = {};
 #pragma GCC unroll 1
   for (int k = 0; k < length; ++k) {
@@ -111,8 +113,8 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void load8(const uint16_t* p, Floats8& v) {
 FT_TARGET_AVX2 FT_ALWAYS_INLINE float load1(const uint16_t* p) { return _cvtsh_ss(*p); }
 
 template <int N, typename Weight>
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_columns(const float* phi, const Weight* weights, int features, int outputs, int j0,
-                                         float* out) {
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_columns(const float* phi, const Weight* weights, int features,
+                                                        int outputs, int j0, float* out) {
   constexpr int kSets = N <= 4 ? 2 : 1;
   Floats8 acc[kSets][N] = {};
   int k = 0;
@@ -146,8 +148,8 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_columns(const float* phi, const 
 
 // Columns [j0, j0 + 8 * vectors), vectors in 1..8, in one pass.
 template <typename Weight>
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_vectors(const float* phi, const Weight* weights, int features, int outputs, int j0,
-                                         int vectors, float* out) {
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_vectors(const float* phi, const Weight* weights, int features,
+                                                        int outputs, int j0, int vectors, float* out) {
   switch (vectors) {
     case 1: return accumulate_columns<1>(phi, weights, features, outputs, j0, out);
     case 2: return accumulate_columns<2>(phi, weights, features, outputs, j0, out);
@@ -164,8 +166,8 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_vectors(const float* phi, const 
 // weights stream through once, row after row; wider outputs in passes of 64;
 // the last < 8 columns one by one. The AVX2 path only, like project_blocked.
 template <typename Weight>
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_blocked(const float* phi, const Weight* weights, int features, int outputs,
-                                         float* out) {
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_blocked(const float* phi, const Weight* weights, int features,
+                                                        int outputs, float* out) {
   int j0 = 0;
   while (outputs - j0 >= 8) {
     const int vectors = std::min(8, (outputs - j0) / 8);
@@ -183,8 +185,9 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_blocked(const float* phi, const 
 // the last 8, 16 or 24, when dims is a multiple of 8; otherwise, and for an
 // odd last point, project_body. The AVX2 path only: split into SSE halves, the
 // pairs ran 6x slower than project_body.
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean, const float* basis_t, int points,
-                                      int length, int dims, float* phi) {
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean,
+                                                     const float* basis_t, int points, int length, int dims,
+                                                     float* phi) {
   if (dims % 8 != 0) return project_body(descriptors, mean, basis_t, points, length, dims, phi);
   int p = 0;
   for (; p + 2 <= points; p += 2) {
