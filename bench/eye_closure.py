@@ -2,22 +2,25 @@
 """How each landmark model drives the eye-closure units on the real videos.
 
 usage: bench/eye_closure.py [--build BUILD_DIR] MODEL.ftlm [MODEL.ftlm ...]
-       bench/eye_closure.py [--build BUILD_DIR] --synthetic [--seed N]
+       bench/eye_closure.py [--build BUILD_DIR] --synthetic [sweep|lids] [--seed N]
 
 For every model and every video (the bundled clip and the shared ones), runs
 `facetrack track VIDEO --csv` and prints, per eye, the largest closure the head
-mouse reads (the larger of au[EYES_CLOSED] and the eye's own unit), how many
-frames reach the mouse's default `eye_closed_on` (0.6), and at those frames the
+mouse reads (the larger of au[EYES_CLOSED] and the eye's own closure), how many
+frames reach the mouse's default `eye_closed_on` (0.75), and at those frames the
 fitted eyelid opening (mm) and the upper-lid raiser. A landmark change that
-pushes an open eye over 0.6 for long enough makes a click nobody asked for:
+pushes an open eye over it for long enough makes a click nobody asked for:
 compare models before shipping one (docs/landmarks.md, "RootSIFT").
 
---synthetic instead runs a synthetic head sweep with known eye closures
-(`facetrack synth --scenario sweep`, 1.5 px landmark noise) through the 3D
-kernel (`facetrack fit`) and prints, on the frames where the truth closes an eye
-by 0.5 or more, the true closure, the fitted closure unit, the fitted upper-lid
-raiser and the fitted eyelid opening against its median on open frames: which
-of the kernel's outputs follows a closure.
+--synthetic instead runs a synthetic sequence with known eye closures
+(`facetrack synth`, 1.5 px landmark noise) through the 3D kernel (`facetrack
+fit`). "sweep" (the default: a head sweep with blinks and winks) prints, on the
+frames where the truth closes an eye by 0.5 or more, the true closure, the fitted
+closure, the fitted upper-lid raiser and the fitted eyelid opening against its
+median on open frames. "lids" (a still head: shut eyes, winks, half-lowered lids,
+closure units cancelled by the raiser) prints per hold and eye the range of the
+fitted closure and of the opening against that median: what the head mouse's
+thresholds must tell apart (docs/mouse.md).
 """
 import argparse
 import csv
@@ -27,7 +30,12 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-EYE_CLOSED_ON = 0.6  # ft_mouse_config_init's default
+EYE_CLOSED_ON = 0.75  # ft_mouse_config_init's default
+# The holds of `facetrack synth --scenario lids` (synthetic_sequence.h), from
+# 0.2 s after each starts to its end, and the true closure of each eye there.
+LID_HOLDS = (("both eyes shut", 2.3, 3.1, 1.0, 1.0), ("left eye shut", 4.3, 4.7, 1.0, 0.0),
+             ("right eye shut", 5.9, 6.3, 0.0, 1.0), ("lids half lowered", 7.5, 8.6, 0.55, 0.55),
+             ("closure units cancelled by the raiser", 9.8, 10.8, 0.0, 0.0))
 
 
 def videos():
@@ -65,9 +73,35 @@ def report(rows):
     return lines
 
 
-def synthetic(cli, seed, tmp):
+def closure(row, own):
+    return max(float(row["eyes_closed"]), float(row[own]))
+
+
+EYES = (("left", "left_eye_closed", "eyelid_left_mm"), ("right", "right_eye_closed", "eyelid_right_mm"))
+
+
+def lids(truth, fit, fps=30.0):
+    print(f"synthetic lids, {len(fit)} frames: per hold, fitted closure and eyelid opening (share of its open median)")
+    open_median = {}
+    for eye, own, lid in EYES:
+        open_lids = sorted(float(fit[i][lid]) for i, r in enumerate(truth[:len(fit)])
+                           if closure(r, own) == 0.0 and float(r["upper_lid_raiser"]) == 0.0)
+        open_median[eye] = open_lids[len(open_lids) // 2]
+    rows = [("eyes open", [i for i, r in enumerate(truth[:len(fit)]) if i >= fps and all(
+        float(r[k]) == 0.0 for k in ("eyes_closed", "left_eye_closed", "right_eye_closed", "upper_lid_raiser"))])]
+    rows += [(name, range(int(start * fps), int(end * fps) + 1)) for name, start, end, _, _ in LID_HOLDS]
+    for name, frames in rows:
+        parts = []
+        for eye, own, lid in EYES:
+            c = [closure(fit[i], own) for i in frames]
+            o = [float(fit[i][lid]) / open_median[eye] for i in frames]
+            parts.append(f"{eye} {min(c):.2f} to {max(c):.2f}, opening {min(o):.2f}-{max(o):.2f}")
+        print(f"  {name} ({len(frames)} frames): " + "; ".join(parts))
+
+
+def synthetic(cli, scenario, seed, tmp):
     lm, truth_csv, states_csv = (Path(tmp) / n for n in ("lm.csv", "truth.csv", "states.csv"))
-    subprocess.run([str(cli), "synth", "--scenario", "sweep", "--seed", str(seed), "--out", str(lm),
+    subprocess.run([str(cli), "synth", "--scenario", scenario, "--seed", str(seed), "--out", str(lm),
                     "--truth", str(truth_csv)], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     subprocess.run([str(cli), "fit", "--in", str(lm), "--out", str(states_csv), "--width", "640", "--height", "480",
                     "--focal", "640"], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -75,6 +109,9 @@ def synthetic(cli, seed, tmp):
         truth = list(csv.DictReader(f))
     with open(states_csv, newline="") as f:
         fit = list(csv.DictReader(f))
+    if scenario == "lids":
+        lids(truth, fit)
+        return
     print(f"synthetic sweep, seed {seed}, {len(fit)} frames: frames where the truth closes an eye by >= 0.5")
     for eye, own, lid in (("left", "left_eye_closed", "eyelid_left_mm"), ("right", "right_eye_closed", "eyelid_right_mm")):
         def true_closure(r):
@@ -87,7 +124,7 @@ def synthetic(cli, seed, tmp):
             if c < 0.5:
                 continue
             f = fit[i]
-            print(f"    frame {i}: true closure {c:.2f}; fitted closure unit "
+            print(f"    frame {i}: true closure {c:.2f}; fitted closure "
                   f"{max(float(f['eyes_closed']), float(f[own])):.2f}, upper lid raiser "
                   f"{float(f['upper_lid_raiser']):.2f}, eyelid opening {float(f[lid]):.1f} mm "
                   f"({float(f[lid]) / open_mm:.2f} of open)")
@@ -96,18 +133,18 @@ def synthetic(cli, seed, tmp):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default="build")
-    ap.add_argument("--synthetic", action="store_true")
+    ap.add_argument("--synthetic", nargs="?", const="sweep", choices=("sweep", "lids"))
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("models", nargs="*")
     args = ap.parse_args()
     cli = Path(args.build) / "tools" / "facetrack"
     if not cli.exists():
         sys.exit(f"bench/eye_closure.py: {cli} not built")
-    if args.synthetic == bool(args.models):
+    if bool(args.synthetic) == bool(args.models):
         sys.exit("bench/eye_closure.py: give models, or --synthetic")
     with tempfile.TemporaryDirectory() as tmp:
         if args.synthetic:
-            synthetic(cli, args.seed, tmp)
+            synthetic(cli, args.synthetic, args.seed, tmp)
             return 0
         for model in args.models:
             for video in videos():

@@ -181,20 +181,25 @@ FT_API void ft_config_init(ft_config *config);
 
 /* ---------------------------------------------------------------- state */
 /* Animation units, indices into ft_state.au / au_std. Values are Candide-3
- * animation-unit coefficients: 0 = neutral, about 1 = full extent. */
+ * animation-unit coefficients: 0 = neutral, about 1 = full extent.
+ * The three eye closures are the lids' net closure instead: how far the fitted
+ * units together narrow the gap between the eyelid landmarks, in units of one
+ * eye's full closure (0 = the neutral gap, 1 = lids meet, below 0 = wider than
+ * neutral). The upper lid raiser is already in them: drive an avatar's blink
+ * with max(0, closure) and its eye-wide shape with max(0, -closure). */
 #define FT_AU_UPPER_LIP_RAISER      0  /* Candide AUV0,  FACS AU10 */
 #define FT_AU_JAW_DROP              1  /* Candide AUV11, FACS AU26/27 */
 #define FT_AU_LIP_STRETCHER         2  /* Candide AUV2,  FACS AU20 */
 #define FT_AU_BROW_LOWERER          3  /* Candide AUV3,  FACS AU4 */
 #define FT_AU_LIP_CORNER_DEPRESSOR  4  /* Candide AUV14, FACS AU13/15 */
 #define FT_AU_OUTER_BROW_RAISER     5  /* Candide AUV5,  FACS AU2 */
-#define FT_AU_EYES_CLOSED           6  /* Candide AUV6,  FACS AU42/43/44/45 (both eyes) */
+#define FT_AU_EYES_CLOSED           6  /* Candide AUV6,  FACS AU43/45: mean of the two eyes' net closure */
 #define FT_AU_LID_TIGHTENER         7  /* Candide AUV7,  FACS AU7 */
 #define FT_AU_NOSE_WRINKLER         8  /* Candide AUV8,  FACS AU9 */
 #define FT_AU_LIP_PRESSER           9  /* Candide AUV9,  FACS AU23/24 */
 #define FT_AU_UPPER_LID_RAISER     10  /* Candide AUV10, FACS AU5 */
-#define FT_AU_LEFT_EYE_CLOSED      11  /* subject's left eye, from MPEG-4 FAPs 19/21 */
-#define FT_AU_RIGHT_EYE_CLOSED     12  /* subject's right eye, from MPEG-4 FAPs 20/22 */
+#define FT_AU_LEFT_EYE_CLOSED      11  /* subject's left eye, net closure (MPEG-4 FAPs 19/21 lids) */
+#define FT_AU_RIGHT_EYE_CLOSED     12  /* subject's right eye, net closure (FAPs 20/22 lids) */
 #define FT_AU_COUNT                13
 
 /* Lowercase name of an animation unit ("jaw_drop", ...); NULL when index is
@@ -427,8 +432,8 @@ typedef struct ft_mouse_config {
   int32_t wink_right_action;     /* default FT_ACTION_RIGHT_CLICK */
   int32_t mouth_open_ms;         /* jaw drop held at least this long; default 400 */
   int32_t mouth_open_action;     /* default FT_ACTION_PAUSE_TOGGLE */
-  /* Hysteresis on the per-eye closure AU; default 0.6 / 0.35. A closed latch counts only while
-   * that eye's eyelid_mm is at most 0.7 of its open-eye opening (docs/mouse.md). */
+  /* Hysteresis on the per-eye closure AU; default 0.75 / 0.45. A closed latch counts only while
+   * that eye's eyelid_mm is at most 0.4 of its open-eye opening (docs/mouse.md). */
   float eye_closed_on, eye_closed_off;
   float mouth_open_on, mouth_open_off;  /* hysteresis on jaw-drop AU; default 0.5 / 0.3 */
 } ft_mouse_config;

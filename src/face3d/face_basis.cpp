@@ -55,6 +55,17 @@ FaceBasis::FaceBasis(CandideModel model) : model_(std::move(model)) {
   slide_mean_ = corner_slide_rows(mean_full_);
   slide_shape_ = corner_slide_rows(shape_full_);
   slide_anim_ = corner_slide_rows(anim_full_);
+  const MeasureLandmarks lids;
+  const std::array<int, 2> closure_unit = {{kAnimLeftEyeClosed, kAnimRightEyeClosed}};
+  const std::array<std::array<std::array<int, 2>, 2>, 2> pairs = {{lids.left_eye_pairs, lids.right_eye_pairs}};
+  for (size_t eye = 0; eye < 2; ++eye) {
+    const Eigen::RowVectorXd gap = lid_gap_rows(pairs[eye]);
+    const double full = gap[closure_unit[eye]];
+    if (!(full < 0))
+      throw Error(FT_ERR_BAD_MODEL, format("face model: the %s eye's closure unit does not narrow its lids",
+                                           eye == 0 ? "left" : "right"));
+    lid_closure_[eye] = gap / full;
+  }
   Eigen::MatrixXd mean_as_matrix = mean_full_;
   pupil_l_ = vertex_mean(mean_as_matrix, left_pupil_vertices()).col(0);
   pupil_r_ = vertex_mean(mean_as_matrix, right_pupil_vertices()).col(0);
@@ -90,6 +101,14 @@ Eigen::MatrixXd FaceBasis::corner_slide_rows(const Eigen::MatrixXd& full) const 
     out.middleRows(3 * static_cast<Eigen::Index>(j), 3) = full.middleRows(3 * lv.b, 3) - full.middleRows(3 * lv.a, 3);
   }
   return out;
+}
+
+// Per animation unit, the change of the mean vertical (model y) gap between the
+// upper and lower lid landmarks of the pairs; negative = the lids come closer.
+Eigen::RowVectorXd FaceBasis::lid_gap_rows(const std::array<std::array<int, 2>, 2>& pairs) const {
+  Eigen::RowVectorXd gap = Eigen::RowVectorXd::Zero(anim_lm_.cols());
+  for (const auto& [upper, lower] : pairs) gap += anim_lm_.row(3 * upper + 1) - anim_lm_.row(3 * lower + 1);
+  return gap / static_cast<double>(pairs.size());
 }
 
 Eigen::Matrix3Xd FaceBasis::mesh(const Eigen::VectorXd& s, const Eigen::VectorXd& a) const {

@@ -12,6 +12,9 @@
 // tightener) is a combination of them and AUV10 on the eyelids, so neither can
 // be told apart from the 68 landmarks: they are not estimated (see
 // FaceKernel for what is reported instead).
+// Because the closure units and AUV10 (upper lid raiser) move the same lids in
+// opposite directions, a fit can raise both and leave the lids where they were;
+// lid_closure_weights() turns the units into the lids' net closure instead.
 // Requires: a Candide-3 model with 113 vertices and the units above.
 // Promises: throws ft::Error(FT_ERR_BAD_MODEL) naming what is missing.
 // Thread safety: immutable after construction.
@@ -63,6 +66,15 @@ class FaceBasis {
   const Eigen::MatrixXd& landmark_shape() const { return shape_lm_; }
   const Eigen::MatrixXd& landmark_animation() const { return anim_lm_; }
 
+  // The lids' net closure of one eye (0: subject's left, 1: right) as a linear
+  // function of the animation vector, closure = w . a: how far the units
+  // together narrow the vertical gap between the eyelid landmarks
+  // (MeasureLandmarks' pairs), in units of what that eye's closure unit alone
+  // does at 1. So the closure unit alone reads as itself, 1 = shut, 0 = the
+  // neutral gap, and below 0 = wider than neutral (the upper lid raiser counts
+  // against it). Linear because the basis is, and independent of s.
+  const Eigen::RowVectorXd& lid_closure_weights(int eye) const { return lid_closure_[eye == 0 ? 0 : 1]; }
+
   // The outer mouth corners (iBUG 48, 54) sit on a blend of Candide's lip
   // corner and inner corner vertices (correspondence.cpp). A view-dependent
   // shift dw of that blend weight moves corner j (0: iBUG 48, 1: iBUG 54) by
@@ -83,6 +95,7 @@ class FaceBasis {
   void add_animation(const std::string& name, const Eigen::VectorXd& column, int index);
   Eigen::MatrixXd landmark_rows(const Eigen::MatrixXd& full) const;
   Eigen::MatrixXd corner_slide_rows(const Eigen::MatrixXd& full) const;
+  Eigen::RowVectorXd lid_gap_rows(const std::array<std::array<int, 2>, 2>& pairs) const;
 
   CandideModel model_;
   Eigen::VectorXd mean_full_;
@@ -91,6 +104,7 @@ class FaceBasis {
   Eigen::MatrixXd shape_lm_, anim_lm_;
   Eigen::VectorXd slide_mean_;
   Eigen::MatrixXd slide_shape_, slide_anim_;
+  std::array<Eigen::RowVectorXd, 2> lid_closure_;
   Eigen::Vector3d pupil_l_, pupil_r_;
   Eigen::Matrix3Xd pupil_l_s_, pupil_r_s_;
   std::vector<std::string> animation_names_, shape_names_;

@@ -626,12 +626,20 @@ KernelResult FaceKernel::result(double rms_px, const Eigen::Matrix2Xd& projected
   set(FT_AU_NOSE_WRINKLER, kAnimNoseWrinkler);
   set(FT_AU_LIP_PRESSER, kAnimLipPresser);
   set(FT_AU_UPPER_LID_RAISER, kAnimUpperLidRaiser);
-  set(FT_AU_LEFT_EYE_CLOSED, kAnimLeftEyeClosed);
-  set(FT_AU_RIGHT_EYE_CLOSED, kAnimRightEyeClosed);
-  // Both eyes: the mean of the two closures (AUV6 is their sum on the mesh).
-  const int le = kAnimLeftEyeClosed, re = kAnimRightEyeClosed;
-  r.au[FT_AU_EYES_CLOSED] = 0.5 * (est(le) + est(re));
-  r.au_std[FT_AU_EYES_CLOSED] = 0.5 * std::sqrt(std::max(0.0, var(le, le) + var(re, re) + 2 * var(le, re)));
+  // The closures are the lids' net closure, not the closure units: the fit can
+  // raise a closure unit and the upper lid raiser together and leave the lids
+  // open, and an avatar's blink must follow the lids (FaceBasis).
+  const auto a = x.segment(L.animation(), L.animation_count);
+  const auto P_aa = P.block(L.animation(), L.animation(), L.animation_count, L.animation_count);
+  auto set_combination = [&](int au, const Eigen::RowVectorXd& w) {
+    r.au[static_cast<size_t>(au)] = w.dot(a);
+    r.au_std[static_cast<size_t>(au)] = std::sqrt(std::max(0.0, (w * P_aa * w.transpose())(0, 0)));
+  };
+  const Eigen::RowVectorXd& left = basis_.lid_closure_weights(0);
+  const Eigen::RowVectorXd& right = basis_.lid_closure_weights(1);
+  set_combination(FT_AU_LEFT_EYE_CLOSED, left);
+  set_combination(FT_AU_RIGHT_EYE_CLOSED, right);
+  set_combination(FT_AU_EYES_CLOSED, 0.5 * (left + right));  // both eyes: the mean (AUV6 is their sum)
   // AUV7 (lid tightener) cannot be told from eye closure + upper lid raiser
   // with 68 landmarks: not measured, so 0 with the prior's uncertainty.
   r.au[FT_AU_LID_TIGHTENER] = 0;

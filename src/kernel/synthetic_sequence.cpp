@@ -26,11 +26,35 @@ double pulse(double t, double start, double length, double peak) {
   return peak * std::pow(std::sin(M_PI * (t - start) / length), 2);
 }
 
+// A held AU: up over `ramp` seconds from `start`, held for `hold`, down again.
+double plateau(double t, double start, double hold, double peak) {
+  constexpr double ramp = 0.1;
+  if (t < start || t > start + hold + 2 * ramp) return 0.0;
+  if (t < start + ramp) return pulse(t, start, 2 * ramp, peak);
+  if (t <= start + ramp + hold) return peak;
+  return pulse(t - hold, start, 2 * ramp, peak);
+}
+
+// The "lids" scenario, in seconds: what the head mouse must and must not take
+// for a closed eye.
+struct LidEvent {
+  double start, hold, left, right, raiser;
+};
+constexpr LidEvent kLidEvents[] = {
+    {2.0, 1.0, 1.0, 1.0, 0.0},    // both eyes shut for 1 s (a long blink)
+    {4.0, 0.6, 1.0, 0.0, 0.0},    // left eye shut 0.6 s (a wink)
+    {5.6, 0.6, 0.0, 1.0, 0.0},    // right eye shut 0.6 s
+    {7.2, 1.3, 0.55, 0.55, 0.0},  // both lids lowered about half way (drowsy, looking down)
+    {9.5, 1.2, 0.9, 0.9, -1.0},   // closure units at 0.9 and the raiser that keeps the lids open
+};
+
 Pose scenario_pose(const std::string& scenario, double t) {
   const Eigen::Vector3d base_t(0, 0, 420);
   Pose p{Eigen::Vector3d::Zero(), base_t};
   if (scenario == "static") {
     p.ypr_deg = Eigen::Vector3d(10, -5, 3);
+  } else if (scenario == "lids") {
+    p.ypr_deg = Eigen::Vector3d(5, -5, 0);
   } else if (scenario == "step") {
     p.ypr_deg = Eigen::Vector3d(t < 4.0 ? 0.0 : 20.0, 0, 0);
   } else if (scenario == "ramp") {
@@ -47,7 +71,21 @@ Pose scenario_pose(const std::string& scenario, double t) {
   return p;
 }
 
-Eigen::VectorXd scenario_animation(const std::string& scenario, double t, int count) {
+// The raiser of a LidEvent is -1 for "the amount that restores the lid gap".
+Eigen::VectorXd lid_animation(const FaceBasis& basis, double t) {
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(basis.animation_count());
+  for (const LidEvent& e : kLidEvents) {
+    a[kAnimLeftEyeClosed] += plateau(t, e.start, e.hold, e.left);
+    a[kAnimRightEyeClosed] += plateau(t, e.start, e.hold, e.right);
+    if (e.raiser < 0)
+      a[kAnimUpperLidRaiser] += plateau(t, e.start, e.hold, -e.left / basis.lid_closure_weights(0)[kAnimUpperLidRaiser]);
+  }
+  return a;
+}
+
+Eigen::VectorXd scenario_animation(const FaceBasis& basis, const std::string& scenario, double t) {
+  const int count = basis.animation_count();
+  if (scenario == "lids") return lid_animation(basis, t);
   Eigen::VectorXd a = Eigen::VectorXd::Zero(count);
   if (scenario != "sweep") return a;
   a[kAnimJawDrop] = pulse(t, 3.0, 1.5, 0.8) + pulse(t, 12.0, 2.0, 0.5);
@@ -71,10 +109,11 @@ double duration_s(const std::string& scenario) {
   if (scenario == "static") return 10.0;
   if (scenario == "step") return 8.0;
   if (scenario == "ramp") return 6.0;
+  if (scenario == "lids") return 12.0;
   return 20.0;
 }
 
-std::array<double, FT_AU_COUNT> as_public_aus(const Eigen::VectorXd& a) {
+std::array<double, FT_AU_COUNT> as_public_aus(const FaceBasis& basis, const Eigen::VectorXd& a) {
   std::array<double, FT_AU_COUNT> au{};
   au[FT_AU_UPPER_LIP_RAISER] = a[kAnimUpperLipRaiser];
   au[FT_AU_JAW_DROP] = a[kAnimJawDrop];
@@ -82,20 +121,22 @@ std::array<double, FT_AU_COUNT> as_public_aus(const Eigen::VectorXd& a) {
   au[FT_AU_BROW_LOWERER] = a[kAnimBrowLowerer];
   au[FT_AU_LIP_CORNER_DEPRESSOR] = a[kAnimLipCornerDepressor];
   au[FT_AU_OUTER_BROW_RAISER] = a[kAnimOuterBrowRaiser];
-  au[FT_AU_EYES_CLOSED] = 0.5 * (a[kAnimLeftEyeClosed] + a[kAnimRightEyeClosed]);
   au[FT_AU_NOSE_WRINKLER] = a[kAnimNoseWrinkler];
   au[FT_AU_LIP_PRESSER] = a[kAnimLipPresser];
   au[FT_AU_UPPER_LID_RAISER] = a[kAnimUpperLidRaiser];
-  au[FT_AU_LEFT_EYE_CLOSED] = a[kAnimLeftEyeClosed];
-  au[FT_AU_RIGHT_EYE_CLOSED] = a[kAnimRightEyeClosed];
+  // As FaceKernel reports them: the lids' net closure.
+  au[FT_AU_LEFT_EYE_CLOSED] = basis.lid_closure_weights(0).dot(a);
+  au[FT_AU_RIGHT_EYE_CLOSED] = basis.lid_closure_weights(1).dot(a);
+  au[FT_AU_EYES_CLOSED] = 0.5 * (au[FT_AU_LEFT_EYE_CLOSED] + au[FT_AU_RIGHT_EYE_CLOSED]);
   return au;
 }
 
 }  // namespace
 
 std::vector<SyntheticFrame> make_synthetic_sequence(const FaceBasis& basis, const SyntheticSpec& spec) {
-  if (spec.scenario != "sweep" && spec.scenario != "static" && spec.scenario != "step" && spec.scenario != "ramp")
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("unknown synthetic scenario '%s' (sweep, static, step, ramp)",
+  if (spec.scenario != "sweep" && spec.scenario != "static" && spec.scenario != "step" && spec.scenario != "ramp" &&
+      spec.scenario != "lids")
+    throw Error(FT_ERR_INVALID_ARGUMENT, format("unknown synthetic scenario '%s' (sweep, static, step, ramp, lids)",
                                                 spec.scenario.c_str()));
   if (spec.width < 64 || spec.height < 64 || !(spec.fps > 0) || !(spec.noise_px >= 0))
     throw Error(FT_ERR_INVALID_ARGUMENT, "synthetic sequence: bad image size, fps or noise");
@@ -124,8 +165,8 @@ std::vector<SyntheticFrame> make_synthetic_sequence(const FaceBasis& basis, cons
     f.rotation_deg = pose.ypr_deg;
     f.translation_mm = pose.t_mm;
     f.shape = shape;
-    f.animation = scenario_animation(spec.scenario, t, L.animation_count);
-    f.au = as_public_aus(f.animation);
+    f.animation = scenario_animation(basis, spec.scenario, t);
+    f.au = as_public_aus(basis, f.animation);
     Eigen::VectorXd x = projection.neutral_state(pose.ypr_deg * kDeg, pose.t_mm);
     x.segment(L.shape(), L.shape_count) = shape.head(L.shape_count);
     x.segment<2>(L.scale()) = shape.tail<2>();

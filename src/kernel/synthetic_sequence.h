@@ -12,6 +12,11 @@
 //   "ramp":   still at yaw -36 for 2 s, then a constant-rate turn at 60 deg/s
 //             to +36 (1.2 s), held there to 6 s, neutral face (the lag of a
 //             motion model on a steady turn, which a step does not show)
+//   "lids":   a still head (yaw 5, pitch -5) for 12 s: both eyes shut 1 s from
+//             2 s, the left eye 0.6 s from 4 s, the right 0.6 s from 5.6 s, both
+//             lids half lowered (0.55) for 1.3 s from 7.2 s, and from 9.5 s for
+//             1.2 s the closure units at 0.9 with the upper lid raiser that keeps
+//             the lids open (net closure 0); each with 0.1 s ramps
 // The person's shape (14 SUs ~ N(0, 0.3^2), face proportions ~ N(1, 0.03^2)) is
 // drawn from the seed. The face is ~200 px wide at 640x480 (focal = width).
 // The jaw points come from the model's fixed contour blend, which is kinder

@@ -7,9 +7,9 @@
 //  - mouth open: jaw drop held for mouth_open_ms;
 //  - dwell: the pointer within dwell_radius_px for dwell_ms (armed again only
 //    after it leaves that radius, so a resting pointer clicks once, not forever).
-// An eye's closure is the larger of FT_AU_EYES_CLOSED (both lids) and its own
-// per-eye unit (a fit may put a closure in either; the larger counts it once,
-// where a sum would double the noise of two units that move together), read
+// An eye's closure is the larger of FT_AU_EYES_CLOSED (both lids' mean) and its
+// own (a state from elsewhere may carry a closure in either; the larger counts
+// it once, where a sum would double the noise of values that move together), read
 // through a hysteresis latch (on at eye_closed_on, off at eye_closed_off) and
 // confirmed by the eye's fitted lid opening (class Eye below); the jaw through
 // a latch with mouth_open_on / mouth_open_off. Short blinks (about 100-250 ms)
@@ -43,24 +43,23 @@ class Hysteresis {
   bool active_ = false;
 };
 
-// One eye: the latch on its closure unit, confirmed by its fitted lid opening
-// (ft_state.eyelid_mm) against its own open-eye opening, averaged over the frames
-// its latch reads open (time constant kOpenAverageS). The closure units alone
-// can say "closed" for an open eye: the
-// 3D fit can raise the closure unit and the upper-lid raiser together and leave
-// the lid where it is (docs/landmarks.md, "RootSIFT": 2.4 s of an open eye read
-// as closed on the bundled clip with one landmark model). The opening has no such
-// freedom, and falls to a quarter to a half of the open one on the synthetic
-// sweep's full closures (bench/eye_closure.py --synthetic). An eye counts as
-// closed only while its latch is on and its opening is at most
+// One eye: the latch on its closure (the kernel's net lid closure, 1 = shut),
+// confirmed by its fitted lid opening (ft_state.eyelid_mm) against its own
+// open-eye opening, averaged over the frames its latch reads open (time
+// constant kOpenAverageS). The closure is measured against the face model's
+// neutral lids, the opening against this person's open eyes: both must agree.
+// On the synthetic "lids" scenario shut eyes read >= 0.83 at <= 0.17 of the
+// open opening and half-lowered lids <= 0.59 at >= 0.40; a real half-lid droop
+// read up to 0.82 at >= 0.49 (docs/mouse.md, bench/eye_closure.py). An eye
+// counts as closed only while its latch is on and its opening is at most
 // kClosedOpeningFraction of the open one. A state without an opening (<= 0 mm,
 // e.g. a replayed CSV without those columns) leaves the latch alone in charge.
 class Eye {
  public:
   static constexpr double kOpenAverageS = 2.0;
-  static constexpr double kClosedOpeningFraction = 0.7;
+  static constexpr double kClosedOpeningFraction = 0.4;
   Eye(float closed_on, float closed_off) : latch_(closed_on, closed_off) {}
-  // closure: the eye's closure unit; mm: its fitted lid opening (<= 0: none).
+  // closure: the eye's closure; mm: its fitted lid opening (<= 0: none).
   void update(float closure, float mm, double dt_s);
   // The latch is on and the lid agrees; never before an open eye was seen,
   // unless the state carries no opening at all.

@@ -34,8 +34,8 @@ ft_mouse_config default_mouse_config() {
   c.wink_right_action = FT_ACTION_RIGHT_CLICK;
   c.mouth_open_ms = 400;
   c.mouth_open_action = FT_ACTION_PAUSE_TOGGLE;
-  c.eye_closed_on = 0.6f;
-  c.eye_closed_off = 0.35f;
+  c.eye_closed_on = 0.75f;
+  c.eye_closed_off = 0.45f;
   c.mouth_open_on = 0.5f;
   c.mouth_open_off = 0.3f;
   return c;

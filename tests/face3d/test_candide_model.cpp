@@ -122,4 +122,40 @@ TEST(FaceBasis, EyeClosureUnitsCloseEachEyeLikeHalfOfAuv6) {
   EXPECT_NE(basis.animation_names()[ft::kAnimJawDrop].find("Jaw drop"), std::string::npos);
 }
 
+// The lids' net closure: the closure unit alone reads as itself, a raiser that
+// puts the lids back where they were cancels it, and nothing else is needed to
+// read it (independent of the person's shape).
+TEST(FaceBasis, LidClosureWeightsMeasureTheNetClosureOfEachEye) {
+  ft::FaceBasis basis(ft::load_candide3(kModelPath));
+  const Eigen::RowVectorXd& left = basis.lid_closure_weights(0);
+  const Eigen::RowVectorXd& right = basis.lid_closure_weights(1);
+  EXPECT_DOUBLE_EQ(left[ft::kAnimLeftEyeClosed], 1.0);
+  EXPECT_DOUBLE_EQ(right[ft::kAnimRightEyeClosed], 1.0);
+  EXPECT_NEAR(left[ft::kAnimRightEyeClosed], 0.0, 1e-12);  // one eye's closure leaves the other
+  EXPECT_NEAR(right[ft::kAnimLeftEyeClosed], 0.0, 1e-12);
+  EXPECT_LT(left[ft::kAnimUpperLidRaiser], 0.0);  // the raiser opens the lids
+  EXPECT_LT(right[ft::kAnimUpperLidRaiser], 0.0);
+
+  // Closure 0.9 with the raiser that restores the gap: the lids are open, and
+  // the mean vertical gap of the lid pairs is the neutral one.
+  Eigen::VectorXd s = Eigen::VectorXd::Zero(basis.shape_count()), a = Eigen::VectorXd::Zero(basis.animation_count());
+  auto gap = [&](const Eigen::VectorXd& units) {
+    Eigen::Matrix3Xd lm = basis.landmarks(s, units);
+    return 0.5 * ((lm(1, 43) - lm(1, 47)) + (lm(1, 44) - lm(1, 46)));
+  };
+  const double neutral = gap(a);
+  a[ft::kAnimLeftEyeClosed] = 0.9;
+  a[ft::kAnimUpperLidRaiser] = -0.9 / left[ft::kAnimUpperLidRaiser];
+  EXPECT_NEAR(left.dot(a), 0.0, 1e-12);
+  EXPECT_NEAR(gap(a), neutral, 1e-9);
+  // Half the gap closed, whatever the shape units say.
+  a.setZero();
+  a[ft::kAnimLeftEyeClosed] = 0.5;
+  for (int k = 0; k < basis.shape_count(); ++k) s[k] = 0.4 * ((k % 3) - 1);
+  const Eigen::VectorXd none = Eigen::VectorXd::Zero(basis.animation_count());
+  Eigen::VectorXd shut = none;
+  shut[ft::kAnimLeftEyeClosed] = 1.0;
+  EXPECT_NEAR((gap(none) - gap(a)) / (gap(none) - gap(shut)), left.dot(a), 1e-9);
+}
+
 }  // namespace

@@ -69,6 +69,40 @@ TEST(FaceKernel, HoldsAStillHeadWithinATenthOfADegree) {
   }
 }
 
+// The closures report the lids, not the closure units: shut eyes read shut,
+// half-lowered lids half, and closure units that the upper lid raiser cancels
+// (the fit's own ambiguity) read open. Frames from 0.2 s into each hold of the
+// "lids" scenario (synthetic_sequence.h) to its end.
+TEST(FaceKernel, EyeClosuresFollowTheLidsNotTheClosureUnits) {
+  const std::vector<ft::SyntheticFrame> frames = sequence("lids", 1.5, 1);
+  ft::KernelConfig config;
+  config.fixed_sigma_px = 1.5;
+  ft::FaceKernel kernel(basis(), config);
+  ft::KernelRun run = ft::run_kernel(kernel, frames);
+  ASSERT_EQ(run.lost_frames, 0);
+  struct Hold {
+    double start_s, end_s, left, right;
+  };
+  const Hold holds[] = {{2.3, 3.1, 1.0, 1.0}, {4.3, 4.7, 1.0, 0.0}, {5.9, 6.3, 0.0, 1.0},
+                        {7.5, 8.6, 0.55, 0.55}, {9.8, 10.8, 0.0, 0.0}};
+  double raiser_max = 0;
+  for (const Hold& h : holds) {
+    for (int k = static_cast<int>(h.start_s * 30); k <= static_cast<int>(h.end_s * 30); ++k) {
+      const ft::KernelResult& r = run.results[static_cast<size_t>(k)];
+      const auto& truth = frames[static_cast<size_t>(k)].au;
+      ASSERT_NEAR(truth[FT_AU_LEFT_EYE_CLOSED], h.left, 1e-9) << "frame " << k;
+      ASSERT_NEAR(truth[FT_AU_RIGHT_EYE_CLOSED], h.right, 1e-9) << "frame " << k;
+      EXPECT_NEAR(r.au[FT_AU_LEFT_EYE_CLOSED], h.left, 0.3) << "frame " << k;
+      EXPECT_NEAR(r.au[FT_AU_RIGHT_EYE_CLOSED], h.right, 0.3) << "frame " << k;
+      EXPECT_NEAR(r.au[FT_AU_EYES_CLOSED], 0.5 * (r.au[FT_AU_LEFT_EYE_CLOSED] + r.au[FT_AU_RIGHT_EYE_CLOSED]), 1e-9);
+      EXPECT_GT(r.au_std[FT_AU_LEFT_EYE_CLOSED], 0.0);
+      if (h.start_s > 9) raiser_max = std::max(raiser_max, r.au[FT_AU_UPPER_LID_RAISER]);
+    }
+  }
+  // The last hold is the ambiguous case: the fit does raise the raiser.
+  EXPECT_GT(raiser_max, 1.0);
+}
+
 TEST(FaceKernel, NoiselessLandmarksGiveAnAccuratePose) {
   ft::KernelFigures f = figures(sequence("static", 0.05), FT_MOTION_ZERO_ORDER, 0.3);
   for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.3) << k;

@@ -57,7 +57,7 @@ TEST(MouseCapi, BadConfigValuesAreRefusedByName) {
       {"smoothing", [](ft_mouse_config& c) { c.smoothing = 1.5f; }},
       {"screen_width", [](ft_mouse_config& c) { c.screen_width = 0; }},
       {"wink_left_action", [](ft_mouse_config& c) { c.wink_left_action = 99; }},
-      {"eye_closed_off", [](ft_mouse_config& c) { c.eye_closed_off = 0.7f; }},
+      {"eye_closed_off", [](ft_mouse_config& c) { c.eye_closed_off = 0.8f; }},
       {"HID sink needs", [](ft_mouse_config& c) { c.sink = FT_MOUSE_SINK_HID; }},
   };
   for (const Case& k : cases) {

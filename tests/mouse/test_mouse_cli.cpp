@@ -139,18 +139,46 @@ TEST(MouseCli, NoEyeClickOnTheBundledClip) {
   for (const Line& l : lines) EXPECT_EQ(l.gesture, "none") << "frame " << l.frame;
 }
 
-TEST(MouseCli, PointerFollowsTheKernelPoseOfASyntheticHeadSweep) {
+// The head mouse's printed lines for a synthetic scenario fitted by the 3D
+// kernel: `facetrack synth` then `facetrack fit` in a scratch directory.
+std::vector<Line> mouse_on_fitted_synthetic(const std::string& scenario, const std::string& mouse_options) {
   char dir[] = "/tmp/ft_mouse_cli_XXXXXX";
-  ASSERT_NE(mkdtemp(dir), nullptr);
+  if (mkdtemp(dir) == nullptr) return {};
   const std::string lm = std::string(dir) + "/lm.csv", states = std::string(dir) + "/states.csv";
-  run(kCli + " synth --scenario sweep --seed 1 --out " + lm + " >/dev/null 2>&1");
+  run(kCli + " synth --scenario " + scenario + " --seed 1 --out " + lm + " >/dev/null 2>&1");
   run(kCli + " fit --in " + lm + " --out " + states + " --width 640 --height 480 --focal 640 >/dev/null 2>&1");
-  std::vector<Line> lines = parse_pose_lines(run_mouse(states, "--pose --fps 30 --smoothing 0 --click mouth=none"));
-  EXPECT_GT(lines.size(), 100u);
-  EXPECT_TRUE(check_pointer_follows_yaw(lines)) << "the kernel tracked no synthetic frame";
+  std::vector<Line> lines = parse_pose_lines(run_mouse(states, "--pose --fps 30 --smoothing 0 " + mouse_options));
   std::remove(lm.c_str());
   std::remove(states.c_str());
   rmdir(dir);
+  return lines;
+}
+
+TEST(MouseCli, PointerFollowsTheKernelPoseOfASyntheticHeadSweep) {
+  std::vector<Line> lines = mouse_on_fitted_synthetic("sweep", "--click mouth=none");
+  EXPECT_GT(lines.size(), 100u);
+  EXPECT_TRUE(check_pointer_follows_yaw(lines)) << "the kernel tracked no synthetic frame";
+}
+
+TEST(MouseCli, SyntheticLidsClickForShutEyesOnly) {
+  // The lids scenario: a long blink, a left and a right wink, then
+  // half-lowered lids and closure units the upper lid raiser cancels. Each eye
+  // gesture is mapped to its own action, so the printed action names it.
+  std::vector<Line> lines =
+      mouse_on_fitted_synthetic("lids", "--click blink=double,wink-left=left,wink-right=right");
+  ASSERT_EQ(lines.size(), 360u);
+  std::vector<std::pair<long, std::string>> gestures;
+  for (const Line& l : lines)
+    if (l.gesture != "none") gestures.emplace_back(l.frame, l.gesture);
+  // Shut from frame 60 (both), 120 (left), 168 (right): each fires within its hold.
+  const std::pair<long, std::string> expected[] = {{60, "double"}, {120, "left"}, {168, "right"}};
+  ASSERT_EQ(gestures.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(gestures[k].second, expected[k].second);
+    const long needed_frames = k == 0 ? 15 : 9;  // 500 ms, 300 ms at 30 fps
+    EXPECT_GE(gestures[k].first, expected[k].first + needed_frames) << gestures[k].second;
+    EXPECT_LE(gestures[k].first, expected[k].first + needed_frames + 12) << gestures[k].second;
+  }
 }
 
 TEST(MouseCli, AMissingSinkFailsWithItsReason) {

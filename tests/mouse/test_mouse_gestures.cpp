@@ -72,8 +72,8 @@ TEST(MouseGestures, AWinkMappedToDoubleClickClicksLeftTwice) {
 
 TEST(MouseGestures, HysteresisKeepsAFlickeringClosureOneClosure) {
   Script s(default_mouse_config());
-  // Hovers between the on (0.6) and off (0.35) thresholds: still closed.
-  for (int i = 0; i < 20; ++i) s.frame(0, 0, {{FT_AU_EYES_CLOSED, i % 2 ? 0.62f : 0.40f}});
+  // Hovers between the on (0.75) and off (0.45) thresholds: still closed.
+  for (int i = 0; i < 20; ++i) s.frame(0, 0, {{FT_AU_EYES_CLOSED, i % 2 ? 0.77f : 0.50f}});
   EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);
 }
 

@@ -15,7 +15,7 @@ namespace {
 int run_synth(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--scenario", "--noise", "--seed", "--out", "--truth"});
   if (args.has("--help") || !args.has("--out")) {
-    std::printf("usage: facetrack synth --out LM.csv [--truth TRUTH.csv] [--scenario sweep|static|step|ramp]\n"
+    std::printf("usage: facetrack synth --out LM.csv [--truth TRUTH.csv] [--scenario sweep|static|step|ramp|lids]\n"
                 "                       [--noise PX] [--seed N]   (640x480, 30 fps, focal 640)\n");
     return args.has("--help") ? 0 : 2;
   }
