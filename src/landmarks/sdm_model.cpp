@@ -146,6 +146,36 @@ SdmStage read_stage(Reader& r, uint32_t version) {
   return s;
 }
 
+// Version 3: u32 K (0 = no prior), then the mean (136), the K modes (K x 136)
+// and the K shrink factors.
+void write_shape_prior(Writer& w, const ShapePrior& p, uint32_t version) {
+  if (version < 3) {
+    if (!p.empty())
+      throw Error(FT_ERR_UNSUPPORTED, format("model format version %u cannot hold a shape prior", version));
+    return;
+  }
+  w.u32(static_cast<uint32_t>(p.shrink().size()));
+  if (p.empty()) return;
+  w.floats(p.mean().data(), 2 * kShapePoints);
+  w.floats(p.modes().data(), static_cast<size_t>(p.modes().size()));
+  w.floats(p.shrink().data(), static_cast<size_t>(p.shrink().size()));
+}
+
+ShapePrior read_shape_prior(Reader& r) {
+  const uint32_t k = r.count("shape prior modes", 0, 2 * kShapePoints);
+  if (k == 0) return {};
+  Eigen::VectorXf mean(2 * kShapePoints), shrink(k);
+  ShapePrior::Modes modes(k, 2 * kShapePoints);
+  r.floats(mean.data(), 2 * kShapePoints, "shape prior mean");
+  r.floats(modes.data(), static_cast<size_t>(modes.size()), "shape prior modes");
+  r.floats(shrink.data(), k, "shape prior shrink factors");
+  try {
+    return ShapePrior::from_parts(mean, modes, shrink);
+  } catch (const Error& e) {
+    r.fail(e.what());
+  }
+}
+
 std::string serialize_payload(const SdmModel& m, uint32_t version) {
   Writer w;
   w.u32(static_cast<uint32_t>(m.metadata.size()));
@@ -166,6 +196,7 @@ std::string serialize_payload(const SdmModel& m, uint32_t version) {
   w.f32(m.confidence.logistic_a);
   w.f32(m.confidence.logistic_b);
   w.floats(m.residual_std_iod.data(), kShapePoints);
+  write_shape_prior(w, m.shape_prior, version);
   return std::move(w.bytes());
 }
 
@@ -194,6 +225,7 @@ SdmModel parse_payload(Reader& r, uint32_t version) {
   m.confidence.logistic_a = r.f32("confidence calibration");
   m.confidence.logistic_b = r.f32("confidence calibration");
   r.floats(m.residual_std_iod.data(), kShapePoints, "residual standard deviations");
+  if (version >= 3) m.shape_prior = read_shape_prior(r);
   if (!r.done()) r.fail("unexpected bytes after the last section");
   return m;
 }

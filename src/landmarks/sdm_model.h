@@ -8,7 +8,9 @@
 // the update is reduced-rank: W = weights * out_basis, rank r << 136 (shape
 // updates live in a low-dimensional space), which keeps the model small and
 // each stage's weights in cache; the confidence classifier on the last stage's features; the per-landmark
-// residual standard deviation measured on held-out faces; free-form metadata.
+// residual standard deviation measured on held-out faces; the shape prior
+// applied to the cascade's final shape (ShapePrior; empty = none); free-form
+// metadata.
 //
 // File layout (little-endian): "FTLM" | u32 version | u64 payload bytes |
 // u64 FNV-1a checksum of the payload | payload. load_model() refuses a missing
@@ -29,12 +31,13 @@
 
 #include "landmarks/shape.h"
 #include "landmarks/shape_features.h"
+#include "landmarks/shape_prior.h"
 
 namespace ft {
 
-// Version 2 added each stage's descriptor normalisation; version 1 files (all
-// kSift) still load.
-constexpr uint32_t kModelVersion = 2;
+// Version 2 added each stage's descriptor normalisation, version 3 the shape
+// prior; older files (all kSift, no prior) still load.
+constexpr uint32_t kModelVersion = 3;
 constexpr uint32_t kOldestModelVersion = 1;
 constexpr const char* kDefaultLandmarkModel = "landmarks68.ftlm";
 
@@ -72,6 +75,7 @@ struct SdmModel {
   std::vector<SdmStage> stages;
   ConfidenceClassifier confidence;
   std::array<float, kShapePoints> residual_std_iod{};  // per axis, in inter-ocular distances
+  ShapePrior shape_prior;          // applied to the final shape; empty in version 1-2 files
 
   std::string meta(const std::string& key) const;
   void set_meta(const std::string& key, const std::string& value);
@@ -83,8 +87,8 @@ struct SdmModel {
 bool pack_half_weights(SdmStage& stage);
 
 // `version` may name an older format, for facetrack builds that read only
-// that one; contents it cannot hold (a kRootSift stage in version 1) are
-// refused with FT_ERR_UNSUPPORTED.
+// that one; contents it cannot hold (a kRootSift stage in version 1, a shape
+// prior before version 3) are refused with FT_ERR_UNSUPPORTED.
 std::string serialize_model(const SdmModel& model, uint32_t version = kModelVersion);
 SdmModel parse_model(const std::string& bytes, const std::string& name_for_errors);
 

@@ -53,7 +53,9 @@ SdmRegressor::SdmRegressor(std::shared_ptr<const SdmModel> model) : model_(std::
 }
 
 FitResult SdmRegressor::fit(const cv::Mat& gray, const Shape& start) {
-  return run_stages(prepare_face(gray, start, model_->frame), start);
+  FitResult r = run_stages(prepare_face(gray, start, model_->frame), start);
+  r.shape = model_->shape_prior.apply(r.cascade_shape);
+  return r;
 }
 
 FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& first) {
@@ -67,9 +69,10 @@ FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& firs
   const int width = flipped.cols;
   Shape local = mirror_shape(transform(face.image_to_local, first.shape), width);
   FitResult second = run_stages(mirrored, aligned_reference(model_->frame, local));
-  Shape back = transform(face.image_to_local.inverse(), mirror_shape(second.shape, width));
+  Shape back = transform(face.image_to_local.inverse(), mirror_shape(second.cascade_shape, width));
   FitResult r;
-  for (int i = 0; i < kShapePoints; ++i) r.shape[i] = 0.5f * (first.shape[i] + back[i]);
+  for (int i = 0; i < kShapePoints; ++i) r.cascade_shape[i] = 0.5f * (first.cascade_shape[i] + back[i]);
+  r.shape = model_->shape_prior.apply(r.cascade_shape);
   r.confidence = std::min(first.confidence, second.confidence);
   return r;
 }
@@ -85,6 +88,7 @@ FitResult SdmRegressor::run_stages(const PreparedFace& face, const Shape& start)
   }
   // phi_ still holds the last stage's features: the classifier's input.
   r.confidence = confidence_of(m.confidence, phi_.data());
+  r.cascade_shape = r.shape;
   return r;
 }
 

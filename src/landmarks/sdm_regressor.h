@@ -6,6 +6,8 @@
 // normalised frame, project each descriptor with the stage's PCA basis, apply
 // the stage's linear update in the normalised frame and map back. The
 // confidence is the calibrated linear classifier on the last stage's features.
+// The model's shape prior (if any) is applied once to the final shape: after
+// the cascade in fit(), after averaging the two views in mirror_refine().
 // Requires: a CV_8UC1 image and a finite start shape.
 // Promises: a finite shape (the normalised update is bounded by the canvas),
 // confidence in [0, 1].
@@ -21,7 +23,8 @@
 namespace ft {
 
 struct FitResult {
-  Shape shape;
+  Shape shape;          // the result: the cascade's shape with the model's shape prior applied
+  Shape cascade_shape;  // before the prior (what views are averaged on)
   float confidence = 0.0f;
 };
 

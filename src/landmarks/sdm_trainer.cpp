@@ -361,6 +361,7 @@ class Trainer {
   void train_confidence(const RowMatF& last_features);
   void measure_holdout(TrainReport& report);
   void check_confidence_on_holdout(const std::vector<std::optional<FitResult>>& fitted) const;
+  void fit_shape_prior();
 
   TrainOptions opt_;
   std::vector<Face> train_, holdout_;  // train_ holds each face and then its mirror image
@@ -747,6 +748,15 @@ void Trainer::train_confidence(const RowMatF& positives_features) {
              negatives, 100.0 * right / static_cast<double>(rows.size())));
 }
 
+void Trainer::fit_shape_prior() {
+  if (opt_.shape_prior_noise <= 0.0f) return;
+  std::vector<Shape> shapes;
+  for (int i = 0; i < originals_; ++i) shapes.push_back(train_[static_cast<size_t>(i)].truth);
+  model_.shape_prior = ShapePrior::fit(shapes, opt_.shape_prior_noise);
+  log(format("shape prior: %zu faces, landmark noise %g inter-ocular distances", shapes.size(),
+             opt_.shape_prior_noise));
+}
+
 void Trainer::measure_holdout(TrainReport& report) {
   model_.residual_std_iod.fill(0.0f);
   if (holdout_.empty()) return;
@@ -826,6 +836,8 @@ SdmModel Trainer::run(TrainReport& report) {
   if (opt_.rank < 1 || opt_.rank > 2 * kShapePoints) throw Error(FT_ERR_INVALID_ARGUMENT, "rank must be in 1..136");
   if (opt_.pca_dims < 1 || opt_.pca_dims > kDescriptorSize)
     throw Error(FT_ERR_INVALID_ARGUMENT, "pca dimensions must be in 1..128");
+  if (!(opt_.shape_prior_noise >= 0.0f && opt_.shape_prior_noise <= 1.0f))
+    throw Error(FT_ERR_INVALID_ARGUMENT, "the shape prior's noise must be in 0..1 inter-ocular distances");
   if (opt_.cells.empty()) opt_.cells = default_cells(opt_.stages);
   if (opt_.iods.empty()) opt_.iods = default_iods(opt_.stages);
   if (static_cast<int>(opt_.cells.size()) != opt_.stages || static_cast<int>(opt_.iods.size()) != opt_.stages)
@@ -856,6 +868,7 @@ SdmModel Trainer::run(TrainReport& report) {
     log(format("stage %d/%d: training NME %.2f%%", t + 1, opt_.stages, 100.0 * report.stage_train_nme.back()));
   }
   train_confidence(last_features);
+  fit_shape_prior();
   measure_holdout(report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -877,6 +890,10 @@ SdmModel Trainer::run(TrainReport& report) {
   model_.set_meta("pca_dims", std::to_string(opt_.pca_dims));
   model_.set_meta("rank", std::to_string(opt_.rank));
   model_.set_meta("cells", join_ints(opt_.cells));
+  if (!model_.shape_prior.empty())
+    model_.set_meta("shape_prior", format("%d modes of the %d training faces, landmark noise %g inter-ocular distances",
+                                          static_cast<int>(model_.shape_prior.shrink().size()), originals_,
+                                          opt_.shape_prior_noise));
   std::vector<int> iods(opt_.iods.begin(), opt_.iods.end());
   model_.set_meta("canvas_iods", join_ints(iods));
   model_.set_meta("seed", std::to_string(opt_.seed));

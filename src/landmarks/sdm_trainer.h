@@ -15,7 +15,9 @@
 //  4. the confidence classifier: least squares on the last stage's features of
 //     starts that converged (label 1) or ended far off / on background (label
 //     0), then a logistic calibration of its score;
-//  5. the per-landmark residual standard deviation, and the NME, on the
+//  5. optionally (shape_prior_noise > 0) the shape prior (ShapePrior) of the
+//     annotated training faces as they are (not mirrored, not the copies);
+//  6. the per-landmark residual standard deviation, and the NME, on the
 //     held-out faces (every holdout_every-th face by name from holdout_offset,
 //     never trained on; other offsets give the folds of a cross-validation).
 // Requires: a readable directory of NAME.{jpg,png} + NAME.pts (68 points).
@@ -49,6 +51,7 @@ struct TrainOptions {
   std::vector<int> cells;    // descriptor cell size per stage (canvas px); empty = default schedule
   std::vector<float> iods;   // canvas scale per stage: inter-ocular distance in canvas px; empty = default
   DescriptorNorm descriptor_norm = DescriptorNorm::kSift;  // every stage's
+  float shape_prior_noise = 0.0f;  // the prior's landmark noise, in inter-ocular distances; 0 = no prior
   DetectorOptions detector;
   std::string detection_cache;  // optional file keeping the detector's boxes between runs
   std::string command_line;  // recorded in the model's metadata

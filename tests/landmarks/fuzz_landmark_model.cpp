@@ -1,5 +1,5 @@
 // libFuzzer target: arbitrary bytes through the landmark model parser. Half of
-// the inputs get a valid header (of either readable version) and checksum, so
+// the inputs get a valid header (of a readable version) and checksum, so
 // mutations reach the payload parser too. Anything but a model or an ft::Error (a crash, another exception,
 // a sanitizer report) is a bug.
 #include <cstdint>
@@ -15,8 +15,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
   if (fix && bytes.size() >= 24) {
     std::memcpy(&bytes[0], "FTLM", 4);
-    // Both readable formats: version 1 payloads lack the stages' descriptor normalisation.
-    uint32_t version = (data[0] & 2) != 0 ? ft::kOldestModelVersion : ft::kModelVersion;
+    // Every readable format: version 1 payloads lack the stages' descriptor
+    // normalisation, versions 1-2 the shape prior.
+    uint32_t version = ft::kOldestModelVersion + static_cast<uint32_t>((data[0] >> 1) & 3u) %
+                                                     (ft::kModelVersion - ft::kOldestModelVersion + 1);
     std::memcpy(&bytes[4], &version, 4);
     uint64_t payload = bytes.size() - 24;
     std::memcpy(&bytes[8], &payload, 8);

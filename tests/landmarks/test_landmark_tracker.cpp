@@ -5,12 +5,14 @@
 
 #include <filesystem>
 #include <memory>
+#include <random>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "landmarks/landmark_tracker.h"
 #include "landmarks/pts_io.h"
+#include "landmarks/shape_prior.h"
 
 namespace {
 
@@ -151,4 +153,34 @@ TEST(LandmarkTracker, MirrorRefinementStaysOnTheFace) {
   EXPECT_LT(ft::nme(refined.shape, first.shape), 0.03f);  // two views of one face agree closely
   EXPECT_GT(ft::nme(refined.shape, first.shape), 0.0f);   // but the second view is a real second fit
   EXPECT_LE(refined.confidence, first.confidence);
+}
+
+// The model's shape prior is applied exactly once: to the cascade's shape in
+// fit(), and to the average of the two views (not to each, nor twice) in
+// mirror_refine(). A strong prior makes a second application visible.
+TEST(LandmarkTracker, TheShapePriorIsAppliedOnceToTheFinalShape) {
+  ft::SdmModel with_prior = *shipped_model();
+  // Any prior will do: the annotation, jittered.
+  const ft::Shape truth = ft::read_pts(kFace + ".pts");
+  std::mt19937 rng(2);
+  std::normal_distribution<float> g(0.0f, 2.0f);
+  std::vector<ft::Shape> shapes(40, truth);
+  for (auto& s : shapes)
+    for (auto& p : s) p += cv::Point2f(g(rng), g(rng));
+  with_prior.shape_prior = ft::ShapePrior::fit(shapes, 0.05f);
+  auto model = std::make_shared<const ft::SdmModel>(with_prior);
+  ft::SdmRegressor regressor(model);
+  cv::Mat img = face_image();
+  std::vector<cv::Rect> boxes = detected_boxes(*model, img);
+  ASSERT_FALSE(boxes.empty());
+  ft::FitResult first = regressor.fit(img, ft::shape_in_box(model->box_shape, cv::Rect2f(boxes.front())));
+  const ft::Shape once = model->shape_prior.apply(first.cascade_shape);
+  for (int i = 0; i < ft::kShapePoints; ++i) ASSERT_EQ(first.shape[i], once[i]) << i;
+  EXPECT_GT(ft::nme(first.shape, first.cascade_shape), 1e-3f);  // the prior did move it
+  ft::FitResult refined = regressor.mirror_refine(img, first);
+  const ft::Shape pulled = model->shape_prior.apply(refined.cascade_shape);
+  for (int i = 0; i < ft::kShapePoints; ++i) ASSERT_EQ(refined.shape[i], pulled[i]) << i;
+  // The average is of the cascades' own shapes: the first fit's, not its pulled one.
+  EXPECT_LT(ft::nme(refined.cascade_shape, first.cascade_shape), 0.03f);
+  EXPECT_GT(ft::nme(refined.shape, model->shape_prior.apply(refined.shape)), 1e-4f);  // pulling again would move it
 }

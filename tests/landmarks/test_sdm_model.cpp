@@ -103,7 +103,7 @@ TEST(SdmModel, ReadsVersionOneFiles) {
   uint32_t version;
   std::memcpy(&version, &v1[4], 4);
   EXPECT_EQ(version, 1u);
-  EXPECT_EQ(v1.size() + 4 * m.stages.size(), ft::serialize_model(m).size());
+  EXPECT_EQ(v1.size() + 4 * m.stages.size(), ft::serialize_model(m, 2).size());
   ft::SdmModel back = ft::parse_model(v1, "v1.ftlm");
   ASSERT_EQ(back.stages.size(), 2u);
   for (const auto& s : back.stages) EXPECT_EQ(s.norm, ft::DescriptorNorm::kSift);
@@ -120,6 +120,53 @@ TEST(SdmModel, RefusesToWriteWhatAFormatCannotHold) {
       EXPECT_EQ(e.status(), FT_ERR_UNSUPPORTED) << e.what();
     }
   }
+}
+
+ft::ShapePrior small_prior() {
+  std::mt19937 rng(3);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  std::vector<ft::Shape> shapes(20);
+  for (auto& s : shapes)
+    for (int i = 0; i < ft::kShapePoints; ++i) s[i] = {10.0f * static_cast<float>(i % 9) + g(rng), 7.0f * static_cast<float>(i / 9) + g(rng)};
+  return ft::ShapePrior::fit(shapes, 0.02f);
+}
+
+TEST(SdmModel, RoundTripKeepsTheShapePrior) {
+  ft::SdmModel m = small_model();
+  m.shape_prior = small_prior();
+  ft::SdmModel back = ft::parse_model(ft::serialize_model(m), "mem");
+  ASSERT_FALSE(back.shape_prior.empty());
+  EXPECT_EQ(back.shape_prior.mean(), m.shape_prior.mean());
+  EXPECT_EQ(back.shape_prior.modes(), m.shape_prior.modes());
+  EXPECT_EQ(back.shape_prior.shrink(), m.shape_prior.shrink());
+  const ft::Shape probe = m.frame.reference;
+  const ft::Shape a = m.shape_prior.apply(probe), b = back.shape_prior.apply(probe);
+  for (int i = 0; i < ft::kShapePoints; ++i) EXPECT_EQ(a[i], b[i]);
+  // Without a prior the file says so, and an older format reads as none.
+  EXPECT_TRUE(ft::parse_model(ft::serialize_model(small_model()), "mem").shape_prior.empty());
+  EXPECT_TRUE(ft::parse_model(ft::serialize_model(small_model(), 2), "v2").shape_prior.empty());
+  try {
+    ft::serialize_model(m, 2);
+    ADD_FAILURE() << "wrote a shape prior in version 2";
+  } catch (const ft::Error& e) {
+    EXPECT_EQ(e.status(), FT_ERR_UNSUPPORTED) << e.what();
+  }
+}
+
+TEST(SdmModel, RefusesAShapePriorWithShrinkFactorsOutsideZeroToOne) {
+  ft::SdmModel m = small_model();
+  ft::ShapePrior p = small_prior();
+  Eigen::VectorXf shrink = p.shrink();
+  shrink[3] = 1.5f;
+  m.shape_prior = p;
+  std::string bytes = ft::serialize_model(m);
+  // The shrink factors are the payload's last floats: overwrite the fourth.
+  const size_t at = bytes.size() - sizeof(float) * static_cast<size_t>(shrink.size() - 3);
+  std::memcpy(&bytes[at], &shrink[3], sizeof(float));
+  fix_checksum(bytes);
+  std::string msg;
+  EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
+  EXPECT_NE(msg.find("shape prior"), std::string::npos) << msg;
 }
 
 TEST(SdmModel, RefusesAnUnknownDescriptorNormalisation) {

@@ -156,6 +156,23 @@ TEST_F(SdmTrainerTest, RootSiftIsUsedAndRecordedInEveryStage) {
   EXPECT_LT(report.holdout_nme, 0.5f);
 }
 
+TEST_F(SdmTrainerTest, TheShapePriorIsFittedRecordedAndUsedOnTheHeldOutFaces) {
+  ft::TrainOptions o = small_options();
+  o.shape_prior_noise = 0.02f;
+  ft::TrainReport with_report, plain_report;
+  ft::SdmModel with = ft::train_sdm(o, &with_report);
+  ft::SdmModel plain = ft::train_sdm(small_options(), &plain_report);
+  ASSERT_FALSE(with.shape_prior.empty());
+  EXPECT_TRUE(plain.shape_prior.empty());
+  EXPECT_NE(with.meta("shape_prior").find("noise 0.02"), std::string::npos) << with.meta("shape_prior");
+  EXPECT_TRUE(plain.meta("shape_prior").empty());
+  // The stages do not depend on the prior; only what the held-out faces are measured on does.
+  EXPECT_EQ(with.stages.back().weights, plain.stages.back().weights);
+  EXPECT_NE(with_report.holdout_nme, plain_report.holdout_nme);
+  ft::SdmModel back = ft::parse_model(ft::serialize_model(with), "prior.ftlm");
+  EXPECT_EQ(back.shape_prior.shrink(), with.shape_prior.shrink());
+}
+
 TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   auto status_of = [](const ft::TrainOptions& o) {
     try {
@@ -173,6 +190,8 @@ TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   };
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.stages = 0; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.rank = 137; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shape_prior_noise = -0.01f; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shape_prior_noise = NAN; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_iod_hi = 20.0f; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.iods = {24}; }), FT_ERR_INVALID_ARGUMENT);

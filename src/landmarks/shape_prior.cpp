@@ -1,0 +1,97 @@
+#include "landmarks/shape_prior.h"
+
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+#include "common/error.h"
+
+namespace ft {
+
+namespace {
+
+constexpr int kDims = 2 * kShapePoints;
+
+Shape shape_of(const Eigen::VectorXf& v) {
+  Shape s;
+  as_vector(s) = v;
+  return s;
+}
+
+// The mean of the shapes, each aligned to the previous mean by a similarity
+// (a few rounds of generalised Procrustes from the first shape).
+Eigen::VectorXd procrustes_mean(const std::vector<Shape>& shapes, std::vector<Eigen::VectorXd>& aligned) {
+  Shape mean = shapes.front();
+  Eigen::VectorXd acc;
+  for (int round = 0; round < 4; ++round) {
+    acc = Eigen::VectorXd::Zero(kDims);
+    for (size_t i = 0; i < shapes.size(); ++i) {
+      aligned[i] = as_vector(transform(estimate_similarity(shapes[i], mean), shapes[i])).cast<double>();
+      acc += aligned[i];
+    }
+    acc /= static_cast<double>(shapes.size());
+    as_vector(mean) = acc.cast<float>();
+  }
+  return acc;
+}
+
+}  // namespace
+
+ShapePrior ShapePrior::fit(const std::vector<Shape>& shapes, float noise_iod) {
+  if (shapes.size() < 2) throw Error(FT_ERR_INVALID_ARGUMENT, "a shape prior needs at least 2 shapes");
+  if (!(noise_iod > 0.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "the shape prior's noise must be > 0");
+  for (const Shape& s : shapes)
+    if (!is_finite(s)) throw Error(FT_ERR_INVALID_ARGUMENT, "a shape for the shape prior is not finite");
+  std::vector<Eigen::VectorXd> aligned(shapes.size());
+  const Eigen::VectorXd mean = procrustes_mean(shapes, aligned);
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(kDims, kDims);
+  for (const auto& a : aligned) cov.noalias() += (a - mean) * (a - mean).transpose();
+  cov /= static_cast<double>(shapes.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
+  const double noise = noise_iod * inter_ocular(shape_of(mean.cast<float>()));
+  Modes modes(kDims, kDims);
+  Eigen::VectorXf shrink(kDims);
+  for (int k = 0; k < kDims; ++k) {  // largest variance first
+    const int j = kDims - 1 - k;
+    const double var = std::max(0.0, eig.eigenvalues()[j]);
+    modes.row(k) = eig.eigenvectors().col(j).transpose().cast<float>();
+    shrink[k] = static_cast<float>(var / (var + noise * noise));
+  }
+  return from_parts(mean.cast<float>(), modes, shrink);
+}
+
+ShapePrior ShapePrior::from_parts(const Eigen::VectorXf& mean, const Modes& modes, const Eigen::VectorXf& shrink) {
+  if (mean.size() != kDims || modes.cols() != kDims || modes.rows() != shrink.size() || shrink.size() > kDims)
+    throw Error(FT_ERR_BAD_MODEL, "shape prior: inconsistent sizes of mean, modes and shrink factors");
+  if (!mean.allFinite() || !modes.allFinite() || !shrink.allFinite() || (shrink.size() > 0 &&
+      (shrink.minCoeff() < 0.0f || shrink.maxCoeff() > 1.0f)))
+    throw Error(FT_ERR_BAD_MODEL, "shape prior: values not finite or shrink factors outside 0..1");
+  if (shrink.size() > 0 && !(inter_ocular(shape_of(mean)) > 0.0f))
+    throw Error(FT_ERR_BAD_MODEL, "shape prior: the mean shape has no inter-ocular distance");
+  ShapePrior p;
+  p.mean_ = mean;
+  p.modes_ = modes;
+  p.shrink_ = shrink;
+  p.build_filter();
+  return p;
+}
+
+void ShapePrior::build_filter() {
+  mean_shape_ = shape_of(mean_);
+  filter_ = modes_.transpose() * shrink_.asDiagonal() * modes_;
+}
+
+Shape ShapePrior::apply(const Shape& s) const {
+  if (empty() || !is_finite(s)) return s;
+  const cv::Rect2f extent = bounding_box(s);
+  if (extent.width + extent.height < 1e-3f) return s;  // a collapsed shape: nothing to align
+  const Similarity to_mean = estimate_similarity(s, mean_shape_);
+  const float scale = to_mean.scale();
+  if (!(std::isfinite(scale) && scale > 0.0f)) return s;
+  const Shape aligned = transform(to_mean, s);
+  Shape pulled;
+  as_vector(pulled) = mean_ + filter_ * (as_vector(aligned) - mean_);
+  return transform(to_mean.inverse(), pulled);
+}
+
+}  // namespace ft

@@ -1,0 +1,54 @@
+// ShapePrior - the shapes faces take, as a statistical shape model that pulls a
+// fitted shape towards them.
+//
+// Represents: the mean and principal modes v_k (variance var_k) of annotated
+// shapes, each similarity-aligned to the mean, and one shrink factor per mode,
+// w_k = var_k / (var_k + noise^2): the least-squares (Wiener) estimate of a
+// shape seen through isotropic landmark noise of standard deviation `noise`
+// (given as a fraction of the mean's inter-ocular distance). apply(s) aligns s
+// to the mean, keeps w_k of its deviation along each mode and maps it back.
+// Why: the cascade's error has a part along directions annotated shapes hardly
+// ever take; the truth has little there, so shrinking them removes error
+// (docs/landmarks.md, "Shape prior": -0.09 points of mean NME over five folds).
+// Requires: fit() at least 2 finite shapes and 0 < noise; from_parts() a mean
+// of 136 values, modes K x 136 and K shrink factors in [0, 1].
+// Promises: an empty prior returns its input unchanged; apply() of a finite
+// shape is finite; the filter is symmetric, with eigenvalues w_k.
+// Thread safety: immutable after construction; apply() is reentrant.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "landmarks/shape.h"
+
+namespace ft {
+
+class ShapePrior {
+ public:
+  using Modes = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+  ShapePrior() = default;  // empty: apply() is the identity
+  static ShapePrior fit(const std::vector<Shape>& shapes, float noise_iod);
+  // Throws ft::Error(FT_ERR_BAD_MODEL) naming what is inconsistent.
+  static ShapePrior from_parts(const Eigen::VectorXf& mean, const Modes& modes, const Eigen::VectorXf& shrink);
+
+  bool empty() const { return shrink_.size() == 0; }
+  Shape apply(const Shape& s) const;
+
+  const Eigen::VectorXf& mean() const { return mean_; }
+  const Modes& modes() const { return modes_; }
+  const Eigen::VectorXf& shrink() const { return shrink_; }
+
+ private:
+  void build_filter();
+
+  Eigen::VectorXf mean_;   // 136, the aligned shapes' mean
+  Modes modes_;            // K x 136, orthonormal rows
+  Eigen::VectorXf shrink_; // K
+  Shape mean_shape_{};
+  Eigen::MatrixXf filter_; // modes^T diag(shrink) modes
+};
+
+}  // namespace ft

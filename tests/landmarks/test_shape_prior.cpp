@@ -1,0 +1,151 @@
+// ShapePrior: what it keeps and what it removes, its invariance to where the
+// face sits in the image, and its refusals.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "common/error.h"
+#include "landmarks/shape_prior.h"
+
+namespace {
+
+constexpr int kDims = 2 * ft::kShapePoints;
+
+// A base face-like layout and two fixed directions of variation.
+struct Population {
+  ft::Shape base;
+  Eigen::VectorXf mode_a, mode_b;
+  Population() : mode_a(kDims), mode_b(kDims) {
+    for (int i = 0; i < ft::kShapePoints; ++i) {
+      const float t = 2.0f * static_cast<float>(M_PI) * static_cast<float>(i) / ft::kShapePoints;
+      base[i] = {60.0f * std::cos(t), 70.0f * std::sin(t)};
+      mode_a[2 * i] = std::cos(2 * t);
+      mode_a[2 * i + 1] = 0.0f;
+      mode_b[2 * i] = 0.0f;
+      mode_b[2 * i + 1] = std::sin(3 * t);
+    }
+  }
+  // base + a * mode_a + b * mode_b, then a similarity (scale, angle, shift).
+  ft::Shape make(float a, float b, float scale, float angle, cv::Point2f shift) const {
+    ft::Shape s = base;
+    ft::as_vector(s) += a * mode_a + b * mode_b;
+    ft::Similarity t;
+    t.a = scale * std::cos(angle);
+    t.b = scale * std::sin(angle);
+    t.tx = shift.x;
+    t.ty = shift.y;
+    return ft::transform(t, s);
+  }
+};
+
+ft::ShapePrior fitted(const Population& pop, float noise_iod) {
+  std::mt19937 rng(11);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<ft::Shape> shapes;
+  for (int k = 0; k < 400; ++k)
+    shapes.push_back(pop.make(8.0f * g(rng), 5.0f * g(rng), 1.0f + 0.3f * u(rng), 0.2f * u(rng),
+                              {100.0f * u(rng), 100.0f * u(rng)}));
+  return ft::ShapePrior::fit(shapes, noise_iod);
+}
+
+float max_distance(const ft::Shape& a, const ft::Shape& b) {
+  float d = 0.0f;
+  for (int i = 0; i < ft::kShapePoints; ++i) d = std::max(d, static_cast<float>(cv::norm(a[i] - b[i])));
+  return d;
+}
+
+TEST(ShapePrior, AnEmptyPriorChangesNothing) {
+  Population pop;
+  ft::Shape s = pop.make(3, -2, 1.5f, 0.3f, {10, 20});
+  EXPECT_EQ(max_distance(ft::ShapePrior().apply(s), s), 0.0f);
+}
+
+TEST(ShapePrior, KeepsTheShapesFacesTakeAndRemovesWhatTheyNeverDo) {
+  Population pop;
+  ft::ShapePrior prior = fitted(pop, 0.002f);
+  ASSERT_EQ(prior.shrink().size(), kDims);
+  // Two directions vary, and the alignment of an elliptic base to differently
+  // scaled copies of it adds a third: their shrink factors are near 1, the
+  // rest near 0.
+  EXPECT_GT(prior.shrink()[2], 0.99f);
+  EXPECT_LT(prior.shrink()[3], 1e-3f);
+  const ft::Shape face = pop.make(6, -4, 2.0f, -0.15f, {300, 200});
+  EXPECT_LT(max_distance(prior.apply(face), face), 0.05f);  // within 0.05 px of a ~250 px face
+  // A jitter of the points in no face-like direction: mostly removed.
+  std::mt19937 rng(5);
+  std::normal_distribution<float> g(0.0f, 1.5f);
+  ft::Shape noisy = face;
+  for (auto& p : noisy) p += cv::Point2f(g(rng), g(rng));
+  double before = 0, after = 0;
+  const ft::Shape cleaned = prior.apply(noisy);
+  for (int i = 0; i < ft::kShapePoints; ++i) {
+    before += cv::norm(noisy[i] - face[i]);
+    after += cv::norm(cleaned[i] - face[i]);
+  }
+  EXPECT_LT(after, 0.25 * before);
+}
+
+TEST(ShapePrior, StrongerNoiseShrinksMore) {
+  Population pop;
+  ft::ShapePrior weak = fitted(pop, 0.002f), strong = fitted(pop, 0.2f);
+  EXPECT_LT(strong.shrink()[0], weak.shrink()[0]);
+  const ft::Shape face = pop.make(12, 8, 1.0f, 0.0f, {0, 0});
+  // Shrinking pulls a shape towards the mean: a large deviation comes back part way.
+  ft::Shape mean_face = pop.make(0, 0, 1.0f, 0.0f, {0, 0});
+  EXPECT_LT(max_distance(strong.apply(face), mean_face), max_distance(face, mean_face));
+  EXPECT_GT(max_distance(strong.apply(face), face), max_distance(weak.apply(face), face));
+}
+
+TEST(ShapePrior, MovesWithTheFace) {
+  // Applying the prior and then a similarity is the same as the reverse.
+  Population pop;
+  ft::ShapePrior prior = fitted(pop, 0.05f);
+  std::mt19937 rng(9);
+  std::normal_distribution<float> g(0.0f, 2.0f);
+  ft::Shape s = pop.make(4, 3, 1.0f, 0.0f, {0, 0});
+  for (auto& p : s) p += cv::Point2f(g(rng), g(rng));
+  ft::Similarity t;
+  t.a = 1.7f * std::cos(0.4f);
+  t.b = 1.7f * std::sin(0.4f);
+  t.tx = 250;
+  t.ty = -40;
+  EXPECT_LT(max_distance(prior.apply(ft::transform(t, s)), ft::transform(t, prior.apply(s))), 1e-2f);
+}
+
+TEST(ShapePrior, LeavesShapesItCannotAlignAlone) {
+  Population pop;
+  ft::ShapePrior prior = fitted(pop, 0.02f);
+  ft::Shape collapsed;
+  collapsed.fill({5.0f, 5.0f});
+  EXPECT_EQ(max_distance(prior.apply(collapsed), collapsed), 0.0f);
+  ft::Shape bad = pop.base;
+  bad[7].x = NAN;
+  const ft::Shape out = prior.apply(bad);
+  EXPECT_TRUE(std::isnan(out[7].x));
+  EXPECT_EQ(out[8], bad[8]);
+}
+
+TEST(ShapePrior, RefusesWhatItCannotFitOrHold) {
+  Population pop;
+  auto status = [](auto f) {
+    try {
+      f();
+    } catch (const ft::Error& e) {
+      return e.status();
+    }
+    return FT_OK;
+  };
+  EXPECT_EQ(status([&] { ft::ShapePrior::fit({pop.base}, 0.02f); }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(status([&] { ft::ShapePrior::fit({pop.base, pop.make(1, 1, 1, 0, {0, 0})}, 0.0f); }), FT_ERR_INVALID_ARGUMENT);
+  ft::ShapePrior p = fitted(pop, 0.02f);
+  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean().head(10), p.modes(), p.shrink()); }), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean(), p.modes().topRows(5), p.shrink()); }), FT_ERR_BAD_MODEL);
+  Eigen::VectorXf negative = p.shrink();
+  negative[0] = -0.1f;
+  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean(), p.modes(), negative); }), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean(), p.modes(), p.shrink()); }), FT_OK);
+}
+
+}  // namespace
