@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "common/error.h"
+#include "landmarks/hot_loops.h"
 
 namespace ft {
 
@@ -89,8 +90,11 @@ Shape ShapePrior::apply(const Shape& s) const {
   const float scale = to_mean.scale();
   if (!(std::isfinite(scale) && scale > 0.0f)) return s;
   const Shape aligned = transform(to_mean, s);
+  float deviation[kDims];
+  Eigen::Map<Eigen::VectorXf>(deviation, kDims) = as_vector(aligned) - mean_;
   Shape pulled;
-  as_vector(pulled) = mean_ + filter_ * (as_vector(aligned) - mean_);
+  as_vector(pulled) = mean_;
+  accumulate_linear(deviation, filter_.data(), kDims, kDims, &pulled[0].x);
   return transform(to_mean.inverse(), pulled);
 }
 

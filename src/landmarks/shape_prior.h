@@ -48,7 +48,10 @@ class ShapePrior {
   Modes modes_;            // K x 136, orthonormal rows
   Eigen::VectorXf shrink_; // K
   Shape mean_shape_{};
-  Eigen::MatrixXf filter_; // modes^T diag(shrink) modes
+  // modes^T diag(shrink) modes, 136 x 136 (symmetric), streamed by the hot
+  // loops' accumulate_linear: Eigen's product without AVX2 took about 7 us of
+  // the 0.24 ms a cascade costs.
+  Modes filter_;
 };
 
 }  // namespace ft

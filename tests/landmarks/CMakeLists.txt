@@ -11,7 +11,7 @@ ft_add_gtest(test_tracker_landmarks SOURCES test_tracker_landmarks.cpp LABELS la
 
 # The portable (non-AVX2) loops, which the CPUs here never take: the same tests
 # with the AVX2 path switched off.
-foreach(t test_descriptor test_canvas_warp test_hot_loops)
+foreach(t test_descriptor test_canvas_warp test_hot_loops test_shape_prior)
   add_test(NAME ${t}.portable_loops COMMAND ${t})
   set_tests_properties(${t}.portable_loops PROPERTIES ENVIRONMENT FT_PORTABLE_LOOPS=1 LABELS "unit;landmarks"
                        TIMEOUT 600)
