@@ -241,9 +241,8 @@ class Avatar:
         au = state.aus if state.is_tracking else {k: 0.0 for k in state.aus}
         self._head(img, R)
         for side in (+1, -1):  # +1: subject's left eye (head +X)
-            closed = au["left_eye_closed" if side > 0 else "right_eye_closed"]
-            closed = max(closed, au["eyes_closed"])
-            self._eye(img, R, side, float(np.clip(closed, 0, 1)), au)
+            closure = max(au["left_eye_closed" if side > 0 else "right_eye_closed"], au["eyes_closed"])
+            self._eye(img, R, side, float(closure), au)
         self._nose(img, R)
         self._mouth(img, R, au)
         head = downsample(img, self.k)
@@ -304,11 +303,13 @@ class Avatar:
             pts, _ = self.project(R, ear)
             fill(img, polygon_mask(img.shape, pts) & ~self.head_mask, SKIN_DARK)
 
-    def _eye(self, img, R, side, closed, au):
+    def _eye(self, img, R, side, closure, au):
         if not self.facing(R, on_face(np.array(side * 0.38), np.array(0.22)) / HEAD_RADII ** 2):
             return
         cx, cy, w, h = side * 0.38, 0.22, 0.17, 0.14
-        openness = (1.0 - closed) * (1.0 + 0.3 * au["upper_lid_raiser"] - 0.3 * au["lid_tightener"])
+        # The closure is the lids' net closure (facetrack.h): 1 shut, below 0 wider than
+        # neutral, the upper lid raiser already in it, so it is not applied again.
+        openness = (1.0 - float(np.clip(closure, 0, 1))) * (1.0 + 0.5 * max(0.0, -closure))
         x = cx + w * np.linspace(-1, 1, 24)
         s = np.sin(np.linspace(0, np.pi, 24))
         lower = on_face(x, cy - 0.35 * h * s, 0.01)
