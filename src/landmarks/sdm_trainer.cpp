@@ -752,9 +752,9 @@ void Trainer::fit_shape_prior() {
   if (opt_.shape_prior_noise <= 0.0f) return;
   std::vector<Shape> shapes;
   for (int i = 0; i < originals_; ++i) shapes.push_back(train_[static_cast<size_t>(i)].truth);
-  model_.shape_prior = ShapePrior::fit(shapes, opt_.shape_prior_noise);
-  log(format("shape prior: %zu faces, landmark noise %g inter-ocular distances", shapes.size(),
-             opt_.shape_prior_noise));
+  model_.shape_prior = ShapePrior::fit(with_shut_eye_copies(shapes), opt_.shape_prior_noise);
+  log(format("shape prior: %zu faces and their shut-eye copies, landmark noise %g inter-ocular distances",
+             shapes.size(), opt_.shape_prior_noise));
 }
 
 void Trainer::measure_holdout(TrainReport& report) {
@@ -891,7 +891,8 @@ SdmModel Trainer::run(TrainReport& report) {
   model_.set_meta("rank", std::to_string(opt_.rank));
   model_.set_meta("cells", join_ints(opt_.cells));
   if (!model_.shape_prior.empty())
-    model_.set_meta("shape_prior", format("%d modes of the %d training faces, landmark noise %g inter-ocular distances",
+    model_.set_meta("shape_prior", format("%d modes of the %d training faces and their shut-eye copies, landmark noise %g "
+                                          "inter-ocular distances",
                                           static_cast<int>(model_.shape_prior.shrink().size()), originals_,
                                           opt_.shape_prior_noise));
   std::vector<int> iods(opt_.iods.begin(), opt_.iods.end());

@@ -16,7 +16,8 @@
 //     starts that converged (label 1) or ended far off / on background (label
 //     0), then a logistic calibration of its score;
 //  5. optionally (shape_prior_noise > 0) the shape prior (ShapePrior) of the
-//     annotated training faces as they are (not mirrored, not the copies);
+//     annotated training faces as they are (not mirrored, not the webcam-size
+//     copies) and their shut-eye copies (with_shut_eye_copies);
 //  6. the per-landmark residual standard deviation, and the NME, on the
 //     held-out faces (every holdout_every-th face by name from holdout_offset,
 //     never trained on; other offsets give the folds of a cross-validation).

@@ -36,7 +36,32 @@ Eigen::VectorXd procrustes_mean(const std::vector<Shape>& shapes, std::vector<Ei
   return acc;
 }
 
+// Upper and lower lid landmarks, paired (iBUG 0-based).
+constexpr int kLeftLids[2][2] = {{43, 47}, {44, 46}};
+constexpr int kRightLids[2][2] = {{37, 41}, {38, 40}};
+
+void shut(Shape& s, const int (&lids)[2][2]) {
+  for (const auto& pair : lids) {
+    const cv::Point2f closed = s[pair[1]] + 0.25f * (s[pair[0]] - s[pair[1]]);
+    s[pair[0]] = s[pair[1]] = closed;
+  }
+}
+
 }  // namespace
+
+std::vector<Shape> with_shut_eye_copies(const std::vector<Shape>& shapes) {
+  std::vector<Shape> out = shapes;
+  out.reserve(3 * shapes.size());
+  for (size_t i = 0; i < shapes.size(); ++i) {
+    Shape both = shapes[i], one = shapes[i];
+    shut(both, kLeftLids);
+    shut(both, kRightLids);
+    shut(one, i % 2 == 1 ? kLeftLids : kRightLids);
+    out.push_back(both);
+    out.push_back(one);
+  }
+  return out;
+}
 
 ShapePrior ShapePrior::fit(const std::vector<Shape>& shapes, float noise_iod) {
   if (shapes.size() < 2) throw Error(FT_ERR_INVALID_ARGUMENT, "a shape prior needs at least 2 shapes");

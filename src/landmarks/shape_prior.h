@@ -10,6 +10,10 @@
 // Why: the cascade's error has a part along directions annotated shapes hardly
 // ever take; the truth has little there, so shrinking them removes error
 // (docs/landmarks.md, "Shape prior": -0.09 points of mean NME over five folds).
+// Photos rarely catch a blink (46 of the 2012 training faces have both eyes
+// shut) and video does: a prior of photos alone shrinks a closing lid back open
+// (docs/landmarks.md, "Shape prior"), so the trainer fits it on the faces plus
+// their with_shut_eye_copies().
 // Requires: fit() at least 2 finite shapes and 0 < noise; from_parts() a mean
 // of 136 values, modes K x 136 and K shrink factors in [0, 1].
 // Promises: an empty prior returns its input unchanged; apply() of a finite
@@ -24,6 +28,12 @@
 #include "landmarks/shape.h"
 
 namespace ft {
+
+// The shapes, then for each a copy with both eyes shut and one with one eye
+// shut (the subject's left eye for odd positions, the right for even): each
+// upper and lower lid point of the shut eye moved to a quarter of the way from
+// the lower lid to the upper, where annotators put a closed lid.
+std::vector<Shape> with_shut_eye_copies(const std::vector<Shape>& shapes);
 
 class ShapePrior {
  public:

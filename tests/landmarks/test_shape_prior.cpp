@@ -127,6 +127,30 @@ TEST(ShapePrior, LeavesShapesItCannotAlignAlone) {
   EXPECT_EQ(out[8], bad[8]);
 }
 
+TEST(ShapePrior, ShutEyeCopiesCloseTheLidsAndNothingElse) {
+  Population pop;
+  std::vector<ft::Shape> shapes = {pop.make(1, 0, 1, 0, {0, 0}), pop.make(0, 1, 1, 0, {0, 0})};
+  std::vector<ft::Shape> out = ft::with_shut_eye_copies(shapes);
+  ASSERT_EQ(out.size(), 6u);
+  EXPECT_EQ(max_distance(out[0], shapes[0]), 0.0f);  // the originals first, unchanged
+  EXPECT_EQ(max_distance(out[1], shapes[1]), 0.0f);
+  const int left[][2] = {{43, 47}, {44, 46}}, right[][2] = {{37, 41}, {38, 40}};
+  auto shut = [](const ft::Shape& s, const int (&lids)[2][2]) {
+    for (const auto& p : lids)
+      if (s[p[0]] != s[p[1]]) return false;
+    return true;
+  };
+  EXPECT_TRUE(shut(out[2], left) && shut(out[2], right));    // face 0: both
+  EXPECT_TRUE(shut(out[3], right) && !shut(out[3], left));   // face 0 (even): the right eye
+  EXPECT_TRUE(shut(out[4], left) && shut(out[4], right));    // face 1: both
+  EXPECT_TRUE(shut(out[5], left) && !shut(out[5], right));   // face 1 (odd): the left eye
+  // A quarter of the way from the lower lid to the upper; no other point moves.
+  const cv::Point2f expected = shapes[0][41] + 0.25f * (shapes[0][37] - shapes[0][41]);
+  EXPECT_LT(cv::norm(out[2][37] - expected), 1e-4);
+  for (int i = 0; i < ft::kShapePoints; ++i)
+    if (i < 37 || i > 47 || i == 39 || i == 42 || i == 45) EXPECT_EQ(out[2][i], shapes[0][i]) << i;
+}
+
 TEST(ShapePrior, RefusesWhatItCannotFitOrHold) {
   Population pop;
   auto status = [](auto f) {

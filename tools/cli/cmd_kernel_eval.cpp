@@ -324,7 +324,9 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
     if (static_cast<int>(i % static_cast<size_t>(every)) == offset) picked.push_back(names[i]);
   names.swap(picked);
   std::FILE* poses = pose_csv.empty() ? nullptr : std::fopen(pose_csv.c_str(), "w");
-  if (poses) std::fprintf(poses, "face,yaw,pitch,roll,rms_px,eyelid_err_px,mouth_w_err_px,mouth_h_err_px,c48_dx,c48_dy,c54_dx,c54_dy\n");  // err = fit - truth
+  if (poses)  // err = fit - truth; the eye closures as ft_state.au reports them
+    std::fprintf(poses, "face,yaw,pitch,roll,rms_px,eyelid_err_px,mouth_w_err_px,mouth_h_err_px,c48_dx,c48_dy,c54_dx,c54_dy,"
+                        "left_eye_closed,right_eye_closed\n");
   std::array<double, 3> sum{};
   int count = 0;
   YawBins bins;
@@ -357,9 +359,10 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
     ++count;
     bins.add(r.rotation_deg[0], gt, fit, b[1] - a[1]);
     if (poses)
-      std::fprintf(poses, "%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f\n", name.c_str(), r.rotation_deg[0],
+      std::fprintf(poses, "%s,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.2f,%.3f,%.3f\n", name.c_str(), r.rotation_deg[0],
                    r.rotation_deg[1], r.rotation_deg[2], r.rms_residual_px, b[0] - a[0], b[1] - a[1], b[2] - a[2],
-                   fit[48][0] - gt[48][0], fit[48][1] - gt[48][1], fit[54][0] - gt[54][0], fit[54][1] - gt[54][1]);
+                   fit[48][0] - gt[48][0], fit[48][1] - gt[48][1], fit[54][0] - gt[54][0], fit[54][1] - gt[54][1],
+                   r.au[FT_AU_LEFT_EYE_CLOSED], r.au[FT_AU_RIGHT_EYE_CLOSED]);
   }
   if (poses) std::fclose(poses);
   std::printf("table3 faces=%d (of %zu) eyelid_mae_px=%.3f mouth_width_mae_px=%.3f mouth_height_mae_px=%.3f\n", count,
