@@ -12,7 +12,9 @@ with weight var_k / (var_k + noise^2) (noise in inter-ocular distances of the
 mean; or, for "modes K", the first K modes kept whole and the rest dropped), and
 mapped back. Prints the pooled mean NME change, paired, with its standard
 error, over all faces and over the LFPW ones, for a grid of settings; "mirrored
-shapes" also fits the prior on the mirrored annotations. This is numpy's own
+shapes" also fits the prior on the mirrored annotations, "shut-eye copies" on the
+annotations and their copies with shut eyes (what the trainer does since the
+shut-eye copies were added: src/landmarks/shape_prior.h). This is numpy's own
 version of what `facetrack train --shape-prior NOISE` builds into a model; the
 trained models' cross-validation (bench/landmarks_cv_prior.txt) checks it.
 """
@@ -30,6 +32,26 @@ ROOT = Path(__file__).resolve().parent.parent
 MIRROR = [16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0, 26, 25, 24, 23, 22, 21, 20, 19, 18, 17,
           27, 28, 29, 30, 35, 34, 33, 32, 31, 45, 44, 43, 42, 47, 46, 39, 38, 37, 36, 41, 40,
           54, 53, 52, 51, 50, 49, 48, 59, 58, 57, 56, 55, 64, 63, 62, 61, 60, 67, 66, 65]
+
+
+# Upper and lower lid points of each eye (subject's left, right), paired.
+LIDS = {"left": ((43, 47), (44, 46)), "right": ((37, 41), (38, 40))}
+
+
+def shut(shape, eyes):
+    out = shape.copy()
+    for eye in eyes:
+        for upper, lower in LIDS[eye]:
+            out[upper] = out[lower] = shape[lower] + 0.25 * (shape[upper] - shape[lower])
+    return out
+
+
+def with_shut_eye_copies(shapes):
+    """As the trainer: each shape, then both eyes shut, then one (left if odd)."""
+    extra = []
+    for i, s in enumerate(shapes):
+        extra += [shut(s, ("left", "right")), shut(s, ("left",) if i % 2 else ("right",))]
+    return shapes + extra
 
 
 def similarity(src, dst):
@@ -80,17 +102,20 @@ def main():
     truth = {n: read_pts(Path(args.train) / f"{n}.pts") for n in names}
     priors = {}
 
-    def prior(j, mirrored):
-        if (j, mirrored) not in priors:
+    def prior(j, extra):
+        if (j, extra) not in priors:
             shapes = [truth[n] for n in names if fold[n] != j]
-            if mirrored:
+            if extra == "mirrored":
                 shapes += [(s * np.array([-1.0, 1.0]))[MIRROR] for s in shapes]
-            priors[(j, mirrored)] = Prior(shapes)
-        return priors[(j, mirrored)]
+            elif extra == "shut":
+                shapes = with_shut_eye_copies(shapes)
+            priors[(j, extra)] = Prior(shapes)
+        return priors[(j, extra)]
 
-    settings = [("noise %.3f" % v, dict(noise=v), False) for v in (0.01, 0.015, 0.02, 0.025, 0.03)]
-    settings += [("modes %d" % k, dict(keep=k), False) for k in (40, 50, 60)]
-    settings += [("noise 0.020, mirrored shapes", dict(noise=0.02), True)]
+    settings = [("noise %.3f" % v, dict(noise=v), None) for v in (0.01, 0.015, 0.02, 0.025, 0.03)]
+    settings += [("modes %d" % k, dict(keep=k), None) for k in (40, 50, 60)]
+    settings += [("noise 0.020, mirrored shapes", dict(noise=0.02), "mirrored")]
+    settings += [("noise 0.020, shut-eye copies", dict(noise=0.02), "shut")]
     for view in ("m1", "m0"):
         pred_dir = Path(args.cv_dir) / f"pool_{args.name}_{view}"
         preds = sorted(pred_dir.glob("*.pts"))
@@ -101,8 +126,8 @@ def main():
         lfpw = np.array([n.startswith("lfpw") for n, _ in shapes])
         label = "with the mirrored view" if view == "m1" else "one cascade"
         print(f"# {pred_dir}: {len(base)} faces ({lfpw.sum()} LFPW), {label}, mean NME {100 * base.mean():.3f}%")
-        for text, kw, mirrored in settings:
-            after = np.array([nme(prior(fold[n], mirrored).apply(s, **kw), truth[n]) for n, s in shapes])
+        for text, kw, extra in settings:
+            after = np.array([nme(prior(fold[n], extra).apply(s, **kw), truth[n]) for n, s in shapes])
             d = 100 * (after - base)
             se = d.std(ddof=1) / np.sqrt(len(d))
             se_l = d[lfpw].std(ddof=1) / np.sqrt(lfpw.sum())
