@@ -10,7 +10,7 @@ the 3D kernel to each face's landmarks (`facetrack kernel-eval --faces`: the
 face as a still sequence, its annotation as landmarks of unknown origin) and
 prints, per group, how the reported per-eye closures (ft_state.au, the lids' net
 closure: 1 shut, 0 neutral) are distributed and how many reach the head mouse's
-`eye_closed_on` (0.75). With --pred, the landmarks are a landmark model's
+`eye_closed_on` (0.75 by default; also 0.6 and 0.5, for a user who lowers it). With --pred, the landmarks are a landmark model's
 predictions instead (NAME.pts as `facetrack landmarks` writes them, e.g. the
 pooled held-out predictions of bench/landmarks_cv.sh), so the whole chain runs
 on faces the model never trained on; the groups are still chosen by the
@@ -93,11 +93,10 @@ def main():
             print(f"{group}: no face fitted")
             continue
         faces = len(values) // 2
-        over = int((values >= EYE_CLOSED_ON).sum())
         q = np.percentile(values, [5, 25, 50, 75, 95])
+        over = ", ".join(f">= {t}: {int((values >= t).sum())}" for t in (EYE_CLOSED_ON, 0.6, 0.5))
         print(f"{group}: {faces} faces ({len(names) - faces} not tracked), per-eye closure 5/25/50/75/95th percentile "
-              f"{q[0]:.2f} / {q[1]:.2f} / {q[2]:.2f} / {q[3]:.2f} / {q[4]:.2f}; eyes >= {EYE_CLOSED_ON}: "
-              f"{over} of {len(values)}")
+              f"{q[0]:.2f} / {q[1]:.2f} / {q[2]:.2f} / {q[3]:.2f} / {q[4]:.2f}; of {len(values)} eyes {over}")
     return 0
 
 
