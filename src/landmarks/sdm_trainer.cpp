@@ -181,29 +181,11 @@ cv::Rect2f perturb_box(const cv::Rect2f& ideal, const BoxError& e) {
   return {ideal.x + e.dx * ideal.width, ideal.y + e.dy * ideal.width, w, w};
 }
 
-Shape generalised_procrustes_mean(const std::vector<Face>& faces, float iod) {
-  Shape mean = faces.front().truth;
-  for (int iter = 0; iter < 6; ++iter) {
-    Eigen::VectorXd acc = Eigen::VectorXd::Zero(kShapeDims);
-    for (const auto& f : faces) acc += as_vector(transform(estimate_similarity(f.truth, mean), f.truth)).cast<double>();
-    acc /= static_cast<double>(faces.size());
-    Shape next;
-    as_vector(next) = acc.cast<float>();
-    // Normalise: eye line horizontal, inter-ocular distance = iod, centroid at 0.
-    cv::Point2f eye = next[kRightEyeOuter] - next[kLeftEyeOuter];
-    float angle = std::atan2(eye.y, eye.x);
-    float s = iod / inter_ocular(next);
-    Similarity upright;
-    upright.a = s * std::cos(-angle);
-    upright.b = s * std::sin(-angle);
-    next = transform(upright, next);
-    cv::Point2f c(0, 0);
-    for (const auto& p : next) c += p;
-    c *= 1.0f / kShapePoints;
-    for (auto& p : next) p -= c;
-    mean = next;
-  }
-  return mean;
+Shape procrustes_mean_of_truths(const std::vector<Face>& faces, float iod) {
+  std::vector<Shape> truths;
+  truths.reserve(faces.size());
+  for (const Face& f : faces) truths.push_back(f.truth);
+  return generalised_procrustes_mean(truths, iod);
 }
 
 // The canvas of one stage: the mean shape at `iod` pixels between the outer eye
@@ -848,7 +830,7 @@ SdmModel Trainer::run(TrainReport& report) {
     if (c < 1 || c > kMaxCell) throw Error(FT_ERR_INVALID_ARGUMENT, "cell sizes must be in 1..16");
 
   load_faces();
-  unit_mean_ = generalised_procrustes_mean(train_, 1.0f);
+  unit_mean_ = procrustes_mean_of_truths(train_, 1.0f);
   size_t finest = static_cast<size_t>(std::max_element(opt_.iods.begin(), opt_.iods.end()) - opt_.iods.begin());
   model_.frame = make_frame(unit_mean_, opt_.iods[finest], opt_.cells[finest]);
   log("detecting faces");

@@ -134,4 +134,29 @@ bool is_finite(const Shape& s) {
   return true;
 }
 
+Shape generalised_procrustes_mean(const std::vector<Shape>& shapes, float iod) {
+  Shape mean = shapes.front();
+  for (int iter = 0; iter < 6; ++iter) {
+    Eigen::VectorXd acc = Eigen::VectorXd::Zero(2 * kShapePoints);
+    for (const Shape& s : shapes) acc += as_vector(transform(estimate_similarity(s, mean), s)).cast<double>();
+    acc /= static_cast<double>(shapes.size());
+    Shape next;
+    as_vector(next) = acc.cast<float>();
+    // Normalise: eye line horizontal, inter-ocular distance = iod, centroid at 0.
+    cv::Point2f eye = next[kRightEyeOuter] - next[kLeftEyeOuter];
+    float angle = std::atan2(eye.y, eye.x);
+    float s = iod / inter_ocular(next);
+    Similarity upright;
+    upright.a = s * std::cos(-angle);
+    upright.b = s * std::sin(-angle);
+    next = transform(upright, next);
+    cv::Point2f c(0, 0);
+    for (const auto& p : next) c += p;
+    c *= 1.0f / kShapePoints;
+    for (auto& p : next) p -= c;
+    mean = next;
+  }
+  return mean;
+}
+
 }  // namespace ft

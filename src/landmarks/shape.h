@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -49,6 +50,12 @@ const std::array<int, kShapePoints>& mirror_index();
 Shape mirror_shape(const Shape& s, int image_width);
 
 float inter_ocular(const Shape& s);
+
+// The mean of the shapes (generalised Procrustes: each shape similarity-aligned
+// to the current mean, a few rounds from the first shape), normalised to the
+// eye line horizontal, `iod` between the outer eye corners, centroid at 0.
+// Requires: at least one shape.
+Shape generalised_procrustes_mean(const std::vector<Shape>& shapes, float iod);
 
 // Mean point-to-point error normalised by the inter-ocular distance of truth.
 float nme(const Shape& predicted, const Shape& truth);

@@ -19,23 +19,6 @@ Shape shape_of(const Eigen::VectorXf& v) {
   return s;
 }
 
-// The mean of the shapes, each aligned to the previous mean by a similarity
-// (a few rounds of generalised Procrustes from the first shape).
-Eigen::VectorXd procrustes_mean(const std::vector<Shape>& shapes, std::vector<Eigen::VectorXd>& aligned) {
-  Shape mean = shapes.front();
-  Eigen::VectorXd acc;
-  for (int round = 0; round < 4; ++round) {
-    acc = Eigen::VectorXd::Zero(kDims);
-    for (size_t i = 0; i < shapes.size(); ++i) {
-      aligned[i] = as_vector(transform(estimate_similarity(shapes[i], mean), shapes[i])).cast<double>();
-      acc += aligned[i];
-    }
-    acc /= static_cast<double>(shapes.size());
-    as_vector(mean) = acc.cast<float>();
-  }
-  return acc;
-}
-
 // Upper and lower lid landmarks, paired (iBUG 0-based).
 constexpr int kLeftLids[2][2] = {{43, 47}, {44, 46}};
 constexpr int kRightLids[2][2] = {{37, 41}, {38, 40}};
@@ -68,8 +51,17 @@ ShapePrior ShapePrior::fit(const std::vector<Shape>& shapes, float noise_iod) {
   if (!(noise_iod > 0.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "the shape prior's noise must be > 0");
   for (const Shape& s : shapes)
     if (!is_finite(s)) throw Error(FT_ERR_INVALID_ARGUMENT, "a shape for the shape prior is not finite");
-  std::vector<Eigen::VectorXd> aligned(shapes.size());
-  const Eigen::VectorXd mean = procrustes_mean(shapes, aligned);
+  // In the frame of the shapes' mean at unit inter-ocular distance, so the
+  // noise is noise_iod itself.
+  const Shape target = generalised_procrustes_mean(shapes, 1.0f);
+  std::vector<Eigen::VectorXd> aligned;
+  aligned.reserve(shapes.size());
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(kDims);
+  for (const Shape& s : shapes) {
+    aligned.push_back(as_vector(transform(estimate_similarity(s, target), s)).cast<double>());
+    mean += aligned.back();
+  }
+  mean /= static_cast<double>(shapes.size());
   Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(kDims, kDims);
   for (const auto& a : aligned) cov.noalias() += (a - mean) * (a - mean).transpose();
   cov /= static_cast<double>(shapes.size());
