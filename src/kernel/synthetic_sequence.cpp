@@ -38,14 +38,15 @@ double plateau(double t, double start, double hold, double peak) {
 // The "lids" scenario, in seconds: what the head mouse must and must not take
 // for a closed eye.
 struct LidEvent {
-  double start, hold, left, right, raiser;
+  double start, hold, left, right;  // closure units of the subject's left and right eye
+  bool raiser_keeps_lids_open;      // with the upper lid raiser that restores the lid gap
 };
 constexpr LidEvent kLidEvents[] = {
-    {2.0, 1.0, 1.0, 1.0, 0.0},    // both eyes shut for 1 s (a long blink)
-    {4.0, 0.6, 1.0, 0.0, 0.0},    // left eye shut 0.6 s (a wink)
-    {5.6, 0.6, 0.0, 1.0, 0.0},    // right eye shut 0.6 s
-    {7.2, 1.3, 0.55, 0.55, 0.0},  // both lids lowered about half way (drowsy, looking down)
-    {9.5, 1.2, 0.9, 0.9, -1.0},   // closure units at 0.9 and the raiser that keeps the lids open
+    {2.0, 1.0, 1.0, 1.0, false},    // both eyes shut for 1 s (a long blink)
+    {4.0, 0.6, 1.0, 0.0, false},    // left eye shut 0.6 s (a wink)
+    {5.6, 0.6, 0.0, 1.0, false},    // right eye shut 0.6 s
+    {7.2, 1.3, 0.55, 0.55, false},  // both lids lowered about half way (drowsy, looking down)
+    {9.5, 1.2, 0.9, 0.9, true},     // closure units at 0.9, the lids kept open
 };
 
 Pose scenario_pose(const std::string& scenario, double t) {
@@ -71,13 +72,12 @@ Pose scenario_pose(const std::string& scenario, double t) {
   return p;
 }
 
-// The raiser of a LidEvent is -1 for "the amount that restores the lid gap".
 Eigen::VectorXd lid_animation(const FaceBasis& basis, double t) {
   Eigen::VectorXd a = Eigen::VectorXd::Zero(basis.animation_count());
   for (const LidEvent& e : kLidEvents) {
     a[kAnimLeftEyeClosed] += plateau(t, e.start, e.hold, e.left);
     a[kAnimRightEyeClosed] += plateau(t, e.start, e.hold, e.right);
-    if (e.raiser < 0)
+    if (e.raiser_keeps_lids_open)  // the raiser's weight is the same for both eyes
       a[kAnimUpperLidRaiser] += plateau(t, e.start, e.hold, -e.left / basis.lid_closure_weights(0)[kAnimUpperLidRaiser]);
   }
   return a;
