@@ -44,7 +44,7 @@ std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config) 
 }
 
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
-                                float min_confidence, int max_candidates, bool mirror) {
+                                float min_confidence, int max_candidates, int mirror_stages) {
   DetectionFit result;
   const Shape& box_shape = regressor.model().box_shape;
   for (const cv::Rect& box : boxes) {
@@ -53,7 +53,7 @@ DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, co
     ++result.tried;
     if (!result.first) result.first = fit;
     if (is_finite(fit.shape) && fit.confidence >= min_confidence) {
-      result.accepted = mirror ? regressor.mirror_refine(gray, fit) : fit;
+      result.accepted = mirror_stages > 0 ? regressor.mirror_refine(gray, fit, mirror_stages) : fit;
       result.accepted_box = result.tried - 1;
       break;
     }
@@ -93,7 +93,7 @@ LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* tim
     t.detect_ms = ms_between(t1, t2);
     // A (re)detection is rare and costs a detector pass already: the mirrored
     // view's second fit is worth its cost there (about 5% lower held-out error).
-    fit = fit_first_accepted(regressor_, gray, faces, min_confidence_, kMaxDetectionCandidates, /*mirror=*/true).accepted;
+    fit = fit_first_accepted(regressor_, gray, faces, min_confidence_, kMaxDetectionCandidates, SdmRegressor::kAllStages).accepted;
     t.landmarks_ms += ms_between(t2, std::chrono::steady_clock::now());
   }
   if (fit) {

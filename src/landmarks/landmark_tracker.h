@@ -74,10 +74,11 @@ struct DetectionFit {
   std::optional<FitResult> first;  // the fit of the largest box, accepted or not
 };
 constexpr int kMaxDetectionCandidates = 3;
-// With `mirror`, the accepted fit is refined by SdmRegressor::mirror_refine.
+// With mirror_stages > 0, the accepted fit is refined by SdmRegressor::mirror_refine
+// running that many of the last stages on the mirrored view.
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
                                 float min_confidence, int max_candidates = kMaxDetectionCandidates,
-                                bool mirror = false);
+                                int mirror_stages = 0);
 
 // The model's detector settings, with the cascade it was fitted with unless
 // `override_path` names another one.

@@ -58,7 +58,7 @@ FitResult SdmRegressor::fit(const cv::Mat& gray, const Shape& start) {
   return r;
 }
 
-FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& first) {
+FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& first, int stages) {
   if (!is_finite(first.shape)) return first;
   // The flipped view works in the prepared region's pixels: flipping the region
   // (not the whole image) is cheap, and a similarity cannot express the flip.
@@ -68,7 +68,12 @@ FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& firs
   PreparedFace mirrored{flipped, Similarity{}};
   const int width = flipped.cols;
   Shape local = mirror_shape(transform(face.image_to_local, first.shape), width);
-  FitResult second = run_stages(mirrored, aligned_reference(model_->frame, local));
+  const int total = static_cast<int>(model_->stages.size());
+  const size_t first_stage = static_cast<size_t>(total - std::clamp(stages, 1, total));
+  // The whole cascade starts from the reference shape aligned to the first
+  // view, as tracking mode does; later stages alone refine the mirrored shape itself.
+  const Shape start = first_stage == 0 ? aligned_reference(model_->frame, local) : local;
+  FitResult second = run_stages(mirrored, start, first_stage);
   Shape back = transform(face.image_to_local.inverse(), mirror_shape(second.cascade_shape, width));
   FitResult r;
   for (int i = 0; i < kShapePoints; ++i) r.cascade_shape[i] = 0.5f * (first.cascade_shape[i] + back[i]);
@@ -77,11 +82,12 @@ FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& firs
   return r;
 }
 
-FitResult SdmRegressor::run_stages(const PreparedFace& face, const Shape& start) {
+FitResult SdmRegressor::run_stages(const PreparedFace& face, const Shape& start, size_t first_stage) {
   const SdmModel& m = *model_;
   FitResult r;
   r.shape = start;
-  for (const auto& stage : m.stages) {
+  for (size_t t = first_stage; t < m.stages.size(); ++t) {
+    const SdmStage& stage = m.stages[t];
     StageInput in = describe_shape(face, r.shape, stage.frame, stage.cell, stage.norm, scratch_, descriptors_.data());
     project_descriptors(stage, descriptors_.data(), phi_.data());
     r.shape = apply_stage(stage, in, phi_.data());

@@ -89,6 +89,9 @@ PY
     [ ! -e "$out/p" ] || fail "nothing is written after a usage error"
     set +e; "$bin" train --data "$data" --descriptor surf > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "sift or rootsift" "$out/err" || fail "--descriptor surf: exit $rc, $(cat "$out/err")"
+    set +e; "$bin" landmarks --out "$out/p" --mirror-stages 0 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "mirror-stages must be at least 1" "$out/err" || fail "--mirror-stages 0: exit $rc, $(cat "$out/err")"
+    [ ! -e "$out/p" ] || fail "nothing is written after --mirror-stages 0"
     ;;
   *) fail "unknown case $case_name" ;;
 esac

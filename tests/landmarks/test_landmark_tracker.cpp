@@ -138,7 +138,10 @@ TEST(LandmarkTracker, DetectionSkipsABoxWhoseFitIsRejected) {
 
 // The mirrored view works in the flipped face region's pixels and maps back:
 // a slip in that mapping (a missing flip, the wrong index map, an offset) moves
-// the refined shape far from both the first fit and the annotation.
+// the refined shape far from both the first fit and the annotation. It holds
+// for the whole cascade (the default) and for only its last stage started
+// from the mirrored first fit (--mirror-stages 1), a different second view;
+// stage counts are clamped to 1..T.
 TEST(LandmarkTracker, MirrorRefinementStaysOnTheFace) {
   auto model = shipped_model();
   ft::SdmRegressor regressor(model);
@@ -147,12 +150,26 @@ TEST(LandmarkTracker, MirrorRefinementStaysOnTheFace) {
   std::vector<cv::Rect> boxes = detected_boxes(*model, img);
   ASSERT_FALSE(boxes.empty());
   ft::FitResult first = regressor.fit(img, ft::shape_in_box(model->box_shape, cv::Rect2f(boxes.front())));
-  ft::FitResult refined = regressor.mirror_refine(img, first);
-  ASSERT_TRUE(ft::is_finite(refined.shape));
-  EXPECT_LT(ft::nme(refined.shape, truth), 0.08f);
-  EXPECT_LT(ft::nme(refined.shape, first.shape), 0.03f);  // two views of one face agree closely
-  EXPECT_GT(ft::nme(refined.shape, first.shape), 0.0f);   // but the second view is a real second fit
-  EXPECT_LE(refined.confidence, first.confidence);
+  ft::FitResult whole = regressor.mirror_refine(img, first);
+  ft::FitResult last = regressor.mirror_refine(img, first, 1);
+  for (const ft::FitResult* refined : {&whole, &last}) {
+    ASSERT_TRUE(ft::is_finite(refined->shape));
+    EXPECT_LT(ft::nme(refined->shape, truth), 0.08f);
+    EXPECT_LT(ft::nme(refined->shape, first.shape), 0.03f);  // two views of one face agree closely
+    EXPECT_GT(ft::nme(refined->shape, first.shape), 0.0f);   // but the second view is a real second fit
+    EXPECT_LE(refined->confidence, first.confidence);
+  }
+  EXPECT_GT(ft::nme(last.shape, whole.shape), 0.0f);
+  auto same = [](const ft::FitResult& a, const ft::FitResult& b) {
+    for (int i = 0; i < ft::kShapePoints; ++i)
+      if (a.shape[i] != b.shape[i]) return false;
+    return a.confidence == b.confidence;
+  };
+  const int stages = static_cast<int>(model->stages.size());
+  EXPECT_TRUE(same(regressor.mirror_refine(img, first, stages), whole));
+  EXPECT_TRUE(same(regressor.mirror_refine(img, first, stages + 5), whole));
+  EXPECT_TRUE(same(regressor.mirror_refine(img, first, 0), last));
+  EXPECT_TRUE(same(regressor.mirror_refine(img, first, -3), last));
 }
 
 // The model's shape prior is applied exactly once: to the cascade's shape in

@@ -16,7 +16,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
-    "                                [--min-confidence C] [--mirror 0|1]\n"
+    "                                [--min-confidence C] [--mirror 0|1] [--mirror-stages K]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
     "  first, the first fit with confidence >= C, default 0.5, refined by the mirrored view unless\n"
     "  --mirror 0), NME against the .pts; the median\n"
@@ -134,7 +134,7 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 }
 
 int run_bench(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--mirror"});
+  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--mirror", "--mirror-stages"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -143,6 +143,7 @@ int run_bench(int argc, char** argv) {
   const int repeat = static_cast<int>(std::max(1L, args.get_int("--repeat", 5)));
   const float min_confidence = ft::cli::min_confidence_from_args(args);
   const bool mirror = args.get_int("--mirror", 1) != 0;
+  const int mirror_stages = mirror ? ft::cli::mirror_stages_from_args(args) : 0;
   cv::setNumThreads(1);  // one core, as the targets are stated
   auto model = ft::cli::load_landmark_model(args);
   ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
@@ -168,7 +169,7 @@ int run_bench(int argc, char** argv) {
     }
     // Detection mode as the tracker runs it (boxes largest first, the first accepted fit),
     // timed for the accepted box's fit alone.
-    ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, boxes, min_confidence, ft::kMaxDetectionCandidates, mirror);
+    ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, boxes, min_confidence, ft::kMaxDetectionCandidates, mirror_stages);
     all_errors.push_back(ft::nme(found.first->shape, truth));
     if (!found.accepted) {
       ++rejected;
@@ -182,7 +183,7 @@ int run_bench(int argc, char** argv) {
     ft::Shape start = ft::shape_in_box(model->box_shape, cv::Rect2f(boxes[static_cast<size_t>(found.accepted_box)]));
     ft::FitResult one = regressor.fit(gray, start);
     time_median(repeat, fit_ms, fit_cpu, [&] { regressor.fit(gray, start); });
-    if (mirror) time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one); });
+    if (mirror) time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one, mirror_stages); });
     ft::Shape track_start = ft::aligned_reference(model->frame, fit.shape);
     time_median(repeat, track_ms, track_cpu, [&] { regressor.fit(gray, track_start); });
     time_stages(*model, gray, start, repeat, stage_steps);

@@ -12,7 +12,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack landmarks --out OUTDIR [--model MODEL] [--detector CASCADE.xml] [--min-face PX]\n"
-    "                           [--min-confidence C] [--mirror 0|1] [--init-from-pts] IMAGE_OR_DIR...\n"
+    "                           [--min-confidence C] [--mirror 0|1] [--mirror-stages K] [--init-from-pts] IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
     "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
     "  are fitted largest first and the first fit with confidence >= C (default 0.5, 0 = keep the\n"
@@ -33,7 +33,7 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 }
 
 int run_landmarks(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--mirror"},
+  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--mirror", "--mirror-stages"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -49,14 +49,16 @@ int run_landmarks(int argc, char** argv) {
       images.push_back(p);
     }
   }
+  // Options are checked before anything is loaded or written.
+  const float min_confidence = ft::cli::min_confidence_from_args(args);
+  const bool mirror = args.get_int("--mirror", 1) != 0;
+  const int mirror_stages = mirror ? ft::cli::mirror_stages_from_args(args) : 0;
   auto model = ft::cli::load_landmark_model(args);
   ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
   ft::SdmRegressor regressor(model);
   const std::string out = args.get("--out");
   fs::create_directories(out);
   const bool from_pts = args.has("--init-from-pts");
-  const float min_confidence = ft::cli::min_confidence_from_args(args);
-  const bool mirror = args.get_int("--mirror", 1) != 0;
   int written = 0, failed = 0;
   for (const auto& path : images) {
     cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
@@ -81,7 +83,7 @@ int run_landmarks(int argc, char** argv) {
         std::fprintf(stderr, "%s: no face found\n", path.c_str());
         continue;
       }
-      ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, faces, min_confidence, ft::kMaxDetectionCandidates, mirror);
+      ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, faces, min_confidence, ft::kMaxDetectionCandidates, mirror_stages);
       if (!found.accepted) {
         std::fprintf(stderr, "%s: no face accepted (%d detector box%s fitted, largest's confidence %.3f < %.2f)\n",
                      path.c_str(), found.tried, found.tried == 1 ? "" : "es", found.first->confidence, min_confidence);

@@ -2,6 +2,7 @@
 // loading the model and detector the same way the tracker does.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -34,6 +35,14 @@ inline float min_confidence_from_args(const Args& args) {
   double c = args.get_double("--min-confidence", kDefaultMinConfidence);
   if (!(c >= 0.0 && c <= 1.0)) throw UsageError("--min-confidence must be in 0..1");
   return static_cast<float>(c);
+}
+
+// How many of the cascade's last stages the mirrored view runs in detection mode
+// (--mirror-stages K, at least 1; default: the tracker's setting).
+inline int mirror_stages_from_args(const Args& args) {
+  long k = args.get_int("--mirror-stages", SdmRegressor::kAllStages);
+  if (k < 1) throw UsageError("--mirror-stages must be at least 1");
+  return static_cast<int>(std::min<long>(k, SdmRegressor::kAllStages));
 }
 
 }  // namespace ft::cli
