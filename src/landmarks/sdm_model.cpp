@@ -176,6 +176,19 @@ ShapePrior read_shape_prior(Reader& r) {
   }
 }
 
+// Version 4: u32 where the prior applies, 0 = the final shape only, 1 = also
+// after every stage but the last.
+void write_prior_use(Writer& w, const SdmModel& m, uint32_t version) {
+  if (m.prior_every_stage && m.shape_prior.empty())
+    throw Error(FT_ERR_INVALID_ARGUMENT, "a prior between stages needs a shape prior");
+  if (version < 4) {
+    if (m.prior_every_stage)
+      throw Error(FT_ERR_UNSUPPORTED, format("model format version %u cannot hold a prior between stages", version));
+    return;
+  }
+  w.u32(m.prior_every_stage ? 1u : 0u);
+}
+
 std::string serialize_payload(const SdmModel& m, uint32_t version) {
   Writer w;
   w.u32(static_cast<uint32_t>(m.metadata.size()));
@@ -197,6 +210,7 @@ std::string serialize_payload(const SdmModel& m, uint32_t version) {
   w.f32(m.confidence.logistic_b);
   w.floats(m.residual_std_iod.data(), kShapePoints);
   write_shape_prior(w, m.shape_prior, version);
+  write_prior_use(w, m, version);
   return std::move(w.bytes());
 }
 
@@ -226,6 +240,10 @@ SdmModel parse_payload(Reader& r, uint32_t version) {
   m.confidence.logistic_b = r.f32("confidence calibration");
   r.floats(m.residual_std_iod.data(), kShapePoints, "residual standard deviations");
   if (version >= 3) m.shape_prior = read_shape_prior(r);
+  if (version >= 4) {
+    m.prior_every_stage = r.count("where the shape prior applies", 0, 1) == 1;
+    if (m.prior_every_stage && m.shape_prior.empty()) r.fail("a prior between stages without a shape prior");
+  }
   if (!r.done()) r.fail("unexpected bytes after the last section");
   return m;
 }

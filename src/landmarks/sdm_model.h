@@ -9,8 +9,9 @@
 // updates live in a low-dimensional space), which keeps the model small and
 // each stage's weights in cache; the confidence classifier on the last stage's features; the per-landmark
 // residual standard deviation measured on held-out faces; the shape prior
-// applied to the cascade's final shape (ShapePrior; empty = none); free-form
-// metadata.
+// applied to the cascade's final shape (ShapePrior; empty = none), and, if
+// prior_every_stage, also to each stage's output before the next stage (the
+// stages were then trained on such inputs); free-form metadata.
 //
 // File layout (little-endian): "FTLM" | u32 version | u64 payload bytes |
 // u64 FNV-1a checksum of the payload | payload. load_model() refuses a missing
@@ -36,8 +37,9 @@
 namespace ft {
 
 // Version 2 added each stage's descriptor normalisation, version 3 the shape
-// prior; older files (all kSift, no prior) still load.
-constexpr uint32_t kModelVersion = 3;
+// prior, version 4 where it applies (prior_every_stage); older files (all
+// kSift, no prior, the prior on the final shape only) still load.
+constexpr uint32_t kModelVersion = 4;
 constexpr uint32_t kOldestModelVersion = 1;
 constexpr const char* kDefaultLandmarkModel = "landmarks68.ftlm";
 
@@ -76,6 +78,7 @@ struct SdmModel {
   ConfidenceClassifier confidence;
   std::array<float, kShapePoints> residual_std_iod{};  // per axis, in inter-ocular distances
   ShapePrior shape_prior;          // applied to the final shape; empty in version 1-2 files
+  bool prior_every_stage = false;  // also between stages (needs a prior; false before version 4)
 
   std::string meta(const std::string& key) const;
   void set_meta(const std::string& key, const std::string& value);
@@ -88,7 +91,8 @@ bool pack_half_weights(SdmStage& stage);
 
 // `version` may name an older format, for facetrack builds that read only
 // that one; contents it cannot hold (a kRootSift stage in version 1, a shape
-// prior before version 3) are refused with FT_ERR_UNSUPPORTED.
+// prior before version 3, prior_every_stage before version 4) are refused with
+// FT_ERR_UNSUPPORTED.
 std::string serialize_model(const SdmModel& model, uint32_t version = kModelVersion);
 SdmModel parse_model(const std::string& bytes, const std::string& name_for_errors);
 

@@ -91,6 +91,7 @@ FitResult SdmRegressor::run_stages(const PreparedFace& face, const Shape& start,
     StageInput in = describe_shape(face, r.shape, stage.frame, stage.cell, stage.norm, scratch_, descriptors_.data());
     project_descriptors(stage, descriptors_.data(), phi_.data());
     r.shape = apply_stage(stage, in, phi_.data());
+    if (m.prior_every_stage && t + 1 < m.stages.size()) r.shape = m.shape_prior.apply(r.shape);
   }
   // phi_ still holds the last stage's features: the classifier's input.
   r.confidence = confidence_of(m.confidence, phi_.data());

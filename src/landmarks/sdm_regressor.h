@@ -7,7 +7,8 @@
 // the stage's linear update in the normalised frame and map back. The
 // confidence is the calibrated linear classifier on the last stage's features.
 // The model's shape prior (if any) is applied once to the final shape: after
-// the cascade in fit(), after averaging the two views in mirror_refine().
+// the cascade in fit(), after averaging the two views in mirror_refine(); with
+// prior_every_stage also to each stage's output but the last's, in every view.
 // Requires: a CV_8UC1 image and a finite start shape.
 // Promises: a finite shape (the normalised update is bounded by the canvas),
 // confidence in [0, 1].

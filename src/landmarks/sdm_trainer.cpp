@@ -344,6 +344,11 @@ class Trainer {
   void measure_holdout(TrainReport& report);
   void check_confidence_on_holdout(const std::vector<std::optional<FitResult>>& fitted) const;
   void fit_shape_prior();
+  // A stage's output as the next stage sees it: pulled by the prior if the
+  // model applies it between stages and a next stage follows.
+  Shape between_stages(bool next_follows, const Shape& s) const {
+    return model_.prior_every_stage && next_follows ? model_.shape_prior.apply(s) : s;
+  }
 
   TrainOptions opt_;
   std::vector<Face> train_, holdout_;  // train_ holds each face and then its mirror image
@@ -652,7 +657,8 @@ void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_fea
   // The training error and the held-out figures are then those of the loaded model.
   if (!pack_half_weights(stage)) throw Error(FT_ERR_INTERNAL, "stage weights beyond the half-float range");
   parallel_for(n, opt_.threads, [&](int i, int) {
-    samples[static_cast<size_t>(i)].current = apply_stage(stage, inputs[static_cast<size_t>(i)], x.row(i).data());
+    Shape moved = apply_stage(stage, inputs[static_cast<size_t>(i)], x.row(i).data());
+    samples[static_cast<size_t>(i)].current = between_stages(t + 1 < opt_.stages, moved);
   });
   if (keep_features != nullptr) *keep_features = std::move(x);
   model_.stages.push_back(std::move(stage));
@@ -675,7 +681,7 @@ void Trainer::run_stages(const std::vector<SdmStage>& stages, std::vector<Sample
       phi.resize(static_cast<size_t>(stages[t].feature_size()));
       project_descriptors(stages[t], d, phi.data());
       if (t + 1 == stages.size()) last->row(i) = Eigen::Map<Eigen::RowVectorXf>(phi.data(), static_cast<Eigen::Index>(phi.size()));
-      s.current = apply_stage(stages[t], in, phi.data());
+      s.current = between_stages(t + 1 < stages.size(), apply_stage(stages[t], in, phi.data()));
     }
   });
 }
@@ -735,6 +741,7 @@ void Trainer::fit_shape_prior() {
   std::vector<Shape> shapes;
   for (int i = 0; i < originals_; ++i) shapes.push_back(train_[static_cast<size_t>(i)].truth);
   model_.shape_prior = ShapePrior::fit(with_shut_eye_copies(shapes), opt_.shape_prior_noise);
+  model_.prior_every_stage = opt_.prior_every_stage;
   log(format("shape prior: %zu faces and their shut-eye copies, landmark noise %g inter-ocular distances",
              shapes.size(), opt_.shape_prior_noise));
 }
@@ -820,6 +827,8 @@ SdmModel Trainer::run(TrainReport& report) {
     throw Error(FT_ERR_INVALID_ARGUMENT, "pca dimensions must be in 1..128");
   if (!(opt_.shape_prior_noise >= 0.0f && opt_.shape_prior_noise <= 1.0f))
     throw Error(FT_ERR_INVALID_ARGUMENT, "the shape prior's noise must be in 0..1 inter-ocular distances");
+  if (opt_.prior_every_stage && !(opt_.shape_prior_noise > 0.0f))
+    throw Error(FT_ERR_INVALID_ARGUMENT, "a prior between stages needs a shape prior (a noise > 0)");
   if (opt_.cells.empty()) opt_.cells = default_cells(opt_.stages);
   if (opt_.iods.empty()) opt_.iods = default_iods(opt_.stages);
   if (static_cast<int>(opt_.cells.size()) != opt_.stages || static_cast<int>(opt_.iods.size()) != opt_.stages)
@@ -841,6 +850,7 @@ SdmModel Trainer::run(TrainReport& report) {
   report.start_train_nme = mean_nme(samples_);
   log(format("%zu training starts, mean NME %.2f%%", samples_.size(), 100.0 * report.start_train_nme));
   RowMatF last_features;
+  fit_shape_prior();  // from the annotations alone; with prior_every_stage the stages train on its output
   for (int t = 0; t < opt_.stages; ++t) {
     log(format("stage %d/%d (cell %d px)", t + 1, opt_.stages, opt_.cells[static_cast<size_t>(t)]));
     // The last stage's inputs are kept for the confidence classifier.
@@ -850,7 +860,6 @@ SdmModel Trainer::run(TrainReport& report) {
     log(format("stage %d/%d: training NME %.2f%%", t + 1, opt_.stages, 100.0 * report.stage_train_nme.back()));
   }
   train_confidence(last_features);
-  fit_shape_prior();
   measure_holdout(report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -877,6 +886,7 @@ SdmModel Trainer::run(TrainReport& report) {
                                           "inter-ocular distances",
                                           static_cast<int>(model_.shape_prior.shrink().size()), originals_,
                                           opt_.shape_prior_noise));
+  if (model_.prior_every_stage) model_.set_meta("shape_prior_use", "after every stage, and on the final shape");
   std::vector<int> iods(opt_.iods.begin(), opt_.iods.end());
   model_.set_meta("canvas_iods", join_ints(iods));
   model_.set_meta("seed", std::to_string(opt_.seed));

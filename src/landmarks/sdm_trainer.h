@@ -17,7 +17,9 @@
 //     0), then a logistic calibration of its score;
 //  5. optionally (shape_prior_noise > 0) the shape prior (ShapePrior) of the
 //     annotated training faces as they are (not mirrored, not the webcam-size
-//     copies) and their shut-eye copies (with_shut_eye_copies);
+//     copies) and their shut-eye copies (with_shut_eye_copies), fitted before
+//     the stages: with prior_every_stage it pulls every stage's output before
+//     the next stage trains on it, as inference then does;
 //  6. the per-landmark residual standard deviation, and the NME, on the
 //     held-out faces (every holdout_every-th face by name from holdout_offset,
 //     never trained on; other offsets give the folds of a cross-validation).
@@ -53,6 +55,7 @@ struct TrainOptions {
   std::vector<float> iods;   // canvas scale per stage: inter-ocular distance in canvas px; empty = default
   DescriptorNorm descriptor_norm = DescriptorNorm::kSift;  // every stage's
   float shape_prior_noise = 0.0f;  // the prior's landmark noise, in inter-ocular distances; 0 = no prior
+  bool prior_every_stage = false;  // also apply the prior to each stage's output (needs a prior)
   DetectorOptions detector;
   std::string detection_cache;  // optional file keeping the detector's boxes between runs
   std::string command_line;  // recorded in the model's metadata

@@ -103,6 +103,45 @@ TEST(LandmarkTracker, ResidualStdComesFromTheModel) {
     EXPECT_EQ(tracker.residual_std_iod()[i], shipped_model()->residual_std_iod[i]);
 }
 
+// prior_every_stage: each stage's output but the last is pulled by the prior
+// before the next stage describes it, in fit() as in this step-by-step
+// reference; the final shape is pulled once more, as always.
+TEST(LandmarkTracker, APriorBetweenStagesPullsEachStagesOutput) {
+  ft::SdmModel every = *shipped_model();
+  every.prior_every_stage = true;
+  if (every.shape_prior.empty()) GTEST_SKIP() << "the shipped model has no shape prior";
+  auto model = std::make_shared<const ft::SdmModel>(every);
+  ft::SdmRegressor regressor(model);
+  cv::Mat img = face_image();
+  std::vector<cv::Rect> boxes = detected_boxes(*model, img);
+  ASSERT_FALSE(boxes.empty());
+  const ft::Shape start = ft::shape_in_box(model->box_shape, cv::Rect2f(boxes.front()));
+  ft::FitResult fit = regressor.fit(img, start);
+
+  ft::PreparedFace face = ft::prepare_face(img, start, model->frame);
+  ft::FeatureScratch scratch;
+  std::vector<float> descriptors(static_cast<size_t>(ft::kShapePoints) * ft::kDescriptorSize), phi;
+  ft::Shape shape = start;
+  for (size_t t = 0; t < model->stages.size(); ++t) {
+    const ft::SdmStage& stage = model->stages[t];
+    phi.assign(static_cast<size_t>(stage.feature_size()), 0.0f);
+    ft::StageInput in = ft::describe_shape(face, shape, stage.frame, stage.cell, stage.norm, scratch, descriptors.data());
+    ft::project_descriptors(stage, descriptors.data(), phi.data());
+    shape = ft::apply_stage(stage, in, phi.data());
+    if (t + 1 < model->stages.size()) shape = model->shape_prior.apply(shape);
+  }
+  for (int i = 0; i < ft::kShapePoints; ++i) ASSERT_EQ(fit.cascade_shape[i], shape[i]) << i;
+  const ft::Shape pulled = model->shape_prior.apply(shape);
+  for (int i = 0; i < ft::kShapePoints; ++i) ASSERT_EQ(fit.shape[i], pulled[i]) << i;
+
+  // It is a different cascade from the final-shape-only one, and still on the face.
+  ft::SdmModel final_only = every;
+  final_only.prior_every_stage = false;
+  ft::SdmRegressor plain(std::make_shared<const ft::SdmModel>(final_only));
+  EXPECT_GT(ft::nme(plain.fit(img, start).cascade_shape, fit.cascade_shape), 0.0f);
+  EXPECT_LT(ft::nme(fit.shape, ft::read_pts(kFace + ".pts")), 0.08f);
+}
+
 }  // namespace
 
 // Detection mode keeps the first box whose fit the confidence classifier

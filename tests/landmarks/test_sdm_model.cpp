@@ -153,6 +153,45 @@ TEST(SdmModel, RoundTripKeepsTheShapePrior) {
   }
 }
 
+TEST(SdmModel, RoundTripKeepsWhereThePriorApplies) {
+  ft::SdmModel m = small_model();
+  m.shape_prior = small_prior();
+  EXPECT_FALSE(ft::parse_model(ft::serialize_model(m), "mem").prior_every_stage);
+  m.prior_every_stage = true;
+  EXPECT_TRUE(ft::parse_model(ft::serialize_model(m), "mem").prior_every_stage);
+  // Version 3 holds a prior but not this: refused, and its files read as final-shape only.
+  try {
+    ft::serialize_model(m, 3);
+    ADD_FAILURE() << "wrote a prior between stages in version 3";
+  } catch (const ft::Error& e) {
+    EXPECT_EQ(e.status(), FT_ERR_UNSUPPORTED) << e.what();
+  }
+  m.prior_every_stage = false;
+  ft::SdmModel v3 = ft::parse_model(ft::serialize_model(m, 3), "v3");
+  EXPECT_FALSE(v3.shape_prior.empty());
+  EXPECT_FALSE(v3.prior_every_stage);
+}
+
+TEST(SdmModel, RefusesAPriorBetweenStagesWithoutAPrior) {
+  ft::SdmModel m = small_model();
+  m.prior_every_stage = true;
+  try {
+    ft::serialize_model(m);
+    ADD_FAILURE() << "wrote a prior between stages without a prior";
+  } catch (const ft::Error& e) {
+    EXPECT_EQ(e.status(), FT_ERR_INVALID_ARGUMENT) << e.what();
+  }
+  // A file that says so anyway (its last u32 set to 1), and one with an unknown value (2).
+  for (uint32_t use : {1u, 2u}) {
+    std::string bytes = ft::serialize_model(small_model());
+    std::memcpy(&bytes[bytes.size() - sizeof(uint32_t)], &use, sizeof(use));
+    fix_checksum(bytes);
+    std::string msg;
+    EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL) << use;
+    EXPECT_NE(msg.find("prior"), std::string::npos) << msg;
+  }
+}
+
 TEST(SdmModel, RefusesAShapePriorWithShrinkFactorsOutsideZeroToOne) {
   ft::SdmModel m = small_model();
   ft::ShapePrior p = small_prior();
@@ -160,8 +199,9 @@ TEST(SdmModel, RefusesAShapePriorWithShrinkFactorsOutsideZeroToOne) {
   shrink[3] = 1.5f;
   m.shape_prior = p;
   std::string bytes = ft::serialize_model(m);
-  // The shrink factors are the payload's last floats: overwrite the fourth.
-  const size_t at = bytes.size() - sizeof(float) * static_cast<size_t>(shrink.size() - 3);
+  // The shrink factors are the payload's last floats, before the u32 of where
+  // the prior applies: overwrite the fourth.
+  const size_t at = bytes.size() - sizeof(uint32_t) - sizeof(float) * static_cast<size_t>(shrink.size() - 3);
   std::memcpy(&bytes[at], &shrink[3], sizeof(float));
   fix_checksum(bytes);
   std::string msg;

@@ -173,6 +173,24 @@ TEST_F(SdmTrainerTest, TheShapePriorIsFittedRecordedAndUsedOnTheHeldOutFaces) {
   EXPECT_EQ(back.shape_prior.shrink(), with.shape_prior.shrink());
 }
 
+// --prior-every-stage: the stages after the first train on the prior's output,
+// so they differ from the final-only model's; the first does not, and the
+// model records where the prior applies.
+TEST_F(SdmTrainerTest, APriorBetweenStagesChangesTheStagesAfterTheFirst) {
+  ft::TrainOptions o = small_options();
+  o.shape_prior_noise = 0.02f;
+  ft::SdmModel final_only = ft::train_sdm(o);
+  o.prior_every_stage = true;
+  ft::SdmModel every = ft::train_sdm(o);
+  ASSERT_GE(every.stages.size(), 2u);
+  EXPECT_TRUE(every.prior_every_stage);
+  EXPECT_FALSE(final_only.prior_every_stage);
+  EXPECT_FALSE(every.meta("shape_prior_use").empty());
+  EXPECT_EQ(every.stages.front().weights, final_only.stages.front().weights);
+  EXPECT_NE(every.stages.back().weights, final_only.stages.back().weights);
+  EXPECT_TRUE(ft::parse_model(ft::serialize_model(every), "every.ftlm").prior_every_stage);
+}
+
 TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   auto status_of = [](const ft::TrainOptions& o) {
     try {
@@ -192,6 +210,7 @@ TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.rank = 137; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.shape_prior_noise = -0.01f; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.shape_prior_noise = NAN; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.prior_every_stage = true; }), FT_ERR_INVALID_ARGUMENT);  // no prior
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_iod_hi = 20.0f; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.iods = {24}; }), FT_ERR_INVALID_ARGUMENT);

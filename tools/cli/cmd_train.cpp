@@ -17,7 +17,7 @@ constexpr const char* kUsage =
     "                       [--pca-dims D] [--rank R]\n"
     "                       [--cells C1,C2,...] [--iods I1,I2,...] [--detector CASCADE.xml] [--min-face PX]\n"
     "                       [--small-starts K] [--small-iod LO,HI] [--descriptor sift|rootsift]\n"
-    "                       [--shape-prior NOISE] [--detections CACHE.txt]\n"
+    "                       [--shape-prior NOISE] [--prior-every-stage] [--detections CACHE.txt]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
     "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
@@ -27,7 +27,9 @@ constexpr const char* kUsage =
     "  --descriptor: normalise-clip-normalise (sift, default), or that and then the square root\n"
     "  of every value (rootsift).\n"
     "  --shape-prior NOISE: pull each fitted shape towards the training faces' shapes, as seen\n"
-    "  through landmark noise of NOISE inter-ocular distances (e.g. 0.02; default 0 = none).\n";
+    "  through landmark noise of NOISE inter-ocular distances (e.g. 0.02; default 0 = none).\n"
+    "  --prior-every-stage: also pull each stage's output before the next stage (which is then\n"
+    "  trained on such inputs); needs --shape-prior.\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -54,7 +56,8 @@ void draw_progress(int done, int total) {
 int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
-                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections"});
+                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections"},
+                     {"--prior-every-stage"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -90,6 +93,9 @@ int run_train(int argc, char** argv) {
     throw ft::cli::UsageError("--descriptor wants sift or rootsift, not '" + norm + "'");
   }
   o.shape_prior_noise = static_cast<float>(args.get_double("--shape-prior", o.shape_prior_noise));
+  o.prior_every_stage = args.has("--prior-every-stage");
+  if (o.prior_every_stage && !(o.shape_prior_noise > 0.0f))
+    throw ft::cli::UsageError("--prior-every-stage needs --shape-prior NOISE > 0");
   o.detector.cascade_path = args.get("--detector");
   o.detector.min_face_px = static_cast<int>(args.get_int("--min-face", o.detector.min_face_px));
   o.detection_cache = args.get("--detections");
