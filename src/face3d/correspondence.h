@@ -15,6 +15,8 @@
 
 #include <array>
 
+#include "landmarks/shape.h"
+
 namespace ft {
 
 struct LandmarkVertex {
@@ -33,11 +35,16 @@ const std::array<LandmarkVertex, kLandmarkCount>& ibug68_to_candide3();
 const std::array<int, 4>& left_pupil_vertices();   // subject's left (+X)
 const std::array<int, 4>& right_pupil_vertices();
 
+constexpr std::array<std::array<int, 2>, 2> lid_pairs(const EyeLandmarks& eye) {
+  return {{{{eye.lids[0][0], eye.lids[0][1]}}, {{eye.lids[1][0], eye.lids[1][1]}}}};
+}
+
 // iBUG landmark pairs whose distances give the paper's Table 3 measures.
 struct MeasureLandmarks {
-  // Eyelid opening of each eye: the mean of the two upper/lower lid pairs.
-  std::array<std::array<int, 2>, 2> left_eye_pairs{{{43, 47}, {44, 46}}};
-  std::array<std::array<int, 2>, 2> right_eye_pairs{{{37, 41}, {38, 40}}};
+  // Eyelid opening of each eye: the mean of the two upper/lower lid pairs
+  // (the landmark stage's kEyes: 42-47 is the subject's left eye).
+  std::array<std::array<int, 2>, 2> left_eye_pairs = lid_pairs(kEyes[1]);
+  std::array<std::array<int, 2>, 2> right_eye_pairs = lid_pairs(kEyes[0]);
   std::array<int, 2> mouth_corners{{48, 54}};      // outer corners: mouth width
   std::array<int, 2> inner_lip_middle{{62, 66}};   // inner lip opening: mouth height
 };

@@ -108,6 +108,14 @@ float inter_ocular(const Shape& s) {
   return std::sqrt(d.x * d.x + d.y * d.y);
 }
 
+float eye_aspect(const Shape& s, const EyeLandmarks& eye) {
+  const float width = static_cast<float>(cv::norm(s[eye.corners[0]] - s[eye.corners[1]]));
+  if (!(width > 0.0f)) return 0.0f;
+  float gap = 0.0f;
+  for (const auto& pair : eye.lids) gap += static_cast<float>(cv::norm(s[pair[0]] - s[pair[1]]));
+  return 0.5f * gap / width;
+}
+
 float nme(const Shape& predicted, const Shape& truth) {
   double sum = 0;
   for (int i = 0; i < kShapePoints; ++i) {

@@ -51,6 +51,20 @@ Shape mirror_shape(const Shape& s, int image_width);
 
 float inter_ocular(const Shape& s);
 
+// One eye's landmarks (iBUG 0-based): its two corners and its lid points as
+// {upper, lower} pairs.
+struct EyeLandmarks {
+  int corners[2];
+  int lids[2][2];
+};
+// Points 36-41 (the eye on the image's left, the subject's right) and 42-47.
+constexpr EyeLandmarks kEyes[2] = {{{36, 39}, {{37, 41}, {38, 40}}}, {{42, 45}, {{43, 47}, {44, 46}}}};
+
+// The eye's lid gap as a share of its width: the mean length of its two lid
+// pairs over the distance of its corners (0 = shut; about 0.3 for an open
+// eye). 0 when the corners coincide.
+float eye_aspect(const Shape& s, const EyeLandmarks& eye);
+
 // The mean of the shapes (generalised Procrustes: each shape similarity-aligned
 // to the current mean, a few rounds from the first shape), normalised to the
 // eye line horizontal, `iod` between the outer eye corners, centroid at 0.

@@ -19,12 +19,8 @@ Shape shape_of(const Eigen::VectorXf& v) {
   return s;
 }
 
-// Upper and lower lid landmarks, paired (iBUG 0-based).
-constexpr int kLeftLids[2][2] = {{43, 47}, {44, 46}};
-constexpr int kRightLids[2][2] = {{37, 41}, {38, 40}};
-
-void shut(Shape& s, const int (&lids)[2][2]) {
-  for (const auto& pair : lids) {
+void shut(Shape& s, const EyeLandmarks& eye) {
+  for (const auto& pair : eye.lids) {
     const cv::Point2f closed = s[pair[1]] + 0.25f * (s[pair[0]] - s[pair[1]]);
     s[pair[0]] = s[pair[1]] = closed;
   }
@@ -37,9 +33,9 @@ std::vector<Shape> with_shut_eye_copies(const std::vector<Shape>& shapes) {
   out.reserve(3 * shapes.size());
   for (size_t i = 0; i < shapes.size(); ++i) {
     Shape both = shapes[i], one = shapes[i];
-    shut(both, kLeftLids);
-    shut(both, kRightLids);
-    shut(one, i % 2 == 1 ? kLeftLids : kRightLids);
+    shut(both, kEyes[0]);
+    shut(both, kEyes[1]);
+    shut(one, kEyes[i % 2 == 1 ? 1 : 0]);
     out.push_back(both);
     out.push_back(one);
   }

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "common/error.h"
+#include "landmarks/pts_io.h"
 #include "landmarks/shape_prior.h"
 
 namespace {
@@ -149,6 +150,35 @@ TEST(ShapePrior, ShutEyeCopiesCloseTheLidsAndNothingElse) {
   EXPECT_LT(cv::norm(out[2][37] - expected), 1e-4);
   for (int i = 0; i < ft::kShapePoints; ++i)
     if (i < 37 || i > 47 || i == 39 || i == 42 || i == 45) EXPECT_EQ(out[2][i], shapes[0][i]) << i;
+}
+
+// eye_aspect (shape.h): the lid gap over the eye's width, what the trainer's
+// shut-eye starts and the bench scripts call an eye shut; the same under a
+// similarity, 0 for the shut copies' eyes and for coincident corners.
+TEST(ShapePrior, EyeAspectIsTheLidGapOverTheEyeWidth) {
+  const ft::Shape face = ft::read_pts(std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001.pts");
+  for (const auto& eye : ft::kEyes) {
+    const float a = ft::eye_aspect(face, eye);
+    EXPECT_GT(a, 0.2f);  // the test face's eyes are open
+    EXPECT_LT(a, 0.5f);
+    float gap = 0.0f;
+    for (const auto& pair : eye.lids) gap += static_cast<float>(cv::norm(face[pair[0]] - face[pair[1]]));
+    EXPECT_NEAR(a, 0.5f * gap / static_cast<float>(cv::norm(face[eye.corners[0]] - face[eye.corners[1]])), 1e-6f);
+    ft::Similarity t;
+    t.a = 1.7f * std::cos(0.4f);
+    t.b = 1.7f * std::sin(0.4f);
+    t.tx = -30.0f;
+    t.ty = 12.0f;
+    EXPECT_NEAR(ft::eye_aspect(ft::transform(t, face), eye), a, 1e-4f);
+  }
+  const std::vector<ft::Shape> copies = ft::with_shut_eye_copies({face});
+  EXPECT_EQ(ft::eye_aspect(copies[1], ft::kEyes[0]), 0.0f);  // both shut
+  EXPECT_EQ(ft::eye_aspect(copies[1], ft::kEyes[1]), 0.0f);
+  EXPECT_EQ(ft::eye_aspect(copies[2], ft::kEyes[0]), 0.0f);  // face 0 (even): points 36-41 shut
+  EXPECT_EQ(ft::eye_aspect(copies[2], ft::kEyes[1]), ft::eye_aspect(face, ft::kEyes[1]));
+  ft::Shape collapsed = face;
+  collapsed[39] = collapsed[36];
+  EXPECT_EQ(ft::eye_aspect(collapsed, ft::kEyes[0]), 0.0f);
 }
 
 TEST(ShapePrior, RefusesWhatItCannotFitOrHold) {
