@@ -507,13 +507,26 @@ void Trainer::fit_box_mapping() {
              std::sqrt(sx / m), std::sqrt(sy / m), std::sqrt(ss / m)));
 }
 
+bool shows_a_shut_eye(const Shape& truth) {
+  return std::min(eye_aspect(truth, kEyes[0]), eye_aspect(truth, kEyes[1])) < kShutEyeAspect;
+}
+
 void Trainer::make_samples() {
   const int faces = static_cast<int>(train_.size());
   // Full-size faces (and mirrors) get `augment` starts each, their reduced copies `small_starts`.
+  // Full-size faces with a shut eye get `shut_eye_starts` more.
   std::vector<size_t> first(static_cast<size_t>(faces) + 1, 0);
-  for (int fi = 0; fi < faces; ++fi)
-    first[static_cast<size_t>(fi) + 1] =
-        first[static_cast<size_t>(fi)] + static_cast<size_t>(is_full_size(fi) ? opt_.augment : opt_.small_starts);
+  int shut_eye_faces = 0;
+  for (int fi = 0; fi < faces; ++fi) {
+    int starts = is_full_size(fi) ? opt_.augment : opt_.small_starts;
+    if (is_full_size(fi) && opt_.shut_eye_starts > 0 && shows_a_shut_eye(train_[static_cast<size_t>(fi)].truth)) {
+      starts += opt_.shut_eye_starts;
+      ++shut_eye_faces;
+    }
+    first[static_cast<size_t>(fi) + 1] = first[static_cast<size_t>(fi)] + static_cast<size_t>(starts);
+  }
+  if (opt_.shut_eye_starts > 0)
+    log(format("%d faces with a shut eye (mirrors included): %d more starts each", shut_eye_faces, opt_.shut_eye_starts));
   samples_.resize(first.back());
   parallel_for(faces, opt_.threads, [&](int fi, int) {
     const Face& f = train_[static_cast<size_t>(fi)];
@@ -820,6 +833,8 @@ SdmModel Trainer::run(TrainReport& report) {
     throw Error(FT_ERR_INVALID_ARGUMENT, "the held-out offset must be in 0..holdout_every-1");
   if (opt_.small_starts < 0 || opt_.small_starts > 100)
     throw Error(FT_ERR_INVALID_ARGUMENT, "starts on the webcam-size copies must be in 0..100");
+  if (opt_.shut_eye_starts < 0 || opt_.shut_eye_starts > 200)
+    throw Error(FT_ERR_INVALID_ARGUMENT, "more starts on faces with a shut eye must be in 0..200");
   if (!(opt_.small_iod_lo >= 8.0f && opt_.small_iod_hi >= opt_.small_iod_lo))
     throw Error(FT_ERR_INVALID_ARGUMENT, "the webcam-size copies' eye distances must satisfy 8 <= lo <= hi");
   if (opt_.rank < 1 || opt_.rank > 2 * kShapePoints) throw Error(FT_ERR_INVALID_ARGUMENT, "rank must be in 1..136");
@@ -869,6 +884,9 @@ SdmModel Trainer::run(TrainReport& report) {
   if (opt_.small_starts > 0)
     model_.set_meta("small_faces", format("every face also reduced to %g-%g px between the outer eye corners, %d starts each",
                                           opt_.small_iod_lo, opt_.small_iod_hi, opt_.small_starts));
+  if (opt_.shut_eye_starts > 0)
+    model_.set_meta("shut_eye_starts", format("%d more starts on each face with an eye's lid gap under %g of its width",
+                                              opt_.shut_eye_starts, kShutEyeAspect));
   model_.set_meta("holdout_faces", std::to_string(holdout_.size()));
   if (opt_.holdout_offset != 0)
     model_.set_meta("holdout", format("faces %d, %d + K, ... by name, K = %d", opt_.holdout_offset,

@@ -8,7 +8,10 @@
 //     other faces' shapes in such boxes, and tracking-mode starts (the
 //     reference shape aligned to the truth, with frame-to-frame motion);
 //     optionally (small_starts > 0) also a copy of each face reduced to webcam
-//     size (40-90 px between the outer eye corners) with small_starts starts;
+//     size (40-90 px between the outer eye corners) with small_starts starts,
+//     and (shut_eye_starts > 0) that many more on each face whose annotation
+//     shows an eye shut or nearly (eye_aspect < kShutEyeAspect): photos rarely
+//     catch a blink (about 5% of the training faces), a blink click needs it;
 //  3. for each stage: a PCA basis of the descriptors, then the ridge regression
 //     (eq. 3) of the normalised shape residual on [phi, 1], accumulating X^T X
 //     in blocks; the starts move on by the learned update;
@@ -38,6 +41,10 @@
 
 namespace ft {
 
+// An eye whose lid gap is below this share of its width counts as shut for
+// TrainOptions::shut_eye_starts (an open eye's is about 0.3).
+constexpr float kShutEyeAspect = 0.15f;
+
 struct TrainOptions {
   std::string data_dir;
   int stages = 5;
@@ -50,6 +57,7 @@ struct TrainOptions {
   int pca_dims = 32;
   int rank = 40;             // rank of each stage's update (<= 136)
   int small_starts = 0;      // starts on a webcam-size copy of each face (0 = no copies)
+  int shut_eye_starts = 0;   // more starts on each full-size face with a shut eye (kShutEyeAspect)
   float small_iod_lo = 40.0f, small_iod_hi = 90.0f;  // the copies' outer-eye-corner distance, px
   std::vector<int> cells;    // descriptor cell size per stage (canvas px); empty = default schedule
   std::vector<float> iods;   // canvas scale per stage: inter-ocular distance in canvas px; empty = default

@@ -191,6 +191,34 @@ TEST_F(SdmTrainerTest, APriorBetweenStagesChangesTheStagesAfterTheFirst) {
   EXPECT_TRUE(ft::parse_model(ft::serialize_model(every), "every.ftlm").prior_every_stage);
 }
 
+// --shut-eye-starts: more starts only on faces whose annotation shows a shut
+// eye. The test views' eyes are open, so the model is the same as without;
+// with one view's lids closed in its .pts, the stages change.
+TEST_F(SdmTrainerTest, ShutEyeStartsGoOnlyToFacesWithAShutEye) {
+  ft::TrainOptions o = small_options();
+  const ft::SdmModel plain = ft::train_sdm(o);
+  o.shut_eye_starts = 6;
+  const ft::SdmModel open_eyes = ft::train_sdm(o);
+  EXPECT_EQ(open_eyes.stages.back().weights, plain.stages.back().weights);
+
+  const fs::path edited = dir_.parent_path() / (dir_.filename().string() + "_shut");
+  fs::remove_all(edited);
+  fs::copy(dir_, edited);
+  const std::string pts = (edited / "view_11.pts").string();
+  ft::Shape shut = ft::read_pts(pts);
+  for (const auto& eye : ft::kEyes)
+    for (const auto& pair : eye.lids) shut[pair[0]] = shut[pair[1]] = 0.5f * (shut[pair[0]] + shut[pair[1]]);
+  ft::write_pts(pts, shut);
+  o.data_dir = edited.string();
+  const ft::SdmModel with_starts = ft::train_sdm(o);
+  o.shut_eye_starts = 0;
+  const ft::SdmModel without = ft::train_sdm(o);
+  fs::remove_all(edited);
+  EXPECT_NE(with_starts.stages.back().weights, without.stages.back().weights);
+  EXPECT_FALSE(with_starts.meta("shut_eye_starts").empty());
+  EXPECT_TRUE(without.meta("shut_eye_starts").empty());
+}
+
 TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   auto status_of = [](const ft::TrainOptions& o) {
     try {
@@ -212,6 +240,7 @@ TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.shape_prior_noise = NAN; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.prior_every_stage = true; }), FT_ERR_INVALID_ARGUMENT);  // no prior
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shut_eye_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_iod_hi = 20.0f; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.iods = {24}; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.holdout_offset = 4; }), FT_ERR_INVALID_ARGUMENT);  // every 4th

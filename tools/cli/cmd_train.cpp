@@ -16,7 +16,8 @@ constexpr const char* kUsage =
     "                       [--threads N] [--seed S] [--holdout-every K] [--holdout-offset J]\n"
     "                       [--pca-dims D] [--rank R]\n"
     "                       [--cells C1,C2,...] [--iods I1,I2,...] [--detector CASCADE.xml] [--min-face PX]\n"
-    "                       [--small-starts K] [--small-iod LO,HI] [--descriptor sift|rootsift]\n"
+    "                       [--small-starts K] [--small-iod LO,HI] [--shut-eye-starts K]\n"
+    "                       [--descriptor sift|rootsift]\n"
     "                       [--shape-prior NOISE] [--prior-every-stage] [--detections CACHE.txt]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
@@ -24,6 +25,8 @@ constexpr const char* kUsage =
     "  scale (inter-ocular distance, px).\n"
     "  --small-starts K: K more starts on a copy of each face reduced to webcam size, LO-HI px\n"
     "  between the outer eye corners (--small-iod, default 40,90).\n"
+    "  --shut-eye-starts K: K more starts on each face whose annotation shows an eye shut or\n"
+    "  nearly (lid gap under 0.15 of the eye's width).\n"
     "  --descriptor: normalise-clip-normalise (sift, default), or that and then the square root\n"
     "  of every value (rootsift).\n"
     "  --shape-prior NOISE: pull each fitted shape towards the training faces' shapes, as seen\n"
@@ -56,7 +59,7 @@ void draw_progress(int done, int total) {
 int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
-                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections"},
+                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections"},
                      {"--prior-every-stage"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -75,6 +78,7 @@ int run_train(int argc, char** argv) {
   o.pca_dims = static_cast<int>(args.get_int("--pca-dims", o.pca_dims));
   o.rank = static_cast<int>(args.get_int("--rank", o.rank));
   o.small_starts = static_cast<int>(args.get_int("--small-starts", o.small_starts));
+  o.shut_eye_starts = static_cast<int>(args.get_int("--shut-eye-starts", o.shut_eye_starts));
   if (args.has("--small-iod")) {
     std::vector<int> range = parse_cells(args.get("--small-iod"));
     if (range.size() != 2 || range[0] < 8 || range[1] < range[0])
