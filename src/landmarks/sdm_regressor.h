@@ -49,10 +49,11 @@ class SdmRegressor {
   FitResult fit(const cv::Mat& gray, const Shape& start);
   // The cascade once more on the face region flipped left-right, started from
   // `first` (a fit on this image, mirrored), and the two shapes averaged: two
-  // views of the face whose errors are only partly shared. The mirrored view
-  // runs the last `stages` stages (clamped to 1..T; the default, all of them,
-  // costs one fit()): its start is already a fitted shape. The confidence is
-  // the lower of the two.
+  // views of the face whose errors are only partly shared. By default the
+  // mirrored view runs the whole cascade from the reference shape aligned to
+  // `first` (one fit()'s cost); with fewer `stages` (clamped to 1..T) only the
+  // last ones, from `first`'s mirrored shape itself. The confidence is the
+  // lower of the two.
   FitResult mirror_refine(const cv::Mat& gray, const FitResult& first, int stages = kAllStages);
   static constexpr int kAllStages = 1 << 20;
   const SdmModel& model() const { return *model_; }
