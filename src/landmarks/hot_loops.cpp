@@ -66,24 +66,26 @@ typedef float Floats8 __attribute__((vector_size(32)));
 
 #if FT_HAVE_AVX2_PATH
 // 8N outputs (N <= 4) of two points at once (compiled for AVX2 only, like the
-// update below), from their centred descriptors c0 and c1: 2N accumulators,
-// each updated once per input value, so the multiply-adds of one input overlap
-// instead of waiting on each other, and each basis row is loaded once for both
-// points. (The unroll pragmas keep the accumulators in registers; without them
-// GCC 12 kept the arrays on the stack.)
+// update below): 2N accumulators, each updated once per input value, so the
+// multiply-adds of one input overlap instead of waiting on each other, and each
+// basis row is loaded once for both points.
+// (The unroll pragmas keep the accumulators in registers; without them GCC 12
+// kept the arrays on the stack.)
 template <int N>
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* c0, const float* c1, const float* basis_t,
-                                                        int length, int dims, int j0, float* out0, float* out1) {
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* d0, const float* d1, const float* mean,
+                                                        const float* basis_t, int length, int dims, int j0,
+                                                        float* out0, float* out1) {
   Floats8 a[N] = {}, b[N] = {};
 #pragma GCC unroll 1
   for (int k = 0; k < length; ++k) {
+    const float c0 = d0[k] - mean[k], c1 = d1[k] - mean[k];
     const float* row = basis_t + static_cast<long>(k) * dims + j0;
 #pragma GCC unroll 4
     for (int v = 0; v < N; ++v) {
       Floats8 x;
       std::memcpy(&x, row + 8 * v, sizeof(x));
-      a[v] += c0[k] * x;
-      b[v] += c1[k] * x;
+      a[v] += c0 * x;
+      b[v] += c1 * x;
     }
   }
 #pragma GCC unroll 4
@@ -91,22 +93,6 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* c0, const f
     std::memcpy(out0 + j0 + 8 * v, &a[v], sizeof(a[v]));
     std::memcpy(out1 + j0 + 8 * v, &b[v], sizeof(b[v]));
   }
-}
-
-// d - mean, eight values at a time (the same float subtraction as one at a
-// time): centring both points once, before project_two_points' passes, leaves
-// its inner loop one broadcast load per point and input instead of a load, a
-// subtraction and a broadcast.
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void centre(const float* d, const float* mean, int length, float* c) {
-  int k = 0;
-  for (; k + 8 <= length; k += 8) {
-    Floats8 x, m;
-    std::memcpy(&x, d + k, sizeof(x));
-    std::memcpy(&m, mean + k, sizeof(m));
-    x -= m;
-    std::memcpy(c + k, &x, sizeof(x));
-  }
-  for (; k < length; ++k) c[k] = d[k] - mean[k];
 }
 
 // out[j0 .. j0 + 8N) += phi . weights[:, j0 .. j0 + 8N): the accumulators stay in
@@ -202,22 +188,19 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_blocked(const float* phi, const 
 FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean,
                                                      const float* basis_t, int points, int length, int dims,
                                                      float* phi) {
-  constexpr int kMaxLength = 128;  // a descriptor's values
-  if (dims % 8 != 0 || length > kMaxLength) return project_body(descriptors, mean, basis_t, points, length, dims, phi);
-  float c0[kMaxLength], c1[kMaxLength];
+  if (dims % 8 != 0) return project_body(descriptors, mean, basis_t, points, length, dims, phi);
   int p = 0;
   for (; p + 2 <= points; p += 2) {
     const float* d0 = descriptors + static_cast<long>(p) * length;
-    centre(d0, mean, length, c0);
-    centre(d0 + length, mean, length, c1);
+    const float* d1 = d0 + length;
     float* out0 = phi + static_cast<long>(p) * dims;
     float* out1 = out0 + dims;
     int j0 = 0;
-    for (; j0 + 32 <= dims; j0 += 32) project_two_points<4>(c0, c1, basis_t, length, dims, j0, out0, out1);
+    for (; j0 + 32 <= dims; j0 += 32) project_two_points<4>(d0, d1, mean, basis_t, length, dims, j0, out0, out1);
     switch ((dims - j0) / 8) {
-      case 3: project_two_points<3>(c0, c1, basis_t, length, dims, j0, out0, out1); break;
-      case 2: project_two_points<2>(c0, c1, basis_t, length, dims, j0, out0, out1); break;
-      case 1: project_two_points<1>(c0, c1, basis_t, length, dims, j0, out0, out1); break;
+      case 3: project_two_points<3>(d0, d1, mean, basis_t, length, dims, j0, out0, out1); break;
+      case 2: project_two_points<2>(d0, d1, mean, basis_t, length, dims, j0, out0, out1); break;
+      case 1: project_two_points<1>(d0, d1, mean, basis_t, length, dims, j0, out0, out1); break;
       default: break;
     }
   }
