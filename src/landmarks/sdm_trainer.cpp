@@ -71,6 +71,7 @@ struct Sample {
   int face = 0;
   Shape start, current;
   PreparedFace prepared;
+  bool shut_eye_extra = false;  // one of a shut-eye face's shut_eye_starts
 };
 
 // Deterministic random stream per (seed, a, b): independent of thread timing.
@@ -344,6 +345,8 @@ class Trainer {
   void measure_holdout(TrainReport& report);
   void check_confidence_on_holdout(const std::vector<std::optional<FitResult>>& fitted) const;
   void fit_shape_prior();
+  void keep_extras_for_lids_only(const std::vector<Sample>& samples, const RowMatF& x, const RowMatF& y,
+                                 RowMatF& weights, Eigen::VectorXf& bias) const;
   // A stage's output as the next stage sees it: pulled by the prior if the
   // model applies it between stages and a next stage follows.
   Shape between_stages(bool next_follows, const Shape& s) const {
@@ -532,6 +535,7 @@ void Trainer::make_samples() {
     const Face& f = train_[static_cast<size_t>(fi)];
     cv::Rect2f ideal = ideal_box(model_.box_shape, f.truth);
     const int L = static_cast<int>(first[static_cast<size_t>(fi) + 1] - first[static_cast<size_t>(fi)]);
+    const int regular = is_full_size(fi) ? opt_.augment : opt_.small_starts;
     for (int l = 0; l < L; ++l) {
       std::mt19937 rng = rng_for(opt_.seed, static_cast<uint32_t>(fi), static_cast<uint32_t>(l));
       std::normal_distribution<float> gauss(0.0f, 1.0f);
@@ -571,6 +575,7 @@ void Trainer::make_samples() {
       }
       Sample& s = samples_[first[static_cast<size_t>(fi)] + static_cast<size_t>(l)];
       s.face = fi;
+      s.shut_eye_extra = l >= regular;
       s.start = s.current = start;
       s.prepared = prepare_face(f.gray, start, model_.frame);
     }
@@ -666,6 +671,7 @@ void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_fea
   progress(n, n);
   RowMatF full;
   ridge(x, y, opt_.lambda, opt_.threads, full, stage.bias);
+  if (opt_.shut_eye_lids_only) keep_extras_for_lids_only(samples, x, y, full, stage.bias);
   reduce_rank(x, full, opt_.rank, stage);
   // The training error and the held-out figures are then those of the loaded model.
   if (!pack_half_weights(stage)) throw Error(FT_ERR_INTERNAL, "stage weights beyond the half-float range");
@@ -675,6 +681,35 @@ void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_fea
   });
   if (keep_features != nullptr) *keep_features = std::move(x);
   model_.stages.push_back(std::move(stage));
+}
+
+// With shut_eye_lids_only: every output but the lid points' is fitted again
+// without the shut-eye faces' extra starts, so those starts teach the lids and
+// leave the other points as the regular starts alone would fit them.
+void Trainer::keep_extras_for_lids_only(const std::vector<Sample>& samples, const RowMatF& x, const RowMatF& y,
+                                        RowMatF& weights, Eigen::VectorXf& bias) const {
+  std::vector<Eigen::Index> regular;
+  for (size_t i = 0; i < samples.size(); ++i)
+    if (!samples[i].shut_eye_extra) regular.push_back(static_cast<Eigen::Index>(i));
+  if (regular.size() == samples.size()) return;
+  RowMatF xr(static_cast<Eigen::Index>(regular.size()), x.cols()), yr(static_cast<Eigen::Index>(regular.size()), y.cols());
+  for (size_t r = 0; r < regular.size(); ++r) {
+    xr.row(static_cast<Eigen::Index>(r)) = x.row(regular[r]);
+    yr.row(static_cast<Eigen::Index>(r)) = y.row(regular[r]);
+  }
+  RowMatF plain_weights;
+  Eigen::VectorXf plain_bias;
+  ridge(xr, yr, opt_.lambda, opt_.threads, plain_weights, plain_bias);
+  std::array<bool, kShapePoints> lid{};
+  for (const auto& eye : kEyes)
+    for (const auto& pair : eye.lids) lid[static_cast<size_t>(pair[0])] = lid[static_cast<size_t>(pair[1])] = true;
+  for (int p = 0; p < kShapePoints; ++p) {
+    if (lid[static_cast<size_t>(p)]) continue;
+    for (int c = 2 * p; c < 2 * p + 2; ++c) {
+      weights.col(c) = plain_weights.col(c);
+      bias[c] = plain_bias[c];
+    }
+  }
 }
 
 // Runs trained stages on samples (no training), keeping the last stage's features.
@@ -835,6 +870,8 @@ SdmModel Trainer::run(TrainReport& report) {
     throw Error(FT_ERR_INVALID_ARGUMENT, "starts on the webcam-size copies must be in 0..100");
   if (opt_.shut_eye_starts < 0 || opt_.shut_eye_starts > 200)
     throw Error(FT_ERR_INVALID_ARGUMENT, "more starts on faces with a shut eye must be in 0..200");
+  if (opt_.shut_eye_lids_only && opt_.shut_eye_starts <= 0)
+    throw Error(FT_ERR_INVALID_ARGUMENT, "the shut-eye starts for the lids only need shut-eye starts (K > 0)");
   if (!(opt_.small_iod_lo >= 8.0f && opt_.small_iod_hi >= opt_.small_iod_lo))
     throw Error(FT_ERR_INVALID_ARGUMENT, "the webcam-size copies' eye distances must satisfy 8 <= lo <= hi");
   if (opt_.rank < 1 || opt_.rank > 2 * kShapePoints) throw Error(FT_ERR_INVALID_ARGUMENT, "rank must be in 1..136");
@@ -885,8 +922,9 @@ SdmModel Trainer::run(TrainReport& report) {
     model_.set_meta("small_faces", format("every face also reduced to %g-%g px between the outer eye corners, %d starts each",
                                           opt_.small_iod_lo, opt_.small_iod_hi, opt_.small_starts));
   if (opt_.shut_eye_starts > 0)
-    model_.set_meta("shut_eye_starts", format("%d more starts on each face with an eye's lid gap under %g of its width",
-                                              opt_.shut_eye_starts, kShutEyeAspect));
+    model_.set_meta("shut_eye_starts", format("%d more starts on each face with an eye's lid gap under %g of its width%s",
+                                              opt_.shut_eye_starts, kShutEyeAspect,
+                                              opt_.shut_eye_lids_only ? ", for the lid points' updates only" : ""));
   model_.set_meta("holdout_faces", std::to_string(holdout_.size()));
   if (opt_.holdout_offset != 0)
     model_.set_meta("holdout", format("faces %d, %d + K, ... by name, K = %d", opt_.holdout_offset,

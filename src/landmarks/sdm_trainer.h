@@ -11,7 +11,9 @@
 //     size (40-90 px between the outer eye corners) with small_starts starts,
 //     and (shut_eye_starts > 0) that many more on each face whose annotation
 //     shows an eye shut or nearly (eye_aspect < kShutEyeAspect): photos rarely
-//     catch a blink (about 5% of the training faces), a blink click needs it;
+//     catch a blink (about 5% of the training faces), a blink click needs it
+//     (with shut_eye_lids_only, each stage fits the other points' updates
+//     without those starts);
 //  3. for each stage: a PCA basis of the descriptors, then the ridge regression
 //     (eq. 3) of the normalised shape residual on [phi, 1], accumulating X^T X
 //     in blocks; the starts move on by the learned update;
@@ -58,6 +60,7 @@ struct TrainOptions {
   int rank = 40;             // rank of each stage's update (<= 136)
   int small_starts = 0;      // starts on a webcam-size copy of each face (0 = no copies)
   int shut_eye_starts = 0;   // more starts on each full-size face with a shut eye (kShutEyeAspect)
+  bool shut_eye_lids_only = false;  // those starts fit the lid points' updates only
   float small_iod_lo = 40.0f, small_iod_hi = 90.0f;  // the copies' outer-eye-corner distance, px
   std::vector<int> cells;    // descriptor cell size per stage (canvas px); empty = default schedule
   std::vector<float> iods;   // canvas scale per stage: inter-ocular distance in canvas px; empty = default

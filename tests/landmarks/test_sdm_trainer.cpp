@@ -217,6 +217,19 @@ TEST_F(SdmTrainerTest, ShutEyeStartsGoOnlyToFacesWithAShutEye) {
   EXPECT_NE(with_starts.stages.back().weights, without.stages.back().weights);
   EXPECT_FALSE(with_starts.meta("shut_eye_starts").empty());
   EXPECT_TRUE(without.meta("shut_eye_starts").empty());
+  // For the lids only: a third model, and the metadata says so.
+  o.shut_eye_starts = 6;
+  o.shut_eye_lids_only = true;
+  o.data_dir = dir_.string();
+  EXPECT_EQ(ft::train_sdm(o).stages.back().weights, plain.stages.back().weights);  // no shut eye: no extra starts
+  fs::copy(dir_, edited);
+  ft::write_pts(pts, shut);
+  o.data_dir = edited.string();
+  const ft::SdmModel lids_only = ft::train_sdm(o);
+  fs::remove_all(edited);
+  EXPECT_NE(lids_only.stages.back().weights, with_starts.stages.back().weights);
+  EXPECT_NE(lids_only.stages.back().weights, without.stages.back().weights);
+  EXPECT_NE(lids_only.meta("shut_eye_starts").find("lid points"), std::string::npos) << lids_only.meta("shut_eye_starts");
 }
 
 TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
@@ -241,6 +254,7 @@ TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.prior_every_stage = true; }), FT_ERR_INVALID_ARGUMENT);  // no prior
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.shut_eye_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shut_eye_lids_only = true; }), FT_ERR_INVALID_ARGUMENT);  // no K
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_iod_hi = 20.0f; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.iods = {24}; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.holdout_offset = 4; }), FT_ERR_INVALID_ARGUMENT);  // every 4th

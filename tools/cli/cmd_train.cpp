@@ -16,7 +16,7 @@ constexpr const char* kUsage =
     "                       [--threads N] [--seed S] [--holdout-every K] [--holdout-offset J]\n"
     "                       [--pca-dims D] [--rank R]\n"
     "                       [--cells C1,C2,...] [--iods I1,I2,...] [--detector CASCADE.xml] [--min-face PX]\n"
-    "                       [--small-starts K] [--small-iod LO,HI] [--shut-eye-starts K]\n"
+    "                       [--small-starts K] [--small-iod LO,HI] [--shut-eye-starts K] [--shut-eye-lids-only]\n"
     "                       [--descriptor sift|rootsift]\n"
     "                       [--shape-prior NOISE] [--prior-every-stage] [--detections CACHE.txt]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
@@ -26,7 +26,8 @@ constexpr const char* kUsage =
     "  --small-starts K: K more starts on a copy of each face reduced to webcam size, LO-HI px\n"
     "  between the outer eye corners (--small-iod, default 40,90).\n"
     "  --shut-eye-starts K: K more starts on each face whose annotation shows an eye shut or\n"
-    "  nearly (lid gap under 0.15 of the eye's width).\n"
+    "  nearly (lid gap under 0.15 of the eye's width); --shut-eye-lids-only: those starts fit\n"
+    "  only the lid points' updates.\n"
     "  --descriptor: normalise-clip-normalise (sift, default), or that and then the square root\n"
     "  of every value (rootsift).\n"
     "  --shape-prior NOISE: pull each fitted shape towards the training faces' shapes, as seen\n"
@@ -60,7 +61,7 @@ int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
                       "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections"},
-                     {"--prior-every-stage"});
+                     {"--prior-every-stage", "--shut-eye-lids-only"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -79,6 +80,7 @@ int run_train(int argc, char** argv) {
   o.rank = static_cast<int>(args.get_int("--rank", o.rank));
   o.small_starts = static_cast<int>(args.get_int("--small-starts", o.small_starts));
   o.shut_eye_starts = static_cast<int>(args.get_int("--shut-eye-starts", o.shut_eye_starts));
+  o.shut_eye_lids_only = args.has("--shut-eye-lids-only");
   if (args.has("--small-iod")) {
     std::vector<int> range = parse_cells(args.get("--small-iod"));
     if (range.size() != 2 || range[0] < 8 || range[1] < range[0])
