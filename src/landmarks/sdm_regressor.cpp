@@ -44,6 +44,10 @@ Shape aligned_reference(const FaceFrame& frame, const Shape& previous) {
   return transform(estimate_similarity(frame.reference, previous), frame.reference);
 }
 
+Shape between_stages(const SdmModel& model, bool next_follows, const Shape& s) {
+  return model.prior_every_stage && next_follows ? model.shape_prior.apply(s) : s;
+}
+
 SdmRegressor::SdmRegressor(std::shared_ptr<const SdmModel> model) : model_(std::move(model)) {
   if (!model_ || model_->stages.empty()) throw Error(FT_ERR_BAD_MODEL, "landmark model has no stages");
   int max_features = 0;
@@ -90,8 +94,7 @@ FitResult SdmRegressor::run_stages(const PreparedFace& face, const Shape& start,
     const SdmStage& stage = m.stages[t];
     StageInput in = describe_shape(face, r.shape, stage.frame, stage.cell, stage.norm, scratch_, descriptors_.data());
     project_descriptors(stage, descriptors_.data(), phi_.data());
-    r.shape = apply_stage(stage, in, phi_.data());
-    if (m.prior_every_stage && t + 1 < m.stages.size()) r.shape = m.shape_prior.apply(r.shape);
+    r.shape = between_stages(m, t + 1 < m.stages.size(), apply_stage(stage, in, phi_.data()));
   }
   // phi_ still holds the last stage's features: the classifier's input.
   r.confidence = confidence_of(m.confidence, phi_.data());

@@ -43,6 +43,11 @@ Shape shape_in_box(const Shape& box_shape, const cv::Rect2f& box);
 // Tracking-mode start: the reference shape similarity-aligned to a previous shape.
 Shape aligned_reference(const FaceFrame& frame, const Shape& previous);
 
+// A stage's output as the next stage sees it: pulled by the model's shape prior
+// if the model applies it between stages and a next stage follows (the
+// trainer's starts and fit() alike).
+Shape between_stages(const SdmModel& model, bool next_follows, const Shape& s);
+
 class SdmRegressor {
  public:
   explicit SdmRegressor(std::shared_ptr<const SdmModel> model);

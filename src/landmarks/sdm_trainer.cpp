@@ -347,11 +347,6 @@ class Trainer {
   void fit_shape_prior();
   void keep_extras_for_lids_only(const std::vector<Sample>& samples, const RowMatF& x, const RowMatF& y,
                                  RowMatF& weights, Eigen::VectorXf& bias) const;
-  // A stage's output as the next stage sees it: pulled by the prior if the
-  // model applies it between stages and a next stage follows.
-  Shape between_stages(bool next_follows, const Shape& s) const {
-    return model_.prior_every_stage && next_follows ? model_.shape_prior.apply(s) : s;
-  }
 
   TrainOptions opt_;
   std::vector<Face> train_, holdout_;  // train_ holds each face and then its mirror image
@@ -677,7 +672,7 @@ void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_fea
   if (!pack_half_weights(stage)) throw Error(FT_ERR_INTERNAL, "stage weights beyond the half-float range");
   parallel_for(n, opt_.threads, [&](int i, int) {
     Shape moved = apply_stage(stage, inputs[static_cast<size_t>(i)], x.row(i).data());
-    samples[static_cast<size_t>(i)].current = between_stages(t + 1 < opt_.stages, moved);
+    samples[static_cast<size_t>(i)].current = between_stages(model_, t + 1 < opt_.stages, moved);
   });
   if (keep_features != nullptr) *keep_features = std::move(x);
   model_.stages.push_back(std::move(stage));
@@ -729,7 +724,7 @@ void Trainer::run_stages(const std::vector<SdmStage>& stages, std::vector<Sample
       phi.resize(static_cast<size_t>(stages[t].feature_size()));
       project_descriptors(stages[t], d, phi.data());
       if (t + 1 == stages.size()) last->row(i) = Eigen::Map<Eigen::RowVectorXf>(phi.data(), static_cast<Eigen::Index>(phi.size()));
-      s.current = between_stages(t + 1 < stages.size(), apply_stage(stages[t], in, phi.data()));
+      s.current = between_stages(model_, t + 1 < stages.size(), apply_stage(stages[t], in, phi.data()));
     }
   });
 }
