@@ -356,6 +356,7 @@ class Trainer {
   // train_ holds originals_ faces, then their mirrors, then (optionally) reduced copies.
   int originals_ = 0;
   bool is_full_size(int face) const { return face < 2 * originals_; }
+  int regular_starts(int face) const { return is_full_size(face) ? opt_.augment : opt_.small_starts; }
   SdmModel model_;
 };
 
@@ -512,11 +513,13 @@ bool shows_a_shut_eye(const Shape& truth) {
 void Trainer::make_samples() {
   const int faces = static_cast<int>(train_.size());
   // Full-size faces (and mirrors) get `augment` starts each, their reduced copies `small_starts`.
-  // Full-size faces with a shut eye get `shut_eye_starts` more.
+  // Full-size faces with a shut eye get `shut_eye_starts` more: the last ones of
+  // their schedule, whose kinds below are shared out over all of its starts (so
+  // such a face's first `augment` starts hold more box starts than another's).
   std::vector<size_t> first(static_cast<size_t>(faces) + 1, 0);
   int shut_eye_faces = 0;
   for (int fi = 0; fi < faces; ++fi) {
-    int starts = is_full_size(fi) ? opt_.augment : opt_.small_starts;
+    int starts = regular_starts(fi);
     if (is_full_size(fi) && opt_.shut_eye_starts > 0 && shows_a_shut_eye(train_[static_cast<size_t>(fi)].truth)) {
       starts += opt_.shut_eye_starts;
       ++shut_eye_faces;
@@ -530,7 +533,7 @@ void Trainer::make_samples() {
     const Face& f = train_[static_cast<size_t>(fi)];
     cv::Rect2f ideal = ideal_box(model_.box_shape, f.truth);
     const int L = static_cast<int>(first[static_cast<size_t>(fi) + 1] - first[static_cast<size_t>(fi)]);
-    const int regular = is_full_size(fi) ? opt_.augment : opt_.small_starts;
+    const int regular = regular_starts(fi);
     for (int l = 0; l < L; ++l) {
       std::mt19937 rng = rng_for(opt_.seed, static_cast<uint32_t>(fi), static_cast<uint32_t>(l));
       std::normal_distribution<float> gauss(0.0f, 1.0f);
