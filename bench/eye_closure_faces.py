@@ -28,24 +28,12 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from landmarks_paired import read_pts  # noqa: E402
+from landmarks_paired import eye_aspect, read_pts  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 EYE_CLOSED_ON = 0.75  # ft_mouse_config_init's default
 SHUT_BELOW, OPEN_ABOVE = 0.10, 0.25
 
-
-def aspect(points, corners, upper, lower):
-    """Mean lid gap of the two lid pairs over the corner-to-corner width."""
-    width = np.linalg.norm(points[corners[0]] - points[corners[1]])
-    gaps = [np.linalg.norm(points[u] - points[l]) for u, l in zip(upper, lower)]
-    return float(np.mean(gaps) / width) if width > 0 else 0.0
-
-
-def eye_aspects(points):
-    left = aspect(points, (42, 45), (43, 44), (47, 46))   # subject's left eye
-    right = aspect(points, (36, 39), (37, 38), (41, 40))
-    return left, right
 
 
 def fit(cli, faces, data, pred, tmp):
@@ -77,7 +65,8 @@ def main():
         name = pts.stem
         if not (data / f"{name}.jpg").exists() or (pred and not (pred / f"{name}.pts").exists()):
             continue
-        left, right = eye_aspects(read_pts(pts))
+        points = read_pts(pts)
+        left, right = eye_aspect(points, "left"), eye_aspect(points, "right")
         if max(left, right) < SHUT_BELOW:
             groups["both eyes shut"].append(name)
         elif min(left, right) > OPEN_ABOVE:

@@ -22,6 +22,19 @@ def read_pts(path: Path) -> np.ndarray:
     return np.array(body, dtype=float).reshape(-1, 2)
 
 
+# Each eye's corners and {upper, lower} lid pairs (0-based; as kEyes in
+# src/landmarks/shape.h): the subject's left eye is points 42-47.
+EYES = {"left": ((42, 45), ((43, 47), (44, 46))), "right": ((36, 39), ((37, 41), (38, 40)))}
+
+
+def eye_aspect(points: np.ndarray, eye: str) -> float:
+    """Mean lid gap of the eye's two lid pairs over its corner-to-corner width."""
+    corners, lids = EYES[eye]
+    width = np.linalg.norm(points[corners[0]] - points[corners[1]])
+    gaps = [np.linalg.norm(points[u] - points[l]) for u, l in lids]
+    return float(np.mean(gaps) / width) if width > 0 else 0.0
+
+
 def nme(pred: np.ndarray, truth: np.ndarray) -> float:
     iod = np.linalg.norm(truth[36] - truth[45])
     return float(np.mean(np.linalg.norm(pred - truth, axis=1)) / iod)

@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from landmarks_paired import nme, read_pts  # noqa: E402
+from landmarks_paired import EYES, nme, read_pts  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 # 68-point left/right partner of each point (as src/landmarks/shape.cpp's mirror_index).
@@ -34,14 +34,10 @@ MIRROR = [16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0, 26, 25, 24, 
           54, 53, 52, 51, 50, 49, 48, 59, 58, 57, 56, 55, 64, 63, 62, 61, 60, 67, 66, 65]
 
 
-# Upper and lower lid points of each eye (subject's left, right), paired.
-LIDS = {"left": ((43, 47), (44, 46)), "right": ((37, 41), (38, 40))}
-
-
 def shut(shape, eyes):
     out = shape.copy()
     for eye in eyes:
-        for upper, lower in LIDS[eye]:
+        for upper, lower in EYES[eye][1]:
             out[upper] = out[lower] = shape[lower] + 0.25 * (shape[upper] - shape[lower])
     return out
 
