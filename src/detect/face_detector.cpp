@@ -54,9 +54,10 @@ FaceDetector::FaceDetector(const DetectorOptions& options) : options_(options) {
   cascade_name_ = std::filesystem::path(options_.cascade_path).filename().string();
 }
 
-std::vector<cv::Rect> FaceDetector::search(const cv::Mat& gray, const cv::Rect& region, int min_face_px) {
-  // Reduce the image so the smallest face searched is just the cascade window:
-  // the cascade then does the fewest window evaluations for the same result.
+// Reduces the region so the smallest face searched is just the cascade window
+// (the cascade then does the fewest window evaluations for the same result),
+// into small_, equalised. Returns the factor.
+double FaceDetector::reduce_region(const cv::Mat& gray, const cv::Rect& region, int min_face_px) {
   double reduce = std::min(1.0, static_cast<double>(window_.width) / min_face_px);
   cv::Mat roi = gray(region);
   if (reduce < 1.0) {
@@ -65,23 +66,63 @@ std::vector<cv::Rect> FaceDetector::search(const cv::Mat& gray, const cv::Rect& 
     roi.copyTo(small_);
   }
   cv::equalizeHist(small_, small_);
+  return reduce;
+}
+
+// The coarse pass over small_, and the fine one only if it found nothing; boxes in small_'s pixels.
+std::vector<cv::Rect> FaceDetector::passes() {
   std::vector<cv::Rect> found;
-  if (options_.coarse_step > options_.scale_step) found = search_at(region, reduce, options_.coarse_step);
-  if (found.empty()) found = search_at(region, reduce, options_.scale_step);
+  if (options_.coarse_step > options_.scale_step) found = search_at(options_.coarse_step);
+  if (found.empty()) found = search_at(options_.scale_step);
+  return found;
+}
+
+std::vector<cv::Rect> FaceDetector::search_at(double step) {
+  std::vector<cv::Rect> found;
+  cascade_.detectMultiScale(small_, found, step, options_.min_neighbors, cv::CASCADE_SCALE_IMAGE, window_);
+  return found;
+}
+
+std::vector<cv::Rect> FaceDetector::search(const cv::Mat& gray, const cv::Rect& region, int min_face_px) {
+  const double inv = 1.0 / reduce_region(gray, region, min_face_px);
+  std::vector<cv::Rect> found = passes();
+  for (auto& r : found)
+    r = cv::Rect(static_cast<int>(std::lround(r.x * inv)) + region.x, static_cast<int>(std::lround(r.y * inv)) + region.y,
+                 static_cast<int>(std::lround(r.width * inv)), static_cast<int>(std::lround(r.height * inv)));
   std::sort(found.begin(), found.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.area() > b.area(); });
   return found;
 }
 
-// One cascade pass over small_ (the reduced region), boxes mapped back to the image.
-std::vector<cv::Rect> FaceDetector::search_at(const cv::Rect& region, double reduce, double step) {
-  std::vector<cv::Rect> found;
-  cascade_.detectMultiScale(small_, found, step, options_.min_neighbors, cv::CASCADE_SCALE_IMAGE, window_);
-  for (auto& r : found) {
-    double inv = 1.0 / reduce;
-    r = cv::Rect(static_cast<int>(std::lround(r.x * inv)) + region.x, static_cast<int>(std::lround(r.y * inv)) + region.y,
-                 static_cast<int>(std::lround(r.width * inv)), static_cast<int>(std::lround(r.height * inv)));
+// The reduced region turned by -roll about its centre (so a face tilted by roll
+// stands upright), searched, and each box's centre turned back. Turning the
+// reduced image, not the frame, keeps the extra cost to one small warp.
+std::vector<FaceBox> FaceDetector::search_tilted(const cv::Mat& gray, const cv::Rect& region, int min_face_px,
+                                                 float roll_rad) {
+  const double reduce = reduce_region(gray, region, min_face_px);
+  const cv::Point2d centre(0.5 * (small_.cols - 1), 0.5 * (small_.rows - 1));
+  const double c = std::cos(roll_rad), s = std::sin(roll_rad);
+  // small_ -> turned_: p' = R(-roll) (p - centre) + centre.
+  cv::Matx23d to_turned(c, s, centre.x - c * centre.x - s * centre.y, -s, c, centre.y + s * centre.x - c * centre.y);
+  // small_ is already equalised; the replicated border adds no new gray levels.
+  cv::warpAffine(small_, turned_, to_turned, small_.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  std::swap(small_, turned_);
+  std::vector<cv::Rect> found = passes();
+  std::swap(small_, turned_);
+  std::vector<FaceBox> boxes;
+  const double inv = 1.0 / reduce;
+  for (const cv::Rect& r : found) {
+    // The box's centre in pixel-centre coordinates (what the warp turns), turned back: R(roll) q + centre.
+    const cv::Point2d q(r.x + 0.5 * r.width - 0.5 - centre.x, r.y + 0.5 * r.height - 0.5 - centre.y);
+    const cv::Point2d p(centre.x + c * q.x - s * q.y + 0.5, centre.y + s * q.x + c * q.y + 0.5);
+    // Scaled up as search() scales the upright boxes (corner coordinates times 1 / reduce).
+    const double w = r.width * inv, h = r.height * inv;
+    boxes.push_back({cv::Rect2f(static_cast<float>(p.x * inv - 0.5 * w + region.x),
+                                static_cast<float>(p.y * inv - 0.5 * h + region.y), static_cast<float>(w),
+                                static_cast<float>(h)),
+                     roll_rad});
   }
-  return found;
+  std::sort(boxes.begin(), boxes.end(), [](const FaceBox& a, const FaceBox& b) { return a.box.area() > b.box.area(); });
+  return boxes;
 }
 
 std::vector<cv::Rect> FaceDetector::detect(const cv::Mat& gray) {
@@ -90,12 +131,16 @@ std::vector<cv::Rect> FaceDetector::detect(const cv::Mat& gray) {
   return search(gray, cv::Rect(0, 0, gray.cols, gray.rows), options_.min_face_px);
 }
 
-std::vector<cv::Rect> FaceDetector::detect_near(const cv::Mat& gray, const cv::Rect& hint, float grow) {
-  CV_Assert(gray.type() == CV_8UC1);
+cv::Rect FaceDetector::near_region(const cv::Mat& gray, const cv::Rect& hint, float grow) const {
   int gx = static_cast<int>(grow * static_cast<float>(hint.width));
   int gy = static_cast<int>(grow * static_cast<float>(hint.height));
-  cv::Rect region = cv::Rect(hint.x - gx, hint.y - gy, hint.width + 2 * gx, hint.height + 2 * gy) &
-                    cv::Rect(0, 0, gray.cols, gray.rows);
+  return cv::Rect(hint.x - gx, hint.y - gy, hint.width + 2 * gx, hint.height + 2 * gy) &
+         cv::Rect(0, 0, gray.cols, gray.rows);
+}
+
+std::vector<cv::Rect> FaceDetector::detect_near(const cv::Mat& gray, const cv::Rect& hint, float grow) {
+  CV_Assert(gray.type() == CV_8UC1);
+  const cv::Rect region = near_region(gray, hint, grow);
   // Around a known face, search from half its size: far fewer windows than the whole frame.
   int min_face = std::max(options_.min_face_px, hint.width / 2);
   if (region.width >= min_face && region.height >= min_face) {
@@ -103,6 +148,21 @@ std::vector<cv::Rect> FaceDetector::detect_near(const cv::Mat& gray, const cv::R
     if (!found.empty()) return found;
   }
   return detect(gray);
+}
+
+std::vector<FaceBox> FaceDetector::detect_tilted(const cv::Mat& gray, float roll_rad, const cv::Rect* hint,
+                                                 float grow) {
+  CV_Assert(gray.type() == CV_8UC1);
+  if (hint != nullptr) {
+    const cv::Rect region = near_region(gray, *hint, grow);
+    int min_face = std::max(options_.min_face_px, hint->width / 2);
+    if (region.width >= min_face && region.height >= min_face) {
+      auto found = search_tilted(gray, region, min_face, roll_rad);
+      if (!found.empty()) return found;
+    }
+  }
+  if (gray.cols < options_.min_face_px || gray.rows < options_.min_face_px) return {};
+  return search_tilted(gray, cv::Rect(0, 0, gray.cols, gray.rows), options_.min_face_px, roll_rad);
 }
 
 }  // namespace ft

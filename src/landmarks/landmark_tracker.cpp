@@ -1,6 +1,7 @@
 #include "landmarks/landmark_tracker.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "common/error.h"
 #include "common/model_locator.h"
@@ -11,6 +12,9 @@ namespace {
 
 // Frames without a face after which the detector stops searching near the last box first.
 constexpr int kFramesToForgetBox = 15;
+// The rolls of the frames that need a detection, in turn (see the class comment).
+constexpr float kTrackerRolls[] = {0.0f, kTiltedSearchRad, 0.0f, -kTiltedSearchRad};
+constexpr int kTrackerRollCount = 4;
 
 double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -43,13 +47,25 @@ std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config) 
       model, detector_options_for(*model, config.detector_path, config.min_face_px), config.min_confidence);
 }
 
-DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
+Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face) {
+  Shape s = shape_in_box(box_shape, face.box);
+  if (face.roll_rad == 0.0f) return s;
+  const cv::Point2f centre(face.box.x + 0.5f * face.box.width, face.box.y + 0.5f * face.box.height);
+  const float c = std::cos(face.roll_rad), sn = std::sin(face.roll_rad);
+  for (auto& p : s) {
+    const cv::Point2f q = p - centre;
+    p = centre + cv::Point2f(c * q.x - sn * q.y, sn * q.x + c * q.y);
+  }
+  return s;
+}
+
+DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<FaceBox>& boxes,
                                 float min_confidence, int max_candidates, int mirror_stages) {
   DetectionFit result;
   const Shape& box_shape = regressor.model().box_shape;
-  for (const cv::Rect& box : boxes) {
+  for (const FaceBox& box : boxes) {
     if (result.tried >= max_candidates) break;
-    FitResult fit = regressor.fit(gray, shape_in_box(box_shape, cv::Rect2f(box)));
+    FitResult fit = regressor.fit(gray, shape_in_face_box(box_shape, box));
     ++result.tried;
     if (!result.first) result.first = fit;
     if (is_finite(fit.shape) && fit.confidence >= min_confidence) {
@@ -61,6 +77,29 @@ DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, co
   return result;
 }
 
+DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
+                                float min_confidence, int max_candidates, int mirror_stages) {
+  std::vector<FaceBox> upright;
+  upright.reserve(boxes.size());
+  for (const cv::Rect& b : boxes) upright.push_back({cv::Rect2f(b), 0.0f});
+  return fit_first_accepted(regressor, gray, upright, min_confidence, max_candidates, mirror_stages);
+}
+
+DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, float roll_rad,
+                               const cv::Rect* hint, float min_confidence, int mirror_stages) {
+  DetectionSearch out;
+  const auto start = std::chrono::steady_clock::now();
+  if (roll_rad == 0.0f) {
+    for (const cv::Rect& b : hint != nullptr ? detector.detect_near(gray, *hint) : detector.detect(gray))
+      out.boxes.push_back({cv::Rect2f(b), 0.0f});
+  } else {
+    out.boxes = detector.detect_tilted(gray, roll_rad, hint);
+  }
+  out.search_ms = ms_between(start, std::chrono::steady_clock::now());
+  out.fit = fit_first_accepted(regressor, gray, out.boxes, min_confidence, kMaxDetectionCandidates, mirror_stages);
+  return out;
+}
+
 LandmarkTracker::LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector,
                                  float min_confidence)
     : model_(model), regressor_(model), detector_(detector), min_confidence_(min_confidence) {}
@@ -69,6 +108,7 @@ void LandmarkTracker::reset() {
   previous_.reset();
   last_box_.reset();
   frames_without_face_ = 0;
+  next_roll_ = 0;
 }
 
 std::optional<FitResult> LandmarkTracker::fit_accepted(const cv::Mat& gray, const Shape& start) {
@@ -88,15 +128,18 @@ LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* tim
   if (!fit) {
     previous_.reset();
     result.detected = true;
-    std::vector<cv::Rect> faces = last_box_ ? detector_.detect_near(gray, *last_box_) : detector_.detect(gray);
-    auto t2 = std::chrono::steady_clock::now();
-    t.detect_ms = ms_between(t1, t2);
     // A (re)detection is rare and costs a detector pass already: the mirrored
     // view's second fit is worth its cost there (about 5% lower held-out error).
-    fit = fit_first_accepted(regressor_, gray, faces, min_confidence_, kMaxDetectionCandidates, SdmRegressor::kAllStages).accepted;
-    t.landmarks_ms += ms_between(t2, std::chrono::steady_clock::now());
+    const float roll = kTrackerRolls[next_roll_];
+    next_roll_ = (next_roll_ + 1) % kTrackerRollCount;
+    auto search = detect_and_fit(detector_, regressor_, gray, roll, last_box_ ? &*last_box_ : nullptr, min_confidence_,
+                                 SdmRegressor::kAllStages);
+    t.detect_ms = search.search_ms;
+    t.landmarks_ms += ms_between(t1, std::chrono::steady_clock::now()) - search.search_ms;
+    fit = search.fit.accepted;
   }
   if (fit) {
+    next_roll_ = 0;
     result.found = true;
     result.confidence = fit->confidence;
     result.points = fit->shape;

@@ -6,7 +6,11 @@
 // detector runs; when the confidence drops below min_confidence the face is
 // lost and the detector searches (first around the last box, then the frame);
 // its boxes are fitted largest first, the first accepted fit is the face, and
-// that fit is refined with the mirrored view (fit_first_accepted below).
+// that fit is refined with the mirrored view (fit_first_accepted below). Each
+// frame that needs a detection searches at one roll, in the cycle upright,
+// tilted one way, upright, tilted the other way: an upright head is found
+// within two frames, a tilted one within four, and a frame without a face
+// costs one search, as before the tilted search existed.
 // Requires: a loaded model and detector (constructed by the caller).
 // Promises: LandmarkResult.points are finite; when found is false they are
 // zero, box and confidence too (the library never reports unmeasured values).
@@ -61,7 +65,21 @@ class LandmarkTracker {
   std::optional<Shape> previous_;
   std::optional<cv::Rect> last_box_;
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more
+  // Where the next detection is in the cycle of rolls (upright first).
+  int next_roll_ = 0;
 };
+
+// The head tilts detection mode searches at, in this order: upright, then the
+// image turned each way by kTiltedSearchRad. The frontal cascade finds faces
+// tilted up to about 15 degrees; turned by 15 degrees it finds 80 of the 166
+// training images it misses upright (docs/landmarks.md, "Detection").
+constexpr float kTiltedSearchRad = 0.2617994f;  // 15 degrees
+constexpr float kSearchRolls[] = {0.0f, kTiltedSearchRad, -kTiltedSearchRad};
+constexpr int kSearchRollCount = 3;
+
+// The start shape for a detector box: the learned box -> shape mapping, turned
+// by the box's roll about its centre.
+Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face);
 
 // Detection mode, shared by the tracker and the landmark commands: fits the
 // detector's boxes in order (largest first, at most max_candidates) and keeps
@@ -76,9 +94,23 @@ struct DetectionFit {
 constexpr int kMaxDetectionCandidates = 3;
 // With mirror_stages > 0, the accepted fit is refined by SdmRegressor::mirror_refine
 // running that many of the last stages on the mirrored view.
+DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<FaceBox>& boxes,
+                                float min_confidence, int max_candidates = kMaxDetectionCandidates,
+                                int mirror_stages = 0);
+// The upright boxes of FaceDetector::detect().
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
                                 float min_confidence, int max_candidates = kMaxDetectionCandidates,
                                 int mirror_stages = 0);
+
+// One detection-mode search at one roll of kSearchRolls (0: the upright
+// search, detect() or detect_near() with a hint) and the fit of its boxes.
+struct DetectionSearch {
+  std::vector<FaceBox> boxes;
+  DetectionFit fit;
+  double search_ms = 0.0;  // the detector's share of the call's time
+};
+DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, float roll_rad,
+                               const cv::Rect* hint, float min_confidence, int mirror_stages);
 
 // The model's detector settings, with the cascade it was fitted with unless
 // `override_path` names another one.

@@ -1,6 +1,7 @@
 // The landmark stage with the shipped model on a real face: detection, then
 // tracking mode re-using the previous shape (no detector run), loss on a blank
-// frame, reset; and the accuracy of a single fit against the annotation.
+// frame, reset; a tilted head found by the tilted search; and the accuracy of
+// a single fit against the annotation.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "../detect/turned_face.h"
 #include "landmarks/landmark_tracker.h"
 #include "landmarks/pts_io.h"
 #include "landmarks/shape_prior.h"
@@ -76,12 +78,45 @@ TEST(LandmarkTracker, LosesTheFaceOnABlankFrameAndDetectsAfterReset) {
   for (const auto& p : lost.points) EXPECT_EQ(p, cv::Point2f(0, 0));
   EXPECT_FALSE(tracker.tracking());
 
-  ASSERT_TRUE(tracker.process(img).found);
+  ft::LandmarkResult back = tracker.process(img);
+  if (!back.found) back = tracker.process(img);
+  ASSERT_TRUE(back.found);
   tracker.reset();
   EXPECT_FALSE(tracker.tracking());
   EXPECT_TRUE(tracker.process(img).detected);
 }
 
+// Frames that need a detection search upright, tilted one way, upright, tilted
+// the other way: a head tilted by 30 degrees, which the upright search misses,
+// is found on the second frame (tilted clockwise on screen) or the fourth.
+TEST(LandmarkTracker, FindsAHeadTiltedBy30DegreesWithinFourFrames) {
+  for (float sign : {1.0f, -1.0f}) {
+    SCOPED_TRACE(sign > 0 ? "tilted clockwise on screen" : "tilted anticlockwise on screen");
+    auto [img, truth] = ft::test::turned_test_face(sign * 0.5235988f);
+    ASSERT_FALSE(img.empty());
+    ft::LandmarkTracker tracker = make_tracker();
+    const int expected_frame = sign > 0 ? 2 : 4;
+    for (int frame = 1; frame <= 4; ++frame) {
+      ft::LandmarkResult r = tracker.process(img);
+      EXPECT_TRUE(r.detected);
+      if (frame < expected_frame) {
+        EXPECT_FALSE(r.found) << "frame " << frame;
+        continue;
+      }
+      ASSERT_TRUE(r.found) << "frame " << frame;
+      EXPECT_LT(ft::nme(r.points, truth), 0.08f);
+      break;
+    }
+    // Tracking mode follows it from there, without the detector.
+    ft::LandmarkResult next = tracker.process(img);
+    ASSERT_TRUE(next.found);
+    EXPECT_FALSE(next.detected);
+    EXPECT_LT(ft::nme(next.points, truth), 0.08f);
+  }
+}
+
+// A lost face that comes back upright is found within two frames: the search
+// after a frame without a face may be a tilted one.
 TEST(LandmarkTracker, ConfidenceSeparatesFaceFromMisplacedShape) {
   auto model = shipped_model();
   ft::SdmRegressor regressor(model);

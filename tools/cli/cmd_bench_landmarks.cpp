@@ -16,10 +16,11 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
-    "                                [--min-confidence C] [--mirror 0|1] [--mirror-stages K]\n"
+    "                                [--min-confidence C] [--mirror 0|1] [--mirror-stages K] [--tilted 0|1]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
     "  first, the first fit with confidence >= C, default 0.5, refined by the mirrored view unless\n"
-    "  --mirror 0), NME against the .pts; the median\n"
+    "  --mirror 0; searched again turned by 15 degrees each way when no upright box gives an\n"
+    "  accepted fit, unless --tilted 0), NME against the .pts; the median\n"
     "  per-face time of all regression stages (one core, median of N runs per face); the median\n"
     "  detector time on 640x480 frames made from the images; the tracking-mode time; the time of\n"
     "  each stage's steps and the share of its canvas it samples.\n";
@@ -134,7 +135,7 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 }
 
 int run_bench(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--mirror", "--mirror-stages"});
+  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--mirror", "--mirror-stages", "--tilted"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -144,6 +145,7 @@ int run_bench(int argc, char** argv) {
   const float min_confidence = ft::cli::min_confidence_from_args(args);
   const bool mirror = args.get_int("--mirror", 1) != 0;
   const int mirror_stages = mirror ? ft::cli::mirror_stages_from_args(args) : 0;
+  const bool tilted = ft::cli::tilted_from_args(args);
   cv::setNumThreads(1);  // one core, as the targets are stated
   auto model = ft::cli::load_landmark_model(args);
   ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
@@ -151,7 +153,7 @@ int run_bench(int argc, char** argv) {
   std::vector<double> errors, confidence;
   std::vector<double> fit_ms, fit_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
   std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
-  int misses = 0, rejected = 0;
+  int misses = 0, rejected = 0, tilted_found = 0;
   std::vector<StageSteps> stage_steps;
   auto faces = ft::list_annotated_faces(args.get("--data"));
   for (const auto& face : faces) {
@@ -162,25 +164,25 @@ int run_bench(int argc, char** argv) {
     Timer t_detect;
     detector.detect(vga);
     t_detect.stop_into(detect_ms, detect_cpu);
-    auto boxes = detector.detect(gray);
-    if (boxes.empty()) {
+    // Detection mode as the tracker runs it (boxes largest first, the first accepted fit;
+    // tilted searches if no upright box is accepted), timed for the accepted box's fit alone.
+    ft::cli::StillDetection found = ft::cli::detect_still(detector, regressor, gray, tilted, min_confidence, mirror_stages);
+    if (found.boxes == 0) {
       ++misses;
       continue;
     }
-    // Detection mode as the tracker runs it (boxes largest first, the first accepted fit),
-    // timed for the accepted box's fit alone.
-    ft::DetectionFit found = ft::fit_first_accepted(regressor, gray, boxes, min_confidence, ft::kMaxDetectionCandidates, mirror_stages);
-    all_errors.push_back(ft::nme(found.first->shape, truth));
-    if (!found.accepted) {
+    all_errors.push_back(ft::nme(found.fit.first->shape, truth));
+    if (!found.fit.accepted) {
       ++rejected;
       continue;
     }
-    ft::FitResult fit = *found.accepted;
+    ft::FitResult fit = *found.fit.accepted;
+    if (found.accepted_box.roll_rad != 0.0f) ++tilted_found;
     errors.push_back(ft::nme(fit.shape, truth));
     confidence.push_back(fit.confidence);
     // Times of the pieces, each the median of `repeat` runs: one cascade from the
     // accepted box, the mirrored view on top of it, one cascade from the previous shape.
-    ft::Shape start = ft::shape_in_box(model->box_shape, cv::Rect2f(boxes[static_cast<size_t>(found.accepted_box)]));
+    ft::Shape start = ft::shape_in_face_box(model->box_shape, found.accepted_box);
     ft::FitResult one = regressor.fit(gray, start);
     time_median(repeat, fit_ms, fit_cpu, [&] { regressor.fit(gray, start); });
     if (mirror) time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one, mirror_stages); });
@@ -196,6 +198,8 @@ int run_bench(int argc, char** argv) {
   std::printf("\n# model: %s, trained %s\n", model->meta("command").c_str(), model->meta("date").c_str());
   std::printf("faces                        %zu (%d without a detection, %d fits rejected by confidence < %.2f)\n",
               faces.size(), misses, rejected, min_confidence);
+  if (tilted)
+    std::printf("found tilted                 %d (accepted only in the image turned by 15 degrees)\n", tilted_found);
   std::printf("mean NME                     %.2f%%  (accepted fits)\n", 100 * mean(errors));
   std::printf("mean NME, rejected kept      %.2f%%  (largest box's fit on every detected face)\n", 100 * mean(all_errors));
   std::printf("median NME                   %.2f%%\n", 100 * median(errors));

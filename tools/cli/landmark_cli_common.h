@@ -45,4 +45,35 @@ inline int mirror_stages_from_args(const Args& args) {
   return static_cast<int>(std::min<long>(k, SdmRegressor::kAllStages));
 }
 
+// Whether detection mode also searches for tilted heads (--tilted 0|1, default 1).
+inline bool tilted_from_args(const Args& args) { return args.get_int("--tilted", 1) != 0; }
+
+// Detection mode on a still image: the searches of kSearchRolls in turn
+// (upright, then tilted each way; only upright without `tilted`) until one
+// gives an accepted fit. `fit.first` is the largest box's fit of the first
+// search that found a box; `boxes` counts the boxes of every search run.
+struct StillDetection {
+  DetectionFit fit;
+  FaceBox accepted_box;
+  int boxes = 0;
+};
+
+inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, bool tilted,
+                                   float min_confidence, int mirror_stages) {
+  StillDetection out;
+  for (int i = 0; i < (tilted ? kSearchRollCount : 1); ++i) {
+    DetectionSearch search =
+        detect_and_fit(detector, regressor, gray, kSearchRolls[i], nullptr, min_confidence, mirror_stages);
+    out.boxes += static_cast<int>(search.boxes.size());
+    if (!out.fit.first) out.fit.first = search.fit.first;
+    out.fit.tried += search.fit.tried;
+    if (search.fit.accepted) {
+      out.fit.accepted = search.fit.accepted;
+      out.accepted_box = search.boxes[static_cast<size_t>(search.fit.accepted_box)];
+      break;
+    }
+  }
+  return out;
+}
+
 }  // namespace ft::cli
