@@ -8,7 +8,7 @@
 // is searched first, and the whole frame only when that fails. detect_tilted()
 // runs the same search on the reduced image turned by -roll, where a head
 // tilted by roll stands upright: the frontal cascade misses heads tilted by
-// more than about 15 degrees (docs/landmarks.md, "Detection").
+// more than about 15 degrees (docs/landmarks.md, "Tilted heads").
 // Requires: a CV_8UC1 image. Options checked at construction: a missing or
 // unreadable cascade throws ft::Error (FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL).
 // Promises: boxes in the input image's pixels, largest first; a FaceBox's box

@@ -71,8 +71,9 @@ class LandmarkTracker {
 
 // The head tilts detection mode searches at, in this order: upright, then the
 // image turned each way by kTiltedSearchRad. The frontal cascade finds faces
-// tilted up to about 15 degrees; turned by 15 degrees it finds 80 of the 166
-// training images it misses upright (docs/landmarks.md, "Detection").
+// tilted up to about 15 degrees; with the turned searches 40 of the 92 held-out
+// training faces it misses or rejects upright are found (docs/landmarks.md,
+// "Tilted heads"; bench/landmarks_tilted.sh).
 constexpr float kTiltedSearchRad = 0.2617994f;  // 15 degrees
 constexpr float kSearchRolls[] = {0.0f, kTiltedSearchRad, -kTiltedSearchRad};
 constexpr int kSearchRollCount = 3;
