@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <iterator>
 
 #include "common/error.h"
 #include "common/model_locator.h"
@@ -14,7 +15,7 @@ namespace {
 constexpr int kFramesToForgetBox = 15;
 // The rolls of the frames that need a detection, in turn (see the class comment).
 constexpr float kTrackerRolls[] = {0.0f, kTiltedSearchRad, 0.0f, -kTiltedSearchRad};
-constexpr int kTrackerRollCount = 4;
+constexpr int kTrackerRollCount = static_cast<int>(std::size(kTrackerRolls));
 
 double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <array>
+#include <iterator>
 #include <memory>
 #include <optional>
 
@@ -76,7 +77,7 @@ class LandmarkTracker {
 // "Tilted heads"; bench/landmarks_tilted.sh).
 constexpr float kTiltedSearchRad = 0.2617994f;  // 15 degrees
 constexpr float kSearchRolls[] = {0.0f, kTiltedSearchRad, -kTiltedSearchRad};
-constexpr int kSearchRollCount = 3;
+constexpr int kSearchRollCount = static_cast<int>(std::size(kSearchRolls));
 
 // The start shape for a detector box: the learned box -> shape mapping, turned
 // by the box's roll about its centre.
