@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end test of `facetrack landmarks` and `facetrack eval-landmarks` on the
 # bundled test face: the .pts contract (300-W format, 1-based, one file per face),
-# images without a face or unreadable, and the evaluator's counting of misses and
-# malformed predictions.
+# --tilted on an upright face, images without a face or unreadable, and the
+# evaluator's counting of misses and malformed predictions.
 # usage: test_landmarks_cli.sh FACETRACK_BINARY TEST_DATA_DIR CASE
 set -euo pipefail
 bin="$1"; data="$2"; case_name="$3"
@@ -25,6 +25,16 @@ case "$case_name" in
     nme=$(sed -n 's/^mean NME \([0-9.]*\)%.*/\1/p' "$out/eval")
     awk -v e="$nme" 'BEGIN { exit !(e < 8.0) }' || fail "NME $nme% on the bundled face"
     [ -s "$out/ced.png" ] || fail "no CED plot"
+    ;;
+  upright_face_same_with_and_without_tilted_search)
+    # The tilted search runs only when no upright box gives an accepted fit: on
+    # an upright face --tilted 0 and the default write the same landmarks.
+    mkdir "$out/in"
+    cp "$face.jpg" "$out/in/a.jpg"
+    "$bin" landmarks --out "$out/default" "$out/in" 2> "$out/err" || fail "exit $?: $(cat "$out/err")"
+    "$bin" landmarks --tilted 0 --out "$out/upright" "$out/in" 2> "$out/err" || fail "exit $?: $(cat "$out/err")"
+    [ -s "$out/default/a.pts" ] || fail "no a.pts"
+    cmp -s "$out/default/a.pts" "$out/upright/a.pts" || fail "--tilted 0 changed an upright face's landmarks"
     ;;
   no_face_and_unreadable)
     mkdir "$out/in"
