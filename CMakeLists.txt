@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(facetrack VERSION 0.1.0 LANGUAGES C CXX
+project(facetrack VERSION 0.2.0 LANGUAGES C CXX
         DESCRIPTION "Real-time 3D face tracker for one webcam, behind a stable C ABI")
 
 set(CMAKE_CXX_STANDARD 17)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """How each landmark model drives the eye-closure units on the real videos.
 
-usage: bench/eye_closure.py [--build BUILD_DIR] MODEL.ftlm [MODEL.ftlm ...]
+usage: bench/eye_closure.py [--build BUILD_DIR] [--views 1|2] MODEL.ftlm [MODEL.ftlm ...]
        bench/eye_closure.py [--build BUILD_DIR] --synthetic [sweep|lids] [--seed N]
 
 For every model and every video (the bundled clip and the shared ones), runs
@@ -10,7 +10,8 @@ mouse reads (the larger of au[EYES_CLOSED] and the eye's own closure), how many
 frames reach the mouse's default `eye_closed_on` (0.75), and at those frames the
 fitted eyelid opening (mm) and the upper-lid raiser. A landmark change that
 pushes an open eye over it for long enough makes a click nobody asked for:
-compare models before shipping one (docs/landmarks.md, "RootSIFT").
+compare models before shipping one (docs/landmarks.md, "RootSIFT"). --views 2
+tracks with the mirrored view on every frame (ft_config.landmark_views).
 
 --synthetic instead runs a synthetic sequence with known eye closures
 (`facetrack synth`, 1.5 px landmark noise) through the 3D kernel (`facetrack
@@ -47,9 +48,10 @@ def videos():
     return found
 
 
-def track(cli, video, model, out_csv):
+def track(cli, video, model, out_csv, views=1):
     subprocess.run([str(cli), "track", str(video), "--csv", str(out_csv), "--landmark-model", str(model),
-                    "--threads", "1", "--quiet"], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                    "--threads", "1", "--quiet", "--views", str(views)], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
     with open(out_csv, newline="") as f:
         return list(csv.DictReader(f))
 
@@ -135,6 +137,7 @@ def main():
     ap.add_argument("--build", default="build")
     ap.add_argument("--synthetic", nargs="?", const="sweep", choices=("sweep", "lids"))
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--views", type=int, choices=(1, 2), default=1)
     ap.add_argument("models", nargs="*")
     args = ap.parse_args()
     cli = Path(args.build) / "tools" / "facetrack"
@@ -148,7 +151,7 @@ def main():
             return 0
         for model in args.models:
             for video in videos():
-                rows = track(cli, video, model, Path(tmp) / "states.csv")
+                rows = track(cli, video, model, Path(tmp) / "states.csv", args.views)
                 print(f"{model} on {video.name} ({len(rows)} frames):")
                 for line in report(rows):
                     print("  " + line)

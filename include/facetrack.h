@@ -67,7 +67,7 @@ extern "C" {
 
 /* --------------------------------------------------------------- version */
 #define FT_VERSION_MAJOR 0
-#define FT_VERSION_MINOR 1
+#define FT_VERSION_MINOR 2
 #define FT_VERSION_PATCH 0
 #define FT_MAKE_VERSION(major, minor, patch) \
   ((uint32_t)(((uint32_t)(major) << 16) | ((uint32_t)(minor) << 8) | (uint32_t)(patch)))
@@ -174,6 +174,14 @@ typedef struct ft_config {
   /* Smallest face searched by the detector, in pixels. Default 60. */
   int32_t min_face_px;
   int32_t threading;            /* ft_threading, default FT_THREADING_SYNC */
+  /* appended in 0.2.0 */
+  /* Landmark fits per tracked frame: 1 (default) = one cascade from the previous
+   * frame's shape; 2 = also the mirrored view (a second fit on the face flipped
+   * left-right, the two averaged), as on a (re)detection. 2 roughly doubles the
+   * landmark time (about 0.25 ms more per frame on one core) for lower landmark
+   * error and eyelids read more reliably, e.g. for eye-closure clicks
+   * (docs/landmarks.md, "Two views when tracking"). */
+  int32_t landmark_views;
 } ft_config;
 
 /* Sets struct_size and every default. Thread safety: any thread. */

@@ -50,6 +50,10 @@ void check_config(const ft_config& c) {
   if (c.threading != FT_THREADING_SYNC && c.threading != FT_THREADING_ASYNC)
     throw Error(FT_ERR_INVALID_ARGUMENT, format("config.threading = %d is not an ft_threading",
                                                 c.threading));
+  if (c.landmark_views != 1 && c.landmark_views != 2)
+    throw Error(FT_ERR_INVALID_ARGUMENT,
+                format("config.landmark_views = %d: must be 1 (one fit per frame) or 2 (also the mirrored view)",
+                       c.landmark_views));
 }
 
 }  // namespace
@@ -68,6 +72,7 @@ FT_API void ft_config_init(ft_config* config) {
   config->min_confidence = 0.5f;
   config->min_face_px = 60;
   config->threading = FT_THREADING_SYNC;
+  config->landmark_views = 1;
 }
 
 FT_API void ft_frame_init(ft_frame* frame) {

@@ -45,7 +45,8 @@ std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config) 
   }
   auto model = std::make_shared<const SdmModel>(load_model(path));
   return std::make_unique<LandmarkTracker>(
-      model, detector_options_for(*model, config.detector_path, config.min_face_px), config.min_confidence);
+      model, detector_options_for(*model, config.detector_path, config.min_face_px), config.min_confidence,
+      config.landmark_views);
 }
 
 Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face) {
@@ -102,8 +103,12 @@ DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, 
 }
 
 LandmarkTracker::LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector,
-                                 float min_confidence)
-    : model_(model), regressor_(model), detector_(detector), min_confidence_(min_confidence) {}
+                                 float min_confidence, int views_when_tracking)
+    : model_(model),
+      regressor_(model),
+      detector_(detector),
+      min_confidence_(min_confidence),
+      mirror_when_tracking_(views_when_tracking >= 2) {}
 
 void LandmarkTracker::reset() {
   previous_.reset();
@@ -123,7 +128,10 @@ LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* tim
   LandmarkTiming t;
   auto t0 = std::chrono::steady_clock::now();
   std::optional<FitResult> fit;
-  if (previous_) fit = fit_accepted(gray, aligned_reference(model_->frame, *previous_));
+  if (previous_) {
+    fit = fit_accepted(gray, aligned_reference(model_->frame, *previous_));
+    if (fit && mirror_when_tracking_) fit = regressor_.mirror_refine(gray, *fit);
+  }
   auto t1 = std::chrono::steady_clock::now();
   t.landmarks_ms = ms_between(t0, t1);
   if (!fit) {

@@ -3,7 +3,8 @@
 //
 // Represents: one face stream. With a face from the previous frame, the next
 // frame starts from the reference shape similarity-aligned to that face and no
-// detector runs; when the confidence drops below min_confidence the face is
+// detector runs (with two views when tracking, that fit is refined by the
+// mirrored view too, as a detection's is); when the confidence drops below min_confidence the face is
 // lost and the detector searches (first around the last box, then the frame);
 // its boxes are fitted largest first, the first accepted fit is the face, and
 // that fit is refined with the mirrored view (fit_first_accepted below). Each
@@ -47,7 +48,9 @@ struct LandmarkTiming {
 
 class LandmarkTracker {
  public:
-  LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector, float min_confidence);
+  // views_when_tracking: 1 = one cascade per tracked frame; 2 = also the mirrored view.
+  LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector, float min_confidence,
+                  int views_when_tracking = 1);
 
   LandmarkResult process(const cv::Mat& gray, LandmarkTiming* timing = nullptr);
   void reset();  // forget the face: the next frame detects anew
@@ -63,6 +66,7 @@ class LandmarkTracker {
   SdmRegressor regressor_;
   FaceDetector detector_;
   float min_confidence_;
+  bool mirror_when_tracking_;
   std::optional<Shape> previous_;
   std::optional<cv::Rect> last_box_;
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more

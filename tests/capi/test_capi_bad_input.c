@@ -123,6 +123,20 @@ CASE(create_bad_threading) {
   expect_status(ft_create(&c, &t), FT_ERR_INVALID_ARGUMENT, "threading");
 }
 
+CASE(create_bad_landmark_views) {
+  ft_config c;
+  ft_tracker *t = NULL;
+  ft_config_init(&c);
+  if (c.landmark_views != 1) {
+    fprintf(stderr, "ft_config_init: landmark_views = %d, expected the default 1\n", (int)c.landmark_views);
+    failures++;
+  }
+  c.landmark_views = 0;
+  expect_status(ft_create(&c, &t), FT_ERR_INVALID_ARGUMENT, "landmark_views");
+  c.landmark_views = 3;
+  expect_status(ft_create(&c, &t), FT_ERR_INVALID_ARGUMENT, "landmark_views");
+}
+
 CASE(push_null_tracker) {
   ft_frame f = good_frame();
   expect_status(ft_push_frame(NULL, &f), FT_ERR_NULL_POINTER, "tracker");
@@ -273,7 +287,7 @@ struct named_case {
 static const struct named_case cases[] = {
     ENTRY(create_null_out),       ENTRY(create_config_struct_size_zero), ENTRY(create_bad_ipd),
     ENTRY(create_nan_focal),      ENTRY(create_bad_motion_model),        ENTRY(create_bad_alpha),
-    ENTRY(create_bad_threading),  ENTRY(push_null_tracker),              ENTRY(push_null_frame),
+    ENTRY(create_bad_threading),  ENTRY(create_bad_landmark_views),      ENTRY(push_null_tracker),              ENTRY(push_null_frame),
     ENTRY(push_null_data),        ENTRY(push_struct_size_small),         ENTRY(push_zero_width),
     ENTRY(push_negative_height),  ENTRY(push_absurd_size),               ENTRY(push_stride_too_small),
     ENTRY(push_negative_stride),  ENTRY(push_unknown_format),            ENTRY(push_yuyv_odd_width),

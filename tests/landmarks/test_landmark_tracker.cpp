@@ -117,6 +117,33 @@ TEST(LandmarkTracker, FindsAHeadTiltedBy30DegreesWithinFourFrames) {
 
 // A lost face that comes back upright is found within two frames: the search
 // after a frame without a face may be a tilted one.
+// Two views when tracking: the tracked frame's fit is refined by the mirrored
+// view, exactly as mirror_refine() refines the one-view tracker's fit, and the
+// detector still does not run.
+TEST(LandmarkTracker, TwoViewsWhenTrackingAddTheMirroredViewToTrackedFrames) {
+  auto model = shipped_model();
+  ft::LandmarkTracker one(model, ft::detector_options_for(*model, nullptr, 60), 0.5f, 1);
+  ft::LandmarkTracker two(model, ft::detector_options_for(*model, nullptr, 60), 0.5f, 2);
+  cv::Mat img = face_image();
+  ft::Shape truth = ft::read_pts(kFace + ".pts");
+  ft::LandmarkResult first_one = one.process(img), first_two = two.process(img);
+  ASSERT_TRUE(first_one.found && first_two.found);
+  EXPECT_EQ(first_one.points, first_two.points);  // a detection uses both views either way
+  ft::LandmarkResult tracked_one = one.process(img), tracked_two = two.process(img);
+  ASSERT_TRUE(tracked_one.found && tracked_two.found);
+  EXPECT_FALSE(tracked_two.detected);
+  EXPECT_NE(tracked_one.points, tracked_two.points);
+  EXPECT_LT(ft::nme(tracked_two.points, truth), 0.08f);
+  // The same as refining the one-view fit by hand.
+  ft::SdmRegressor regressor(model);
+  ft::FitResult fit = regressor.fit(img, ft::aligned_reference(model->frame, first_two.points));
+  ft::FitResult refined = regressor.mirror_refine(img, fit);
+  for (int i = 0; i < ft::kShapePoints; ++i) {
+    EXPECT_FLOAT_EQ(tracked_two.points[i].x, refined.shape[i].x);
+    EXPECT_FLOAT_EQ(tracked_two.points[i].y, refined.shape[i].y);
+  }
+}
+
 TEST(LandmarkTracker, ConfidenceSeparatesFaceFromMisplacedShape) {
   auto model = shipped_model();
   ft::SdmRegressor regressor(model);

@@ -32,13 +32,15 @@ constexpr const char* kUsage =
     "         [--dead-zone DEG] [--range DEG] [--exponent E] [--max-speed PX_PER_S] [--smoothing 0..1]\n"
     "         [--span YAW_DEG,PITCH_DEG] [--screen WxH] [--auto-recenter SECONDS] [--min-confidence C]\n"
     "         [--pose] [--csv STATES.csv] [--max-frames N] [--focal F] [--fps R]\n"
-    "         [--landmark-model M] [--face-model M] [--detector XML]\n"
+    "         [--landmark-model M] [--face-model M] [--detector XML] [--views 1|2]\n"
     "  SOURCE   /dev/videoN (or N) for a webcam, a video file (replayed at its own frame times), or a\n"
     "           STATES.csv of `facetrack fit/track` (replayed states; --fps R spaces rows without times)\n"
     "  --sink   uinput: a virtual pointer moves this machine's cursor (needs /dev/uinput, docs/mouse.md)\n"
     "           hid:VID:PID or hid:PATH: boot-protocol reports to a HID bridge\n"
     "           print: one line per frame on stdout: frame dx dy buttons\n"
     "  --pose   with print: append yaw pitch tracking gesture to each line\n"
+    "  --views  landmark fits per tracked frame: 1 (default), or 2 to add the mirrored view, which\n"
+    "           reads shut eyes more reliably for eye clicks at about 0.25 ms more per frame\n"
     "  --click  GESTURE: blink, wink-left, wink-right, mouth, dwell\n"
     "           ACTION:  none, left, right, double, drag, pause, recenter\n"
     "           default: blink=left,wink-left=left,wink-right=right,mouth=pause,dwell=none\n";
@@ -183,6 +185,7 @@ class TrackedInput : public StateInput {
     ft_config config;
     ft_config_init(&config);
     config.focal_length_px = static_cast<float>(args.get_double("--focal", 0.0));
+    config.landmark_views = static_cast<int32_t>(args.get_int("--views", 1));
     const std::string landmark_model = args.get("--landmark-model"), face_model = args.get("--face-model"),
                       detector = args.get("--detector");
     if (!landmark_model.empty()) config.landmark_model_path = landmark_model.c_str();
@@ -244,7 +247,8 @@ int run_mouse(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--sink", "--mode", "--click", "--dwell-ms", "--dead-zone", "--range", "--exponent",
                       "--max-speed", "--smoothing", "--span", "--screen", "--auto-recenter", "--min-confidence",
-                      "--csv", "--max-frames", "--focal", "--fps", "--landmark-model", "--face-model", "--detector"},
+                      "--csv", "--max-frames", "--focal", "--fps", "--landmark-model", "--face-model", "--detector",
+                      "--views"},
                      {"--pose"});
   if (args.has("--help") || args.has("-h")) {
     std::printf("%s", kUsage);

@@ -24,12 +24,14 @@ namespace {
 constexpr const char* kUsage =
     "usage: facetrack track SOURCE [--csv out.csv] [--overlay out.mp4] [--max-frames N] [--focal F]\n"
     "                              [--width W --height H --fps R --format any|yuyv|mjpeg] [--threads N]\n"
-    "                              [--landmark-model M] [--face-model M] [--detector XML] [--quiet]\n"
+    "                              [--landmark-model M] [--face-model M] [--detector XML] [--views 1|2] [--quiet]\n"
     "  SOURCE: /dev/videoN (or N) for a webcam, or a video file / image pattern (img_%04d.png).\n"
     "  --csv      one row per frame, the columns of `facetrack fit`'s STATES.csv ('-' = stdout)\n"
     "  --overlay  video with landmarks, mesh, pose axes and AU bars (.mp4 or .avi)\n"
     "  --focal    focal length in pixels (default: the image width)\n"
     "  --threads  OpenCV worker threads (1 = single core, as the benchmarks run)\n"
+    "  --views    landmark fits per tracked frame (ft_config.landmark_views): 1 (default), or 2 to add\n"
+    "             the mirrored view (about twice the landmark time, lower error, eyelids read better)\n"
     "  Camera mode options pick the nearest mode the camera offers; the chosen one is printed.\n"
     "  Ctrl-C stops a webcam session and still finalises the CSV and the overlay video.\n";
 
@@ -119,7 +121,7 @@ void print_summary(const Totals& t, double wall_s) {
 int run_track(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--csv", "--overlay", "--max-frames", "--focal", "--width", "--height", "--fps", "--format",
-                      "--threads", "--landmark-model", "--face-model", "--detector"},
+                      "--threads", "--landmark-model", "--face-model", "--detector", "--views"},
                      {"--quiet"});
   if (args.has("--help") || args.has("-h")) {
     std::printf("%s", kUsage);
@@ -144,6 +146,7 @@ int run_track(int argc, char** argv) {
   ft_config config;
   ft_config_init(&config);
   config.focal_length_px = static_cast<float>(focal);
+  config.landmark_views = static_cast<int32_t>(args.get_int("--views", 1));
   std::string landmark_model = args.get("--landmark-model"), face_model = args.get("--face-model"),
               detector = args.get("--detector");
   if (!landmark_model.empty()) config.landmark_model_path = landmark_model.c_str();

@@ -46,6 +46,7 @@ namespace Facetrack
         public float min_confidence;
         public int min_face_px;
         public int threading;
+        public int landmark_views;
     }
 
     [StructLayout(LayoutKind.Sequential)]
@@ -197,7 +198,7 @@ namespace Facetrack
         public const string Lib = "facetrack";
 
         public const int FT_VERSION_MAJOR = 0;
-        public const int FT_VERSION_MINOR = 1;
+        public const int FT_VERSION_MINOR = 2;
         public const int FT_VERSION_PATCH = 0;
         public const int FT_OK = 0;
         public const int FT_ERR_INVALID_ARGUMENT = -1;

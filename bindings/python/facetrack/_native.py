@@ -13,7 +13,7 @@ from ctypes import (CFUNCTYPE, POINTER, Structure, c_char, c_char_p, c_double, c
 
 # ---------------------------------------------------------------- version
 FT_VERSION_MAJOR = 0
-FT_VERSION_MINOR = 1
+FT_VERSION_MINOR = 2
 FT_VERSION_PATCH = 0
 
 
@@ -95,6 +95,7 @@ class ft_config(Structure):
         ("min_confidence", c_float),
         ("min_face_px", c_int32),
         ("threading", c_int32),
+        ("landmark_views", c_int32),
     ]
 
 

@@ -93,6 +93,15 @@ def test_config_words_reach_the_library():
         assert e.status == n.FT_ERR_UNSUPPORTED and "threading" in e.message
 
 
+def test_landmark_views_is_a_config_keyword():
+    with facetrack.Tracker(landmark_views=2) as t:
+        t.push(gray())
+        assert t.state().frame_index == 1
+    with pytest.raises(facetrack.Error) as e:
+        facetrack.Tracker(landmark_views=3)
+    assert e.value.status == n.FT_ERR_INVALID_ARGUMENT and "landmark_views" in e.value.message
+
+
 def test_planar_yuv_frames():
     h, w = 48, 64
     nv12 = np.zeros((h * 3 // 2, w), np.uint8)
