@@ -69,23 +69,23 @@ double FaceDetector::reduce_region(const cv::Mat& gray, const cv::Rect& region, 
   return reduce;
 }
 
-// The coarse pass over small_, and the fine one only if it found nothing; boxes in small_'s pixels.
-std::vector<cv::Rect> FaceDetector::passes() {
+// The coarse pass over `image`, and the fine one only if it found nothing; boxes in its pixels.
+std::vector<cv::Rect> FaceDetector::passes(const cv::Mat& image) {
   std::vector<cv::Rect> found;
-  if (options_.coarse_step > options_.scale_step) found = search_at(options_.coarse_step);
-  if (found.empty()) found = search_at(options_.scale_step);
+  if (options_.coarse_step > options_.scale_step) found = search_at(image, options_.coarse_step);
+  if (found.empty()) found = search_at(image, options_.scale_step);
   return found;
 }
 
-std::vector<cv::Rect> FaceDetector::search_at(double step) {
+std::vector<cv::Rect> FaceDetector::search_at(const cv::Mat& image, double step) {
   std::vector<cv::Rect> found;
-  cascade_.detectMultiScale(small_, found, step, options_.min_neighbors, cv::CASCADE_SCALE_IMAGE, window_);
+  cascade_.detectMultiScale(image, found, step, options_.min_neighbors, cv::CASCADE_SCALE_IMAGE, window_);
   return found;
 }
 
 std::vector<cv::Rect> FaceDetector::search(const cv::Mat& gray, const cv::Rect& region, int min_face_px) {
   const double inv = 1.0 / reduce_region(gray, region, min_face_px);
-  std::vector<cv::Rect> found = passes();
+  std::vector<cv::Rect> found = passes(small_);
   for (auto& r : found)
     r = cv::Rect(static_cast<int>(std::lround(r.x * inv)) + region.x, static_cast<int>(std::lround(r.y * inv)) + region.y,
                  static_cast<int>(std::lround(r.width * inv)), static_cast<int>(std::lround(r.height * inv)));
@@ -105,9 +105,7 @@ std::vector<FaceBox> FaceDetector::search_tilted(const cv::Mat& gray, const cv::
   cv::Matx23d to_turned(c, s, centre.x - c * centre.x - s * centre.y, -s, c, centre.y + s * centre.x - c * centre.y);
   // small_ is already equalised; the replicated border adds no new gray levels.
   cv::warpAffine(small_, turned_, to_turned, small_.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  std::swap(small_, turned_);
-  std::vector<cv::Rect> found = passes();
-  std::swap(small_, turned_);
+  std::vector<cv::Rect> found = passes(turned_);
   std::vector<FaceBox> boxes;
   const double inv = 1.0 / reduce;
   for (const cv::Rect& r : found) {
@@ -125,12 +123,6 @@ std::vector<FaceBox> FaceDetector::search_tilted(const cv::Mat& gray, const cv::
   return boxes;
 }
 
-std::vector<cv::Rect> FaceDetector::detect(const cv::Mat& gray) {
-  CV_Assert(gray.type() == CV_8UC1);
-  if (gray.cols < options_.min_face_px || gray.rows < options_.min_face_px) return {};
-  return search(gray, cv::Rect(0, 0, gray.cols, gray.rows), options_.min_face_px);
-}
-
 cv::Rect FaceDetector::near_region(const cv::Mat& gray, const cv::Rect& hint, float grow) const {
   int gx = static_cast<int>(grow * static_cast<float>(hint.width));
   int gy = static_cast<int>(grow * static_cast<float>(hint.height));
@@ -138,31 +130,37 @@ cv::Rect FaceDetector::near_region(const cv::Mat& gray, const cv::Rect& hint, fl
          cv::Rect(0, 0, gray.cols, gray.rows);
 }
 
-std::vector<cv::Rect> FaceDetector::detect_near(const cv::Mat& gray, const cv::Rect& hint, float grow) {
-  CV_Assert(gray.type() == CV_8UC1);
-  const cv::Rect region = near_region(gray, hint, grow);
-  // Around a known face, search from half its size: far fewer windows than the whole frame.
-  int min_face = std::max(options_.min_face_px, hint.width / 2);
-  if (region.width >= min_face && region.height >= min_face) {
-    auto found = search(gray, region, min_face);
-    if (!found.empty()) return found;
-  }
-  return detect(gray);
-}
-
-std::vector<FaceBox> FaceDetector::detect_tilted(const cv::Mat& gray, float roll_rad, const cv::Rect* hint,
-                                                 float grow) {
+// The search order of detect(), detect_near() and detect_tilted():
+// search(region, min_face_px) around the hint first (from half its size: far
+// fewer windows than the whole frame), then over the whole frame.
+template <typename Search>
+auto FaceDetector::near_then_whole(const cv::Mat& gray, const cv::Rect* hint, float grow, Search search)
+    -> decltype(search(cv::Rect(), 0)) {
   CV_Assert(gray.type() == CV_8UC1);
   if (hint != nullptr) {
     const cv::Rect region = near_region(gray, *hint, grow);
-    int min_face = std::max(options_.min_face_px, hint->width / 2);
+    const int min_face = std::max(options_.min_face_px, hint->width / 2);
     if (region.width >= min_face && region.height >= min_face) {
-      auto found = search_tilted(gray, region, min_face, roll_rad);
+      auto found = search(region, min_face);
       if (!found.empty()) return found;
     }
   }
   if (gray.cols < options_.min_face_px || gray.rows < options_.min_face_px) return {};
-  return search_tilted(gray, cv::Rect(0, 0, gray.cols, gray.rows), options_.min_face_px, roll_rad);
+  return search(cv::Rect(0, 0, gray.cols, gray.rows), options_.min_face_px);
+}
+
+std::vector<cv::Rect> FaceDetector::detect(const cv::Mat& gray) {
+  return near_then_whole(gray, nullptr, 0.0f, [&](const cv::Rect& r, int m) { return search(gray, r, m); });
+}
+
+std::vector<cv::Rect> FaceDetector::detect_near(const cv::Mat& gray, const cv::Rect& hint, float grow) {
+  return near_then_whole(gray, &hint, grow, [&](const cv::Rect& r, int m) { return search(gray, r, m); });
+}
+
+std::vector<FaceBox> FaceDetector::detect_tilted(const cv::Mat& gray, float roll_rad, const cv::Rect* hint,
+                                                 float grow) {
+  return near_then_whole(gray, hint, grow,
+                         [&](const cv::Rect& r, int m) { return search_tilted(gray, r, m, roll_rad); });
 }
 
 }  // namespace ft

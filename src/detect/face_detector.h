@@ -63,9 +63,12 @@ class FaceDetector {
   std::vector<cv::Rect> search(const cv::Mat& gray, const cv::Rect& region, int min_face_px);
   std::vector<FaceBox> search_tilted(const cv::Mat& gray, const cv::Rect& region, int min_face_px, float roll_rad);
   double reduce_region(const cv::Mat& gray, const cv::Rect& region, int min_face_px);
-  std::vector<cv::Rect> passes();
-  std::vector<cv::Rect> search_at(double step);
+  std::vector<cv::Rect> passes(const cv::Mat& image);
+  std::vector<cv::Rect> search_at(const cv::Mat& image, double step);
   cv::Rect near_region(const cv::Mat& gray, const cv::Rect& hint, float grow) const;
+  template <typename Search>
+  auto near_then_whole(const cv::Mat& gray, const cv::Rect* hint, float grow, Search search)
+      -> decltype(search(cv::Rect(), 0));
 
   DetectorOptions options_;
   std::string cascade_name_;

@@ -79,24 +79,30 @@ DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, co
   return result;
 }
 
+namespace {
+
+std::vector<FaceBox> upright(const std::vector<cv::Rect>& boxes) {
+  std::vector<FaceBox> out;
+  out.reserve(boxes.size());
+  for (const cv::Rect& b : boxes) out.push_back({cv::Rect2f(b), 0.0f});
+  return out;
+}
+
+}  // namespace
+
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
                                 float min_confidence, int max_candidates, int mirror_stages) {
-  std::vector<FaceBox> upright;
-  upright.reserve(boxes.size());
-  for (const cv::Rect& b : boxes) upright.push_back({cv::Rect2f(b), 0.0f});
-  return fit_first_accepted(regressor, gray, upright, min_confidence, max_candidates, mirror_stages);
+  return fit_first_accepted(regressor, gray, upright(boxes), min_confidence, max_candidates, mirror_stages);
 }
 
 DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, float roll_rad,
                                const cv::Rect* hint, float min_confidence, int mirror_stages) {
   DetectionSearch out;
   const auto start = std::chrono::steady_clock::now();
-  if (roll_rad == 0.0f) {
-    for (const cv::Rect& b : hint != nullptr ? detector.detect_near(gray, *hint) : detector.detect(gray))
-      out.boxes.push_back({cv::Rect2f(b), 0.0f});
-  } else {
+  if (roll_rad == 0.0f)
+    out.boxes = upright(hint != nullptr ? detector.detect_near(gray, *hint) : detector.detect(gray));
+  else
     out.boxes = detector.detect_tilted(gray, roll_rad, hint);
-  }
   out.search_ms = ms_between(start, std::chrono::steady_clock::now());
   out.fit = fit_first_accepted(regressor, gray, out.boxes, min_confidence, kMaxDetectionCandidates, mirror_stages);
   return out;
