@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Detection-mode time (one cascade plus the mirrored view) of a candidate landmark
+# Detection-mode time (the fit of a detector box, plus the mirrored view if on) of a candidate landmark
 # model against the shipped one, in interleaved rounds on the test faces: the
 # protocol a model change must pass (docs/landmarks.md). Each round runs
 # `facetrack bench-landmarks --repeat 3` on the shipped model, then on the
@@ -13,13 +13,13 @@ cd "$(dirname "$0")/.."
 build="$1"; shipped="$2"; candidate="$3"; rounds="${4:-5}"; limit="${5:-0.500}"
 bin="$build/tools/facetrack"
 [ -x "$bin" ] || { echo "bench/landmarks_timing_rounds.sh: $bin not built"; exit 1; }
-detection_ms() {  # prints "cascade mirror sum" (CPU ms) for one model
+detection_ms() {  # prints "fit mirror sum" (CPU ms) for one model: detection mode's fit of the box, the mirrored view
   "$bin" bench-landmarks --data ../shared/data/faces300w/test --model "$1" --repeat 3 |
-    awk '/^regression ms\/face/ {c = $3} /^mirrored view ms\/face/ {m = $4}
-         END {printf "%.3f %.3f %.3f", c, m, c + m}'
+    awk '/^detection-mode ms\/face/ {d = $3} /^mirrored view ms\/face/ {m = $4}
+         END {printf "%.3f %.3f %.3f", d, m, d + m}'
 }
 valid=0; passed=0
-echo "# round: detection mode ms (one cascade + mirrored view), shipped $shipped, candidate $candidate; limit $limit ms"
+echo "# round: detection mode ms (the box's fit + mirrored view if on), shipped $shipped, candidate $candidate; limit $limit ms"
 for r in $(seq 1 "$rounds"); do
   read -r sc sm s <<< "$(detection_ms "$shipped")"
   read -r cc cm c <<< "$(detection_ms "$candidate")"

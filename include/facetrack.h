@@ -175,12 +175,13 @@ typedef struct ft_config {
   int32_t min_face_px;
   int32_t threading;            /* ft_threading, default FT_THREADING_SYNC */
   /* appended in 0.2.0 */
-  /* Landmark fits per tracked frame: 1 (default) = one cascade from the previous
-   * frame's shape; 2 = also the mirrored view (a second fit on the face flipped
-   * left-right, the two averaged), as on a (re)detection. 2 roughly doubles the
-   * landmark time (about 0.25 ms more per frame on one core) for lower landmark
-   * error and eyelids read more reliably, e.g. for eye-closure clicks
-   * (docs/landmarks.md, "Two views when tracking"). */
+  /* Landmark views per frame: 1 (default) = one fit (a tracked frame: one
+   * cascade from the previous frame's shape); 2 = also the mirrored view on
+   * every frame, tracked or (re)detected (a second fit on the face flipped
+   * left-right, the two averaged). 2 roughly doubles the landmark time (about
+   * 0.25 ms more per frame on one core) for lower landmark error and eyelids
+   * read more reliably, e.g. for eye-closure clicks (docs/landmarks.md, "Two
+   * views when tracking"). */
   int32_t landmark_views;
 } ft_config;
 

@@ -157,6 +157,7 @@ def facetrack_speed(exe: Path, faces_dir: Path, repeat: int) -> dict:
     figures = {}
     # The first figure of each line is the thread's CPU time (wall time follows in brackets).
     for key, pattern in (("model_ms_median", r"regression ms/face(?: \(median\))?\s+([0-9.]+)"),
+                         ("detection_ms_median", r"detection-mode ms/face\s+([0-9.]+)"),
                          ("mirror_ms_median", r"mirrored view ms/face\s+([0-9.]+)"),
                          ("track_ms_median", r"tracking-mode ms/face\s+([0-9.]+)"),
                          ("detect_vga_ms", r"detection ms on 640x480\s+([0-9.]+)"),
@@ -324,7 +325,7 @@ def targets_summary(rows, runs) -> str:
     if dlib:
         out.append(f"- mean NME ratio facetrack / dlib: {ft['mean'] / dlib['mean']:.2f} "
                    f"(dlib {fmt_pct(dlib['mean'])}; median ratio {ft['median'] / dlib['median']:.2f}).")
-    for label, key in (("detection mode (one cascade + the mirrored view, the NME above)", "model_ms_median"),
+    for label, key in (("detection mode (the fit the NME above is of)", "model_ms_median"),
                        ("one cascade from the detector box", "one_cascade_ms"),
                        ("tracking mode (one cascade from the previous shape, the per-frame cost)", "track_ms")):
         ms = ft.get(key)
@@ -501,11 +502,13 @@ def main() -> int:
         if not with_times and facetrack_has(exe, "bench-landmarks"):
             speed = facetrack_speed(exe, faces_dir, args.repeat)
             ft_speed = speed
-            # The NME above is detection mode's (one cascade + the mirrored view): its time is both.
+            # The NME above is detection mode's: its time is the line bench-landmarks prints for
+            # it (builds before that line: one cascade plus the mirrored view).
             one = speed.get("model_ms_median")
             rows[-1]["one_cascade_ms"] = one
             rows[-1]["track_ms"] = speed.get("track_ms_median")
-            rows[-1]["model_ms_median"] = one + speed.get("mirror_ms_median", 0.0) if one else None
+            detection = speed.get("detection_ms_median", one)
+            rows[-1]["model_ms_median"] = detection + speed.get("mirror_ms_median", 0.0) if detection else None
             print(f"peers: facetrack regression {fmt_ms(speed.get('model_ms_median'))} ms/face "
                   "(facetrack bench-landmarks)", flush=True)
             crosscheck_speed.append(speed["text"])

@@ -62,16 +62,16 @@ Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face) {
 }
 
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<FaceBox>& boxes,
-                                float min_confidence, int max_candidates, int mirror_stages) {
+                                float min_confidence, int max_candidates, const BoxFitMode& mode) {
   DetectionFit result;
   const Shape& box_shape = regressor.model().box_shape;
   for (const FaceBox& box : boxes) {
     if (result.tried >= max_candidates) break;
-    FitResult fit = regressor.fit(gray, shape_in_face_box(box_shape, box));
+    FitResult fit = regressor.fit_restarted(gray, shape_in_face_box(box_shape, box), mode.lead_stages);
     ++result.tried;
     if (!result.first) result.first = fit;
     if (is_finite(fit.shape) && fit.confidence >= min_confidence) {
-      result.accepted = mirror_stages > 0 ? regressor.mirror_refine(gray, fit, mirror_stages) : fit;
+      result.accepted = mode.mirror_stages > 0 ? regressor.mirror_refine(gray, fit, mode.mirror_stages) : fit;
       result.accepted_box = result.tried - 1;
       break;
     }
@@ -91,12 +91,12 @@ std::vector<FaceBox> upright(const std::vector<cv::Rect>& boxes) {
 }  // namespace
 
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
-                                float min_confidence, int max_candidates, int mirror_stages) {
-  return fit_first_accepted(regressor, gray, upright(boxes), min_confidence, max_candidates, mirror_stages);
+                                float min_confidence, int max_candidates, const BoxFitMode& mode) {
+  return fit_first_accepted(regressor, gray, upright(boxes), min_confidence, max_candidates, mode);
 }
 
 DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, float roll_rad,
-                               const cv::Rect* hint, float min_confidence, int mirror_stages) {
+                               const cv::Rect* hint, float min_confidence, const BoxFitMode& mode) {
   DetectionSearch out;
   const auto start = std::chrono::steady_clock::now();
   if (roll_rad == 0.0f)
@@ -104,7 +104,7 @@ DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, 
   else
     out.boxes = detector.detect_tilted(gray, roll_rad, hint);
   out.search_ms = ms_between(start, std::chrono::steady_clock::now());
-  out.fit = fit_first_accepted(regressor, gray, out.boxes, min_confidence, kMaxDetectionCandidates, mirror_stages);
+  out.fit = fit_first_accepted(regressor, gray, out.boxes, min_confidence, kMaxDetectionCandidates, mode);
   return out;
 }
 
@@ -143,12 +143,12 @@ LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* tim
   if (!fit) {
     previous_.reset();
     result.detected = true;
-    // A (re)detection is rare and costs a detector pass already: the mirrored
-    // view's second fit is worth its cost there (about 5% lower held-out error).
     const float roll = kTrackerRolls[next_roll_];
     next_roll_ = (next_roll_ + 1) % kTrackerRollCount;
-    auto search = detect_and_fit(detector_, regressor_, gray, roll, last_box_ ? &*last_box_ : nullptr, min_confidence_,
-                                 SdmRegressor::kAllStages);
+    BoxFitMode mode;
+    if (mirror_when_tracking_) mode.mirror_stages = SdmRegressor::kAllStages;  // two views on every frame
+    auto search =
+        detect_and_fit(detector_, regressor_, gray, roll, last_box_ ? &*last_box_ : nullptr, min_confidence_, mode);
     t.detect_ms = search.search_ms;
     t.landmarks_ms += ms_between(t1, std::chrono::steady_clock::now()) - search.search_ms;
     fit = search.fit.accepted;

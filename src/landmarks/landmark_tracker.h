@@ -4,10 +4,11 @@
 // Represents: one face stream. With a face from the previous frame, the next
 // frame starts from the reference shape similarity-aligned to that face and no
 // detector runs (with two views when tracking, that fit is refined by the
-// mirrored view too, as a detection's is); when the confidence drops below min_confidence the face is
+// mirrored view too, on every frame); when the confidence drops below min_confidence the face is
 // lost and the detector searches (first around the last box, then the frame);
-// its boxes are fitted largest first, the first accepted fit is the face, and
-// that fit is refined with the mirrored view (fit_first_accepted below). Each
+// its boxes are fitted largest first in detection mode (one stage from the box,
+// then the whole cascade from the reference aligned to it) and the first
+// accepted fit is the face (fit_first_accepted below). Each
 // frame that needs a detection searches at one roll, in the cycle upright,
 // tilted one way, upright, tilted the other way: an upright head is found
 // within two frames, a tilted one within four, and a frame without a face
@@ -98,15 +99,24 @@ struct DetectionFit {
   std::optional<FitResult> first;  // the fit of the largest box, accepted or not
 };
 constexpr int kMaxDetectionCandidates = 3;
-// With mirror_stages > 0, the accepted fit is refined by SdmRegressor::mirror_refine
-// running that many of the last stages on the mirrored view.
+
+// How detection mode fits a box. lead_stages: SdmRegressor::fit_restarted's
+// (0: one cascade from the box, fit()); mirror_stages > 0: the accepted fit is
+// then refined by SdmRegressor::mirror_refine running that many of the last
+// stages on the mirrored view. The defaults are the tracker's with one view.
+constexpr int kDetectionLeadStages = 1;
+struct BoxFitMode {
+  int lead_stages = kDetectionLeadStages;
+  int mirror_stages = 0;
+};
+
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<FaceBox>& boxes,
                                 float min_confidence, int max_candidates = kMaxDetectionCandidates,
-                                int mirror_stages = 0);
+                                const BoxFitMode& mode = {});
 // The upright boxes of FaceDetector::detect().
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
                                 float min_confidence, int max_candidates = kMaxDetectionCandidates,
-                                int mirror_stages = 0);
+                                const BoxFitMode& mode = {});
 
 // One detection-mode search at one roll of kSearchRolls (0: the upright
 // search, detect() or detect_near() with a hint) and the fit of its boxes.
@@ -116,7 +126,7 @@ struct DetectionSearch {
   double search_ms = 0.0;  // the detector's share of the call's time
 };
 DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, float roll_rad,
-                               const cv::Rect* hint, float min_confidence, int mirror_stages);
+                               const cv::Rect* hint, float min_confidence, const BoxFitMode& mode);
 
 // The model's detector settings, with the cascade it was fitted with unless
 // `override_path` names another one.

@@ -62,6 +62,14 @@ FitResult SdmRegressor::fit(const cv::Mat& gray, const Shape& start) {
   return r;
 }
 
+FitResult SdmRegressor::fit_restarted(const cv::Mat& gray, const Shape& start, int lead_stages) {
+  if (lead_stages <= 0) return fit(gray, start);
+  const size_t lead = std::min(static_cast<size_t>(lead_stages), model_->stages.size());
+  const Shape placed = run_stages(prepare_face(gray, start, model_->frame), start, 0, lead).cascade_shape;
+  if (!is_finite(placed)) return fit(gray, start);
+  return fit(gray, aligned_reference(model_->frame, placed));
+}
+
 FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& first, int stages) {
   if (!is_finite(first.shape)) return first;
   // The flipped view works in the prepared region's pixels: flipping the region
@@ -86,18 +94,21 @@ FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& firs
   return r;
 }
 
-FitResult SdmRegressor::run_stages(const PreparedFace& face, const Shape& start, size_t first_stage) {
+FitResult SdmRegressor::run_stages(const PreparedFace& face, const Shape& start, size_t first_stage,
+                                   size_t end_stage) {
   const SdmModel& m = *model_;
   FitResult r;
   r.shape = start;
-  for (size_t t = first_stage; t < m.stages.size(); ++t) {
+  end_stage = std::min(end_stage, m.stages.size());
+  for (size_t t = first_stage; t < end_stage; ++t) {
     const SdmStage& stage = m.stages[t];
     StageInput in = describe_shape(face, r.shape, stage.frame, stage.cell, stage.norm, scratch_, descriptors_.data());
     project_descriptors(stage, descriptors_.data(), phi_.data());
     r.shape = between_stages(m, t + 1 < m.stages.size(), apply_stage(stage, in, phi_.data()));
   }
-  // phi_ still holds the last stage's features: the classifier's input.
-  r.confidence = confidence_of(m.confidence, phi_.data());
+  // phi_ still holds the last stage's features: the classifier's input (a
+  // cascade stopped early has no confidence).
+  r.confidence = end_stage == m.stages.size() ? confidence_of(m.confidence, phi_.data()) : 0.0f;
   r.cascade_shape = r.shape;
   return r;
 }

@@ -597,8 +597,8 @@ void Trainer::add_small_faces() {
     if (!(k < 0.95f)) return;
     Face c;
     c.name = f.name + "#small";
-    cv::Size size(std::max(1, static_cast<int>(std::lround(f.gray.cols * k))),
-                  std::max(1, static_cast<int>(std::lround(f.gray.rows * k))));
+    cv::Size size(std::max(1, static_cast<int>(std::lround(static_cast<float>(f.gray.cols) * k))),
+                  std::max(1, static_cast<int>(std::lround(static_cast<float>(f.gray.rows) * k))));
     cv::resize(f.gray, c.gray, size, 0, 0, cv::INTER_AREA);
     const float kx = static_cast<float>(size.width) / static_cast<float>(f.gray.cols);
     const float ky = static_cast<float>(size.height) / static_cast<float>(f.gray.rows);
@@ -607,9 +607,9 @@ void Trainer::add_small_faces() {
       c.truth[i] = {(f.truth[i].x + 0.5f) * kx - 0.5f, (f.truth[i].y + 0.5f) * ky - 0.5f};
     auto scaled = [&](const std::optional<cv::Rect>& r) -> std::optional<cv::Rect> {
       if (!r) return std::nullopt;
-      return cv::Rect(static_cast<int>(std::lround(r->x * kx)), static_cast<int>(std::lround(r->y * ky)),
-                      std::max(1, static_cast<int>(std::lround(r->width * kx))),
-                      std::max(1, static_cast<int>(std::lround(r->height * ky))));
+      auto times = [](int v, float by) { return static_cast<int>(std::lround(static_cast<float>(v) * by)); };
+      return cv::Rect(times(r->x, kx), times(r->y, ky), std::max(1, times(r->width, kx)),
+                      std::max(1, times(r->height, ky)));
     };
     c.matched = scaled(f.matched);
     c.largest = scaled(f.largest);

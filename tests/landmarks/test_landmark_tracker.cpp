@@ -115,33 +115,84 @@ TEST(LandmarkTracker, FindsAHeadTiltedBy30DegreesWithinFourFrames) {
   }
 }
 
-// A lost face that comes back upright is found within two frames: the search
-// after a frame without a face may be a tilted one.
-// Two views when tracking: the tracked frame's fit is refined by the mirrored
-// view, exactly as mirror_refine() refines the one-view tracker's fit, and the
-// detector still does not run.
-TEST(LandmarkTracker, TwoViewsWhenTrackingAddTheMirroredViewToTrackedFrames) {
+// Two views when tracking: every frame's fit is refined by the mirrored view.
+// The detection is detection mode's fit of the box (fit_first_accepted) with the
+// mirrored view on top; a tracked frame's fit is refined exactly as
+// mirror_refine() refines the one-view tracker's fit, and the detector does not run.
+TEST(LandmarkTracker, TwoViewsWhenTrackingAddTheMirroredViewToEveryFrame) {
   auto model = shipped_model();
-  ft::LandmarkTracker one(model, ft::detector_options_for(*model, nullptr, 60), 0.5f, 1);
-  ft::LandmarkTracker two(model, ft::detector_options_for(*model, nullptr, 60), 0.5f, 2);
+  const ft::DetectorOptions options = ft::detector_options_for(*model, nullptr, 60);
+  ft::LandmarkTracker one(model, options, 0.5f, 1);
+  ft::LandmarkTracker two(model, options, 0.5f, 2);
   cv::Mat img = face_image();
   ft::Shape truth = ft::read_pts(kFace + ".pts");
   ft::LandmarkResult first_one = one.process(img), first_two = two.process(img);
   ASSERT_TRUE(first_one.found && first_two.found);
-  EXPECT_EQ(first_one.points, first_two.points);  // a detection uses both views either way
+  EXPECT_TRUE(first_one.detected && first_two.detected);
+  ft::SdmRegressor regressor(model);
+  ft::FaceDetector detector(options);
+  const std::vector<cv::Rect> boxes = detector.detect(img);
+  ft::BoxFitMode both;
+  both.mirror_stages = ft::SdmRegressor::kAllStages;
+  ft::DetectionFit by_hand_one = ft::fit_first_accepted(regressor, img, boxes, 0.5f);
+  ft::DetectionFit by_hand_two = ft::fit_first_accepted(regressor, img, boxes, 0.5f, ft::kMaxDetectionCandidates, both);
+  ASSERT_TRUE(by_hand_one.accepted && by_hand_two.accepted);
+  EXPECT_EQ(first_one.points, by_hand_one.accepted->shape);
+  EXPECT_EQ(first_two.points, by_hand_two.accepted->shape);
+  EXPECT_NE(first_one.points, first_two.points);
   ft::LandmarkResult tracked_one = one.process(img), tracked_two = two.process(img);
   ASSERT_TRUE(tracked_one.found && tracked_two.found);
   EXPECT_FALSE(tracked_two.detected);
   EXPECT_NE(tracked_one.points, tracked_two.points);
   EXPECT_LT(ft::nme(tracked_two.points, truth), 0.08f);
   // The same as refining the one-view fit by hand.
-  ft::SdmRegressor regressor(model);
   ft::FitResult fit = regressor.fit(img, ft::aligned_reference(model->frame, first_two.points));
   ft::FitResult refined = regressor.mirror_refine(img, fit);
   for (int i = 0; i < ft::kShapePoints; ++i) {
     EXPECT_FLOAT_EQ(tracked_two.points[i].x, refined.shape[i].x);
     EXPECT_FLOAT_EQ(tracked_two.points[i].y, refined.shape[i].y);
   }
+}
+
+// Detection mode's fit of a box: its first stages from the box, then the whole
+// cascade from the reference aligned to where they led, step by step from the
+// public pieces. 0 lead stages is the cascade from the box alone; more than T
+// is T. On the test face the restarted fit stays on the face.
+TEST(LandmarkTracker, DetectionModeRestartsTheCascadeFromTheAlignedReference) {
+  auto model = shipped_model();
+  ft::SdmRegressor regressor(model);
+  cv::Mat img = face_image();
+  ft::Shape truth = ft::read_pts(kFace + ".pts");
+  ft::FaceDetector detector(ft::detector_options_for(*model, nullptr, 60));
+  const std::vector<cv::Rect> boxes = detector.detect(img);
+  ASSERT_FALSE(boxes.empty());
+  const ft::Shape start = ft::shape_in_box(model->box_shape, cv::Rect2f(boxes[0]));
+  auto same = [](const ft::FitResult& a, const ft::FitResult& b) {
+    return a.shape == b.shape && a.cascade_shape == b.cascade_shape && a.confidence == b.confidence;
+  };
+  // One stage by hand: describe, project, update (the shipped model may apply its prior after it).
+  const ft::SdmStage& stage = model->stages[0];
+  ft::PreparedFace face = ft::prepare_face(img, start, model->frame);
+  ft::FeatureScratch scratch;
+  std::vector<float> descriptors(static_cast<size_t>(ft::kShapePoints) * ft::kDescriptorSize);
+  std::vector<float> phi(static_cast<size_t>(stage.feature_size()));
+  ft::StageInput in = ft::describe_shape(face, start, stage.frame, stage.cell, stage.norm, scratch, descriptors.data());
+  ft::project_descriptors(stage, descriptors.data(), phi.data());
+  const ft::Shape placed = ft::between_stages(*model, true, ft::apply_stage(stage, in, phi.data()));
+  ft::FitResult expected = regressor.fit(img, ft::aligned_reference(model->frame, placed));
+  ft::FitResult restarted = regressor.fit_restarted(img, start, 1);
+  EXPECT_TRUE(same(restarted, expected));
+  EXPECT_TRUE(same(regressor.fit_restarted(img, start, 0), regressor.fit(img, start)));
+  EXPECT_TRUE(same(regressor.fit_restarted(img, start, -2), regressor.fit(img, start)));
+  const int stages = static_cast<int>(model->stages.size());
+  EXPECT_TRUE(same(regressor.fit_restarted(img, start, stages + 3), regressor.fit_restarted(img, start, stages)));
+  EXPECT_FALSE(same(restarted, regressor.fit(img, start)));
+  EXPECT_LT(ft::nme(restarted.shape, truth), 0.08f);
+  EXPECT_GT(restarted.confidence, 0.5f);
+  // Detection mode's default is one lead stage, without the mirrored view.
+  ft::DetectionFit detection = ft::fit_first_accepted(regressor, img, boxes, 0.5f);
+  ASSERT_TRUE(detection.accepted);
+  EXPECT_TRUE(same(*detection.accepted, restarted));
 }
 
 TEST(LandmarkTracker, ConfidenceSeparatesFaceFromMisplacedShape) {
@@ -286,6 +337,7 @@ TEST(LandmarkTracker, TheShapePriorIsAppliedOnceToTheFinalShape) {
   for (auto& s : shapes)
     for (auto& p : s) p += cv::Point2f(g(rng), g(rng));
   with_prior.shape_prior = ft::ShapePrior::fit(shapes, 0.05f);
+  with_prior.prior_every_stage = false;  // the final shape's prior alone (the shipped model also pulls between stages)
   auto model = std::make_shared<const ft::SdmModel>(with_prior);
   ft::SdmRegressor regressor(model);
   cv::Mat img = face_image();

@@ -16,12 +16,15 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
-    "                                [--min-confidence C] [--mirror 0|1] [--mirror-stages K] [--tilted 0|1]\n"
+    "                                [--min-confidence C] [--lead-stages K] [--mirror 0|1] [--mirror-stages K]\n"
+    "                                [--tilted 0|1]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
-    "  first, the first fit with confidence >= C, default 0.5, refined by the mirrored view unless\n"
-    "  --mirror 0; searched again turned by 15 degrees each way when no upright box gives an\n"
+    "  first, each fitted by its first K stages, default 1, then the whole cascade from the mean\n"
+    "  shape aligned to them; the first fit with confidence >= C, default 0.5; --mirror 1 adds the\n"
+    "  mirrored view; searched again turned by 15 degrees each way when no upright box gives an\n"
     "  accepted fit, unless --tilted 0), NME against the .pts; the median\n"
-    "  per-face time of all regression stages (one core, median of N runs per face); the median\n"
+    "  per-face time of all regression stages (one core, median of N runs per face): one cascade\n"
+    "  from the box, and detection mode as run; the median\n"
     "  detector time on 640x480 frames made from the images; the tracking-mode time; the time of\n"
     "  each stage's steps and the share of its canvas it samples.\n";
 
@@ -135,7 +138,8 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 }
 
 int run_bench(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--mirror", "--mirror-stages", "--tilted"});
+  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--mirror", "--mirror-stages",
+                                  "--tilted"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -143,15 +147,15 @@ int run_bench(int argc, char** argv) {
   if (!args.has("--data")) throw ft::cli::UsageError(std::string("--data is required\n") + kUsage);
   const int repeat = static_cast<int>(std::max(1L, args.get_int("--repeat", 5)));
   const float min_confidence = ft::cli::min_confidence_from_args(args);
-  const bool mirror = args.get_int("--mirror", 1) != 0;
-  const int mirror_stages = mirror ? ft::cli::mirror_stages_from_args(args) : 0;
+  const ft::BoxFitMode mode = ft::cli::box_fit_mode_from_args(args);
+  const bool mirror = mode.mirror_stages > 0;
   const bool tilted = ft::cli::tilted_from_args(args);
   cv::setNumThreads(1);  // one core, as the targets are stated
   auto model = ft::cli::load_landmark_model(args);
   ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
   ft::SdmRegressor regressor(model);
   std::vector<double> errors, confidence;
-  std::vector<double> fit_ms, fit_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
+  std::vector<double> fit_ms, fit_cpu, lead_ms, lead_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
   std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
   int misses = 0, rejected = 0, tilted_found = 0;
   std::vector<StageSteps> stage_steps;
@@ -166,7 +170,7 @@ int run_bench(int argc, char** argv) {
     t_detect.stop_into(detect_ms, detect_cpu);
     // Detection mode as the tracker runs it (boxes largest first, the first accepted fit;
     // tilted searches if no upright box is accepted), timed for the accepted box's fit alone.
-    ft::cli::StillDetection found = ft::cli::detect_still(detector, regressor, gray, tilted, min_confidence, mirror_stages);
+    ft::cli::StillDetection found = ft::cli::detect_still(detector, regressor, gray, tilted, min_confidence, mode);
     if (found.boxes == 0) {
       ++misses;
       continue;
@@ -181,11 +185,14 @@ int run_bench(int argc, char** argv) {
     errors.push_back(ft::nme(fit.shape, truth));
     confidence.push_back(fit.confidence);
     // Times of the pieces, each the median of `repeat` runs: one cascade from the
-    // accepted box, the mirrored view on top of it, one cascade from the previous shape.
+    // accepted box; detection mode's fit of that box (its lead stages and the
+    // cascade after them); the mirrored view on top of that; one cascade from the
+    // previous shape.
     ft::Shape start = ft::shape_in_face_box(model->box_shape, found.accepted_box);
-    ft::FitResult one = regressor.fit(gray, start);
     time_median(repeat, fit_ms, fit_cpu, [&] { regressor.fit(gray, start); });
-    if (mirror) time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one, mirror_stages); });
+    ft::FitResult one = regressor.fit_restarted(gray, start, mode.lead_stages);
+    time_median(repeat, lead_ms, lead_cpu, [&] { regressor.fit_restarted(gray, start, mode.lead_stages); });
+    if (mirror) time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one, mode.mirror_stages); });
     ft::Shape track_start = ft::aligned_reference(model->frame, fit.shape);
     time_median(repeat, track_ms, track_cpu, [&] { regressor.fit(gray, track_start); });
     time_stages(*model, gray, start, repeat, stage_steps);
@@ -209,6 +216,9 @@ int run_bench(int argc, char** argv) {
   std::printf("# times: median over faces, CPU time of the one thread (wall time in brackets)\n");
   std::printf("regression ms/face           %.3f  (%.3f)  one cascade (%zu stages) from the detector box\n",
               median(fit_cpu), median(fit_ms), model->stages.size());
+  const int lead = std::min<int>(mode.lead_stages, static_cast<int>(model->stages.size()));
+  std::printf("detection-mode ms/face       %.3f  (%.3f)  %d lead stage%s, then the cascade (--lead-stages %d)\n",
+              median(lead_cpu), median(lead_ms), lead, lead == 1 ? "" : "s", mode.lead_stages);
   if (mirror)
     std::printf("mirrored view ms/face        %.3f  (%.3f)  added in detection mode (--mirror 1)\n", median(mirror_cpu),
                 median(mirror_ms));

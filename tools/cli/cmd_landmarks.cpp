@@ -12,13 +12,15 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack landmarks --out OUTDIR [--model MODEL] [--detector CASCADE.xml] [--min-face PX]\n"
-    "                           [--min-confidence C] [--mirror 0|1] [--mirror-stages K] [--tilted 0|1]\n"
-    "                           [--init-from-pts] IMAGE_OR_DIR...\n"
+    "                           [--min-confidence C] [--lead-stages K] [--mirror 0|1] [--mirror-stages K]\n"
+    "                           [--tilted 0|1] [--init-from-pts] IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
     "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
     "  are fitted largest first and the first fit with confidence >= C (default 0.5, 0 = keep the\n"
-    "  largest box's fit) is the face, refined by a second fit on the mirrored face region and\n"
-    "  averaged (--mirror 0: one fit). When no upright box gives an accepted fit, the image is\n"
+    "  largest box's fit) is the face. A box is fitted by its first K stages (default 1), then\n"
+    "  the whole cascade again from the mean shape aligned to them (--lead-stages 0: the cascade\n"
+    "  from the box alone); --mirror 1 adds a second fit on the mirrored face region, averaged\n"
+    "  (of its last --mirror-stages K stages). When no upright box gives an accepted fit, the image is\n"
     "  searched again turned by 15 degrees each way, for tilted heads (--tilted 0: upright only).\n"
     "  --init-from-pts starts from the box of NAME.pts next to the\n"
     "  image instead of running the detector (protocol comparisons; no confidence test).\n";
@@ -36,8 +38,8 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 }
 
 int run_landmarks(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--mirror", "--mirror-stages",
-                      "--tilted"},
+  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--mirror",
+                      "--mirror-stages", "--tilted"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -55,8 +57,7 @@ int run_landmarks(int argc, char** argv) {
   }
   // Options are checked before anything is loaded or written.
   const float min_confidence = ft::cli::min_confidence_from_args(args);
-  const bool mirror = args.get_int("--mirror", 1) != 0;
-  const int mirror_stages = mirror ? ft::cli::mirror_stages_from_args(args) : 0;
+  const ft::BoxFitMode mode = ft::cli::box_fit_mode_from_args(args);
   const bool tilted = ft::cli::tilted_from_args(args);
   auto model = ft::cli::load_landmark_model(args);
   ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
@@ -83,7 +84,7 @@ int run_landmarks(int argc, char** argv) {
         continue;
       }
     } else {
-      ft::cli::StillDetection found = ft::cli::detect_still(detector, regressor, gray, tilted, min_confidence, mirror_stages);
+      ft::cli::StillDetection found = ft::cli::detect_still(detector, regressor, gray, tilted, min_confidence, mode);
       if (found.boxes == 0) {
         std::fprintf(stderr, "%s: no face found\n", path.c_str());
         continue;

@@ -37,12 +37,18 @@ inline float min_confidence_from_args(const Args& args) {
   return static_cast<float>(c);
 }
 
-// How many of the cascade's last stages the mirrored view runs in detection mode
-// (--mirror-stages K, at least 1; default: the tracker's setting).
-inline int mirror_stages_from_args(const Args& args) {
+// How detection mode fits a box: --lead-stages K (default the tracker's, 1; 0 =
+// one cascade from the box), --mirror 0|1 (default 0: the tracker's with one
+// view) and --mirror-stages K (at least 1; the mirrored view's last K stages).
+inline BoxFitMode box_fit_mode_from_args(const Args& args) {
+  BoxFitMode mode;
+  long lead = args.get_int("--lead-stages", kDetectionLeadStages);
+  if (lead < 0) throw UsageError("--lead-stages must be 0 or more");
+  mode.lead_stages = static_cast<int>(std::min<long>(lead, SdmRegressor::kAllStages));
   long k = args.get_int("--mirror-stages", SdmRegressor::kAllStages);
   if (k < 1) throw UsageError("--mirror-stages must be at least 1");
-  return static_cast<int>(std::min<long>(k, SdmRegressor::kAllStages));
+  if (args.get_int("--mirror", 0) != 0) mode.mirror_stages = static_cast<int>(std::min<long>(k, SdmRegressor::kAllStages));
+  return mode;
 }
 
 // Whether detection mode also searches for tilted heads (--tilted 0|1, default 1).
@@ -59,11 +65,11 @@ struct StillDetection {
 };
 
 inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, bool tilted,
-                                   float min_confidence, int mirror_stages) {
+                                   float min_confidence, const BoxFitMode& mode) {
   StillDetection out;
   for (int i = 0; i < (tilted ? kSearchRollCount : 1); ++i) {
     DetectionSearch search =
-        detect_and_fit(detector, regressor, gray, kSearchRolls[i], nullptr, min_confidence, mirror_stages);
+        detect_and_fit(detector, regressor, gray, kSearchRolls[i], nullptr, min_confidence, mode);
     out.boxes += static_cast<int>(search.boxes.size());
     if (!out.fit.first) out.fit.first = search.fit.first;
     out.fit.tried += search.fit.tried;

@@ -134,8 +134,8 @@ namespace Facetrack
             get { return Raw.threading == NativeMethods.FT_THREADING_ASYNC; }
             set { Raw.threading = value ? NativeMethods.FT_THREADING_ASYNC : NativeMethods.FT_THREADING_SYNC; }
         }
-        /// <summary>Landmark fits per tracked frame: 1 (default) or 2 (also the mirrored view:
-        /// about 0.25 ms more per frame for lower error and better-read eyelids).</summary>
+        /// <summary>Landmark views per frame: 1 (default) or 2 (also the mirrored view, on every
+        /// frame: about 0.25 ms more per frame for lower error and better-read eyelids).</summary>
         public int LandmarkViews { get { return Raw.landmark_views; } set { Raw.landmark_views = value; } }
     }
 
