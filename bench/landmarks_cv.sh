@@ -35,9 +35,17 @@ train_fold() {
   local model="$out/${name}_f$j.ftlm"
   "$exe" train --data "$train_dir" --out "$model" --threads 1 --holdout-every 10 --holdout-offset "$j" \
     --detections "$out/detections_f$j.txt" "$@" > "$out/${name}_f$j.log" 2>&1
-  for m in 0 1; do
-    rm -rf "$out/pred_${name}_f${j}_m$m"
-    "$exe" landmarks --min-confidence 0 --mirror $m --model "$model" --out "$out/pred_${name}_f${j}_m$m" \
+  # m0: the cascade from the box; m1: that and the mirrored view (detection mode
+  # before the restart); d: detection mode (the restart, --lead-stages 1).
+  for m in m0 m1 d; do
+    case "$m" in
+      m0) opts="--lead-stages 0 --mirror 0" ;;
+      m1) opts="--lead-stages 0 --mirror 1" ;;
+      d) opts="--lead-stages 1 --mirror 0" ;;
+    esac
+    rm -rf "$out/pred_${name}_f${j}_$m"
+    # shellcheck disable=SC2086
+    "$exe" landmarks --min-confidence 0 $opts --model "$model" --out "$out/pred_${name}_f${j}_$m" \
       "$out/heldout_f$j" 2> /dev/null
   done
 }
@@ -49,18 +57,18 @@ done | xargs -P2 -L1 bash -c 'train_fold "$@"' _
 
 names=$(grep -v '^\s*\(#\|$\)' "$configs" | awk '{print $1}')
 for n in $names; do
-  for m in 0 1; do
-    rm -rf "$out/pool_${n}_m$m" && mkdir -p "$out/pool_${n}_m$m"
+  for m in m0 m1 d; do
+    rm -rf "$out/pool_${n}_$m" && mkdir -p "$out/pool_${n}_$m"
     for j in $folds; do
-      pred="$(cd "$out/pred_${n}_f${j}_m$m" && pwd)"
+      pred="$(cd "$out/pred_${n}_f${j}_$m" && pwd)"
       for p in "$pred"/*.pts; do
-        if [ -e "$p" ]; then ln -s "$p" "$out/pool_${n}_m$m/"; fi
+        if [ -e "$p" ]; then ln -s "$p" "$out/pool_${n}_$m/"; fi
       done
     done
   done
 done
 first=$(echo "$names" | head -1)
-echo "# bench/landmarks_cv.sh $configs, folds $folds: trainer's held-out NME per fold (one cascade)"
+echo "# bench/landmarks_cv.sh $configs, folds $folds: trainer's held-out NME per fold (its own fit of the box)"
 for n in $names; do
   printf '%-12s' "$n"
   for j in $folds; do
@@ -71,8 +79,10 @@ done
 for subset in gt_pool gt_pool_lfpw; do
   label="all pooled held-out faces"
   [ "$subset" = gt_pool_lfpw ] && label="their LFPW faces only"
-  echo "# $label, one cascade (--mirror 0), paired"
+  echo "# $label, one cascade (--lead-stages 0 --mirror 0), paired"
   python3 bench/landmarks_paired.py "$out/$subset" $(for n in $names; do echo "$out/pool_${n}_m0"; done)
-  echo "# $label, with the mirrored view (--mirror 1), paired against the first line's mirrored view"
+  echo "# $label, with the mirrored view (--lead-stages 0 --mirror 1), paired against the first line's mirrored view"
   python3 bench/landmarks_paired.py "$out/$subset" $(for n in $names; do echo "$out/pool_${n}_m1"; done)
+  echo "# $label, detection mode (--lead-stages 1: the restart), paired against the first line's"
+  python3 bench/landmarks_paired.py "$out/$subset" $(for n in $names; do echo "$out/pool_${n}_d"; done)
 done

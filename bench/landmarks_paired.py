@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Paired comparison of landmark predictions on the same faces.
 
-usage: bench/landmarks_paired.py GT_DIR PRED_DIR [PRED_DIR ...]
+usage: bench/landmarks_paired.py [--below X] GT_DIR PRED_DIR [PRED_DIR ...]
 
 Every PRED_DIR holds NAME.pts files (as `facetrack landmarks` writes them) for
 faces of GT_DIR. Only faces predicted in every directory are compared, so the
@@ -9,6 +9,10 @@ differences are paired: per face, NME(this) - NME(first), averaged, with its
 standard error. On ~200 faces the unpaired spread of a mean NME is ~0.15
 points, the paired one ~0.03, which is what makes small changes decidable.
 NME: mean point-to-point error over the 68 points / outer-eye-corner distance.
+--below X keeps only the faces whose NME, averaged over all the directories,
+is under X (e.g. 0.05): the typical faces, without the hard ones whose large
+errors dominate a mean (the test faces are mostly of that kind). The choice
+is symmetric in the directories, so it favours none of them.
 """
 import sys
 from pathlib import Path
@@ -41,11 +45,16 @@ def nme(pred: np.ndarray, truth: np.ndarray) -> float:
 
 
 def main() -> int:
-    if len(sys.argv) < 3:
+    args = sys.argv[1:]
+    below = None
+    if args[:1] == ["--below"] and len(args) > 1:
+        below = float(args[1])
+        args = args[2:]
+    if len(args) < 2:
         print(__doc__.strip(), file=sys.stderr)
         return 2
-    gt = Path(sys.argv[1])
-    dirs = [Path(d) for d in sys.argv[2:]]
+    gt = Path(args[0])
+    dirs = [Path(d) for d in args[1:]]
     names = sorted(p.name for p in gt.glob("*.pts"))
     common = [n for n in names if all((d / n).is_file() for d in dirs)]
     if not common:
@@ -53,8 +62,18 @@ def main() -> int:
         return 1
     truth = {n: read_pts(gt / n) for n in common}
     errors = {d: np.array([nme(read_pts(d / n), truth[n]) for n in common]) for d in dirs}
+    predicted = len(common)
+    if below is not None:
+        keep = np.mean([errors[d] for d in dirs], axis=0) < below
+        errors = {d: e[keep] for d, e in errors.items()}
+        common = [n for n, k in zip(common, keep) if k]
+        if len(common) < 2:
+            print(f"fewer than 2 faces with a mean NME under {below}", file=sys.stderr)
+            return 1
     base = errors[dirs[0]]
-    print(f"faces {len(common)} (of {len(names)}) predicted in all {len(dirs)} directories")
+    print(f"faces {len(common)} (of {len(names)}) predicted in all {len(dirs)} directories"
+          + (f", of them {len(common)} of {predicted} with a mean NME over the directories under {below}"
+             if below is not None else ""))
     print(f"{'predictions':40s} {'mean NME':>9s} {'median':>8s}  {'paired difference to the first':s}")
     for d in dirs:
         e = errors[d]

@@ -35,8 +35,8 @@ train_one() {
     --detections "$out/detections.txt" "$@" > "$out/$name.log" 2>&1
   for m in 0 1; do
     rm -rf "$out/pred_${name}_m$m" "$out/small_${name}_m$m"
-    "$exe" landmarks --min-confidence 0 --mirror $m --model "$out/$name.ftlm" --out "$out/pred_${name}_m$m" "$held" 2> /dev/null
-    "$exe" landmarks --min-confidence 0 --mirror $m --model "$out/$name.ftlm" --out "$out/small_${name}_m$m" "$small" 2> /dev/null
+    "$exe" landmarks --min-confidence 0 --lead-stages 0 --mirror $m --model "$out/$name.ftlm" --out "$out/pred_${name}_m$m" "$held" 2> /dev/null
+    "$exe" landmarks --min-confidence 0 --lead-stages 0 --mirror $m --model "$out/$name.ftlm" --out "$out/small_${name}_m$m" "$small" 2> /dev/null
   done
 }
 export -f train_one

@@ -104,7 +104,6 @@ constexpr int kMaxDetectionCandidates = 3;
 // (0: one cascade from the box, fit()); mirror_stages > 0: the accepted fit is
 // then refined by SdmRegressor::mirror_refine running that many of the last
 // stages on the mirrored view. The defaults are the tracker's with one view.
-constexpr int kDetectionLeadStages = 1;
 struct BoxFitMode {
   int lead_stages = kDetectionLeadStages;
   int mirror_stages = 0;

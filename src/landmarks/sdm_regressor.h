@@ -23,6 +23,10 @@
 
 namespace ft {
 
+// Detection mode's lead stages (SdmRegressor::fit_restarted): the tracker's,
+// the landmark commands' default and what `train --train-restart` trains for.
+constexpr int kDetectionLeadStages = 1;
+
 struct FitResult {
   Shape shape;          // the result: the cascade's shape with the model's shape prior applied
   Shape cascade_shape;  // before the prior (what views are averaged on)

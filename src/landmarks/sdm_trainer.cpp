@@ -72,6 +72,7 @@ struct Sample {
   Shape start, current;
   PreparedFace prepared;
   bool shut_eye_extra = false;  // one of a shut-eye face's shut_eye_starts
+  bool from_box = false;        // started from a detector box (not a tracking-mode start)
 };
 
 // Deterministic random stream per (seed, a, b): independent of thread timing.
@@ -341,6 +342,7 @@ class Trainer {
   float mean_nme(const std::vector<Sample>& samples) const;
   void train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_features);
   void run_stages(const std::vector<SdmStage>& stages, std::vector<Sample>& samples, RowMatF* last_features) const;
+  void restart_box_starts(std::vector<Sample>& samples) const;
   void train_confidence(const RowMatF& last_features);
   void measure_holdout(TrainReport& report);
   void check_confidence_on_holdout(const std::vector<std::optional<FitResult>>& fitted) const;
@@ -545,6 +547,7 @@ void Trainer::make_samples() {
       e.log_scale += 0.03f * gauss(rng);
       cv::Rect2f box = perturb_box(ideal, e);
       Shape start;
+      bool from_box = true;
       if (l == 0 && f.matched) {
         start = shape_in_box(model_.box_shape, cv::Rect2f(*f.matched));  // exactly what inference sees
       } else if (l < (6 * L + 9) / 10) {
@@ -570,10 +573,12 @@ void Trainer::make_samples() {
         motion.tx = c.x - moved.x + 0.05f * iod * gauss(rng);
         motion.ty = c.y - moved.y + 0.05f * iod * gauss(rng);
         start = transform(to_face.then(motion), model_.frame.reference);
+        from_box = false;
       }
       Sample& s = samples_[first[static_cast<size_t>(fi)] + static_cast<size_t>(l)];
       s.face = fi;
       s.shut_eye_extra = l >= regular;
+      s.from_box = from_box;
       s.start = s.current = start;
       s.prepared = prepare_face(f.gray, start, model_.frame);
     }
@@ -710,6 +715,29 @@ void Trainer::keep_extras_for_lids_only(const std::vector<Sample>& samples, cons
   }
 }
 
+// Detection mode's restart (SdmRegressor::fit_restarted) of the starts from a
+// box, once the lead stages are trained: each starts again from the reference
+// aligned to where the lead stages took it, prepared around that start, and
+// runs the lead stages again, so the next stage trains on the shapes detection
+// mode gives it. Tracking-mode starts go on as they are.
+void Trainer::restart_box_starts(std::vector<Sample>& samples) const {
+  std::vector<Sample*> restarted;
+  for (auto& s : samples)
+    if (s.from_box) restarted.push_back(&s);
+  std::vector<Sample> moved(restarted.size());
+  parallel_for(static_cast<int>(restarted.size()), opt_.threads, [&](int i, int) {
+    Sample& s = moved[static_cast<size_t>(i)];
+    s = *restarted[static_cast<size_t>(i)];
+    s.current = aligned_reference(model_.frame, s.current);
+    s.prepared = prepare_face(train_[static_cast<size_t>(s.face)].gray, s.current, model_.frame);
+  });
+  RowMatF unused;
+  run_stages(model_.stages, moved, &unused);
+  for (size_t i = 0; i < restarted.size(); ++i) *restarted[i] = std::move(moved[i]);
+  log(format("%zu starts from a box restarted after stage %zu, as detection mode does: mean NME %.2f%%",
+             restarted.size(), model_.stages.size(), 100.0 * mean_nme(samples)));
+}
+
 // Runs trained stages on samples (no training), keeping the last stage's features.
 void Trainer::run_stages(const std::vector<SdmStage>& stages, std::vector<Sample>& samples, RowMatF* last) const {
   std::vector<FeatureScratch> scratch(static_cast<size_t>(opt_.threads));
@@ -727,7 +755,7 @@ void Trainer::run_stages(const std::vector<SdmStage>& stages, std::vector<Sample
       phi.resize(static_cast<size_t>(stages[t].feature_size()));
       project_descriptors(stages[t], d, phi.data());
       if (t + 1 == stages.size()) last->row(i) = Eigen::Map<Eigen::RowVectorXf>(phi.data(), static_cast<Eigen::Index>(phi.size()));
-      s.current = between_stages(model_, t + 1 < stages.size(), apply_stage(stages[t], in, phi.data()));
+      s.current = between_stages(model_, t + 1 < static_cast<size_t>(opt_.stages), apply_stage(stages[t], in, phi.data()));
     }
   });
 }
@@ -801,7 +829,8 @@ void Trainer::measure_holdout(TrainReport& report) {
     const Face& f = holdout_[static_cast<size_t>(i)];
     if (!f.largest) return;
     SdmRegressor regressor(shared);
-    fitted[static_cast<size_t>(i)] = regressor.fit(f.gray, shape_in_box(model_.box_shape, cv::Rect2f(*f.largest)));
+    fitted[static_cast<size_t>(i)] = regressor.fit_restarted(
+        f.gray, shape_in_box(model_.box_shape, cv::Rect2f(*f.largest)), opt_.train_restart ? kDetectionLeadStages : 0);
   });
   std::array<double, kShapePoints> sq{};
   double nme_sum = 0;
@@ -908,6 +937,7 @@ SdmModel Trainer::run(TrainReport& report) {
     train_stage(t, samples_, t + 1 == opt_.stages ? &last_features : nullptr);
     report.stage_train_nme.push_back(mean_nme(samples_));
     log(format("stage %d/%d: training NME %.2f%%", t + 1, opt_.stages, 100.0 * report.stage_train_nme.back()));
+    if (opt_.train_restart && t + 1 == kDetectionLeadStages && t + 1 < opt_.stages) restart_box_starts(samples_);
   }
   train_confidence(last_features);
   measure_holdout(report);
@@ -941,6 +971,9 @@ SdmModel Trainer::run(TrainReport& report) {
                                           static_cast<int>(model_.shape_prior.shrink().size()), originals_,
                                           opt_.shape_prior_noise));
   if (model_.prior_every_stage) model_.set_meta("shape_prior_use", "after every stage, and on the final shape");
+  if (opt_.train_restart)
+    model_.set_meta("train_restart", format("starts from a box restarted after stage %d, as detection mode does (held-out figures likewise)",
+                                            kDetectionLeadStages));
   std::vector<int> iods(opt_.iods.begin(), opt_.iods.end());
   model_.set_meta("canvas_iods", join_ints(iods));
   model_.set_meta("seed", std::to_string(opt_.seed));

@@ -67,6 +67,10 @@ struct TrainOptions {
   DescriptorNorm descriptor_norm = DescriptorNorm::kSift;  // every stage's
   float shape_prior_noise = 0.0f;  // the prior's landmark noise, in inter-ocular distances; 0 = no prior
   bool prior_every_stage = false;  // also apply the prior to each stage's output (needs a prior)
+  // Train the stages after detection mode's lead stages on what detection mode
+  // hands them: the starts from a box are restarted there (the reference aligned
+  // to their shape, the lead stages again), as SdmRegressor::fit_restarted does.
+  bool train_restart = false;
   DetectorOptions detector;
   std::string detection_cache;  // optional file keeping the detector's boxes between runs
   std::string command_line;  // recorded in the model's metadata

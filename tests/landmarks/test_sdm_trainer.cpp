@@ -6,6 +6,7 @@
 // unreadable images or malformed .pts files are reported by name.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -36,7 +37,8 @@ void write_views(const fs::path& dir) {
   fs::create_directories(dir);
   for (int k = 0; k < kViews; ++k) {
     const double angle = (k - 5.5) * 1.6, scale = 0.85 + 0.027 * k;
-    cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(gray.cols / 2.0f, gray.rows / 2.0f), angle, scale);
+    cv::Mat m = cv::getRotationMatrix2D(
+        cv::Point2f(static_cast<float>(gray.cols) / 2.0f, static_cast<float>(gray.rows) / 2.0f), angle, scale);
     m.at<double>(0, 2) += 3.0 * ((k * 7) % 5 - 2);
     m.at<double>(1, 2) += 3.0 * ((k * 3) % 5 - 2);
     cv::Mat view;
@@ -189,6 +191,32 @@ TEST_F(SdmTrainerTest, APriorBetweenStagesChangesTheStagesAfterTheFirst) {
   EXPECT_EQ(every.stages.front().weights, final_only.stages.front().weights);
   EXPECT_NE(every.stages.back().weights, final_only.stages.back().weights);
   EXPECT_TRUE(ft::parse_model(ft::serialize_model(every), "every.ftlm").prior_every_stage);
+}
+
+// --train-restart: after the first stage the starts from a box begin again from
+// the reference aligned to their shape, as detection mode's restart does, so the
+// first stage is the same and the later ones differ; the log says how many were
+// restarted, the model records it, and the held-out faces are measured.
+TEST_F(SdmTrainerTest, TrainRestartRestartsTheBoxStartsAfterTheFirstStage) {
+  ft::TrainOptions o = small_options();
+  ft::TrainReport plain_report, restart_report;
+  const ft::SdmModel plain = ft::train_sdm(o, &plain_report);
+  o.train_restart = true;
+  std::vector<std::string> lines;
+  o.log = [&](const std::string& line) { lines.push_back(line); };
+  const ft::SdmModel restarted = ft::train_sdm(o, &restart_report);
+  ASSERT_EQ(restarted.stages.size(), 2u);
+  EXPECT_EQ(restarted.stages.front().weights, plain.stages.front().weights);
+  EXPECT_NE(restarted.stages.back().weights, plain.stages.back().weights);
+  EXPECT_FALSE(restarted.meta("train_restart").empty());
+  EXPECT_TRUE(plain.meta("train_restart").empty());
+  const bool logged = std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.find("restarted after stage 1") != std::string::npos;
+  });
+  EXPECT_TRUE(logged);
+  EXPECT_LT(restart_report.stage_train_nme.back(), 0.5f);
+  EXPECT_GT(restart_report.holdout_nme, 0.0f);
+  EXPECT_LT(restart_report.holdout_nme, 0.5f);
 }
 
 // --shut-eye-starts: more starts only on faces whose annotation shows a shut

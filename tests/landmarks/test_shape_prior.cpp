@@ -148,8 +148,11 @@ TEST(ShapePrior, ShutEyeCopiesCloseTheLidsAndNothingElse) {
   // A quarter of the way from the lower lid to the upper; no other point moves.
   const cv::Point2f expected = shapes[0][41] + 0.25f * (shapes[0][37] - shapes[0][41]);
   EXPECT_LT(cv::norm(out[2][37] - expected), 1e-4);
-  for (int i = 0; i < ft::kShapePoints; ++i)
-    if (i < 37 || i > 47 || i == 39 || i == 42 || i == 45) EXPECT_EQ(out[2][i], shapes[0][i]) << i;
+  for (int i = 0; i < ft::kShapePoints; ++i) {
+    if (i < 37 || i > 47 || i == 39 || i == 42 || i == 45) {
+      EXPECT_EQ(out[2][i], shapes[0][i]) << i;
+    }
+  }
 }
 
 // eye_aspect (shape.h): the lid gap over the eye's width, what the trainer's

@@ -18,7 +18,7 @@ constexpr const char* kUsage =
     "                       [--cells C1,C2,...] [--iods I1,I2,...] [--detector CASCADE.xml] [--min-face PX]\n"
     "                       [--small-starts K] [--small-iod LO,HI] [--shut-eye-starts K] [--shut-eye-lids-only]\n"
     "                       [--descriptor sift|rootsift]\n"
-    "                       [--shape-prior NOISE] [--prior-every-stage] [--detections CACHE.txt]\n"
+    "                       [--shape-prior NOISE] [--prior-every-stage] [--train-restart] [--detections CACHE.txt]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
     "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
@@ -33,7 +33,10 @@ constexpr const char* kUsage =
     "  --shape-prior NOISE: pull each fitted shape towards the training faces' shapes, as seen\n"
     "  through landmark noise of NOISE inter-ocular distances (e.g. 0.02; default 0 = none).\n"
     "  --prior-every-stage: also pull each stage's output before the next stage (which is then\n"
-    "  trained on such inputs); needs --shape-prior.\n";
+    "  trained on such inputs); needs --shape-prior.\n"
+    "  --train-restart: the starts from a detector box are restarted after the first stage as\n"
+    "  detection mode restarts them (the mean shape aligned to their shape, the first stage\n"
+    "  again), so the later stages train on what detection mode gives them.\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -61,7 +64,7 @@ int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
                       "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections"},
-                     {"--prior-every-stage", "--shut-eye-lids-only"});
+                     {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -100,6 +103,7 @@ int run_train(int argc, char** argv) {
   }
   o.shape_prior_noise = static_cast<float>(args.get_double("--shape-prior", o.shape_prior_noise));
   o.prior_every_stage = args.has("--prior-every-stage");
+  o.train_restart = args.has("--train-restart");
   if (o.prior_every_stage && !(o.shape_prior_noise > 0.0f))
     throw ft::cli::UsageError("--prior-every-stage needs --shape-prior NOISE > 0");
   o.detector.cascade_path = args.get("--detector");
