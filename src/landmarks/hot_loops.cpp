@@ -208,6 +208,56 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, c
     project_body(descriptors + static_cast<long>(p) * length, mean, basis_t, points - p, length, dims,
                  phi + static_cast<long>(p) * dims);
 }
+
+// 16N outputs (N <= 2) of four points at once in 16-float registers: per input
+// value one load of each basis vector for all four points and 4N multiply-adds,
+// half the instructions of project_two_points per point. Each output is the
+// same chain of fused multiply-adds over k as there, so the results are equal.
+template <int N>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void project_four_points(const float* d, const float* mean, const float* basis_t,
+                                                           int length, int dims, int j0, float* out) {
+  __m512 acc[4][N];
+#pragma GCC unroll 4
+  for (int q = 0; q < 4; ++q)
+#pragma GCC unroll 2
+    for (int v = 0; v < N; ++v) acc[q][v] = _mm512_setzero_ps();
+#pragma GCC unroll 1
+  for (int k = 0; k < length; ++k) {
+    const float* row = basis_t + static_cast<long>(k) * dims + j0;
+    __m512 x[N];
+#pragma GCC unroll 2
+    for (int v = 0; v < N; ++v) x[v] = _mm512_loadu_ps(row + 16 * v);
+#pragma GCC unroll 4
+    for (int q = 0; q < 4; ++q) {
+      const __m512 c = _mm512_set1_ps(d[static_cast<long>(q) * length + k] - mean[k]);
+#pragma GCC unroll 2
+      for (int v = 0; v < N; ++v) acc[q][v] = _mm512_fmadd_ps(c, x[v], acc[q][v]);
+    }
+  }
+#pragma GCC unroll 4
+  for (int q = 0; q < 4; ++q)
+#pragma GCC unroll 2
+    for (int v = 0; v < N; ++v) _mm512_storeu_ps(out + static_cast<long>(q) * dims + j0 + 16 * v, acc[q][v]);
+}
+
+// Groups of four points through project_four_points, 32 outputs at a time, then
+// the last 16, when dims is a multiple of 16; the last 1-3 points (and other
+// dims) through the AVX2 loops.
+FT_TARGET_AVX512 void project_avx512(const float* descriptors, const float* mean, const float* basis_t, int points,
+                                     int length, int dims, float* phi) {
+  if (dims % 16 != 0) return project_blocked(descriptors, mean, basis_t, points, length, dims, phi);
+  int p = 0;
+  for (; p + 4 <= points; p += 4) {
+    const float* d = descriptors + static_cast<long>(p) * length;
+    float* out = phi + static_cast<long>(p) * dims;
+    int j0 = 0;
+    for (; j0 + 32 <= dims; j0 += 32) project_four_points<2>(d, mean, basis_t, length, dims, j0, out);
+    if (j0 < dims) project_four_points<1>(d, mean, basis_t, length, dims, j0, out);
+  }
+  if (p < points)
+    project_blocked(descriptors + static_cast<long>(p) * length, mean, basis_t, points - p, length, dims,
+                    phi + static_cast<long>(p) * dims);
+}
 #endif  // FT_HAVE_AVX2_PATH
 #endif
 
@@ -253,6 +303,17 @@ bool cpu_has_avx2_fma() {
 #endif
 }
 
+bool cpu_has_avx512() {
+#if FT_HAVE_AVX2_PATH && defined(__GNUC__)
+  const char* off = std::getenv("FT_NO_AVX512");
+  static const bool has = cpu_has_avx2_fma() && __builtin_cpu_supports("avx512f") &&
+                          !(off != nullptr && off[0] != '\0' && off[0] != '0');
+  return has;
+#else
+  return false;
+#endif
+}
+
 void accumulate_linear(const float* phi, const float* weights, int features, int outputs, float* out) {
 #if FT_HAVE_AVX2_PATH
   if (cpu_has_avx2_fma()) return accumulate_avx2(phi, weights, features, outputs, out);
@@ -271,6 +332,9 @@ void accumulate_linear_half(const float* phi, const uint16_t* weights_half, cons
 
 void project_rows(const float* descriptors, const float* mean, const float* basis_t, int points, int length,
                   int dims, float* phi) {
+#if FT_HAVE_AVX2_PATH && defined(__GNUC__)
+  if (cpu_has_avx512()) return project_avx512(descriptors, mean, basis_t, points, length, dims, phi);
+#endif
 #if FT_HAVE_AVX2_PATH
   if (cpu_has_avx2_fma()) return project_avx2(descriptors, mean, basis_t, points, length, dims, phi);
 #endif

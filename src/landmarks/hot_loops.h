@@ -5,13 +5,17 @@
 //
 // Represents: plain blocked loops the compiler vectorises: the descriptor
 // projection and the stage's linear update (descriptor.cpp dispatches its own
-// loops the same way). Results agree between the versions to float rounding.
+// loops the same way); on CPUs with AVX-512 the projection has a third version,
+// four points at a time in 16-float registers. Results agree between the
+// versions to float rounding (the AVX2 and AVX-512 projections exactly: the
+// same fused multiply-adds in the same order).
 // Thread safety: pure functions.
 #pragma once
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
 #define FT_HAVE_AVX2_PATH 1
 #define FT_TARGET_AVX2 __attribute__((target("avx2,fma,f16c")))
+#define FT_TARGET_AVX512 __attribute__((target("avx512f,avx2,fma,f16c")))
 #define FT_ALWAYS_INLINE inline __attribute__((always_inline))
 #else
 #define FT_HAVE_AVX2_PATH 0
@@ -27,6 +31,11 @@ namespace ft {
 // has F16C), unless the environment sets FT_PORTABLE_LOOPS=1 (tests use it to
 // run the portable loops).
 bool cpu_has_avx2_fma();
+
+// True where cpu_has_avx2_fma() is and the CPU (and OS) also run AVX-512F,
+// unless the environment sets FT_NO_AVX512=1 (tests use it to run the AVX2
+// loops on such a CPU). project_rows() then takes 16-wide loops.
+bool cpu_has_avx512();
 
 // phi[p][j] = sum_k (descriptors[p][k] - mean[k]) * basis_t[k][j] for `points`
 // descriptors of `length` values; basis_t is length x dims, row-major.
