@@ -15,8 +15,6 @@ prints both and their ratios, so the spread of the ratio, not of either time,
 says how often a "4x faster" holds. Times only: no accuracy figure is printed.
 """
 import argparse
-import re
-import subprocess
 import sys
 from pathlib import Path
 
@@ -25,11 +23,12 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "bench" / "peers"))
 import peers_lib as pl  # noqa: E402
+from run_peers import facetrack_speed  # noqa: E402  (the peer benchmark's reading of bench-landmarks)
 
 TEST = ROOT.parent / "shared" / "data" / "faces300w" / "test"
-FACETRACK_LINES = (("cascade", r"^regression ms/face\s+([0-9.]+)"),
-                   ("detection", r"^detection-mode ms/face\s+([0-9.]+)"),
-                   ("tracking", r"^tracking-mode ms/face\s+([0-9.]+)"))
+# facetrack_speed's keys for the three timing lines, and how rounds name them.
+FACETRACK_TIMES = (("cascade", "model_ms_median"), ("detection", "detection_ms_median"),
+                   ("tracking", "track_ms_median"))
 
 
 def dlib_inputs(peer):
@@ -50,14 +49,8 @@ def dlib_ms(peer, inputs, repeat):
 
 
 def facetrack_ms(exe: Path, repeat: int) -> dict:
-    out = subprocess.run([str(exe), "bench-landmarks", "--data", str(TEST), "--repeat", str(repeat)],
-                         capture_output=True, text=True, check=True).stdout
-    figures = {}
-    for key, pattern in FACETRACK_LINES:
-        m = re.search(pattern, out, re.MULTILINE)
-        if m:
-            figures[key] = float(m.group(1))
-    return figures
+    speed = facetrack_speed(exe, TEST, repeat)
+    return {name: speed[key] for name, key in FACETRACK_TIMES if key in speed}
 
 
 def main() -> int:
@@ -74,12 +67,12 @@ def main() -> int:
     inputs = dlib_inputs(peer)
     print(f"# {len(inputs)} test faces with a HOG box; median CPU ms per face (median of {args.repeat} calls); "
           "ratio = dlib's time / facetrack's")
-    ratios = {key: [] for key, _ in FACETRACK_LINES}
+    ratios = {name: [] for name, _ in FACETRACK_TIMES}
     for r in range(1, args.rounds + 1):
         d = dlib_ms(peer, inputs, args.repeat)
         ft = facetrack_ms(exe, args.repeat)
         parts = []
-        for key, _ in FACETRACK_LINES:
+        for key, _ in FACETRACK_TIMES:
             if key in ft:
                 ratios[key].append(d / ft[key])
                 parts.append(f"{key} {ft[key]:.3f} ({d / ft[key]:.2f}x)")

@@ -284,8 +284,9 @@ bool cpu_has_f16c() {
 }
 #endif
 
-bool portable_loops_requested() {
-  const char* v = std::getenv("FT_PORTABLE_LOOPS");
+// An environment switch such as FT_PORTABLE_LOOPS=1: set, non-empty and not "0".
+bool env_switch_on(const char* name) {
+  const char* v = std::getenv(name);
   return v != nullptr && v[0] != '\0' && v[0] != '0';
 }
 
@@ -295,7 +296,7 @@ bool cpu_has_avx2_fma() {
 #if FT_HAVE_AVX2_PATH
   // FT_PORTABLE_LOOPS=1 in the environment takes the portable loops even on an
   // AVX2 CPU: how the tests cover the code other CPUs run.
-  static const bool has = !portable_loops_requested() && __builtin_cpu_supports("avx2") &&
+  static const bool has = !env_switch_on("FT_PORTABLE_LOOPS") && __builtin_cpu_supports("avx2") &&
                           __builtin_cpu_supports("fma") && cpu_has_f16c();
   return has;
 #else
@@ -305,9 +306,7 @@ bool cpu_has_avx2_fma() {
 
 bool cpu_has_avx512() {
 #if FT_HAVE_AVX2_PATH && defined(__GNUC__)
-  const char* off = std::getenv("FT_NO_AVX512");
-  static const bool has = cpu_has_avx2_fma() && __builtin_cpu_supports("avx512f") &&
-                          !(off != nullptr && off[0] != '\0' && off[0] != '0');
+  static const bool has = cpu_has_avx2_fma() && __builtin_cpu_supports("avx512f") && !env_switch_on("FT_NO_AVX512");
   return has;
 #else
   return false;
