@@ -45,19 +45,4 @@ for mode in $modes; do
   done
   pools+=("$pool")
 done
-echo "# all pooled held-out faces, paired against the cascade from the box (first line)"
-python3 bench/landmarks_paired.py "$cv_dir/gt_pool" "${pools[@]}"
-echo "# the typical faces: mean NME over the modes under 5%"
-python3 bench/landmarks_paired.py --below 0.05 "$cv_dir/gt_pool" "${pools[@]}"
-echo "# their LFPW faces only"
-python3 bench/landmarks_paired.py "$cv_dir/gt_pool_lfpw" "${pools[@]}"
-echo "# real eyes (bench/eye_closure_faces.py): shut eyes, then open eyes, reaching eye_closed_on 0.75"
-for pool in "${pools[@]}"; do
-  python3 bench/eye_closure_faces.py --build "$build_dir" --pred "$pool" |
-    awk -v p="$pool" 'function at_075(line) {  # "of N eyes >= 0.75: M" -> "M of N"
-        match(line, /of [0-9]+ eyes >= 0.75: [0-9]+/); split(substr(line, RSTART, RLENGTH), w, " ")
-        return w[6] " of " w[2]
-      }
-      /^both eyes shut/ {s = at_075($0)} /^both eyes open/ {o = at_075($0)}
-      END {printf "%-60s shut %s, open %s\n", p, s, o}'
-done
+bash bench/cv_pool_report.sh "$cv_dir" "$build_dir" "the cascade from the box" "${pools[@]}"

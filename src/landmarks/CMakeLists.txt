@@ -3,6 +3,7 @@ target_sources(ft_core PRIVATE
   descriptor.cpp
   hot_loops.cpp
   landmark_tracker.cpp
+  photometric.cpp
   pts_io.cpp
   sdm_model.cpp
   sdm_regressor.cpp

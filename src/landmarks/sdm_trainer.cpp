@@ -22,6 +22,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "landmarks/canvas_warp.h"
+#include "landmarks/photometric.h"
 #include "landmarks/pts_io.h"
 #include "landmarks/sdm_regressor.h"
 
@@ -73,6 +75,7 @@ struct Sample {
   PreparedFace prepared;
   bool shut_eye_extra = false;  // one of a shut-eye face's shut_eye_starts
   bool from_box = false;        // started from a detector box (not a tracking-mode start)
+  std::optional<PhotometricJitter> jitter;  // the webcam look of this start's face region, if any
 };
 
 // Deterministic random stream per (seed, a, b): independent of thread timing.
@@ -339,6 +342,8 @@ class Trainer {
   void fit_box_mapping();
   void add_small_faces();
   void make_samples();
+  std::optional<PhotometricJitter> draw_jitter(int face, int start) const;
+  PreparedFace prepare_sample(const Sample& s) const;
   float mean_nme(const std::vector<Sample>& samples) const;
   void train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_features);
   void run_stages(const std::vector<SdmStage>& stages, std::vector<Sample>& samples, RowMatF* last_features) const;
@@ -580,9 +585,34 @@ void Trainer::make_samples() {
       s.shut_eye_extra = l >= regular;
       s.from_box = from_box;
       s.start = s.current = start;
-      s.prepared = prepare_face(f.gray, start, model_.frame);
+      s.jitter = draw_jitter(fi, l);
+      s.prepared = prepare_sample(s);
     }
   });
+}
+
+// The jitter of start `start` of face `face`, on photometric_share of the
+// starts: a random stream of its own, so the starts themselves do not depend on
+// whether there is any.
+std::optional<PhotometricJitter> Trainer::draw_jitter(int face, int start) const {
+  if (!(opt_.photometric_share > 0.0f)) return std::nullopt;
+  std::mt19937 rng = rng_for(opt_.seed ^ 0x9407u, static_cast<uint32_t>(face), static_cast<uint32_t>(start));
+  if (!(std::uniform_real_distribution<float>(0.0f, 1.0f)(rng) < opt_.photometric_share)) return std::nullopt;
+  return draw_photometric_jitter(rng);
+}
+
+// The face region a sample's stages read: prepared around its current shape,
+// then given the sample's webcam look (after the reduction, so the blur and the
+// noise are in the scale the canvas sees).
+PreparedFace Trainer::prepare_sample(const Sample& s) const {
+  PreparedFace face = prepare_face(train_[static_cast<size_t>(s.face)].gray, s.current, model_.frame);
+  if (s.jitter && face.image.cols >= 2 && face.image.rows >= 2) {
+    cv::Mat storage;
+    cv::Mat degraded = image_with_margin(face.image.size(), storage);
+    apply_photometric_jitter(face.image, *s.jitter, degraded);
+    face.image = degraded;
+  }
+  return face;
 }
 
 // Webcam-size copies: training faces are large (median 123 px between the outer
@@ -729,7 +759,7 @@ void Trainer::restart_box_starts(std::vector<Sample>& samples) const {
     Sample& s = moved[static_cast<size_t>(i)];
     s = *restarted[static_cast<size_t>(i)];
     s.current = aligned_reference(model_.frame, s.current);
-    s.prepared = prepare_face(train_[static_cast<size_t>(s.face)].gray, s.current, model_.frame);
+    s.prepared = prepare_sample(s);
   });
   RowMatF unused;
   run_stages(model_.stages, moved, &unused);
@@ -888,6 +918,8 @@ SdmModel Trainer::run(TrainReport& report) {
   if (opt_.stages < 1 || opt_.stages > 16) throw Error(FT_ERR_INVALID_ARGUMENT, "stages must be in 1..16");
   if (opt_.augment < 1 || opt_.augment > 100) throw Error(FT_ERR_INVALID_ARGUMENT, "augment must be in 1..100");
   if (!(opt_.lambda >= 0.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "lambda must be >= 0");
+  if (!(opt_.photometric_share >= 0.0f && opt_.photometric_share <= 1.0f))
+    throw Error(FT_ERR_INVALID_ARGUMENT, "photometric_share must be in 0..1");
   if (opt_.threads < 1 || opt_.threads > 64) throw Error(FT_ERR_INVALID_ARGUMENT, "threads must be in 1..64");
   if (opt_.holdout_every < 0 || opt_.holdout_offset < 0 ||
       (opt_.holdout_every > 0 && opt_.holdout_offset >= opt_.holdout_every) ||
@@ -926,6 +958,11 @@ SdmModel Trainer::run(TrainReport& report) {
   fit_box_mapping();
   add_small_faces();
   make_samples();
+  if (opt_.photometric_share > 0.0f) {
+    size_t jittered = 0;
+    for (const auto& s : samples_) jittered += s.jitter ? 1 : 0;
+    log(format("%zu of %zu starts with a webcam look (blur, contrast, tone, noise, JPEG)", jittered, samples_.size()));
+  }
   report.start_train_nme = mean_nme(samples_);
   log(format("%zu training starts, mean NME %.2f%%", samples_.size(), 100.0 * report.start_train_nme));
   RowMatF last_features;
@@ -974,6 +1011,10 @@ SdmModel Trainer::run(TrainReport& report) {
   if (opt_.train_restart)
     model_.set_meta("train_restart", format("starts from a box restarted after stage %d, as detection mode does (held-out figures likewise)",
                                             kDetectionLeadStages));
+  if (opt_.photometric_share > 0.0f)
+    model_.set_meta("photometric", format("%g of the starts with a webcam look (blur 0-1.5 px, contrast 0.5-1, "
+                                          "gamma 0.6-1.6, noise 0-6 levels, JPEG 30-90 on half)",
+                                          opt_.photometric_share));
   std::vector<int> iods(opt_.iods.begin(), opt_.iods.end());
   model_.set_meta("canvas_iods", join_ints(iods));
   model_.set_meta("seed", std::to_string(opt_.seed));

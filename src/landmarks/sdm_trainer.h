@@ -13,7 +13,8 @@
 //     shows an eye shut or nearly (eye_aspect < kShutEyeAspect): photos rarely
 //     catch a blink (about 5% of the training faces), a blink click needs it
 //     (with shut_eye_lids_only, each stage fits the other points' updates
-//     without those starts);
+//     without those starts); optionally (photometric_share > 0) a share of
+//     the starts see their face region degraded like a webcam frame;
 //  3. for each stage: a PCA basis of the descriptors, then the ridge regression
 //     (eq. 3) of the normalised shape residual on [phi, 1], accumulating X^T X
 //     in blocks; the starts move on by the learned update;
@@ -71,6 +72,9 @@ struct TrainOptions {
   // hands them: the starts from a box are restarted there (the reference aligned
   // to their shape, the lead stages again), as SdmRegressor::fit_restarted does.
   bool train_restart = false;
+  // Share of the starts (0-1) whose face region is degraded like a webcam frame
+  // (blur, contrast, tone curve, noise, JPEG: photometric.h), drawn per start.
+  float photometric_share = 0.0f;
   DetectorOptions detector;
   std::string detection_cache;  // optional file keeping the detector's boxes between runs
   std::string command_line;  // recorded in the model's metadata

@@ -108,6 +108,9 @@ PY
     set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --prior-every-stage > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "needs --shape-prior" "$out/err" || fail "--prior-every-stage alone: exit $rc, $(cat "$out/err")"
     [ ! -e "$out/m.ftlm" ] || fail "no model is written after a usage error"
+    set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --photometric 1.5 > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "share between 0 and 1" "$out/err" || fail "--photometric 1.5: exit $rc, $(cat "$out/err")"
+    [ ! -e "$out/m.ftlm" ] || fail "no model is written after --photometric 1.5"
     ;;
   *) fail "unknown case $case_name" ;;
 esac

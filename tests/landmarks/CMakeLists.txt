@@ -6,6 +6,7 @@ ft_add_gtest(test_sdm_model SOURCES test_sdm_model.cpp LABELS landmarks)
 ft_add_gtest(test_shape_prior SOURCES test_shape_prior.cpp LABELS landmarks)
 ft_add_gtest(test_landmark_tracker SOURCES test_landmark_tracker.cpp LABELS landmarks)
 ft_add_gtest(test_sdm_trainer SOURCES test_sdm_trainer.cpp LABELS landmarks)
+ft_add_gtest(test_photometric SOURCES test_photometric.cpp LABELS landmarks)
 ft_add_fuzzer(fuzz_landmark_model fuzz_landmark_model.cpp)
 ft_add_gtest(test_tracker_landmarks SOURCES test_tracker_landmarks.cpp LABELS landmarks LIBS facetrack)
 

@@ -219,6 +219,30 @@ TEST_F(SdmTrainerTest, TrainRestartRestartsTheBoxStartsAfterTheFirstStage) {
   EXPECT_LT(restart_report.holdout_nme, 0.5f);
 }
 
+// --photometric: a share of the starts sees a webcam look. The starts are the
+// same (their random stream is separate), so the first stage's training error
+// at the start is too, while the stages differ; the log counts the jittered
+// starts and the model records the share.
+TEST_F(SdmTrainerTest, PhotometricJitterChangesTheStagesNotTheStarts) {
+  ft::TrainOptions o = small_options();
+  ft::TrainReport plain_report, jitter_report;
+  const ft::SdmModel plain = ft::train_sdm(o, &plain_report);
+  o.photometric_share = 0.5f;
+  std::vector<std::string> lines;
+  o.log = [&](const std::string& line) { lines.push_back(line); };
+  const ft::SdmModel jittered = ft::train_sdm(o, &jitter_report);
+  EXPECT_EQ(jitter_report.start_train_nme, plain_report.start_train_nme);
+  EXPECT_NE(jittered.stages.front().weights, plain.stages.front().weights);
+  EXPECT_NE(jittered.meta("photometric").find("0.5 of the starts"), std::string::npos) << jittered.meta("photometric");
+  EXPECT_TRUE(plain.meta("photometric").empty());
+  const bool counted = std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.find("starts with a webcam look") != std::string::npos && l.rfind("0 of", 0) != 0;
+  });
+  EXPECT_TRUE(counted);
+  EXPECT_LT(jitter_report.holdout_nme, 0.5f);
+  EXPECT_EQ(bytes_without_clock(ft::train_sdm(o)), bytes_without_clock(jittered));  // still deterministic
+}
+
 // --shut-eye-starts: more starts only on faces whose annotation shows a shut
 // eye. The test views' eyes are open, so the model is the same as without;
 // with one view's lids closed in its .pts, the stages change.
@@ -281,6 +305,8 @@ TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.shape_prior_noise = NAN; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.prior_every_stage = true; }), FT_ERR_INVALID_ARGUMENT);  // no prior
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.photometric_share = 1.5f; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.photometric_share = NAN; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.shut_eye_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.shut_eye_lids_only = true; }), FT_ERR_INVALID_ARGUMENT);  // no K
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_iod_hi = 20.0f; }), FT_ERR_INVALID_ARGUMENT);

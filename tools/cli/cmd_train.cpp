@@ -19,6 +19,7 @@ constexpr const char* kUsage =
     "                       [--small-starts K] [--small-iod LO,HI] [--shut-eye-starts K] [--shut-eye-lids-only]\n"
     "                       [--descriptor sift|rootsift]\n"
     "                       [--shape-prior NOISE] [--prior-every-stage] [--train-restart] [--detections CACHE.txt]\n"
+    "                       [--photometric SHARE]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
     "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
@@ -36,7 +37,9 @@ constexpr const char* kUsage =
     "  trained on such inputs); needs --shape-prior.\n"
     "  --train-restart: the starts from a detector box are restarted after the first stage as\n"
     "  detection mode restarts them (the mean shape aligned to their shape, the first stage\n"
-    "  again), so the later stages train on what detection mode gives them.\n";
+    "  again), so the later stages train on what detection mode gives them.\n"
+    "  --photometric SHARE: that share of the starts (0-1, default 0) sees its face region\n"
+    "  degraded like a webcam frame: blur, contrast, tone curve, noise, JPEG.\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -63,7 +66,7 @@ void draw_progress(int done, int total) {
 int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
-                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections"},
+                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections", "--photometric"},
                      {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -104,6 +107,9 @@ int run_train(int argc, char** argv) {
   o.shape_prior_noise = static_cast<float>(args.get_double("--shape-prior", o.shape_prior_noise));
   o.prior_every_stage = args.has("--prior-every-stage");
   o.train_restart = args.has("--train-restart");
+  o.photometric_share = static_cast<float>(args.get_double("--photometric", o.photometric_share));
+  if (!(o.photometric_share >= 0.0f && o.photometric_share <= 1.0f))
+    throw ft::cli::UsageError("--photometric wants a share between 0 and 1");
   if (o.prior_every_stage && !(o.shape_prior_noise > 0.0f))
     throw ft::cli::UsageError("--prior-every-stage needs --shape-prior NOISE > 0");
   o.detector.cascade_path = args.get("--detector");

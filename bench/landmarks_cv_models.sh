@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Landmark models of a cross-validation run (bench/landmarks_cv.sh) compared in
+# detection mode on the faces they never trained on, as photos and as webcam
+# frames: each fold model fits its held-out faces and webcam-like copies of them
+# (bench/degrade_faces.py: reduced to 64 px between the outer eye corners, blur,
+# contrast, tone curve, noise, JPEG) with `facetrack landmarks`; the folds'
+# predictions are pooled and each model is compared, paired, with the first:
+# on all pooled faces, on the typical ones (landmarks_paired.py --below 0.05), on
+# their LFPW part and on the webcam-like copies; then the real shut and open
+# eyes of bench/eye_closure_faces.py. Never looks at the test set.
+#   bench/landmarks_cv_models.sh CV_DIR BUILD_DIR NAME... (FOLDS="0 1 2 3 4", LEAD=1)
+# CV_DIR holds NAME_fJ.ftlm and heldout_fJ/ as landmarks_cv.sh leaves them.
+set -euo pipefail
+export LC_ALL=C
+cd "$(dirname "$0")/.."
+cv_dir="$1"; build_dir="$2"; shift 2
+folds="${FOLDS:-0 1 2 3 4}"; lead="${LEAD:-1}"
+exe="$build_dir/tools/facetrack"
+rm -rf "$cv_dir/gt_pool_webcam" && mkdir -p "$cv_dir/gt_pool_webcam"
+for j in $folds; do
+  if [ ! -d "$cv_dir/webcam_f$j" ]; then
+    python3 bench/degrade_faces.py "$cv_dir/heldout_f$j" "$cv_dir/webcam_f$j" > /dev/null
+  fi
+  cp "$cv_dir/webcam_f$j"/*.pts "$cv_dir/gt_pool_webcam/"
+done
+photo_pools=(); webcam_pools=()
+for name in "$@"; do
+  for kind in photo webcam; do
+    pool="$cv_dir/pool_models_${name}_$kind"
+    rm -rf "$pool" && mkdir -p "$pool"
+    for j in $folds; do
+      faces="$cv_dir/heldout_f$j"
+      if [ "$kind" = webcam ]; then faces="$cv_dir/webcam_f$j"; fi
+      pred="$cv_dir/pred_models_${name}_f${j}_$kind"
+      rm -rf "$pred"
+      "$exe" landmarks --min-confidence 0 --lead-stages "$lead" --model "$cv_dir/${name}_f$j.ftlm" \
+        --out "$pred" "$faces" 2> /dev/null
+      for p in "$(cd "$pred" && pwd)"/*.pts; do
+        if [ -e "$p" ]; then ln -s "$p" "$pool/"; fi
+      done
+    done
+    if [ "$kind" = photo ]; then photo_pools+=("$pool"); else webcam_pools+=("$pool"); fi
+  done
+done
+bash bench/cv_pool_report.sh "$cv_dir" "$build_dir" "the first model, detection mode (--lead-stages $lead)" \
+  "${photo_pools[@]}"
+echo "# webcam-like copies of the pooled held-out faces (bench/degrade_faces.py)"
+python3 bench/landmarks_paired.py "$cv_dir/gt_pool_webcam" "${webcam_pools[@]}"
