@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -10,17 +11,42 @@
 
 namespace ft {
 
+namespace {
+
+// The ranges of a draw (see the header); photometric_ranges() words them.
+constexpr float kMaxBlurSigma = 1.5f;
+constexpr float kMinContrast = 0.5f;
+constexpr float kMaxBrightness = 25.0f;
+constexpr float kMinGamma = 0.6f, kMaxGamma = 1.6f;
+constexpr float kMaxNoiseSigma = 6.0f;
+constexpr float kJpegShare = 0.5f;
+constexpr int kMinJpegQuality = 30, kMaxJpegQuality = 90;
+
+}  // namespace
+
 PhotometricJitter draw_photometric_jitter(std::mt19937& rng) {
   auto uniform = [&](float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); };
   PhotometricJitter j;
-  j.blur_sigma = uniform(0.0f, 1.5f);
-  j.contrast = uniform(0.5f, 1.0f);
-  j.brightness = uniform(-25.0f, 25.0f);
-  j.gamma = std::exp(uniform(std::log(0.6f), std::log(1.6f)));
-  j.noise_sigma = uniform(0.0f, 6.0f);
-  j.jpeg_quality = uniform(0.0f, 1.0f) < 0.5f ? static_cast<int>(std::lround(uniform(30.0f, 90.0f))) : 0;
+  j.blur_sigma = uniform(0.0f, kMaxBlurSigma);
+  j.contrast = uniform(kMinContrast, 1.0f);
+  j.brightness = uniform(-kMaxBrightness, kMaxBrightness);
+  j.gamma = std::exp(uniform(std::log(kMinGamma), std::log(kMaxGamma)));
+  j.noise_sigma = uniform(0.0f, kMaxNoiseSigma);
+  j.jpeg_quality = uniform(0.0f, 1.0f) < kJpegShare
+                       ? static_cast<int>(std::lround(uniform(static_cast<float>(kMinJpegQuality),
+                                                              static_cast<float>(kMaxJpegQuality))))
+                       : 0;
   j.noise_seed = (static_cast<uint64_t>(rng()) << 32) | rng();
   return j;
+}
+
+std::string photometric_ranges() {
+  char text[200];
+  std::snprintf(text, sizeof(text),
+                "blur 0-%g px, contrast %g-1, brightness +-%g, gamma %g-%g, noise 0-%g levels, JPEG %d-%d on %g of them",
+                kMaxBlurSigma, kMinContrast, kMaxBrightness, kMinGamma, kMaxGamma, kMaxNoiseSigma, kMinJpegQuality,
+                kMaxJpegQuality, kJpegShare);
+  return text;
 }
 
 namespace {

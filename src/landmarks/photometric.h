@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 
 #include <opencv2/core.hpp>
 
@@ -33,6 +34,9 @@ struct PhotometricJitter {
 // gamma 0.6-1.6 (log-uniform), noise 0-6 gray levels, JPEG quality 30-90 on
 // half of the draws.
 PhotometricJitter draw_photometric_jitter(std::mt19937& rng);
+
+// Those ranges in words, for a model's metadata.
+std::string photometric_ranges();
 
 // out = the jittered in (out may not alias in).
 void apply_photometric_jitter(const cv::Mat& in, const PhotometricJitter& jitter, cv::Mat& out);

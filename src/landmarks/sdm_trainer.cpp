@@ -1012,9 +1012,8 @@ SdmModel Trainer::run(TrainReport& report) {
     model_.set_meta("train_restart", format("starts from a box restarted after stage %d, as detection mode does (held-out figures likewise)",
                                             kDetectionLeadStages));
   if (opt_.photometric_share > 0.0f)
-    model_.set_meta("photometric", format("%g of the starts with a webcam look (blur 0-1.5 px, contrast 0.5-1, "
-                                          "gamma 0.6-1.6, noise 0-6 levels, JPEG 30-90 on half)",
-                                          opt_.photometric_share));
+    model_.set_meta("photometric", format("%g of the starts with a webcam look (%s)", opt_.photometric_share,
+                                          photometric_ranges().c_str()));
   std::vector<int> iods(opt_.iods.begin(), opt_.iods.end());
   model_.set_meta("canvas_iods", join_ints(iods));
   model_.set_meta("seed", std::to_string(opt_.seed));
