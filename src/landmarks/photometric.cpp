@@ -36,7 +36,11 @@ PhotometricJitter draw_photometric_jitter(std::mt19937& rng) {
                        ? static_cast<int>(std::lround(uniform(static_cast<float>(kMinJpegQuality),
                                                               static_cast<float>(kMaxJpegQuality))))
                        : 0;
-  j.noise_seed = (static_cast<uint64_t>(rng()) << 32) | rng();
+  // Two draws in a fixed order (within one expression the order would be the
+  // compiler's choice, and so would the model).
+  const uint64_t high = rng();
+  const uint64_t low = rng();
+  j.noise_seed = (high << 32) | low;
   return j;
 }
 
