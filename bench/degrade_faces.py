@@ -24,17 +24,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-
-def read_pts(path: Path) -> np.ndarray:
-    body = path.read_text().split("{", 1)[1].split("}", 1)[0].split()
-    return np.array(body, dtype=float).reshape(-1, 2)
-
-
-def write_pts(path: Path, points: np.ndarray) -> None:
-    lines = ["version: 1", f"n_points: {len(points)}", "{"]
-    lines += [f"{x:.3f} {y:.3f}" for x, y in points]
-    lines.append("}")
-    path.write_text("\n".join(lines) + "\n")
+sys.path.insert(0, str(Path(__file__).resolve().parent / "peers"))
+from peers_lib import read_pts, write_pts  # noqa: E402  (0-based points; the files are 1-based)
 
 
 def image_of(pts: Path):
@@ -84,8 +75,8 @@ def main() -> int:
             size = (max(1, round(gray.shape[1] * k)), max(1, round(gray.shape[0] * k)))
             kx, ky = size[0] / gray.shape[1], size[1] / gray.shape[0]
             gray = cv2.resize(gray, size, interpolation=cv2.INTER_AREA)
-            # .pts are 1-based; area averaging maps pixel centres as x' = (x + 0.5) k - 0.5.
-            truth = np.column_stack([(truth[:, 0] - 0.5) * kx + 0.5, (truth[:, 1] - 0.5) * ky + 0.5])
+            # Area averaging maps pixel centres as x' = (x + 0.5) k - 0.5 (0-based).
+            truth = np.column_stack([(truth[:, 0] + 0.5) * kx - 0.5, (truth[:, 1] + 0.5) * ky - 0.5])
         digest = hashlib.sha256(f"{args.seed}:{pts.stem}".encode()).digest()
         rng = np.random.default_rng(int.from_bytes(digest[:8], "little"))
         cv2.imwrite(str(args.out / (pts.stem + ".png")), webcam_look(gray, rng))
