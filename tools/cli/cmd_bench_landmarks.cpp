@@ -190,9 +190,11 @@ int run_bench(int argc, char** argv) {
     // previous shape.
     ft::Shape start = ft::shape_in_face_box(model->box_shape, found.accepted_box);
     time_median(repeat, fit_ms, fit_cpu, [&] { regressor.fit(gray, start); });
-    ft::FitResult one = regressor.fit_restarted(gray, start, mode.lead_stages);
     time_median(repeat, lead_ms, lead_cpu, [&] { regressor.fit_restarted(gray, start, mode.lead_stages); });
-    if (mirror) time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one, mode.mirror_stages); });
+    if (mirror) {
+      const ft::FitResult one = regressor.fit_restarted(gray, start, mode.lead_stages);
+      time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one, mode.mirror_stages); });
+    }
     ft::Shape track_start = ft::aligned_reference(model->frame, fit.shape);
     time_median(repeat, track_ms, track_cpu, [&] { regressor.fit(gray, track_start); });
     time_stages(*model, gray, start, repeat, stage_steps);
