@@ -16,29 +16,13 @@ cd "$(dirname "$0")/.."
 cv_dir="$1"; build_dir="$2"; shift 2
 folds="${FOLDS:-0 1 2 3 4}"; lead="${LEAD:-1}"
 exe="$build_dir/tools/facetrack"
-rm -rf "$cv_dir/gt_pool_webcam" && mkdir -p "$cv_dir/gt_pool_webcam"
-for j in $folds; do
-  if [ ! -d "$cv_dir/webcam_f$j" ]; then
-    python3 bench/degrade_faces.py "$cv_dir/heldout_f$j" "$cv_dir/webcam_f$j" > /dev/null
-  fi
-  cp "$cv_dir/webcam_f$j"/*.pts "$cv_dir/gt_pool_webcam/"
-done
+bash bench/cv_webcam_copies.sh "$cv_dir" "$folds"
 photo_pools=(); webcam_pools=()
 for name in "$@"; do
   for kind in photo webcam; do
     pool="$cv_dir/pool_models_${name}_$kind"
-    rm -rf "$pool" && mkdir -p "$pool"
-    for j in $folds; do
-      faces="$cv_dir/heldout_f$j"
-      if [ "$kind" = webcam ]; then faces="$cv_dir/webcam_f$j"; fi
-      pred="$cv_dir/pred_models_${name}_f${j}_$kind"
-      rm -rf "$pred"
-      "$exe" landmarks --min-confidence 0 --lead-stages "$lead" --model "$cv_dir/${name}_f$j.ftlm" \
-        --out "$pred" "$faces" 2> /dev/null
-      for p in "$(cd "$pred" && pwd)"/*.pts; do
-        if [ -e "$p" ]; then ln -s "$p" "$pool/"; fi
-      done
-    done
+    bash bench/cv_fit_pool.sh "$cv_dir" "$kind" "$folds" "$exe" "$cv_dir/$name" "$cv_dir/pred_models_${name}_$kind" \
+      "$pool" --lead-stages "$lead"
     if [ "$kind" = photo ]; then photo_pools+=("$pool"); else webcam_pools+=("$pool"); fi
   done
 done

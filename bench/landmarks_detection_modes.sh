@@ -1,18 +1,23 @@
 #!/usr/bin/env bash
 # Ways of fitting a detector box (detection mode), compared on faces no model
 # trained on: the fold models of a cross-validation run (bench/landmarks_cv.sh)
-# fit their held-out faces with `facetrack landmarks` in each mode, the folds'
-# predictions are pooled, and each mode is compared, paired, with the cascade
-# from the box alone (the first line): on all pooled faces, on the typical ones
-# (--below 0.05 of landmarks_paired.py) and on their LFPW part; then the real
-# shut and open eyes of bench/eye_closure_faces.py. Never looks at the test set.
+# fit their held-out faces, and webcam-like copies of them (bench/degrade_faces.py),
+# with `facetrack landmarks` in each mode; the folds' predictions are pooled, and
+# each mode is compared, paired, with the first: on all pooled faces, on the
+# typical ones (--below 0.05 of landmarks_paired.py), on their LFPW part, on the
+# webcam-like copies; then the real shut and open eyes of
+# bench/eye_closure_faces.py. Never looks at the test set.
 #   bench/landmarks_detection_modes.sh CV_DIR NAME [BUILD_DIR] [STAGES] [FOLDS]
 # CV_DIR holds NAME_fJ.ftlm and heldout_fJ/ as landmarks_cv.sh leaves them.
 # Modes: cascade (--lead-stages 0), mirror (--lead-stages 0 --mirror 1, the
 # cascade plus the mirrored view), leadK (--lead-stages K: K stages from the box,
 # then the whole cascade from the mean shape aligned to them), K = 1..STAGES;
-# MODES="..." picks others, also mirrorK (the cascade plus the mirrored view's
-# last K stages, started from the mirrored first fit; mirrorSTAGES = mirror).
+# MODES="..." picks others, also leadKrJ (K lead stages, then the cascade's
+# last J stages: --restart-stages J), leadKaD (K lead stages, the restart only
+# when they moved the pose by D inter-ocular distances or more: --restart-above D) and mirrorK (the cascade plus the mirrored
+# view's last K stages, started from the mirrored first fit; mirrorSTAGES = mirror).
+# A mode written EXE:MODE runs the program EXE instead of BUILD_DIR's (an
+# earlier build kept aside, for a paired comparison of two versions).
 set -euo pipefail
 export LC_ALL=C
 cd "$(dirname "$0")/.."
@@ -25,24 +30,27 @@ options_of() {
     cascade) echo "--lead-stages 0" ;;
     mirror) echo "--lead-stages 0 --mirror 1" ;;
     mirror*) echo "--lead-stages 0 --mirror 1 --mirror-stages ${1#mirror}" ;;
+    lead*a*) local k="${1#lead}"; echo "--lead-stages ${k%a*} --restart-above ${k#*a}" ;;
+    lead*r*) local k="${1#lead}"; echo "--lead-stages ${k%r*} --restart-stages ${k#*r}" ;;
     lead*) echo "--lead-stages ${1#lead}" ;;
     *) echo "bench/landmarks_detection_modes.sh: unknown mode $1" >&2; exit 2 ;;
   esac
 }
-pools=()
-for mode in $modes; do
-  pool="$cv_dir/pool_modes_${model_name}_$mode"
-  rm -rf "$pool" && mkdir -p "$pool"
-  for j in $fold_list; do
-    pred="$cv_dir/pred_modes_${model_name}_f${j}_$mode"
-    rm -rf "$pred"
+bash bench/cv_webcam_copies.sh "$cv_dir" "$fold_list"
+photo_pools=(); webcam_pools=()
+for entry in $modes; do
+  exe="$build_dir/tools/facetrack"; mode="$entry"; label="$entry"
+  if [[ "$entry" == *:* ]]; then
+    exe="${entry%:*}"; mode="${entry##*:}"; label="$(basename "$(dirname "$(dirname "$exe")")")_$mode"
+  fi
+  for kind in photo webcam; do
+    pool="$cv_dir/pool_modes_${model_name}_${label}_$kind"
     # shellcheck disable=SC2046
-    "$build_dir/tools/facetrack" landmarks --min-confidence 0 --tilted 0 $(options_of "$mode") \
-      --model "$cv_dir/${model_name}_f$j.ftlm" --out "$pred" "$cv_dir/heldout_f$j" 2> /dev/null
-    for p in "$(cd "$pred" && pwd)"/*.pts; do
-      if [ -e "$p" ]; then ln -s "$p" "$pool/"; fi
-    done
+    bash bench/cv_fit_pool.sh "$cv_dir" "$kind" "$fold_list" "$exe" "$cv_dir/$model_name" \
+      "$cv_dir/pred_modes_${model_name}_${label}_$kind" "$pool" --tilted 0 $(options_of "$mode")
+    if [ "$kind" = photo ]; then photo_pools+=("$pool"); else webcam_pools+=("$pool"); fi
   done
-  pools+=("$pool")
 done
-bash bench/cv_pool_report.sh "$cv_dir" "$build_dir" "the cascade from the box" "${pools[@]}"
+bash bench/cv_pool_report.sh "$cv_dir" "$build_dir" "the first mode" "${photo_pools[@]}"
+echo "# webcam-like copies of the pooled held-out faces (bench/degrade_faces.py)"
+python3 bench/landmarks_paired.py "$cv_dir/gt_pool_webcam" "${webcam_pools[@]}"

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 
 #if FT_HAVE_AVX2_PATH
 #include <cpuid.h>
@@ -33,16 +34,19 @@ FT_ALWAYS_INLINE void accumulate_body(const float* phi, const float* weights, in
   }
 }
 
-FT_ALWAYS_INLINE void project_body(const float* descriptors, const float* mean, const float* basis_t, int points,
+// The projections below take the descriptors as they are and start each
+// output at -offset[j], offset = mean . basis (project_rows computes it once per
+// call): (d - mean) . b = d . b - mean . b, so the inner loops multiply-add
+// straight from the descriptors, without a subtraction per input value.
+FT_ALWAYS_INLINE void project_body(const float* descriptors, const float* offset, const float* basis_t, int points,
                                    int length, int dims, float* __restrict phi) {
   for (int p = 0; p < points; ++p) {
     float* out = phi + static_cast<long>(p) * dims;
     const float* d = descriptors + static_cast<long>(p) * length;
-    std::fill(out, out + dims, 0.0f);
+    for (int j = 0; j < dims; ++j) out[j] = -offset[j];
     int k = 0;
     for (; k + 4 <= length; k += 4) {
-      const float c0 = d[k] - mean[k], c1 = d[k + 1] - mean[k + 1];
-      const float c2 = d[k + 2] - mean[k + 2], c3 = d[k + 3] - mean[k + 3];
+      const float c0 = d[k], c1 = d[k + 1], c2 = d[k + 2], c3 = d[k + 3];
       const float* b0 = basis_t + static_cast<long>(k) * dims;
       const float* b1 = b0 + dims;
       const float* b2 = b1 + dims;
@@ -50,7 +54,7 @@ FT_ALWAYS_INLINE void project_body(const float* descriptors, const float* mean, 
       for (int j = 0; j < dims; ++j) out[j] += c0 * b0[j] + c1 * b1[j] + c2 * b2[j] + c3 * b3[j];
     }
     for (; k < length; ++k) {
-      const float c = d[k] - mean[k];
+      const float c = d[k];
       const float* b = basis_t + static_cast<long>(k) * dims;
       for (int j = 0; j < dims; ++j) out[j] += c * b[j];
     }
@@ -72,13 +76,19 @@ typedef float Floats8 __attribute__((vector_size(32)));
 // (The unroll pragmas keep the accumulators in registers; without them GCC 12
 // kept the arrays on the stack.)
 template <int N>
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* d0, const float* d1, const float* mean,
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_two_points(const float* d0, const float* d1, const float* offset,
                                                         const float* basis_t, int length, int dims, int j0,
                                                         float* out0, float* out1) {
-  Floats8 a[N] = {}, b[N] = {};
+  Floats8 a[N], b[N];
+#pragma GCC unroll 4
+  for (int v = 0; v < N; ++v) {
+    std::memcpy(&a[v], offset + j0 + 8 * v, sizeof(a[v]));
+    a[v] = -a[v];
+    b[v] = a[v];
+  }
 #pragma GCC unroll 1
   for (int k = 0; k < length; ++k) {
-    const float c0 = d0[k] - mean[k], c1 = d1[k] - mean[k];
+    const float c0 = d0[k], c1 = d1[k];
     const float* row = basis_t + static_cast<long>(k) * dims + j0;
 #pragma GCC unroll 4
     for (int v = 0; v < N; ++v) {
@@ -185,10 +195,10 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void accumulate_blocked(const float* phi, const 
 // the last 8, 16 or 24, when dims is a multiple of 8; otherwise, and for an
 // odd last point, project_body. The AVX2 path only: split into SSE halves, the
 // pairs ran 6x slower than project_body.
-FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* mean,
+FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, const float* offset,
                                                      const float* basis_t, int points, int length, int dims,
                                                      float* phi) {
-  if (dims % 8 != 0) return project_body(descriptors, mean, basis_t, points, length, dims, phi);
+  if (dims % 8 != 0) return project_body(descriptors, offset, basis_t, points, length, dims, phi);
   int p = 0;
   for (; p + 2 <= points; p += 2) {
     const float* d0 = descriptors + static_cast<long>(p) * length;
@@ -196,68 +206,81 @@ FT_TARGET_AVX2 FT_ALWAYS_INLINE void project_blocked(const float* descriptors, c
     float* out0 = phi + static_cast<long>(p) * dims;
     float* out1 = out0 + dims;
     int j0 = 0;
-    for (; j0 + 32 <= dims; j0 += 32) project_two_points<4>(d0, d1, mean, basis_t, length, dims, j0, out0, out1);
+    for (; j0 + 32 <= dims; j0 += 32) project_two_points<4>(d0, d1, offset, basis_t, length, dims, j0, out0, out1);
     switch ((dims - j0) / 8) {
-      case 3: project_two_points<3>(d0, d1, mean, basis_t, length, dims, j0, out0, out1); break;
-      case 2: project_two_points<2>(d0, d1, mean, basis_t, length, dims, j0, out0, out1); break;
-      case 1: project_two_points<1>(d0, d1, mean, basis_t, length, dims, j0, out0, out1); break;
+      case 3: project_two_points<3>(d0, d1, offset, basis_t, length, dims, j0, out0, out1); break;
+      case 2: project_two_points<2>(d0, d1, offset, basis_t, length, dims, j0, out0, out1); break;
+      case 1: project_two_points<1>(d0, d1, offset, basis_t, length, dims, j0, out0, out1); break;
       default: break;
     }
   }
   if (p < points)
-    project_body(descriptors + static_cast<long>(p) * length, mean, basis_t, points - p, length, dims,
+    project_body(descriptors + static_cast<long>(p) * length, offset, basis_t, points - p, length, dims,
                  phi + static_cast<long>(p) * dims);
 }
 
-// 16N outputs (N <= 2) of four points at once in 16-float registers: per input
-// value one load of each basis vector for all four points and 4N multiply-adds,
-// half the instructions of project_two_points per point. Each output is the
-// same chain of fused multiply-adds over k as there, so the results are equal.
-template <int N>
-FT_TARGET_AVX512 FT_ALWAYS_INLINE void project_four_points(const float* d, const float* mean, const float* basis_t,
-                                                           int length, int dims, int j0, float* out) {
-  __m512 acc[4][N];
-#pragma GCC unroll 4
-  for (int q = 0; q < 4; ++q)
+// 16N outputs (N <= 2) of P points (P <= 8) at once in 16-float registers: per
+// input value one load of each basis vector for all P points and P*N
+// multiply-adds, each taking its descriptor value as a broadcast memory
+// operand (2N + P*N <= 18 of the 32 registers). Each output is the same chain
+// of fused multiply-adds over k as in project_two_points, so the results are
+// equal.
+template <int P, int N>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void project_points_512(const float* d, const float* offset, const float* basis_t,
+                                                          int length, int dims, int j0, float* out) {
+  __m512 acc[P][N];
 #pragma GCC unroll 2
-    for (int v = 0; v < N; ++v) acc[q][v] = _mm512_setzero_ps();
+  for (int v = 0; v < N; ++v) {
+    const __m512 start = _mm512_sub_ps(_mm512_setzero_ps(), _mm512_loadu_ps(offset + j0 + 16 * v));
+#pragma GCC unroll 8
+    for (int q = 0; q < P; ++q) acc[q][v] = start;
+  }
 #pragma GCC unroll 1
   for (int k = 0; k < length; ++k) {
     const float* row = basis_t + static_cast<long>(k) * dims + j0;
     __m512 x[N];
 #pragma GCC unroll 2
     for (int v = 0; v < N; ++v) x[v] = _mm512_loadu_ps(row + 16 * v);
-#pragma GCC unroll 4
-    for (int q = 0; q < 4; ++q) {
-      const __m512 c = _mm512_set1_ps(d[static_cast<long>(q) * length + k] - mean[k]);
+#pragma GCC unroll 8
+    for (int q = 0; q < P; ++q) {
+      const __m512 c = _mm512_set1_ps(d[static_cast<long>(q) * length + k]);
 #pragma GCC unroll 2
       for (int v = 0; v < N; ++v) acc[q][v] = _mm512_fmadd_ps(c, x[v], acc[q][v]);
     }
   }
-#pragma GCC unroll 4
-  for (int q = 0; q < 4; ++q)
+#pragma GCC unroll 8
+  for (int q = 0; q < P; ++q)
 #pragma GCC unroll 2
     for (int v = 0; v < N; ++v) _mm512_storeu_ps(out + static_cast<long>(q) * dims + j0 + 16 * v, acc[q][v]);
 }
 
-// Groups of four points through project_four_points, 32 outputs at a time, then
-// the last 16, when dims is a multiple of 16; the last 1-3 points (and other
-// dims) through the AVX2 loops.
-FT_TARGET_AVX512 void project_avx512(const float* descriptors, const float* mean, const float* basis_t, int points,
+// P points, all outputs: 32 at a time, then the last 16.
+template <int P>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void project_group_512(const float* d, const float* offset, const float* basis_t,
+                                                         int length, int dims, float* out) {
+  int j0 = 0;
+  for (; j0 + 32 <= dims; j0 += 32) project_points_512<P, 2>(d, offset, basis_t, length, dims, j0, out);
+  if (j0 < dims) project_points_512<P, 1>(d, offset, basis_t, length, dims, j0, out);
+}
+
+// Groups of eight points, then one of four, through project_points_512 when
+// dims is a multiple of 16; the last 1-3 points (and other dims) through the
+// AVX2 loops.
+FT_TARGET_AVX512 void project_avx512(const float* descriptors, const float* offset, const float* basis_t, int points,
                                      int length, int dims, float* phi) {
-  if (dims % 16 != 0) return project_blocked(descriptors, mean, basis_t, points, length, dims, phi);
+  if (dims % 16 != 0) return project_blocked(descriptors, offset, basis_t, points, length, dims, phi);
   int p = 0;
-  for (; p + 4 <= points; p += 4) {
-    const float* d = descriptors + static_cast<long>(p) * length;
-    float* out = phi + static_cast<long>(p) * dims;
-    int j0 = 0;
-    for (; j0 + 32 <= dims; j0 += 32) project_four_points<2>(d, mean, basis_t, length, dims, j0, out);
-    if (j0 < dims) project_four_points<1>(d, mean, basis_t, length, dims, j0, out);
-  }
+  for (; p + 8 <= points; p += 8)
+    project_group_512<8>(descriptors + static_cast<long>(p) * length, offset, basis_t, length, dims,
+                         phi + static_cast<long>(p) * dims);
+  for (; p + 4 <= points; p += 4)
+    project_group_512<4>(descriptors + static_cast<long>(p) * length, offset, basis_t, length, dims,
+                         phi + static_cast<long>(p) * dims);
   if (p < points)
-    project_blocked(descriptors + static_cast<long>(p) * length, mean, basis_t, points - p, length, dims,
+    project_blocked(descriptors + static_cast<long>(p) * length, offset, basis_t, points - p, length, dims,
                     phi + static_cast<long>(p) * dims);
 }
+
 #endif  // FT_HAVE_AVX2_PATH
 #endif
 
@@ -269,9 +292,9 @@ FT_TARGET_AVX2 void accumulate_half_avx2(const float* phi, const uint16_t* weigh
                                          float* out) {
   accumulate_blocked(phi, weights, features, outputs, out);
 }
-FT_TARGET_AVX2 void project_avx2(const float* descriptors, const float* mean, const float* basis_t, int points,
+FT_TARGET_AVX2 void project_avx2(const float* descriptors, const float* offset, const float* basis_t, int points,
                                  int length, int dims, float* phi) {
-  project_blocked(descriptors, mean, basis_t, points, length, dims, phi);
+  project_blocked(descriptors, offset, basis_t, points, length, dims, phi);
 }
 #endif
 
@@ -331,13 +354,24 @@ void accumulate_linear_half(const float* phi, const uint16_t* weights_half, cons
 
 void project_rows(const float* descriptors, const float* mean, const float* basis_t, int points, int length,
                   int dims, float* phi) {
+  // offset = mean . basis, the same on every path (computed here, in the
+  // generic build) so the vector paths agree exactly.
+  constexpr int kOnStack = 256;
+  float on_stack[kOnStack];
+  std::vector<float> on_heap(dims > kOnStack ? static_cast<size_t>(dims) : 0);
+  float* offset = dims > kOnStack ? on_heap.data() : on_stack;
+  std::fill(offset, offset + dims, 0.0f);
+  for (int k = 0; k < length; ++k) {
+    const float* row = basis_t + static_cast<long>(k) * dims;
+    for (int j = 0; j < dims; ++j) offset[j] += mean[k] * row[j];
+  }
 #if FT_HAVE_AVX2_PATH && defined(__GNUC__)
-  if (cpu_has_avx512()) return project_avx512(descriptors, mean, basis_t, points, length, dims, phi);
+  if (cpu_has_avx512()) return project_avx512(descriptors, offset, basis_t, points, length, dims, phi);
 #endif
 #if FT_HAVE_AVX2_PATH
-  if (cpu_has_avx2_fma()) return project_avx2(descriptors, mean, basis_t, points, length, dims, phi);
+  if (cpu_has_avx2_fma()) return project_avx2(descriptors, offset, basis_t, points, length, dims, phi);
 #endif
-  project_body(descriptors, mean, basis_t, points, length, dims, phi);
+  project_body(descriptors, offset, basis_t, points, length, dims, phi);
 }
 
 }  // namespace ft

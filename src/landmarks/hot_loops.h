@@ -6,7 +6,7 @@
 // Represents: plain blocked loops the compiler vectorises: the descriptor
 // projection and the stage's linear update (descriptor.cpp dispatches its own
 // loops the same way); on CPUs with AVX-512 the projection has a third version,
-// four points at a time in 16-float registers. Results agree between the
+// eight points at a time in 16-float registers. Results agree between the
 // versions to float rounding (the AVX2 and AVX-512 projections exactly: the
 // same fused multiply-adds in the same order).
 // Thread safety: pure functions.
@@ -38,7 +38,9 @@ bool cpu_has_avx2_fma();
 bool cpu_has_avx512();
 
 // phi[p][j] = sum_k (descriptors[p][k] - mean[k]) * basis_t[k][j] for `points`
-// descriptors of `length` values; basis_t is length x dims, row-major.
+// descriptors of `length` values; basis_t is length x dims, row-major. Computed
+// as sum_k descriptors[p][k] * basis_t[k][j] - (mean . basis_t)[j], the second
+// term once per call.
 void project_rows(const float* descriptors, const float* mean, const float* basis_t, int points, int length,
                   int dims, float* phi);
 

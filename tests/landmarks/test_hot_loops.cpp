@@ -1,6 +1,6 @@
 // The hot loops (projection onto the PCA basis, the linear update) against
 // plain Eigen products, on the blocked path (dims a multiple of 8, pairs of
-// points; with AVX-512 dims a multiple of 16, groups of four) and the general
+// points; with AVX-512 dims a multiple of 16, groups of eight and four) and the general
 // one (other dims, the last points), and the update from half-float weights
 // against the product with the same weights as floats. ctest runs them on each
 // set of loops the CPU has (.portable_loops, .avx2_loops).
@@ -32,7 +32,8 @@ TEST(HotLoops, ProjectionMatchesTheMatrixProduct) {
   expect_projection_matches(68, 128, 40);  // blocked, 32 then 8
   expect_projection_matches(68, 128, 20);  // general path (not a multiple of 8)
   expect_projection_matches(1, 16, 32);
-  expect_projection_matches(66, 128, 48);  // AVX-512: groups of four, 32 then 16 outputs; two points left
+  expect_projection_matches(66, 128, 48);  // AVX-512: groups of eight, 32 then 16 outputs; two points left
+  expect_projection_matches(76, 128, 32);  // AVX-512: nine groups of eight, then one of four
   expect_projection_matches(3, 128, 32);   // fewer points than a group of four
 }
 

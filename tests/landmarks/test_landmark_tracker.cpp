@@ -170,18 +170,38 @@ TEST(LandmarkTracker, DetectionModeRestartsTheCascadeFromTheAlignedReference) {
   auto same = [](const ft::FitResult& a, const ft::FitResult& b) {
     return a.shape == b.shape && a.cascade_shape == b.cascade_shape && a.confidence == b.confidence;
   };
-  // One stage by hand: describe, project, update (the shipped model may apply its prior after it).
-  const ft::SdmStage& stage = model->stages[0];
+  // The stages by hand on the region prepared once for the box's start:
+  // describe, project, update (the shipped model may apply its prior between
+  // stages), then the prior on the final shape, the confidence on the last
+  // stage's features.
   ft::PreparedFace face = ft::prepare_face(img, start, model->frame);
   ft::FeatureScratch scratch;
   std::vector<float> descriptors(static_cast<size_t>(ft::kShapePoints) * ft::kDescriptorSize);
-  std::vector<float> phi(static_cast<size_t>(stage.feature_size()));
-  ft::StageInput in = ft::describe_shape(face, start, stage.frame, stage.cell, stage.norm, scratch, descriptors.data());
-  ft::project_descriptors(stage, descriptors.data(), phi.data());
-  const ft::Shape placed = ft::between_stages(*model, true, ft::apply_stage(stage, in, phi.data()));
-  ft::FitResult expected = regressor.fit(img, ft::aligned_reference(model->frame, placed));
+  auto by_hand = [&](ft::Shape shape, size_t first, size_t end) {
+    ft::FitResult r;
+    std::vector<float> phi;
+    for (size_t t = first; t < end; ++t) {
+      const ft::SdmStage& stage = model->stages[t];
+      phi.assign(static_cast<size_t>(stage.feature_size()), 0.0f);
+      ft::StageInput in = ft::describe_shape(face, shape, stage.frame, stage.cell, stage.norm, scratch, descriptors.data());
+      ft::project_descriptors(stage, descriptors.data(), phi.data());
+      shape = ft::between_stages(*model, t + 1 < model->stages.size(), ft::apply_stage(stage, in, phi.data()));
+    }
+    r.cascade_shape = shape;
+    r.shape = model->shape_prior.apply(shape);
+    r.confidence = ft::confidence_of(model->confidence, phi.data());
+    return r;
+  };
+  const size_t stage_count = model->stages.size();
+  const ft::Shape placed = by_hand(start, 0, 1).cascade_shape;
+  const ft::Shape restart = ft::aligned_reference(model->frame, placed);
+  ft::FitResult expected = by_hand(restart, 0, stage_count);
   ft::FitResult restarted = regressor.fit_restarted(img, start, 1);
   EXPECT_TRUE(same(restarted, expected));
+  // Only the cascade's last stages after the lead (--restart-stages), clamped to 1..T.
+  EXPECT_TRUE(same(regressor.fit_restarted(img, start, 1, 2), by_hand(restart, stage_count - 2, stage_count)));
+  EXPECT_TRUE(same(regressor.fit_restarted(img, start, 1, 0), by_hand(restart, stage_count - 1, stage_count)));
+  EXPECT_TRUE(same(regressor.fit_restarted(img, start, 1, 99), restarted));
   EXPECT_TRUE(same(regressor.fit_restarted(img, start, 0), regressor.fit(img, start)));
   EXPECT_TRUE(same(regressor.fit_restarted(img, start, -2), regressor.fit(img, start)));
   const int stages = static_cast<int>(model->stages.size());
