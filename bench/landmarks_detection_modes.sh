@@ -12,9 +12,7 @@
 # Modes: cascade (--lead-stages 0), mirror (--lead-stages 0 --mirror 1, the
 # cascade plus the mirrored view), leadK (--lead-stages K: K stages from the box,
 # then the whole cascade from the mean shape aligned to them), K = 1..STAGES;
-# MODES="..." picks others, also leadKrJ (K lead stages, then the cascade's
-# last J stages: --restart-stages J), leadKaD (K lead stages, the restart only
-# when they moved the pose by D inter-ocular distances or more: --restart-above D) and mirrorK (the cascade plus the mirrored
+# MODES="..." picks others, also mirrorK (the cascade plus the mirrored
 # view's last K stages, started from the mirrored first fit; mirrorSTAGES = mirror).
 # A mode written EXE:MODE runs the program EXE instead of BUILD_DIR's (an
 # earlier build kept aside, for a paired comparison of two versions).
@@ -30,8 +28,6 @@ options_of() {
     cascade) echo "--lead-stages 0" ;;
     mirror) echo "--lead-stages 0 --mirror 1" ;;
     mirror*) echo "--lead-stages 0 --mirror 1 --mirror-stages ${1#mirror}" ;;
-    lead*a*) local k="${1#lead}"; echo "--lead-stages ${k%a*} --restart-above ${k#*a}" ;;
-    lead*r*) local k="${1#lead}"; echo "--lead-stages ${k%r*} --restart-stages ${k#*r}" ;;
     lead*) echo "--lead-stages ${1#lead}" ;;
     *) echo "bench/landmarks_detection_modes.sh: unknown mode $1" >&2; exit 2 ;;
   esac

@@ -62,24 +62,17 @@ FitResult SdmRegressor::fit(const cv::Mat& gray, const Shape& start) {
   return r;
 }
 
-FitResult SdmRegressor::fit_restarted(const cv::Mat& gray, const Shape& start, int lead_stages, int restart_stages,
-                                      float restart_above) {
+FitResult SdmRegressor::fit_restarted(const cv::Mat& gray, const Shape& start, int lead_stages) {
   if (lead_stages <= 0) return fit(gray, start);
-  const size_t total = model_->stages.size();
-  const size_t lead = std::min(static_cast<size_t>(lead_stages), total);
-  const size_t first_again = total - std::clamp<size_t>(static_cast<size_t>(std::max(restart_stages, 1)), 1, total);
+  const size_t lead = std::min(static_cast<size_t>(lead_stages), model_->stages.size());
   // The restart's start lies within the detector's error of the box's start, well
   // inside the region prepared around it (a margin of 0.4 face sizes), so both
   // passes share it: one resampling of the face per box.
   const PreparedFace face = prepare_face(gray, start, model_->frame);
-  FitResult r = run_stages(face, start, 0, lead);
-  if (!is_finite(r.cascade_shape)) return fit(gray, start);
-  const Shape restart = aligned_reference(model_->frame, r.cascade_shape);
-  const bool pose_kept =
-      restart_above > 0.0f && nme(restart, aligned_reference(model_->frame, start)) < restart_above;
-  r = pose_kept ? run_stages(face, r.cascade_shape, lead) : run_stages(face, restart, first_again);
+  const Shape placed = run_stages(face, start, 0, lead).cascade_shape;
+  if (!is_finite(placed)) return fit(gray, start);
+  FitResult r = run_stages(face, aligned_reference(model_->frame, placed));
   r.shape = model_->shape_prior.apply(r.cascade_shape);
-  r.restarted = !pose_kept;
   return r;
 }
 

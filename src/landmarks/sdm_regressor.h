@@ -31,7 +31,6 @@ struct FitResult {
   Shape shape;          // the result: the cascade's shape with the model's shape prior applied
   Shape cascade_shape;  // before the prior (what views are averaged on)
   float confidence = 0.0f;
-  bool restarted = false;  // fit_restarted() ran the restart (not fit()'s cascade alone)
 };
 
 // The stage's features: the PCA projection of each point's descriptor (phi).
@@ -59,21 +58,13 @@ class SdmRegressor {
   FitResult fit(const cv::Mat& gray, const Shape& start);
   // Detection mode's fit from a detector box's start: the first `lead_stages`
   // stages (clamped to 1..T; 0 or less: fit() alone) only place the face, then
-  // the cascade's last `restart_stages` stages (clamped to 1..T; by default the
-  // whole cascade) run again from the reference shape aligned to where they
+  // the whole cascade runs again from the reference shape aligned to where they
   // led, the start tracking mode takes from a previous frame. The box's start is
   // off in pose and size (the detector's error) as well as in shape; one stage
   // corrects the pose, and the cascade from the aligned reference no longer
   // carries the box start's shape error (docs/landmarks.md, "Detection mode").
-  // With `restart_above` > 0 the restart is skipped, and the cascade goes on
-  // from the lead stages' shape (fit()'s result), when the lead stages moved the
-  // pose by less than that: the reference aligned to their shape lies within
-  // restart_above inter-ocular distances (mean over the points) of the
-  // reference aligned to the box's start, so the restart would begin where the
-  // box's start already was.
   // Both passes read the face region prepared once for the box's start.
-  FitResult fit_restarted(const cv::Mat& gray, const Shape& start, int lead_stages,
-                          int restart_stages = kAllStages, float restart_above = 0.0f);
+  FitResult fit_restarted(const cv::Mat& gray, const Shape& start, int lead_stages);
   // The cascade once more on the face region flipped left-right, started from
   // `first` (a fit on this image, mirrored), and the two shapes averaged: two
   // views of the face whose errors are only partly shared. By default the

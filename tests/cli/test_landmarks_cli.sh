@@ -102,8 +102,6 @@ PY
     set +e; "$bin" landmarks --out "$out/p" --mirror-stages 0 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "mirror-stages must be at least 1" "$out/err" || fail "--mirror-stages 0: exit $rc, $(cat "$out/err")"
     [ ! -e "$out/p" ] || fail "nothing is written after --mirror-stages 0"
-    set +e; "$bin" bench-landmarks --data "$data" --restart-stages 0 > /dev/null 2> "$out/err"; rc=$?; set -e
-    [ "$rc" -eq 2 ] && grep -q "restart-stages must be at least 1" "$out/err" || fail "--restart-stages 0: exit $rc, $(cat "$out/err")"
     set +e; "$bin" landmarks --out "$out/p" --lead-stages -1 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "lead-stages must be 0 or more" "$out/err" || fail "--lead-stages -1: exit $rc, $(cat "$out/err")"
     [ ! -e "$out/p" ] || fail "nothing is written after --lead-stages -1"

@@ -198,10 +198,6 @@ TEST(LandmarkTracker, DetectionModeRestartsTheCascadeFromTheAlignedReference) {
   ft::FitResult expected = by_hand(restart, 0, stage_count);
   ft::FitResult restarted = regressor.fit_restarted(img, start, 1);
   EXPECT_TRUE(same(restarted, expected));
-  // Only the cascade's last stages after the lead (--restart-stages), clamped to 1..T.
-  EXPECT_TRUE(same(regressor.fit_restarted(img, start, 1, 2), by_hand(restart, stage_count - 2, stage_count)));
-  EXPECT_TRUE(same(regressor.fit_restarted(img, start, 1, 0), by_hand(restart, stage_count - 1, stage_count)));
-  EXPECT_TRUE(same(regressor.fit_restarted(img, start, 1, 99), restarted));
   EXPECT_TRUE(same(regressor.fit_restarted(img, start, 0), regressor.fit(img, start)));
   EXPECT_TRUE(same(regressor.fit_restarted(img, start, -2), regressor.fit(img, start)));
   const int stages = static_cast<int>(model->stages.size());

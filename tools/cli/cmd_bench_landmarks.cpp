@@ -16,14 +16,11 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
-    "                                [--min-confidence C] [--lead-stages K] [--restart-stages K] [--restart-above D]\n"
-    "                                [--mirror 0|1] [--mirror-stages K]\n"
+    "                                [--min-confidence C] [--lead-stages K] [--mirror 0|1] [--mirror-stages K]\n"
     "                                [--tilted 0|1]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
-    "  first, each fitted by its first K stages, default 1, then the whole cascade (or its last\n"
-    "  --restart-stages K) from the mean shape aligned to them, or (--restart-above D) on from\n"
-    "  them if they moved it by less than D inter-ocular distances; the first fit with\n"
-    "  confidence >= C, default 0.5; --mirror 1 adds the\n"
+    "  first, each fitted by its first K stages, default 1, then the whole cascade from the mean\n"
+    "  shape aligned to them; the first fit with confidence >= C, default 0.5; --mirror 1 adds the\n"
     "  mirrored view; searched again turned by 15 degrees each way when no upright box gives an\n"
     "  accepted fit, unless --tilted 0), NME against the .pts; the median\n"
     "  per-face time of all regression stages (one core, median of N runs per face): one cascade\n"
@@ -141,7 +138,7 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 }
 
 int run_bench(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--restart-stages", "--restart-above", "--mirror", "--mirror-stages",
+  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--mirror", "--mirror-stages",
                                   "--tilted"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -160,7 +157,7 @@ int run_bench(int argc, char** argv) {
   std::vector<double> errors, confidence;
   std::vector<double> fit_ms, fit_cpu, lead_ms, lead_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
   std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
-  int misses = 0, rejected = 0, tilted_found = 0, restarted = 0;
+  int misses = 0, rejected = 0, tilted_found = 0;
   std::vector<StageSteps> stage_steps;
   auto faces = ft::list_annotated_faces(args.get("--data"));
   for (const auto& face : faces) {
@@ -184,7 +181,6 @@ int run_bench(int argc, char** argv) {
       continue;
     }
     ft::FitResult fit = *found.fit.accepted;
-    if (fit.restarted) ++restarted;
     if (found.accepted_box.roll_rad != 0.0f) ++tilted_found;
     errors.push_back(ft::nme(fit.shape, truth));
     confidence.push_back(fit.confidence);
@@ -194,9 +190,9 @@ int run_bench(int argc, char** argv) {
     // previous shape.
     ft::Shape start = ft::shape_in_face_box(model->box_shape, found.accepted_box);
     time_median(repeat, fit_ms, fit_cpu, [&] { regressor.fit(gray, start); });
-    time_median(repeat, lead_ms, lead_cpu, [&] { regressor.fit_restarted(gray, start, mode.lead_stages, mode.restart_stages, mode.restart_above); });
+    time_median(repeat, lead_ms, lead_cpu, [&] { regressor.fit_restarted(gray, start, mode.lead_stages); });
     if (mirror) {
-      const ft::FitResult one = regressor.fit_restarted(gray, start, mode.lead_stages, mode.restart_stages, mode.restart_above);
+      const ft::FitResult one = regressor.fit_restarted(gray, start, mode.lead_stages);
       time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one, mode.mirror_stages); });
     }
     ft::Shape track_start = ft::aligned_reference(model->frame, fit.shape);
@@ -223,14 +219,8 @@ int run_bench(int argc, char** argv) {
   std::printf("regression ms/face           %.3f  (%.3f)  one cascade (%zu stages) from the detector box\n",
               median(fit_cpu), median(fit_ms), model->stages.size());
   const int lead = std::min<int>(mode.lead_stages, static_cast<int>(model->stages.size()));
-  const int total = static_cast<int>(model->stages.size());
-  const int again = lead == 0 ? total : std::clamp<int>(mode.restart_stages, 1, total);
-  std::printf("detection-mode ms/face       %.3f  (%.3f)  %d lead stage%s, then %d of the cascade (--lead-stages %d "
-              "--restart-stages %d --restart-above %.3f)\n",
-              median(lead_cpu), median(lead_ms), lead, lead == 1 ? "" : "s", again, mode.lead_stages, again,
-              mode.restart_above);
-  std::printf("detection-mode ms/face mean  %.3f  (%.3f)  restarted on %d of %zu faces\n", mean(lead_cpu),
-              mean(lead_ms), restarted, errors.size());
+  std::printf("detection-mode ms/face       %.3f  (%.3f)  %d lead stage%s, then the cascade (--lead-stages %d)\n",
+              median(lead_cpu), median(lead_ms), lead, lead == 1 ? "" : "s", mode.lead_stages);
   if (mirror)
     std::printf("mirrored view ms/face        %.3f  (%.3f)  added in detection mode (--mirror 1)\n", median(mirror_cpu),
                 median(mirror_ms));

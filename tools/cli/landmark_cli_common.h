@@ -38,21 +38,13 @@ inline float min_confidence_from_args(const Args& args) {
 }
 
 // How detection mode fits a box: --lead-stages K (default the tracker's, 1; 0 =
-// one cascade from the box), --restart-stages K (at least 1; the restart's
-// last K stages, default all), --restart-above D (0..1 inter-ocular distances;
-// default 0, always restart), --mirror 0|1 (default 0: the tracker's with one
+// one cascade from the box), --mirror 0|1 (default 0: the tracker's with one
 // view) and --mirror-stages K (at least 1; the mirrored view's last K stages).
 inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   BoxFitMode mode;
   long lead = args.get_int("--lead-stages", kDetectionLeadStages);
   if (lead < 0) throw UsageError("--lead-stages must be 0 or more");
   mode.lead_stages = static_cast<int>(std::min<long>(lead, SdmRegressor::kAllStages));
-  long restart = args.get_int("--restart-stages", mode.restart_stages);
-  if (restart < 1) throw UsageError("--restart-stages must be at least 1");
-  mode.restart_stages = static_cast<int>(std::min<long>(restart, SdmRegressor::kAllStages));
-  const double above = args.get_double("--restart-above", mode.restart_above);
-  if (!(above >= 0.0 && above <= 1.0)) throw UsageError("--restart-above must be in 0..1");
-  mode.restart_above = static_cast<float>(above);
   long k = args.get_int("--mirror-stages", SdmRegressor::kAllStages);
   if (k < 1) throw UsageError("--mirror-stages must be at least 1");
   if (args.get_int("--mirror", 0) != 0) mode.mirror_stages = static_cast<int>(std::min<long>(k, SdmRegressor::kAllStages));
