@@ -11,7 +11,9 @@
 # CV_DIR holds NAME_fJ.ftlm and heldout_fJ/ as landmarks_cv.sh leaves them.
 # Modes: cascade (--lead-stages 0), mirror (--lead-stages 0 --mirror 1, the
 # cascade plus the mirrored view), leadK (--lead-stages K: K stages from the box,
-# then the whole cascade from the mean shape aligned to them), K = 1..STAGES;
+# then the whole cascade from the mean shape aligned to them; the model's
+# detection lead instead, if it has one), K = 1..STAGES, and stageK (leadK
+# with the cascade's stages even where the model has a detection lead);
 # MODES="..." picks others, also mirrorK (the cascade plus the mirrored
 # view's last K stages, started from the mirrored first fit; mirrorSTAGES = mirror).
 # A mode written EXE:MODE runs the program EXE instead of BUILD_DIR's (an
@@ -29,6 +31,7 @@ options_of() {
     mirror) echo "--lead-stages 0 --mirror 1" ;;
     mirror*) echo "--lead-stages 0 --mirror 1 --mirror-stages ${1#mirror}" ;;
     lead*) echo "--lead-stages ${1#lead}" ;;
+    stage*) echo "--lead-stages ${1#stage} --model-lead 0" ;;
     *) echo "bench/landmarks_detection_modes.sh: unknown mode $1" >&2; exit 2 ;;
   esac
 }

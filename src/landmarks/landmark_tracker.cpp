@@ -67,7 +67,8 @@ DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, co
   const Shape& box_shape = regressor.model().box_shape;
   for (const FaceBox& box : boxes) {
     if (result.tried >= max_candidates) break;
-    FitResult fit = regressor.fit_restarted(gray, shape_in_face_box(box_shape, box), mode.lead_stages);
+    FitResult fit = regressor.fit_restarted(gray, shape_in_face_box(box_shape, box), mode.lead_stages,
+                                                mode.model_lead);
     ++result.tried;
     if (!result.first) result.first = fit;
     if (is_finite(fit.shape) && fit.confidence >= min_confidence) {

@@ -100,13 +100,14 @@ struct DetectionFit {
 };
 constexpr int kMaxDetectionCandidates = 3;
 
-// How detection mode fits a box. lead_stages: SdmRegressor::fit_restarted's
-// (0: one cascade from the box, fit());
+// How detection mode fits a box. lead_stages and model_lead:
+// SdmRegressor::fit_restarted's (lead_stages 0: one cascade from the box, fit());
 // mirror_stages > 0: the accepted fit is
 // then refined by SdmRegressor::mirror_refine running that many of the last
 // stages on the mirrored view. The defaults are the tracker's with one view.
 struct BoxFitMode {
   int lead_stages = kDetectionLeadStages;
+  bool model_lead = true;
   int mirror_stages = 0;
 };
 

@@ -124,8 +124,9 @@ void write_stage(Writer& w, const SdmStage& s, uint32_t version) {
   w.floats(s.bias.data(), 2 * kShapePoints);
 }
 
-SdmStage read_stage(Reader& r, uint32_t version) {
+SdmStage read_stage(Reader& r, uint32_t version, std::vector<int> points = {}) {
   SdmStage s;
+  s.points = std::move(points);
   s.cell = static_cast<int>(r.count("stage cell size", 1, kMaxCell));
   if (version >= 2)
     s.norm = static_cast<DescriptorNorm>(r.count("stage descriptor normalisation", 0, kDescriptorNormCount - 1));
@@ -136,7 +137,7 @@ SdmStage read_stage(Reader& r, uint32_t version) {
   s.pca_basis.resize(kDescriptorSize, dims);
   r.floats(s.pca_basis.data(), static_cast<size_t>(s.pca_basis.size()), "PCA basis");
   int rank = static_cast<int>(r.count("stage rank", 1, 2 * kShapePoints));
-  s.weights.resize(kShapePoints * dims, rank);
+  s.weights.resize(s.point_count() * dims, rank);
   r.floats(s.weights.data(), static_cast<size_t>(s.weights.size()), "stage weights");
   s.out_basis.resize(rank, 2 * kShapePoints);
   r.floats(s.out_basis.data(), static_cast<size_t>(s.out_basis.size()), "stage output basis");
@@ -189,6 +190,35 @@ void write_prior_use(Writer& w, const SdmModel& m, uint32_t version) {
   w.u32(m.prior_every_stage ? 1u : 0u);
 }
 
+// Version 5: u32 0 (no detection lead) or 1, then the lead's u32 point count,
+// its point indices (u32 each, ascending) and the stage.
+void write_lead(Writer& w, const SdmModel& m, uint32_t version) {
+  if (version < 5) {
+    if (m.lead)
+      throw Error(FT_ERR_UNSUPPORTED, format("model format version %u cannot hold a detection lead", version));
+    return;
+  }
+  w.u32(m.lead ? 1u : 0u);
+  if (!m.lead) return;
+  w.u32(static_cast<uint32_t>(m.lead->point_count()));
+  for (int i = 0; i < m.lead->point_count(); ++i)
+    w.u32(static_cast<uint32_t>(m.lead->points.empty() ? i : m.lead->points[static_cast<size_t>(i)]));
+  write_stage(w, *m.lead, version);
+}
+
+std::optional<SdmStage> read_lead(Reader& r, uint32_t version) {
+  if (r.count("detection lead", 0, 1) == 0) return std::nullopt;
+  const uint32_t n = r.count("detection lead points", 1, kShapePoints);
+  std::vector<int> points;
+  for (uint32_t i = 0; i < n; ++i) {
+    const int p = static_cast<int>(r.count("detection lead point", 0, kShapePoints - 1));
+    if (!points.empty() && p <= points.back()) r.fail("detection lead points are not ascending");
+    points.push_back(p);
+  }
+  if (static_cast<int>(points.size()) == kShapePoints) points.clear();  // all of them
+  return read_stage(r, version, std::move(points));
+}
+
 std::string serialize_payload(const SdmModel& m, uint32_t version) {
   Writer w;
   w.u32(static_cast<uint32_t>(m.metadata.size()));
@@ -202,7 +232,10 @@ std::string serialize_payload(const SdmModel& m, uint32_t version) {
   w.str(m.detector_cascade);
   w.u32(static_cast<uint32_t>(m.detector_min_face_px));
   w.u32(static_cast<uint32_t>(m.stages.size()));
-  for (const auto& s : m.stages) write_stage(w, s, version);
+  for (const auto& s : m.stages) {
+    if (!s.points.empty()) throw Error(FT_ERR_INVALID_ARGUMENT, "a cascade stage describes every point");
+    write_stage(w, s, version);
+  }
   w.u32(static_cast<uint32_t>(m.confidence.weights.size()));
   w.floats(m.confidence.weights.data(), static_cast<size_t>(m.confidence.weights.size()));
   w.f32(m.confidence.bias);
@@ -211,6 +244,7 @@ std::string serialize_payload(const SdmModel& m, uint32_t version) {
   w.floats(m.residual_std_iod.data(), kShapePoints);
   write_shape_prior(w, m.shape_prior, version);
   write_prior_use(w, m, version);
+  write_lead(w, m, version);
   return std::move(w.bytes());
 }
 
@@ -244,6 +278,7 @@ SdmModel parse_payload(Reader& r, uint32_t version) {
     m.prior_every_stage = r.count("where the shape prior applies", 0, 1) == 1;
     if (m.prior_every_stage && m.shape_prior.empty()) r.fail("a prior between stages without a shape prior");
   }
+  if (version >= 5) m.lead = read_lead(r, version);
   if (!r.done()) r.fail("unexpected bytes after the last section");
   return m;
 }

@@ -7,7 +7,10 @@
 // the linear update delta = W [phi; 1] of the normalised shape (paper eq. 2-3);
 // the update is reduced-rank: W = weights * out_basis, rank r << 136 (shape
 // updates live in a low-dimensional space), which keeps the model small and
-// each stage's weights in cache; the confidence classifier on the last stage's features; the per-landmark
+// each stage's weights in cache; optionally a detection lead (a stage on a few of
+// the points, on a coarse canvas, that places a detector box's start before the
+// cascade restarts: SdmRegressor::fit_restarted); the confidence classifier on
+// the last stage's features; the per-landmark
 // residual standard deviation measured on held-out faces; the shape prior
 // applied to the cascade's final shape (ShapePrior; empty = none), and, if
 // prior_every_stage, also to each stage's output before the next stage (the
@@ -24,6 +27,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -37,9 +41,10 @@
 namespace ft {
 
 // Version 2 added each stage's descriptor normalisation, version 3 the shape
-// prior, version 4 where it applies (prior_every_stage); older files (all
-// kSift, no prior, the prior on the final shape only) still load.
-constexpr uint32_t kModelVersion = 4;
+// prior, version 4 where it applies (prior_every_stage), version 5 the
+// detection lead; older files (all kSift, no prior, the prior on the final
+// shape only, no detection lead) still load.
+constexpr uint32_t kModelVersion = 5;
 constexpr uint32_t kOldestModelVersion = 1;
 constexpr const char* kDefaultLandmarkModel = "landmarks68.ftlm";
 
@@ -56,9 +61,13 @@ struct SdmStage {
   // `weights` as IEEE half floats, what the AVX2 update streams (hot_loops.h,
   // accumulate_linear_half); filled by pack_half_weights(), not stored in the file.
   std::vector<uint16_t> weights_half;
+  // The landmarks the stage describes, ascending (a detection lead's few);
+  // empty: all kShapePoints. Its update still moves every point.
+  std::vector<int> points;
 
+  int point_count() const { return points.empty() ? kShapePoints : static_cast<int>(points.size()); }
   int dims() const { return static_cast<int>(pca_basis.cols()); }
-  int feature_size() const { return kShapePoints * dims(); }
+  int feature_size() const { return point_count() * dims(); }
   int rank() const { return static_cast<int>(out_basis.rows()); }
 };
 
@@ -75,6 +84,7 @@ struct SdmModel {
   std::string detector_cascade;    // cascade file name the box mapping was fitted with
   int detector_min_face_px = 60;
   std::vector<SdmStage> stages;
+  std::optional<SdmStage> lead;    // the detection lead (version 5), if trained
   ConfidenceClassifier confidence;
   std::array<float, kShapePoints> residual_std_iod{};  // per axis, in inter-ocular distances
   ShapePrior shape_prior;          // applied to the final shape; empty in version 1-2 files
@@ -91,7 +101,8 @@ bool pack_half_weights(SdmStage& stage);
 
 // `version` may name an older format, for facetrack builds that read only
 // that one; contents it cannot hold (a kRootSift stage in version 1, a shape
-// prior before version 3, prior_every_stage before version 4) are refused with
+// prior before version 3, prior_every_stage before version 4, a detection lead
+// before version 5) are refused with
 // FT_ERR_UNSUPPORTED.
 std::string serialize_model(const SdmModel& model, uint32_t version = kModelVersion);
 SdmModel parse_model(const std::string& bytes, const std::string& name_for_errors);

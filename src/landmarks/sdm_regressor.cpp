@@ -9,7 +9,7 @@
 namespace ft {
 
 void project_descriptors(const SdmStage& stage, const float* descriptors, float* phi) {
-  project_rows(descriptors, stage.pca_mean.data(), stage.pca_basis.data(), kShapePoints, kDescriptorSize,
+  project_rows(descriptors, stage.pca_mean.data(), stage.pca_basis.data(), stage.point_count(), kDescriptorSize,
                stage.dims(), phi);
 }
 
@@ -52,6 +52,7 @@ SdmRegressor::SdmRegressor(std::shared_ptr<const SdmModel> model) : model_(std::
   if (!model_ || model_->stages.empty()) throw Error(FT_ERR_BAD_MODEL, "landmark model has no stages");
   int max_features = 0;
   for (const auto& s : model_->stages) max_features = std::max(max_features, s.feature_size());
+  if (model_->lead) max_features = std::max(max_features, model_->lead->feature_size());
   descriptors_.resize(static_cast<size_t>(kShapePoints) * kDescriptorSize);
   phi_.resize(static_cast<size_t>(max_features));
 }
@@ -62,14 +63,14 @@ FitResult SdmRegressor::fit(const cv::Mat& gray, const Shape& start) {
   return r;
 }
 
-FitResult SdmRegressor::fit_restarted(const cv::Mat& gray, const Shape& start, int lead_stages) {
+FitResult SdmRegressor::fit_restarted(const cv::Mat& gray, const Shape& start, int lead_stages, bool model_lead) {
   if (lead_stages <= 0) return fit(gray, start);
   const size_t lead = std::min(static_cast<size_t>(lead_stages), model_->stages.size());
   // The restart's start lies within the detector's error of the box's start, well
   // inside the region prepared around it (a margin of 0.4 face sizes), so both
   // passes share it: one resampling of the face per box.
   const PreparedFace face = prepare_face(gray, start, model_->frame);
-  const Shape placed = run_stages(face, start, 0, lead).cascade_shape;
+  const Shape placed = model_lead && model_->lead ? run_lead(face, start) : run_stages(face, start, 0, lead).cascade_shape;
   if (!is_finite(placed)) return fit(gray, start);
   FitResult r = run_stages(face, aligned_reference(model_->frame, placed));
   r.shape = model_->shape_prior.apply(r.cascade_shape);
@@ -98,6 +99,13 @@ FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& firs
   r.shape = model_->shape_prior.apply(r.cascade_shape);
   r.confidence = std::min(first.confidence, second.confidence);
   return r;
+}
+
+Shape SdmRegressor::run_lead(const PreparedFace& face, const Shape& start) {
+  const SdmStage& lead = *model_->lead;
+  StageInput in = describe_shape(face, start, lead.frame, lead.cell, lead.norm, scratch_, descriptors_.data(), lead.points);
+  project_descriptors(lead, descriptors_.data(), phi_.data());
+  return apply_stage(lead, in, phi_.data());
 }
 
 FitResult SdmRegressor::run_stages(const PreparedFace& face, const Shape& start, size_t first_stage,

@@ -56,15 +56,18 @@ class SdmRegressor {
  public:
   explicit SdmRegressor(std::shared_ptr<const SdmModel> model);
   FitResult fit(const cv::Mat& gray, const Shape& start);
-  // Detection mode's fit from a detector box's start: the first `lead_stages`
-  // stages (clamped to 1..T; 0 or less: fit() alone) only place the face, then
-  // the whole cascade runs again from the reference shape aligned to where they
-  // led, the start tracking mode takes from a previous frame. The box's start is
-  // off in pose and size (the detector's error) as well as in shape; one stage
-  // corrects the pose, and the cascade from the aligned reference no longer
-  // carries the box start's shape error (docs/landmarks.md, "Detection mode").
-  // Both passes read the face region prepared once for the box's start.
-  FitResult fit_restarted(const cv::Mat& gray, const Shape& start, int lead_stages);
+  // Detection mode's fit from a detector box's start: the model's detection
+  // lead if it has one and `model_lead`, otherwise the cascade's first
+  // `lead_stages` stages (clamped to 1..T), only place the face; then the whole
+  // cascade runs again from the reference shape aligned to where they led, the
+  // start tracking mode takes from a previous frame. lead_stages 0 or less:
+  // fit() alone. The box's start is off in pose and size (the detector's error)
+  // as well as in shape; one stage corrects the pose, and the cascade from the
+  // aligned reference no longer carries the box start's shape error
+  // (docs/landmarks.md, "Detection mode"). Only the similarity of the lead's
+  // shape is used, so the shape prior is not applied to it. Both passes read
+  // the face region prepared once for the box's start.
+  FitResult fit_restarted(const cv::Mat& gray, const Shape& start, int lead_stages, bool model_lead = true);
   // The cascade once more on the face region flipped left-right, started from
   // `first` (a fit on this image, mirrored), and the two shapes averaged: two
   // views of the face whose errors are only partly shared. By default the
@@ -80,6 +83,9 @@ class SdmRegressor {
   // Stages [first_stage, end_stage) of the cascade (end_stage clamped to T).
   FitResult run_stages(const PreparedFace& face, const Shape& start, size_t first_stage = 0,
                        size_t end_stage = kAllStages);
+
+  // The model's detection lead from `start` (the model must have one).
+  Shape run_lead(const PreparedFace& face, const Shape& start);
 
   std::shared_ptr<const SdmModel> model_;
   FeatureScratch scratch_;

@@ -8,6 +8,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <numeric>
 #include <optional>
@@ -345,12 +346,16 @@ class Trainer {
   std::optional<PhotometricJitter> draw_jitter(int face, int start) const;
   PreparedFace prepare_sample(const Sample& s) const;
   float mean_nme(const std::vector<Sample>& samples) const;
+  SdmStage fit_stage(SdmStage stage, const std::vector<Sample>& samples, bool lids_only, RowMatF& x,
+                     std::vector<StageInput>& inputs) const;
   void train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_features);
+  void train_lead(const std::vector<Sample>& samples);
   void run_stages(const std::vector<SdmStage>& stages, std::vector<Sample>& samples, RowMatF* last_features) const;
   void restart_box_starts(std::vector<Sample>& samples) const;
   void train_confidence(const RowMatF& last_features);
   void measure_holdout(TrainReport& report);
   void check_confidence_on_holdout(const std::vector<std::optional<FitResult>>& fitted) const;
+  void log_lead_on_holdout(const std::shared_ptr<const SdmModel>& shared) const;
   void fit_shape_prior();
   void keep_extras_for_lids_only(const std::vector<Sample>& samples, const RowMatF& x, const RowMatF& y,
                                  RowMatF& weights, Eigen::VectorXf& bias) const;
@@ -666,34 +671,36 @@ float Trainer::mean_nme(const std::vector<Sample>& samples) const {
   return static_cast<float>(sum / static_cast<double>(samples.size()));
 }
 
-void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_features) {
-  SdmStage stage;
-  stage.cell = opt_.cells[static_cast<size_t>(t)];
-  stage.norm = opt_.descriptor_norm;
-  stage.frame = make_frame(unit_mean_, opt_.iods[static_cast<size_t>(t)], stage.cell);
+// A stage's regression on the samples where they are now (the samples do not
+// move): the PCA basis of the described points' descriptors, the features x
+// and normalised residual targets of every sample, the ridge regression (eq. 3),
+// reduced to the stage's rank. `inputs` receives each sample's StageInput.
+SdmStage Trainer::fit_stage(SdmStage stage, const std::vector<Sample>& samples, bool lids_only, RowMatF& x,
+                            std::vector<StageInput>& inputs) const {
   const int n = static_cast<int>(samples.size());
+  const size_t values = static_cast<size_t>(stage.point_count()) * kDescriptorSize;
   std::vector<FeatureScratch> scratch(static_cast<size_t>(opt_.threads));
-  std::vector<std::vector<float>> desc(static_cast<size_t>(opt_.threads),
-                                       std::vector<float>(kShapePoints * kDescriptorSize));
+  std::vector<std::vector<float>> desc(static_cast<size_t>(opt_.threads), std::vector<float>(values));
   // PCA basis from an evenly spaced subset of the starts.
   const int pca_samples = std::min(n, 1500);
-  std::vector<float> pca_data(static_cast<size_t>(pca_samples) * kShapePoints * kDescriptorSize);
+  std::vector<float> pca_data(static_cast<size_t>(pca_samples) * values);
   parallel_for(pca_samples, opt_.threads, [&](int i, int tid) {
     const Sample& s = samples[static_cast<size_t>(static_cast<int64_t>(i) * n / pca_samples)];
     describe_shape(s.prepared, s.current, stage.frame, stage.cell, stage.norm, scratch[static_cast<size_t>(tid)],
-                   &pca_data[static_cast<size_t>(i) * kShapePoints * kDescriptorSize]);
+                   &pca_data[static_cast<size_t>(i) * values], stage.points);
   });
   fit_pca(pca_data, opt_.pca_dims, stage);
   pca_data = {};
   // Features and normalised residual targets of every start.
-  RowMatF x(n, stage.feature_size()), y(n, kShapeDims);
-  std::vector<StageInput> inputs(static_cast<size_t>(n));
+  x.resize(n, stage.feature_size());
+  RowMatF y(n, kShapeDims);
+  inputs.assign(static_cast<size_t>(n), StageInput{});
   std::atomic<int> done{0};
   parallel_for(n, opt_.threads, [&](int i, int tid) {
-    Sample& s = samples[static_cast<size_t>(i)];
+    const Sample& s = samples[static_cast<size_t>(i)];
     float* d = desc[static_cast<size_t>(tid)].data();
-    StageInput in =
-        describe_shape(s.prepared, s.current, stage.frame, stage.cell, stage.norm, scratch[static_cast<size_t>(tid)], d);
+    StageInput in = describe_shape(s.prepared, s.current, stage.frame, stage.cell, stage.norm,
+                                   scratch[static_cast<size_t>(tid)], d, stage.points);
     project_descriptors(stage, d, x.row(i).data());
     Shape target = transform(in.to_canvas, train_[static_cast<size_t>(s.face)].truth);
     y.row(i) = (as_vector(target) - as_vector(in.corners)).transpose();
@@ -704,16 +711,49 @@ void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_fea
   progress(n, n);
   RowMatF full;
   ridge(x, y, opt_.lambda, opt_.threads, full, stage.bias);
-  if (opt_.shut_eye_lids_only) keep_extras_for_lids_only(samples, x, y, full, stage.bias);
+  if (lids_only) keep_extras_for_lids_only(samples, x, y, full, stage.bias);
   reduce_rank(x, full, opt_.rank, stage);
   // The training error and the held-out figures are then those of the loaded model.
   if (!pack_half_weights(stage)) throw Error(FT_ERR_INTERNAL, "stage weights beyond the half-float range");
+  return stage;
+}
+
+void Trainer::train_stage(int t, std::vector<Sample>& samples, RowMatF* keep_features) {
+  SdmStage spec;
+  spec.cell = opt_.cells[static_cast<size_t>(t)];
+  spec.norm = opt_.descriptor_norm;
+  spec.frame = make_frame(unit_mean_, opt_.iods[static_cast<size_t>(t)], spec.cell);
+  RowMatF x;
+  std::vector<StageInput> inputs;
+  SdmStage stage = fit_stage(std::move(spec), samples, opt_.shut_eye_lids_only, x, inputs);
+  const int n = static_cast<int>(samples.size());
   parallel_for(n, opt_.threads, [&](int i, int) {
     Shape moved = apply_stage(stage, inputs[static_cast<size_t>(i)], x.row(i).data());
     samples[static_cast<size_t>(i)].current = between_stages(model_, t + 1 < opt_.stages, moved);
   });
   if (keep_features != nullptr) *keep_features = std::move(x);
   model_.stages.push_back(std::move(stage));
+}
+
+// The detection lead, from the starts of the first stage (where a detector box
+// or the other starts put the mean shape), which it leaves where they are: its
+// only use is to place a box's start before the cascade restarts.
+void Trainer::train_lead(const std::vector<Sample>& samples) {
+  SdmStage spec;
+  spec.cell = opt_.lead_cell;
+  spec.norm = opt_.descriptor_norm;
+  spec.frame = make_frame(unit_mean_, opt_.lead_iod, spec.cell);
+  spec.points = opt_.lead_points;
+  RowMatF x;
+  std::vector<StageInput> inputs;
+  model_.lead = fit_stage(std::move(spec), samples, false, x, inputs);
+  double sum = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Shape placed = apply_stage(*model_.lead, inputs[i], x.row(static_cast<Eigen::Index>(i)).data());
+    sum += nme(placed, train_[static_cast<size_t>(samples[i].face)].truth);
+  }
+  log(format("detection lead (%zu points, canvas %g px, cell %d): training NME %.2f%%", opt_.lead_points.size(),
+             opt_.lead_iod, opt_.lead_cell, 100.0 * sum / static_cast<double>(samples.size())));
 }
 
 // With shut_eye_lids_only: every output but the lid points' is fitted again
@@ -884,7 +924,34 @@ void Trainer::measure_holdout(TrainReport& report) {
   report.holdout_nme = static_cast<float>(nme_sum / n);
   log(format("held-out faces: %d fitted (%d without a detection), mean NME %.2f%%", n, report.holdout_missed,
              100.0 * report.holdout_nme));
+  if (model_.lead) log_lead_on_holdout(shared);
   check_confidence_on_holdout(fitted);
+}
+
+// Detection mode on the held-out faces' largest boxes, placed by the detection
+// lead and by the cascade's first stage: the two mean NMEs, for the log.
+void Trainer::log_lead_on_holdout(const std::shared_ptr<const SdmModel>& shared) const {
+  std::vector<double> by_lead(holdout_.size(), -1.0), by_stage(holdout_.size(), -1.0);
+  parallel_for(static_cast<int>(holdout_.size()), opt_.threads, [&](int i, int) {
+    const Face& f = holdout_[static_cast<size_t>(i)];
+    if (!f.largest) return;
+    SdmRegressor regressor(shared);
+    const Shape start = shape_in_box(model_.box_shape, cv::Rect2f(*f.largest));
+    by_lead[static_cast<size_t>(i)] = nme(regressor.fit_restarted(f.gray, start, kDetectionLeadStages, true).shape, f.truth);
+    by_stage[static_cast<size_t>(i)] =
+        nme(regressor.fit_restarted(f.gray, start, kDetectionLeadStages, false).shape, f.truth);
+  });
+  double lead_sum = 0, stage_sum = 0;
+  int n = 0;
+  for (size_t i = 0; i < holdout_.size(); ++i) {
+    if (by_lead[i] < 0) continue;
+    lead_sum += by_lead[i];
+    stage_sum += by_stage[i];
+    ++n;
+  }
+  if (n == 0) return;
+  log(format("held-out faces, detection mode: mean NME %.2f%% placed by the detection lead, %.2f%% by stage 1",
+             100.0 * lead_sum / n, 100.0 * stage_sum / n));
 }
 
 // The confidence classifier on faces it never saw: how many good held-out fits
@@ -948,6 +1015,14 @@ SdmModel Trainer::run(TrainReport& report) {
     if (!(iod >= 8.0f && iod <= 200.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "canvas inter-ocular distances must be in 8..200 px");
   for (int c : opt_.cells)
     if (c < 1 || c > kMaxCell) throw Error(FT_ERR_INVALID_ARGUMENT, "cell sizes must be in 1..16");
+  for (size_t i = 0; i < opt_.lead_points.size(); ++i)
+    if (opt_.lead_points[i] < 0 || opt_.lead_points[i] >= kShapePoints ||
+        (i > 0 && opt_.lead_points[i] <= opt_.lead_points[i - 1]))
+      throw Error(FT_ERR_INVALID_ARGUMENT, "the detection lead's points must be ascending landmark indices in 0..67");
+  if (!(opt_.lead_iod >= 8.0f && opt_.lead_iod <= 200.0f))
+    throw Error(FT_ERR_INVALID_ARGUMENT, "the detection lead's canvas inter-ocular distance must be in 8..200 px");
+  if (opt_.lead_cell < 1 || opt_.lead_cell > kMaxCell)
+    throw Error(FT_ERR_INVALID_ARGUMENT, "the detection lead's cell size must be in 1..16");
 
   load_faces();
   unit_mean_ = procrustes_mean_of_truths(train_, 1.0f);
@@ -967,6 +1042,10 @@ SdmModel Trainer::run(TrainReport& report) {
   log(format("%zu training starts, mean NME %.2f%%", samples_.size(), 100.0 * report.start_train_nme));
   RowMatF last_features;
   fit_shape_prior();  // from the annotations alone; with prior_every_stage the stages train on its output
+  if (!opt_.lead_points.empty()) {
+    log(format("detection lead (%zu points)", opt_.lead_points.size()));
+    train_lead(samples_);
+  }
   for (int t = 0; t < opt_.stages; ++t) {
     log(format("stage %d/%d (cell %d px)", t + 1, opt_.stages, opt_.cells[static_cast<size_t>(t)]));
     // The last stage's inputs are kept for the confidence classifier.
@@ -1011,6 +1090,9 @@ SdmModel Trainer::run(TrainReport& report) {
   if (opt_.train_restart)
     model_.set_meta("train_restart", format("starts from a box restarted after stage %d, as detection mode does (held-out figures likewise)",
                                             kDetectionLeadStages));
+  if (model_.lead)
+    model_.set_meta("detection_lead", format("points %s (0-based), canvas %g px between the outer eye corners, cell %d px",
+                                             join_ints(opt_.lead_points).c_str(), opt_.lead_iod, opt_.lead_cell));
   if (opt_.photometric_share > 0.0f)
     model_.set_meta("photometric", format("%g of the starts with a webcam look (%s)", opt_.photometric_share,
                                           photometric_ranges().c_str()));

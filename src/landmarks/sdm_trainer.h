@@ -17,7 +17,9 @@
 //     the starts see their face region degraded like a webcam frame;
 //  3. for each stage: a PCA basis of the descriptors, then the ridge regression
 //     (eq. 3) of the normalised shape residual on [phi, 1], accumulating X^T X
-//     in blocks; the starts move on by the learned update;
+//     in blocks; the starts move on by the learned update; optionally first the
+//     detection lead, the same regression on a few points' descriptors on a
+//     coarse canvas, from the first stage's starts (which it does not move);
 //  4. the confidence classifier: least squares on the last stage's features of
 //     starts that converged (label 1) or ended far off / on background (label
 //     0), then a logistic calibration of its score;
@@ -75,6 +77,14 @@ struct TrainOptions {
   // Share of the starts (0-1) whose face region is degraded like a webcam frame
   // (blur, contrast, tone curve, noise, JPEG: photometric.h), drawn per start.
   float photometric_share = 0.0f;
+  // The detection lead (SdmModel::lead), if lead_points is not empty: a stage
+  // on these landmarks (ascending, 0-based) on a canvas of lead_iod px between
+  // the outer eye corners, cells of lead_cell px, trained on the first stage's
+  // starts; detection mode then places a box's start with it instead of the
+  // cascade's first stage (SdmRegressor::fit_restarted).
+  std::vector<int> lead_points;
+  float lead_iod = 16.0f;
+  int lead_cell = 2;
   DetectorOptions detector;
   std::string detection_cache;  // optional file keeping the detector's boxes between runs
   std::string command_line;  // recorded in the model's metadata

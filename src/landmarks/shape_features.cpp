@@ -63,7 +63,8 @@ PreparedFace prepare_face(const cv::Mat& gray, const Shape& start, const FaceFra
 }
 
 StageInput describe_shape(const PreparedFace& face, const Shape& shape, const FaceFrame& frame, int cell,
-                          DescriptorNorm norm, FeatureScratch& scratch, float* descriptors) {
+                          DescriptorNorm norm, FeatureScratch& scratch, float* descriptors,
+                          const std::vector<int>& points) {
   StageInput in;
   in.to_canvas = estimate_similarity(shape, frame.reference);
   const int w = frame.canvas_width, h = frame.canvas_height;
@@ -76,15 +77,25 @@ StageInput describe_shape(const PreparedFace& face, const Shape& shape, const Fa
     corner_y[i] = static_cast<int>(std::floor(std::clamp(q.y, -limit, limit)));
     in.corners[i] = {static_cast<float>(corner_x[i]) + 0.5f, static_cast<float>(corner_y[i]) + 0.5f};
   }
+  // Only the described points' corners, packed in order.
+  int count = kShapePoints;
+  if (!points.empty()) {
+    count = static_cast<int>(points.size());
+    for (int k = 0; k < count; ++k) {
+      const int i = points[static_cast<size_t>(k)];
+      corner_x[k] = corner_x[i];
+      corner_y[k] = corner_y[i];
+    }
+  }
   // The descriptors read their patches' pixels; the gradients also those pixels' neighbours.
-  scratch.described.build(corner_x, corner_y, kShapePoints, 2 * cell, interior(w, h));
+  scratch.described.build(corner_x, corner_y, count, 2 * cell, interior(w, h));
   scratch.warped.grow_from(scratch.described, w, h);
   const size_t stride = static_cast<size_t>(w) + kCanvasPad;
   if (scratch.canvas.size() < stride * static_cast<size_t>(h)) scratch.canvas.resize(stride * static_cast<size_t>(h));
   warp_spans(face.image, in.to_canvas.inverse().then(face.image_to_local), scratch.warped, scratch.canvas.data(),
              stride);
   scratch.planes.compute(scratch.canvas.data(), stride, w, h, scratch.described);
-  for (int i = 0; i < kShapePoints; ++i)
+  for (int i = 0; i < count; ++i)
     describe_point(scratch.planes, corner_x[i], corner_y[i], cell, descriptors + static_cast<size_t>(i) * kDescriptorSize,
                    norm);
   return in;

@@ -13,6 +13,8 @@
 // Thread safety: FeatureScratch belongs to one thread; functions are reentrant.
 #pragma once
 
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "landmarks/descriptor.h"
@@ -44,8 +46,11 @@ struct StageInput {
   Shape corners;         // canvas pixel corners the descriptors sit on (x.5 values)
 };
 
-// Fills descriptors (kShapePoints x kDescriptorSize floats, row per point).
+// Fills descriptors (kShapePoints x kDescriptorSize floats, row per point), or
+// with `points` (ascending indices) only those points' rows, in that order; the
+// corners are every point's either way.
 StageInput describe_shape(const PreparedFace& face, const Shape& shape, const FaceFrame& frame, int cell,
-                          DescriptorNorm norm, FeatureScratch& scratch, float* descriptors);
+                          DescriptorNorm norm, FeatureScratch& scratch, float* descriptors,
+                          const std::vector<int>& points = {});
 
 }  // namespace ft

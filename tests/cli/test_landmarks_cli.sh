@@ -102,6 +102,11 @@ PY
     set +e; "$bin" landmarks --out "$out/p" --mirror-stages 0 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "mirror-stages must be at least 1" "$out/err" || fail "--mirror-stages 0: exit $rc, $(cat "$out/err")"
     [ ! -e "$out/p" ] || fail "nothing is written after --mirror-stages 0"
+    set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --lead-points 30,8 > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "lead-points wants ascending" "$out/err" || fail "--lead-points 30,8: exit $rc, $(cat "$out/err")"
+    set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --lead-iod 20 > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "need --lead-points" "$out/err" || fail "--lead-iod alone: exit $rc, $(cat "$out/err")"
+    [ ! -e "$out/m.ftlm" ] || fail "no model is written after a --lead-points usage error"
     set +e; "$bin" landmarks --out "$out/p" --lead-stages -1 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "lead-stages must be 0 or more" "$out/err" || fail "--lead-stages -1: exit $rc, $(cat "$out/err")"
     [ ! -e "$out/p" ] || fail "nothing is written after --lead-stages -1"

@@ -16,8 +16,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (fix && bytes.size() >= 24) {
     std::memcpy(&bytes[0], "FTLM", 4);
     // Every readable format: version 1 payloads lack the stages' descriptor
-    // normalisation, versions 1-2 the shape prior.
-    uint32_t version = ft::kOldestModelVersion + static_cast<uint32_t>((data[0] >> 1) & 3u) %
+    // normalisation, versions 1-2 the shape prior, 1-3 where it applies, 1-4
+    // the detection lead.
+    uint32_t version = ft::kOldestModelVersion + static_cast<uint32_t>((data[0] >> 1) & 7u) %
                                                      (ft::kModelVersion - ft::kOldestModelVersion + 1);
     std::memcpy(&bytes[4], &version, 4);
     uint64_t payload = bytes.size() - 24;

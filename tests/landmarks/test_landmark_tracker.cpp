@@ -158,57 +158,105 @@ TEST(LandmarkTracker, TwoViewsWhenTrackingAddTheMirroredViewToEveryFrame) {
 // cascade from the reference aligned to where they led, step by step from the
 // public pieces. 0 lead stages is the cascade from the box alone; more than T
 // is T. On the test face the restarted fit stays on the face.
+// Two fits are the same: shapes, cascade shapes and confidence all equal.
+bool same_fit(const ft::FitResult& a, const ft::FitResult& b) {
+  return a.shape == b.shape && a.cascade_shape == b.cascade_shape && a.confidence == b.confidence;
+}
+
+// Stages [first, end) of `model` by hand on a prepared region: describe,
+// project, update (the shipped model may apply its prior between stages), then
+// the prior on the final shape and the confidence on the last stage's features.
+ft::FitResult stages_by_hand(const ft::SdmModel& model, const ft::PreparedFace& face, ft::Shape shape, size_t first,
+                             size_t end) {
+  ft::FeatureScratch scratch;
+  std::vector<float> descriptors(static_cast<size_t>(ft::kShapePoints) * ft::kDescriptorSize), phi;
+  for (size_t t = first; t < end; ++t) {
+    const ft::SdmStage& stage = model.stages[t];
+    phi.assign(static_cast<size_t>(stage.feature_size()), 0.0f);
+    ft::StageInput in = ft::describe_shape(face, shape, stage.frame, stage.cell, stage.norm, scratch, descriptors.data());
+    ft::project_descriptors(stage, descriptors.data(), phi.data());
+    shape = ft::between_stages(model, t + 1 < model.stages.size(), ft::apply_stage(stage, in, phi.data()));
+  }
+  ft::FitResult r;
+  r.cascade_shape = shape;
+  r.shape = model.shape_prior.apply(shape);
+  r.confidence = ft::confidence_of(model.confidence, phi.data());
+  return r;
+}
+
 TEST(LandmarkTracker, DetectionModeRestartsTheCascadeFromTheAlignedReference) {
   auto model = shipped_model();
   ft::SdmRegressor regressor(model);
   cv::Mat img = face_image();
   ft::Shape truth = ft::read_pts(kFace + ".pts");
-  ft::FaceDetector detector(ft::detector_options_for(*model, nullptr, 60));
-  const std::vector<cv::Rect> boxes = detector.detect(img);
+  const std::vector<cv::Rect> boxes = detected_boxes(*model, img);
   ASSERT_FALSE(boxes.empty());
   const ft::Shape start = ft::shape_in_box(model->box_shape, cv::Rect2f(boxes[0]));
-  auto same = [](const ft::FitResult& a, const ft::FitResult& b) {
-    return a.shape == b.shape && a.cascade_shape == b.cascade_shape && a.confidence == b.confidence;
-  };
-  // The stages by hand on the region prepared once for the box's start:
-  // describe, project, update (the shipped model may apply its prior between
-  // stages), then the prior on the final shape, the confidence on the last
-  // stage's features.
+  // The stages by hand on the region prepared once for the box's start.
   ft::PreparedFace face = ft::prepare_face(img, start, model->frame);
-  ft::FeatureScratch scratch;
-  std::vector<float> descriptors(static_cast<size_t>(ft::kShapePoints) * ft::kDescriptorSize);
-  auto by_hand = [&](ft::Shape shape, size_t first, size_t end) {
-    ft::FitResult r;
-    std::vector<float> phi;
-    for (size_t t = first; t < end; ++t) {
-      const ft::SdmStage& stage = model->stages[t];
-      phi.assign(static_cast<size_t>(stage.feature_size()), 0.0f);
-      ft::StageInput in = ft::describe_shape(face, shape, stage.frame, stage.cell, stage.norm, scratch, descriptors.data());
-      ft::project_descriptors(stage, descriptors.data(), phi.data());
-      shape = ft::between_stages(*model, t + 1 < model->stages.size(), ft::apply_stage(stage, in, phi.data()));
-    }
-    r.cascade_shape = shape;
-    r.shape = model->shape_prior.apply(shape);
-    r.confidence = ft::confidence_of(model->confidence, phi.data());
-    return r;
+  auto by_hand = [&](const ft::Shape& shape, size_t first, size_t end) {
+    return stages_by_hand(*model, face, shape, first, end);
   };
   const size_t stage_count = model->stages.size();
   const ft::Shape placed = by_hand(start, 0, 1).cascade_shape;
   const ft::Shape restart = ft::aligned_reference(model->frame, placed);
   ft::FitResult expected = by_hand(restart, 0, stage_count);
   ft::FitResult restarted = regressor.fit_restarted(img, start, 1);
-  EXPECT_TRUE(same(restarted, expected));
-  EXPECT_TRUE(same(regressor.fit_restarted(img, start, 0), regressor.fit(img, start)));
-  EXPECT_TRUE(same(regressor.fit_restarted(img, start, -2), regressor.fit(img, start)));
+  EXPECT_TRUE(same_fit(restarted, expected));
+  EXPECT_TRUE(same_fit(regressor.fit_restarted(img, start, 0), regressor.fit(img, start)));
+  EXPECT_TRUE(same_fit(regressor.fit_restarted(img, start, -2), regressor.fit(img, start)));
   const int stages = static_cast<int>(model->stages.size());
-  EXPECT_TRUE(same(regressor.fit_restarted(img, start, stages + 3), regressor.fit_restarted(img, start, stages)));
-  EXPECT_FALSE(same(restarted, regressor.fit(img, start)));
+  EXPECT_TRUE(same_fit(regressor.fit_restarted(img, start, stages + 3), regressor.fit_restarted(img, start, stages)));
+  EXPECT_FALSE(same_fit(restarted, regressor.fit(img, start)));
   EXPECT_LT(ft::nme(restarted.shape, truth), 0.08f);
   EXPECT_GT(restarted.confidence, 0.5f);
   // Detection mode's default is one lead stage, without the mirrored view.
   ft::DetectionFit detection = ft::fit_first_accepted(regressor, img, boxes, 0.5f);
   ASSERT_TRUE(detection.accepted);
-  EXPECT_TRUE(same(*detection.accepted, restarted));
+  EXPECT_TRUE(same_fit(*detection.accepted, restarted));
+}
+
+// With a detection lead in the model, detection mode places the box's start
+// with it (its points' descriptors only, no shape prior), then restarts the
+// cascade as before; --model-lead 0 keeps the first stage as the lead. The
+// lead here is the shipped first stage cut to its rows of eight points.
+TEST(LandmarkTracker, DetectionModePlacesTheBoxWithTheModelsLead) {
+  auto shipped = shipped_model();
+  auto with_lead = std::make_shared<ft::SdmModel>(*shipped);
+  ft::SdmStage lead = shipped->stages[0];
+  lead.points = {8, 30, 36, 39, 42, 45, 48, 54};
+  const int dims = lead.dims();
+  decltype(lead.weights) rows(static_cast<Eigen::Index>(lead.points.size()) * dims, lead.rank());
+  for (size_t k = 0; k < lead.points.size(); ++k)
+    rows.middleRows(static_cast<Eigen::Index>(k) * dims, dims) = lead.weights.middleRows(lead.points[k] * dims, dims);
+  lead.weights = rows;
+  ASSERT_TRUE(ft::pack_half_weights(lead));
+  with_lead->lead = lead;
+  ft::SdmRegressor plain(shipped), led(with_lead);
+  cv::Mat img = face_image();
+  const std::vector<cv::Rect> boxes = detected_boxes(*shipped, img);
+  ASSERT_FALSE(boxes.empty());
+  const ft::Shape start = ft::shape_in_box(shipped->box_shape, cv::Rect2f(boxes[0]));
+  // The lead by hand on the prepared region, then the cascade from the reference aligned to it.
+  ft::PreparedFace face = ft::prepare_face(img, start, shipped->frame);
+  ft::FeatureScratch scratch;
+  std::vector<float> descriptors(static_cast<size_t>(ft::kShapePoints) * ft::kDescriptorSize);
+  std::vector<float> phi(static_cast<size_t>(lead.feature_size()));
+  ft::StageInput in =
+      ft::describe_shape(face, start, lead.frame, lead.cell, lead.norm, scratch, descriptors.data(), lead.points);
+  ft::project_descriptors(lead, descriptors.data(), phi.data());
+  const ft::Shape placed = ft::apply_stage(lead, in, phi.data());
+  const ft::FitResult by_lead = led.fit_restarted(img, start, 1);
+  const size_t stage_count = shipped->stages.size();
+  EXPECT_TRUE(same_fit(by_lead, stages_by_hand(*shipped, face, ft::aligned_reference(shipped->frame, placed), 0, stage_count)));
+  EXPECT_FALSE(same_fit(by_lead, plain.fit_restarted(img, start, 1)));
+  EXPECT_TRUE(same_fit(led.fit_restarted(img, start, 1, false), plain.fit_restarted(img, start, 1)));
+  EXPECT_TRUE(same_fit(led.fit_restarted(img, start, 0), plain.fit(img, start)));
+  EXPECT_LT(ft::nme(by_lead.shape, ft::read_pts(kFace + ".pts")), 0.08f);
+  // The tracker's detection mode takes the lead by default.
+  ft::DetectionFit detection = ft::fit_first_accepted(led, img, boxes, 0.5f);
+  ASSERT_TRUE(detection.accepted);
+  EXPECT_TRUE(same_fit(*detection.accepted, by_lead));
 }
 
 TEST(LandmarkTracker, ConfidenceSeparatesFaceFromMisplacedShape) {
@@ -328,16 +376,11 @@ TEST(LandmarkTracker, MirrorRefinementStaysOnTheFace) {
     EXPECT_LE(refined->confidence, first.confidence);
   }
   EXPECT_GT(ft::nme(last.shape, whole.shape), 0.0f);
-  auto same = [](const ft::FitResult& a, const ft::FitResult& b) {
-    for (int i = 0; i < ft::kShapePoints; ++i)
-      if (a.shape[i] != b.shape[i]) return false;
-    return a.confidence == b.confidence;
-  };
   const int stages = static_cast<int>(model->stages.size());
-  EXPECT_TRUE(same(regressor.mirror_refine(img, first, stages), whole));
-  EXPECT_TRUE(same(regressor.mirror_refine(img, first, stages + 5), whole));
-  EXPECT_TRUE(same(regressor.mirror_refine(img, first, 0), last));
-  EXPECT_TRUE(same(regressor.mirror_refine(img, first, -3), last));
+  EXPECT_TRUE(same_fit(regressor.mirror_refine(img, first, stages), whole));
+  EXPECT_TRUE(same_fit(regressor.mirror_refine(img, first, stages + 5), whole));
+  EXPECT_TRUE(same_fit(regressor.mirror_refine(img, first, 0), last));
+  EXPECT_TRUE(same_fit(regressor.mirror_refine(img, first, -3), last));
 }
 
 // The model's shape prior is applied exactly once: to the cascade's shape in

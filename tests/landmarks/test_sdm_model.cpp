@@ -172,6 +172,65 @@ TEST(SdmModel, RoundTripKeepsWhereThePriorApplies) {
   EXPECT_FALSE(v3.prior_every_stage);
 }
 
+// A detection lead: a stage on a few points (version 5).
+ft::SdmStage small_lead(std::vector<int> points) {
+  ft::SdmStage lead = small_model().stages[0];
+  lead.points = std::move(points);
+  lead.frame.canvas_width = 40;
+  lead.weights = decltype(lead.weights)::Random(lead.point_count() * lead.dims(), lead.rank());
+  return lead;
+}
+
+TEST(SdmModel, RoundTripKeepsTheDetectionLead) {
+  ft::SdmModel m = small_model();
+  EXPECT_FALSE(ft::parse_model(ft::serialize_model(m), "mem").lead.has_value());
+  m.lead = small_lead({8, 30, 36, 45});
+  ft::SdmModel back = ft::parse_model(ft::serialize_model(m), "mem");
+  ASSERT_TRUE(back.lead.has_value());
+  EXPECT_EQ(back.lead->points, m.lead->points);
+  EXPECT_EQ(back.lead->feature_size(), 4 * m.lead->dims());
+  EXPECT_EQ(back.lead->weights, m.lead->weights);
+  EXPECT_EQ(back.lead->frame.canvas_width, 40);
+  EXPECT_EQ(back.lead->weights_half.size(), static_cast<size_t>(back.lead->weights.size()));
+  // Version 4 cannot hold one: refused, and its files read as none.
+  try {
+    ft::serialize_model(m, 4);
+    ADD_FAILURE() << "wrote a detection lead in version 4";
+  } catch (const ft::Error& e) {
+    EXPECT_EQ(e.status(), FT_ERR_UNSUPPORTED) << e.what();
+  }
+  EXPECT_FALSE(ft::parse_model(ft::serialize_model(small_model(), 4), "v4").lead.has_value());
+}
+
+TEST(SdmModel, RefusesADetectionLeadWithPointsOutOfOrderOrRange) {
+  for (const std::vector<int>& points : {std::vector<int>{30, 8}, std::vector<int>{8, 8}, std::vector<int>{8, 68}}) {
+    ft::SdmModel m = small_model();
+    m.lead = small_lead(points);
+    std::string message;
+    EXPECT_EQ(status_of(ft::serialize_model(m), &message), FT_ERR_BAD_MODEL) << points[0] << "," << points[1];
+    EXPECT_NE(message.find("detection lead point"), std::string::npos) << message;
+  }
+  // A lead flag other than 0 or 1 (the last u32 of a file without a lead).
+  {
+    std::string bytes = ft::serialize_model(small_model());
+    const uint32_t two = 2;
+    std::memcpy(&bytes[bytes.size() - sizeof(uint32_t)], &two, sizeof(two));
+    fix_checksum(bytes);
+    std::string message;
+    EXPECT_EQ(status_of(bytes, &message), FT_ERR_BAD_MODEL);
+    EXPECT_NE(message.find("detection lead"), std::string::npos) << message;
+  }
+  // A cascade stage always describes every point.
+  ft::SdmModel m = small_model();
+  m.stages[0] = small_lead({8, 30});
+  try {
+    ft::serialize_model(m);
+    ADD_FAILURE() << "wrote a cascade stage on two points";
+  } catch (const ft::Error& e) {
+    EXPECT_EQ(e.status(), FT_ERR_INVALID_ARGUMENT) << e.what();
+  }
+}
+
 TEST(SdmModel, RefusesAPriorBetweenStagesWithoutAPrior) {
   ft::SdmModel m = small_model();
   m.prior_every_stage = true;
@@ -181,10 +240,11 @@ TEST(SdmModel, RefusesAPriorBetweenStagesWithoutAPrior) {
   } catch (const ft::Error& e) {
     EXPECT_EQ(e.status(), FT_ERR_INVALID_ARGUMENT) << e.what();
   }
-  // A file that says so anyway (its last u32 set to 1), and one with an unknown value (2).
+  // A file that says so anyway (the u32 before the detection lead's set to 1),
+  // and one with an unknown value (2).
   for (uint32_t use : {1u, 2u}) {
     std::string bytes = ft::serialize_model(small_model());
-    std::memcpy(&bytes[bytes.size() - sizeof(uint32_t)], &use, sizeof(use));
+    std::memcpy(&bytes[bytes.size() - 2 * sizeof(uint32_t)], &use, sizeof(use));
     fix_checksum(bytes);
     std::string msg;
     EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL) << use;

@@ -243,6 +243,39 @@ TEST_F(SdmTrainerTest, PhotometricJitterChangesTheStagesNotTheStarts) {
   EXPECT_EQ(bytes_without_clock(ft::train_sdm(o)), bytes_without_clock(jittered));  // still deterministic
 }
 
+// --lead-points: a detection lead on those points, trained on the first stage's
+// starts without moving them, so the cascade is the same as without; recorded,
+// saved and loaded with the model, and deterministic.
+TEST_F(SdmTrainerTest, TheDetectionLeadIsTrainedBesideTheCascade) {
+  ft::TrainOptions o = small_options();
+  const ft::SdmModel plain = ft::train_sdm(o);
+  o.lead_points = {8, 30, 36, 39, 42, 45, 48, 54};
+  o.lead_iod = 16.0f;
+  o.lead_cell = 2;
+  std::vector<std::string> lines;
+  o.log = [&](const std::string& line) { lines.push_back(line); };
+  const ft::SdmModel led = ft::train_sdm(o);
+  EXPECT_FALSE(plain.lead.has_value());
+  ASSERT_TRUE(led.lead.has_value());
+  EXPECT_EQ(led.lead->points, o.lead_points);
+  EXPECT_EQ(led.lead->cell, 2);
+  EXPECT_EQ(led.lead->feature_size(), 8 * o.pca_dims);
+  EXPECT_LT(led.lead->frame.canvas_width, plain.stages.front().frame.canvas_width);  // 16 px against 24 between the eyes
+  ASSERT_EQ(led.stages.size(), plain.stages.size());
+  for (size_t t = 0; t < led.stages.size(); ++t) EXPECT_EQ(led.stages[t].weights, plain.stages[t].weights) << t;
+  EXPECT_NE(led.meta("detection_lead").find("points 8,30,36,39,42,45,48,54"), std::string::npos)
+      << led.meta("detection_lead");
+  const bool logged = std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.find("placed by the detection lead") != std::string::npos;
+  });
+  EXPECT_TRUE(logged);
+  const ft::SdmModel loaded = ft::parse_model(ft::serialize_model(led), "lead.ftlm");
+  ASSERT_TRUE(loaded.lead.has_value());
+  EXPECT_EQ(loaded.lead->points, o.lead_points);
+  EXPECT_EQ(loaded.lead->weights, led.lead->weights);
+  EXPECT_EQ(bytes_without_clock(ft::train_sdm(o)), bytes_without_clock(led));
+}
+
 // --shut-eye-starts: more starts only on faces whose annotation shows a shut
 // eye. The test views' eyes are open, so the model is the same as without;
 // with one view's lids closed in its .pts, the stages change.
@@ -311,6 +344,10 @@ TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.shut_eye_lids_only = true; }), FT_ERR_INVALID_ARGUMENT);  // no K
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_iod_hi = 20.0f; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.iods = {24}; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_points = {30, 8}; }), FT_ERR_INVALID_ARGUMENT);  // not ascending
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_points = {8, 68}; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_iod = 4.0f; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_cell = 0; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.holdout_offset = 4; }), FT_ERR_INVALID_ARGUMENT);  // every 4th
   EXPECT_EQ(with([](ft::TrainOptions& o) { o.holdout_offset = -1; }), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(with([](ft::TrainOptions& o) {

@@ -16,11 +16,12 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
-    "                                [--min-confidence C] [--lead-stages K] [--mirror 0|1] [--mirror-stages K]\n"
-    "                                [--tilted 0|1]\n"
+    "                                [--min-confidence C] [--lead-stages K] [--model-lead 0|1] [--mirror 0|1]\n"
+    "                                [--mirror-stages K] [--tilted 0|1]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
-    "  first, each fitted by its first K stages, default 1, then the whole cascade from the mean\n"
-    "  shape aligned to them; the first fit with confidence >= C, default 0.5; --mirror 1 adds the\n"
+    "  first, each placed by the model's detection lead, or with --model-lead 0 or none by the\n"
+    "  cascade's first K stages, default 1, then the whole cascade from the mean shape aligned\n"
+    "  to them; the first fit with confidence >= C, default 0.5; --mirror 1 adds the\n"
     "  mirrored view; searched again turned by 15 degrees each way when no upright box gives an\n"
     "  accepted fit, unless --tilted 0), NME against the .pts; the median\n"
     "  per-face time of all regression stages (one core, median of N runs per face): one cascade\n"
@@ -138,7 +139,7 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 }
 
 int run_bench(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--mirror", "--mirror-stages",
+  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--model-lead", "--mirror", "--mirror-stages",
                                   "--tilted"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -190,9 +191,9 @@ int run_bench(int argc, char** argv) {
     // previous shape.
     ft::Shape start = ft::shape_in_face_box(model->box_shape, found.accepted_box);
     time_median(repeat, fit_ms, fit_cpu, [&] { regressor.fit(gray, start); });
-    time_median(repeat, lead_ms, lead_cpu, [&] { regressor.fit_restarted(gray, start, mode.lead_stages); });
+    time_median(repeat, lead_ms, lead_cpu, [&] { regressor.fit_restarted(gray, start, mode.lead_stages, mode.model_lead); });
     if (mirror) {
-      const ft::FitResult one = regressor.fit_restarted(gray, start, mode.lead_stages);
+      const ft::FitResult one = regressor.fit_restarted(gray, start, mode.lead_stages, mode.model_lead);
       time_median(repeat, mirror_ms, mirror_cpu, [&] { regressor.mirror_refine(gray, one, mode.mirror_stages); });
     }
     ft::Shape track_start = ft::aligned_reference(model->frame, fit.shape);
@@ -219,8 +220,13 @@ int run_bench(int argc, char** argv) {
   std::printf("regression ms/face           %.3f  (%.3f)  one cascade (%zu stages) from the detector box\n",
               median(fit_cpu), median(fit_ms), model->stages.size());
   const int lead = std::min<int>(mode.lead_stages, static_cast<int>(model->stages.size()));
-  std::printf("detection-mode ms/face       %.3f  (%.3f)  %d lead stage%s, then the cascade (--lead-stages %d)\n",
-              median(lead_cpu), median(lead_ms), lead, lead == 1 ? "" : "s", mode.lead_stages);
+  const std::string placed_by =
+      lead == 0 ? std::string("no lead")
+      : mode.model_lead && model->lead
+          ? ft::format("the model's detection lead (%d points)", model->lead->point_count())
+          : ft::format("%d lead stage%s", lead, lead == 1 ? "" : "s");
+  std::printf("detection-mode ms/face       %.3f  (%.3f)  %s, then the cascade (--lead-stages %d --model-lead %d)\n",
+              median(lead_cpu), median(lead_ms), placed_by.c_str(), mode.lead_stages, mode.model_lead ? 1 : 0);
   if (mirror)
     std::printf("mirrored view ms/face        %.3f  (%.3f)  added in detection mode (--mirror 1)\n", median(mirror_cpu),
                 median(mirror_ms));

@@ -12,14 +12,16 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: facetrack landmarks --out OUTDIR [--model MODEL] [--detector CASCADE.xml] [--min-face PX]\n"
-    "                           [--min-confidence C] [--lead-stages K] [--mirror 0|1] [--mirror-stages K]\n"
-    "                           [--tilted 0|1] [--init-from-pts] IMAGE_OR_DIR...\n"
+    "                           [--min-confidence C] [--lead-stages K] [--model-lead 0|1] [--mirror 0|1]\n"
+    "                           [--mirror-stages K]"
+    " [--tilted 0|1] [--init-from-pts] IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
     "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
     "  are fitted largest first and the first fit with confidence >= C (default 0.5, 0 = keep the\n"
-    "  largest box's fit) is the face. A box is fitted by its first K stages (default 1), then\n"
-    "  the whole cascade again from the mean shape aligned to them (--lead-stages 0: the cascade\n"
-    "  from the box alone); --mirror 1 adds a second fit on the mirrored face region, averaged\n"
+    "  largest box's fit) is the face. A box is placed by the model's detection lead (if it has\n"
+    "  one; --model-lead 0: by the cascade's first K stages, default 1), then the whole cascade\n"
+    "  runs again from the mean shape aligned to it (--lead-stages 0: the cascade from the box\n"
+    "  alone); --mirror 1 adds a second fit on the mirrored face region, averaged\n"
     "  (of its last --mirror-stages K stages). When no upright box gives an accepted fit, the image is\n"
     "  searched again turned by 15 degrees each way, for tilted heads (--tilted 0: upright only).\n"
     "  --init-from-pts starts from the box of NAME.pts next to the\n"
@@ -38,7 +40,7 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 }
 
 int run_landmarks(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--mirror",
+  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
                       "--mirror-stages", "--tilted"},
                      {"--init-from-pts"});
   if (args.has("--help")) {

@@ -19,7 +19,7 @@ constexpr const char* kUsage =
     "                       [--small-starts K] [--small-iod LO,HI] [--shut-eye-starts K] [--shut-eye-lids-only]\n"
     "                       [--descriptor sift|rootsift]\n"
     "                       [--shape-prior NOISE] [--prior-every-stage] [--train-restart] [--detections CACHE.txt]\n"
-    "                       [--photometric SHARE]\n"
+    "                       [--photometric SHARE] [--lead-points P1,P2,... [--lead-iod I] [--lead-cell C]]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
     "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
@@ -39,7 +39,11 @@ constexpr const char* kUsage =
     "  detection mode restarts them (the mean shape aligned to their shape, the first stage\n"
     "  again), so the later stages train on what detection mode gives them.\n"
     "  --photometric SHARE: that share of the starts (0-1, default 0) sees its face region\n"
-    "  degraded like a webcam frame: blur, contrast, tone curve, noise, JPEG.\n";
+    "  degraded like a webcam frame: blur, contrast, tone curve, noise, JPEG.\n"
+    "  --lead-points: train a detection lead on these landmarks (0-based, ascending), on a\n"
+    "  canvas of I px between the outer eye corners (default 16) with cells of C px (default\n"
+    "  2): detection mode then places a detector box's start with it, not with the first\n"
+    "  stage, before the cascade restarts.\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -66,7 +70,8 @@ void draw_progress(int done, int total) {
 int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
-                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections", "--photometric"},
+                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections", "--photometric",
+                      "--lead-points", "--lead-iod", "--lead-cell"},
                      {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -112,6 +117,16 @@ int run_train(int argc, char** argv) {
     throw ft::cli::UsageError("--photometric wants a share between 0 and 1");
   if (o.prior_every_stage && !(o.shape_prior_noise > 0.0f))
     throw ft::cli::UsageError("--prior-every-stage needs --shape-prior NOISE > 0");
+  if (args.has("--lead-points")) {
+    o.lead_points = parse_cells(args.get("--lead-points"));
+    for (size_t i = 0; i < o.lead_points.size(); ++i)
+      if (o.lead_points[i] < 0 || o.lead_points[i] >= ft::kShapePoints || (i > 0 && o.lead_points[i] <= o.lead_points[i - 1]))
+        throw ft::cli::UsageError("--lead-points wants ascending landmark indices in 0..67");
+  }
+  if (!args.has("--lead-points") && (args.has("--lead-iod") || args.has("--lead-cell")))
+    throw ft::cli::UsageError("--lead-iod and --lead-cell need --lead-points");
+  o.lead_iod = static_cast<float>(args.get_double("--lead-iod", o.lead_iod));
+  o.lead_cell = static_cast<int>(args.get_int("--lead-cell", o.lead_cell));
   o.detector.cascade_path = args.get("--detector");
   o.detector.min_face_px = static_cast<int>(args.get_int("--min-face", o.detector.min_face_px));
   o.detection_cache = args.get("--detections");

@@ -38,13 +38,15 @@ inline float min_confidence_from_args(const Args& args) {
 }
 
 // How detection mode fits a box: --lead-stages K (default the tracker's, 1; 0 =
-// one cascade from the box), --mirror 0|1 (default 0: the tracker's with one
+// one cascade from the box), --model-lead 0|1 (default 1: the model's detection
+// lead where it has one, else the cascade's first K stages), --mirror 0|1 (default 0: the tracker's with one
 // view) and --mirror-stages K (at least 1; the mirrored view's last K stages).
 inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   BoxFitMode mode;
   long lead = args.get_int("--lead-stages", kDetectionLeadStages);
   if (lead < 0) throw UsageError("--lead-stages must be 0 or more");
   mode.lead_stages = static_cast<int>(std::min<long>(lead, SdmRegressor::kAllStages));
+  mode.model_lead = args.get_int("--model-lead", 1) != 0;
   long k = args.get_int("--mirror-stages", SdmRegressor::kAllStages);
   if (k < 1) throw UsageError("--mirror-stages must be at least 1");
   if (args.get_int("--mirror", 0) != 0) mode.mirror_stages = static_cast<int>(std::min<long>(k, SdmRegressor::kAllStages));
