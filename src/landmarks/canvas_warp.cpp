@@ -67,10 +67,12 @@ void CanvasSpans::build(const int* corner_x, const int* corner_y, int count, int
   for (int i = 0; i < count; ++i) {
     cv::Rect r = cv::Rect(corner_x[i] - half + 1, corner_y[i] - half + 1, 2 * half, 2 * half) & clip;
     if (r.empty()) continue;
-    for (int k = 0; k < words; ++k) mask_[static_cast<size_t>(k)] = bits_between(r.x, r.x + r.width, 64 * k);
+    // Only the words the square touches (one or two for the shipped cells).
+    const int k0 = r.x / 64, k1 = (r.x + r.width - 1) / 64;
+    for (int k = k0; k <= k1; ++k) mask_[static_cast<size_t>(k)] = bits_between(r.x, r.x + r.width, 64 * k);
     for (int y = r.y; y < r.y + r.height; ++y) {
       uint64_t* row = bits_.data() + static_cast<size_t>(y) * words;
-      for (int k = 0; k < words; ++k) row[k] |= mask_[static_cast<size_t>(k)];
+      for (int k = k0; k <= k1; ++k) row[k] |= mask_[static_cast<size_t>(k)];
     }
   }
   words_ = words;
@@ -83,17 +85,22 @@ void CanvasSpans::grow_from(const CanvasSpans& inner, int width, int height) {
   CV_Assert(inner.words_ <= words && inner_rows <= height);
   words_ = words;
   bits_.assign(static_cast<size_t>(height) * words, 0);
-  auto inner_word = [&](int y, int k) -> uint64_t {
-    if (y < 0 || y >= inner_rows || k < 0 || k >= inner.words_) return 0;
-    return inner.bits_[static_cast<size_t>(y) * inner.words_ + k];
+  // Inner's rows widened to `words` words after an empty row (row -1), so the
+  // loop reads a row's neighbours without bounds checks; rows outside inner
+  // read the empty one.
+  padded_.assign(static_cast<size_t>(inner_rows + 1) * words, 0);
+  for (int y = 0; y < inner_rows; ++y)
+    std::copy_n(inner.bits_.data() + static_cast<size_t>(y) * inner.words_, inner.words_,
+                padded_.data() + static_cast<size_t>(y + 1) * words);
+  auto inner_row = [&](int y) -> const uint64_t* {
+    return padded_.data() + (y < 0 || y >= inner_rows ? 0 : static_cast<size_t>(y + 1) * words);
   };
   for (int y = 0; y < height; ++y) {
     uint64_t* row = bits_.data() + static_cast<size_t>(y) * words;
+    const uint64_t *up = inner_row(y - 1), *here = inner_row(y), *down = inner_row(y + 1);
     for (int k = 0; k < words; ++k) {
-      const uint64_t here = inner_word(y, k);
-      const uint64_t left_neighbours = (here << 1) | (inner_word(y, k - 1) >> 63);
-      const uint64_t right_neighbours = (here >> 1) | (inner_word(y, k + 1) << 63);
-      row[k] = here | left_neighbours | right_neighbours | inner_word(y - 1, k) | inner_word(y + 1, k);
+      const uint64_t left = k > 0 ? here[k - 1] >> 63 : 0, right = k + 1 < words ? here[k + 1] << 63 : 0;
+      row[k] = here[k] | (here[k] << 1) | left | (here[k] >> 1) | right | up[k] | down[k];
     }
     if (width % 64) row[words - 1] &= (uint64_t{1} << (width % 64)) - 1;
   }

@@ -56,6 +56,7 @@ class CanvasSpans {
   std::vector<int> first_;  // rows + 1 offsets into spans_
   std::vector<Span> spans_;
   std::vector<uint64_t> bits_, mask_;  // covered pixels per row (words_ per row), one square's row
+  std::vector<uint64_t> padded_;       // grow_from's copy of its input, widened, after an empty row
   int words_ = 0;
 };
 
