@@ -65,8 +65,10 @@ class SdmRegressor {
   // as well as in shape; one stage corrects the pose, and the cascade from the
   // aligned reference no longer carries the box start's shape error
   // (docs/landmarks.md, "Detection mode"). Only the similarity of the lead's
-  // shape is used, so the shape prior is not applied to it. Both passes read
-  // the face region prepared once for the box's start.
+  // shape is used; the model's detection lead is not followed by the shape
+  // prior (the first stage as the lead is, as between any two stages with
+  // prior_every_stage). Both passes read the face region prepared once for the
+  // box's start.
   FitResult fit_restarted(const cv::Mat& gray, const Shape& start, int lead_stages, bool model_lead = true);
   // The cascade once more on the face region flipped left-right, started from
   // `first` (a fit on this image, mirrored), and the two shapes averaged: two
