@@ -35,8 +35,8 @@ FT_ALWAYS_INLINE void accumulate_body(const float* phi, const float* weights, in
 }
 
 // The projections below take the descriptors as they are and start each
-// output at -offset[j], offset = mean . basis (project_rows computes it once per
-// call): (d - mean) . b = d . b - mean . b, so the inner loops multiply-add
+// output at -offset[j], offset = mean . basis (mean_projection: once per call of
+// project_rows, once per model stage for project_rows_offset): (d - mean) . b = d . b - mean . b, so the inner loops multiply-add
 // straight from the descriptors, without a subtraction per input value.
 FT_ALWAYS_INLINE void project_body(const float* descriptors, const float* offset, const float* basis_t, int points,
                                    int length, int dims, float* __restrict phi) {
@@ -352,19 +352,16 @@ void accumulate_linear_half(const float* phi, const uint16_t* weights_half, cons
   accumulate_body(phi, weights, features, outputs, out);
 }
 
-void project_rows(const float* descriptors, const float* mean, const float* basis_t, int points, int length,
-                  int dims, float* phi) {
-  // offset = mean . basis, the same on every path (computed here, in the
-  // generic build) so the vector paths agree exactly.
-  constexpr int kOnStack = 256;
-  float on_stack[kOnStack];
-  std::vector<float> on_heap(dims > kOnStack ? static_cast<size_t>(dims) : 0);
-  float* offset = dims > kOnStack ? on_heap.data() : on_stack;
+void mean_projection(const float* mean, const float* basis_t, int length, int dims, float* offset) {
   std::fill(offset, offset + dims, 0.0f);
   for (int k = 0; k < length; ++k) {
     const float* row = basis_t + static_cast<long>(k) * dims;
     for (int j = 0; j < dims; ++j) offset[j] += mean[k] * row[j];
   }
+}
+
+void project_rows_offset(const float* descriptors, const float* offset, const float* basis_t, int points, int length,
+                         int dims, float* phi) {
 #if FT_HAVE_AVX2_PATH && defined(__GNUC__)
   if (cpu_has_avx512()) return project_avx512(descriptors, offset, basis_t, points, length, dims, phi);
 #endif
@@ -372,6 +369,18 @@ void project_rows(const float* descriptors, const float* mean, const float* basi
   if (cpu_has_avx2_fma()) return project_avx2(descriptors, offset, basis_t, points, length, dims, phi);
 #endif
   project_body(descriptors, offset, basis_t, points, length, dims, phi);
+}
+
+void project_rows(const float* descriptors, const float* mean, const float* basis_t, int points, int length,
+                  int dims, float* phi) {
+  // The offset is computed in the generic build (mean_projection), the same on
+  // every path, so the vector paths agree exactly.
+  constexpr int kOnStack = 256;
+  float on_stack[kOnStack];
+  std::vector<float> on_heap(dims > kOnStack ? static_cast<size_t>(dims) : 0);
+  float* offset = dims > kOnStack ? on_heap.data() : on_stack;
+  mean_projection(mean, basis_t, length, dims, offset);
+  project_rows_offset(descriptors, offset, basis_t, points, length, dims, phi);
 }
 
 }  // namespace ft

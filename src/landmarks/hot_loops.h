@@ -40,9 +40,17 @@ bool cpu_has_avx512();
 // phi[p][j] = sum_k (descriptors[p][k] - mean[k]) * basis_t[k][j] for `points`
 // descriptors of `length` values; basis_t is length x dims, row-major. Computed
 // as sum_k descriptors[p][k] * basis_t[k][j] - (mean . basis_t)[j], the second
-// term once per call.
+// term once per call (mean_projection, then project_rows_offset).
 void project_rows(const float* descriptors, const float* mean, const float* basis_t, int points, int length,
                   int dims, float* phi);
+
+// offset[j] = sum_k mean[k] * basis_t[k][j]: the term project_rows subtracts,
+// for a caller that projects through one basis many times (a model's stage).
+void mean_projection(const float* mean, const float* basis_t, int length, int dims, float* offset);
+
+// project_rows with that term given: the same result, bit for bit.
+void project_rows_offset(const float* descriptors, const float* offset, const float* basis_t, int points, int length,
+                         int dims, float* phi);
 
 // out[j] += sum_k phi[k] * weights[k][j]: weights is features x outputs, row-major.
 void accumulate_linear(const float* phi, const float* weights, int features, int outputs, float* out);

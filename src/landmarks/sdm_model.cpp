@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "common/error.h"
+#include "landmarks/hot_loops.h"
 
 namespace ft {
 
@@ -136,6 +137,7 @@ SdmStage read_stage(Reader& r, uint32_t version, std::vector<int> points = {}) {
   r.floats(s.pca_mean.data(), kDescriptorSize, "PCA mean");
   s.pca_basis.resize(kDescriptorSize, dims);
   r.floats(s.pca_basis.data(), static_cast<size_t>(s.pca_basis.size()), "PCA basis");
+  set_pca_offset(s);
   int rank = static_cast<int>(r.count("stage rank", 1, 2 * kShapePoints));
   s.weights.resize(s.point_count() * dims, rank);
   r.floats(s.weights.data(), static_cast<size_t>(s.weights.size()), "stage weights");
@@ -312,6 +314,12 @@ bool pack_half_weights(SdmStage& stage) {
   const uint16_t* bits = halves.ptr<uint16_t>();
   stage.weights_half.assign(bits, bits + halves.total());
   return true;
+}
+
+void set_pca_offset(SdmStage& stage) {
+  stage.pca_offset.resize(stage.dims());
+  mean_projection(stage.pca_mean.data(), stage.pca_basis.data(), kDescriptorSize, stage.dims(),
+                  stage.pca_offset.data());
 }
 
 uint64_t fnv1a64(const char* data, size_t size) {

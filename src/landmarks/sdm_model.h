@@ -53,6 +53,10 @@ struct SdmStage {
   DescriptorNorm norm = DescriptorNorm::kSift;    // how the stage's descriptors are normalised
   FaceFrame frame;                                // this stage's canvas (coarse stages use a smaller one)
   Eigen::VectorXf pca_mean;                       // kDescriptorSize
+  // pca_mean projected through pca_basis (hot_loops.h, mean_projection): what
+  // every projection subtracts, derived once with the PCA (set_pca_offset()),
+  // not stored in the file.
+  Eigen::VectorXf pca_offset;
   // Both stored input-major (the layout the hot loops stream through).
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> pca_basis;  // 128 x dims
   Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> weights;    // (68 * dims) x rank
@@ -98,6 +102,9 @@ struct SdmModel {
 // if a weight is beyond the half-float range (|w| > 65504), which no trained
 // stage comes near.
 bool pack_half_weights(SdmStage& stage);
+
+// Fills stage.pca_offset from stage.pca_mean and stage.pca_basis.
+void set_pca_offset(SdmStage& stage);
 
 // `version` may name an older format, for facetrack builds that read only
 // that one; contents it cannot hold (a kRootSift stage in version 1, a shape

@@ -9,8 +9,12 @@
 namespace ft {
 
 void project_descriptors(const SdmStage& stage, const float* descriptors, float* phi) {
-  project_rows(descriptors, stage.pca_mean.data(), stage.pca_basis.data(), stage.point_count(), kDescriptorSize,
-               stage.dims(), phi);
+  if (stage.pca_offset.size() == stage.dims())
+    project_rows_offset(descriptors, stage.pca_offset.data(), stage.pca_basis.data(), stage.point_count(),
+                        kDescriptorSize, stage.dims(), phi);
+  else  // a stage built in memory whose offset was never set (tests)
+    project_rows(descriptors, stage.pca_mean.data(), stage.pca_basis.data(), stage.point_count(), kDescriptorSize,
+                 stage.dims(), phi);
 }
 
 Shape apply_stage(const SdmStage& stage, const StageInput& input, const float* phi) {

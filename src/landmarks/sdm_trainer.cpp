@@ -230,6 +230,7 @@ void fit_pca(const std::vector<float>& descriptors, int dims, SdmStage& stage) {
     int idx = kDescriptorSize - 1 - k;
     stage.pca_basis.col(k) = (eig.eigenvectors().col(idx) / std::sqrt(std::max(values(idx), floor))).cast<float>();
   }
+  set_pca_offset(stage);
 }
 
 // Ridge regression of Y on [X, 1]: returns W (features x outputs) and the bias.

@@ -37,6 +37,23 @@ TEST(HotLoops, ProjectionMatchesTheMatrixProduct) {
   expect_projection_matches(3, 128, 32);   // fewer points than a group of four
 }
 
+// A model stage keeps the mean's projection (SdmStage::pca_offset); projecting
+// with it gives what project_rows gives, bit for bit.
+TEST(HotLoops, ProjectionFromAKeptOffsetIsTheSame) {
+  for (int dims : {32, 48, 20}) {
+    RowMat descriptors = RowMat::Random(68, 128);
+    Eigen::RowVectorXf mean = Eigen::RowVectorXf::Random(128);
+    RowMat basis_t = RowMat::Random(128, dims);
+    Eigen::RowVectorXf offset(dims);
+    ft::mean_projection(mean.data(), basis_t.data(), 128, dims, offset.data());
+    EXPECT_LT((offset - mean * basis_t).cwiseAbs().maxCoeff(), 1e-3f);
+    RowMat direct(68, dims), kept(68, dims);
+    ft::project_rows(descriptors.data(), mean.data(), basis_t.data(), 68, 128, dims, direct.data());
+    ft::project_rows_offset(descriptors.data(), offset.data(), basis_t.data(), 68, 128, dims, kept.data());
+    EXPECT_EQ(direct, kept) << "dims " << dims;
+  }
+}
+
 TEST(HotLoops, LinearUpdateAddsTheProduct) {
   // Output widths of the shipped models (rank 40 or 64, 136 coordinates) and
   // ones that leave 8-wide and single-column tails.

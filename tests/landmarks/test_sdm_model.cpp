@@ -88,6 +88,12 @@ TEST(SdmModel, RoundTripKeepsEveryField) {
     EXPECT_EQ(back.stages[t].out_basis, m.stages[t].out_basis);
     EXPECT_EQ(back.stages[t].bias, m.stages[t].bias);
     EXPECT_EQ(back.stages[t].pca_mean, m.stages[t].pca_mean);
+    // The mean's projection is derived on load, not stored.
+    ASSERT_EQ(back.stages[t].pca_offset.size(), back.stages[t].dims());
+    EXPECT_LT((back.stages[t].pca_offset.transpose() - m.stages[t].pca_mean.transpose() * m.stages[t].pca_basis)
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-3f);
   }
   EXPECT_EQ(back.confidence.weights, m.confidence.weights);
   EXPECT_EQ(back.confidence.logistic_a, 3.0f);
