@@ -1016,10 +1016,8 @@ SdmModel Trainer::run(TrainReport& report) {
     if (!(iod >= 8.0f && iod <= 200.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "canvas inter-ocular distances must be in 8..200 px");
   for (int c : opt_.cells)
     if (c < 1 || c > kMaxCell) throw Error(FT_ERR_INVALID_ARGUMENT, "cell sizes must be in 1..16");
-  for (size_t i = 0; i < opt_.lead_points.size(); ++i)
-    if (opt_.lead_points[i] < 0 || opt_.lead_points[i] >= kShapePoints ||
-        (i > 0 && opt_.lead_points[i] <= opt_.lead_points[i - 1]))
-      throw Error(FT_ERR_INVALID_ARGUMENT, "the detection lead's points must be ascending landmark indices in 0..67");
+  if (!valid_lead_points(opt_.lead_points))
+    throw Error(FT_ERR_INVALID_ARGUMENT, "the detection lead's points must be ascending landmark indices in 0..67");
   if (!(opt_.lead_iod >= 8.0f && opt_.lead_iod <= 200.0f))
     throw Error(FT_ERR_INVALID_ARGUMENT, "the detection lead's canvas inter-ocular distance must be in 8..200 px");
   if (opt_.lead_cell < 1 || opt_.lead_cell > kMaxCell)
@@ -1122,6 +1120,12 @@ std::vector<float> default_iods(int stages) {
   std::vector<float> iods;
   for (int t = 0; t < stages; ++t) iods.push_back(schedule[std::min(t, 7)]);
   return iods;
+}
+
+bool valid_lead_points(const std::vector<int>& points) {
+  for (size_t i = 0; i < points.size(); ++i)
+    if (points[i] < 0 || points[i] >= kShapePoints || (i > 0 && points[i] <= points[i - 1])) return false;
+  return true;
 }
 
 SdmModel train_sdm(const TrainOptions& options, TrainReport* report) {

@@ -102,6 +102,10 @@ struct TrainReport {
 
 SdmModel train_sdm(const TrainOptions& options, TrainReport* report = nullptr);
 
+// What TrainOptions::lead_points must be: landmark indices in 0..67, strictly
+// ascending (an empty list is no lead).
+bool valid_lead_points(const std::vector<int>& points);
+
 // Default schedules, coarse to fine.
 std::vector<int> default_cells(int stages);
 std::vector<float> default_iods(int stages);

@@ -119,9 +119,8 @@ int run_train(int argc, char** argv) {
     throw ft::cli::UsageError("--prior-every-stage needs --shape-prior NOISE > 0");
   if (args.has("--lead-points")) {
     o.lead_points = parse_cells(args.get("--lead-points"));
-    for (size_t i = 0; i < o.lead_points.size(); ++i)
-      if (o.lead_points[i] < 0 || o.lead_points[i] >= ft::kShapePoints || (i > 0 && o.lead_points[i] <= o.lead_points[i - 1]))
-        throw ft::cli::UsageError("--lead-points wants ascending landmark indices in 0..67");
+    if (!ft::valid_lead_points(o.lead_points))
+      throw ft::cli::UsageError("--lead-points wants ascending landmark indices in 0..67");
   }
   if (!args.has("--lead-points") && (args.has("--lead-iod") || args.has("--lead-cell")))
     throw ft::cli::UsageError("--lead-iod and --lead-cell need --lead-points");
