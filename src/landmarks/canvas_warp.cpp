@@ -159,9 +159,8 @@ void warp_row_scalar(const cv::Mat& image, float sx0, float sy0, float a, float 
 
 #if FT_HAVE_AVX2_PATH
 // The same, eight pixels per step: each pixel's two horizontal neighbours come
-// from one 32-bit gather per image row. Reads up to 2 bytes past the right end of
-// the image's last row (the caller checks that this memory exists) and writes
-// up to 7 floats past `end`.
+// from one 32-bit gather per image row. Requires an image of at least 2 rows and
+// 4 columns; writes up to 7 floats past `end`.
 FT_TARGET_AVX2 void warp_row_avx2(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin, int end,
                                   float* out) {
   const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
@@ -170,7 +169,7 @@ FT_TARGET_AVX2 void warp_row_avx2(const cv::Mat& image, float sx0, float sy0, fl
   const __m256 max_y = _mm256_set1_ps(static_cast<float>(image.rows - 1));
   const __m256i last_ix = _mm256_set1_epi32(image.cols - 2), last_iy = _mm256_set1_epi32(image.rows - 2);
   const __m256i step = _mm256_set1_epi32(static_cast<int>(image.step[0]));
-  const __m256i low_byte = _mm256_set1_epi32(0xff);
+  const __m256i low_byte = _mm256_set1_epi32(0xff), two = _mm256_set1_epi32(2), zero_i = _mm256_setzero_si256();
   const __m256 va = _mm256_set1_ps(a), vb = _mm256_set1_ps(b);
   const __m256 vsx0 = _mm256_set1_ps(sx0), vsy0 = _mm256_set1_ps(sy0);
   const int* top_row = reinterpret_cast<const int*>(image.data);
@@ -185,8 +184,14 @@ FT_TARGET_AVX2 void warp_row_avx2(const cv::Mat& image, float sx0, float sy0, fl
     const __m256 fx = _mm256_sub_ps(sx, _mm256_cvtepi32_ps(ix));
     const __m256 fy = _mm256_sub_ps(sy, _mm256_cvtepi32_ps(iy));
     const __m256i offset = _mm256_add_epi32(_mm256_mullo_epi32(iy, step), ix);
-    const __m256i top = _mm256_i32gather_epi32(top_row, offset, 1);
-    const __m256i bottom = _mm256_i32gather_epi32(bottom_row, offset, 1);
+    // Each gather reads the 4 bytes ending one past the pixel's right
+    // neighbour (2 bytes before the pixel), or the image's first 4 for the
+    // first two pixels, and shifts the pixel into the low byte: no read leaves
+    // the image, wherever its memory ends.
+    const __m256i start = _mm256_max_epi32(_mm256_sub_epi32(offset, two), zero_i);
+    const __m256i shift = _mm256_slli_epi32(_mm256_sub_epi32(offset, start), 3);
+    const __m256i top = _mm256_srlv_epi32(_mm256_i32gather_epi32(top_row, start, 1), shift);
+    const __m256i bottom = _mm256_srlv_epi32(_mm256_i32gather_epi32(bottom_row, start, 1), shift);
     const __m256 p00 = _mm256_cvtepi32_ps(_mm256_and_si256(top, low_byte));
     const __m256 p01 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(top, 8), low_byte));
     const __m256 p10 = _mm256_cvtepi32_ps(_mm256_and_si256(bottom, low_byte));
@@ -198,27 +203,14 @@ FT_TARGET_AVX2 void warp_row_avx2(const cv::Mat& image, float sx0, float sy0, fl
 }
 #endif
 
-// True when a 4-byte read at the last sample position stays inside the image's
-// allocation (views into a larger image, or buffers made with a margin).
-bool gathers_stay_inside(const cv::Mat& image) {
-  const uint8_t* last = image.ptr<uint8_t>(image.rows - 1) + (image.cols - 2);
-  return last + 4 <= image.dataend;
-}
-
 }  // namespace
-
-cv::Mat image_with_margin(cv::Size size, cv::Mat& storage) {
-  if (storage.rows != size.height + 1 || storage.cols != size.width || storage.type() != CV_8UC1)
-    storage.create(size.height + 1, size.width, CV_8UC1);
-  return storage.rowRange(0, size.height);
-}
 
 void warp_spans(const cv::Mat& image, const Similarity& canvas_to_image, const CanvasSpans& spans, float* canvas,
                 size_t stride) {
   CV_Assert(image.type() == CV_8UC1 && image.cols >= 2 && image.rows >= 2);
   const float a = canvas_to_image.a, b = canvas_to_image.b;
 #if FT_HAVE_AVX2_PATH
-  const bool vector = cpu_has_avx2_fma() && gathers_stay_inside(image) &&
+  const bool vector = cpu_has_avx2_fma() && image.cols >= 4 &&
                       image.step[0] * static_cast<size_t>(image.rows) < (size_t{1} << 30);
 #endif
   for (int y = 0; y < spans.rows(); ++y) {

@@ -60,12 +60,6 @@ class CanvasSpans {
   int words_ = 0;
 };
 
-// A CV_8UC1 image of `size` in `storage` (re-allocated only when its size
-// differs), whose allocation extends one row past the image: warp_spans()
-// takes its vector path on such images (on others only when the memory after
-// the last row happens to belong to the allocation, e.g. a view into a frame).
-cv::Mat image_with_margin(cv::Size size, cv::Mat& storage);
-
 // canvas[y * stride + x] = image sampled at canvas_to_image(x, y) for every
 // pixel (x, y) of `spans`.
 void warp_spans(const cv::Mat& image, const Similarity& canvas_to_image, const CanvasSpans& spans, float* canvas,

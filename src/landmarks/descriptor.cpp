@@ -7,6 +7,10 @@
 
 #include "landmarks/hot_loops.h"
 
+#if FT_HAVE_AVX2_PATH
+#include <immintrin.h>
+#endif
+
 namespace ft {
 
 namespace {
@@ -309,6 +313,86 @@ void split_row(const float* mag, const float* angle, int w, float* out) {
   split_row_scalar(mag, angle, w, out);
 }
 
+#if FT_HAVE_AVX2_PATH
+// GCC 12 warns inside its own AVX-512 headers (the self-initialised
+// _mm512_undefined_ps() behind sqrt, min, max, permutes and extracts) that a
+// value "may be used uninitialized": a false positive, silenced for these loops.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// gradient_row and split_row in one pass of 16 pixels per step, for AVX-512:
+// the gradients and angles as in gradient_row_body (the same selects, as mask
+// blends), then each pair of pixels' 8 bins as one 16-float register, from the
+// pair's angle and magnitude spread over the register's two halves. Writes only
+// the pixels [begin, end) (masked stores); reads the rows from begin - 1 to
+// end + 16, like the AVX2 gradient loop.
+// sqrt(x) for x >= 0 and 1 / x for x > 0 to within a few float roundings:
+// the 14-bit hardware estimates refined by one Newton step. vsqrtps and vdivps
+// on 16 floats take 6-12 cycles each where these take a few instructions that
+// pipeline, and the loops below wait on them.
+FT_TARGET_AVX512 FT_ALWAYS_INLINE __m512 sqrt_512(__m512 x) {
+  const __m512 r = _mm512_rsqrt14_ps(x);  // +inf at 0: masked out below
+  const __m512 xr = _mm512_mul_ps(x, r);
+  // sqrt(x) ~ x r (1.5 - 0.5 x r^2)
+  const __m512 refined = _mm512_mul_ps(_mm512_mul_ps(xr, _mm512_set1_ps(0.5f)),
+                                       _mm512_fnmadd_ps(xr, r, _mm512_set1_ps(3.0f)));
+  return _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(x, _mm512_setzero_ps(), _CMP_GT_OQ), refined);
+}
+
+FT_TARGET_AVX512 FT_ALWAYS_INLINE __m512 reciprocal_512(__m512 x) {
+  const __m512 r = _mm512_rcp14_ps(x);
+  return _mm512_mul_ps(r, _mm512_fnmadd_ps(x, r, _mm512_set1_ps(2.0f)));  // r (2 - x r)
+}
+
+// The 8 bins of pixels 2p (low half) and 2p + 1 (high half) of a step: each
+// bin o gets max(0, mag - mag * d), d the circular distance from the angle
+// (in bins) to o, which is mag * max(0, 1 - d) as in split_row.
+FT_TARGET_AVX512 FT_ALWAYS_INLINE __m512 pair_planes(__m512 angle, __m512 mag, int p) {
+  const __m512 pair_bins = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 0, 1, 2, 3, 4, 5, 6, 7);
+  const __m512i pick = _mm512_add_epi32(_mm512_set1_epi32(2 * p),
+                                        _mm512_setr_epi32(0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1));
+  const __m512 m = _mm512_permutexvar_ps(pick, mag);
+  __m512 d = _mm512_abs_ps(_mm512_sub_ps(_mm512_permutexvar_ps(pick, angle), pair_bins));
+  d = _mm512_min_ps(d, _mm512_sub_ps(_mm512_set1_ps(static_cast<float>(kOrientationBins)), d));
+  return _mm512_max_ps(_mm512_fnmadd_ps(m, d, m), _mm512_setzero_ps());
+}
+
+FT_TARGET_AVX512 void planes_row_avx512(const float* up, const float* row, const float* down, int begin, int end,
+                                        float* out) {
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 to_bins = _mm512_set1_ps(static_cast<float>(kOrientationBins) / kTwoPi);
+  const __m512 half_pi = _mm512_set1_ps(1.57079637f), pi = _mm512_set1_ps(3.14159274f);
+  const __m512 two_pi = _mm512_set1_ps(kTwoPi);
+  for (int x0 = begin; x0 < end; x0 += 16) {
+    const __m512 gx = _mm512_sub_ps(_mm512_loadu_ps(row + x0 + 1), _mm512_loadu_ps(row + x0 - 1));
+    const __m512 gy = _mm512_sub_ps(_mm512_loadu_ps(down + x0), _mm512_loadu_ps(up + x0));
+    const __m512 mag = sqrt_512(_mm512_fmadd_ps(gx, gx, _mm512_mul_ps(gy, gy)));
+    const __m512 ax = _mm512_abs_ps(gx), ay = _mm512_abs_ps(gy);
+    const __mmask16 steep = _mm512_cmp_ps_mask(ay, ax, _CMP_GT_OQ);
+    const __m512 mx = _mm512_mask_blend_ps(steep, ax, ay), mn = _mm512_mask_blend_ps(steep, ay, ax);
+    const __m512 a = _mm512_mul_ps(mn, reciprocal_512(_mm512_add_ps(mx, _mm512_set1_ps(1e-20f))));
+    const __m512 s = _mm512_mul_ps(a, a);
+    __m512 poly = _mm512_fmadd_ps(_mm512_set1_ps(-0.0464964749f), s, _mm512_set1_ps(0.15931422f));
+    poly = _mm512_fmsub_ps(poly, s, _mm512_set1_ps(0.327622764f));
+    __m512 r = _mm512_fmadd_ps(_mm512_mul_ps(poly, s), a, a);
+    r = _mm512_mask_sub_ps(r, steep, half_pi, r);
+    r = _mm512_mask_sub_ps(r, _mm512_cmp_ps_mask(gx, zero, _CMP_LT_OQ), pi, r);
+    r = _mm512_mask_sub_ps(r, _mm512_cmp_ps_mask(gy, zero, _CMP_LT_OQ), two_pi, r);
+    r = _mm512_mask_sub_ps(r, _mm512_cmp_ps_mask(r, two_pi, _CMP_GE_OQ), r, two_pi);
+    const __m512 angle = _mm512_mul_ps(r, to_bins);
+    float* dst = out + static_cast<size_t>(x0) * kOrientationBins;
+    if (end - x0 >= 16) {
+#pragma GCC unroll 8
+      for (int p = 0; p < 8; ++p) _mm512_storeu_ps(dst + 16 * p, pair_planes(angle, mag, p));
+    } else {
+      const int pixels = end - x0;
+      for (int p = 0; 2 * p < pixels; ++p)
+        _mm512_mask_storeu_ps(dst + 16 * p, 2 * p + 2 <= pixels ? 0xffff : 0x00ff, pair_planes(angle, mag, p));
+    }
+  }
+}
+#pragma GCC diagnostic pop
+#endif
+
 }  // namespace
 
 float fast_angle(float y, float x) { return angle_of(y, x); }
@@ -337,12 +421,21 @@ void OrientationPlanes::compute(const float* canvas, size_t stride, int width, i
   float* __restrict mag = magnitude_.data();
   float* __restrict angle = angle_.data();
   const int last_row = std::min(height - 1, spans.rows());
+#if FT_HAVE_AVX2_PATH
+  const bool avx512 = cpu_has_avx512();
+#endif
   for (int y = 1; y < last_row; ++y) {
     const float* row = canvas + static_cast<size_t>(y) * stride;
     float* out = &data_[static_cast<size_t>(y) * width * kOrientationBins];
     for (const Span* s = spans.begin(y); s != spans.end(y); ++s) {
       const int begin = std::max(s->begin, 1), end = std::min(s->end, width - 1);
       if (begin >= end) continue;
+#if FT_HAVE_AVX2_PATH
+      if (avx512) {
+        planes_row_avx512(row - stride, row, row + stride, begin, end, out);
+        continue;
+      }
+#endif
       gradient_row(row - stride, row, row + stride, begin, end, mag, angle);
       split_row(mag + begin, angle + begin, end - begin, out + static_cast<size_t>(begin) * kOrientationBins);
     }
@@ -418,11 +511,202 @@ FT_TARGET_AVX2 void describe_avx2(const OrientationPlanes& planes, int corner_x,
 }
 #endif
 
+#if FT_HAVE_AVX2_PATH
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // as for planes_row_avx512
+// The AVX-512 loops: two pixels' 8 bins in one 16-float register, so each
+// multiply-add, load and store covers two pixels, and the per-pixel weights
+// come as one 16-float load from a table that repeats each weight 8 times.
+
+// rep[cx][i] = the weight of patch offset i in cell column cx, 8 times; one row
+// more than the patch so a pair load at the last offset reads a zero weight.
+struct RepeatedAxisWeights {
+  alignas(64) float rep[4][4 * kMaxCell + 1][kOrientationBins];
+};
+
+const RepeatedAxisWeights& repeated_axis_weights(int cell) {
+  static const std::array<RepeatedAxisWeights, kMaxCell + 1>* table = [] {
+    auto* t = new std::array<RepeatedAxisWeights, kMaxCell + 1>{};  // 140 KB: built on the AVX-512 path only
+    for (int c = 1; c <= kMaxCell; ++c) {
+      const AxisWeights& w = axis_weights(c);
+      for (int cx = 0; cx < 4; ++cx)
+        for (int i = 0; i < 4 * c; ++i) std::fill_n((*t)[c].rep[cx][i], kOrientationBins, w.w[cx][i]);
+    }
+    return t;
+  }();
+  return (*table)[cell];
+}
+
+struct FourRows512 {
+  __m512 r0, r1, r2, r3;
+};
+
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void clear(FourRows512& a) {
+  a.r0 = a.r1 = a.r2 = a.r3 = _mm512_setzero_ps();
+}
+
+// Pixels i and i + 1 of four rows (v0..v3), weighted into cell columns K - 1
+// (left) and K (right).
+template <int K>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void add_pair_512(const RepeatedAxisWeights& w, int i, __m512 v0, __m512 v1,
+                                                    __m512 v2, __m512 v3, FourRows512& left, FourRows512& right) {
+  if constexpr (K >= 1) {
+    const __m512 wl = _mm512_loadu_ps(w.rep[K - 1][i]);
+    left.r0 = _mm512_fmadd_ps(wl, v0, left.r0), left.r1 = _mm512_fmadd_ps(wl, v1, left.r1);
+    left.r2 = _mm512_fmadd_ps(wl, v2, left.r2), left.r3 = _mm512_fmadd_ps(wl, v3, left.r3);
+  }
+  if constexpr (K <= 3) {
+    const __m512 wr = _mm512_loadu_ps(w.rep[K][i]);
+    right.r0 = _mm512_fmadd_ps(wr, v0, right.r0), right.r1 = _mm512_fmadd_ps(wr, v1, right.r1);
+    right.r2 = _mm512_fmadd_ps(wr, v2, right.r2), right.r3 = _mm512_fmadd_ps(wr, v3, right.r3);
+  }
+}
+
+// segment_of_four_rows with pixels i and i + 1 in one register; an odd last
+// pixel is loaded alone (the other half masked to zero, so nothing past the
+// segment is read).
+template <int K>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void segment_of_four_rows_512(const float* const* rows,
+                                                                const RepeatedAxisWeights& w, int begin, int end,
+                                                                FourRows512& left, FourRows512& right) {
+  const float *p0 = rows[0], *p1 = rows[1], *p2 = rows[2], *p3 = rows[3];
+  int i = begin;
+  for (; i + 2 <= end; i += 2) {
+    const size_t at = static_cast<size_t>(i) * kOrientationBins;
+    add_pair_512<K>(w, i, _mm512_loadu_ps(p0 + at), _mm512_loadu_ps(p1 + at), _mm512_loadu_ps(p2 + at),
+                    _mm512_loadu_ps(p3 + at), left, right);
+  }
+  if (i < end) {
+    const size_t at = static_cast<size_t>(i) * kOrientationBins;
+    const __mmask16 one = 0x00ff;
+    add_pair_512<K>(w, i, _mm512_maskz_loadu_ps(one, p0 + at), _mm512_maskz_loadu_ps(one, p1 + at),
+                    _mm512_maskz_loadu_ps(one, p2 + at), _mm512_maskz_loadu_ps(one, p3 + at), left, right);
+  }
+}
+
+// The histogram in registers: hist[cy][pair] holds cell row cy, cell columns
+// 2 * pair and 2 * pair + 1 (16 floats, the layout of the output).
+struct Histogram512 {
+  __m512 h[4][2];
+};
+
+// Two columns' accumulators of one row (each: two pixels' halves) folded into
+// one register: column A's 8 bins in the low half, column B's in the high half.
+FT_TARGET_AVX512 FT_ALWAYS_INLINE __m512 fold_pair(__m512 a, __m512 b) {
+  const __m512 low_halves = _mm512_shuffle_f32x4(a, b, 0x44), high_halves = _mm512_shuffle_f32x4(a, b, 0xee);
+  return _mm512_add_ps(low_halves, high_halves);
+}
+
+// Spreads the column pair's sums of the four rows r .. r + 3 over the cell
+// rows with their row weights (zero outside a cell row's tent): all in registers.
+// (Through memory, the 8-bin stores and 16-float reloads of the sums had missed
+// store-to-load forwarding on every row.)
+template <int Pair>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void spread_pair(const AxisWeights& w, int r, const FourRows512& a,
+                                                   const FourRows512& b, Histogram512& hist) {
+  const __m512 s[4] = {fold_pair(a.r0, b.r0), fold_pair(a.r1, b.r1), fold_pair(a.r2, b.r2), fold_pair(a.r3, b.r3)};
+#pragma GCC unroll 4
+  for (int q = 0; q < 4; ++q)
+#pragma GCC unroll 4
+    for (int cy = 0; cy < 4; ++cy)
+      hist.h[cy][Pair] = _mm512_fmadd_ps(_mm512_set1_ps(w.w[cy][r + q]), s[q], hist.h[cy][Pair]);
+}
+
+// Patch rows r .. r + 3 into the histogram: the four cell columns' sums by
+// segments (column K - 1 and K in segment K), each pair spread as soon as both
+// its columns are complete.
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void four_rows_512(const float* const* rows, const AxisWeights& w,
+                                                     const RepeatedAxisWeights& rep, int r, int begin, int end,
+                                                     Histogram512& hist) {
+  auto lo = [&](int k) { return std::max(w.segment_begin[k], begin); };
+  auto hi = [&](int k) { return std::min(w.segment_begin[k + 1], end); };
+  FourRows512 c0, c1, c2, c3;
+  clear(c0), clear(c1), clear(c2), clear(c3);
+  segment_of_four_rows_512<0>(rows, rep, lo(0), hi(0), c3, c0);  // (no left column: c3 untouched)
+  segment_of_four_rows_512<1>(rows, rep, lo(1), hi(1), c0, c1);
+  segment_of_four_rows_512<2>(rows, rep, lo(2), hi(2), c1, c2);
+  spread_pair<0>(w, r, c0, c1, hist);
+  segment_of_four_rows_512<3>(rows, rep, lo(3), hi(3), c2, c3);
+  segment_of_four_rows_512<4>(rows, rep, lo(4), hi(4), c3, c0);  // (no right column: c0 untouched)
+  spread_pair<1>(w, r, c2, c3, hist);
+}
+
+// One patch row through the generic loops, into the histogram in memory (the
+// patch rows the blocks of four leave over at the canvas border).
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void one_row_512(const OrientationPlanes& planes, const AxisWeights& w, int x0,
+                                                   int y, int r, int begin, int end, float* out) {
+  float sums[4][kOrientationBins];
+  row_cell_sums(planes.pixel(x0, y), w.w, begin, end, sums);
+  auto hist = reinterpret_cast<float (*)[4][kOrientationBins]>(out);
+  for (int cy = 0; cy < 4; ++cy)
+    if (w.w[cy][r] != 0.0f)
+      for (int cx = 0; cx < 4; ++cx) add_scaled8(hist[cy][cx], sums[cx], w.w[cy][r]);
+}
+
+FT_TARGET_AVX512 FT_ALWAYS_INLINE float sum_of_squares_512(const __m512 (&v)[8]) {
+  __m512 a = _mm512_mul_ps(v[0], v[0]), b = _mm512_mul_ps(v[1], v[1]);
+  for (int k = 2; k < 8; k += 2) a = _mm512_fmadd_ps(v[k], v[k], a), b = _mm512_fmadd_ps(v[k + 1], v[k + 1], b);
+  return _mm512_reduce_add_ps(_mm512_add_ps(a, b));
+}
+
+// normalise_body on the 128 values in registers, one load and one store of
+// each: the generic version's passes over memory, each waiting on the sums of
+// the pass before, had cost as much as a quarter of the descriptor.
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void normalise_512(float* d, DescriptorNorm norm) {
+  __m512 v[8];
+  for (int k = 0; k < 8; ++k) v[k] = _mm512_loadu_ps(d + 16 * k);
+  const float sum = sum_of_squares_512(v);
+  if (sum < 1e-12f) {
+    std::fill(d, d + kDescriptorSize, 0.0f);
+    return;
+  }
+  const __m512 inv = _mm512_set1_ps(1.0f / std::sqrt(sum)), clip = _mm512_set1_ps(kDescriptorClip);
+  for (int k = 0; k < 8; ++k) v[k] = _mm512_min_ps(_mm512_mul_ps(v[k], inv), clip);
+  if (norm == DescriptorNorm::kRootSift) {
+    // As in normalise_body: sqrt(v / sum v), the values >= 0 and some > 0.
+    __m512 a = _mm512_add_ps(v[0], v[1]), b = _mm512_add_ps(v[2], v[3]);
+    a = _mm512_add_ps(a, _mm512_add_ps(v[4], v[5])), b = _mm512_add_ps(b, _mm512_add_ps(v[6], v[7]));
+    const __m512 inv_sum = _mm512_set1_ps(1.0f / _mm512_reduce_add_ps(_mm512_add_ps(a, b)));
+    for (int k = 0; k < 8; ++k) _mm512_storeu_ps(d + 16 * k, sqrt_512(_mm512_mul_ps(v[k], inv_sum)));
+    return;
+  }
+  const float clipped = sum_of_squares_512(v);
+  const __m512 rescale = _mm512_set1_ps(clipped < 1e-12f ? 0.0f : 1.0f / std::sqrt(clipped));
+  for (int k = 0; k < 8; ++k) _mm512_storeu_ps(d + 16 * k, _mm512_mul_ps(v[k], rescale));
+}
+
+FT_TARGET_AVX512 void describe_avx512(const OrientationPlanes& planes, int corner_x, int corner_y, int cell,
+                                      float* out, DescriptorNorm norm) {
+  const AxisWeights& w = axis_weights(cell);
+  const RepeatedAxisWeights& rep = repeated_axis_weights(cell);
+  const int side = 4 * cell;
+  const int x0 = corner_x + 1 - 2 * cell, y0 = corner_y + 1 - 2 * cell;
+  const int i_begin = std::max(0, 1 - x0), i_end = std::min(side, planes.width() - 1 - x0);
+  const int r_begin = std::max(0, 1 - y0), r_end = std::min(side, planes.height() - 1 - y0);
+  Histogram512 hist;
+  for (auto& row : hist.h) row[0] = row[1] = _mm512_setzero_ps();
+  int r = r_begin;
+  for (; r + 4 <= r_end; r += 4) {
+    const float* rows[4];
+    for (int q = 0; q < 4; ++q) rows[q] = planes.pixel(x0, y0 + r + q);
+    four_rows_512(rows, w, rep, r, i_begin, i_end, hist);
+  }
+  for (int cy = 0; cy < 4; ++cy) {
+    _mm512_storeu_ps(out + cy * 32, hist.h[cy][0]);
+    _mm512_storeu_ps(out + cy * 32 + 16, hist.h[cy][1]);
+  }
+  for (; r < r_end; ++r) one_row_512(planes, w, x0, y0 + r, r, i_begin, i_end, out);
+  normalise_512(out, norm);
+}
+#pragma GCC diagnostic pop
+#endif
+
 }  // namespace
 
 void describe_point(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out,
                     DescriptorNorm norm) {
 #if FT_HAVE_AVX2_PATH
+  if (cpu_has_avx512()) return describe_avx512(planes, corner_x, corner_y, cell, out, norm);
   if (cpu_has_avx2_fma()) return describe_avx2(planes, corner_x, corner_y, cell, out, norm);
 #endif
   describe_body(planes, corner_x, corner_y, cell, out, norm);

@@ -12,6 +12,10 @@
 // orientation split) and a Gaussian window (sigma = 2 * cell, half the patch),
 // and normalises: L2, clip at 0.2, L2 again (DescriptorNorm::kSift), optionally
 // followed by the square root of every value (kRootSift, see below).
+// Loops: AVX-512 where the CPU has it (two pixels' bins per 16-float
+// register; square roots and the angle's division by refined hardware
+// estimates), else AVX2, else portable (hot_loops.h); the three agree to float
+// rounding, well inside the fast angle's own error.
 // Requires: cell in 1..kMaxCell. Pixels outside the canvas (or on its 1-pixel
 // rim, where no central difference exists) contribute nothing.
 // Promises: finite output; an all-zero descriptor for a flat patch (no NaN).

@@ -99,7 +99,7 @@ void apply_photometric_jitter(const cv::Mat& in, const PhotometricJitter& j, cv:
     work = cv::imdecode(bytes, cv::IMREAD_GRAYSCALE);
   }
   if (out.size() == work.size() && out.type() == work.type()) {
-    work.copyTo(out);  // keeps out's allocation (image_with_margin)
+    work.copyTo(out);  // keeps out's allocation
   } else {
     out = work;
   }

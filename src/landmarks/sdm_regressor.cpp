@@ -86,8 +86,8 @@ FitResult SdmRegressor::mirror_refine(const cv::Mat& gray, const FitResult& firs
   // The flipped view works in the prepared region's pixels: flipping the region
   // (not the whole image) is cheap, and a similarity cannot express the flip.
   PreparedFace face = prepare_face(gray, first.shape, model_->frame);
-  cv::Mat flipped = image_with_margin(face.image.size(), flipped_storage_);
-  cv::flip(face.image, flipped, 1);
+  cv::flip(face.image, flipped_storage_, 1);  // reuses the buffer when the size is unchanged
+  const cv::Mat& flipped = flipped_storage_;
   PreparedFace mirrored{flipped, Similarity{}};
   const int width = flipped.cols;
   Shape local = mirror_shape(transform(face.image_to_local, first.shape), width);

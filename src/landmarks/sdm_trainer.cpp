@@ -613,8 +613,7 @@ std::optional<PhotometricJitter> Trainer::draw_jitter(int face, int start) const
 PreparedFace Trainer::prepare_sample(const Sample& s) const {
   PreparedFace face = prepare_face(train_[static_cast<size_t>(s.face)].gray, s.current, model_.frame);
   if (s.jitter && face.image.cols >= 2 && face.image.rows >= 2) {
-    cv::Mat storage;
-    cv::Mat degraded = image_with_margin(face.image.size(), storage);
+    cv::Mat degraded;
     apply_photometric_jitter(face.image, *s.jitter, degraded);
     face.image = degraded;
   }

@@ -51,9 +51,7 @@ PreparedFace prepare_face(const cv::Mat& gray, const Shape& start, const FaceFra
   }
   cv::Rect whole(0, 0, roi.cols / factor * factor, roi.rows / factor * factor);
   const float k = 1.0f / static_cast<float>(factor);
-  cv::Mat storage;
-  out.image = image_with_margin(cv::Size(whole.width / factor, whole.height / factor), storage);
-  cv::resize(roi(whole), out.image, out.image.size(), 0, 0, cv::INTER_AREA);
+  cv::resize(roi(whole), out.image, cv::Size(whole.width / factor, whole.height / factor), 0, 0, cv::INTER_AREA);
   // Area averaging by k maps pixel centres as x' = (x + 0.5) * k - 0.5.
   Similarity down;
   down.a = k;

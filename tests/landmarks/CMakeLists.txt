@@ -19,7 +19,7 @@ foreach(t test_descriptor test_canvas_warp test_hot_loops test_shape_prior)
 endforeach()
 # On CPUs with AVX-512 the default run takes its loops; these runs keep the AVX2
 # ones covered there.
-foreach(t test_descriptor test_hot_loops)
+foreach(t test_descriptor test_canvas_warp test_hot_loops)
   add_test(NAME ${t}.avx2_loops COMMAND ${t})
   set_tests_properties(${t}.avx2_loops PROPERTIES ENVIRONMENT FT_NO_AVX512=1 LABELS "unit;landmarks" TIMEOUT 600)
 endforeach()

@@ -1,9 +1,10 @@
 // The sparse canvas: the row spans the descriptor patches cover, the warp of
-// just those pixels (against cv::warpAffine, and its vector path against its
-// scalar one), and orientation planes computed on spans only (against the
-// whole-canvas computation).
+// just those pixels (against cv::warpAffine, and each path against a bilinear
+// reference up to the image's borders), and orientation planes computed on
+// spans only (against the whole-canvas computation).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -145,27 +146,46 @@ TEST(WarpSpans, MatchesOpenCVBilinearWithReplicatedBorder) {
   EXPECT_LT(worst, 1.5);
 }
 
-TEST(WarpSpans, VectorAndScalarPathsAgree) {
-  cv::Mat storage;
-  cv::Mat with_margin = ft::image_with_margin(cv::Size(77, 65), storage);  // vector path where the CPU has it
-  smooth_texture(77, 65, 3).copyTo(with_margin);
-  cv::Mat exact = with_margin.clone();  // nothing after its last row: scalar path
+// Bilinear sample of `image` at (sx, sy), border replicated, in doubles.
+double bilinear_reference(const cv::Mat& image, double sx, double sy) {
+  sx = std::clamp(sx, 0.0, image.cols - 1.0);
+  sy = std::clamp(sy, 0.0, image.rows - 1.0);
+  const int ix = std::min(static_cast<int>(sx), image.cols - 2), iy = std::min(static_cast<int>(sy), image.rows - 2);
+  const double fx = sx - ix, fy = sy - iy;
+  auto at = [&](int y, int x) { return static_cast<double>(image.at<uint8_t>(y, x)); };
+  const double top = at(iy, ix) + fx * (at(iy, ix + 1) - at(iy, ix));
+  const double bottom = at(iy + 1, ix) + fx * (at(iy + 1, ix + 1) - at(iy + 1, ix));
+  return top + fy * (bottom - top);
+}
+
+// Every path (the AVX2 loop where the CPU has it; the portable one under
+// FT_PORTABLE_LOOPS) against the reference, on an image whose memory ends with
+// its last pixel and on a view whose last row ends at its parent's: the canvas
+// reaches past all four image borders, so samples sit on the last row and
+// column, where the vector loop's reads come closest to the memory's end.
+TEST(WarpSpans, EveryPathMatchesBilinearReferenceUpToTheImageBorders) {
+  cv::Mat parent = smooth_texture(90, 80, 3);
+  const cv::Mat images[] = {smooth_texture(77, 65, 4), parent(cv::Rect(13, 15, 77, 65))};
   Corners c = random_corners(68, 90, 90, 11);
   ft::CanvasSpans spans;
   spans.build(c.x.data(), c.y.data(), 68, 7, cv::Rect(0, 0, 90, 90));
   ft::Similarity t = rotation_about(-31.0f, 0.9f, 45.0f, 45.0f, 40.0f, 30.0f);
   const size_t stride = 90 + ft::kCanvasPad;
-  std::vector<float> a(stride * 90, -1.0f), b(stride * 90, -1.0f);
-  ft::warp_spans(with_margin, t, spans, a.data(), stride);
-  ft::warp_spans(exact, t, spans, b.data(), stride);
   cv::Mat covered = covered_pixels(spans, 90, 90);
-  for (int y = 0; y < 90; ++y)
-    for (int x = 0; x < 90; ++x) {
-      if (!covered.at<uint8_t>(y, x)) continue;
-      ASSERT_NEAR(a[y * stride + x], b[y * stride + x], 1e-3) << x << "," << y;
-      ASSERT_GE(a[y * stride + x], 0.0f);
-      ASSERT_LE(a[y * stride + x], 255.0f);
-    }
+  for (const cv::Mat& image : images) {
+    ASSERT_EQ(image.ptr<uint8_t>(image.rows - 1) + image.cols, image.dataend);
+    std::vector<float> canvas(stride * 90, -1.0f);
+    ft::warp_spans(image, t, spans, canvas.data(), stride);
+    int on_border = 0;
+    for (int y = 0; y < 90; ++y)
+      for (int x = 0; x < 90; ++x) {
+        if (!covered.at<uint8_t>(y, x)) continue;
+        const cv::Point2f s = t.apply(cv::Point2f(static_cast<float>(x), static_cast<float>(y)));
+        on_border += s.x >= static_cast<float>(image.cols - 1) || s.y >= static_cast<float>(image.rows - 1);
+        ASSERT_NEAR(canvas[y * stride + x], bilinear_reference(image, s.x, s.y), 2e-3) << x << "," << y;
+      }
+    EXPECT_GT(on_border, 100);
+  }
 }
 
 TEST(WarpSpans, NonFiniteTransformGivesFiniteSamples) {
