@@ -201,6 +201,46 @@ FT_TARGET_AVX2 void warp_row_avx2(const cv::Mat& image, float sx0, float sy0, fl
     _mm256_storeu_ps(out + x, _mm256_fmadd_ps(fy, _mm256_sub_ps(u, t), t));
   }
 }
+
+FT_AVX512_WARNINGS_OFF
+// warp_row_avx2 with 16 pixels per step; the same reads, the same arithmetic
+// per pixel (so the same samples), writes up to 15 floats past `end`.
+FT_TARGET_AVX512 void warp_row_avx512(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin,
+                                      int end, float* out) {
+  const __m512 lanes = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512 zero = _mm512_setzero_ps();
+  const __m512 max_x = _mm512_set1_ps(static_cast<float>(image.cols - 1));
+  const __m512 max_y = _mm512_set1_ps(static_cast<float>(image.rows - 1));
+  const __m512i last_ix = _mm512_set1_epi32(image.cols - 2), last_iy = _mm512_set1_epi32(image.rows - 2);
+  const __m512i step = _mm512_set1_epi32(static_cast<int>(image.step[0]));
+  const __m512i low_byte = _mm512_set1_epi32(0xff), two = _mm512_set1_epi32(2), zero_i = _mm512_setzero_si512();
+  const __m512 va = _mm512_set1_ps(a), vb = _mm512_set1_ps(b);
+  const __m512 vsx0 = _mm512_set1_ps(sx0), vsy0 = _mm512_set1_ps(sy0);
+  const uint8_t* top_row = image.data;
+  const uint8_t* bottom_row = image.data + image.step[0];
+  for (int x = begin; x < end; x += 16) {
+    const __m512 xs = _mm512_add_ps(_mm512_set1_ps(static_cast<float>(x)), lanes);
+    __m512 sx = _mm512_min_ps(_mm512_max_ps(_mm512_fmadd_ps(va, xs, vsx0), zero), max_x);
+    __m512 sy = _mm512_min_ps(_mm512_max_ps(_mm512_fmadd_ps(vb, xs, vsy0), zero), max_y);
+    const __m512i ix = _mm512_min_epi32(_mm512_cvttps_epi32(sx), last_ix);
+    const __m512i iy = _mm512_min_epi32(_mm512_cvttps_epi32(sy), last_iy);
+    const __m512 fx = _mm512_sub_ps(sx, _mm512_cvtepi32_ps(ix));
+    const __m512 fy = _mm512_sub_ps(sy, _mm512_cvtepi32_ps(iy));
+    const __m512i offset = _mm512_add_epi32(_mm512_mullo_epi32(iy, step), ix);
+    const __m512i start = _mm512_max_epi32(_mm512_sub_epi32(offset, two), zero_i);
+    const __m512i shift = _mm512_slli_epi32(_mm512_sub_epi32(offset, start), 3);
+    const __m512i top = _mm512_srlv_epi32(_mm512_i32gather_epi32(start, top_row, 1), shift);
+    const __m512i bottom = _mm512_srlv_epi32(_mm512_i32gather_epi32(start, bottom_row, 1), shift);
+    const __m512 p00 = _mm512_cvtepi32_ps(_mm512_and_si512(top, low_byte));
+    const __m512 p01 = _mm512_cvtepi32_ps(_mm512_and_si512(_mm512_srli_epi32(top, 8), low_byte));
+    const __m512 p10 = _mm512_cvtepi32_ps(_mm512_and_si512(bottom, low_byte));
+    const __m512 p11 = _mm512_cvtepi32_ps(_mm512_and_si512(_mm512_srli_epi32(bottom, 8), low_byte));
+    const __m512 t = _mm512_fmadd_ps(fx, _mm512_sub_ps(p01, p00), p00);
+    const __m512 u = _mm512_fmadd_ps(fx, _mm512_sub_ps(p11, p10), p10);
+    _mm512_storeu_ps(out + x, _mm512_fmadd_ps(fy, _mm512_sub_ps(u, t), t));
+  }
+}
+FT_AVX512_WARNINGS_ON
 #endif
 
 }  // namespace
@@ -212,6 +252,7 @@ void warp_spans(const cv::Mat& image, const Similarity& canvas_to_image, const C
 #if FT_HAVE_AVX2_PATH
   const bool vector = cpu_has_avx2_fma() && image.cols >= 4 &&
                       image.step[0] * static_cast<size_t>(image.rows) < (size_t{1} << 30);
+  const bool avx512 = cpu_has_avx512();
 #endif
   for (int y = 0; y < spans.rows(); ++y) {
     const float fy = static_cast<float>(y);
@@ -220,7 +261,10 @@ void warp_spans(const cv::Mat& image, const Similarity& canvas_to_image, const C
     for (const Span* s = spans.begin(y); s != spans.end(y); ++s) {
 #if FT_HAVE_AVX2_PATH
       if (vector) {
-        warp_row_avx2(image, sx0, sy0, a, b, s->begin, s->end, out);
+        if (avx512)
+          warp_row_avx512(image, sx0, sy0, a, b, s->begin, s->end, out);
+        else
+          warp_row_avx2(image, sx0, sy0, a, b, s->begin, s->end, out);
         continue;
       }
 #endif

@@ -314,11 +314,7 @@ void split_row(const float* mag, const float* angle, int w, float* out) {
 }
 
 #if FT_HAVE_AVX2_PATH
-// GCC 12 warns inside its own AVX-512 headers (the self-initialised
-// _mm512_undefined_ps() behind sqrt, min, max, permutes and extracts) that a
-// value "may be used uninitialized": a false positive, silenced for these loops.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+FT_AVX512_WARNINGS_OFF
 // gradient_row and split_row in one pass of 16 pixels per step, for AVX-512:
 // the gradients and angles as in gradient_row_body (the same selects, as mask
 // blends), then each pair of pixels' 8 bins as one 16-float register, from the
@@ -390,7 +386,7 @@ FT_TARGET_AVX512 void planes_row_avx512(const float* up, const float* row, const
     }
   }
 }
-#pragma GCC diagnostic pop
+FT_AVX512_WARNINGS_ON
 #endif
 
 }  // namespace
@@ -512,8 +508,7 @@ FT_TARGET_AVX2 void describe_avx2(const OrientationPlanes& planes, int corner_x,
 #endif
 
 #if FT_HAVE_AVX2_PATH
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"  // as for planes_row_avx512
+FT_AVX512_WARNINGS_OFF
 // The AVX-512 loops: two pixels' 8 bins in one 16-float register, so each
 // multiply-add, load and store covers two pixels, and the per-pixel weights
 // come as one 16-float load from a table that repeats each weight 8 times.
@@ -698,7 +693,7 @@ FT_TARGET_AVX512 void describe_avx512(const OrientationPlanes& planes, int corne
   for (; r < r_end; ++r) one_row_512(planes, w, x0, y0 + r, r, i_begin, i_end, out);
   normalise_512(out, norm);
 }
-#pragma GCC diagnostic pop
+FT_AVX512_WARNINGS_ON
 #endif
 
 }  // namespace

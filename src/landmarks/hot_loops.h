@@ -23,6 +23,19 @@
 #define FT_ALWAYS_INLINE inline
 #endif
 
+// GCC 12 warns inside its own AVX-512 headers that a value "may be used
+// uninitialized" (the self-initialised _mm512_undefined_ps() behind sqrt, min,
+// max, permutes, gathers and extracts): a false positive. These bracket the
+// AVX-512 loops to silence it there only.
+#if defined(__GNUC__) && !defined(__clang__)
+#define FT_AVX512_WARNINGS_OFF \
+  _Pragma("GCC diagnostic push") _Pragma("GCC diagnostic ignored \"-Wmaybe-uninitialized\"")
+#define FT_AVX512_WARNINGS_ON _Pragma("GCC diagnostic pop")
+#else
+#define FT_AVX512_WARNINGS_OFF
+#define FT_AVX512_WARNINGS_ON
+#endif
+
 #include <cstdint>
 
 namespace ft {
