@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 #include "landmarks/hot_loops.h"
 
@@ -158,87 +159,85 @@ void warp_row_scalar(const cv::Mat& image, float sx0, float sy0, float a, float 
 }
 
 #if FT_HAVE_AVX2_PATH
-// The same, eight pixels per step: each pixel's two horizontal neighbours come
-// from one 32-bit gather per image row. Requires an image of at least 2 rows and
-// 4 columns; writes up to 7 floats past `end`.
-FT_TARGET_AVX2 void warp_row_avx2(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin, int end,
-                                  float* out) {
-  const __m256 lanes = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
-  const __m256 zero = _mm256_setzero_ps();
-  const __m256 max_x = _mm256_set1_ps(static_cast<float>(image.cols - 1));
-  const __m256 max_y = _mm256_set1_ps(static_cast<float>(image.rows - 1));
-  const __m256i last_ix = _mm256_set1_epi32(image.cols - 2), last_iy = _mm256_set1_epi32(image.rows - 2);
-  const __m256i step = _mm256_set1_epi32(static_cast<int>(image.step[0]));
-  const __m256i low_byte = _mm256_set1_epi32(0xff), two = _mm256_set1_epi32(2), zero_i = _mm256_setzero_si256();
-  const __m256 va = _mm256_set1_ps(a), vb = _mm256_set1_ps(b);
-  const __m256 vsx0 = _mm256_set1_ps(sx0), vsy0 = _mm256_set1_ps(sy0);
-  const int* top_row = reinterpret_cast<const int*>(image.data);
-  const int* bottom_row = reinterpret_cast<const int*>(image.data + image.step[0]);
-  for (int x = begin; x < end; x += 8) {
-    const __m256 xs = _mm256_add_ps(_mm256_set1_ps(static_cast<float>(x)), lanes);
-    // max_ps(v, 0) returns 0 for a NaN v (its second operand).
-    __m256 sx = _mm256_min_ps(_mm256_max_ps(_mm256_fmadd_ps(va, xs, vsx0), zero), max_x);
-    __m256 sy = _mm256_min_ps(_mm256_max_ps(_mm256_fmadd_ps(vb, xs, vsy0), zero), max_y);
-    const __m256i ix = _mm256_min_epi32(_mm256_cvttps_epi32(sx), last_ix);
-    const __m256i iy = _mm256_min_epi32(_mm256_cvttps_epi32(sy), last_iy);
-    const __m256 fx = _mm256_sub_ps(sx, _mm256_cvtepi32_ps(ix));
-    const __m256 fy = _mm256_sub_ps(sy, _mm256_cvtepi32_ps(iy));
-    const __m256i offset = _mm256_add_epi32(_mm256_mullo_epi32(iy, step), ix);
-    // Each gather reads the 4 bytes ending one past the pixel's right
-    // neighbour (2 bytes before the pixel), or the image's first 4 for the
-    // first two pixels, and shifts the pixel into the low byte: no read leaves
-    // the image, wherever its memory ends.
-    const __m256i start = _mm256_max_epi32(_mm256_sub_epi32(offset, two), zero_i);
-    const __m256i shift = _mm256_slli_epi32(_mm256_sub_epi32(offset, start), 3);
-    const __m256i top = _mm256_srlv_epi32(_mm256_i32gather_epi32(top_row, start, 1), shift);
-    const __m256i bottom = _mm256_srlv_epi32(_mm256_i32gather_epi32(bottom_row, start, 1), shift);
-    const __m256 p00 = _mm256_cvtepi32_ps(_mm256_and_si256(top, low_byte));
-    const __m256 p01 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(top, 8), low_byte));
-    const __m256 p10 = _mm256_cvtepi32_ps(_mm256_and_si256(bottom, low_byte));
-    const __m256 p11 = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(bottom, 8), low_byte));
-    const __m256 t = _mm256_fmadd_ps(fx, _mm256_sub_ps(p01, p00), p00);
-    const __m256 u = _mm256_fmadd_ps(fx, _mm256_sub_ps(p11, p10), p10);
-    _mm256_storeu_ps(out + x, _mm256_fmadd_ps(fy, _mm256_sub_ps(u, t), t));
-  }
+// The same, N pixels per step (8: AVX2, 16: AVX-512), written once with GCC's
+// vector extensions; only the gather is an intrinsic per width. Each pixel's
+// two horizontal neighbours come from one 32-bit gather per image row, of the
+// 4 bytes ending one past the right neighbour (2 bytes before the pixel), or
+// the image's first 4 for the first two pixels, shifted so the pixel lands in
+// the low byte: no read leaves the image, wherever its memory ends. Requires an
+// image of at least 2 rows and 4 columns; writes up to N - 1 floats past `end`.
+template <int N>
+struct WarpLanes {
+  typedef float Floats __attribute__((vector_size(4 * N)));
+  typedef int Ints __attribute__((vector_size(4 * N)));
+  typedef unsigned Words __attribute__((vector_size(4 * N)));
+};
+
+// (Results by reference: a function returning a wide vector would have an
+// ABI that differs between targets.)
+FT_TARGET_AVX2 inline void gather_words(const uint8_t* base, const WarpLanes<8>::Ints& at, WarpLanes<8>::Words& out) {
+  out = (WarpLanes<8>::Words)_mm256_i32gather_epi32(reinterpret_cast<const int*>(base), (__m256i)at, 1);
 }
 
 FT_AVX512_WARNINGS_OFF
-// warp_row_avx2 with 16 pixels per step; the same reads, the same arithmetic
-// per pixel (so the same samples), writes up to 15 floats past `end`.
-FT_TARGET_AVX512 void warp_row_avx512(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin,
-                                      int end, float* out) {
-  const __m512 lanes = _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  const __m512 zero = _mm512_setzero_ps();
-  const __m512 max_x = _mm512_set1_ps(static_cast<float>(image.cols - 1));
-  const __m512 max_y = _mm512_set1_ps(static_cast<float>(image.rows - 1));
-  const __m512i last_ix = _mm512_set1_epi32(image.cols - 2), last_iy = _mm512_set1_epi32(image.rows - 2);
-  const __m512i step = _mm512_set1_epi32(static_cast<int>(image.step[0]));
-  const __m512i low_byte = _mm512_set1_epi32(0xff), two = _mm512_set1_epi32(2), zero_i = _mm512_setzero_si512();
-  const __m512 va = _mm512_set1_ps(a), vb = _mm512_set1_ps(b);
-  const __m512 vsx0 = _mm512_set1_ps(sx0), vsy0 = _mm512_set1_ps(sy0);
-  const uint8_t* top_row = image.data;
+FT_TARGET_AVX512 inline void gather_words(const uint8_t* base, const WarpLanes<16>::Ints& at,
+                                          WarpLanes<16>::Words& out) {
+  out = (WarpLanes<16>::Words)_mm512_i32gather_epi32((__m512i)at, base, 1);
+}
+FT_AVX512_WARNINGS_ON
+
+template <int N>
+FT_ALWAYS_INLINE void warp_row_lanes(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin, int end,
+                                     float* out) {
+  using Floats = typename WarpLanes<N>::Floats;
+  using Ints = typename WarpLanes<N>::Ints;
+  using Words = typename WarpLanes<N>::Words;
+  Floats lanes;
+  for (int k = 0; k < N; ++k) lanes[k] = static_cast<float>(k);
+  const float max_x = static_cast<float>(image.cols - 1), max_y = static_cast<float>(image.rows - 1);
+  const int last_ix = image.cols - 2, last_iy = image.rows - 2, step = static_cast<int>(image.step[0]);
   const uint8_t* bottom_row = image.data + image.step[0];
-  for (int x = begin; x < end; x += 16) {
-    const __m512 xs = _mm512_add_ps(_mm512_set1_ps(static_cast<float>(x)), lanes);
-    __m512 sx = _mm512_min_ps(_mm512_max_ps(_mm512_fmadd_ps(va, xs, vsx0), zero), max_x);
-    __m512 sy = _mm512_min_ps(_mm512_max_ps(_mm512_fmadd_ps(vb, xs, vsy0), zero), max_y);
-    const __m512i ix = _mm512_min_epi32(_mm512_cvttps_epi32(sx), last_ix);
-    const __m512i iy = _mm512_min_epi32(_mm512_cvttps_epi32(sy), last_iy);
-    const __m512 fx = _mm512_sub_ps(sx, _mm512_cvtepi32_ps(ix));
-    const __m512 fy = _mm512_sub_ps(sy, _mm512_cvtepi32_ps(iy));
-    const __m512i offset = _mm512_add_epi32(_mm512_mullo_epi32(iy, step), ix);
-    const __m512i start = _mm512_max_epi32(_mm512_sub_epi32(offset, two), zero_i);
-    const __m512i shift = _mm512_slli_epi32(_mm512_sub_epi32(offset, start), 3);
-    const __m512i top = _mm512_srlv_epi32(_mm512_i32gather_epi32(start, top_row, 1), shift);
-    const __m512i bottom = _mm512_srlv_epi32(_mm512_i32gather_epi32(start, bottom_row, 1), shift);
-    const __m512 p00 = _mm512_cvtepi32_ps(_mm512_and_si512(top, low_byte));
-    const __m512 p01 = _mm512_cvtepi32_ps(_mm512_and_si512(_mm512_srli_epi32(top, 8), low_byte));
-    const __m512 p10 = _mm512_cvtepi32_ps(_mm512_and_si512(bottom, low_byte));
-    const __m512 p11 = _mm512_cvtepi32_ps(_mm512_and_si512(_mm512_srli_epi32(bottom, 8), low_byte));
-    const __m512 t = _mm512_fmadd_ps(fx, _mm512_sub_ps(p01, p00), p00);
-    const __m512 u = _mm512_fmadd_ps(fx, _mm512_sub_ps(p11, p10), p10);
-    _mm512_storeu_ps(out + x, _mm512_fmadd_ps(fy, _mm512_sub_ps(u, t), t));
+  for (int x = begin; x < end; x += N) {
+    const Floats xs = static_cast<float>(x) + lanes;
+    Floats sx = a * xs + sx0, sy = b * xs + sy0;
+    sx = sx > 0.0f ? sx : 0.0f;  // a NaN becomes 0
+    sy = sy > 0.0f ? sy : 0.0f;
+    sx = sx < max_x ? sx : max_x;
+    sy = sy < max_y ? sy : max_y;
+    Ints ix = __builtin_convertvector(sx, Ints), iy = __builtin_convertvector(sy, Ints);
+    ix = ix < last_ix ? ix : last_ix;
+    iy = iy < last_iy ? iy : last_iy;
+    const Floats fx = sx - __builtin_convertvector(ix, Floats), fy = sy - __builtin_convertvector(iy, Floats);
+    const Ints offset = iy * step + ix;
+    Ints start = offset - 2;
+    start = start > 0 ? start : 0;
+    const Words shift = (Words)((offset - start) * 8);
+    Words top, bottom;
+    gather_words(image.data, start, top);
+    gather_words(bottom_row, start, bottom);
+    top >>= shift;
+    bottom >>= shift;
+    const Floats p00 = __builtin_convertvector((Ints)(top & 0xffu), Floats);
+    const Floats p01 = __builtin_convertvector((Ints)((top >> 8) & 0xffu), Floats);
+    const Floats p10 = __builtin_convertvector((Ints)(bottom & 0xffu), Floats);
+    const Floats p11 = __builtin_convertvector((Ints)((bottom >> 8) & 0xffu), Floats);
+    const Floats t = p00 + fx * (p01 - p00), u = p10 + fx * (p11 - p10);
+    const Floats v = t + fy * (u - t);
+    std::memcpy(out + x, &v, sizeof(v));
   }
+}
+
+// (flatten: the body and its gathers are inlined here, into a function of the
+// gather's target; the generic body alone may not inline a target intrinsic.)
+FT_TARGET_AVX2 __attribute__((flatten)) void warp_row_avx2(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin, int end,
+                                  float* out) {
+  warp_row_lanes<8>(image, sx0, sy0, a, b, begin, end, out);
+}
+
+FT_AVX512_WARNINGS_OFF
+FT_TARGET_AVX512 __attribute__((flatten)) void warp_row_avx512(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin,
+                                      int end, float* out) {
+  warp_row_lanes<16>(image, sx0, sy0, a, b, begin, end, out);
 }
 FT_AVX512_WARNINGS_ON
 #endif
