@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <utility>
 
 #include "landmarks/hot_loops.h"
 
@@ -466,8 +467,8 @@ FT_ALWAYS_INLINE void normalise_body(float* d, DescriptorNorm norm) {
   scale_to_unit(d);
 }
 
-FT_ALWAYS_INLINE void describe_body(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out,
-                                    DescriptorNorm norm) {
+// The patch's histogram (not yet normalised) into `out`.
+FT_ALWAYS_INLINE void bin_body(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out) {
   const AxisWeights& w = axis_weights(cell);
   const int side = 4 * cell;
   const int x0 = corner_x + 1 - 2 * cell, y0 = corner_y + 1 - 2 * cell;
@@ -497,13 +498,23 @@ FT_ALWAYS_INLINE void describe_body(const OrientationPlanes& planes, int corner_
     row_cell_sums(planes.pixel(x0, y0 + r), w.w, i_begin, i_end, sums);
     spread(r, sums);
   }
-  normalise_body(out, norm);
+}
+
+// All patches binned, then all normalised: the normalisations are short chains
+// of dependent sums, square roots and divisions, and back to back the CPU
+// overlaps several of them, where after each patch's binning it had waited on
+// each in turn.
+FT_ALWAYS_INLINE void describe_points_body(const OrientationPlanes& planes, const int* corner_x, const int* corner_y,
+                                           int count, int cell, float* out, DescriptorNorm norm) {
+  for (int i = 0; i < count; ++i)
+    bin_body(planes, corner_x[i], corner_y[i], cell, out + static_cast<size_t>(i) * kDescriptorSize);
+  for (int i = 0; i < count; ++i) normalise_body(out + static_cast<size_t>(i) * kDescriptorSize, norm);
 }
 
 #if FT_HAVE_AVX2_PATH
-FT_TARGET_AVX2 void describe_avx2(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out,
-                                  DescriptorNorm norm) {
-  describe_body(planes, corner_x, corner_y, cell, out, norm);
+FT_TARGET_AVX2 void describe_points_avx2(const OrientationPlanes& planes, const int* corner_x, const int* corner_y,
+                                         int count, int cell, float* out, DescriptorNorm norm) {
+  describe_points_body(planes, corner_x, corner_y, count, cell, out, norm);
 }
 #endif
 
@@ -670,8 +681,96 @@ FT_TARGET_AVX512 FT_ALWAYS_INLINE void normalise_512(float* d, DescriptorNorm no
   for (int k = 0; k < 8; ++k) _mm512_storeu_ps(d + 16 * k, _mm512_mul_ps(v[k], rescale));
 }
 
-FT_TARGET_AVX512 void describe_avx512(const OrientationPlanes& planes, int corner_x, int corner_y, int cell,
-                                      float* out, DescriptorNorm norm) {
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void store_histogram(const Histogram512& hist, float* out) {
+  for (int cy = 0; cy < 4; ++cy) {
+    _mm512_storeu_ps(out + cy * 32, hist.h[cy][0]);
+    _mm512_storeu_ps(out + cy * 32 + 16, hist.h[cy][1]);
+  }
+}
+
+// A whole patch inside the canvas, for a cell size C known at compile time
+// (the shipped models' 3 and 4): every loop unrolled, and each pixel pair
+// multiply-added only into the cell columns, and each patch row only into the
+// cell rows, where a weight can be nonzero (decided here, at compile time), two
+// patch rows at a time. The generic loops above spend most of their time on
+// loop control and on the masked odd pixels of their segments.
+template <int C>
+struct WholePatch {
+  // Whether the tent of cell j has weight at patch offset i (make_axis_weights'
+  // tent > 0, with a margin: a weight that is exactly zero at a tent's foot
+  // costs a multiply-add, one left out would cost accuracy).
+  static constexpr bool weighs(int j, int i) {
+    const double t = (i - 2.0 * C + 0.5) / C + 1.5 - j;
+    return t > -1.0 - 1e-6 && t < 1.0 + 1e-6;
+  }
+  static constexpr bool pair_weighs(int j, int pair) { return weighs(j, 2 * pair) || weighs(j, 2 * pair + 1); }
+};
+
+struct TwoRows512 {
+  __m512 r0, r1;
+};
+
+template <int C, int Pair, int Column>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void pair_into_column(const RepeatedAxisWeights& rep, __m512 v0, __m512 v1,
+                                                        TwoRows512& acc) {
+  if constexpr (WholePatch<C>::pair_weighs(Column, Pair)) {
+    const __m512 weight = _mm512_loadu_ps(rep.rep[Column][2 * Pair]);
+    acc.r0 = _mm512_fmadd_ps(weight, v0, acc.r0);
+    acc.r1 = _mm512_fmadd_ps(weight, v1, acc.r1);
+  }
+}
+
+template <int C, int Pair>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void pair_of_two_rows(const float* row0, const float* row1,
+                                                        const RepeatedAxisWeights& rep, TwoRows512& c0,
+                                                        TwoRows512& c1, TwoRows512& c2, TwoRows512& c3) {
+  const __m512 v0 = _mm512_loadu_ps(row0 + 2 * Pair * kOrientationBins);
+  const __m512 v1 = _mm512_loadu_ps(row1 + 2 * Pair * kOrientationBins);
+  pair_into_column<C, Pair, 0>(rep, v0, v1, c0);
+  pair_into_column<C, Pair, 1>(rep, v0, v1, c1);
+  pair_into_column<C, Pair, 2>(rep, v0, v1, c2);
+  pair_into_column<C, Pair, 3>(rep, v0, v1, c3);
+}
+
+template <int C, int Row, int Cy>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void spread_into(const AxisWeights& w, __m512 s01, __m512 s23, Histogram512& hist) {
+  if constexpr (WholePatch<C>::weighs(Cy, Row)) {
+    const __m512 weight = _mm512_set1_ps(w.w[Cy][Row]);
+    hist.h[Cy][0] = _mm512_fmadd_ps(weight, s01, hist.h[Cy][0]);
+    hist.h[Cy][1] = _mm512_fmadd_ps(weight, s23, hist.h[Cy][1]);
+  }
+}
+
+template <int C, int Row>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void spread_row(const AxisWeights& w, __m512 s01, __m512 s23, Histogram512& hist) {
+  spread_into<C, Row, 0>(w, s01, s23, hist);
+  spread_into<C, Row, 1>(w, s01, s23, hist);
+  spread_into<C, Row, 2>(w, s01, s23, hist);
+  spread_into<C, Row, 3>(w, s01, s23, hist);
+}
+
+template <int C, int Block, int... Pairs>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void two_rows_whole(const OrientationPlanes& planes, int x0, int y0,
+                                                      const AxisWeights& w, const RepeatedAxisWeights& rep,
+                                                      Histogram512& hist, std::integer_sequence<int, Pairs...>) {
+  const float* row0 = planes.pixel(x0, y0 + 2 * Block);
+  const float* row1 = planes.pixel(x0, y0 + 2 * Block + 1);
+  const __m512 zero = _mm512_setzero_ps();
+  TwoRows512 c0{zero, zero}, c1{zero, zero}, c2{zero, zero}, c3{zero, zero};
+  (pair_of_two_rows<C, Pairs>(row0, row1, rep, c0, c1, c2, c3), ...);
+  spread_row<C, 2 * Block>(w, fold_pair(c0.r0, c1.r0), fold_pair(c2.r0, c3.r0), hist);
+  spread_row<C, 2 * Block + 1>(w, fold_pair(c0.r1, c1.r1), fold_pair(c2.r1, c3.r1), hist);
+}
+
+template <int C, int... Blocks>
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void whole_patch(const OrientationPlanes& planes, int x0, int y0,
+                                                   const AxisWeights& w, const RepeatedAxisWeights& rep,
+                                                   Histogram512& hist, std::integer_sequence<int, Blocks...>) {
+  (two_rows_whole<C, Blocks>(planes, x0, y0, w, rep, hist, std::make_integer_sequence<int, 2 * C>{}), ...);
+}
+
+FT_TARGET_AVX512 FT_ALWAYS_INLINE void bin_avx512(const OrientationPlanes& planes, int corner_x, int corner_y,
+                                                  int cell, float* out) {
   const AxisWeights& w = axis_weights(cell);
   const RepeatedAxisWeights& rep = repeated_axis_weights(cell);
   const int side = 4 * cell;
@@ -680,31 +779,49 @@ FT_TARGET_AVX512 void describe_avx512(const OrientationPlanes& planes, int corne
   const int r_begin = std::max(0, 1 - y0), r_end = std::min(side, planes.height() - 1 - y0);
   Histogram512 hist;
   for (auto& row : hist.h) row[0] = row[1] = _mm512_setzero_ps();
+  const bool whole = i_begin == 0 && i_end == side && r_begin == 0 && r_end == side;
+  if (whole && cell == 3) {
+    whole_patch<3>(planes, x0, y0, w, rep, hist, std::make_integer_sequence<int, 2 * 3>{});
+    return store_histogram(hist, out);
+  }
+  if (whole && cell == 4) {
+    whole_patch<4>(planes, x0, y0, w, rep, hist, std::make_integer_sequence<int, 2 * 4>{});
+    return store_histogram(hist, out);
+  }
   int r = r_begin;
   for (; r + 4 <= r_end; r += 4) {
     const float* rows[4];
     for (int q = 0; q < 4; ++q) rows[q] = planes.pixel(x0, y0 + r + q);
     four_rows_512(rows, w, rep, r, i_begin, i_end, hist);
   }
-  for (int cy = 0; cy < 4; ++cy) {
-    _mm512_storeu_ps(out + cy * 32, hist.h[cy][0]);
-    _mm512_storeu_ps(out + cy * 32 + 16, hist.h[cy][1]);
-  }
+  store_histogram(hist, out);
   for (; r < r_end; ++r) one_row_512(planes, w, x0, y0 + r, r, i_begin, i_end, out);
-  normalise_512(out, norm);
+}
+
+FT_TARGET_AVX512 void describe_points_avx512(const OrientationPlanes& planes, const int* corner_x,
+                                             const int* corner_y, int count, int cell, float* out,
+                                             DescriptorNorm norm) {
+  for (int i = 0; i < count; ++i)
+    bin_avx512(planes, corner_x[i], corner_y[i], cell, out + static_cast<size_t>(i) * kDescriptorSize);
+  for (int i = 0; i < count; ++i) normalise_512(out + static_cast<size_t>(i) * kDescriptorSize, norm);
 }
 FT_AVX512_WARNINGS_ON
 #endif
 
 }  // namespace
 
+void describe_points(const OrientationPlanes& planes, const int* corner_x, const int* corner_y, int count, int cell,
+                     float* out, DescriptorNorm norm) {
+#if FT_HAVE_AVX2_PATH
+  if (cpu_has_avx512()) return describe_points_avx512(planes, corner_x, corner_y, count, cell, out, norm);
+  if (cpu_has_avx2_fma()) return describe_points_avx2(planes, corner_x, corner_y, count, cell, out, norm);
+#endif
+  describe_points_body(planes, corner_x, corner_y, count, cell, out, norm);
+}
+
 void describe_point(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out,
                     DescriptorNorm norm) {
-#if FT_HAVE_AVX2_PATH
-  if (cpu_has_avx512()) return describe_avx512(planes, corner_x, corner_y, cell, out, norm);
-  if (cpu_has_avx2_fma()) return describe_avx2(planes, corner_x, corner_y, cell, out, norm);
-#endif
-  describe_body(planes, corner_x, corner_y, cell, out, norm);
+  describe_points(planes, &corner_x, &corner_y, 1, cell, out, norm);
 }
 
 void normalise_descriptor(float* d, DescriptorNorm norm) { normalise_body(d, norm); }

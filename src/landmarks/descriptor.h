@@ -74,6 +74,11 @@ class OrientationPlanes {
 void describe_point(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out,
                     DescriptorNorm norm = DescriptorNorm::kSift);
 
+// describe_point() of `count` corners, descriptor i at out + i * kDescriptorSize
+// (the same values; faster than one call per corner).
+void describe_points(const OrientationPlanes& planes, const int* corner_x, const int* corner_y, int count, int cell,
+                     float* out, DescriptorNorm norm = DescriptorNorm::kSift);
+
 // The canvas pixels that have a central difference: all but the 1-pixel rim.
 inline cv::Rect interior(int width, int height) { return {1, 1, std::max(0, width - 2), std::max(0, height - 2)}; }
 

@@ -93,9 +93,7 @@ StageInput describe_shape(const PreparedFace& face, const Shape& shape, const Fa
   warp_spans(face.image, in.to_canvas.inverse().then(face.image_to_local), scratch.warped, scratch.canvas.data(),
              stride);
   scratch.planes.compute(scratch.canvas.data(), stride, w, h, scratch.described);
-  for (int i = 0; i < count; ++i)
-    describe_point(scratch.planes, corner_x[i], corner_y[i], cell, descriptors + static_cast<size_t>(i) * kDescriptorSize,
-                   norm);
+  describe_points(scratch.planes, corner_x, corner_y, count, cell, descriptors, norm);
   return in;
 }
 
