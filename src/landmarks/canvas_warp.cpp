@@ -68,13 +68,22 @@ void CanvasSpans::build(const int* corner_x, const int* corner_y, int count, int
   for (int i = 0; i < count; ++i) {
     cv::Rect r = cv::Rect(corner_x[i] - half + 1, corner_y[i] - half + 1, 2 * half, 2 * half) & clip;
     if (r.empty()) continue;
-    // Only the words the square touches (one or two for the shipped cells).
+    // Only the words the square touches: one or two up to 64 pixels wide (every
+    // cell up to 16), with the masks in registers; wider squares word by word.
     const int k0 = r.x / 64, k1 = (r.x + r.width - 1) / 64;
-    for (int k = k0; k <= k1; ++k) mask_[static_cast<size_t>(k)] = bits_between(r.x, r.x + r.width, 64 * k);
-    for (int y = r.y; y < r.y + r.height; ++y) {
-      uint64_t* row = bits_.data() + static_cast<size_t>(y) * words;
-      for (int k = k0; k <= k1; ++k) row[k] |= mask_[static_cast<size_t>(k)];
+    uint64_t* row = bits_.data() + static_cast<size_t>(r.y) * words + k0;
+    if (k1 - k0 <= 1) {
+      const uint64_t first = bits_between(r.x, r.x + r.width, 64 * k0);
+      const uint64_t second = k1 > k0 ? bits_between(r.x, r.x + r.width, 64 * k1) : 0;
+      for (int y = 0; y < r.height; ++y, row += words) {
+        row[0] |= first;
+        if (k1 > k0) row[1] |= second;
+      }
+      continue;
     }
+    for (int k = k0; k <= k1; ++k) mask_[static_cast<size_t>(k)] = bits_between(r.x, r.x + r.width, 64 * k);
+    for (int y = 0; y < r.height; ++y, row += words)
+      for (int k = k0; k <= k1; ++k) row[k - k0] |= mask_[static_cast<size_t>(k)];
   }
   words_ = words;
   spans_from_bits(rows);
@@ -229,14 +238,14 @@ FT_ALWAYS_INLINE void warp_row_lanes(const cv::Mat& image, float sx0, float sy0,
 
 // (flatten: the body and its gathers are inlined here, into a function of the
 // gather's target; the generic body alone may not inline a target intrinsic.)
-FT_TARGET_AVX2 __attribute__((flatten)) void warp_row_avx2(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin, int end,
-                                  float* out) {
+FT_TARGET_AVX2 __attribute__((flatten)) void warp_row_avx2(const cv::Mat& image, float sx0, float sy0, float a,
+                                                           float b, int begin, int end, float* out) {
   warp_row_lanes<8>(image, sx0, sy0, a, b, begin, end, out);
 }
 
 FT_AVX512_WARNINGS_OFF
-FT_TARGET_AVX512 __attribute__((flatten)) void warp_row_avx512(const cv::Mat& image, float sx0, float sy0, float a, float b, int begin,
-                                      int end, float* out) {
+FT_TARGET_AVX512 __attribute__((flatten)) void warp_row_avx512(const cv::Mat& image, float sx0, float sy0, float a,
+                                                               float b, int begin, int end, float* out) {
   warp_row_lanes<16>(image, sx0, sy0, a, b, begin, end, out);
 }
 FT_AVX512_WARNINGS_ON
