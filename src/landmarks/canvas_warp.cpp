@@ -37,7 +37,7 @@ int lowest_set_bit(uint64_t v) {  // v != 0
 // Appends the runs of set bits of one row as spans (runs may cross words): the
 // bits where the row changes value (w XOR w shifted by one) are the runs'
 // starts and ends, alternately, one count-trailing-zeros each.
-void CanvasSpans::append_runs(const uint64_t* row, int words) {
+FT_ALWAYS_INLINE void CanvasSpans::append_runs(const uint64_t* row, int words) {
   bool open = false;
   uint64_t carry = 0;  // the bit before this word's first
   for (int k = 0; k < words; ++k) {
