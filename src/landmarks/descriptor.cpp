@@ -501,8 +501,7 @@ FT_ALWAYS_INLINE void bin_body(const OrientationPlanes& planes, int corner_x, in
 
 // All patches binned, then all normalised: each normalisation is a short chain
 // of dependent sums, square roots and divisions, and back to back the CPU can
-// overlap several (3% faster than one patch after the other in a
-// micro-benchmark).
+// overlap several.
 FT_ALWAYS_INLINE void describe_points_body(const OrientationPlanes& planes, const int* corner_x, const int* corner_y,
                                            int count, int cell, float* out, DescriptorNorm norm) {
   for (int i = 0; i < count; ++i)
@@ -690,8 +689,8 @@ FT_TARGET_AVX512 FT_ALWAYS_INLINE void store_histogram(const Histogram512& hist,
 // (the shipped models' 3 and 4): every loop unrolled, and each pixel pair
 // multiply-added only into the cell columns, and each patch row only into the
 // cell rows, where a weight can be nonzero (decided here, at compile time), two
-// patch rows at a time: the binning took 30% less time than with the generic
-// loops above in a micro-benchmark on the test faces.
+// patch rows at a time. With describe_points() below it took detection mode from
+// 0.224 to 0.219 ms (bench/landmarks_timing_builds.sh, commit f7dd844).
 template <int C>
 struct WholePatch {
   // Whether the tent of cell j has weight at patch offset i (make_axis_weights'

@@ -60,15 +60,16 @@ PreparedFace prepare_face(const cv::Mat& gray, const Shape& start, const FaceFra
   return out;
 }
 
-StageInput describe_shape(const PreparedFace& face, const Shape& shape, const FaceFrame& frame, int cell,
-                          DescriptorNorm norm, FeatureScratch& scratch, float* descriptors,
-                          const std::vector<int>& points) {
-  StageInput in;
+PlacedPatches place_patches(const Shape& shape, const FaceFrame& frame, int cell, const std::vector<int>& points,
+                            FeatureScratch& scratch) {
+  PlacedPatches placed;
+  StageInput& in = placed.input;
   in.to_canvas = estimate_similarity(shape, frame.reference);
   const int w = frame.canvas_width, h = frame.canvas_height;
   // Clamp far-off points so the integer conversion stays defined; their patch is then empty.
   const float limit = static_cast<float>(4 * std::max(w, h));
-  int corner_x[kShapePoints], corner_y[kShapePoints];
+  int* corner_x = placed.corner_x;
+  int* corner_y = placed.corner_y;
   for (int i = 0; i < kShapePoints; ++i) {
     cv::Point2f q = in.to_canvas.apply(shape[i]);
     corner_x[i] = static_cast<int>(std::floor(std::clamp(q.x, -limit, limit)));
@@ -76,25 +77,48 @@ StageInput describe_shape(const PreparedFace& face, const Shape& shape, const Fa
     in.corners[i] = {static_cast<float>(corner_x[i]) + 0.5f, static_cast<float>(corner_y[i]) + 0.5f};
   }
   // Only the described points' corners, packed in order.
-  int count = kShapePoints;
+  placed.count = kShapePoints;
   if (!points.empty()) {
-    count = static_cast<int>(points.size());
-    for (int k = 0; k < count; ++k) {
+    placed.count = static_cast<int>(points.size());
+    for (int k = 0; k < placed.count; ++k) {
       const int i = points[static_cast<size_t>(k)];
       corner_x[k] = corner_x[i];
       corner_y[k] = corner_y[i];
     }
   }
   // The descriptors read their patches' pixels; the gradients also those pixels' neighbours.
-  scratch.described.build(corner_x, corner_y, count, 2 * cell, interior(w, h));
+  scratch.described.build(corner_x, corner_y, placed.count, 2 * cell, interior(w, h));
   scratch.warped.grow_from(scratch.described, w, h);
+  return placed;
+}
+
+void sample_patches(const PreparedFace& face, const PlacedPatches& placed, const FaceFrame& frame,
+                    FeatureScratch& scratch) {
+  const int w = frame.canvas_width, h = frame.canvas_height;
   const size_t stride = static_cast<size_t>(w) + kCanvasPad;
   if (scratch.canvas.size() < stride * static_cast<size_t>(h)) scratch.canvas.resize(stride * static_cast<size_t>(h));
-  warp_spans(face.image, in.to_canvas.inverse().then(face.image_to_local), scratch.warped, scratch.canvas.data(),
-             stride);
-  scratch.planes.compute(scratch.canvas.data(), stride, w, h, scratch.described);
-  describe_points(scratch.planes, corner_x, corner_y, count, cell, descriptors, norm);
-  return in;
+  warp_spans(face.image, placed.input.to_canvas.inverse().then(face.image_to_local), scratch.warped,
+             scratch.canvas.data(), stride);
+}
+
+void orient_patches(const FaceFrame& frame, FeatureScratch& scratch) {
+  const size_t stride = static_cast<size_t>(frame.canvas_width) + kCanvasPad;
+  scratch.planes.compute(scratch.canvas.data(), stride, frame.canvas_width, frame.canvas_height, scratch.described);
+}
+
+void bin_patches(const PlacedPatches& placed, int cell, DescriptorNorm norm, const FeatureScratch& scratch,
+                 float* descriptors) {
+  describe_points(scratch.planes, placed.corner_x, placed.corner_y, placed.count, cell, descriptors, norm);
+}
+
+StageInput describe_shape(const PreparedFace& face, const Shape& shape, const FaceFrame& frame, int cell,
+                          DescriptorNorm norm, FeatureScratch& scratch, float* descriptors,
+                          const std::vector<int>& points) {
+  const PlacedPatches placed = place_patches(shape, frame, cell, points, scratch);
+  sample_patches(face, placed, frame, scratch);
+  orient_patches(frame, scratch);
+  bin_patches(placed, cell, norm, scratch, descriptors);
+  return placed.input;
 }
 
 }  // namespace ft

@@ -53,4 +53,23 @@ StageInput describe_shape(const PreparedFace& face, const Shape& shape, const Fa
                           DescriptorNorm norm, FeatureScratch& scratch, float* descriptors,
                           const std::vector<int>& points = {});
 
+// describe_shape() is these four steps in this order (a benchmark times them
+// one by one: `facetrack bench-landmarks`).
+struct PlacedPatches {
+  StageInput input;
+  int corner_x[kShapePoints], corner_y[kShapePoints];  // the described points' corners, packed
+  int count = 0;
+};
+// The similarity, the corners and the canvas spans the patches cover.
+PlacedPatches place_patches(const Shape& shape, const FaceFrame& frame, int cell, const std::vector<int>& points,
+                            FeatureScratch& scratch);
+// The face sampled into the spans (and their rim).
+void sample_patches(const PreparedFace& face, const PlacedPatches& placed, const FaceFrame& frame,
+                    FeatureScratch& scratch);
+// The orientation planes of the patches' pixels.
+void orient_patches(const FaceFrame& frame, FeatureScratch& scratch);
+// The descriptors.
+void bin_patches(const PlacedPatches& placed, int cell, DescriptorNorm norm, const FeatureScratch& scratch,
+                 float* descriptors);
+
 }  // namespace ft

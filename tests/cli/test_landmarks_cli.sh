@@ -2,7 +2,8 @@
 # End-to-end test of `facetrack landmarks` and `facetrack eval-landmarks` on the
 # bundled test face: the .pts contract (300-W format, 1-based, one file per face),
 # --tilted on an upright face, images without a face or unreadable, and the
-# evaluator's counting of misses and malformed predictions.
+# evaluator's counting of misses and malformed predictions, and the reports of
+# `facetrack bench-landmarks`.
 # usage: test_landmarks_cli.sh FACETRACK_BINARY TEST_DATA_DIR CASE
 set -euo pipefail
 bin="$1"; data="$2"; case_name="$3"
@@ -55,6 +56,25 @@ PY
     [ -s "$out/pred/a.pts" ] || fail "the readable face was not written"
     [ ! -e "$out/pred/blank.pts" ] && [ ! -e "$out/pred/broken.pts" ] || fail "a file for an image without a face"
     [ "$(ls "$out/pred" | wc -l)" -eq 1 ] || fail "stray files: $(ls "$out/pred")"
+    ;;
+  bench_landmarks_reports)
+    # The benchmark on one annotated face: its accuracy and timing lines, and
+    # per stage the steps of the features with a time each; a missing data
+    # directory is refused with a message.
+    mkdir "$out/in"
+    cp "$face.jpg" "$out/in/a.jpg"
+    cp "$face.pts" "$out/in/a.pts"
+    "$bin" bench-landmarks --data "$out/in" --repeat 1 > "$out/bench" 2> "$out/err" || fail "exit $?: $(cat "$out/err")"
+    grep -q "^faces  *1 " "$out/bench" || fail "faces line: $(cat "$out/bench")"
+    for line in "regression ms/face" "detection-mode ms/face" "tracking-mode ms/face"; do
+      ms=$(sed -n "s|^$line  *\([0-9.]*\) .*|\1|p" "$out/bench")
+      awk -v t="$ms" 'BEGIN { exit !(t > 0 && t < 50) }' || fail "$line: '$ms'"
+    done
+    steps=$(grep -c "^stage [0-9]  spans [0-9.]*  warp [0-9.]*  planes [0-9.]*  descriptors [0-9.]*$" "$out/bench")
+    [ "$steps" -eq 4 ] || fail "per-stage step lines: $steps of 4: $(cat "$out/bench")"
+    set +e; "$bin" bench-landmarks --data "$out/missing" > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -ne 0 ] || fail "a missing data directory must fail"
+    grep -q "not a directory" "$out/err" || fail "message: $(cat "$out/err")"
     ;;
   eval_counts_misses)
     mkdir "$out/gt" "$out/pred"

@@ -46,6 +46,16 @@ struct Timer {
   }
 };
 
+// Wall-clock laps: the milliseconds since the previous lap (or construction).
+struct StepClock {
+  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
+  void lap_into(std::vector<double>& ms) {
+    const auto now = std::chrono::steady_clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(now - last).count());
+    last = now;
+  }
+};
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -86,6 +96,7 @@ void time_median(int repeat, std::vector<double>& wall_ms, std::vector<double>& 
 // of its canvas that was sampled (what the sparse warp saves).
 struct StageSteps {
   std::vector<double> features, projection, update, sampled, described;
+  std::vector<double> place, sample, orient, bin;  // the features' four steps (shape_features.h)
 };
 
 // Runs the cascade from `start` `repeat` times step by step, as SdmRegressor::fit does.
@@ -94,7 +105,9 @@ void time_stages(const ft::SdmModel& model, const cv::Mat& gray, const ft::Shape
   steps.resize(model.stages.size());
   ft::FeatureScratch scratch;
   std::vector<float> descriptors(static_cast<size_t>(ft::kShapePoints) * ft::kDescriptorSize);
-  std::vector<std::vector<double>> f(model.stages.size()), p(model.stages.size()), u(model.stages.size());
+  const size_t stages = model.stages.size();
+  std::vector<std::vector<double>> f(stages), p(stages), u(stages), place(stages), sample(stages), orient(stages),
+      bin(stages);
   for (int r = 0; r < repeat; ++r) {
     ft::PreparedFace face = ft::prepare_face(gray, start, model.frame);
     ft::Shape shape = start;
@@ -102,9 +115,21 @@ void time_stages(const ft::SdmModel& model, const cv::Mat& gray, const ft::Shape
       const ft::SdmStage& stage = model.stages[k];
       std::vector<float> phi(static_cast<size_t>(stage.feature_size()));
       std::vector<double> unused;
+      // describe_shape()'s steps one by one: in all on the thread's CPU clock, like
+      // the other steps; each on the steady clock, whose reading costs tens of
+      // nanoseconds where the CPU clock's costs about a microsecond here.
       Timer t_features;
-      ft::StageInput in = ft::describe_shape(face, shape, stage.frame, stage.cell, stage.norm, scratch, descriptors.data());
+      StepClock clock;
+      const ft::PlacedPatches placed = ft::place_patches(shape, stage.frame, stage.cell, {}, scratch);
+      clock.lap_into(place[k]);
+      ft::sample_patches(face, placed, stage.frame, scratch);
+      clock.lap_into(sample[k]);
+      ft::orient_patches(stage.frame, scratch);
+      clock.lap_into(orient[k]);
+      ft::bin_patches(placed, stage.cell, stage.norm, scratch, descriptors.data());
+      clock.lap_into(bin[k]);
       t_features.stop_into(unused, f[k]);
+      const ft::StageInput& in = placed.input;
       Timer t_projection;
       ft::project_descriptors(stage, descriptors.data(), phi.data());
       t_projection.stop_into(unused, p[k]);
@@ -122,6 +147,10 @@ void time_stages(const ft::SdmModel& model, const cv::Mat& gray, const ft::Shape
     steps[k].features.push_back(median(f[k]));
     steps[k].projection.push_back(median(p[k]));
     steps[k].update.push_back(median(u[k]));
+    steps[k].place.push_back(median(place[k]));
+    steps[k].sample.push_back(median(sample[k]));
+    steps[k].orient.push_back(median(orient[k]));
+    steps[k].bin.push_back(median(bin[k]));
   }
 }
 
@@ -136,6 +165,11 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
                 100 * mean(steps[k].described), median(steps[k].features), median(steps[k].projection),
                 median(steps[k].update));
   }
+  std::printf("# the features' steps (shape_features.h), median wall ms: spans = similarity, corners and canvas "
+              "spans; warp; planes = orientation planes; descriptors\n");
+  for (size_t k = 0; k < steps.size(); ++k)
+    std::printf("stage %zu  spans %.4f  warp %.4f  planes %.4f  descriptors %.4f\n", k + 1, median(steps[k].place),
+                median(steps[k].sample), median(steps[k].orient), median(steps[k].bin));
 }
 
 int run_bench(int argc, char** argv) {
