@@ -37,25 +37,31 @@ Shape transform(const Similarity& t, const Shape& s) {
 
 Similarity estimate_similarity(const Shape& from, const Shape& to) {
   // Closed form: centre both, then a = sum(x.x' + y.y') / |x|^2, b = sum(x.y' - y.x') / |x|^2.
-  double fx = 0, fy = 0, tx = 0, ty = 0;
-  for (int i = 0; i < kShapePoints; ++i) {
-    fx += from[i].x;
-    fy += from[i].y;
-    tx += to[i].x;
-    ty += to[i].y;
-  }
-  fx /= kShapePoints;
-  fy /= kShapePoints;
-  tx /= kShapePoints;
-  ty /= kShapePoints;
-  double sa = 0, sb = 0, norm = 0;
-  for (int i = 0; i < kShapePoints; ++i) {
-    double x = from[i].x - fx, y = from[i].y - fy;
-    double u = to[i].x - tx, v = to[i].y - ty;
-    sa += x * u + y * v;
-    sb += x * v - y * u;
-    norm += x * x + y * y;
-  }
+  // Four partial sums per total: independent chains of additions, not one
+  // chain of 68 (this runs several times per stage).
+  constexpr int kChains = 4;
+  static_assert(kShapePoints % kChains == 0, "the chains split the points evenly");
+  double sum_fx[kChains] = {}, sum_fy[kChains] = {}, sum_tx[kChains] = {}, sum_ty[kChains] = {};
+  for (int i = 0; i < kShapePoints; i += kChains)
+    for (int c = 0; c < kChains; ++c) {
+      sum_fx[c] += from[i + c].x;
+      sum_fy[c] += from[i + c].y;
+      sum_tx[c] += to[i + c].x;
+      sum_ty[c] += to[i + c].y;
+    }
+  auto total = [](const double (&parts)[kChains]) { return (parts[0] + parts[1]) + (parts[2] + parts[3]); };
+  const double fx = total(sum_fx) / kShapePoints, fy = total(sum_fy) / kShapePoints;
+  const double tx = total(sum_tx) / kShapePoints, ty = total(sum_ty) / kShapePoints;
+  double part_a[kChains] = {}, part_b[kChains] = {}, part_norm[kChains] = {};
+  for (int i = 0; i < kShapePoints; i += kChains)
+    for (int c = 0; c < kChains; ++c) {
+      const double x = from[i + c].x - fx, y = from[i + c].y - fy;
+      const double u = to[i + c].x - tx, v = to[i + c].y - ty;
+      part_a[c] += x * u + y * v;
+      part_b[c] += x * v - y * u;
+      part_norm[c] += x * x + y * y;
+    }
+  const double sa = total(part_a), sb = total(part_b), norm = total(part_norm);
   Similarity s;
   if (norm <= 1e-12) {  // degenerate source: pure translation
     s.tx = static_cast<float>(tx - fx);
