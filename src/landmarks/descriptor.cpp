@@ -466,6 +466,79 @@ FT_ALWAYS_INLINE void normalise_body(float* d, DescriptorNorm norm) {
   scale_to_unit(d);
 }
 
+// Which weights of a whole patch can be nonzero, for a cell size C known at
+// compile time: the whole-patch binnings below (AVX2 and portable here, AVX-512
+// further down) multiply-add only those.
+template <int C>
+struct WholePatch {
+  // Whether the tent of cell j has weight at patch offset i (make_axis_weights'
+  // tent > 0, with a margin: a weight that is exactly zero at a tent's foot
+  // costs a multiply-add, one left out would cost accuracy).
+  static constexpr bool weighs(int j, int i) {
+    const double t = (i - 2.0 * C + 0.5) / C + 1.5 - j;
+    return t > -1.0 - 1e-6 && t < 1.0 + 1e-6;
+  }
+  static constexpr bool pair_weighs(int j, int pair) { return weighs(j, 2 * pair) || weighs(j, 2 * pair + 1); }
+};
+
+#if defined(__GNUC__)
+// A whole patch inside the canvas with cell C (the shipped models' 3 and 4), one
+// pixel's 8 bins per register: two patch rows at a time (eight independent
+// accumulator chains), every loop unrolled, and each pixel multiply-added only
+// into the cell columns, each row only into the cell rows, whose weights can be
+// nonzero. The histogram is in `out`, zeroed by the caller.
+template <int C, int Column, int Pixel>
+FT_ALWAYS_INLINE void pixel_into_column(const AxisWeights& w, const Bins8& v0, const Bins8& v1, Bins8 (&acc)[4][2]) {
+  if constexpr (WholePatch<C>::weighs(Column, Pixel)) {
+    const float weight = w.w[Column][Pixel];
+    acc[Column][0] += weight * v0;
+    acc[Column][1] += weight * v1;
+  }
+}
+
+template <int C, int Pixel>
+FT_ALWAYS_INLINE void pixel_of_two_rows(const AxisWeights& w, const float* row0, const float* row1,
+                                        Bins8 (&acc)[4][2]) {
+  Bins8 v0, v1;
+  std::memcpy(&v0, row0 + Pixel * kOrientationBins, sizeof(v0));
+  std::memcpy(&v1, row1 + Pixel * kOrientationBins, sizeof(v1));
+  pixel_into_column<C, 0, Pixel>(w, v0, v1, acc);
+  pixel_into_column<C, 1, Pixel>(w, v0, v1, acc);
+  pixel_into_column<C, 2, Pixel>(w, v0, v1, acc);
+  pixel_into_column<C, 3, Pixel>(w, v0, v1, acc);
+}
+
+template <int C, int Row, int Cy>
+FT_ALWAYS_INLINE void spread_row_into(const AxisWeights& w, const Bins8 (&acc)[4][2], int q, float (*hist)[4][8]) {
+  if constexpr (WholePatch<C>::weighs(Cy, Row))
+    for (int cx = 0; cx < 4; ++cx) {
+      Bins8 h;
+      std::memcpy(&h, hist[Cy][cx], sizeof(h));
+      h += w.w[Cy][Row] * acc[cx][q];
+      std::memcpy(hist[Cy][cx], &h, sizeof(h));
+    }
+}
+
+template <int C, int Block, int... Pixels>
+FT_ALWAYS_INLINE void two_rows_whole_generic(const OrientationPlanes& planes, int x0, int y0, const AxisWeights& w,
+                                             float (*hist)[4][8], std::integer_sequence<int, Pixels...>) {
+  const float* row0 = planes.pixel(x0, y0 + 2 * Block);
+  const float* row1 = planes.pixel(x0, y0 + 2 * Block + 1);
+  Bins8 acc[4][2] = {};
+  (pixel_of_two_rows<C, Pixels>(w, row0, row1, acc), ...);
+  spread_row_into<C, 2 * Block, 0>(w, acc, 0, hist), spread_row_into<C, 2 * Block, 1>(w, acc, 0, hist);
+  spread_row_into<C, 2 * Block, 2>(w, acc, 0, hist), spread_row_into<C, 2 * Block, 3>(w, acc, 0, hist);
+  spread_row_into<C, 2 * Block + 1, 0>(w, acc, 1, hist), spread_row_into<C, 2 * Block + 1, 1>(w, acc, 1, hist);
+  spread_row_into<C, 2 * Block + 1, 2>(w, acc, 1, hist), spread_row_into<C, 2 * Block + 1, 3>(w, acc, 1, hist);
+}
+
+template <int C, int... Blocks>
+FT_ALWAYS_INLINE void whole_patch_generic(const OrientationPlanes& planes, int x0, int y0, const AxisWeights& w,
+                                          float (*hist)[4][8], std::integer_sequence<int, Blocks...>) {
+  (two_rows_whole_generic<C, Blocks>(planes, x0, y0, w, hist, std::make_integer_sequence<int, 4 * C>{}), ...);
+}
+#endif
+
 // The patch's histogram (not yet normalised) into `out`.
 FT_ALWAYS_INLINE void bin_body(const OrientationPlanes& planes, int corner_x, int corner_y, int cell, float* out) {
   const AxisWeights& w = axis_weights(cell);
@@ -477,6 +550,11 @@ FT_ALWAYS_INLINE void bin_body(const OrientationPlanes& planes, int corner_x, in
   // The histogram is built in place in `out`: layout (cy * 4 + cx) * 8 + bin.
   std::fill(out, out + kDescriptorSize, 0.0f);
   auto hist = reinterpret_cast<float (*)[4][kOrientationBins]>(out);
+#if defined(__GNUC__)
+  const bool whole = i_begin == 0 && i_end == side && r_begin == 0 && r_end == side;
+  if (whole && cell == 3) return whole_patch_generic<3>(planes, x0, y0, w, hist, std::make_integer_sequence<int, 6>{});
+  if (whole && cell == 4) return whole_patch_generic<4>(planes, x0, y0, w, hist, std::make_integer_sequence<int, 8>{});
+#endif
   // Each row's sum for each cell column, then spread over the cell rows the row
   // belongs to (separable weights); four rows at a time while there are four.
   auto spread = [&](int r, const float (*sums)[kOrientationBins]) {
@@ -688,20 +766,9 @@ FT_TARGET_AVX512 FT_ALWAYS_INLINE void store_histogram(const Histogram512& hist,
 // A whole patch inside the canvas, for a cell size C known at compile time
 // (the shipped models' 3 and 4): every loop unrolled, and each pixel pair
 // multiply-added only into the cell columns, and each patch row only into the
-// cell rows, where a weight can be nonzero (decided here, at compile time), two
+// cell rows, where a weight can be nonzero (WholePatch, at compile time), two
 // patch rows at a time. With describe_points() below it took detection mode from
 // 0.224 to 0.219 ms (bench/landmarks_timing_builds.sh, commit f7dd844).
-template <int C>
-struct WholePatch {
-  // Whether the tent of cell j has weight at patch offset i (make_axis_weights'
-  // tent > 0, with a margin: a weight that is exactly zero at a tent's foot
-  // costs a multiply-add, one left out would cost accuracy).
-  static constexpr bool weighs(int j, int i) {
-    const double t = (i - 2.0 * C + 0.5) / C + 1.5 - j;
-    return t > -1.0 - 1e-6 && t < 1.0 + 1e-6;
-  }
-  static constexpr bool pair_weighs(int j, int pair) { return weighs(j, 2 * pair) || weighs(j, 2 * pair + 1); }
-};
 
 struct TwoRows512 {
   __m512 r0, r1;
