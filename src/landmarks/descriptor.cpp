@@ -216,6 +216,16 @@ FT_ALWAYS_INLINE void four_rows_cell_sums(const float* const* rows, const float 
 }
 #endif
 
+// hist[cy] += w_cy(r) * sums, for the cell rows cy that patch row r has
+// weight in: one row's cell-column sums spread over the cell rows (separable
+// weights).
+FT_ALWAYS_INLINE void spread_row_sums(const AxisWeights& w, int r, const float (*sums)[kOrientationBins],
+                                      float (*hist)[4][kOrientationBins]) {
+  for (int cy = 0; cy < 4; ++cy)
+    if (w.w[cy][r] != 0.0f)
+      for (int cx = 0; cx < 4; ++cx) add_scaled8(hist[cy][cx], sums[cx], w.w[cy][r]);
+}
+
 FT_ALWAYS_INLINE float angle_of(float y, float x) {
   // Octant reduction by selects, no branches: with -fno-trapping-math the
   // compiler vectorises the loops that call this (see CMakeLists.txt).
@@ -316,12 +326,6 @@ void split_row(const float* mag, const float* angle, int w, float* out) {
 
 #if FT_HAVE_AVX2_PATH
 FT_AVX512_WARNINGS_OFF
-// gradient_row and split_row in one pass of 16 pixels per step, for AVX-512:
-// the gradients and angles as in gradient_row_body (the same selects, as mask
-// blends), then each pair of pixels' 8 bins as one 16-float register, from the
-// pair's angle and magnitude spread over the register's two halves. Writes only
-// the pixels [begin, end) (masked stores); reads the rows from begin - 1 to
-// end + 16, like the AVX2 gradient loop.
 // sqrt(x) for x >= 0 and 1 / x for x > 0 to within a few float roundings:
 // the 14-bit hardware estimates refined by one Newton step, a few instructions
 // that pipeline (vsqrtps and vdivps on 16 floats issue one per several cycles).
@@ -352,6 +356,12 @@ FT_TARGET_AVX512 FT_ALWAYS_INLINE __m512 pair_planes(__m512 angle, __m512 mag, i
   return _mm512_max_ps(_mm512_fnmadd_ps(m, d, m), _mm512_setzero_ps());
 }
 
+// gradient_row and split_row in one pass of 16 pixels per step, for AVX-512:
+// the gradients and angles as in gradient_row_body (the same selects, as mask
+// blends), then each pair of pixels' 8 bins as one 16-float register, from the
+// pair's angle and magnitude spread over the register's two halves. Writes only
+// the pixels [begin, end) (masked stores); reads the rows from begin - 1 to
+// end + 16, like the AVX2 gradient loop.
 FT_TARGET_AVX512 void planes_row_avx512(const float* up, const float* row, const float* down, int begin, int end,
                                         float* out) {
   const __m512 zero = _mm512_setzero_ps();
@@ -556,24 +566,19 @@ FT_ALWAYS_INLINE void bin_body(const OrientationPlanes& planes, int corner_x, in
   if (whole && cell == 4) return whole_patch_generic<4>(planes, x0, y0, w, hist, std::make_integer_sequence<int, 8>{});
 #endif
   // Each row's sum for each cell column, then spread over the cell rows the row
-  // belongs to (separable weights); four rows at a time while there are four.
-  auto spread = [&](int r, const float (*sums)[kOrientationBins]) {
-    for (int cy = 0; cy < 4; ++cy)
-      if (w.w[cy][r] != 0.0f)
-        for (int cx = 0; cx < 4; ++cx) add_scaled8(hist[cy][cx], sums[cx], w.w[cy][r]);
-  };
+  // belongs to; four rows at a time while there are four.
   int r = r_begin;
   for (; r + 4 <= r_end; r += 4) {
     const float* rows[4];
     for (int q = 0; q < 4; ++q) rows[q] = planes.pixel(x0, y0 + r + q);
     float sums[4][4][kOrientationBins];
     four_rows_cell_sums(rows, w.w, w.segment_begin, i_begin, i_end, sums);
-    for (int q = 0; q < 4; ++q) spread(r + q, sums[q]);
+    for (int q = 0; q < 4; ++q) spread_row_sums(w, r + q, sums[q], hist);
   }
   for (; r < r_end; ++r) {
     float sums[4][kOrientationBins];
     row_cell_sums(planes.pixel(x0, y0 + r), w.w, i_begin, i_end, sums);
-    spread(r, sums);
+    spread_row_sums(w, r, sums, hist);
   }
 }
 
@@ -719,10 +724,7 @@ FT_TARGET_AVX512 FT_ALWAYS_INLINE void one_row_512(const OrientationPlanes& plan
                                                    int y, int r, int begin, int end, float* out) {
   float sums[4][kOrientationBins];
   row_cell_sums(planes.pixel(x0, y), w.w, begin, end, sums);
-  auto hist = reinterpret_cast<float (*)[4][kOrientationBins]>(out);
-  for (int cy = 0; cy < 4; ++cy)
-    if (w.w[cy][r] != 0.0f)
-      for (int cx = 0; cx < 4; ++cx) add_scaled8(hist[cy][cx], sums[cx], w.w[cy][r]);
+  spread_row_sums(w, r, sums, reinterpret_cast<float (*)[4][kOrientationBins]>(out));
 }
 
 FT_TARGET_AVX512 FT_ALWAYS_INLINE float sum_of_squares_512(const __m512 (&v)[8]) {
