@@ -13,6 +13,7 @@ namespace ft {
 namespace {
 
 constexpr const char* kDefaultCascade = "haarcascade_frontalface_alt2.xml";
+constexpr const char* kDefaultProfileCascade = "haarcascade_profileface.xml";
 
 bool exists(const std::string& p) {
   std::error_code ec;
@@ -31,26 +32,36 @@ std::string cascade_path_for(const std::string& file_name) {
 }
 
 std::string default_cascade_path() { return cascade_path_for(kDefaultCascade); }
+std::string default_profile_cascade_path() { return cascade_path_for(kDefaultProfileCascade); }
 
-FaceDetector::FaceDetector(const DetectorOptions& options) : options_(options) {
-  if (options_.cascade_path.empty()) options_.cascade_path = default_cascade_path();
-  if (options_.cascade_path.empty() || !exists(options_.cascade_path))
+namespace {
+
+// Loads a cascade file, or throws FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL naming it.
+cv::Size load_cascade(cv::CascadeClassifier& cascade, const std::string& path) {
+  if (path.empty() || !exists(path))
     throw Error(FT_ERR_NOT_FOUND,
                 format("face detector cascade '%s' not found (install opencv-data or set ft_config.detector_path)",
-                       options_.cascade_path.empty() ? kDefaultCascade : options_.cascade_path.c_str()));
-  if (options_.min_face_px < 16) throw Error(FT_ERR_INVALID_ARGUMENT, "detector min_face_px must be >= 16");
-  if (!(options_.scale_step > 1.0 && options_.scale_step < 2.0) || !(options_.coarse_step < 2.0))
-    throw Error(FT_ERR_INVALID_ARGUMENT, "detector scale steps must be in (1, 2)");
+                       path.empty() ? kDefaultCascade : path.c_str()));
   bool loaded = false;
   try {
-    loaded = cascade_.load(options_.cascade_path);
+    loaded = cascade.load(path);
   } catch (const cv::Exception&) {
     loaded = false;
   }
-  if (!loaded || cascade_.empty())
-    throw Error(FT_ERR_BAD_MODEL, format("%s: not a readable OpenCV cascade", options_.cascade_path.c_str()));
-  window_ = cascade_.getOriginalWindowSize();
-  if (window_.width <= 0) window_ = {24, 24};
+  if (!loaded || cascade.empty()) throw Error(FT_ERR_BAD_MODEL, format("%s: not a readable OpenCV cascade", path.c_str()));
+  cv::Size window = cascade.getOriginalWindowSize();
+  return window.width > 0 ? window : cv::Size(24, 24);
+}
+
+}  // namespace
+
+FaceDetector::FaceDetector(const DetectorOptions& options) : options_(options) {
+  if (options_.cascade_path.empty()) options_.cascade_path = default_cascade_path();
+  if (options_.min_face_px < 16) throw Error(FT_ERR_INVALID_ARGUMENT, "detector min_face_px must be >= 16");
+  if (!(options_.scale_step > 1.0 && options_.scale_step < 2.0) || !(options_.coarse_step < 2.0))
+    throw Error(FT_ERR_INVALID_ARGUMENT, "detector scale steps must be in (1, 2)");
+  window_ = load_cascade(cascade_, options_.cascade_path);
+  if (!options_.profile_cascade_path.empty()) profile_window_ = load_cascade(profile_, options_.profile_cascade_path);
   cascade_name_ = std::filesystem::path(options_.cascade_path).filename().string();
 }
 
@@ -70,22 +81,25 @@ double FaceDetector::reduce_region(const cv::Mat& gray, const cv::Rect& region, 
 }
 
 // The coarse pass over `image`, and the fine one only if it found nothing; boxes in its pixels.
-std::vector<cv::Rect> FaceDetector::passes(const cv::Mat& image) {
+std::vector<cv::Rect> FaceDetector::passes(cv::CascadeClassifier& cascade, const cv::Mat& image) {
   std::vector<cv::Rect> found;
-  if (options_.coarse_step > options_.scale_step) found = search_at(image, options_.coarse_step);
-  if (found.empty()) found = search_at(image, options_.scale_step);
+  if (options_.coarse_step > options_.scale_step) found = search_at(cascade, image, options_.coarse_step);
+  if (found.empty()) found = search_at(cascade, image, options_.scale_step);
   return found;
 }
 
-std::vector<cv::Rect> FaceDetector::search_at(const cv::Mat& image, double step) {
+std::vector<cv::Rect> FaceDetector::search_at(cv::CascadeClassifier& cascade, const cv::Mat& image, double step) {
   std::vector<cv::Rect> found;
-  cascade_.detectMultiScale(image, found, step, options_.min_neighbors, cv::CASCADE_SCALE_IMAGE, window_);
+  // The reduction maps min_face_px to the frontal cascade's window; the
+  // profile cascade's window (20x20 for opencv-data's, like the frontal one) is kept.
+  const cv::Size window = &cascade == &profile_ ? profile_window_ : window_;
+  cascade.detectMultiScale(image, found, step, options_.min_neighbors, cv::CASCADE_SCALE_IMAGE, window);
   return found;
 }
 
 std::vector<cv::Rect> FaceDetector::search(const cv::Mat& gray, const cv::Rect& region, int min_face_px) {
   const double inv = 1.0 / reduce_region(gray, region, min_face_px);
-  std::vector<cv::Rect> found = passes(small_);
+  std::vector<cv::Rect> found = passes(cascade_, small_);
   for (auto& r : found)
     r = cv::Rect(static_cast<int>(std::lround(r.x * inv)) + region.x, static_cast<int>(std::lround(r.y * inv)) + region.y,
                  static_cast<int>(std::lround(r.width * inv)), static_cast<int>(std::lround(r.height * inv)));
@@ -105,7 +119,7 @@ std::vector<FaceBox> FaceDetector::search_tilted(const cv::Mat& gray, const cv::
   cv::Matx23d to_turned(c, s, centre.x - c * centre.x - s * centre.y, -s, c, centre.y + s * centre.x - c * centre.y);
   // small_ is already equalised; the replicated border adds no new gray levels.
   cv::warpAffine(small_, turned_, to_turned, small_.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  std::vector<cv::Rect> found = passes(turned_);
+  std::vector<cv::Rect> found = passes(cascade_, turned_);
   std::vector<FaceBox> boxes;
   const double inv = 1.0 / reduce;
   for (const cv::Rect& r : found) {
@@ -119,6 +133,24 @@ std::vector<FaceBox> FaceDetector::search_tilted(const cv::Mat& gray, const cv::
                                 static_cast<float>(h)),
                      roll_rad});
   }
+  std::sort(boxes.begin(), boxes.end(), [](const FaceBox& a, const FaceBox& b) { return a.box.area() > b.box.area(); });
+  return boxes;
+}
+
+// The profile cascade on the reduced region and on its mirror image: one
+// reduction, two searches; a box found on the mirror image is mirrored back.
+std::vector<FaceBox> FaceDetector::search_profile(const cv::Mat& gray, const cv::Rect& region, int min_face_px) {
+  const double inv = 1.0 / reduce_region(gray, region, min_face_px);
+  cv::flip(small_, flipped_, 1);
+  std::vector<FaceBox> boxes;
+  auto add = [&](const cv::Rect& r, FaceView view) {
+    boxes.push_back({cv::Rect2f(static_cast<float>(r.x * inv + region.x), static_cast<float>(r.y * inv + region.y),
+                                static_cast<float>(r.width * inv), static_cast<float>(r.height * inv)),
+                     0.0f, view});
+  };
+  for (const cv::Rect& r : passes(profile_, small_)) add(r, kProfileCascadeView);
+  for (const cv::Rect& r : passes(profile_, flipped_))
+    add(cv::Rect(flipped_.cols - r.x - r.width, r.y, r.width, r.height), mirrored(kProfileCascadeView));
   std::sort(boxes.begin(), boxes.end(), [](const FaceBox& a, const FaceBox& b) { return a.box.area() > b.box.area(); });
   return boxes;
 }
@@ -161,6 +193,11 @@ std::vector<FaceBox> FaceDetector::detect_tilted(const cv::Mat& gray, float roll
                                                  float grow) {
   return near_then_whole(gray, hint, grow,
                          [&](const cv::Rect& r, int m) { return search_tilted(gray, r, m, roll_rad); });
+}
+
+std::vector<FaceBox> FaceDetector::detect_profile(const cv::Mat& gray, const cv::Rect* hint, float grow) {
+  if (profile_.empty()) return {};
+  return near_then_whole(gray, hint, grow, [&](const cv::Rect& r, int m) { return search_profile(gray, r, m); });
 }
 
 }  // namespace ft

@@ -9,6 +9,11 @@
 // runs the same search on the reduced image turned by -roll, where a head
 // tilted by roll stands upright: the frontal cascade misses heads tilted by
 // more than about 15 degrees (docs/landmarks.md, "Tilted heads").
+// detect_profile() runs the optional profile cascade (options.profile_cascade_path)
+// on the same reduced image and on its mirror image: the cascade finds faces
+// turned one way, the mirror image the other way; each box says which way the
+// face is turned (FaceBox::view), so the landmark stage can pick the model
+// trained for that view (docs/landmarks.md, "Turned heads").
 // Requires: a CV_8UC1 image. Options checked at construction: a missing or
 // unreadable cascade throws ft::Error (FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL).
 // Promises: boxes in the input image's pixels, largest first; a FaceBox's box
@@ -17,6 +22,7 @@
 // use one detector per thread.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -31,12 +37,30 @@ struct DetectorOptions {
   double scale_step = 1.1;   // the fallback search
   double coarse_step = 1.3;  // the first search; 0 = search only at scale_step
   int min_neighbors = 3;
+  std::string profile_cascade_path;  // empty = no profile search (detect_profile() finds nothing)
 };
 
 // The default cascade: a frontal-face Haar cascade from opencv-data.
 std::string default_cascade_path();
 // Full path of a cascade given by file name, looked up in opencv-data's folders.
 std::string cascade_path_for(const std::string& file_name);
+// The profile cascade of opencv-data (haarcascade_profileface.xml); empty if not installed.
+std::string default_profile_cascade_path();
+
+// Which way a found face is turned, by the side of the image its nose points
+// to: frontal boxes come from the frontal cascade, the others from the profile
+// cascade on the image (kProfileCascadeView) or on its mirror image.
+enum class FaceView : uint8_t { kFrontal = 0, kNoseLeft = 1, kNoseRight = 2 };
+// The view opencv-data's profile cascade finds without mirroring (checked on the
+// AFLW2000 faces' yaw signs: bench/detect/profile_views.txt).
+constexpr FaceView kProfileCascadeView = FaceView::kNoseLeft;
+// "frontal", "nose_left", "nose_right".
+inline const char* view_name(FaceView v) {
+  return v == FaceView::kNoseLeft ? "nose_left" : v == FaceView::kNoseRight ? "nose_right" : "frontal";
+}
+inline FaceView mirrored(FaceView v) {
+  return v == FaceView::kNoseLeft ? FaceView::kNoseRight : v == FaceView::kNoseRight ? FaceView::kNoseLeft : v;
+}
 
 // A face the detector found: `box` (image pixels) as it lies in the image turned
 // by roll_rad about the box's centre. roll_rad is the angle of the face's
@@ -45,6 +69,7 @@ std::string cascade_path_for(const std::string& file_name);
 struct FaceBox {
   cv::Rect2f box;
   float roll_rad = 0.0f;
+  FaceView view = FaceView::kFrontal;
 };
 
 class FaceDetector {
@@ -56,6 +81,11 @@ class FaceDetector {
   // detect() / detect_near() (with a hint) for faces tilted by roll_rad.
   std::vector<FaceBox> detect_tilted(const cv::Mat& gray, float roll_rad, const cv::Rect* hint = nullptr,
                                      float grow = 0.75f);
+  // The profile cascade's boxes on the image and on its mirror image (mapped
+  // back), each with its view, largest first; around `hint` first as detect_near().
+  // Empty when the options name no profile cascade.
+  std::vector<FaceBox> detect_profile(const cv::Mat& gray, const cv::Rect* hint = nullptr, float grow = 0.75f);
+  bool has_profile() const { return !profile_.empty(); }
   const DetectorOptions& options() const { return options_; }
   const std::string& cascade_file_name() const { return cascade_name_; }
 
@@ -63,8 +93,9 @@ class FaceDetector {
   std::vector<cv::Rect> search(const cv::Mat& gray, const cv::Rect& region, int min_face_px);
   std::vector<FaceBox> search_tilted(const cv::Mat& gray, const cv::Rect& region, int min_face_px, float roll_rad);
   double reduce_region(const cv::Mat& gray, const cv::Rect& region, int min_face_px);
-  std::vector<cv::Rect> passes(const cv::Mat& image);
-  std::vector<cv::Rect> search_at(const cv::Mat& image, double step);
+  std::vector<FaceBox> search_profile(const cv::Mat& gray, const cv::Rect& region, int min_face_px);
+  std::vector<cv::Rect> passes(cv::CascadeClassifier& cascade, const cv::Mat& image);
+  std::vector<cv::Rect> search_at(cv::CascadeClassifier& cascade, const cv::Mat& image, double step);
   cv::Rect near_region(const cv::Mat& gray, const cv::Rect& hint, float grow) const;
   template <typename Search>
   auto near_then_whole(const cv::Mat& gray, const cv::Rect* hint, float grow, Search search)
@@ -72,9 +103,10 @@ class FaceDetector {
 
   DetectorOptions options_;
   std::string cascade_name_;
-  cv::CascadeClassifier cascade_;
+  cv::CascadeClassifier cascade_, profile_;
+  cv::Size profile_window_;
   cv::Size window_;
-  cv::Mat small_, turned_;
+  cv::Mat small_, turned_, flipped_;
 };
 
 }  // namespace ft

@@ -10,7 +10,8 @@ target_sources(ft_core PRIVATE
   sdm_trainer.cpp
   shape.cpp
   shape_features.cpp
-  shape_prior.cpp)
+  shape_prior.cpp
+  view_fit.cpp)
 # The descriptor's gradient loops vectorise only when sqrt need not set errno and
 # selects need not preserve FP traps; neither changes a computed value.
 set_source_files_properties(descriptor.cpp TARGET_DIRECTORY ft_core PROPERTIES

@@ -16,6 +16,14 @@ constexpr int kFramesToForgetBox = 15;
 // The rolls of the frames that need a detection, in turn (see the class comment).
 constexpr float kTrackerRolls[] = {0.0f, kTiltedSearchRad, 0.0f, -kTiltedSearchRad};
 constexpr int kTrackerRollCount = static_cast<int>(std::size(kTrackerRolls));
+// The same cycle with a profile model: a profile search after each upright one.
+struct TrackerSearch {
+  bool profile;
+  float roll;
+};
+constexpr TrackerSearch kTrackerSearches[] = {{false, 0.0f}, {true, 0.0f}, {false, kTiltedSearchRad},
+                                              {false, 0.0f}, {true, 0.0f}, {false, -kTiltedSearchRad}};
+constexpr int kTrackerSearchCount = static_cast<int>(std::size(kTrackerSearches));
 
 double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -44,9 +52,16 @@ std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config) 
                                          kDefaultLandmarkModel, dirs.c_str()));
   }
   auto model = std::make_shared<const SdmModel>(load_model(path));
-  return std::make_unique<LandmarkTracker>(
-      model, detector_options_for(*model, config.detector_path, config.min_face_px), config.min_confidence,
-      config.landmark_views);
+  DetectorOptions detector = detector_options_for(*model, config.detector_path, config.min_face_px);
+  // The bundled profile model, where it is installed next to the frontal one.
+  std::shared_ptr<const SdmModel> profile;
+  const std::string profile_path = locate_model(nullptr, kDefaultProfileModel);
+  if (!profile_path.empty()) {
+    profile = std::make_shared<const SdmModel>(load_model(profile_path));
+    detector.profile_cascade_path = cascade_path_for(profile->detector_cascade);
+    if (detector.profile_cascade_path.empty()) profile.reset();  // opencv-data without the profile cascade
+  }
+  return std::make_unique<LandmarkTracker>(model, detector, config.min_confidence, config.landmark_views, profile);
 }
 
 Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face) {
@@ -61,23 +76,34 @@ Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face) {
   return s;
 }
 
-DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<FaceBox>& boxes,
-                                float min_confidence, int max_candidates, const BoxFitMode& mode) {
+DetectionFit fit_first_accepted(const ViewRegressors& regressors, const cv::Mat& gray,
+                                const std::vector<FaceBox>& boxes, float min_confidence, int max_candidates,
+                                const BoxFitMode& mode) {
   DetectionFit result;
-  const Shape& box_shape = regressor.model().box_shape;
-  for (const FaceBox& box : boxes) {
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const FaceBox& box = boxes[i];
     if (result.tried >= max_candidates) break;
-    FitResult fit = regressor.fit_restarted(gray, shape_in_face_box(box_shape, box), mode.lead_stages,
-                                                mode.model_lead);
+    if (!regressors.has(box.view)) continue;
+    FitResult fit = fit_in_view(regressors, box.view, gray, start_for_box(regressors, box),
+                                [&](SdmRegressor& r, const cv::Mat& image, const Shape& start) {
+                                  return r.fit_restarted(image, start, mode.lead_stages, mode.model_lead);
+                                });
     ++result.tried;
     if (!result.first) result.first = fit;
     if (is_finite(fit.shape) && fit.confidence >= min_confidence) {
-      result.accepted = mode.mirror_stages > 0 ? regressor.mirror_refine(gray, fit, mode.mirror_stages) : fit;
-      result.accepted_box = result.tried - 1;
+      const bool refine = mode.mirror_stages > 0 && box.view == FaceView::kFrontal;
+      result.accepted = refine ? regressors.frontal->mirror_refine(gray, fit, mode.mirror_stages) : fit;
+      result.accepted_box = static_cast<int>(i);
+      result.view = box.view;
       break;
     }
   }
   return result;
+}
+
+DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<FaceBox>& boxes,
+                                float min_confidence, int max_candidates, const BoxFitMode& mode) {
+  return fit_first_accepted(ViewRegressors{&regressor, nullptr}, gray, boxes, min_confidence, max_candidates, mode);
 }
 
 namespace {
@@ -109,25 +135,88 @@ DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, 
   return out;
 }
 
+DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
+                                       const cv::Rect* hint, float min_confidence, const BoxFitMode& mode) {
+  DetectionSearch out;
+  if (regressors.profile == nullptr || !detector.has_profile()) return out;
+  const auto start = std::chrono::steady_clock::now();
+  out.boxes = detector.detect_profile(gray, hint);
+  out.search_ms = ms_between(start, std::chrono::steady_clock::now());
+  out.fit = fit_first_accepted(regressors, gray, out.boxes, min_confidence, kMaxDetectionCandidates, mode);
+  return out;
+}
+
+ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
+                                float min_confidence, const ViewSwitch& rule) {
+  if (regressors.profile == nullptr) return current;
+  const float yaw = std::fabs(estimated_yaw_deg(current.fit.shape));
+  FaceView next = current.view;
+  if (current.view == FaceView::kFrontal && yaw >= rule.profile_from_deg)
+    next = view_of_shape(current.fit.shape, rule.profile_from_deg);
+  else if (current.view != FaceView::kFrontal && yaw < rule.frontal_below_deg)
+    next = FaceView::kFrontal;
+  if (next == current.view) return current;
+  FitResult refit = track_in_view(regressors, next, gray, current.fit.shape);
+  if (!is_finite(refit.shape) || refit.confidence < min_confidence) return current;
+  return {refit, next};
+}
+
 LandmarkTracker::LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector,
-                                 float min_confidence, int views_when_tracking)
+                                 float min_confidence, int views_when_tracking,
+                                 std::shared_ptr<const SdmModel> profile_model)
     : model_(model),
       regressor_(model),
       detector_(detector),
       min_confidence_(min_confidence),
-      mirror_when_tracking_(views_when_tracking >= 2) {}
+      mirror_when_tracking_(views_when_tracking >= 2) {
+  if (profile_model && detector_.has_profile()) profile_regressor_.emplace(profile_model);
+}
 
 void LandmarkTracker::reset() {
   previous_.reset();
   last_box_.reset();
   frames_without_face_ = 0;
-  next_roll_ = 0;
+  next_search_ = 0;
+  view_ = FaceView::kFrontal;
 }
 
-std::optional<FitResult> LandmarkTracker::fit_accepted(const cv::Mat& gray, const Shape& start) {
-  FitResult fit = regressor_.fit(gray, start);
+// Tracking mode: the previous frame's view's model from the previous shape, then
+// the hand-over to the other view if the head has turned across it.
+std::optional<FitResult> LandmarkTracker::track_accepted(const cv::Mat& gray, const Shape& previous) {
+  const ViewRegressors regs = regressors();
+  FitResult fit = track_in_view(regs, view_, gray, previous);
   if (!is_finite(fit.shape) || fit.confidence < min_confidence_) return std::nullopt;
-  return fit;
+  if (mirror_when_tracking_ && view_ == FaceView::kFrontal) fit = regressor_.mirror_refine(gray, fit);
+  ViewedFit now = switch_view_if_turned(regs, gray, {fit, view_}, min_confidence_);
+  view_ = now.view;
+  return now.fit;
+}
+
+// Detection mode: one search of the cycle (upright, profile, tilted one way,
+// upright, profile, tilted the other way; without a profile model the
+// profile entries are left out), its boxes fitted in their views.
+std::optional<FitResult> LandmarkTracker::detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
+                                                          std::chrono::steady_clock::time_point since) {
+  const bool profile = profile_regressor_.has_value();
+  const int count = profile ? kTrackerSearchCount : kTrackerRollCount;
+  const int entry = next_search_ % count;
+  next_search_ = (entry + 1) % count;
+  BoxFitMode mode;
+  if (mirror_when_tracking_) mode.mirror_stages = SdmRegressor::kAllStages;  // two views on every frame
+  const cv::Rect* hint = last_box_ ? &*last_box_ : nullptr;
+  DetectionSearch search;
+  if (profile && kTrackerSearches[entry].profile) {
+    search = detect_profile_and_fit(detector_, regressors(), gray, hint, min_confidence_, mode);
+  } else {
+    const float roll = profile ? kTrackerSearches[entry].roll : kTrackerRolls[entry];
+    search = detect_and_fit(detector_, regressor_, gray, roll, hint, min_confidence_, mode);
+  }
+  t.detect_ms = search.search_ms;
+  t.landmarks_ms += ms_between(since, std::chrono::steady_clock::now()) - search.search_ms;
+  if (!search.fit.accepted) return std::nullopt;
+  ViewedFit now = switch_view_if_turned(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_);
+  view_ = now.view;
+  return now.fit;
 }
 
 LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* timing) {
@@ -135,36 +224,28 @@ LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* tim
   LandmarkTiming t;
   auto t0 = std::chrono::steady_clock::now();
   std::optional<FitResult> fit;
-  if (previous_) {
-    fit = fit_accepted(gray, aligned_reference(model_->frame, *previous_));
-    if (fit && mirror_when_tracking_) fit = regressor_.mirror_refine(gray, *fit);
-  }
+  if (previous_) fit = track_accepted(gray, *previous_);
   auto t1 = std::chrono::steady_clock::now();
   t.landmarks_ms = ms_between(t0, t1);
   if (!fit) {
     previous_.reset();
+    view_ = FaceView::kFrontal;
     result.detected = true;
-    const float roll = kTrackerRolls[next_roll_];
-    next_roll_ = (next_roll_ + 1) % kTrackerRollCount;
-    BoxFitMode mode;
-    if (mirror_when_tracking_) mode.mirror_stages = SdmRegressor::kAllStages;  // two views on every frame
-    auto search =
-        detect_and_fit(detector_, regressor_, gray, roll, last_box_ ? &*last_box_ : nullptr, min_confidence_, mode);
-    t.detect_ms = search.search_ms;
-    t.landmarks_ms += ms_between(t1, std::chrono::steady_clock::now()) - search.search_ms;
-    fit = search.fit.accepted;
+    fit = detect_accepted(gray, t, t1);
   }
   if (fit) {
-    next_roll_ = 0;
+    next_search_ = 0;
     result.found = true;
     result.confidence = fit->confidence;
     result.points = fit->shape;
     result.box = bounding_box(fit->shape);
+    result.view = view_;
     previous_ = fit->shape;
     last_box_ = cv::Rect(result.box);
     frames_without_face_ = 0;
-  } else if (++frames_without_face_ > kFramesToForgetBox) {
-    last_box_.reset();
+  } else {
+    view_ = FaceView::kFrontal;
+    if (++frames_without_face_ > kFramesToForgetBox) last_box_.reset();
   }
   if (timing != nullptr) *timing = t;
   return result;

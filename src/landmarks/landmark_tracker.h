@@ -23,6 +23,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <iterator>
 #include <memory>
 #include <optional>
@@ -32,6 +33,7 @@
 #include "detect/face_detector.h"
 #include "facetrack.h"
 #include "landmarks/sdm_regressor.h"
+#include "landmarks/view_fit.h"
 
 namespace ft {
 
@@ -41,6 +43,7 @@ struct LandmarkResult {
   std::array<cv::Point2f, kShapePoints> points{};
   cv::Rect2f box;         // box of the points
   float confidence = 0.0f;
+  FaceView view = FaceView::kFrontal;  // which model fitted the points (view_fit.h)
 };
 
 struct LandmarkTiming {
@@ -50,8 +53,11 @@ struct LandmarkTiming {
 class LandmarkTracker {
  public:
   // views_when_tracking: 1 = one cascade per tracked frame; 2 = also the mirrored view.
+  // profile_model (may be null): the model for turned heads (FaceView), found
+  // by the detector's profile search (detector.profile_cascade_path) and
+  // handed over to by switch_view_if_turned.
   LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector, float min_confidence,
-                  int views_when_tracking = 1);
+                  int views_when_tracking = 1, std::shared_ptr<const SdmModel> profile_model = nullptr);
 
   LandmarkResult process(const cv::Mat& gray, LandmarkTiming* timing = nullptr);
   void reset();  // forget the face: the next frame detects anew
@@ -59,12 +65,18 @@ class LandmarkTracker {
   bool tracking() const { return previous_.has_value(); }
   const std::array<float, kShapePoints>& residual_std_iod() const { return model_->residual_std_iod; }
   const SdmModel& model() const { return *model_; }
+  FaceView view() const { return view_; }  // the view of the face tracked (kFrontal when none)
 
  private:
-  std::optional<FitResult> fit_accepted(const cv::Mat& gray, const Shape& start);
+  std::optional<FitResult> track_accepted(const cv::Mat& gray, const Shape& previous);
+  std::optional<FitResult> detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
+                                           std::chrono::steady_clock::time_point since);
+  ViewRegressors regressors() { return {&regressor_, profile_regressor_ ? &*profile_regressor_ : nullptr}; }
 
   std::shared_ptr<const SdmModel> model_;
   SdmRegressor regressor_;
+  std::optional<SdmRegressor> profile_regressor_;
+  FaceView view_ = FaceView::kFrontal;
   FaceDetector detector_;
   float min_confidence_;
   bool mirror_when_tracking_;
@@ -72,7 +84,7 @@ class LandmarkTracker {
   std::optional<cv::Rect> last_box_;
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more
   // Where the next detection is in the cycle of rolls (upright first).
-  int next_roll_ = 0;
+  int next_search_ = 0;
 };
 
 // The head tilts detection mode searches at, in this order: upright, then the
@@ -94,6 +106,7 @@ Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face);
 // than the real face (or a fit that failed) is not reported as the face.
 struct DetectionFit {
   std::optional<FitResult> accepted;
+  FaceView view = FaceView::kFrontal;  // the view (model) of the accepted fit
   int tried = 0;                   // boxes fitted
   int accepted_box = -1;           // index of the accepted fit's box
   std::optional<FitResult> first;  // the fit of the largest box, accepted or not
@@ -114,6 +127,12 @@ struct BoxFitMode {
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<FaceBox>& boxes,
                                 float min_confidence, int max_candidates = kMaxDetectionCandidates,
                                 const BoxFitMode& mode = {});
+// The same with each box fitted by the model of its view (ViewRegressors,
+// view_fit.h); a box of a view without a model is skipped. The mirrored view
+// (mode.mirror_stages) refines frontal fits only.
+DetectionFit fit_first_accepted(const ViewRegressors& regressors, const cv::Mat& gray,
+                                const std::vector<FaceBox>& boxes, float min_confidence,
+                                int max_candidates = kMaxDetectionCandidates, const BoxFitMode& mode = {});
 // The upright boxes of FaceDetector::detect().
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<cv::Rect>& boxes,
                                 float min_confidence, int max_candidates = kMaxDetectionCandidates,
@@ -128,6 +147,27 @@ struct DetectionSearch {
 };
 DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, float roll_rad,
                                const cv::Rect* hint, float min_confidence, const BoxFitMode& mode);
+
+// The profile search (FaceDetector::detect_profile, around `hint` first) and
+// the fit of its boxes by the profile model (nothing without one).
+DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
+                                       const cv::Rect* hint, float min_confidence, const BoxFitMode& mode);
+
+// The hand-over between the views (docs/landmarks.md, "Turned heads"): a
+// frontal fit whose estimated yaw (estimated_yaw_deg) reaches profile_from_deg
+// is fitted again by the profile model from its shape, a profile fit whose
+// estimated yaw is below frontal_below_deg by the frontal model; the new fit
+// replaces the old one if it is accepted. Without a profile model nothing changes.
+struct ViewSwitch {
+  float profile_from_deg = 40.0f;
+  float frontal_below_deg = 25.0f;
+};
+struct ViewedFit {
+  FitResult fit;
+  FaceView view = FaceView::kFrontal;
+};
+ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
+                                float min_confidence, const ViewSwitch& rule = {});
 
 // The model's detector settings, with the cascade it was fitted with unless
 // `override_path` names another one.

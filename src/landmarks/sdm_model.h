@@ -47,6 +47,8 @@ namespace ft {
 constexpr uint32_t kModelVersion = 5;
 constexpr uint32_t kOldestModelVersion = 1;
 constexpr const char* kDefaultLandmarkModel = "landmarks68.ftlm";
+// The bundled model for turned heads (one view: kProfileCascadeView; docs/landmarks.md, "Turned heads").
+constexpr const char* kDefaultProfileModel = "landmarks68_profile.ftlm";
 
 struct SdmStage {
   int cell = 4;                                   // descriptor cell size, canvas pixels

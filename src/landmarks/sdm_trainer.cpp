@@ -390,12 +390,21 @@ void Trainer::load_faces() {
   originals_ = static_cast<int>(originals);
   for (size_t i = 0; i < originals; ++i) {
     Face m;
-    m.name = train_[i].name + "#mirror";
-    cv::flip(train_[i].gray, m.gray, 1);
-    m.truth = mirror_shape(train_[i].truth, m.gray.cols);
+    if (opt_.one_view) {
+      // A second copy with its own starts, so the layout (each face, then its
+      // partner) stays the one every later step indexes by.
+      m.name = train_[i].name + "#copy";
+      m.gray = train_[i].gray;
+      m.truth = train_[i].truth;
+    } else {
+      m.name = train_[i].name + "#mirror";
+      cv::flip(train_[i].gray, m.gray, 1);
+      m.truth = mirror_shape(train_[i].truth, m.gray.cols);
+    }
     train_.push_back(std::move(m));
   }
-  log(format("faces: %zu training (+ %zu mirrored), %zu held out", originals, originals, holdout_.size()));
+  log(format("faces: %zu training (+ %zu %s), %zu held out", originals, originals,
+             opt_.one_view ? "copies, one view: no mirror images" : "mirrored", holdout_.size()));
 }
 
 void Trainer::detect_faces() {
@@ -428,7 +437,8 @@ void Trainer::detect_faces() {
     if (i < originals) {
       Face& m = train_[originals + i];
       std::vector<cv::Rect> mirrored;
-      for (const auto& r : found[i]) mirrored.emplace_back(f.gray.cols - r.x - r.width, r.y, r.width, r.height);
+      for (const auto& r : found[i])
+        mirrored.push_back(opt_.one_view ? r : cv::Rect(f.gray.cols - r.x - r.width, r.y, r.width, r.height));
       if (!mirrored.empty()) m.largest = mirrored.front();
       m.matched = match_detection(mirrored, m.truth);
     }
@@ -1059,7 +1069,7 @@ SdmModel Trainer::run(TrainReport& report) {
 
   model_.set_meta("format", "facetrack SDM 68-point landmark model");
   model_.set_meta("train_data", opt_.data_dir);
-  model_.set_meta("train_faces", std::to_string(originals_) + " (+ mirrored)");
+  model_.set_meta("train_faces", std::to_string(originals_) + (opt_.one_view ? " (one view, not mirrored)" : " (+ mirrored)"));
   if (opt_.small_starts > 0)
     model_.set_meta("small_faces", format("every face also reduced to %g-%g px between the outer eye corners, %d starts each",
                                           opt_.small_iod_lo, opt_.small_iod_hi, opt_.small_starts));

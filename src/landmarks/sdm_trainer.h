@@ -85,6 +85,10 @@ struct TrainOptions {
   std::vector<int> lead_points;
   float lead_iod = 16.0f;
   int lead_cell = 2;
+  // Train on the faces as they are, without their mirror images (each face
+  // gets a second copy with starts of its own instead): a model for one view
+  // of a turned head (the profile model; docs/landmarks.md, "Turned heads").
+  bool one_view = false;
   DetectorOptions detector;
   std::string detection_cache;  // optional file keeping the detector's boxes between runs
   std::string command_line;  // recorded in the model's metadata

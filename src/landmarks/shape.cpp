@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ft {
 
@@ -171,6 +172,20 @@ Shape generalised_procrustes_mean(const std::vector<Shape>& shapes, float iod) {
     mean = next;
   }
   return mean;
+}
+
+float estimated_yaw_deg(const Shape& s) {
+  cv::Point2f u = s[45] - s[36];
+  const float n = std::sqrt(u.x * u.x + u.y * u.y);
+  u = n > 1e-3f ? u * (1.0f / n) : cv::Point2f(1.0f, 0.0f);
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  for (int i = 0; i <= 16; ++i) {
+    const float t = s[i].dot(u);
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  if (!(hi - lo > 1e-3f)) return 0.0f;
+  return -66.0f * ((s[30].dot(u) - lo) / (hi - lo) - 0.5f);
 }
 
 }  // namespace ft

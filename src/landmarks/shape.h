@@ -79,4 +79,12 @@ cv::Rect2f bounding_box(const Shape& s);
 // True when every coordinate is finite.
 bool is_finite(const Shape& s);
 
+// The head's yaw estimated from the 2D points, in degrees, > 0 when the nose
+// points towards the image's left: where the nose tip (30) lies between the
+// extremes of the jaw outline (0-16) along the eye line, 0.5 -> 0 degrees,
+// scaled by 66 degrees per unit. Fitted on the hand-annotated AFLW2000 dev
+// faces (correlation -0.96 with their yaw; bench/landmarks/turned_heads.txt);
+// saturates beyond about 60 degrees, where the jaw outline is the silhouette.
+float estimated_yaw_deg(const Shape& s);
+
 }  // namespace ft

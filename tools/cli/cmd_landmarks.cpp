@@ -1,6 +1,7 @@
 // `facetrack landmarks`: detector + SDM regressor on images, one 300-W .pts per face.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -14,7 +15,9 @@ constexpr const char* kUsage =
     "usage: facetrack landmarks --out OUTDIR [--model MODEL] [--detector CASCADE.xml] [--min-face PX]\n"
     "                           [--min-confidence C] [--lead-stages K] [--model-lead 0|1] [--mirror 0|1]\n"
     "                           [--mirror-stages K]"
-    " [--tilted 0|1] [--init-from-pts] IMAGE_OR_DIR...\n"
+    " [--tilted 0|1] [--init-from-pts]\n"
+    "                           [--profile 0|1] [--profile-model MODEL] [--profile-from DEG] [--frontal-below DEG]\n"
+    "                           [--views FILE.csv] IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
     "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
     "  are fitted largest first and the first fit with confidence >= C (default 0.5, 0 = keep the\n"
@@ -24,6 +27,11 @@ constexpr const char* kUsage =
     "  alone); --mirror 1 adds a second fit on the mirrored face region, averaged\n"
     "  (of its last --mirror-stages K stages). When no upright box gives an accepted fit, the image is\n"
     "  searched again turned by 15 degrees each way, for tilted heads (--tilted 0: upright only).\n"
+    "  With a profile model (--profile-model, default the bundled landmarks68_profile.ftlm if\n"
+    "  installed; --profile 0: none) the profile cascade searches both sides after the upright\n"
+    "  search, and a fit whose estimated yaw reaches --profile-from DEG (default 40) is fitted\n"
+    "  again by the profile model, a profile fit below --frontal-below DEG (default 25) by the\n"
+    "  frontal one. --views FILE.csv writes name,view,estimated_yaw_deg,confidence per face.\n"
     "  --init-from-pts starts from the box of NAME.pts next to the\n"
     "  image instead of running the detector (protocol comparisons; no confidence test).\n";
 
@@ -41,7 +49,7 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -61,9 +69,23 @@ int run_landmarks(int argc, char** argv) {
   const float min_confidence = ft::cli::min_confidence_from_args(args);
   const ft::BoxFitMode mode = ft::cli::box_fit_mode_from_args(args);
   const bool tilted = ft::cli::tilted_from_args(args);
+  const ft::ViewSwitch rule = ft::cli::view_switch_from_args(args);
   auto model = ft::cli::load_landmark_model(args);
-  ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
+  auto profile_model = ft::cli::load_profile_model(args);
+  ft::DetectorOptions detector_options = ft::cli::detector_from_args(args, *model);
+  if (profile_model) detector_options.profile_cascade_path = ft::cascade_path_for(profile_model->detector_cascade);
+  if (profile_model && detector_options.profile_cascade_path.empty())
+    throw ft::Error(FT_ERR_NOT_FOUND, "the profile model's cascade " + profile_model->detector_cascade + " is not installed");
+  ft::FaceDetector detector(detector_options);
   ft::SdmRegressor regressor(model);
+  std::optional<ft::SdmRegressor> profile;
+  if (profile_model) profile.emplace(profile_model);
+  std::FILE* views = nullptr;
+  if (args.has("--views")) {
+    views = std::fopen(args.get("--views").c_str(), "w");
+    if (views == nullptr) throw ft::Error(FT_ERR_IO, "cannot write " + args.get("--views"));
+    std::fprintf(views, "name,view,estimated_yaw_deg,confidence\n");
+  }
   const std::string out = args.get("--out");
   fs::create_directories(out);
   const bool from_pts = args.has("--init-from-pts");
@@ -86,7 +108,8 @@ int run_landmarks(int argc, char** argv) {
         continue;
       }
     } else {
-      ft::cli::StillDetection found = ft::cli::detect_still(detector, regressor, gray, tilted, min_confidence, mode);
+      ft::cli::StillDetection found = ft::cli::detect_still(detector, regressor, gray, tilted, min_confidence, mode,
+                                                                 profile ? &*profile : nullptr, rule);
       if (found.boxes == 0) {
         std::fprintf(stderr, "%s: no face found\n", path.c_str());
         continue;
@@ -98,10 +121,14 @@ int run_landmarks(int argc, char** argv) {
         continue;
       }
       fit = *found.fit.accepted;
+      if (views != nullptr)
+        std::fprintf(views, "%s,%s,%.1f,%.3f\n", ft::stem_of(path).c_str(), ft::view_name(found.fit.view),
+                     ft::estimated_yaw_deg(fit.shape), fit.confidence);
     }
     ft::write_pts((fs::path(out) / (ft::stem_of(path) + ".pts")).string(), fit.shape);
     ++written;
   }
+  if (views != nullptr) std::fclose(views);
   std::fprintf(stderr, "%d of %zu images: landmarks written to %s\n", written, images.size(), out.c_str());
   return failed == 0 ? 0 : 1;
 }

@@ -20,6 +20,7 @@ constexpr const char* kUsage =
     "                       [--descriptor sift|rootsift]\n"
     "                       [--shape-prior NOISE] [--prior-every-stage] [--train-restart] [--detections CACHE.txt]\n"
     "                       [--photometric SHARE] [--lead-points P1,P2,... [--lead-iod I] [--lead-cell C]]\n"
+    "                       [--one-view]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
     "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
@@ -43,7 +44,9 @@ constexpr const char* kUsage =
     "  --lead-points: train a detection lead on these landmarks (0-based, ascending), on a\n"
     "  canvas of I px between the outer eye corners (default 16) with cells of C px (default\n"
     "  2): detection mode then places a detector box's start with it, not with the first\n"
-    "  stage, before the cascade restarts.\n";
+    "  stage, before the cascade restarts.\n"
+    "  --one-view: no mirror images (each face gets a second set of starts instead): a model of\n"
+    "  one view of a turned head, e.g. the profile model with --detector haarcascade_profileface.xml.\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -72,7 +75,7 @@ int run_train(int argc, char** argv) {
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
                       "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections", "--photometric",
                       "--lead-points", "--lead-iod", "--lead-cell"},
-                     {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart"});
+                     {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart", "--one-view"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -112,6 +115,7 @@ int run_train(int argc, char** argv) {
   o.shape_prior_noise = static_cast<float>(args.get_double("--shape-prior", o.shape_prior_noise));
   o.prior_every_stage = args.has("--prior-every-stage");
   o.train_restart = args.has("--train-restart");
+  o.one_view = args.has("--one-view");
   o.photometric_share = static_cast<float>(args.get_double("--photometric", o.photometric_share));
   if (!(o.photometric_share >= 0.0f && o.photometric_share <= 1.0f))
     throw ft::cli::UsageError("--photometric wants a share between 0 and 1");

@@ -21,6 +21,29 @@ inline std::shared_ptr<const SdmModel> load_landmark_model(const Args& args) {
   return std::make_shared<const SdmModel>(load_model(path));
 }
 
+// The profile model for turned heads: --profile-model PATH, else the bundled
+// one if it is installed; --profile 0 (or no model found): none.
+inline std::shared_ptr<const SdmModel> load_profile_model(const Args& args) {
+  if (args.get_int("--profile", 1) == 0) return nullptr;
+  std::string given = args.get("--profile-model");
+  std::string path = locate_model(given.empty() ? nullptr : given.c_str(), kDefaultProfileModel);
+  if (path.empty()) {
+    if (!given.empty()) return std::make_shared<const SdmModel>(load_model(given));  // names it in the error
+    return nullptr;
+  }
+  return std::make_shared<const SdmModel>(load_model(path));
+}
+
+// The hand-over rule between the views: --profile-from DEG, --frontal-below DEG.
+inline ViewSwitch view_switch_from_args(const Args& args) {
+  ViewSwitch rule;
+  rule.profile_from_deg = static_cast<float>(args.get_double("--profile-from", rule.profile_from_deg));
+  rule.frontal_below_deg = static_cast<float>(args.get_double("--frontal-below", rule.frontal_below_deg));
+  if (!(rule.frontal_below_deg >= 0.0f && rule.frontal_below_deg <= rule.profile_from_deg))
+    throw UsageError("--frontal-below must be in 0..--profile-from");
+  return rule;
+}
+
 inline DetectorOptions detector_from_args(const Args& args, const SdmModel& model) {
   std::string cascade = args.get("--detector");
   DetectorOptions o = detector_options_for(model, cascade.empty() ? nullptr : cascade.c_str(),
@@ -60,6 +83,9 @@ inline bool tilted_from_args(const Args& args) { return args.get_int("--tilted",
 // (upright, then tilted each way; only upright without `tilted`) until one
 // gives an accepted fit. `fit.first` is the largest box's fit of the first
 // search that found a box; `boxes` counts the boxes of every search run.
+// With a profile regressor (`profile`, may be null) the profile search follows
+// the upright one, and an accepted fit is handed over to the other view's model
+// by `rule` (switch_view_if_turned), as the tracker does.
 struct StillDetection {
   DetectionFit fit;
   FaceBox accepted_box;
@@ -67,19 +93,30 @@ struct StillDetection {
 };
 
 inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, bool tilted,
-                                   float min_confidence, const BoxFitMode& mode) {
+                                   float min_confidence, const BoxFitMode& mode, SdmRegressor* profile = nullptr,
+                                   const ViewSwitch& rule = {}) {
   StillDetection out;
-  for (int i = 0; i < (tilted ? kSearchRollCount : 1); ++i) {
-    DetectionSearch search =
-        detect_and_fit(detector, regressor, gray, kSearchRolls[i], nullptr, min_confidence, mode);
+  const ViewRegressors regressors{&regressor, profile};
+  auto take = [&](const DetectionSearch& search) {
     out.boxes += static_cast<int>(search.boxes.size());
     if (!out.fit.first) out.fit.first = search.fit.first;
     out.fit.tried += search.fit.tried;
-    if (search.fit.accepted) {
-      out.fit.accepted = search.fit.accepted;
-      out.accepted_box = search.boxes[static_cast<size_t>(search.fit.accepted_box)];
-      break;
-    }
+    if (!search.fit.accepted) return false;
+    out.fit.accepted = search.fit.accepted;
+    out.fit.view = search.fit.view;
+    out.accepted_box = search.boxes[static_cast<size_t>(search.fit.accepted_box)];
+    return true;
+  };
+  // Upright, then profile (with a profile model), then tilted each way.
+  bool found = take(detect_and_fit(detector, regressor, gray, kSearchRolls[0], nullptr, min_confidence, mode));
+  if (!found && profile != nullptr)
+    found = take(detect_profile_and_fit(detector, regressors, gray, nullptr, min_confidence, mode));
+  for (int i = 1; !found && tilted && i < kSearchRollCount; ++i)
+    found = take(detect_and_fit(detector, regressor, gray, kSearchRolls[i], nullptr, min_confidence, mode));
+  if (found && profile != nullptr) {
+    ViewedFit now = switch_view_if_turned(regressors, gray, {*out.fit.accepted, out.fit.view}, min_confidence, rule);
+    out.fit.accepted = now.fit;
+    out.fit.view = now.view;
   }
   return out;
 }

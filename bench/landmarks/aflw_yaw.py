@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""Found share and NME by |yaw| bin on AFLW2000-3D faces (the shared dev half).
+
+usage: bench/landmarks/aflw_yaw.py PRED_DIR [PRED_DIR ...] [--data DIR] [--folds K --fold J]
+                                    [--names FILE]
+
+PRED_DIR holds NAME.pts predictions (300-W format, 1-based), e.g. written by
+`facetrack landmarks --out PRED_DIR ../shared/data/aflw2000/dev`; a face without a
+file is a miss. Ground truth: the hand-annotated NAME.pts of --data (default
+../shared/data/aflw2000/dev), the error of each face is the mean point-to-point
+distance over the 68 points divided by sqrt(w*h) of the ground-truth points'
+bounding box (the usual AFLW2000 protocol). Faces are binned by |yaw| of
+labels.csv into [0,30), [30,60), [60,99]; only faces whose three angles are
+within +-99 degrees count. --folds K --fold J keeps the J-th of K folds (face i
+of the name-sorted list is in fold i % K), the faces a fold model never trained
+on. Several PRED_DIRs print one table each, then their paired difference on
+the faces both found.
+"""
+import argparse
+import csv
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+BINS = [(0.0, 30.0), (30.0, 60.0), (60.0, 99.0)]
+
+
+def read_pts(path):
+    lines = Path(path).read_text().split("\n")
+    start = lines.index("{") + 1
+    pts = [[float(v) for v in line.split()[:2]] for line in lines[start:start + 68]]
+    return np.asarray(pts)
+
+
+def read_yaw(data):
+    yaw = {}
+    with open(data / "labels.csv") as f:
+        for row in csv.DictReader(f):
+            angles = [float(row[k]) for k in ("yaw_deg", "pitch_deg", "roll_deg")]
+            if all(abs(a) <= 99.0 for a in angles):
+                yaw[row["name"]] = abs(angles[0])
+    return yaw
+
+
+def fold_names(data, folds, fold):
+    names = sorted(p.stem for p in data.glob("*.pts"))
+    return [n for i, n in enumerate(names) if folds <= 1 or i % folds == fold]
+
+
+def errors(pred_dir, data, names):
+    out = {}
+    for n in names:
+        p = pred_dir / f"{n}.pts"
+        if not p.exists():
+            out[n] = None
+            continue
+        try:
+            pred = read_pts(p)
+        except (ValueError, IndexError):
+            out[n] = None
+            continue
+        gt = read_pts(data / f"{n}.pts")
+        w, h = gt.max(0) - gt.min(0)
+        out[n] = float(np.linalg.norm(pred - gt, axis=1).mean() / math.sqrt(w * h))
+    return out
+
+
+def table(label, err, yaw):
+    print(f"# {label}")
+    print("| |yaw| | faces | found | NME (found) | median |")
+    print("|---|---|---|---|---|")
+    for lo, hi in BINS:
+        names = [n for n in err if lo <= yaw[n] < hi or (hi == BINS[-1][1] and yaw[n] == hi)]
+        found = [err[n] for n in names if err[n] is not None]
+        share = 100.0 * len(found) / max(1, len(names))
+        mean = 100.0 * np.mean(found) if found else float("nan")
+        med = 100.0 * np.median(found) if found else float("nan")
+        print(f"| {lo:.0f}-{hi:.0f} | {len(names)} | {share:.1f}% | {mean:.2f}% | {med:.2f}% |")
+    found = [e for e in err.values() if e is not None]
+    print(f"| all | {len(err)} | {100.0 * len(found) / max(1, len(err)):.1f}% | "
+          f"{100.0 * np.mean(found) if found else float('nan'):.2f}% | "
+          f"{100.0 * np.median(found) if found else float('nan'):.2f}% |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("pred", nargs="+")
+    ap.add_argument("--data", default=str(Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "aflw2000" / "dev"))
+    ap.add_argument("--folds", type=int, default=1)
+    ap.add_argument("--fold", type=int, default=0)
+    args = ap.parse_args()
+    data = Path(args.data)
+    if not (data / "labels.csv").exists():
+        sys.exit(f"{data}: no labels.csv (AFLW2000 dev folder expected)")
+    yaw = read_yaw(data)
+    names = [n for n in fold_names(data, args.folds, args.fold) if n in yaw]
+    all_err = []
+    for p in args.pred:
+        err = errors(Path(p), data, names)
+        all_err.append(err)
+        table(f"{p} (fold {args.fold} of {args.folds})" if args.folds > 1 else p, err, yaw)
+    if len(all_err) > 1:
+        a, b = all_err[0], all_err[-1]
+        for lo, hi in BINS:
+            both = [n for n in names if a[n] is not None and b[n] is not None and lo <= yaw[n] <= hi]
+            if both:
+                d = 100.0 * np.array([b[n] - a[n] for n in both])
+                print(f"paired {lo:.0f}-{hi:.0f}: {len(both)} faces, last - first {d.mean():+.2f} +- "
+                      f"{d.std(ddof=1) / math.sqrt(len(both)) if len(both) > 1 else 0:.2f} points")
+
+
+if __name__ == "__main__":
+    main()

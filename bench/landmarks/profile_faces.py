@@ -1,0 +1,116 @@
+#!/usr/bin/env python3
+"""The training faces of the profile model: turned faces, all turned one way.
+
+usage: bench/landmarks/profile_faces.py OUT_DIR --aflw DIR [--w300 DIR] [--min-yaw DEG]
+                                        [--nose left|right] [--folds K --exclude-fold J]
+
+Keeps the AFLW2000 faces of --aflw whose |yaw| (labels.csv; all three angles
+within +-99 degrees) is at least --min-yaw (default 25), and, with --w300, the
+300-W faces whose yaw estimated from their annotated points is (the nose tip's
+place between the jaw outline's extremes, as facetrack's estimated_yaw_deg()
+does). A face whose nose points the other way than --nose (default left: the
+side opencv-data's profile cascade finds) is written mirrored (image flipped,
+points mirrored with the 68-point left/right map), so the model trains on one
+view; the others are linked. --folds K --exclude-fold J leaves out AFLW fold J
+(face i of the name-sorted list is in fold i % K, as bench/landmarks/aflw_yaw.py
+counts them): the faces that fold's model is measured on.
+"""
+import argparse
+import csv
+import os
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+MIRROR = (list(range(16, -1, -1)) + list(range(26, 16, -1)) + [27, 28, 29, 30] + [35, 34, 33, 32, 31]
+          + [45, 44, 43, 42, 47, 46, 39, 38, 37, 36, 41, 40]
+          + [54, 53, 52, 51, 50, 49, 48, 59, 58, 57, 56, 55] + [64, 63, 62, 61, 60, 67, 66, 65])
+
+
+def read_pts(path):
+    lines = Path(path).read_text().split("\n")
+    start = lines.index("{") + 1
+    return np.asarray([[float(v) for v in line.split()[:2]] for line in lines[start:start + 68]])
+
+
+def write_pts(path, pts):
+    body = "\n".join(f"{x:.3f} {y:.3f}" for x, y in pts)
+    Path(path).write_text(f"version: 1\nn_points: 68\n{{\n{body}\n}}\n")
+
+
+def estimated_yaw_deg(pts):
+    """Yaw from 2D points, > 0 = nose towards the image left (AFLW's sign); see estimated_yaw_deg() in C++."""
+    jaw = pts[0:17, 0]
+    span = max(jaw.max() - jaw.min(), 1e-6)
+    return -66.0 * ((pts[30, 0] - jaw.min()) / span - 0.5)
+
+
+def put(out, name, image, pts, flip):
+    if not flip:
+        for ext, src in ((".pts", pts), (image.suffix, image)):
+            dst = out / f"{name}{ext}"
+            if ext == ".pts":
+                write_pts(dst, read_pts(src))
+            elif not dst.exists():
+                os.symlink(os.path.abspath(src), dst)
+        return
+    img = cv2.imread(str(image), cv2.IMREAD_UNCHANGED)
+    cv2.imwrite(str(out / f"{name}_m.png"), cv2.flip(img, 1))
+    p = read_pts(pts)
+    m = p[MIRROR].copy()
+    m[:, 0] = img.shape[1] + 1 - m[:, 0]
+    write_pts(out / f"{name}_m.pts", m)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("--aflw", required=True)
+    ap.add_argument("--w300")
+    ap.add_argument("--min-yaw", type=float, default=25.0)
+    ap.add_argument("--nose", choices=("left", "right"), default="left")
+    ap.add_argument("--folds", type=int, default=1)
+    ap.add_argument("--exclude-fold", type=int, default=-1)
+    args = ap.parse_args()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    aflw = Path(args.aflw)
+    yaw = {}
+    with open(aflw / "labels.csv") as f:
+        for row in csv.DictReader(f):
+            a = [float(row[k]) for k in ("yaw_deg", "pitch_deg", "roll_deg")]
+            if all(abs(v) <= 99.0 for v in a):
+                yaw[row["name"]] = a[0]
+    names = sorted(p.stem for p in aflw.glob("*.pts"))
+    kept = {"aflw": 0, "w300": 0, "mirrored": 0}
+    want_left = args.nose == "left"
+    for i, n in enumerate(names):
+        if args.folds > 1 and i % args.folds == args.exclude_fold:
+            continue
+        if n not in yaw or abs(yaw[n]) < args.min_yaw:
+            continue
+        flip = (yaw[n] > 0) != want_left
+        put(out, n, aflw / f"{n}.jpg", aflw / f"{n}.pts", flip)
+        kept["aflw"] += 1
+        kept["mirrored"] += flip
+    if args.w300:
+        w300 = Path(args.w300)
+        for pts in sorted(w300.glob("*.pts")):
+            y = estimated_yaw_deg(read_pts(pts))
+            if abs(y) < args.min_yaw:
+                continue
+            image = next((p for p in (pts.with_suffix(".jpg"), pts.with_suffix(".png")) if p.exists()), None)
+            if image is None:
+                continue
+            flip = (y > 0) != want_left
+            put(out, "w300_" + pts.stem, image, pts, flip)
+            kept["w300"] += 1
+            kept["mirrored"] += flip
+    print(f"{out}: {kept['aflw']} AFLW faces, {kept['w300']} 300-W faces, {kept['mirrored']} of them mirrored",
+          file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,81 @@
+#include "landmarks/view_fit.h"
+
+#include <cmath>
+
+#include <opencv2/core.hpp>
+
+#include "landmarks/landmark_tracker.h"
+
+namespace ft {
+
+FlippedRegion::FlippedRegion(const cv::Mat& gray, const cv::Rect2f& around, float grow) {
+  const float gx = grow * around.width, gy = grow * around.height;
+  const cv::Rect grown(static_cast<int>(std::floor(around.x - gx)), static_cast<int>(std::floor(around.y - gy)),
+                       static_cast<int>(std::ceil(around.width + 2 * gx)) + 1,
+                       static_cast<int>(std::ceil(around.height + 2 * gy)) + 1);
+  region_ = grown & cv::Rect(0, 0, gray.cols, gray.rows);
+  if (region_.empty()) region_ = cv::Rect(0, 0, gray.cols, gray.rows);
+  cv::flip(gray(region_), flipped_, 1);
+}
+
+Shape FlippedRegion::into(const Shape& s) const {
+  Shape local = s;
+  for (auto& p : local) p -= cv::Point2f(static_cast<float>(region_.x), static_cast<float>(region_.y));
+  return mirror_shape(local, region_.width);
+}
+
+Shape FlippedRegion::back(const Shape& s) const {
+  Shape out = mirror_shape(s, region_.width);
+  for (auto& p : out) p += cv::Point2f(static_cast<float>(region_.x), static_cast<float>(region_.y));
+  return out;
+}
+
+cv::Rect2f FlippedRegion::into(const cv::Rect2f& box) const {
+  const float x = box.x - static_cast<float>(region_.x);
+  return {static_cast<float>(region_.width) - x - box.width, box.y - static_cast<float>(region_.y), box.width,
+          box.height};
+}
+
+FaceView view_of_shape(const Shape& s, float profile_from_deg) {
+  const float yaw = estimated_yaw_deg(s);
+  if (std::fabs(yaw) < profile_from_deg) return FaceView::kFrontal;
+  return yaw > 0.0f ? FaceView::kNoseLeft : FaceView::kNoseRight;
+}
+
+namespace {
+
+bool flipped_view(FaceView v) { return v != FaceView::kFrontal && v != kProfileCascadeView; }
+
+}  // namespace
+
+FitResult fit_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& start,
+                      const ViewFitFn& fit) {
+  SdmRegressor& regressor = regressors.of(view);
+  if (!flipped_view(view)) return fit(regressor, gray, start);
+  const FlippedRegion region(gray, bounding_box(start));
+  FitResult r = fit(regressor, region.image(), region.into(start));
+  r.shape = region.back(r.shape);
+  r.cascade_shape = region.back(r.cascade_shape);
+  return r;
+}
+
+Shape start_for_box(const ViewRegressors& regressors, const FaceBox& box) {
+  const Shape& box_shape = regressors.of(box.view).model().box_shape;
+  if (!flipped_view(box.view)) return shape_in_face_box(box_shape, box);
+  // The mapping was fitted on faces of the other view: place it in the box
+  // mirrored about its own centre, i.e. mirror the shape within the box.
+  // mirror_shape(s, 0) maps x to -1 - x; shifted by 2 box.x + width it maps
+  // the box's pixel centres onto each other.
+  Shape s = mirror_shape(shape_in_face_box(box_shape, box), 0);
+  const float shift = 2.0f * box.box.x + box.box.width;
+  for (auto& p : s) p.x += shift;
+  return s;
+}
+
+FitResult track_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& previous) {
+  return fit_in_view(regressors, view, gray, previous, [](SdmRegressor& r, const cv::Mat& image, const Shape& prev) {
+    return r.fit(image, aligned_reference(r.model().frame, prev));
+  });
+}
+
+}  // namespace ft

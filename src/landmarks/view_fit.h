@@ -1,0 +1,68 @@
+// Fitting a face in its view: the frontal model, or the profile model trained
+// on faces turned one way (kProfileCascadeView), on the image or on the face
+// region mirrored.
+//
+// Represents: the "view-specific cascades" of the landmark stage for turned
+// heads (docs/landmarks.md, "Turned heads"): a face turned the way the profile
+// model was trained for is fitted on the image as it is; one turned the other
+// way is fitted on a left-right flipped copy of the region around it, and the
+// points are mirrored back (with the 68-point left/right index map).
+// Requires: a CV_8UC1 image; a finite start shape in the image's pixels.
+// Promises: shapes in the image's pixels, in the iBUG order of the frame;
+// FaceView::kFrontal fits exactly as SdmRegressor alone does.
+// Thread safety: as SdmRegressor (one per thread).
+#pragma once
+
+#include <functional>
+
+#include <opencv2/core.hpp>
+
+#include "detect/face_detector.h"
+#include "landmarks/sdm_regressor.h"
+
+namespace ft {
+
+// The region around a shape flipped left-right, and the maps of shapes and
+// boxes between the image's pixels and the flipped copy's.
+class FlippedRegion {
+ public:
+  // The bounding box of `around` grown by `grow` of its size on each side, clipped to the image.
+  FlippedRegion(const cv::Mat& gray, const cv::Rect2f& around, float grow = 0.6f);
+  const cv::Mat& image() const { return flipped_; }
+  Shape into(const Shape& s) const;  // image pixels -> flipped copy
+  Shape back(const Shape& s) const;  // flipped copy -> image pixels
+  cv::Rect2f into(const cv::Rect2f& box) const;
+
+ private:
+  cv::Rect region_;
+  cv::Mat flipped_;
+};
+
+// Which view a shape shows, by its estimated yaw (estimated_yaw_deg): a profile
+// view beyond `profile_from_deg`, frontal otherwise.
+FaceView view_of_shape(const Shape& s, float profile_from_deg);
+
+// The frontal regressor and, optionally, the profile one (null: turned heads
+// are fitted by the frontal model only).
+struct ViewRegressors {
+  SdmRegressor* frontal = nullptr;
+  SdmRegressor* profile = nullptr;
+  bool has(FaceView v) const { return v == FaceView::kFrontal ? frontal != nullptr : profile != nullptr; }
+  SdmRegressor& of(FaceView v) const { return v == FaceView::kFrontal ? *frontal : *profile; }
+};
+
+// Runs `fit(image, start)` of the view's regressor (requires regressors.has(view))
+// on the image or, for the view the profile model was not trained on, on the
+// flipped region around `start`, and maps the result back.
+using ViewFitFn = std::function<FitResult(SdmRegressor&, const cv::Mat&, const Shape&)>;
+FitResult fit_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& start,
+                      const ViewFitFn& fit);
+
+// The start shape for a detector box in its view: the view's model's box ->
+// shape mapping (for the mirrored profile view: mirrored).
+Shape start_for_box(const ViewRegressors& regressors, const FaceBox& box);
+
+// A tracking-mode fit in a view: the view's model's reference aligned to `previous`.
+FitResult track_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& previous);
+
+}  // namespace ft
