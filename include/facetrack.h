@@ -248,6 +248,9 @@ typedef struct ft_state {
   int32_t detected;              /* 1 if the face detector ran on this frame */
   int64_t latency_us;            /* capture timestamp (or arrival) to state published */
   int32_t camera_status;         /* ft_camera_status; FT_CAMERA_NONE when frames are pushed */
+  /* appended in 0.2.0 */
+  uint8_t landmark_visible[FT_LANDMARK_COUNT]; /* 1 = seen; 0 = hidden by the head turned away (or no
+                                                  face): its landmarks[] entry is then a guess */
 } ft_state;
 
 /* ------------------------------------------------------------- tracker */

@@ -2,6 +2,7 @@
 // inside the exception firewall. A mouse given a tracker registers an internal
 // observer on it, so a camera driving the tracker updates the mouse after each
 // frame (states of pushed frames are left to ft_mouse_update: the app decides).
+#include <cstddef>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -119,7 +120,7 @@ FT_API ft_status ft_mouse_update(ft_mouse* mouse, const ft_state* state, ft_mous
   std::string* err = mouse ? &mouse->last_error : nullptr;
   return guarded(err, [&] {
     require_mouse(mouse);
-    ft::require_struct_size(state, "ft_state");
+    ft::require_struct_size(state, "ft_state", offsetof(ft_state, landmark_visible));  // 0.1.0's layout works
     if (out != nullptr) ft::require_struct_size(out, "ft_mouse_event");
     ft_state full{};
     ft::read_struct_prefix(*state, full);

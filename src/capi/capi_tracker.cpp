@@ -1,6 +1,7 @@
 // Exported tracker functions: argument checks, then the C++ Tracker, all inside
 // the exception firewall. Every check names the argument it refuses.
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <new>
 
@@ -154,7 +155,7 @@ FT_API ft_status ft_get_state(ft_tracker* tracker, ft_state* state) {
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
     require_handle(tracker);
-    ft::require_struct_size(state, "ft_state");
+    ft::require_struct_size(state, "ft_state", offsetof(ft_state, landmark_visible));  // 0.1.0's layout works
     ft::write_struct_prefix(tracker->impl->state(), *state);
   });
 }

@@ -37,7 +37,10 @@ std::string default_profile_cascade_path() { return cascade_path_for(kDefaultPro
 namespace {
 
 // Loads a cascade file, or throws FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL naming it.
-cv::Size load_cascade(cv::CascadeClassifier& cascade, const std::string& path) {
+cv::Size load_cascade(cv::CascadeClassifier& cascade, std::string path) {
+  // A bare file name (the one a model records) is looked up in opencv-data's folders.
+  if (!path.empty() && !exists(path) && path.find('/') == std::string::npos && !cascade_path_for(path).empty())
+    path = cascade_path_for(path);
   if (path.empty() || !exists(path))
     throw Error(FT_ERR_NOT_FOUND,
                 format("face detector cascade '%s' not found (install opencv-data or set ft_config.detector_path)",
@@ -92,8 +95,9 @@ std::vector<cv::Rect> FaceDetector::search_at(cv::CascadeClassifier& cascade, co
   std::vector<cv::Rect> found;
   // The reduction maps min_face_px to the frontal cascade's window; the
   // profile cascade's window (20x20 for opencv-data's, like the frontal one) is kept.
-  const cv::Size window = &cascade == &profile_ ? profile_window_ : window_;
-  cascade.detectMultiScale(image, found, step, options_.min_neighbors, cv::CASCADE_SCALE_IMAGE, window);
+  const bool profile = &cascade == &profile_;
+  cascade.detectMultiScale(image, found, step, profile ? options_.profile_min_neighbors : options_.min_neighbors,
+                           cv::CASCADE_SCALE_IMAGE, profile ? profile_window_ : window_);
   return found;
 }
 

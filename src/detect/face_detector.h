@@ -38,6 +38,7 @@ struct DetectorOptions {
   double coarse_step = 1.3;  // the first search; 0 = search only at scale_step
   int min_neighbors = 3;
   std::string profile_cascade_path;  // empty = no profile search (detect_profile() finds nothing)
+  int profile_min_neighbors = 3;
 };
 
 // The default cascade: a frontal-face Haar cascade from opencv-data.

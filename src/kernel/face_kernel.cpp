@@ -41,16 +41,22 @@ bool inside(float x, float y, int w, int h) {
          y <= static_cast<float>(h) - 0.5f;
 }
 
+// A point the update can use: given inside the image and not marked hidden.
+bool usable(const KernelInput& in, int i) {
+  const auto& p = in.points[static_cast<size_t>(i)];
+  return !in.hidden[static_cast<size_t>(i)] && inside(p[0], p[1], in.image_width, in.image_height);
+}
+
 double distance(const Eigen::Matrix3Xd& p, int i, int j) { return (p.col(i) - p.col(j)).norm(); }
 
 // Unit direction of the jaw line (iBUG 0-16) at contour landmark i, from its
 // measured neighbours on the line; zero when they are missing or coincide.
 Eigen::Vector2d jaw_direction(const KernelInput& in, int i) {
   constexpr int kFirstJaw = 0, kLastJaw = 16;
-  const auto& a = in.points[static_cast<size_t>(std::max(kFirstJaw, i - 1))];
-  const auto& b = in.points[static_cast<size_t>(std::min(kLastJaw, i + 1))];
-  if (!inside(a[0], a[1], in.image_width, in.image_height) || !inside(b[0], b[1], in.image_width, in.image_height))
-    return Eigen::Vector2d::Zero();
+  const int ia = std::max(kFirstJaw, i - 1), ib = std::min(kLastJaw, i + 1);
+  if (!usable(in, ia) || !usable(in, ib)) return Eigen::Vector2d::Zero();
+  const auto& a = in.points[static_cast<size_t>(ia)];
+  const auto& b = in.points[static_cast<size_t>(ib)];
   const Eigen::Vector2d d(static_cast<double>(b[0] - a[0]), static_cast<double>(b[1] - a[1]));
   return d.norm() > 1.0 ? Eigen::Vector2d(d / d.norm()) : Eigen::Vector2d::Zero();
 }
@@ -148,8 +154,7 @@ bool FaceKernel::collect(const KernelInput& in, Measurements& m, std::string& re
   std::vector<int> valid;
   int inner = 0;
   for (int i = 0; i < kLandmarkCount; ++i) {
-    const auto& p = in.points[static_cast<size_t>(i)];
-    if (!inside(p[0], p[1], in.image_width, in.image_height)) continue;
+    if (!usable(in, i)) continue;
     valid.push_back(i);
     if (!table[static_cast<size_t>(i)].contour) ++inner;
   }
@@ -175,7 +180,7 @@ bool FaceKernel::collect(const KernelInput& in, Measurements& m, std::string& re
   double iod_px;
   const auto& a = in.points[36];
   const auto& b = in.points[45];
-  if (inside(a[0], a[1], in.image_width, in.image_height) && inside(b[0], b[1], in.image_width, in.image_height))
+  if (usable(in, 36) && usable(in, 45))
     iod_px = std::hypot(static_cast<double>(a[0] - b[0]), static_cast<double>(a[1] - b[1]));
   else
     iod_px = 0.9 * major_px;  // the landmark cloud's main spread is about one inter-ocular distance

@@ -51,6 +51,9 @@ namespace ft {
 // One frame's landmarks: pixels, 0-based, iBUG order; NaN = missing.
 struct KernelInput {
   std::array<std::array<float, 2>, kLandmarkCount> points{};
+  // Points the landmark stage marks as hidden by the head itself (turned away):
+  // left out of the update like missing ones (default: none hidden).
+  std::array<bool, kLandmarkCount> hidden{};
   int image_width = 0, image_height = 0;
   int64_t timestamp_us = 0;  // must increase from frame to frame
 };

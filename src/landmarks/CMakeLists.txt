@@ -11,7 +11,8 @@ target_sources(ft_core PRIVATE
   shape.cpp
   shape_features.cpp
   shape_prior.cpp
-  view_fit.cpp)
+  view_fit.cpp
+  visibility.cpp)
 # The descriptor's gradient loops vectorise only when sqrt need not set errno and
 # selects need not preserve FP traps; neither changes a computed value.
 set_source_files_properties(descriptor.cpp TARGET_DIRECTORY ft_core PROPERTIES

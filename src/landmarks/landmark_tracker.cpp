@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "common/model_locator.h"
+#include "landmarks/visibility.h"
 
 namespace ft {
 
@@ -240,6 +241,7 @@ LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* tim
     result.points = fit->shape;
     result.box = bounding_box(fit->shape);
     result.view = view_;
+    result.visible = visible_landmarks(fit->shape);
     previous_ = fit->shape;
     last_box_ = cv::Rect(result.box);
     frames_without_face_ = 0;

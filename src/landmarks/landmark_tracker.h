@@ -12,7 +12,14 @@
 // frame that needs a detection searches at one roll, in the cycle upright,
 // tilted one way, upright, tilted the other way: an upright head is found
 // within two frames, a tilted one within four, and a frame without a face
-// costs one search, as before the tilted search existed.
+// costs one search, as before the tilted search existed. With a profile model
+// (turned heads, view_fit.h) the cycle has a profile search after each upright
+// one (upright, profile, tilted, upright, profile, tilted: a turned head is
+// found within two frames); a profile box is fitted by the profile model in its
+// view, the tracked face keeps the model of its view from frame to frame, and
+// hands over to the other model when its estimated yaw crosses the thresholds
+// of ViewSwitch (switch_view_if_turned). LandmarkResult.visible marks the
+// points the turned head hides (visibility.h).
 // Requires: a loaded model and detector (constructed by the caller).
 // Promises: LandmarkResult.points are finite; when found is false they are
 // zero, box and confidence too (the library never reports unmeasured values).
@@ -44,6 +51,7 @@ struct LandmarkResult {
   cv::Rect2f box;         // box of the points
   float confidence = 0.0f;
   FaceView view = FaceView::kFrontal;  // which model fitted the points (view_fit.h)
+  std::array<uint8_t, kShapePoints> visible{};  // 1 = not hidden by the turned head (visibility.h); 0 when !found
 };
 
 struct LandmarkTiming {

@@ -82,6 +82,8 @@ void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, double con
     for (int i = 0; i < FT_LANDMARK_COUNT; ++i)
       input.points[static_cast<size_t>(i)] = {landmarks.points[static_cast<size_t>(i)].x,
                                               landmarks.points[static_cast<size_t>(i)].y};
+    for (int i = 0; i < FT_LANDMARK_COUNT; ++i)
+      input.hidden[static_cast<size_t>(i)] = landmarks.visible[static_cast<size_t>(i)] == 0;
     input.image_width = gray.cols;
     input.image_height = gray.rows;
     input.timestamp_us = timestamp_us;
@@ -102,6 +104,7 @@ void Tracker::fill_landmarks(const LandmarkResult& result, ft_state& state) {
   for (int i = 0; i < FT_LANDMARK_COUNT; ++i) {
     state.landmarks[i][0] = result.points[static_cast<size_t>(i)].x;
     state.landmarks[i][1] = result.points[static_cast<size_t>(i)].y;
+    state.landmark_visible[i] = result.visible[static_cast<size_t>(i)];
   }
   state.face_box[0] = result.box.x;
   state.face_box[1] = result.box.y;
@@ -139,6 +142,7 @@ void Tracker::fill_kernel(const KernelResult& result, ft_state& state) {
   if (!result.tracking) {
     // No 3D fit: nothing below is measured (the landmarks did not fit a face).
     std::memset(state.landmarks, 0, sizeof(state.landmarks));
+    std::memset(state.landmark_visible, 0, sizeof(state.landmark_visible));
     std::memset(state.face_box, 0, sizeof(state.face_box));
     state.confidence = 0.0f;
   }
@@ -154,6 +158,7 @@ void Tracker::fill_pushed_landmarks(const KernelResult& result, const KernelInpu
       const auto& p = input.points[static_cast<size_t>(i)];
       bool given = std::isfinite(p[0]) && std::isfinite(p[1]);
       usable += given ? 1 : 0;
+      state.landmark_visible[i] = given ? 1 : 0;
       for (int axis = 0; axis < 2; ++axis) {
         float v = given ? p[static_cast<size_t>(axis)] : static_cast<float>(result.projected_landmarks(axis, i));
         state.landmarks[i][axis] = v;

@@ -2,6 +2,7 @@
 // report nothing that was not measured.
 #include <gtest/gtest.h>
 
+#include <cstddef>
 #include <cstring>
 #include <vector>
 
@@ -46,6 +47,23 @@ TEST(CapiState, NewerCallerStructLargerThanOursKeepsItsTail) {
   for (size_t i = sizeof(ft_state); i < buffer.size(); ++i) EXPECT_EQ(buffer[i], 0xCD) << "byte " << i;
 }
 
+// A caller built against 0.1.0 (ft_state ending at camera_status) still gets
+// its state, and nothing past its struct is written.
+TEST(CapiState, OlderCallerWithout020FieldsKeepsWorking) {
+  auto t = make_tracker();
+  push_blank_gray(t.get(), 1000);
+  const size_t old_size = offsetof(ft_state, landmark_visible);
+  std::vector<unsigned char> buffer(sizeof(ft_state), 0xCD);
+  auto* s = reinterpret_cast<ft_state*>(buffer.data());
+  s->struct_size = static_cast<uint32_t>(old_size);
+  ASSERT_EQ(ft_get_state(t.get(), s), FT_OK) << ft_last_error();
+  EXPECT_EQ(s->struct_size, old_size);
+  EXPECT_EQ(s->frame_index, 1u);
+  for (size_t i = old_size; i < buffer.size(); ++i) EXPECT_EQ(buffer[i], 0xCD) << "byte " << i;
+  s->struct_size = static_cast<uint32_t>(old_size - 1);
+  EXPECT_EQ(ft_get_state(t.get(), s), FT_ERR_STRUCT_SIZE);
+}
+
 TEST(CapiState, BlankImageReportsNoPoseAndNoLandmarks) {
   auto t = make_tracker();
   push_blank_gray(t.get(), 5);
@@ -57,6 +75,7 @@ TEST(CapiState, BlankImageReportsNoPoseAndNoLandmarks) {
   for (float v : s.translation_mm) EXPECT_EQ(v, 0.0f);
   for (float v : s.au) EXPECT_EQ(v, 0.0f);
   for (auto& p : s.landmarks) EXPECT_EQ(p[0] + p[1], 0.0f);
+  for (uint8_t v : s.landmark_visible) EXPECT_EQ(v, 0);  // no face: no point seen
   EXPECT_EQ(s.shape_registered, 0);
 }
 

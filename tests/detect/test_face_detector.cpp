@@ -103,13 +103,16 @@ TEST(FaceDetector, ImagesSmallerThanTheSmallestFaceGiveNoBoxes) {
 }
 
 TEST(FaceDetector, RefusesAMissingCascadeAndBadOptions) {
-  ft::DetectorOptions missing;
+  ft::DetectorOptions missing, missing_profile;
   missing.cascade_path = "/nonexistent/cascade.xml";
-  try {
-    ft::FaceDetector d(missing);
-    FAIL() << "a missing cascade was accepted";
-  } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_NOT_FOUND);
+  missing_profile.profile_cascade_path = "/nonexistent/profile.xml";
+  for (const ft::DetectorOptions& o : {missing, missing_profile}) {
+    try {
+      ft::FaceDetector d(o);
+      FAIL() << "a missing cascade was accepted";
+    } catch (const ft::Error& e) {
+      EXPECT_EQ(e.status(), FT_ERR_NOT_FOUND);
+    }
   }
   ft::DetectorOptions small;
   small.min_face_px = 8;
@@ -120,3 +123,64 @@ TEST(FaceDetector, RefusesAMissingCascadeAndBadOptions) {
 }
 
 }  // namespace
+
+namespace {
+
+// A face turned about 61 degrees, its nose to the image's left (AFLW2000, tests/data).
+struct ProfileFace {
+  cv::Mat image;
+  cv::Rect2f truth_box;  // of the annotated points
+};
+
+ProfileFace profile_face(bool mirrored) {
+  const std::string face = std::string(FT_TEST_DATA_DIR) + "/aflw_image02615";
+  ProfileFace f;
+  f.image = cv::imread(face + ".jpg", cv::IMREAD_GRAYSCALE);
+  EXPECT_FALSE(f.image.empty());
+  ft::Shape truth = ft::read_pts(face + ".pts");
+  if (mirrored) {
+    cv::flip(f.image, f.image, 1);
+    truth = ft::mirror_shape(truth, f.image.cols);
+  }
+  f.truth_box = ft::bounding_box(truth);
+  return f;
+}
+
+ft::FaceDetector make_profile_detector() {
+  ft::DetectorOptions o;
+  o.profile_cascade_path = ft::default_profile_cascade_path();
+  return ft::FaceDetector(o);
+}
+
+// The box's centre within the annotated points' box.
+bool on_profile_face(const cv::Rect2f& box, const ProfileFace& f) { return f.truth_box.contains(centre_of(box)); }
+
+}  // namespace
+
+TEST(FaceDetector, ProfileSearchFindsATurnedFaceOnBothSidesWithItsView) {
+  ASSERT_FALSE(ft::default_profile_cascade_path().empty()) << "opencv-data's profile cascade";
+  ft::FaceDetector d = make_profile_detector();
+  ASSERT_TRUE(d.has_profile());
+  for (bool mirrored : {false, true}) {
+    ProfileFace f = profile_face(mirrored);
+    EXPECT_TRUE(d.detect(f.image).empty()) << "the frontal cascade misses it (why the profile search exists)";
+    auto boxes = d.detect_profile(f.image);
+    ASSERT_FALSE(boxes.empty()) << (mirrored ? "mirrored" : "as it is");
+    EXPECT_TRUE(on_profile_face(boxes[0].box, f));
+    EXPECT_EQ(boxes[0].view, mirrored ? ft::FaceView::kNoseRight : ft::FaceView::kNoseLeft);
+    for (size_t i = 1; i < boxes.size(); ++i) EXPECT_GE(boxes[i - 1].box.area(), boxes[i].box.area());
+  }
+}
+
+TEST(FaceDetector, ProfileSearchNearAHintAndWithoutAProfileCascade) {
+  ProfileFace f = profile_face(false);
+  ft::FaceDetector d = make_profile_detector();
+  const cv::Rect hint(f.truth_box);
+  auto near = d.detect_profile(f.image, &hint);
+  ASSERT_FALSE(near.empty());
+  EXPECT_TRUE(on_profile_face(near[0].box, f));
+  ft::FaceDetector frontal_only = make_detector();
+  EXPECT_FALSE(frontal_only.has_profile());
+  EXPECT_TRUE(frontal_only.detect_profile(f.image).empty());
+  EXPECT_TRUE(d.detect_profile(cv::Mat(40, 40, CV_8UC1, cv::Scalar(128))).empty());  // smaller than a face
+}

@@ -463,3 +463,28 @@ TEST(LandmarkNoise, WoodburySolveMatchesTheDenseFactorisation) {
 }
 
 }  // namespace
+
+// The landmark stage's visibility mask: a point marked hidden is left out of
+// the update exactly as a missing one, whatever its coordinates say.
+TEST(FaceKernel, HiddenPointsAreLeftOutLikeMissingOnes) {
+  const std::vector<ft::SyntheticFrame> frames = sequence("sweep", 0.5);
+  ft::FaceKernel hidden_kernel(basis(), ft::KernelConfig{}), missing_kernel(basis(), ft::KernelConfig{});
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (size_t k = 0; k < 20; ++k) {
+    ft::KernelInput hidden = frames[k].input, missing = frames[k].input;
+    for (size_t i : {0u, 1u, 2u, 3u, 4u, 17u, 36u}) {
+      hidden.points[i][0] += 40.0f;  // a far-off guess where the head hides the point
+      hidden.hidden[i] = true;
+      missing.points[i] = {nan, nan};
+    }
+    ft::KernelResult a = hidden_kernel.process(hidden), b = missing_kernel.process(missing);
+    ASSERT_EQ(a.tracking, b.tracking) << "frame " << k;
+    EXPECT_EQ((a.rotation_deg - b.rotation_deg).norm(), 0.0) << "frame " << k;
+    EXPECT_EQ((a.translation_mm - b.translation_mm).norm(), 0.0) << "frame " << k;
+  }
+  // Hidden points count as unusable: too few visible ones lose the face.
+  ft::FaceKernel kernel(basis(), ft::KernelConfig{});
+  ft::KernelInput in = frames[0].input;
+  for (size_t i = 10; i < 68; ++i) in.hidden[i] = true;
+  EXPECT_FALSE(kernel.process(in).tracking);
+}

@@ -17,7 +17,8 @@ constexpr const char* kUsage =
     "                           [--mirror-stages K]"
     " [--tilted 0|1] [--init-from-pts]\n"
     "                           [--profile 0|1] [--profile-model MODEL] [--profile-from DEG] [--frontal-below DEG]\n"
-    "                           [--views FILE.csv] IMAGE_OR_DIR...\n"
+    "                           [--profile-neighbors N]"
+    " [--views FILE.csv] IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
     "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
     "  are fitted largest first and the first fit with confidence >= C (default 0.5, 0 = keep the\n"
@@ -31,7 +32,8 @@ constexpr const char* kUsage =
     "  installed; --profile 0: none) the profile cascade searches both sides after the upright\n"
     "  search, and a fit whose estimated yaw reaches --profile-from DEG (default 40) is fitted\n"
     "  again by the profile model, a profile fit below --frontal-below DEG (default 25) by the\n"
-    "  frontal one. --views FILE.csv writes name,view,estimated_yaw_deg,confidence per face.\n"
+    "  frontal one. --views FILE.csv writes name,view,estimated_yaw_deg,confidence per face;\n"
+    "  --profile-neighbors N: the profile cascade's min_neighbors (default 3).\n"
     "  --init-from-pts starts from the box of NAME.pts next to the\n"
     "  image instead of running the detector (protocol comparisons; no confidence test).\n";
 
@@ -49,7 +51,7 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

@@ -50,6 +50,8 @@ inline DetectorOptions detector_from_args(const Args& args, const SdmModel& mode
                                            static_cast<int>(args.get_int("--min-face", model.detector_min_face_px)));
   o.scale_step = args.get_double("--scale-step", o.scale_step);
   o.coarse_step = args.get_double("--coarse-step", o.coarse_step);
+  o.profile_min_neighbors = static_cast<int>(args.get_int("--profile-neighbors", o.profile_min_neighbors));
+  if (o.profile_min_neighbors < 1) throw UsageError("--profile-neighbors must be at least 1");
   return o;
 }
 

@@ -73,6 +73,8 @@ namespace Facetrack
         public int detected;
         public long latency_us;
         public int camera_status;
+        // appended in 0.2.0
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 68)] public byte[] landmark_visible;
     }
 
     [StructLayout(LayoutKind.Sequential)]

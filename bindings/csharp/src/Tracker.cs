@@ -105,6 +105,8 @@ namespace Facetrack
         public bool Detected { get { return Raw.detected != 0; } }
         public long LatencyUs { get { return Raw.latency_us; } }
         public CameraStatus CameraStatus { get { return (CameraStatus)Raw.camera_status; } }
+        /// <summary>Per landmark (iBUG order): 1 = seen, 0 = hidden by the head turned away (or no face).</summary>
+        public byte[] LandmarkVisible { get { return Raw.landmark_visible; } }
 
         /// <summary>The library's lowercase name of an AU ("jaw_drop", ...).</summary>
         public static string AuName(AnimationUnit unit)

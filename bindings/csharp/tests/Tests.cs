@@ -72,6 +72,8 @@ static class Tests
             Assert(s.FrameIndex == 2, "frame index " + s.FrameIndex);
             Assert(s.TimestampUs == 2000, "timestamp " + s.TimestampUs);
             Assert(s.Landmarks.Length == 2 * NativeMethods.FT_LANDMARK_COUNT, "landmark array");
+            Assert(s.LandmarkVisible.Length == NativeMethods.FT_LANDMARK_COUNT, "visibility array");
+            foreach (byte v in s.LandmarkVisible) Assert(v == 0, "no face found, so no point is seen");
             Assert(s.Au.Length == NativeMethods.FT_AU_COUNT, "au array");
             Assert(t.GetStats().frames_processed == 2, "stats");
         }

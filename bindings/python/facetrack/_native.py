@@ -9,7 +9,7 @@ Nothing is loaded at import time: load() finds the library, checks its version
 and struct sizes, and binds the functions (see facetrack._loader).
 """
 from ctypes import (CFUNCTYPE, POINTER, Structure, c_char, c_char_p, c_double, c_float,
-                    c_int32, c_size_t, c_uint16, c_uint32, c_uint64, c_int64, c_void_p)
+                    c_int32, c_size_t, c_uint8, c_uint16, c_uint32, c_uint64, c_int64, c_void_p)
 
 # ---------------------------------------------------------------- version
 FT_VERSION_MAJOR = 0
@@ -145,6 +145,8 @@ class ft_state(Structure):
         ("detected", c_int32),
         ("latency_us", c_int64),
         ("camera_status", c_int32),
+        # appended in 0.2.0
+        ("landmark_visible", c_uint8 * FT_LANDMARK_COUNT),
     ]
 
 

@@ -96,6 +96,7 @@ class State:
     detected: bool
     latency_us: int
     camera_status: CameraStatus
+    landmark_visible: np.ndarray    # (68,) bool: False = hidden by the head turned away (or no face)
 
     @property
     def is_tracking(self):
@@ -113,7 +114,8 @@ class State:
                    mouth_width_mm=float(s.mouth_width_mm), mouth_height_mm=float(s.mouth_height_mm),
                    landmarks=_array(s.landmarks, (n.FT_LANDMARK_COUNT, 2)), face_box=_array(s.face_box),
                    shape_registered=bool(s.shape_registered), detected=bool(s.detected),
-                   latency_us=int(s.latency_us), camera_status=CameraStatus(s.camera_status))
+                   latency_us=int(s.latency_us), camera_status=CameraStatus(s.camera_status),
+                   landmark_visible=np.array(list(s.landmark_visible), dtype=bool))
 
 
 def _plain_fields(c_struct):

@@ -34,6 +34,7 @@ def test_state_is_a_dataclass_of_numpy_arrays_with_named_aus():
     assert isinstance(s.tracking, facetrack.Tracking)
     if not s.is_tracking:  # the header's promise: no value that was not measured
         assert not s.rotation_deg.any() and not s.au.any() and not s.landmarks.any()
+        assert s.landmark_visible.shape == (68,) and not s.landmark_visible.any()
 
 
 def test_au_enum_matches_library_names():
@@ -172,6 +173,7 @@ def test_push_landmarks_of_a_real_face_gives_a_tracked_pose():
     assert s.translation_mm[2] > 0  # in front of the camera
     assert np.all(s.rotation_std_deg > 0) and np.all(np.isfinite(s.au_std))
     assert set(s.aus) == set(facetrack.au_names())
+    assert s.landmark_visible.dtype == bool and s.landmark_visible.all()  # every point was given
 
 
 def test_camera_on_a_missing_device_fails_cleanly():

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Turned heads on two folds of the shared AFLW2000 dev half (protocol: turned_heads.txt).
+# usage: bench/landmarks/turned_heads_cv.sh BUILD_DIR WORK_DIR [CANDIDATE...]
+#   Trains the profile model of each fold into WORK_DIR (kept: an existing foldJ.ftlm is reused),
+#   runs `facetrack landmarks` for every candidate on all dev faces with each fold's model,
+#   prints the by-|yaw| table of the pooled held-out faces (foldJ's model on fold J only), and
+#   the face-free crops each candidate accepts. Candidates: A B C D E F (default all but F).
+set -euo pipefail
+BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
+CANDIDATES=${*:-A B C D E}
+HERE=$(cd "$(dirname "$0")" && pwd); ROOT=$(cd "$HERE/../.." && pwd)
+FT="$BUILD/tools/facetrack"; DEV="$ROOT/../shared/data/aflw2000/dev"; W300="$ROOT/../shared/data/faces300w/train"
+SETTINGS="--stages 4 --augment 20 --lambda 0.5 --iods 24,48,56,64 --cells 3,4,4,3 --rank 40 --pca-dims 32
+  --small-starts 6 --descriptor rootsift --shape-prior 0.02 --prior-every-stage --photometric 0.75
+  --one-view --detector haarcascade_profileface.xml"
+mkdir -p "$WORK"
+for j in 0 1; do
+  if [ ! -f "$WORK/fold$j.ftlm" ]; then
+    python3 "$HERE/profile_faces.py" "$WORK/fold$j" --aflw "$DEV" --w300 "$W300" --folds 2 --exclude-fold $j
+    # shellcheck disable=SC2086
+    nice "$FT" train --data "$WORK/fold$j" --out "$WORK/fold$j.ftlm" $SETTINGS --threads 2 > "$WORK/fold$j.log" 2>&1
+  fi
+done
+for j in 0 1; do  # fold J's images, linked
+  [ -d "$WORK/dev_fold$j" ] && continue
+  mkdir -p "$WORK/dev_fold$j"
+  ls "$DEV"/*.pts | sort | awk -v j=$j 'NR % 2 == (j + 1) % 2' | while read -r p; do
+    ln -s "${p%.pts}.jpg" "$WORK/dev_fold$j/"
+  done
+done
+[ -d "$WORK/background" ] || python3 "$ROOT/bench/background_crops.py" "$W300" "$WORK/background" > /dev/null
+args_of() {
+  case $1 in
+    A) echo "--profile 0" ;;
+    B) echo "--profile-from 40 --frontal-below 25" ;;
+    C) echo "--profile-from 30 --frontal-below 20" ;;
+    D) echo "--profile-from 55 --frontal-below 25" ;;
+    E) echo "--profile-from 999 --frontal-below 25" ;;
+    F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2" ;;
+  esac
+}
+for c in $CANDIDATES; do
+  pooled="$WORK/pred_$c"; rm -rf "$pooled"; mkdir -p "$pooled"
+  crops=0
+  for j in 0 1; do
+    out="$WORK/pred_${c}_fold$j"; rm -rf "$out"
+    # shellcheck disable=SC2046
+    nice "$FT" landmarks --out "$out" --profile-model "$WORK/fold$j.ftlm" $(args_of $c) "$WORK/dev_fold$j" 2> /dev/null || true
+    find "$out" -name '*.pts' -exec mv {} "$pooled/" \;
+    bg="$WORK/bg_${c}_fold$j"; rm -rf "$bg"
+    # shellcheck disable=SC2046
+    nice "$FT" landmarks --out "$bg" --profile-model "$WORK/fold$j.ftlm" $(args_of $c) "$WORK/background" 2> /dev/null || true
+    crops=$((crops + $(find "$bg" -name '*.pts' | wc -l)))
+  done
+  echo "## candidate $c: facetrack landmarks $(args_of $c) (pooled held-out faces of both folds)"
+  python3 "$HERE/aflw_yaw.py" "$pooled" --data "$DEV" | tail -n +2
+  echo "face-free crops accepted: $crops of $((2 * $(find "$WORK/background" -name '*.png' | wc -l))) (both fold models)"
+done
+if [ -d "$WORK/pred_A" ]; then
+  for c in $CANDIDATES; do
+    [ "$c" = A ] && continue
+    echo "## paired against A: $c"
+    python3 "$HERE/aflw_yaw.py" "$WORK/pred_A" "$WORK/pred_$c" --data "$DEV" | grep paired
+  done
+fi

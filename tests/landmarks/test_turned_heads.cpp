@@ -1,0 +1,149 @@
+// Turned heads: the yaw estimated from the points, the visibility table, the
+// flipped face region of the mirrored profile view, and the landmark stage
+// with the shipped profile model on a real face turned about 61 degrees
+// (tests/data/aflw_image02615) and on its mirror image.
+//
+// What the tracker test shows and cannot: there is no annotated video of a
+// turning head here, so the "sequence" is the still profile face repeated, then
+// its mirror image (a jump from one side to the other): it shows that a profile
+// face is found by the detection cycle, tracked by the profile model without
+// drifting, lost when the face jumps to the other side and re-detected there in
+// the other view. It cannot show how a real turn hands over between the views.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "landmarks/landmark_tracker.h"
+#include "landmarks/pts_io.h"
+#include "landmarks/view_fit.h"
+#include "landmarks/visibility.h"
+
+namespace {
+
+const std::string kFrontal = std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001";
+const std::string kProfile = std::string(FT_TEST_DATA_DIR) + "/aflw_image02615";
+
+std::shared_ptr<const ft::SdmModel> model_file(const char* name) {
+  return std::make_shared<const ft::SdmModel>(ft::load_model(std::string(FT_SOURCE_DIR) + "/models/" + name));
+}
+
+// Mean point error over sqrt(w * h) of the annotated points' box (the AFLW2000 protocol).
+float box_nme(const ft::Shape& fit, const ft::Shape& truth) {
+  const cv::Rect2f b = ft::bounding_box(truth);
+  double sum = 0;
+  for (int i = 0; i < ft::kShapePoints; ++i) sum += cv::norm(fit[i] - truth[i]);
+  return static_cast<float>(sum / ft::kShapePoints / std::sqrt(b.width * b.height));
+}
+
+struct Still {
+  cv::Mat image;
+  ft::Shape truth;
+};
+
+Still still(const std::string& face, bool mirrored = false) {
+  Still s{cv::imread(face + ".jpg", cv::IMREAD_GRAYSCALE), ft::read_pts(face + ".pts")};
+  EXPECT_FALSE(s.image.empty()) << face;
+  if (mirrored) {
+    cv::flip(s.image, s.image, 1);
+    s.truth = ft::mirror_shape(s.truth, s.image.cols);
+  }
+  return s;
+}
+
+TEST(TurnedHeads, EstimatedYawFollowsTheTurnAndItsSide) {
+  const float frontal = ft::estimated_yaw_deg(still(kFrontal).truth);
+  const float profile = ft::estimated_yaw_deg(still(kProfile).truth);
+  EXPECT_LT(std::fabs(frontal), 20.0f);
+  EXPECT_GT(profile, 40.0f);  // labels.csv: yaw +61, the nose to the image's left
+  EXPECT_NEAR(ft::estimated_yaw_deg(still(kProfile, true).truth), -profile, 1e-3f);
+  EXPECT_EQ(ft::view_of_shape(still(kProfile).truth, 40.0f), ft::FaceView::kNoseLeft);
+  EXPECT_EQ(ft::view_of_shape(still(kProfile, true).truth, 40.0f), ft::FaceView::kNoseRight);
+  EXPECT_EQ(ft::view_of_shape(still(kFrontal).truth, 40.0f), ft::FaceView::kFrontal);
+}
+
+TEST(TurnedHeads, VisibilityHidesTheFarSideOnly) {
+  for (uint8_t v : ft::visible_landmarks_at_yaw(0.0f)) EXPECT_EQ(v, 1);
+  for (uint8_t v : ft::visible_landmarks(still(kFrontal).truth)) EXPECT_EQ(v, 1);
+  const auto left = ft::visible_landmarks_at_yaw(70.0f), right = ft::visible_landmarks_at_yaw(-70.0f);
+  EXPECT_EQ(left[0], 0);   // the far jaw end (nose to the left: the image's left side turns away)
+  EXPECT_EQ(left[36], 0);  // the far eye's outer corner
+  EXPECT_EQ(left[16], 1);  // the near jaw end: the silhouette, kept
+  EXPECT_EQ(left[45], 1);
+  EXPECT_EQ(left[30], 1);  // the nose tip is always seen
+  const auto& m = ft::mirror_index();
+  for (int i = 0; i < ft::kShapePoints; ++i) EXPECT_EQ(right[static_cast<size_t>(i)], left[static_cast<size_t>(m[i])]) << i;
+  int hidden_at_50 = 0;
+  for (uint8_t v : ft::visible_landmarks_at_yaw(50.0f)) hidden_at_50 += v == 0;
+  EXPECT_EQ(hidden_at_50, 2);  // points 0 and 5 from 45 degrees
+}
+
+TEST(TurnedHeads, FlippedRegionMapsShapesBothWays) {
+  Still s = still(kProfile);
+  ft::FlippedRegion region(s.image, ft::bounding_box(s.truth));
+  const ft::Shape in = region.into(s.truth), back = region.back(in);
+  for (int i = 0; i < ft::kShapePoints; ++i) {
+    EXPECT_NEAR(back[i].x, s.truth[i].x, 1e-3f);
+    EXPECT_NEAR(back[i].y, s.truth[i].y, 1e-3f);
+  }
+  // The same pixel on both sides (the nose tip, rounded to the pixel grid).
+  const cv::Point p(cvRound(s.truth[30].x), cvRound(s.truth[30].y));
+  const cv::Point q(cvRound(in[ft::mirror_index()[30]].x), cvRound(in[ft::mirror_index()[30]].y));
+  EXPECT_EQ(s.image.at<uint8_t>(p), region.image().at<uint8_t>(q));
+  // Mirrored, the face's nose points the other way.
+  EXPECT_NEAR(ft::estimated_yaw_deg(in), -ft::estimated_yaw_deg(s.truth), 1e-3f);
+}
+
+ft::LandmarkTracker profile_tracker() {
+  auto frontal = model_file(ft::kDefaultLandmarkModel);
+  auto profile = model_file(ft::kDefaultProfileModel);
+  ft::DetectorOptions o = ft::detector_options_for(*frontal, nullptr, 60);
+  o.profile_cascade_path = ft::cascade_path_for(profile->detector_cascade);
+  return ft::LandmarkTracker(frontal, o, 0.5f, 1, profile);
+}
+
+// Frames until the tracker finds the face (at most `limit`), -1 if it never does.
+int frames_to_find(ft::LandmarkTracker& t, const cv::Mat& image, int limit, ft::LandmarkResult& r) {
+  for (int k = 1; k <= limit; ++k) {
+    r = t.process(image);
+    if (r.found) return k;
+  }
+  return -1;
+}
+
+TEST(TurnedHeads, ProfileFaceIsFoundTrackedAndFoundAgainOnTheOtherSide) {
+  ft::LandmarkTracker t = profile_tracker();
+  for (bool mirrored : {false, true}) {
+    SCOPED_TRACE(mirrored ? "mirrored" : "as it is");
+    Still s = still(kProfile, mirrored);
+    ft::LandmarkResult r;
+    const int k = frames_to_find(t, s.image, 6, r);  // the cycle: upright, profile, ...
+    ASSERT_GT(k, 0);
+    EXPECT_EQ(r.view, mirrored ? ft::FaceView::kNoseRight : ft::FaceView::kNoseLeft);
+    EXPECT_LT(box_nme(r.points, s.truth), 0.08f);
+    int hidden = 0;
+    for (uint8_t v : r.visible) hidden += v == 0;
+    EXPECT_GT(hidden, 0);  // about 60 degrees: the far jaw end at least
+    EXPECT_EQ(r.visible[mirrored ? 0 : 16], 1);  // the near jaw end is seen
+    // Tracked on: no detector, the same view, no drift.
+    ft::LandmarkResult next = t.process(s.image);
+    for (int i = 0; i < 5; ++i) next = t.process(s.image);
+    ASSERT_TRUE(next.found);
+    EXPECT_FALSE(next.detected);
+    EXPECT_EQ(next.view, r.view);
+    EXPECT_LT(box_nme(next.points, s.truth), 0.08f);
+  }
+}
+
+TEST(TurnedHeads, WithoutAProfileModelTheProfileFaceIsNotFound) {
+  auto frontal = model_file(ft::kDefaultLandmarkModel);
+  ft::LandmarkTracker t(frontal, ft::detector_options_for(*frontal, nullptr, 60), 0.5f);
+  ft::LandmarkResult r;
+  EXPECT_EQ(frames_to_find(t, still(kProfile).image, 6, r), -1);  // what the profile search adds
+  EXPECT_EQ(r.view, ft::FaceView::kFrontal);
+}
+
+}  // namespace
