@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs what the peer benchmarks (bench/peers.sh) need: Debian's dlib model and
+# Installs what the peer benchmarks (bench/peers/peers.sh) need: Debian's dlib model and
 # the PyPI packages of the peers. Idempotent. Called by `make bench`, not by `make test`.
 set -euo pipefail
 

@@ -1,5 +1,5 @@
 # Benchmark-only build of the OpenCV Facemark peers (not part of libfacetrack).
-# bench/peers.sh configures it into build-peers/.
+# bench/peers/peers.sh configures it into build-peers/.
 cmake_minimum_required(VERSION 3.25)
 project(facetrack_peers LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)

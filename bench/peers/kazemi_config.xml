@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- FacemarkKazemi training settings used by bench/peers.sh: dlib's defaults for
+<!-- FacemarkKazemi training settings used by bench/peers/peers.sh: dlib's defaults for
      its shape_predictor trainer (Kazemi and Sullivan 2014: 10 levels x 500 trees of
      depth 4, learning rate 0.1, 400 pixels, 20 candidate splits, lambda 0.1) except
      oversampling 10 instead of 20, to halve training time on a 2-core machine. -->

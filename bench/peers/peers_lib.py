@@ -105,7 +105,7 @@ def ced_curve(errors: list[float | None], threshold: float = FAIL_THRESHOLD, ste
 # Which detection a peer keeps when its detector finds several faces. "largest" is what
 # facetrack's own `landmarks` command does, so it is the default for every peer;
 # "centre" keeps the one nearest the image centre, where each test crop has its
-# annotated face. bench/peers.sh sets it for the whole run (PEERS_PICK).
+# annotated face. bench/peers/peers.sh sets it for the whole run (PEERS_PICK).
 PICK_RULE = "largest"
 
 

@@ -8,7 +8,7 @@ MediaPipe face mesh. It writes a JSON of every figure, a CED plot, and docs/peer
 from bench/peers/peers_template.md. Speed is reported as ratios to facetrack measured
 in this same run, because the machine is shared and absolute times drift.
 
-Usage: bench/peers.sh [BUILD_DIR]   (the wrapper sets the paths and the threads)
+Usage: bench/peers/peers.sh [BUILD_DIR]   (the wrapper sets the paths and the threads)
 """
 from __future__ import annotations
 
@@ -443,7 +443,7 @@ def main() -> int:
     ap.add_argument("--render-only", action="store_true",
                     help="rewrite the doc from the last run's peers.json (after a template edit)")
     ap.add_argument("--repeat", type=int, default=3, help="timed model calls per face (median kept)")
-    ap.add_argument("--command", default="bench/peers.sh", help="the command shown in the doc")
+    ap.add_argument("--command", default="bench/peers/peers.sh", help="the command shown in the doc")
     args = ap.parse_args()
 
     # Paths are used relative to the project root, so that what the doc quotes (the

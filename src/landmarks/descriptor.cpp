@@ -770,7 +770,7 @@ FT_TARGET_AVX512 FT_ALWAYS_INLINE void store_histogram(const Histogram512& hist,
 // multiply-added only into the cell columns, and each patch row only into the
 // cell rows, where a weight can be nonzero (WholePatch, at compile time), two
 // patch rows at a time. With describe_points() below it took detection mode from
-// 0.224 to 0.219 ms (bench/landmarks_timing_builds.sh, commit f7dd844).
+// 0.224 to 0.219 ms (bench/landmarks/landmarks_timing_builds.sh, commit f7dd844).
 
 struct TwoRows512 {
   __m512 r0, r1;

@@ -79,7 +79,7 @@ class LandmarkTracker {
 // image turned each way by kTiltedSearchRad. The frontal cascade finds faces
 // tilted up to about 15 degrees; with the turned searches 40 of the 92 held-out
 // training faces it misses or rejects upright are found (docs/landmarks.md,
-// "Tilted heads"; bench/landmarks_tilted.sh).
+// "Tilted heads"; bench/landmarks/landmarks_tilted.sh).
 constexpr float kTiltedSearchRad = 0.2617994f;  // 15 degrees
 constexpr float kSearchRolls[] = {0.0f, kTiltedSearchRad, -kTiltedSearchRad};
 constexpr int kSearchRollCount = static_cast<int>(std::size(kSearchRolls));

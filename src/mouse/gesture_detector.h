@@ -50,7 +50,7 @@ class Hysteresis {
 // neutral lids, the opening against this person's open eyes: both must agree.
 // On the synthetic "lids" scenario shut eyes read >= 0.83 at <= 0.17 of the
 // open opening and half-lowered lids <= 0.59 at >= 0.40; a real half-lid droop
-// read up to 0.82 at >= 0.49 (docs/mouse.md, bench/eye_closure.py). An eye
+// read up to 0.82 at >= 0.49 (docs/mouse.md, bench/eyes/eye_closure.py). An eye
 // counts as closed only while its latch is on and its opening is at most
 // kClosedOpeningFraction of the open one. A state without an opening (<= 0 mm,
 // e.g. a replayed CSV without those columns) leaves the latch alone in charge.
