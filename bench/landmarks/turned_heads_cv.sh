@@ -28,7 +28,7 @@ for j in 0 1; do  # fold J's images, linked
     ln -s "${p%.pts}.jpg" "$WORK/dev_fold$j/"
   done
 done
-[ -d "$WORK/background" ] || python3 "$ROOT/bench/background_crops.py" "$W300" "$WORK/background" > /dev/null
+[ -d "$WORK/background" ] || python3 "$ROOT/bench/detect/background_crops.py" "$W300" "$WORK/background" > /dev/null
 args_of() {
   case $1 in
     A) echo "--profile 0" ;;
@@ -36,7 +36,7 @@ args_of() {
     C) echo "--profile-from 30 --frontal-below 20" ;;
     D) echo "--profile-from 55 --frontal-below 25" ;;
     E) echo "--profile-from 999 --frontal-below 25" ;;
-    F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2" ;;
+    F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2" ;;  # as run (B + min_neighbors 2)
   esac
 }
 for c in $CANDIDATES; do

@@ -166,9 +166,12 @@ DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegress
 // is fitted again by the profile model from its shape, a profile fit whose
 // estimated yaw is below frontal_below_deg by the frontal model; the new fit
 // replaces the old one if it is accepted. Without a profile model nothing changes.
+// The defaults were chosen on two folds of the AFLW2000 dev half
+// (bench/landmarks/turned_heads.txt: candidate C; at 40 or 55 degrees a frontal
+// fit is never handed over, since its estimated yaw stays lower).
 struct ViewSwitch {
-  float profile_from_deg = 40.0f;
-  float frontal_below_deg = 25.0f;
+  float profile_from_deg = 30.0f;
+  float frontal_below_deg = 20.0f;
 };
 struct ViewedFit {
   FitResult fit;

@@ -17,7 +17,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
     "                                [--min-confidence C] [--lead-stages K] [--model-lead 0|1] [--mirror 0|1]\n"
-    "                                [--mirror-stages K] [--tilted 0|1]\n"
+    "                                [--mirror-stages K] [--tilted 0|1] [--profile 0|1] [--profile-model MODEL]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
     "  first, each placed by the model's detection lead, or with --model-lead 0 or none by the\n"
     "  cascade's first K stages, default 1, then the whole cascade from the mean shape aligned\n"
@@ -27,7 +27,9 @@ constexpr const char* kUsage =
     "  per-face time of all regression stages (one core, median of N runs per face): one cascade\n"
     "  from the box, and detection mode as run; the median\n"
     "  detector time on 640x480 frames made from the images; the tracking-mode time; the time of\n"
-    "  each stage's steps and the share of its canvas it samples.\n";
+    "  each stage's steps and the share of its canvas it samples; with a profile model (the bundled\n"
+    "  one unless --profile 0) the profile search's time on the same frames (the faces are fitted\n"
+    "  by the frontal model alone, as before).\n";
 
 // CPU time of this thread: the cost on one core, robust to other processes
 // sharing the machine (wall time is reported next to it).
@@ -173,7 +175,7 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 }
 
 int run_bench(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--data", "--model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--model-lead", "--mirror", "--mirror-stages",
+  ft::cli::Args args(argc, argv, {"--data", "--model", "--profile", "--profile-model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--model-lead", "--mirror", "--mirror-stages",
                                   "--tilted"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -187,8 +189,14 @@ int run_bench(int argc, char** argv) {
   const bool tilted = ft::cli::tilted_from_args(args);
   cv::setNumThreads(1);  // one core, as the targets are stated
   auto model = ft::cli::load_landmark_model(args);
-  ft::FaceDetector detector(ft::cli::detector_from_args(args, *model));
+  // The profile search (of the bundled profile model's cascade, --profile 0: none) is timed
+  // on the same frames; the faces are fitted as before, by the frontal model alone.
+  auto profile_model = ft::cli::load_profile_model(args);
+  ft::DetectorOptions detector_options = ft::cli::detector_from_args(args, *model);
+  if (profile_model) detector_options.profile_cascade_path = ft::cascade_path_for(profile_model->detector_cascade);
+  ft::FaceDetector detector(detector_options);
   ft::SdmRegressor regressor(model);
+  std::vector<double> profile_ms, profile_cpu;
   std::vector<double> errors, confidence;
   std::vector<double> fit_ms, fit_cpu, lead_ms, lead_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
   std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
@@ -203,6 +211,11 @@ int run_bench(int argc, char** argv) {
     Timer t_detect;
     detector.detect(vga);
     t_detect.stop_into(detect_ms, detect_cpu);
+    if (detector.has_profile()) {
+      Timer t_profile;
+      detector.detect_profile(vga);
+      t_profile.stop_into(profile_ms, profile_cpu);
+    }
     // Detection mode as the tracker runs it (boxes largest first, the first accepted fit;
     // tilted searches if no upright box is accepted), timed for the accepted box's fit alone.
     ft::cli::StillDetection found = ft::cli::detect_still(detector, regressor, gray, tilted, min_confidence, mode);
@@ -269,6 +282,9 @@ int run_bench(int argc, char** argv) {
   std::printf("detection ms on 640x480      %.2f  (%.2f)  min face %d px, %s\n", median(detect_cpu),
               median(detect_ms), detector.options().min_face_px, detector.cascade_file_name().c_str());
   std::printf("detection ms on 640x480 mean %.2f  (%.2f)\n", mean(detect_cpu), mean(detect_ms));
+  if (!profile_ms.empty())
+    std::printf("profile search ms on 640x480 %.2f  (%.2f)  both sides, mean %.2f, %s\n", median(profile_cpu),
+                median(profile_ms), mean(profile_cpu), detector_options.profile_cascade_path.c_str());
   print_stage_steps(*model, stage_steps);
   return 0;
 }
