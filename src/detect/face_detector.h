@@ -52,8 +52,10 @@ std::string default_profile_cascade_path();
 // to: frontal boxes come from the frontal cascade, the others from the profile
 // cascade on the image (kProfileCascadeView) or on its mirror image.
 enum class FaceView : uint8_t { kFrontal = 0, kNoseLeft = 1, kNoseRight = 2 };
-// The view opencv-data's profile cascade finds without mirroring (checked on the
-// AFLW2000 faces' yaw signs: bench/detect/profile_views.txt).
+// The view opencv-data's profile cascade finds without mirroring: on the profile
+// model's fold-0 training faces, all turned nose-left by their AFLW2000 yaw, it
+// matched 276 of 434 (bench/landmarks/turned_heads.txt); the detector test checks
+// it on a real face and its mirror image.
 constexpr FaceView kProfileCascadeView = FaceView::kNoseLeft;
 // "frontal", "nose_left", "nose_right".
 inline const char* view_name(FaceView v) {
