@@ -48,7 +48,7 @@ target_compile_definitions(ft_core PUBLIC FT_BUILDING_LIBRARY
 target_link_libraries(ft_core PUBLIC ${OpenCV_LIBS} Eigen3::Eigen PkgConfig::LIBV4L2 PkgConfig::HIDAPI
                       Threads::Threads ${CMAKE_DL_LIBS})
 
-foreach(stage common image detect landmarks face3d kernel tracker capture mouse capi)
+foreach(stage common image detect landmarks face3d kernel blendshapes tracker capture mouse output capi)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/CMakeLists.txt)
     add_subdirectory(src/${stage})
   endif()

@@ -45,6 +45,14 @@ add_test(NAME example.python_avatar
 set_tests_properties(example.python_avatar PROPERTIES LABELS "examples" TIMEOUT 600
   ENVIRONMENT "FACETRACK_LIBRARY=$<TARGET_FILE:facetrack>;PYTHONPATH=${CMAKE_SOURCE_DIR}/bindings/python")
 
+# vmc_send.py streams the clip to a VMC port on this machine (nothing need listen there).
+add_test(NAME example.python_vmc_send
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_on_clip.sh $<TARGET_FILE:facetrack_cli> ${FT_EXAMPLE_CLIP}
+                 ${FT_EXAMPLE_FRAMES} "^frame [0-9]+: .* sent [0-9]+ frames" ${FT_PYTHON3}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/python/vmc_send.py --url vmc://127.0.0.1:39539)
+set_tests_properties(example.python_vmc_send PROPERTIES LABELS "examples" TIMEOUT 300
+  ENVIRONMENT "FACETRACK_LIBRARY=$<TARGET_FILE:facetrack>;PYTHONPATH=${CMAKE_SOURCE_DIR}/bindings/python")
+
 # Console.cs is compiled with the binding by mcs, then run on the clip with mono.
 file(GLOB FT_CSHARP_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bindings/csharp/src/*.cs)
 set(console_exe ${CMAKE_CURRENT_BINARY_DIR}/Console.exe)

@@ -321,6 +321,14 @@ typedef struct ft_stats {
   double total_ms;               /* last frame, whole pipeline */
   int64_t last_latency_us;       /* capture timestamp to state published, last frame */
   double mean_latency_us;        /* over all frames */
+  /* appended with the senders (ft_sender_add): sums over every sender this
+   * tracker has had, counted on the sender thread */
+  uint64_t sender_frames_sent;     /* frames of which at least one datagram left */
+  uint64_t sender_frames_skipped;  /* over a sender's rate limit, or nothing to send (no face) */
+  uint64_t sender_frames_replaced; /* a newer frame arrived before the sender thread took this one */
+  uint64_t sender_packets_sent;    /* UDP datagrams the OS accepted */
+  uint64_t sender_send_errors;     /* datagrams the OS refused (receiver absent, no route, buffer full) */
+  uint64_t sender_bytes_sent;
 } ft_stats;
 
 /* Copies the counters. Thread safety: any thread, any time. */
@@ -491,6 +499,155 @@ FT_API ft_status ft_mouse_set_callback(ft_mouse *mouse, ft_mouse_callback callba
  * Valid until the next call on the mouse. Thread safety: the app's thread. */
 FT_API const char *ft_mouse_error(ft_mouse *mouse);
 
+/* ----------------------------------------------------------- blendshapes */
+/* The 52 ARKit blendshape coefficients (Apple's names and order; left/right
+ * are the subject's own), each 0..1, relative to the user's neutral face: the
+ * per-coefficient median over the first FT_BLENDSHAPE_NEUTRAL_FRAMES tracked
+ * frames after the person's shape is registered (ft_state.shape_registered;
+ * the user rests, looking at the camera, for those first seconds), or over the
+ * tracked, registered frames after ft_capture_neutral(). ft_reset and ft_reset_registration forget the neutral.
+ * The mapping of each coefficient: docs/output.md. Coefficients 68 landmarks
+ * cannot observe (gaze, jawForward, dimples, shrugs, cheekPuff, cheekSquint,
+ * tongueOut) are always 0: ft_blendshape_observed() says which. */
+#define FT_BLENDSHAPE_COUNT 52
+#define FT_BLENDSHAPE_NEUTRAL_FRAMES 30
+#define FT_BS_EYE_BLINK_LEFT          0
+#define FT_BS_EYE_LOOK_DOWN_LEFT      1
+#define FT_BS_EYE_LOOK_IN_LEFT        2
+#define FT_BS_EYE_LOOK_OUT_LEFT       3
+#define FT_BS_EYE_LOOK_UP_LEFT        4
+#define FT_BS_EYE_SQUINT_LEFT         5
+#define FT_BS_EYE_WIDE_LEFT           6
+#define FT_BS_EYE_BLINK_RIGHT         7
+#define FT_BS_EYE_LOOK_DOWN_RIGHT     8
+#define FT_BS_EYE_LOOK_IN_RIGHT       9
+#define FT_BS_EYE_LOOK_OUT_RIGHT     10
+#define FT_BS_EYE_LOOK_UP_RIGHT      11
+#define FT_BS_EYE_SQUINT_RIGHT       12
+#define FT_BS_EYE_WIDE_RIGHT         13
+#define FT_BS_JAW_FORWARD            14
+#define FT_BS_JAW_LEFT               15
+#define FT_BS_JAW_RIGHT              16
+#define FT_BS_JAW_OPEN               17
+#define FT_BS_MOUTH_CLOSE            18
+#define FT_BS_MOUTH_FUNNEL           19
+#define FT_BS_MOUTH_PUCKER           20
+#define FT_BS_MOUTH_LEFT             21
+#define FT_BS_MOUTH_RIGHT            22
+#define FT_BS_MOUTH_SMILE_LEFT       23
+#define FT_BS_MOUTH_SMILE_RIGHT      24
+#define FT_BS_MOUTH_FROWN_LEFT       25
+#define FT_BS_MOUTH_FROWN_RIGHT      26
+#define FT_BS_MOUTH_DIMPLE_LEFT      27
+#define FT_BS_MOUTH_DIMPLE_RIGHT     28
+#define FT_BS_MOUTH_STRETCH_LEFT     29
+#define FT_BS_MOUTH_STRETCH_RIGHT    30
+#define FT_BS_MOUTH_ROLL_LOWER       31
+#define FT_BS_MOUTH_ROLL_UPPER       32
+#define FT_BS_MOUTH_SHRUG_LOWER      33
+#define FT_BS_MOUTH_SHRUG_UPPER      34
+#define FT_BS_MOUTH_PRESS_LEFT       35
+#define FT_BS_MOUTH_PRESS_RIGHT      36
+#define FT_BS_MOUTH_LOWER_DOWN_LEFT  37
+#define FT_BS_MOUTH_LOWER_DOWN_RIGHT 38
+#define FT_BS_MOUTH_UPPER_UP_LEFT    39
+#define FT_BS_MOUTH_UPPER_UP_RIGHT   40
+#define FT_BS_BROW_DOWN_LEFT         41
+#define FT_BS_BROW_DOWN_RIGHT        42
+#define FT_BS_BROW_INNER_UP          43
+#define FT_BS_BROW_OUTER_UP_LEFT     44
+#define FT_BS_BROW_OUTER_UP_RIGHT    45
+#define FT_BS_CHEEK_PUFF             46
+#define FT_BS_CHEEK_SQUINT_LEFT      47
+#define FT_BS_CHEEK_SQUINT_RIGHT     48
+#define FT_BS_NOSE_SNEER_LEFT        49
+#define FT_BS_NOSE_SNEER_RIGHT       50
+#define FT_BS_TONGUE_OUT             51
+
+typedef struct ft_blendshapes {
+  uint32_t struct_size;
+  uint64_t frame_index;          /* the state these belong to (ft_state.frame_index) */
+  int32_t valid;                 /* 1: a tracked face and a captured neutral; 0: every value is 0 */
+  int32_t neutral_ready;         /* 1 once the neutral face is captured */
+  int32_t neutral_frames;        /* tracked frames in the neutral so far (FT_BLENDSHAPE_NEUTRAL_FRAMES when ready) */
+  float values[FT_BLENDSHAPE_COUNT];  /* 0..1, see FT_BS_* */
+} ft_blendshapes;
+
+/* Apple's name of a coefficient ("eyeBlinkLeft", "jawOpen", ...); NULL out of
+ * range. Static text. Thread safety: any thread. */
+FT_API const char *ft_blendshape_name(int32_t index);
+
+/* 1 if facetrack measures this coefficient, 0 if it is always 0, -1 out of
+ * range. Thread safety: any thread. */
+FT_API int32_t ft_blendshape_observed(int32_t index);
+
+/* Copies the blendshapes of the newest published state (only the fields the
+ * caller's struct_size covers). Thread safety: any thread, any time, like ft_get_state. */
+FT_API ft_status ft_get_blendshapes(ft_tracker *tracker, ft_blendshapes *out);
+
+/* The next FT_BLENDSHAPE_NEUTRAL_FRAMES tracked frames become the user's
+ * neutral face (ask them to rest and look at the camera); blendshapes read 0
+ * (valid = 0) meanwhile. Thread safety: one thread per handle. */
+FT_API ft_status ft_capture_neutral(ft_tracker *tracker);
+
+/* ---------------------------------------------------------------- senders */
+/* Outputs that stream every published frame to another app over UDP, on a
+ * thread of their own: the processing thread only copies the frame, it never
+ * waits for a socket. URLs (HOST = name, IPv4, or [IPv6]; PORT optional):
+ *   vmc://HOST:PORT        VMC protocol (OSC 1.0), default port 39539: head and
+ *                          neck bones, the 52 ARKit and the VRM blendshapes
+ *   opentrack://HOST:PORT  opentrack "UDP over network", default 4242
+ *   osf://HOST:PORT        OpenSeeFace's packet (VSeeFace, VTube Studio), default 11573
+ * Wire formats, units and coordinate conversions: docs/output.md. A receiver
+ * that is absent or goes away costs nothing but counted send errors. */
+typedef enum ft_sender_protocol {
+  FT_SENDER_VMC = 1,
+  FT_SENDER_OPENTRACK = 2,
+  FT_SENDER_OSF = 3
+} ft_sender_protocol;
+
+typedef struct ft_sender_config {
+  uint32_t struct_size;
+  const char *url;               /* required; copied */
+  float max_rate_hz;             /* at most this many frames per second, on the frames' capture
+                                  * timestamps; 0 = every frame; up to 1000. Default 60 */
+  int32_t vmc_arkit_names;       /* vmc: send the 52 ARKit names ("perfect sync"). Default 1 */
+  int32_t vmc_vrm_names;         /* vmc: send Blink_L, Blink_R, A, I, U, E, O. Default 1 */
+} ft_sender_config;
+
+/* A sender's state and counters. */
+typedef struct ft_sender_info {
+  uint32_t struct_size;
+  int32_t protocol;              /* ft_sender_protocol */
+  char address[64];              /* resolved destination, "127.0.0.1:39539", NUL-terminated */
+  uint64_t frames_sent, frames_skipped, packets_sent, send_errors, bytes_sent;  /* as in ft_stats */
+  ft_status last_error;          /* latest send failure (FT_ERR_IO), FT_OK if none */
+  char error_message[160];       /* its message, NUL-terminated; "" if none */
+} ft_sender_info;
+
+/* Sets struct_size and every default (url NULL). Thread safety: any thread. */
+FT_API void ft_sender_config_init(ft_sender_config *config);
+
+/* Checks a sender URL without any network access: FT_OK, or
+ * FT_ERR_INVALID_ARGUMENT with ft_last_error() naming what is wrong.
+ * Thread safety: any thread. */
+FT_API ft_status ft_sender_check_url(const char *url);
+
+/* Attaches a sender to the tracker; *out_id (may be NULL) receives its id.
+ * FT_ERR_INVALID_ARGUMENT for a bad URL or rate, FT_ERR_NOT_FOUND for a host
+ * that does not resolve, FT_ERR_IO for no socket or no route to the host.
+ * Works with pushed frames and with an open camera.
+ * Thread safety: one thread per handle (not from the state callback). */
+FT_API ft_status ft_sender_add(ft_tracker *tracker, const ft_sender_config *config, int32_t *out_id);
+
+/* Detaches and closes a sender; once it returns the sender sends no more.
+ * FT_ERR_NOT_FOUND for an unknown id. Thread safety: one thread per handle. */
+FT_API ft_status ft_sender_remove(ft_tracker *tracker, int32_t id);
+
+/* Copies a sender's counters. FT_ERR_NOT_FOUND for an unknown id.
+ * Thread safety: any thread. */
+FT_API ft_status ft_sender_get_info(ft_tracker *tracker, int32_t id, ft_sender_info *info);
+
 /* ---------------------------------------------------- struct sizes */
 /* Ids of the public structs, for ft_struct_size. Values are frozen; a new
  * public struct gets the next id. */
@@ -504,7 +661,10 @@ typedef enum ft_struct_id {
   FT_STRUCT_CAMERA_INFO = 6,   /* ft_camera_info */
   FT_STRUCT_MOUSE_CONFIG = 7,  /* ft_mouse_config */
   FT_STRUCT_MOUSE_EVENT = 8,   /* ft_mouse_event */
-  FT_STRUCT_COUNT = 9
+  FT_STRUCT_BLENDSHAPES = 9,   /* ft_blendshapes */
+  FT_STRUCT_SENDER_CONFIG = 10, /* ft_sender_config */
+  FT_STRUCT_SENDER_INFO = 11,  /* ft_sender_info */
+  FT_STRUCT_COUNT = 12
 } ft_struct_id;
 
 /* sizeof the public struct `which` (an ft_struct_id) as this library was built;

@@ -36,3 +36,9 @@ if ! python3 -c "import numpy, pytest" 2>/dev/null; then
   echo "install-deps: adding numpy and pytest to $(command -v python3)"
   python3 -m pip install --quiet numpy pytest
 fi
+
+# python-osc: the independent OSC decoder the VMC sender's receiver test uses (tests/output).
+if ! python3 -c "import pythonosc" 2>/dev/null; then
+  echo "install-deps: adding python-osc to $(command -v python3)"
+  python3 -m pip install --quiet python-osc
+fi

@@ -21,7 +21,7 @@ function(ft_add_gtest name)
   endif()
 endfunction()
 
-foreach(dir capi image tracker abi fuzz consumer detect landmarks face3d kernel capture mouse bindings cli)
+foreach(dir capi image tracker abi fuzz consumer detect landmarks face3d kernel capture mouse output bindings cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -18,10 +18,12 @@ set(FT_CLI_SOURCES
   cli/cmd_encode.cpp
   cli/overlay.cpp
   cli/cmd_track.cpp
+  cli/cmd_bench_send.cpp
 )
 add_executable(facetrack_cli ${FT_CLI_SOURCES})
 set_target_properties(facetrack_cli PROPERTIES OUTPUT_NAME facetrack)
 target_include_directories(facetrack_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(facetrack_cli PRIVATE ft_core)
 target_compile_options(facetrack_cli PRIVATE ${FT_WARNINGS})
+target_compile_definitions(facetrack_cli PRIVATE FT_SOURCE_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data")
 install(TARGETS facetrack_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

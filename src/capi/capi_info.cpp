@@ -52,6 +52,9 @@ FT_API size_t ft_struct_size(int32_t which) {
     case FT_STRUCT_CAMERA_INFO: return sizeof(ft_camera_info);
     case FT_STRUCT_MOUSE_CONFIG: return sizeof(ft_mouse_config);
     case FT_STRUCT_MOUSE_EVENT: return sizeof(ft_mouse_event);
+    case FT_STRUCT_BLENDSHAPES: return sizeof(ft_blendshapes);
+    case FT_STRUCT_SENDER_CONFIG: return sizeof(ft_sender_config);
+    case FT_STRUCT_SENDER_INFO: return sizeof(ft_sender_info);
     default: return 0;
   }
 }

@@ -1,6 +1,7 @@
 // Exported tracker functions: argument checks, then the C++ Tracker, all inside
 // the exception firewall. Every check names the argument it refuses.
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <new>
 
@@ -163,8 +164,19 @@ FT_API ft_status ft_get_stats(ft_tracker* tracker, ft_stats* stats) {
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
     require_handle(tracker);
-    ft::require_struct_size(stats, "ft_stats");
-    ft::write_struct_prefix(tracker->impl->stats(), *stats);
+    ft::require_struct_size(stats, "ft_stats", offsetof(ft_stats, sender_frames_sent));
+    ft_stats full = tracker->impl->stats();
+    std::lock_guard<std::mutex> lock(tracker->senders_mutex);
+    if (tracker->senders) {
+      ft::SenderTotals t = tracker->senders->totals();
+      full.sender_frames_sent = t.frames_sent;
+      full.sender_frames_skipped = t.frames_skipped;
+      full.sender_frames_replaced = t.frames_replaced;
+      full.sender_packets_sent = t.packets_sent;
+      full.sender_send_errors = t.send_errors;
+      full.sender_bytes_sent = t.bytes_sent;
+    }
+    ft::write_struct_prefix(full, *stats);
   });
 }
 

@@ -71,6 +71,7 @@ void Tracker::push_frame(const ft_frame& frame) {
 void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, double convert_ms) {
   ft_state state = blank_state(timestamp_us);
   ft_stats frame_stats{};
+  image_size_ = {gray.cols, gray.rows};
   frame_stats.convert_ms = convert_ms;
   LandmarkTiming timing;
   LandmarkResult landmarks = landmarks_->process(gray, &timing);
@@ -117,6 +118,7 @@ void Tracker::push_landmarks(const ft_landmarks& landmarks) {
   input.image_width = landmarks.image_width;
   input.image_height = landmarks.image_height;
   input.timestamp_us = resolve_timestamp(landmarks.timestamp_us);
+  image_size_ = {landmarks.image_width, landmarks.image_height};
   ft_stats frame_stats{};
   kernel_->set_landmark_sigma_iod(KernelConfig().landmark_sigma_iod);  // unknown origin: the default
   KernelResult result = run_kernel(input, frame_stats);
@@ -176,11 +178,14 @@ bool Tracker::projected_mesh(std::vector<cv::Point2f>& vertices, std::vector<cv:
 void Tracker::publish(ft_state& state, const ft_stats& frame_stats) {
   state.latency_us = steady_now_us() - state.timestamp_us;
   if (state.latency_us < 0) state.latency_us = 0;  // caller timestamps on another clock
+  BlendshapeFrame blendshapes = blendshape_estimator_.update(state);
   ft_state_callback callback;
   void* user;
   {
     std::lock_guard<std::mutex> lock(publish_mutex_);
     published_ = state;
+    published_blendshapes_ = blendshapes;
+    published_image_size_ = image_size_;
     stats_.frames_processed++;
     stats_.convert_ms = frame_stats.convert_ms;
     stats_.detect_ms = frame_stats.detect_ms;
@@ -222,7 +227,9 @@ void Tracker::remove_observer(int id) {
 void Tracker::reset() {
   kernel_->reset();
   landmarks_->reset();
+  blendshape_estimator_.reset();
   std::lock_guard<std::mutex> lock(publish_mutex_);
+  published_blendshapes_ = BlendshapeFrame{};
   uint64_t index = published_.frame_index;
   std::memset(&published_, 0, sizeof(published_));
   published_.struct_size = sizeof(ft_state);
@@ -230,7 +237,22 @@ void Tracker::reset() {
   published_.camera_status = camera_status_.load();
 }
 
-void Tracker::reset_registration() { kernel_->reset_registration(); }
+void Tracker::reset_registration() {
+  kernel_->reset_registration();
+  blendshape_estimator_.reset();  // a new person: a new neutral face
+}
+
+void Tracker::recapture_neutral() { blendshape_estimator_.recapture_neutral(); }
+
+BlendshapeFrame Tracker::blendshapes() const {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  return published_blendshapes_;
+}
+
+std::array<int, 2> Tracker::image_size() const {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  return published_image_size_;
+}
 
 void Tracker::set_state_callback(ft_state_callback callback, void* user_data) {
   std::lock_guard<std::mutex> lock(publish_mutex_);

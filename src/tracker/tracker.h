@@ -23,6 +23,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "blendshapes/blendshape_estimator.h"
 #include "face3d/face_basis.h"
 #include "facetrack.h"
 #include "kernel/face_kernel.h"
@@ -45,6 +46,14 @@ class Tracker {
 
   ft_state state() const;
   ft_stats stats() const;
+  // The blendshapes of the newest published state (same frame as state() when
+  // read from an observer or the state callback). Any thread.
+  BlendshapeFrame blendshapes() const;
+  // Size of the image behind the newest state (0 x 0 before the first). Any thread.
+  std::array<int, 2> image_size() const;
+  // The next tracked frames capture the user's neutral face anew (blendshapes
+  // read zero meanwhile). Same thread rules as push_frame.
+  void recapture_neutral();
 
   // Camera side (src/tracker/camera_pipeline): the status every following state
   // carries, also written into the published state at once so readers see a
@@ -96,10 +105,14 @@ class Tracker {
   std::unique_ptr<LandmarkTracker> landmarks_;  // detector + SDM (src/detect, src/landmarks)
   std::array<double, kLandmarkCount> image_sigma_iod_{};  // landmark noise of frames (fixed per model)
   uint64_t frame_index_ = 0;
+  BlendshapeEstimator blendshape_estimator_;  // processing thread only
+  std::array<int, 2> image_size_{};          // processing thread only
 
   mutable std::mutex publish_mutex_;  // guards published_ and stats_ (copies only)
   ft_state published_{};
   ft_stats stats_{};
+  BlendshapeFrame published_blendshapes_;
+  std::array<int, 2> published_image_size_{};
   double latency_sum_us_ = 0.0;
 
   std::atomic<int32_t> camera_status_{FT_CAMERA_NONE};

@@ -219,6 +219,9 @@ def _cs_param_ok(modifier, cstype, ctype, header, delegates):
         return modifier in ("out", "ref") and (cstype == "IntPtr" or target == ctype.base)
     if cstype == "IntPtr" and modifier == "":
         return True
+    if ctype.pointers == 1 and not ctype.const and cstype in _CS_SCALARS and ctype.base not in header.structs:
+        # an output scalar (int32_t *out_id): out / ref of the same width
+        return modifier in ("out", "ref") and _CS_SCALARS[cstype] == _c_scalar(ctype.base, header, False)
     if ctype.base in header.opaque:
         return modifier == "" and _HANDLES.get(cstype) == ctype.base
     if ctype.base == "char":

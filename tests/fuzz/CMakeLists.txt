@@ -17,3 +17,4 @@ endfunction()
 set(FT_FUZZ_SECONDS 30 CACHE STRING "Seconds per fuzz target in the bounded ctest run")
 
 ft_add_fuzzer(fuzz_push_frame fuzz_push_frame.cpp)
+ft_add_fuzzer(fuzz_sender fuzz_sender.cpp)

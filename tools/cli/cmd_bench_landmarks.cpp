@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cli/cpu_clock.h"
 #include "cli/landmark_cli_common.h"
 #include "common/error.h"
 #include "landmarks/pts_io.h"
@@ -29,13 +30,7 @@ constexpr const char* kUsage =
     "  detector time on 640x480 frames made from the images; the tracking-mode time; the time of\n"
     "  each stage's steps and the share of its canvas it samples.\n";
 
-// CPU time of this thread: the cost on one core, robust to other processes
-// sharing the machine (wall time is reported next to it).
-double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
+using ft::cli::thread_cpu_ms;
 
 struct Timer {
   std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <opencv2/core/utility.hpp>
 #include <opencv2/videoio.hpp>
@@ -25,6 +26,7 @@ constexpr const char* kUsage =
     "usage: facetrack track SOURCE [--csv out.csv] [--overlay out.mp4] [--max-frames N] [--focal F]\n"
     "                              [--width W --height H --fps R --format any|yuyv|mjpeg] [--threads N]\n"
     "                              [--landmark-model M] [--face-model M] [--detector XML] [--views 1|2] [--quiet]\n"
+    "                              [--send URL]... [--send-rate HZ] [--blendshapes out.csv]\n"
     "  SOURCE: /dev/videoN (or N) for a webcam, or a video file / image pattern (img_%04d.png).\n"
     "  --csv      one row per frame, the columns of `facetrack fit`'s STATES.csv ('-' = stdout)\n"
     "  --overlay  video with landmarks, mesh, pose axes and AU bars (.mp4 or .avi)\n"
@@ -32,6 +34,10 @@ constexpr const char* kUsage =
     "  --threads  OpenCV worker threads (1 = single core, as the benchmarks run)\n"
     "  --views    landmark fits per tracked frame (ft_config.landmark_views): 1 (default), or 2 to add\n"
     "             the mirrored view (about twice the landmark time, lower error, eyelids read better)\n"
+    "  --send     stream every frame to another app (repeatable): vmc://HOST[:PORT] (VSeeFace, VNyan,\n"
+    "             Warudo, EVMC4U...), opentrack://HOST[:PORT], osf://HOST[:PORT] (OpenSeeFace's packet)\n"
+    "  --send-rate  at most this many frames per second per sender (default 60; 0 = every frame)\n"
+    "  --blendshapes  one row per frame: frame, valid, then the 52 ARKit coefficients\n"
     "  Camera mode options pick the nearest mode the camera offers; the chosen one is printed.\n"
     "  Ctrl-C stops a webcam session and still finalises the CSV and the overlay video.\n";
 
@@ -118,10 +124,70 @@ void print_summary(const Totals& t, double wall_s) {
                 "3D kernel on frames, so pose, AUs and measures stay empty\n");
 }
 
+// --send URL...: one sender each; a bad URL or an unknown host stops here with its message.
+std::vector<int32_t> add_senders(ft_tracker* t, const ft::cli::Args& args) {
+  std::vector<int32_t> ids;
+  const double rate = args.get_double("--send-rate", 60.0);
+  for (const std::string& url : args.get_all("--send")) {
+    ft_sender_config sc;
+    ft_sender_config_init(&sc);
+    sc.url = url.c_str();
+    sc.max_rate_hz = static_cast<float>(rate);
+    int32_t id = 0;
+    check(ft_sender_add(t, &sc, &id), t, ("--send " + url).c_str());
+    ft_sender_info info;
+    info.struct_size = sizeof(info);
+    check(ft_sender_get_info(t, id, &info), t, "reading a sender");
+    std::printf("sending: %s -> %s\n", url.c_str(), info.address);
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+void print_senders(ft_tracker* t, const std::vector<int32_t>& ids) {
+  for (int32_t id : ids) {
+    ft_sender_info i;
+    i.struct_size = sizeof(i);
+    if (ft_sender_get_info(t, id, &i) != FT_OK) continue;
+    std::printf("sent to %s: %llu frames, %llu datagrams, %llu bytes, %llu skipped (rate limit / no face), "
+                "%llu send errors%s%s\n",
+                i.address, static_cast<unsigned long long>(i.frames_sent),
+                static_cast<unsigned long long>(i.packets_sent), static_cast<unsigned long long>(i.bytes_sent),
+                static_cast<unsigned long long>(i.frames_skipped), static_cast<unsigned long long>(i.send_errors),
+                i.error_message[0] ? ": last " : "", i.error_message);
+  }
+}
+
+// --blendshapes out.csv: frame, valid, the 52 coefficients by Apple's names.
+class BlendshapeCsv {
+ public:
+  explicit BlendshapeCsv(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "w")) {
+    if (file_ == nullptr) throw ft::Error(FT_ERR_IO, "cannot open '" + path + "' for writing");
+    std::fprintf(file_, "frame,valid");
+    for (int i = 0; i < FT_BLENDSHAPE_COUNT; ++i) std::fprintf(file_, ",%s", ft_blendshape_name(i));
+    std::fprintf(file_, "\n");
+  }
+  ~BlendshapeCsv() { std::fclose(file_); }
+  void write(ft_tracker* t) {
+    ft_blendshapes b;
+    b.struct_size = sizeof(b);
+    check(ft_get_blendshapes(t, &b), t, "reading the blendshapes");
+    int ok = std::fprintf(file_, "%llu,%d", static_cast<unsigned long long>(b.frame_index), b.valid);
+    for (float v : b.values) ok |= std::fprintf(file_, ",%.4f", static_cast<double>(v));
+    ok |= std::fprintf(file_, "\n");
+    if (ok < 0) throw ft::Error(FT_ERR_IO, "cannot write to '" + path_ + "'");
+  }
+
+ private:
+  std::string path_;
+  std::FILE* file_;
+};
+
 int run_track(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--csv", "--overlay", "--max-frames", "--focal", "--width", "--height", "--fps", "--format",
-                      "--threads", "--landmark-model", "--face-model", "--detector", "--views"},
+                      "--threads", "--landmark-model", "--face-model", "--detector", "--views", "--send",
+                      "--send-rate", "--blendshapes"},
                      {"--quiet"});
   if (args.has("--help") || args.has("-h")) {
     std::printf("%s", kUsage);
@@ -155,6 +221,10 @@ int run_track(int argc, char** argv) {
   TrackerHandle tracker;
   check(ft_create(&config, &tracker.t), nullptr, "creating the tracker");
 
+  std::vector<int32_t> senders = add_senders(tracker.t, args);
+  std::unique_ptr<BlendshapeCsv> blendshape_csv;
+  if (args.has("--blendshapes")) blendshape_csv = std::make_unique<BlendshapeCsv>(args.get("--blendshapes"));
+
   std::unique_ptr<ft::cli::StateCsvWriter> csv;
   if (args.has("--csv")) csv = std::make_unique<ft::cli::StateCsvWriter>(args.get("--csv"));
   cv::VideoWriter overlay;
@@ -180,6 +250,7 @@ int run_track(int argc, char** argv) {
     s.latency_us = ft::steady_clock_us() - in.capture_us;
     totals.add(s, st);
     if (csv) csv->write(s);
+    if (blendshape_csv) blendshape_csv->write(tracker.t);
     if (!overlay_path.empty()) {
       if (!overlay.isOpened()) overlay = open_overlay(overlay_path, input->fps(), in.bgr.size());
       // The CLI pushes synchronously, so reading the tracker's mesh between frames is safe.
@@ -196,6 +267,8 @@ int run_track(int argc, char** argv) {
   if (csv) csv->flush();
   overlay.release();
   print_summary(totals, wall_s);
+  print_senders(tracker.t, senders);
+  if (blendshape_csv) std::printf("blendshapes: %s\n", args.get("--blendshapes").c_str());
   if (csv) std::printf("states: %s\n", args.get("--csv").c_str());
   if (!overlay_path.empty()) std::printf("overlay: %s\n", overlay_path.c_str());
   return 0;

@@ -25,10 +25,13 @@ class Args {
   std::string get(const std::string& flag, const std::string& fallback = "") const;
   double get_double(const std::string& flag, double fallback) const;
   long get_int(const std::string& flag, long fallback) const;
+  // Every value of a repeatable option, in command-line order (get() gives the last).
+  std::vector<std::string> get_all(const std::string& flag) const;
   const std::vector<std::string>& positional() const { return positional_; }
 
  private:
   std::map<std::string, std::string> values_;
+  std::map<std::string, std::vector<std::string>> all_values_;
   std::vector<std::string> positional_;
 };
 

@@ -41,6 +41,7 @@ Args::Args(int argc, char** argv, const std::vector<std::string>& flags_with_val
         value = argv[++i];
       }
       values_[name] = value;
+      all_values_[name].push_back(value);
     } else if (name == "--help" || listed(switches, name)) {
       if (inline_value) throw UsageError(name + " takes no value");
       values_[name] = "1";
@@ -51,6 +52,11 @@ Args::Args(int argc, char** argv, const std::vector<std::string>& flags_with_val
 }
 
 bool Args::has(const std::string& flag) const { return values_.count(flag) != 0; }
+
+std::vector<std::string> Args::get_all(const std::string& flag) const {
+  auto it = all_values_.find(flag);
+  return it == all_values_.end() ? std::vector<std::string>{} : it->second;
+}
 
 std::string Args::get(const std::string& flag, const std::string& fallback) const {
   auto it = values_.find(flag);

@@ -28,6 +28,9 @@ namespace Facetrack
             new KeyValuePair<int, Type>(NativeMethods.FT_STRUCT_CAMERA_INFO, typeof(ft_camera_info)),
             new KeyValuePair<int, Type>(NativeMethods.FT_STRUCT_MOUSE_CONFIG, typeof(ft_mouse_config)),
             new KeyValuePair<int, Type>(NativeMethods.FT_STRUCT_MOUSE_EVENT, typeof(ft_mouse_event)),
+            new KeyValuePair<int, Type>(NativeMethods.FT_STRUCT_BLENDSHAPES, typeof(ft_blendshapes)),
+            new KeyValuePair<int, Type>(NativeMethods.FT_STRUCT_SENDER_CONFIG, typeof(ft_sender_config)),
+            new KeyValuePair<int, Type>(NativeMethods.FT_STRUCT_SENDER_INFO, typeof(ft_sender_info)),
         };
 
         /// <summary>Version of the loaded library as "major.minor.patch".</summary>

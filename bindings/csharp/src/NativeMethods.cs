@@ -100,6 +100,12 @@ namespace Facetrack
         public double total_ms;
         public long last_latency_us;
         public double mean_latency_us;
+        public ulong sender_frames_sent;
+        public ulong sender_frames_skipped;
+        public ulong sender_frames_replaced;
+        public ulong sender_packets_sent;
+        public ulong sender_send_errors;
+        public ulong sender_bytes_sent;
     }
 
     [StructLayout(LayoutKind.Sequential)]
@@ -183,6 +189,42 @@ namespace Facetrack
         public int frozen;
         public int paused;
         public int gesture;
+    }
+
+    [StructLayout(LayoutKind.Sequential)]
+    public struct ft_blendshapes
+    {
+        public uint struct_size;
+        public ulong frame_index;
+        public int valid;
+        public int neutral_ready;
+        public int neutral_frames;
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 52)] public float[] values;
+    }
+
+    [StructLayout(LayoutKind.Sequential)]
+    public struct ft_sender_config
+    {
+        public uint struct_size;
+        public IntPtr url;
+        public float max_rate_hz;
+        public int vmc_arkit_names;
+        public int vmc_vrm_names;
+    }
+
+    [StructLayout(LayoutKind.Sequential)]
+    public struct ft_sender_info
+    {
+        public uint struct_size;
+        public int protocol;
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 64)] public byte[] address;
+        public ulong frames_sent;
+        public ulong frames_skipped;
+        public ulong packets_sent;
+        public ulong send_errors;
+        public ulong bytes_sent;
+        public int last_error;
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 160)] public byte[] error_message;
     }
 
     // Callbacks run on the library's processing thread.
@@ -279,8 +321,68 @@ namespace Facetrack
         public const int FT_STRUCT_CAMERA_CONFIG = 5;
         public const int FT_STRUCT_CAMERA_INFO = 6;
         public const int FT_STRUCT_MOUSE_CONFIG = 7;
+        public const int FT_BLENDSHAPE_COUNT = 52;
+        public const int FT_BLENDSHAPE_NEUTRAL_FRAMES = 30;
+        public const int FT_BS_EYE_BLINK_LEFT = 0;
+        public const int FT_BS_EYE_LOOK_DOWN_LEFT = 1;
+        public const int FT_BS_EYE_LOOK_IN_LEFT = 2;
+        public const int FT_BS_EYE_LOOK_OUT_LEFT = 3;
+        public const int FT_BS_EYE_LOOK_UP_LEFT = 4;
+        public const int FT_BS_EYE_SQUINT_LEFT = 5;
+        public const int FT_BS_EYE_WIDE_LEFT = 6;
+        public const int FT_BS_EYE_BLINK_RIGHT = 7;
+        public const int FT_BS_EYE_LOOK_DOWN_RIGHT = 8;
+        public const int FT_BS_EYE_LOOK_IN_RIGHT = 9;
+        public const int FT_BS_EYE_LOOK_OUT_RIGHT = 10;
+        public const int FT_BS_EYE_LOOK_UP_RIGHT = 11;
+        public const int FT_BS_EYE_SQUINT_RIGHT = 12;
+        public const int FT_BS_EYE_WIDE_RIGHT = 13;
+        public const int FT_BS_JAW_FORWARD = 14;
+        public const int FT_BS_JAW_LEFT = 15;
+        public const int FT_BS_JAW_RIGHT = 16;
+        public const int FT_BS_JAW_OPEN = 17;
+        public const int FT_BS_MOUTH_CLOSE = 18;
+        public const int FT_BS_MOUTH_FUNNEL = 19;
+        public const int FT_BS_MOUTH_PUCKER = 20;
+        public const int FT_BS_MOUTH_LEFT = 21;
+        public const int FT_BS_MOUTH_RIGHT = 22;
+        public const int FT_BS_MOUTH_SMILE_LEFT = 23;
+        public const int FT_BS_MOUTH_SMILE_RIGHT = 24;
+        public const int FT_BS_MOUTH_FROWN_LEFT = 25;
+        public const int FT_BS_MOUTH_FROWN_RIGHT = 26;
+        public const int FT_BS_MOUTH_DIMPLE_LEFT = 27;
+        public const int FT_BS_MOUTH_DIMPLE_RIGHT = 28;
+        public const int FT_BS_MOUTH_STRETCH_LEFT = 29;
+        public const int FT_BS_MOUTH_STRETCH_RIGHT = 30;
+        public const int FT_BS_MOUTH_ROLL_LOWER = 31;
+        public const int FT_BS_MOUTH_ROLL_UPPER = 32;
+        public const int FT_BS_MOUTH_SHRUG_LOWER = 33;
+        public const int FT_BS_MOUTH_SHRUG_UPPER = 34;
+        public const int FT_BS_MOUTH_PRESS_LEFT = 35;
+        public const int FT_BS_MOUTH_PRESS_RIGHT = 36;
+        public const int FT_BS_MOUTH_LOWER_DOWN_LEFT = 37;
+        public const int FT_BS_MOUTH_LOWER_DOWN_RIGHT = 38;
+        public const int FT_BS_MOUTH_UPPER_UP_LEFT = 39;
+        public const int FT_BS_MOUTH_UPPER_UP_RIGHT = 40;
+        public const int FT_BS_BROW_DOWN_LEFT = 41;
+        public const int FT_BS_BROW_DOWN_RIGHT = 42;
+        public const int FT_BS_BROW_INNER_UP = 43;
+        public const int FT_BS_BROW_OUTER_UP_LEFT = 44;
+        public const int FT_BS_BROW_OUTER_UP_RIGHT = 45;
+        public const int FT_BS_CHEEK_PUFF = 46;
+        public const int FT_BS_CHEEK_SQUINT_LEFT = 47;
+        public const int FT_BS_CHEEK_SQUINT_RIGHT = 48;
+        public const int FT_BS_NOSE_SNEER_LEFT = 49;
+        public const int FT_BS_NOSE_SNEER_RIGHT = 50;
+        public const int FT_BS_TONGUE_OUT = 51;
+        public const int FT_SENDER_VMC = 1;
+        public const int FT_SENDER_OPENTRACK = 2;
+        public const int FT_SENDER_OSF = 3;
         public const int FT_STRUCT_MOUSE_EVENT = 8;
-        public const int FT_STRUCT_COUNT = 9;
+        public const int FT_STRUCT_BLENDSHAPES = 9;
+        public const int FT_STRUCT_SENDER_CONFIG = 10;
+        public const int FT_STRUCT_SENDER_INFO = 11;
+        public const int FT_STRUCT_COUNT = 12;
 
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
         public static extern uint ft_version();
@@ -375,6 +477,33 @@ namespace Facetrack
 
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
         public static extern IntPtr ft_mouse_error(MouseHandle mouse);
+
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
+        public static extern IntPtr ft_blendshape_name(int index);
+
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
+        public static extern int ft_blendshape_observed(int index);
+
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
+        public static extern int ft_get_blendshapes(TrackerHandle tracker, ref ft_blendshapes @out);
+
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
+        public static extern int ft_capture_neutral(TrackerHandle tracker);
+
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
+        public static extern void ft_sender_config_init(ref ft_sender_config config);
+
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
+        public static extern int ft_sender_check_url(string url);
+
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
+        public static extern int ft_sender_add(TrackerHandle tracker, ref ft_sender_config config, out int out_id);
+
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
+        public static extern int ft_sender_remove(TrackerHandle tracker, int id);
+
+        [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
+        public static extern int ft_sender_get_info(TrackerHandle tracker, int id, ref ft_sender_info info);
 
         [DllImport(Lib, CallingConvention = CallingConvention.Cdecl)]
         public static extern UIntPtr ft_struct_size(int which);

@@ -281,6 +281,50 @@ namespace Facetrack
             return s;
         }
 
+        /// <summary>The 52 ARKit blendshapes of the newest state (valid == 0 until the neutral is captured).</summary>
+        public ft_blendshapes GetBlendshapes()
+        {
+            var b = new ft_blendshapes();
+            b.struct_size = (uint)Marshal.SizeOf(typeof(ft_blendshapes));
+            Check(NativeMethods.ft_get_blendshapes(handle, ref b));
+            return b;
+        }
+
+        /// <summary>Apple's name of blendshape index i ("eyeBlinkLeft", ...).</summary>
+        public static string BlendshapeName(int index) { return Native.Utf8(NativeMethods.ft_blendshape_name(index)); }
+
+        /// <summary>The next tracked frames become the user's neutral face.</summary>
+        public void CaptureNeutral() { Check(NativeMethods.ft_capture_neutral(handle)); }
+
+        /// <summary>Streams every frame to url (vmc://, osf://, opentrack://HOST[:PORT]); returns the sender id.</summary>
+        public int AddSender(string url, float maxRateHz = 60)
+        {
+            var c = new ft_sender_config();
+            NativeMethods.ft_sender_config_init(ref c);
+            c.max_rate_hz = maxRateHz;
+            c.url = Native.AllocUtf8(url);
+            try
+            {
+                int id;
+                Check(NativeMethods.ft_sender_add(handle, ref c, out id));
+                return id;
+            }
+            finally
+            {
+                Native.FreeUtf8(c.url);
+            }
+        }
+
+        public void RemoveSender(int id) { Check(NativeMethods.ft_sender_remove(handle, id)); }
+
+        public ft_sender_info GetSenderInfo(int id)
+        {
+            var i = new ft_sender_info();
+            i.struct_size = (uint)Marshal.SizeOf(typeof(ft_sender_info));
+            Check(NativeMethods.ft_sender_get_info(handle, id, ref i));
+            return i;
+        }
+
         public void Reset() { Check(NativeMethods.ft_reset(handle)); }
 
         public void ResetRegistration() { Check(NativeMethods.ft_reset_registration(handle)); }

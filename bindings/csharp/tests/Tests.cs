@@ -111,6 +111,25 @@ static class Tests
         Assert(e2.Status == NativeMethods.FT_ERR_INVALID_ARGUMENT && e2.Message.Contains("interpupillary_mm"), e2.Message);
     }
 
+    public static void Test_blendshape_names_and_senders()
+    {
+        Assert(Tracker.BlendshapeName(NativeMethods.FT_BS_JAW_OPEN) == "jawOpen", "jawOpen name");
+        Assert(Tracker.BlendshapeName(NativeMethods.FT_BLENDSHAPE_COUNT - 1) == "tongueOut", "tongueOut name");
+        using (var t = new Tracker())
+        {
+            var b = t.GetBlendshapes();
+            Assert(b.valid == 0 && b.values.Length == NativeMethods.FT_BLENDSHAPE_COUNT, "no face yet");
+            var e = Throws(() => t.AddSender("vmc://127.0.0.1:0"));
+            Assert(e.Status == NativeMethods.FT_ERR_INVALID_ARGUMENT && e.Message.Contains("1..65535"), e.Message);
+            int id = t.AddSender("opentrack://127.0.0.1:4242", 30);
+            var info = t.GetSenderInfo(id);
+            Assert(info.protocol == NativeMethods.FT_SENDER_OPENTRACK, "protocol " + info.protocol);
+            t.RemoveSender(id);
+            var e2 = Throws(() => t.GetSenderInfo(id));
+            Assert(e2.Status == NativeMethods.FT_ERR_NOT_FOUND, "removed sender: " + e2.Status);
+        }
+    }
+
     public static void Test_state_callback_runs_per_frame()
     {
         using (var t = new Tracker())

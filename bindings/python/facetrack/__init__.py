@@ -15,8 +15,8 @@ from . import _native as native
 from ._loader import LibraryMismatch, load as native_library
 from .errors import Error
 from .mouse import Mouse, MouseEvent
-from .tracker import (AU, CameraInfo, CameraStatus, PixelFormat, State, Stats, Tracker, Tracking,
-                      au_names)
+from .tracker import (AU, Blendshapes, CameraInfo, CameraStatus, PixelFormat, SenderInfo, State, Stats, Tracker,
+                      Tracking, au_names, blendshape_names)
 
 __version__ = "%d.%d.%d" % (native.FT_VERSION_MAJOR, native.FT_VERSION_MINOR, native.FT_VERSION_PATCH)
 
@@ -27,6 +27,6 @@ def library_version():
     return "%d.%d.%d" % (v >> 16, (v >> 8) & 0xFF, v & 0xFF)
 
 
-__all__ = ["AU", "CameraInfo", "CameraStatus", "Error", "LibraryMismatch", "Mouse", "MouseEvent",
+__all__ = ["AU", "Blendshapes", "SenderInfo", "blendshape_names", "CameraInfo", "CameraStatus", "Error", "LibraryMismatch", "Mouse", "MouseEvent",
            "PixelFormat", "State", "Stats", "Tracker", "Tracking", "au_names", "library_version",
            "native", "native_library"]

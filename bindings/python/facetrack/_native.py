@@ -180,6 +180,12 @@ class ft_stats(Structure):
         ("total_ms", c_double),
         ("last_latency_us", c_int64),
         ("mean_latency_us", c_double),
+        ("sender_frames_sent", c_uint64),
+        ("sender_frames_skipped", c_uint64),
+        ("sender_frames_replaced", c_uint64),
+        ("sender_packets_sent", c_uint64),
+        ("sender_send_errors", c_uint64),
+        ("sender_bytes_sent", c_uint64),
     ]
 
 
@@ -303,6 +309,105 @@ class ft_mouse_event(Structure):
 
 ft_mouse_callback = CFUNCTYPE(None, POINTER(ft_mouse_event), c_void_p)
 
+# ------------------------------------------------------------ blendshapes
+FT_BLENDSHAPE_COUNT = 52
+FT_BLENDSHAPE_NEUTRAL_FRAMES = 30
+FT_BS_EYE_BLINK_LEFT = 0
+FT_BS_EYE_LOOK_DOWN_LEFT = 1
+FT_BS_EYE_LOOK_IN_LEFT = 2
+FT_BS_EYE_LOOK_OUT_LEFT = 3
+FT_BS_EYE_LOOK_UP_LEFT = 4
+FT_BS_EYE_SQUINT_LEFT = 5
+FT_BS_EYE_WIDE_LEFT = 6
+FT_BS_EYE_BLINK_RIGHT = 7
+FT_BS_EYE_LOOK_DOWN_RIGHT = 8
+FT_BS_EYE_LOOK_IN_RIGHT = 9
+FT_BS_EYE_LOOK_OUT_RIGHT = 10
+FT_BS_EYE_LOOK_UP_RIGHT = 11
+FT_BS_EYE_SQUINT_RIGHT = 12
+FT_BS_EYE_WIDE_RIGHT = 13
+FT_BS_JAW_FORWARD = 14
+FT_BS_JAW_LEFT = 15
+FT_BS_JAW_RIGHT = 16
+FT_BS_JAW_OPEN = 17
+FT_BS_MOUTH_CLOSE = 18
+FT_BS_MOUTH_FUNNEL = 19
+FT_BS_MOUTH_PUCKER = 20
+FT_BS_MOUTH_LEFT = 21
+FT_BS_MOUTH_RIGHT = 22
+FT_BS_MOUTH_SMILE_LEFT = 23
+FT_BS_MOUTH_SMILE_RIGHT = 24
+FT_BS_MOUTH_FROWN_LEFT = 25
+FT_BS_MOUTH_FROWN_RIGHT = 26
+FT_BS_MOUTH_DIMPLE_LEFT = 27
+FT_BS_MOUTH_DIMPLE_RIGHT = 28
+FT_BS_MOUTH_STRETCH_LEFT = 29
+FT_BS_MOUTH_STRETCH_RIGHT = 30
+FT_BS_MOUTH_ROLL_LOWER = 31
+FT_BS_MOUTH_ROLL_UPPER = 32
+FT_BS_MOUTH_SHRUG_LOWER = 33
+FT_BS_MOUTH_SHRUG_UPPER = 34
+FT_BS_MOUTH_PRESS_LEFT = 35
+FT_BS_MOUTH_PRESS_RIGHT = 36
+FT_BS_MOUTH_LOWER_DOWN_LEFT = 37
+FT_BS_MOUTH_LOWER_DOWN_RIGHT = 38
+FT_BS_MOUTH_UPPER_UP_LEFT = 39
+FT_BS_MOUTH_UPPER_UP_RIGHT = 40
+FT_BS_BROW_DOWN_LEFT = 41
+FT_BS_BROW_DOWN_RIGHT = 42
+FT_BS_BROW_INNER_UP = 43
+FT_BS_BROW_OUTER_UP_LEFT = 44
+FT_BS_BROW_OUTER_UP_RIGHT = 45
+FT_BS_CHEEK_PUFF = 46
+FT_BS_CHEEK_SQUINT_LEFT = 47
+FT_BS_CHEEK_SQUINT_RIGHT = 48
+FT_BS_NOSE_SNEER_LEFT = 49
+FT_BS_NOSE_SNEER_RIGHT = 50
+FT_BS_TONGUE_OUT = 51
+
+
+class ft_blendshapes(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("frame_index", c_uint64),
+        ("valid", c_int32),
+        ("neutral_ready", c_int32),
+        ("neutral_frames", c_int32),
+        ("values", c_float * FT_BLENDSHAPE_COUNT),
+    ]
+
+
+# ---------------------------------------------------------------- senders
+FT_SENDER_VMC = 1
+FT_SENDER_OPENTRACK = 2
+FT_SENDER_OSF = 3
+
+
+class ft_sender_config(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("url", c_char_p),
+        ("max_rate_hz", c_float),
+        ("vmc_arkit_names", c_int32),
+        ("vmc_vrm_names", c_int32),
+    ]
+
+
+class ft_sender_info(Structure):
+    _fields_ = [
+        ("struct_size", c_uint32),
+        ("protocol", c_int32),
+        ("address", c_char * 64),
+        ("frames_sent", c_uint64),
+        ("frames_skipped", c_uint64),
+        ("packets_sent", c_uint64),
+        ("send_errors", c_uint64),
+        ("bytes_sent", c_uint64),
+        ("last_error", ft_status),
+        ("error_message", c_char * 160),
+    ]
+
+
 # ----------------------------------------------------------- struct sizes
 FT_STRUCT_FRAME = 0
 FT_STRUCT_CONFIG = 1
@@ -313,7 +418,10 @@ FT_STRUCT_CAMERA_CONFIG = 5
 FT_STRUCT_CAMERA_INFO = 6
 FT_STRUCT_MOUSE_CONFIG = 7
 FT_STRUCT_MOUSE_EVENT = 8
-FT_STRUCT_COUNT = 9
+FT_STRUCT_BLENDSHAPES = 9
+FT_STRUCT_SENDER_CONFIG = 10
+FT_STRUCT_SENDER_INFO = 11
+FT_STRUCT_COUNT = 12
 
 # The struct each ft_struct_id names: checked against ft_struct_size at load.
 STRUCT_IDS = {
@@ -326,6 +434,9 @@ STRUCT_IDS = {
     FT_STRUCT_CAMERA_INFO: ft_camera_info,
     FT_STRUCT_MOUSE_CONFIG: ft_mouse_config,
     FT_STRUCT_MOUSE_EVENT: ft_mouse_event,
+    FT_STRUCT_BLENDSHAPES: ft_blendshapes,
+    FT_STRUCT_SENDER_CONFIG: ft_sender_config,
+    FT_STRUCT_SENDER_INFO: ft_sender_info,
 }
 
 # ------------------------------------------------------------- functions
@@ -364,6 +475,15 @@ PROTOTYPES = {
     "ft_mouse_update": (ft_status, [_mouse_p, POINTER(ft_state), POINTER(ft_mouse_event)]),
     "ft_mouse_set_callback": (ft_status, [_mouse_p, ft_mouse_callback, c_void_p]),
     "ft_mouse_error": (c_char_p, [_mouse_p]),
+    "ft_blendshape_name": (c_char_p, [c_int32]),
+    "ft_blendshape_observed": (c_int32, [c_int32]),
+    "ft_get_blendshapes": (ft_status, [_tracker_p, POINTER(ft_blendshapes)]),
+    "ft_capture_neutral": (ft_status, [_tracker_p]),
+    "ft_sender_config_init": (None, [POINTER(ft_sender_config)]),
+    "ft_sender_check_url": (ft_status, [c_char_p]),
+    "ft_sender_add": (ft_status, [_tracker_p, POINTER(ft_sender_config), POINTER(c_int32)]),
+    "ft_sender_remove": (ft_status, [_tracker_p, c_int32]),
+    "ft_sender_get_info": (ft_status, [_tracker_p, c_int32, POINTER(ft_sender_info)]),
     "ft_struct_size": (c_size_t, [c_int32]),
 }
 

@@ -67,6 +67,37 @@ def au_names():
     return [lib.ft_au_name(i).decode() for i in range(n.FT_AU_COUNT)]
 
 
+def blendshape_names():
+    """The 52 ARKit names in index order ("eyeBlinkLeft", ..., "tongueOut")."""
+    lib = load()
+    return [lib.ft_blendshape_name(i).decode() for i in range(n.FT_BLENDSHAPE_COUNT)]
+
+
+@dataclasses.dataclass(frozen=True)
+class Blendshapes:
+    """The 52 ARKit coefficients of one state (ft_blendshapes), relative to the
+    user's neutral face; all 0 while valid is False."""
+    frame_index: int
+    valid: bool
+    neutral_ready: bool
+    neutral_frames: int
+    values: dict  # name -> 0..1, in the library's order
+
+
+@dataclasses.dataclass(frozen=True)
+class SenderInfo:
+    """One sender's destination and counters (ft_sender_info)."""
+    protocol: int
+    address: str
+    frames_sent: int
+    frames_skipped: int
+    packets_sent: int
+    send_errors: int
+    bytes_sent: int
+    last_error: int
+    error_message: str
+
+
 def _array(c_array, shape=None):
     a = np.ctypeslib.as_array(c_array).astype(np.float32, copy=True)
     return a if shape is None else a.reshape(shape)
@@ -133,6 +164,12 @@ class Stats:
     total_ms: float
     last_latency_us: int
     mean_latency_us: float
+    sender_frames_sent: int = 0
+    sender_frames_skipped: int = 0
+    sender_frames_replaced: int = 0
+    sender_packets_sent: int = 0
+    sender_send_errors: int = 0
+    sender_bytes_sent: int = 0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -288,6 +325,45 @@ class Tracker(OwnedHandle):
         s.struct_size = ctypes.sizeof(n.ft_stats)
         self._check(self._lib.ft_get_stats(self._h(), ctypes.byref(s)))
         return Stats(**_plain_fields(s))
+
+    def blendshapes(self):
+        """The newest state's Blendshapes. Any thread, any time."""
+        b = n.ft_blendshapes()
+        b.struct_size = ctypes.sizeof(n.ft_blendshapes)
+        self._check(self._lib.ft_get_blendshapes(self._h(), ctypes.byref(b)))
+        names = blendshape_names()
+        return Blendshapes(frame_index=int(b.frame_index), valid=bool(b.valid), neutral_ready=bool(b.neutral_ready),
+                           neutral_frames=int(b.neutral_frames),
+                           values={names[i]: float(b.values[i]) for i in range(n.FT_BLENDSHAPE_COUNT)})
+
+    def capture_neutral(self):
+        """The next tracked frames become the user's neutral face."""
+        self._check(self._lib.ft_capture_neutral(self._h()))
+
+    def add_sender(self, url, max_rate_hz=60.0, arkit_names=True, vrm_names=True):
+        """Streams every frame to url (vmc://, opentrack://, osf://HOST[:PORT]); returns the sender id."""
+        c = n.ft_sender_config()
+        self._lib.ft_sender_config_init(ctypes.byref(c))
+        encoded = url.encode()
+        c.url = encoded
+        c.max_rate_hz = max_rate_hz
+        c.vmc_arkit_names = 1 if arkit_names else 0
+        c.vmc_vrm_names = 1 if vrm_names else 0
+        sender_id = ctypes.c_int32(0)
+        self._check(self._lib.ft_sender_add(self._h(), ctypes.byref(c), ctypes.byref(sender_id)))
+        return sender_id.value
+
+    def remove_sender(self, sender_id):
+        self._check(self._lib.ft_sender_remove(self._h(), sender_id))
+
+    def sender_info(self, sender_id):
+        i = n.ft_sender_info()
+        i.struct_size = ctypes.sizeof(n.ft_sender_info)
+        self._check(self._lib.ft_sender_get_info(self._h(), sender_id, ctypes.byref(i)))
+        return SenderInfo(protocol=int(i.protocol), address=i.address.decode(), frames_sent=int(i.frames_sent),
+                          frames_skipped=int(i.frames_skipped), packets_sent=int(i.packets_sent),
+                          send_errors=int(i.send_errors), bytes_sent=int(i.bytes_sent),
+                          last_error=int(i.last_error), error_message=i.error_message.decode("utf-8", "replace"))
 
     def set_state_callback(self, fn: Optional[Callable[[State], None]]):
         """Calls fn(State) on the processing thread after every published state
