@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build}"
-for b in bench/landmarks/landmarks.sh bench/kernel/kernel.sh bench/tracking/track.sh bench/peers/peers.sh; do
+for b in bench/landmarks/landmarks.sh bench/kernel/kernel.sh bench/tracking/track.sh bench/output/send.sh bench/peers/peers.sh; do
   echo "=== $b"
   bash "$b" "$build"
 done

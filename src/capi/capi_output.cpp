@@ -132,6 +132,7 @@ FT_API ft_status ft_sender_remove(ft_tracker* tracker, int32_t id) {
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
     require_handle(tracker);
+    std::lock_guard<std::mutex> lock(tracker->senders_mutex);
     if (!tracker->senders || !tracker->senders->remove(id))
       throw Error(FT_ERR_NOT_FOUND, format("ft_sender_remove: no sender with id %d on this tracker", id));
   });
@@ -143,6 +144,7 @@ FT_API ft_status ft_sender_get_info(ft_tracker* tracker, int32_t id, ft_sender_i
     require_handle(tracker);
     ft::require_struct_size(info, "ft_sender_info");
     ft::SenderInfo found;
+    std::lock_guard<std::mutex> lock(tracker->senders_mutex);  // against a first ft_sender_add creating the hub
     if (!tracker->senders || !tracker->senders->info(id, found))
       throw Error(FT_ERR_NOT_FOUND, format("ft_sender_get_info: no sender with id %d on this tracker", id));
     ft_sender_info out;

@@ -64,6 +64,19 @@ class Listener:
         self.sock.close()
 
 
+def check_accounting(log, received):
+    """Every frame is accounted for (sent, skipped, or replaced by a newer one
+    before the sender thread took it: the newest frame wins, so on a busy machine
+    not every frame is sent), and nothing arrives that was not sent."""
+    import re
+    replaced = int(re.search(r"senders: (\d+) frames replaced", log).group(1))
+    m = re.search(r"sent to \S+: (\d+) frames, (\d+) datagrams, (\d+) bytes, (\d+) skipped", log)
+    sent, datagrams, skipped = int(m.group(1)), int(m.group(2)), int(m.group(4))
+    assert sent + skipped + replaced == FRAMES, log
+    assert 0 < received <= datagrams, (received, datagrams)
+    return sent
+
+
 def run_cli(tmp_path, url, extra=()):
     states = tmp_path / "states.csv"
     blends = tmp_path / "blend.csv"
@@ -151,17 +164,15 @@ def test_vmc_bundles_decode_with_python_osc(tmp_path, listener):
             assert addresses.index("/VMC/Ext/Blend/Apply") > max(
                 i for i, a in enumerate(addresses) if a == "/VMC/Ext/Blend/Val")
             checked += 1
-    # The sender thread takes the newest frame: on a busy machine some are replaced
-    # before it runs (counted in ft_stats), so most but not all frames arrive.
-    valid = sum(1 for b in blend_rows.values() if b["valid"] == "1")
-    assert checked >= 20 and checked >= 0.5 * valid, (checked, valid)
+    check_accounting(log, len(listener.datagrams))
+    assert checked > 0  # every received frame with blendshapes was checked above
 
 
 def test_opentrack_six_doubles_match_the_states(tmp_path, listener):
-    rows, _, _ = run_cli(tmp_path, f"opentrack://127.0.0.1:{listener.port}")
+    rows, _, log = run_cli(tmp_path, f"opentrack://127.0.0.1:{listener.port}")
     listener.close()
     good = tracked(rows)
-    assert len(listener.datagrams) >= 0.5 * len(good)  # the newest frame wins (see the VMC test)
+    check_accounting(log, len(listener.datagrams))
     for d in listener.datagrams:
         assert len(d) == 48
         x, y, z, yaw, pitch, roll = struct.unpack("<6d", d)
@@ -206,11 +217,11 @@ def read_osf(b, o):
 
 def test_osf_packets_parse_as_openseefaces_receiver_does(tmp_path, listener):
     start = time.time()
-    rows, _, _ = run_cli(tmp_path, f"osf://127.0.0.1:{listener.port}")
+    rows, _, log = run_cli(tmp_path, f"osf://127.0.0.1:{listener.port}")
     listener.close()
     good = tracked(rows)
     assert OSF_SIZE == 1785
-    assert len(listener.datagrams) >= 0.5 * len(good)
+    check_accounting(log, len(listener.datagrams))
     poses = []
     for d in listener.datagrams:
         assert len(d) % OSF_SIZE == 0 and len(d) > 0

@@ -223,9 +223,9 @@ TEST(Senders, BlendshapesOfATrackedFaceAtRestReadNearZero) {
   EXPECT_EQ(b.neutral_frames, 1);
 }
 
-// TSan: frames processed and sent while two threads read the counters and a
-// third adds and removes senders.
-TEST(Senders, ConcurrentStatsInfoAndAddRemove) {
+// TSan: frames processed and sent while another thread reads the counters and
+// the pushing thread adds and removes a second sender between frames.
+TEST(Senders, ConcurrentStatsAndInfoWhileSending) {
   Tracker tr;
   FacePusher face;
   Receiver rx;
@@ -247,7 +247,13 @@ TEST(Senders, ConcurrentStatsInfoAndAddRemove) {
   std::thread drainer([&] {
     while (!stop) rx.drain();
   });
-  face.push(tr.t, 200);
+  for (int round = 0; round < 10; ++round) {
+    ft_sender_config extra = config_for("osf://127.0.0.1:" + std::to_string(rx.port));
+    int32_t extra_id = 0;
+    ASSERT_EQ(ft_sender_add(tr.t, &extra, &extra_id), FT_OK);
+    face.push(tr.t, 20);
+    ASSERT_EQ(ft_sender_remove(tr.t, extra_id), FT_OK);
+  }
   stop = true;
   reader.join();
   drainer.join();

@@ -145,6 +145,15 @@ std::vector<int32_t> add_senders(ft_tracker* t, const ft::cli::Args& args) {
 }
 
 void print_senders(ft_tracker* t, const std::vector<int32_t>& ids) {
+  if (ids.empty()) return;
+  // The last frame may still wait for the sender thread: let it go out first,
+  // so the counters account for every frame.
+  if (t->senders) t->senders->wait_idle();
+  ft_stats st;
+  st.struct_size = sizeof(st);
+  if (ft_get_stats(t, &st) == FT_OK)
+    std::printf("senders: %llu frames replaced by a newer one before the sender thread took them\n",
+                static_cast<unsigned long long>(st.sender_frames_replaced));
   for (int32_t id : ids) {
     ft_sender_info i;
     i.struct_size = sizeof(i);
