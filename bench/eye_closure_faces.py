@@ -8,9 +8,11 @@ both eyes shut (lid gap under 0.1 of the eye's width on both eyes, the eye
 aspect ratio) and, for contrast, those with both eyes open (over 0.25), fits
 the 3D kernel to each face's landmarks (`facetrack kernel-eval --faces`: the
 face as a still sequence, its annotation as landmarks of unknown origin) and
-prints, per group, how the reported per-eye closures (ft_state.au, the lids' net
-closure: 1 shut, 0 neutral) are distributed and how many reach the head mouse's
-`eye_closed_on` (0.75 by default; also 0.6 and 0.5, for a user who lowers it). With --pred, the landmarks are a landmark model's
+prints, per group, how the reported per-eye closures (ft_state.au: 1 shut, 0
+neutral) are distributed and how many reach FT_EYE_CLOSED_AT (0.6, the head
+mouse's default `eye_closed_on`; also 0.5). Faces with one eye shut (under 0.1)
+and the other open (over 0.25) are winks: the share whose shut eye reads at or
+above 0.6 and the open one below it is printed first. With --pred, the landmarks are a landmark model's
 predictions instead (NAME.pts as `facetrack landmarks` writes them, e.g. the
 pooled held-out predictions of bench/landmarks_cv.sh), so the whole chain runs
 on faces the model never trained on; the groups are still chosen by the
@@ -31,7 +33,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from landmarks_paired import eye_aspect, read_pts  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-EYE_CLOSED_ON = 0.75  # ft_mouse_config_init's default
+EYE_CLOSED_ON = 0.6  # FT_EYE_CLOSED_AT: ft_state's events and the mouse's default eye_closed_on
 SHUT_BELOW, OPEN_ABOVE = 0.10, 0.25
 
 
@@ -60,7 +62,8 @@ def main():
     if not cli.exists():
         sys.exit(f"bench/eye_closure_faces.py: {cli} not built")
     data, pred = Path(args.data), Path(args.pred) if args.pred else None
-    groups = {"both eyes shut": [], "both eyes open": []}
+    groups = {"both eyes shut": [], "both eyes open": [], "one eye shut": []}
+    shut_eye = {}
     for pts in sorted(data.glob("*.pts")):
         name = pts.stem
         if not (data / f"{name}.jpg").exists() or (pred and not (pred / f"{name}.pts").exists()):
@@ -71,11 +74,20 @@ def main():
             groups["both eyes shut"].append(name)
         elif min(left, right) > OPEN_ABOVE:
             groups["both eyes open"].append(name)
+        elif min(left, right) < SHUT_BELOW and max(left, right) > OPEN_ABOVE:
+            groups["one eye shut"].append(name)
+            # eye_aspect's "left" is points 42-47, the subject's left: index 0 of ft's (left, right) closures.
+            shut_eye[name] = 0 if left < right else 1
     source = f"predictions in {os.path.relpath(pred, ROOT)}" if pred else "annotations"
     print(f"# {os.path.relpath(data, ROOT)}: kernel fitted to the {source}; eyes shut = lid gap < {SHUT_BELOW} of the eye width "
           f"(annotation), open = > {OPEN_ABOVE}")
     with tempfile.TemporaryDirectory() as tmp:
-        closures = fit(cli, groups["both eyes shut"] + groups["both eyes open"], data, pred, tmp)
+        closures = fit(cli, groups["both eyes shut"] + groups["both eyes open"] + groups["one eye shut"], data, pred, tmp)
+    winks = [n for n in groups["one eye shut"] if n in closures]
+    read = [n for n in winks if closures[n][shut_eye[n]] >= EYE_CLOSED_ON > closures[n][1 - shut_eye[n]]]
+    if winks:
+        print(f"one eye shut (a wink): {len(read)} of {len(winks)} faces ({100.0 * len(read) / len(winks):.1f}%) read the shut "
+              f"eye >= {EYE_CLOSED_ON} and the open one below it")
     for group, names in groups.items():
         values = np.array([c for n in names if n in closures for c in closures[n]])
         if values.size == 0:
@@ -83,7 +95,7 @@ def main():
             continue
         faces = len(values) // 2
         q = np.percentile(values, [5, 25, 50, 75, 95])
-        over = ", ".join(f">= {t}: {int((values >= t).sum())}" for t in (EYE_CLOSED_ON, 0.6, 0.5))
+        over = ", ".join(f">= {t}: {int((values >= t).sum())}" for t in (EYE_CLOSED_ON, 0.5))
         print(f"{group}: {faces} faces ({len(names) - faces} not tracked), per-eye closure 5/25/50/75/95th percentile "
               f"{q[0]:.2f} / {q[1]:.2f} / {q[2]:.2f} / {q[3]:.2f} / {q[4]:.2f}; of {len(values)} eyes {over}")
     return 0

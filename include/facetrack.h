@@ -191,24 +191,25 @@ FT_API void ft_config_init(ft_config *config);
 /* ---------------------------------------------------------------- state */
 /* Animation units, indices into ft_state.au / au_std. Values are Candide-3
  * animation-unit coefficients: 0 = neutral, about 1 = full extent.
- * The three eye closures are the lids' net closure instead: how far the fitted
- * units together narrow the gap between the eyelid landmarks, in units of one
- * eye's full closure (0 = the neutral gap, 1 = lids meet, below 0 = wider than
- * neutral). The upper lid raiser is already in them: drive an avatar's blink
- * with max(0, closure) and its eye-wide shape with max(0, -closure). */
+ * The three eye closures are measured on the frame's own lid landmarks instead:
+ * 1 - (lid gap / eye width) / the user's own neutral of it (learned over the last
+ * seconds of tracking), scaled so that 1 = shut, 0 = the user's neutral, below 0 =
+ * wider than neutral, clamped to [-1, 1]; no filtering over frames, so they follow
+ * the lids on the frame they move (docs/kernel.md, "Eye closure"). Drive an
+ * avatar's blink with max(0, closure) and its eye-wide shape with max(0, -closure). */
 #define FT_AU_UPPER_LIP_RAISER      0  /* Candide AUV0,  FACS AU10 */
 #define FT_AU_JAW_DROP              1  /* Candide AUV11, FACS AU26/27 */
 #define FT_AU_LIP_STRETCHER         2  /* Candide AUV2,  FACS AU20 */
 #define FT_AU_BROW_LOWERER          3  /* Candide AUV3,  FACS AU4 */
 #define FT_AU_LIP_CORNER_DEPRESSOR  4  /* Candide AUV14, FACS AU13/15 */
 #define FT_AU_OUTER_BROW_RAISER     5  /* Candide AUV5,  FACS AU2 */
-#define FT_AU_EYES_CLOSED           6  /* Candide AUV6,  FACS AU43/45: mean of the two eyes' net closure */
+#define FT_AU_EYES_CLOSED           6  /* Candide AUV6,  FACS AU43/45: mean of the two eyes' closures */
 #define FT_AU_LID_TIGHTENER         7  /* Candide AUV7,  FACS AU7 */
 #define FT_AU_NOSE_WRINKLER         8  /* Candide AUV8,  FACS AU9 */
 #define FT_AU_LIP_PRESSER           9  /* Candide AUV9,  FACS AU23/24 */
 #define FT_AU_UPPER_LID_RAISER     10  /* Candide AUV10, FACS AU5 */
-#define FT_AU_LEFT_EYE_CLOSED      11  /* subject's left eye, net closure (MPEG-4 FAPs 19/21 lids) */
-#define FT_AU_RIGHT_EYE_CLOSED     12  /* subject's right eye, net closure (FAPs 20/22 lids) */
+#define FT_AU_LEFT_EYE_CLOSED      11  /* subject's left eye's closure (iBUG 42-47 lids) */
+#define FT_AU_RIGHT_EYE_CLOSED     12  /* subject's right eye's closure (iBUG 36-41 lids) */
 #define FT_AU_COUNT                13
 
 /* Lowercase name of an animation unit ("jaw_drop", ...); NULL when index is
@@ -239,7 +240,7 @@ typedef struct ft_state {
   float translation_std_mm[3];
   float au[FT_AU_COUNT];         /* animation units, see FT_AU_* */
   float au_std[FT_AU_COUNT];
-  float eyelid_mm[2];            /* eyelid opening, subject's left, right eye, mm */
+  float eyelid_mm[2];            /* eyelid opening, subject's left, right eye, mm: the fitted face's neutral opening x (1 - closure), >= 0 */
   float mouth_width_mm, mouth_height_mm;  /* mouth corner to corner; inner lip opening */
   float landmarks[FT_LANDMARK_COUNT][2];  /* image pixels, 0-based, iBUG order */
   float face_box[4];             /* x, y, width, height of the face in pixels */
@@ -248,7 +249,23 @@ typedef struct ft_state {
   int32_t detected;              /* 1 if the face detector ran on this frame */
   int64_t latency_us;            /* capture timestamp (or arrival) to state published */
   int32_t camera_status;         /* ft_camera_status; FT_CAMERA_NONE when frames are pushed */
+  /* appended in 0.2.0 */
+  /* Eye closure events, per eye (subject's left, right). An eye is closed on a
+   * frame while its closure, au[FT_AU_LEFT_EYE_CLOSED] / au[FT_AU_RIGHT_EYE_CLOSED],
+   * is at least FT_EYE_CLOSED_AT (a lowered gaze or a squint stays below it).
+   * A closure is a run of closed frames; it is counted when the eye is seen
+   * open again, and a tracking loss ends it uncounted. A blink shows as both
+   * eyes' closures overlapping, a wink as one eye's alone. Kept across frames
+   * without a face (closed_now is then 0); ft_reset zeroes them. */
+  int32_t eye_closed_now[2];          /* 1 while that eye is closed on this frame */
+  uint32_t blink_count[2];            /* closures completed since the tracker started */
+  int64_t last_closure_start_us[2];   /* timestamp of the current or last closure's first frame; 0 = none yet */
+  float last_closure_ms[2];           /* its length: so far while closed, else to the frame it opened */
 } ft_state;
+
+/* The closure at or above which an eye counts as closed in ft_state's events
+ * (and the head mouse's default eye_closed_on). */
+#define FT_EYE_CLOSED_AT 0.6f
 
 /* ------------------------------------------------------------- tracker */
 typedef struct ft_tracker ft_tracker;
@@ -434,15 +451,15 @@ typedef struct ft_mouse_config {
   int32_t dwell_ms;              /* pointer still this long -> dwell action; default 1000 */
   float dwell_radius_px;         /* "still" means within this radius; default 15 */
   int32_t dwell_action;          /* ft_mouse_action; default FT_ACTION_NONE */
-  int32_t long_blink_ms;         /* both eyes closed at least this long; default 500 */
+  int32_t long_blink_ms;         /* both eyes closed at least this long; default 700 (natural blinks: up to 467 ms on the ZJU clips) */
   int32_t long_blink_action;     /* default FT_ACTION_LEFT_CLICK */
-  int32_t wink_ms;               /* one eye closed, the other open, at least this long; default 300 */
+  int32_t wink_ms;               /* one eye closed, the other open, at least this long; default 250 */
   int32_t wink_left_action;      /* default FT_ACTION_LEFT_CLICK */
   int32_t wink_right_action;     /* default FT_ACTION_RIGHT_CLICK */
   int32_t mouth_open_ms;         /* jaw drop held at least this long; default 400 */
   int32_t mouth_open_action;     /* default FT_ACTION_PAUSE_TOGGLE */
-  /* Hysteresis on the per-eye closure AU; default 0.75 / 0.45. A closed latch counts only while
-   * that eye's eyelid_mm is at most 0.4 of its open-eye opening (docs/mouse.md). */
+  /* Hysteresis on the per-eye closure AU; default FT_EYE_CLOSED_AT (0.6) / 0.45. A closed latch counts
+   * only while that eye's eyelid_mm is at most 0.5 of its open-eye opening (docs/mouse.md). */
   float eye_closed_on, eye_closed_off;
   float mouth_open_on, mouth_open_off;  /* hysteresis on jaw-drop AU; default 0.5 / 0.3 */
 } ft_mouse_config;

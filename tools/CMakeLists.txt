@@ -18,6 +18,7 @@ set(FT_CLI_SOURCES
   cli/cmd_encode.cpp
   cli/overlay.cpp
   cli/cmd_track.cpp
+  cli/cmd_eval_blinks.cpp
 )
 add_executable(facetrack_cli ${FT_CLI_SOURCES})
 set_target_properties(facetrack_cli PROPERTIES OUTPUT_NAME facetrack)

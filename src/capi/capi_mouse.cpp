@@ -119,7 +119,7 @@ FT_API ft_status ft_mouse_update(ft_mouse* mouse, const ft_state* state, ft_mous
   std::string* err = mouse ? &mouse->last_error : nullptr;
   return guarded(err, [&] {
     require_mouse(mouse);
-    ft::require_struct_size(state, "ft_state");
+    ft::require_struct_size(state, "ft_state", ft::kOldestStateSize);
     if (out != nullptr) ft::require_struct_size(out, "ft_mouse_event");
     ft_state full{};
     ft::read_struct_prefix(*state, full);

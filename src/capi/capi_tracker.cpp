@@ -154,7 +154,7 @@ FT_API ft_status ft_get_state(ft_tracker* tracker, ft_state* state) {
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
     require_handle(tracker);
-    ft::require_struct_size(state, "ft_state");
+    ft::require_struct_size(state, "ft_state", ft::kOldestStateSize);
     ft::write_struct_prefix(tracker->impl->state(), *state);
   });
 }

@@ -9,9 +9,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstddef>
 #include <cstring>
 
 #include "common/error.h"
+#include "facetrack.h"
 
 namespace ft {
 
@@ -42,5 +44,9 @@ void write_struct_prefix(const T& full, T& caller) {
   std::memcpy(&caller, &full, n);
   caller.struct_size = caller_size;
 }
+
+// ft_state as 0.0 laid it out (up to shape_registered): the oldest layout
+// ft_get_state and ft_mouse_update accept; later fields are appended.
+constexpr size_t kOldestStateSize = offsetof(ft_state, detected);
 
 }  // namespace ft

@@ -83,6 +83,8 @@ FaceKernel::FaceKernel(const FaceBasis& basis, const KernelConfig& config)
 void FaceKernel::reset() {
   tracking_ = false;
   have_timestamp_ = false;
+  eyes_.reset();
+  blinks_.reset();
   reset_registration();
 }
 
@@ -466,6 +468,7 @@ double FaceKernel::consistent_fading(const std::function<double(double)>& chi2) 
 
 KernelResult FaceKernel::lose(const std::string& reason) {
   tracking_ = false;
+  blinks_.lost();
   KernelResult r;
   r.lost_reason = reason;
   r.shape_registered = registered_;
@@ -541,7 +544,35 @@ KernelResult FaceKernel::process(const KernelInput& in) {
     if (registration_converged(m) || registration_count_ >= config_.registration_frames) freeze_shape();
   }
   // (Neither the noise scale nor the freeze moves the state: uv is still its projection.)
-  return result(rms_after, uv);
+  KernelResult r = result(rms_after, uv);
+  measure_eyes(in, r);
+  return r;
+}
+
+void FaceKernel::measure_eyes(const KernelInput& in, KernelResult& r) {
+  // Each landmark's noise in pixels, as the update assumes it (collect()).
+  const auto& p = in.points;
+  const double iod_px = std::hypot(static_cast<double>(p[36][0]) - p[45][0], static_cast<double>(p[36][1]) - p[45][1]);
+  std::array<double, kLandmarkCount> sigma_px{};
+  for (size_t i = 0; i < sigma_px.size(); ++i) {
+    const double s = config_.fixed_sigma_px > 0 ? config_.fixed_sigma_px : config_.landmark_sigma_iod[i] * iod_px;
+    sigma_px[i] = std::isfinite(s) ? std::max(config_.min_sigma_px, s) : config_.min_sigma_px;
+  }
+  const std::array<EyeReading, 2> eyes = eyes_.measure(p, sigma_px);
+  const int au_of_eye[2] = {FT_AU_LEFT_EYE_CLOSED, FT_AU_RIGHT_EYE_CLOSED};
+  std::array<bool, 2> closed{};
+  for (size_t e = 0; e < 2; ++e) {
+    if (!eyes[e].measured) continue;  // a lid point missing: the fitted model's closure stays
+    const auto au = static_cast<size_t>(au_of_eye[e]);
+    r.au[au] = eyes[e].closure;
+    r.au_std[au] = eyes[e].closure_std;
+    r.eyelid_mm[e] = r.neutral_eyelid_mm[e] * std::max(0.0, 1.0 - eyes[e].closure);
+    closed[e] = eyes[e].closure >= eyes_.config().closed_at;
+  }
+  const double sl = r.au_std[FT_AU_LEFT_EYE_CLOSED], sr = r.au_std[FT_AU_RIGHT_EYE_CLOSED];
+  r.au[FT_AU_EYES_CLOSED] = 0.5 * (r.au[FT_AU_LEFT_EYE_CLOSED] + r.au[FT_AU_RIGHT_EYE_CLOSED]);
+  r.au_std[FT_AU_EYES_CLOSED] = 0.5 * std::sqrt(sl * sl + sr * sr);
+  blinks_.update(closed, in.timestamp_us);
 }
 
 bool FaceKernel::registration_converged(const Measurements& m) {
@@ -651,11 +682,17 @@ KernelResult FaceKernel::result(double rms_px, const Eigen::Matrix2Xd& projected
   at_origin.segment<3>(L.translation()).setZero();
   const Eigen::Matrix3Xd mm = projection_.camera_landmarks(at_origin, false);  // the physical corners
   const MeasureLandmarks ml;
-  auto eyelid = [&](const std::array<std::array<int, 2>, 2>& pairs) {
-    return 0.5 * (distance(mm, pairs[0][0], pairs[0][1]) + distance(mm, pairs[1][0], pairs[1][1]));
+  auto eyelid = [&](const Eigen::Matrix3Xd& points, const std::array<std::array<int, 2>, 2>& pairs) {
+    return 0.5 * (distance(points, pairs[0][0], pairs[0][1]) + distance(points, pairs[1][0], pairs[1][1]));
   };
-  r.eyelid_mm[0] = eyelid(ml.left_eye_pairs);
-  r.eyelid_mm[1] = eyelid(ml.right_eye_pairs);
+  r.eyelid_mm[0] = eyelid(mm, ml.left_eye_pairs);
+  r.eyelid_mm[1] = eyelid(mm, ml.right_eye_pairs);
+  // The same face with every animation unit at 0: the opening a closure of 0 means.
+  Eigen::VectorXd neutral = at_origin;
+  neutral.segment(L.animation(), L.animation_count).setZero();
+  const Eigen::Matrix3Xd open = projection_.camera_landmarks(neutral, false);
+  r.neutral_eyelid_mm[0] = eyelid(open, ml.left_eye_pairs);
+  r.neutral_eyelid_mm[1] = eyelid(open, ml.right_eye_pairs);
   r.mouth_width_mm = distance(mm, ml.mouth_corners[0], ml.mouth_corners[1]);
   r.mouth_height_mm = distance(mm, ml.inner_lip_middle[0], ml.inner_lip_middle[1]);
   r.projected_landmarks = projected;

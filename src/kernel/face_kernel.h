@@ -44,6 +44,7 @@
 #include "face3d/face_basis.h"
 #include "facetrack.h"
 #include "kernel/ekf.h"
+#include "kernel/eye_closure.h"
 #include "kernel/projection.h"
 
 namespace ft {
@@ -175,6 +176,7 @@ struct KernelResult {
   Eigen::Vector4d quaternion = Eigen::Vector4d::Zero();  // w, x, y, z
   std::array<double, FT_AU_COUNT> au{}, au_std{};
   double eyelid_mm[2] = {0, 0};  // subject's left, right
+  double neutral_eyelid_mm[2] = {0, 0};  // the fitted face's lid opening at neutral animation
   double mouth_width_mm = 0, mouth_height_mm = 0;
   bool shape_registered = false;
   Eigen::Matrix2Xd projected_landmarks;  // model landmarks in the image (2 x 68), empty when lost
@@ -199,8 +201,14 @@ class FaceKernel {
   void reset_registration();
   // The landmark stage lost the face: the next frame starts cold (PnP); the
   // person's registered shape is kept.
-  void landmarks_lost() { tracking_ = false; }
+  void landmarks_lost() {
+    tracking_ = false;
+    blinks_.lost();
+  }
   void set_landmark_sigma_iod(const std::array<double, kLandmarkCount>& sigma) { config_.landmark_sigma_iod = sigma; }
+  // The landmark source's eye closure gain and std scale (EyeClosureConfig): 1, 1 for lids that
+  // meet when shut and independent landmark errors.
+  void set_eye_closure_source(double gain, double std_scale) { eyes_.set_source(gain, std_scale); }
 
   bool tracking() const { return tracking_; }
   double last_pose_fading() const { return last_pose_fading_; }  // 1 = no manoeuvre on the last frame
@@ -210,6 +218,8 @@ class FaceKernel {
   int registered_at_frame() const { return registered_at_frame_; }
   const KernelConfig& config() const { return config_; }
   const FaceProjection& projection() const { return projection_; }
+  // Per eye (subject's left, right): closed now, closures counted, the last one's start and length.
+  const std::array<EyeEvents, 2>& eye_events() const { return blinks_.eyes(); }
   const BlockKalmanFilter& filter() const { return filter_; }
   CameraIntrinsics camera() const { return camera_; }
 
@@ -256,6 +266,9 @@ class FaceKernel {
   std::vector<int> animation_block() const;
   std::vector<int> joint_block() const;  // pose, shape while registering, animation
   KernelResult lose(const std::string& reason);
+  // The eye closures measured on this frame's lid landmarks (EyeClosureMeter)
+  // replace the fitted model's in r (au, au_std, eyelid_mm); the events follow them.
+  void measure_eyes(const KernelInput& in, KernelResult& r);
   // The published result; `projected` is the current state's landmark projection.
   KernelResult result(double rms_px, const Eigen::Matrix2Xd& projected) const;
   Eigen::MatrixXd initial_covariance() const;
@@ -288,6 +301,8 @@ class FaceKernel {
   // The person's shape survives a tracking loss (same person) until reset().
   Eigen::VectorXd kept_shape_;   // s and c
   Eigen::MatrixXd kept_shape_cov_;
+  EyeClosureMeter eyes_;
+  BlinkEvents blinks_;
 };
 
 }  // namespace ft

@@ -41,6 +41,14 @@ void Eye::reset() {
   mm_ = 0.0f;
 }
 
+float eye_closure(const float* au, int own) {
+  // The two eyes' mean would carry half of a wink's closure into the open eye
+  // (a wink read as a blink): the eyes' own closures decide whenever the state
+  // has any.
+  const bool per_eye = au[FT_AU_LEFT_EYE_CLOSED] != 0.0f || au[FT_AU_RIGHT_EYE_CLOSED] != 0.0f;
+  return per_eye ? au[own] : au[FT_AU_EYES_CLOSED];
+}
+
 bool Hysteresis::update(float value) {
   if (!active_ && value >= on_) active_ = true;
   else if (active_ && value <= off_) active_ = false;
@@ -73,8 +81,8 @@ Gesture GestureDetector::update_face(const GestureInput& in) {
   }
   const float left_mm = in.eyelid_mm != nullptr ? in.eyelid_mm[0] : 0.0f;
   const float right_mm = in.eyelid_mm != nullptr ? in.eyelid_mm[1] : 0.0f;
-  left_eye_.update(std::max(in.au[FT_AU_EYES_CLOSED], in.au[FT_AU_LEFT_EYE_CLOSED]), left_mm, in.dt_s);
-  right_eye_.update(std::max(in.au[FT_AU_EYES_CLOSED], in.au[FT_AU_RIGHT_EYE_CLOSED]), right_mm, in.dt_s);
+  left_eye_.update(eye_closure(in.au, FT_AU_LEFT_EYE_CLOSED), left_mm, in.dt_s);
+  right_eye_.update(eye_closure(in.au, FT_AU_RIGHT_EYE_CLOSED), right_mm, in.dt_s);
   mouth_.update(in.au[FT_AU_JAW_DROP]);
   Gesture eyes = update_eyes(in.dt_s);
   Gesture jaw = update_mouth(in.dt_s);

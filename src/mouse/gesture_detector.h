@@ -7,9 +7,10 @@
 //  - mouth open: jaw drop held for mouth_open_ms;
 //  - dwell: the pointer within dwell_radius_px for dwell_ms (armed again only
 //    after it leaves that radius, so a resting pointer clicks once, not forever).
-// An eye's closure is the larger of FT_AU_EYES_CLOSED (both lids' mean) and its
-// own (a state from elsewhere may carry a closure in either; the larger counts
-// it once, where a sum would double the noise of values that move together), read
+// An eye's closure is its own (FT_AU_LEFT/RIGHT_EYE_CLOSED), or FT_AU_EYES_CLOSED
+// when the state carries no per-eye closure at all (a state from elsewhere
+// with only the both-eyes unit; never the two summed or maxed, which would
+// read half of a wink into the open eye: eye_closure()), read
 // through a hysteresis latch (on at eye_closed_on, off at eye_closed_off) and
 // confirmed by the eye's fitted lid opening (class Eye below); the jaw through
 // a latch with mouth_open_on / mouth_open_off. Short blinks (about 100-250 ms)
@@ -30,6 +31,9 @@ enum class Gesture { None, LongBlink, WinkLeft, WinkRight, MouthOpen, Dwell };
 
 const char* gesture_name(Gesture g);
 
+// The closure the gestures read for the eye whose AU index is `own`.
+float eye_closure(const float* au, int own);
+
 // A two-threshold switch: on at >= on, off at <= off.
 class Hysteresis {
  public:
@@ -43,21 +47,21 @@ class Hysteresis {
   bool active_ = false;
 };
 
-// One eye: the latch on its closure (the kernel's net lid closure, 1 = shut),
-// confirmed by its fitted lid opening (ft_state.eyelid_mm) against its own
-// open-eye opening, averaged over the frames its latch reads open (time
-// constant kOpenAverageS). The closure is measured against the face model's
-// neutral lids, the opening against this person's open eyes: both must agree.
-// On the synthetic "lids" scenario shut eyes read >= 0.83 at <= 0.17 of the
-// open opening and half-lowered lids <= 0.59 at >= 0.40; a real half-lid droop
-// read up to 0.82 at >= 0.49 (docs/mouse.md, bench/eye_closure.py). An eye
-// counts as closed only while its latch is on and its opening is at most
+// One eye: the latch on its closure (1 = shut, measured on the frame's lid
+// landmarks against the user's neutral), confirmed by its lid opening
+// (ft_state.eyelid_mm) against its own open-eye opening, averaged over the
+// frames its latch reads open (time constant kOpenAverageS). The tracker's
+// opening is the same measurement in mm, so the confirmation matters for
+// states from elsewhere (a replayed CSV, another tracker's closure). On the
+// synthetic "lids" scenario shut eyes read about 1 and half-lowered lids about
+// 0.55, below the default on-threshold 0.6 (docs/mouse.md, bench/eye_closure.py).
+// An eye counts as closed only while its latch is on and its opening is at most
 // kClosedOpeningFraction of the open one. A state without an opening (<= 0 mm,
 // e.g. a replayed CSV without those columns) leaves the latch alone in charge.
 class Eye {
  public:
   static constexpr double kOpenAverageS = 2.0;
-  static constexpr double kClosedOpeningFraction = 0.4;
+  static constexpr double kClosedOpeningFraction = 0.5;
   Eye(float closed_on, float closed_off) : latch_(closed_on, closed_off) {}
   // closure: the eye's closure; mm: its fitted lid opening (<= 0: none).
   void update(float closure, float mm, double dt_s);

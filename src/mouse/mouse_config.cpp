@@ -27,14 +27,14 @@ ft_mouse_config default_mouse_config() {
   c.dwell_ms = 1000;
   c.dwell_radius_px = 15.0f;
   c.dwell_action = FT_ACTION_NONE;
-  c.long_blink_ms = 500;
+  c.long_blink_ms = 700;
   c.long_blink_action = FT_ACTION_LEFT_CLICK;
-  c.wink_ms = 300;
+  c.wink_ms = 250;
   c.wink_left_action = FT_ACTION_LEFT_CLICK;
   c.wink_right_action = FT_ACTION_RIGHT_CLICK;
   c.mouth_open_ms = 400;
   c.mouth_open_action = FT_ACTION_PAUSE_TOGGLE;
-  c.eye_closed_on = 0.75f;
+  c.eye_closed_on = FT_EYE_CLOSED_AT;
   c.eye_closed_off = 0.45f;
   c.mouth_open_on = 0.5f;
   c.mouth_open_off = 0.3f;

@@ -12,6 +12,18 @@ namespace ft {
 
 namespace {
 
+// Our landmark model's lids stay apart on a shut eye: the ZJU clips' shut
+// frames read a median 1 - r / n of 0.57 (EyeClosureMeter), open ones at most
+// 0.33. Chosen on five leave-two-subjects-out folds of subjects 1-10 (the
+// folds' threshold on 1 - r / n was 0.40 in four, 0.35 in one): FT_EYE_CLOSED_AT
+// (0.6) / 0.40 (bench/eyes/blinks_cv.txt). A new landmark model must re-run it.
+constexpr double kLandmarkModelEyeClosureGain = 1.5;
+// Its lid errors mostly move the lid pair together: on the clips' open frames
+// the closure scatters by 0.064-0.073 of the independent-error std (the
+// median of the five folds' scales, each the RMS of closure / std over the
+// other subjects' open frames; held-out coverage in bench/eyes/blinks_cv.txt).
+constexpr double kLandmarkModelEyeStdScale = 0.069;
+
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -86,11 +98,13 @@ void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, double con
     input.image_height = gray.rows;
     input.timestamp_us = timestamp_us;
     kernel_->set_landmark_sigma_iod(image_sigma_iod_);
+    kernel_->set_eye_closure_source(kLandmarkModelEyeClosureGain, kLandmarkModelEyeStdScale);
     fill_kernel(run_kernel(input, frame_stats), state);
   } else {
     kernel_->landmarks_lost();
     state.shape_registered = kernel_->shape_registered() ? 1 : 0;  // the person is kept
   }
+  fill_eye_events(state);
   frame_stats.total_ms = convert_ms + timing.detect_ms + timing.landmarks_ms + frame_stats.kernel_ms;
   publish(state, frame_stats);
 }
@@ -119,10 +133,12 @@ void Tracker::push_landmarks(const ft_landmarks& landmarks) {
   input.timestamp_us = resolve_timestamp(landmarks.timestamp_us);
   ft_stats frame_stats{};
   kernel_->set_landmark_sigma_iod(KernelConfig().landmark_sigma_iod);  // unknown origin: the default
+  kernel_->set_eye_closure_source(1.0, 1.0);  // lids of unknown origin: taken to meet when shut
   KernelResult result = run_kernel(input, frame_stats);
   ft_state state = blank_state(input.timestamp_us);
   fill_kernel(result, state);
   fill_pushed_landmarks(result, input, state);
+  fill_eye_events(state);
   frame_stats.total_ms = frame_stats.kernel_ms;
   publish(state, frame_stats);
 }
@@ -143,6 +159,16 @@ void Tracker::fill_kernel(const KernelResult& result, ft_state& state) {
     state.confidence = 0.0f;
   }
   result.fill(state);
+}
+
+void Tracker::fill_eye_events(ft_state& state) const {
+  const std::array<EyeEvents, 2>& eyes = kernel_->eye_events();
+  for (size_t e = 0; e < 2; ++e) {
+    state.eye_closed_now[e] = eyes[e].closed_now ? 1 : 0;
+    state.blink_count[e] = eyes[e].count;
+    state.last_closure_start_us[e] = eyes[e].last_start_us;
+    state.last_closure_ms[e] = static_cast<float>(eyes[e].last_ms);
+  }
 }
 
 void Tracker::fill_pushed_landmarks(const KernelResult& result, const KernelInput& input, ft_state& state) {

@@ -84,6 +84,8 @@ class Tracker {
   // ft_push_landmarks: the given points (missing ones from the fit), their box
   // and the share of points given as the confidence.
   static void fill_pushed_landmarks(const KernelResult& result, const KernelInput& input, ft_state& state);
+  // The kernel's eye closure events (kept across frames without a face).
+  void fill_eye_events(ft_state& state) const;
   ft_state blank_state(int64_t timestamp_us);
   // Copies the landmark stage's output (points, box, confidence, detected,
   // SEARCHING/TRACKING) into a state.

@@ -2,6 +2,7 @@
 // report nothing that was not measured.
 #include <gtest/gtest.h>
 
+#include <cstddef>
 #include <cstring>
 #include <vector>
 
@@ -44,6 +45,29 @@ TEST(CapiState, NewerCallerStructLargerThanOursKeepsItsTail) {
   EXPECT_EQ(s->frame_index, 1u);
   EXPECT_EQ(s->timestamp_us, 1000);
   for (size_t i = sizeof(ft_state); i < buffer.size(); ++i) EXPECT_EQ(buffer[i], 0xCD) << "byte " << i;
+}
+
+// Callers built against 0.0 (up to shape_registered) and 0.1.0 (up to
+// camera_status) get their fields and nothing past them; below 0.0 is refused.
+TEST(CapiState, OlderCallerLayoutsStillWork) {
+  auto t = make_tracker();
+  push_blank_gray(t.get(), 1000);
+  auto padded = [](size_t n) { return (n + alignof(ft_state) - 1) / alignof(ft_state) * alignof(ft_state); };
+  const size_t v0_0 = padded(offsetof(ft_state, detected));
+  const size_t v0_1 = padded(offsetof(ft_state, camera_status) + sizeof(int32_t));
+  EXPECT_LT(v0_1, sizeof(ft_state));
+  for (size_t size : {v0_0, v0_1}) {
+    std::vector<unsigned char> buffer(sizeof(ft_state) + 8, 0xCD);
+    auto* s = reinterpret_cast<ft_state*>(buffer.data());
+    s->struct_size = static_cast<uint32_t>(size);
+    ASSERT_EQ(ft_get_state(t.get(), s), FT_OK) << ft_last_error();
+    EXPECT_EQ(s->frame_index, 1u);
+    EXPECT_EQ(s->timestamp_us, 1000);
+    for (size_t i = size; i < buffer.size(); ++i) ASSERT_EQ(buffer[i], 0xCD) << "size " << size << " byte " << i;
+  }
+  ft_state small;
+  small.struct_size = static_cast<uint32_t>(offsetof(ft_state, detected) - 4);
+  EXPECT_EQ(ft_get_state(t.get(), &small), FT_ERR_STRUCT_SIZE);
 }
 
 TEST(CapiState, BlankImageReportsNoPoseAndNoLandmarks) {

@@ -2,6 +2,8 @@
 // behaviour, registration, and the C ABI entry ft_push_landmarks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 
@@ -71,8 +73,13 @@ TEST(FaceKernel, HoldsAStillHeadWithinATenthOfADegree) {
 
 // The closures report the lids, not the closure units: shut eyes read shut,
 // half-lowered lids half, and closure units that the upper lid raiser cancels
-// (the fit's own ambiguity) read open. Frames from 0.2 s into each hold of the
-// "lids" scenario (synthetic_sequence.h) to its end.
+// (the fit's own ambiguity) read open. Since 0.2.0 they are measured on each
+// frame's lid landmarks (EyeClosureMeter), unfiltered: with 1.5 px noise on
+// these eyes a frame's closure scatters by 0.1-0.2, which its std says (and an
+// open eye reads a little shut on average: its neutral is the 75th percentile
+// of its noisy ratios). So: each hold's median near the truth, every frame
+// within 4 of its std. Frames
+// from 0.2 s into each hold of the "lids" scenario (synthetic_sequence.h) to its end.
 TEST(FaceKernel, EyeClosuresFollowTheLidsNotTheClosureUnits) {
   const std::vector<ft::SyntheticFrame> frames = sequence("lids", 1.5, 1);
   ft::KernelConfig config;
@@ -87,19 +94,28 @@ TEST(FaceKernel, EyeClosuresFollowTheLidsNotTheClosureUnits) {
                         {7.5, 8.6, 0.55, 0.55}, {9.8, 10.8, 0.0, 0.0}};
   double raiser_max = 0;
   for (const Hold& h : holds) {
+    std::vector<double> left, right;
     for (int k = static_cast<int>(h.start_s * 30); k <= static_cast<int>(h.end_s * 30); ++k) {
       const ft::KernelResult& r = run.results[static_cast<size_t>(k)];
       const auto& truth = frames[static_cast<size_t>(k)].au;
       ASSERT_NEAR(truth[FT_AU_LEFT_EYE_CLOSED], h.left, 1e-9) << "frame " << k;
       ASSERT_NEAR(truth[FT_AU_RIGHT_EYE_CLOSED], h.right, 1e-9) << "frame " << k;
-      EXPECT_NEAR(r.au[FT_AU_LEFT_EYE_CLOSED], h.left, 0.3) << "frame " << k;
-      EXPECT_NEAR(r.au[FT_AU_RIGHT_EYE_CLOSED], h.right, 0.3) << "frame " << k;
-      EXPECT_NEAR(r.au[FT_AU_EYES_CLOSED], 0.5 * (r.au[FT_AU_LEFT_EYE_CLOSED] + r.au[FT_AU_RIGHT_EYE_CLOSED]), 1e-9);
       EXPECT_GT(r.au_std[FT_AU_LEFT_EYE_CLOSED], 0.0);
+      EXPECT_LT(r.au_std[FT_AU_LEFT_EYE_CLOSED], 0.35);
+      EXPECT_NEAR(r.au[FT_AU_LEFT_EYE_CLOSED], h.left, 4 * r.au_std[FT_AU_LEFT_EYE_CLOSED]) << "frame " << k;
+      EXPECT_NEAR(r.au[FT_AU_RIGHT_EYE_CLOSED], h.right, 4 * r.au_std[FT_AU_RIGHT_EYE_CLOSED]) << "frame " << k;
+      EXPECT_NEAR(r.au[FT_AU_EYES_CLOSED], 0.5 * (r.au[FT_AU_LEFT_EYE_CLOSED] + r.au[FT_AU_RIGHT_EYE_CLOSED]), 1e-9);
+      left.push_back(r.au[FT_AU_LEFT_EYE_CLOSED]);
+      right.push_back(r.au[FT_AU_RIGHT_EYE_CLOSED]);
       if (h.start_s > 9) raiser_max = std::max(raiser_max, r.au[FT_AU_UPPER_LID_RAISER]);
     }
+    std::nth_element(left.begin(), left.begin() + static_cast<long>(left.size() / 2), left.end());
+    std::nth_element(right.begin(), right.begin() + static_cast<long>(right.size() / 2), right.end());
+    EXPECT_NEAR(left[left.size() / 2], h.left, 0.15) << "hold from " << h.start_s << " s";
+    EXPECT_NEAR(right[right.size() / 2], h.right, 0.15) << "hold from " << h.start_s << " s";
   }
-  // The last hold is the ambiguous case: the fit does raise the raiser.
+  // The last hold is the ambiguous case for the fit: it does raise the raiser,
+  // and the lids (measured directly) still read open.
   EXPECT_GT(raiser_max, 1.0);
 }
 

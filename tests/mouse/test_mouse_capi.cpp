@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstddef>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -38,7 +39,9 @@ TEST(MouseCapi, ConfigInitSetsTheDocumentedDefaults) {
   EXPECT_EQ(c.sink, FT_MOUSE_SINK_POLL);
   EXPECT_EQ(c.screen_width, 1920);
   EXPECT_FLOAT_EQ(c.dead_zone_deg, 2.0f);
-  EXPECT_EQ(c.long_blink_ms, 500);
+  EXPECT_EQ(c.long_blink_ms, 700);
+  EXPECT_EQ(c.wink_ms, 250);
+  EXPECT_FLOAT_EQ(c.eye_closed_on, FT_EYE_CLOSED_AT);
   EXPECT_EQ(c.wink_right_action, FT_ACTION_RIGHT_CLICK);
   EXPECT_EQ(c.mouth_open_action, FT_ACTION_PAUSE_TOGGLE);
   ft_mouse_config_init(nullptr);  // no crash
@@ -89,6 +92,8 @@ TEST(MouseCapi, NullAndUndersizedArguments) {
   s.struct_size = 4;
   EXPECT_EQ(ft_mouse_update(m, &s, nullptr), FT_ERR_STRUCT_SIZE);
   EXPECT_NE(std::string(ft_mouse_error(m)).find("ft_state"), std::string::npos);
+  s.struct_size = static_cast<uint32_t>(offsetof(ft_state, detected));  // a 0.0 caller's state
+  EXPECT_EQ(ft_mouse_update(m, &s, nullptr), FT_OK) << ft_mouse_error(m);
   s = tracked(1, NAN);
   ft_mouse_event untouched;
   untouched.struct_size = sizeof(untouched);

@@ -175,7 +175,7 @@ TEST(MouseCli, SyntheticLidsClickForShutEyesOnly) {
   ASSERT_EQ(gestures.size(), 3u);
   for (size_t k = 0; k < 3; ++k) {
     EXPECT_EQ(gestures[k].second, expected[k].second);
-    const long needed_frames = k == 0 ? 15 : 9;  // 500 ms, 300 ms at 30 fps
+    const long needed_frames = k == 0 ? 21 : 8;  // the defaults 700 ms, 250 ms at 30 fps (rounded down)
     EXPECT_GE(gestures[k].first, expected[k].first + needed_frames) << gestures[k].second;
     EXPECT_LE(gestures[k].first, expected[k].first + needed_frames + 12) << gestures[k].second;
   }

@@ -31,9 +31,9 @@ TEST(MouseGestures, ANormalBlinkOf150msDoesNotClick) {
   EXPECT_EQ(e.gesture, FT_ACTION_NONE);
 }
 
-TEST(MouseGestures, ALongBlinkOf600msClicksOnce) {
+TEST(MouseGestures, ALongBlinkOf800msClicksOnce) {
   Script s(default_mouse_config());
-  ft_mouse_event e = close_for(s, 600, kBothClosed);
+  ft_mouse_event e = close_for(s, 800, kBothClosed);
   EXPECT_EQ(e.clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
   EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);
 }
@@ -41,7 +41,7 @@ TEST(MouseGestures, ALongBlinkOf600msClicksOnce) {
 TEST(MouseGestures, PerEyeClosuresTogetherAreABlinkNotAWink) {
   Script s(default_mouse_config());
   AU both = {{FT_AU_LEFT_EYE_CLOSED, 0.9f}, {FT_AU_RIGHT_EYE_CLOSED, 0.9f}};
-  close_for(s, 600, both);
+  close_for(s, 800, both);
   EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);   // the long blink
   EXPECT_EQ(s.count_gestures(FT_ACTION_RIGHT_CLICK), 0);  // no wink right
 }
@@ -72,8 +72,8 @@ TEST(MouseGestures, AWinkMappedToDoubleClickClicksLeftTwice) {
 
 TEST(MouseGestures, HysteresisKeepsAFlickeringClosureOneClosure) {
   Script s(default_mouse_config());
-  // Hovers between the on (0.75) and off (0.45) thresholds: still closed.
-  for (int i = 0; i < 20; ++i) s.frame(0, 0, {{FT_AU_EYES_CLOSED, i % 2 ? 0.77f : 0.50f}});
+  // Hovers between the on (0.6) and off (0.45) thresholds: still closed.
+  for (int i = 0; i < 30; ++i) s.frame(0, 0, {{FT_AU_EYES_CLOSED, i % 2 ? 0.77f : 0.50f}});
   EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);
 }
 
@@ -101,7 +101,7 @@ TEST(MouseGestures, MouthOpenTogglesPauseWhichHoldsThePointerAndBlocksClicks) {
   ft_mouse_event paused = s.hold(25, -10.0f, 0);
   EXPECT_EQ(paused.dx, 0);
   EXPECT_EQ(paused.paused, 1);
-  EXPECT_EQ(close_for(s, 600, kBothClosed).clicks, 0u);  // no clicks while paused
+  EXPECT_EQ(close_for(s, 800, kBothClosed).clicks, 0u);  // no clicks while paused
   s.hold(frames_for_ms(500), 0, 0, kMouthOpen);
   s.hold(5, 0, 0);
   ft_mouse_event resumed = s.hold(25, -10.0f, 0);
@@ -148,7 +148,7 @@ TEST(MouseGestures, AClosureTheLidsConfirmStillClicks) {
   s.hold(5, 0, 0, kOpen);
   EXPECT_EQ(e.clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_RIGHT));
   s.set_eyelids(2.5f, 2.0f);  // both
-  s.hold(frames_for_ms(600), 0, 0, kBothClosed);
+  s.hold(frames_for_ms(800), 0, 0, kBothClosed);
   EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 1);
 }
 
@@ -164,30 +164,30 @@ TEST(MouseGestures, NoOpenEyeSeenYetMeansNoEyeClick) {
 TEST(MouseGestures, GesturesDoNotCountWhileTheHeadSteersThePointerFast) {
   Script s(default_mouse_config());
   s.settle(0, 0);
-  // Turned far (full speed): a 600 ms closure is cross-talk or a blink on the way, not a click.
-  ft_mouse_event fast = s.hold(frames_for_ms(600), -20.0f, 0, kBothClosed);
+  // Turned far (full speed): an 800 ms closure is cross-talk or a blink on the way, not a click.
+  ft_mouse_event fast = s.hold(frames_for_ms(800), -20.0f, 0, kBothClosed);
   EXPECT_EQ(fast.clicks, 0u);
   EXPECT_GT(fast.dx, 0) << "nor does it stall the pointer";
   s.hold(10, 0, 0);
-  EXPECT_EQ(close_for(s, 600, kBothClosed).clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));  // at rest it does
+  EXPECT_EQ(close_for(s, 800, kBothClosed).clicks, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));  // at rest it does
 }
 
 TEST(MouseGestures, DragToggleHoldsTheLeftButtonUntilRepeated) {
   ft_mouse_config c = default_mouse_config();
   c.long_blink_action = FT_ACTION_DRAG_TOGGLE;
   Script s(c);
-  ft_mouse_event start = close_for(s, 600, kBothClosed);
+  ft_mouse_event start = close_for(s, 800, kBothClosed);
   EXPECT_EQ(start.buttons, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
   EXPECT_EQ(start.clicks, 0u);
   EXPECT_EQ(s.hold(10, -10.0f, 0).buttons, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
-  EXPECT_EQ(close_for(s, 600, kBothClosed).buttons, 0u);
+  EXPECT_EQ(close_for(s, 800, kBothClosed).buttons, 0u);
 }
 
 TEST(MouseGestures, NothingFiresWithoutAFaceAndTimersRestartAfterALoss) {
   Script s(default_mouse_config());
-  s.hold(frames_for_ms(300), 0, 0, kBothClosed);
+  s.hold(frames_for_ms(450), 0, 0, kBothClosed);
   s.lost();
-  s.hold(frames_for_ms(300), 0, 0, kBothClosed);  // 300 + 300 ms, but split by the loss
+  s.hold(frames_for_ms(450), 0, 0, kBothClosed);  // 450 + 450 ms, but split by the loss
   s.hold(5, 0, 0);
   EXPECT_EQ(s.count_gestures(FT_ACTION_LEFT_CLICK), 0);
 }

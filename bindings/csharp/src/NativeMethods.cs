@@ -73,6 +73,11 @@ namespace Facetrack
         public int detected;
         public long latency_us;
         public int camera_status;
+        // appended in 0.2.0
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 2)] public int[] eye_closed_now;
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 2)] public uint[] blink_count;
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 2)] public long[] last_closure_start_us;
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 2)] public float[] last_closure_ms;
     }
 
     [StructLayout(LayoutKind.Sequential)]

@@ -105,6 +105,16 @@ namespace Facetrack
         public bool Detected { get { return Raw.detected != 0; } }
         public long LatencyUs { get { return Raw.latency_us; } }
         public CameraStatus CameraStatus { get { return (CameraStatus)Raw.camera_status; } }
+        /// <summary>Per eye (subject's left, right): closed on this frame (closure at least EyeClosedAt).</summary>
+        public bool[] EyeClosedNow { get { return new[] { Raw.eye_closed_now[0] != 0, Raw.eye_closed_now[1] != 0 }; } }
+        /// <summary>Per eye: closures completed since the tracker started.</summary>
+        public uint[] BlinkCount { get { return Raw.blink_count; } }
+        /// <summary>Per eye: timestamp of the current or last closure's first frame, us; 0 = none yet.</summary>
+        public long[] LastClosureStartUs { get { return Raw.last_closure_start_us; } }
+        /// <summary>Per eye: that closure's length, ms (so far while closed).</summary>
+        public float[] LastClosureMs { get { return Raw.last_closure_ms; } }
+        /// <summary>FT_EYE_CLOSED_AT: the closure at or above which an eye counts as closed.</summary>
+        public const float EyeClosedAt = 0.6f;
 
         /// <summary>The library's lowercase name of an AU ("jaw_drop", ...).</summary>
         public static string AuName(AnimationUnit unit)

@@ -195,6 +195,32 @@ static class Tests
         }
     }
 
+    public static void Test_a_wink_shows_in_the_eye_events()
+    {
+        string pts = Environment.GetEnvironmentVariable("FT_FACE_PTS");
+        Assert(pts != null && System.IO.File.Exists(pts), "FT_FACE_PTS names a 300-W .pts file: " + pts);
+        float[] open = ReadPts(pts);
+        float[] shut = (float[])open.Clone();
+        foreach (var pair in new[] { new[] { 43, 47 }, new[] { 44, 46 } })  // the subject's left upper lid onto the lower
+        {
+            shut[2 * pair[0]] = open[2 * pair[1]];
+            shut[2 * pair[0] + 1] = open[2 * pair[1] + 1];
+        }
+        using (var t = new Tracker())
+        {
+            for (int i = 0; i < 10; i++) t.PushLandmarks(open, 448, 448, (i + 1) * 40000);
+            t.PushLandmarks(shut, 448, 448, 11 * 40000);
+            FaceState s = t.GetState();
+            Assert(s.EyeClosedNow[0] && !s.EyeClosedNow[1], "a left wink: left closed, right open");
+            Assert(s.Au[(int)AnimationUnit.LeftEyeClosed] >= FaceState.EyeClosedAt, "left closure at the threshold");
+            Assert(s.LastClosureStartUs[0] == 11 * 40000, "closure start");
+            t.PushLandmarks(open, 448, 448, 12 * 40000);
+            s = t.GetState();
+            Assert(!s.EyeClosedNow[0] && s.BlinkCount[0] == 1 && s.BlinkCount[1] == 0, "one closure counted");
+            Assert(Math.Abs(s.LastClosureMs[0] - 40.0f) < 1e-3, "its length " + s.LastClosureMs[0]);
+        }
+    }
+
     public static void Test_camera_on_a_missing_device_fails_cleanly()
     {
         using (var t = new Tracker())

@@ -116,6 +116,7 @@ FT_AU_RIGHT_EYE_CLOSED = 12
 FT_AU_COUNT = 13
 
 FT_LANDMARK_COUNT = 68
+FT_EYE_CLOSED_AT = 0.6
 
 FT_TRACKING_NONE = 0
 FT_TRACKING_SEARCHING = 1
@@ -145,6 +146,11 @@ class ft_state(Structure):
         ("detected", c_int32),
         ("latency_us", c_int64),
         ("camera_status", c_int32),
+        # appended in 0.2.0
+        ("eye_closed_now", c_int32 * 2),
+        ("blink_count", c_uint32 * 2),
+        ("last_closure_start_us", c_int64 * 2),
+        ("last_closure_ms", c_float * 2),
     ]
 
 

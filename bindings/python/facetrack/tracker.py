@@ -96,6 +96,11 @@ class State:
     detected: bool
     latency_us: int
     camera_status: CameraStatus
+    # Eye closure events, subject's left, right (appended in 0.2.0)
+    eye_closed_now: np.ndarray      # (2,) bool: closure >= EYE_CLOSED_AT on this frame
+    blink_count: np.ndarray         # (2,) closures completed
+    last_closure_start_us: np.ndarray  # (2,) first frame of the current or last closure, 0 = none
+    last_closure_ms: np.ndarray     # (2,) its length (so far, while closed)
 
     @property
     def is_tracking(self):
@@ -113,7 +118,11 @@ class State:
                    mouth_width_mm=float(s.mouth_width_mm), mouth_height_mm=float(s.mouth_height_mm),
                    landmarks=_array(s.landmarks, (n.FT_LANDMARK_COUNT, 2)), face_box=_array(s.face_box),
                    shape_registered=bool(s.shape_registered), detected=bool(s.detected),
-                   latency_us=int(s.latency_us), camera_status=CameraStatus(s.camera_status))
+                   latency_us=int(s.latency_us), camera_status=CameraStatus(s.camera_status),
+                   eye_closed_now=np.array([bool(v) for v in s.eye_closed_now]),
+                   blink_count=np.array(list(s.blink_count), dtype=np.uint32),
+                   last_closure_start_us=np.array(list(s.last_closure_start_us), dtype=np.int64),
+                   last_closure_ms=_array(s.last_closure_ms))
 
 
 def _plain_fields(c_struct):

@@ -216,3 +216,29 @@ def test_closed_tracker_refuses_calls():
     with pytest.raises(facetrack.Error) as e:
         t.state()
     assert e.value.status == n.FT_ERR_NULL_POINTER
+
+
+def shut_left_eye(points):
+    """The subject's left eye (iBUG 42-47) with its upper lid points lowered onto the lower ones."""
+    shut = points.copy()
+    for upper, lower in ((43, 47), (44, 46)):
+        shut[upper] = shut[lower]
+    return shut
+
+
+def test_a_wink_shows_in_the_eye_events():
+    points = read_pts(FACE_PTS)
+    with facetrack.Tracker() as t:
+        for i in range(10):
+            t.push_landmarks(points, (448, 448), timestamp_us=(i + 1) * 40000)
+        assert t.state().blink_count.tolist() == [0, 0]
+        t.push_landmarks(shut_left_eye(points), (448, 448), timestamp_us=11 * 40000)
+        s = t.state()
+        assert s.au[facetrack.AU.LEFT_EYE_CLOSED] >= n.FT_EYE_CLOSED_AT > s.au[facetrack.AU.RIGHT_EYE_CLOSED]
+        assert s.eye_closed_now.tolist() == [True, False]
+        assert s.last_closure_start_us[0] == 11 * 40000
+        t.push_landmarks(points, (448, 448), timestamp_us=12 * 40000)
+        s = t.state()
+    assert s.eye_closed_now.tolist() == [False, False]
+    assert s.blink_count.tolist() == [1, 0]
+    assert abs(s.last_closure_ms[0] - 40.0) < 1e-3
