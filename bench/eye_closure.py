@@ -6,8 +6,8 @@ usage: bench/eye_closure.py [--build BUILD_DIR] [--views 1|2] MODEL.ftlm [MODEL.
 
 For every model and every video (the bundled clip and the shared ones), runs
 `facetrack track VIDEO --csv` and prints, per eye, the largest closure the head
-mouse reads (the larger of au[EYES_CLOSED] and the eye's own closure), how many
-frames reach the mouse's default `eye_closed_on` (0.75), and at those frames the
+mouse reads (the eye's own closure), how many
+frames reach the mouse's default `eye_closed_on` (0.6), and at those frames the
 fitted eyelid opening (mm) and the upper-lid raiser. A landmark change that
 pushes an open eye over it for long enough makes a click nobody asked for:
 compare models before shipping one (docs/landmarks.md, "RootSIFT"). --views 2
@@ -31,7 +31,7 @@ import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-EYE_CLOSED_ON = 0.75  # ft_mouse_config_init's default
+EYE_CLOSED_ON = 0.6  # ft_mouse_config_init's default (FT_EYE_CLOSED_AT)
 # The holds of `facetrack synth --scenario lids` (synthetic_sequence.h), from
 # 0.2 s after each starts to its end, and the true closure of each eye there.
 LID_HOLDS = (("both eyes shut", 2.3, 3.1, 1.0, 1.0), ("left eye shut", 4.3, 4.7, 1.0, 0.0),
@@ -59,7 +59,7 @@ def track(cli, video, model, out_csv, views=1):
 def report(rows):
     lines = []
     for eye, own, lid in (("left", "left_eye_closed", "eyelid_left_mm"), ("right", "right_eye_closed", "eyelid_right_mm")):
-        closure = [max(float(r["eyes_closed"]), float(r[own])) for r in rows]
+        closure = [float(r[own]) for r in rows]
         over = [i for i, c in enumerate(closure) if c >= EYE_CLOSED_ON]
         text = f"{eye} eye: max closure {max(closure):.2f}, frames >= {EYE_CLOSED_ON}: {len(over)}"
         if over:
@@ -76,7 +76,7 @@ def report(rows):
 
 
 def closure(row, own):
-    return max(float(row["eyes_closed"]), float(row[own]))
+    return float(row[own])  # the eye's own closure, as the head mouse reads it
 
 
 EYES = (("left", "left_eye_closed", "eyelid_left_mm"), ("right", "right_eye_closed", "eyelid_right_mm"))

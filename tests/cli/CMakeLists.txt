@@ -13,4 +13,10 @@ if(TARGET facetrack_cli)
                      ${CMAKE_SOURCE_DIR}/tests/data ${c})
     set_tests_properties(cli.landmarks.${c} PROPERTIES LABELS "cli;landmarks" TIMEOUT 300)
   endforeach()
+  foreach(c two_blinks bad_input)
+    add_test(NAME cli.eval_blinks.${c}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_blinks_cli.sh $<TARGET_FILE:facetrack_cli>
+                     ${CMAKE_SOURCE_DIR}/tests/data ${c})
+    set_tests_properties(cli.eval_blinks.${c} PROPERTIES LABELS "cli;kernel" TIMEOUT 300)
+  endforeach()
 endif()
