@@ -54,7 +54,7 @@ class Hysteresis {
 // opening is the same measurement in mm, so the confirmation matters for
 // states from elsewhere (a replayed CSV, another tracker's closure). On the
 // synthetic "lids" scenario shut eyes read about 1 and half-lowered lids about
-// 0.55, below the default on-threshold 0.6 (docs/mouse.md, bench/eye_closure.py).
+// 0.55, below the default on-threshold 0.6 (docs/mouse.md, bench/eyes/eye_closure.py).
 // An eye counts as closed only while its latch is on and its opening is at most
 // kClosedOpeningFraction of the open one. A state without an opening (<= 0 mm,
 // e.g. a replayed CSV without those columns) leaves the latch alone in charge.
