@@ -252,7 +252,8 @@ typedef struct ft_state {
   /* appended in 0.2.0 */
   /* Eye closure events, per eye (subject's left, right). An eye is closed on a
    * frame while its closure, au[FT_AU_LEFT_EYE_CLOSED] / au[FT_AU_RIGHT_EYE_CLOSED],
-   * is at least FT_EYE_CLOSED_AT (a lowered gaze or a squint stays below it).
+   * is at least FT_EYE_CLOSED_AT (set above the narrowing of a squint or a lowered
+   * gaze; no labelled clip of either was available to measure it, docs/kernel.md).
    * A closure is a run of closed frames; it is counted when the eye is seen
    * open again, and a tracking loss ends it uncounted. A blink shows as both
    * eyes' closures overlapping, a wink as one eye's alone. Kept across frames
