@@ -47,21 +47,29 @@ TEST(CapiState, NewerCallerStructLargerThanOursKeepsItsTail) {
   for (size_t i = sizeof(ft_state); i < buffer.size(); ++i) EXPECT_EQ(buffer[i], 0xCD) << "byte " << i;
 }
 
-// A caller built against 0.1.0 (ft_state ending at camera_status) still gets
-// its state, and nothing past its struct is written.
-TEST(CapiState, OlderCallerWithout020FieldsKeepsWorking) {
+// Callers built against 0.0 (up to shape_registered) and 0.1.0 (up to
+// camera_status) get their fields and nothing past them; below 0.0 is refused.
+TEST(CapiState, OlderCallerLayoutsStillWork) {
   auto t = make_tracker();
   push_blank_gray(t.get(), 1000);
-  const size_t old_size = offsetof(ft_state, landmark_visible);
-  std::vector<unsigned char> buffer(sizeof(ft_state), 0xCD);
-  auto* s = reinterpret_cast<ft_state*>(buffer.data());
-  s->struct_size = static_cast<uint32_t>(old_size);
-  ASSERT_EQ(ft_get_state(t.get(), s), FT_OK) << ft_last_error();
-  EXPECT_EQ(s->struct_size, old_size);
-  EXPECT_EQ(s->frame_index, 1u);
-  for (size_t i = old_size; i < buffer.size(); ++i) EXPECT_EQ(buffer[i], 0xCD) << "byte " << i;
-  s->struct_size = static_cast<uint32_t>(old_size - 1);
-  EXPECT_EQ(ft_get_state(t.get(), s), FT_ERR_STRUCT_SIZE);
+  auto padded = [](size_t n) { return (n + alignof(ft_state) - 1) / alignof(ft_state) * alignof(ft_state); };
+  const size_t v0_0 = padded(offsetof(ft_state, detected));
+  const size_t v0_1 = padded(offsetof(ft_state, camera_status) + sizeof(int32_t));
+  const size_t before_visible = padded(offsetof(ft_state, landmark_visible));  // 0.2.0 with the eye events only
+  EXPECT_LT(v0_1, sizeof(ft_state));
+  EXPECT_LT(before_visible, sizeof(ft_state));
+  for (size_t size : {v0_0, v0_1, before_visible}) {
+    std::vector<unsigned char> buffer(sizeof(ft_state) + 8, 0xCD);
+    auto* s = reinterpret_cast<ft_state*>(buffer.data());
+    s->struct_size = static_cast<uint32_t>(size);
+    ASSERT_EQ(ft_get_state(t.get(), s), FT_OK) << ft_last_error();
+    EXPECT_EQ(s->frame_index, 1u);
+    EXPECT_EQ(s->timestamp_us, 1000);
+    for (size_t i = size; i < buffer.size(); ++i) ASSERT_EQ(buffer[i], 0xCD) << "size " << size << " byte " << i;
+  }
+  ft_state small;
+  small.struct_size = static_cast<uint32_t>(offsetof(ft_state, detected) - 4);
+  EXPECT_EQ(ft_get_state(t.get(), &small), FT_ERR_STRUCT_SIZE);
 }
 
 TEST(CapiState, BlankImageReportsNoPoseAndNoLandmarks) {

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "cli/cpu_clock.h"
 #include "cli/landmark_cli_common.h"
 #include "common/error.h"
 #include "landmarks/pts_io.h"
@@ -31,13 +32,7 @@ constexpr const char* kUsage =
     "  one unless --profile 0) the profile search's time on the same frames (the faces are fitted\n"
     "  by the frontal model alone, as before).\n";
 
-// CPU time of this thread: the cost on one core, robust to other processes
-// sharing the machine (wall time is reported next to it).
-double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
-}
+using ft::cli::thread_cpu_ms;
 
 struct Timer {
   std::chrono::steady_clock::time_point wall = std::chrono::steady_clock::now();

@@ -105,6 +105,16 @@ namespace Facetrack
         public bool Detected { get { return Raw.detected != 0; } }
         public long LatencyUs { get { return Raw.latency_us; } }
         public CameraStatus CameraStatus { get { return (CameraStatus)Raw.camera_status; } }
+        /// <summary>Per eye (subject's left, right): closed on this frame (closure at least EyeClosedAt).</summary>
+        public bool[] EyeClosedNow { get { return new[] { Raw.eye_closed_now[0] != 0, Raw.eye_closed_now[1] != 0 }; } }
+        /// <summary>Per eye: closures completed since the tracker started.</summary>
+        public uint[] BlinkCount { get { return Raw.blink_count; } }
+        /// <summary>Per eye: timestamp of the current or last closure's first frame, us; 0 = none yet.</summary>
+        public long[] LastClosureStartUs { get { return Raw.last_closure_start_us; } }
+        /// <summary>Per eye: that closure's length, ms (so far while closed).</summary>
+        public float[] LastClosureMs { get { return Raw.last_closure_ms; } }
+        /// <summary>FT_EYE_CLOSED_AT: the closure at or above which an eye counts as closed.</summary>
+        public const float EyeClosedAt = 0.6f;
         /// <summary>Per landmark (iBUG order): 1 = seen, 0 = hidden by the head turned away (or no face).</summary>
         public byte[] LandmarkVisible { get { return Raw.landmark_visible; } }
 
@@ -281,6 +291,50 @@ namespace Facetrack
             s.struct_size = (uint)Marshal.SizeOf(typeof(ft_stats));
             Check(NativeMethods.ft_get_stats(handle, ref s));
             return s;
+        }
+
+        /// <summary>The 52 ARKit blendshapes of the newest state (valid == 0 until the neutral is captured).</summary>
+        public ft_blendshapes GetBlendshapes()
+        {
+            var b = new ft_blendshapes();
+            b.struct_size = (uint)Marshal.SizeOf(typeof(ft_blendshapes));
+            Check(NativeMethods.ft_get_blendshapes(handle, ref b));
+            return b;
+        }
+
+        /// <summary>Apple's name of blendshape index i ("eyeBlinkLeft", ...).</summary>
+        public static string BlendshapeName(int index) { return Native.Utf8(NativeMethods.ft_blendshape_name(index)); }
+
+        /// <summary>The next tracked frames become the user's neutral face.</summary>
+        public void CaptureNeutral() { Check(NativeMethods.ft_capture_neutral(handle)); }
+
+        /// <summary>Streams every frame to url (vmc://, osf://, opentrack://HOST[:PORT]); returns the sender id.</summary>
+        public int AddSender(string url, float maxRateHz = 60)
+        {
+            var c = new ft_sender_config();
+            NativeMethods.ft_sender_config_init(ref c);
+            c.max_rate_hz = maxRateHz;
+            c.url = Native.AllocUtf8(url);
+            try
+            {
+                int id;
+                Check(NativeMethods.ft_sender_add(handle, ref c, out id));
+                return id;
+            }
+            finally
+            {
+                Native.FreeUtf8(c.url);
+            }
+        }
+
+        public void RemoveSender(int id) { Check(NativeMethods.ft_sender_remove(handle, id)); }
+
+        public ft_sender_info GetSenderInfo(int id)
+        {
+            var i = new ft_sender_info();
+            i.struct_size = (uint)Marshal.SizeOf(typeof(ft_sender_info));
+            Check(NativeMethods.ft_sender_get_info(handle, id, ref i));
+            return i;
         }
 
         public void Reset() { Check(NativeMethods.ft_reset(handle)); }

@@ -113,6 +113,25 @@ static class Tests
         Assert(e2.Status == NativeMethods.FT_ERR_INVALID_ARGUMENT && e2.Message.Contains("interpupillary_mm"), e2.Message);
     }
 
+    public static void Test_blendshape_names_and_senders()
+    {
+        Assert(Tracker.BlendshapeName(NativeMethods.FT_BS_JAW_OPEN) == "jawOpen", "jawOpen name");
+        Assert(Tracker.BlendshapeName(NativeMethods.FT_BLENDSHAPE_COUNT - 1) == "tongueOut", "tongueOut name");
+        using (var t = new Tracker())
+        {
+            var b = t.GetBlendshapes();
+            Assert(b.valid == 0 && b.values.Length == NativeMethods.FT_BLENDSHAPE_COUNT, "no face yet");
+            var e = Throws(() => t.AddSender("vmc://127.0.0.1:0"));
+            Assert(e.Status == NativeMethods.FT_ERR_INVALID_ARGUMENT && e.Message.Contains("1..65535"), e.Message);
+            int id = t.AddSender("opentrack://127.0.0.1:4242", 30);
+            var info = t.GetSenderInfo(id);
+            Assert(info.protocol == NativeMethods.FT_SENDER_OPENTRACK, "protocol " + info.protocol);
+            t.RemoveSender(id);
+            var e2 = Throws(() => t.GetSenderInfo(id));
+            Assert(e2.Status == NativeMethods.FT_ERR_NOT_FOUND, "removed sender: " + e2.Status);
+        }
+    }
+
     public static void Test_state_callback_runs_per_frame()
     {
         using (var t = new Tracker())
@@ -194,6 +213,32 @@ static class Tests
             Assert(Math.Abs(q - 1) < 1e-4, "unit quaternion");
             Assert(s.TranslationMm[2] > 0, "in front of the camera");
             Assert(s.RotationStdDeg[0] > 0, "uncertainty reported");
+        }
+    }
+
+    public static void Test_a_wink_shows_in_the_eye_events()
+    {
+        string pts = Environment.GetEnvironmentVariable("FT_FACE_PTS");
+        Assert(pts != null && System.IO.File.Exists(pts), "FT_FACE_PTS names a 300-W .pts file: " + pts);
+        float[] open = ReadPts(pts);
+        float[] shut = (float[])open.Clone();
+        foreach (var pair in new[] { new[] { 43, 47 }, new[] { 44, 46 } })  // the subject's left upper lid onto the lower
+        {
+            shut[2 * pair[0]] = open[2 * pair[1]];
+            shut[2 * pair[0] + 1] = open[2 * pair[1] + 1];
+        }
+        using (var t = new Tracker())
+        {
+            for (int i = 0; i < 10; i++) t.PushLandmarks(open, 448, 448, (i + 1) * 40000);
+            t.PushLandmarks(shut, 448, 448, 11 * 40000);
+            FaceState s = t.GetState();
+            Assert(s.EyeClosedNow[0] && !s.EyeClosedNow[1], "a left wink: left closed, right open");
+            Assert(s.Au[(int)AnimationUnit.LeftEyeClosed] >= FaceState.EyeClosedAt, "left closure at the threshold");
+            Assert(s.LastClosureStartUs[0] == 11 * 40000, "closure start");
+            t.PushLandmarks(open, 448, 448, 12 * 40000);
+            s = t.GetState();
+            Assert(!s.EyeClosedNow[0] && s.BlinkCount[0] == 1 && s.BlinkCount[1] == 0, "one closure counted");
+            Assert(Math.Abs(s.LastClosureMs[0] - 40.0f) < 1e-3, "its length " + s.LastClosureMs[0]);
         }
     }
 
