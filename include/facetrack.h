@@ -262,6 +262,8 @@ typedef struct ft_state {
   uint32_t blink_count[2];            /* closures completed since the tracker started */
   int64_t last_closure_start_us[2];   /* timestamp of the current or last closure's first frame; 0 = none yet */
   float last_closure_ms[2];           /* its length: so far while closed, else to the frame it opened */
+  uint8_t landmark_visible[FT_LANDMARK_COUNT]; /* 1 = seen; 0 = hidden by the head turned away (or no
+                                                  face): its landmarks[] entry is then a guess */
 } ft_state;
 
 /* The closure at or above which an eye counts as closed in ft_state's events

@@ -55,8 +55,10 @@ TEST(CapiState, OlderCallerLayoutsStillWork) {
   auto padded = [](size_t n) { return (n + alignof(ft_state) - 1) / alignof(ft_state) * alignof(ft_state); };
   const size_t v0_0 = padded(offsetof(ft_state, detected));
   const size_t v0_1 = padded(offsetof(ft_state, camera_status) + sizeof(int32_t));
+  const size_t before_visible = padded(offsetof(ft_state, landmark_visible));  // 0.2.0 with the eye events only
   EXPECT_LT(v0_1, sizeof(ft_state));
-  for (size_t size : {v0_0, v0_1}) {
+  EXPECT_LT(before_visible, sizeof(ft_state));
+  for (size_t size : {v0_0, v0_1, before_visible}) {
     std::vector<unsigned char> buffer(sizeof(ft_state) + 8, 0xCD);
     auto* s = reinterpret_cast<ft_state*>(buffer.data());
     s->struct_size = static_cast<uint32_t>(size);
@@ -81,6 +83,7 @@ TEST(CapiState, BlankImageReportsNoPoseAndNoLandmarks) {
   for (float v : s.translation_mm) EXPECT_EQ(v, 0.0f);
   for (float v : s.au) EXPECT_EQ(v, 0.0f);
   for (auto& p : s.landmarks) EXPECT_EQ(p[0] + p[1], 0.0f);
+  for (uint8_t v : s.landmark_visible) EXPECT_EQ(v, 0);  // no face: no point seen
   EXPECT_EQ(s.shape_registered, 0);
 }
 

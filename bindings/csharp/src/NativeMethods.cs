@@ -78,6 +78,7 @@ namespace Facetrack
         [MarshalAs(UnmanagedType.ByValArray, SizeConst = 2)] public uint[] blink_count;
         [MarshalAs(UnmanagedType.ByValArray, SizeConst = 2)] public long[] last_closure_start_us;
         [MarshalAs(UnmanagedType.ByValArray, SizeConst = 2)] public float[] last_closure_ms;
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 68)] public byte[] landmark_visible;
     }
 
     [StructLayout(LayoutKind.Sequential)]

@@ -115,6 +115,8 @@ namespace Facetrack
         public float[] LastClosureMs { get { return Raw.last_closure_ms; } }
         /// <summary>FT_EYE_CLOSED_AT: the closure at or above which an eye counts as closed.</summary>
         public const float EyeClosedAt = 0.6f;
+        /// <summary>Per landmark (iBUG order): 1 = seen, 0 = hidden by the head turned away (or no face).</summary>
+        public byte[] LandmarkVisible { get { return Raw.landmark_visible; } }
 
         /// <summary>The library's lowercase name of an AU ("jaw_drop", ...).</summary>
         public static string AuName(AnimationUnit unit)

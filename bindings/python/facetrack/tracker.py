@@ -132,6 +132,7 @@ class State:
     blink_count: np.ndarray         # (2,) closures completed
     last_closure_start_us: np.ndarray  # (2,) first frame of the current or last closure, 0 = none
     last_closure_ms: np.ndarray     # (2,) its length (so far, while closed)
+    landmark_visible: np.ndarray    # (68,) bool: False = hidden by the head turned away (or no face)
 
     @property
     def is_tracking(self):
@@ -153,7 +154,8 @@ class State:
                    eye_closed_now=np.array([bool(v) for v in s.eye_closed_now]),
                    blink_count=np.array(list(s.blink_count), dtype=np.uint32),
                    last_closure_start_us=np.array(list(s.last_closure_start_us), dtype=np.int64),
-                   last_closure_ms=_array(s.last_closure_ms))
+                   last_closure_ms=_array(s.last_closure_ms),
+                   landmark_visible=np.array(list(s.landmark_visible), dtype=bool))
 
 
 def _plain_fields(c_struct):
