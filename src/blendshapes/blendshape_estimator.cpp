@@ -66,6 +66,20 @@ constexpr float kBrowDownFull = 0.06f;  // brow down
 // Mouth corners sit partway down the opening: with the lips apart they drop
 // by about this share of the inner lip gap without any frown.
 constexpr float kCornerGapShare = 0.3f;
+// Floors of the rest spread (a neutral window can be quieter than the
+// measure ever is again): about half a pixel at a 100-pixel inter-ocular
+// distance for landmark measures, 2 % of a unit's range for units.
+constexpr float kLandmarkSpreadFloor = 0.005f;
+constexpr float kUnitSpreadFloor = 0.02f;
+// A unit's band is at most a quarter of the units' extent: a restless neutral
+// window (the user speaking) must not swallow most of a coefficient's range.
+constexpr float kUnitBandCap = 0.25f * kAuFull;
+// The mouth-opening measures' neutral is this quantile of the neutral frames,
+// not their median: a word during the capture only ever opens the mouth.
+constexpr float kOpeningNeutralQuantile = 0.1f;
+// A frame is at rest (the neutral follows it) when every landmark measure is
+// within this many rest bands of its neutral.
+constexpr float kAtRestBands = 2.0f;
 
 using M = BlendshapeEstimator;
 
@@ -86,18 +100,21 @@ BlendshapeEstimator::Measures BlendshapeEstimator::measure(const ft_state& s) {
   m[kLidTightener] = s.au[FT_AU_LID_TIGHTENER];
   m[kJawDrop] = s.au[FT_AU_JAW_DROP];
   m[kLipPresser] = s.au[FT_AU_LIP_PRESSER];
-  m[kCornerDepressor] = s.au[FT_AU_LIP_CORNER_DEPRESSOR];
-  m[kUpperLipRaiser] = s.au[FT_AU_UPPER_LIP_RAISER];
-  m[kBrowLowerer] = s.au[FT_AU_BROW_LOWERER];
-  m[kOuterBrowRaiser] = s.au[FT_AU_OUTER_BROW_RAISER];
   m[kNoseWrinkler] = s.au[FT_AU_NOSE_WRINKLER];
+  // The brow lowerer, outer brow raiser, lip corner depressor and upper lip
+  // raiser units are not used: on a still face they wander by a third of
+  // their range (bench/output/blendshapes_clips.txt, run 1), and the
+  // landmarks see those motions directly.
   // iBUG points: 48/54 mouth corners (subject's right/left), 51/57 outer lip
   // centres, 62/66 inner lip centres, 8 chin, 17-21/22-26 brows (right/left),
-  // 36-41/42-47 eyes, 31/35 nostrils, 50/52 upper and 58/56 lower lip sides.
+  // 36-41/42-47 eyes, 31/35 nostrils, 33 subnasale, 50/52 upper and 58/56
+  // lower lip sides. Sideways measures are taken against the subnasale: it is
+  // fixed to the skull and lies at about the depth of the lips and chin, so a
+  // head turn moves it with them (the eye line, 2-3 cm further back, does not).
   float gap = f.v(66) - f.v(62);
   float centre_u = 0.5f * (f.u(51) + f.u(57));
-  m[kChinShift] = f.u(8);
-  m[kMouthShift] = 0.25f * (f.u(48) + f.u(54) + f.u(51) + f.u(57));
+  m[kChinShift] = f.u(8) - f.u(33);
+  m[kMouthShift] = 0.25f * (f.u(48) + f.u(54) + f.u(51) + f.u(57)) - f.u(33);
   m[kLipGap] = gap;
   m[kMouthWidth] = f.u(54) - f.u(48);
   m[kCornerRaiseLeft] = f.v(51) - f.v(54) + kCornerGapShare * gap;
@@ -120,11 +137,28 @@ BlendshapeEstimator::Measures BlendshapeEstimator::measure(const ft_state& s) {
   return m;
 }
 
-BlendshapeValues BlendshapeEstimator::coefficients(const Measures& now, const Measures& neutral) {
+BlendshapeEstimator::Measures BlendshapeEstimator::rest_band(const Measures& spread) {
+  Measures band{};
+  for (int i = 0; i < kMeasureCount; ++i) {
+    float floor = i < kFirstLandmarkMeasure ? kUnitSpreadFloor : kLandmarkSpreadFloor;
+    band[i] = kRestBandSpreads * std::max(std::isfinite(spread[i]) ? spread[i] : 0.0f, floor);
+    if (i < kFirstLandmarkMeasure) band[i] = std::min(band[i], kUnitBandCap);
+  }
+  return band;
+}
+
+BlendshapeValues BlendshapeEstimator::coefficients(const Measures& now, const Measures& neutral,
+                                                   const Measures& band) {
+  // The change from neutral beyond the rest band (a dead zone of the user's
+  // own noise), keeping its sign.
   Measures d{};
-  for (int i = 0; i < kMeasureCount; ++i) d[i] = now[i] - neutral[i];
+  for (int i = 0; i < kMeasureCount; ++i) {
+    float change = now[i] - neutral[i];
+    d[i] = std::copysign(std::max(std::fabs(change) - band[i], 0.0f), change);
+  }
   BlendshapeValues b{};
-  auto blink = [&](int close) { return clamp01(d[close] / std::max(1.0f - neutral[close], 0.3f)); };
+  // Lids meeting (closure 1) read 1 whatever the neutral and its band.
+  auto blink = [&](int close) { return clamp01(d[close] / std::max(1.0f - neutral[close] - band[close], 0.3f)); };
   b[kEyeBlinkLeft] = blink(M::kCloseLeft);
   b[kEyeBlinkRight] = blink(M::kCloseRight);
   b[kEyeWideLeft] = clamp01(-d[M::kCloseLeft] / kWideFull);
@@ -145,9 +179,8 @@ BlendshapeValues BlendshapeEstimator::coefficients(const Measures& now, const Me
   b[kMouthRight] = clamp01(-d[M::kMouthShift] / kShiftFull);
   b[kMouthSmileLeft] = clamp01(d[M::kCornerRaiseLeft] / kRaiseFull);
   b[kMouthSmileRight] = clamp01(d[M::kCornerRaiseRight] / kRaiseFull);
-  float depressor = d[M::kCornerDepressor] / kAuFull;
-  b[kMouthFrownLeft] = clamp01(std::max(-d[M::kCornerRaiseLeft] / kDropFull, depressor));
-  b[kMouthFrownRight] = clamp01(std::max(-d[M::kCornerRaiseRight] / kDropFull, depressor));
+  b[kMouthFrownLeft] = clamp01(-d[M::kCornerRaiseLeft] / kDropFull);
+  b[kMouthFrownRight] = clamp01(-d[M::kCornerRaiseRight] / kDropFull);
   b[kMouthStretchLeft] = clamp01(d[M::kCornerOutLeft] / kCornerOutFull * (1.0f - b[kMouthSmileLeft]));
   b[kMouthStretchRight] = clamp01(d[M::kCornerOutRight] / kCornerOutFull * (1.0f - b[kMouthSmileRight]));
   b[kMouthRollUpper] =
@@ -157,22 +190,50 @@ BlendshapeValues BlendshapeEstimator::coefficients(const Measures& now, const Me
   b[kMouthPressLeft] = b[kMouthPressRight] = clamp01(d[M::kLipPresser] / kAuFull);
   b[kMouthLowerDownLeft] = clamp01(d[M::kLowerLipDropLeft] / kLowerDropFull);
   b[kMouthLowerDownRight] = clamp01(d[M::kLowerLipDropRight] / kLowerDropFull);
-  float raiser = d[M::kUpperLipRaiser] / kAuFull;
-  b[kMouthUpperUpLeft] = clamp01(std::max(-d[M::kUpperLipLiftLeft] / kLipLiftFull, raiser));
-  b[kMouthUpperUpRight] = clamp01(std::max(-d[M::kUpperLipLiftRight] / kLipLiftFull, raiser));
+  b[kMouthUpperUpLeft] = clamp01(-d[M::kUpperLipLiftLeft] / kLipLiftFull);
+  b[kMouthUpperUpRight] = clamp01(-d[M::kUpperLipLiftRight] / kLipLiftFull);
 
-  float lowerer = d[M::kBrowLowerer] / kAuFull;
-  b[kBrowDownLeft] = clamp01(std::max(-d[M::kBrowHeightLeft] / kBrowDownFull, lowerer));
-  b[kBrowDownRight] = clamp01(std::max(-d[M::kBrowHeightRight] / kBrowDownFull, lowerer));
+  b[kBrowDownLeft] = clamp01(-d[M::kBrowHeightLeft] / kBrowDownFull);
+  b[kBrowDownRight] = clamp01(-d[M::kBrowHeightRight] / kBrowDownFull);
   b[kBrowInnerUp] = clamp01(d[M::kInnerBrowHeight] / kBrowFull);
-  float outer_raiser = d[M::kOuterBrowRaiser] / kAuFull;
-  b[kBrowOuterUpLeft] = clamp01(std::max(d[M::kOuterBrowLeft] / kBrowFull, outer_raiser));
-  b[kBrowOuterUpRight] = clamp01(std::max(d[M::kOuterBrowRight] / kBrowFull, outer_raiser));
+  b[kBrowOuterUpLeft] = clamp01(d[M::kOuterBrowLeft] / kBrowFull);
+  b[kBrowOuterUpRight] = clamp01(d[M::kOuterBrowRight] / kBrowFull);
 
   b[kNoseSneerLeft] = b[kNoseSneerRight] = clamp01(d[M::kNoseWrinkler] / kAuFull);
   for (int i = 0; i < kBlendshapeCount; ++i)
     if (blendshape_unobservable(i)) b[i] = 0.0f;
   return b;
+}
+
+void BlendshapeEstimator::capture(const Measures& now) {
+  collected_.push_back(now);
+  if (static_cast<int>(collected_.size()) < needed_) return;
+  // Median per measure (a blink during the capture does not move it; the
+  // mouth opening takes a low quantile), and the median absolute deviation
+  // about it as the rest spread.
+  auto quantile = [](std::vector<float>& v, float q) {
+    auto at = v.begin() + static_cast<long>(q * static_cast<float>(v.size() - 1) + 0.5f);
+    std::nth_element(v.begin(), at, v.end());
+    return *at;
+  };
+  std::vector<float> column(collected_.size());
+  Measures spread{};
+  for (int k = 0; k < kMeasureCount; ++k) {
+    for (size_t i = 0; i < collected_.size(); ++i) column[i] = collected_[i][k];
+    bool opening = k == kJawDrop || k == kLipGap;
+    neutral_[k] = quantile(column, opening ? kOpeningNeutralQuantile : 0.5f);
+    for (size_t i = 0; i < collected_.size(); ++i) column[i] = std::fabs(collected_[i][k] - neutral_[k]);
+    spread[k] = 1.4826f * quantile(column, 0.5f);  // a normal distribution's sigma
+  }
+  band_ = rest_band(spread);
+  collected_.clear();
+  ready_ = true;
+}
+
+void BlendshapeEstimator::follow(const Measures& now) {
+  for (int k = kFirstLandmarkMeasure; k < kMeasureCount; ++k)
+    if (std::fabs(now[k] - neutral_[k]) > kAtRestBands * band_[k]) return;
+  for (int k = 0; k < kMeasureCount; ++k) neutral_[k] += (now[k] - neutral_[k]) / kNeutralFollowFrames;
 }
 
 BlendshapeFrame BlendshapeEstimator::update(const ft_state& s) {
@@ -186,24 +247,14 @@ BlendshapeFrame BlendshapeEstimator::update(const ft_state& s) {
   Measures now = measure(s);
   // While the kernel still fits the person's shape, part of each expression is
   // taken for shape and the units drift: the neutral waits for the frozen shape.
-  if (!ready_ && s.shape_registered) {
-    collected_.push_back(now);
-    if (static_cast<int>(collected_.size()) >= needed_) {
-      // Median per measure: a blink or a word during the capture does not move it.
-      std::vector<float> column(collected_.size());
-      for (int k = 0; k < kMeasureCount; ++k) {
-        for (size_t i = 0; i < collected_.size(); ++i) column[i] = collected_[i][k];
-        std::nth_element(column.begin(), column.begin() + static_cast<long>(column.size() / 2), column.end());
-        neutral_[k] = column[column.size() / 2];
-      }
-      collected_.clear();
-      ready_ = true;
-    }
-  }
+  if (!ready_ && s.shape_registered)
+    capture(now);
+  else if (ready_)
+    follow(now);
   out.neutral_ready = ready_;
   out.neutral_frames = static_cast<int32_t>(ready_ ? needed_ : collected_.size());
   if (!ready_) return out;
-  out.values = coefficients(now, neutral_);
+  out.values = coefficients(now, neutral_, band_);
   out.valid = true;
   return out;
 }

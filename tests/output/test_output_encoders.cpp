@@ -243,5 +243,119 @@ TEST(Blendshapes, NeutralReadsZeroAndTheJawOpenReadsHigh) {
   EXPECT_TRUE(est.update(s).neutral_ready);  // the neutral survives a loss
 }
 
+// A tracked state whose 68 points are laid out like a frontal face (a
+// 100-pixel inter-ocular distance), so that every landmark measure is defined.
+ft_state face_state() {
+  ft_state s = tracked_state();
+  auto put = [&](int i, float x, float y) {
+    s.landmarks[i][0] = 300 + x;
+    s.landmarks[i][1] = 200 + y;
+  };
+  for (int i = 0; i <= 16; ++i) put(i, -70 + 8.75f * i, 20 + 60 * std::sin(static_cast<float>(M_PI) * i / 16));
+  for (int i = 0; i < 5; ++i) put(17 + i, -45 + 9 * i, -25), put(22 + i, 9 + 9 * i, -25);
+  for (int i = 0; i < 6; ++i) put(36 + i, -50 + 6 * i, 0), put(42 + i, 20 + 6 * i, 0);
+  put(45, 50, 0);
+  for (int i = 27; i <= 35; ++i) put(i, -8 + 2 * (i - 27), 10 + 4 * (i - 27));
+  put(33, 0, 45);
+  for (int i = 48; i <= 54; ++i) put(i, -25 + 50 * (i - 48) / 6.0f, 60 - (i == 48 || i == 54 ? 2 : 0));
+  for (int i = 55; i <= 59; ++i) put(i, 25 - 50 * (i - 54) / 6.0f, 72);
+  for (int i = 60; i <= 67; ++i) put(i, -20 + 5 * (i - 60), i < 65 ? 63 : 65);
+  put(62, 0, 64);
+  put(66, 0, 65);
+  return s;
+}
+
+// Feeds the same state (with an optional per-frame tweak) until the neutral is captured.
+template <typename Tweak>
+void capture_neutral(BlendshapeEstimator& est, ft_state s, int frames, Tweak tweak) {
+  for (int i = 0; i < frames; ++i) {
+    ft_state t = s;
+    tweak(t, i);
+    est.update(t);
+  }
+}
+
+// Moves the points first..last (inclusive) by (dx, dy) pixels.
+void move(ft_state& s, int first, int last, float dx, float dy) {
+  for (int i = first; i <= last; ++i) s.landmarks[i][0] += dx, s.landmarks[i][1] += dy;
+}
+
+// An estimator whose neutral is the given state, captured over 5 frames.
+BlendshapeEstimator rested_on(const ft_state& s) {
+  BlendshapeEstimator est(5);
+  capture_neutral(est, s, 5, [](ft_state&, int) {});
+  return est;
+}
+
+TEST(Blendshapes, ARestingFaceThatWobblesInsideItsOwnRestBandReadsZero) {
+  BlendshapeEstimator est(30);
+  ft_state s = face_state();
+  // The neutral window sees the lower lip side (58) jitter by a pixel.
+  capture_neutral(est, s, 30, [](ft_state& t, int i) { t.landmarks[58][1] += static_cast<float>(i % 3 - 1); });
+  ft_state wobble = s;
+  wobble.landmarks[58][1] += 1.0f;
+  BlendshapeFrame f = est.update(wobble);
+  ASSERT_TRUE(f.valid);
+  for (int i = 0; i < kBlendshapeCount; ++i) EXPECT_EQ(f.values[i], 0.0f) << blendshape_name(i);
+  // Well beyond the band (the lip side drops 12 pixels) it reads.
+  ft_state drop = s;
+  move(drop, 58, 58, 0, 12);
+  EXPECT_GT(est.update(drop).values[kMouthLowerDownRight], 0.3f);
+}
+
+TEST(Blendshapes, TheWanderingBrowAndLipUnitsDoNotMoveTheBrowsOrTheMouth) {
+  ft_state s = face_state();
+  BlendshapeEstimator est = rested_on(s);
+  // Units that flip on a still face (run 1 of bench/output/blendshapes_clips.txt).
+  s.au[FT_AU_BROW_LOWERER] = 0.4f;
+  s.au[FT_AU_LIP_CORNER_DEPRESSOR] = 0.4f;
+  s.au[FT_AU_UPPER_LIP_RAISER] = 0.4f;
+  s.au[FT_AU_OUTER_BROW_RAISER] = 0.4f;
+  BlendshapeFrame still = est.update(s);
+  for (int i = 0; i < kBlendshapeCount; ++i) EXPECT_EQ(still.values[i], 0.0f) << blendshape_name(i);
+  // The brows themselves coming down 8 pixels (0.08 inter-ocular distances) do.
+  move(s, 17, 26, 0, 8);
+  BlendshapeFrame down = est.update(s);
+  EXPECT_GT(down.values[kBrowDownLeft], 0.5f);
+  EXPECT_GT(down.values[kBrowDownRight], 0.5f);
+}
+
+TEST(Blendshapes, SidewaysMeasuresFollowTheChinNotAHeadTurn) {
+  ft_state s = face_state();
+  BlendshapeEstimator est = rested_on(s);
+  // A head turn shifts the lower face (nose base, lips, chin: all at about one
+  // depth) against the eye line.
+  ft_state turned = s;
+  move(turned, 7, 9, 10, 0);
+  move(turned, 31, 35, 10, 0);
+  move(turned, 48, 67, 10, 0);
+  BlendshapeFrame t = est.update(turned);
+  for (int i : {kJawLeft, kJawRight, kMouthLeft, kMouthRight}) EXPECT_EQ(t.values[i], 0.0f) << blendshape_name(i);
+  // The chin alone moving 8 pixels toward the subject's left is jawLeft.
+  ft_state jaw = s;
+  move(jaw, 8, 8, 8, 0);
+  BlendshapeFrame j = est.update(jaw);
+  EXPECT_GT(j.values[kJawLeft], 0.4f);
+  EXPECT_EQ(j.values[kJawRight], 0.0f);
+}
+
+TEST(Blendshapes, TheNeutralFollowsAUnitThatDriftsWhileTheFaceRests) {
+  ft_state s = face_state();
+  BlendshapeEstimator est = rested_on(s);
+  ft_state drift = s;
+  drift.au[FT_AU_LID_TIGHTENER] = 0.3f;  // the unit moves, the landmarks rest
+  EXPECT_GT(est.update(drift).values[kEyeSquintLeft], 0.3f);
+  for (int i = 0; i < 3 * static_cast<int>(BlendshapeEstimator::kNeutralFollowFrames); ++i) est.update(drift);
+  EXPECT_LT(est.update(drift).values[kEyeSquintLeft], 0.1f);
+  // With the mouth wide open (landmarks far outside their bands) it does not follow.
+  BlendshapeEstimator open_est = rested_on(s);
+  ft_state open = drift;
+  move(open, 56, 58, 0, 40);
+  move(open, 65, 67, 0, 35);
+  move(open, 8, 8, 0, 40);
+  for (int i = 0; i < 3 * static_cast<int>(BlendshapeEstimator::kNeutralFollowFrames); ++i) open_est.update(open);
+  EXPECT_GT(open_est.update(open).values[kEyeSquintLeft], 0.3f);
+}
+
 }  // namespace
 }  // namespace ft
