@@ -123,9 +123,19 @@ def test_vmc_bundles_decode_with_python_osc(tmp_path, listener):
     # first row, unless the sender thread skipped it): find that row.
     def rows_by_time(t0):
         return {round((int(r["timestamp_us"]) - t0) / 1e6, 3): r for r in rows}
+    # With evenly spaced timestamps a start one frame off still finds a row for
+    # almost every time, so the start is the one whose rows also carry the
+    # frames' translations.
+    def agreement(table):
+        score = 0
+        for msgs in frames:
+            row = table.get(round(msgs[0].params[0], 3))
+            tra = next((m.params for m in msgs if m.address == "/VMC/Ext/Tra/Pos"), None)
+            if row is not None and (tra is None) == (row["tracking"] != "2"):
+                score += 1 if tra is None else int(abs(tra[1] - float(row["tx_mm"]) / 1000) < 2e-6)
+        return score
     times = [round(m[0].params[0], 3) for m in frames]
-    by_time = max((rows_by_time(int(r["timestamp_us"])) for r in rows[:10]),
-                  key=lambda table: sum(t in table for t in times))
+    by_time = max((rows_by_time(int(r["timestamp_us"])) for r in rows[:10]), key=agreement)
     assert all(t in by_time for t in times)
     checked = 0
     for msgs in frames:
