@@ -10,6 +10,10 @@ set(FT_CLI_SOURCES
   cli/cmd_fit.cpp
   cli/cmd_synth.cpp
   cli/cmd_kernel_eval.cpp
+  cli/pose_labels.cpp
+  cli/kernel_config_args.cpp
+  cli/cmd_eval_pose.cpp
+  cli/cmd_learn_geometry.cpp
   cli/frame_source.cpp
   cli/cmd_mouse.cpp
   cli/state_csv_reader.cpp

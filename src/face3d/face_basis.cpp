@@ -17,7 +17,7 @@ Eigen::MatrixXd vertex_mean(const Eigen::MatrixXd& full, const std::array<int, 4
 
 }  // namespace
 
-FaceBasis::FaceBasis(CandideModel model) : model_(std::move(model)) {
+FaceBasis::FaceBasis(CandideModel model, const Eigen::Matrix3Xd& neutral_landmarks) : model_(std::move(model)) {
   if (model_.vertex_count() != kCandide3Vertices)
     throw Error(FT_ERR_BAD_MODEL, format("face model has %d vertices; the 68-point correspondence needs "
                                          "Candide-3 with %d", model_.vertex_count(), kCandide3Vertices));
@@ -50,6 +50,12 @@ FaceBasis::FaceBasis(CandideModel model) : model_(std::move(model)) {
                 kAnimRightEyeClosed);
 
   mean_lm_ = landmark_rows(mean_full_);
+  if (neutral_landmarks.cols() != 0) {
+    if (neutral_landmarks.cols() != kLandmarkCount || !neutral_landmarks.allFinite())
+      throw Error(FT_ERR_BAD_MODEL, format("landmark geometry: %d positions, expected %d finite ones",
+                                           static_cast<int>(neutral_landmarks.cols()), kLandmarkCount));
+    mean_lm_ = Eigen::Map<const Eigen::VectorXd>(neutral_landmarks.data(), 3 * kLandmarkCount);
+  }
   shape_lm_ = landmark_rows(shape_full_);
   anim_lm_ = landmark_rows(anim_full_);
   slide_mean_ = corner_slide_rows(mean_full_);

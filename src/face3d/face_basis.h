@@ -15,6 +15,9 @@
 // Because the closure units and AUV10 (upper lid raiser) move the same lids in
 // opposite directions, a fit can raise both and leave the lids where they were;
 // lid_closure_weights() turns the units into the lids' net closure instead.
+// The landmarks' neutral positions are learned from real faces
+// (landmark_geometry.h) unless the caller asks for Candide's own; the units
+// move them by the correspondence table's blends of the vertices' motion.
 // Requires: a Candide-3 model with 113 vertices and the units above.
 // Promises: throws ft::Error(FT_ERR_BAD_MODEL) naming what is missing.
 // Thread safety: immutable after construction.
@@ -28,6 +31,7 @@
 
 #include "face3d/candide_model.h"
 #include "face3d/correspondence.h"
+#include "face3d/landmark_geometry.h"
 
 namespace ft {
 
@@ -49,7 +53,10 @@ enum AnimationIndex : int {
 
 class FaceBasis {
  public:
-  explicit FaceBasis(CandideModel model);
+  // neutral_landmarks: where the 68 landmarks sit on the neutral face (3 x 68,
+  // model units; landmark_geometry.h); the default is the table learned from
+  // real faces, an empty matrix Candide-3's own vertices (candide_landmarks).
+  explicit FaceBasis(CandideModel model, const Eigen::Matrix3Xd& neutral_landmarks = shipped_neutral_landmarks());
 
   const CandideModel& model() const { return model_; }
   int shape_count() const { return static_cast<int>(shape_full_.cols()); }

@@ -28,7 +28,7 @@ constexpr double kMaxManeuverFading = 1e4;  // bounds the adaptive fading factor
 // assumed noise level neither hides motion nor raises false alarms.
 constexpr double kNoiseScaleRate = 0.05, kMinNoiseScale = 0.05, kMaxNoiseScale = 100.0;
 // Prior (cold start) standard deviations.
-constexpr double kShapePriorStd = 0.5, kAspectPriorStd = 0.08, kAnimationPriorStd = 0.5;
+constexpr double kAnimationPriorStd = 0.5;
 constexpr double kRotationPriorStdDeg = 10, kTranslationPriorStdMm = 30;
 // Constant-velocity model: a head is assumed still when found; a turn already
 // under way is picked up by the manoeuvre test (the rate boost). Free rates
@@ -95,8 +95,8 @@ void FaceKernel::reset_registration() {
   kept_shape_ = Eigen::VectorXd::Zero(L.shape_count + 2);
   kept_shape_.tail<2>().setOnes();
   kept_shape_cov_ = Eigen::MatrixXd::Zero(L.shape_count + 2, L.shape_count + 2);
-  kept_shape_cov_.diagonal().head(L.shape_count).setConstant(kShapePriorStd * kShapePriorStd);
-  kept_shape_cov_.diagonal().tail<2>().setConstant(kAspectPriorStd * kAspectPriorStd);
+  kept_shape_cov_.diagonal().head(L.shape_count).setConstant(config_.shape_prior_std * config_.shape_prior_std);
+  kept_shape_cov_.diagonal().tail<2>().setConstant(config_.aspect_prior_std * config_.aspect_prior_std);
   if (!tracking_) return;
   // Tracking goes on: the shape block starts again from the prior.
   const std::vector<int>& shape = shape_index_;
@@ -487,12 +487,16 @@ void FaceKernel::slide_far_mouth_corner() {
 KernelResult FaceKernel::process(const KernelInput& in) {
   if (have_timestamp_ && in.timestamp_us <= last_timestamp_us_)
     throw Error(FT_ERR_INVALID_ARGUMENT,
-                format("timestamp_us %lld is not after the previous frame's %lld", static_cast<long long>(in.timestamp_us),
-                       static_cast<long long>(last_timestamp_us_)));
+                format("timestamp_us %lld is not after the previous frame's %lld%s", static_cast<long long>(in.timestamp_us),
+                       static_cast<long long>(last_timestamp_us_),
+                       last_arrival_time_ ? " (that frame had timestamp_us = 0 and was stamped with its arrival time, "
+                                            "microseconds of a steady clock: give every frame a timestamp, or none)"
+                                          : ""));
   const double dt = have_timestamp_ ? std::min(kMaxFrameGapS, 1e-6 * static_cast<double>(in.timestamp_us - last_timestamp_us_))
                                     : kNominalFrameS;
   have_timestamp_ = true;
   last_timestamp_us_ = in.timestamp_us;
+  last_arrival_time_ = in.arrival_time;
   set_camera(in.image_width, in.image_height);
 
   Measurements m;

@@ -53,6 +53,7 @@ struct KernelInput {
   std::array<std::array<float, 2>, kLandmarkCount> points{};
   int image_width = 0, image_height = 0;
   int64_t timestamp_us = 0;  // must increase from frame to frame
+  bool arrival_time = false; // the caller gave no timestamp: timestamp_us is the arrival time (steady clock)
 };
 
 struct KernelConfig {
@@ -125,6 +126,10 @@ struct KernelConfig {
   double translation_rate_mm = 1.0;
   double animation_rate = 0.5;
   double shape_rate = 0.02;              // while registering
+  // Prior standard deviations of the person's shape before registration: the
+  // 14 shape units and the face's height and depth relative to its width.
+  double shape_prior_std = 0.5;
+  double aspect_prior_std = 0.08;
   // Constant-velocity model (docs/kernel.md, "Constant velocity"): each pose
   // coordinate keeps the zero-order random walk above (times
   // cv_pose_noise_fraction) and gains a rate driven by white acceleration
@@ -285,6 +290,7 @@ class FaceKernel {
   double noise_scale_ = 1.0;  // seen / assumed landmark noise variance (manoeuvre test only)
   bool have_timestamp_ = false;
   int64_t last_timestamp_us_ = 0;
+  bool last_arrival_time_ = false;  // the previous frame's timestamp was its arrival time
   // The person's shape survives a tracking loss (same person) until reset().
   Eigen::VectorXd kept_shape_;   // s and c
   Eigen::MatrixXd kept_shape_cov_;

@@ -24,15 +24,20 @@ int64_t steady_now_us() {
       .count();
 }
 
-Tracker::Tracker(const ft_config& config) : config_(config) {
+Tracker::Tracker(const ft_config& config, const Eigen::Matrix3Xd& neutral_landmarks,
+                 const std::function<void(KernelConfig&)>& adjust_kernel)
+    : config_(config) {
   // FT_THREADING_ASYNC is served by ft::FrameWorker around this class (src/capi
   // creates it): the Tracker itself always processes on the calling thread.
   std::memset(&published_, 0, sizeof(published_));
   published_.struct_size = sizeof(ft_state);
   std::memset(&stats_, 0, sizeof(stats_));
   stats_.struct_size = sizeof(ft_stats);
-  face_basis_ = std::make_unique<FaceBasis>(load_candide3(locate_model(config_.face_model_path, "candide3.wfm")));
-  kernel_ = std::make_unique<FaceKernel>(*face_basis_, KernelConfig::from(config_));
+  face_basis_ = std::make_unique<FaceBasis>(load_candide3(locate_model(config_.face_model_path, "candide3.wfm")),
+                                            neutral_landmarks);
+  KernelConfig kernel_config = KernelConfig::from(config_);
+  if (adjust_kernel) adjust_kernel(kernel_config);
+  kernel_ = std::make_unique<FaceKernel>(*face_basis_, kernel_config);
   landmarks_ = make_landmark_tracker(config_);
   // The landmark model's measured residuals are the image stage's noise (R of the EKF).
   for (size_t i = 0; i < image_sigma_iod_.size(); ++i) image_sigma_iod_[i] = landmarks_->residual_std_iod()[i];
@@ -65,10 +70,10 @@ void Tracker::push_frame(const ft_frame& frame) {
   validate_frame(frame);
   int64_t timestamp = resolve_timestamp(frame.timestamp_us);
   cv::Mat gray = to_gray(frame, gray_scratch_);
-  process_gray(gray, timestamp, ms_since(start));
+  process_gray(gray, timestamp, frame.timestamp_us == 0, ms_since(start));
 }
 
-void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, double convert_ms) {
+void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arrival_time, double convert_ms) {
   ft_state state = blank_state(timestamp_us);
   ft_stats frame_stats{};
   frame_stats.convert_ms = convert_ms;
@@ -85,6 +90,7 @@ void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, double con
     input.image_width = gray.cols;
     input.image_height = gray.rows;
     input.timestamp_us = timestamp_us;
+    input.arrival_time = arrival_time;
     kernel_->set_landmark_sigma_iod(image_sigma_iod_);
     fill_kernel(run_kernel(input, frame_stats), state);
   } else {
@@ -117,6 +123,7 @@ void Tracker::push_landmarks(const ft_landmarks& landmarks) {
   input.image_width = landmarks.image_width;
   input.image_height = landmarks.image_height;
   input.timestamp_us = resolve_timestamp(landmarks.timestamp_us);
+  input.arrival_time = landmarks.timestamp_us == 0;
   ft_stats frame_stats{};
   kernel_->set_landmark_sigma_iod(KernelConfig().landmark_sigma_iod);  // unknown origin: the default
   KernelResult result = run_kernel(input, frame_stats);

@@ -32,7 +32,11 @@ namespace ft {
 
 class Tracker {
  public:
-  explicit Tracker(const ft_config& config);
+  // For evaluations (eval-pose), not the C ABI: neutral_landmarks is the face
+  // model's landmark geometry (FaceBasis; default the shipped one) and
+  // adjust_kernel may change the kernel's settings after ft_config's.
+  explicit Tracker(const ft_config& config, const Eigen::Matrix3Xd& neutral_landmarks = shipped_neutral_landmarks(),
+                   const std::function<void(KernelConfig&)>& adjust_kernel = {});
   ~Tracker();
   Tracker(const Tracker&) = delete;
   Tracker& operator=(const Tracker&) = delete;
@@ -71,7 +75,8 @@ class Tracker {
 
  private:
   // Runs every stage after the image stage on one gray frame.
-  void process_gray(const cv::Mat& gray, int64_t timestamp_us, double convert_ms);
+  // arrival_time: the frame had no timestamp and was stamped on arrival.
+  void process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arrival_time, double convert_ms);
   void publish(ft_state& state, const ft_stats& frame_stats);
   int64_t resolve_timestamp(int64_t timestamp_us) const;
   // Runs the 3D kernel on landmarks (from ft_push_landmarks or the landmark

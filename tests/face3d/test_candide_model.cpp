@@ -85,7 +85,8 @@ TEST(FaceBasis, RefusesAModelThatIsNotCandide3) {
 }
 
 TEST(Correspondence, LandmarksSitWhereTheMarkupSays) {
-  ft::FaceBasis basis(ft::load_candide3(kModelPath));
+  // The correspondence table itself: Candide-3's own positions, not the learned ones.
+  ft::FaceBasis basis(ft::load_candide3(kModelPath), Eigen::Matrix3Xd(3, 0));
   Eigen::VectorXd s = Eigen::VectorXd::Zero(basis.shape_count()), a = Eigen::VectorXd::Zero(basis.animation_count());
   Eigen::Matrix3Xd lm = basis.landmarks(s, a);
   // iBUG runs from the subject's right (-X) to the left (+X) along the jaw.

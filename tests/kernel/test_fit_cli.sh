@@ -55,6 +55,24 @@ case "$case_name" in
     set +e; "$bin" fit --in "$out/none.csv" --out "$out/s.csv" --width 640 --height 480 2> "$out/err"; rc=$?; set -e
     [ "$rc" -ne 0 ] || fail "a missing input was accepted"
     ;;
+  fit_crlf_and_bad_cell)
+    # Python's csv module writes CRLF line endings: the same rows must fit the same.
+    "$bin" synth --out "$out/lm.csv" --scenario static --noise 1.0 --seed 1
+    head -31 "$out/lm.csv" > "$out/lf.csv"
+    sed 's/$/\r/' "$out/lf.csv" > "$out/crlf.csv"
+    grep -q $'\r$' "$out/crlf.csv" || fail "the CRLF copy has no CR"
+    "$bin" fit --in "$out/lf.csv" --out "$out/lf_states.csv" --width 640 --height 480 2> /dev/null
+    "$bin" fit --in "$out/crlf.csv" --out "$out/crlf_states.csv" --width 640 --height 480 2> "$out/err" ||
+      fail "CRLF refused: $(cat "$out/err")"
+    # (all columns but the last, the wall-clock latency)
+    cmp -s <(sed "s/,[^,]*$//" "$out/lf_states.csv") <(sed "s/,[^,]*$//" "$out/crlf_states.csv") ||
+      fail "CRLF gave other states than LF"
+    # A bad cell is reported with its line and column name (x5 is column 13).
+    awk -F, 'BEGIN { OFS = "," } NR == 3 { $13 = "oops" } { print }' "$out/lf.csv" > "$out/bad.csv"
+    set +e; "$bin" fit --in "$out/bad.csv" --out "$out/s.csv" --width 640 --height 480 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -ne 0 ] || fail "a bad cell was accepted"
+    grep -q "line 3, column x5: 'oops' is not a number" "$out/err" || fail "bad cell message: $(cat "$out/err")"
+    ;;
   kernel_eval_options)
     # --motion picks the models, --config sets KernelConfig fields by name,
     # and the ramp scenario's delay is reported.

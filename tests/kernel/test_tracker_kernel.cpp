@@ -113,3 +113,29 @@ TEST(TrackerKernel, PushFrameFitsTheModelToTheLandmarkStagesPoints) {
 }
 
 }  // namespace
+
+// A frame stamped with its arrival time (timestamp_us = 0) followed by one with a
+// small explicit timestamp: refused, and the message says why the earlier one is large.
+TEST(TrackerKernel, ATimestampBeforeAnArrivalStampedFrameSaysSo) {
+  cv::Mat img = cv::imread(kFace + ".jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(img.empty()) << kFace;
+  Handle h;
+  ASSERT_EQ(ft_create(nullptr, &h.t), FT_OK) << ft_last_error();
+  ft_landmarks lm;
+  ASSERT_TRUE(annotated(kFace + ".pts", img.cols, img.rows, lm));
+  lm.timestamp_us = 0;
+  ASSERT_EQ(ft_push_landmarks(h.t, &lm), FT_OK) << ft_tracker_error(h.t);
+  lm.timestamp_us = 41666;
+  EXPECT_EQ(ft_push_landmarks(h.t, &lm), FT_ERR_INVALID_ARGUMENT);
+  const std::string message = ft_tracker_error(h.t);
+  EXPECT_NE(message.find("is not after the previous frame's"), std::string::npos) << message;
+  EXPECT_NE(message.find("stamped with its arrival time"), std::string::npos) << message;
+  // Explicit timestamps throughout: the plain message.
+  Handle e;
+  ASSERT_EQ(ft_create(nullptr, &e.t), FT_OK);
+  lm.timestamp_us = 100000;
+  ASSERT_EQ(ft_push_landmarks(e.t, &lm), FT_OK);
+  lm.timestamp_us = 41666;
+  EXPECT_EQ(ft_push_landmarks(e.t, &lm), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(std::string(ft_tracker_error(e.t)).find("arrival"), std::string::npos) << ft_tracker_error(e.t);
+}

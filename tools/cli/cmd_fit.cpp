@@ -1,6 +1,7 @@
 // `facetrack fit`: runs the 3D kernel on landmarks from a CSV file (through the
 // public C ABI, ft_push_landmarks) and writes one ft_state row per frame.
-//   LM.csv: header, then frame,timestamp_us,x0,y0,...,x67,y67 (empty = missing)
+//   LM.csv: header, then frame,timestamp_us,x0,y0,...,x67,y67 (empty = missing);
+//   LF or CRLF line endings (Python's csv module writes CRLF).
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -11,26 +12,38 @@
 
 #include "cli/command.h"
 #include "cli/state_csv.h"
+#include "cli/state_csv_reader.h"
 #include "common/error.h"
 #include "facetrack.h"
 
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream in(line);
-  std::string cell;
-  while (std::getline(in, cell, ',')) out.push_back(cell);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
+// One line without its line ending (LF or CRLF); false at the end of the file.
+bool read_line(std::istream& in, std::string& line) {
+  if (!std::getline(in, line)) return false;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  return true;
 }
 
-float parse_coordinate(const std::string& cell, size_t line_no) {
+std::string column_name(const std::vector<std::string>& header, size_t column) {
+  return column < header.size() && !header[column].empty() ? header[column] : ft::format("%zu", column + 1);
+}
+
+float parse_coordinate(const std::string& cell, size_t line_no, const std::string& column) {
   if (cell.empty()) return NAN;
   char* end = nullptr;
   float v = std::strtof(cell.c_str(), &end);
   if (end == cell.c_str() || *end != '\0')
-    throw ft::cli::UsageError(ft::format("line %zu: '%s' is not a number", line_no, cell.c_str()));
+    throw ft::cli::UsageError(ft::format("line %zu, column %s: '%s' is not a number", line_no, column.c_str(), cell.c_str()));
+  return v;
+}
+
+int64_t parse_timestamp(const std::string& cell, size_t line_no, const std::string& column) {
+  char* end = nullptr;
+  const long long v = std::strtoll(cell.c_str(), &end, 10);
+  if (cell.empty() || *end != '\0')
+    throw ft::cli::UsageError(ft::format("line %zu, column %s: '%s' is not a whole number of microseconds", line_no,
+                                         column.c_str(), cell.c_str()));
   return v;
 }
 
@@ -56,12 +69,13 @@ int run_fit(int argc, char** argv) {
   if (!in) throw ft::Error(FT_ERR_IO, "cannot read " + args.get("--in"));
   ft::cli::StateCsvWriter out(args.get("--out"));
   std::string line;
-  std::getline(in, line);  // header
+  read_line(in, line);
+  const std::vector<std::string> header = ft::cli::split_cells(line);
   size_t line_no = 1, frames = 0, tracked = 0;
-  while (std::getline(in, line)) {
+  while (read_line(in, line)) {
     ++line_no;
     if (line.empty()) continue;
-    std::vector<std::string> cells = split(line);
+    std::vector<std::string> cells = ft::cli::split_cells(line);
     if (cells.size() != 2 + 2 * FT_LANDMARK_COUNT)
       throw ft::cli::UsageError(ft::format("line %zu: %zu columns, expected %d", line_no, cells.size(),
                                            2 + 2 * FT_LANDMARK_COUNT));
@@ -69,11 +83,12 @@ int run_fit(int argc, char** argv) {
     ft_landmarks_init(&lm);
     lm.image_width = static_cast<int32_t>(args.get_int("--width", 0));
     lm.image_height = static_cast<int32_t>(args.get_int("--height", 0));
-    lm.timestamp_us = std::strtoll(cells[1].c_str(), nullptr, 10);
-    for (int i = 0; i < FT_LANDMARK_COUNT; ++i) {
-      lm.points[i][0] = parse_coordinate(cells[static_cast<size_t>(2 + 2 * i)], line_no);
-      lm.points[i][1] = parse_coordinate(cells[static_cast<size_t>(3 + 2 * i)], line_no);
-    }
+    lm.timestamp_us = parse_timestamp(cells[1], line_no, column_name(header, 1));
+    for (int i = 0; i < FT_LANDMARK_COUNT; ++i)
+      for (int axis = 0; axis < 2; ++axis) {
+        const size_t column = static_cast<size_t>(2 + 2 * i + axis);
+        lm.points[i][axis] = parse_coordinate(cells[column], line_no, column_name(header, column));
+      }
     if (ft_push_landmarks(tracker, &lm) != FT_OK)
       throw ft::Error(FT_ERR_INVALID_ARGUMENT, ft::format("line %zu: %s", line_no, ft_tracker_error(tracker)));
     ft_state state;

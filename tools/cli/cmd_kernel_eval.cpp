@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli/command.h"
+#include "cli/kernel_config_args.h"
 #include "common/error.h"
 #include "common/model_locator.h"
 #include "kernel/kernel_evaluation.h"
@@ -28,48 +29,6 @@ ft::KernelConfig filter_config(const ft::KernelConfig& base, int motion, double 
   return config;
 }
 
-// --config KEY=VALUE[,KEY=VALUE...]: the filter settings an experiment may
-// change, by their KernelConfig names (bools as 0/1, counts truncated).
-void apply_config(ft::KernelConfig& c, const std::string& list) {
-  const std::map<std::string, double*> numbers = {
-      {"fading_alpha", &c.fading_alpha},
-      {"maneuver_gate_chi2", &c.maneuver_gate_chi2},
-      {"rotation_rate_deg", &c.rotation_rate_deg},
-      {"translation_rate_mm", &c.translation_rate_mm},
-      {"rotation_accel_deg", &c.rotation_accel_deg},
-      {"translation_accel_mm", &c.translation_accel_mm},
-      {"velocity_damping_s", &c.velocity_damping_s},
-      {"cv_pose_noise_fraction", &c.cv_pose_noise_fraction},
-      {"maneuver_rate_boost", &c.maneuver_rate_boost},
-      {"registration_shrink_tolerance", &c.registration_shrink_tolerance},
-      {"registration_change_tolerance", &c.registration_change_tolerance},
-      {"animation_rate", &c.animation_rate},
-      {"shape_rate", &c.shape_rate},
-      {"contour_noise_factor", &c.contour_noise_factor},
-      {"contour_normal_noise_factor", &c.contour_normal_noise_factor},
-      {"mouth_corner_far_slide", &c.mouth_corner_far_slide},
-      {"mouth_corner_blend", &c.mouth_corner_blend}};
-  const std::map<std::string, int*> counts = {{"registration_frames", &c.registration_frames},
-                                              {"registration_window", &c.registration_window}};
-  const std::map<std::string, bool*> flags = {{"fade_rates", &c.fade_rates},
-                                              {"rate_boost_needs_repeat", &c.rate_boost_needs_repeat}};
-  size_t start = 0;
-  while (start < list.size()) {
-    const size_t comma = std::min(list.find(',', start), list.size());
-    const std::string item = list.substr(start, comma - start);
-    start = comma + 1;
-    const size_t eq = item.find('=');
-    char* end = nullptr;
-    const double value = eq == std::string::npos ? 0 : std::strtod(item.c_str() + eq + 1, &end);
-    if (eq == std::string::npos || end == item.c_str() + eq + 1 || *end != '\0')
-      throw ft::cli::UsageError("--config wants KEY=NUMBER[,KEY=NUMBER...], got '" + item + "'");
-    const std::string key = item.substr(0, eq);
-    if (numbers.count(key)) *numbers.at(key) = value;
-    else if (flags.count(key)) *flags.at(key) = value != 0;
-    else if (counts.count(key)) *counts.at(key) = static_cast<int>(value);
-    else throw ft::cli::UsageError("--config: unknown setting '" + key + "'");
-  }
-}
 
 ft::KernelFigures run_one(const ft::FaceBasis& basis, const ft::SyntheticSpec& spec, const ft::KernelConfig& config) {
   auto frames = ft::make_synthetic_sequence(basis, spec);
@@ -403,7 +362,7 @@ int run_eval(int argc, char** argv) {
     base.alternating_updates = update == "alternating";
   }
   if (args.has("--gate")) base.maneuver_gate_chi2 = args.get_double("--gate", 0.0);
-  if (args.has("--config")) apply_config(base, args.get("--config"));
+  if (args.has("--config")) ft::cli::apply_kernel_config(base, args.get("--config"));
   const std::string motion = args.get("--motion", "both");
   if (motion != "zero" && motion != "cv" && motion != "both") throw ft::cli::UsageError("--motion wants zero, cv or both");
   std::vector<int> motions;

@@ -10,8 +10,6 @@
 
 namespace ft::cli {
 
-namespace {
-
 std::vector<std::string> split_cells(const std::string& line) {
   std::vector<std::string> cells;
   std::stringstream in(line);
@@ -20,8 +18,6 @@ std::vector<std::string> split_cells(const std::string& line) {
   if (!line.empty() && line.back() == ',') cells.emplace_back();
   return cells;
 }
-
-}  // namespace
 
 StateCsvReader::StateCsvReader(const std::string& path) : path_(path), in_(path) {
   if (!in_) throw Error(FT_ERR_IO, format("cannot read the states file '%s'", path.c_str()));

@@ -37,4 +37,7 @@ class StateCsvReader {
   size_t line_no_ = 1;
 };
 
+// The comma-separated cells of one CSV line (no quoting; a trailing comma is an empty last cell).
+std::vector<std::string> split_cells(const std::string& line);
+
 }  // namespace ft::cli

@@ -1,0 +1,27 @@
+#!/bin/sh
+# 5-fold cross-validation of the kernel's landmark geometry on real faces
+# (protocol and shipping rule: bench/kernel/pose_cv.txt).
+# usage: bench/kernel/pose_cv.sh BUILD_DIR MODE "CANDIDATE:FOCAL ..." [EXTRA eval-pose options]
+#   MODE detector|gt; CANDIDATE candide|positions|refined|level; FOCAL 450|1800|...
+#   (run from the project root; per-fold CSVs in BUILD_DIR/pose_cv)
+set -e
+BUILD=$1; MODE=$2; LIST=$3; shift 3
+FT="$BUILD/tools/facetrack"
+DEV=../shared/data/aflw2000/dev
+OUT="$BUILD/pose_cv"
+mkdir -p "$OUT"
+[ "$MODE" = gt ] && GT=--gt-landmarks || GT=
+TAG=$(echo "$*" | tr -c 'a-z0-9\n' '_')
+for cf in $LIST; do
+  c=${cf%:*}; f=${cf#*:}
+  for j in 0 1 2 3 4; do
+    if [ "$c" = candide ]; then g=candide; else
+      g="$OUT/$c.$j.txt"
+      [ -f "$g" ] || "$FT" learn-geometry --images $DEV --variant $c --folds 5 --fold $j --out "$g" > /dev/null
+    fi
+    "$FT" eval-pose --images $DEV --folds 5 --fold $j --geometry "$g" --focal $f $GT "$@" \
+      --out "$OUT/$c.$f.$MODE$TAG.$j.csv" > /dev/null
+  done
+  echo; echo "candidate $c, focal $f, $MODE${*:+ $*}, pooled held-out folds:"
+  python3 bench/kernel/pose_pool.py "$OUT/$c.$f.$MODE$TAG."?.csv
+done

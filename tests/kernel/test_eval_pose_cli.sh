@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# Real-face pose regression test (issue 22): `facetrack eval-pose` on six labelled
+# AFLW2000-3D faces (tests/data/aflw2000) must find them and keep the pose error
+# within bounds, with the labelled landmarks (the kernel alone) and with the own
+# detector; and eval-pose's bad input. The shipped geometry was learned on the
+# development half these faces come from: this guards against regressions, it is not
+# a held-out figure (those are in docs/kernel.md, "Real faces").
+# usage: test_eval_pose_cli.sh FACETRACK_BINARY DATA_DIR CASE
+set -euo pipefail
+bin="$1"; data="$2"; case_name="$3"
+out="$(mktemp -d)"; trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+# Fields of the "all" row: faces found MAE(yaw pitch roll mean) bias(yaw pitch roll) geodesic.
+all_row() { awk '$1 == "all" { print }' "$1"; }
+# Checks found == faces and the mean MAE and mean geodesic against bounds.
+check() {
+  local row; row="$(all_row "$1")"
+  [ -n "$row" ] || fail "no 'all' row: $(cat "$1")"
+  echo "$row" | awk -v mae="$2" -v geo="$3" '{ if ($2 != 6 || $3 != 6) exit 1; if ($8 > mae || $12 > geo) exit 2 }' ||
+    fail "bound missed (faces found MAE... geodesic; want 6 6, mean MAE <= $2, geodesic <= $3): $row"
+  echo "$row"
+}
+
+case "$case_name" in
+  labelled_landmarks)
+    "$bin" eval-pose --images "$data" --gt-landmarks --out "$out/poses.csv" --plot "$out/plot.png" > "$out/report"
+    check "$out/report" 4.5 8.0
+    [ "$(($(wc -l < "$out/poses.csv") - 1))" -eq 6 ] || fail "one CSV row per face"
+    [ -s "$out/plot.png" ] || fail "no plot"
+    # Candide-3's own landmark positions (the kernel before issue 22) are far worse here:
+    # the bound above can fail.
+    "$bin" eval-pose --images "$data" --gt-landmarks --geometry candide > "$out/candide"
+    all_row "$out/candide" | awk '{ exit !($8 > 5.0) }' || fail "Candide-3 geometry was not worse: $(all_row "$out/candide")"
+    ;;
+  own_detector)
+    # The four faces with |yaw| < 30 (one of the two turned faces is mis-fitted by the
+    # landmark stage, a detector matter, issue 23): at least three found, mean MAE <= 5.0,
+    # and better than with Candide-3's own landmark positions.
+    "$bin" eval-pose --images "$data" > "$out/report"
+    "$bin" eval-pose --images "$data" --geometry candide > "$out/candide"
+    row="$(awk '$1 == "[0,30]" { print }' "$out/report")"; old="$(awk '$1 == "[0,30]" { print $8 }' "$out/candide")"
+    echo "$row" | awk -v old="$old" '{ exit !($3 >= 3 && $8 <= 5.0 && $8 < old) }' ||
+      fail "own detector, |yaw| < 30: $row (Candide-3 geometry: mean MAE $old)"
+    echo "$row"
+    ;;
+  conventions)
+    # The same faces with the labels rewritten in facetrack.h's convention give the same geodesic error.
+    "$bin" eval-pose --images "$data" --gt-landmarks --frames 3 > "$out/aflw"
+    mkdir "$out/ft"; cp "$data"/*.jpg "$data"/*.pts "$out/ft/"
+    python3 - "$data/labels.csv" "$out/ft/labels.csv" <<'PY'
+import csv, math, sys
+import numpy as np
+def R(axis, a):
+    c, s = math.cos(a), math.sin(a)
+    return {0: np.array([[1, 0, 0], [0, c, -s], [0, s, c]]), 1: np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]),
+            2: np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])}[axis]
+rows = list(csv.reader(open(sys.argv[1])))
+w = csv.writer(open(sys.argv[2], "w", newline=""))  # CRLF, as Python writes by default
+w.writerow(rows[0])
+for r in rows[1:]:
+    y, p, ro = (math.radians(float(v)) for v in r[1:4])
+    m = R(0, -p) @ R(1, -y) @ R(2, -ro)  # the shared data's convention
+    # facetrack.h: m = Ry(yaw) Rx(-pitch) Rz(roll)
+    b = math.asin(max(-1, min(1, -m[1, 2]))); a = math.atan2(m[0, 2], m[2, 2]); c = math.atan2(m[1, 0], m[1, 1])
+    w.writerow([r[0]] + ["%.6f" % math.degrees(v) for v in (a, -b, c)] + r[4:])
+PY
+    "$bin" eval-pose --images "$out/ft" --gt-landmarks --frames 3 --convention facetrack > "$out/ftc"
+    ga="$(all_row "$out/aflw" | awk '{ print $12 }')"; gf="$(all_row "$out/ftc" | awk '{ print $12 }')"
+    [ "$ga" = "$gf" ] || fail "geodesic differs between conventions: $ga vs $gf"
+    ;;
+  bad_input)
+    set +e
+    "$bin" eval-pose --images "$out/none" > /dev/null 2> "$out/err"; rc=$?
+    [ "$rc" -ne 0 ] && grep -q "labels.csv" "$out/err" || fail "missing directory: exit $rc, $(cat "$out/err")"
+    mkdir "$out/bad"; cp "$data"/*.jpg "$out/bad/"
+    awk -F, 'BEGIN { OFS = "," } NR == 3 { $3 = "level" } { print }' "$data/labels.csv" > "$out/bad/labels.csv"
+    "$bin" eval-pose --images "$out/bad" > /dev/null 2> "$out/err"; rc=$?
+    [ "$rc" -ne 0 ] && grep -q "column pitch_deg: 'level' is not a number" "$out/err" || fail "bad cell: $(cat "$out/err")"
+    "$bin" eval-pose --images "$data" --convention sideways > /dev/null 2> "$out/err"; rc=$?
+    [ "$rc" -eq 2 ] || fail "--convention sideways: exit $rc"
+    "$bin" eval-pose --images "$data" --fold 7 --folds 5 > /dev/null 2>&1; rc=$?
+    [ "$rc" -eq 2 ] || fail "--fold 7 --folds 5: exit $rc"
+    set -e
+    ;;
+  *) fail "unknown case $case_name" ;;
+esac
+echo "ok $case_name"

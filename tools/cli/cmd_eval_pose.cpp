@@ -1,0 +1,252 @@
+// `facetrack eval-pose`: head pose against labelled real faces (docs/kernel.md,
+// "Real faces"). Per image a fresh tracker sees the image as K frames (or, with
+// --gt-landmarks, the labelled points K times: the 3D kernel alone); the last
+// state's rotation is compared with the label's.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <Eigen/Geometry>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cli/command.h"
+#include "cli/kernel_config_args.h"
+#include "cli/pose_labels.h"
+#include "common/error.h"
+#include "common/model_locator.h"
+#include "face3d/landmark_geometry.h"
+#include "landmarks/pts_io.h"
+#include "tracker/tracker.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using ft::cli::PoseConvention;
+
+constexpr const char* kUsage =
+    "usage: facetrack eval-pose --images DIR [--frames K] [--gt-landmarks] [--gt-source pts|labels]\n"
+    "                           [--plot FILE.png] [--out FILE.csv] [--convention aflw|facetrack]\n"
+    "                           [--geometry shipped|candide|FILE] [--folds N --fold J] [--focal F]\n"
+    "                           [--config KEY=V,...]\n"
+    "  DIR holds NAME.jpg and labels.csv (name,yaw_deg,pitch_deg,roll_deg,x0,y0,z0,...,z67).\n"
+    "  Each image is shown to a fresh tracker as K frames at 30 fps (default 30: the kernel has\n"
+    "  converged well before); the last frame's pose counts. --gt-landmarks feeds the labelled\n"
+    "  points to the 3D kernel instead (NAME.pts, 1-based, or with --gt-source labels the\n"
+    "  x,y of labels.csv). --convention: the labels' angles, aflw (default: AFLW2000-3D's,\n"
+    "  R = Rx(-pitch) Ry(-yaw) Rz(-roll) with x right, y up, z to the camera: yaw and roll\n"
+    "  opposite to facetrack.h) or facetrack (facetrack.h's). Errors are in the labels'\n"
+    "  convention. Bins by |yaw| [0,30] (30,60] (60,99]; 'all' = all three angles within +-99.\n"
+    "  --geometry: the kernel's landmark positions (shipped default, Candide-3's own, or a\n"
+    "  file from learn-geometry); --folds N --fold J evaluates only faces with index mod N = J.\n"
+    "  --focal: the camera's focal length in pixels (default 0 = the image width, the tracker's).\n"
+    "  --config: kernel settings by name, as kernel-eval's (experiments).\n";
+
+struct FaceResult {
+  Eigen::Vector3d truth = Eigen::Vector3d::Zero(), estimate = Eigen::Vector3d::Zero(), error = Eigen::Vector3d::Zero();
+  bool found = false;
+  double geodesic_deg = 0;
+};
+
+double wrap_deg(double d) { return std::remainder(d, 360.0); }
+
+double geodesic_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a.transpose() * b).angle() * 180.0 / M_PI;
+}
+
+// Runs K frames of one face through the tracker; true when it tracks a face at the end.
+class PoseRunner {
+ public:
+  PoseRunner(const Eigen::Matrix3Xd& geometry, int frames, float focal_px, const std::string& kernel_settings)
+      : tracker_(config_with(focal_px), geometry,
+                 [&](ft::KernelConfig& k) { if (!kernel_settings.empty()) ft::cli::apply_kernel_config(k, kernel_settings); }),
+        frames_(frames) {}
+
+  bool run_image(const cv::Mat& gray, ft_state& state) {
+    tracker_.reset();
+    ft_frame f;
+    ft_frame_init(&f);
+    f.data = gray.data;
+    f.width = gray.cols;
+    f.height = gray.rows;
+    f.stride = static_cast<int32_t>(gray.step);
+    f.format = FT_PIXEL_GRAY8;
+    for (int k = 0; k < frames_; ++k) {
+      f.timestamp_us = next_timestamp();
+      tracker_.push_frame(f);
+    }
+    state = tracker_.state();
+    return state.tracking == FT_TRACKING_TRACKING;
+  }
+
+  bool run_landmarks(const ft::Shape& points, int width, int height, ft_state& state) {
+    tracker_.reset();
+    ft_landmarks lm;
+    ft_landmarks_init(&lm);
+    lm.image_width = width;
+    lm.image_height = height;
+    for (int i = 0; i < FT_LANDMARK_COUNT; ++i) {
+      lm.points[i][0] = points[static_cast<size_t>(i)].x;
+      lm.points[i][1] = points[static_cast<size_t>(i)].y;
+    }
+    for (int k = 0; k < frames_; ++k) {
+      lm.timestamp_us = next_timestamp();
+      tracker_.push_landmarks(lm);
+    }
+    state = tracker_.state();
+    return state.tracking == FT_TRACKING_TRACKING;
+  }
+
+ private:
+  static ft_config config_with(float focal_px) {
+    ft_config c;
+    ft_config_init(&c);
+    c.focal_length_px = focal_px;
+    return c;
+  }
+  int64_t next_timestamp() { return timestamp_us_ += 33333; }
+
+  ft::Tracker tracker_;
+  int frames_;
+  int64_t timestamp_us_ = 0;
+};
+
+Eigen::Matrix3Xd geometry_from(const std::string& choice) {
+  if (choice == "shipped") return ft::shipped_neutral_landmarks();
+  if (choice == "candide") return Eigen::Matrix3Xd(3, 0);
+  return ft::read_landmark_geometry(choice);
+}
+
+struct BinStats {
+  int faces = 0, found = 0;
+  Eigen::Vector3d abs_sum = Eigen::Vector3d::Zero(), signed_sum = Eigen::Vector3d::Zero();
+  double geodesic_sum = 0;
+  void add(const FaceResult& r) {
+    ++faces;
+    if (!r.found) return;
+    ++found;
+    abs_sum += r.error.cwiseAbs();
+    signed_sum += r.error;
+    geodesic_sum += r.geodesic_deg;
+  }
+  void print(const char* name) const {
+    const double n = std::max(found, 1);
+    const Eigen::Vector3d mae = abs_sum / n, bias = signed_sum / n;
+    std::printf("%-9s %5d %5d %6.1f%%  %7.2f %7.2f %7.2f %7.2f   %+7.2f %+7.2f %+7.2f   %7.2f\n", name, faces, found,
+                100.0 * found / std::max(faces, 1), mae[0], mae[1], mae[2], mae.mean(), bias[0], bias[1], bias[2],
+                geodesic_sum / n);
+  }
+};
+
+void plot_scatter(const std::vector<FaceResult>& results, const std::string& path, const char* title) {
+  const int panel = 320, margin = 40, w = 3 * panel, h = panel + 30;
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  const char* axes[] = {"yaw", "pitch", "roll"};
+  const double range = 99;
+  for (int a = 0; a < 3; ++a) {
+    const int x0 = a * panel + margin, y0 = 20, size = panel - margin - 10;
+    auto to_px = [&](double t, double e) {
+      return cv::Point(x0 + static_cast<int>(size * (t + range) / (2 * range)),
+                       y0 + size - static_cast<int>(size * (std::clamp(e, -range, range) + range) / (2 * range)));
+    };
+    cv::rectangle(img, to_px(-range, -range), to_px(range, range), cv::Scalar(0, 0, 0), 1);
+    cv::line(img, to_px(-range, -range), to_px(range, range), cv::Scalar(160, 160, 160), 1, cv::LINE_AA);
+    for (const FaceResult& r : results)
+      if (r.found) cv::circle(img, to_px(r.truth[a], r.estimate[a]), 2, cv::Scalar(200, 60, 0), -1, cv::LINE_AA);
+    cv::putText(img, cv::format("%s: estimate vs label (deg, -99..99)", axes[a]), cv::Point(x0, y0 + size + 22),
+                cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
+  }
+  cv::putText(img, title, cv::Point(margin, 14), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
+  if (!cv::imwrite(path, img)) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot write the plot", path.c_str()));
+}
+
+int run_eval_pose(int argc, char** argv) {
+  ft::cli::Args args(argc, argv,
+                     {"--images", "--frames", "--plot", "--out", "--convention", "--geometry", "--gt-source", "--folds",
+                      "--fold", "--focal", "--config"},
+                     {"--gt-landmarks"});
+  if (args.has("--help")) {
+    std::printf("%s", kUsage);
+    return 0;
+  }
+  if (!args.has("--images")) throw ft::cli::UsageError(std::string("--images is required\n") + kUsage);
+  const std::string dir = args.get("--images");
+  const long frames = args.get_int("--frames", 30);
+  if (frames < 1 || frames > 10000) throw ft::cli::UsageError("--frames must be 1..10000");
+  const PoseConvention convention = ft::cli::pose_convention_from(args.get("--convention", "aflw"));
+  const bool gt = args.has("--gt-landmarks");
+  const std::string source = args.get("--gt-source", "pts");
+  if (source != "pts" && source != "labels") throw ft::cli::UsageError("--gt-source takes pts or labels");
+  const int folds = static_cast<int>(args.get_int("--folds", 0)), fold = static_cast<int>(args.get_int("--fold", 0));
+  if (folds < 0 || (folds > 0 && (fold < 0 || fold >= folds))) throw ft::cli::UsageError("--fold must be in 0..folds-1");
+
+  const std::vector<ft::cli::PoseLabel> labels = ft::cli::read_pose_labels((fs::path(dir) / "labels.csv").string());
+  const double focal = args.get_double("--focal", 0);
+  if (!(focal >= 0 && focal < 1e6)) throw ft::cli::UsageError("--focal must be 0 (= image width) or a focal length in pixels");
+  PoseRunner runner(geometry_from(args.get("--geometry", "shipped")), static_cast<int>(frames), static_cast<float>(focal),
+                    args.get("--config"));
+  std::vector<FaceResult> results;
+  std::ofstream csv;
+  if (args.has("--out")) {
+    csv.open(args.get("--out"));
+    if (!csv) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot write", args.get("--out").c_str()));
+    csv << "name,found,yaw_true,pitch_true,roll_true,yaw_est,pitch_est,roll_est,yaw_err,pitch_err,roll_err,geodesic_deg\n";
+  }
+  std::array<BinStats, 4> bins;  // |yaw| [0,30], (30,60], (60,99], all
+  for (size_t index = 0; index < labels.size(); ++index) {
+    const ft::cli::PoseLabel& label = labels[index];
+    if (!ft::cli::in_fold(index, folds, fold) || !ft::cli::within_protocol(label)) continue;
+    const std::string image_path = (fs::path(dir) / (label.name + ".jpg")).string();
+    cv::Mat gray = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
+    if (gray.empty()) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot read the image", image_path.c_str()));
+    ft_state state;
+    FaceResult r;
+    r.truth = label.angles_deg;
+    if (!gt) {
+      r.found = runner.run_image(gray, state);
+    } else {
+      ft::Shape points;
+      if (source == "pts") {
+        points = ft::read_pts((fs::path(dir) / (label.name + ".pts")).string());
+      } else {
+        for (int i = 0; i < ft::kShapePoints; ++i)
+          points[static_cast<size_t>(i)] = cv::Point2f(static_cast<float>(label.points(0, i)), static_cast<float>(label.points(1, i)));
+      }
+      r.found = runner.run_landmarks(points, gray.cols, gray.rows, state);
+    }
+    if (r.found) {
+      const Eigen::Matrix3d estimated = ft::cli::rotation_from_facetrack(state.rotation_deg);
+      r.estimate = ft::cli::angles_from_rotation(estimated, convention);
+      for (int a = 0; a < 3; ++a) r.error[a] = wrap_deg(r.estimate[a] - r.truth[a]);
+      r.geodesic_deg = geodesic_deg(estimated, ft::cli::rotation_from_angles(r.truth, convention));
+    }
+    const double yaw = std::abs(r.truth[0]);
+    bins[yaw <= 30 ? 0 : yaw <= 60 ? 1 : 2].add(r);
+    bins[3].add(r);
+    results.push_back(r);
+    if (csv.is_open())
+      csv << label.name << ',' << (r.found ? 1 : 0) << ',' << r.truth[0] << ',' << r.truth[1] << ',' << r.truth[2] << ','
+          << r.estimate[0] << ',' << r.estimate[1] << ',' << r.estimate[2] << ',' << r.error[0] << ',' << r.error[1]
+          << ',' << r.error[2] << ',' << r.geodesic_deg << '\n';
+  }
+  std::printf("eval-pose: %s, %s, %ld frames per image, labels in the %s convention\n", dir.c_str(),
+              gt ? (source == "pts" ? "labelled landmarks (NAME.pts)" : "labelled landmarks (labels.csv x,y)")
+                 : "own detector and landmarks",
+              frames, convention == PoseConvention::kAflw ? "aflw" : "facetrack");
+  std::printf("|yaw| bin faces found  share   MAE yaw   pitch    roll    mean    bias yaw   pitch    roll   geodesic\n");
+  const char* names[] = {"[0,30]", "(30,60]", "(60,99]", "all"};
+  for (size_t b = 0; b < bins.size(); ++b) bins[b].print(names[b]);
+  if (args.has("--plot")) {
+    plot_scatter(results, args.get("--plot"), gt ? "eval-pose, labelled landmarks" : "eval-pose, own detector");
+    std::printf("plot: %s\n", args.get("--plot").c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+FT_REGISTER_COMMAND("eval-pose", "head pose against labelled faces (AFLW2000-3D format): MAE, bias, geodesic per yaw bin",
+                    run_eval_pose);
