@@ -12,6 +12,18 @@ namespace ft {
 
 namespace {
 
+// Our landmark model's lids stay apart on a shut eye: the ZJU clips' shut
+// frames read a median 1 - r / n of 0.57 (EyeClosureMeter), open ones at most
+// 0.33. Chosen on five leave-two-subjects-out folds of subjects 1-10 (the
+// folds' threshold on 1 - r / n was 0.40 in four, 0.35 in one): FT_EYE_CLOSED_AT
+// (0.6) / 0.40 (bench/eyes/blinks_cv.txt). A new landmark model must re-run it.
+constexpr double kLandmarkModelEyeClosureGain = 1.5;
+// Its lid errors mostly move the lid pair together: on the clips' open frames
+// the closure scatters by 0.064-0.073 of the independent-error std (the
+// median of the five folds' scales, each the RMS of closure / std over the
+// other subjects' open frames; held-out coverage in bench/eyes/blinks_cv.txt).
+constexpr double kLandmarkModelEyeStdScale = 0.069;
+
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -76,6 +88,7 @@ void Tracker::push_frame(const ft_frame& frame) {
 void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arrival_time, double convert_ms) {
   ft_state state = blank_state(timestamp_us);
   ft_stats frame_stats{};
+  image_size_ = {gray.cols, gray.rows};
   frame_stats.convert_ms = convert_ms;
   LandmarkTiming timing;
   LandmarkResult landmarks = landmarks_->process(gray, &timing);
@@ -92,11 +105,13 @@ void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arriv
     input.timestamp_us = timestamp_us;
     input.arrival_time = arrival_time;
     kernel_->set_landmark_sigma_iod(image_sigma_iod_);
+    kernel_->set_eye_closure_source(kLandmarkModelEyeClosureGain, kLandmarkModelEyeStdScale);
     fill_kernel(run_kernel(input, frame_stats), state);
   } else {
     kernel_->landmarks_lost();
     state.shape_registered = kernel_->shape_registered() ? 1 : 0;  // the person is kept
   }
+  fill_eye_events(state);
   frame_stats.total_ms = convert_ms + timing.detect_ms + timing.landmarks_ms + frame_stats.kernel_ms;
   publish(state, frame_stats);
 }
@@ -124,12 +139,15 @@ void Tracker::push_landmarks(const ft_landmarks& landmarks) {
   input.image_height = landmarks.image_height;
   input.timestamp_us = resolve_timestamp(landmarks.timestamp_us);
   input.arrival_time = landmarks.timestamp_us == 0;
+  image_size_ = {landmarks.image_width, landmarks.image_height};
   ft_stats frame_stats{};
   kernel_->set_landmark_sigma_iod(KernelConfig().landmark_sigma_iod);  // unknown origin: the default
+  kernel_->set_eye_closure_source(1.0, 1.0);  // lids of unknown origin: taken to meet when shut
   KernelResult result = run_kernel(input, frame_stats);
   ft_state state = blank_state(input.timestamp_us);
   fill_kernel(result, state);
   fill_pushed_landmarks(result, input, state);
+  fill_eye_events(state);
   frame_stats.total_ms = frame_stats.kernel_ms;
   publish(state, frame_stats);
 }
@@ -150,6 +168,16 @@ void Tracker::fill_kernel(const KernelResult& result, ft_state& state) {
     state.confidence = 0.0f;
   }
   result.fill(state);
+}
+
+void Tracker::fill_eye_events(ft_state& state) const {
+  const std::array<EyeEvents, 2>& eyes = kernel_->eye_events();
+  for (size_t e = 0; e < 2; ++e) {
+    state.eye_closed_now[e] = eyes[e].closed_now ? 1 : 0;
+    state.blink_count[e] = eyes[e].count;
+    state.last_closure_start_us[e] = eyes[e].last_start_us;
+    state.last_closure_ms[e] = static_cast<float>(eyes[e].last_ms);
+  }
 }
 
 void Tracker::fill_pushed_landmarks(const KernelResult& result, const KernelInput& input, ft_state& state) {
@@ -183,11 +211,14 @@ bool Tracker::projected_mesh(std::vector<cv::Point2f>& vertices, std::vector<cv:
 void Tracker::publish(ft_state& state, const ft_stats& frame_stats) {
   state.latency_us = steady_now_us() - state.timestamp_us;
   if (state.latency_us < 0) state.latency_us = 0;  // caller timestamps on another clock
+  BlendshapeFrame blendshapes = blendshape_estimator_.update(state);
   ft_state_callback callback;
   void* user;
   {
     std::lock_guard<std::mutex> lock(publish_mutex_);
     published_ = state;
+    published_blendshapes_ = blendshapes;
+    published_image_size_ = image_size_;
     stats_.frames_processed++;
     stats_.convert_ms = frame_stats.convert_ms;
     stats_.detect_ms = frame_stats.detect_ms;
@@ -229,7 +260,9 @@ void Tracker::remove_observer(int id) {
 void Tracker::reset() {
   kernel_->reset();
   landmarks_->reset();
+  blendshape_estimator_.reset();
   std::lock_guard<std::mutex> lock(publish_mutex_);
+  published_blendshapes_ = BlendshapeFrame{};
   uint64_t index = published_.frame_index;
   std::memset(&published_, 0, sizeof(published_));
   published_.struct_size = sizeof(ft_state);
@@ -237,7 +270,22 @@ void Tracker::reset() {
   published_.camera_status = camera_status_.load();
 }
 
-void Tracker::reset_registration() { kernel_->reset_registration(); }
+void Tracker::reset_registration() {
+  kernel_->reset_registration();
+  blendshape_estimator_.reset();  // a new person: a new neutral face
+}
+
+void Tracker::recapture_neutral() { blendshape_estimator_.recapture_neutral(); }
+
+BlendshapeFrame Tracker::blendshapes() const {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  return published_blendshapes_;
+}
+
+std::array<int, 2> Tracker::image_size() const {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  return published_image_size_;
+}
 
 void Tracker::set_state_callback(ft_state_callback callback, void* user_data) {
   std::lock_guard<std::mutex> lock(publish_mutex_);
