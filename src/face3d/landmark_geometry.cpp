@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <Eigen/Dense>
 #include <Eigen/SVD>
@@ -115,10 +116,12 @@ Eigen::Matrix3Xd learn_neutral_landmarks(const std::vector<PosedLandmarks3d>& fa
     // were fitted to the 300-W mouth widths, docs/kernel.md "Table 3"), moved to
     // where the real faces' mouth sits: with the learned mouth points the
     // fitted mouth came out ~3 px narrower than annotated.
-    constexpr int kMouthFirst = 48;
-    const Eigen::Vector3d shift = placed.rightCols(kLandmarkCount - kMouthFirst).rowwise().mean() -
-                                  candide.rightCols(kLandmarkCount - kMouthFirst).rowwise().mean();
-    placed.rightCols(kLandmarkCount - kMouthFirst) = candide.rightCols(kLandmarkCount - kMouthFirst).colwise() + shift;
+    // The eyes likewise (their closure units were scaled on Candide-3's lids).
+    for (const auto& [first, count] : {std::pair<int, int>{48, 20}, {36, 6}, {42, 6}}) {
+      const Eigen::Vector3d shift =
+          placed.middleCols(first, count).rowwise().mean() - candide.middleCols(first, count).rowwise().mean();
+      placed.middleCols(first, count) = candide.middleCols(first, count).colwise() + shift;
+    }
     return placed;
   }
   // Kabsch: the rotation R minimising sum |R c_i - m_i|^2.
