@@ -61,8 +61,10 @@ cv::Size load_cascade(cv::CascadeClassifier& cascade, std::string path) {
 FaceDetector::FaceDetector(const DetectorOptions& options) : options_(options) {
   if (options_.cascade_path.empty()) options_.cascade_path = default_cascade_path();
   if (options_.min_face_px < 16) throw Error(FT_ERR_INVALID_ARGUMENT, "detector min_face_px must be >= 16");
-  if (!(options_.scale_step > 1.0 && options_.scale_step < 2.0) || !(options_.coarse_step < 2.0))
+  if (!(options_.scale_step > 1.0 && options_.scale_step < 2.0) || !(options_.coarse_step < 2.0) ||
+      !(options_.profile_step == 0.0 || (options_.profile_step > 1.0 && options_.profile_step < 2.0)))
     throw Error(FT_ERR_INVALID_ARGUMENT, "detector scale steps must be in (1, 2)");
+  if (options_.profile_min_face_px < 0) throw Error(FT_ERR_INVALID_ARGUMENT, "detector profile_min_face_px must be >= 0");
   window_ = load_cascade(cascade_, options_.cascade_path);
   if (!options_.profile_cascade_path.empty()) profile_window_ = load_cascade(profile_, options_.profile_cascade_path);
   cascade_name_ = std::filesystem::path(options_.cascade_path).filename().string();
@@ -152,11 +154,17 @@ std::vector<FaceBox> FaceDetector::search_profile(const cv::Mat& gray, const cv:
                                 static_cast<float>(r.width * inv), static_cast<float>(r.height * inv)),
                      0.0f, view});
   };
-  for (const cv::Rect& r : passes(profile_, small_)) add(r, kProfileCascadeView);
-  for (const cv::Rect& r : passes(profile_, flipped_))
+  for (const cv::Rect& r : profile_passes(small_)) add(r, kProfileCascadeView);
+  for (const cv::Rect& r : profile_passes(flipped_))
     add(cv::Rect(flipped_.cols - r.x - r.width, r.y, r.width, r.height), mirrored(kProfileCascadeView));
   std::sort(boxes.begin(), boxes.end(), [](const FaceBox& a, const FaceBox& b) { return a.box.area() > b.box.area(); });
   return boxes;
+}
+
+// One pass at profile_step, or the frontal search's passes when it is 0.
+std::vector<cv::Rect> FaceDetector::profile_passes(const cv::Mat& image) {
+  if (options_.profile_step > 0.0) return search_at(profile_, image, options_.profile_step);
+  return passes(profile_, image);
 }
 
 cv::Rect FaceDetector::near_region(const cv::Mat& gray, const cv::Rect& hint, float grow) const {
@@ -201,7 +209,12 @@ std::vector<FaceBox> FaceDetector::detect_tilted(const cv::Mat& gray, float roll
 
 std::vector<FaceBox> FaceDetector::detect_profile(const cv::Mat& gray, const cv::Rect* hint, float grow) {
   if (profile_.empty()) return {};
-  return near_then_whole(gray, hint, grow, [&](const cv::Rect& r, int m) { return search_profile(gray, r, m); });
+  // Around a hint the region is small and the hint's size sets the smallest face;
+  // over the whole frame the profile search's own smallest face does.
+  const cv::Rect whole(0, 0, gray.cols, gray.rows);
+  return near_then_whole(gray, hint, grow, [&](const cv::Rect& r, int m) {
+    return search_profile(gray, r, r == whole ? std::max(m, options_.profile_min_face_px) : m);
+  });
 }
 
 }  // namespace ft

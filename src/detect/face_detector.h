@@ -10,7 +10,7 @@
 // tilted by roll stands upright: the frontal cascade misses heads tilted by
 // more than about 15 degrees (docs/landmarks.md, "Tilted heads").
 // detect_profile() runs the optional profile cascade (options.profile_cascade_path)
-// on the same reduced image and on its mirror image: the cascade finds faces
+// on a reduced image (its own min face, profile_min_face_px) and on its mirror image: the cascade finds faces
 // turned one way, the mirror image the other way; each box says which way the
 // face is turned (FaceBox::view), so the landmark stage can pick the model
 // trained for that view (docs/landmarks.md, "Turned heads").
@@ -39,6 +39,14 @@ struct DetectorOptions {
   int min_neighbors = 3;
   std::string profile_cascade_path;  // empty = no profile search (detect_profile() finds nothing)
   int profile_min_neighbors = 3;
+  // The profile search's own smallest face over the whole frame (0 = min_face_px;
+  // never below it) and its one scale step (0 = the frontal search's
+  // coarse-then-fine passes). The profile cascade costs several times the
+  // frontal one per window and runs twice (image and mirror); both are faster
+  // when raised, and lose faces turned beyond 30 degrees, so the defaults keep
+  // the first round's search (bench/landmarks/turned_heads.txt, "Profile search speed").
+  int profile_min_face_px = 0;
+  double profile_step = 0.0;
 };
 
 // The default cascade: a frontal-face Haar cascade from opencv-data.
@@ -98,6 +106,7 @@ class FaceDetector {
   double reduce_region(const cv::Mat& gray, const cv::Rect& region, int min_face_px);
   std::vector<FaceBox> search_profile(const cv::Mat& gray, const cv::Rect& region, int min_face_px);
   std::vector<cv::Rect> passes(cv::CascadeClassifier& cascade, const cv::Mat& image);
+  std::vector<cv::Rect> profile_passes(const cv::Mat& image);
   std::vector<cv::Rect> search_at(cv::CascadeClassifier& cascade, const cv::Mat& image, double step);
   cv::Rect near_region(const cv::Mat& gray, const cv::Rect& hint, float grow) const;
   template <typename Search>

@@ -120,6 +120,11 @@ TEST(FaceDetector, RefusesAMissingCascadeAndBadOptions) {
   ft::DetectorOptions step;
   step.scale_step = 1.0;
   EXPECT_THROW(ft::FaceDetector{step}, ft::Error);
+  ft::DetectorOptions profile_step, profile_face;
+  profile_step.profile_step = 2.5;
+  profile_face.profile_min_face_px = -1;
+  EXPECT_THROW(ft::FaceDetector{profile_step}, ft::Error);
+  EXPECT_THROW(ft::FaceDetector{profile_face}, ft::Error);
 }
 
 }  // namespace
@@ -183,4 +188,34 @@ TEST(FaceDetector, ProfileSearchNearAHintAndWithoutAProfileCascade) {
   EXPECT_FALSE(frontal_only.has_profile());
   EXPECT_TRUE(frontal_only.detect_profile(f.image).empty());
   EXPECT_TRUE(d.detect_profile(cv::Mat(40, 40, CV_8UC1, cv::Scalar(128))).empty());  // smaller than a face
+}
+
+// The tracker's profile settings (a 1.5 times larger smallest face, the upright
+// search's two passes) and one pass at 1.1 still find the turned face on both
+// sides; a smallest face larger than the face keeps every whole-frame box at
+// least that size, while the search near a hint (sized by the hint) still finds it.
+TEST(FaceDetector, ProfileSearchWithItsOwnSmallestFaceAndStep) {
+  ft::DetectorOptions o;
+  o.profile_cascade_path = ft::default_profile_cascade_path();
+  o.profile_min_face_px = 90;
+  for (double step : {0.0, 1.1}) {
+    o.profile_step = step;
+    ft::FaceDetector d(o);
+    for (bool mirrored : {false, true}) {
+      ProfileFace f = profile_face(mirrored);
+      auto boxes = d.detect_profile(f.image);
+      ASSERT_FALSE(boxes.empty()) << (mirrored ? "mirrored" : "as it is") << ", step " << step;
+      EXPECT_TRUE(on_profile_face(boxes[0].box, f));
+      EXPECT_EQ(boxes[0].view, mirrored ? ft::FaceView::kNoseRight : ft::FaceView::kNoseLeft);
+    }
+  }
+  ProfileFace f = profile_face(false);
+  o.profile_step = 0.0;
+  o.profile_min_face_px = static_cast<int>(2.0f * f.truth_box.width);
+  ft::FaceDetector large(o);
+  for (const ft::FaceBox& b : large.detect_profile(f.image)) EXPECT_GE(b.box.width, o.profile_min_face_px - 1.0f);
+  const cv::Rect hint(f.truth_box);
+  auto near = large.detect_profile(f.image, &hint);
+  ASSERT_FALSE(near.empty());
+  EXPECT_TRUE(on_profile_face(near[0].box, f));
 }

@@ -18,7 +18,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
     "                                [--min-confidence C] [--lead-stages K] [--model-lead 0|1] [--mirror 0|1]\n"
-    "                                [--mirror-stages K] [--tilted 0|1] [--profile 0|1] [--profile-model MODEL]\n"
+    "                                [--mirror-stages K] [--tilted 0|1] [--profile 0|1] [--profile-model MODEL]\n"    "                                [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
     "  first, each placed by the model's detection lead, or with --model-lead 0 or none by the\n"
     "  cascade's first K stages, default 1, then the whole cascade from the mean shape aligned\n"
@@ -30,7 +30,7 @@ constexpr const char* kUsage =
     "  detector time on 640x480 frames made from the images; the tracking-mode time; the time of\n"
     "  each stage's steps and the share of its canvas it samples; with a profile model (the bundled\n"
     "  one unless --profile 0) the profile search's time on the same frames (the faces are fitted\n"
-    "  by the frontal model alone, as before).\n";
+    "  by the frontal model alone, as before); the profile search's settings as in `facetrack landmarks`.\n";
 
 using ft::cli::thread_cpu_ms;
 
@@ -171,7 +171,7 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 
 int run_bench(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--data", "--model", "--profile", "--profile-model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--model-lead", "--mirror", "--mirror-stages",
-                                  "--tilted"});
+                                  "--tilted", "--profile-neighbors", "--profile-min-face", "--profile-step"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -278,8 +278,10 @@ int run_bench(int argc, char** argv) {
               median(detect_ms), detector.options().min_face_px, detector.cascade_file_name().c_str());
   std::printf("detection ms on 640x480 mean %.2f  (%.2f)\n", mean(detect_cpu), mean(detect_ms));
   if (!profile_ms.empty())
-    std::printf("profile search ms on 640x480 %.2f  (%.2f)  both sides, mean %.2f, %s\n", median(profile_cpu),
-                median(profile_ms), mean(profile_cpu), detector_options.profile_cascade_path.c_str());
+    std::printf("profile search ms on 640x480 %.2f  (%.2f)  both sides, mean %.2f, min face %d px, step %.2f, %s\n",
+                median(profile_cpu), median(profile_ms), mean(profile_cpu),
+                std::max(detector_options.min_face_px, detector_options.profile_min_face_px),
+                detector_options.profile_step, detector_options.profile_cascade_path.c_str());
   print_stage_steps(*model, stage_steps);
   return 0;
 }

@@ -17,7 +17,7 @@ constexpr const char* kUsage =
     "                           [--mirror-stages K]"
     " [--tilted 0|1] [--init-from-pts]\n"
     "                           [--profile 0|1] [--profile-model MODEL] [--profile-from DEG] [--frontal-below DEG]\n"
-    "                           [--profile-neighbors N]"
+    "                           [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]"
     " [--views FILE.csv] IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
     "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
@@ -33,7 +33,10 @@ constexpr const char* kUsage =
     "  search, and a fit whose estimated yaw reaches --profile-from DEG (default 30) is fitted\n"
     "  again by the profile model, a profile fit below --frontal-below DEG (default 20) by the\n"
     "  frontal one. --views FILE.csv writes name,view,estimated_yaw_deg,confidence per face;\n"
-    "  --profile-neighbors N: the profile cascade's min_neighbors (default 3).\n"
+    "  --profile-neighbors N: the profile cascade's min_neighbors (default 3); --profile-min-face PX\n"
+    "  and --profile-step S: its smallest face over the whole image (default 0 = --min-face) and\n"
+    "  one pass at step S (default 0 = the upright search's two passes); faster, but they lose\n"
+    "  turned faces (bench/landmarks/turned_heads.txt).\n"
     "  --init-from-pts starts from the box of NAME.pts next to the\n"
     "  image instead of running the detector (protocol comparisons; no confidence test).\n";
 
@@ -51,7 +54,7 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

@@ -52,6 +52,11 @@ inline DetectorOptions detector_from_args(const Args& args, const SdmModel& mode
   o.coarse_step = args.get_double("--coarse-step", o.coarse_step);
   o.profile_min_neighbors = static_cast<int>(args.get_int("--profile-neighbors", o.profile_min_neighbors));
   if (o.profile_min_neighbors < 1) throw UsageError("--profile-neighbors must be at least 1");
+  o.profile_min_face_px = static_cast<int>(args.get_int("--profile-min-face", o.profile_min_face_px));
+  o.profile_step = args.get_double("--profile-step", o.profile_step);
+  if (o.profile_min_face_px < 0) throw UsageError("--profile-min-face must be >= 0 (0 = --min-face)");
+  if (!(o.profile_step == 0.0 || (o.profile_step > 1.0 && o.profile_step < 2.0)))
+    throw UsageError("--profile-step must be in (1, 2), or 0 for the upright search's two passes");
   return o;
 }
 
