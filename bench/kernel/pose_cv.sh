@@ -2,7 +2,10 @@
 # 5-fold cross-validation of the kernel's landmark geometry on real faces
 # (protocol and shipping rule: bench/kernel/pose_cv.txt).
 # usage: bench/kernel/pose_cv.sh BUILD_DIR MODE "CANDIDATE:FOCAL ..." [EXTRA eval-pose options]
-#   MODE detector|gt; CANDIDATE candide|positions|refined|level; FOCAL 450|1800|...
+#   MODE detector|gt; CANDIDATE candide|positions|refined|level|predicted; FOCAL 450|1800|...
+#   predicted: refined on the landmark model's own points (`facetrack landmarks` on the dev
+#   images, made once in BUILD_DIR/pose_cv/predicted_pts; each fold learns from its four
+#   training folds' predictions only)
 #   (run from the project root; per-fold CSVs in BUILD_DIR/pose_cv)
 set -e
 BUILD=$1; MODE=$2; LIST=$3; shift 3
@@ -17,7 +20,11 @@ for cf in $LIST; do
   for j in 0 1 2 3 4; do
     if [ "$c" = candide ]; then g=candide; else
       g="$OUT/$c.$j.txt"
-      [ -f "$g" ] || "$FT" learn-geometry --images $DEV --variant $c --folds 5 --fold $j --out "$g" > /dev/null
+      if [ "$c" = predicted ]; then
+        [ -d "$OUT/predicted_pts" ] || "$FT" landmarks --out "$OUT/predicted_pts" $DEV/*.jpg 2> /dev/null
+        learn="--variant refined --pts-dir $OUT/predicted_pts"
+      else learn="--variant $c"; fi
+      [ -f "$g" ] || "$FT" learn-geometry --images $DEV $learn --folds 5 --fold $j --out "$g" > /dev/null
     fi
     "$FT" eval-pose --images $DEV --folds 5 --fold $j --geometry "$g" --focal $f $GT "$@" \
       --out "$OUT/$c.$f.$MODE$TAG.$j.csv" > /dev/null

@@ -83,6 +83,26 @@ PY
     [ "$rc" -eq 2 ] || fail "--fold 7 --folds 5: exit $rc"
     set -e
     ;;
+  learn_pts_dir)
+    # learn-geometry --pts-dir: the 2D targets come from another folder (e.g. the landmark
+    # model's predictions). A copy of the labelled points gives the same table as the
+    # default; the points stretched 1.2 times vertically give another one (a shift alone
+    # is absorbed by the per-face fit); a folder without any NAME.pts is an error naming
+    # the missing annotations.
+    "$bin" learn-geometry --images "$data" --out "$out/labelled.txt" > /dev/null
+    mkdir "$out/same" "$out/moved" "$out/empty"; cp "$data"/*.pts "$out/same/"
+    for f in "$data"/*.pts; do
+      awk 'NF == 2 && $1 ~ /^[0-9.]+$/ { printf "%s %.3f\n", $1, $2 * 1.2; next } { print }' "$f" > "$out/moved/$(basename "$f")"
+    done
+    "$bin" learn-geometry --images "$data" --pts-dir "$out/same" --out "$out/same.txt" > /dev/null
+    "$bin" learn-geometry --images "$data" --pts-dir "$out/moved" --out "$out/moved.txt" > /dev/null
+    cmp -s <(grep -v '^#' "$out/labelled.txt") <(grep -v '^#' "$out/same.txt") || fail "--pts-dir with the same points gave another table"
+    ! cmp -s <(grep -v '^#' "$out/labelled.txt") <(grep -v '^#' "$out/moved.txt") || fail "--pts-dir with moved points gave the same table"
+    set +e
+    "$bin" learn-geometry --images "$data" --pts-dir "$out/empty" --out "$out/empty.txt" > /dev/null 2> "$out/err"; rc=$?
+    set -e
+    [ "$rc" -ne 0 ] && grep -q "2D annotations" "$out/err" || fail "--pts-dir without points: exit $rc, $(cat "$out/err")"
+    ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "ok $case_name"

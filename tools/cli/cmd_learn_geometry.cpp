@@ -20,15 +20,18 @@ namespace fs = std::filesystem;
 constexpr const char* kUsage =
     "usage: facetrack learn-geometry --images DIR [--out FILE.txt] [--cpp FILE.cpp]\n"
     "                                [--variant refined|positions|level] [--folds N --fold J]\n"
+    "                                [--pts-dir DIR]\n"
     "  Learns from every face of DIR/labels.csv with all angles within +-99 (with --folds:\n"
     "  every face NOT in fold J, index mod N = J, so eval-pose --folds N --fold J scores it on\n"
     "  held-out faces). positions: the mean real face's 3D landmarks (labels.csv), scaled and\n"
     "  moved onto Candide-3's; refined (default): those refined to match the hand-annotated\n"
     "  NAME.pts under each face's known pose; level: Candide-3's own landmarks turned to the\n"
-    "  real faces' level.\n";
+    "  real faces' level. --pts-dir DIR: refine on DIR/NAME.pts instead of the hand-annotated\n"
+    "  points (e.g. `facetrack landmarks`' predictions, so the geometry follows the landmark\n"
+    "  model's convention); a face without DIR/NAME.pts adds no 2D points.\n";
 
 int run_learn_geometry(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--images", "--out", "--cpp", "--variant", "--folds", "--fold"});
+  ft::cli::Args args(argc, argv, {"--images", "--out", "--cpp", "--variant", "--folds", "--fold", "--pts-dir"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -52,8 +55,9 @@ int run_learn_geometry(int argc, char** argv) {
     face.points = labels[i].points;
     face.points.row(1) *= -1.0;  // image y down -> y up (x right, z towards the camera already)
     face.rotation = ft::cli::rotation_from_angles(labels[i].angles_deg, ft::cli::PoseConvention::kAflw);
-    if (variant == ft::GeometryVariant::kRefinedOn2d) {
-      const ft::Shape pts = ft::read_pts((fs::path(args.get("--images")) / (labels[i].name + ".pts")).string());
+    const fs::path pts_path = fs::path(args.get("--pts-dir", args.get("--images"))) / (labels[i].name + ".pts");
+    if (variant == ft::GeometryVariant::kRefinedOn2d && (!args.has("--pts-dir") || fs::exists(pts_path))) {
+      const ft::Shape pts = ft::read_pts(pts_path.string());
       face.annotated.resize(2, ft::kShapePoints);
       for (int k = 0; k < ft::kShapePoints; ++k) face.annotated.col(k) = Eigen::Vector2d(pts[static_cast<size_t>(k)].x, -pts[static_cast<size_t>(k)].y);
     }
@@ -62,9 +66,10 @@ int run_learn_geometry(int argc, char** argv) {
   const ft::CandideModel model = ft::load_candide3(ft::locate_model(nullptr, "candide3.wfm"));
   const Eigen::Matrix3Xd positions = ft::learn_neutral_landmarks(faces, model, variant);
   const std::string comment =
-      ft::format("learn-geometry --variant %s on %zu faces of %s%s", variant_name.c_str(), faces.size(),
+      ft::format("learn-geometry --variant %s on %zu faces of %s%s%s", variant_name.c_str(), faces.size(),
                  fs::path(args.get("--images")).filename().string().c_str(),
-                 folds > 0 ? ft::format(" (all but fold %d of %d)", fold, folds).c_str() : "");
+                 folds > 0 ? ft::format(" (all but fold %d of %d)", fold, folds).c_str() : "",
+                 args.has("--pts-dir") ? ft::format(", 2D points of %s", fs::path(args.get("--pts-dir")).filename().string().c_str()).c_str() : "");
   if (args.has("--out")) ft::write_landmark_geometry(args.get("--out"), positions, comment);
   if (args.has("--cpp")) ft::write_landmark_geometry_cpp(args.get("--cpp"), positions, comment);
   const Eigen::Matrix3Xd candide = ft::candide_landmarks(model);
