@@ -22,6 +22,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "cli/command.h"
+#include "cli/frame_source.h"
 #include "common/error.h"
 #include "facetrack.h"
 #include "common/model_locator.h"
@@ -167,14 +168,8 @@ Clip load_and_track(const fs::path& labels_path, const ft_config& config, bool r
     if (it == decoded_of_tag.end() || it->second < 0 || it->second >= static_cast<int>(video.size()))
       throw ft::Error(FT_ERR_IO, clip.name + ": tag frame " + std::to_string(f.tag) + " has no decoded frame");
     const cv::Mat& bgr = video[static_cast<size_t>(it->second)];
-    ft_frame frame;
-    ft_frame_init(&frame);
-    frame.data = bgr.data;
-    frame.width = bgr.cols;
-    frame.height = bgr.rows;
-    frame.stride = static_cast<int32_t>(bgr.step);
-    frame.format = FT_PIXEL_BGR24;
-    frame.timestamp_us = (static_cast<int64_t>(clip.frames.size()) + 1) * kFrameUs;
+    const ft_frame frame =
+        ft::cli::frame_view(bgr, FT_PIXEL_BGR24, (static_cast<int64_t>(clip.frames.size()) + 1) * kFrameUs);
     check(ft_push_frame(tracker, &frame), tracker, "processing a frame");
     ft_state s;
     s.struct_size = sizeof(s);

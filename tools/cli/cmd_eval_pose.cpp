@@ -14,6 +14,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli/command.h"
+#include "cli/frame_source.h"
 #include "cli/kernel_config_args.h"
 #include "cli/pose_labels.h"
 #include "common/error.h"
@@ -67,17 +68,7 @@ class PoseRunner {
 
   bool run_image(const cv::Mat& gray, ft_state& state) {
     tracker_.reset();
-    ft_frame f;
-    ft_frame_init(&f);
-    f.data = gray.data;
-    f.width = gray.cols;
-    f.height = gray.rows;
-    f.stride = static_cast<int32_t>(gray.step);
-    f.format = FT_PIXEL_GRAY8;
-    for (int k = 0; k < frames_; ++k) {
-      f.timestamp_us = next_timestamp();
-      tracker_.push_frame(f);
-    }
+    for (int k = 0; k < frames_; ++k) tracker_.push_frame(ft::cli::frame_view(gray, FT_PIXEL_GRAY8, next_timestamp()));
     state = tracker_.state();
     return state.tracking == FT_TRACKING_TRACKING;
   }

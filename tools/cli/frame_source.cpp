@@ -18,17 +18,21 @@
 
 namespace ft::cli {
 
+ft_frame frame_view(const cv::Mat& image, int32_t pixel_format, int64_t timestamp_us) {
+  ft_frame f;
+  ft_frame_init(&f);
+  f.data = image.data;
+  f.width = image.cols;
+  f.height = image.rows;
+  f.stride = static_cast<int32_t>(image.step[0]);
+  f.format = pixel_format;
+  f.timestamp_us = timestamp_us;
+  return f;
+}
+
 namespace {
 
-void set_view(InputFrame& out) {
-  ft_frame_init(&out.frame);
-  out.frame.data = out.bgr.data;
-  out.frame.width = out.bgr.cols;
-  out.frame.height = out.bgr.rows;
-  out.frame.stride = static_cast<int32_t>(out.bgr.step[0]);
-  out.frame.format = FT_PIXEL_BGR24;
-  out.frame.timestamp_us = out.capture_us;
-}
+void set_view(InputFrame& out) { out.frame = frame_view(out.bgr, FT_PIXEL_BGR24, out.capture_us); }
 
 // Sleeps ms milliseconds unless a signal handler runs meanwhile (Ctrl-C in
 // `track` and `mouse`, whose handlers end the loop): then asks to stop waiting.

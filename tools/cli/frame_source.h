@@ -30,6 +30,10 @@
 
 namespace ft::cli {
 
+// A view of an 8-bit image (gray or BGR, any row step) for ft_push_frame; the
+// image must outlive the push.
+ft_frame frame_view(const cv::Mat& image, int32_t pixel_format, int64_t timestamp_us);
+
 struct InputFrame {
   cv::Mat bgr;              // the image, 8-bit BGR
   ft_frame frame{};         // a view of bgr for ft_push_frame (timestamp: see above)
