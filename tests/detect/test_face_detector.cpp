@@ -213,7 +213,7 @@ TEST(FaceDetector, ProfileSearchWithItsOwnSmallestFaceAndStep) {
   o.profile_step = 0.0;
   o.profile_min_face_px = static_cast<int>(2.0f * f.truth_box.width);
   ft::FaceDetector large(o);
-  for (const ft::FaceBox& b : large.detect_profile(f.image)) EXPECT_GE(b.box.width, o.profile_min_face_px - 1.0f);
+  for (const ft::FaceBox& b : large.detect_profile(f.image)) EXPECT_GE(b.box.width, static_cast<float>(o.profile_min_face_px) - 1.0f);
   const cv::Rect hint(f.truth_box);
   auto near = large.detect_profile(f.image, &hint);
   ASSERT_FALSE(near.empty());
