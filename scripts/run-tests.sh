@@ -9,7 +9,10 @@ build="${1:-build}"
 jobs="${JOBS:-2}"
 fuzz_seconds="${FT_FUZZ_SECONDS:-30}"
 
-step() { printf '\n=== %s\n' "$*"; }
+# Each step prints the seconds since the script started, so a CI log shows
+# which stage the run's time went to.
+start_s=$SECONDS
+step() { printf '\n=== [%ds] %s\n' "$((SECONDS - start_s))" "$*"; }
 
 step "release build: full suite"
 ctest --no-tests=error --test-dir "$build" -j"$jobs" --output-on-failure --timeout 900
