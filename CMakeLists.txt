@@ -23,7 +23,7 @@ if(FT_SANITIZE)
   add_link_options(-fsanitize=${FT_SANITIZE})
 endif()
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect videoio calib3d face)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs objdetect videoio calib3d face dnn)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBV4L2 REQUIRED IMPORTED_TARGET libv4l2)

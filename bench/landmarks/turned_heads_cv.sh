@@ -4,7 +4,9 @@
 #   Trains the profile model of each fold into WORK_DIR (kept: an existing foldJ.ftlm is reused),
 #   runs `facetrack landmarks` for every candidate on all dev faces with each fold's model,
 #   prints the by-|yaw| table of the pooled held-out faces (foldJ's model on fold J only), and
-#   the face-free crops each candidate accepts. Candidates: A B C D E F (default all but F).
+#   the face-free crops each candidate accepts. Candidates: A-F (Haar profile cascade; default
+#   A-E) and G, H (the CNN detector; turned_heads.txt, third round).
+#   BASELINE (default A) is the candidate the others are paired against.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
 CANDIDATES=${*:-A B C D E}
@@ -29,14 +31,16 @@ for j in 0 1; do  # fold J's images, linked
   done
 done
 [ -d "$WORK/background" ] || python3 "$ROOT/bench/detect/background_crops.py" "$W300" "$WORK/background" > /dev/null
-args_of() {
+args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G-H the third's
   case $1 in
-    A) echo "--profile 0" ;;
-    B) echo "--profile-from 40 --frontal-below 25" ;;
-    C) echo "--profile-from 30 --frontal-below 20" ;;
-    D) echo "--profile-from 55 --frontal-below 25" ;;
-    E) echo "--profile-from 999 --frontal-below 25" ;;
-    F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2" ;;  # as run (B + min_neighbors 2)
+    A) echo "--profile 0 --cnn 0" ;;
+    B) echo "--profile-from 40 --frontal-below 25 --cnn 0" ;;
+    C) echo "--profile-from 30 --frontal-below 20 --cnn 0" ;;
+    D) echo "--profile-from 55 --frontal-below 25 --cnn 0" ;;
+    E) echo "--profile-from 999 --frontal-below 25 --cnn 0" ;;
+    F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2 --cnn 0" ;;  # as run (B + min_neighbors 2)
+    G) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0" ;;
+    H) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 1" ;;
   esac
 }
 for c in $CANDIDATES; do
@@ -56,10 +60,11 @@ for c in $CANDIDATES; do
   python3 "$HERE/aflw_yaw.py" "$pooled" --data "$DEV" | tail -n +2
   echo "face-free crops accepted: $crops of $((2 * $(find "$WORK/background" -name '*.png' | wc -l))) (both fold models)"
 done
-if [ -d "$WORK/pred_A" ]; then
+BASE=${BASELINE:-A}
+if [ -d "$WORK/pred_$BASE" ]; then
   for c in $CANDIDATES; do
-    [ "$c" = A ] && continue
-    echo "## paired against A: $c"
-    python3 "$HERE/aflw_yaw.py" "$WORK/pred_A" "$WORK/pred_$c" --data "$DEV" | grep paired
+    [ "$c" = "$BASE" ] && continue
+    echo "## paired against $BASE: $c"
+    python3 "$HERE/aflw_yaw.py" "$WORK/pred_$BASE" "$WORK/pred_$c" --data "$DEV" | grep paired
   done
 fi

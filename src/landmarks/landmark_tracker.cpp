@@ -54,15 +54,22 @@ std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config) 
   }
   auto model = std::make_shared<const SdmModel>(load_model(path));
   DetectorOptions detector = detector_options_for(*model, config.detector_path, config.min_face_px);
+  // The bundled CNN detector for turned heads, where it is installed; without
+  // it the profile cascade searches for them.
+  CnnDetectorOptions cnn;
+  cnn.model_path = locate_model(nullptr, kDefaultCnnDetectorModel);
   // The bundled profile model, where it is installed next to the frontal one.
   std::shared_ptr<const SdmModel> profile;
   const std::string profile_path = locate_model(nullptr, kDefaultProfileModel);
   if (!profile_path.empty()) {
     profile = std::make_shared<const SdmModel>(load_model(profile_path));
-    detector.profile_cascade_path = cascade_path_for(profile->detector_cascade);
-    if (detector.profile_cascade_path.empty()) profile.reset();  // opencv-data without the profile cascade
+    if (cnn.model_path.empty()) {
+      detector.profile_cascade_path = cascade_path_for(profile->detector_cascade);
+      if (detector.profile_cascade_path.empty()) profile.reset();  // opencv-data without the profile cascade
+    }
   }
-  return std::make_unique<LandmarkTracker>(model, detector, config.min_confidence, config.landmark_views, profile);
+  return std::make_unique<LandmarkTracker>(model, detector, config.min_confidence, config.landmark_views, profile,
+                                           cnn.model_path.empty() ? nullptr : &cnn);
 }
 
 Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face) {
@@ -147,6 +154,50 @@ DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegress
   return out;
 }
 
+namespace {
+
+// The views a CNN box is fitted in, in turn.
+constexpr FaceView kCnnBoxViews[] = {FaceView::kFrontal, FaceView::kNoseLeft, FaceView::kNoseRight};
+
+// The accepted fit of highest confidence over the views, or none.
+DetectionFit best_view_fit(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
+                           float min_confidence, const BoxFitMode& mode, DetectionFit tally) {
+  for (FaceView view : kCnnBoxViews) {
+    if (!regressors.has(view)) continue;
+    FitResult fit = fit_in_view(regressors, view, gray, start_for_points_box(regressors, view, points_box),
+                                [&](SdmRegressor& r, const cv::Mat& image, const Shape& start) {
+                                  return r.fit_restarted(image, start, mode.lead_stages, mode.model_lead);
+                                });
+    if (!tally.first) tally.first = fit;
+    if (!is_finite(fit.shape) || fit.confidence < min_confidence) continue;
+    if (!tally.accepted || fit.confidence > tally.accepted->confidence) {
+      tally.accepted = fit;
+      tally.view = view;
+    }
+  }
+  return tally;
+}
+
+}  // namespace
+
+DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
+                                   float min_confidence, const BoxFitMode& mode) {
+  DetectionSearch out;
+  const auto start = std::chrono::steady_clock::now();
+  for (const CnnFace& f : detector.detect(gray)) out.boxes.push_back(f.face);
+  out.search_ms = ms_between(start, std::chrono::steady_clock::now());
+  for (size_t i = 0; i < out.boxes.size() && out.fit.tried < kMaxDetectionCandidates; ++i) {
+    ++out.fit.tried;
+    out.fit = best_view_fit(regressors, gray, out.boxes[i].box, min_confidence, mode, out.fit);
+    if (out.fit.accepted) {
+      out.fit.accepted_box = static_cast<int>(i);
+      out.boxes[i].view = out.fit.view;
+      break;
+    }
+  }
+  return out;
+}
+
 ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
                                 float min_confidence, const ViewSwitch& rule) {
   if (regressors.profile == nullptr) return current;
@@ -164,13 +215,14 @@ ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat&
 
 LandmarkTracker::LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector,
                                  float min_confidence, int views_when_tracking,
-                                 std::shared_ptr<const SdmModel> profile_model)
+                                 std::shared_ptr<const SdmModel> profile_model, const CnnDetectorOptions* cnn)
     : model_(model),
       regressor_(model),
       detector_(detector),
       min_confidence_(min_confidence),
       mirror_when_tracking_(views_when_tracking >= 2) {
-  if (profile_model && detector_.has_profile()) profile_regressor_.emplace(profile_model);
+  if (profile_model && (detector_.has_profile() || cnn != nullptr)) profile_regressor_.emplace(profile_model);
+  if (cnn != nullptr) cnn_.emplace(*cnn);
 }
 
 void LandmarkTracker::reset() {
@@ -193,12 +245,13 @@ std::optional<FitResult> LandmarkTracker::track_accepted(const cv::Mat& gray, co
   return now.fit;
 }
 
-// Detection mode: one search of the cycle (upright, profile, tilted one way,
-// upright, profile, tilted the other way; without a profile model the
-// profile entries are left out), its boxes fitted in their views.
+// Detection mode: one search of the cycle (upright, turned, tilted one way,
+// upright, turned, tilted the other way; the turned entries are the CNN
+// detector's, else the profile cascade's, and are left out without either
+// search), its boxes fitted in their views.
 std::optional<FitResult> LandmarkTracker::detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
                                                           std::chrono::steady_clock::time_point since) {
-  const bool profile = profile_regressor_.has_value();
+  const bool profile = profile_regressor_.has_value() || cnn_.has_value();
   const int count = profile ? kTrackerSearchCount : kTrackerRollCount;
   const int entry = next_search_ % count;
   next_search_ = (entry + 1) % count;
@@ -207,7 +260,8 @@ std::optional<FitResult> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   const cv::Rect* hint = last_box_ ? &*last_box_ : nullptr;
   DetectionSearch search;
   if (profile && kTrackerSearches[entry].profile) {
-    search = detect_profile_and_fit(detector_, regressors(), gray, hint, min_confidence_, mode);
+    search = cnn_ ? detect_cnn_and_fit(*cnn_, regressors(), gray, min_confidence_, mode)
+                  : detect_profile_and_fit(detector_, regressors(), gray, hint, min_confidence_, mode);
   } else {
     const float roll = profile ? kTrackerSearches[entry].roll : kTrackerRolls[entry];
     search = detect_and_fit(detector_, regressor_, gray, roll, hint, min_confidence_, mode);

@@ -18,7 +18,8 @@
 // found within two frames); a profile box is fitted by the profile model in its
 // view, the tracked face keeps the model of its view from frame to frame, and
 // hands over to the other model when its estimated yaw crosses the thresholds
-// of ViewSwitch (switch_view_if_turned). LandmarkResult.visible marks the
+// of ViewSwitch (switch_view_if_turned). With the CNN detector the turned-head
+// search is the CNN's (detect_cnn_and_fit), with or without a profile model. LandmarkResult.visible marks the
 // points the turned head hides (visibility.h).
 // Requires: a loaded model and detector (constructed by the caller).
 // Promises: LandmarkResult.points are finite; when found is false they are
@@ -37,6 +38,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "detect/cnn_face_detector.h"
 #include "detect/face_detector.h"
 #include "facetrack.h"
 #include "landmarks/sdm_regressor.h"
@@ -64,8 +66,12 @@ class LandmarkTracker {
   // profile_model (may be null): the model for turned heads (FaceView), found
   // by the detector's profile search (detector.profile_cascade_path) and
   // handed over to by switch_view_if_turned.
+  // cnn (may be null): the CNN face detector's options; with it, the turned-head
+  // entries of the search cycle run detect_cnn_and_fit instead of the profile
+  // cascade (about 12 ms against 90 on a 640x480 frame).
   LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector, float min_confidence,
-                  int views_when_tracking = 1, std::shared_ptr<const SdmModel> profile_model = nullptr);
+                  int views_when_tracking = 1, std::shared_ptr<const SdmModel> profile_model = nullptr,
+                  const CnnDetectorOptions* cnn = nullptr);
 
   LandmarkResult process(const cv::Mat& gray, LandmarkTiming* timing = nullptr);
   void reset();  // forget the face: the next frame detects anew
@@ -86,6 +92,7 @@ class LandmarkTracker {
   std::optional<SdmRegressor> profile_regressor_;
   FaceView view_ = FaceView::kFrontal;
   FaceDetector detector_;
+  std::optional<CnnFaceDetector> cnn_;
   float min_confidence_;
   bool mirror_when_tracking_;
   std::optional<Shape> previous_;
@@ -160,6 +167,15 @@ DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, 
 // the fit of its boxes by the profile model (nothing without one).
 DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
                                        const cv::Rect* hint, float min_confidence, const BoxFitMode& mode);
+
+// The CNN detector's boxes (CnnFaceDetector: best score first, at most
+// kMaxDetectionCandidates), each fitted in every view there is a model for
+// (frontal; with a profile model both profile views too, from
+// start_for_points_box): the box says nothing about which way the head is
+// turned. Of the first box with an accepted fit, the fit with the highest
+// confidence is the face.
+DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
+                                   float min_confidence, const BoxFitMode& mode);
 
 // The hand-over between the views (docs/landmarks.md, "Turned heads"): a
 // frontal fit whose estimated yaw (estimated_yaw_deg) reaches profile_from_deg

@@ -1,5 +1,6 @@
 #include "landmarks/view_fit.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/core.hpp>
@@ -69,6 +70,22 @@ Shape start_for_box(const ViewRegressors& regressors, const FaceBox& box) {
   Shape s = mirror_shape(shape_in_face_box(box_shape, box), 0);
   const float shift = 2.0f * box.box.x + box.box.width;
   for (auto& p : s) p.x += shift;
+  return s;
+}
+
+Shape start_for_points_box(const ViewRegressors& regressors, FaceView view, const cv::Rect2f& points_box) {
+  const Shape& box_shape = regressors.of(view).model().box_shape;
+  const cv::Rect2f span = bounding_box(box_shape);  // in detector-box widths
+  const float width = points_box.width / std::max(span.width, 1e-3f);
+  const cv::Point2f centre(points_box.x + 0.5f * points_box.width, points_box.y + 0.5f * points_box.height);
+  const cv::Point2f span_centre(span.x + 0.5f * span.width, span.y + 0.5f * span.height);
+  const cv::Rect2f box(centre.x - width * span_centre.x, centre.y - width * span_centre.y, width, width);
+  Shape s = shape_in_box(box_shape, box);
+  if (!flipped_view(view)) return s;
+  // The model's shape faces the other way: mirror it about the box's centre
+  // (mirror_shape(s, 0) maps x to -1 - x and swaps left and right points).
+  s = mirror_shape(s, 0);
+  for (auto& p : s) p.x += 2.0f * centre.x + 1.0f;
   return s;
 }
 

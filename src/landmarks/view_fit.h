@@ -62,6 +62,11 @@ FitResult fit_in_view(const ViewRegressors& regressors, FaceView view, const cv:
 // shape mapping (for the mirrored profile view: mirrored).
 Shape start_for_box(const ViewRegressors& regressors, const FaceBox& box);
 
+// The start shape for a box that frames the 68 points themselves (a
+// CnnFaceDetector box, not a cascade's): the view's model's start shape scaled
+// so that its points span the box's width, centred on the box.
+Shape start_for_points_box(const ViewRegressors& regressors, FaceView view, const cv::Rect2f& points_box);
+
 // A tracking-mode fit in a view: the view's model's reference aligned to `previous`.
 FitResult track_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& previous);
 

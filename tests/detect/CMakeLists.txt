@@ -1,1 +1,2 @@
 ft_add_gtest(test_face_detector SOURCES test_face_detector.cpp LABELS detect)
+ft_add_gtest(test_cnn_face_detector SOURCES test_cnn_face_detector.cpp LABELS detect)

@@ -138,17 +138,9 @@ struct ProfileFace {
 };
 
 ProfileFace profile_face(bool mirrored) {
-  const std::string face = std::string(FT_TEST_DATA_DIR) + "/aflw_image02615";
-  ProfileFace f;
-  f.image = cv::imread(face + ".jpg", cv::IMREAD_GRAYSCALE);
-  EXPECT_FALSE(f.image.empty());
-  ft::Shape truth = ft::read_pts(face + ".pts");
-  if (mirrored) {
-    cv::flip(f.image, f.image, 1);
-    truth = ft::mirror_shape(truth, f.image.cols);
-  }
-  f.truth_box = ft::bounding_box(truth);
-  return f;
+  const ft::test::AnnotatedFace a = ft::test::annotated_test_face("aflw_image02615", mirrored);
+  EXPECT_FALSE(a.image.empty());
+  return {a.image, ft::bounding_box(a.truth)};
 }
 
 ft::FaceDetector make_profile_detector() {

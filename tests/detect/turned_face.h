@@ -1,4 +1,4 @@
-// The test face (tests/data/lfpw_image_0001) turned about the image centre so
+// Test faces with their annotation. turned_test_face: the test face (tests/data/lfpw_image_0001) turned about the image centre so
 // that its eye line lies at `roll` (x right, y down: positive turns x towards
 // y), with its annotation turned the same way: a tilted head with known
 // landmarks, for the detector's and the landmark tracker's tilted searches.
@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "landmarks/pts_io.h"
+#include "landmarks/shape.h"
 
 namespace ft::test {
 
@@ -30,6 +31,23 @@ inline TurnedFace turned_test_face(float roll) {
   if (!img.empty()) cv::warpAffine(img, out.image, m, img.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   for (auto& p : out.truth) p = {m(0, 0) * p.x + m(0, 1) * p.y + m(0, 2), m(1, 0) * p.x + m(1, 1) * p.y + m(1, 2)};
   return out;
+}
+
+// A face of the test data (tests/data/NAME.jpg + NAME.pts) in gray, as it is or
+// mirrored left-right with its annotation (the left/right points swapped).
+struct AnnotatedFace {
+  cv::Mat image;
+  Shape truth;
+};
+
+inline AnnotatedFace annotated_test_face(const std::string& name, bool mirrored = false) {
+  const std::string base = std::string(FT_TEST_DATA_DIR) + "/" + name;
+  AnnotatedFace f{cv::imread(base + ".jpg", cv::IMREAD_GRAYSCALE), read_pts(base + ".pts")};
+  if (mirrored && !f.image.empty()) {
+    cv::flip(f.image, f.image, 1);
+    f.truth = mirror_shape(f.truth, f.image.cols);
+  }
+  return f;
 }
 
 }  // namespace ft::test

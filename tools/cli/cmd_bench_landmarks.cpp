@@ -19,6 +19,7 @@ constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
     "                                [--min-confidence C] [--lead-stages K] [--model-lead 0|1] [--mirror 0|1]\n"
     "                                [--mirror-stages K] [--tilted 0|1] [--profile 0|1] [--profile-model MODEL]\n"    "                                [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
+    "                                [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
     "  first, each placed by the model's detection lead, or with --model-lead 0 or none by the\n"
     "  cascade's first K stages, default 1, then the whole cascade from the mean shape aligned\n"
@@ -30,7 +31,8 @@ constexpr const char* kUsage =
     "  detector time on 640x480 frames made from the images; the tracking-mode time; the time of\n"
     "  each stage's steps and the share of its canvas it samples; with a profile model (the bundled\n"
     "  one unless --profile 0) the profile search's time on the same frames (the faces are fitted\n"
-    "  by the frontal model alone, as before); the profile search's settings as in `facetrack landmarks`.\n";
+    "  by the frontal model alone, as before); the profile search's settings as in `facetrack landmarks`.\n"
+    "  With the CNN face detector (the bundled one unless --cnn 0; --cnn-model, --cnn-score) its time too.\n";
 
 using ft::cli::thread_cpu_ms;
 
@@ -171,7 +173,7 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 
 int run_bench(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--data", "--model", "--profile", "--profile-model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--model-lead", "--mirror", "--mirror-stages",
-                                  "--tilted", "--profile-neighbors", "--profile-min-face", "--profile-step"});
+                                  "--tilted", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -192,6 +194,9 @@ int run_bench(int argc, char** argv) {
   ft::FaceDetector detector(detector_options);
   ft::SdmRegressor regressor(model);
   std::vector<double> profile_ms, profile_cpu;
+  // The CNN detector (the bundled one unless --cnn 0), timed on the same frames.
+  std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args);
+  std::vector<double> cnn_ms, cnn_cpu;
   std::vector<double> errors, confidence;
   std::vector<double> fit_ms, fit_cpu, lead_ms, lead_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
   std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
@@ -210,6 +215,11 @@ int run_bench(int argc, char** argv) {
       Timer t_profile;
       detector.detect_profile(vga);
       t_profile.stop_into(profile_ms, profile_cpu);
+    }
+    if (cnn) {
+      Timer t_cnn;
+      cnn->detect(vga);
+      t_cnn.stop_into(cnn_ms, cnn_cpu);
     }
     // Detection mode as the tracker runs it (boxes largest first, the first accepted fit;
     // tilted searches if no upright box is accepted), timed for the accepted box's fit alone.
@@ -282,6 +292,10 @@ int run_bench(int argc, char** argv) {
                 median(profile_cpu), median(profile_ms), mean(profile_cpu),
                 std::max(detector_options.min_face_px, detector_options.profile_min_face_px),
                 detector_options.profile_step, detector_options.profile_cascade_path.c_str());
+  if (!cnn_ms.empty())
+    std::printf("CNN detector ms on 640x480   %.2f  (%.2f)  mean %.2f, %dx%d input, %s\n", median(cnn_cpu), median(cnn_ms),
+                mean(cnn_cpu), ft::CnnFaceDetector::kInputSize, ft::CnnFaceDetector::kInputSize,
+                ft::kDefaultCnnDetectorModel);
   print_stage_steps(*model, stage_steps);
   return 0;
 }

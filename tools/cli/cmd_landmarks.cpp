@@ -17,7 +17,8 @@ constexpr const char* kUsage =
     "                           [--mirror-stages K]"
     " [--tilted 0|1] [--init-from-pts]\n"
     "                           [--profile 0|1] [--profile-model MODEL] [--profile-from DEG] [--frontal-below DEG]\n"
-    "                           [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]"
+    "                           [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
+    "                           [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--haar-profile 0|1]"
     " [--views FILE.csv] IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
     "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
@@ -37,6 +38,9 @@ constexpr const char* kUsage =
     "  and --profile-step S: its smallest face over the whole image (default 0 = --min-face) and\n"
     "  one pass at step S (default 0 = the upright search's two passes); faster, but they lose\n"
     "  turned faces (bench/landmarks/turned_heads.txt).\n"
+    "  When the upright search finds no face, the CNN face detector (--cnn 1, the default: the\n"
+    "  bundled face_detector_mnv3.onnx or --cnn-model; --cnn-score S its least score, default 0.2)\n"
+    "  searches next, its boxes fitted in every view; then the profile cascade (--haar-profile 0: not).\n"
     "  --init-from-pts starts from the box of NAME.pts next to the\n"
     "  image instead of running the detector (protocol comparisons; no confidence test).\n";
 
@@ -54,7 +58,7 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -82,6 +86,8 @@ int run_landmarks(int argc, char** argv) {
   if (profile_model && detector_options.profile_cascade_path.empty())
     throw ft::Error(FT_ERR_NOT_FOUND, "the profile model's cascade " + profile_model->detector_cascade + " is not installed");
   ft::FaceDetector detector(detector_options);
+  std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args);
+  const ft::cli::TurnedSearch turned{cnn.get(), args.get_int("--haar-profile", 1) != 0};
   ft::SdmRegressor regressor(model);
   std::optional<ft::SdmRegressor> profile;
   if (profile_model) profile.emplace(profile_model);
@@ -114,7 +120,7 @@ int run_landmarks(int argc, char** argv) {
       }
     } else {
       ft::cli::StillDetection found = ft::cli::detect_still(detector, regressor, gray, tilted, min_confidence, mode,
-                                                                 profile ? &*profile : nullptr, rule);
+                                                                 profile ? &*profile : nullptr, rule, turned);
       if (found.boxes == 0) {
         std::fprintf(stderr, "%s: no face found\n", path.c_str());
         continue;

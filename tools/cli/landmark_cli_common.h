@@ -34,6 +34,19 @@ inline std::shared_ptr<const SdmModel> load_profile_model(const Args& args) {
   return std::make_shared<const SdmModel>(load_model(path));
 }
 
+// The CNN face detector for turned heads: --cnn 0|1 (default 1: the bundled
+// face_detector_mnv3.onnx, if installed), --cnn-model PATH, --cnn-score S (its
+// min_score, default 0.2). Null with --cnn 0 or when no model is found.
+inline std::unique_ptr<CnnFaceDetector> cnn_detector_from_args(const Args& args) {
+  if (args.get_int("--cnn", 1) == 0) return nullptr;
+  CnnDetectorOptions o;
+  o.model_path = args.get("--cnn-model");
+  o.min_score = static_cast<float>(args.get_double("--cnn-score", o.min_score));
+  if (!(o.min_score >= 0.0f && o.min_score <= 1.0f)) throw UsageError("--cnn-score must be in 0..1");
+  if (o.model_path.empty() && locate_model(nullptr, kDefaultCnnDetectorModel).empty()) return nullptr;
+  return std::make_unique<CnnFaceDetector>(o);
+}
+
 // The hand-over rule between the views: --profile-from DEG, --frontal-below DEG.
 inline ViewSwitch view_switch_from_args(const Args& args) {
   ViewSwitch rule;
@@ -99,9 +112,16 @@ struct StillDetection {
   int boxes = 0;
 };
 
+// The searches for turned heads after the upright one: the CNN detector (may be
+// null) and the profile cascade (with a profile model), in that order.
+struct TurnedSearch {
+  CnnFaceDetector* cnn = nullptr;
+  bool haar_profile = true;
+};
+
 inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, bool tilted,
                                    float min_confidence, const BoxFitMode& mode, SdmRegressor* profile = nullptr,
-                                   const ViewSwitch& rule = {}) {
+                                   const ViewSwitch& rule = {}, const TurnedSearch& turned = {}) {
   StillDetection out;
   const ViewRegressors regressors{&regressor, profile};
   auto take = [&](const DetectionSearch& search) {
@@ -114,13 +134,14 @@ inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regress
     out.accepted_box = search.boxes[static_cast<size_t>(search.fit.accepted_box)];
     return true;
   };
-  // Upright, then profile (with a profile model), then tilted each way.
+  // Upright, then the CNN detector, then profile (with a profile model), then tilted each way.
   bool found = take(detect_and_fit(detector, regressor, gray, kSearchRolls[0], nullptr, min_confidence, mode));
-  if (!found && profile != nullptr)
+  if (!found && turned.cnn != nullptr) found = take(detect_cnn_and_fit(*turned.cnn, regressors, gray, min_confidence, mode));
+  if (!found && profile != nullptr && turned.haar_profile)
     found = take(detect_profile_and_fit(detector, regressors, gray, nullptr, min_confidence, mode));
   for (int i = 1; !found && tilted && i < kSearchRollCount; ++i)
     found = take(detect_and_fit(detector, regressor, gray, kSearchRolls[i], nullptr, min_confidence, mode));
-  if (found && profile != nullptr) {
+  if (found && profile != nullptr) {  // the CNN's fit is in its best view already; a frontal one may still hand over
     ViewedFit now = switch_view_if_turned(regressors, gray, {*out.fit.accepted, out.fit.view}, min_confidence, rule);
     out.fit.accepted = now.fit;
     out.fit.view = now.view;
