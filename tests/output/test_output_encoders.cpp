@@ -247,18 +247,19 @@ TEST(Blendshapes, NeutralReadsZeroAndTheJawOpenReadsHigh) {
 // 100-pixel inter-ocular distance), so that every landmark measure is defined.
 ft_state face_state() {
   ft_state s = tracked_state();
-  auto put = [&](int i, float x, float y) {
-    s.landmarks[i][0] = 300 + x;
-    s.landmarks[i][1] = 200 + y;
+  // Double arguments, so the integer offsets below convert without a narrowing warning.
+  auto put = [&](int i, double x, double y) {
+    s.landmarks[i][0] = static_cast<float>(300 + x);
+    s.landmarks[i][1] = static_cast<float>(200 + y);
   };
-  for (int i = 0; i <= 16; ++i) put(i, -70 + 8.75f * i, 20 + 60 * std::sin(static_cast<float>(M_PI) * i / 16));
+  for (int i = 0; i <= 16; ++i) put(i, -70 + 8.75 * i, 20 + 60 * std::sin(M_PI * i / 16));
   for (int i = 0; i < 5; ++i) put(17 + i, -45 + 9 * i, -25), put(22 + i, 9 + 9 * i, -25);
   for (int i = 0; i < 6; ++i) put(36 + i, -50 + 6 * i, 0), put(42 + i, 20 + 6 * i, 0);
   put(45, 50, 0);
   for (int i = 27; i <= 35; ++i) put(i, -8 + 2 * (i - 27), 10 + 4 * (i - 27));
   put(33, 0, 45);
-  for (int i = 48; i <= 54; ++i) put(i, -25 + 50 * (i - 48) / 6.0f, 60 - (i == 48 || i == 54 ? 2 : 0));
-  for (int i = 55; i <= 59; ++i) put(i, 25 - 50 * (i - 54) / 6.0f, 72);
+  for (int i = 48; i <= 54; ++i) put(i, -25 + 50 * (i - 48) / 6.0, 60 - (i == 48 || i == 54 ? 2 : 0));
+  for (int i = 55; i <= 59; ++i) put(i, 25 - 50 * (i - 54) / 6.0, 72);
   for (int i = 60; i <= 67; ++i) put(i, -20 + 5 * (i - 60), i < 65 ? 63 : 65);
   put(62, 0, 64);
   put(66, 0, 65);
