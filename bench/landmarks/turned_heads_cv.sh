@@ -6,7 +6,9 @@
 #   prints the by-|yaw| table of the pooled held-out faces (foldJ's model on fold J only), and
 #   the face-free crops each candidate accepts. Candidates: A-F (Haar profile cascade; default
 #   A-E) and G, H (the CNN detector; turned_heads.txt, third round).
-#   BASELINE (default A) is the candidate the others are paired against.
+#   BASELINE (default A) is the candidate the others are paired against. PROFILE_DETECTOR (default
+#   "--detector haarcascade_profileface.xml") is what the fold models' box mapping is fitted to;
+#   candidate I: PROFILE_DETECTOR="--cnn-detector models/face_detector_mnv3.onnx" in a WORK of its own.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
 CANDIDATES=${*:-A B C D E}
@@ -14,7 +16,7 @@ HERE=$(cd "$(dirname "$0")" && pwd); ROOT=$(cd "$HERE/../.." && pwd)
 FT="$BUILD/tools/facetrack"; DEV="$ROOT/../shared/data/aflw2000/dev"; W300="$ROOT/../shared/data/faces300w/train"
 SETTINGS="--stages 4 --augment 20 --lambda 0.5 --iods 24,48,56,64 --cells 3,4,4,3 --rank 40 --pca-dims 32
   --small-starts 6 --descriptor rootsift --shape-prior 0.02 --prior-every-stage --photometric 0.75
-  --one-view --detector haarcascade_profileface.xml"
+  --one-view ${PROFILE_DETECTOR:---detector haarcascade_profileface.xml}"
 mkdir -p "$WORK"
 for j in 0 1; do
   if [ ! -f "$WORK/fold$j.ftlm" ]; then
@@ -41,6 +43,7 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2 --cnn 0" ;;  # as run (B + min_neighbors 2)
     G) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0" ;;
     H) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 1" ;;
+    I) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0" ;;  # G's search, fold models fitted to the CNN (PROFILE_DETECTOR)
   esac
 }
 for c in $CANDIDATES; do

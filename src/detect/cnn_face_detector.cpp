@@ -22,8 +22,19 @@ constexpr float kStd[3] = {0.229f, 0.224f, 0.225f};
 constexpr int kMapSize = CnnFaceDetector::kInputSize / 4;
 constexpr float kRadiusScale = 0.5f * CnnFaceDetector::kInputSize;
 
+// The configured path as it is; a bare file name that is not there is looked
+// up in the model search path too (so `--cnn-detector face_detector_mnv3.onnx` works).
+std::string model_file(const std::string& configured) {
+  if (configured.empty()) return locate_model(nullptr, kDefaultCnnDetectorModel);
+  std::error_code ec;
+  const std::filesystem::path given(configured);
+  if (std::filesystem::exists(given, ec) || given.has_parent_path()) return configured;
+  const std::string found = locate_model(nullptr, configured.c_str());
+  return found.empty() ? configured : found;
+}
+
 cv::dnn::Net load_net(const std::string& configured) {
-  const std::string path = locate_model(configured.empty() ? nullptr : configured.c_str(), kDefaultCnnDetectorModel);
+  const std::string path = model_file(configured);
   if (path.empty()) throw Error(FT_ERR_NOT_FOUND, format("face detector model %s not found", kDefaultCnnDetectorModel));
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))

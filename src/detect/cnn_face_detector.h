@@ -31,6 +31,13 @@ namespace ft {
 // The bundled detector's file name, found through the model search path.
 constexpr const char* kDefaultCnnDetectorModel = "face_detector_mnv3.onnx";
 
+// Whether a landmark model's detector name (SdmModel::detector_cascade) names a
+// CNN detector model rather than a cascade: its box mapping was then fitted to
+// CnnFaceDetector's boxes (`facetrack train --cnn-detector`).
+inline bool is_cnn_detector_name(const std::string& name) {
+  return name.size() > 5 && name.compare(name.size() - 5, 5, ".onnx") == 0;
+}
+
 // Where the 68 points lie relative to the network's square (centre cx, cy, side
 // s): their bounding box is centred at (cx, cy + dy * s) and is `width` * s wide.
 // Medians over the 936 shared AFLW2000 dev faces the network finds: 0.184 and
@@ -42,7 +49,7 @@ struct CnnBoxCalibration {
 };
 
 struct CnnDetectorOptions {
-  std::string model_path;   // empty = the bundled model (model search path)
+  std::string model_path;   // empty = the bundled model; a bare file name is also looked up in the model search path
   float min_score = 0.2f;   // a face-centre score below this is no face
   int max_faces = 3;
   CnnBoxCalibration calibration;

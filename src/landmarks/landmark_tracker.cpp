@@ -1,5 +1,6 @@
 #include "landmarks/landmark_tracker.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iterator>
@@ -54,22 +55,20 @@ std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config) 
   }
   auto model = std::make_shared<const SdmModel>(load_model(path));
   DetectorOptions detector = detector_options_for(*model, config.detector_path, config.min_face_px);
-  // The bundled CNN detector for turned heads, where it is installed; without
-  // it the profile cascade searches for them.
-  CnnDetectorOptions cnn;
-  cnn.model_path = locate_model(nullptr, kDefaultCnnDetectorModel);
-  // The bundled profile model, where it is installed next to the frontal one.
+  // The bundled profile model, where it is installed next to the frontal one,
+  // found by the profile cascade. (The CNN detector is not used by default:
+  // bench/landmarks/turned_heads.txt, third round.)
   std::shared_ptr<const SdmModel> profile;
   const std::string profile_path = locate_model(nullptr, kDefaultProfileModel);
   if (!profile_path.empty()) {
     profile = std::make_shared<const SdmModel>(load_model(profile_path));
-    if (cnn.model_path.empty()) {
+    if (!is_cnn_detector_name(profile->detector_cascade))
       detector.profile_cascade_path = cascade_path_for(profile->detector_cascade);
-      if (detector.profile_cascade_path.empty()) profile.reset();  // opencv-data without the profile cascade
-    }
+    // Without its search (opencv-data without the profile cascade, or a profile
+    // model fitted to the CNN's boxes) the model is of no use.
+    if (detector.profile_cascade_path.empty()) profile.reset();
   }
-  return std::make_unique<LandmarkTracker>(model, detector, config.min_confidence, config.landmark_views, profile,
-                                           cnn.model_path.empty() ? nullptr : &cnn);
+  return std::make_unique<LandmarkTracker>(model, detector, config.min_confidence, config.landmark_views, profile);
 }
 
 Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face) {
@@ -156,24 +155,53 @@ DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegress
 
 namespace {
 
-// The views a CNN box is fitted in, in turn.
-constexpr FaceView kCnnBoxViews[] = {FaceView::kFrontal, FaceView::kNoseLeft, FaceView::kNoseRight};
+// A CNN box is fitted by the frontal model first; if that fit is refused, by
+// the profile model in both views. A profile fit is taken only if it is
+// accepted and its confidence beats the other side's by kCnnSideMargin: on a
+// turned head the right side fits at confidence ~1.0 and the wrong one near 0,
+// while a frontal face the frontal model refuses can give both sides a high
+// confidence with the points far off (bench/landmarks/turned_heads.txt, third
+// round: candidates I and I2).
+constexpr float kCnnSideMargin = 0.5f;
 
-// The accepted fit of highest confidence over the views, or none.
-DetectionFit best_view_fit(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
-                           float min_confidence, const BoxFitMode& mode, DetectionFit tally) {
-  for (FaceView view : kCnnBoxViews) {
-    if (!regressors.has(view)) continue;
-    FitResult fit = fit_in_view(regressors, view, gray, start_for_points_box(regressors, view, points_box),
-                                [&](SdmRegressor& r, const cv::Mat& image, const Shape& start) {
-                                  return r.fit_restarted(image, start, mode.lead_stages, mode.model_lead);
-                                });
-    if (!tally.first) tally.first = fit;
-    if (!is_finite(fit.shape) || fit.confidence < min_confidence) continue;
-    if (!tally.accepted || fit.confidence > tally.accepted->confidence) {
-      tally.accepted = fit;
-      tally.view = view;
-    }
+// A model whose box mapping was fitted to the CNN's boxes starts from it as
+// from its own detector's box; any other from the box as the points' box.
+Shape start_for_cnn_box(const ViewRegressors& regressors, FaceView view, const cv::Rect2f& box) {
+  if (is_cnn_detector_name(regressors.of(view).model().detector_cascade))
+    return start_for_box(regressors, FaceBox{box, 0.0f, view});
+  return start_for_points_box(regressors, view, box);
+}
+
+FitResult fit_box_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray,
+                          const cv::Rect2f& points_box, const BoxFitMode& mode) {
+  return fit_in_view(regressors, view, gray, start_for_cnn_box(regressors, view, points_box),
+                     [&](SdmRegressor& r, const cv::Mat& image, const Shape& start) {
+                       return r.fit_restarted(image, start, mode.lead_stages, mode.model_lead);
+                     });
+}
+
+bool accepted(const FitResult& fit, float min_confidence) {
+  return is_finite(fit.shape) && fit.confidence >= min_confidence;
+}
+
+DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
+                         float min_confidence, const BoxFitMode& mode, DetectionFit tally) {
+  const FitResult frontal = fit_box_in_view(regressors, FaceView::kFrontal, gray, points_box, mode);
+  if (!tally.first) tally.first = frontal;
+  if (accepted(frontal, min_confidence)) {
+    tally.accepted = frontal;
+    tally.view = FaceView::kFrontal;
+    return tally;
+  }
+  if (regressors.profile == nullptr) return tally;
+  const FitResult left = fit_box_in_view(regressors, FaceView::kNoseLeft, gray, points_box, mode);
+  const FitResult right = fit_box_in_view(regressors, FaceView::kNoseRight, gray, points_box, mode);
+  const bool left_wins = left.confidence >= right.confidence;
+  const FitResult& best = left_wins ? left : right;
+  const float other = left_wins ? right.confidence : left.confidence;
+  if (accepted(best, min_confidence) && best.confidence - other >= kCnnSideMargin) {
+    tally.accepted = best;
+    tally.view = left_wins ? FaceView::kNoseLeft : FaceView::kNoseRight;
   }
   return tally;
 }
@@ -186,9 +214,13 @@ DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegresso
   const auto start = std::chrono::steady_clock::now();
   for (const CnnFace& f : detector.detect(gray)) out.boxes.push_back(f.face);
   out.search_ms = ms_between(start, std::chrono::steady_clock::now());
+  // Largest first, as the cascades' boxes: in a photo of several people the
+  // best-scoring face is not always the one in front.
+  std::stable_sort(out.boxes.begin(), out.boxes.end(),
+                   [](const FaceBox& a, const FaceBox& b) { return a.box.width > b.box.width; });
   for (size_t i = 0; i < out.boxes.size() && out.fit.tried < kMaxDetectionCandidates; ++i) {
     ++out.fit.tried;
-    out.fit = best_view_fit(regressors, gray, out.boxes[i].box, min_confidence, mode, out.fit);
+    out.fit = fit_cnn_box(regressors, gray, out.boxes[i].box, min_confidence, mode, out.fit);
     if (out.fit.accepted) {
       out.fit.accepted_box = static_cast<int>(i);
       out.boxes[i].view = out.fit.view;

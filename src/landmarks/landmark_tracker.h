@@ -68,7 +68,8 @@ class LandmarkTracker {
   // handed over to by switch_view_if_turned.
   // cnn (may be null): the CNN face detector's options; with it, the turned-head
   // entries of the search cycle run detect_cnn_and_fit instead of the profile
-  // cascade (about 12 ms against 90 on a 640x480 frame).
+  // cascade (13 ms against 94 on a 640x480 frame). make_landmark_tracker does
+  // not pass one: it did not ship by default (turned_heads.txt, third round).
   LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector, float min_confidence,
                   int views_when_tracking = 1, std::shared_ptr<const SdmModel> profile_model = nullptr,
                   const CnnDetectorOptions* cnn = nullptr);
@@ -168,12 +169,12 @@ DetectionSearch detect_and_fit(FaceDetector& detector, SdmRegressor& regressor, 
 DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
                                        const cv::Rect* hint, float min_confidence, const BoxFitMode& mode);
 
-// The CNN detector's boxes (CnnFaceDetector: best score first, at most
-// kMaxDetectionCandidates), each fitted in every view there is a model for
-// (frontal; with a profile model both profile views too, from
-// start_for_points_box): the box says nothing about which way the head is
-// turned. Of the first box with an accepted fit, the fit with the highest
-// confidence is the face.
+// The CNN detector's boxes (CnnFaceDetector: at most kMaxDetectionCandidates,
+// largest first as the cascades'), each fitted by the frontal model and, where that
+// fit is refused, by the profile model in both views (start_for_points_box):
+// the box says nothing about which way the head is turned. A profile fit
+// counts only if it is clearly better than the other side's. The first box
+// with an accepted fit is the face.
 DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
                                    float min_confidence, const BoxFitMode& mode);
 

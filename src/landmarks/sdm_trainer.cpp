@@ -8,6 +8,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <numeric>
@@ -23,6 +24,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "detect/cnn_face_detector.h"
 #include "landmarks/canvas_warp.h"
 #include "landmarks/photometric.h"
 #include "landmarks/pts_io.h"
@@ -136,6 +138,15 @@ cv::Mat load_gray(const std::string& path) {
   cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
   if (img.empty()) throw Error(FT_ERR_IO, format("%s: unreadable image", path.c_str()));
   return img;
+}
+
+// The CNN detector's boxes as the cascade's are used here: integer rectangles,
+// largest first.
+std::vector<cv::Rect> cnn_boxes(CnnFaceDetector& detector, const cv::Mat& gray) {
+  std::vector<cv::Rect> out;
+  for (const CnnFace& f : detector.detect(gray)) out.push_back(cv::Rect(f.face.box));
+  std::stable_sort(out.begin(), out.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.width > b.width; });
+  return out;
 }
 
 std::optional<cv::Rect> match_detection(const std::vector<cv::Rect>& found, const Shape& truth) {
@@ -415,15 +426,28 @@ void Trainer::detect_faces() {
   for (size_t i = 0; i < originals; ++i) all.push_back(&train_[i]);
   for (auto& f : holdout_) all.push_back(&f);
   std::vector<std::vector<cv::Rect>> found(all.size());
-  FaceDetector probe(opt_.detector);
-  std::string key = format("facetrack-detections v1 %s %d %g %g", probe.cascade_file_name().c_str(),
+  const bool cnn = !opt_.cnn_detector.empty();
+  const std::string detector_name = cnn ? std::filesystem::path(opt_.cnn_detector).filename().string()
+                                        : FaceDetector(opt_.detector).cascade_file_name();
+  std::string key = format("facetrack-detections v1 %s %d %g %g", detector_name.c_str(),
                            opt_.detector.min_face_px, opt_.detector.scale_step, opt_.detector.coarse_step);
   if (!load_detection_cache(key, all, found)) {
-    std::vector<std::unique_ptr<FaceDetector>> detectors;
-    for (int t = 0; t < opt_.threads; ++t) detectors.push_back(std::make_unique<FaceDetector>(opt_.detector));
+    // One detector per thread (neither kind is reentrant).
+    std::vector<std::function<std::vector<cv::Rect>(const cv::Mat&)>> detect;
+    for (int t = 0; t < opt_.threads; ++t) {
+      if (cnn) {
+        CnnDetectorOptions o;
+        o.model_path = opt_.cnn_detector;
+        auto d = std::make_shared<CnnFaceDetector>(o);
+        detect.push_back([d](const cv::Mat& gray) { return cnn_boxes(*d, gray); });
+      } else {
+        auto d = std::make_shared<FaceDetector>(opt_.detector);
+        detect.push_back([d](const cv::Mat& gray) { return d->detect(gray); });
+      }
+    }
     std::atomic<int> done{0};
     parallel_for(static_cast<int>(all.size()), opt_.threads, [&](int i, int tid) {
-      found[static_cast<size_t>(i)] = detectors[static_cast<size_t>(tid)]->detect(all[static_cast<size_t>(i)]->gray);
+      found[static_cast<size_t>(i)] = detect[static_cast<size_t>(tid)](all[static_cast<size_t>(i)]->gray);
       int d = ++done;
       if (tid == 0) progress(d, static_cast<int>(all.size()));
     });
@@ -445,9 +469,9 @@ void Trainer::detect_faces() {
   }
   int matched = 0;
   for (const auto& f : train_) matched += f.matched ? 1 : 0;
-  log(format("detector %s: found the face on %d of %zu training images (mirrors included)",
-             probe.cascade_file_name().c_str(), matched, train_.size()));
-  model_.detector_cascade = probe.cascade_file_name();
+  log(format("detector %s: found the face on %d of %zu training images (mirrors included)", detector_name.c_str(),
+             matched, train_.size()));
+  model_.detector_cascade = detector_name;
   model_.detector_min_face_px = opt_.detector.min_face_px;
 }
 

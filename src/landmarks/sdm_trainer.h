@@ -90,6 +90,10 @@ struct TrainOptions {
   // of a turned head (the profile model; docs/landmarks.md, "Turned heads").
   bool one_view = false;
   DetectorOptions detector;
+  // A CnnFaceDetector model file: the box -> shape mapping is fitted to its
+  // boxes instead of the cascade's (a profile model for the CNN's turned-head
+  // search); empty = the cascade of `detector`.
+  std::string cnn_detector;
   std::string detection_cache;  // optional file keeping the detector's boxes between runs
   std::string command_line;  // recorded in the model's metadata
   std::function<void(const std::string&)> log;      // one line per event

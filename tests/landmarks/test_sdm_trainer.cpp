@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "common/error.h"
+#include "detect/cnn_face_detector.h"
 #include "landmarks/pts_io.h"
 #include "landmarks/sdm_trainer.h"
 
@@ -378,6 +379,30 @@ TEST_F(SdmTrainerTest, NamesAnUnreadableImageOrAMalformedPtsFile) {
   std::ofstream(bad / "view_17.pts", std::ios::trunc) << "version: 1\nn_points: 3\n{\n1 2\n3 4\n5 6\n}\n";
   EXPECT_NE(message_of().find("view_17.pts"), std::string::npos);
   fs::remove_all(bad);
+}
+
+}  // namespace
+
+namespace {
+
+// --cnn-detector: the box -> shape mapping is fitted to the CNN face detector's
+// boxes and the model names that detector; a missing CNN model is refused.
+TEST_F(SdmTrainerTest, TheBoxMappingCanBeFittedToTheCnnDetector) {
+  ft::TrainOptions o = small_options();
+  o.cnn_detector = std::string(FT_SOURCE_DIR) + "/models/face_detector_mnv3.onnx";
+  std::vector<std::string> lines;
+  o.log = [&](const std::string& line) { lines.push_back(line); };
+  ft::SdmModel cnn = ft::train_sdm(o);
+  EXPECT_EQ(cnn.detector_cascade, "face_detector_mnv3.onnx");
+  EXPECT_TRUE(ft::is_cnn_detector_name(cnn.detector_cascade));
+  bool found_line = false;
+  for (const auto& l : lines) found_line |= l.find("detector face_detector_mnv3.onnx: found the face on") == 0;
+  EXPECT_TRUE(found_line);
+  ft::SdmModel cascade = ft::train_sdm(small_options());
+  EXPECT_FALSE(ft::is_cnn_detector_name(cascade.detector_cascade));
+  EXPECT_NE(ft::serialize_model(cnn), ft::serialize_model(cascade));  // another detector, another mapping
+  o.cnn_detector = "/nonexistent/detector.onnx";
+  EXPECT_THROW(ft::train_sdm(o), ft::Error);
 }
 
 }  // namespace

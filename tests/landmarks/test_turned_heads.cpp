@@ -1,7 +1,7 @@
 // Turned heads: the yaw estimated from the points, the visibility table, the
 // flipped face region of the mirrored profile view, and the landmark stage
 // with the shipped profile model on a real face turned about 61 degrees
-// (tests/data/aflw_image02615) and on its mirror image.
+// (tests/data/aflw_image02615) and on its mirror image; the opt-in CNN search.
 //
 // What the tracker test shows and cannot: there is no annotated video of a
 // turning head here, so the "sequence" is the still profile face repeated, then
@@ -11,6 +11,7 @@
 // the other view. It cannot show how a real turn hands over between the views.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -105,6 +106,12 @@ ft::LandmarkTracker profile_tracker() {
   return ft::LandmarkTracker(frontal, o, 0.5f, 1, profile);
 }
 
+ft::CnnDetectorOptions bundled_cnn() {
+  ft::CnnDetectorOptions cnn;
+  cnn.model_path = std::string(FT_SOURCE_DIR) + "/models/" + ft::kDefaultCnnDetectorModel;
+  return cnn;
+}
+
 // Frames until the tracker finds the face (at most `limit`), -1 if it never does.
 int frames_to_find(ft::LandmarkTracker& t, const cv::Mat& image, int limit, ft::LandmarkResult& r) {
   for (int k = 1; k <= limit; ++k) {
@@ -136,6 +143,42 @@ TEST(TurnedHeads, ProfileFaceIsFoundTrackedAndFoundAgainOnTheOtherSide) {
     EXPECT_EQ(next.view, r.view);
     EXPECT_LT(box_nme(next.points, s.truth), 0.08f);
   }
+}
+
+// The CNN search (opt-in): a CNN box is fitted by the frontal model first, and
+// a face the frontal model accepts stays frontal.
+TEST(TurnedHeads, CnnSearchFitsAFrontalFaceInTheFrontalView) {
+  auto frontal = model_file(ft::kDefaultLandmarkModel);
+  auto profile = model_file(ft::kDefaultProfileModel);
+  ft::SdmRegressor f(frontal), p(profile);
+  ft::CnnFaceDetector cnn(bundled_cnn());
+  const Still s = still(kFrontal);
+  ft::DetectionSearch found = ft::detect_cnn_and_fit(cnn, ft::ViewRegressors{&f, &p}, s.image, 0.5f, ft::BoxFitMode{});
+  ASSERT_TRUE(found.fit.accepted.has_value());
+  EXPECT_EQ(found.fit.view, ft::FaceView::kFrontal);
+  EXPECT_LT(box_nme(found.fit.accepted->shape, s.truth), 0.05f);
+  cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(128));
+  EXPECT_FALSE(ft::detect_cnn_and_fit(cnn, ft::ViewRegressors{&f, &p}, flat, 0.5f, ft::BoxFitMode{}).fit.accepted);
+}
+
+// With the CNN, the tracker's turned-head entries of the search cycle run it:
+// a face the cascade cannot see (its smallest face set larger than the image)
+// is found within the cycle and then tracked.
+TEST(TurnedHeads, TrackerWithTheCnnFindsAFaceTheCascadesMiss) {
+  auto frontal = model_file(ft::kDefaultLandmarkModel);
+  auto profile = model_file(ft::kDefaultProfileModel);
+  const ft::CnnDetectorOptions cnn = bundled_cnn();
+  const Still s = still(kFrontal);
+  const int blind = 2 * std::max(s.image.cols, s.image.rows);
+  ft::LandmarkTracker without(frontal, ft::detector_options_for(*frontal, nullptr, blind), 0.5f, 1, profile);
+  ft::LandmarkResult r;
+  EXPECT_EQ(frames_to_find(without, s.image, 6, r), -1);
+  ft::LandmarkTracker with(frontal, ft::detector_options_for(*frontal, nullptr, blind), 0.5f, 1, profile, &cnn);
+  ASSERT_GT(frames_to_find(with, s.image, 6, r), 0);
+  EXPECT_LT(box_nme(r.points, s.truth), 0.05f);
+  r = with.process(s.image);
+  EXPECT_TRUE(r.found);
+  EXPECT_FALSE(r.detected);
 }
 
 TEST(TurnedHeads, WithoutAProfileModelTheProfileFaceIsNotFound) {

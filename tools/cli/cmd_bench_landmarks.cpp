@@ -190,12 +190,15 @@ int run_bench(int argc, char** argv) {
   // on the same frames; the faces are fitted as before, by the frontal model alone.
   auto profile_model = ft::cli::load_profile_model(args);
   ft::DetectorOptions detector_options = ft::cli::detector_from_args(args, *model);
-  if (profile_model) detector_options.profile_cascade_path = ft::cascade_path_for(profile_model->detector_cascade);
+  // A profile model fitted to the CNN's boxes has no cascade of its own: the CNN finds its faces.
+  const bool profile_by_cnn = profile_model && ft::is_cnn_detector_name(profile_model->detector_cascade);
+  if (profile_model && !profile_by_cnn)
+    detector_options.profile_cascade_path = ft::cascade_path_for(profile_model->detector_cascade);
   ft::FaceDetector detector(detector_options);
   ft::SdmRegressor regressor(model);
   std::vector<double> profile_ms, profile_cpu;
   // The CNN detector (the bundled one unless --cnn 0), timed on the same frames.
-  std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args);
+  std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args, true);
   std::vector<double> cnn_ms, cnn_cpu;
   std::vector<double> errors, confidence;
   std::vector<double> fit_ms, fit_cpu, lead_ms, lead_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;

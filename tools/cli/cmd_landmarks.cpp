@@ -38,9 +38,11 @@ constexpr const char* kUsage =
     "  and --profile-step S: its smallest face over the whole image (default 0 = --min-face) and\n"
     "  one pass at step S (default 0 = the upright search's two passes); faster, but they lose\n"
     "  turned faces (bench/landmarks/turned_heads.txt).\n"
-    "  When the upright search finds no face, the CNN face detector (--cnn 1, the default: the\n"
-    "  bundled face_detector_mnv3.onnx or --cnn-model; --cnn-score S its least score, default 0.2)\n"
-    "  searches next, its boxes fitted in every view; then the profile cascade (--haar-profile 0: not).\n"
+    "  --cnn 1 (default 0) adds the CNN face detector after the upright search (the bundled\n"
+    "  face_detector_mnv3.onnx or --cnn-model; --cnn-score S its least score, default 0.2): its\n"
+    "  boxes are fitted by the frontal model, and where that fit is refused by the profile model in\n"
+    "  both views; --haar-profile 0 then leaves the profile cascade out. It finds more turned\n"
+    "  faces, fits them worse, and costs 13 ms a frame against the cascade's 94 (turned_heads.txt).\n"
     "  --init-from-pts starts from the box of NAME.pts next to the\n"
     "  image instead of running the detector (protocol comparisons; no confidence test).\n";
 
@@ -82,11 +84,15 @@ int run_landmarks(int argc, char** argv) {
   auto model = ft::cli::load_landmark_model(args);
   auto profile_model = ft::cli::load_profile_model(args);
   ft::DetectorOptions detector_options = ft::cli::detector_from_args(args, *model);
-  if (profile_model) detector_options.profile_cascade_path = ft::cascade_path_for(profile_model->detector_cascade);
-  if (profile_model && detector_options.profile_cascade_path.empty())
+  // A profile model fitted to the CNN's boxes has no cascade of its own: the CNN finds its faces.
+  const bool profile_by_cnn = profile_model && ft::is_cnn_detector_name(profile_model->detector_cascade);
+  if (profile_model && !profile_by_cnn)
+    detector_options.profile_cascade_path = ft::cascade_path_for(profile_model->detector_cascade);
+  if (profile_model && !profile_by_cnn && detector_options.profile_cascade_path.empty())
     throw ft::Error(FT_ERR_NOT_FOUND, "the profile model's cascade " + profile_model->detector_cascade + " is not installed");
   ft::FaceDetector detector(detector_options);
-  std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args);
+  // Opt-in: the CNN did not ship by default (bench/landmarks/turned_heads.txt, third round).
+  std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args, false);
   const ft::cli::TurnedSearch turned{cnn.get(), args.get_int("--haar-profile", 1) != 0};
   ft::SdmRegressor regressor(model);
   std::optional<ft::SdmRegressor> profile;

@@ -15,7 +15,8 @@ constexpr const char* kUsage =
     "usage: facetrack train --data DIR [--out MODEL] [--stages T] [--augment L] [--lambda X]\n"
     "                       [--threads N] [--seed S] [--holdout-every K] [--holdout-offset J]\n"
     "                       [--pca-dims D] [--rank R]\n"
-    "                       [--cells C1,C2,...] [--iods I1,I2,...] [--detector CASCADE.xml] [--min-face PX]\n"
+    "                       [--cells C1,C2,...] [--iods I1,I2,...] [--detector CASCADE.xml | --cnn-detector MODEL.onnx]\n"
+    "                       [--min-face PX]\n"
     "                       [--small-starts K] [--small-iod LO,HI] [--shut-eye-starts K] [--shut-eye-lids-only]\n"
     "                       [--descriptor sift|rootsift]\n"
     "                       [--shape-prior NOISE] [--prior-every-stage] [--train-restart] [--detections CACHE.txt]\n"
@@ -46,7 +47,9 @@ constexpr const char* kUsage =
     "  2): detection mode then places a detector box's start with it, not with the first\n"
     "  stage, before the cascade restarts.\n"
     "  --one-view: no mirror images (each face gets a second set of starts instead): a model of\n"
-    "  one view of a turned head, e.g. the profile model with --detector haarcascade_profileface.xml.\n";
+    "  one view of a turned head, e.g. the profile model with --detector haarcascade_profileface.xml.\n"
+    "  --cnn-detector MODEL.onnx fits the box -> shape mapping to the CNN face detector's boxes\n"
+    "  instead of a cascade's (a profile model for the CNN's turned-head search).\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -73,7 +76,7 @@ void draw_progress(int done, int total) {
 int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
-                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--min-face", "--detections", "--photometric",
+                      "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--cnn-detector", "--min-face", "--detections", "--photometric",
                       "--lead-points", "--lead-iod", "--lead-cell"},
                      {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart", "--one-view"});
   if (args.has("--help")) {
@@ -131,6 +134,9 @@ int run_train(int argc, char** argv) {
   o.lead_iod = static_cast<float>(args.get_double("--lead-iod", o.lead_iod));
   o.lead_cell = static_cast<int>(args.get_int("--lead-cell", o.lead_cell));
   o.detector.cascade_path = args.get("--detector");
+  o.cnn_detector = args.get("--cnn-detector");
+  if (!o.cnn_detector.empty() && args.has("--detector"))
+    throw ft::cli::UsageError("--detector and --cnn-detector exclude each other");
   o.detector.min_face_px = static_cast<int>(args.get_int("--min-face", o.detector.min_face_px));
   o.detection_cache = args.get("--detections");
   std::string out = args.get("--out", "landmarks68.ftlm");

@@ -34,11 +34,11 @@ inline std::shared_ptr<const SdmModel> load_profile_model(const Args& args) {
   return std::make_shared<const SdmModel>(load_model(path));
 }
 
-// The CNN face detector for turned heads: --cnn 0|1 (default 1: the bundled
-// face_detector_mnv3.onnx, if installed), --cnn-model PATH, --cnn-score S (its
-// min_score, default 0.2). Null with --cnn 0 or when no model is found.
-inline std::unique_ptr<CnnFaceDetector> cnn_detector_from_args(const Args& args) {
-  if (args.get_int("--cnn", 1) == 0) return nullptr;
+// The CNN face detector for turned heads: --cnn 0|1 (default `by_default`: the
+// bundled face_detector_mnv3.onnx, if installed), --cnn-model PATH, --cnn-score S
+// (its min_score, default 0.2). Null with --cnn 0 or when no model is found.
+inline std::unique_ptr<CnnFaceDetector> cnn_detector_from_args(const Args& args, bool by_default) {
+  if (args.get_int("--cnn", by_default ? 1 : 0) == 0) return nullptr;
   CnnDetectorOptions o;
   o.model_path = args.get("--cnn-model");
   o.min_score = static_cast<float>(args.get_double("--cnn-score", o.min_score));
