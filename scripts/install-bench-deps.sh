@@ -5,8 +5,10 @@ set -euo pipefail
 
 # dlib-bin: dlib's Python module (HOG detector + shape predictor); onnxruntime runs
 # OpenSeeFace; ai-edge-litert runs MediaPipe's face_landmark.tflite; opencv-python-headless
-# decodes images and videos for the Python peers; matplotlib draws the CED plot.
-PIP_PACKAGES=(dlib-bin onnxruntime ai-edge-litert opencv-python-headless matplotlib numpy)
+# decodes images and videos for the Python peers (and runs the CNN detector in
+# bench/detect); matplotlib draws the CED plot; onnx rewrites OpenSeeFace's detector
+# for OpenCV (scripts/convert-face-detector.py).
+PIP_PACKAGES=(dlib-bin onnxruntime onnx ai-edge-litert opencv-python-headless matplotlib numpy)
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
@@ -18,7 +20,7 @@ if ! dpkg-query -W -f='${Status}' libdlib-data 2>/dev/null | grep -q "install ok
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends libdlib-data
 fi
 
-if ! python3 -c "import dlib, onnxruntime, ai_edge_litert, cv2, matplotlib, numpy" 2>/dev/null; then
+if ! python3 -c "import dlib, onnxruntime, onnx, ai_edge_litert, cv2, matplotlib, numpy" 2>/dev/null; then
   echo "install-bench-deps: adding ${PIP_PACKAGES[*]} to $(command -v python3)"
   python3 -m pip install --quiet "${PIP_PACKAGES[@]}"
 fi
