@@ -9,4 +9,6 @@ for b in bench/landmarks/landmarks.sh bench/kernel/kernel.sh bench/eyes/blinks_c
   echo "=== $b"
   bash "$b" "$build"
 done
+echo "=== bench/detect/detect_speed.py"
+python3 bench/detect/detect_speed.py "$build"
 echo "bench: done"
