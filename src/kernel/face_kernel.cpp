@@ -22,13 +22,13 @@ constexpr double kNominalFrameS = 1.0 / 30.0;
 constexpr double kMaxFrameGapS = 0.5;     // longer gaps are predicted as this long
 constexpr double kLostResidualSigmas = 8; // RMS residual (in noise sigmas) that means a wrong fit
 constexpr double kRobustHuberK = 2.5;
+constexpr int kFirstBrow = 17, kLastBrow = 26;  // iBUG eyebrow landmarks
 constexpr double kMaxManeuverFading = 1e4;  // bounds the adaptive fading factor
 // The manoeuvre test measures the landmark noise actually seen (post-fit
 // residuals of quiet frames, averaged over ~20 frames), so that a wrong
 // assumed noise level neither hides motion nor raises false alarms.
 constexpr double kNoiseScaleRate = 0.05, kMinNoiseScale = 0.05, kMaxNoiseScale = 100.0;
-// Prior (cold start) standard deviations.
-constexpr double kAnimationPriorStd = 0.5;
+// Prior (cold start) standard deviations (the animation units': KernelConfig).
 constexpr double kRotationPriorStdDeg = 10, kTranslationPriorStdMm = 30;
 // Constant-velocity model: a head is assumed still when found; a turn already
 // under way is picked up by the manoeuvre test (the rate boost). Free rates
@@ -198,6 +198,7 @@ bool FaceKernel::collect(const KernelInput& in, Measurements& m, std::string& re
     double sigma = config_.fixed_sigma_px > 0 ? config_.fixed_sigma_px
                                               : config_.landmark_sigma_iod[static_cast<size_t>(i)] * iod_px;
     sigma = std::max(sigma, config_.min_sigma_px);
+    if (i >= kFirstBrow && i <= kLastBrow) sigma *= config_.brow_noise_factor;
     double sigma_along = sigma;
     if (lv.contour) {
       // The side turning away from the camera (+X is the subject's left, which
@@ -241,7 +242,7 @@ Eigen::MatrixXd FaceKernel::initial_covariance() const {
   Eigen::MatrixXd P = Eigen::MatrixXd::Zero(L.size(), L.size());
   const std::vector<int>& shape = shape_index_;
   P(shape, shape) = kept_shape_cov_;
-  P.diagonal().segment(L.animation(), L.animation_count).setConstant(kAnimationPriorStd * kAnimationPriorStd);
+  P.diagonal().segment(L.animation(), L.animation_count).setConstant(config_.animation_prior_std * config_.animation_prior_std);
   P.diagonal().segment<3>(L.rotation()).setConstant(std::pow(kRotationPriorStdDeg * kDeg, 2));
   P.diagonal().segment<3>(L.translation()).setConstant(kTranslationPriorStdMm * kTranslationPriorStdMm);
   if (L.velocity) {
@@ -640,14 +641,19 @@ KernelResult FaceKernel::result(double rms_px, const Eigen::Matrix2Xd& projected
   r.tracking = true;
   r.shape_registered = registered_;
   r.rms_residual_px = rms_px;
-  const Eigen::Vector3d ypr = x.segment<3>(L.rotation());
+  // The reported head frame is the model's turned by the source's level reference.
+  const double fitted_yaw = x[L.rotation()];
+  const double level_deg = level_pitch_deg_ * (level_fades_with_yaw_ ? std::pow(std::cos(fitted_yaw), 2) : 1.0);
+  const Eigen::Matrix3d reported =
+      head_rotation(x.segment<3>(L.rotation())) * Eigen::AngleAxisd(level_deg * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Vector3d ypr = level_deg == 0 ? Eigen::Vector3d(x.segment<3>(L.rotation())) : yaw_pitch_roll_from(reported);
   r.rotation_deg = ypr / kDeg;
   r.translation_mm = x.segment<3>(L.translation());
   for (int k = 0; k < 3; ++k) {
     r.rotation_std_deg[k] = std::sqrt(std::max(0.0, P(L.rotation() + k, L.rotation() + k))) / kDeg;
     r.translation_std_mm[k] = std::sqrt(std::max(0.0, P(L.translation() + k, L.translation() + k)));
   }
-  Eigen::Quaterniond q(head_rotation(ypr));
+  Eigen::Quaterniond q(reported);
   if (q.w() < 0) q.coeffs() = -q.coeffs();
   r.quaternion = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
 
@@ -683,7 +689,7 @@ KernelResult FaceKernel::result(double rms_px, const Eigen::Matrix2Xd& projected
   // AUV7 (lid tightener) cannot be told from eye closure + upper lid raiser
   // with 68 landmarks: not measured, so 0 with the prior's uncertainty.
   r.au[FT_AU_LID_TIGHTENER] = 0;
-  r.au_std[FT_AU_LID_TIGHTENER] = kAnimationPriorStd;
+  r.au_std[FT_AU_LID_TIGHTENER] = config_.animation_prior_std;
 
   // Metric measures on the fitted model (Table 3 measures, in mm).
   Eigen::VectorXd at_origin = x;

@@ -90,6 +90,8 @@ struct KernelConfig {
   // it (x contour_normal_noise_factor), both grown on the side turning away.
   double contour_noise_factor = 3.0;
   double contour_normal_noise_factor = 1.5;
+  // The eyebrow landmarks' (iBUG 17-26) noise times this (1 = as given).
+  double brow_noise_factor = 1.0;
   // The outer mouth corner on the side turning away is seen where the lip
   // outline ends, outward of Candide's corner (measured on the 300-W training
   // faces, docs/kernel.md "Table 3"): its blend weight (37.5 % towards the
@@ -134,6 +136,8 @@ struct KernelConfig {
   // 14 shape units and the face's height and depth relative to its width.
   double shape_prior_std = 0.5;
   double aspect_prior_std = 0.08;
+  // Prior standard deviation of the animation units at a cold start.
+  double animation_prior_std = 0.5;
   // Constant-velocity model (docs/kernel.md, "Constant velocity"): each pose
   // coordinate keeps the zero-order random walk above (times
   // cv_pose_noise_fraction) and gains a rate driven by white acceleration
@@ -214,6 +218,17 @@ class FaceKernel {
     blinks_.lost();
   }
   void set_landmark_sigma_iod(const std::array<double, kLandmarkCount>& sigma) { config_.landmark_sigma_iod = sigma; }
+  // The landmark source's level reference (degrees): the reported rotation is
+  // the fitted one turned by Rx(level_pitch_deg) in the head frame, so > 0
+  // lowers the reported pitch of a level head. It calibrates where a landmark
+  // source's convention puts the model face's level (docs/kernel.md, "Real
+  // faces"); the fit, the mesh and the projected landmarks are not moved.
+  // fades_with_yaw: the offset is level_pitch_deg cos^2(yaw) of the fitted yaw (a source
+  // whose convention shows most on a frontal face).
+  void set_level_pitch_deg(double deg, bool fades_with_yaw = false) {
+    level_pitch_deg_ = deg;
+    level_fades_with_yaw_ = fades_with_yaw;
+  }
   // The landmark source's eye closure gain and std scale (EyeClosureConfig): 1, 1 for lids that
   // meet when shut and independent landmark errors.
   void set_eye_closure_source(double gain, double std_scale) { eyes_.set_source(gain, std_scale); }
@@ -304,6 +319,8 @@ class FaceKernel {
   double last_pose_fading_ = 1.0;
   bool maneuver_before_ = false;  // the manoeuvre test fired on the previous frame
   double noise_scale_ = 1.0;  // seen / assumed landmark noise variance (manoeuvre test only)
+  double level_pitch_deg_ = 0;  // the landmark source's level reference (set_level_pitch_deg)
+  bool level_fades_with_yaw_ = false;
   bool have_timestamp_ = false;
   int64_t last_timestamp_us_ = 0;
   bool last_arrival_time_ = false;  // the previous frame's timestamp was its arrival time

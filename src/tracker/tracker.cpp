@@ -23,6 +23,16 @@ constexpr double kLandmarkModelEyeClosureGain = 1.5;
 // median of the five folds' scales, each the RMS of closure / std over the
 // other subjects' open frames; held-out coverage in bench/eyes/blinks_cv.txt).
 constexpr double kLandmarkModelEyeStdScale = 0.069;
+// Where our landmark model's points put a level head (FaceKernel::set_level_pitch_deg):
+// fitted to its own points, the kernel reads AFLW2000-3D dev faces ~3.9 degrees more
+// pitched up than from the hand-annotated points of the same faces (brows, jaw and nose
+// placed differently), most on frontal faces. The offset b cos^2(yaw), b = 3.47: the
+// least-squares b over the 802 faces it finds, at focal 1800 (close to the labels' weak
+// perspective) and relative to the line of sight; chosen over a constant offset by
+// 5-fold CV (bench/kernel/pose_cv.txt, third round). A new landmark model must
+// re-measure it (bench/kernel/pose_replay.sh).
+constexpr double kLandmarkModelLevelPitchDeg = 3.47;
+constexpr bool kLandmarkModelLevelFadesWithYaw = true;
 
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -38,7 +48,8 @@ int64_t steady_now_us() {
 
 Tracker::Tracker(const ft_config& config, const Eigen::Matrix3Xd& neutral_landmarks,
                  const std::function<void(KernelConfig&)>& adjust_kernel)
-    : config_(config) {
+    : config_(config), landmark_model_level_pitch_deg_(kLandmarkModelLevelPitchDeg),
+      landmark_model_level_fades_(kLandmarkModelLevelFadesWithYaw) {
   // FT_THREADING_ASYNC is served by ft::FrameWorker around this class (src/capi
   // creates it): the Tracker itself always processes on the calling thread.
   std::memset(&published_, 0, sizeof(published_));
@@ -86,12 +97,22 @@ void Tracker::push_frame(const ft_frame& frame) {
 }
 
 void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arrival_time, double convert_ms) {
+  LandmarkTiming timing;
+  last_landmarks_ = landmarks_->process(gray, &timing);
+  process_landmark_result(last_landmarks_, gray.cols, gray.rows, timestamp_us, arrival_time, convert_ms, timing);
+}
+
+void Tracker::push_landmark_result(const LandmarkResult& landmarks, int width, int height, int64_t timestamp_us) {
+  last_landmarks_ = landmarks;
+  process_landmark_result(landmarks, width, height, timestamp_us, false, 0.0, LandmarkTiming{});
+}
+
+void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width, int height, int64_t timestamp_us,
+                                      bool arrival_time, double convert_ms, const LandmarkTiming& timing) {
   ft_state state = blank_state(timestamp_us);
   ft_stats frame_stats{};
-  image_size_ = {gray.cols, gray.rows};
+  image_size_ = {width, height};
   frame_stats.convert_ms = convert_ms;
-  LandmarkTiming timing;
-  LandmarkResult landmarks = landmarks_->process(gray, &timing);
   frame_stats.detect_ms = timing.detect_ms;
   frame_stats.landmarks_ms = timing.landmarks_ms;
   fill_landmarks(landmarks, state);
@@ -102,12 +123,13 @@ void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arriv
                                               landmarks.points[static_cast<size_t>(i)].y};
     for (int i = 0; i < FT_LANDMARK_COUNT; ++i)
       input.hidden[static_cast<size_t>(i)] = landmarks.visible[static_cast<size_t>(i)] == 0;
-    input.image_width = gray.cols;
-    input.image_height = gray.rows;
+    input.image_width = width;
+    input.image_height = height;
     input.timestamp_us = timestamp_us;
     input.arrival_time = arrival_time;
     kernel_->set_landmark_sigma_iod(image_sigma_iod_);
     kernel_->set_eye_closure_source(kLandmarkModelEyeClosureGain, kLandmarkModelEyeStdScale);
+    kernel_->set_level_pitch_deg(landmark_model_level_pitch_deg_, landmark_model_level_fades_);
     fill_kernel(run_kernel(input, frame_stats), state);
   } else {
     kernel_->landmarks_lost();
@@ -146,6 +168,7 @@ void Tracker::push_landmarks(const ft_landmarks& landmarks) {
   ft_stats frame_stats{};
   kernel_->set_landmark_sigma_iod(KernelConfig().landmark_sigma_iod);  // unknown origin: the default
   kernel_->set_eye_closure_source(1.0, 1.0);  // lids of unknown origin: taken to meet when shut
+  kernel_->set_level_pitch_deg(0.0);          // and their level: the model face's own
   KernelResult result = run_kernel(input, frame_stats);
   ft_state state = blank_state(input.timestamp_us);
   fill_kernel(result, state);
@@ -265,6 +288,7 @@ void Tracker::remove_observer(int id) {
 void Tracker::reset() {
   kernel_->reset();
   landmarks_->reset();
+  last_landmarks_ = LandmarkResult{};
   blendshape_estimator_.reset();
   std::lock_guard<std::mutex> lock(publish_mutex_);
   published_blendshapes_ = BlendshapeFrame{};

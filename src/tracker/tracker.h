@@ -44,6 +44,20 @@ class Tracker {
 
   void push_frame(const ft_frame& frame);
   void push_landmarks(const ft_landmarks& landmarks);
+  // For evaluations (eval-pose --replay-landmarks), not the C ABI: the stages
+  // after the landmark stage on a recorded landmark-stage output, exactly as
+  // push_frame runs them on the stage's own (its noise model, hidden points).
+  // The landmark stage itself is neither run nor moved.
+  void push_landmark_result(const LandmarkResult& landmarks, int width, int height, int64_t timestamp_us);
+  // What the landmark stage gave on the last push_frame (or the last replayed
+  // result); a default (not found) result before any. Same thread as push_frame.
+  const LandmarkResult& last_landmark_result() const { return last_landmarks_; }
+  // For evaluations: the level reference applied to the landmark stage's points
+  // (degrees, FaceKernel::set_level_pitch_deg) instead of the shipped model's.
+  void set_landmark_model_level_pitch(double deg, bool fades_with_yaw) {
+    landmark_model_level_pitch_deg_ = deg;
+    landmark_model_level_fades_ = fades_with_yaw;
+  }
   void reset();
   void reset_registration();
   void set_state_callback(ft_state_callback callback, void* user_data);
@@ -86,6 +100,9 @@ class Tracker {
   // Runs every stage after the image stage on one gray frame.
   // arrival_time: the frame had no timestamp and was stamped on arrival.
   void process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arrival_time, double convert_ms);
+  // Everything after the landmark stage, on its result for a width x height frame.
+  void process_landmark_result(const LandmarkResult& landmarks, int width, int height, int64_t timestamp_us,
+                               bool arrival_time, double convert_ms, const LandmarkTiming& timing);
   void publish(ft_state& state, const ft_stats& frame_stats);
   int64_t resolve_timestamp(int64_t timestamp_us) const;
   // Runs the 3D kernel on landmarks (from ft_push_landmarks or the landmark
@@ -111,6 +128,9 @@ class Tracker {
   std::unique_ptr<FaceKernel> kernel_;
   std::unique_ptr<LandmarkTracker> landmarks_;  // detector + SDM (src/detect, src/landmarks)
   std::array<double, kLandmarkCount> image_sigma_iod_{};  // landmark noise of frames (fixed per model)
+  LandmarkResult last_landmarks_;  // the landmark stage's last output (processing thread only)
+  double landmark_model_level_pitch_deg_;  // level reference of the landmark stage's points
+  bool landmark_model_level_fades_;        // ... and whether it fades with yaw
   uint64_t frame_index_ = 0;
   BlendshapeEstimator blendshape_estimator_;  // processing thread only
   std::array<int, 2> image_size_{};          // processing thread only

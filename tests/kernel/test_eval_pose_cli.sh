@@ -103,6 +103,38 @@ PY
     set -e
     [ "$rc" -ne 0 ] && grep -q "2D annotations" "$out/err" || fail "--pts-dir without points: exit $rc, $(cat "$out/err")"
     ;;
+  record_replay)
+    # --record-landmarks writes what the landmark stage gave on every frame (one NAME.lmk
+    # per face, one line per frame); --replay-landmarks feeds it to the stages after the
+    # landmark stage and must print the detector run's table (the landmark stage does not
+    # depend on the kernel). On the replay, --level-pitch B lowers the pitch of the faces
+    # with |yaw| <= 30 by about B and --pose-frame ray moves the estimates by the faces' viewing angle
+    # only; bad recordings and option mixes fail with a message.
+    "$bin" eval-pose --images "$data" --frames 5 --record-landmarks "$out/rec" > "$out/detector"
+    [ "$(ls "$out/rec"/*.lmk | wc -l)" -eq 6 ] || fail "one recording per face: $(ls "$out/rec")"
+    for f in "$out/rec"/*.lmk; do [ "$(wc -l < "$f")" -eq 5 ] || fail "$f: not one line per frame"; done
+    "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --out "$out/replay.csv" > "$out/replay"
+    cmp -s <(tail -n +2 "$out/detector") <(tail -n +2 "$out/replay") ||
+      fail "the replay differs from the detector run: $(cat "$out/detector" "$out/replay")"
+    "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --level-pitch 0 --out "$out/level0.csv" > /dev/null
+    "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --level-pitch 5 --out "$out/level.csv" > /dev/null
+    paste -d, "$out/level0.csv" "$out/level.csv" | awk -F, 'NR > 1 && $2 == 1 && $3 * $3 <= 900 { d = $7 - $19; if (d < 4 || d > 6) bad = 1; n++ }
+      END { exit !(n >= 2 && !bad) }' || fail "--level-pitch 5 did not lower each found |yaw| <= 30 face's pitch by about 5"
+    "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --pose-frame ray > "$out/ray"
+    [ "$(all_row "$out/ray" | awk '{ print $3 }')" = "$(all_row "$out/replay" | awk '{ print $3 }')" ] || fail "ray frame: other faces found"
+    ! cmp -s <(all_row "$out/ray") <(all_row "$out/replay") || fail "--pose-frame ray changed nothing"
+    set +e
+    first="$(ls "$out/rec"/*.lmk | head -1)"; echo "1 3.0 4.0" > "$first"
+    "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" > /dev/null 2> "$out/err"; rc=$?
+    [ "$rc" -ne 0 ] && grep -q "point 0 is not 'x y visible'" "$out/err" || fail "bad recording: exit $rc, $(cat "$out/err")"
+    "$bin" eval-pose --images "$data" --gt-landmarks --replay-landmarks "$out/rec" > /dev/null 2>&1; rc=$?
+    [ "$rc" -eq 2 ] || fail "--gt-landmarks with --replay-landmarks: exit $rc"
+    "$bin" eval-pose --images "$data" --pose-frame sideways > /dev/null 2>&1; rc=$?
+    [ "$rc" -eq 2 ] || fail "--pose-frame sideways: exit $rc"
+    "$bin" eval-pose --images "$data" --other-folds > /dev/null 2>&1; rc=$?
+    [ "$rc" -eq 2 ] || fail "--other-folds without --folds: exit $rc"
+    set -e
+    ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "ok $case_name"

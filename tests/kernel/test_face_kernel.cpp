@@ -8,11 +8,13 @@
 #include <limits>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 #include "common/error.h"
 #include "face3d/correspondence.h"
 #include "facetrack.h"
 #include "kernel/kernel_evaluation.h"
+#include "kernel/rotation.h"
 
 namespace {
 
@@ -503,4 +505,30 @@ TEST(FaceKernel, HiddenPointsAreLeftOutLikeMissingOnes) {
   ft::KernelInput in = frames[0].input;
   for (size_t i = 10; i < 68; ++i) in.hidden[i] = true;
   EXPECT_FALSE(kernel.process(in).tracking);
+}
+
+// The landmark source's level reference turns only the reported head frame: on the
+// same landmarks, Rx(b) in the head frame lowers a level, unturned head's pitch by b
+// (and is the exact head-frame composition when the head is turned), and the fit,
+// its translation and its projected landmarks are those of b = 0.
+TEST(FaceKernel, TheLevelReferenceTurnsOnlyTheReportedHeadFrame) {
+  const std::vector<ft::SyntheticFrame> frames = sequence("static", 0.5);
+  ft::FaceKernel plain(basis(), ft::KernelConfig{}), levelled(basis(), ft::KernelConfig{});
+  constexpr double kLevelDeg = 4.0;
+  levelled.set_level_pitch_deg(kLevelDeg);
+  ft::KernelResult a, b;
+  for (size_t k = 0; k < 30; ++k) {
+    a = plain.process(frames[k].input);
+    b = levelled.process(frames[k].input);
+  }
+  ASSERT_TRUE(a.tracking && b.tracking);
+  EXPECT_EQ((a.translation_mm - b.translation_mm).norm(), 0.0);
+  EXPECT_EQ((a.projected_landmarks - b.projected_landmarks).norm(), 0.0);
+  const Eigen::Matrix3d expected =
+      ft::head_rotation(a.rotation_deg * M_PI / 180.0) * Eigen::AngleAxisd(kLevelDeg * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_LT((ft::head_rotation(b.rotation_deg * M_PI / 180.0) - expected).norm(), 1e-9);
+  const Eigen::Quaterniond q(b.quaternion[0], b.quaternion[1], b.quaternion[2], b.quaternion[3]);
+  EXPECT_LT((q.toRotationMatrix() - expected).norm(), 1e-9);
+  // The static scenario's head is turned (yaw 10, pitch -5, roll 3): pitch moves by about b.
+  EXPECT_NEAR(b.rotation_deg[1], a.rotation_deg[1] - kLevelDeg, 0.3);
 }

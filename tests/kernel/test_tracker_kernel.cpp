@@ -80,9 +80,17 @@ TEST(TrackerKernel, PushFrameFitsTheModelToTheLandmarkStagesPoints) {
   const ft_state truth = state_of(points.t);
   ASSERT_EQ(truth.tracking, FT_TRACKING_TRACKING);
   EXPECT_EQ(s.shape_registered, 1);
+  // The frame path reports the landmark model's level reference (src/tracker/tracker.cpp,
+  // kLandmarkModelLevelPitchDeg: b cos^2(yaw) lower pitch, docs/kernel.md "Real faces");
+  // pushed points of unknown origin do not. The fits are compared without it (the face
+  // is near-frontal, so the offset is a pitch offset to within a few hundredths).
+  constexpr double kLandmarkModelLevelPitchDeg = 3.47;
+  const double yaw_rad = s.rotation_deg[0] * M_PI / 180.0;
+  const float level_deg = static_cast<float>(kLandmarkModelLevelPitchDeg * std::cos(yaw_rad) * std::cos(yaw_rad));
+  const float fitted[3] = {s.rotation_deg[0], s.rotation_deg[1] + level_deg, s.rotation_deg[2]};
   for (int k = 0; k < 3; ++k) {
     EXPECT_TRUE(std::isfinite(s.rotation_deg[k]));
-    EXPECT_NEAR(s.rotation_deg[k], truth.rotation_deg[k], 6.0) << "axis " << k;
+    EXPECT_NEAR(fitted[k], truth.rotation_deg[k], 6.0) << "axis " << k;
     EXPECT_GT(s.rotation_std_deg[k], 0.0f) << k;
   }
   EXPECT_NEAR(s.translation_mm[2], truth.translation_mm[2], 0.15f * truth.translation_mm[2]);

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <Eigen/Geometry>
 #include <opencv2/imgcodecs.hpp>
@@ -32,7 +33,9 @@ constexpr const char* kUsage =
     "usage: facetrack eval-pose --images DIR [--frames K] [--gt-landmarks] [--gt-source pts|labels]\n"
     "                           [--plot FILE.png] [--out FILE.csv] [--convention aflw|facetrack]\n"
     "                           [--geometry shipped|candide|FILE] [--folds N --fold J] [--focal F]\n"
-    "                           [--config KEY=V,...]\n"
+    "                           [--config KEY=V,...] [--pose-frame camera|ray]\n"
+    "                           [--record-landmarks DIR | --replay-landmarks DIR]\n"
+    "                           [--other-folds] [--level-pitch DEG [--level-fade none|cos2]]\n"
     "  DIR holds NAME.jpg and labels.csv (name,yaw_deg,pitch_deg,roll_deg,x0,y0,z0,...,z67).\n"
     "  Each image is shown to a fresh tracker as K frames at 30 fps (default 30: the kernel has\n"
     "  converged well before); the last frame's pose counts. --gt-landmarks feeds the labelled\n"
@@ -44,7 +47,20 @@ constexpr const char* kUsage =
     "  --geometry: the kernel's landmark positions (shipped default, Candide-3's own, or a\n"
     "  file from learn-geometry); --folds N --fold J evaluates only faces with index mod N = J.\n"
     "  --focal: the camera's focal length in pixels (default 0 = the image width, the tracker's).\n"
-    "  --config: kernel settings by name, as kernel-eval's (experiments).\n";
+    "  --config: kernel settings by name, as kernel-eval's (experiments).\n"
+    "  --pose-frame: which rotation is compared with the label: camera (default), the head's\n"
+    "  rotation in the camera frame as facetrack.h reports it, or ray, the same rotation taken\n"
+    "  relative to the line of sight through the landmarks' centroid (the frame of a weak-\n"
+    "  perspective label such as AFLW2000-3D's; they differ by the face's viewing angle,\n"
+    "  atan(offset from the image centre / focal)).\n"
+    "  --record-landmarks DIR (own detector): also writes what the landmark stage gave on every\n"
+    "  frame, DIR/NAME.lmk; --replay-landmarks DIR feeds those recorded outputs to the stages\n"
+    "  after the landmark stage instead of running it (the same kernel path, its noise model and\n"
+    "  hidden points; for comparing kernel settings without re-running the detector).\n"
+    "  --other-folds: with --folds N --fold J, every face NOT in fold J (learning on training folds).\n"
+    "  --level-pitch DEG: the level reference for the landmark stage's points instead of the\n"
+    "  shipped model's (FaceKernel::set_level_pitch_deg; experiments); --level-fade cos2: the\n"
+    "  offset times cos^2 of the fitted yaw.\n";
 
 struct FaceResult {
   Eigen::Vector3d truth = Eigen::Vector3d::Zero(), estimate = Eigen::Vector3d::Zero(), error = Eigen::Vector3d::Zero();
@@ -66,12 +82,26 @@ class PoseRunner {
                  [&](ft::KernelConfig& k) { if (!kernel_settings.empty()) ft::cli::apply_kernel_config(k, kernel_settings); }),
         frames_(frames) {}
 
-  bool run_image(const cv::Mat& gray, ft_state& state) {
+  // recorded (may be null) receives the landmark stage's output of every frame.
+  bool run_image(const cv::Mat& gray, ft_state& state, std::vector<ft::LandmarkResult>* recorded) {
     tracker_.reset();
-    for (int k = 0; k < frames_; ++k) tracker_.push_frame(ft::cli::frame_view(gray, FT_PIXEL_GRAY8, next_timestamp()));
+    for (int k = 0; k < frames_; ++k) {
+      tracker_.push_frame(ft::cli::frame_view(gray, FT_PIXEL_GRAY8, next_timestamp()));
+      if (recorded != nullptr) recorded->push_back(tracker_.last_landmark_result());
+    }
     state = tracker_.state();
     return state.tracking == FT_TRACKING_TRACKING;
   }
+
+  // The recorded frames (as many as given) through the stages after the landmark stage.
+  bool replay(const std::vector<ft::LandmarkResult>& recorded, int width, int height, ft_state& state) {
+    tracker_.reset();
+    for (const ft::LandmarkResult& r : recorded) tracker_.push_landmark_result(r, width, height, next_timestamp());
+    state = tracker_.state();
+    return state.tracking == FT_TRACKING_TRACKING;
+  }
+
+  void set_level_pitch(double deg, bool fades_with_yaw) { tracker_.set_landmark_model_level_pitch(deg, fades_with_yaw); }
 
   bool run_landmarks(const ft::Shape& points, int width, int height, ft_state& state) {
     tracker_.reset();
@@ -104,6 +134,64 @@ class PoseRunner {
   int frames_;
   int64_t timestamp_us_ = 0;
 };
+
+// NAME.lmk: one line per frame, "0" (no face) or "1" then x y visible for each of the
+// 68 points (floats written to round-trip exactly).
+void write_landmark_record(const std::string& path, const std::vector<ft::LandmarkResult>& frames) {
+  std::ofstream out(path);
+  if (!out) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot write", path.c_str()));
+  for (const ft::LandmarkResult& r : frames) {
+    out << (r.found ? 1 : 0);
+    if (r.found)
+      for (size_t i = 0; i < r.points.size(); ++i)
+        out << ' ' << ft::format("%.9g %.9g", r.points[i].x, r.points[i].y) << ' ' << int{r.visible[i]};
+    out << '\n';
+  }
+  if (!out) throw ft::Error(FT_ERR_IO, ft::format("%s: write failed", path.c_str()));
+}
+
+std::vector<ft::LandmarkResult> read_landmark_record(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot read the recorded landmarks", path.c_str()));
+  std::vector<ft::LandmarkResult> frames;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    ft::LandmarkResult r;
+    int found = 0;
+    if (!(fields >> found) || (found != 0 && found != 1))
+      throw ft::Error(FT_ERR_BAD_MODEL, ft::format("%s:%zu: a frame line starts with 0 or 1", path.c_str(), frames.size() + 1));
+    r.found = found == 1;
+    for (size_t i = 0; r.found && i < r.points.size(); ++i) {
+      int visible = 0;
+      if (!(fields >> r.points[i].x >> r.points[i].y >> visible) || (visible != 0 && visible != 1))
+        throw ft::Error(FT_ERR_BAD_MODEL, ft::format("%s:%zu: point %zu is not 'x y visible'", path.c_str(), frames.size() + 1, i));
+      r.visible[i] = static_cast<uint8_t>(visible);
+    }
+    frames.push_back(r);
+  }
+  if (frames.empty()) throw ft::Error(FT_ERR_BAD_MODEL, ft::format("%s: no frames", path.c_str()));
+  return frames;
+}
+
+// The head rotation relative to the line of sight to the face: the camera-frame
+// rotation turned back by the rotation that takes the optical axis onto the ray
+// through the landmarks' centroid in the image (a head looking along that ray
+// back at the camera reads level; a weak-perspective fit is the perspective
+// view linearised about that ray). Rotations in the (x right, y up, z towards
+// the camera) frame of rotation_from_facetrack; the camera as the tracker's:
+// principal point at the image centre, focal = focal_px or the image width.
+Eigen::Matrix3d relative_to_line_of_sight(const Eigen::Matrix3d& rotation, const ft_state& state, int width, int height,
+                                          double focal_px) {
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (int i = 0; i < FT_LANDMARK_COUNT; ++i) centroid += Eigen::Vector2d(state.landmarks[i][0], state.landmarks[i][1]);
+  centroid /= FT_LANDMARK_COUNT;
+  const double f = focal_px > 0 ? focal_px : width;
+  const Eigen::Vector3d ray =
+      Eigen::Vector3d((centroid.x() - 0.5 * (width - 1)) / f, -(centroid.y() - 0.5 * (height - 1)) / f, -1.0).normalized();
+  const Eigen::Matrix3d to_ray = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(0, 0, -1), ray).toRotationMatrix();
+  return to_ray.transpose() * rotation;
+}
 
 Eigen::Matrix3Xd geometry_from(const std::string& choice) {
   if (choice == "shipped") return ft::shipped_neutral_landmarks();
@@ -157,8 +245,9 @@ void plot_scatter(const std::vector<FaceResult>& results, const std::string& pat
 int run_eval_pose(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--images", "--frames", "--plot", "--out", "--convention", "--geometry", "--gt-source", "--folds",
-                      "--fold", "--focal", "--config"},
-                     {"--gt-landmarks"});
+                      "--fold", "--focal", "--config", "--pose-frame", "--record-landmarks", "--replay-landmarks",
+                      "--level-pitch", "--level-fade"},
+                     {"--gt-landmarks", "--other-folds"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -174,11 +263,28 @@ int run_eval_pose(int argc, char** argv) {
   const int folds = static_cast<int>(args.get_int("--folds", 0)), fold = static_cast<int>(args.get_int("--fold", 0));
   if (folds < 0 || (folds > 0 && (fold < 0 || fold >= folds))) throw ft::cli::UsageError("--fold must be in 0..folds-1");
 
+  const std::string pose_frame = args.get("--pose-frame", "camera");
+  if (pose_frame != "camera" && pose_frame != "ray") throw ft::cli::UsageError("--pose-frame takes camera or ray");
+  const std::string record_dir = args.get("--record-landmarks"), replay_dir = args.get("--replay-landmarks");
+  if ((!record_dir.empty() || !replay_dir.empty()) && gt)
+    throw ft::cli::UsageError("--record-landmarks / --replay-landmarks are for the own detector, not --gt-landmarks");
+  if (!record_dir.empty() && !replay_dir.empty())
+    throw ft::cli::UsageError("--record-landmarks and --replay-landmarks exclude each other");
+  if (!record_dir.empty()) fs::create_directories(record_dir);
   const std::vector<ft::cli::PoseLabel> labels = ft::cli::read_pose_labels((fs::path(dir) / "labels.csv").string());
   const double focal = args.get_double("--focal", 0);
   if (!(focal >= 0 && focal < 1e6)) throw ft::cli::UsageError("--focal must be 0 (= image width) or a focal length in pixels");
   PoseRunner runner(geometry_from(args.get("--geometry", "shipped")), static_cast<int>(frames), static_cast<float>(focal),
                     args.get("--config"));
+  if (args.has("--level-pitch")) {
+    const double level = args.get_double("--level-pitch", 0);
+    if (!(std::abs(level) <= 45)) throw ft::cli::UsageError("--level-pitch must be within +-45 degrees");
+    const std::string fade = args.get("--level-fade", "none");
+    if (fade != "none" && fade != "cos2") throw ft::cli::UsageError("--level-fade takes none or cos2");
+    runner.set_level_pitch(level, fade == "cos2");
+  }
+  const bool other_folds = args.has("--other-folds");
+  if (other_folds && folds == 0) throw ft::cli::UsageError("--other-folds needs --folds N --fold J");
   std::vector<FaceResult> results;
   std::ofstream csv;
   if (args.has("--out")) {
@@ -189,15 +295,20 @@ int run_eval_pose(int argc, char** argv) {
   std::array<BinStats, 4> bins;  // |yaw| [0,30], (30,60], (60,99], all
   for (size_t index = 0; index < labels.size(); ++index) {
     const ft::cli::PoseLabel& label = labels[index];
-    if (!ft::cli::in_fold(index, folds, fold) || !ft::cli::within_protocol(label)) continue;
+    if (ft::cli::in_fold(index, folds, fold) == other_folds || !ft::cli::within_protocol(label)) continue;
     const std::string image_path = (fs::path(dir) / (label.name + ".jpg")).string();
     cv::Mat gray = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
     if (gray.empty()) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot read the image", image_path.c_str()));
     ft_state state;
     FaceResult r;
     r.truth = label.angles_deg;
-    if (!gt) {
-      r.found = runner.run_image(gray, state);
+    if (!replay_dir.empty()) {
+      r.found = runner.replay(read_landmark_record((fs::path(replay_dir) / (label.name + ".lmk")).string()), gray.cols,
+                              gray.rows, state);
+    } else if (!gt) {
+      std::vector<ft::LandmarkResult> recorded;
+      r.found = runner.run_image(gray, state, record_dir.empty() ? nullptr : &recorded);
+      if (!record_dir.empty()) write_landmark_record((fs::path(record_dir) / (label.name + ".lmk")).string(), recorded);
     } else {
       ft::Shape points;
       if (source == "pts") {
@@ -209,7 +320,8 @@ int run_eval_pose(int argc, char** argv) {
       r.found = runner.run_landmarks(points, gray.cols, gray.rows, state);
     }
     if (r.found) {
-      const Eigen::Matrix3d estimated = ft::cli::rotation_from_facetrack(state.rotation_deg);
+      Eigen::Matrix3d estimated = ft::cli::rotation_from_facetrack(state.rotation_deg);
+      if (pose_frame == "ray") estimated = relative_to_line_of_sight(estimated, state, gray.cols, gray.rows, focal);
       r.estimate = ft::cli::angles_from_rotation(estimated, convention);
       for (int a = 0; a < 3; ++a) r.error[a] = wrap_deg(r.estimate[a] - r.truth[a]);
       r.geodesic_deg = geodesic_deg(estimated, ft::cli::rotation_from_angles(r.truth, convention));
@@ -223,10 +335,12 @@ int run_eval_pose(int argc, char** argv) {
           << r.estimate[0] << ',' << r.estimate[1] << ',' << r.estimate[2] << ',' << r.error[0] << ',' << r.error[1]
           << ',' << r.error[2] << ',' << r.geodesic_deg << '\n';
   }
-  std::printf("eval-pose: %s, %s, %ld frames per image, labels in the %s convention\n", dir.c_str(),
+  const std::string frame_count = replay_dir.empty() ? ft::format("%ld frames", frames) : std::string("the recorded frames");
+  std::printf("eval-pose: %s, %s, %s per image, labels in the %s convention, pose in the %s frame\n", dir.c_str(),
               gt ? (source == "pts" ? "labelled landmarks (NAME.pts)" : "labelled landmarks (labels.csv x,y)")
-                 : "own detector and landmarks",
-              frames, convention == PoseConvention::kAflw ? "aflw" : "facetrack");
+                 : replay_dir.empty() ? "own detector and landmarks" : "own detector's recorded landmarks",
+              frame_count.c_str(), convention == PoseConvention::kAflw ? "aflw" : "facetrack",
+              pose_frame == "ray" ? "line-of-sight" : "camera");
   std::printf("|yaw| bin faces found  share   MAE yaw   pitch    roll    mean    bias yaw   pitch    roll   geodesic\n");
   const char* names[] = {"[0,30]", "(30,60]", "(60,99]", "all"};
   for (size_t b = 0; b < bins.size(); ++b) bins[b].print(names[b]);

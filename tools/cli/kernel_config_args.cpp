@@ -24,6 +24,8 @@ void apply_kernel_config(ft::KernelConfig& c, const std::string& list) {
       {"shape_rate", &c.shape_rate},
       {"contour_noise_factor", &c.contour_noise_factor},
       {"contour_normal_noise_factor", &c.contour_normal_noise_factor},
+      {"brow_noise_factor", &c.brow_noise_factor},
+      {"animation_prior_std", &c.animation_prior_std},
       {"mouth_corner_far_slide", &c.mouth_corner_far_slide},
       {"mouth_corner_blend", &c.mouth_corner_blend},
       {"shape_prior_std", &c.shape_prior_std},

@@ -1,0 +1,74 @@
+#!/bin/sh
+# Third round of bench/kernel/pose_cv.txt: the own detector's landmarks recorded once,
+# then kernel settings and the level reference compared on the recording.
+# usage (from the project root):
+#   bench/kernel/pose_replay.sh BUILD_DIR record J...      detector runs of folds J (shipped
+#        geometry, 30 frames) that also write BUILD_DIR/pose_cv/rec/NAME.lmk
+#   bench/kernel/pose_replay.sh BUILD_DIR replay NAME [eval-pose options]
+#        every fold replayed with the shipped geometry, pooled (NAME labels the CSVs)
+#   bench/kernel/pose_replay.sh BUILD_DIR gt NAME [eval-pose options]
+#        the same with the labelled landmarks (NAME.pts)
+#   bench/kernel/pose_replay.sh BUILD_DIR level NAME "LEARN_OPTIONS" [eval-pose options]
+#        candidate K1: per fold J, the geometry learned without fold J (pose_cv.sh's
+#        refined:J), b_J = mean pitch error of the found |yaw| <= 30 faces of the OTHER
+#        folds (replayed with LEARN_OPTIONS, b = 0), then fold J scored with b = 0 (K0)
+#        and b_J (K1) with the options given; pooled. FADE=cos2: candidate K3, the offset
+#        b cos^2(yaw), b fitted over all found training faces
+set -e
+BUILD=$1; STEP=$2; shift 2
+FT="$BUILD/tools/facetrack"
+DEV=../shared/data/aflw2000/dev
+OUT="$BUILD/pose_cv"
+REC="$OUT/rec"
+mkdir -p "$OUT"
+pool() { python3 bench/kernel/pose_pool.py "$@"; }
+# FADE=none (K1): the mean pitch error of the found |yaw| <= 30 faces of an eval-pose CSV;
+# FADE=cos2 (K3): the least-squares b of pitch_err = b cos^2(yaw_est) over all found faces
+FADE=${FADE:-none}
+level_of() {
+  python3 -c "
+import csv, math, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r['found'] == '1']
+if sys.argv[2] == 'none':
+    e = [float(r['pitch_err']) for r in rows if abs(float(r['yaw_true'])) <= 30]
+    print('%.3f' % (sum(e) / len(e)))
+else:
+    c = [math.cos(math.radians(float(r['yaw_est']))) ** 2 for r in rows]
+    print('%.3f' % (sum(ci * float(r['pitch_err']) for ci, r in zip(c, rows)) / sum(ci * ci for ci in c)))" "$1" "$FADE"
+}
+case "$STEP" in
+  record)
+    for j in "$@"; do
+      "$FT" eval-pose --images $DEV --folds 5 --fold "$j" --record-landmarks "$REC" --out "$OUT/record.$j.csv" > /dev/null
+    done
+    ;;
+  replay|gt)
+    NAME=$1; shift
+    [ "$STEP" = gt ] && src=--gt-landmarks || src="--replay-landmarks $REC"
+    for j in 0 1 2 3 4; do
+      "$FT" eval-pose --images $DEV --folds 5 --fold $j $src "$@" --out "$OUT/$STEP.$NAME.$j.csv" > /dev/null
+    done
+    echo "$STEP $NAME ($*), pooled over the five folds:"
+    pool "$OUT/$STEP.$NAME."?.csv
+    ;;
+  level)
+    NAME=$1; LEARN=$2; shift 2
+    for j in 0 1 2 3 4; do
+      g="$OUT/refined.$j.txt"
+      [ -f "$g" ] || "$FT" learn-geometry --images $DEV --variant refined --folds 5 --fold $j --out "$g" > /dev/null
+      "$FT" eval-pose --images $DEV --folds 5 --fold $j --other-folds --geometry "$g" --replay-landmarks "$REC" \
+        --level-pitch 0 $LEARN --out "$OUT/level.$NAME.train.$j.csv" > /dev/null
+      b=$(level_of "$OUT/level.$NAME.train.$j.csv")
+      echo "fold $j: b = $b (training folds, $LEARN)"
+      for lv in 0 "$b"; do
+        "$FT" eval-pose --images $DEV --folds 5 --fold $j --geometry "$g" --replay-landmarks "$REC" \
+          --level-pitch "$lv" --level-fade "$FADE" "$@" --out "$OUT/level.$NAME.b$( [ "$lv" = 0 ] && echo 0 || echo J).$j.csv" > /dev/null
+      done
+    done
+    echo "K0 ($NAME: fold geometry, b = 0, $*), pooled held-out folds:"
+    pool "$OUT/level.$NAME.b0."?.csv
+    echo "K1 ($NAME: fold geometry, b = b_J, $*), pooled held-out folds:"
+    pool "$OUT/level.$NAME.bJ."?.csv
+    ;;
+  *) echo "unknown step $STEP"; exit 2 ;;
+esac
