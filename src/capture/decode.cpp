@@ -5,14 +5,20 @@
 
 namespace ft {
 
+ft_frame frame_view(const cv::Mat& image, int32_t pixel_format, int64_t timestamp_us) {
+  ft_frame f;
+  ft_frame_init(&f);
+  f.data = image.data;
+  f.width = image.cols;
+  f.height = image.rows;
+  f.stride = static_cast<int32_t>(image.step[0]);
+  f.format = pixel_format;
+  f.timestamp_us = timestamp_us;
+  return f;
+}
+
 void CapturedFrame::set_view(int32_t pixel_format, int64_t timestamp_us) {
-  ft_frame_init(&frame);
-  frame.data = storage.data;
-  frame.width = storage.cols;
-  frame.height = storage.rows;
-  frame.stride = static_cast<int32_t>(storage.step[0]);
-  frame.format = pixel_format;
-  frame.timestamp_us = timestamp_us;
+  frame = frame_view(storage, pixel_format, timestamp_us);
 }
 
 bool decode_yuyv(const uint8_t* data, size_t bytes, int width, int height, int bytes_per_line,

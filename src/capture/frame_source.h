@@ -25,6 +25,10 @@ namespace ft {
 
 // One captured image. storage owns the bytes frame.data points to, so a
 // CapturedFrame can be swapped between threads without copying pixels.
+// A view of an 8-bit image (gray, BGR or YUYV, any row step) as an ft_frame;
+// the image must outlive the frame's use.
+ft_frame frame_view(const cv::Mat& image, int32_t pixel_format, int64_t timestamp_us);
+
 struct CapturedFrame {
   cv::Mat storage;
   ft_frame frame{};       // the view handed to ft::Tracker; timestamp_us on the steady clock

@@ -18,18 +18,6 @@
 
 namespace ft::cli {
 
-ft_frame frame_view(const cv::Mat& image, int32_t pixel_format, int64_t timestamp_us) {
-  ft_frame f;
-  ft_frame_init(&f);
-  f.data = image.data;
-  f.width = image.cols;
-  f.height = image.rows;
-  f.stride = static_cast<int32_t>(image.step[0]);
-  f.format = pixel_format;
-  f.timestamp_us = timestamp_us;
-  return f;
-}
-
 namespace {
 
 void set_view(InputFrame& out) { out.frame = frame_view(out.bgr, FT_PIXEL_BGR24, out.capture_us); }

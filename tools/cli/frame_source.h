@@ -26,13 +26,14 @@
 
 #include <opencv2/core.hpp>
 
+#include "capture/frame_source.h"
 #include "facetrack.h"
 
 namespace ft::cli {
 
-// A view of an 8-bit image (gray or BGR, any row step) for ft_push_frame; the
+// A view of an 8-bit image for ft_push_frame (capture/frame_source.h); the
 // image must outlive the push.
-ft_frame frame_view(const cv::Mat& image, int32_t pixel_format, int64_t timestamp_us);
+using ft::frame_view;
 
 struct InputFrame {
   cv::Mat bgr;              // the image, 8-bit BGR
