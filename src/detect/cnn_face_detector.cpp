@@ -69,6 +69,14 @@ std::vector<Peak> peaks(const float* score, const float* pooled, float min_score
 
 }  // namespace
 
+std::vector<FaceBox> largest_first(const std::vector<CnnFace>& faces) {
+  std::vector<FaceBox> boxes;
+  boxes.reserve(faces.size());
+  for (const CnnFace& f : faces) boxes.push_back(f.face);
+  std::stable_sort(boxes.begin(), boxes.end(), [](const FaceBox& a, const FaceBox& b) { return a.box.width > b.box.width; });
+  return boxes;
+}
+
 CnnFaceDetector::CnnFaceDetector(const CnnDetectorOptions& options) : options_(options), net_(load_net(options.model_path)) {
   if (!(options_.min_score >= 0.0f && options_.min_score <= 1.0f))
     throw Error(FT_ERR_INVALID_ARGUMENT, format("detector min_score %g is not in [0, 1]", options_.min_score));

@@ -2,7 +2,7 @@
 //
 // Represents: OpenSeeFace's MobileNetV3 face detector (models/face_detector_mnv3.onnx,
 // rewritten for OpenCV's dnn by scripts/convert-face-detector.py), run through
-// cv::dnn on one thread. The whole frame is resized to 224x224; the network
+// cv::dnn on one thread. The frame, padded to a square, is reduced to 224x224; the network
 // gives a 56x56 map of face-centre scores and one of face radii. The local maxima
 // above `min_score` are the faces. It finds heads turned to full profile, which
 // the Haar cascades mostly miss (bench/landmarks/turned_heads.txt, "CNN detector").
@@ -60,6 +60,10 @@ struct CnnFace {
   float score = 0.0f;
 };
 
+// The boxes of `faces` largest first, as the cascades' boxes are taken: in a
+// photo of several people the best-scoring face is not always the one in front.
+std::vector<FaceBox> largest_first(const std::vector<CnnFace>& faces);
+
 class CnnFaceDetector {
  public:
   explicit CnnFaceDetector(const CnnDetectorOptions& options);
@@ -71,7 +75,7 @@ class CnnFaceDetector {
  private:
   CnnDetectorOptions options_;
   cv::dnn::Net net_;
-  cv::Mat small_, rgb_, blob_;
+  cv::Mat small_, blob_;
   std::vector<cv::Mat> outputs_;
 };
 

@@ -31,6 +31,20 @@ double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_c
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
 
+// A fit the landmark stage reports: finite points the confidence classifier accepts.
+bool accepted(const FitResult& fit, float min_confidence) {
+  return is_finite(fit.shape) && fit.confidence >= min_confidence;
+}
+
+// Detection mode's fit of a start in a view (fit_in_view): the model's
+// detection lead or first stages, then the cascade again (SdmRegressor::fit_restarted).
+FitResult fit_restarted_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray,
+                                const Shape& start, const BoxFitMode& mode) {
+  return fit_in_view(regressors, view, gray, start, [&](SdmRegressor& r, const cv::Mat& image, const Shape& s) {
+    return r.fit_restarted(image, s, mode.lead_stages, mode.model_lead);
+  });
+}
+
 }  // namespace
 
 DetectorOptions detector_options_for(const SdmModel& model, const char* override_path, int min_face_px) {
@@ -62,13 +76,17 @@ std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config) 
   const std::string profile_path = locate_model(nullptr, kDefaultProfileModel);
   if (!profile_path.empty()) {
     profile = std::make_shared<const SdmModel>(load_model(profile_path));
-    if (!is_cnn_detector_name(profile->detector_cascade))
-      detector.profile_cascade_path = cascade_path_for(profile->detector_cascade);
+    detector.profile_cascade_path = profile_cascade_path_for(*profile);
     // Without its search (opencv-data without the profile cascade, or a profile
     // model fitted to the CNN's boxes) the model is of no use.
     if (detector.profile_cascade_path.empty()) profile.reset();
   }
   return std::make_unique<LandmarkTracker>(model, detector, config.min_confidence, config.landmark_views, profile);
+}
+
+std::string profile_cascade_path_for(const SdmModel& profile) {
+  if (is_cnn_detector_name(profile.detector_cascade)) return {};
+  return cascade_path_for(profile.detector_cascade);
 }
 
 Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face) {
@@ -91,13 +109,10 @@ DetectionFit fit_first_accepted(const ViewRegressors& regressors, const cv::Mat&
     const FaceBox& box = boxes[i];
     if (result.tried >= max_candidates) break;
     if (!regressors.has(box.view)) continue;
-    FitResult fit = fit_in_view(regressors, box.view, gray, start_for_box(regressors, box),
-                                [&](SdmRegressor& r, const cv::Mat& image, const Shape& start) {
-                                  return r.fit_restarted(image, start, mode.lead_stages, mode.model_lead);
-                                });
+    FitResult fit = fit_restarted_in_view(regressors, box.view, gray, start_for_box(regressors, box), mode);
     ++result.tried;
     if (!result.first) result.first = fit;
-    if (is_finite(fit.shape) && fit.confidence >= min_confidence) {
+    if (accepted(fit, min_confidence)) {
       const bool refine = mode.mirror_stages > 0 && box.view == FaceView::kFrontal;
       result.accepted = refine ? regressors.frontal->mirror_refine(gray, fit, mode.mirror_stages) : fit;
       result.accepted_box = static_cast<int>(i);
@@ -174,14 +189,7 @@ Shape start_for_cnn_box(const ViewRegressors& regressors, FaceView view, const c
 
 FitResult fit_box_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray,
                           const cv::Rect2f& points_box, const BoxFitMode& mode) {
-  return fit_in_view(regressors, view, gray, start_for_cnn_box(regressors, view, points_box),
-                     [&](SdmRegressor& r, const cv::Mat& image, const Shape& start) {
-                       return r.fit_restarted(image, start, mode.lead_stages, mode.model_lead);
-                     });
-}
-
-bool accepted(const FitResult& fit, float min_confidence) {
-  return is_finite(fit.shape) && fit.confidence >= min_confidence;
+  return fit_restarted_in_view(regressors, view, gray, start_for_cnn_box(regressors, view, points_box), mode);
 }
 
 DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
@@ -212,12 +220,8 @@ DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegresso
                                    float min_confidence, const BoxFitMode& mode) {
   DetectionSearch out;
   const auto start = std::chrono::steady_clock::now();
-  for (const CnnFace& f : detector.detect(gray)) out.boxes.push_back(f.face);
+  out.boxes = largest_first(detector.detect(gray));
   out.search_ms = ms_between(start, std::chrono::steady_clock::now());
-  // Largest first, as the cascades' boxes: in a photo of several people the
-  // best-scoring face is not always the one in front.
-  std::stable_sort(out.boxes.begin(), out.boxes.end(),
-                   [](const FaceBox& a, const FaceBox& b) { return a.box.width > b.box.width; });
   for (size_t i = 0; i < out.boxes.size() && out.fit.tried < kMaxDetectionCandidates; ++i) {
     ++out.fit.tried;
     out.fit = fit_cnn_box(regressors, gray, out.boxes[i].box, min_confidence, mode, out.fit);
@@ -241,7 +245,7 @@ ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat&
     next = FaceView::kFrontal;
   if (next == current.view) return current;
   FitResult refit = track_in_view(regressors, next, gray, current.fit.shape);
-  if (!is_finite(refit.shape) || refit.confidence < min_confidence) return current;
+  if (!accepted(refit, min_confidence)) return current;
   return {refit, next};
 }
 
@@ -270,7 +274,7 @@ void LandmarkTracker::reset() {
 std::optional<FitResult> LandmarkTracker::track_accepted(const cv::Mat& gray, const Shape& previous) {
   const ViewRegressors regs = regressors();
   FitResult fit = track_in_view(regs, view_, gray, previous);
-  if (!is_finite(fit.shape) || fit.confidence < min_confidence_) return std::nullopt;
+  if (!accepted(fit, min_confidence_)) return std::nullopt;
   if (mirror_when_tracking_ && view_ == FaceView::kFrontal) fit = regressor_.mirror_refine(gray, fit);
   ViewedFit now = switch_view_if_turned(regs, gray, {fit, view_}, min_confidence_);
   view_ = now.view;

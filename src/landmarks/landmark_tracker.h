@@ -197,6 +197,11 @@ struct ViewedFit {
 ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
                                 float min_confidence, const ViewSwitch& rule = {});
 
+// The profile cascade a profile model's box mapping was fitted to (its path in
+// opencv-data's folders): empty when it is not installed, or when the model was
+// fitted to the CNN detector's boxes (is_cnn_detector_name), which is no cascade.
+std::string profile_cascade_path_for(const SdmModel& profile);
+
 // The model's detector settings, with the cascade it was fitted with unless
 // `override_path` names another one.
 DetectorOptions detector_options_for(const SdmModel& model, const char* override_path, int min_face_px);

@@ -144,8 +144,7 @@ cv::Mat load_gray(const std::string& path) {
 // largest first.
 std::vector<cv::Rect> cnn_boxes(CnnFaceDetector& detector, const cv::Mat& gray) {
   std::vector<cv::Rect> out;
-  for (const CnnFace& f : detector.detect(gray)) out.push_back(cv::Rect(f.face.box));
-  std::stable_sort(out.begin(), out.end(), [](const cv::Rect& a, const cv::Rect& b) { return a.width > b.width; });
+  for (const FaceBox& b : largest_first(detector.detect(gray))) out.push_back(cv::Rect(b.box));
   return out;
 }
 

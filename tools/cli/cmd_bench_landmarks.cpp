@@ -191,9 +191,7 @@ int run_bench(int argc, char** argv) {
   auto profile_model = ft::cli::load_profile_model(args);
   ft::DetectorOptions detector_options = ft::cli::detector_from_args(args, *model);
   // A profile model fitted to the CNN's boxes has no cascade of its own: the CNN finds its faces.
-  const bool profile_by_cnn = profile_model && ft::is_cnn_detector_name(profile_model->detector_cascade);
-  if (profile_model && !profile_by_cnn)
-    detector_options.profile_cascade_path = ft::cascade_path_for(profile_model->detector_cascade);
+  if (profile_model) detector_options.profile_cascade_path = ft::profile_cascade_path_for(*profile_model);
   ft::FaceDetector detector(detector_options);
   ft::SdmRegressor regressor(model);
   std::vector<double> profile_ms, profile_cpu;

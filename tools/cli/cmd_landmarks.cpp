@@ -85,10 +85,9 @@ int run_landmarks(int argc, char** argv) {
   auto profile_model = ft::cli::load_profile_model(args);
   ft::DetectorOptions detector_options = ft::cli::detector_from_args(args, *model);
   // A profile model fitted to the CNN's boxes has no cascade of its own: the CNN finds its faces.
-  const bool profile_by_cnn = profile_model && ft::is_cnn_detector_name(profile_model->detector_cascade);
-  if (profile_model && !profile_by_cnn)
-    detector_options.profile_cascade_path = ft::cascade_path_for(profile_model->detector_cascade);
-  if (profile_model && !profile_by_cnn && detector_options.profile_cascade_path.empty())
+  if (profile_model) detector_options.profile_cascade_path = ft::profile_cascade_path_for(*profile_model);
+  if (profile_model && detector_options.profile_cascade_path.empty() &&
+      !ft::is_cnn_detector_name(profile_model->detector_cascade))
     throw ft::Error(FT_ERR_NOT_FOUND, "the profile model's cascade " + profile_model->detector_cascade + " is not installed");
   ft::FaceDetector detector(detector_options);
   // Opt-in: the CNN did not ship by default (bench/landmarks/turned_heads.txt, third round).
