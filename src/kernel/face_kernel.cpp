@@ -99,6 +99,7 @@ void FaceKernel::reset_registration() {
   registered_ = false;
   registration_count_ = 0;
   registration_history_.clear();
+  registration_views_.clear();
   registered_at_frame_ = 0;
   kept_shape_ = Eigen::VectorXd::Zero(L.shape_count + 2);
   kept_shape_.tail<2>().setOnes();
@@ -137,9 +138,9 @@ std::vector<int> FaceKernel::animation_block() const {
   return b;
 }
 
-std::vector<int> FaceKernel::joint_block() const {
+std::vector<int> FaceKernel::joint_block(bool with_shape) const {
   std::vector<int> b = pose_index_;
-  if (!registered_) b.insert(b.end(), shape_index_.begin(), shape_index_.end());
+  if (with_shape) b.insert(b.end(), shape_index_.begin(), shape_index_.end());
   b.insert(b.end(), animation_index_.begin(), animation_index_.end());
   return b;
 }
@@ -390,7 +391,8 @@ double FaceKernel::fade_pose_on_maneuver(const Measurements& m, const Linearisat
   Eigen::VectorXd innovation = m.z - predicted(m.rows);
   std::vector<int> pose;
   for (int i = L.rotation(); i < L.translation() + 3; ++i) pose.push_back(i);
-  std::vector<int> other = joint_block();
+  // (The shape, while registering, is uncertain whether or not this frame teaches it.)
+  std::vector<int> other = joint_block(!registered_);
   other.erase(other.begin(), other.begin() + static_cast<std::ptrdiff_t>(pose_index_.size()));
   Eigen::MatrixXd H_pose = at.J(m.rows, pose);
   Eigen::MatrixXd H_other = at.J(m.rows, other);
@@ -450,7 +452,7 @@ void FaceKernel::learn_noise_scale(const Measurements& m, const Eigen::VectorXd&
     chi2 += residual_after[r] * residual_after[r] / m.base_variance[r];
     ++rows;
   }
-  const double used = static_cast<double>(joint_block().size()) * static_cast<double>(rows) /
+  const double used = static_cast<double>(joint_block(shape_learns_).size()) * static_cast<double>(rows) /
                       static_cast<double>(residual_after.size());
   const double dof = std::max(0.5 * static_cast<double>(rows), static_cast<double>(rows) - used);
   const double ratio = chi2 / dof;
@@ -470,6 +472,20 @@ double FaceKernel::consistent_fading(const std::function<double(double)>& chi2) 
     (chi2(std::exp(mid)) > kPoseDof ? lo : hi) = mid;
   }
   return std::exp(hi);
+}
+
+Eigen::Vector3d FaceKernel::line_of_sight_in_head() const {
+  const StateLayout& L = projection_.layout();
+  const Eigen::VectorXd& x = filter_.x();
+  const Eigen::Vector3d to_camera = -x.segment<3>(L.translation());
+  return head_rotation(x.segment<3>(L.rotation())).transpose() * to_camera.normalized();
+}
+
+bool FaceKernel::view_teaches_shape(const Eigen::Vector3d& now) const {
+  if (config_.registration_view_change_deg <= 0) return true;
+  const double min_cos = std::cos(config_.registration_view_change_deg * kDeg);
+  return std::none_of(registration_views_.begin(), registration_views_.end(),
+                      [&](const Eigen::Vector3d& seen) { return seen.dot(now) > min_cos; });
 }
 
 KernelResult FaceKernel::lose(const std::string& reason) {
@@ -520,6 +536,8 @@ KernelResult FaceKernel::process(const KernelInput& in) {
     predict(dt);
   }
   slide_far_mouth_corner();
+  const Eigen::Vector3d view = line_of_sight_in_head();
+  shape_learns_ = !registered_ && view_teaches_shape(view);
   // The predicted state's linearisation serves the manoeuvre test (which moves
   // only P) and the first update.
   const Linearisation predicted = linearise();
@@ -531,10 +549,10 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   if (config_.alternating_updates) {
     // Section 4: pose first, then the person's shape while registering, then the animation.
     ok = update_block(pose_index_, m, predicted, rms_px);
-    if (ok && !registered_) ok = update_block(shape_index_, m, linearise(), ignored);
+    if (ok && shape_learns_) ok = update_block(shape_index_, m, linearise(), ignored);
     if (ok) ok = update_block(animation_index_, m, linearise(), ignored);
   } else {
-    ok = update_block(joint_block(), m, predicted, rms_px);
+    ok = update_block(joint_block(shape_learns_), m, predicted, rms_px);
   }
   if (!ok || !filter_.x().allFinite() || !filter_.P().allFinite()) return lose("filter update failed (not finite)");
   if (projection_.camera_landmarks(filter_.x()).row(2).minCoeff() <= 0) return lose("fitted face behind the camera");
@@ -551,7 +569,12 @@ KernelResult FaceKernel::process(const KernelInput& in) {
 
   if (!registered_) {
     ++registration_count_;
-    if (registration_converged(m) || registration_count_ >= config_.registration_frames) freeze_shape();
+    bool converged = false;
+    if (shape_learns_) {
+      registration_views_.push_back(view);
+      converged = registration_converged(m);
+    }
+    if (converged || registration_count_ >= config_.registration_frames) freeze_shape();
   }
   // (Neither the noise scale nor the freeze moves the state: uv is still its projection.)
   KernelResult r = result(rms_after, uv);

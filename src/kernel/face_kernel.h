@@ -77,6 +77,18 @@ struct KernelConfig {
   int registration_window = 10;
   double registration_shrink_tolerance = 0.01;
   double registration_change_tolerance = 0.02;
+  // Views that teach the shape: while registering, a frame updates the shape
+  // only when the camera sees the head from a new direction - its line of
+  // sight in the head frame is more than this many degrees from that of every
+  // frame that taught the shape before (the first tracked frame always does).
+  // The same view again adds no evidence about the face's 3D shape: a real
+  // landmark model's errors on one face repeat from frame to frame, and
+  // counting them once per frame let a still face's shape units trade against
+  // its pose (docs/kernel.md, "Registration"). Turns in the image plane do not
+  // change the line of sight. The convergence test above counts these frames
+  // only; registration_frames still counts every tracked frame.
+  // 0 = every tracked frame teaches the shape.
+  double registration_view_change_deg = 0;
   // Measurement noise of each landmark, one standard deviation in units of the
   // inter-ocular distance (outer eye corners). The tracker sets it from the
   // landmark model's measured residuals; the default is a uniform placeholder
@@ -239,6 +251,8 @@ class FaceKernel {
   // The tracked frame (1-based, counted from the start of registration) on
   // which the shape froze; 0 while registering.
   int registered_at_frame() const { return registered_at_frame_; }
+  // The tracked frames that taught the shape so far (registration_view_change_deg).
+  int shape_teaching_frames() const { return static_cast<int>(registration_views_.size()); }
   const KernelConfig& config() const { return config_; }
   const FaceProjection& projection() const { return projection_; }
   // Per eye (subject's left, right): closed now, closures counted, the last one's start and length.
@@ -287,7 +301,13 @@ class FaceKernel {
   std::vector<int> pose_block() const;
   std::vector<int> shape_block() const;
   std::vector<int> animation_block() const;
-  std::vector<int> joint_block() const;  // pose, shape while registering, animation
+  // pose, the shape (with_shape), animation
+  std::vector<int> joint_block(bool with_shape) const;
+  // The camera's direction seen from the head (unit vector in the head frame)
+  // for the current state.
+  Eigen::Vector3d line_of_sight_in_head() const;
+  // True when the line of sight `now` is new (registration_view_change_deg).
+  bool view_teaches_shape(const Eigen::Vector3d& now) const;
   KernelResult lose(const std::string& reason);
   // The eye closures measured on this frame's lid landmarks (EyeClosureMeter)
   // replace the fitted model's in r (au, au_std, eyelid_mm); the events follow them.
@@ -314,7 +334,9 @@ class FaceKernel {
     double uncertainty;     // the shape's image uncertainty (noise units) on that frame
     Eigen::VectorXd shape;  // s and c after that frame's update
   };
-  std::deque<RegistrationSample> registration_history_;  // the last registration_window + 1 frames
+  std::deque<RegistrationSample> registration_history_;  // the last registration_window + 1 teaching frames
+  std::vector<Eigen::Vector3d> registration_views_;  // lines of sight of the frames that taught the shape
+  bool shape_learns_ = false;  // this frame's update includes the shape
   int registered_at_frame_ = 0;   // registration_count_ when the shape froze (0 = not yet)
   double last_pose_fading_ = 1.0;
   bool maneuver_before_ = false;  // the manoeuvre test fired on the previous frame

@@ -10,11 +10,14 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "common/error.h"
 #include "face3d/correspondence.h"
 #include "facetrack.h"
 #include "kernel/kernel_evaluation.h"
 #include "kernel/rotation.h"
+#include "landmarks/pts_io.h"
 
 namespace {
 
@@ -321,6 +324,78 @@ TEST(FaceKernel, RegistersTheShapeWhenItConvergesAndResets) {
   EXPECT_FALSE(kernel.process(frames[flipped + 30].input).shape_registered);
   EXPECT_NE(kernel.filter().x()[s0], frozen);
   EXPECT_EQ(kernel.registered_at_frame(), 0);
+}
+
+// registration_view_change_deg (an experiment, off by default: docs/kernel.md,
+// "Registration"): a still head shows one view; after the frames on which the
+// cold start's pose settles, its repeated landmarks teach the shape nothing new,
+// and the registration ends at the bound with the shape those frames gave.
+TEST(FaceKernel, WithNewViewsOnlyAStillHeadTeachesTheShapeOnlyWhileItsViewSettles) {
+  auto frames = sequence("static", 1.0);
+  ft::KernelConfig config;
+  config.fixed_sigma_px = 1.0;
+  config.registration_view_change_deg = 2.0;
+  ft::FaceKernel kernel(basis(), config);
+  for (int k = 0; k < 60; ++k) ASSERT_TRUE(kernel.process(frames[static_cast<size_t>(k)].input).tracking) << k;
+  EXPECT_GE(kernel.shape_teaching_frames(), 1);
+  EXPECT_LE(kernel.shape_teaching_frames(), 10);
+  EXPECT_EQ(kernel.registered_at_frame(), config.registration_frames);
+  // A turning head teaches on most frames (the synthetic sweep's turn starts at 2 s).
+  ft::FaceKernel turning(basis(), config);
+  auto sweep = sequence("sweep", 1.0);
+  for (int k = 60; k < 90; ++k) turning.process(sweep[static_cast<size_t>(k)].input);
+  EXPECT_GT(turning.shape_teaching_frames(), 10);
+}
+
+// A real face's annotated points (LFPW), shown as a still and then turned in the
+// image plane about the principal point (the camera rolling): the points do not
+// match Candide-3 exactly, and when every frame teaches the shape (the default)
+// the repeated mismatch trades against the pose, which walks for seconds
+// (docs/kernel.md, "Registration"). With registration_view_change_deg the pose
+// holds, and the turn, which does not change the line of sight, teaches no new view.
+TEST(FaceKernel, WithNewViewsOnlyARealStillFacesPoseHoldsAndAnImageTurnTeachesNoNewView) {
+  constexpr double kNewViewDeg = 2.0;
+  const std::string face = std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001";
+  const cv::Mat image = cv::imread(face + ".jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(image.empty());
+  const ft::Shape pts = ft::read_pts(face + ".pts");
+  auto input_turned_by = [&](double deg, int k) {
+    ft::KernelInput in;
+    in.image_width = image.cols;
+    in.image_height = image.rows;
+    in.timestamp_us = 1000000 + 33333LL * k;
+    const double a = deg * M_PI / 180.0, cx = 0.5 * (image.cols - 1), cy = 0.5 * (image.rows - 1);
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const double x = pts[i].x - cx, y = pts[i].y - cy;
+      in.points[i] = {static_cast<float>(cx + std::cos(a) * x - std::sin(a) * y),
+                      static_cast<float>(cy + std::sin(a) * x + std::cos(a) * y)};
+    }
+    return in;
+  };
+  auto drift_deg = [&](double view_change_deg) {
+    ft::KernelConfig config;
+    config.registration_view_change_deg = view_change_deg;
+    ft::FaceKernel kernel(basis(), config);
+    Eigen::Matrix3d at_1s;
+    for (int k = 0; k < 150; ++k) {
+      const ft::KernelResult r = kernel.process(input_turned_by(0, k));
+      EXPECT_TRUE(r.tracking) << k << " " << r.lost_reason;
+      if (k == 29) at_1s = ft::head_rotation(r.rotation_deg * M_PI / 180.0);
+      if (k == 149) return Eigen::AngleAxisd(at_1s.transpose() * ft::head_rotation(r.rotation_deg * M_PI / 180.0)).angle() * 180.0 / M_PI;
+    }
+    return 0.0;
+  };
+  const double every_frame = drift_deg(0), new_views = drift_deg(kNewViewDeg);
+  EXPECT_LT(new_views, 0.5);
+  EXPECT_GT(every_frame, 2.0 * new_views);  // what counting every frame did to the same face
+
+  ft::KernelConfig config;
+  config.registration_view_change_deg = kNewViewDeg;
+  ft::FaceKernel kernel(basis(), config);
+  for (int k = 0; k < 30; ++k) kernel.process(input_turned_by(0, k));
+  const int still_views = kernel.shape_teaching_frames();
+  for (int k = 30; k < 60; ++k) ASSERT_TRUE(kernel.process(input_turned_by(k - 30, k)).tracking);
+  EXPECT_EQ(kernel.shape_teaching_frames(), still_views);
 }
 
 // A shape that keeps changing (two people alternating every 5 frames) never

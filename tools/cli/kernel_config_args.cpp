@@ -22,6 +22,7 @@ void apply_kernel_config(ft::KernelConfig& c, const std::string& list) {
       {"registration_change_tolerance", &c.registration_change_tolerance},
       {"animation_rate", &c.animation_rate},
       {"shape_rate", &c.shape_rate},
+      {"registration_view_change_deg", &c.registration_view_change_deg},
       {"contour_noise_factor", &c.contour_noise_factor},
       {"contour_normal_noise_factor", &c.contour_normal_noise_factor},
       {"brow_noise_factor", &c.brow_noise_factor},
