@@ -438,7 +438,7 @@ double FaceKernel::fade_pose_on_maneuver(const Measurements& m, const Linearisat
   return fading;
 }
 
-void FaceKernel::learn_noise_scale(const Measurements& m, const Eigen::VectorXd& residual_after) {
+void FaceKernel::learn_noise_scale(const Measurements& m, const Eigen::VectorXd& residual_after, int updated_states) {
   // Post-fit chi-square per degree of freedom over the inner (non-jaw)
   // landmarks: 1 when their assumed noise is right. The jaw's noise carries a
   // deliberate allowance for sliding (contour_noise_factor), not a measured
@@ -452,7 +452,7 @@ void FaceKernel::learn_noise_scale(const Measurements& m, const Eigen::VectorXd&
     chi2 += residual_after[r] * residual_after[r] / m.base_variance[r];
     ++rows;
   }
-  const double used = static_cast<double>(joint_block(shape_learns_).size()) * static_cast<double>(rows) /
+  const double used = static_cast<double>(updated_states) * static_cast<double>(rows) /
                       static_cast<double>(residual_after.size());
   const double dof = std::max(0.5 * static_cast<double>(rows), static_cast<double>(rows) - used);
   const double ratio = chi2 / dof;
@@ -536,8 +536,11 @@ KernelResult FaceKernel::process(const KernelInput& in) {
     predict(dt);
   }
   slide_far_mouth_corner();
-  const Eigen::Vector3d view = line_of_sight_in_head();
-  shape_learns_ = !registered_ && view_teaches_shape(view);
+  // While registering: does this frame's view teach the shape?
+  const bool registering = !registered_;
+  const Eigen::Vector3d view = registering ? line_of_sight_in_head() : Eigen::Vector3d::Zero();
+  const bool shape_learns = registering && view_teaches_shape(view);
+  const std::vector<int> joint = joint_block(shape_learns);
   // The predicted state's linearisation serves the manoeuvre test (which moves
   // only P) and the first update.
   const Linearisation predicted = linearise();
@@ -549,10 +552,10 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   if (config_.alternating_updates) {
     // Section 4: pose first, then the person's shape while registering, then the animation.
     ok = update_block(pose_index_, m, predicted, rms_px);
-    if (ok && shape_learns_) ok = update_block(shape_index_, m, linearise(), ignored);
+    if (ok && shape_learns) ok = update_block(shape_index_, m, linearise(), ignored);
     if (ok) ok = update_block(animation_index_, m, linearise(), ignored);
   } else {
-    ok = update_block(joint_block(shape_learns_), m, predicted, rms_px);
+    ok = update_block(joint, m, predicted, rms_px);
   }
   if (!ok || !filter_.x().allFinite() || !filter_.P().allFinite()) return lose("filter update failed (not finite)");
   if (projection_.camera_landmarks(filter_.x()).row(2).minCoeff() <= 0) return lose("fitted face behind the camera");
@@ -565,12 +568,12 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   if (rms_after > kLostResidualSigmas * sigma_rms && rms_after > 4.0)
     return lose(format("landmarks do not fit a face (RMS residual %.1f px)", rms_after));
   if (cold) noise_scale_ = 1.0;
-  if (last_pose_fading_ == 1.0) learn_noise_scale(m, after);
+  if (last_pose_fading_ == 1.0) learn_noise_scale(m, after, static_cast<int>(joint.size()));
 
   if (!registered_) {
     ++registration_count_;
     bool converged = false;
-    if (shape_learns_) {
+    if (shape_learns) {
       registration_views_.push_back(view);
       converged = registration_converged(m);
     }

@@ -297,7 +297,8 @@ class FaceKernel {
   // The fading that makes chi2(fading) equal to the pose's 6 degrees of freedom.
   static double consistent_fading(const std::function<double(double)>& chi2);
   // Tracks the ratio of the seen to the assumed landmark noise (variance) for the manoeuvre test.
-  void learn_noise_scale(const Measurements& m, const Eigen::VectorXd& residual_after);
+  // updated_states: how many states this frame's update fitted (its degrees of freedom used).
+  void learn_noise_scale(const Measurements& m, const Eigen::VectorXd& residual_after, int updated_states);
   std::vector<int> pose_block() const;
   std::vector<int> shape_block() const;
   std::vector<int> animation_block() const;
@@ -336,7 +337,6 @@ class FaceKernel {
   };
   std::deque<RegistrationSample> registration_history_;  // the last registration_window + 1 teaching frames
   std::vector<Eigen::Vector3d> registration_views_;  // lines of sight of the frames that taught the shape
-  bool shape_learns_ = false;  // this frame's update includes the shape
   int registered_at_frame_ = 0;   // registration_count_ when the shape froze (0 = not yet)
   double last_pose_fading_ = 1.0;
   bool maneuver_before_ = false;  // the manoeuvre test fired on the previous frame
