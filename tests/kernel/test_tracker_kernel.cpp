@@ -11,8 +11,12 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "facetrack.h"
+#include "../push_gray.h"
 
 namespace {
+
+using ft::test::push_image;
+using ft::test::state_of;
 
 const std::string kFace = std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001";
 
@@ -20,28 +24,6 @@ struct Handle {
   ft_tracker* t = nullptr;
   ~Handle() { ft_destroy(t); }
 };
-
-ft_state state_of(ft_tracker* t) {
-  ft_state s;
-  s.struct_size = sizeof(s);
-  EXPECT_EQ(ft_get_state(t, &s), FT_OK);
-  return s;
-}
-
-// A colour image as the camera would hand it over (BGR, 3 bytes per pixel).
-ft_state push_bgr(ft_tracker* t, const cv::Mat& bgr, int64_t ts) {
-  ft_frame frame;
-  ft_frame_init(&frame);
-  frame.format = FT_PIXEL_BGR24;
-  frame.width = bgr.cols;
-  frame.height = bgr.rows;
-  frame.stride = static_cast<int32_t>(bgr.step[0]);
-  frame.data = bgr.data;
-  frame.timestamp_us = ts;
-  const int status = ft_push_frame(t, &frame);
-  EXPECT_EQ(status, FT_OK) << ft_tracker_error(t);
-  return state_of(t);
-}
 
 // The annotated 68 points (300-W .pts, 1-based) as ft_landmarks.
 bool annotated(const std::string& pts_path, int width, int height, ft_landmarks& lm) {
@@ -72,7 +54,7 @@ TEST(TrackerKernel, PushFrameFitsTheModelToTheLandmarkStagesPoints) {
   ft_state s{};
   for (int k = 0; k < 70; ++k) {  // the still face as a 30 fps sequence
     const int64_t ts = 1000000 + 33333LL * k;
-    s = push_bgr(frames.t, img, ts);
+    s = push_image(frames.t, img, FT_PIXEL_BGR24, ts);
     ASSERT_EQ(s.tracking, FT_TRACKING_TRACKING) << "frame " << k;
     lm.timestamp_us = ts;
     ASSERT_EQ(ft_push_landmarks(points.t, &lm), FT_OK) << ft_tracker_error(points.t);
@@ -104,7 +86,7 @@ TEST(TrackerKernel, PushFrameFitsTheModelToTheLandmarkStagesPoints) {
 
   // No face: the landmark stage searches and every pose field is zero.
   cv::Mat blank(img.size(), CV_8UC3, cv::Scalar(128, 128, 128));
-  s = push_bgr(frames.t, blank, 1000000 + 33333LL * 70);
+  s = push_image(frames.t, blank, FT_PIXEL_BGR24, 1000000 + 33333LL * 70);
   EXPECT_EQ(s.tracking, FT_TRACKING_SEARCHING);
   for (int k = 0; k < 3; ++k) {
     EXPECT_EQ(s.rotation_deg[k], 0.0f);
@@ -115,7 +97,7 @@ TEST(TrackerKernel, PushFrameFitsTheModelToTheLandmarkStagesPoints) {
   EXPECT_EQ(s.mouth_width_mm, 0.0f);
   EXPECT_EQ(s.shape_registered, 1);  // the person is kept across a loss
   // The face again: a cold start, tracked on its first frame.
-  s = push_bgr(frames.t, img, 1000000 + 33333LL * 71);
+  s = push_image(frames.t, img, FT_PIXEL_BGR24, 1000000 + 33333LL * 71);
   EXPECT_EQ(s.tracking, FT_TRACKING_TRACKING);
   EXPECT_NEAR(s.rotation_deg[0], truth.rotation_deg[0], 8.0);
 }
