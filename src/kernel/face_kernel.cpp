@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <Eigen/QR>
 #include <opencv2/calib3d.hpp>
 
 #include "common/error.h"
@@ -100,6 +102,9 @@ void FaceKernel::reset_registration() {
   registration_count_ = 0;
   registration_history_.clear();
   registration_views_.clear();
+  view_repeats_ = 0;
+  residual_change_sum_ = residual_size_sum_ = 0;
+  last_residual_ = Eigen::VectorXd::Constant(2 * kLandmarkCount, std::numeric_limits<double>::quiet_NaN());
   registered_at_frame_ = 0;
   kept_shape_ = Eigen::VectorXd::Zero(L.shape_count + 2);
   kept_shape_.tail<2>().setOnes();
@@ -341,13 +346,13 @@ FaceKernel::Linearisation FaceKernel::linearise() const {
 }
 
 bool FaceKernel::update_block(const std::vector<int>& block, const Measurements& m, const Linearisation& at,
-                              double& rms_px) {
+                              double& rms_px, double variance_scale) {
   const Eigen::Map<const Eigen::VectorXd> predicted(at.uv.data(), at.uv.size());
   Eigen::VectorXd residual = m.z - predicted(m.rows);
   Eigen::MatrixXd H = at.J(m.rows, block);
   m.to_noise_frame(residual);
   m.to_noise_frame(H);
-  Eigen::VectorXd variance = m.base_variance;
+  Eigen::VectorXd variance = variance_scale * m.base_variance;
   rms_px = std::sqrt(residual.squaredNorm() / static_cast<double>(residual.size()));
   if (config_.robust_landmarks) {
     // Huber weights per landmark on its 2D residual in noise units.
@@ -488,6 +493,54 @@ bool FaceKernel::view_teaches_shape(const Eigen::Vector3d& now) const {
                       [&](const Eigen::Vector3d& seen) { return seen.dot(now) > min_cos; });
 }
 
+double FaceKernel::repeated_view_share() const {
+  // Measured: the ratio of the sums over the registration so far (1 = white until measured),
+  // read as white from kWhiteFloor up: on white synthetic errors it reads 0.96-0.98 over the
+  // first frames while the fit settles, and the sweep's pitch already misses its target
+  // when a still start's white errors are counted as 1 % systematic (docs/kernel.md).
+  constexpr double kWhiteFloor = 0.9;
+  const double measured =
+      residual_size_sum_ > 0 ? std::min(1.0, residual_change_sum_ / residual_size_sum_ / kWhiteFloor) : 1.0;
+  const double w = std::clamp(config_.repeated_view_white_fraction < 0 ? measured : config_.repeated_view_white_fraction,
+                              0.0, 1.0);
+  // Information of n frames of one view relative to one frame's.
+  auto information = [w](double n) { return 1.0 / ((1.0 - w) + w / n); };
+  const double n = std::max(2, view_repeats_);
+  return information(n) - information(n - 1);
+}
+
+void FaceKernel::measure_white_fraction(const Measurements& m, const Eigen::VectorXd& after) {
+  // What of the post-fit residual no pose, shape or AU can explain (the part
+  // orthogonal to the model's Jacobian, in noise units) is landmark error
+  // alone: errors of an unknown shape are not in it, model mismatch and noise
+  // are. How much of it changes from frame to frame is its white share
+  // (independent errors change by sqrt(2) of their size: ratio 1; errors that
+  // repeat with the view do not change: 0). Over the inner landmarks (the
+  // jaw's noise is an allowance for sliding, not a measured level).
+  const auto& table = ibug68_to_candide3();
+  std::vector<int> inner, rows;  // indices into m's rows, and the stacked (u, v) rows they are
+  for (Eigen::Index r = 0; r < m.rows.size(); ++r)
+    if (!table[static_cast<size_t>(m.rows[r] / 2)].contour) {
+      inner.push_back(static_cast<int>(r));
+      rows.push_back(m.rows[r]);
+    }
+  const Linearisation at = linearise();
+  const Eigen::VectorXd sigma = m.base_variance(inner).cwiseSqrt();
+  const Eigen::VectorXd residual = after(inner).cwiseQuotient(sigma);
+  const Eigen::MatrixXd H = sigma.cwiseInverse().asDiagonal() * at.J(rows, joint_block(true));
+  const Eigen::VectorXd unexplained = residual - H * H.colPivHouseholderQr().solve(residual);
+  Eigen::VectorXd now = Eigen::VectorXd::Constant(last_residual_.size(), std::numeric_limits<double>::quiet_NaN());
+  for (size_t k = 0; k < inner.size(); ++k) {
+    const int row = rows[k];
+    now[row] = unexplained[static_cast<Eigen::Index>(k)];
+    const double before = last_residual_[row];
+    if (!std::isfinite(before)) continue;
+    residual_change_sum_ += (now[row] - before) * (now[row] - before);
+    residual_size_sum_ += now[row] * now[row] + before * before;
+  }
+  last_residual_ = now;
+}
+
 KernelResult FaceKernel::lose(const std::string& reason) {
   tracking_ = false;
   blinks_.lost();
@@ -529,6 +582,7 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   if (!collect(in, m, reason)) return lose(reason);
   const bool cold = !tracking_;
   if (!tracking_) {
+    last_residual_.setConstant(std::numeric_limits<double>::quiet_NaN());  // (a new sighting: nothing to compare)
     if (!initialise(m)) return lose("pose initialisation (PnP) failed");
     tracking_ = true;
     maneuver_before_ = false;
@@ -536,10 +590,15 @@ KernelResult FaceKernel::process(const KernelInput& in) {
     predict(dt);
   }
   slide_far_mouth_corner();
-  // While registering: does this frame's view teach the shape?
+  // While registering: is this frame's view new, and what share of the frame's
+  // evidence does the shape get?
   const bool registering = !registered_;
   const Eigen::Vector3d view = registering ? line_of_sight_in_head() : Eigen::Vector3d::Zero();
-  const bool shape_learns = registering && view_teaches_shape(view);
+  const bool new_view = registering && view_teaches_shape(view);
+  if (registering) view_repeats_ = new_view ? 1 : view_repeats_ + 1;
+  const double shape_share = new_view ? 1.0 : registering ? repeated_view_share() : 0.0;
+  constexpr double kNegligibleShare = 1e-3;
+  const bool shape_learns = shape_share > kNegligibleShare;
   const std::vector<int> joint = joint_block(shape_learns);
   // The predicted state's linearisation serves the manoeuvre test (which moves
   // only P) and the first update.
@@ -552,10 +611,14 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   if (config_.alternating_updates) {
     // Section 4: pose first, then the person's shape while registering, then the animation.
     ok = update_block(pose_index_, m, predicted, rms_px);
-    if (ok && shape_learns) ok = update_block(shape_index_, m, linearise(), ignored);
+    if (ok && new_view) ok = update_block(shape_index_, m, linearise(), ignored);
     if (ok) ok = update_block(animation_index_, m, linearise(), ignored);
   } else {
-    ok = update_block(joint, m, predicted, rms_px);
+    // The shape's share of the frame's information jointly with pose and AUs,
+    // the rest to pose and AUs alone: the frame counts once for them.
+    const bool split = shape_learns && shape_share < 1.0 - kNegligibleShare;
+    ok = update_block(joint, m, predicted, rms_px, shape_learns ? 1.0 / shape_share : 1.0);
+    if (ok && split) ok = update_block(joint_block(false), m, linearise(), ignored, 1.0 / (1.0 - shape_share));
   }
   if (!ok || !filter_.x().allFinite() || !filter_.P().allFinite()) return lose("filter update failed (not finite)");
   if (projection_.camera_landmarks(filter_.x()).row(2).minCoeff() <= 0) return lose("fitted face behind the camera");
@@ -571,9 +634,10 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   if (last_pose_fading_ == 1.0) learn_noise_scale(m, after, static_cast<int>(joint.size()));
 
   if (!registered_) {
+    if (config_.repeated_view_white_fraction < 0) measure_white_fraction(m, after);
     ++registration_count_;
     bool converged = false;
-    if (shape_learns) {
+    if (new_view) {
       registration_views_.push_back(view);
       converged = registration_converged(m);
     }

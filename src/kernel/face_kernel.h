@@ -89,6 +89,21 @@ struct KernelConfig {
   // only; registration_frames still counts every tracked frame.
   // 0 = every tracked frame teaches the shape.
   double registration_view_change_deg = 0;
+  // With registration_view_change_deg > 0, what a frame whose view repeats one
+  // that taught the shape still teaches it. Its landmark error is taken as a
+  // part that repeats with the view plus a white part, this fraction of the
+  // variance: n frames of one view then hold the information of one frame of
+  // variance (1 - w) + w / n, and the n-th frame gives the shape the increment
+  // over n - 1 frames - in a joint update with the pose and AUs at that share
+  // of the frame's information, the rest going to pose and AUs alone, so the
+  // frame counts once for them. 0: repeated views teach nothing (only new
+  // views do); 1: as much as a new view (every frame teaches fully, but the
+  // convergence test still counts new views only);
+  // < 0: measured while registering, from how the post-fit residuals of the
+  // inner landmarks change from frame to frame (white errors change by their
+  // full size, repeating ones not at all). The alternating filter learns from
+  // new views only.
+  double repeated_view_white_fraction = 0;
   // Measurement noise of each landmark, one standard deviation in units of the
   // inter-ocular distance (outer eye corners). The tracker sets it from the
   // landmark model's measured residuals; the default is a uniform placeholder
@@ -289,7 +304,9 @@ class FaceKernel {
   };
   Linearisation linearise() const;
   // One EKF update of `block`, linearised at `at` (the current state's linearisation).
-  bool update_block(const std::vector<int>& block, const Measurements& m, const Linearisation& at, double& rms_px);
+  // variance_scale multiplies the landmark noise variance (a share 1 / scale of the frame's information).
+  bool update_block(const std::vector<int>& block, const Measurements& m, const Linearisation& at, double& rms_px,
+                    double variance_scale = 1.0);
   // Adaptive fading: widens the pose covariance when the frame's landmarks show
   // more motion than predicted (at the predicted state, linearised by `at`);
   // returns the fading factor used (1 = none). Moves P only, never x.
@@ -309,6 +326,11 @@ class FaceKernel {
   Eigen::Vector3d line_of_sight_in_head() const;
   // True when the line of sight `now` is new (registration_view_change_deg).
   bool view_teaches_shape(const Eigen::Vector3d& now) const;
+  // The share of a frame's information the shape gets on the view_repeats_-th
+  // frame of one view (repeated_view_white_fraction); 1 on a new view.
+  double repeated_view_share() const;
+  // Adds this frame's post-fit residuals (`after`, rows of m) to the white share's sums.
+  void measure_white_fraction(const Measurements& m, const Eigen::VectorXd& after);
   KernelResult lose(const std::string& reason);
   // The eye closures measured on this frame's lid landmarks (EyeClosureMeter)
   // replace the fitted model's in r (au, au_std, eyelid_mm); the events follow them.
@@ -337,6 +359,12 @@ class FaceKernel {
   };
   std::deque<RegistrationSample> registration_history_;  // the last registration_window + 1 teaching frames
   std::vector<Eigen::Vector3d> registration_views_;  // lines of sight of the frames that taught the shape
+  int view_repeats_ = 0;  // frames since (and with) the last new view, while registering
+  // The measured white share of the landmark error (repeated_view_white_fraction < 0)
+  // is the ratio of these sums over the registration: the squared change of the
+  // unexplained residuals from frame to frame, and their squared size (both frames).
+  double residual_change_sum_ = 0, residual_size_sum_ = 0;
+  Eigen::VectorXd last_residual_;  // the previous frame's post-fit residuals in noise units, per row (NaN = none)
   int registered_at_frame_ = 0;   // registration_count_ when the shape froze (0 = not yet)
   double last_pose_fading_ = 1.0;
   bool maneuver_before_ = false;  // the manoeuvre test fired on the previous frame

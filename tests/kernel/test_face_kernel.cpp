@@ -372,9 +372,10 @@ TEST(FaceKernel, WithNewViewsOnlyARealStillFacesPoseHoldsAndAnImageTurnTeachesNo
     }
     return in;
   };
-  auto drift_deg = [&](double view_change_deg) {
+  auto drift_deg = [&](double view_change_deg, double white_fraction) {
     ft::KernelConfig config;
     config.registration_view_change_deg = view_change_deg;
+    config.repeated_view_white_fraction = white_fraction;
     ft::FaceKernel kernel(basis(), config);
     Eigen::Matrix3d at_1s;
     for (int k = 0; k < 150; ++k) {
@@ -385,9 +386,11 @@ TEST(FaceKernel, WithNewViewsOnlyARealStillFacesPoseHoldsAndAnImageTurnTeachesNo
     }
     return 0.0;
   };
-  const double every_frame = drift_deg(0), new_views = drift_deg(kNewViewDeg);
+  const double every_frame = drift_deg(0, 0), new_views = drift_deg(kNewViewDeg, 0);
   EXPECT_LT(new_views, 0.5);
   EXPECT_GT(every_frame, 2.0 * new_views);  // what counting every frame did to the same face
+  // The measured white share finds these repeated points' errors repeating.
+  EXPECT_LT(drift_deg(kNewViewDeg, -1), 0.5);
 
   ft::KernelConfig config;
   config.registration_view_change_deg = kNewViewDeg;
@@ -396,6 +399,31 @@ TEST(FaceKernel, WithNewViewsOnlyARealStillFacesPoseHoldsAndAnImageTurnTeachesNo
   const int still_views = kernel.shape_teaching_frames();
   for (int k = 30; k < 60; ++k) ASSERT_TRUE(kernel.process(input_turned_by(k - 30, k)).tracking);
   EXPECT_EQ(kernel.shape_teaching_frames(), still_views);
+}
+
+// repeated_view_white_fraction < 0: the white share of the landmark errors is
+// measured. A synthetic still's errors are white (new noise every frame), so its
+// repeated view keeps teaching the shape on every frame; with a share of 0 it
+// teaches only while the view settles.
+TEST(FaceKernel, AMeasuredWhiteShareKeepsAStillsWhiteErrorsTeachingTheShape) {
+  auto frames = sequence("static", 1.0);
+  auto shape_change = [&](double white_fraction) {
+    ft::KernelConfig config;
+    config.fixed_sigma_px = 1.0;
+    config.registration_view_change_deg = 2.0;
+    config.repeated_view_white_fraction = white_fraction;
+    ft::FaceKernel kernel(basis(), config);
+    const int s0 = kernel.projection().layout().shape();
+    Eigen::VectorXd at_20;
+    for (int k = 0; k < 50; ++k) {
+      kernel.process(frames[static_cast<size_t>(k)].input);
+      if (k == 19) at_20 = kernel.filter().x().segment(s0, kernel.projection().layout().shape_count);
+    }
+    EXPECT_FALSE(kernel.shape_registered());
+    return (kernel.filter().x().segment(s0, kernel.projection().layout().shape_count) - at_20).norm();
+  };
+  EXPECT_EQ(shape_change(0), 0.0);
+  EXPECT_GT(shape_change(-1), 1e-3);
 }
 
 // A shape that keeps changing (two people alternating every 5 frames) never

@@ -23,6 +23,7 @@ void apply_kernel_config(ft::KernelConfig& c, const std::string& list) {
       {"animation_rate", &c.animation_rate},
       {"shape_rate", &c.shape_rate},
       {"registration_view_change_deg", &c.registration_view_change_deg},
+      {"repeated_view_white_fraction", &c.repeated_view_white_fraction},
       {"contour_noise_factor", &c.contour_noise_factor},
       {"contour_normal_noise_factor", &c.contour_normal_noise_factor},
       {"brow_noise_factor", &c.brow_noise_factor},
