@@ -192,7 +192,7 @@ bool FaceKernel::collect(const KernelInput& in, Measurements& m, std::string& re
     iod_px = std::hypot(static_cast<double>(a[0] - b[0]), static_cast<double>(a[1] - b[1]));
   else
     iod_px = 0.9 * major_px;  // the landmark cloud's main spread is about one inter-ocular distance
-  const double yaw = tracking_ ? filter_.x()[projection_.layout().rotation()] : 0.0;
+  const double yaw = tracking_ ? turned_away_yaw() : 0.0;
 
   m.rows.resize(2 * static_cast<Eigen::Index>(valid.size()));
   m.z.resize(m.rows.size());
@@ -486,6 +486,14 @@ Eigen::Vector3d FaceKernel::line_of_sight_in_head() const {
   return head_rotation(x.segment<3>(L.rotation())).transpose() * to_camera.normalized();
 }
 
+double FaceKernel::turned_away_yaw() const {
+  if (!config_.turn_from_line_of_sight) return filter_.x()[projection_.layout().rotation()];
+  // The line of sight (head -> camera) is (-sin yaw, 0, cos yaw) for a head at
+  // the image centre turned by yaw alone.
+  const Eigen::Vector3d v = line_of_sight_in_head();
+  return std::atan2(-v.x(), v.z());
+}
+
 bool FaceKernel::view_teaches_shape(const Eigen::Vector3d& now) const {
   if (config_.registration_view_change_deg <= 0) return true;
   const double min_cos = std::cos(config_.registration_view_change_deg * kDeg);
@@ -552,7 +560,7 @@ KernelResult FaceKernel::lose(const std::string& reason) {
 
 void FaceKernel::slide_far_mouth_corner() {
   // +X (iBUG 54's side, the subject's left) turns away for yaw > 0.
-  const double yaw = filter_.x()[projection_.layout().rotation()];
+  const double yaw = turned_away_yaw();
   const double shift = -config_.mouth_corner_far_slide * std::abs(std::sin(yaw));
   Eigen::Vector2d dw = yaw > 0 ? Eigen::Vector2d(0, shift) : Eigen::Vector2d(shift, 0);
   if (config_.mouth_corner_blend >= 0)

@@ -14,7 +14,8 @@
 //   updates, each relinearised)
 //   -> pose, AUs and measures with their standard deviations.
 // Before the update the outer mouth corner on the side turning away slides
-// outward along its blend line by config.mouth_corner_far_slide * |sin yaw|
+// outward along its blend line by config.mouth_corner_far_slide * |sin yaw|,
+// yaw the head's turn away from the line of sight (turned_away_yaw())
 // (FaceProjection::set_corner_shift): seen turned, that corner's annotation is
 // where the lip outline ends. The metric measures use the unshifted corners.
 // Registration: shape units and face proportions are updated while tracking
@@ -117,6 +118,11 @@ struct KernelConfig {
   // it (x contour_normal_noise_factor), both grown on the side turning away.
   double contour_noise_factor = 3.0;
   double contour_normal_noise_factor = 1.5;
+  // Which turn decides the jaw side that shows its silhouette and the far mouth
+  // corner: false, the reported yaw; true, the head's turn away from the line
+  // of sight (turned_away_yaw()), which a turn in the image plane or a head off
+  // the image centre leaves as it is (docs/kernel.md, "Real faces").
+  bool turn_from_line_of_sight = true;
   // The eyebrow landmarks' (iBUG 17-26) noise times this (1 = as given).
   double brow_noise_factor = 1.0;
   // The outer mouth corner on the side turning away is seen where the lip
@@ -324,6 +330,10 @@ class FaceKernel {
   // The camera's direction seen from the head (unit vector in the head frame)
   // for the current state.
   Eigen::Vector3d line_of_sight_in_head() const;
+  // How far the head is turned away from the camera about its vertical axis
+  // (radians, > 0 as yaw: +X, the subject's left, turns away): the reported
+  // yaw, or with turn_from_line_of_sight the angle of the line of sight.
+  double turned_away_yaw() const;
   // True when the line of sight `now` is new (registration_view_change_deg).
   bool view_teaches_shape(const Eigen::Vector3d& now) const;
   // The share of a frame's information the shape gets on the view_repeats_-th

@@ -163,7 +163,15 @@ TEST(FaceKernel, TheFarMouthCornerSlidesOutwardWithYaw) {
   config.fixed_sigma_px = 0.3;
   ft::FaceKernel kernel(basis(), config);
   ft::run_kernel(kernel, frames);
-  const double yaw = kernel.filter().x()[kernel.projection().layout().rotation()];
+  const ft::StateLayout& L = kernel.projection().layout();
+  const Eigen::VectorXd& x = kernel.filter().x();
+  ASSERT_GT(x[L.rotation()], 5 * M_PI / 180);
+  // The slide follows the head's turn away from the line of sight (its direction
+  // to the camera in the head frame; turn_from_line_of_sight).
+  ASSERT_TRUE(defaults.turn_from_line_of_sight);
+  const Eigen::Vector3d sight =
+      ft::head_rotation(x.segment<3>(L.rotation())).transpose() * (-x.segment<3>(L.translation())).normalized();
+  const double yaw = std::atan2(-sight.x(), sight.z());
   ASSERT_GT(yaw, 5 * M_PI / 180);
   // iBUG 54 (index 1) is on the subject's left, which turns away for yaw > 0;
   // the shift comes from the pose before the last update, hence the tolerance.

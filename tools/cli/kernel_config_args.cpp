@@ -35,6 +35,7 @@ void apply_kernel_config(ft::KernelConfig& c, const std::string& list) {
   const std::map<std::string, int*> counts = {{"registration_frames", &c.registration_frames},
                                               {"registration_window", &c.registration_window}};
   const std::map<std::string, bool*> flags = {{"fade_rates", &c.fade_rates},
+                                              {"turn_from_line_of_sight", &c.turn_from_line_of_sight},
                                               {"rate_boost_needs_repeat", &c.rate_boost_needs_repeat}};
   size_t start = 0;
   while (start < list.size()) {
