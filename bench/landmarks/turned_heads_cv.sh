@@ -8,7 +8,9 @@
 #   A-E) and G, H (the CNN detector; turned_heads.txt, third round).
 #   BASELINE (default A) is the candidate the others are paired against. PROFILE_DETECTOR (default
 #   "--detector haarcascade_profileface.xml") is what the fold models' box mapping is fitted to;
-#   candidate I: PROFILE_DETECTOR="--cnn-detector models/face_detector_mnv3.onnx" in a WORK of its own.
+#   candidate I: PROFILE_DETECTOR="--cnn-detector models/face_detector_mnv3.onnx" in a WORK of its own;
+#   J10, J100 (fourth round): the same with "--confidence-ridge 10" / "100" added to it.
+#   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
 CANDIDATES=${*:-A B C D E}
@@ -43,7 +45,7 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2 --cnn 0" ;;  # as run (B + min_neighbors 2)
     G) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0" ;;
     H) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 1" ;;
-    I) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0" ;;  # G's search, fold models fitted to the CNN (PROFILE_DETECTOR)
+    I|J*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0" ;;  # G's search, fold models fitted to the CNN (PROFILE_DETECTOR)
   esac
 }
 for c in $CANDIDATES; do
@@ -52,7 +54,10 @@ for c in $CANDIDATES; do
   for j in 0 1; do
     out="$WORK/pred_${c}_fold$j"; rm -rf "$out"
     # shellcheck disable=SC2046
-    nice "$FT" landmarks --out "$out" --profile-model "$WORK/fold$j.ftlm" $(args_of $c) "$WORK/dev_fold$j" 2> /dev/null || true
+    hold=""; [ -n "${HOLD:-}" ] && hold="--hold $HOLD"
+    # shellcheck disable=SC2046,SC2086
+    nice "$FT" landmarks --out "$out" --profile-model "$WORK/fold$j.ftlm" $(args_of $c) $hold "$WORK/dev_fold$j" 2> "$out.log" || true
+    grep "^held" "$out.log" | sed "s/^/fold $j: /" || true
     find "$out" -name '*.pts' -exec mv {} "$pooled/" \;
     bg="$WORK/bg_${c}_fold$j"; rm -rf "$bg"
     # shellcheck disable=SC2046

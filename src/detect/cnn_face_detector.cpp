@@ -81,6 +81,15 @@ CnnFaceDetector::CnnFaceDetector(const CnnDetectorOptions& options) : options_(o
   if (!(options_.min_score >= 0.0f && options_.min_score <= 1.0f))
     throw Error(FT_ERR_INVALID_ARGUMENT, format("detector min_score %g is not in [0, 1]", options_.min_score));
   if (options_.max_faces < 1) throw Error(FT_ERR_INVALID_ARGUMENT, "detector max_faces must be at least 1");
+  // One pass on a blank input: the network allocates its buffers now (about
+  // 12 MB) rather than on the first turned-head search, which would stall that
+  // frame and grow the process's memory while it runs; a file whose layers
+  // cannot run is refused here, not on a later frame.
+  try {
+    detect(cv::Mat(kInputSize, kInputSize, CV_8UC1, cv::Scalar(0)));
+  } catch (const cv::Exception& e) {
+    throw Error(FT_ERR_BAD_MODEL, format("face detector model %s does not run: %s", options_.model_path.c_str(), e.what()));
+  }
 }
 
 // The frame is padded to a square (bottom or right) before it is reduced, so a

@@ -70,18 +70,25 @@ std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config) 
   auto model = std::make_shared<const SdmModel>(load_model(path));
   DetectorOptions detector = detector_options_for(*model, config.detector_path, config.min_face_px);
   // The bundled profile model, where it is installed next to the frontal one,
-  // found by the profile cascade. (The CNN detector is not used by default:
-  // bench/landmarks/turned_heads.txt, third round.)
+  // found by the search its box mapping was fitted to: the CNN detector's or
+  // the profile cascade's (bench/landmarks/turned_heads.txt, fourth round).
   std::shared_ptr<const SdmModel> profile;
+  std::optional<CnnDetectorOptions> cnn;
   const std::string profile_path = locate_model(nullptr, kDefaultProfileModel);
   if (!profile_path.empty()) {
     profile = std::make_shared<const SdmModel>(load_model(profile_path));
-    detector.profile_cascade_path = profile_cascade_path_for(*profile);
-    // Without its search (opencv-data without the profile cascade, or a profile
-    // model fitted to the CNN's boxes) the model is of no use.
-    if (detector.profile_cascade_path.empty()) profile.reset();
+    if (is_cnn_detector_name(profile->detector_cascade)) {
+      const std::string cnn_path = locate_model(nullptr, kDefaultCnnDetectorModel);
+      if (!cnn_path.empty()) cnn.emplace().model_path = cnn_path;
+    } else {
+      detector.profile_cascade_path = profile_cascade_path_for(*profile);
+    }
+    // Without its search (opencv-data without the profile cascade, or the CNN
+    // detector's file not installed) the model is of no use.
+    if (detector.profile_cascade_path.empty() && !cnn) profile.reset();
   }
-  return std::make_unique<LandmarkTracker>(model, detector, config.min_confidence, config.landmark_views, profile);
+  return std::make_unique<LandmarkTracker>(model, detector, config.min_confidence, config.landmark_views, profile,
+                                           cnn ? &*cnn : nullptr);
 }
 
 std::string profile_cascade_path_for(const SdmModel& profile) {
@@ -249,6 +256,20 @@ ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat&
   return {refit, next};
 }
 
+std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& regressors, const cv::Mat& gray,
+                                             const ViewedFit& previous, float min_confidence, const TrackMode& mode,
+                                             const ViewSwitch& rule) {
+  FitResult fit = track_in_view(regressors, previous.view, gray, previous.fit.shape);
+  if (!accepted(fit, min_confidence) && mode.refit)
+    fit = fit_in_view(regressors, previous.view, gray, previous.fit.shape,
+                      [](SdmRegressor& r, const cv::Mat& image, const Shape& last) {
+                        return r.fit_restarted(image, box_start_for(r.model(), last), kDetectionLeadStages, true);
+                      });
+  if (!accepted(fit, min_confidence)) return std::nullopt;
+  if (mode.mirror && previous.view == FaceView::kFrontal) fit = regressors.frontal->mirror_refine(gray, fit);
+  return switch_view_if_turned(regressors, gray, {fit, previous.view}, min_confidence, rule);
+}
+
 LandmarkTracker::LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector,
                                  float min_confidence, int views_when_tracking,
                                  std::shared_ptr<const SdmModel> profile_model, const CnnDetectorOptions* cnn)
@@ -272,13 +293,14 @@ void LandmarkTracker::reset() {
 // Tracking mode: the previous frame's view's model from the previous shape, then
 // the hand-over to the other view if the head has turned across it.
 std::optional<FitResult> LandmarkTracker::track_accepted(const cv::Mat& gray, const Shape& previous) {
-  const ViewRegressors regs = regressors();
-  FitResult fit = track_in_view(regs, view_, gray, previous);
-  if (!accepted(fit, min_confidence_)) return std::nullopt;
-  if (mirror_when_tracking_ && view_ == FaceView::kFrontal) fit = regressor_.mirror_refine(gray, fit);
-  ViewedFit now = switch_view_if_turned(regs, gray, {fit, view_}, min_confidence_);
-  view_ = now.view;
-  return now.fit;
+  FitResult last;
+  last.shape = previous;
+  const std::optional<ViewedFit> now =
+      track_and_hand_over(regressors(), gray, {last, view_}, kKeepConfidenceShare * min_confidence_,
+                          TrackMode{mirror_when_tracking_, true});
+  if (!now) return std::nullopt;
+  view_ = now->view;
+  return now->fit;
 }
 
 // Detection mode: one search of the cycle (upright, turned, tilted one way,

@@ -4,7 +4,9 @@
 // Represents: one face stream. With a face from the previous frame, the next
 // frame starts from the reference shape similarity-aligned to that face and no
 // detector runs (with two views when tracking, that fit is refined by the
-// mirrored view too, on every frame); when the confidence drops below min_confidence the face is
+// mirrored view too, on every frame); a refused fit is fitted again as
+// detection mode does, and when the confidence stays below kKeepConfidenceShare
+// x min_confidence (a new face needs min_confidence) the face is
 // lost and the detector searches (first around the last box, then the frame);
 // its boxes are fitted largest first in detection mode (one stage from the box,
 // then the whole cascade from the reference aligned to it) and the first
@@ -68,8 +70,8 @@ class LandmarkTracker {
   // handed over to by switch_view_if_turned.
   // cnn (may be null): the CNN face detector's options; with it, the turned-head
   // entries of the search cycle run detect_cnn_and_fit instead of the profile
-  // cascade (13 ms against 94 on a 640x480 frame). make_landmark_tracker does
-  // not pass one: it did not ship by default (turned_heads.txt, third round).
+  // cascade (13 ms against 94 on a 640x480 frame). make_landmark_tracker passes
+  // the bundled one when the profile model's box mapping was fitted to it.
   LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector, float min_confidence,
                   int views_when_tracking = 1, std::shared_ptr<const SdmModel> profile_model = nullptr,
                   const CnnDetectorOptions* cnn = nullptr);
@@ -197,6 +199,28 @@ struct ViewedFit {
 ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
                                 float min_confidence, const ViewSwitch& rule = {});
 
+// Tracking mode on one frame: the previous frame's view's model from its shape
+// (track_in_view); if the classifier refuses that fit and `refit` is set, the
+// view's model fits again as detection mode does, from the start a detector box
+// on the previous shape would give (box_start_for, fit_restarted): the cascade
+// is trained mostly on such starts, and a tracked face the first fit loses is
+// often kept by this one (bench/landmarks/turned_heads.txt, fifth round). The
+// accepted fit is refined by the mirrored view if `mirror` and the view is
+// frontal, then handed over (switch_view_if_turned). Nothing when every fit is
+// refused: the face is lost.
+struct TrackMode {
+  bool mirror = false;
+  bool refit = true;
+};
+// A tracked face is kept while its fit's confidence is at least this share of
+// min_confidence (a new face needs min_confidence itself): with the refit, it
+// keeps 95% of the held-out profile faces 10 frames on an unchanged photo
+// against 88% without either (bench/landmarks/turned_heads.txt, fifth round).
+constexpr float kKeepConfidenceShare = 0.6f;
+std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& regressors, const cv::Mat& gray,
+                                             const ViewedFit& previous, float min_confidence, const TrackMode& mode,
+                                             const ViewSwitch& rule = {});
+
 // The profile cascade a profile model's box mapping was fitted to (its path in
 // opencv-data's folders): empty when it is not installed, or when the model was
 // fitted to the CNN detector's boxes (is_cnn_detector_name), which is no cascade.
@@ -209,7 +233,8 @@ DetectorOptions detector_options_for(const SdmModel& model, const char* override
 // The landmark stage as ft_create configures it: the model from
 // config.landmark_model_path (NULL = the bundled landmarks68.ftlm), the
 // detector from config.detector_path (NULL = the cascade the model was fitted
-// with). Throws FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL with a message naming the file.
+// with), the bundled profile model with the search its box mapping was fitted
+// to (the CNN detector or the profile cascade; none if that is not installed). Throws FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL with a message naming the file.
 std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config);
 
 }  // namespace ft

@@ -48,6 +48,10 @@ Shape aligned_reference(const FaceFrame& frame, const Shape& previous) {
   return transform(estimate_similarity(frame.reference, previous), frame.reference);
 }
 
+Shape box_start_for(const SdmModel& model, const Shape& previous) {
+  return transform(estimate_similarity(model.box_shape, previous), model.box_shape);
+}
+
 Shape between_stages(const SdmModel& model, bool next_follows, const Shape& s) {
   return model.prior_every_stage && next_follows ? model.shape_prior.apply(s) : s;
 }

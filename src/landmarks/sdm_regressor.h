@@ -47,6 +47,11 @@ Shape shape_in_box(const Shape& box_shape, const cv::Rect2f& box);
 // Tracking-mode start: the reference shape similarity-aligned to a previous shape.
 Shape aligned_reference(const FaceFrame& frame, const Shape& previous);
 
+// A detector-like start for a face already fitted: the model's box -> shape
+// mapping (box_shape) similarity-aligned to the previous shape, i.e. the start
+// a detector box on that face gives, without the detector's error.
+Shape box_start_for(const SdmModel& model, const Shape& previous);
+
 // A stage's output as the next stage sees it: pulled by the model's shape prior
 // if the model applies it between stages and a next stage follows (the
 // trainer's starts and fit() alike).

@@ -897,7 +897,7 @@ void Trainer::train_confidence(const RowMatF& positives_features) {
   }
   RowMatF w;
   Eigen::VectorXf b;
-  ridge(x, y, 0.1, opt_.threads, w, b);
+  ridge(x, y, opt_.confidence_ridge, opt_.threads, w, b);
   model_.confidence.weights = w.col(0);
   model_.confidence.bias = b(0);
   std::vector<float> scores(rows.size()), labels(rows.size());

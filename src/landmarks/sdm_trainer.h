@@ -77,6 +77,9 @@ struct TrainOptions {
   // Share of the starts (0-1) whose face region is degraded like a webcam frame
   // (blur, contrast, tone curve, noise, JPEG: photometric.h), drawn per start.
   float photometric_share = 0.0f;
+  // Ridge strength of the confidence classifier (on the last stage's inputs, not
+  // whitened): 0.1 is what the bundled models were trained with.
+  double confidence_ridge = 0.1;
   // The detection lead (SdmModel::lead), if lead_points is not empty: a stage
   // on these landmarks (ascending, 0-based) on a canvas of lead_iod px between
   // the outer eye corners, cells of lead_cell px, trained on the first stage's

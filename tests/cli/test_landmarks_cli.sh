@@ -136,6 +136,29 @@ PY
     set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --photometric 1.5 > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "share between 0 and 1" "$out/err" || fail "--photometric 1.5: exit $rc, $(cat "$out/err")"
     [ ! -e "$out/m.ftlm" ] || fail "no model is written after --photometric 1.5"
+    set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --confidence-ridge 0 > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "confidence-ridge wants a positive" "$out/err" || fail "--confidence-ridge 0: exit $rc, $(cat "$out/err")"
+    [ ! -e "$out/m.ftlm" ] || fail "no model is written after --confidence-ridge 0"
+    ;;
+  hold_and_lose)
+    # --hold: the turned test face (yaw about 61) and the frontal one are found by the
+    # default pipeline, tracked 10 frames on their photos and kept; --lose-on: tracked
+    # on a face-free image next, neither is kept there. Usage errors write nothing.
+    mkdir "$out/in" "$out/free"
+    cp "$face.jpg" "$out/in/a.jpg"
+    cp "$data/aflw_image02615.jpg" "$out/in/b.jpg"
+    python3 -c "import sys; sys.stdout.buffer.write(b'P5 320 240 255\n' + bytes(range(256)) * 300)" > "$out/free/gradient.pgm"
+    "$bin" landmarks --out "$out/pred" --hold 10 --lose-on "$out/free" --views "$out/views.csv" "$out/in" 2> "$out/err" \
+      || fail "exit $?: $(cat "$out/err")"
+    grep -q "^held 10 tracking frames: 2 of 2 found faces (frontal 1 of 1, profile 1 of 1)" "$out/err" || fail "held: $(cat "$out/err")"
+    grep -q "^kept on a face-free image: 0 of 2 held faces" "$out/err" || fail "face-free: $(cat "$out/err")"
+    grep -q "^b,nose_left,[0-9.]*,[0-9.]*,10$" "$out/views.csv" || fail "views: $(cat "$out/views.csv")"
+    for bad in "--hold -1" "--hold 5 --keep-confidence 2" "--lose-on $out/free"; do
+      # shellcheck disable=SC2086
+      set +e; "$bin" landmarks --out "$out/p" $bad "$out/in" > /dev/null 2> "$out/err"; rc=$?; set -e
+      [ "$rc" -eq 2 ] || fail "'$bad': exit $rc, $(cat "$out/err")"
+    done
+    [ ! -e "$out/p" ] || fail "nothing is written after a usage error"
     ;;
   *) fail "unknown case $case_name" ;;
 esac

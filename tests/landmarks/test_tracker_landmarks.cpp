@@ -54,6 +54,29 @@ TEST(TrackerLandmarks, FaceIsDetectedThenTrackedAndResetDetectsAgain) {
   EXPECT_EQ(s3.detected, 1);
 }
 
+// A head turned about 61 degrees (AFLW2000 image02615), pushed as a still:
+// ft_create's default models and searches find it within one search cycle,
+// keep it without the detector on every later frame, and flag the far jaw
+// end as hidden while the near one is seen.
+TEST(TrackerLandmarks, ATurnedHeadIsFoundAndKeptByTheDefaultModels) {
+  Handle h;
+  ASSERT_EQ(ft_create(nullptr, &h.t), FT_OK) << ft_last_error();
+  const std::string face = std::string(FT_TEST_DATA_DIR) + "/aflw_image02615.jpg";
+  cv::Mat img = cv::imread(face, cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(img.empty()) << face;
+  int first = -1;
+  for (int k = 0; k < 6 && first < 0; ++k)
+    if (push_gray(h.t, img, 1000 + 40000 * k).tracking == FT_TRACKING_TRACKING) first = k;
+  ASSERT_GE(first, 0) << "not found in a search cycle";
+  for (int k = first + 1; k < first + 31; ++k) {
+    const ft_state s = push_gray(h.t, img, 1000 + 40000 * k);
+    ASSERT_EQ(s.tracking, FT_TRACKING_TRACKING) << "lost on frame " << k;
+    EXPECT_EQ(s.detected, 0) << "frame " << k;
+    EXPECT_EQ(s.landmark_visible[16], 1);  // the near jaw end (the nose points to the image left)
+    EXPECT_EQ(s.landmark_visible[0], 0);   // the far one, behind the cheek
+  }
+}
+
 TEST(TrackerLandmarks, BlankFrameSearchesWithZeroLandmarks) {
   Handle h;
   ASSERT_EQ(ft_create(nullptr, &h.t), FT_OK) << ft_last_error();

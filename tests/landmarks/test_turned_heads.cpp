@@ -98,18 +98,24 @@ TEST(TurnedHeads, FlippedRegionMapsShapesBothWays) {
   EXPECT_NEAR(ft::estimated_yaw_deg(in), -ft::estimated_yaw_deg(s.truth), 1e-3f);
 }
 
-ft::LandmarkTracker profile_tracker() {
-  auto frontal = model_file(ft::kDefaultLandmarkModel);
-  auto profile = model_file(ft::kDefaultProfileModel);
-  ft::DetectorOptions o = ft::detector_options_for(*frontal, nullptr, 60);
-  o.profile_cascade_path = ft::cascade_path_for(profile->detector_cascade);
-  return ft::LandmarkTracker(frontal, o, 0.5f, 1, profile);
-}
-
 ft::CnnDetectorOptions bundled_cnn() {
   ft::CnnDetectorOptions cnn;
   cnn.model_path = std::string(FT_SOURCE_DIR) + "/models/" + ft::kDefaultCnnDetectorModel;
   return cnn;
+}
+
+// The bundled models with the turned-head search the profile model was fitted
+// to, as make_landmark_tracker builds them: the CNN detector's or the profile cascade's.
+ft::LandmarkTracker profile_tracker() {
+  auto frontal = model_file(ft::kDefaultLandmarkModel);
+  auto profile = model_file(ft::kDefaultProfileModel);
+  ft::DetectorOptions o = ft::detector_options_for(*frontal, nullptr, 60);
+  if (ft::is_cnn_detector_name(profile->detector_cascade)) {
+    const ft::CnnDetectorOptions cnn = bundled_cnn();
+    return ft::LandmarkTracker(frontal, o, 0.5f, 1, profile, &cnn);
+  }
+  o.profile_cascade_path = ft::cascade_path_for(profile->detector_cascade);
+  return ft::LandmarkTracker(frontal, o, 0.5f, 1, profile);
 }
 
 // Frames until the tracker finds the face (at most `limit`), -1 if it never does.

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "cli/landmark_cli_common.h"
 #include "common/error.h"
@@ -19,7 +20,9 @@ constexpr const char* kUsage =
     "                           [--profile 0|1] [--profile-model MODEL] [--profile-from DEG] [--frontal-below DEG]\n"
     "                           [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
     "                           [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--haar-profile 0|1]"
-    " [--views FILE.csv] IMAGE_OR_DIR...\n"
+    " [--views FILE.csv]\n"
+    "                           [--hold N [--keep-confidence K] [--refit 0|1] [--held-out DIR] [--lose-on DIR]]\n"
+    "                           IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
     "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
     "  are fitted largest first and the first fit with confidence >= C (default 0.5, 0 = keep the\n"
@@ -38,11 +41,21 @@ constexpr const char* kUsage =
     "  and --profile-step S: its smallest face over the whole image (default 0 = --min-face) and\n"
     "  one pass at step S (default 0 = the upright search's two passes); faster, but they lose\n"
     "  turned faces (bench/landmarks/turned_heads.txt).\n"
-    "  --cnn 1 (default 0) adds the CNN face detector after the upright search (the bundled\n"
+    "  --cnn 1 (default 1 if the profile model was fitted to the CNN's boxes, else 0) adds the\n"
+    "  CNN face detector after the upright search (the bundled\n"
     "  face_detector_mnv3.onnx or --cnn-model; --cnn-score S its least score, default 0.2): its\n"
     "  boxes are fitted by the frontal model, and where that fit is refused by the profile model in\n"
     "  both views; --haar-profile 0 then leaves the profile cascade out. It finds more turned\n"
     "  faces, fits them worse, and costs 13 ms a frame against the cascade's 94 (turned_heads.txt).\n"
+    "  --hold N: each found face is then tracked N more frames on the same image, as the tracker's\n"
+    "  tracking mode does (its view's model from the last shape, then the hand-over); prints how\n"
+    "  many faces stay found all N frames, by the view they were found in (--views adds a held\n"
+    "  column: the frames held). A still should never be lost: a fit the confidence classifier\n"
+    "  refuses on an unchanged image is a tracker that drops faces. As in the tracker, a tracked face\n"
+    "  is kept at confidence >= --keep-confidence K (default 0.6 x C) and a refused tracking fit is\n"
+    "  fitted again as detection mode does from the last shape (--refit 0: not); --held-out DIR\n"
+    "  writes the last shape of each held face; --lose-on DIR then tracks each held face N frames\n"
+    "  more on a face-free image of DIR (resized to the photo) and prints how many it keeps.\n"
     "  --init-from-pts starts from the box of NAME.pts next to the\n"
     "  image instead of running the detector (protocol comparisons; no confidence test).\n";
 
@@ -58,9 +71,30 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
   return s;
 }
 
+// Frames (of `frames`) the tracking mode keeps the face on the unchanged image.
+int frames_held(const ft::ViewRegressors& regs, const cv::Mat& gray, ft::ViewedFit& fit, int frames,
+                float min_confidence, const ft::TrackMode& mode, const ft::ViewSwitch& rule) {
+  for (int k = 0; k < frames; ++k) {
+    std::optional<ft::ViewedFit> next = ft::track_and_hand_over(regs, gray, fit, min_confidence, mode, rule);
+    if (!next) return k;
+    fit = *next;
+  }
+  return frames;
+}
+
+// Faces found and held, by the view they were found in.
+struct HoldTally {
+  int frontal = 0, frontal_held = 0, profile = 0, profile_held = 0;
+  void add(ft::FaceView view, bool kept) {
+    const bool front = view == ft::FaceView::kFrontal;
+    (front ? frontal : profile) += 1;
+    (front ? frontal_held : profile_held) += kept ? 1 : 0;
+  }
+};
+
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -81,6 +115,19 @@ int run_landmarks(int argc, char** argv) {
   const ft::BoxFitMode mode = ft::cli::box_fit_mode_from_args(args);
   const bool tilted = ft::cli::tilted_from_args(args);
   const ft::ViewSwitch rule = ft::cli::view_switch_from_args(args);
+  const int hold = static_cast<int>(args.get_int("--hold", 0));
+  if (hold < 0 || hold > 1000) throw ft::cli::UsageError("--hold wants 0..1000 frames");
+  const float keep_confidence =
+      static_cast<float>(args.get_double("--keep-confidence", ft::kKeepConfidenceShare * min_confidence));
+  if (!(keep_confidence >= 0.0f && keep_confidence <= 1.0f)) throw ft::cli::UsageError("--keep-confidence must be in 0..1");
+  const std::string held_out = args.get("--held-out");  // the held fits' last shapes, NAME.pts
+  if (!held_out.empty()) fs::create_directories(held_out);
+  // Face-free images the held face is then tracked on: a tracker must lose it there.
+  std::vector<std::string> face_free;
+  if (args.has("--lose-on")) face_free = ft::list_images(args.get("--lose-on"));
+  if (args.has("--lose-on") && (face_free.empty() || hold == 0))
+    throw ft::cli::UsageError("--lose-on wants a directory of images and --hold N");
+  int kept_on_face_free = 0, kept_all_on_face_free = 0, tried_face_free = 0;
   auto model = ft::cli::load_landmark_model(args);
   auto profile_model = ft::cli::load_profile_model(args);
   ft::DetectorOptions detector_options = ft::cli::detector_from_args(args, *model);
@@ -90,8 +137,10 @@ int run_landmarks(int argc, char** argv) {
       !ft::is_cnn_detector_name(profile_model->detector_cascade))
     throw ft::Error(FT_ERR_NOT_FOUND, "the profile model's cascade " + profile_model->detector_cascade + " is not installed");
   ft::FaceDetector detector(detector_options);
-  // Opt-in: the CNN did not ship by default (bench/landmarks/turned_heads.txt, third round).
-  std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args, false);
+  // As in the tracker: the CNN searches for turned heads when the profile model was
+  // fitted to its boxes (bench/landmarks/turned_heads.txt, fourth round).
+  const bool cnn_fitted = profile_model && ft::is_cnn_detector_name(profile_model->detector_cascade);
+  std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args, cnn_fitted);
   const ft::cli::TurnedSearch turned{cnn.get(), args.get_int("--haar-profile", 1) != 0};
   ft::SdmRegressor regressor(model);
   std::optional<ft::SdmRegressor> profile;
@@ -100,12 +149,13 @@ int run_landmarks(int argc, char** argv) {
   if (args.has("--views")) {
     views = std::fopen(args.get("--views").c_str(), "w");
     if (views == nullptr) throw ft::Error(FT_ERR_IO, "cannot write " + args.get("--views"));
-    std::fprintf(views, "name,view,estimated_yaw_deg,confidence\n");
+    std::fprintf(views, hold > 0 ? "name,view,estimated_yaw_deg,confidence,held\n" : "name,view,estimated_yaw_deg,confidence\n");
   }
   const std::string out = args.get("--out");
   fs::create_directories(out);
   const bool from_pts = args.has("--init-from-pts");
   int written = 0, failed = 0;
+  HoldTally held;
   for (const auto& path : images) {
     cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
     if (gray.empty()) {
@@ -137,15 +187,44 @@ int run_landmarks(int argc, char** argv) {
         continue;
       }
       fit = *found.fit.accepted;
-      if (views != nullptr)
-        std::fprintf(views, "%s,%s,%.1f,%.3f\n", ft::stem_of(path).c_str(), ft::view_name(found.fit.view),
+      const ft::ViewRegressors regs{&regressor, profile ? &*profile : nullptr};
+      ft::ViewedFit last{fit, found.fit.view};
+      const ft::TrackMode track{mode.mirror_stages > 0, args.get_int("--refit", 1) != 0};
+      const int frames = hold > 0 ? frames_held(regs, gray, last, hold, keep_confidence, track, rule) : 0;
+      if (frames == hold && hold > 0 && !held_out.empty())
+        ft::write_pts((fs::path(held_out) / (ft::stem_of(path) + ".pts")).string(), last.fit.shape);
+      if (frames == hold && !face_free.empty()) {
+        cv::Mat empty = cv::imread(face_free[static_cast<size_t>(tried_face_free) % face_free.size()], cv::IMREAD_GRAYSCALE);
+        if (!empty.empty()) {
+          cv::resize(empty, empty, gray.size(), 0, 0, cv::INTER_AREA);
+          ++tried_face_free;
+          const std::string& crop = face_free[static_cast<size_t>(tried_face_free - 1) % face_free.size()];
+          const int kept = frames_held(regs, empty, last, hold, keep_confidence, track, rule);
+          if (kept > 0) std::fprintf(stderr, "%s: kept %d frames on the face-free %s\n", path.c_str(), kept, crop.c_str());
+          kept_on_face_free += kept > 0 ? 1 : 0;
+          kept_all_on_face_free += kept == hold ? 1 : 0;
+        }
+      }
+      if (hold > 0) held.add(found.fit.view, frames == hold);
+      if (views != nullptr) {
+        std::fprintf(views, "%s,%s,%.1f,%.3f", ft::stem_of(path).c_str(), ft::view_name(found.fit.view),
                      ft::estimated_yaw_deg(fit.shape), fit.confidence);
+        if (hold > 0) std::fprintf(views, ",%d", frames);
+        std::fprintf(views, "\n");
+      }
     }
     ft::write_pts((fs::path(out) / (ft::stem_of(path) + ".pts")).string(), fit.shape);
     ++written;
   }
   if (views != nullptr) std::fclose(views);
   std::fprintf(stderr, "%d of %zu images: landmarks written to %s\n", written, images.size(), out.c_str());
+  if (hold > 0)
+    std::fprintf(stderr, "held %d tracking frames: %d of %d found faces (frontal %d of %d, profile %d of %d)\n", hold,
+                 held.frontal_held + held.profile_held, held.frontal + held.profile, held.frontal_held, held.frontal,
+                 held.profile_held, held.profile);
+  if (tried_face_free > 0)
+    std::fprintf(stderr, "kept on a face-free image: %d of %d held faces for at least one frame, %d for all %d\n",
+                 kept_on_face_free, tried_face_free, kept_all_on_face_free, hold);
   return failed == 0 ? 0 : 1;
 }
 

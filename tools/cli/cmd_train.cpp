@@ -21,7 +21,7 @@ constexpr const char* kUsage =
     "                       [--descriptor sift|rootsift]\n"
     "                       [--shape-prior NOISE] [--prior-every-stage] [--train-restart] [--detections CACHE.txt]\n"
     "                       [--photometric SHARE] [--lead-points P1,P2,... [--lead-iod I] [--lead-cell C]]\n"
-    "                       [--one-view]\n"
+    "                       [--one-view] [--confidence-ridge R]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
     "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
@@ -49,7 +49,9 @@ constexpr const char* kUsage =
     "  --one-view: no mirror images (each face gets a second set of starts instead): a model of\n"
     "  one view of a turned head, e.g. the profile model with --detector haarcascade_profileface.xml.\n"
     "  --cnn-detector MODEL.onnx fits the box -> shape mapping to the CNN face detector's boxes\n"
-    "  instead of a cascade's (a profile model for the CNN's turned-head search).\n";
+    "  instead of a cascade's (a profile model for the CNN's turned-head search).\n"
+    "  --confidence-ridge R: the ridge strength of the confidence classifier (default 0.1; the\n"
+    "  bundled profile model uses 10: at 0.1 its scores of good tracked fits swing from 0 to 1).\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -77,7 +79,7 @@ int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
                       "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--cnn-detector", "--min-face", "--detections", "--photometric",
-                      "--lead-points", "--lead-iod", "--lead-cell"},
+                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge"},
                      {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart", "--one-view"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -120,6 +122,8 @@ int run_train(int argc, char** argv) {
   o.train_restart = args.has("--train-restart");
   o.one_view = args.has("--one-view");
   o.photometric_share = static_cast<float>(args.get_double("--photometric", o.photometric_share));
+  o.confidence_ridge = args.get_double("--confidence-ridge", o.confidence_ridge);
+  if (!(o.confidence_ridge > 0.0)) throw ft::cli::UsageError("--confidence-ridge wants a positive number");
   if (!(o.photometric_share >= 0.0f && o.photometric_share <= 1.0f))
     throw ft::cli::UsageError("--photometric wants a share between 0 and 1");
   if (o.prior_every_stage && !(o.shape_prior_noise > 0.0f))
