@@ -71,7 +71,7 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
   return s;
 }
 
-// Frames (of `frames`) the tracking mode keeps the face on the unchanged image.
+// Frames (of `frames`) the tracking mode keeps the face on an image; `fit` ends as the last kept fit.
 int frames_held(const ft::ViewRegressors& regs, const cv::Mat& gray, ft::ViewedFit& fit, int frames,
                 float min_confidence, const ft::TrackMode& mode, const ft::ViewSwitch& rule) {
   for (int k = 0; k < frames; ++k) {
@@ -82,14 +82,70 @@ int frames_held(const ft::ViewRegressors& regs, const cv::Mat& gray, ft::ViewedF
   return frames;
 }
 
-// Faces found and held, by the view they were found in.
-struct HoldTally {
-  int frontal = 0, frontal_held = 0, profile = 0, profile_held = 0;
-  void add(ft::FaceView view, bool kept) {
-    const bool front = view == ft::FaceView::kFrontal;
-    (front ? frontal : profile) += 1;
-    (front ? frontal_held : profile_held) += kept ? 1 : 0;
+// --hold and its companions: each found face tracked on its photo as the
+// tracker's tracking mode does, then (--lose-on) on a face-free image, and the
+// tallies by the view it was found in. Options are checked at construction.
+class HoldCheck {
+ public:
+  HoldCheck(const ft::cli::Args& args, float min_confidence, const ft::BoxFitMode& mode, const ft::ViewSwitch& rule)
+      : frames_(static_cast<int>(args.get_int("--hold", 0))),
+        keep_(static_cast<float>(args.get_double("--keep-confidence", ft::kKeepConfidenceShare * min_confidence))),
+        track_{mode.mirror_stages > 0, args.get_int("--refit", 1) != 0},
+        rule_(rule),
+        held_out_(args.get("--held-out")) {
+    if (frames_ < 0 || frames_ > 1000) throw ft::cli::UsageError("--hold wants 0..1000 frames");
+    if (!(keep_ >= 0.0f && keep_ <= 1.0f)) throw ft::cli::UsageError("--keep-confidence must be in 0..1");
+    if (args.has("--lose-on")) face_free_ = ft::list_images(args.get("--lose-on"));
+    if (args.has("--lose-on") && (face_free_.empty() || frames_ == 0))
+      throw ft::cli::UsageError("--lose-on wants a directory of images and --hold N");
+    if (!held_out_.empty()) fs::create_directories(held_out_);
   }
+  bool enabled() const { return frames_ > 0; }
+
+  // The frames the face found on `gray` is held there.
+  int run(const ft::ViewRegressors& regs, const cv::Mat& gray, const ft::ViewedFit& found, const std::string& path) {
+    ft::ViewedFit last = found;
+    const int held = frames_held(regs, gray, last, frames_, keep_, track_, rule_);
+    const bool front = found.view == ft::FaceView::kFrontal;
+    (front ? frontal_ : profile_) += 1;
+    if (held < frames_) return held;
+    (front ? frontal_held_ : profile_held_) += 1;
+    if (!held_out_.empty()) ft::write_pts((fs::path(held_out_) / (ft::stem_of(path) + ".pts")).string(), last.fit.shape);
+    if (!face_free_.empty()) lose_on_face_free(regs, gray.size(), last, path);
+    return held;
+  }
+
+  void report() const {
+    if (!enabled()) return;
+    std::fprintf(stderr, "held %d tracking frames: %d of %d found faces (frontal %d of %d, profile %d of %d)\n", frames_,
+                 frontal_held_ + profile_held_, frontal_ + profile_, frontal_held_, frontal_, profile_held_, profile_);
+    if (tried_ > 0)
+      std::fprintf(stderr, "kept on a face-free image: %d of %d held faces for at least one frame, %d for all %d\n",
+                   kept_, tried_, kept_all_, frames_);
+  }
+
+ private:
+  // The next face-free image, at the photo's size: a tracker must lose the face there.
+  void lose_on_face_free(const ft::ViewRegressors& regs, cv::Size size, ft::ViewedFit last, const std::string& path) {
+    const std::string& image = face_free_[static_cast<size_t>(tried_) % face_free_.size()];
+    cv::Mat empty = cv::imread(image, cv::IMREAD_GRAYSCALE);
+    if (empty.empty()) return;
+    cv::resize(empty, empty, size, 0, 0, cv::INTER_AREA);
+    ++tried_;
+    const int kept = frames_held(regs, empty, last, frames_, keep_, track_, rule_);
+    if (kept > 0) std::fprintf(stderr, "%s: kept %d frames on the face-free %s\n", path.c_str(), kept, image.c_str());
+    kept_ += kept > 0 ? 1 : 0;
+    kept_all_ += kept == frames_ ? 1 : 0;
+  }
+
+  int frames_;
+  float keep_;
+  ft::TrackMode track_;
+  ft::ViewSwitch rule_;
+  std::string held_out_;
+  std::vector<std::string> face_free_;
+  int frontal_ = 0, frontal_held_ = 0, profile_ = 0, profile_held_ = 0;
+  int tried_ = 0, kept_ = 0, kept_all_ = 0;
 };
 
 int run_landmarks(int argc, char** argv) {
@@ -115,19 +171,7 @@ int run_landmarks(int argc, char** argv) {
   const ft::BoxFitMode mode = ft::cli::box_fit_mode_from_args(args);
   const bool tilted = ft::cli::tilted_from_args(args);
   const ft::ViewSwitch rule = ft::cli::view_switch_from_args(args);
-  const int hold = static_cast<int>(args.get_int("--hold", 0));
-  if (hold < 0 || hold > 1000) throw ft::cli::UsageError("--hold wants 0..1000 frames");
-  const float keep_confidence =
-      static_cast<float>(args.get_double("--keep-confidence", ft::kKeepConfidenceShare * min_confidence));
-  if (!(keep_confidence >= 0.0f && keep_confidence <= 1.0f)) throw ft::cli::UsageError("--keep-confidence must be in 0..1");
-  const std::string held_out = args.get("--held-out");  // the held fits' last shapes, NAME.pts
-  if (!held_out.empty()) fs::create_directories(held_out);
-  // Face-free images the held face is then tracked on: a tracker must lose it there.
-  std::vector<std::string> face_free;
-  if (args.has("--lose-on")) face_free = ft::list_images(args.get("--lose-on"));
-  if (args.has("--lose-on") && (face_free.empty() || hold == 0))
-    throw ft::cli::UsageError("--lose-on wants a directory of images and --hold N");
-  int kept_on_face_free = 0, kept_all_on_face_free = 0, tried_face_free = 0;
+  HoldCheck hold(args, min_confidence, mode, rule);
   auto model = ft::cli::load_landmark_model(args);
   auto profile_model = ft::cli::load_profile_model(args);
   ft::DetectorOptions detector_options = ft::cli::detector_from_args(args, *model);
@@ -149,13 +193,12 @@ int run_landmarks(int argc, char** argv) {
   if (args.has("--views")) {
     views = std::fopen(args.get("--views").c_str(), "w");
     if (views == nullptr) throw ft::Error(FT_ERR_IO, "cannot write " + args.get("--views"));
-    std::fprintf(views, hold > 0 ? "name,view,estimated_yaw_deg,confidence,held\n" : "name,view,estimated_yaw_deg,confidence\n");
+    std::fprintf(views, hold.enabled() ? "name,view,estimated_yaw_deg,confidence,held\n" : "name,view,estimated_yaw_deg,confidence\n");
   }
   const std::string out = args.get("--out");
   fs::create_directories(out);
   const bool from_pts = args.has("--init-from-pts");
   int written = 0, failed = 0;
-  HoldTally held;
   for (const auto& path : images) {
     cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
     if (gray.empty()) {
@@ -188,28 +231,11 @@ int run_landmarks(int argc, char** argv) {
       }
       fit = *found.fit.accepted;
       const ft::ViewRegressors regs{&regressor, profile ? &*profile : nullptr};
-      ft::ViewedFit last{fit, found.fit.view};
-      const ft::TrackMode track{mode.mirror_stages > 0, args.get_int("--refit", 1) != 0};
-      const int frames = hold > 0 ? frames_held(regs, gray, last, hold, keep_confidence, track, rule) : 0;
-      if (frames == hold && hold > 0 && !held_out.empty())
-        ft::write_pts((fs::path(held_out) / (ft::stem_of(path) + ".pts")).string(), last.fit.shape);
-      if (frames == hold && !face_free.empty()) {
-        cv::Mat empty = cv::imread(face_free[static_cast<size_t>(tried_face_free) % face_free.size()], cv::IMREAD_GRAYSCALE);
-        if (!empty.empty()) {
-          cv::resize(empty, empty, gray.size(), 0, 0, cv::INTER_AREA);
-          ++tried_face_free;
-          const std::string& crop = face_free[static_cast<size_t>(tried_face_free - 1) % face_free.size()];
-          const int kept = frames_held(regs, empty, last, hold, keep_confidence, track, rule);
-          if (kept > 0) std::fprintf(stderr, "%s: kept %d frames on the face-free %s\n", path.c_str(), kept, crop.c_str());
-          kept_on_face_free += kept > 0 ? 1 : 0;
-          kept_all_on_face_free += kept == hold ? 1 : 0;
-        }
-      }
-      if (hold > 0) held.add(found.fit.view, frames == hold);
+      const int held = hold.enabled() ? hold.run(regs, gray, {fit, found.fit.view}, path) : 0;
       if (views != nullptr) {
         std::fprintf(views, "%s,%s,%.1f,%.3f", ft::stem_of(path).c_str(), ft::view_name(found.fit.view),
                      ft::estimated_yaw_deg(fit.shape), fit.confidence);
-        if (hold > 0) std::fprintf(views, ",%d", frames);
+        if (hold.enabled()) std::fprintf(views, ",%d", held);
         std::fprintf(views, "\n");
       }
     }
@@ -218,13 +244,7 @@ int run_landmarks(int argc, char** argv) {
   }
   if (views != nullptr) std::fclose(views);
   std::fprintf(stderr, "%d of %zu images: landmarks written to %s\n", written, images.size(), out.c_str());
-  if (hold > 0)
-    std::fprintf(stderr, "held %d tracking frames: %d of %d found faces (frontal %d of %d, profile %d of %d)\n", hold,
-                 held.frontal_held + held.profile_held, held.frontal + held.profile, held.frontal_held, held.frontal,
-                 held.profile_held, held.profile);
-  if (tried_face_free > 0)
-    std::fprintf(stderr, "kept on a face-free image: %d of %d held faces for at least one frame, %d for all %d\n",
-                 kept_on_face_free, tried_face_free, kept_all_on_face_free, hold);
+  hold.report();
   return failed == 0 ? 0 : 1;
 }
 
