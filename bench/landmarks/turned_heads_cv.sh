@@ -10,6 +10,7 @@
 #   "--detector haarcascade_profileface.xml") is what the fold models' box mapping is fitted to;
 #   candidate I: PROFILE_DETECTOR="--cnn-detector models/face_detector_mnv3.onnx" in a WORK of its own;
 #   J10, J100 (fourth round): the same with "--confidence-ridge 10" / "100" added to it.
+#   N25, N10, N0 (sixth round): J10's models and search with --cnn-side-margin 0.25 / 0.1 / 0.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
@@ -46,6 +47,9 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     G) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0" ;;
     H) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 1" ;;
     I|J*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0" ;;  # G's search, fold models fitted to the CNN (PROFILE_DETECTOR)
+    N25) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.25" ;;  # sixth round
+    N10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.1" ;;
+    N0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0" ;;
   esac
 }
 for c in $CANDIDATES; do

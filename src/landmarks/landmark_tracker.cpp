@@ -177,15 +177,6 @@ DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegress
 
 namespace {
 
-// A CNN box is fitted by the frontal model first; if that fit is refused, by
-// the profile model in both views. A profile fit is taken only if it is
-// accepted and its confidence beats the other side's by kCnnSideMargin: on a
-// turned head the right side fits at confidence ~1.0 and the wrong one near 0,
-// while a frontal face the frontal model refuses can give both sides a high
-// confidence with the points far off (bench/landmarks/turned_heads.txt, third
-// round: candidates I and I2).
-constexpr float kCnnSideMargin = 0.5f;
-
 // A model whose box mapping was fitted to the CNN's boxes starts from it as
 // from its own detector's box; any other from the box as the points' box.
 Shape start_for_cnn_box(const ViewRegressors& regressors, FaceView view, const cv::Rect2f& box) {
@@ -214,7 +205,7 @@ DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, 
   const bool left_wins = left.confidence >= right.confidence;
   const FitResult& best = left_wins ? left : right;
   const float other = left_wins ? right.confidence : left.confidence;
-  if (accepted(best, min_confidence) && best.confidence - other >= kCnnSideMargin) {
+  if (accepted(best, min_confidence) && best.confidence - other >= mode.cnn_side_margin) {
     tally.accepted = best;
     tally.view = left_wins ? FaceView::kNoseLeft : FaceView::kNoseRight;
   }

@@ -136,10 +136,20 @@ constexpr int kMaxDetectionCandidates = 3;
 // mirror_stages > 0: the accepted fit is
 // then refined by SdmRegressor::mirror_refine running that many of the last
 // stages on the mirrored view. The defaults are the tracker's with one view.
+// A CNN box is fitted by the frontal model first; if that fit is refused, by
+// the profile model in both views. A profile fit is taken only if it is
+// accepted and its confidence beats the other side's by kCnnSideMargin: on a
+// turned head the right side fits at confidence ~1.0 and the wrong one near 0,
+// while a frontal face the frontal model refuses can give both sides a high
+// confidence with the points far off (bench/landmarks/turned_heads.txt, third
+// round: candidates I and I2).
+constexpr float kCnnSideMargin = 0.5f;
+
 struct BoxFitMode {
   int lead_stages = kDetectionLeadStages;
   bool model_lead = true;
   int mirror_stages = 0;
+  float cnn_side_margin = kCnnSideMargin;  // detect_cnn_and_fit's
 };
 
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<FaceBox>& boxes,

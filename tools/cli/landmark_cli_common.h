@@ -93,6 +93,8 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   long k = args.get_int("--mirror-stages", SdmRegressor::kAllStages);
   if (k < 1) throw UsageError("--mirror-stages must be at least 1");
   if (args.get_int("--mirror", 0) != 0) mode.mirror_stages = static_cast<int>(std::min<long>(k, SdmRegressor::kAllStages));
+  mode.cnn_side_margin = static_cast<float>(args.get_double("--cnn-side-margin", mode.cnn_side_margin));
+  if (!(mode.cnn_side_margin >= 0.0f && mode.cnn_side_margin <= 1.0f)) throw UsageError("--cnn-side-margin must be in 0..1");
   return mode;
 }
 
