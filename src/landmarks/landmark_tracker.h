@@ -138,12 +138,13 @@ constexpr int kMaxDetectionCandidates = 3;
 // stages on the mirrored view. The defaults are the tracker's with one view.
 // A CNN box is fitted by the frontal model first; if that fit is refused, by
 // the profile model in both views. A profile fit is taken only if it is
-// accepted and its confidence beats the other side's by kCnnSideMargin: on a
-// turned head the right side fits at confidence ~1.0 and the wrong one near 0,
-// while a frontal face the frontal model refuses can give both sides a high
-// confidence with the points far off (bench/landmarks/turned_heads.txt, third
-// round: candidates I and I2).
-constexpr float kCnnSideMargin = 0.5f;
+// accepted and its confidence beats the other side's by kCnnSideMargin: a
+// frontal face the frontal model refuses can give both sides a high confidence
+// with the points far off. 0.5 was chosen for a classifier whose scores sat near
+// 0 or 1 (bench/landmarks/turned_heads.txt, third round); with the bundled
+// profile model's smoother one (ridge 10) 0.1 finds 2 more of 139 faces beyond
+// 60 degrees and keeps the other figures (sixth round; 0 holds fewer faces).
+constexpr float kCnnSideMargin = 0.1f;
 
 struct BoxFitMode {
   int lead_stages = kDetectionLeadStages;

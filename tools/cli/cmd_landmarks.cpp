@@ -48,7 +48,7 @@ constexpr const char* kUsage =
     "  both views; --haar-profile 0 then leaves the profile cascade out. It finds more turned\n"
     "  faces, fits them worse, and costs 13 ms a frame against the cascade's 94 (turned_heads.txt).\n"
     "  --cnn-side-margin M: a profile fit of a CNN box counts only if its confidence beats the\n"
-    "  other side's by M (default 0.5).\n"
+    "  other side's by M (default 0.1).\n"
     "  --hold N: each found face is then tracked N more frames on the same image, as the tracker's\n"
     "  tracking mode does (its view's model from the last shape, then the hand-over); prints how\n"
     "  many faces stay found all N frames, by the view they were found in (--views adds a held\n"
