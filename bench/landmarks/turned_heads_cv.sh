@@ -11,6 +11,7 @@
 #   candidate I: PROFILE_DETECTOR="--cnn-detector models/face_detector_mnv3.onnx" in a WORK of its own;
 #   J10, J100 (fourth round): the same with "--confidence-ridge 10" / "100" added to it.
 #   N25, N10, N0 (sixth round): J10's models and search with --cnn-side-margin 0.25 / 0.1 / 0.
+#   Q0, Q2 (seventh round): N10 with --profile-contest 0 / 0.2.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
@@ -38,18 +39,20 @@ done
 [ -d "$WORK/background" ] || python3 "$ROOT/bench/detect/background_crops.py" "$W300" "$WORK/background" > /dev/null
 args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G-H the third's
   case $1 in
-    A) echo "--profile 0 --cnn 0" ;;
-    B) echo "--profile-from 40 --frontal-below 25 --cnn 0" ;;
-    C) echo "--profile-from 30 --frontal-below 20 --cnn 0" ;;
-    D) echo "--profile-from 55 --frontal-below 25 --cnn 0" ;;
-    E) echo "--profile-from 999 --frontal-below 25 --cnn 0" ;;
-    F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2 --cnn 0" ;;  # as run (B + min_neighbors 2)
-    G) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0" ;;
-    H) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 1" ;;
-    I|J*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0" ;;  # G's search, fold models fitted to the CNN (PROFILE_DETECTOR)
-    N25) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.25" ;;  # sixth round
-    N10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.1" ;;
-    N0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0" ;;
+    A) echo "--profile 0 --cnn 0 --profile-contest -1" ;;
+    B) echo "--profile-from 40 --frontal-below 25 --cnn 0 --profile-contest -1" ;;
+    C) echo "--profile-from 30 --frontal-below 20 --cnn 0 --profile-contest -1" ;;
+    D) echo "--profile-from 55 --frontal-below 25 --cnn 0 --profile-contest -1" ;;
+    E) echo "--profile-from 999 --frontal-below 25 --cnn 0 --profile-contest -1" ;;
+    F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2 --cnn 0 --profile-contest -1" ;;  # as run (B + min_neighbors 2)
+    G) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.5 --profile-contest -1" ;;
+    H) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 1 --cnn-side-margin 0.5 --profile-contest -1" ;;
+    I|J*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.5 --profile-contest -1" ;;  # G's search, fold models fitted to the CNN (PROFILE_DETECTOR)
+    N25) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.25 --profile-contest -1" ;;  # sixth round
+    N10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.1 --profile-contest -1" ;;
+    N0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0 --profile-contest -1" ;;
+    Q0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0" ;;  # seventh round
+    Q2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0.2" ;;
   esac
 }
 for c in $CANDIDATES; do

@@ -47,6 +47,27 @@ FitResult fit_restarted_in_view(const ViewRegressors& regressors, FaceView view,
 
 }  // namespace
 
+FitResult refit_from_shape(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& shape) {
+  return fit_in_view(regressors, view, gray, shape, [](SdmRegressor& r, const cv::Mat& image, const Shape& last) {
+    return r.fit_restarted(image, box_start_for(r.model(), last), kDetectionLeadStages, true);
+  });
+}
+
+ViewedFit contest_frontal_fit(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
+                              float min_confidence, const BoxFitMode& mode) {
+  if (!mode.profile_contest_margin || regressors.profile == nullptr || current.view != FaceView::kFrontal)
+    return current;
+  const FitResult left = refit_from_shape(regressors, FaceView::kNoseLeft, gray, current.fit.shape);
+  const FitResult right = refit_from_shape(regressors, FaceView::kNoseRight, gray, current.fit.shape);
+  const bool left_wins = left.confidence >= right.confidence;
+  const FitResult& best = left_wins ? left : right;
+  const float other = left_wins ? right.confidence : left.confidence;
+  if (!accepted(best, min_confidence) || best.confidence - other < mode.cnn_side_margin ||
+      best.confidence - current.fit.confidence < *mode.profile_contest_margin)
+    return current;
+  return {best, left_wins ? FaceView::kNoseLeft : FaceView::kNoseRight};
+}
+
 DetectorOptions detector_options_for(const SdmModel& model, const char* override_path, int min_face_px) {
   DetectorOptions o;
   if (override_path != nullptr) {
@@ -251,11 +272,7 @@ std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& regressors, c
                                              const ViewedFit& previous, float min_confidence, const TrackMode& mode,
                                              const ViewSwitch& rule) {
   FitResult fit = track_in_view(regressors, previous.view, gray, previous.fit.shape);
-  if (!accepted(fit, min_confidence) && mode.refit)
-    fit = fit_in_view(regressors, previous.view, gray, previous.fit.shape,
-                      [](SdmRegressor& r, const cv::Mat& image, const Shape& last) {
-                        return r.fit_restarted(image, box_start_for(r.model(), last), kDetectionLeadStages, true);
-                      });
+  if (!accepted(fit, min_confidence) && mode.refit) fit = refit_from_shape(regressors, previous.view, gray, previous.fit.shape);
   if (!accepted(fit, min_confidence)) return std::nullopt;
   if (mode.mirror && previous.view == FaceView::kFrontal) fit = regressors.frontal->mirror_refine(gray, fit);
   return switch_view_if_turned(regressors, gray, {fit, previous.view}, min_confidence, rule);
@@ -318,7 +335,9 @@ std::optional<FitResult> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   t.detect_ms = search.search_ms;
   t.landmarks_ms += ms_between(since, std::chrono::steady_clock::now()) - search.search_ms;
   if (!search.fit.accepted) return std::nullopt;
-  ViewedFit now = switch_view_if_turned(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_);
+  const ViewedFit found =
+      contest_frontal_fit(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_, mode);
+  ViewedFit now = switch_view_if_turned(regressors(), gray, found, min_confidence_);
   view_ = now.view;
   return now.fit;
 }

@@ -151,6 +151,9 @@ struct BoxFitMode {
   bool model_lead = true;
   int mirror_stages = 0;
   float cnn_side_margin = kCnnSideMargin;  // detect_cnn_and_fit's
+  // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
+  // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
+  std::optional<float> profile_contest_margin = 0.0f;
 };
 
 DetectionFit fit_first_accepted(SdmRegressor& regressor, const cv::Mat& gray, const std::vector<FaceBox>& boxes,
@@ -191,6 +194,10 @@ DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegress
 DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
                                    float min_confidence, const BoxFitMode& mode);
 
+// Detection mode's fit from a fitted shape in a view: the start a detector box
+// on that shape gives (box_start_for), the detection lead, then the cascade.
+FitResult refit_from_shape(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& shape);
+
 // The hand-over between the views (docs/landmarks.md, "Turned heads"): a
 // frontal fit whose estimated yaw (estimated_yaw_deg) reaches profile_from_deg
 // is fitted again by the profile model from its shape, a profile fit whose
@@ -209,6 +216,18 @@ struct ViewedFit {
 };
 ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
                                 float min_confidence, const ViewSwitch& rule = {});
+
+// A second opinion on a frontal fit detection mode accepted (with
+// mode.profile_contest_margin and a profile model): the profile model fits the
+// face in both views from it (refit_from_shape); the better side replaces the
+// frontal fit if it is accepted and beats the other side by mode.cnn_side_margin
+// and the frontal fit's confidence by the contest margin. The frontal model
+// accepts bad fits of some turned faces whose estimated yaw stays below the
+// hand-over's: with the contest at margin 0 the held-out turned faces' NME fell
+// from 6.77 / 7.09% to 5.70 / 5.86% (30-60 / 60-99; frontal faces 3.27 -> 3.19%)
+// (bench/landmarks/turned_heads.txt, seventh round).
+ViewedFit contest_frontal_fit(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
+                              float min_confidence, const BoxFitMode& mode);
 
 // Tracking mode on one frame: the previous frame's view's model from its shape
 // (track_in_view); if the classifier refuses that fit and `refit` is set, the

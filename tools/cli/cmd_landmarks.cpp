@@ -49,6 +49,9 @@ constexpr const char* kUsage =
     "  faces, fits them worse, and costs 13 ms a frame against the cascade's 94 (turned_heads.txt).\n"
     "  --cnn-side-margin M: a profile fit of a CNN box counts only if its confidence beats the\n"
     "  other side's by M (default 0.1).\n"
+    "  --profile-contest M: an accepted frontal fit is fitted by the profile model in both views\n"
+    "  too, and replaced by the better side if that beats the frontal fit's confidence by M\n"
+    "  (default 0, as the tracker; negative: no contest; turned_heads.txt, seventh round).\n"
     "  --hold N: each found face is then tracked N more frames on the same image, as the tracker's\n"
     "  tracking mode does (its view's model from the last shape, then the hand-over); prints how\n"
     "  many faces stay found all N frames, by the view they were found in (--views adds a held\n"
@@ -152,7 +155,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

@@ -94,6 +94,12 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   if (k < 1) throw UsageError("--mirror-stages must be at least 1");
   if (args.get_int("--mirror", 0) != 0) mode.mirror_stages = static_cast<int>(std::min<long>(k, SdmRegressor::kAllStages));
   mode.cnn_side_margin = static_cast<float>(args.get_double("--cnn-side-margin", mode.cnn_side_margin));
+  if (args.has("--profile-contest")) {
+    const double m = args.get_double("--profile-contest", 0.0);
+    if (m < 0.0) mode.profile_contest_margin.reset();  // no contest
+    else if (m <= 1.0) mode.profile_contest_margin = static_cast<float>(m);
+    else throw UsageError("--profile-contest must be at most 1 (negative: no contest)");
+  }
   if (!(mode.cnn_side_margin >= 0.0f && mode.cnn_side_margin <= 1.0f)) throw UsageError("--cnn-side-margin must be in 0..1");
   return mode;
 }
@@ -144,7 +150,8 @@ inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regress
   for (int i = 1; !found && tilted && i < kSearchRollCount; ++i)
     found = take(detect_and_fit(detector, regressor, gray, kSearchRolls[i], nullptr, min_confidence, mode));
   if (found && profile != nullptr) {  // the CNN's fit is in its best view already; a frontal one may still hand over
-    ViewedFit now = switch_view_if_turned(regressors, gray, {*out.fit.accepted, out.fit.view}, min_confidence, rule);
+    const ViewedFit fit = contest_frontal_fit(regressors, gray, {*out.fit.accepted, out.fit.view}, min_confidence, mode);
+    ViewedFit now = switch_view_if_turned(regressors, gray, fit, min_confidence, rule);
     out.fit.accepted = now.fit;
     out.fit.view = now.view;
   }
