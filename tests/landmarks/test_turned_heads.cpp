@@ -187,6 +187,34 @@ TEST(TurnedHeads, TrackerWithTheCnnFindsAFaceTheCascadesMiss) {
   EXPECT_FALSE(r.detected);
 }
 
+// The profile contest: a frontal fit of the turned face (the frontal model
+// from the annotation's box) is replaced by the profile model's fit in the
+// face's view, which lands closer; a frontal face's frontal fit stays frontal.
+TEST(TurnedHeads, TheProfileContestTakesATurnedFaceFromTheFrontalModel) {
+  auto frontal = model_file(ft::kDefaultLandmarkModel);
+  auto profile = model_file(ft::kDefaultProfileModel);
+  ft::SdmRegressor f(frontal), p(profile);
+  const ft::ViewRegressors regs{&f, &p};
+  ft::BoxFitMode contest;
+  ASSERT_TRUE(contest.profile_contest_margin.has_value());  // on by default
+  for (bool turned : {true, false}) {
+    SCOPED_TRACE(turned ? "turned" : "frontal");
+    const Still s = still(turned ? kProfile : kFrontal);
+    const ft::FitResult first = ft::refit_from_shape(regs, ft::FaceView::kFrontal, s.image, s.truth);
+    const ft::ViewedFit out = ft::contest_frontal_fit(regs, s.image, {first, ft::FaceView::kFrontal}, 0.0f, contest);
+    if (turned) {
+      EXPECT_EQ(out.view, ft::FaceView::kNoseLeft);
+      EXPECT_LT(box_nme(out.fit.shape, s.truth), box_nme(first.shape, s.truth));
+    } else {
+      EXPECT_EQ(out.view, ft::FaceView::kFrontal);
+    }
+    ft::BoxFitMode off;
+    off.profile_contest_margin.reset();
+    EXPECT_EQ(ft::contest_frontal_fit(regs, s.image, {first, ft::FaceView::kFrontal}, 0.0f, off).view,
+              ft::FaceView::kFrontal);
+  }
+}
+
 TEST(TurnedHeads, WithoutAProfileModelTheProfileFaceIsNotFound) {
   auto frontal = model_file(ft::kDefaultLandmarkModel);
   ft::LandmarkTracker t(frontal, ft::detector_options_for(*frontal, nullptr, 60), 0.5f);
