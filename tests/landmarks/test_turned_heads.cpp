@@ -1,7 +1,8 @@
 // Turned heads: the yaw estimated from the points, the visibility table, the
 // flipped face region of the mirrored profile view, and the landmark stage
 // with the shipped profile model on a real face turned about 61 degrees
-// (tests/data/aflw_image02615) and on its mirror image; the opt-in CNN search.
+// (tests/data/aflw_image02615) and on its mirror image; the CNN search and the
+// profile contest.
 //
 // What the tracker test shows and cannot: there is no annotated video of a
 // turning head here, so the "sequence" is the still profile face repeated, then
@@ -151,7 +152,7 @@ TEST(TurnedHeads, ProfileFaceIsFoundTrackedAndFoundAgainOnTheOtherSide) {
   }
 }
 
-// The CNN search (opt-in): a CNN box is fitted by the frontal model first, and
+// The CNN search: a CNN box is fitted by the frontal model first, and
 // a face the frontal model accepts stays frontal.
 TEST(TurnedHeads, CnnSearchFitsAFrontalFaceInTheFrontalView) {
   auto frontal = model_file(ft::kDefaultLandmarkModel);
