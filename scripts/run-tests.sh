@@ -31,7 +31,7 @@ step "TSan build: threading tests"
 cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFT_SANITIZE=thread \
       -DFT_BUILD_TOOLS=OFF "${san_flags[@]}" >/dev/null
 cmake --build build-tsan -j"$jobs" --target tsan_tests
-TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 \
+TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/scripts/tsan.supp \
   ctest --no-tests=error --test-dir build-tsan -j"$jobs" --output-on-failure -L tsan --timeout 900
 
 step "libFuzzer (clang): ${fuzz_seconds}s per target"

@@ -63,7 +63,10 @@ inline ft_camera_info info_of(ft_tracker* t) {
 }
 
 // Polls until pred() holds; false after timeout (tests then fail with context).
-inline bool wait_for(const std::function<bool()>& pred, int timeout_ms = 10000) {
+// The timeout only guards against a hang (a passing wait returns as soon as the
+// predicate holds): under TSan with the suite running in parallel, a frame whose
+// detection cycle runs the CNN detector can take a second or more.
+inline bool wait_for(const std::function<bool()>& pred, int timeout_ms = 60000) {
   auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   while (std::chrono::steady_clock::now() < end) {
     if (pred()) return true;
