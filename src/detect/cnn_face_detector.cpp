@@ -86,18 +86,14 @@ CnnFaceDetector::CnnFaceDetector(const CnnDetectorOptions& options) : options_(o
   // frame and grow the process's memory while it runs; a file whose layers
   // cannot run is refused here, not on a later frame.
   try {
-    detect(cv::Mat(kInputSize, kInputSize, CV_8UC1, cv::Scalar(0)));
+    run_network(cv::Mat(kInputSize, kInputSize, CV_8UC1, cv::Scalar(0)));
   } catch (const cv::Exception& e) {
     throw Error(FT_ERR_BAD_MODEL, format("face detector model %s does not run: %s", options_.model_path.c_str(), e.what()));
   }
 }
 
-// The frame is padded to a square (bottom or right) before it is reduced, so a
-// face keeps its shape as on the square images the box was calibrated on.
-std::vector<CnnFace> CnnFaceDetector::detect(const cv::Mat& gray) {
-  CV_Assert(gray.type() == CV_8UC1);
-  std::vector<CnnFace> faces;
-  if (gray.empty()) return faces;
+// The padded, reduced frame through the network: outputs_ holds its maps.
+void CnnFaceDetector::run_network(const cv::Mat& gray) {
   const int side = std::max(gray.cols, gray.rows);
   cv::Mat square;
   cv::copyMakeBorder(gray, square, 0, side - gray.rows, 0, side - gray.cols, cv::BORDER_CONSTANT, cv::Scalar(0));
@@ -110,6 +106,21 @@ std::vector<CnnFace> CnnFaceDetector::detect(const cv::Mat& gray) {
   }
   net_.setInput(blob_);
   net_.forward(outputs_, std::vector<cv::String>{"output", "maxpool"});
+}
+
+// The frame is padded to a square (bottom or right) before it is reduced, so a
+// face keeps its shape as on the square images the box was calibrated on.
+std::vector<CnnFace> CnnFaceDetector::detect(const cv::Mat& gray) {
+  CV_Assert(gray.type() == CV_8UC1);
+  std::vector<CnnFace> faces;
+  if (gray.empty()) return faces;
+  // A frame without contrast (a covered lens, a camera's first black frames)
+  // holds no face: the network is not run on it.
+  double lo = 0, hi = 0;
+  cv::minMaxLoc(gray, &lo, &hi);
+  if (hi - lo < kFlatRange) return faces;
+  run_network(gray);
+  const int side = std::max(gray.cols, gray.rows);
   const float* score = outputs_[0].ptr<float>(0, 0);
   const float* radius = outputs_[0].ptr<float>(0, 1);
   const float* pooled = outputs_[1].ptr<float>(0, 0);

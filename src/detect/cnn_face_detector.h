@@ -72,8 +72,12 @@ class CnnFaceDetector {
   const CnnDetectorOptions& options() const { return options_; }
 
   static constexpr int kInputSize = 224;
+  // A frame whose gray levels span less than this is flat: no face, no network run.
+  static constexpr double kFlatRange = 8.0;
 
  private:
+  void run_network(const cv::Mat& gray);
+
   CnnDetectorOptions options_;
   cv::dnn::Net net_;
   cv::Mat small_, blob_;
