@@ -45,6 +45,18 @@ FitResult fit_restarted_in_view(const ViewRegressors& regressors, FaceView view,
   });
 }
 
+// The better of a face's two profile fits (left and right views), if the
+// classifier accepts it and it beats the other side by side_margin (a frontal
+// face can give both sides a high confidence with the points far off).
+std::optional<ViewedFit> better_profile_side(const FitResult& left, const FitResult& right, float min_confidence,
+                                             float side_margin) {
+  const bool left_wins = left.confidence >= right.confidence;
+  const FitResult& best = left_wins ? left : right;
+  const float other = left_wins ? right.confidence : left.confidence;
+  if (!accepted(best, min_confidence) || best.confidence - other < side_margin) return std::nullopt;
+  return ViewedFit{best, left_wins ? FaceView::kNoseLeft : FaceView::kNoseRight};
+}
+
 }  // namespace
 
 FitResult refit_from_shape(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& shape) {
@@ -59,13 +71,15 @@ ViewedFit contest_frontal_fit(const ViewRegressors& regressors, const cv::Mat& g
     return current;
   const FitResult left = refit_from_shape(regressors, FaceView::kNoseLeft, gray, current.fit.shape);
   const FitResult right = refit_from_shape(regressors, FaceView::kNoseRight, gray, current.fit.shape);
-  const bool left_wins = left.confidence >= right.confidence;
-  const FitResult& best = left_wins ? left : right;
-  const float other = left_wins ? right.confidence : left.confidence;
-  if (!accepted(best, min_confidence) || best.confidence - other < mode.cnn_side_margin ||
-      best.confidence - current.fit.confidence < *mode.profile_contest_margin)
-    return current;
-  return {best, left_wins ? FaceView::kNoseLeft : FaceView::kNoseRight};
+  const std::optional<ViewedFit> best = better_profile_side(left, right, min_confidence, mode.cnn_side_margin);
+  if (!best || best->fit.confidence - current.fit.confidence < *mode.profile_contest_margin) return current;
+  return *best;
+}
+
+ViewedFit settle_detected_view(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& found,
+                               float min_confidence, const BoxFitMode& mode, const ViewSwitch& rule) {
+  const ViewedFit contested = contest_frontal_fit(regressors, gray, found, min_confidence, mode);
+  return switch_view_if_turned(regressors, gray, contested, min_confidence, rule);
 }
 
 DetectorOptions detector_options_for(const SdmModel& model, const char* override_path, int min_face_px) {
@@ -223,12 +237,10 @@ DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, 
   if (regressors.profile == nullptr) return tally;
   const FitResult left = fit_box_in_view(regressors, FaceView::kNoseLeft, gray, points_box, mode);
   const FitResult right = fit_box_in_view(regressors, FaceView::kNoseRight, gray, points_box, mode);
-  const bool left_wins = left.confidence >= right.confidence;
-  const FitResult& best = left_wins ? left : right;
-  const float other = left_wins ? right.confidence : left.confidence;
-  if (accepted(best, min_confidence) && best.confidence - other >= mode.cnn_side_margin) {
-    tally.accepted = best;
-    tally.view = left_wins ? FaceView::kNoseLeft : FaceView::kNoseRight;
+  const std::optional<ViewedFit> best = better_profile_side(left, right, min_confidence, mode.cnn_side_margin);
+  if (best) {
+    tally.accepted = best->fit;
+    tally.view = best->view;
   }
   return tally;
 }
@@ -295,27 +307,20 @@ void LandmarkTracker::reset() {
   last_box_.reset();
   frames_without_face_ = 0;
   next_search_ = 0;
-  view_ = FaceView::kFrontal;
 }
 
-// Tracking mode: the previous frame's view's model from the previous shape, then
+// Tracking mode: the previous frame's view's model from the previous fit, then
 // the hand-over to the other view if the head has turned across it.
-std::optional<FitResult> LandmarkTracker::track_accepted(const cv::Mat& gray, const Shape& previous) {
-  FitResult last;
-  last.shape = previous;
-  const std::optional<ViewedFit> now =
-      track_and_hand_over(regressors(), gray, {last, view_}, kKeepConfidenceShare * min_confidence_,
-                          TrackMode{mirror_when_tracking_, true});
-  if (!now) return std::nullopt;
-  view_ = now->view;
-  return now->fit;
+std::optional<ViewedFit> LandmarkTracker::track_accepted(const cv::Mat& gray, const ViewedFit& previous) {
+  return track_and_hand_over(regressors(), gray, previous, kKeepConfidenceShare * min_confidence_,
+                             TrackMode{mirror_when_tracking_, true});
 }
 
 // Detection mode: one search of the cycle (upright, turned, tilted one way,
 // upright, turned, tilted the other way; the turned entries are the CNN
 // detector's, else the profile cascade's, and are left out without either
-// search), its boxes fitted in their views.
-std::optional<FitResult> LandmarkTracker::detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
+// search), its boxes fitted in their views, then the view settled.
+std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
                                                           std::chrono::steady_clock::time_point since) {
   const bool profile = profile_regressor_.has_value() || cnn_.has_value();
   const int count = profile ? kTrackerSearchCount : kTrackerRollCount;
@@ -335,41 +340,35 @@ std::optional<FitResult> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   t.detect_ms = search.search_ms;
   t.landmarks_ms += ms_between(since, std::chrono::steady_clock::now()) - search.search_ms;
   if (!search.fit.accepted) return std::nullopt;
-  const ViewedFit found =
-      contest_frontal_fit(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_, mode);
-  ViewedFit now = switch_view_if_turned(regressors(), gray, found, min_confidence_);
-  view_ = now.view;
-  return now.fit;
+  return settle_detected_view(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_, mode);
 }
 
 LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* timing) {
   LandmarkResult result;
   LandmarkTiming t;
   auto t0 = std::chrono::steady_clock::now();
-  std::optional<FitResult> fit;
+  std::optional<ViewedFit> fit;
   if (previous_) fit = track_accepted(gray, *previous_);
   auto t1 = std::chrono::steady_clock::now();
   t.landmarks_ms = ms_between(t0, t1);
   if (!fit) {
     previous_.reset();
-    view_ = FaceView::kFrontal;
     result.detected = true;
     fit = detect_accepted(gray, t, t1);
   }
   if (fit) {
     next_search_ = 0;
     result.found = true;
-    result.confidence = fit->confidence;
-    result.points = fit->shape;
-    result.box = bounding_box(fit->shape);
-    result.view = view_;
-    result.visible = visible_landmarks(fit->shape);
-    previous_ = fit->shape;
+    result.confidence = fit->fit.confidence;
+    result.points = fit->fit.shape;
+    result.box = bounding_box(fit->fit.shape);
+    result.view = fit->view;
+    result.visible = visible_landmarks(fit->fit.shape);
+    previous_ = fit;
     last_box_ = cv::Rect(result.box);
     frames_without_face_ = 0;
-  } else {
-    view_ = FaceView::kFrontal;
-    if (++frames_without_face_ > kFramesToForgetBox) last_box_.reset();
+  } else if (++frames_without_face_ > kFramesToForgetBox) {
+    last_box_.reset();
   }
   if (timing != nullptr) *timing = t;
   return result;

@@ -62,6 +62,24 @@ struct LandmarkTiming {
   double detect_ms = 0.0, landmarks_ms = 0.0;
 };
 
+// The hand-over between the views (docs/landmarks.md, "Turned heads"): a
+// frontal fit whose estimated yaw (estimated_yaw_deg) reaches profile_from_deg
+// is fitted again by the profile model from its shape, a profile fit whose
+// estimated yaw is below frontal_below_deg by the frontal model; the new fit
+// replaces the old one if it is accepted. Without a profile model nothing changes.
+// The defaults were chosen on two folds of the AFLW2000 dev half
+// (bench/landmarks/turned_heads.txt: candidate C; at 40 or 55 degrees a frontal
+// fit is never handed over, since its estimated yaw stays lower).
+struct ViewSwitch {
+  float profile_from_deg = 30.0f;
+  float frontal_below_deg = 20.0f;
+};
+// A fit and the view (model) that made it.
+struct ViewedFit {
+  FitResult fit;
+  FaceView view = FaceView::kFrontal;
+};
+
 class LandmarkTracker {
  public:
   // views_when_tracking: 1 = one cascade per tracked frame; 2 = also the mirrored view.
@@ -82,23 +100,23 @@ class LandmarkTracker {
   bool tracking() const { return previous_.has_value(); }
   const std::array<float, kShapePoints>& residual_std_iod() const { return model_->residual_std_iod; }
   const SdmModel& model() const { return *model_; }
-  FaceView view() const { return view_; }  // the view of the face tracked (kFrontal when none)
+  // The view of the face tracked (kFrontal when none).
+  FaceView view() const { return previous_ ? previous_->view : FaceView::kFrontal; }
 
  private:
-  std::optional<FitResult> track_accepted(const cv::Mat& gray, const Shape& previous);
-  std::optional<FitResult> detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
+  std::optional<ViewedFit> track_accepted(const cv::Mat& gray, const ViewedFit& previous);
+  std::optional<ViewedFit> detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
                                            std::chrono::steady_clock::time_point since);
   ViewRegressors regressors() { return {&regressor_, profile_regressor_ ? &*profile_regressor_ : nullptr}; }
 
   std::shared_ptr<const SdmModel> model_;
   SdmRegressor regressor_;
   std::optional<SdmRegressor> profile_regressor_;
-  FaceView view_ = FaceView::kFrontal;
   FaceDetector detector_;
   std::optional<CnnFaceDetector> cnn_;
   float min_confidence_;
   bool mirror_when_tracking_;
-  std::optional<Shape> previous_;
+  std::optional<ViewedFit> previous_;  // the last frame's fit and view, while a face is tracked
   std::optional<cv::Rect> last_box_;
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more
   // Where the next detection is in the cycle of rolls (upright first).
@@ -198,22 +216,6 @@ DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegresso
 // on that shape gives (box_start_for), the detection lead, then the cascade.
 FitResult refit_from_shape(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& shape);
 
-// The hand-over between the views (docs/landmarks.md, "Turned heads"): a
-// frontal fit whose estimated yaw (estimated_yaw_deg) reaches profile_from_deg
-// is fitted again by the profile model from its shape, a profile fit whose
-// estimated yaw is below frontal_below_deg by the frontal model; the new fit
-// replaces the old one if it is accepted. Without a profile model nothing changes.
-// The defaults were chosen on two folds of the AFLW2000 dev half
-// (bench/landmarks/turned_heads.txt: candidate C; at 40 or 55 degrees a frontal
-// fit is never handed over, since its estimated yaw stays lower).
-struct ViewSwitch {
-  float profile_from_deg = 30.0f;
-  float frontal_below_deg = 20.0f;
-};
-struct ViewedFit {
-  FitResult fit;
-  FaceView view = FaceView::kFrontal;
-};
 ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
                                 float min_confidence, const ViewSwitch& rule = {});
 
@@ -228,6 +230,12 @@ ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat&
 // (bench/landmarks/turned_heads.txt, seventh round).
 ViewedFit contest_frontal_fit(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
                               float min_confidence, const BoxFitMode& mode);
+
+// What detection mode does with an accepted fit before it reports it, in the
+// tracker and in the still commands alike: the profile contest
+// (contest_frontal_fit), then the hand-over by `rule` (switch_view_if_turned).
+ViewedFit settle_detected_view(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& found,
+                               float min_confidence, const BoxFitMode& mode, const ViewSwitch& rule = {});
 
 // Tracking mode on one frame: the previous frame's view's model from its shape
 // (track_in_view); if the classifier refuses that fit and `refit` is set, the

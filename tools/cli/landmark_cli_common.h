@@ -150,8 +150,8 @@ inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regress
   for (int i = 1; !found && tilted && i < kSearchRollCount; ++i)
     found = take(detect_and_fit(detector, regressor, gray, kSearchRolls[i], nullptr, min_confidence, mode));
   if (found && profile != nullptr) {  // the CNN's fit is in its best view already; a frontal one may still hand over
-    const ViewedFit fit = contest_frontal_fit(regressors, gray, {*out.fit.accepted, out.fit.view}, min_confidence, mode);
-    ViewedFit now = switch_view_if_turned(regressors, gray, fit, min_confidence, rule);
+    const ViewedFit now =
+        settle_detected_view(regressors, gray, {*out.fit.accepted, out.fit.view}, min_confidence, mode, rule);
     out.fit.accepted = now.fit;
     out.fit.view = now.view;
   }
