@@ -12,6 +12,9 @@
 #   J10, J100 (fourth round): the same with "--confidence-ridge 10" / "100" added to it.
 #   N25, N10, N0 (sixth round): J10's models and search with --cnn-side-margin 0.25 / 0.1 / 0.
 #   Q0, Q2 (seventh round): N10 with --profile-contest 0 / 0.2.
+#   V90, V60 (eighth round): Q0's search with fold models trained with "--confidence-yaw 90" / "60"
+#   added to PROFILE_DETECTOR, each in a WORK of its own.
+#   X3, X3F (ninth round): Q0 with --cnn-refine 3 (profile sides) / and --cnn-refine-frontal 1.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
@@ -53,6 +56,9 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     N0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0 --profile-contest -1" ;;
     Q0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0" ;;  # seventh round
     Q2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0.2" ;;
+    X3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3" ;;  # ninth round
+    X3F) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-frontal 1" ;;
+    V*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
   esac
 }
 for c in $CANDIDATES; do

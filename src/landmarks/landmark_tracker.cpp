@@ -225,9 +225,26 @@ FitResult fit_box_in_view(const ViewRegressors& regressors, FaceView view, const
   return fit_restarted_in_view(regressors, view, gray, start_for_cnn_box(regressors, view, points_box), mode);
 }
 
+// A refused fit fitted again by up to `passes` tracking passes from its own
+// shape: the start a CNN box gives a turned head is often far enough off that
+// the cascade ends near the face but not on it, and a second cascade from there
+// lands (bench/landmarks/turned_heads.txt, ninth round).
+FitResult refined_until_accepted(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, FitResult fit,
+                                 float min_confidence, int passes) {
+  for (int k = 0; k < passes && is_finite(fit.shape) && !accepted(fit, min_confidence); ++k)
+    fit = track_in_view(regressors, view, gray, fit.shape);
+  return fit;
+}
+
 DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
                          float min_confidence, const BoxFitMode& mode, DetectionFit tally) {
-  const FitResult frontal = fit_box_in_view(regressors, FaceView::kFrontal, gray, points_box, mode);
+  auto fit_side = [&](FaceView view) {
+    return refined_until_accepted(regressors, view, gray, fit_box_in_view(regressors, view, gray, points_box, mode),
+                                  min_confidence, mode.cnn_refine_passes);
+  };
+  FitResult frontal = fit_box_in_view(regressors, FaceView::kFrontal, gray, points_box, mode);
+  if (mode.cnn_refine_frontal)
+    frontal = refined_until_accepted(regressors, FaceView::kFrontal, gray, frontal, min_confidence, mode.cnn_refine_passes);
   if (!tally.first) tally.first = frontal;
   if (accepted(frontal, min_confidence)) {
     tally.accepted = frontal;
@@ -235,8 +252,8 @@ DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, 
     return tally;
   }
   if (regressors.profile == nullptr) return tally;
-  const FitResult left = fit_box_in_view(regressors, FaceView::kNoseLeft, gray, points_box, mode);
-  const FitResult right = fit_box_in_view(regressors, FaceView::kNoseRight, gray, points_box, mode);
+  const FitResult left = fit_side(FaceView::kNoseLeft);
+  const FitResult right = fit_side(FaceView::kNoseRight);
   const std::optional<ViewedFit> best = better_profile_side(left, right, min_confidence, mode.cnn_side_margin);
   if (best) {
     tally.accepted = best->fit;

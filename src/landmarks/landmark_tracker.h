@@ -169,6 +169,11 @@ struct BoxFitMode {
   bool model_lead = true;
   int mirror_stages = 0;
   float cnn_side_margin = kCnnSideMargin;  // detect_cnn_and_fit's
+  // detect_cnn_and_fit: a refused profile fit of a CNN box is fitted again by up
+  // to this many tracking passes from its own shape (track_in_view), stopping at
+  // the first accepted one; with cnn_refine_frontal the frontal fit too.
+  int cnn_refine_passes = 0;
+  bool cnn_refine_frontal = false;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;

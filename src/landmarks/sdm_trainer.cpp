@@ -29,6 +29,7 @@
 #include "landmarks/photometric.h"
 #include "landmarks/pts_io.h"
 #include "landmarks/sdm_regressor.h"
+#include "landmarks/visibility.h"
 
 namespace ft {
 
@@ -364,6 +365,7 @@ class Trainer {
   void run_stages(const std::vector<SdmStage>& stages, std::vector<Sample>& samples, RowMatF* last_features) const;
   void restart_box_starts(std::vector<Sample>& samples) const;
   void train_confidence(const RowMatF& last_features);
+  std::vector<int> confidence_columns() const;
   void measure_holdout(TrainReport& report);
   void check_confidence_on_holdout(const std::vector<std::optional<FitResult>>& fitted) const;
   void log_lead_on_holdout(const std::shared_ptr<const SdmModel>& shared) const;
@@ -890,27 +892,46 @@ void Trainer::train_confidence(const RowMatF& positives_features) {
   for (int i = 0; i < static_cast<int>(samples_.size()); i += 3)
     add(samples_[static_cast<size_t>(i)], positives_features.row(i).data());
   for (int i = 0; i < static_cast<int>(probes.size()); ++i) add(probes[static_cast<size_t>(i)], probe_features.row(i).data());
-  RowMatF x(static_cast<Eigen::Index>(rows.size()), fsize), y(static_cast<Eigen::Index>(rows.size()), 1);
+  const std::vector<int> columns = confidence_columns();
+  const auto used = static_cast<Eigen::Index>(columns.size());
+  RowMatF x(static_cast<Eigen::Index>(rows.size()), used), y(static_cast<Eigen::Index>(rows.size()), 1);
   for (size_t i = 0; i < rows.size(); ++i) {
-    x.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::RowVectorXf>(rows[i].first, fsize);
+    for (Eigen::Index c = 0; c < used; ++c) x(static_cast<Eigen::Index>(i), c) = rows[i].first[columns[static_cast<size_t>(c)]];
     y(static_cast<Eigen::Index>(i), 0) = rows[i].second;
   }
   RowMatF w;
   Eigen::VectorXf b;
   ridge(x, y, opt_.confidence_ridge, opt_.threads, w, b);
-  model_.confidence.weights = w.col(0);
+  model_.confidence.weights = Eigen::VectorXf::Zero(fsize);
+  for (Eigen::Index c = 0; c < used; ++c) model_.confidence.weights(columns[static_cast<size_t>(c)]) = w(c, 0);
   model_.confidence.bias = b(0);
   std::vector<float> scores(rows.size()), labels(rows.size());
   for (size_t i = 0; i < rows.size(); ++i) {
-    scores[i] = model_.confidence.weights.dot(x.row(static_cast<Eigen::Index>(i)).transpose()) + model_.confidence.bias;
+    scores[i] = w.col(0).dot(x.row(static_cast<Eigen::Index>(i)).transpose()) + model_.confidence.bias;
     labels[i] = rows[i].second;
   }
   fit_logistic(scores, labels, model_.confidence.logistic_a, model_.confidence.logistic_b);
   int right = 0;
   for (size_t i = 0; i < rows.size(); ++i)
     right += ((confidence_of(model_.confidence, rows[i].first) >= 0.5f) == (labels[i] > 0.5f)) ? 1 : 0;
-  log(format("confidence classifier: %d aligned, %d misaligned samples; %.1f%% classified right", positives,
-             negatives, 100.0 * right / static_cast<double>(rows.size())));
+  log(format("confidence classifier: %d aligned, %d misaligned samples, %d of %d features; %.1f%% classified right",
+             positives, negatives, static_cast<int>(used), fsize, 100.0 * right / static_cast<double>(rows.size())));
+}
+
+// The last stage's feature columns the confidence classifier reads: all, or
+// with confidence_yaw_deg those of the points visible at that yaw.
+std::vector<int> Trainer::confidence_columns() const {
+  const SdmStage& last = model_.stages.back();
+  std::vector<int> columns;
+  std::array<uint8_t, kShapePoints> visible;
+  visible.fill(1);
+  if (opt_.confidence_yaw_deg) visible = visible_landmarks_at_yaw(*opt_.confidence_yaw_deg);
+  for (int k = 0; k < last.point_count(); ++k) {
+    const int point = last.points.empty() ? k : last.points[static_cast<size_t>(k)];
+    if (!visible[static_cast<size_t>(point)]) continue;
+    for (int d = 0; d < last.dims(); ++d) columns.push_back(k * last.dims() + d);
+  }
+  return columns;
 }
 
 void Trainer::fit_shape_prior() {

@@ -38,6 +38,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,11 @@ struct TrainOptions {
   // Ridge strength of the confidence classifier (on the last stage's inputs, not
   // whitened): 0.1 is what the bundled models were trained with.
   double confidence_ridge = 0.1;
+  // If set, the confidence classifier reads only the points visible at this |yaw|
+  // (degrees) with the nose to the image's left (visible_landmarks_at_yaw: the
+  // one-view profile model's view); its weights for the hidden points are zero.
+  // Beyond 60 degrees those points show hair or background on a well-fitted face.
+  std::optional<float> confidence_yaw_deg;
   // The detection lead (SdmModel::lead), if lead_points is not empty: a stage
   // on these landmarks (ascending, 0-based) on a canvas of lead_iod px between
   // the outer eye corners, cells of lead_cell px, trained on the first stage's

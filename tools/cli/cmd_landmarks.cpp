@@ -49,6 +49,9 @@ constexpr const char* kUsage =
     "  faces, fits them worse, and costs 13 ms a frame against the cascade's 94 (turned_heads.txt).\n"
     "  --cnn-side-margin M: a profile fit of a CNN box counts only if its confidence beats the\n"
     "  other side's by M (default 0.1).\n"
+    "  --cnn-refine K: a refused profile fit of a CNN box is fitted again by up to K tracking\n"
+    "  passes from its own shape, until one is accepted (--cnn-refine-frontal 1: the frontal\n"
+    "  model's fit of the box too; turned_heads.txt, ninth round).\n"
     "  --profile-contest M: an accepted frontal fit is fitted by the profile model in both views\n"
     "  too, and replaced by the better side if that beats the frontal fit's confidence by M\n"
     "  (default 0, as the tracker; negative: no contest; turned_heads.txt, seventh round).\n"
@@ -155,7 +158,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

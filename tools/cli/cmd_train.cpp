@@ -21,7 +21,7 @@ constexpr const char* kUsage =
     "                       [--descriptor sift|rootsift]\n"
     "                       [--shape-prior NOISE] [--prior-every-stage] [--train-restart] [--detections CACHE.txt]\n"
     "                       [--photometric SHARE] [--lead-points P1,P2,... [--lead-iod I] [--lead-cell C]]\n"
-    "                       [--one-view] [--confidence-ridge R]\n"
+    "                       [--one-view] [--confidence-ridge R] [--confidence-yaw DEG]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
     "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
@@ -51,7 +51,10 @@ constexpr const char* kUsage =
     "  --cnn-detector MODEL.onnx fits the box -> shape mapping to the CNN face detector's boxes\n"
     "  instead of a cascade's (a profile model for the CNN's turned-head search).\n"
     "  --confidence-ridge R: the ridge strength of the confidence classifier (default 0.1; the\n"
-    "  bundled profile model uses 10: at 0.1 its scores of good tracked fits swing from 0 to 1).\n";
+    "  bundled profile model uses 10: at 0.1 its scores of good tracked fits swing from 0 to 1).\n"
+    "  --confidence-yaw DEG (with --one-view): the classifier reads only the points visible at\n"
+    "  |yaw| DEG with the nose to the image's left; beyond 60 degrees the hidden points show hair\n"
+    "  or background on a well-fitted face (bench/landmarks/turned_heads.txt, eighth round).\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -79,7 +82,7 @@ int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
                       "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--cnn-detector", "--min-face", "--detections", "--photometric",
-                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge"},
+                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge", "--confidence-yaw"},
                      {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart", "--one-view"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -124,6 +127,12 @@ int run_train(int argc, char** argv) {
   o.photometric_share = static_cast<float>(args.get_double("--photometric", o.photometric_share));
   o.confidence_ridge = args.get_double("--confidence-ridge", o.confidence_ridge);
   if (!(o.confidence_ridge > 0.0)) throw ft::cli::UsageError("--confidence-ridge wants a positive number");
+  if (args.has("--confidence-yaw")) {
+    const double yaw = args.get_double("--confidence-yaw", 0.0);
+    if (!(yaw >= 0.0 && yaw <= 99.0)) throw ft::cli::UsageError("--confidence-yaw wants degrees in 0..99");
+    if (!o.one_view) throw ft::cli::UsageError("--confidence-yaw needs --one-view (a model of one turned view)");
+    o.confidence_yaw_deg = static_cast<float>(yaw);
+  }
   if (!(o.photometric_share >= 0.0f && o.photometric_share <= 1.0f))
     throw ft::cli::UsageError("--photometric wants a share between 0 and 1");
   if (o.prior_every_stage && !(o.shape_prior_noise > 0.0f))

@@ -101,6 +101,10 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
     else throw UsageError("--profile-contest must be at most 1 (negative: no contest)");
   }
   if (!(mode.cnn_side_margin >= 0.0f && mode.cnn_side_margin <= 1.0f)) throw UsageError("--cnn-side-margin must be in 0..1");
+  const long passes = args.get_int("--cnn-refine", mode.cnn_refine_passes);
+  if (passes < 0 || passes > 10) throw UsageError("--cnn-refine must be in 0..10");
+  mode.cnn_refine_passes = static_cast<int>(passes);
+  if (args.has("--cnn-refine-frontal")) mode.cnn_refine_frontal = args.get_int("--cnn-refine-frontal", 0) != 0;
   return mode;
 }
 
