@@ -57,6 +57,17 @@ std::optional<ViewedFit> better_profile_side(const FitResult& left, const FitRes
   return ViewedFit{best, left_wins ? FaceView::kNoseLeft : FaceView::kNoseRight};
 }
 
+// A refused fit fitted again by up to `passes` tracking passes from its own
+// shape: the start a CNN box gives a turned head is often far enough off that
+// the cascade ends near the face but not on it, and a second cascade from there
+// lands (bench/landmarks/turned_heads.txt, ninth round).
+FitResult refined_until_accepted(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, FitResult fit,
+                                 float min_confidence, int passes) {
+  for (int k = 0; k < passes && is_finite(fit.shape) && !accepted(fit, min_confidence); ++k)
+    fit = track_in_view(regressors, view, gray, fit.shape);
+  return fit;
+}
+
 }  // namespace
 
 FitResult refit_from_shape(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& shape) {
@@ -225,17 +236,6 @@ FitResult fit_box_in_view(const ViewRegressors& regressors, FaceView view, const
   return fit_restarted_in_view(regressors, view, gray, start_for_cnn_box(regressors, view, points_box), mode);
 }
 
-// A refused fit fitted again by up to `passes` tracking passes from its own
-// shape: the start a CNN box gives a turned head is often far enough off that
-// the cascade ends near the face but not on it, and a second cascade from there
-// lands (bench/landmarks/turned_heads.txt, ninth round).
-FitResult refined_until_accepted(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, FitResult fit,
-                                 float min_confidence, int passes) {
-  for (int k = 0; k < passes && is_finite(fit.shape) && !accepted(fit, min_confidence); ++k)
-    fit = track_in_view(regressors, view, gray, fit.shape);
-  return fit;
-}
-
 DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
                          float min_confidence, const BoxFitMode& mode, DetectionFit tally) {
   auto fit_side = [&](FaceView view) {
@@ -300,7 +300,9 @@ ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat&
 std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& regressors, const cv::Mat& gray,
                                              const ViewedFit& previous, float min_confidence, const TrackMode& mode,
                                              const ViewSwitch& rule) {
-  FitResult fit = track_in_view(regressors, previous.view, gray, previous.fit.shape);
+  FitResult fit = refined_until_accepted(regressors, previous.view, gray,
+                                         track_in_view(regressors, previous.view, gray, previous.fit.shape),
+                                         min_confidence, mode.refine_passes);
   if (!accepted(fit, min_confidence) && mode.refit) fit = refit_from_shape(regressors, previous.view, gray, previous.fit.shape);
   if (!accepted(fit, min_confidence)) return std::nullopt;
   if (mode.mirror && previous.view == FaceView::kFrontal) fit = regressors.frontal->mirror_refine(gray, fit);

@@ -254,6 +254,10 @@ ViewedFit settle_detected_view(const ViewRegressors& regressors, const cv::Mat& 
 struct TrackMode {
   bool mirror = false;
   bool refit = true;
+  // A refused tracking fit is first fitted again by up to this many tracking
+  // passes from its own shape, stopping at the first kept one (as
+  // BoxFitMode::cnn_refine_passes does for a CNN box's fits).
+  int refine_passes = 0;
 };
 // A tracked face is kept while its fit's confidence is at least this share of
 // min_confidence (a new face needs min_confidence itself): with the refit, it

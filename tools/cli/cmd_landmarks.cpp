@@ -52,6 +52,8 @@ constexpr const char* kUsage =
     "  --cnn-refine K: a refused profile fit of a CNN box is fitted again by up to K tracking\n"
     "  passes from its own shape, until one is accepted (--cnn-refine-frontal 1: the frontal\n"
     "  model's fit of the box too; turned_heads.txt, ninth round).\n"
+    "  --track-refine K (with --hold): a refused tracking fit is fitted again by up to K tracking\n"
+    "  passes from its own shape before the refit (turned_heads.txt, tenth round).\n"
     "  --profile-contest M: an accepted frontal fit is fitted by the profile model in both views\n"
     "  too, and replaced by the better side if that beats the frontal fit's confidence by M\n"
     "  (default 0, as the tracker; negative: no contest; turned_heads.txt, seventh round).\n"
@@ -79,6 +81,13 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
   return s;
 }
 
+// --track-refine K: TrackMode::refine_passes (0..10).
+int track_refine_passes(const ft::cli::Args& args) {
+  const long k = args.get_int("--track-refine", 0);
+  if (k < 0 || k > 10) throw ft::cli::UsageError("--track-refine must be in 0..10");
+  return static_cast<int>(k);
+}
+
 // Frames (of `frames`) the tracking mode keeps the face on an image; `fit` ends as the last kept fit.
 int frames_held(const ft::ViewRegressors& regs, const cv::Mat& gray, ft::ViewedFit& fit, int frames,
                 float min_confidence, const ft::TrackMode& mode, const ft::ViewSwitch& rule) {
@@ -98,7 +107,7 @@ class HoldCheck {
   HoldCheck(const ft::cli::Args& args, float min_confidence, const ft::BoxFitMode& mode, const ft::ViewSwitch& rule)
       : frames_(static_cast<int>(args.get_int("--hold", 0))),
         keep_(static_cast<float>(args.get_double("--keep-confidence", ft::kKeepConfidenceShare * min_confidence))),
-        track_{mode.mirror_stages > 0, args.get_int("--refit", 1) != 0},
+        track_{mode.mirror_stages > 0, args.get_int("--refit", 1) != 0, track_refine_passes(args)},
         rule_(rule),
         held_out_(args.get("--held-out")) {
     if (frames_ < 0 || frames_ > 1000) throw ft::cli::UsageError("--hold wants 0..1000 frames");
@@ -158,7 +167,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--track-refine"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
