@@ -139,6 +139,16 @@ PY
     set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --confidence-ridge 0 > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "confidence-ridge wants a positive" "$out/err" || fail "--confidence-ridge 0: exit $rc, $(cat "$out/err")"
     [ ! -e "$out/m.ftlm" ] || fail "no model is written after --confidence-ridge 0"
+    set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --confidence-yaw 90 > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "confidence-yaw needs --one-view" "$out/err" || fail "--confidence-yaw alone: exit $rc, $(cat "$out/err")"
+    set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --one-view --confidence-yaw 120 > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "confidence-yaw wants degrees in 0..99" "$out/err" || fail "--confidence-yaw 120: exit $rc, $(cat "$out/err")"
+    [ ! -e "$out/m.ftlm" ] || fail "no model is written after a --confidence-yaw usage error"
+    set +e; "$bin" landmarks --out "$out/p" --cnn-refine 11 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "cnn-refine must be in 0..10" "$out/err" || fail "--cnn-refine 11: exit $rc, $(cat "$out/err")"
+    set +e; "$bin" landmarks --out "$out/p" --hold 2 --track-refine -1 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "track-refine must be in 0..10" "$out/err" || fail "--track-refine -1: exit $rc, $(cat "$out/err")"
+    [ ! -e "$out/p" ] || fail "nothing is written after a --cnn-refine / --track-refine usage error"
     ;;
   hold_and_lose)
     # --hold: the turned test face (yaw about 61) and the frontal one are found by the
