@@ -60,12 +60,18 @@ std::optional<ViewedFit> better_profile_side(const FitResult& left, const FitRes
 // A refused fit fitted again by up to `passes` tracking passes from its own
 // shape: the start a CNN box gives a turned head is often far enough off that
 // the cascade ends near the face but not on it, and a second cascade from there
-// lands (bench/landmarks/turned_heads.txt, ninth round).
+// lands (bench/landmarks/turned_heads.txt, ninth round). With confirm_at >= 0, a
+// fit the passes brought to the test counts only if one more pass keeps it at
+// that confidence (eleventh round); otherwise the refused fit is returned.
 FitResult refined_until_accepted(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, FitResult fit,
-                                 float min_confidence, int passes) {
-  for (int k = 0; k < passes && is_finite(fit.shape) && !accepted(fit, min_confidence); ++k)
+                                 float min_confidence, int passes, float confirm_at = -1.0f) {
+  const FitResult refused = fit;
+  int k = 0;
+  for (; k < passes && is_finite(fit.shape) && !accepted(fit, min_confidence); ++k)
     fit = track_in_view(regressors, view, gray, fit.shape);
-  return fit;
+  if (k == 0 || confirm_at < 0.0f || !accepted(fit, min_confidence)) return fit;
+  const FitResult next = track_in_view(regressors, view, gray, fit.shape);
+  return accepted(next, confirm_at) ? fit : refused;
 }
 
 }  // namespace
@@ -238,13 +244,15 @@ FitResult fit_box_in_view(const ViewRegressors& regressors, FaceView view, const
 
 DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
                          float min_confidence, const BoxFitMode& mode, DetectionFit tally) {
+  const float confirm_at = mode.cnn_refine_confirm ? kKeepConfidenceShare * min_confidence : -1.0f;
   auto fit_side = [&](FaceView view) {
     return refined_until_accepted(regressors, view, gray, fit_box_in_view(regressors, view, gray, points_box, mode),
-                                  min_confidence, mode.cnn_refine_passes);
+                                  min_confidence, mode.cnn_refine_passes, confirm_at);
   };
   FitResult frontal = fit_box_in_view(regressors, FaceView::kFrontal, gray, points_box, mode);
   if (mode.cnn_refine_frontal)
-    frontal = refined_until_accepted(regressors, FaceView::kFrontal, gray, frontal, min_confidence, mode.cnn_refine_passes);
+    frontal = refined_until_accepted(regressors, FaceView::kFrontal, gray, frontal, min_confidence,
+                                     mode.cnn_refine_passes, confirm_at);
   if (!tally.first) tally.first = frontal;
   if (accepted(frontal, min_confidence)) {
     tally.accepted = frontal;

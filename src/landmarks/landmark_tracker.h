@@ -174,6 +174,10 @@ struct BoxFitMode {
   // the first accepted one; with cnn_refine_frontal the frontal fit too.
   int cnn_refine_passes = 0;
   bool cnn_refine_frontal = false;
+  // A fit only those passes brought to the confidence test counts only if one
+  // more tracking pass keeps it (kKeepConfidenceShare x min_confidence): a false
+  // fit on a background reaches the test at one pass and falls at the next.
+  bool cnn_refine_confirm = false;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;

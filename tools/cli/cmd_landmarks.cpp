@@ -51,7 +51,8 @@ constexpr const char* kUsage =
     "  other side's by M (default 0.1).\n"
     "  --cnn-refine K: a refused profile fit of a CNN box is fitted again by up to K tracking\n"
     "  passes from its own shape, until one is accepted (--cnn-refine-frontal 1: the frontal\n"
-    "  model's fit of the box too; turned_heads.txt, ninth round).\n"
+    "  model's fit of the box too; turned_heads.txt, ninth round); --cnn-refine-confirm 1: such a\n"
+    "  fit counts only if one more tracking pass keeps it (eleventh round).\n"
     "  --track-refine K (with --hold): a refused tracking fit is fitted again by up to K tracking\n"
     "  passes from its own shape before the refit (turned_heads.txt, tenth round).\n"
     "  --profile-contest M: an accepted frontal fit is fitted by the profile model in both views\n"
@@ -167,7 +168,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--track-refine"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
