@@ -13,7 +13,8 @@
 #        refined:J), b_J = mean pitch error of the found |yaw| <= 30 faces of the OTHER
 #        folds (replayed with LEARN_OPTIONS, b = 0), then fold J scored with b = 0 (K0)
 #        and b_J (K1) with the options given; pooled. FADE=cos2: candidate K3, the offset
-#        b cos^2(yaw), b fitted over all found training faces
+#        b cos^2(yaw), b fitted over all found training faces; GAIN=1 (with FADE=cos2): candidate G
+#        (seventh round), b and the level gain k learned together, fold J scored with both
 set -e
 BUILD=$1; STEP=$2; shift 2
 FT="$BUILD/tools/facetrack"
@@ -25,6 +26,20 @@ pool() { python3 bench/kernel/pose_pool.py "$@"; }
 # FADE=none (K1): the mean pitch error of the found |yaw| <= 30 faces of an eval-pose CSV;
 # FADE=cos2 (K3): the least-squares b of pitch_err = b cos^2(yaw_est) over all found faces
 FADE=${FADE:-none}
+# GAIN=1 (pose_cv.txt, seventh round, candidate G): b and the gain k together, the least squares
+# of pitch_err = b cos^2(yaw_est) + k cos^2(yaw_est) pitch_est over all found faces ("b k")
+GAIN=${GAIN:-0}
+level_and_gain_of() {
+  python3 -c "
+import csv, math, sys
+import numpy as np
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r['found'] == '1']
+c = np.array([math.cos(math.radians(float(r['yaw_est']))) ** 2 for r in rows])
+p = np.array([float(r['pitch_est']) for r in rows])
+e = np.array([float(r['pitch_err']) for r in rows])
+b, k = np.linalg.lstsq(np.stack([c, c * p], 1), e, rcond=None)[0]
+print('%.3f %.4f' % (b, k))" "$1"
+}
 level_of() {
   python3 -c "
 import csv, math, sys
@@ -58,16 +73,23 @@ case "$STEP" in
       [ -f "$g" ] || "$FT" learn-geometry --images $DEV --variant refined --folds 5 --fold $j --out "$g" > /dev/null
       "$FT" eval-pose --images $DEV --folds 5 --fold $j --other-folds --geometry "$g" --replay-landmarks "$REC" \
         --level-pitch 0 $LEARN --out "$OUT/level.$NAME.train.$j.csv" > /dev/null
-      b=$(level_of "$OUT/level.$NAME.train.$j.csv")
-      echo "fold $j: b = $b (training folds, $LEARN)"
-      for lv in 0 "$b"; do
-        "$FT" eval-pose --images $DEV --folds 5 --fold $j --geometry "$g" --replay-landmarks "$REC" \
-          --level-pitch "$lv" --level-fade "$FADE" "$@" --out "$OUT/level.$NAME.b$( [ "$lv" = 0 ] && echo 0 || echo J).$j.csv" > /dev/null
-      done
+      if [ "$GAIN" = 1 ]; then
+        set -- $(level_and_gain_of "$OUT/level.$NAME.train.$j.csv") "$@"; b=$1; k=$2; shift 2
+        echo "fold $j: b = $b, k = $k (training folds, $LEARN)"
+        gain="--level-gain $k"
+      else
+        b=$(level_of "$OUT/level.$NAME.train.$j.csv"); gain=""
+        echo "fold $j: b = $b (training folds, $LEARN)"
+      fi
+      "$FT" eval-pose --images $DEV --folds 5 --fold $j --geometry "$g" --replay-landmarks "$REC" \
+        --level-pitch 0 --level-fade "$FADE" "$@" --out "$OUT/level.$NAME.b0.$j.csv" > /dev/null
+      # shellcheck disable=SC2086
+      "$FT" eval-pose --images $DEV --folds 5 --fold $j --geometry "$g" --replay-landmarks "$REC" \
+        --level-pitch "$b" --level-fade "$FADE" $gain "$@" --out "$OUT/level.$NAME.bJ.$j.csv" > /dev/null
     done
     echo "K0 ($NAME: fold geometry, b = 0, $*), pooled held-out folds:"
     pool "$OUT/level.$NAME.b0."?.csv
-    echo "K1 ($NAME: fold geometry, b = b_J, $*), pooled held-out folds:"
+    echo "K1 ($NAME: fold geometry, b = b_J$( [ "$GAIN" = 1 ] && echo ", k = k_J"), $*), pooled held-out folds:"
     pool "$OUT/level.$NAME.bJ."?.csv
     ;;
   *) echo "unknown step $STEP"; exit 2 ;;

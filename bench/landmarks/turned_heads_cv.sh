@@ -16,7 +16,7 @@
 #   added to PROFILE_DETECTOR, each in a WORK of its own.
 #   X3, X3F (ninth round): Q0 with --cnn-refine 3 (profile sides) / and --cnn-refine-frontal 1.
 #   Y3 (tenth round): X3 with --track-refine 3 (the passes in tracking mode too: HOLD only).
-#   Z3 (eleventh round): Y3 with --cnn-refine-confirm 1.
+#   Z3 (eleventh round): Y3 with --cnn-refine-confirm 1; Z3m (twelfth): with --cnn-refine-confirm 2.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
@@ -62,6 +62,7 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     X3F) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-frontal 1" ;;
     Y3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --track-refine 3" ;;  # tenth round
     Z3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3" ;;  # eleventh round
+    Z3m) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3" ;;  # twelfth round
     V*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
   esac
 }

@@ -486,6 +486,16 @@ Eigen::Vector3d FaceKernel::line_of_sight_in_head() const {
   return head_rotation(x.segment<3>(L.rotation())).transpose() * to_camera.normalized();
 }
 
+double FaceKernel::pitch_from_line_of_sight() const {
+  // The line of sight (head -> camera) in the head frame with the head's roll
+  // undone (a roll about the face's normal turns the head frame's x and y axes and
+  // would mix the yaw into y): (-sin yaw, -sin pitch cos yaw, cos pitch cos yaw)
+  // for a head at the image centre.
+  const double roll = filter_.x()[projection_.layout().rotation() + 2];
+  const Eigen::Vector3d v = Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()) * line_of_sight_in_head();
+  return std::atan2(-v.y(), v.z());
+}
+
 double FaceKernel::turned_away_yaw() const {
   if (!config_.turn_from_line_of_sight) return filter_.x()[projection_.layout().rotation()];
   // The line of sight (head -> camera) is (-sin yaw, 0, cos yaw) for a head at
@@ -741,7 +751,8 @@ KernelResult FaceKernel::result(double rms_px, const Eigen::Matrix2Xd& projected
   r.rms_residual_px = rms_px;
   // The reported head frame is the model's turned by the source's level reference.
   const double fitted_yaw = x[L.rotation()];
-  const double level_deg = level_pitch_deg_ * (level_fades_with_yaw_ ? std::pow(std::cos(fitted_yaw), 2) : 1.0);
+  const double fade = level_fades_with_yaw_ ? std::pow(std::cos(fitted_yaw), 2) : 1.0;
+  const double level_deg = fade * (level_pitch_deg_ + (level_gain_ != 0 ? level_gain_ * pitch_from_line_of_sight() / kDeg : 0.0));
   const Eigen::Matrix3d reported =
       head_rotation(x.segment<3>(L.rotation())) * Eigen::AngleAxisd(level_deg * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Vector3d ypr = level_deg == 0 ? Eigen::Vector3d(x.segment<3>(L.rotation())) : yaw_pitch_roll_from(reported);
@@ -751,6 +762,7 @@ KernelResult FaceKernel::result(double rms_px, const Eigen::Matrix2Xd& projected
     r.rotation_std_deg[k] = std::sqrt(std::max(0.0, P(L.rotation() + k, L.rotation() + k))) / kDeg;
     r.translation_std_mm[k] = std::sqrt(std::max(0.0, P(L.translation() + k, L.translation() + k)));
   }
+  r.rotation_std_deg[1] *= std::fabs(1.0 - level_gain_ * fade);
   Eigen::Quaterniond q(reported);
   if (q.w() < 0) q.coeffs() = -q.coeffs();
   r.quaternion = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());

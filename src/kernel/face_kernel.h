@@ -258,9 +258,15 @@ class FaceKernel {
   // faces"); the fit, the mesh and the projected landmarks are not moved.
   // fades_with_yaw: the offset is level_pitch_deg cos^2(yaw) of the fitted yaw (a source
   // whose convention shows most on a frontal face).
-  void set_level_pitch_deg(double deg, bool fades_with_yaw = false) {
+  // gain: the offset grows by gain x the fitted head's pitch away from the line of
+  // sight (degrees, faded alike), so a near-frontal head's reported pitch is about
+  // (1 - gain) x its fitted one - level_pitch_deg: a source whose points follow a
+  // nod at only part of its swing (gain < 0 widens it back). The reported pitch
+  // std is scaled by the same factor, |1 - gain x fade|.
+  void set_level_pitch_deg(double deg, bool fades_with_yaw = false, double gain = 0.0) {
     level_pitch_deg_ = deg;
     level_fades_with_yaw_ = fades_with_yaw;
+    level_gain_ = gain;
   }
   // The landmark source's eye closure gain and std scale (EyeClosureConfig): 1, 1 for lids that
   // meet when shut and independent landmark errors.
@@ -334,6 +340,9 @@ class FaceKernel {
   // (radians, > 0 as yaw: +X, the subject's left, turns away): the reported
   // yaw, or with turn_from_line_of_sight the angle of the line of sight.
   double turned_away_yaw() const;
+  // How far the head is pitched away from the line of sight (radians, > 0 as the
+  // reported pitch; equal to it for a head at the image centre).
+  double pitch_from_line_of_sight() const;
   // True when the line of sight `now` is new (registration_view_change_deg).
   bool view_teaches_shape(const Eigen::Vector3d& now) const;
   // The share of a frame's information the shape gets on the view_repeats_-th
@@ -381,6 +390,7 @@ class FaceKernel {
   double noise_scale_ = 1.0;  // seen / assumed landmark noise variance (manoeuvre test only)
   double level_pitch_deg_ = 0;  // the landmark source's level reference (set_level_pitch_deg)
   bool level_fades_with_yaw_ = false;
+  double level_gain_ = 0;  // the level reference's gain on the line-of-sight pitch
   bool have_timestamp_ = false;
   int64_t last_timestamp_us_ = 0;
   bool last_arrival_time_ = false;  // the previous frame's timestamp was its arrival time

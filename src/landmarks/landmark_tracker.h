@@ -175,9 +175,10 @@ struct BoxFitMode {
   int cnn_refine_passes = 0;
   bool cnn_refine_frontal = false;
   // A fit only those passes brought to the confidence test counts only if one
-  // more tracking pass keeps it (kKeepConfidenceShare x min_confidence): a false
+  // more tracking pass keeps it: 1, at kKeepConfidenceShare x min_confidence (what
+  // tracking mode needs); 2, at min_confidence (the detection test twice). A false
   // fit on a background reaches the test at one pass and falls at the next.
-  bool cnn_refine_confirm = false;
+  int cnn_refine_confirm = 0;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;

@@ -33,6 +33,9 @@ constexpr double kLandmarkModelEyeStdScale = 0.069;
 // re-measure it (bench/kernel/pose_replay.sh).
 constexpr double kLandmarkModelLevelPitchDeg = 3.47;
 constexpr bool kLandmarkModelLevelFadesWithYaw = true;
+// The level reference's gain on the pitch (FaceKernel::set_level_pitch_deg): 0, none
+// (bench/kernel/pose_cv.txt, seventh round).
+constexpr double kLandmarkModelLevelGain = 0.0;
 
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -49,7 +52,8 @@ int64_t steady_now_us() {
 Tracker::Tracker(const ft_config& config, const Eigen::Matrix3Xd& neutral_landmarks,
                  const std::function<void(KernelConfig&)>& adjust_kernel)
     : config_(config), landmark_model_level_pitch_deg_(kLandmarkModelLevelPitchDeg),
-      landmark_model_level_fades_(kLandmarkModelLevelFadesWithYaw) {
+      landmark_model_level_fades_(kLandmarkModelLevelFadesWithYaw),
+      landmark_model_level_gain_(kLandmarkModelLevelGain) {
   // FT_THREADING_ASYNC is served by ft::FrameWorker around this class (src/capi
   // creates it): the Tracker itself always processes on the calling thread.
   std::memset(&published_, 0, sizeof(published_));
@@ -129,7 +133,8 @@ void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width
     input.arrival_time = arrival_time;
     kernel_->set_landmark_sigma_iod(image_sigma_iod_);
     kernel_->set_eye_closure_source(kLandmarkModelEyeClosureGain, kLandmarkModelEyeStdScale);
-    kernel_->set_level_pitch_deg(landmark_model_level_pitch_deg_, landmark_model_level_fades_);
+    kernel_->set_level_pitch_deg(landmark_model_level_pitch_deg_, landmark_model_level_fades_,
+                                 landmark_model_level_gain_);
     fill_kernel(run_kernel(input, frame_stats), state);
   } else {
     kernel_->landmarks_lost();

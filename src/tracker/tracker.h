@@ -54,9 +54,10 @@ class Tracker {
   const LandmarkResult& last_landmark_result() const { return last_landmarks_; }
   // For evaluations: the level reference applied to the landmark stage's points
   // (degrees, FaceKernel::set_level_pitch_deg) instead of the shipped model's.
-  void set_landmark_model_level_pitch(double deg, bool fades_with_yaw) {
+  void set_landmark_model_level_pitch(double deg, bool fades_with_yaw, double gain = 0.0) {
     landmark_model_level_pitch_deg_ = deg;
     landmark_model_level_fades_ = fades_with_yaw;
+    landmark_model_level_gain_ = gain;
   }
   void reset();
   void reset_registration();
@@ -131,6 +132,7 @@ class Tracker {
   LandmarkResult last_landmarks_;  // the landmark stage's last output (processing thread only)
   double landmark_model_level_pitch_deg_;  // level reference of the landmark stage's points
   bool landmark_model_level_fades_;        // ... and whether it fades with yaw
+  double landmark_model_level_gain_;       // ... and its gain on the pitch (FaceKernel::set_level_pitch_deg)
   uint64_t frame_index_ = 0;
   BlendshapeEstimator blendshape_estimator_;  // processing thread only
   std::array<int, 2> image_size_{};          // processing thread only

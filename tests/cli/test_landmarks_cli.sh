@@ -148,6 +148,8 @@ PY
     [ "$rc" -eq 2 ] && grep -q "cnn-refine must be in 0..10" "$out/err" || fail "--cnn-refine 11: exit $rc, $(cat "$out/err")"
     set +e; "$bin" landmarks --out "$out/p" --hold 2 --track-refine -1 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "track-refine must be in 0..10" "$out/err" || fail "--track-refine -1: exit $rc, $(cat "$out/err")"
+    set +e; "$bin" landmarks --out "$out/p" --cnn-refine 3 --cnn-refine-confirm 3 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "cnn-refine-confirm takes 0, 1 or 2" "$out/err" || fail "--cnn-refine-confirm 3: exit $rc, $(cat "$out/err")"
     [ ! -e "$out/p" ] || fail "nothing is written after a --cnn-refine / --track-refine usage error"
     ;;
   hold_and_lose)

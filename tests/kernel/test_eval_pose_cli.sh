@@ -120,6 +120,18 @@ PY
     "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --level-pitch 5 --out "$out/level.csv" > /dev/null
     paste -d, "$out/level0.csv" "$out/level.csv" | awk -F, 'NR > 1 && $2 == 1 && $3 * $3 <= 900 { d = $7 - $19; if (d < 4 || d > 6) bad = 1; n++ }
       END { exit !(n >= 2 && !bad) }' || fail "--level-pitch 5 did not lower each found |yaw| <= 30 face's pitch by about 5"
+    # --level-gain K adds K x the pitch away from the line of sight to the offset: K = -0.5
+    # moves a found near-frontal face's pitch by 0.5 cos^2(yaw) x that pitch, so the move's
+    # slope on the pitch is 0.375-0.5 (the kernel's line of sight passes through the head
+    # origin, eval-pose's ray through the landmarks' centroid: they differ by a few degrees,
+    # which shifts each move but not the slope).
+    "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --pose-frame ray --level-pitch 0 --out "$out/ray0.csv" > /dev/null
+    "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --pose-frame ray --level-pitch 0 --level-gain -0.5 \
+      --out "$out/gain.csv" > /dev/null
+    paste -d, "$out/ray0.csv" "$out/gain.csv" | awk -F, 'NR > 1 && $2 == 1 && $3 * $3 <= 900 {
+        x = $7; y = $19 - $7; n++; sx += x; sy += y; sxx += x * x; sxy += x * y }
+      END { if (n < 3) exit 1; slope = (n * sxy - sx * sy) / (n * sxx - sx * sx); exit !(slope >= 0.35 && slope <= 0.55) }' ||
+      fail "--level-gain -0.5: the pitch's move is not 0.375-0.5 x the pitch: $(paste -d, "$out/ray0.csv" "$out/gain.csv")"
     "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --pose-frame ray > "$out/ray"
     [ "$(all_row "$out/ray" | awk '{ print $3 }')" = "$(all_row "$out/replay" | awk '{ print $3 }')" ] || fail "ray frame: other faces found"
     ! cmp -s <(all_row "$out/ray") <(all_row "$out/replay") || fail "--pose-frame ray changed nothing"
@@ -133,6 +145,10 @@ PY
     [ "$rc" -eq 2 ] || fail "--pose-frame sideways: exit $rc"
     "$bin" eval-pose --images "$data" --other-folds > /dev/null 2>&1; rc=$?
     [ "$rc" -eq 2 ] || fail "--other-folds without --folds: exit $rc"
+    "$bin" eval-pose --images "$data" --level-gain -0.5 > /dev/null 2> "$out/err"; rc=$?
+    [ "$rc" -eq 2 ] && grep -q "level-gain needs --level-pitch" "$out/err" || fail "--level-gain alone: exit $rc"
+    "$bin" eval-pose --images "$data" --level-pitch 0 --level-gain 3 > /dev/null 2>&1; rc=$?
+    [ "$rc" -eq 2 ] || fail "--level-gain 3: exit $rc"
     set -e
     ;;
   *) fail "unknown case $case_name" ;;

@@ -643,3 +643,31 @@ TEST(FaceKernel, TheLevelReferenceTurnsOnlyTheReportedHeadFrame) {
   // The static scenario's head is turned (yaw 10, pitch -5, roll 3): pitch moves by about b.
   EXPECT_NEAR(b.rotation_deg[1], a.rotation_deg[1] - kLevelDeg, 0.3);
 }
+
+// The level reference's gain: Rx(gain x the head's pitch away from the line of
+// sight) in the head frame, so a pitched head's reported pitch is widened by
+// (1 - gain) and its std with it; the fit itself does not move.
+TEST(FaceKernel, TheLevelGainWidensTheReportedPitchAboutTheLineOfSight) {
+  const std::vector<ft::SyntheticFrame> frames = sequence("static", 0.5);
+  ft::FaceKernel plain(basis(), ft::KernelConfig{}), widened(basis(), ft::KernelConfig{});
+  constexpr double kGain = -0.5;
+  widened.set_level_pitch_deg(0.0, false, kGain);
+  ft::KernelResult a, b;
+  for (size_t k = 0; k < 30; ++k) {
+    a = plain.process(frames[k].input);
+    b = widened.process(frames[k].input);
+  }
+  ASSERT_TRUE(a.tracking && b.tracking);
+  EXPECT_EQ((a.projected_landmarks - b.projected_landmarks).norm(), 0.0);
+  const Eigen::Matrix3d fitted = ft::head_rotation(a.rotation_deg * M_PI / 180.0);
+  // The line of sight in the head frame, the head's roll undone: its pitch away from it.
+  const Eigen::Vector3d sight = Eigen::AngleAxisd(a.rotation_deg[2] * M_PI / 180.0, Eigen::Vector3d::UnitZ()) *
+                                (fitted.transpose() * (-a.translation_mm).normalized());
+  const double away = std::atan2(-sight.y(), sight.z());
+  const Eigen::Matrix3d expected = fitted * Eigen::AngleAxisd(kGain * away, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_LT((ft::head_rotation(b.rotation_deg * M_PI / 180.0) - expected).norm(), 1e-9);
+  // Pitch -5 near the image centre: about 1.5 x -5 reported.
+  EXPECT_NEAR(b.rotation_deg[1], (1.0 - kGain) * a.rotation_deg[1], 0.5);
+  EXPECT_NEAR(b.rotation_std_deg[1], (1.0 - kGain) * a.rotation_std_deg[1], 1e-12);
+  EXPECT_EQ(b.rotation_std_deg[0], a.rotation_std_deg[0]);
+}

@@ -35,7 +35,7 @@ constexpr const char* kUsage =
     "                           [--geometry shipped|candide|FILE] [--folds N --fold J] [--focal F]\n"
     "                           [--config KEY=V,...] [--pose-frame camera|ray]\n"
     "                           [--record-landmarks DIR | --replay-landmarks DIR]\n"
-    "                           [--other-folds] [--level-pitch DEG [--level-fade none|cos2]]\n"
+    "                           [--other-folds] [--level-pitch DEG [--level-fade none|cos2] [--level-gain K]]\n"
     "  DIR holds NAME.jpg and labels.csv (name,yaw_deg,pitch_deg,roll_deg,x0,y0,z0,...,z67).\n"
     "  Each image is shown to a fresh tracker as K frames at 30 fps (default 30: the kernel has\n"
     "  converged well before); the last frame's pose counts. --gt-landmarks feeds the labelled\n"
@@ -60,7 +60,8 @@ constexpr const char* kUsage =
     "  --other-folds: with --folds N --fold J, every face NOT in fold J (learning on training folds).\n"
     "  --level-pitch DEG: the level reference for the landmark stage's points instead of the\n"
     "  shipped model's (FaceKernel::set_level_pitch_deg; experiments); --level-fade cos2: the\n"
-    "  offset times cos^2 of the fitted yaw.\n";
+    "  offset times cos^2 of the fitted yaw; --level-gain K: the offset grows by K x the fitted\n"
+    "  pitch away from the line of sight (the reported pitch about (1 - K) x the fitted one).\n";
 
 struct FaceResult {
   Eigen::Vector3d truth = Eigen::Vector3d::Zero(), estimate = Eigen::Vector3d::Zero(), error = Eigen::Vector3d::Zero();
@@ -101,7 +102,9 @@ class PoseRunner {
     return state.tracking == FT_TRACKING_TRACKING;
   }
 
-  void set_level_pitch(double deg, bool fades_with_yaw) { tracker_.set_landmark_model_level_pitch(deg, fades_with_yaw); }
+  void set_level_pitch(double deg, bool fades_with_yaw, double gain) {
+    tracker_.set_landmark_model_level_pitch(deg, fades_with_yaw, gain);
+  }
 
   bool run_landmarks(const ft::Shape& points, int width, int height, ft_state& state) {
     tracker_.reset();
@@ -246,7 +249,7 @@ int run_eval_pose(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--images", "--frames", "--plot", "--out", "--convention", "--geometry", "--gt-source", "--folds",
                       "--fold", "--focal", "--config", "--pose-frame", "--record-landmarks", "--replay-landmarks",
-                      "--level-pitch", "--level-fade"},
+                      "--level-pitch", "--level-fade", "--level-gain"},
                      {"--gt-landmarks", "--other-folds"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -281,7 +284,11 @@ int run_eval_pose(int argc, char** argv) {
     if (!(std::abs(level) <= 45)) throw ft::cli::UsageError("--level-pitch must be within +-45 degrees");
     const std::string fade = args.get("--level-fade", "none");
     if (fade != "none" && fade != "cos2") throw ft::cli::UsageError("--level-fade takes none or cos2");
-    runner.set_level_pitch(level, fade == "cos2");
+    const double gain = args.get_double("--level-gain", 0);
+    if (!(std::abs(gain) <= 2)) throw ft::cli::UsageError("--level-gain must be within +-2");
+    runner.set_level_pitch(level, fade == "cos2", gain);
+  } else if (args.has("--level-gain")) {
+    throw ft::cli::UsageError("--level-gain needs --level-pitch DEG");
   }
   const bool other_folds = args.has("--other-folds");
   if (other_folds && folds == 0) throw ft::cli::UsageError("--other-folds needs --folds N --fold J");

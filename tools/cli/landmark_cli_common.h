@@ -105,7 +105,9 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   if (passes < 0 || passes > 10) throw UsageError("--cnn-refine must be in 0..10");
   mode.cnn_refine_passes = static_cast<int>(passes);
   if (args.has("--cnn-refine-frontal")) mode.cnn_refine_frontal = args.get_int("--cnn-refine-frontal", 0) != 0;
-  if (args.has("--cnn-refine-confirm")) mode.cnn_refine_confirm = args.get_int("--cnn-refine-confirm", 0) != 0;
+  const long confirm = args.get_int("--cnn-refine-confirm", 0);
+  if (confirm < 0 || confirm > 2) throw UsageError("--cnn-refine-confirm takes 0, 1 or 2");
+  mode.cnn_refine_confirm = static_cast<int>(confirm);
   return mode;
 }
 
