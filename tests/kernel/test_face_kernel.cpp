@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -622,16 +623,23 @@ TEST(FaceKernel, HiddenPointsAreLeftOutLikeMissingOnes) {
 // same landmarks, Rx(b) in the head frame lowers a level, unturned head's pitch by b
 // (and is the exact head-frame composition when the head is turned), and the fit,
 // its translation and its projected landmarks are those of b = 0.
-TEST(FaceKernel, TheLevelReferenceTurnsOnlyTheReportedHeadFrame) {
+// The static scenario's first 30 frames through a plain kernel (first) and one
+// with a level reference (second).
+std::pair<ft::KernelResult, ft::KernelResult> plain_and_levelled(double level_deg, double gain) {
   const std::vector<ft::SyntheticFrame> frames = sequence("static", 0.5);
   ft::FaceKernel plain(basis(), ft::KernelConfig{}), levelled(basis(), ft::KernelConfig{});
-  constexpr double kLevelDeg = 4.0;
-  levelled.set_level_pitch_deg(kLevelDeg);
-  ft::KernelResult a, b;
+  levelled.set_level_pitch_deg(level_deg, false, gain);
+  std::pair<ft::KernelResult, ft::KernelResult> out;
   for (size_t k = 0; k < 30; ++k) {
-    a = plain.process(frames[k].input);
-    b = levelled.process(frames[k].input);
+    out.first = plain.process(frames[k].input);
+    out.second = levelled.process(frames[k].input);
   }
+  return out;
+}
+
+TEST(FaceKernel, TheLevelReferenceTurnsOnlyTheReportedHeadFrame) {
+  constexpr double kLevelDeg = 4.0;
+  const auto [a, b] = plain_and_levelled(kLevelDeg, 0.0);
   ASSERT_TRUE(a.tracking && b.tracking);
   EXPECT_EQ((a.translation_mm - b.translation_mm).norm(), 0.0);
   EXPECT_EQ((a.projected_landmarks - b.projected_landmarks).norm(), 0.0);
@@ -648,15 +656,8 @@ TEST(FaceKernel, TheLevelReferenceTurnsOnlyTheReportedHeadFrame) {
 // sight) in the head frame, so a pitched head's reported pitch is widened by
 // (1 - gain) and its std with it; the fit itself does not move.
 TEST(FaceKernel, TheLevelGainWidensTheReportedPitchAboutTheLineOfSight) {
-  const std::vector<ft::SyntheticFrame> frames = sequence("static", 0.5);
-  ft::FaceKernel plain(basis(), ft::KernelConfig{}), widened(basis(), ft::KernelConfig{});
   constexpr double kGain = -0.5;
-  widened.set_level_pitch_deg(0.0, false, kGain);
-  ft::KernelResult a, b;
-  for (size_t k = 0; k < 30; ++k) {
-    a = plain.process(frames[k].input);
-    b = widened.process(frames[k].input);
-  }
+  const auto [a, b] = plain_and_levelled(0.0, kGain);
   ASSERT_TRUE(a.tracking && b.tracking);
   EXPECT_EQ((a.projected_landmarks - b.projected_landmarks).norm(), 0.0);
   const Eigen::Matrix3d fitted = ft::head_rotation(a.rotation_deg * M_PI / 180.0);
