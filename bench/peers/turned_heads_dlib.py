@@ -1,0 +1,49 @@
+#!/usr/bin/env python3
+"""dlib's recipe on the shared AFLW2000 dev faces, for the turned-heads table beside facetrack's.
+
+usage: python3 bench/peers/turned_heads_dlib.py OUT_DIR [--data DIR]
+
+Runs dlib's HOG detector (no upsampling, the largest box, as bench/peers/peers.sh runs it) and its
+68-point predictor (Debian libdlib-data) on every NAME.jpg of --data (default the shared dev
+half) and writes OUT_DIR/NAME.pts (300-W format, 1-based) for each face it finds; an image
+without a detection gets no file. dlib was never trained on these faces, so every face counts
+(no folds). Score it beside facetrack's pooled held-out predictions of
+bench/landmarks/turned_heads_cv.sh with the same script and the same faces:
+  python3 bench/landmarks/aflw_yaw.py WORK/pred_Q0 OUT_DIR
+(one table each, then the paired difference on the faces both find).
+"""
+import argparse
+import sys
+from pathlib import Path
+
+import cv2
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+from peers_lib import DlibPeer, write_pts  # noqa: E402
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("out")
+    ap.add_argument("--data", default=str(HERE.parents[1] / ".." / "shared" / "data" / "aflw2000" / "dev"))
+    args = ap.parse_args()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    peer = DlibPeer()
+    images = sorted(Path(args.data).glob("*.jpg"))
+    found = 0
+    for image in images:
+        rgb = cv2.cvtColor(cv2.imread(str(image)), cv2.COLOR_BGR2RGB)
+        gray = cv2.cvtColor(rgb, cv2.COLOR_RGB2GRAY)
+        box = peer.detect(gray, rgb)
+        if box is None:
+            continue
+        pts, _ = peer.fit(gray, rgb, box)
+        write_pts(out / (image.stem + ".pts"), pts)
+        found += 1
+    print(f"{found} of {len(images)} images: dlib landmarks written to {out}")
+
+
+if __name__ == "__main__":
+    main()
