@@ -8,6 +8,7 @@
 
 #include "capi/firewall.h"
 #include "capi/handle.h"
+#include "capi/status_map.h"
 #include "capture/v4l2_camera.h"
 #include "common/error.h"
 #include "common/struct_size.h"
@@ -21,7 +22,7 @@ namespace {
 
 void check_range(int32_t value, int32_t lo, int32_t hi, const char* name, const char* meaning = "") {
   if (value < lo || value > hi)
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(ft::Status::kInvalidArgument,
                 format("camera_config.%s = %d: must be in %d..%d%s", name, value, lo, hi, meaning));
 }
 
@@ -56,7 +57,7 @@ ft_camera_info info_from(const ft::CameraReport& r) {
   copy_text(r.card, info.card, sizeof(info.card));
   info.frames_captured = r.frames_captured;
   info.reconnects = r.reconnects;
-  info.last_fault = r.last_fault;
+  info.last_fault = ft::public_status(r.last_fault);
   copy_text(r.fault_message, info.fault_message, sizeof(info.fault_message));
   return info;
 }
@@ -66,7 +67,7 @@ ft_camera_info info_from(const ft::CameraReport& r) {
 namespace ft {
 
 void start_camera(ft_tracker& tracker, std::unique_ptr<FrameSource> source, CameraTiming timing) {
-  if (tracker.camera) throw Error(FT_ERR_WRONG_STATE, "a camera is already open on this tracker");
+  if (tracker.camera) throw Error(ft::Status::kWrongState, "a camera is already open on this tracker");
   // An ASYNC frame still in flight must finish before the camera thread takes over.
   if (tracker.async) tracker.async->wait_idle();
   auto pipeline = std::make_unique<CameraPipeline>(*tracker.impl, std::move(source), timing);
@@ -106,7 +107,7 @@ FT_API ft_status ft_camera_open(ft_tracker* tracker, const ft_camera_config* con
       ft::read_struct_prefix(*config, full);
     }
     check_camera_config(full);
-    if (tracker->camera) throw Error(FT_ERR_WRONG_STATE, "ft_camera_open: a camera is already open on this tracker");
+    if (tracker->camera) throw Error(ft::Status::kWrongState, "ft_camera_open: a camera is already open on this tracker");
     auto camera = std::make_unique<ft::V4l2Camera>(ft::options_from_config(full));
     camera->open();  // open errors (missing, permission, busy) reach the caller here
     ft::start_camera(*tracker, std::move(camera), {full.reconnect_interval_ms, full.timeout_ms});
@@ -122,9 +123,9 @@ FT_API ft_status ft_camera_close(ft_tracker* tracker) {
       // Under the lock: a misplaced call from the state callback may run while
       // the owner thread is still storing the pipeline it just started.
       std::lock_guard<std::mutex> lock(tracker->camera_mutex);
-      if (!tracker->camera) throw Error(FT_ERR_WRONG_STATE, "ft_camera_close: no camera is open on this tracker");
+      if (!tracker->camera) throw Error(ft::Status::kWrongState, "ft_camera_close: no camera is open on this tracker");
       if (tracker->camera->worker().on_worker_thread())
-        throw Error(FT_ERR_WRONG_STATE, "ft_camera_close: called from the state callback (the camera's own thread)");
+        throw Error(ft::Status::kWrongState, "ft_camera_close: called from the state callback (the camera's own thread)");
       closing = std::move(tracker->camera);
     }
     closing.reset();  // joins the threads outside the lock
@@ -140,7 +141,7 @@ FT_API ft_status ft_camera_get_info(ft_tracker* tracker, ft_camera_info* info) {
     ft::CameraReport report;
     {
       std::lock_guard<std::mutex> lock(tracker->camera_mutex);
-      if (!tracker->camera) throw Error(FT_ERR_WRONG_STATE, "ft_camera_get_info: no camera is open on this tracker");
+      if (!tracker->camera) throw Error(ft::Status::kWrongState, "ft_camera_get_info: no camera is open on this tracker");
       report = tracker->camera->report();
     }
     ft::write_struct_prefix(info_from(report), *info);

@@ -2,7 +2,7 @@
 // threads of a tracker handle on any FrameSource. ft_camera_open passes a
 // V4L2 camera; tests pass a ft::FakeCamera to drive the real threads without a
 // device.
-// Requires: an open source. Throws ft::Error(FT_ERR_WRONG_STATE) when a camera
+// Requires: an open source. Throws ft::Error(ft::Status::kWrongState) when a camera
 // is already open. Thread safety: the thread that owns the handle.
 #pragma once
 

@@ -29,7 +29,7 @@ struct ft_mouse {
 namespace {
 
 void require_mouse(const ft_mouse* mouse) {
-  if (mouse == nullptr || !mouse->impl) throw Error(FT_ERR_NULL_POINTER, "mouse handle is NULL");
+  if (mouse == nullptr || !mouse->impl) throw Error(ft::Status::kNullPointer, "mouse handle is NULL");
 }
 
 void update_from_camera(ft_mouse* mouse, const ft_state& state) {
@@ -69,8 +69,8 @@ FT_API void ft_mouse_config_init(ft_mouse_config* config) {
 FT_API ft_status ft_mouse_create(ft_tracker* tracker, const ft_mouse_config* config, ft_mouse** out) {
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
-    if (out == nullptr) throw Error(FT_ERR_NULL_POINTER, "ft_mouse_create: out is NULL");
-    if (tracker != nullptr && !tracker->impl) throw Error(FT_ERR_NULL_POINTER, "tracker handle is not valid");
+    if (out == nullptr) throw Error(ft::Status::kNullPointer, "ft_mouse_create: out is NULL");
+    if (tracker != nullptr && !tracker->impl) throw Error(ft::Status::kNullPointer, "tracker handle is not valid");
     ft_mouse_config full = ft::default_mouse_config();
     if (config != nullptr) {
       ft::require_struct_size(config, "ft_mouse_config");

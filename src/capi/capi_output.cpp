@@ -11,6 +11,7 @@
 #include "blendshapes/blendshape_set.h"
 #include "capi/firewall.h"
 #include "capi/handle.h"
+#include "capi/status_map.h"
 #include "common/error.h"
 #include "common/struct_size.h"
 
@@ -103,7 +104,7 @@ FT_API void ft_sender_config_init(ft_sender_config* config) {
 
 FT_API ft_status ft_sender_check_url(const char* url) {
   return guarded(nullptr, [&] {
-    if (url == nullptr) throw Error(FT_ERR_NULL_POINTER, "sender URL is NULL");
+    if (url == nullptr) throw Error(ft::Status::kNullPointer, "sender URL is NULL");
     ft::parse_sender_url(url);
   });
 }
@@ -116,7 +117,7 @@ FT_API ft_status ft_sender_add(ft_tracker* tracker, const ft_sender_config* conf
     ft_sender_config full;
     ft_sender_config_init(&full);
     ft::read_struct_prefix(*config, full);
-    if (full.url == nullptr) throw Error(FT_ERR_NULL_POINTER, "ft_sender_config.url is NULL");
+    if (full.url == nullptr) throw Error(ft::Status::kNullPointer, "ft_sender_config.url is NULL");
     ft::SenderSettings settings;
     settings.url = full.url;
     settings.max_rate_hz = full.max_rate_hz;
@@ -134,7 +135,7 @@ FT_API ft_status ft_sender_remove(ft_tracker* tracker, int32_t id) {
     require_handle(tracker);
     std::lock_guard<std::mutex> lock(tracker->senders_mutex);
     if (!tracker->senders || !tracker->senders->remove(id))
-      throw Error(FT_ERR_NOT_FOUND, format("ft_sender_remove: no sender with id %d on this tracker", id));
+      throw Error(ft::Status::kNotFound, format("ft_sender_remove: no sender with id %d on this tracker", id));
   });
 }
 
@@ -146,7 +147,7 @@ FT_API ft_status ft_sender_get_info(ft_tracker* tracker, int32_t id, ft_sender_i
     ft::SenderInfo found;
     std::lock_guard<std::mutex> lock(tracker->senders_mutex);  // against a first ft_sender_add creating the hub
     if (!tracker->senders || !tracker->senders->info(id, found))
-      throw Error(FT_ERR_NOT_FOUND, format("ft_sender_get_info: no sender with id %d on this tracker", id));
+      throw Error(ft::Status::kNotFound, format("ft_sender_get_info: no sender with id %d on this tracker", id));
     ft_sender_info out;
     std::memset(&out, 0, sizeof(out));
     out.struct_size = sizeof(out);
@@ -157,7 +158,7 @@ FT_API ft_status ft_sender_get_info(ft_tracker* tracker, int32_t id, ft_sender_i
     out.packets_sent = found.counters.packets_sent;
     out.send_errors = found.counters.send_errors;
     out.bytes_sent = found.counters.bytes_sent;
-    out.last_error = found.counters.last_error;
+    out.last_error = ft::public_status(found.counters.last_error);
     copy_text(out.error_message, found.counters.error_message);
     ft::write_struct_prefix(out, *info);
   });

@@ -24,35 +24,35 @@ namespace {
 void check_config(const ft_config& c) {
   auto positive_or_zero = [](float v, const char* name) {
     if (!std::isfinite(v) || v < 0.0f)
-      throw Error(FT_ERR_INVALID_ARGUMENT, format("config.%s = %g: must be a finite value >= 0", name, v));
+      throw Error(ft::Status::kInvalidArgument, format("config.%s = %g: must be a finite value >= 0", name, v));
   };
   positive_or_zero(c.focal_length_px, "focal_length_px");
   positive_or_zero(c.principal_x, "principal_x");
   positive_or_zero(c.principal_y, "principal_y");
   if (!std::isfinite(c.interpupillary_mm) || c.interpupillary_mm < 30.0f || c.interpupillary_mm > 100.0f)
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(ft::Status::kInvalidArgument,
                 format("config.interpupillary_mm = %g: expected an adult or child IPD in 30..100 mm",
                        c.interpupillary_mm));
   if (c.motion_model != FT_MOTION_ZERO_ORDER && c.motion_model != FT_MOTION_CONSTANT_VELOCITY)
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("config.motion_model = %d is not an ft_motion_model",
+    throw Error(ft::Status::kInvalidArgument, format("config.motion_model = %d is not an ft_motion_model",
                                                 c.motion_model));
   if (!std::isfinite(c.fading_alpha) || c.fading_alpha < 1.0f || c.fading_alpha > 2.0f)
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(ft::Status::kInvalidArgument,
                 format("config.fading_alpha = %g: must be in 1..2 (1 = no fading)", c.fading_alpha));
   if (c.registration_frames < 1 || c.registration_frames > 100000)
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(ft::Status::kInvalidArgument,
                 format("config.registration_frames = %d: must be in 1..100000", c.registration_frames));
   if (!std::isfinite(c.min_confidence) || c.min_confidence < 0.0f || c.min_confidence > 1.0f)
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(ft::Status::kInvalidArgument,
                 format("config.min_confidence = %g: must be in 0..1", c.min_confidence));
   if (c.min_face_px < 16 || c.min_face_px > FT_MAX_DIMENSION)
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("config.min_face_px = %d: must be in 16..%d",
+    throw Error(ft::Status::kInvalidArgument, format("config.min_face_px = %d: must be in 16..%d",
                                                 c.min_face_px, FT_MAX_DIMENSION));
   if (c.threading != FT_THREADING_SYNC && c.threading != FT_THREADING_ASYNC)
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("config.threading = %d is not an ft_threading",
+    throw Error(ft::Status::kInvalidArgument, format("config.threading = %d is not an ft_threading",
                                                 c.threading));
   if (c.landmark_views != 1 && c.landmark_views != 2)
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(ft::Status::kInvalidArgument,
                 format("config.landmark_views = %d: must be 1 (one fit per frame) or 2 (also the mirrored view)",
                        c.landmark_views));
 }
@@ -99,7 +99,7 @@ FT_API const char* ft_tracker_error(const ft_tracker* tracker) {
 
 FT_API ft_status ft_create(const ft_config* config, ft_tracker** out) {
   return guarded(nullptr, [&] {
-    if (out == nullptr) throw Error(FT_ERR_NULL_POINTER, "ft_create: out is NULL");
+    if (out == nullptr) throw Error(ft::Status::kNullPointer, "ft_create: out is NULL");
     ft_config full;
     ft_config_init(&full);
     if (config != nullptr) {
@@ -125,7 +125,7 @@ FT_API ft_status ft_push_frame(ft_tracker* tracker, const ft_frame* frame) {
     require_handle(tracker);
     ft::require_struct_size(frame, "ft_frame");
     if (tracker->camera)
-      throw Error(FT_ERR_WRONG_STATE, "ft_push_frame: a camera is open on this tracker; its thread supplies the "
+      throw Error(ft::Status::kWrongState, "ft_push_frame: a camera is open on this tracker; its thread supplies the "
                                       "frames (ft_camera_close first)");
     if (tracker->async) tracker->async->submit_copy(*frame);
     else tracker->impl->push_frame(*frame);
@@ -138,15 +138,15 @@ FT_API ft_status ft_push_landmarks(ft_tracker* tracker, const ft_landmarks* land
     require_handle(tracker);
     ft::require_struct_size(landmarks, "ft_landmarks");
     if (landmarks->count != FT_LANDMARK_COUNT)
-      throw Error(FT_ERR_INVALID_ARGUMENT, format("landmarks.count = %d: must be %d (iBUG 68-point markup)",
+      throw Error(ft::Status::kInvalidArgument, format("landmarks.count = %d: must be %d (iBUG 68-point markup)",
                                                   landmarks->count, FT_LANDMARK_COUNT));
     if (landmarks->image_width <= 0 || landmarks->image_height <= 0 ||
         landmarks->image_width > FT_MAX_DIMENSION || landmarks->image_height > FT_MAX_DIMENSION)
-      throw Error(FT_ERR_BAD_DIMENSIONS, format("landmarks image size %dx%d: must be in 1..%d",
+      throw Error(ft::Status::kBadDimensions, format("landmarks image size %dx%d: must be in 1..%d",
                                                 landmarks->image_width, landmarks->image_height,
                                                 FT_MAX_DIMENSION));
     if (tracker->camera)
-      throw Error(FT_ERR_WRONG_STATE, "ft_push_landmarks: a camera is open on this tracker (ft_camera_close first)");
+      throw Error(ft::Status::kWrongState, "ft_push_landmarks: a camera is open on this tracker (ft_camera_close first)");
     tracker->exclusive([&](ft::Tracker& t) { t.push_landmarks(*landmarks); });
   });
 }

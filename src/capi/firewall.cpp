@@ -1,4 +1,5 @@
 #include "capi/firewall.h"
+#include "capi/status_map.h"
 
 #include <new>
 #include <opencv2/core.hpp>
@@ -27,7 +28,7 @@ ft_status translate_current_exception(std::string* handle_error) noexcept {
   try {
     throw;
   } catch (const Error& e) {
-    return record_failure(handle_error, e.status(), e.what());
+    return record_failure(handle_error, public_status(e.status()), e.what());
   } catch (const cv::Exception& e) {
     return record_failure(handle_error, FT_ERR_INTERNAL, std::string("OpenCV error: ") + e.what());
   } catch (const std::bad_alloc&) {

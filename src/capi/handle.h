@@ -49,7 +49,7 @@ namespace ft {
 
 // Every exported function on a handle starts with this check.
 inline void require_handle(const ft_tracker* tracker) {
-  if (tracker == nullptr || !tracker->impl) throw Error(FT_ERR_NULL_POINTER, "tracker handle is NULL");
+  if (tracker == nullptr || !tracker->impl) throw Error(ft::Status::kNullPointer, "tracker handle is NULL");
 }
 
 }  // namespace ft

@@ -61,7 +61,7 @@ CameraMode choose_mode(const std::vector<CameraMode>& offered, const ModeRequest
     const char* wanted = request.format == FT_CAMERA_FORMAT_YUYV    ? "YUYV"
                          : request.format == FT_CAMERA_FORMAT_MJPEG ? "MJPEG"
                                                                     : "YUYV or MJPEG";
-    throw Error(FT_ERR_UNSUPPORTED, format("the camera offers no %s mode (it offers:%s)", wanted,
+    throw Error(Status::kUnsupported, format("the camera offers no %s mode (it offers:%s)", wanted,
                                            seen.empty() ? " nothing" : seen.c_str()));
   }
   return *best;
@@ -74,29 +74,29 @@ int32_t camera_format_of(uint32_t fourcc) {
   return FT_CAMERA_FORMAT_ANY;
 }
 
-ft_status status_for_errno(int err) {
+Status status_for_errno(int err) {
   switch (err) {
     case ENOENT:
-    case ENXIO: return FT_ERR_NOT_FOUND;
+    case ENXIO: return Status::kNotFound;
     case EACCES:
-    case EPERM: return FT_ERR_PERMISSION;
-    case EBUSY: return FT_ERR_BUSY;
-    case ENODEV: return FT_ERR_DEVICE_GONE;
-    case ETIMEDOUT: return FT_ERR_TIMEOUT;
-    default: return FT_ERR_DEVICE;
+    case EPERM: return Status::kPermission;
+    case EBUSY: return Status::kBusy;
+    case ENODEV: return Status::kDeviceGone;
+    case ETIMEDOUT: return Status::kTimeout;
+    default: return Status::kDevice;
   }
 }
 
 std::string describe_device_errno(int err, const std::string& path, const char* action) {
   const char* hint = "";
   switch (status_for_errno(err)) {
-    case FT_ERR_NOT_FOUND: hint = ": no such camera (is it plugged in? `ls /dev/video*` lists cameras)"; break;
-    case FT_ERR_PERMISSION:
+    case Status::kNotFound: hint = ": no such camera (is it plugged in? `ls /dev/video*` lists cameras)"; break;
+    case Status::kPermission:
       hint = ": permission denied (add the user to the 'video' group: sudo usermod -aG video $USER, "
              "then log in again)";
       break;
-    case FT_ERR_BUSY: hint = ": the camera is in use by another program"; break;
-    case FT_ERR_DEVICE_GONE: hint = ": the camera was unplugged"; break;
+    case Status::kBusy: hint = ": the camera is in use by another program"; break;
+    case Status::kDeviceGone: hint = ": the camera was unplugged"; break;
     default: break;
   }
   return format("%s %s failed (%s)%s", action, path.c_str(), std::strerror(err), hint);

@@ -4,13 +4,14 @@
 // Represents: the pure decisions of the V4L2 code, kept out of the ioctl calls
 // so they are unit-tested without a camera.
 // Requires: nothing. Promises: choose_mode() always returns one of `offered`
-// (throws FT_ERR_UNSUPPORTED when none has an acceptable format).
+// (throws Status::kUnsupported when none has an acceptable format).
 // Thread safety: pure functions.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "common/status.h"
 #include "capture/frame_source.h"
 
 namespace ft {
@@ -32,7 +33,7 @@ int32_t camera_format_of(uint32_t fourcc);
 
 // Status for an errno from opening or configuring a device, and a message that
 // says what to do about it.
-ft_status status_for_errno(int err);
+Status status_for_errno(int err);
 std::string describe_device_errno(int err, const std::string& path, const char* action);
 
 }  // namespace ft

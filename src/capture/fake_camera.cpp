@@ -18,11 +18,11 @@ CameraMode FakeCamera::mode() const {
 
 void FakeCamera::open() {
   counters_->opens++;
-  if (script_.open_error != FT_OK) throw Error(script_.open_error, "fake camera: scripted open failure");
+  if (script_.open_error != Status::kOk) throw Error(script_.open_error, "fake camera: scripted open failure");
   if (unplugged_) {
     if (reopen_failures_left_ > 0) {
       --reopen_failures_left_;
-      throw Error(FT_ERR_NOT_FOUND, "fake camera: still unplugged");
+      throw Error(Status::kNotFound, "fake camera: still unplugged");
     }
     unplugged_ = false;
   }
@@ -44,18 +44,18 @@ void FakeCamera::pace() {
 }
 
 void FakeCamera::grab(CapturedFrame& out, int timeout_ms) {
-  if (!open_) throw Error(FT_ERR_WRONG_STATE, "fake camera: grab() before open()");
+  if (!open_) throw Error(Status::kWrongState, "fake camera: grab() before open()");
   uint64_t done = counters_->delivered.load();
   if (script_.unplug_after >= 0 && !unplugged_ && done == static_cast<uint64_t>(script_.unplug_after)) {
     unplugged_ = true;
     script_.unplug_after = -1;  // one unplug per script
     reopen_failures_left_ = script_.failed_reopens;
-    throw Error(FT_ERR_DEVICE_GONE, "fake camera: unplugged");
+    throw Error(Status::kDeviceGone, "fake camera: unplugged");
   }
   if (script_.timeout_after >= 0 && !timed_out_ && done == static_cast<uint64_t>(script_.timeout_after)) {
     timed_out_ = true;
     std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
-    throw Error(FT_ERR_TIMEOUT, "fake camera: scripted timeout");
+    throw Error(Status::kTimeout, "fake camera: scripted timeout");
   }
   pace();
   uint32_t skipped = 0;

@@ -5,7 +5,7 @@
 // with fps = 0), stamps them on the steady clock with a simulated exposure
 // delay, loses frames on a schedule (sequence gaps, counted as skipped), times
 // out once on request, and can be unplugged mid-stream: grab() then throws
-// FT_ERR_DEVICE_GONE and a number of open() calls fail with FT_ERR_NOT_FOUND
+// Status::kDeviceGone and a number of open() calls fail with Status::kNotFound
 // before the device comes back.
 // Requires: open() before grab(), like a real camera.
 // Promises: frame k (1-based delivery count) is a GRAY8 image whose first pixel
@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "common/status.h"
 #include "capture/frame_source.h"
 
 namespace ft {
@@ -30,7 +31,7 @@ struct FakeCameraScript {
   int failed_reopens = 0;           // open() calls that fail after the unplug
   int drop_every = 0;               // every Nth device frame is lost; 0 = none
   int64_t timeout_after = -1;       // one grab() times out after this many delivered frames
-  ft_status open_error = FT_OK;     // every open() fails with this status (a missing/busy device)
+  Status open_error = Status::kOk;     // every open() fails with this status (a missing/busy device)
 };
 
 class FakeCamera : public FrameSource {

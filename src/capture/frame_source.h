@@ -7,9 +7,9 @@
 // Promises: grab() returns the newest frame the device has (older queued frames
 // are skipped and counted in CapturedFrame::skipped), stamped on the steady
 // clock that ft::Tracker uses for latency. Faults are thrown as ft::Error with
-// FT_ERR_TIMEOUT (no frame in time: the device may still recover),
-// FT_ERR_DEVICE_GONE (unplugged: close() and open() again later), or
-// FT_ERR_NOT_FOUND / FT_ERR_PERMISSION / FT_ERR_BUSY / FT_ERR_DEVICE from open().
+// Status::kTimeout (no frame in time: the device may still recover),
+// Status::kDeviceGone (unplugged: close() and open() again later), or
+// Status::kNotFound / Status::kPermission / Status::kBusy / Status::kDevice from open().
 // Thread safety: one thread at a time; mode() and name() may be read by others
 // only while the capture thread is not reopening the device.
 #pragma once

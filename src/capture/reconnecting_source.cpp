@@ -16,15 +16,15 @@ bool sleep_on_steady_clock(int ms) {
 }
 
 // Faults that say nothing about the device being gone.
-bool passes_through(ft_status status) { return status == FT_ERR_TIMEOUT || status == FT_ERR_WRONG_STATE; }
+bool passes_through(Status status) { return status == Status::kTimeout || status == Status::kWrongState; }
 
 }  // namespace
 
 ReconnectingSource::ReconnectingSource(std::unique_ptr<FrameSource> inner, ReconnectPolicy policy, Callback on_event,
                                        Sleeper sleep)
     : inner_(std::move(inner)), policy_(policy), on_event_(std::move(on_event)), sleep_(std::move(sleep)) {
-  if (!inner_) throw Error(FT_ERR_INVALID_ARGUMENT, "ReconnectingSource needs a source to wrap");
-  if (policy_.retry_interval_ms <= 0) throw Error(FT_ERR_INVALID_ARGUMENT, "retry_interval_ms must be positive");
+  if (!inner_) throw Error(Status::kInvalidArgument, "ReconnectingSource needs a source to wrap");
+  if (policy_.retry_interval_ms <= 0) throw Error(Status::kInvalidArgument, "retry_interval_ms must be positive");
   if (!sleep_) sleep_ = sleep_on_steady_clock;
 }
 
@@ -56,12 +56,12 @@ void ReconnectingSource::reconnect(const Error& fault) {
       continue;
     }
     ++reconnects_;
-    notify(ReconnectEvent::kReconnected, FT_OK, inner_->name(), attempts);
+    notify(ReconnectEvent::kReconnected, Status::kOk, inner_->name(), attempts);
     return;
   }
 }
 
-void ReconnectingSource::notify(ReconnectEvent event, ft_status status, const std::string& message, int attempts) {
+void ReconnectingSource::notify(ReconnectEvent event, Status status, const std::string& message, int attempts) {
   if (!on_event_) return;
   ReconnectNotice n;
   n.event = event;

@@ -8,9 +8,9 @@
 // Requires: a non-null inner source; open() (which is not retried: a camera
 // that is missing at start is the caller's error) before grab();
 // policy.retry_interval_ms > 0.
-// Promises: grab() returns a frame or throws. FT_ERR_TIMEOUT and
-// FT_ERR_WRONG_STATE pass through untouched (the device may still recover, or
-// the caller forgot open()). Any other ft::Error (FT_ERR_DEVICE_GONE, ...)
+// Promises: grab() returns a frame or throws. Status::kTimeout and
+// Status::kWrongState pass through untouched (the device may still recover, or
+// the caller forgot open()). Any other ft::Error (Status::kDeviceGone, ...)
 // closes the inner source, reports kLost with its status and message, then
 // calls sleep(retry_interval_ms) and inner open() in turn until open() succeeds
 // (reports kReconnected with the number of open() attempts, then grabs again),
@@ -42,7 +42,7 @@ enum class ReconnectEvent { kLost, kReconnected };
 
 struct ReconnectNotice {
   ReconnectEvent event = ReconnectEvent::kLost;
-  ft_status status = FT_OK;  // kLost: the grab fault; kReconnected: FT_OK
+  Status status = Status::kOk;  // kLost: the grab fault; kReconnected: Status::kOk
   std::string message;       // kLost: the fault's message; kReconnected: the source's name()
   int attempts = 0;          // kReconnected: open() calls this outage took, the successful one included
 };
@@ -69,7 +69,7 @@ class ReconnectingSource : public FrameSource {
 
  private:
   void reconnect(const Error& fault);
-  void notify(ReconnectEvent event, ft_status status, const std::string& message, int attempts);
+  void notify(ReconnectEvent event, Status status, const std::string& message, int attempts);
 
   std::unique_ptr<FrameSource> inner_;
   ReconnectPolicy policy_;

@@ -124,17 +124,17 @@ void V4l2Camera::query_capabilities() {
   if (r == -1) {
     int err = errno;
     if (err == ENOTTY || err == EINVAL)
-      throw Error(FT_ERR_DEVICE, format("%s is not a V4L2 device", options_.path.c_str()));
+      throw Error(Status::kDevice, format("%s is not a V4L2 device", options_.path.c_str()));
     fail("querying", err);
   }
   uint32_t caps = (cap.capabilities & V4L2_CAP_DEVICE_CAPS) ? cap.device_caps : cap.capabilities;
   if (!(caps & V4L2_CAP_VIDEO_CAPTURE))
-    throw Error(FT_ERR_UNSUPPORTED,
+    throw Error(Status::kUnsupported,
                 format("%s is not a video capture node (webcams often expose a metadata node too: try the "
                        "next /dev/video number)",
                        options_.path.c_str()));
   if (!(caps & V4L2_CAP_STREAMING))
-    throw Error(FT_ERR_UNSUPPORTED, format("%s does not support streaming I/O", options_.path.c_str()));
+    throw Error(Status::kUnsupported, format("%s does not support streaming I/O", options_.path.c_str()));
   // From here on every call goes through libv4l2 (driver quirks, emulated controls).
   int wrapped = v4l2_fd_open(fd_, 0);
   if (wrapped == -1) fail("initialising libv4l2 on", errno);
@@ -183,7 +183,7 @@ std::vector<CameraMode> V4l2Camera::enumerate_modes() {
     }
   }
   if (modes.empty())
-    throw Error(FT_ERR_UNSUPPORTED,
+    throw Error(Status::kUnsupported,
                 format("%s offers neither YUYV nor MJPEG capture; facetrack needs one of them",
                        options_.path.c_str()));
   return modes;
@@ -201,7 +201,7 @@ void V4l2Camera::apply_mode(const CameraMode& wanted) {
   mode_.width = static_cast<int>(fmt.fmt.pix.width);
   mode_.height = static_cast<int>(fmt.fmt.pix.height);
   if (camera_format_of(mode_.fourcc) == FT_CAMERA_FORMAT_ANY)
-    throw Error(FT_ERR_UNSUPPORTED, format("%s switched to format %s instead of %s", options_.path.c_str(),
+    throw Error(Status::kUnsupported, format("%s switched to format %s instead of %s", options_.path.c_str(),
                                            fourcc_name(mode_.fourcc).c_str(), fourcc_name(wanted.fourcc).c_str()));
   bytes_per_line_ = static_cast<int>(fmt.fmt.pix.bytesperline);
   if (mode_.fourcc == V4L2_PIX_FMT_YUYV && bytes_per_line_ < 2 * mode_.width) bytes_per_line_ = 2 * mode_.width;
@@ -253,7 +253,7 @@ void V4l2Camera::start_streaming() {
   req.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   req.memory = V4L2_MEMORY_MMAP;
   if (xioctl(fd_, VIDIOC_REQBUFS, &req) == -1) fail("requesting capture buffers from", errno);
-  if (req.count < 1) throw Error(FT_ERR_DEVICE, format("%s granted no capture buffers", options_.path.c_str()));
+  if (req.count < 1) throw Error(Status::kDevice, format("%s granted no capture buffers", options_.path.c_str()));
   for (uint32_t i = 0; i < req.count; ++i) {
     v4l2_buffer buf{};
     buf.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
@@ -323,7 +323,7 @@ bool V4l2Camera::decode(const v4l2_buffer& buf, CapturedFrame& out) {
 }
 
 void V4l2Camera::grab(CapturedFrame& out, int timeout_ms) {
-  if (fd_ < 0) throw Error(FT_ERR_WRONG_STATE, format("%s is not open", options_.path.c_str()));
+  if (fd_ < 0) throw Error(Status::kWrongState, format("%s is not open", options_.path.c_str()));
   auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
   uint32_t skipped = 0;
   for (;;) {
@@ -351,7 +351,7 @@ void V4l2Camera::grab(CapturedFrame& out, int timeout_ms) {
     out.skipped = skipped;
     return;
   }
-  throw Error(FT_ERR_TIMEOUT, format("no frame from %s within %d ms (lens covered, too dark for the exposure, or "
+  throw Error(Status::kTimeout, format("no frame from %s within %d ms (lens covered, too dark for the exposure, or "
                                      "a USB bandwidth problem: try a smaller mode or MJPEG)",
                                      options_.path.c_str(), timeout_ms));
 }

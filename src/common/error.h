@@ -1,8 +1,8 @@
 // ft::Error - the one exception type the stages throw across internal calls.
 //
-// Represents: a failure with the public status code it maps to and a message
-// that names the problem. The C ABI firewall (src/capi) turns it into the
-// returned ft_status and the text of ft_last_error()/ft_tracker_error().
+// Represents: a failure with its kind (ft::Status) and a message that names the
+// problem. The C ABI firewall (src/capi) turns it into the returned ft_status
+// and the text of ft_last_error()/ft_tracker_error().
 // Thread safety: a value type; safe to copy between threads.
 #pragma once
 
@@ -10,22 +10,21 @@
 #include <stdexcept>
 #include <string>
 
-#include "facetrack.h"
+#include "common/status.h"
 
 namespace ft {
 
 class Error : public std::runtime_error {
  public:
-  Error(ft_status status, const std::string& message)
-      : std::runtime_error(message), status_(status) {}
-  ft_status status() const noexcept { return status_; }
+  Error(Status status, const std::string& message) : std::runtime_error(message), status_(status) {}
+  Status status() const noexcept { return status_; }
 
  private:
-  ft_status status_;
+  Status status_;
 };
 
 // printf-style message builder, so call sites read as one line:
-//   throw Error(FT_ERR_BAD_STRIDE, format("stride %d < row of %d bytes", s, r));
+//   throw Error(Status::kBadStride, format("stride %d < row of %d bytes", s, r));
 template <typename... Args>
 std::string format(const char* fmt, Args... args) {
   int n = std::snprintf(nullptr, 0, fmt, args...);

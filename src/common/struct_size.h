@@ -19,9 +19,9 @@ namespace ft {
 
 template <typename T>
 void require_struct_size(const T* s, const char* type_name, size_t oldest_size = sizeof(T)) {
-  if (s == nullptr) throw Error(FT_ERR_NULL_POINTER, format("%s pointer is NULL", type_name));
+  if (s == nullptr) throw Error(Status::kNullPointer, format("%s pointer is NULL", type_name));
   if (s->struct_size < oldest_size)
-    throw Error(FT_ERR_STRUCT_SIZE,
+    throw Error(Status::kStructSize,
                 format("%s.struct_size is %u, smaller than the oldest known layout (%zu bytes); "
                        "initialise it with its _init function",
                        type_name, static_cast<unsigned>(s->struct_size), oldest_size));

@@ -35,17 +35,17 @@ std::string model_file(const std::string& configured) {
 
 cv::dnn::Net load_net(const std::string& configured) {
   const std::string path = model_file(configured);
-  if (path.empty()) throw Error(FT_ERR_NOT_FOUND, format("face detector model %s not found", kDefaultCnnDetectorModel));
+  if (path.empty()) throw Error(Status::kNotFound, format("face detector model %s not found", kDefaultCnnDetectorModel));
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
-    throw Error(FT_ERR_NOT_FOUND, format("face detector model %s not found", path.c_str()));
+    throw Error(Status::kNotFound, format("face detector model %s not found", path.c_str()));
   cv::dnn::Net net;
   try {
     net = cv::dnn::readNetFromONNX(path);
   } catch (const cv::Exception& e) {
-    throw Error(FT_ERR_BAD_MODEL, format("face detector model %s: %s", path.c_str(), e.what()));
+    throw Error(Status::kBadModel, format("face detector model %s: %s", path.c_str(), e.what()));
   }
-  if (net.empty()) throw Error(FT_ERR_BAD_MODEL, format("face detector model %s holds no network", path.c_str()));
+  if (net.empty()) throw Error(Status::kBadModel, format("face detector model %s holds no network", path.c_str()));
   net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
   return net;
@@ -79,8 +79,8 @@ std::vector<FaceBox> largest_first(const std::vector<CnnFace>& faces) {
 
 CnnFaceDetector::CnnFaceDetector(const CnnDetectorOptions& options) : options_(options), net_(load_net(options.model_path)) {
   if (!(options_.min_score >= 0.0f && options_.min_score <= 1.0f))
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("detector min_score %g is not in [0, 1]", options_.min_score));
-  if (options_.max_faces < 1) throw Error(FT_ERR_INVALID_ARGUMENT, "detector max_faces must be at least 1");
+    throw Error(Status::kInvalidArgument, format("detector min_score %g is not in [0, 1]", options_.min_score));
+  if (options_.max_faces < 1) throw Error(Status::kInvalidArgument, "detector max_faces must be at least 1");
   // One pass on a blank input: the network allocates its buffers now (about
   // 12 MB) rather than on the first turned-head search, which would stall that
   // frame and grow the process's memory while it runs; a file whose layers
@@ -88,7 +88,7 @@ CnnFaceDetector::CnnFaceDetector(const CnnDetectorOptions& options) : options_(o
   try {
     run_network(cv::Mat(kInputSize, kInputSize, CV_8UC1, cv::Scalar(0)));
   } catch (const cv::Exception& e) {
-    throw Error(FT_ERR_BAD_MODEL, format("face detector model %s does not run: %s", options_.model_path.c_str(), e.what()));
+    throw Error(Status::kBadModel, format("face detector model %s does not run: %s", options_.model_path.c_str(), e.what()));
   }
 }
 

@@ -10,7 +10,7 @@
 // and the landmark stage tries its views on it.
 // Requires: a CV_8UC1 image (gray is replicated to the network's three channels);
 // a readable model file (checked at construction, which also runs the network
-// once so its buffers exist before the first frame: FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL).
+// once so its buffers exist before the first frame: Status::kNotFound / Status::kBadModel).
 // Promises: at most `max_faces` boxes in the input image's pixels, best score first,
 // each the square the network predicts with its centre moved and its side scaled
 // as calibrated on the shared AFLW2000 faces (CnnBoxCalibration), so that it frames

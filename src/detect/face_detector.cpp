@@ -36,13 +36,13 @@ std::string default_profile_cascade_path() { return cascade_path_for(kDefaultPro
 
 namespace {
 
-// Loads a cascade file, or throws FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL naming it.
+// Loads a cascade file, or throws Status::kNotFound / Status::kBadModel naming it.
 cv::Size load_cascade(cv::CascadeClassifier& cascade, std::string path) {
   // A bare file name (the one a model records) is looked up in opencv-data's folders.
   if (!path.empty() && !exists(path) && path.find('/') == std::string::npos && !cascade_path_for(path).empty())
     path = cascade_path_for(path);
   if (path.empty() || !exists(path))
-    throw Error(FT_ERR_NOT_FOUND,
+    throw Error(Status::kNotFound,
                 format("face detector cascade '%s' not found (install opencv-data or set ft_config.detector_path)",
                        path.empty() ? kDefaultCascade : path.c_str()));
   bool loaded = false;
@@ -51,7 +51,7 @@ cv::Size load_cascade(cv::CascadeClassifier& cascade, std::string path) {
   } catch (const cv::Exception&) {
     loaded = false;
   }
-  if (!loaded || cascade.empty()) throw Error(FT_ERR_BAD_MODEL, format("%s: not a readable OpenCV cascade", path.c_str()));
+  if (!loaded || cascade.empty()) throw Error(Status::kBadModel, format("%s: not a readable OpenCV cascade", path.c_str()));
   cv::Size window = cascade.getOriginalWindowSize();
   return window.width > 0 ? window : cv::Size(24, 24);
 }
@@ -60,11 +60,11 @@ cv::Size load_cascade(cv::CascadeClassifier& cascade, std::string path) {
 
 FaceDetector::FaceDetector(const DetectorOptions& options) : options_(options) {
   if (options_.cascade_path.empty()) options_.cascade_path = default_cascade_path();
-  if (options_.min_face_px < 16) throw Error(FT_ERR_INVALID_ARGUMENT, "detector min_face_px must be >= 16");
+  if (options_.min_face_px < 16) throw Error(Status::kInvalidArgument, "detector min_face_px must be >= 16");
   if (!(options_.scale_step > 1.0 && options_.scale_step < 2.0) || !(options_.coarse_step < 2.0) ||
       !(options_.profile_step == 0.0 || (options_.profile_step > 1.0 && options_.profile_step < 2.0)))
-    throw Error(FT_ERR_INVALID_ARGUMENT, "detector scale steps must be in (1, 2)");
-  if (options_.profile_min_face_px < 0) throw Error(FT_ERR_INVALID_ARGUMENT, "detector profile_min_face_px must be >= 0");
+    throw Error(Status::kInvalidArgument, "detector scale steps must be in (1, 2)");
+  if (options_.profile_min_face_px < 0) throw Error(Status::kInvalidArgument, "detector profile_min_face_px must be >= 0");
   window_ = load_cascade(cascade_, options_.cascade_path);
   if (!options_.profile_cascade_path.empty()) profile_window_ = load_cascade(profile_, options_.profile_cascade_path);
   cascade_name_ = std::filesystem::path(options_.cascade_path).filename().string();

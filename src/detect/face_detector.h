@@ -15,7 +15,7 @@
 // face is turned (FaceBox::view), so the landmark stage can pick the model
 // trained for that view (docs/landmarks.md, "Turned heads").
 // Requires: a CV_8UC1 image. Options checked at construction: a missing or
-// unreadable cascade throws ft::Error (FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL).
+// unreadable cascade throws ft::Error (Status::kNotFound / Status::kBadModel).
 // Promises: boxes in the input image's pixels, largest first; a FaceBox's box
 // is upright in the frame turned by its roll about the box's centre.
 // Thread safety: detect() is not reentrant (the cascade keeps scratch state);

@@ -64,7 +64,7 @@ class WfmReader {
   const std::vector<std::string>& comments() const { return comments_; }
 
   [[noreturn]] void fail(const std::string& what) const {
-    throw Error(FT_ERR_BAD_MODEL, format("%s line %zu (%s): %s", source_.c_str(), index_, section_.c_str(),
+    throw Error(Status::kBadModel, format("%s line %zu (%s): %s", source_.c_str(), index_, section_.c_str(),
                                          what.c_str()));
   }
 
@@ -164,7 +164,7 @@ std::string version_from_header(const std::string& text) {
 const DeformationUnit& CandideModel::animation_unit(const std::string& prefix) const {
   for (const auto& u : animation_units)
     if (u.name.rfind(prefix + " ", 0) == 0 || u.name == prefix) return u;
-  throw Error(FT_ERR_BAD_MODEL, format("Candide-3 model %s has no animation unit '%s'", version.c_str(),
+  throw Error(Status::kBadModel, format("Candide-3 model %s has no animation unit '%s'", version.c_str(),
                                        prefix.c_str()));
 }
 
@@ -182,10 +182,10 @@ CandideModel parse_candide3(const std::string& text, const std::string& source_n
 
 CandideModel load_candide3(const std::string& path) {
   if (path.empty())
-    throw Error(FT_ERR_IO, "Candide-3 model candide3.wfm not found (set ft_config.face_model_path or "
+    throw Error(Status::kIo, "Candide-3 model candide3.wfm not found (set ft_config.face_model_path or "
                            "$FACETRACK_MODEL_DIR)");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(FT_ERR_IO, format("cannot read Candide-3 model '%s'", path.c_str()));
+  if (!in) throw Error(Status::kIo, format("cannot read Candide-3 model '%s'", path.c_str()));
   std::ostringstream text;
   text << in.rdbuf();
   return parse_candide3(text.str(), path);

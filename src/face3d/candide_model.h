@@ -8,8 +8,8 @@
 // Requires: a Candide-3 .wfm text file (Ahlberg's format: "# VERTEX LIST:",
 // "# FACE LIST:", "# ANIMATION UNITS LIST:", "# SHAPE UNITS LIST:" sections).
 // Promises: load_candide3() returns a model whose every index is in range and
-// every number finite, or throws ft::Error: FT_ERR_IO when the file cannot be
-// read, FT_ERR_BAD_MODEL with the line number and section of the first problem.
+// every number finite, or throws ft::Error: Status::kIo when the file cannot be
+// read, Status::kBadModel with the line number and section of the first problem.
 // Thread safety: an immutable value once loaded; share it freely.
 #pragma once
 
@@ -35,7 +35,7 @@ struct CandideModel {
 
   int vertex_count() const { return static_cast<int>(vertices.cols()); }
   // The animation unit whose name starts with `prefix` followed by a space
-  // ("AUV6", "FAP19"); throws FT_ERR_BAD_MODEL naming it when absent.
+  // ("AUV6", "FAP19"); throws Status::kBadModel naming it when absent.
   const DeformationUnit& animation_unit(const std::string& prefix) const;
 };
 

@@ -19,7 +19,7 @@ Eigen::MatrixXd vertex_mean(const Eigen::MatrixXd& full, const std::array<int, 4
 
 FaceBasis::FaceBasis(CandideModel model, const Eigen::Matrix3Xd& neutral_landmarks) : model_(std::move(model)) {
   if (model_.vertex_count() != kCandide3Vertices)
-    throw Error(FT_ERR_BAD_MODEL, format("face model has %d vertices; the 68-point correspondence needs "
+    throw Error(Status::kBadModel, format("face model has %d vertices; the 68-point correspondence needs "
                                          "Candide-3 with %d", model_.vertex_count(), kCandide3Vertices));
   const int n = model_.vertex_count();
   mean_full_ = Eigen::Map<const Eigen::VectorXd>(model_.vertices.data(), 3 * n);
@@ -29,7 +29,7 @@ FaceBasis::FaceBasis(CandideModel model, const Eigen::Matrix3Xd& neutral_landmar
     shape_full_.col(static_cast<Eigen::Index>(i)) = dense_unit(model_.shape_units[i]);
     shape_names_.push_back(model_.shape_units[i].name);
   }
-  if (shape_full_.cols() == 0) throw Error(FT_ERR_BAD_MODEL, "face model has no shape units");
+  if (shape_full_.cols() == 0) throw Error(Status::kBadModel, "face model has no shape units");
 
   anim_full_.resize(3 * n, kAnimationCount);
   animation_names_.resize(kAnimationCount);
@@ -52,7 +52,7 @@ FaceBasis::FaceBasis(CandideModel model, const Eigen::Matrix3Xd& neutral_landmar
   mean_lm_ = landmark_rows(mean_full_);
   if (neutral_landmarks.cols() != 0) {
     if (neutral_landmarks.cols() != kLandmarkCount || !neutral_landmarks.allFinite())
-      throw Error(FT_ERR_BAD_MODEL, format("landmark geometry: %d positions, expected %d finite ones",
+      throw Error(Status::kBadModel, format("landmark geometry: %d positions, expected %d finite ones",
                                            static_cast<int>(neutral_landmarks.cols()), kLandmarkCount));
     mean_lm_ = Eigen::Map<const Eigen::VectorXd>(neutral_landmarks.data(), 3 * kLandmarkCount);
   }
@@ -68,7 +68,7 @@ FaceBasis::FaceBasis(CandideModel model, const Eigen::Matrix3Xd& neutral_landmar
     const Eigen::RowVectorXd gap = lid_gap_rows(pairs[eye]);
     const double full = gap[closure_unit[eye]];
     if (!(full < 0))
-      throw Error(FT_ERR_BAD_MODEL, format("face model: the %s eye's closure unit does not narrow its lids",
+      throw Error(Status::kBadModel, format("face model: the %s eye's closure unit does not narrow its lids",
                                            eye == 0 ? "left" : "right"));
     lid_closure_[eye] = gap / full;
   }

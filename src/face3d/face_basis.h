@@ -19,7 +19,7 @@
 // (landmark_geometry.h) unless the caller asks for Candide's own; the units
 // move them by the correspondence table's blends of the vertices' motion.
 // Requires: a Candide-3 model with 113 vertices and the units above.
-// Promises: throws ft::Error(FT_ERR_BAD_MODEL) naming what is missing.
+// Promises: throws ft::Error(Status::kBadModel) naming what is missing.
 // Thread safety: immutable after construction.
 #pragma once
 

@@ -14,8 +14,8 @@
 // Requires: for learning, at least one face with finite points and an
 // orthonormal rotation.
 // Promises: learn_neutral_landmarks() returns finite positions or throws
-// ft::Error(FT_ERR_INVALID_ARGUMENT); read_landmark_geometry() throws
-// FT_ERR_IO / FT_ERR_BAD_MODEL naming the file and line.
+// ft::Error(Status::kInvalidArgument); read_landmark_geometry() throws
+// Status::kIo / Status::kBadModel naming the file and line.
 // Thread safety: pure functions and constant data.
 #pragma once
 

@@ -48,35 +48,35 @@ size_t frame_byte_size(const ft_frame& frame) {
 }
 
 void validate_frame(const ft_frame& frame) {
-  if (frame.data == nullptr) throw Error(FT_ERR_NULL_POINTER, "frame.data is NULL");
+  if (frame.data == nullptr) throw Error(Status::kNullPointer, "frame.data is NULL");
   int bpp = bytes_per_pixel(frame.format);
   if (bpp == 0)
-    throw Error(FT_ERR_UNSUPPORTED_FORMAT,
+    throw Error(Status::kUnsupportedFormat,
                 format("frame.format %d is not an ft_pixel_format (0..7)", frame.format));
   if (frame.width <= 0 || frame.height <= 0)
-    throw Error(FT_ERR_BAD_DIMENSIONS,
+    throw Error(Status::kBadDimensions,
                 format("frame size %dx%d: width and height must be positive", frame.width, frame.height));
   if (frame.width > FT_MAX_DIMENSION || frame.height > FT_MAX_DIMENSION)
-    throw Error(FT_ERR_BAD_DIMENSIONS, format("frame size %dx%d exceeds the limit of %d pixels per side",
+    throw Error(Status::kBadDimensions, format("frame size %dx%d exceeds the limit of %d pixels per side",
                                               frame.width, frame.height, FT_MAX_DIMENSION));
   bool needs_even_width = frame.format == FT_PIXEL_YUYV || is_planar_yuv(frame.format);
   if (needs_even_width && frame.width % 2 != 0)
-    throw Error(FT_ERR_BAD_DIMENSIONS,
+    throw Error(Status::kBadDimensions,
                 format("%s needs an even width, got %d", format_name(frame.format), frame.width));
   if (is_planar_yuv(frame.format) && frame.height % 2 != 0)
-    throw Error(FT_ERR_BAD_DIMENSIONS,
+    throw Error(Status::kBadDimensions,
                 format("%s needs an even height, got %d", format_name(frame.format), frame.height));
   int64_t row_bytes = static_cast<int64_t>(frame.width) * bpp;
   if (frame.stride < row_bytes)
-    throw Error(FT_ERR_BAD_STRIDE, format("frame.stride %d is smaller than one %s row of %lld bytes",
+    throw Error(Status::kBadStride, format("frame.stride %d is smaller than one %s row of %lld bytes",
                                           frame.stride, format_name(frame.format),
                                           static_cast<long long>(row_bytes)));
   // A stride far beyond a row is almost always a caller bug (e.g. bytes of the
   // whole image passed as stride); refuse it rather than read far out of bounds.
   if (frame.stride > 4 * FT_MAX_DIMENSION * 4)
-    throw Error(FT_ERR_BAD_STRIDE, format("frame.stride %d is absurdly large", frame.stride));
+    throw Error(Status::kBadStride, format("frame.stride %d is absurdly large", frame.stride));
   if (frame.format == FT_PIXEL_I420 && frame.stride % 2 != 0)
-    throw Error(FT_ERR_BAD_STRIDE, format("I420 needs an even stride (chroma rows are stride/2), got %d",
+    throw Error(Status::kBadStride, format("I420 needs an even stride (chroma rows are stride/2), got %d",
                                           frame.stride));
 }
 
@@ -104,7 +104,7 @@ cv::Mat to_gray(const ft_frame& frame, cv::Mat& scratch) {
       cv::cvtColor(cv::Mat(frame.height, frame.width, CV_8UC2, data, step), scratch, cv::COLOR_YUV2GRAY_YUYV);
       return scratch;
     default:
-      throw Error(FT_ERR_UNSUPPORTED_FORMAT, format("frame.format %d is not supported", frame.format));
+      throw Error(Status::kUnsupportedFormat, format("frame.format %d is not supported", frame.format));
   }
 }
 

@@ -582,7 +582,7 @@ void FaceKernel::slide_far_mouth_corner() {
 
 KernelResult FaceKernel::process(const KernelInput& in) {
   if (have_timestamp_ && in.timestamp_us <= last_timestamp_us_)
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(Status::kInvalidArgument,
                 format("timestamp_us %lld is not after the previous frame's %lld%s", static_cast<long long>(in.timestamp_us),
                        static_cast<long long>(last_timestamp_us_),
                        last_arrival_time_ ? " (that frame had timestamp_us = 0 and was stamped with its arrival time, "

@@ -27,7 +27,7 @@
 // reset_registration() starts it again; reset() forgets everything.
 // Requires: a FaceBasis that outlives the kernel.
 // Promises: results never carry NaN/Inf; while not tracking every output is
-// zero. Throws ft::Error(FT_ERR_INVALID_ARGUMENT) for a timestamp that is not
+// zero. Throws ft::Error(Status::kInvalidArgument) for a timestamp that is not
 // after the previous one (the state is then unchanged).
 // Thread safety: none; one thread drives a kernel (ft::Tracker serialises it).
 #pragma once

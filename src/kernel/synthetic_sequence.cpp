@@ -136,14 +136,14 @@ std::array<double, FT_AU_COUNT> as_public_aus(const FaceBasis& basis, const Eige
 std::vector<SyntheticFrame> make_synthetic_sequence(const FaceBasis& basis, const SyntheticSpec& spec) {
   if (spec.scenario != "sweep" && spec.scenario != "static" && spec.scenario != "step" && spec.scenario != "ramp" &&
       spec.scenario != "lids")
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("unknown synthetic scenario '%s' (sweep, static, step, ramp, lids)",
+    throw Error(Status::kInvalidArgument, format("unknown synthetic scenario '%s' (sweep, static, step, ramp, lids)",
                                                 spec.scenario.c_str()));
   if (spec.width < 64 || spec.height < 64 || !(spec.fps > 0) || !(spec.noise_px >= 0))
-    throw Error(FT_ERR_INVALID_ARGUMENT, "synthetic sequence: bad image size, fps or noise");
+    throw Error(Status::kInvalidArgument, "synthetic sequence: bad image size, fps or noise");
   if (!spec.noise_per_landmark_px.empty() && spec.noise_per_landmark_px.size() != kLandmarkCount)
-    throw Error(FT_ERR_INVALID_ARGUMENT, "synthetic sequence: noise_per_landmark_px needs 68 values");
+    throw Error(Status::kInvalidArgument, "synthetic sequence: noise_per_landmark_px needs 68 values");
   if (!spec.noise_per_landmark_iod.empty() && spec.noise_per_landmark_iod.size() != kLandmarkCount)
-    throw Error(FT_ERR_INVALID_ARGUMENT, "synthetic sequence: noise_per_landmark_iod needs 68 values");
+    throw Error(Status::kInvalidArgument, "synthetic sequence: noise_per_landmark_iod needs 68 values");
 
   FaceProjection projection(basis, spec.interpupillary_mm, false);
   const StateLayout& L = projection.layout();

@@ -56,7 +56,7 @@ struct SyntheticFrame {
   std::array<double, FT_AU_COUNT> au{};  // the truth in ft_state.au terms
 };
 
-// Throws ft::Error(FT_ERR_INVALID_ARGUMENT) for an unknown scenario or bad sizes.
+// Throws ft::Error(Status::kInvalidArgument) for an unknown scenario or bad sizes.
 std::vector<SyntheticFrame> make_synthetic_sequence(const FaceBasis& basis, const SyntheticSpec& spec);
 
 }  // namespace ft

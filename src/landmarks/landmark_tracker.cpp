@@ -110,12 +110,12 @@ DetectorOptions detector_options_for(const SdmModel& model, const char* override
   return o;
 }
 
-std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config) {
+std::unique_ptr<LandmarkTracker> make_landmark_tracker(const LandmarkStageConfig& config) {
   std::string path = locate_model(config.landmark_model_path, kDefaultLandmarkModel);
   if (path.empty()) {
     std::string dirs;
     for (const auto& d : model_search_dirs()) dirs += (dirs.empty() ? "" : ", ") + d;
-    throw Error(FT_ERR_NOT_FOUND, format("landmark model %s not found (searched: %s); set "
+    throw Error(Status::kNotFound, format("landmark model %s not found (searched: %s); set "
                                          "ft_config.landmark_model_path or $FACETRACK_MODEL_DIR",
                                          kDefaultLandmarkModel, dirs.c_str()));
   }

@@ -42,7 +42,6 @@
 
 #include "detect/cnn_face_detector.h"
 #include "detect/face_detector.h"
-#include "facetrack.h"
 #include "landmarks/sdm_regressor.h"
 #include "landmarks/view_fit.h"
 
@@ -282,11 +281,20 @@ std::string profile_cascade_path_for(const SdmModel& profile);
 // `override_path` names another one.
 DetectorOptions detector_options_for(const SdmModel& model, const char* override_path, int min_face_px);
 
-// The landmark stage as ft_create configures it: the model from
-// config.landmark_model_path (NULL = the bundled landmarks68.ftlm), the
-// detector from config.detector_path (NULL = the cascade the model was fitted
-// with), the bundled profile model with the search its box mapping was fitted
-// to (the CNN detector or the profile cascade; none if that is not installed). Throws FT_ERR_NOT_FOUND / FT_ERR_BAD_MODEL with a message naming the file.
-std::unique_ptr<LandmarkTracker> make_landmark_tracker(const ft_config& config);
+// What the landmark stage is built from (the tracker fills it from its
+// configuration): null paths mean the bundled files.
+struct LandmarkStageConfig {
+  const char* landmark_model_path = nullptr;  // null = the bundled landmarks68.ftlm
+  const char* detector_path = nullptr;        // null = the cascade the model was fitted with
+  int min_face_px = 0;
+  float min_confidence = 0.5f;
+  int landmark_views = 1;  // LandmarkTracker's views_when_tracking
+};
+
+// The landmark stage as ft_create configures it: the model and detector of
+// `config`, the bundled profile model with the search its box mapping was fitted
+// to (the CNN detector or the profile cascade; none if that is not installed).
+// Throws Status::kNotFound / Status::kBadModel with a message naming the file.
+std::unique_ptr<LandmarkTracker> make_landmark_tracker(const LandmarkStageConfig& config);
 
 }  // namespace ft

@@ -28,7 +28,7 @@ struct AnnotatedFace {
 };
 
 // Faces of a 300-W style directory, sorted by name (deterministic order).
-// Throws FT_ERR_NOT_FOUND when the directory does not exist or holds no pair.
+// Throws Status::kNotFound when the directory does not exist or holds no pair.
 std::vector<AnnotatedFace> list_annotated_faces(const std::string& dir);
 
 // Image files (.jpg .jpeg .png .bmp .pgm .ppm) of a directory, sorted.

@@ -47,7 +47,7 @@ class Reader {
  public:
   Reader(const char* data, size_t size, const std::string& name) : p_(data), end_(data + size), name_(name) {}
   [[noreturn]] void fail(const std::string& what) const {
-    throw Error(FT_ERR_BAD_MODEL, format("%s: %s", name_.c_str(), what.c_str()));
+    throw Error(Status::kBadModel, format("%s: %s", name_.c_str(), what.c_str()));
   }
   void need(size_t n, const char* what) const {
     if (static_cast<size_t>(end_ - p_) < n) fail(format("truncated while reading %s", what));
@@ -113,7 +113,7 @@ void write_stage(Writer& w, const SdmStage& s, uint32_t version) {
   if (version >= 2) {
     w.u32(static_cast<uint32_t>(s.norm));
   } else if (s.norm != DescriptorNorm::kSift) {
-    throw Error(FT_ERR_UNSUPPORTED, "model format version 1 cannot hold a stage with RootSIFT descriptors");
+    throw Error(Status::kUnsupported, "model format version 1 cannot hold a stage with RootSIFT descriptors");
   }
   write_frame(w, s.frame);
   w.u32(static_cast<uint32_t>(s.dims()));
@@ -154,7 +154,7 @@ SdmStage read_stage(Reader& r, uint32_t version, std::vector<int> points = {}) {
 void write_shape_prior(Writer& w, const ShapePrior& p, uint32_t version) {
   if (version < 3) {
     if (!p.empty())
-      throw Error(FT_ERR_UNSUPPORTED, format("model format version %u cannot hold a shape prior", version));
+      throw Error(Status::kUnsupported, format("model format version %u cannot hold a shape prior", version));
     return;
   }
   w.u32(static_cast<uint32_t>(p.shrink().size()));
@@ -183,10 +183,10 @@ ShapePrior read_shape_prior(Reader& r) {
 // after every stage but the last.
 void write_prior_use(Writer& w, const SdmModel& m, uint32_t version) {
   if (m.prior_every_stage && m.shape_prior.empty())
-    throw Error(FT_ERR_INVALID_ARGUMENT, "a prior between stages needs a shape prior");
+    throw Error(Status::kInvalidArgument, "a prior between stages needs a shape prior");
   if (version < 4) {
     if (m.prior_every_stage)
-      throw Error(FT_ERR_UNSUPPORTED, format("model format version %u cannot hold a prior between stages", version));
+      throw Error(Status::kUnsupported, format("model format version %u cannot hold a prior between stages", version));
     return;
   }
   w.u32(m.prior_every_stage ? 1u : 0u);
@@ -197,7 +197,7 @@ void write_prior_use(Writer& w, const SdmModel& m, uint32_t version) {
 void write_lead(Writer& w, const SdmModel& m, uint32_t version) {
   if (version < 5) {
     if (m.lead)
-      throw Error(FT_ERR_UNSUPPORTED, format("model format version %u cannot hold a detection lead", version));
+      throw Error(Status::kUnsupported, format("model format version %u cannot hold a detection lead", version));
     return;
   }
   w.u32(m.lead ? 1u : 0u);
@@ -235,7 +235,7 @@ std::string serialize_payload(const SdmModel& m, uint32_t version) {
   w.u32(static_cast<uint32_t>(m.detector_min_face_px));
   w.u32(static_cast<uint32_t>(m.stages.size()));
   for (const auto& s : m.stages) {
-    if (!s.points.empty()) throw Error(FT_ERR_INVALID_ARGUMENT, "a cascade stage describes every point");
+    if (!s.points.empty()) throw Error(Status::kInvalidArgument, "a cascade stage describes every point");
     write_stage(w, s, version);
   }
   w.u32(static_cast<uint32_t>(m.confidence.weights.size()));
@@ -333,7 +333,7 @@ uint64_t fnv1a64(const char* data, size_t size) {
 
 std::string serialize_model(const SdmModel& model, uint32_t version) {
   if (version < kOldestModelVersion || version > kModelVersion)
-    throw Error(FT_ERR_UNSUPPORTED, format("cannot write model format version %u (this build writes %u-%u)", version,
+    throw Error(Status::kUnsupported, format("cannot write model format version %u (this build writes %u-%u)", version,
                                            kOldestModelVersion, kModelVersion));
   std::string payload = serialize_payload(model, version);
   Writer header;
@@ -368,11 +368,11 @@ SdmModel parse_model(const std::string& bytes, const std::string& name) {
 SdmModel load_model(const std::string& path) {
   std::error_code ec;
   if (path.empty() || !std::filesystem::is_regular_file(path, ec))
-    throw Error(FT_ERR_NOT_FOUND, format("landmark model '%s' not found (set ft_config.landmark_model_path "
+    throw Error(Status::kNotFound, format("landmark model '%s' not found (set ft_config.landmark_model_path "
                                          "or $FACETRACK_MODEL_DIR)",
                                          path.c_str()));
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(FT_ERR_IO, format("%s: cannot open", path.c_str()));
+  if (!f) throw Error(Status::kIo, format("%s: cannot open", path.c_str()));
   std::stringstream buffer;
   buffer << f.rdbuf();
   return parse_model(buffer.str(), path);
@@ -383,13 +383,13 @@ void save_model(const SdmModel& model, const std::string& path) {
   std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw Error(FT_ERR_IO, format("%s: cannot write", tmp.c_str()));
+    if (!f) throw Error(Status::kIo, format("%s: cannot write", tmp.c_str()));
     f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!f.flush()) throw Error(FT_ERR_IO, format("%s: write failed", tmp.c_str()));
+    if (!f.flush()) throw Error(Status::kIo, format("%s: write failed", tmp.c_str()));
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error(FT_ERR_IO, format("%s: cannot rename into place: %s", path.c_str(), ec.message().c_str()));
+  if (ec) throw Error(Status::kIo, format("%s: cannot rename into place: %s", path.c_str(), ec.message().c_str()));
 }
 
 }  // namespace ft

@@ -18,8 +18,8 @@
 //
 // File layout (little-endian): "FTLM" | u32 version | u64 payload bytes |
 // u64 FNV-1a checksum of the payload | payload. load_model() refuses a missing
-// file (FT_ERR_NOT_FOUND), and a truncated file, wrong magic, unknown version,
-// bad checksum or inconsistent/non-finite contents (FT_ERR_BAD_MODEL), each with
+// file (Status::kNotFound), and a truncated file, wrong magic, unknown version,
+// bad checksum or inconsistent/non-finite contents (Status::kBadModel), each with
 // a message naming the file and the problem. save_model() writes a temporary
 // file and renames it into place.
 // Thread safety: a loaded model is immutable and can be shared by threads.
@@ -112,7 +112,7 @@ void set_pca_offset(SdmStage& stage);
 // that one; contents it cannot hold (a kRootSift stage in version 1, a shape
 // prior before version 3, prior_every_stage before version 4, a detection lead
 // before version 5) are refused with
-// FT_ERR_UNSUPPORTED.
+// Status::kUnsupported.
 std::string serialize_model(const SdmModel& model, uint32_t version = kModelVersion);
 SdmModel parse_model(const std::string& bytes, const std::string& name_for_errors);
 

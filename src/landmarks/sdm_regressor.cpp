@@ -57,7 +57,7 @@ Shape between_stages(const SdmModel& model, bool next_follows, const Shape& s) {
 }
 
 SdmRegressor::SdmRegressor(std::shared_ptr<const SdmModel> model) : model_(std::move(model)) {
-  if (!model_ || model_->stages.empty()) throw Error(FT_ERR_BAD_MODEL, "landmark model has no stages");
+  if (!model_ || model_->stages.empty()) throw Error(Status::kBadModel, "landmark model has no stages");
   int max_features = 0;
   for (const auto& s : model_->stages) max_features = std::max(max_features, s.feature_size());
   if (model_->lead) max_features = std::max(max_features, model_->lead->feature_size());

@@ -137,7 +137,7 @@ std::vector<Sample> make_probes(const std::vector<Face>& from, int faces, int pe
 
 cv::Mat load_gray(const std::string& path) {
   cv::Mat img = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (img.empty()) throw Error(FT_ERR_IO, format("%s: unreadable image", path.c_str()));
+  if (img.empty()) throw Error(Status::kIo, format("%s: unreadable image", path.c_str()));
   return img;
 }
 
@@ -533,7 +533,7 @@ void Trainer::fit_box_mapping() {
     acc += as_vector(s).cast<double>();
     ++n;
   }
-  if (n < 10) throw Error(FT_ERR_INVALID_ARGUMENT, format("the detector found only %d training faces", n));
+  if (n < 10) throw Error(Status::kInvalidArgument, format("the detector found only %d training faces", n));
   as_vector(model_.box_shape) = (acc / n).cast<float>();
   for (const auto& f : train_) {
     if (!f.matched) continue;
@@ -749,7 +749,7 @@ SdmStage Trainer::fit_stage(SdmStage stage, const std::vector<Sample>& samples, 
   if (lids_only) keep_extras_for_lids_only(samples, x, y, full, stage.bias);
   reduce_rank(x, full, opt_.rank, stage);
   // The training error and the held-out figures are then those of the loaded model.
-  if (!pack_half_weights(stage)) throw Error(FT_ERR_INTERNAL, "stage weights beyond the half-float range");
+  if (!pack_half_weights(stage)) throw Error(Status::kInternal, "stage weights beyond the half-float range");
   return stage;
 }
 
@@ -1036,45 +1036,45 @@ void Trainer::check_confidence_on_holdout(const std::vector<std::optional<FitRes
 
 SdmModel Trainer::run(TrainReport& report) {
   auto t0 = std::chrono::steady_clock::now();
-  if (opt_.stages < 1 || opt_.stages > 16) throw Error(FT_ERR_INVALID_ARGUMENT, "stages must be in 1..16");
-  if (opt_.augment < 1 || opt_.augment > 100) throw Error(FT_ERR_INVALID_ARGUMENT, "augment must be in 1..100");
-  if (!(opt_.lambda >= 0.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "lambda must be >= 0");
+  if (opt_.stages < 1 || opt_.stages > 16) throw Error(Status::kInvalidArgument, "stages must be in 1..16");
+  if (opt_.augment < 1 || opt_.augment > 100) throw Error(Status::kInvalidArgument, "augment must be in 1..100");
+  if (!(opt_.lambda >= 0.0f)) throw Error(Status::kInvalidArgument, "lambda must be >= 0");
   if (!(opt_.photometric_share >= 0.0f && opt_.photometric_share <= 1.0f))
-    throw Error(FT_ERR_INVALID_ARGUMENT, "photometric_share must be in 0..1");
-  if (opt_.threads < 1 || opt_.threads > 64) throw Error(FT_ERR_INVALID_ARGUMENT, "threads must be in 1..64");
+    throw Error(Status::kInvalidArgument, "photometric_share must be in 0..1");
+  if (opt_.threads < 1 || opt_.threads > 64) throw Error(Status::kInvalidArgument, "threads must be in 1..64");
   if (opt_.holdout_every < 0 || opt_.holdout_offset < 0 ||
       (opt_.holdout_every > 0 && opt_.holdout_offset >= opt_.holdout_every) ||
       (opt_.holdout_every == 0 && opt_.holdout_offset != 0))
-    throw Error(FT_ERR_INVALID_ARGUMENT, "the held-out offset must be in 0..holdout_every-1");
+    throw Error(Status::kInvalidArgument, "the held-out offset must be in 0..holdout_every-1");
   if (opt_.small_starts < 0 || opt_.small_starts > 100)
-    throw Error(FT_ERR_INVALID_ARGUMENT, "starts on the webcam-size copies must be in 0..100");
+    throw Error(Status::kInvalidArgument, "starts on the webcam-size copies must be in 0..100");
   if (opt_.shut_eye_starts < 0 || opt_.shut_eye_starts > 200)
-    throw Error(FT_ERR_INVALID_ARGUMENT, "more starts on faces with a shut eye must be in 0..200");
+    throw Error(Status::kInvalidArgument, "more starts on faces with a shut eye must be in 0..200");
   if (opt_.shut_eye_lids_only && opt_.shut_eye_starts <= 0)
-    throw Error(FT_ERR_INVALID_ARGUMENT, "the shut-eye starts for the lids only need shut-eye starts (K > 0)");
+    throw Error(Status::kInvalidArgument, "the shut-eye starts for the lids only need shut-eye starts (K > 0)");
   if (!(opt_.small_iod_lo >= 8.0f && opt_.small_iod_hi >= opt_.small_iod_lo))
-    throw Error(FT_ERR_INVALID_ARGUMENT, "the webcam-size copies' eye distances must satisfy 8 <= lo <= hi");
-  if (opt_.rank < 1 || opt_.rank > 2 * kShapePoints) throw Error(FT_ERR_INVALID_ARGUMENT, "rank must be in 1..136");
+    throw Error(Status::kInvalidArgument, "the webcam-size copies' eye distances must satisfy 8 <= lo <= hi");
+  if (opt_.rank < 1 || opt_.rank > 2 * kShapePoints) throw Error(Status::kInvalidArgument, "rank must be in 1..136");
   if (opt_.pca_dims < 1 || opt_.pca_dims > kDescriptorSize)
-    throw Error(FT_ERR_INVALID_ARGUMENT, "pca dimensions must be in 1..128");
+    throw Error(Status::kInvalidArgument, "pca dimensions must be in 1..128");
   if (!(opt_.shape_prior_noise >= 0.0f && opt_.shape_prior_noise <= 1.0f))
-    throw Error(FT_ERR_INVALID_ARGUMENT, "the shape prior's noise must be in 0..1 inter-ocular distances");
+    throw Error(Status::kInvalidArgument, "the shape prior's noise must be in 0..1 inter-ocular distances");
   if (opt_.prior_every_stage && !(opt_.shape_prior_noise > 0.0f))
-    throw Error(FT_ERR_INVALID_ARGUMENT, "a prior between stages needs a shape prior (a noise > 0)");
+    throw Error(Status::kInvalidArgument, "a prior between stages needs a shape prior (a noise > 0)");
   if (opt_.cells.empty()) opt_.cells = default_cells(opt_.stages);
   if (opt_.iods.empty()) opt_.iods = default_iods(opt_.stages);
   if (static_cast<int>(opt_.cells.size()) != opt_.stages || static_cast<int>(opt_.iods.size()) != opt_.stages)
-    throw Error(FT_ERR_INVALID_ARGUMENT, "one cell size and one canvas scale per stage are needed");
+    throw Error(Status::kInvalidArgument, "one cell size and one canvas scale per stage are needed");
   for (float iod : opt_.iods)
-    if (!(iod >= 8.0f && iod <= 200.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "canvas inter-ocular distances must be in 8..200 px");
+    if (!(iod >= 8.0f && iod <= 200.0f)) throw Error(Status::kInvalidArgument, "canvas inter-ocular distances must be in 8..200 px");
   for (int c : opt_.cells)
-    if (c < 1 || c > kMaxCell) throw Error(FT_ERR_INVALID_ARGUMENT, "cell sizes must be in 1..16");
+    if (c < 1 || c > kMaxCell) throw Error(Status::kInvalidArgument, "cell sizes must be in 1..16");
   if (!valid_lead_points(opt_.lead_points))
-    throw Error(FT_ERR_INVALID_ARGUMENT, "the detection lead's points must be ascending landmark indices in 0..67");
+    throw Error(Status::kInvalidArgument, "the detection lead's points must be ascending landmark indices in 0..67");
   if (!(opt_.lead_iod >= 8.0f && opt_.lead_iod <= 200.0f))
-    throw Error(FT_ERR_INVALID_ARGUMENT, "the detection lead's canvas inter-ocular distance must be in 8..200 px");
+    throw Error(Status::kInvalidArgument, "the detection lead's canvas inter-ocular distance must be in 8..200 px");
   if (opt_.lead_cell < 1 || opt_.lead_cell > kMaxCell)
-    throw Error(FT_ERR_INVALID_ARGUMENT, "the detection lead's cell size must be in 1..16");
+    throw Error(Status::kInvalidArgument, "the detection lead's cell size must be in 1..16");
 
   load_faces();
   unit_mean_ = procrustes_mean_of_truths(train_, 1.0f);

@@ -43,10 +43,10 @@ std::vector<Shape> with_shut_eye_copies(const std::vector<Shape>& shapes) {
 }
 
 ShapePrior ShapePrior::fit(const std::vector<Shape>& shapes, float noise_iod) {
-  if (shapes.size() < 2) throw Error(FT_ERR_INVALID_ARGUMENT, "a shape prior needs at least 2 shapes");
-  if (!(noise_iod > 0.0f)) throw Error(FT_ERR_INVALID_ARGUMENT, "the shape prior's noise must be > 0");
+  if (shapes.size() < 2) throw Error(Status::kInvalidArgument, "a shape prior needs at least 2 shapes");
+  if (!(noise_iod > 0.0f)) throw Error(Status::kInvalidArgument, "the shape prior's noise must be > 0");
   for (const Shape& s : shapes)
-    if (!is_finite(s)) throw Error(FT_ERR_INVALID_ARGUMENT, "a shape for the shape prior is not finite");
+    if (!is_finite(s)) throw Error(Status::kInvalidArgument, "a shape for the shape prior is not finite");
   // In the frame of the shapes' mean at unit inter-ocular distance, so the
   // noise is noise_iod itself.
   const Shape target = generalised_procrustes_mean(shapes, 1.0f);
@@ -76,12 +76,12 @@ ShapePrior ShapePrior::fit(const std::vector<Shape>& shapes, float noise_iod) {
 
 ShapePrior ShapePrior::from_parts(const Eigen::VectorXf& mean, const Modes& modes, const Eigen::VectorXf& shrink) {
   if (mean.size() != kDims || modes.cols() != kDims || modes.rows() != shrink.size() || shrink.size() > kDims)
-    throw Error(FT_ERR_BAD_MODEL, "shape prior: inconsistent sizes of mean, modes and shrink factors");
+    throw Error(Status::kBadModel, "shape prior: inconsistent sizes of mean, modes and shrink factors");
   if (!mean.allFinite() || !modes.allFinite() || !shrink.allFinite() || (shrink.size() > 0 &&
       (shrink.minCoeff() < 0.0f || shrink.maxCoeff() > 1.0f)))
-    throw Error(FT_ERR_BAD_MODEL, "shape prior: values not finite or shrink factors outside 0..1");
+    throw Error(Status::kBadModel, "shape prior: values not finite or shrink factors outside 0..1");
   if (shrink.size() > 0 && !(inter_ocular(shape_of(mean)) > 0.0f))
-    throw Error(FT_ERR_BAD_MODEL, "shape prior: the mean shape has no inter-ocular distance");
+    throw Error(Status::kBadModel, "shape prior: the mean shape has no inter-ocular distance");
   ShapePrior p;
   p.mean_ = mean;
   p.modes_ = modes;

@@ -41,7 +41,7 @@ class ShapePrior {
 
   ShapePrior() = default;  // empty: apply() is the identity
   static ShapePrior fit(const std::vector<Shape>& shapes, float noise_iod);
-  // Throws ft::Error(FT_ERR_BAD_MODEL) naming what is inconsistent.
+  // Throws ft::Error(Status::kBadModel) naming what is inconsistent.
   static ShapePrior from_parts(const Eigen::VectorXf& mean, const Modes& modes, const Eigen::VectorXf& shrink);
 
   bool empty() const { return shrink_.size() == 0; }

@@ -32,12 +32,12 @@ bool usable_state(const ft_state& s, float min_confidence) {
 
 void check_state(const ft_state& s) {
   if (s.tracking != FT_TRACKING_TRACKING) return;  // nothing of it is read
-  if (!std::isfinite(s.confidence)) throw Error(FT_ERR_INVALID_ARGUMENT, "state.confidence is not finite");
+  if (!std::isfinite(s.confidence)) throw Error(Status::kInvalidArgument, "state.confidence is not finite");
   for (int i = 0; i < 2; ++i)
     if (!std::isfinite(s.rotation_deg[i]))
-      throw Error(FT_ERR_INVALID_ARGUMENT, format("state.rotation_deg[%d] is not finite", i));
+      throw Error(Status::kInvalidArgument, format("state.rotation_deg[%d] is not finite", i));
   for (int i = 0; i < FT_AU_COUNT; ++i)
-    if (!std::isfinite(s.au[i])) throw Error(FT_ERR_INVALID_ARGUMENT, format("state.au[%d] is not finite", i));
+    if (!std::isfinite(s.au[i])) throw Error(Status::kInvalidArgument, format("state.au[%d] is not finite", i));
 }
 
 }  // namespace

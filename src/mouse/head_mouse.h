@@ -12,7 +12,7 @@
 // carried out, so the face cannot click by accident.
 // Requires: a config accepted by check_mouse_config().
 // Promises: a state with non-finite pose or units is refused with
-// FT_ERR_INVALID_ARGUMENT before anything changes; a sink failure is thrown as
+// Status::kInvalidArgument before anything changes; a sink failure is thrown as
 // its ft::Error after the mouse's own state has advanced. Buttons held by a
 // drag are released by release_buttons() and by the destructor (via the sink).
 // Thread safety: update(), recenter(), set_callback() and release_buttons()

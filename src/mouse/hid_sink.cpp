@@ -34,16 +34,16 @@ void init_hidapi_once() {
   static std::once_flag once;
   static int result = 0;
   std::call_once(once, [] { result = hid_init(); });
-  if (result != 0) throw Error(FT_ERR_DEVICE, "HID sink: hidapi failed to initialise: " + hidapi_message(nullptr));
+  if (result != 0) throw Error(Status::kDevice, "HID sink: hidapi failed to initialise: " + hidapi_message(nullptr));
 }
 
 void require_access(const std::string& path, const std::string& what) {
   if (::access(path.c_str(), F_OK) != 0)
-    throw Error(FT_ERR_NOT_FOUND, format("HID sink: %s: device node %s does not exist (%s); plug the "
+    throw Error(Status::kNotFound, format("HID sink: %s: device node %s does not exist (%s); plug the "
                                          "bridge in, or list the hidraw nodes with ls /dev/hidraw*",
                                          what.c_str(), path.c_str(), std::strerror(errno)));
   if (::access(path.c_str(), R_OK | W_OK) != 0)
-    throw Error(FT_ERR_PERMISSION, format("HID sink: %s: no read/write access to %s (%s): %s", what.c_str(),
+    throw Error(Status::kPermission, format("HID sink: %s: no read/write access to %s (%s): %s", what.c_str(),
                                           path.c_str(), std::strerror(errno), kFixHidAccess));
 }
 
@@ -52,14 +52,14 @@ void require_access(const std::string& path, const std::string& what) {
 void require_hidraw_node(const std::string& path) {
   struct stat st;
   if (::stat(path.c_str(), &st) != 0 || !S_ISCHR(st.st_mode))
-    throw Error(FT_ERR_DEVICE, format("HID sink: %s is not a HID device (not a character device node)", path.c_str()));
+    throw Error(Status::kDevice, format("HID sink: %s is not a HID device (not a character device node)", path.c_str()));
   std::string link = format("/sys/dev/char/%u:%u/subsystem", major(st.st_rdev), minor(st.st_rdev));
   char target[512];
   ssize_t n = ::readlink(link.c_str(), target, sizeof(target) - 1);
   std::string subsystem = n > 0 ? std::string(target, static_cast<size_t>(n)) : std::string("unknown");
   subsystem = subsystem.substr(subsystem.find_last_of('/') + 1);
   if (subsystem != "hidraw")
-    throw Error(FT_ERR_DEVICE, format("HID sink: %s is not a HID device (its kernel subsystem is %s, not hidraw)",
+    throw Error(Status::kDevice, format("HID sink: %s is not a HID device (its kernel subsystem is %s, not hidraw)",
                                       path.c_str(), subsystem.c_str()));
 }
 
@@ -87,7 +87,7 @@ void HidSink::open_by_path(const std::string& path) {
   require_hidraw_node(path);
   device_ = hid_open_path(path.c_str());
   if (device_ == nullptr)
-    throw Error(FT_ERR_DEVICE, format("HID sink: hidapi cannot open %s (%s)", path.c_str(),
+    throw Error(Status::kDevice, format("HID sink: hidapi cannot open %s (%s)", path.c_str(),
                                       hidapi_message(nullptr).c_str()));
 }
 
@@ -95,7 +95,7 @@ void HidSink::open_by_id(uint16_t vendor_id, uint16_t product_id) {
   name_ = format("%04x:%04x", vendor_id, product_id);
   hid_device_info* found = hid_enumerate(vendor_id, product_id);
   if (found == nullptr)
-    throw Error(FT_ERR_NOT_FOUND,
+    throw Error(Status::kNotFound,
                 format("HID sink: no HID device with id %s is connected (hidapi sees %zu HID devices in "
                        "all); plug the bridge in and check its id with lsusb",
                        name_.c_str(), count_hid_devices()));
@@ -104,7 +104,7 @@ void HidSink::open_by_id(uint16_t vendor_id, uint16_t product_id) {
   require_access(path, name_);
   device_ = hid_open_path(path.c_str());
   if (device_ == nullptr)
-    throw Error(FT_ERR_DEVICE, format("HID sink: device %s at %s could not be opened (%s)", name_.c_str(),
+    throw Error(Status::kDevice, format("HID sink: device %s at %s could not be opened (%s)", name_.c_str(),
                                       path.c_str(), hidapi_message(nullptr).c_str()));
 }
 
@@ -119,7 +119,7 @@ void HidSink::emit(const PointerFrame& frame) {
     if (idle) continue;  // nothing changed: a bridge needs no report
     const unsigned char packet[4] = {0x00, r[0], r[1], r[2]};
     if (hid_write(device_, packet, sizeof(packet)) < 0)
-      throw Error(FT_ERR_DEVICE_GONE, format("HID sink: %s stopped accepting reports (unplugged?): %s",
+      throw Error(Status::kDeviceGone, format("HID sink: %s stopped accepting reports (unplugged?): %s",
                                              name_.c_str(), hidapi_message(device_).c_str()));
     held_ = r[0];
   }

@@ -58,25 +58,25 @@ namespace {
 
 void require_range(double v, double lo, double hi, const char* field) {
   if (!std::isfinite(v) || v < lo || v > hi)
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(Status::kInvalidArgument,
                 format("mouse config.%s = %g: must be a finite value in %g..%g", field, v, lo, hi));
 }
 
 void require_int_range(long v, long lo, long hi, const char* field) {
   if (v < lo || v > hi)
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("mouse config.%s = %ld: must be in %ld..%ld", field, v, lo, hi));
+    throw Error(Status::kInvalidArgument, format("mouse config.%s = %ld: must be in %ld..%ld", field, v, lo, hi));
 }
 
 void require_action(int32_t action, const char* field) {
   if (mouse_action_name(action) == nullptr)
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("mouse config.%s = %d is not an ft_mouse_action", field, action));
+    throw Error(Status::kInvalidArgument, format("mouse config.%s = %d is not an ft_mouse_action", field, action));
 }
 
 void require_hysteresis(float on, float off, const char* on_field, const char* off_field) {
   require_range(on, 0.05, 2.0, on_field);
   require_range(off, 0.0, 2.0, off_field);
   if (off >= on)
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(Status::kInvalidArgument,
                 format("mouse config.%s = %g must be below %s = %g (hysteresis)", off_field, off, on_field, on));
 }
 
@@ -84,12 +84,12 @@ void require_hysteresis(float on, float off, const char* on_field, const char* o
 
 void check_mouse_config(const ft_mouse_config& c) {
   if (c.sink != FT_MOUSE_SINK_POLL && c.sink != FT_MOUSE_SINK_UINPUT && c.sink != FT_MOUSE_SINK_HID)
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("mouse config.sink = %d is not an ft_mouse_sink", c.sink));
+    throw Error(Status::kInvalidArgument, format("mouse config.sink = %d is not an ft_mouse_sink", c.sink));
   if (c.mode != FT_MOUSE_RELATIVE && c.mode != FT_MOUSE_ABSOLUTE)
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("mouse config.mode = %d is not an ft_mouse_mode", c.mode));
+    throw Error(Status::kInvalidArgument, format("mouse config.mode = %d is not an ft_mouse_mode", c.mode));
   bool hid_path = c.hid_path != nullptr && c.hid_path[0] != '\0';
   if (c.sink == FT_MOUSE_SINK_HID && !hid_path && (c.hid_vendor_id == 0 || c.hid_product_id == 0))
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(Status::kInvalidArgument,
                 "mouse config: the HID sink needs hid_path, or both hid_vendor_id and hid_product_id");
   require_int_range(c.screen_width, 1, FT_MAX_DIMENSION, "screen_width");
   require_int_range(c.screen_height, 1, FT_MAX_DIMENSION, "screen_height");

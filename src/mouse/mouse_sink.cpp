@@ -16,7 +16,7 @@ std::unique_ptr<MouseSink> open_mouse_sink(const ft_mouse_config& config) {
       return std::make_unique<HidSink>(config.hid_path != nullptr ? config.hid_path : "", config.hid_vendor_id,
                                        config.hid_product_id);
     default:
-      throw Error(FT_ERR_INVALID_ARGUMENT, format("mouse config.sink = %d is not an ft_mouse_sink", config.sink));
+      throw Error(Status::kInvalidArgument, format("mouse config.sink = %d is not an ft_mouse_sink", config.sink));
   }
 }
 

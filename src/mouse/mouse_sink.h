@@ -4,10 +4,10 @@
 // device receiving boot-protocol reports). The poll/callback output needs no
 // sink: open_mouse_sink() returns nullptr for FT_MOUSE_SINK_POLL.
 // Requires: a config already checked by check_mouse_config().
-// Promises: opening fails with ft::Error whose status is FT_ERR_NOT_FOUND,
-// FT_ERR_PERMISSION or FT_ERR_DEVICE and whose message says what is missing (the
+// Promises: opening fails with ft::Error whose status is Status::kNotFound,
+// Status::kPermission or Status::kDevice and whose message says what is missing (the
 // kernel module, the access right, the device) and how to fix it; emit() throws
-// ft::Error(FT_ERR_DEVICE_GONE or FT_ERR_DEVICE) when the device stops accepting
+// ft::Error(Status::kDeviceGone or Status::kDevice) when the device stops accepting
 // output. The destructor releases every button it pressed and closes the device.
 // Thread safety: one thread at a time (the head mouse serialises its calls).
 #pragma once

@@ -71,13 +71,13 @@ std::vector<input_event> uinput_events(const std::vector<PointerStep>& steps, in
 Error uinput_open_error(int err, const std::string& path) {
   const char* why = std::strerror(err);
   if (err == ENOENT || err == ENODEV || err == ENXIO)
-    return Error(FT_ERR_NOT_FOUND,
+    return Error(Status::kNotFound,
                  format("uinput sink: %s does not exist (%s): %s", path.c_str(), why, kFixUinputModule));
   if (err == EACCES || err == EPERM || err == EROFS)
-    return Error(FT_ERR_PERMISSION,
+    return Error(Status::kPermission,
                  format("uinput sink: no write access to %s (%s): %s", path.c_str(), why, kFixUinputAccess));
-  if (err == EBUSY) return Error(FT_ERR_BUSY, format("uinput sink: %s is busy (%s)", path.c_str(), why));
-  return Error(FT_ERR_DEVICE, format("uinput sink: cannot open %s (%s)", path.c_str(), why));
+  if (err == EBUSY) return Error(Status::kBusy, format("uinput sink: %s is busy (%s)", path.c_str(), why));
+  return Error(Status::kDevice, format("uinput sink: cannot open %s (%s)", path.c_str(), why));
 }
 
 UinputSink::UinputSink(const std::string& path, int mode, int screen_width, int screen_height)
@@ -95,7 +95,7 @@ UinputSink::UinputSink(const std::string& path, int mode, int screen_width, int 
 void UinputSink::configure(int screen_width, int screen_height) {
   auto control = [&](unsigned long request, auto arg, const char* what) {
     if (::ioctl(fd_, request, arg) < 0)
-      throw Error(FT_ERR_DEVICE, format("uinput sink: %s is not a usable uinput device (%s failed: %s)",
+      throw Error(Status::kDevice, format("uinput sink: %s is not a usable uinput device (%s failed: %s)",
                                         path_.c_str(), what, std::strerror(errno)));
   };
   control(UI_SET_EVBIT, EV_KEY, "UI_SET_EVBIT EV_KEY");
@@ -145,8 +145,8 @@ void UinputSink::write_events(const std::vector<input_event>& events) {
   ssize_t n = ::write(fd_, events.data(), bytes);
   if (n == static_cast<ssize_t>(bytes)) return;
   int err = errno;
-  if (n >= 0) throw Error(FT_ERR_DEVICE, format("uinput sink: short write to %s", path_.c_str()));
-  ft_status status = (err == ENODEV || err == EIO) ? FT_ERR_DEVICE_GONE : FT_ERR_DEVICE;
+  if (n >= 0) throw Error(Status::kDevice, format("uinput sink: short write to %s", path_.c_str()));
+  Status status = (err == ENODEV || err == EIO) ? Status::kDeviceGone : Status::kDevice;
   throw Error(status, format("uinput sink: writing to %s failed: %s", path_.c_str(), std::strerror(err)));
 }
 

@@ -33,19 +33,19 @@ std::string refusal_message(int err, const std::string& address) {
 
 Sender::Sender(const SenderSettings& settings) : settings_(settings), url_(parse_sender_url(settings.url)) {
   if (!std::isfinite(settings.max_rate_hz) || settings.max_rate_hz < 0 || settings.max_rate_hz > 1000)
-    throw Error(FT_ERR_INVALID_ARGUMENT,
+    throw Error(Status::kInvalidArgument,
                 format("sender max_rate_hz = %g: must be 0 (every frame) or up to 1000", settings.max_rate_hz));
   address_ = resolve(url_);
   socket_ = ::socket(address_.family, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (socket_ < 0)
-    throw Error(FT_ERR_IO, format("%s sender: cannot open a UDP socket: %s", protocol_name(url_.protocol),
+    throw Error(Status::kIo, format("%s sender: cannot open a UDP socket: %s", protocol_name(url_.protocol),
                                   std::strerror(errno)));
   // Connected, so the kernel reports "port unreachable" back to us (counted)
   // and a destination without a route fails here, at once.
   if (::connect(socket_, reinterpret_cast<const sockaddr*>(&address_.address), address_.length) != 0) {
     int err = errno;
     ::close(socket_);
-    throw Error(FT_ERR_IO, format("%s sender: cannot reach %s: %s", protocol_name(url_.protocol),
+    throw Error(Status::kIo, format("%s sender: cannot reach %s: %s", protocol_name(url_.protocol),
                                   address_.text.c_str(), std::strerror(err)));
   }
 }
@@ -94,7 +94,7 @@ void Sender::send(const Datagram& d) {
   }
   int err = n < 0 ? errno : EMSGSIZE;
   counters_.send_errors++;
-  counters_.last_error = FT_ERR_IO;
+  counters_.last_error = Status::kIo;
   counters_.error_message = refusal_message(err, address_.text);
 }
 

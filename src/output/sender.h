@@ -10,8 +10,8 @@
 // route count as send errors, keep the message, and sending goes on, so a
 // receiver that goes away and comes back is simply fed again.
 // Requires: settings whose URL parses (the constructor throws ft::Error with
-// FT_ERR_INVALID_ARGUMENT for a bad URL, FT_ERR_NOT_FOUND for a host that
-// does not resolve, FT_ERR_IO when no socket can be opened or the host is
+// Status::kInvalidArgument for a bad URL, Status::kNotFound for a host that
+// does not resolve, Status::kIo when no socket can be opened or the host is
 // unreachable).
 // Thread safety: none; ft::SenderHub serialises every call.
 #pragma once
@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <string>
 
+#include "common/status.h"
 #include "output/output_frame.h"
 #include "output/packets.h"
 #include "output/sender_url.h"
@@ -37,7 +38,7 @@ struct SenderCounters {
   uint64_t packets_sent = 0;
   uint64_t send_errors = 0;     // datagrams the OS refused
   uint64_t bytes_sent = 0;
-  int32_t last_error = 0;       // ft_status of the latest refusal, FT_OK if none
+  Status last_error = Status::kOk;  // the latest refusal, kOk if none
   std::string error_message;
 };
 

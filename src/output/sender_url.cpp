@@ -18,7 +18,7 @@ constexpr size_t kMaxUrlLength = 300;
   std::string shown = url.size() > 80 ? url.substr(0, 80) + "..." : url;
   for (char& c : shown)
     if (!std::isprint(static_cast<unsigned char>(c))) c = '?';
-  throw Error(FT_ERR_INVALID_ARGUMENT,
+  throw Error(Status::kInvalidArgument,
               "sender URL '" + shown + "': " + why +
                   " (expected vmc://HOST[:PORT], opentrack://HOST[:PORT] or osf://HOST[:PORT])");
 }
@@ -115,7 +115,7 @@ ResolvedAddress resolve(const SenderUrl& url) {
   std::string port = std::to_string(url.port);
   int rc = getaddrinfo(url.host.c_str(), port.c_str(), &hints, &found);
   if (rc != 0 || found == nullptr)
-    throw Error(FT_ERR_NOT_FOUND, format("%s sender: cannot resolve host '%s': %s", protocol_name(url.protocol),
+    throw Error(Status::kNotFound, format("%s sender: cannot resolve host '%s': %s", protocol_name(url.protocol),
                                          url.host.c_str(), gai_strerror(rc)));
   ResolvedAddress out;
   std::memcpy(&out.address, found->ai_addr, found->ai_addrlen);

@@ -4,9 +4,9 @@
 // address or a bracketed IPv6 address) and UDP port (the protocol's default
 // when absent: vmc 39539, opentrack 4242, osf 11573).
 // Promises: parse_sender_url() accepts only that form and throws
-// ft::Error(FT_ERR_INVALID_ARGUMENT) with a message naming what is wrong; it
+// ft::Error(Status::kInvalidArgument) with a message naming what is wrong; it
 // never touches the network. resolve() looks the host up (getaddrinfo) and
-// throws FT_ERR_NOT_FOUND when it cannot be resolved.
+// throws Status::kNotFound when it cannot be resolved.
 // Thread safety: pure functions.
 #pragma once
 

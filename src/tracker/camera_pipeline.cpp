@@ -45,11 +45,11 @@ bool CameraPipeline::sleep_unless_stopped(int ms) {
   return !stop_cv_.wait_for(lock, std::chrono::milliseconds(ms), [this] { return stop_; });
 }
 
-void CameraPipeline::record_fault(ft_status status, const std::string& message) {
+void CameraPipeline::record_fault(Status status, const std::string& message) {
   std::lock_guard<std::mutex> lock(report_mutex_);
   report_.last_fault = status;
   report_.fault_message = message;
-  if (status == FT_ERR_TIMEOUT) report_.timeouts++;
+  if (status == Status::kTimeout) report_.timeouts++;
 }
 
 void CameraPipeline::set_status(int32_t status) {
@@ -65,10 +65,10 @@ void CameraPipeline::grab_one(CapturedFrame& frame, int& waited_ms) {
   try {
     source_->grab(frame, slice);
   } catch (const Error& e) {
-    if (e.status() != FT_ERR_TIMEOUT) throw;
+    if (e.status() != Status::kTimeout) throw;
     waited_ms += slice;
     if (waited_ms >= timing_.timeout_ms) {
-      record_fault(FT_ERR_TIMEOUT, e.what());
+      record_fault(Status::kTimeout, e.what());
       waited_ms = 0;
     }
     return;
@@ -96,7 +96,7 @@ void CameraPipeline::reconnect() {
       record_fault(e.status(), e.what());
       continue;
     } catch (const std::exception& e) {
-      record_fault(FT_ERR_DEVICE, e.what());
+      record_fault(Status::kDevice, e.what());
       continue;
     }
     {
@@ -124,7 +124,7 @@ void CameraPipeline::capture_loop() {
       record_fault(e.status(), e.what());
       reconnect();
     } catch (const std::exception& e) {
-      record_fault(FT_ERR_DEVICE, e.what());
+      record_fault(Status::kDevice, e.what());
       reconnect();
     }
   }

@@ -23,6 +23,7 @@
 #include <string>
 #include <thread>
 
+#include "common/status.h"
 #include "capture/frame_source.h"
 #include "tracker/frame_worker.h"
 #include "tracker/tracker.h"
@@ -42,7 +43,7 @@ struct CameraReport {
   uint64_t frames_captured = 0;
   uint32_t reconnects = 0;
   uint64_t timeouts = 0;
-  ft_status last_fault = FT_OK;          // latest capture fault, FT_OK if none
+  Status last_fault = Status::kOk;          // latest capture fault, Status::kOk if none
   std::string fault_message;
 };
 
@@ -60,7 +61,7 @@ class CameraPipeline {
   void capture_loop();
   void grab_one(CapturedFrame& frame, int& waited_ms);
   void reconnect();
-  void record_fault(ft_status status, const std::string& message);
+  void record_fault(Status status, const std::string& message);
   void set_status(int32_t status);
   bool sleep_unless_stopped(int ms);  // false when asked to stop
 

@@ -35,9 +35,9 @@ void FrameWorker::submit(CapturedFrame& frame) {
 void FrameWorker::submit_copy(const ft_frame& frame) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (deferred_status_ != FT_OK) {
+    if (deferred_status_ != Status::kOk) {
       Error e(deferred_status_, "processing an earlier frame failed: " + deferred_error_);
-      deferred_status_ = FT_OK;
+      deferred_status_ = Status::kOk;
       deferred_error_.clear();
       throw e;
     }
@@ -93,7 +93,7 @@ void FrameWorker::run() {
 }
 
 void FrameWorker::process(CapturedFrame& frame) {
-  ft_status status = FT_OK;
+  Status status = Status::kOk;
   std::string message;
   try {
     std::lock_guard<std::mutex> lock(tracker_mutex_);
@@ -102,16 +102,16 @@ void FrameWorker::process(CapturedFrame& frame) {
     status = e.status();
     message = e.what();
   } catch (const std::bad_alloc&) {
-    status = FT_ERR_OUT_OF_MEMORY;
+    status = Status::kOutOfMemory;
     message = "out of memory while processing a frame";
   } catch (const std::exception& e) {
-    status = FT_ERR_INTERNAL;
+    status = Status::kInternal;
     message = e.what();
   } catch (...) {
-    status = FT_ERR_INTERNAL;
+    status = Status::kInternal;
     message = "unknown exception while processing a frame";
   }
-  if (status == FT_OK) return;
+  if (status == Status::kOk) return;
   std::lock_guard<std::mutex> lock(mutex_);
   deferred_status_ = status;
   deferred_error_ = message;

@@ -21,6 +21,7 @@
 #include <string>
 #include <thread>
 
+#include "common/status.h"
 #include "capture/frame_source.h"
 #include "tracker/tracker.h"
 
@@ -71,7 +72,7 @@ class FrameWorker {
   CapturedFrame pending_;
   bool has_pending_ = false, busy_ = false, stop_ = false;
   std::string deferred_error_;  // processing failure, reported by the next submit_copy
-  ft_status deferred_status_ = FT_OK;
+  Status deferred_status_ = Status::kOk;
 
   CapturedFrame current_;  // worker thread only
   CapturedFrame spare_;    // producer thread only (submit_copy)

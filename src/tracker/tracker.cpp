@@ -65,7 +65,13 @@ Tracker::Tracker(const ft_config& config, const Eigen::Matrix3Xd& neutral_landma
   KernelConfig kernel_config = KernelConfig::from(config_);
   if (adjust_kernel) adjust_kernel(kernel_config);
   kernel_ = std::make_unique<FaceKernel>(*face_basis_, kernel_config);
-  landmarks_ = make_landmark_tracker(config_);
+  LandmarkStageConfig landmark_stage;
+  landmark_stage.landmark_model_path = config_.landmark_model_path;
+  landmark_stage.detector_path = config_.detector_path;
+  landmark_stage.min_face_px = config_.min_face_px;
+  landmark_stage.min_confidence = config_.min_confidence;
+  landmark_stage.landmark_views = config_.landmark_views;
+  landmarks_ = make_landmark_tracker(landmark_stage);
   // The landmark model's measured residuals are the image stage's noise (R of the EKF).
   for (size_t i = 0; i < image_sigma_iod_.size(); ++i) image_sigma_iod_[i] = landmarks_->residual_std_iod()[i];
 }

@@ -64,7 +64,7 @@ TEST(CameraMode, NoAcceptableFormatIsUnsupported) {
     ft::choose_mode(h264_only, {});
     FAIL() << "expected an error";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_UNSUPPORTED);
+    EXPECT_EQ(e.status(), ft::Status::kUnsupported);
     EXPECT_NE(std::string(e.what()).find("H264"), std::string::npos) << e.what();
   }
   std::vector<CameraMode> yuyv_only = {{kYuyv, 640, 480, 30}};
@@ -72,13 +72,13 @@ TEST(CameraMode, NoAcceptableFormatIsUnsupported) {
 }
 
 TEST(CameraMode, ErrnoMapsToDocumentedStatus) {
-  EXPECT_EQ(ft::status_for_errno(ENOENT), FT_ERR_NOT_FOUND);
-  EXPECT_EQ(ft::status_for_errno(ENXIO), FT_ERR_NOT_FOUND);
-  EXPECT_EQ(ft::status_for_errno(EACCES), FT_ERR_PERMISSION);
-  EXPECT_EQ(ft::status_for_errno(EPERM), FT_ERR_PERMISSION);
-  EXPECT_EQ(ft::status_for_errno(EBUSY), FT_ERR_BUSY);
-  EXPECT_EQ(ft::status_for_errno(ENODEV), FT_ERR_DEVICE_GONE);
-  EXPECT_EQ(ft::status_for_errno(EIO), FT_ERR_DEVICE);
+  EXPECT_EQ(ft::status_for_errno(ENOENT), ft::Status::kNotFound);
+  EXPECT_EQ(ft::status_for_errno(ENXIO), ft::Status::kNotFound);
+  EXPECT_EQ(ft::status_for_errno(EACCES), ft::Status::kPermission);
+  EXPECT_EQ(ft::status_for_errno(EPERM), ft::Status::kPermission);
+  EXPECT_EQ(ft::status_for_errno(EBUSY), ft::Status::kBusy);
+  EXPECT_EQ(ft::status_for_errno(ENODEV), ft::Status::kDeviceGone);
+  EXPECT_EQ(ft::status_for_errno(EIO), ft::Status::kDevice);
   std::string m = ft::describe_device_errno(EACCES, "/dev/video3", "opening");
   EXPECT_NE(m.find("/dev/video3"), std::string::npos);
   EXPECT_NE(m.find("video' group"), std::string::npos) << m;

@@ -43,14 +43,14 @@ uint64_t frame_number(const ft::CapturedFrame& f) {
   return k;
 }
 
-ft_status grab_status(ft::ReconnectingSource& source) {
+ft::Status grab_status(ft::ReconnectingSource& source) {
   ft::CapturedFrame f;
   try {
     source.grab(f, 50);
   } catch (const ft::Error& e) {
     return e.status();
   }
-  return FT_OK;
+  return ft::Status::kOk;
 }
 
 TEST(CaptureReconnect, FramesResumeAfterUnplugAndCallbackSeesBothEnds) {
@@ -73,10 +73,10 @@ TEST(CaptureReconnect, FramesResumeAfterUnplugAndCallbackSeesBothEnds) {
   EXPECT_EQ(h.source->reconnects(), 1);
   ASSERT_EQ(h.notices.size(), 2u);
   EXPECT_EQ(h.notices[0].event, ReconnectEvent::kLost);
-  EXPECT_EQ(h.notices[0].status, FT_ERR_DEVICE_GONE);
+  EXPECT_EQ(h.notices[0].status, ft::Status::kDeviceGone);
   EXPECT_NE(h.notices[0].message.find("unplugged"), std::string::npos) << h.notices[0].message;
   EXPECT_EQ(h.notices[1].event, ReconnectEvent::kReconnected);
-  EXPECT_EQ(h.notices[1].status, FT_OK);
+  EXPECT_EQ(h.notices[1].status, ft::Status::kOk);
   EXPECT_EQ(h.notices[1].attempts, 4);
   EXPECT_EQ(h.notices[1].message, h.camera->name());
 }
@@ -102,7 +102,7 @@ TEST(CaptureReconnect, PermanentUnplugGivesUpAfterMaxWaitWithLastError) {
   h.source->open();
   ft::CapturedFrame f;
   for (int i = 0; i < 3; ++i) h.source->grab(f, 50);
-  EXPECT_EQ(grab_status(*h.source), FT_ERR_NOT_FOUND);  // the last failed open(), as the fake scripts it
+  EXPECT_EQ(grab_status(*h.source), ft::Status::kNotFound);  // the last failed open(), as the fake scripts it
   EXPECT_EQ(h.camera->opens(), 1 + 5);                   // 50 ms of 10 ms intervals
   EXPECT_EQ(h.sleeps.size(), 5u);
   ASSERT_EQ(h.notices.size(), 1u);
@@ -117,7 +117,7 @@ TEST(CaptureReconnect, ZeroWaitRethrowsTheGrabFaultWithoutRetrying) {
   h.source->open();
   ft::CapturedFrame f;
   h.source->grab(f, 50);
-  EXPECT_EQ(grab_status(*h.source), FT_ERR_DEVICE_GONE);
+  EXPECT_EQ(grab_status(*h.source), ft::Status::kDeviceGone);
   EXPECT_EQ(h.camera->opens(), 1);
   EXPECT_EQ(h.camera->closes(), 1);
   EXPECT_TRUE(h.sleeps.empty());
@@ -129,7 +129,7 @@ TEST(CaptureReconnect, StopRequestEndsTheWait) {
   script.failed_reopens = 1000;
   Harness h(script, {10, -1}, /*stop_after_sleeps=*/2);
   h.source->open();
-  EXPECT_EQ(grab_status(*h.source), FT_ERR_NOT_FOUND);
+  EXPECT_EQ(grab_status(*h.source), ft::Status::kNotFound);
   EXPECT_EQ(h.camera->opens(), 1 + 2);  // two retries, then the sleeper said stop
   EXPECT_EQ(h.sleeps.size(), 2u);
 }
@@ -142,8 +142,8 @@ TEST(CaptureReconnect, TimeoutPassesThroughWithoutReopening) {
   ft::CapturedFrame f;
   h.source->grab(f, 1);
   h.source->grab(f, 1);
-  EXPECT_EQ(grab_status(*h.source), FT_ERR_TIMEOUT);
-  EXPECT_EQ(grab_status(*h.source), FT_OK);  // the stream goes on
+  EXPECT_EQ(grab_status(*h.source), ft::Status::kTimeout);
+  EXPECT_EQ(grab_status(*h.source), ft::Status::kOk);  // the stream goes on
   EXPECT_EQ(h.camera->opens(), 1);
   EXPECT_EQ(h.camera->closes(), 0);
   EXPECT_TRUE(h.notices.empty());
@@ -151,16 +151,16 @@ TEST(CaptureReconnect, TimeoutPassesThroughWithoutReopening) {
 
 TEST(CaptureReconnect, OpenFailureAtStartIsNotRetried) {
   ft::FakeCameraScript script;
-  script.open_error = FT_ERR_BUSY;
+  script.open_error = ft::Status::kBusy;
   Harness h(script);
   try {
     h.source->open();
     FAIL() << "open() should throw";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_BUSY);
+    EXPECT_EQ(e.status(), ft::Status::kBusy);
   }
   EXPECT_EQ(h.camera->opens(), 1);
-  EXPECT_EQ(grab_status(*h.source), FT_ERR_WRONG_STATE);  // grab() before open(): a caller bug, passed through
+  EXPECT_EQ(grab_status(*h.source), ft::Status::kWrongState);  // grab() before open(): a caller bug, passed through
   EXPECT_EQ(h.camera->opens(), 1);
   EXPECT_TRUE(h.sleeps.empty());
 }

@@ -111,14 +111,14 @@ TEST(V4l2Faults, CppCameraThrowsStatusAndGrabBeforeOpenIsWrongState) {
     cam.open();
     FAIL() << "open succeeded";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_NOT_FOUND);
+    EXPECT_EQ(e.status(), ft::Status::kNotFound);
   }
   ft::CapturedFrame f;
   try {
     cam.grab(f, 10);
     FAIL() << "grab succeeded";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_WRONG_STATE);
+    EXPECT_EQ(e.status(), ft::Status::kWrongState);
   }
   cam.close();  // twice is fine
   cam.close();

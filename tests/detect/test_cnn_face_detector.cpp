@@ -109,30 +109,30 @@ TEST(CnnFaceDetector, AtMostMaxFacesAboveTheScore) {
   EXPECT_TRUE(none.detect(f.image).empty());
 }
 
-ft_status status_of_construction(const ft::CnnDetectorOptions& o) {
+ft::Status status_of_construction(const ft::CnnDetectorOptions& o) {
   try {
     ft::CnnFaceDetector d(o);
   } catch (const ft::Error& e) {
     return e.status();
   }
-  return FT_OK;
+  return ft::Status::kOk;
 }
 
 TEST(CnnFaceDetector, RefusesAMissingOrBrokenModelAndBadOptions) {
   ft::CnnDetectorOptions missing;
   missing.model_path = "/nonexistent/detector.onnx";
-  EXPECT_EQ(status_of_construction(missing), FT_ERR_NOT_FOUND);
+  EXPECT_EQ(status_of_construction(missing), ft::Status::kNotFound);
   const std::string broken = testing::TempDir() + "broken_detector.onnx";
   std::ofstream(broken) << "not an onnx file";
   ft::CnnDetectorOptions bad_file;
   bad_file.model_path = broken;
-  EXPECT_EQ(status_of_construction(bad_file), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status_of_construction(bad_file), ft::Status::kBadModel);
   std::remove(broken.c_str());
   ft::CnnDetectorOptions score, count;
   score.min_score = 1.5f;
   count.max_faces = 0;
-  EXPECT_EQ(status_of_construction(score), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(status_of_construction(count), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(status_of_construction(score), ft::Status::kInvalidArgument);
+  EXPECT_EQ(status_of_construction(count), ft::Status::kInvalidArgument);
 }
 
 }  // namespace

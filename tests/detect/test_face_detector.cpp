@@ -111,7 +111,7 @@ TEST(FaceDetector, RefusesAMissingCascadeAndBadOptions) {
       ft::FaceDetector d(o);
       FAIL() << "a missing cascade was accepted";
     } catch (const ft::Error& e) {
-      EXPECT_EQ(e.status(), FT_ERR_NOT_FOUND);
+      EXPECT_EQ(e.status(), ft::Status::kNotFound);
     }
   }
   ft::DetectorOptions small;

@@ -32,7 +32,7 @@ void expect_bad_model(const std::string& text, const std::string& needle) {
     ft::parse_candide3(text, "broken.wfm");
     FAIL() << "accepted a broken model, expected a message with: " << needle;
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_BAD_MODEL);
+    EXPECT_EQ(e.status(), ft::Status::kBadModel);
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
 }
@@ -55,7 +55,7 @@ TEST(CandideModel, MissingFileIsAnIoError) {
     ft::load_candide3("no/such/dir/candide3.wfm");
     FAIL();
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_IO);
+    EXPECT_EQ(e.status(), ft::Status::kIo);
   }
 }
 
@@ -80,7 +80,7 @@ TEST(FaceBasis, RefusesAModelThatIsNotCandide3) {
     ft::FaceBasis basis(m);
     FAIL();
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_BAD_MODEL);
+    EXPECT_EQ(e.status(), ft::Status::kBadModel);
   }
 }
 

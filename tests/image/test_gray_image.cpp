@@ -120,7 +120,7 @@ TEST(GrayImage, ValidationNamesTheProblem) {
     ft::validate_frame(f);
     FAIL() << "stride 3 < width 4 accepted";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_BAD_STRIDE);
+    EXPECT_EQ(e.status(), ft::Status::kBadStride);
     EXPECT_NE(std::string(e.what()).find("stride 3"), std::string::npos) << e.what();
   }
 }

@@ -460,7 +460,7 @@ TEST(FaceKernel, RefusesTimestampsThatDoNotIncrease) {
       kernel.process(frames[k].input);
       FAIL() << "accepted a repeated/backwards timestamp";
     } catch (const ft::Error& e) {
-      EXPECT_EQ(e.status(), FT_ERR_INVALID_ARGUMENT);
+      EXPECT_EQ(e.status(), ft::Status::kInvalidArgument);
     }
   }
   EXPECT_TRUE(kernel.process(frames[6].input).tracking);  // and goes on afterwards

@@ -21,7 +21,7 @@ std::string error_of(Fn fn) {
   try {
     fn();
   } catch (const ft::Error& e) {
-    EXPECT_NE(e.status(), FT_OK);
+    EXPECT_NE(e.status(), ft::Status::kOk);
     return e.what();
   }
   ADD_FAILURE() << "no error thrown";

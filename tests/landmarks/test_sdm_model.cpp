@@ -47,14 +47,14 @@ ft::SdmModel small_model() {
   return m;
 }
 
-ft_status status_of(const std::string& bytes, std::string* message = nullptr) {
+ft::Status status_of(const std::string& bytes, std::string* message = nullptr) {
   try {
     ft::parse_model(bytes, "test.ftlm");
   } catch (const ft::Error& e) {
     if (message) *message = e.what();
     return e.status();
   }
-  return FT_OK;
+  return ft::Status::kOk;
 }
 
 // Rewrites the header checksum so a payload edit reaches the payload parser.
@@ -123,7 +123,7 @@ TEST(SdmModel, RefusesToWriteWhatAFormatCannotHold) {
       ft::serialize_model(m, version);
       ADD_FAILURE() << "wrote version " << version;
     } catch (const ft::Error& e) {
-      EXPECT_EQ(e.status(), FT_ERR_UNSUPPORTED) << e.what();
+      EXPECT_EQ(e.status(), ft::Status::kUnsupported) << e.what();
     }
   }
 }
@@ -155,7 +155,7 @@ TEST(SdmModel, RoundTripKeepsTheShapePrior) {
     ft::serialize_model(m, 2);
     ADD_FAILURE() << "wrote a shape prior in version 2";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_UNSUPPORTED) << e.what();
+    EXPECT_EQ(e.status(), ft::Status::kUnsupported) << e.what();
   }
 }
 
@@ -170,7 +170,7 @@ TEST(SdmModel, RoundTripKeepsWhereThePriorApplies) {
     ft::serialize_model(m, 3);
     ADD_FAILURE() << "wrote a prior between stages in version 3";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_UNSUPPORTED) << e.what();
+    EXPECT_EQ(e.status(), ft::Status::kUnsupported) << e.what();
   }
   m.prior_every_stage = false;
   ft::SdmModel v3 = ft::parse_model(ft::serialize_model(m, 3), "v3");
@@ -203,7 +203,7 @@ TEST(SdmModel, RoundTripKeepsTheDetectionLead) {
     ft::serialize_model(m, 4);
     ADD_FAILURE() << "wrote a detection lead in version 4";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_UNSUPPORTED) << e.what();
+    EXPECT_EQ(e.status(), ft::Status::kUnsupported) << e.what();
   }
   EXPECT_FALSE(ft::parse_model(ft::serialize_model(small_model(), 4), "v4").lead.has_value());
 }
@@ -213,7 +213,7 @@ TEST(SdmModel, RefusesADetectionLeadWithPointsOutOfOrderOrRange) {
     ft::SdmModel m = small_model();
     m.lead = small_lead(points);
     std::string message;
-    EXPECT_EQ(status_of(ft::serialize_model(m), &message), FT_ERR_BAD_MODEL) << points[0] << "," << points[1];
+    EXPECT_EQ(status_of(ft::serialize_model(m), &message), ft::Status::kBadModel) << points[0] << "," << points[1];
     EXPECT_NE(message.find("detection lead point"), std::string::npos) << message;
   }
   // A lead flag other than 0 or 1 (the last u32 of a file without a lead).
@@ -223,7 +223,7 @@ TEST(SdmModel, RefusesADetectionLeadWithPointsOutOfOrderOrRange) {
     std::memcpy(&bytes[bytes.size() - sizeof(uint32_t)], &two, sizeof(two));
     fix_checksum(bytes);
     std::string message;
-    EXPECT_EQ(status_of(bytes, &message), FT_ERR_BAD_MODEL);
+    EXPECT_EQ(status_of(bytes, &message), ft::Status::kBadModel);
     EXPECT_NE(message.find("detection lead"), std::string::npos) << message;
   }
   // A cascade stage always describes every point.
@@ -233,7 +233,7 @@ TEST(SdmModel, RefusesADetectionLeadWithPointsOutOfOrderOrRange) {
     ft::serialize_model(m);
     ADD_FAILURE() << "wrote a cascade stage on two points";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_INVALID_ARGUMENT) << e.what();
+    EXPECT_EQ(e.status(), ft::Status::kInvalidArgument) << e.what();
   }
 }
 
@@ -244,7 +244,7 @@ TEST(SdmModel, RefusesAPriorBetweenStagesWithoutAPrior) {
     ft::serialize_model(m);
     ADD_FAILURE() << "wrote a prior between stages without a prior";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_INVALID_ARGUMENT) << e.what();
+    EXPECT_EQ(e.status(), ft::Status::kInvalidArgument) << e.what();
   }
   // A file that says so anyway (the u32 before the detection lead's set to 1),
   // and one with an unknown value (2).
@@ -253,7 +253,7 @@ TEST(SdmModel, RefusesAPriorBetweenStagesWithoutAPrior) {
     std::memcpy(&bytes[bytes.size() - 2 * sizeof(uint32_t)], &use, sizeof(use));
     fix_checksum(bytes);
     std::string msg;
-    EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL) << use;
+    EXPECT_EQ(status_of(bytes, &msg), ft::Status::kBadModel) << use;
     EXPECT_NE(msg.find("prior"), std::string::npos) << msg;
   }
 }
@@ -271,7 +271,7 @@ TEST(SdmModel, RefusesAShapePriorWithShrinkFactorsOutsideZeroToOne) {
   std::memcpy(&bytes[at], &shrink[3], sizeof(float));
   fix_checksum(bytes);
   std::string msg;
-  EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status_of(bytes, &msg), ft::Status::kBadModel);
   EXPECT_NE(msg.find("shape prior"), std::string::npos) << msg;
 }
 
@@ -279,7 +279,7 @@ TEST(SdmModel, RefusesAnUnknownDescriptorNormalisation) {
   ft::SdmModel m = small_model();
   m.stages[0].norm = static_cast<ft::DescriptorNorm>(7);
   std::string msg;
-  EXPECT_EQ(status_of(ft::serialize_model(m), &msg), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status_of(ft::serialize_model(m), &msg), ft::Status::kBadModel);
   EXPECT_NE(msg.find("descriptor normalisation = 7"), std::string::npos) << msg;
 }
 
@@ -296,7 +296,7 @@ TEST(SdmModel, RefusesMissingFile) {
     ft::load_model("/nonexistent/model.ftlm");
     FAIL() << "loaded a missing file";
   } catch (const ft::Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_NOT_FOUND);
+    EXPECT_EQ(e.status(), ft::Status::kNotFound);
     EXPECT_NE(std::string(e.what()).find("not found"), std::string::npos);
   }
 }
@@ -305,7 +305,7 @@ TEST(SdmModel, RefusesTruncatedFiles) {
   std::string bytes = ft::serialize_model(small_model());
   for (size_t cut : {size_t{0}, size_t{3}, size_t{23}, size_t{24}, bytes.size() / 2, bytes.size() - 1}) {
     std::string msg;
-    EXPECT_EQ(status_of(bytes.substr(0, cut), &msg), FT_ERR_BAD_MODEL) << "cut at " << cut;
+    EXPECT_EQ(status_of(bytes.substr(0, cut), &msg), ft::Status::kBadModel) << "cut at " << cut;
     EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
   }
 }
@@ -314,7 +314,7 @@ TEST(SdmModel, RefusesWrongMagic) {
   std::string bytes = ft::serialize_model(small_model());
   bytes[0] = 'X';
   std::string msg;
-  EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status_of(bytes, &msg), ft::Status::kBadModel);
   EXPECT_NE(msg.find("magic"), std::string::npos) << msg;
 }
 
@@ -323,7 +323,7 @@ TEST(SdmModel, RefusesUnknownVersion) {
   uint32_t v = ft::kModelVersion + 1;
   std::memcpy(&bytes[4], &v, 4);
   std::string msg;
-  EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status_of(bytes, &msg), ft::Status::kBadModel);
   EXPECT_NE(msg.find("version " + std::to_string(v)), std::string::npos) << msg;
 }
 
@@ -331,7 +331,7 @@ TEST(SdmModel, RefusesBadChecksum) {
   std::string bytes = ft::serialize_model(small_model());
   bytes[bytes.size() / 2] ^= 0x40;
   std::string msg;
-  EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status_of(bytes, &msg), ft::Status::kBadModel);
   EXPECT_NE(msg.find("checksum"), std::string::npos) << msg;
 }
 
@@ -339,7 +339,7 @@ TEST(SdmModel, RefusesWeightsBeyondTheHalfFloatRange) {
   ft::SdmModel m = small_model();
   m.stages[1].weights(3, 2) = 7.0e4f;  // finite, but no half float holds it
   std::string msg;
-  EXPECT_EQ(status_of(ft::serialize_model(m), &msg), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status_of(ft::serialize_model(m), &msg), ft::Status::kBadModel);
   EXPECT_NE(msg.find("half-float range"), std::string::npos) << msg;
   EXPECT_NE(msg.find("test.ftlm"), std::string::npos) << msg;
 }
@@ -348,7 +348,7 @@ TEST(SdmModel, RefusesInconsistentPayloadEvenWithAValidChecksum) {
   ft::SdmModel m = small_model();
   m.stages[0].bias(3) = std::numeric_limits<float>::quiet_NaN();
   std::string msg;
-  EXPECT_EQ(status_of(ft::serialize_model(m), &msg), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status_of(ft::serialize_model(m), &msg), ft::Status::kBadModel);
   EXPECT_NE(msg.find("non-finite"), std::string::npos) << msg;
 
   std::string bytes = ft::serialize_model(small_model());
@@ -356,7 +356,7 @@ TEST(SdmModel, RefusesInconsistentPayloadEvenWithAValidChecksum) {
   uint64_t size = bytes.size() - 24;
   std::memcpy(&bytes[8], &size, 8);
   fix_checksum(bytes);
-  EXPECT_EQ(status_of(bytes, &msg), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status_of(bytes, &msg), ft::Status::kBadModel);
   EXPECT_NE(msg.find("after the last section"), std::string::npos) << msg;
 }
 

@@ -325,7 +325,7 @@ TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
     } catch (const ft::Error& e) {
       return e.status();
     }
-    return FT_OK;
+    return ft::Status::kOk;
   };
   auto with = [&](auto change) {
     ft::TrainOptions o = small_options();
@@ -333,30 +333,30 @@ TEST_F(SdmTrainerTest, RefusesBadOptionsBeforeReadingAnything) {
     change(o);
     return status_of(o);
   };
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.stages = 0; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.rank = 137; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shape_prior_noise = -0.01f; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shape_prior_noise = NAN; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.prior_every_stage = true; }), FT_ERR_INVALID_ARGUMENT);  // no prior
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.photometric_share = 1.5f; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.photometric_share = NAN; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shut_eye_starts = -1; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shut_eye_lids_only = true; }), FT_ERR_INVALID_ARGUMENT);  // no K
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_iod_hi = 20.0f; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.iods = {24}; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_points = {30, 8}; }), FT_ERR_INVALID_ARGUMENT);  // not ascending
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_points = {8, 68}; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_iod = 4.0f; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_cell = 0; }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.holdout_offset = 4; }), FT_ERR_INVALID_ARGUMENT);  // every 4th
-  EXPECT_EQ(with([](ft::TrainOptions& o) { o.holdout_offset = -1; }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.stages = 0; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.rank = 137; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shape_prior_noise = -0.01f; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shape_prior_noise = NAN; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.prior_every_stage = true; }), ft::Status::kInvalidArgument);  // no prior
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_starts = -1; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.photometric_share = 1.5f; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.photometric_share = NAN; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shut_eye_starts = -1; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.shut_eye_lids_only = true; }), ft::Status::kInvalidArgument);  // no K
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.small_iod_hi = 20.0f; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.iods = {24}; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_points = {30, 8}; }), ft::Status::kInvalidArgument);  // not ascending
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_points = {8, 68}; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_iod = 4.0f; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.lead_cell = 0; }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.holdout_offset = 4; }), ft::Status::kInvalidArgument);  // every 4th
+  EXPECT_EQ(with([](ft::TrainOptions& o) { o.holdout_offset = -1; }), ft::Status::kInvalidArgument);
   EXPECT_EQ(with([](ft::TrainOptions& o) {
               o.holdout_every = 0;
               o.holdout_offset = 1;
             }),
-            FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(with([](ft::TrainOptions&) {}), FT_ERR_NOT_FOUND);
+            ft::Status::kInvalidArgument);
+  EXPECT_EQ(with([](ft::TrainOptions&) {}), ft::Status::kNotFound);
 }
 
 TEST_F(SdmTrainerTest, NamesAnUnreadableImageOrAMalformedPtsFile) {

@@ -192,17 +192,17 @@ TEST(ShapePrior, RefusesWhatItCannotFitOrHold) {
     } catch (const ft::Error& e) {
       return e.status();
     }
-    return FT_OK;
+    return ft::Status::kOk;
   };
-  EXPECT_EQ(status([&] { ft::ShapePrior::fit({pop.base}, 0.02f); }), FT_ERR_INVALID_ARGUMENT);
-  EXPECT_EQ(status([&] { ft::ShapePrior::fit({pop.base, pop.make(1, 1, 1, 0, {0, 0})}, 0.0f); }), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_EQ(status([&] { ft::ShapePrior::fit({pop.base}, 0.02f); }), ft::Status::kInvalidArgument);
+  EXPECT_EQ(status([&] { ft::ShapePrior::fit({pop.base, pop.make(1, 1, 1, 0, {0, 0})}, 0.0f); }), ft::Status::kInvalidArgument);
   ft::ShapePrior p = fitted(pop, 0.02f);
-  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean().head(10), p.modes(), p.shrink()); }), FT_ERR_BAD_MODEL);
-  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean(), p.modes().topRows(5), p.shrink()); }), FT_ERR_BAD_MODEL);
+  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean().head(10), p.modes(), p.shrink()); }), ft::Status::kBadModel);
+  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean(), p.modes().topRows(5), p.shrink()); }), ft::Status::kBadModel);
   Eigen::VectorXf negative = p.shrink();
   negative[0] = -0.1f;
-  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean(), p.modes(), negative); }), FT_ERR_BAD_MODEL);
-  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean(), p.modes(), p.shrink()); }), FT_OK);
+  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean(), p.modes(), negative); }), ft::Status::kBadModel);
+  EXPECT_EQ(status([&] { ft::ShapePrior::from_parts(p.mean(), p.modes(), p.shrink()); }), ft::Status::kOk);
 }
 
 }  // namespace

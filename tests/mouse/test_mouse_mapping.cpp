@@ -186,7 +186,7 @@ TEST(MouseMapping, NonFiniteStateIsRefusedWithoutChangingAnything) {
     s.push(bad);
     FAIL() << "a NaN yaw was accepted";
   } catch (const Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_INVALID_ARGUMENT);
+    EXPECT_EQ(e.status(), ft::Status::kInvalidArgument);
     EXPECT_NE(std::string(e.what()).find("rotation_deg[0]"), std::string::npos);
   }
   EXPECT_EQ(s.frame(0, 0).dx, 0);

@@ -183,7 +183,7 @@ TEST(MouseReports, UinputSinkThatStopsAcceptingThrowsADeviceError) {
     sink.emit(f);
     FAIL() << "a write to a dead device succeeded";
   } catch (const Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_DEVICE);
+    EXPECT_EQ(e.status(), ft::Status::kDevice);
     EXPECT_NE(std::string(e.what()).find("writing to"), std::string::npos) << e.what();
   }
 }

@@ -25,24 +25,24 @@ Error open_failure(Open open) {
   } catch (const Error& e) {
     return e;
   }
-  return Error(FT_OK, "opened");
+  return Error(ft::Status::kOk, "opened");
 }
 
 TEST(MouseSinks, MissingUinputNodeSaysToLoadTheModule) {
   Error e = open_failure([] { UinputSink("/dev/uinput-not-here", FT_MOUSE_RELATIVE, 1920, 1080); });
-  EXPECT_EQ(e.status(), FT_ERR_NOT_FOUND);
+  EXPECT_EQ(e.status(), ft::Status::kNotFound);
   EXPECT_TRUE(contains(e.what(), "modprobe uinput")) << e.what();
 }
 
 TEST(MouseSinks, ANodeThatIsNotUinputIsADeviceError) {
   Error e = open_failure([] { UinputSink("/dev/null", FT_MOUSE_ABSOLUTE, 1920, 1080); });
-  EXPECT_EQ(e.status(), FT_ERR_DEVICE);
+  EXPECT_EQ(e.status(), ft::Status::kDevice);
   EXPECT_TRUE(contains(e.what(), "not a usable uinput device")) << e.what();
 }
 
 TEST(MouseSinks, PermissionDeniedSaysHowToGrantAccess) {
   Error e = uinput_open_error(EACCES, "/dev/uinput");
-  EXPECT_EQ(e.status(), FT_ERR_PERMISSION);
+  EXPECT_EQ(e.status(), ft::Status::kPermission);
   EXPECT_TRUE(contains(e.what(), "udev rule")) << e.what();
   EXPECT_TRUE(contains(e.what(), "group input")) << e.what();
 }
@@ -61,19 +61,19 @@ TEST(MouseSinks, UinputOnThisMachine) {
 
 TEST(MouseSinks, HidByIdWithNoSuchDeviceIsNotFound) {
   Error e = open_failure([] { HidSink("", 0x1209, 0x0001); });
-  EXPECT_EQ(e.status(), FT_ERR_NOT_FOUND);
+  EXPECT_EQ(e.status(), ft::Status::kNotFound);
   EXPECT_TRUE(contains(e.what(), "no HID device with id 1209:0001")) << e.what();
 }
 
 TEST(MouseSinks, HidByMissingPathIsNotFound) {
   Error e = open_failure([] { HidSink("/dev/hidraw-not-here", 0, 0); });
-  EXPECT_EQ(e.status(), FT_ERR_NOT_FOUND);
+  EXPECT_EQ(e.status(), ft::Status::kNotFound);
   EXPECT_TRUE(contains(e.what(), "does not exist")) << e.what();
 }
 
 TEST(MouseSinks, HidPathThatIsNotHidIsADeviceError) {
   Error e = open_failure([] { HidSink("/dev/null", 0, 0); });
-  EXPECT_EQ(e.status(), FT_ERR_DEVICE);
+  EXPECT_EQ(e.status(), ft::Status::kDevice);
   EXPECT_TRUE(contains(e.what(), "not a HID device")) << e.what();
 }
 

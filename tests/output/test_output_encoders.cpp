@@ -103,7 +103,7 @@ TEST(SenderUrl, RefusesBadUrlsWithAMessage) {
       parse_sender_url(bad);
       ADD_FAILURE() << "accepted '" << bad << "'";
     } catch (const Error& e) {
-      EXPECT_EQ(e.status(), FT_ERR_INVALID_ARGUMENT) << bad;
+      EXPECT_EQ(e.status(), ft::Status::kInvalidArgument) << bad;
       EXPECT_NE(std::string(e.what()).find("sender URL"), std::string::npos) << e.what();
     }
   }
@@ -114,7 +114,7 @@ TEST(SenderUrl, UnknownHostIsNotFound) {
     resolve(parse_sender_url("vmc://no-such-host.invalid:39539"));
     FAIL() << "resolved";
   } catch (const Error& e) {
-    EXPECT_EQ(e.status(), FT_ERR_NOT_FOUND);
+    EXPECT_EQ(e.status(), ft::Status::kNotFound);
     EXPECT_NE(std::string(e.what()).find("cannot resolve"), std::string::npos);
   }
 }

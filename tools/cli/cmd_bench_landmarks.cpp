@@ -206,7 +206,7 @@ int run_bench(int argc, char** argv) {
   auto faces = ft::list_annotated_faces(args.get("--data"));
   for (const auto& face : faces) {
     cv::Mat gray = cv::imread(face.image_path, cv::IMREAD_GRAYSCALE);
-    if (gray.empty()) throw ft::Error(FT_ERR_IO, ft::format("%s: unreadable image", face.image_path.c_str()));
+    if (gray.empty()) throw ft::Error(ft::Status::kIo, ft::format("%s: unreadable image", face.image_path.c_str()));
     ft::Shape truth = ft::read_pts(face.pts_path);
     cv::Mat vga = vga_frame(gray);
     Timer t_detect;

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "capi/status_map.h"
 #include "cli/command.h"
 #include "cli/cpu_clock.h"
 #include "common/error.h"
@@ -37,7 +38,7 @@ constexpr const char* kUsage =
 using ft::cli::thread_cpu_ms;
 
 void check(ft_status s, ft_tracker* t, const char* what) {
-  if (s != FT_OK) throw ft::Error(s, std::string(what) + ": " + (t ? ft_tracker_error(t) : ft_last_error()));
+  if (s != FT_OK) throw ft::Error(ft::core_status(s), std::string(what) + ": " + (t ? ft_tracker_error(t) : ft_last_error()));
 }
 
 // A UDP port on 127.0.0.1 that a thread empties; close() makes it absent, open() brings it back.
@@ -53,7 +54,7 @@ class Receiver {
     a.sin_family = AF_INET;
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     a.sin_port = htons(port);
-    if (bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) throw ft::Error(FT_ERR_IO, "cannot bind a UDP port");
+    if (bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) throw ft::Error(ft::Status::kIo, "cannot bind a UDP port");
     socklen_t len = sizeof(a);
     getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
     port_ = ntohs(a.sin_port);

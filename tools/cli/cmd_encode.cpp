@@ -49,17 +49,17 @@ int run_encode(int argc, char** argv) {
   while (ft::cli::read_pnm(stdin, frame)) {
     if (frame.channels() == 1) cv::cvtColor(frame, bgr, cv::COLOR_GRAY2BGR); else bgr = frame;
     if (is_image_path(out)) {
-      if (frames > 0) throw ft::Error(FT_ERR_INVALID_ARGUMENT, "an image OUTPUT takes exactly one frame");
-      if (!cv::imwrite(out, bgr)) throw ft::Error(FT_ERR_IO, "cannot write " + out);
+      if (frames > 0) throw ft::Error(ft::Status::kInvalidArgument, "an image OUTPUT takes exactly one frame");
+      if (!cv::imwrite(out, bgr)) throw ft::Error(ft::Status::kIo, "cannot write " + out);
     } else {
       if (!writer.isOpened() &&
           !writer.open(out, cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]), fps, bgr.size()))
-        throw ft::Error(FT_ERR_IO, "cannot open " + out + " for writing with fourcc " + fourcc);
+        throw ft::Error(ft::Status::kIo, "cannot open " + out + " for writing with fourcc " + fourcc);
       writer.write(bgr);
     }
     ++frames;
   }
-  if (frames == 0) throw ft::Error(FT_ERR_IO, "no frames on stdin");
+  if (frames == 0) throw ft::Error(ft::Status::kIo, "no frames on stdin");
   std::fprintf(stderr, "encode: wrote %ld frame(s) to %s\n", frames, out.c_str());
   return 0;
 }

@@ -21,6 +21,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "capi/status_map.h"
 #include "cli/command.h"
 #include "cli/frame_source.h"
 #include "common/error.h"
@@ -76,7 +77,7 @@ struct Clip {
 
 std::vector<std::vector<std::string>> read_csv(const fs::path& path, std::vector<std::string>& header) {
   std::ifstream in(path);
-  if (!in) throw ft::Error(FT_ERR_IO, "cannot read " + path.string());
+  if (!in) throw ft::Error(ft::Status::kIo, "cannot read " + path.string());
   std::vector<std::vector<std::string>> rows;
   std::string line;
   bool first = true;
@@ -96,7 +97,7 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& path, std::vector
 
 int column(const std::vector<std::string>& header, const std::string& name, const fs::path& path) {
   auto it = std::find(header.begin(), header.end(), name);
-  if (it == header.end()) throw ft::Error(FT_ERR_IO, path.string() + " has no column '" + name + "'");
+  if (it == header.end()) throw ft::Error(ft::Status::kIo, path.string() + " has no column '" + name + "'");
   return static_cast<int>(it - header.begin());
 }
 
@@ -104,22 +105,22 @@ int to_int(const std::string& s, const fs::path& path) {
   try {
     return std::stoi(s);
   } catch (const std::exception&) {
-    throw ft::Error(FT_ERR_IO, path.string() + ": '" + s + "' is not an integer");
+    throw ft::Error(ft::Status::kIo, path.string() + ": '" + s + "' is not an integer");
   }
 }
 
 std::vector<cv::Mat> decode_all(const fs::path& avi) {
   cv::VideoCapture cap(avi.string());
-  if (!cap.isOpened()) throw ft::Error(FT_ERR_IO, "cannot decode " + avi.string());
+  if (!cap.isOpened()) throw ft::Error(ft::Status::kIo, "cannot decode " + avi.string());
   std::vector<cv::Mat> frames;
   cv::Mat f;
   while (cap.read(f)) frames.push_back(f.clone());
-  if (frames.empty()) throw ft::Error(FT_ERR_IO, avi.string() + " has no frames");
+  if (frames.empty()) throw ft::Error(ft::Status::kIo, avi.string() + " has no frames");
   return frames;
 }
 
 void check(ft_status s, ft_tracker* t, const char* what) {
-  if (s != FT_OK) throw ft::Error(s, std::string(what) + ": " + (t ? ft_tracker_error(t) : ft_last_error()));
+  if (s != FT_OK) throw ft::Error(ft::core_status(s), std::string(what) + ": " + (t ? ft_tracker_error(t) : ft_last_error()));
 }
 
 double eye_ratio_score(const ft_state& s, int eye) {
@@ -136,7 +137,7 @@ Clip load_and_track(const fs::path& labels_path, const ft_config& config, bool r
   const std::string stem = labels_path.filename().string().substr(0, labels_path.filename().string().size() - 11);
   clip.name = stem;
   const size_t us = stem.find('_');
-  if (us == std::string::npos || us < 6) throw ft::Error(FT_ERR_IO, "clip name '" + stem + "' is not SSSSSSG_VVV");
+  if (us == std::string::npos || us < 6) throw ft::Error(ft::Status::kIo, "clip name '" + stem + "' is not SSSSSSG_VVV");
   clip.subject = to_int(stem.substr(0, 6), labels_path);
   clip.variant = stem.substr(us + 1);
   const fs::path dir = labels_path.parent_path();
@@ -166,7 +167,7 @@ Clip load_and_track(const fs::path& labels_path, const ft_config& config, bool r
     }
     auto it = decoded_of_tag.find(f.tag);
     if (it == decoded_of_tag.end() || it->second < 0 || it->second >= static_cast<int>(video.size()))
-      throw ft::Error(FT_ERR_IO, clip.name + ": tag frame " + std::to_string(f.tag) + " has no decoded frame");
+      throw ft::Error(ft::Status::kIo, clip.name + ": tag frame " + std::to_string(f.tag) + " has no decoded frame");
     const cv::Mat& bgr = video[static_cast<size_t>(it->second)];
     const ft_frame frame =
         ft::cli::frame_view(bgr, FT_PIXEL_BGR24, (static_cast<int64_t>(clip.frames.size()) + 1) * kFrameUs);
@@ -488,7 +489,7 @@ void time_meter(const std::vector<Clip>& clips) {
 
 void write_frames(const std::string& path, const std::vector<Clip>& clips) {
   std::FILE* out = std::fopen(path.c_str(), "w");
-  if (out == nullptr) throw ft::Error(FT_ERR_IO, "cannot write " + path);
+  if (out == nullptr) throw ft::Error(ft::Status::kIo, "cannot write " + path);
   std::fprintf(out, "clip,subject,variant,tag_frame,eye,blink_id,closed,visible,tracked,score,score_std,state_closed\n");
   for (const Clip& c : clips)
     for (const Frame& f : c.frames)
@@ -496,7 +497,7 @@ void write_frames(const std::string& path, const std::vector<Clip>& clips) {
         std::fprintf(out, "%s,%d,%s,%d,%s,%d,%d,%d,%d,%.5f,%.5f,%d\n", c.name.c_str(), c.subject, c.variant.c_str(), f.tag,
                      e == 0 ? "left" : "right", f.blink_id, f.closed[e] ? 1 : 0, f.visible[e] ? 1 : 0, f.tracked ? 1 : 0,
                      f.score[e], f.score_std[e], f.state_closed[e] ? 1 : 0);
-  if (std::fclose(out) != 0) throw ft::Error(FT_ERR_IO, "cannot write " + path);
+  if (std::fclose(out) != 0) throw ft::Error(ft::Status::kIo, "cannot write " + path);
 }
 
 int run_eval_blinks(int argc, char** argv) {
@@ -508,7 +509,7 @@ int run_eval_blinks(int argc, char** argv) {
   }
   if (args.positional().size() != 1) throw ft::cli::UsageError(std::string("one DIR is required\n") + kUsage);
   const fs::path dir = args.positional()[0];
-  if (!fs::is_directory(dir)) throw ft::Error(FT_ERR_NOT_FOUND, "no directory '" + dir.string() + "'");
+  if (!fs::is_directory(dir)) throw ft::Error(ft::Status::kNotFound, "no directory '" + dir.string() + "'");
   const std::string score = args.get("--score", "closure");
   if (score != "closure" && score != "ratio") throw ft::cli::UsageError("--score must be closure or ratio");
   const double threshold = args.get_double("--threshold", FT_EYE_CLOSED_AT);
@@ -526,7 +527,7 @@ int run_eval_blinks(int argc, char** argv) {
     if (n.size() > 11 && n.compare(n.size() - 11, 11, ".labels.csv") == 0) label_files.push_back(entry.path());
   }
   std::sort(label_files.begin(), label_files.end());
-  if (label_files.empty()) throw ft::Error(FT_ERR_NOT_FOUND, "no CLIP.labels.csv in '" + dir.string() + "'");
+  if (label_files.empty()) throw ft::Error(ft::Status::kNotFound, "no CLIP.labels.csv in '" + dir.string() + "'");
   std::vector<Clip> clips;
   for (const fs::path& p : label_files) clips.push_back(load_and_track(p, config, score == "ratio"));
 

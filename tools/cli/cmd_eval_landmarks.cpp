@@ -85,7 +85,7 @@ void plot_ced(const std::vector<double>& errors, double limit, const std::string
     curve.push_back(to_px(e, static_cast<double>(below) / static_cast<double>(errors.size())));
   }
   cv::polylines(img, curve, false, cv::Scalar(200, 60, 0), 2, cv::LINE_AA);
-  if (!cv::imwrite(path, img)) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot write the plot", path.c_str()));
+  if (!cv::imwrite(path, img)) throw ft::Error(ft::Status::kIo, ft::format("%s: cannot write the plot", path.c_str()));
 }
 
 int run_eval(int argc, char** argv) {
@@ -102,13 +102,13 @@ int run_eval(int argc, char** argv) {
   const std::string gt_dir = args.get("--gt"), pred_dir = args.get("--pred");
   for (const auto& d : {gt_dir, pred_dir}) {
     std::error_code ec;
-    if (!fs::is_directory(d, ec)) throw ft::Error(FT_ERR_NOT_FOUND, ft::format("%s: not a directory", d.c_str()));
+    if (!fs::is_directory(d, ec)) throw ft::Error(ft::Status::kNotFound, ft::format("%s: not a directory", d.c_str()));
   }
   std::vector<fs::path> gts;
   for (const auto& e : fs::directory_iterator(gt_dir))
     if (e.is_regular_file() && e.path().extension() == ".pts") gts.push_back(e.path());
   std::sort(gts.begin(), gts.end());
-  if (gts.empty()) throw ft::Error(FT_ERR_NOT_FOUND, ft::format("%s: no .pts files", gt_dir.c_str()));
+  if (gts.empty()) throw ft::Error(ft::Status::kNotFound, ft::format("%s: no .pts files", gt_dir.c_str()));
   std::vector<double> predicted, all;
   std::array<double, std::size(kRegions)> region_sums{};
   int misses = 0;

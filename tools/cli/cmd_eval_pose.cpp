@@ -142,7 +142,7 @@ class PoseRunner {
 // 68 points (floats written to round-trip exactly).
 void write_landmark_record(const std::string& path, const std::vector<ft::LandmarkResult>& frames) {
   std::ofstream out(path);
-  if (!out) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot write", path.c_str()));
+  if (!out) throw ft::Error(ft::Status::kIo, ft::format("%s: cannot write", path.c_str()));
   for (const ft::LandmarkResult& r : frames) {
     out << (r.found ? 1 : 0);
     if (r.found)
@@ -150,12 +150,12 @@ void write_landmark_record(const std::string& path, const std::vector<ft::Landma
         out << ' ' << ft::format("%.9g %.9g", r.points[i].x, r.points[i].y) << ' ' << int{r.visible[i]};
     out << '\n';
   }
-  if (!out) throw ft::Error(FT_ERR_IO, ft::format("%s: write failed", path.c_str()));
+  if (!out) throw ft::Error(ft::Status::kIo, ft::format("%s: write failed", path.c_str()));
 }
 
 std::vector<ft::LandmarkResult> read_landmark_record(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot read the recorded landmarks", path.c_str()));
+  if (!in) throw ft::Error(ft::Status::kIo, ft::format("%s: cannot read the recorded landmarks", path.c_str()));
   std::vector<ft::LandmarkResult> frames;
   std::string line;
   while (std::getline(in, line)) {
@@ -163,17 +163,17 @@ std::vector<ft::LandmarkResult> read_landmark_record(const std::string& path) {
     ft::LandmarkResult r;
     int found = 0;
     if (!(fields >> found) || (found != 0 && found != 1))
-      throw ft::Error(FT_ERR_BAD_MODEL, ft::format("%s:%zu: a frame line starts with 0 or 1", path.c_str(), frames.size() + 1));
+      throw ft::Error(ft::Status::kBadModel, ft::format("%s:%zu: a frame line starts with 0 or 1", path.c_str(), frames.size() + 1));
     r.found = found == 1;
     for (size_t i = 0; r.found && i < r.points.size(); ++i) {
       int visible = 0;
       if (!(fields >> r.points[i].x >> r.points[i].y >> visible) || (visible != 0 && visible != 1))
-        throw ft::Error(FT_ERR_BAD_MODEL, ft::format("%s:%zu: point %zu is not 'x y visible'", path.c_str(), frames.size() + 1, i));
+        throw ft::Error(ft::Status::kBadModel, ft::format("%s:%zu: point %zu is not 'x y visible'", path.c_str(), frames.size() + 1, i));
       r.visible[i] = static_cast<uint8_t>(visible);
     }
     frames.push_back(r);
   }
-  if (frames.empty()) throw ft::Error(FT_ERR_BAD_MODEL, ft::format("%s: no frames", path.c_str()));
+  if (frames.empty()) throw ft::Error(ft::Status::kBadModel, ft::format("%s: no frames", path.c_str()));
   return frames;
 }
 
@@ -242,7 +242,7 @@ void plot_scatter(const std::vector<FaceResult>& results, const std::string& pat
                 cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
   }
   cv::putText(img, title, cv::Point(margin, 14), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
-  if (!cv::imwrite(path, img)) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot write the plot", path.c_str()));
+  if (!cv::imwrite(path, img)) throw ft::Error(ft::Status::kIo, ft::format("%s: cannot write the plot", path.c_str()));
 }
 
 int run_eval_pose(int argc, char** argv) {
@@ -296,7 +296,7 @@ int run_eval_pose(int argc, char** argv) {
   std::ofstream csv;
   if (args.has("--out")) {
     csv.open(args.get("--out"));
-    if (!csv) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot write", args.get("--out").c_str()));
+    if (!csv) throw ft::Error(ft::Status::kIo, ft::format("%s: cannot write", args.get("--out").c_str()));
     csv << "name,found,yaw_true,pitch_true,roll_true,yaw_est,pitch_est,roll_est,yaw_err,pitch_err,roll_err,geodesic_deg\n";
   }
   std::array<BinStats, 4> bins;  // |yaw| [0,30], (30,60], (60,99], all
@@ -305,7 +305,7 @@ int run_eval_pose(int argc, char** argv) {
     if (ft::cli::in_fold(index, folds, fold) == other_folds || !ft::cli::within_protocol(label)) continue;
     const std::string image_path = (fs::path(dir) / (label.name + ".jpg")).string();
     cv::Mat gray = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
-    if (gray.empty()) throw ft::Error(FT_ERR_IO, ft::format("%s: cannot read the image", image_path.c_str()));
+    if (gray.empty()) throw ft::Error(ft::Status::kIo, ft::format("%s: cannot read the image", image_path.c_str()));
     ft_state state;
     FaceResult r;
     r.truth = label.angles_deg;

@@ -62,11 +62,11 @@ int run_fit(int argc, char** argv) {
   config.motion_model = args.get("--motion", "zero") == "cv" ? FT_MOTION_CONSTANT_VELOCITY : FT_MOTION_ZERO_ORDER;
   config.robust_landmarks = args.has("--robust") ? 1 : 0;
   ft_tracker* tracker = nullptr;
-  if (ft_create(&config, &tracker) != FT_OK) throw ft::Error(FT_ERR_INVALID_ARGUMENT, ft_last_error());
+  if (ft_create(&config, &tracker) != FT_OK) throw ft::Error(ft::Status::kInvalidArgument, ft_last_error());
   std::unique_ptr<ft_tracker, void (*)(ft_tracker*)> guard(tracker, ft_destroy);
 
   std::ifstream in(args.get("--in"));
-  if (!in) throw ft::Error(FT_ERR_IO, "cannot read " + args.get("--in"));
+  if (!in) throw ft::Error(ft::Status::kIo, "cannot read " + args.get("--in"));
   ft::cli::StateCsvWriter out(args.get("--out"));
   std::string line;
   read_line(in, line);
@@ -90,7 +90,7 @@ int run_fit(int argc, char** argv) {
         lm.points[i][axis] = parse_coordinate(cells[column], line_no, column_name(header, column));
       }
     if (ft_push_landmarks(tracker, &lm) != FT_OK)
-      throw ft::Error(FT_ERR_INVALID_ARGUMENT, ft::format("line %zu: %s", line_no, ft_tracker_error(tracker)));
+      throw ft::Error(ft::Status::kInvalidArgument, ft::format("line %zu: %s", line_no, ft_tracker_error(tracker)));
     ft_state state;
     state.struct_size = sizeof(state);
     ft_get_state(tracker, &state);

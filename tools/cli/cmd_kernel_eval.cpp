@@ -268,7 +268,7 @@ struct YawBins {
 void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std::string& pose_csv, const ft::KernelConfig& base,
                   double sigma_px, int every, int offset) {
   DIR* d = opendir(dir.c_str());
-  if (d == nullptr) throw ft::Error(FT_ERR_IO, "cannot open " + dir);
+  if (d == nullptr) throw ft::Error(ft::Status::kIo, "cannot open " + dir);
   std::vector<std::string> names;
   while (dirent* e = readdir(d)) {
     std::string n = e->d_name;

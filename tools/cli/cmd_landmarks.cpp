@@ -198,7 +198,7 @@ int run_landmarks(int argc, char** argv) {
   if (profile_model) detector_options.profile_cascade_path = ft::profile_cascade_path_for(*profile_model);
   if (profile_model && detector_options.profile_cascade_path.empty() &&
       !ft::is_cnn_detector_name(profile_model->detector_cascade))
-    throw ft::Error(FT_ERR_NOT_FOUND, "the profile model's cascade " + profile_model->detector_cascade + " is not installed");
+    throw ft::Error(ft::Status::kNotFound, "the profile model's cascade " + profile_model->detector_cascade + " is not installed");
   ft::FaceDetector detector(detector_options);
   // As in the tracker: the CNN searches for turned heads when the profile model was
   // fitted to its boxes (bench/landmarks/turned_heads.txt, fourth round).
@@ -211,7 +211,7 @@ int run_landmarks(int argc, char** argv) {
   std::FILE* views = nullptr;
   if (args.has("--views")) {
     views = std::fopen(args.get("--views").c_str(), "w");
-    if (views == nullptr) throw ft::Error(FT_ERR_IO, "cannot write " + args.get("--views"));
+    if (views == nullptr) throw ft::Error(ft::Status::kIo, "cannot write " + args.get("--views"));
     std::fprintf(views, hold.enabled() ? "name,view,estimated_yaw_deg,confidence,held\n" : "name,view,estimated_yaw_deg,confidence\n");
   }
   const std::string out = args.get("--out");

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "capi/status_map.h"
 #include "cli/command.h"
 #include "cli/frame_source.h"
 #include "cli/state_csv.h"
@@ -150,7 +151,7 @@ ft_mouse_config mouse_config_from(const ft::cli::Args& args, const std::string& 
 template <typename Call, typename Message>
 void check(Call call, const char* what, Message message) {
   ft_status s = call();
-  if (s != FT_OK) throw ft::Error(s, std::string(what) + ": " + message());
+  if (s != FT_OK) throw ft::Error(ft::core_status(s), std::string(what) + ": " + message());
 }
 
 void print_line(const ft_state& s, const ft_mouse_event& e, bool pose) {

@@ -27,7 +27,7 @@ int run_synth(int argc, char** argv) {
   std::vector<ft::SyntheticFrame> frames = ft::make_synthetic_sequence(basis, spec);
 
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> lm(std::fopen(args.get("--out").c_str(), "w"), std::fclose);
-  if (!lm) throw ft::Error(FT_ERR_IO, "cannot write " + args.get("--out"));
+  if (!lm) throw ft::Error(ft::Status::kIo, "cannot write " + args.get("--out"));
   std::fprintf(lm.get(), "frame,timestamp_us");
   for (int i = 0; i < ft::kLandmarkCount; ++i) std::fprintf(lm.get(), ",x%d,y%d", i, i);
   std::fprintf(lm.get(), "\n");
@@ -39,7 +39,7 @@ int run_synth(int argc, char** argv) {
   }
   if (args.has("--truth")) {
     std::unique_ptr<std::FILE, int (*)(std::FILE*)> t(std::fopen(args.get("--truth").c_str(), "w"), std::fclose);
-    if (!t) throw ft::Error(FT_ERR_IO, "cannot write " + args.get("--truth"));
+    if (!t) throw ft::Error(ft::Status::kIo, "cannot write " + args.get("--truth"));
     std::fprintf(t.get(), "frame,yaw,pitch,roll,tx_mm,ty_mm,tz_mm");
     for (int a = 0; a < FT_AU_COUNT; ++a) std::fprintf(t.get(), ",%s", ft_au_name(a));
     std::fprintf(t.get(), "\n");

@@ -11,6 +11,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "capi/status_map.h"
 #include "capi/handle.h"
 #include "cli/command.h"
 #include "cli/frame_source.h"
@@ -75,7 +76,7 @@ int32_t parse_format(const std::string& f) {
 }
 
 void check(ft_status s, ft_tracker* t, const char* what) {
-  if (s != FT_OK) throw ft::Error(s, std::string(what) + ": " + (t ? ft_tracker_error(t) : ft_last_error()));
+  if (s != FT_OK) throw ft::Error(ft::core_status(s), std::string(what) + ": " + (t ? ft_tracker_error(t) : ft_last_error()));
 }
 
 struct TrackerHandle {
@@ -87,7 +88,7 @@ cv::VideoWriter open_overlay(const std::string& path, double fps, cv::Size size)
   bool avi = path.size() > 4 && path.compare(path.size() - 4, 4, ".avi") == 0;
   int fourcc = avi ? cv::VideoWriter::fourcc('M', 'J', 'P', 'G') : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
   cv::VideoWriter w(path, fourcc, fps > 0 ? fps : 25.0, size);
-  if (!w.isOpened()) throw ft::Error(FT_ERR_IO, "cannot write the overlay video '" + path + "' (try .avi)");
+  if (!w.isOpened()) throw ft::Error(ft::Status::kIo, "cannot write the overlay video '" + path + "' (try .avi)");
   return w;
 }
 
@@ -171,7 +172,7 @@ void print_senders(ft_tracker* t, const std::vector<int32_t>& ids) {
 class BlendshapeCsv {
  public:
   explicit BlendshapeCsv(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "w")) {
-    if (file_ == nullptr) throw ft::Error(FT_ERR_IO, "cannot open '" + path + "' for writing");
+    if (file_ == nullptr) throw ft::Error(ft::Status::kIo, "cannot open '" + path + "' for writing");
     std::fprintf(file_, "frame,valid");
     for (int i = 0; i < FT_BLENDSHAPE_COUNT; ++i) std::fprintf(file_, ",%s", ft_blendshape_name(i));
     std::fprintf(file_, "\n");
@@ -184,7 +185,7 @@ class BlendshapeCsv {
     int ok = std::fprintf(file_, "%llu,%d", static_cast<unsigned long long>(b.frame_index), b.valid);
     for (float v : b.values) ok |= std::fprintf(file_, ",%.4f", static_cast<double>(v));
     ok |= std::fprintf(file_, "\n");
-    if (ok < 0) throw ft::Error(FT_ERR_IO, "cannot write to '" + path_ + "'");
+    if (ok < 0) throw ft::Error(ft::Status::kIo, "cannot write to '" + path_ + "'");
   }
 
  private:

@@ -111,9 +111,9 @@ class VideoFileInput : public FrameInput {
     bool pattern = path.find('%') != std::string::npos;
     struct stat st {};
     if (!pattern && ::stat(path.c_str(), &st) != 0)
-      throw Error(FT_ERR_NOT_FOUND, format("input '%s' does not exist", path.c_str()));
+      throw Error(ft::Status::kNotFound, format("input '%s' does not exist", path.c_str()));
     if (!capture_.open(path) || !capture_.isOpened())
-      throw Error(FT_ERR_IO, format("OpenCV cannot decode '%s' as a video or image sequence", path.c_str()));
+      throw Error(ft::Status::kIo, format("OpenCV cannot decode '%s' as a video or image sequence", path.c_str()));
     fps_ = capture_.get(cv::CAP_PROP_FPS);
     if (!std::isfinite(fps_) || fps_ <= 0.0 || fps_ > 1000.0) fps_ = 0.0;
     count_ = static_cast<int64_t>(capture_.get(cv::CAP_PROP_FRAME_COUNT));

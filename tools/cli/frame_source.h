@@ -11,7 +11,7 @@
 // the stream for a file (at 30 fps if the file gives no rate): a file is
 // filtered at its own frame times, not at the speed it decodes, and every run
 // on it gives the same states;
-// open() throws ft::Error (FT_ERR_NOT_FOUND, FT_ERR_IO, a camera status) with a
+// open() throws ft::Error (Status::kNotFound, Status::kIo, a camera status) with a
 // message naming the source. A camera unplugged mid-stream is re-opened every
 // second (one stderr line when lost, one when back) and next() then goes on with
 // the same index and clock; a signal handler running meanwhile (Ctrl-C) makes

@@ -5,6 +5,7 @@
 #include <exception>
 #include <stdexcept>
 
+#include "capi/status_map.h"
 #include "cli/command.h"
 #include "common/error.h"
 #include "facetrack.h"
@@ -117,7 +118,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "facetrack %s: %s\n", argv[1], e.what());
     return 2;
   } catch (const ft::Error& e) {
-    std::fprintf(stderr, "facetrack %s: %s (%s)\n", argv[1], e.what(), ft_status_string(e.status()));
+    std::fprintf(stderr, "facetrack %s: %s (%s)\n", argv[1], e.what(), ft_status_string(ft::public_status(e.status())));
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "facetrack %s: %s\n", argv[1], e.what());

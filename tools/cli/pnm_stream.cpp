@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "facetrack.h"
 
 namespace ft::cli {
 
@@ -17,7 +18,7 @@ void write_pnm(std::FILE* out, const cv::Mat& image) {
     pixels = image.isContinuous() ? image : image.clone();
   std::fprintf(out, "P%c\n%d %d\n255\n", image.channels() == 3 ? '6' : '5', image.cols, image.rows);
   size_t bytes = pixels.total() * pixels.elemSize();
-  if (std::fwrite(pixels.data, 1, bytes, out) != bytes) throw Error(FT_ERR_IO, "write to the output stream failed");
+  if (std::fwrite(pixels.data, 1, bytes, out) != bytes) throw Error(ft::Status::kIo, "write to the output stream failed");
 }
 
 namespace {
@@ -46,14 +47,14 @@ bool read_pnm(std::FILE* in, cv::Mat& image) {
   if (p == EOF) return false;
   int kind = std::fgetc(in);
   if (p != 'P' || (kind != '5' && kind != '6'))
-    throw Error(FT_ERR_IO, "input is not a binary PPM/PGM stream (expected P6 or P5)");
+    throw Error(ft::Status::kIo, "input is not a binary PPM/PGM stream (expected P6 or P5)");
   int width = read_header_int(in), height = read_header_int(in), maxval = read_header_int(in);
   if (width <= 0 || height <= 0 || width > FT_MAX_DIMENSION || height > FT_MAX_DIMENSION || maxval != 255)
-    throw Error(FT_ERR_IO, format("bad PNM header (%d x %d, maxval %d): need 8-bit images up to %d pixels",
+    throw Error(ft::Status::kIo, format("bad PNM header (%d x %d, maxval %d): need 8-bit images up to %d pixels",
                                   width, height, maxval, FT_MAX_DIMENSION));
   cv::Mat pixels(height, width, kind == '6' ? CV_8UC3 : CV_8UC1);
   size_t bytes = pixels.total() * pixels.elemSize();
-  if (std::fread(pixels.data, 1, bytes, in) != bytes) throw Error(FT_ERR_IO, "truncated frame in the PNM stream");
+  if (std::fread(pixels.data, 1, bytes, in) != bytes) throw Error(ft::Status::kIo, "truncated frame in the PNM stream");
   if (kind == '6')
     cv::cvtColor(pixels, image, cv::COLOR_RGB2BGR);
   else

@@ -5,7 +5,7 @@
 // lines and ffmpeg speaks it too (-f image2pipe -c:v ppm). Frames are simply
 // concatenated, each with its own "P6\n<w> <h>\n255\n" header.
 // Promises: read_pnm returns false at a clean end of stream and throws ft::Error
-// (FT_ERR_IO) on a truncated or malformed frame. Pixels are converted between
+// (Status::kIo) on a truncated or malformed frame. Pixels are converted between
 // PNM's RGB order and OpenCV's BGR.
 // Thread safety: one thread per stream.
 #pragma once

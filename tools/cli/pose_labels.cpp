@@ -31,14 +31,14 @@ PoseConvention pose_convention_from(const std::string& name) {
 
 std::vector<PoseLabel> read_pose_labels(const std::string& csv_path) {
   std::ifstream in(csv_path);
-  if (!in) throw Error(FT_ERR_IO, format("%s: cannot read", csv_path.c_str()));
+  if (!in) throw Error(ft::Status::kIo, format("%s: cannot read", csv_path.c_str()));
   std::string line;
   std::getline(in, line);
   if (!line.empty() && line.back() == '\r') line.pop_back();
   const std::vector<std::string> header = split_cells(line);
   const size_t columns = 4 + 3 * 68;
   if (header.size() != columns || header[0] != "name" || header[1] != "yaw_deg")
-    throw Error(FT_ERR_BAD_MODEL, format("%s: header must be name,yaw_deg,pitch_deg,roll_deg,x0,y0,z0,...,z67",
+    throw Error(ft::Status::kBadModel, format("%s: header must be name,yaw_deg,pitch_deg,roll_deg,x0,y0,z0,...,z67",
                                          csv_path.c_str()));
   std::vector<PoseLabel> labels;
   for (size_t line_no = 2; std::getline(in, line); ++line_no) {
@@ -46,14 +46,14 @@ std::vector<PoseLabel> read_pose_labels(const std::string& csv_path) {
     if (line.empty()) continue;
     const std::vector<std::string> cells = split_cells(line);
     if (cells.size() != columns)
-      throw Error(FT_ERR_BAD_MODEL, format("%s:%zu: %zu columns, expected %zu", csv_path.c_str(), line_no,
+      throw Error(ft::Status::kBadModel, format("%s:%zu: %zu columns, expected %zu", csv_path.c_str(), line_no,
                                            cells.size(), columns));
     std::vector<double> v(columns);
     for (size_t c = 1; c < columns; ++c) {
       char* end = nullptr;
       v[c] = std::strtod(cells[c].c_str(), &end);
       if (cells[c].empty() || *end != '\0' || !std::isfinite(v[c]))
-        throw Error(FT_ERR_BAD_MODEL, format("%s:%zu: column %s: '%s' is not a number", csv_path.c_str(), line_no,
+        throw Error(ft::Status::kBadModel, format("%s:%zu: column %s: '%s' is not a number", csv_path.c_str(), line_no,
                                              header[c].c_str(), cells[c].c_str()));
     }
     PoseLabel label;

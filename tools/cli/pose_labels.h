@@ -12,7 +12,7 @@
 //     and the Euler order differs (pitch outermost);
 //   kFacetrack: R = Ry(yaw) Rx(-pitch) Rz(roll), facetrack.h's own angles.
 // Promises: read_pose_labels() accepts LF and CRLF files and throws ft::Error
-// (FT_ERR_IO, FT_ERR_BAD_MODEL) naming the line and column of a bad cell.
+// (Status::kIo, Status::kBadModel) naming the line and column of a bad cell.
 // Thread safety: pure functions.
 #pragma once
 

@@ -25,9 +25,9 @@ StateCsvWriter::StateCsvWriter(const std::string& path) : path_(path) {
     owns_file_ = true;
   }
   if (file_ == nullptr)
-    throw Error(FT_ERR_IO, format("cannot open '%s' for writing: %s", path.c_str(), std::strerror(errno)));
+    throw Error(ft::Status::kIo, format("cannot open '%s' for writing: %s", path.c_str(), std::strerror(errno)));
   if (std::fprintf(file_, "%s\n", header().c_str()) < 0)
-    throw Error(FT_ERR_IO, format("cannot write to '%s'", path_.c_str()));
+    throw Error(ft::Status::kIo, format("cannot write to '%s'", path_.c_str()));
 }
 
 StateCsvWriter::~StateCsvWriter() {
@@ -53,11 +53,11 @@ void StateCsvWriter::write(const ft_state& s) {
   for (float v : s.quaternion) ok |= std::fprintf(f, ",%.6f", static_cast<double>(v));
   for (float v : s.au_std) ok |= std::fprintf(f, ",%.4f", static_cast<double>(v));
   ok |= std::fprintf(f, ",%d,%lld\n", s.detected, static_cast<long long>(s.latency_us));
-  if (ok < 0) throw Error(FT_ERR_IO, format("cannot write to '%s'", path_.c_str()));
+  if (ok < 0) throw Error(ft::Status::kIo, format("cannot write to '%s'", path_.c_str()));
 }
 
 void StateCsvWriter::flush() {
-  if (std::fflush(file_) != 0) throw Error(FT_ERR_IO, format("cannot write to '%s'", path_.c_str()));
+  if (std::fflush(file_) != 0) throw Error(ft::Status::kIo, format("cannot write to '%s'", path_.c_str()));
 }
 
 }  // namespace ft::cli

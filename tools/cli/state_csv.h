@@ -8,7 +8,7 @@
 //   then appended: timestamp_us,confidence,shape_registered,tx_std_mm,ty_std_mm,
 //   tz_std_mm,qw,qx,qy,qz,<one <au>_std column per AU>,detected,latency_us
 // Angles in degrees, lengths in mm, as in ft_state. `tracking` is the ft_tracking value.
-// Requires: a writable path. Promises: throws ft::Error(FT_ERR_IO) naming the path
+// Requires: a writable path. Promises: throws ft::Error(ft::Status::kIo) naming the path
 // when it cannot open or write; every row is complete when write() returns.
 // Thread safety: one thread per writer.
 #pragma once

@@ -20,14 +20,14 @@ std::vector<std::string> split_cells(const std::string& line) {
 }
 
 StateCsvReader::StateCsvReader(const std::string& path) : path_(path), in_(path) {
-  if (!in_) throw Error(FT_ERR_IO, format("cannot read the states file '%s'", path.c_str()));
+  if (!in_) throw Error(ft::Status::kIo, format("cannot read the states file '%s'", path.c_str()));
   std::string header;
   std::getline(in_, header);
   std::vector<std::string> names = split_cells(header);
   for (size_t i = 0; i < names.size(); ++i) columns_[names[i]] = i;
   for (const char* required : {"frame", "yaw", "pitch", "roll"})
     if (columns_.count(required) == 0)
-      throw Error(FT_ERR_INVALID_ARGUMENT,
+      throw Error(ft::Status::kInvalidArgument,
                   format("%s: no '%s' column: not a STATES.csv file", path.c_str(), required));
 }
 
@@ -39,7 +39,7 @@ float StateCsvReader::number(const std::vector<std::string>& cells, const std::s
   char* end = nullptr;
   float v = std::strtof(cell.c_str(), &end);
   if (end == cell.c_str() || *end != '\0' || !std::isfinite(v))
-    throw Error(FT_ERR_INVALID_ARGUMENT, format("%s line %zu, column %s: '%s' is not a number", path_.c_str(),
+    throw Error(ft::Status::kInvalidArgument, format("%s line %zu, column %s: '%s' is not a number", path_.c_str(),
                                                 line_no_, column.c_str(), cell.c_str()));
   return v;
 }

@@ -9,8 +9,8 @@
 // TRUTH.csv of `facetrack synth`), without confidence a tracked row counts as
 // confident, without qw..qz a tracked row counts as having a pose (qw = 1: its
 // yaw/pitch/roll are given), and the rest stays zero.
-// Requires: a readable path. Promises: throws ft::Error(FT_ERR_IO) naming the
-// path when it cannot open it, and FT_ERR_INVALID_ARGUMENT naming the line and
+// Requires: a readable path. Promises: throws ft::Error(ft::Status::kIo) naming the
+// path when it cannot open it, and Status::kInvalidArgument naming the line and
 // column for a malformed cell. Thread safety: one thread per reader.
 #pragma once
 
