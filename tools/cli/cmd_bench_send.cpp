@@ -15,7 +15,7 @@
 #include <thread>
 #include <vector>
 
-#include "capi/status_map.h"
+#include "cli/capi_check.h"
 #include "cli/command.h"
 #include "cli/cpu_clock.h"
 #include "common/error.h"
@@ -23,6 +23,8 @@
 #include "landmarks/pts_io.h"
 
 namespace {
+
+using ft::cli::check_call;
 
 constexpr const char* kUsage =
     "usage: facetrack bench-send [--face PTS] [--frames N] [--rounds R] [--soak-frames M] [--away-every K]\n"
@@ -37,9 +39,6 @@ constexpr const char* kUsage =
 
 using ft::cli::thread_cpu_ms;
 
-void check(ft_status s, ft_tracker* t, const char* what) {
-  if (s != FT_OK) throw ft::Error(ft::core_status(s), std::string(what) + ": " + (t ? ft_tracker_error(t) : ft_last_error()));
-}
 
 // A UDP port on 127.0.0.1 that a thread empties; close() makes it absent, open() brings it back.
 class Receiver {
@@ -114,7 +113,7 @@ class MovingFace {
 
 struct TrackerHandle {
   ft_tracker* t = nullptr;
-  TrackerHandle() { check(ft_create(nullptr, &t), nullptr, "creating a tracker"); }
+  TrackerHandle() { check_call(ft_create(nullptr, &t), nullptr, "creating a tracker"); }
   ~TrackerHandle() { ft_destroy(t); }
 };
 
@@ -124,7 +123,7 @@ int32_t add_sender(ft_tracker* t, const std::string& url, float rate) {
   c.url = url.c_str();
   c.max_rate_hz = rate;
   int32_t id = 0;
-  check(ft_sender_add(t, &c, &id), t, url.c_str());
+  check_call(ft_sender_add(t, &c, &id), t, url.c_str());
   return id;
 }
 
@@ -136,10 +135,10 @@ double round_cpu_ms(bool with_senders, long frames, MovingFace& face, Receiver& 
     add_sender(tr.t, "osf://127.0.0.1:" + port, 0);
     add_sender(tr.t, "opentrack://127.0.0.1:" + port, 0);
   }
-  for (uint64_t n = 1; n <= 60; ++n) check(ft_push_landmarks(tr.t, &face.frame(n)), tr.t, "warm-up");
+  for (uint64_t n = 1; n <= 60; ++n) check_call(ft_push_landmarks(tr.t, &face.frame(n)), tr.t, "warm-up");
   double start = thread_cpu_ms();
   for (long n = 0; n < frames; ++n)
-    check(ft_push_landmarks(tr.t, &face.frame(static_cast<uint64_t>(61 + n))), tr.t, "pushing");
+    check_call(ft_push_landmarks(tr.t, &face.frame(static_cast<uint64_t>(61 + n))), tr.t, "pushing");
   return (thread_cpu_ms() - start) / static_cast<double>(frames);
 }
 
@@ -172,7 +171,7 @@ int run_soak(MovingFace& face, long frames, long away_every) {
   auto info = [&] {
     ft_sender_info i;
     i.struct_size = sizeof(i);
-    check(ft_sender_get_info(tr.t, id, &i), tr.t, "sender info");
+    check_call(ft_sender_get_info(tr.t, id, &i), tr.t, "sender info");
     return i;
   };
   uint64_t errors_when_away = 0, errors_mark = 0;
@@ -199,7 +198,7 @@ int run_soak(MovingFace& face, long frames, long away_every) {
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ft_stats st;
   st.struct_size = sizeof(st);
-  check(ft_get_stats(tr.t, &st), tr.t, "stats");
+  check_call(ft_get_stats(tr.t, &st), tr.t, "stats");
   ft_sender_info i = info();
   std::printf("soak: %llu frames processed, sender: %llu frames sent, %llu datagrams, %llu skipped, %llu replaced, "
               "%llu send errors (%llu while the receiver was away), %llu of %llu present periods received "

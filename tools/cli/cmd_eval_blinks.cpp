@@ -21,7 +21,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "capi/status_map.h"
+#include "cli/capi_check.h"
 #include "cli/command.h"
 #include "cli/frame_source.h"
 #include "common/error.h"
@@ -33,6 +33,8 @@
 #include "kernel/projection.h"
 
 namespace {
+
+using ft::cli::check_call;
 
 constexpr const char* kUsage =
     "usage: facetrack eval-blinks DIR [--threshold T] [--folds K] [--score closure|ratio] [--views 1|2]\n"
@@ -119,9 +121,6 @@ std::vector<cv::Mat> decode_all(const fs::path& avi) {
   return frames;
 }
 
-void check(ft_status s, ft_tracker* t, const char* what) {
-  if (s != FT_OK) throw ft::Error(ft::core_status(s), std::string(what) + ": " + (t ? ft_tracker_error(t) : ft_last_error()));
-}
 
 double eye_ratio_score(const ft_state& s, int eye) {
   // 1 - the eye aspect ratio of the published landmarks (eye 0 = 42-47).
@@ -155,7 +154,7 @@ Clip load_and_track(const fs::path& labels_path, const ft_config& config, bool r
   const int c_visible[2] = {column(lh, "right_visible", labels_path), column(lh, "left_visible", labels_path)};
 
   ft_tracker* tracker = nullptr;
-  check(ft_create(&config, &tracker), nullptr, "creating the tracker");
+  check_call(ft_create(&config, &tracker), nullptr, "creating the tracker");
   std::unique_ptr<ft_tracker, void (*)(ft_tracker*)> guard(tracker, ft_destroy);
   for (const auto& r : rows) {
     Frame f;
@@ -171,10 +170,10 @@ Clip load_and_track(const fs::path& labels_path, const ft_config& config, bool r
     const cv::Mat& bgr = video[static_cast<size_t>(it->second)];
     const ft_frame frame =
         ft::cli::frame_view(bgr, FT_PIXEL_BGR24, (static_cast<int64_t>(clip.frames.size()) + 1) * kFrameUs);
-    check(ft_push_frame(tracker, &frame), tracker, "processing a frame");
+    check_call(ft_push_frame(tracker, &frame), tracker, "processing a frame");
     ft_state s;
     s.struct_size = sizeof(s);
-    check(ft_get_state(tracker, &s), tracker, "reading the state");
+    check_call(ft_get_state(tracker, &s), tracker, "reading the state");
     f.tracked = s.tracking == FT_TRACKING_TRACKING;
     const int au[2] = {FT_AU_LEFT_EYE_CLOSED, FT_AU_RIGHT_EYE_CLOSED};
     for (int e = 0; e < 2; ++e) {

@@ -11,7 +11,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "capi/status_map.h"
+#include "cli/capi_check.h"
 #include "capi/handle.h"
 #include "cli/command.h"
 #include "cli/frame_source.h"
@@ -22,6 +22,8 @@
 #include "facetrack.h"
 
 namespace {
+
+using ft::cli::check_call;
 
 constexpr const char* kUsage =
     "usage: facetrack track SOURCE [--csv out.csv] [--overlay out.mp4] [--max-frames N] [--focal F]\n"
@@ -75,9 +77,6 @@ int32_t parse_format(const std::string& f) {
   throw ft::cli::UsageError("--format must be any, yuyv or mjpeg");
 }
 
-void check(ft_status s, ft_tracker* t, const char* what) {
-  if (s != FT_OK) throw ft::Error(ft::core_status(s), std::string(what) + ": " + (t ? ft_tracker_error(t) : ft_last_error()));
-}
 
 struct TrackerHandle {
   ft_tracker* t = nullptr;
@@ -135,10 +134,10 @@ std::vector<int32_t> add_senders(ft_tracker* t, const ft::cli::Args& args) {
     sc.url = url.c_str();
     sc.max_rate_hz = static_cast<float>(rate);
     int32_t id = 0;
-    check(ft_sender_add(t, &sc, &id), t, ("--send " + url).c_str());
+    check_call(ft_sender_add(t, &sc, &id), t, ("--send " + url).c_str());
     ft_sender_info info;
     info.struct_size = sizeof(info);
-    check(ft_sender_get_info(t, id, &info), t, "reading a sender");
+    check_call(ft_sender_get_info(t, id, &info), t, "reading a sender");
     std::printf("sending: %s -> %s\n", url.c_str(), info.address);
     ids.push_back(id);
   }
@@ -181,7 +180,7 @@ class BlendshapeCsv {
   void write(ft_tracker* t) {
     ft_blendshapes b;
     b.struct_size = sizeof(b);
-    check(ft_get_blendshapes(t, &b), t, "reading the blendshapes");
+    check_call(ft_get_blendshapes(t, &b), t, "reading the blendshapes");
     int ok = std::fprintf(file_, "%llu,%d", static_cast<unsigned long long>(b.frame_index), b.valid);
     for (float v : b.values) ok |= std::fprintf(file_, ",%.4f", static_cast<double>(v));
     ok |= std::fprintf(file_, "\n");
@@ -229,7 +228,7 @@ int run_track(int argc, char** argv) {
   if (!face_model.empty()) config.face_model_path = face_model.c_str();
   if (!detector.empty()) config.detector_path = detector.c_str();
   TrackerHandle tracker;
-  check(ft_create(&config, &tracker.t), nullptr, "creating the tracker");
+  check_call(ft_create(&config, &tracker.t), nullptr, "creating the tracker");
 
   std::vector<int32_t> senders = add_senders(tracker.t, args);
   std::unique_ptr<BlendshapeCsv> blendshape_csv;
@@ -247,14 +246,14 @@ int run_track(int argc, char** argv) {
   g_interrupted = 0;
   auto previous_handler = std::signal(SIGINT, on_interrupt);
   while (!g_interrupted && (max_frames < 0 || static_cast<long>(totals.frames) < max_frames) && input->next(in)) {
-    if (in.after_outage) check(ft_reset(tracker.t), tracker.t, "resetting the tracker after the camera came back");
-    check(ft_push_frame(tracker.t, &in.frame), tracker.t, "processing a frame");
+    if (in.after_outage) check_call(ft_reset(tracker.t), tracker.t, "resetting the tracker after the camera came back");
+    check_call(ft_push_frame(tracker.t, &in.frame), tracker.t, "processing a frame");
     ft_state s;
     s.struct_size = sizeof(s);
     ft_stats st;
     st.struct_size = sizeof(st);
-    check(ft_get_state(tracker.t, &s), tracker.t, "reading the state");
-    check(ft_get_stats(tracker.t, &st), tracker.t, "reading the stats");
+    check_call(ft_get_state(tracker.t, &s), tracker.t, "reading the state");
+    check_call(ft_get_stats(tracker.t, &st), tracker.t, "reading the stats");
     // Capture to state, measured here: the tracker's own figure is against the
     // frame's timestamp, which for a file is its time in the video.
     s.latency_us = ft::steady_clock_us() - in.capture_us;
