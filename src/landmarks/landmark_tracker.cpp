@@ -244,9 +244,9 @@ FitResult fit_box_in_view(const ViewRegressors& regressors, FaceView view, const
 
 DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
                          float min_confidence, const BoxFitMode& mode, DetectionFit tally) {
-  const float confirm_at = mode.cnn_refine_confirm == 2   ? min_confidence
-                           : mode.cnn_refine_confirm == 1 ? kKeepConfidenceShare * min_confidence
-                                                          : -1.0f;
+  const float confirm_at = mode.cnn_refine_confirm == RefineConfirm::kAtMinConfidence ? min_confidence
+                           : mode.cnn_refine_confirm == RefineConfirm::kAtKeepShare    ? kKeepConfidenceShare * min_confidence
+                                                                                         : -1.0f;
   auto fit_side = [&](FaceView view) {
     return refined_until_accepted(regressors, view, gray, fit_box_in_view(regressors, view, gray, points_box, mode),
                                   min_confidence, mode.cnn_refine_passes, confirm_at);

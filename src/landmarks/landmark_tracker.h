@@ -163,6 +163,11 @@ constexpr int kMaxDetectionCandidates = 3;
 // 60 degrees and keeps the other figures (sixth round; 0 holds fewer faces).
 constexpr float kCnnSideMargin = 0.1f;
 
+// The confirming pass of BoxFitMode::cnn_refine_confirm: none; at
+// kKeepConfidenceShare x min_confidence (what tracking mode needs on the next
+// frame); at min_confidence (the detection test twice running).
+enum class RefineConfirm { kNone, kAtKeepShare, kAtMinConfidence };
+
 struct BoxFitMode {
   int lead_stages = kDetectionLeadStages;
   bool model_lead = true;
@@ -174,10 +179,9 @@ struct BoxFitMode {
   int cnn_refine_passes = 0;
   bool cnn_refine_frontal = false;
   // A fit only those passes brought to the confidence test counts only if one
-  // more tracking pass keeps it: 1, at kKeepConfidenceShare x min_confidence (what
-  // tracking mode needs); 2, at min_confidence (the detection test twice). A false
-  // fit on a background reaches the test at one pass and falls at the next.
-  int cnn_refine_confirm = 0;
+  // more tracking pass keeps it (RefineConfirm): a false fit on a background
+  // reaches the test at one pass and falls at the next.
+  RefineConfirm cnn_refine_confirm = RefineConfirm::kNone;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;

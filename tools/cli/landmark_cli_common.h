@@ -107,7 +107,8 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   if (args.has("--cnn-refine-frontal")) mode.cnn_refine_frontal = args.get_int("--cnn-refine-frontal", 0) != 0;
   const long confirm = args.get_int("--cnn-refine-confirm", 0);
   if (confirm < 0 || confirm > 2) throw UsageError("--cnn-refine-confirm takes 0, 1 or 2");
-  mode.cnn_refine_confirm = static_cast<int>(confirm);
+  constexpr RefineConfirm kConfirms[] = {RefineConfirm::kNone, RefineConfirm::kAtKeepShare, RefineConfirm::kAtMinConfidence};
+  mode.cnn_refine_confirm = kConfirms[confirm];
   return mode;
 }
 
