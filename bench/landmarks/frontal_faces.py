@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""The training faces of a frontal model that also learns from AFLW2000 faces.
+
+usage: bench/landmarks/frontal_faces.py OUT_DIR --w300 DIR --aflw DIR [--max-yaw DEG]
+                                        [--folds K --exclude-fold J]
+
+Links every 300-W face of --w300 under its own name, then adds the AFLW2000 faces of
+--aflw whose three angles (labels.csv) are within +-99 degrees and whose |yaw| is at most
+--max-yaw (default 45), with their hand-annotated points, as zz_aflw_NAME: the prefix
+sorts them after every 300-W name, so the trainer's held-out tenth of the 300-W faces
+(every 10th face by name) is the same 202 faces as the shipped model's. The trainer
+mirrors every face itself. --folds K --exclude-fold J leaves out AFLW fold J (face i of
+the name-sorted list is in fold i % K, as bench/landmarks/aflw_yaw.py counts them).
+"""
+import argparse
+import csv
+import sys
+from pathlib import Path
+
+from profile_faces import put
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("out")
+    ap.add_argument("--w300", required=True)
+    ap.add_argument("--aflw", required=True)
+    ap.add_argument("--max-yaw", type=float, default=45.0)
+    ap.add_argument("--folds", type=int, default=1)
+    ap.add_argument("--exclude-fold", type=int, default=-1)
+    args = ap.parse_args()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    w300 = Path(args.w300)
+    kept_w300 = 0
+    for pts in sorted(w300.glob("*.pts")):
+        image = next((p for p in (pts.with_suffix(".jpg"), pts.with_suffix(".png")) if p.exists()), None)
+        if image is not None:
+            put(out, pts.stem, image, pts, False)
+            kept_w300 += 1
+    aflw = Path(args.aflw)
+    with open(aflw / "labels.csv") as f:
+        angles = {r["name"]: [float(r[k]) for k in ("yaw_deg", "pitch_deg", "roll_deg")] for r in csv.DictReader(f)}
+    kept_aflw = 0
+    for i, n in enumerate(sorted(p.stem for p in aflw.glob("*.pts"))):
+        if args.folds > 1 and i % args.folds == args.exclude_fold:
+            continue
+        a = angles.get(n)
+        if a is None or any(abs(v) > 99.0 for v in a) or abs(a[0]) > args.max_yaw:
+            continue
+        put(out, "zz_aflw_" + n, aflw / f"{n}.jpg", aflw / f"{n}.pts", False)
+        kept_aflw += 1
+    print(f"{out}: {kept_w300} 300-W faces, {kept_aflw} AFLW faces", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
