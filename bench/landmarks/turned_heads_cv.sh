@@ -17,6 +17,8 @@
 #   X3, X3F (ninth round): Q0 with --cnn-refine 3 (profile sides) / and --cnn-refine-frontal 1.
 #   Y3 (tenth round): X3 with --track-refine 3 (the passes in tracking mode too: HOLD only).
 #   Z3 (eleventh round): Y3 with --cnn-refine-confirm 1; Z3m (twelfth): with --cnn-refine-confirm 2.
+#   F45 (thirteenth round): Q0's search with FRONTAL=PREFIX set: fold J's faces fitted by the frontal
+#   model PREFIXJ.ftlm (trained without fold J) instead of the shipped one.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
@@ -63,6 +65,7 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     Y3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --track-refine 3" ;;  # tenth round
     Z3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3" ;;  # eleventh round
     Z3m) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3" ;;  # twelfth round
+    F45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0" ;;  # thirteenth round (FRONTAL)
     V*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
   esac
 }
@@ -73,13 +76,15 @@ for c in $CANDIDATES; do
     out="$WORK/pred_${c}_fold$j"; rm -rf "$out"
     # shellcheck disable=SC2046
     hold=""; [ -n "${HOLD:-}" ] && hold="--hold $HOLD"
+    frontal=""; [ -n "${FRONTAL:-}" ] && frontal="--model ${FRONTAL}$j.ftlm"
     # shellcheck disable=SC2046,SC2086
-    nice "$FT" landmarks --out "$out" --profile-model "$WORK/fold$j.ftlm" $(args_of $c) $hold "$WORK/dev_fold$j" 2> "$out.log" || true
+    nice "$FT" landmarks --out "$out" --profile-model "$WORK/fold$j.ftlm" $frontal $(args_of $c) $hold "$WORK/dev_fold$j" 2> "$out.log" || true
     grep "^held" "$out.log" | sed "s/^/fold $j: /" || true
     find "$out" -name '*.pts' -exec mv {} "$pooled/" \;
     bg="$WORK/bg_${c}_fold$j"; rm -rf "$bg"
     # shellcheck disable=SC2046
-    nice "$FT" landmarks --out "$bg" --profile-model "$WORK/fold$j.ftlm" $(args_of $c) "$WORK/background" 2> /dev/null || true
+    # shellcheck disable=SC2086
+    nice "$FT" landmarks --out "$bg" --profile-model "$WORK/fold$j.ftlm" $frontal $(args_of $c) "$WORK/background" 2> /dev/null || true
     crops=$((crops + $(find "$bg" -name '*.pts' | wc -l)))
   done
   echo "## candidate $c: facetrack landmarks $(args_of $c) (pooled held-out faces of both folds)"

@@ -6,6 +6,7 @@
 #   images are its background crops less bench/detect/background_crops_with_faces.txt);
 #   KEEP: the tracking-mode least confidence (default: the tracker's, 0.6 x min_confidence);
 #   REFIT 0|1: the detection-mode refit of a refused tracking fit (default 1, the tracker's).
+#   FRONTAL=PREFIX: fold J's frontal model is PREFIXJ.ftlm (turned_heads.txt, thirteenth round).
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; ARGS=${3:?LANDMARKS_ARGS}
 keep=""; [ -n "${4:-}" ] && keep="--keep-confidence $4"
@@ -19,7 +20,8 @@ if [ ! -d "$FREE" ]; then
   done
 fi
 for j in 0 1; do
+  frontal=""; [ -n "${FRONTAL:-}" ] && frontal="--model ${FRONTAL}$j.ftlm"
   # shellcheck disable=SC2086
-  "$BUILD/tools/facetrack" landmarks --out "$WORK/hold_out$j" --profile-model "$WORK/fold$j.ftlm" $ARGS --hold 10 \
+  "$BUILD/tools/facetrack" landmarks --out "$WORK/hold_out$j" --profile-model "$WORK/fold$j.ftlm" $frontal $ARGS --hold 10 \
     --refit "${5:-1}" $keep --lose-on "$FREE" "$WORK/dev_fold$j" 2>&1 | grep "^held\|kept" | sed "s/^/fold $j: /"
 done
