@@ -19,6 +19,7 @@
 #   Z3 (eleventh round): Y3 with --cnn-refine-confirm 1; Z3m (twelfth): with --cnn-refine-confirm 2.
 #   F45 (thirteenth round): Q0's search with FRONTAL=PREFIX set: fold J's faces fitted by the frontal
 #   model PREFIXJ.ftlm (trained without fold J) instead of the shipped one.
+#   R30, R45 (fourteenth round): Q0 with --cnn-roll 30 / 45.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
@@ -65,6 +66,8 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     Y3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --track-refine 3" ;;  # tenth round
     Z3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3" ;;  # eleventh round
     Z3m) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3" ;;  # twelfth round
+    R30) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30" ;;  # fourteenth round
+    R45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 45" ;;
     F45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0" ;;  # thirteenth round (FRONTAL)
     V*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
   esac

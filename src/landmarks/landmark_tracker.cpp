@@ -148,16 +148,20 @@ std::string profile_cascade_path_for(const SdmModel& profile) {
   return cascade_path_for(profile.detector_cascade);
 }
 
-Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face) {
-  Shape s = shape_in_box(box_shape, face.box);
-  if (face.roll_rad == 0.0f) return s;
-  const cv::Point2f centre(face.box.x + 0.5f * face.box.width, face.box.y + 0.5f * face.box.height);
-  const float c = std::cos(face.roll_rad), sn = std::sin(face.roll_rad);
-  for (auto& p : s) {
+Shape rolled_in_box(const Shape& s, const cv::Rect2f& box, float roll_rad) {
+  if (roll_rad == 0.0f) return s;
+  const cv::Point2f centre(box.x + 0.5f * box.width, box.y + 0.5f * box.height);
+  const float c = std::cos(roll_rad), sn = std::sin(roll_rad);
+  Shape out = s;
+  for (auto& p : out) {
     const cv::Point2f q = p - centre;
     p = centre + cv::Point2f(c * q.x - sn * q.y, sn * q.x + c * q.y);
   }
-  return s;
+  return out;
+}
+
+Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face) {
+  return rolled_in_box(shape_in_box(box_shape, face.box), face.box, face.roll_rad);
 }
 
 DetectionFit fit_first_accepted(const ViewRegressors& regressors, const cv::Mat& gray,
@@ -230,28 +234,33 @@ DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegress
 namespace {
 
 // A model whose box mapping was fitted to the CNN's boxes starts from it as
-// from its own detector's box; any other from the box as the points' box.
-Shape start_for_cnn_box(const ViewRegressors& regressors, FaceView view, const cv::Rect2f& box) {
+// from its own detector's box; any other from the box as the points' box. The
+// start is turned by roll_rad about the box's centre (the CNN's box has no roll).
+Shape start_for_cnn_box(const ViewRegressors& regressors, FaceView view, const cv::Rect2f& box, float roll_rad) {
   if (is_cnn_detector_name(regressors.of(view).model().detector_cascade))
-    return start_for_box(regressors, FaceBox{box, 0.0f, view});
-  return start_for_points_box(regressors, view, box);
+    return start_for_box(regressors, FaceBox{box, roll_rad, view});
+  return rolled_in_box(start_for_points_box(regressors, view, box), box, roll_rad);
 }
 
 FitResult fit_box_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray,
-                          const cv::Rect2f& points_box, const BoxFitMode& mode) {
-  return fit_restarted_in_view(regressors, view, gray, start_for_cnn_box(regressors, view, points_box), mode);
+                          const cv::Rect2f& points_box, const BoxFitMode& mode, float roll_rad) {
+  return fit_restarted_in_view(regressors, view, gray, start_for_cnn_box(regressors, view, points_box, roll_rad),
+                               mode);
 }
 
-DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
-                         float min_confidence, const BoxFitMode& mode, DetectionFit tally) {
+// One CNN box's fits from starts turned by roll_rad: the frontal model's, then
+// (if it is refused) the two profile sides' by the side rule.
+DetectionFit fit_cnn_box_at_roll(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
+                                 float min_confidence, const BoxFitMode& mode, float roll_rad, DetectionFit tally) {
   const float confirm_at = mode.cnn_refine_confirm == RefineConfirm::kAtMinConfidence ? min_confidence
                            : mode.cnn_refine_confirm == RefineConfirm::kAtKeepShare    ? kKeepConfidenceShare * min_confidence
                                                                                          : -1.0f;
   auto fit_side = [&](FaceView view) {
-    return refined_until_accepted(regressors, view, gray, fit_box_in_view(regressors, view, gray, points_box, mode),
-                                  min_confidence, mode.cnn_refine_passes, confirm_at);
+    return refined_until_accepted(regressors, view, gray,
+                                  fit_box_in_view(regressors, view, gray, points_box, mode, roll_rad), min_confidence,
+                                  mode.cnn_refine_passes, confirm_at);
   };
-  FitResult frontal = fit_box_in_view(regressors, FaceView::kFrontal, gray, points_box, mode);
+  FitResult frontal = fit_box_in_view(regressors, FaceView::kFrontal, gray, points_box, mode, roll_rad);
   if (mode.cnn_refine_frontal)
     frontal = refined_until_accepted(regressors, FaceView::kFrontal, gray, frontal, min_confidence,
                                      mode.cnn_refine_passes, confirm_at);
@@ -268,6 +277,21 @@ DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, 
   if (best) {
     tally.accepted = best->fit;
     tally.view = best->view;
+  }
+  return tally;
+}
+
+// A CNN box fitted upright, then (if every fit is refused and mode.cnn_roll_rad
+// is set) from starts turned each way by it: the cascade follows a start's roll,
+// and a tilted head is where the upright start most often fails
+// (bench/landmarks/turned_heads.txt, fourteenth round).
+DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
+                         float min_confidence, const BoxFitMode& mode, DetectionFit tally) {
+  tally = fit_cnn_box_at_roll(regressors, gray, points_box, min_confidence, mode, 0.0f, tally);
+  if (tally.accepted || mode.cnn_roll_rad == 0.0f) return tally;
+  for (const float roll : {mode.cnn_roll_rad, -mode.cnn_roll_rad}) {
+    tally = fit_cnn_box_at_roll(regressors, gray, points_box, min_confidence, mode, roll, tally);
+    if (tally.accepted) return tally;
   }
   return tally;
 }

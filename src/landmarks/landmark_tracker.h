@@ -134,6 +134,8 @@ constexpr int kSearchRollCount = static_cast<int>(std::size(kSearchRolls));
 // The start shape for a detector box: the learned box -> shape mapping, turned
 // by the box's roll about its centre.
 Shape shape_in_face_box(const Shape& box_shape, const FaceBox& face);
+// s turned by roll_rad about box's centre.
+Shape rolled_in_box(const Shape& s, const cv::Rect2f& box, float roll_rad);
 
 // Detection mode, shared by the tracker and the landmark commands: fits the
 // detector's boxes in order (largest first, at most max_candidates) and keeps
@@ -182,6 +184,9 @@ struct BoxFitMode {
   // more tracking pass keeps it (RefineConfirm): a false fit on a background
   // reaches the test at one pass and falls at the next.
   RefineConfirm cnn_refine_confirm = RefineConfirm::kNone;
+  // detect_cnn_and_fit: a CNN box none of whose upright fits is accepted is
+  // fitted again from starts turned by +cnn_roll_rad, then -cnn_roll_rad; 0: not.
+  float cnn_roll_rad = 0.0f;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;

@@ -54,6 +54,8 @@ constexpr const char* kUsage =
     "  model's fit of the box too; turned_heads.txt, ninth round); --cnn-refine-confirm 1|2: such a\n"
     "  fit counts only if one more tracking pass keeps it (1: at the tracking mode's keep share,\n"
     "  eleventh round; 2: at the confidence test itself, twelfth round).\n"
+    "  --cnn-roll DEG: a CNN box none of whose upright fits is accepted is fitted again from starts\n"
+    "  turned by +DEG, then -DEG (default 0: not; turned_heads.txt, fourteenth round).\n"
     "  --track-refine K (with --hold): a refused tracking fit is fitted again by up to K tracking\n"
     "  passes from its own shape before the refit (turned_heads.txt, tenth round).\n"
     "  --profile-contest M: an accepted frontal fit is fitted by the profile model in both views\n"
@@ -169,7 +171,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
