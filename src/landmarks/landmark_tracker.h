@@ -165,6 +165,14 @@ constexpr int kMaxDetectionCandidates = 3;
 // 60 degrees and keeps the other figures (sixth round; 0 holds fewer faces).
 constexpr float kCnnSideMargin = 0.1f;
 
+// BoxFitMode::cnn_roll_rad's default, 30 degrees: the CNN's box has no roll, and
+// a tilted head is where an upright start fails most (of the faces the upright
+// fits missed, 63 of 112 have a roll label beyond 25 degrees). Turning a refused
+// box's starts by 30 degrees each way found 0.8 / 3.5 / 5.1 points more of the
+// held-out faces by |yaw| 0-30 / 30-60 / 60-99 at the same NME; 45 degrees fewer
+// (bench/landmarks/turned_heads.txt, fourteenth round).
+constexpr float kCnnRollRad = 0.5235988f;
+
 // The confirming pass of BoxFitMode::cnn_refine_confirm: none; at
 // kKeepConfidenceShare x min_confidence (what tracking mode needs on the next
 // frame); at min_confidence (the detection test twice running).
@@ -186,7 +194,7 @@ struct BoxFitMode {
   RefineConfirm cnn_refine_confirm = RefineConfirm::kNone;
   // detect_cnn_and_fit: a CNN box none of whose upright fits is accepted is
   // fitted again from starts turned by +cnn_roll_rad, then -cnn_roll_rad; 0: not.
-  float cnn_roll_rad = 0.0f;
+  float cnn_roll_rad = kCnnRollRad;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;

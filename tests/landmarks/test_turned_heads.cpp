@@ -1,8 +1,9 @@
 // Turned heads: the yaw estimated from the points, the visibility table, the
 // flipped face region of the mirrored profile view, and the landmark stage
 // with the shipped profile model on a real face turned about 61 degrees
-// (tests/data/aflw_image02615) and on its mirror image; the CNN search and the
-// profile contest.
+// (tests/data/aflw_image02615) and on its mirror image; the CNN search, its
+// rolled starts on a tilted face (tests/data/aflw_image01874) and the profile
+// contest.
 //
 // What the tracker test shows and cannot: there is no annotated video of a
 // turning head here, so the "sequence" is the still profile face repeated, then
@@ -28,6 +29,7 @@ namespace {
 
 const std::string kFrontal = std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001";
 const std::string kProfile = std::string(FT_TEST_DATA_DIR) + "/aflw_image02615";
+const std::string kTilted = std::string(FT_TEST_DATA_DIR) + "/aflw_image01874";
 
 std::shared_ptr<const ft::SdmModel> model_file(const char* name) {
   return std::make_shared<const ft::SdmModel>(ft::load_model(std::string(FT_SOURCE_DIR) + "/models/" + name));
@@ -154,18 +156,25 @@ TEST(TurnedHeads, ProfileFaceIsFoundTrackedAndFoundAgainOnTheOtherSide) {
 
 // The CNN search: a CNN box is fitted by the frontal model first, and
 // a face the frontal model accepts stays frontal.
+// The CNN search (detect_cnn_and_fit) with the bundled models.
+struct BundledCnnSearch {
+  ft::SdmRegressor frontal{model_file(ft::kDefaultLandmarkModel)};
+  ft::SdmRegressor profile{model_file(ft::kDefaultProfileModel)};
+  ft::CnnFaceDetector cnn{bundled_cnn()};
+  ft::DetectionSearch run(const cv::Mat& image, const ft::BoxFitMode& mode = {}) {
+    return ft::detect_cnn_and_fit(cnn, ft::ViewRegressors{&frontal, &profile}, image, 0.5f, mode);
+  }
+};
+
 TEST(TurnedHeads, CnnSearchFitsAFrontalFaceInTheFrontalView) {
-  auto frontal = model_file(ft::kDefaultLandmarkModel);
-  auto profile = model_file(ft::kDefaultProfileModel);
-  ft::SdmRegressor f(frontal), p(profile);
-  ft::CnnFaceDetector cnn(bundled_cnn());
+  BundledCnnSearch search;
   const Still s = still(kFrontal);
-  ft::DetectionSearch found = ft::detect_cnn_and_fit(cnn, ft::ViewRegressors{&f, &p}, s.image, 0.5f, ft::BoxFitMode{});
+  ft::DetectionSearch found = search.run(s.image);
   ASSERT_TRUE(found.fit.accepted.has_value());
   EXPECT_EQ(found.fit.view, ft::FaceView::kFrontal);
   EXPECT_LT(box_nme(found.fit.accepted->shape, s.truth), 0.05f);
   cv::Mat flat(480, 640, CV_8UC1, cv::Scalar(128));
-  EXPECT_FALSE(ft::detect_cnn_and_fit(cnn, ft::ViewRegressors{&f, &p}, flat, 0.5f, ft::BoxFitMode{}).fit.accepted);
+  EXPECT_FALSE(search.run(flat).fit.accepted);
 }
 
 // With the CNN, the tracker's turned-head entries of the search cycle run it:
@@ -225,3 +234,37 @@ TEST(TurnedHeads, WithoutAProfileModelTheProfileFaceIsNotFound) {
 }
 
 }  // namespace
+
+// rolled_in_box turns a shape about the box's centre: distances to the centre
+// are kept and a point right of the centre moves by the roll's angle.
+TEST(TurnedHeads, RolledInBoxTurnsAboutTheBoxCentre) {
+  const cv::Rect2f box(10, 20, 100, 100);
+  ft::Shape s{};
+  for (int i = 0; i < ft::kShapePoints; ++i) s[i] = {60.0f + static_cast<float>(i), 70.0f};
+  const float roll = 0.5f;
+  const ft::Shape r = ft::rolled_in_box(s, box, roll);
+  const cv::Point2f centre(60, 70);
+  for (int i = 1; i < ft::kShapePoints; ++i) {
+    EXPECT_NEAR(cv::norm(r[i] - centre), cv::norm(s[i] - centre), 1e-3);
+    EXPECT_NEAR(std::atan2(r[i].y - centre.y, r[i].x - centre.x), roll, 1e-4);
+  }
+  EXPECT_EQ(ft::rolled_in_box(s, box, 0.0f), s);
+}
+
+// A real face tilted by about 36 degrees (tests/data/aflw_image01874: yaw -8,
+// roll +36 by its labels): the CNN finds its box, but no upright start lands;
+// the rolled starts (BoxFitMode::cnn_roll_rad, on by default) fit it, in the
+// frontal view.
+TEST(TurnedHeads, TheCnnBoxOfATiltedFaceIsFittedFromARolledStart) {
+  BundledCnnSearch search;
+  const Still s = still(kTilted);
+  ft::BoxFitMode upright;
+  upright.cnn_roll_rad = 0.0f;
+  const ft::DetectionSearch without = search.run(s.image, upright);
+  ASSERT_FALSE(without.boxes.empty());
+  EXPECT_FALSE(without.fit.accepted.has_value());
+  const ft::DetectionSearch with = search.run(s.image);
+  ASSERT_TRUE(with.fit.accepted.has_value());
+  EXPECT_EQ(with.fit.view, ft::FaceView::kFrontal);
+  EXPECT_LT(box_nme(with.fit.accepted->shape, s.truth), 0.05f);
+}

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <memory>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -19,7 +20,7 @@ constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
     "                                [--min-confidence C] [--lead-stages K] [--model-lead 0|1] [--mirror 0|1]\n"
     "                                [--mirror-stages K] [--tilted 0|1] [--profile 0|1] [--profile-model MODEL]\n"    "                                [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
-    "                                [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S]\n"
+    "                                [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--cnn-roll DEG]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
     "  first, each placed by the model's detection lead, or with --model-lead 0 or none by the\n"
     "  cascade's first K stages, default 1, then the whole cascade from the mean shape aligned\n"
@@ -32,7 +33,9 @@ constexpr const char* kUsage =
     "  each stage's steps and the share of its canvas it samples; with a profile model (the bundled\n"
     "  one unless --profile 0) the profile search's time on the same frames (the faces are fitted\n"
     "  by the frontal model alone, as before); the profile search's settings as in `facetrack landmarks`.\n"
-    "  With the CNN face detector (the bundled one unless --cnn 0; --cnn-model, --cnn-score) its time too.\n";
+    "  With the CNN face detector (the bundled one unless --cnn 0; --cnn-model, --cnn-score) its time too,\n"
+    "  and with the profile model also the CNN search as the tracker runs it (the detector and its boxes'\n"
+    "  fits; --cnn-roll DEG as in `facetrack landmarks`), the frames whose boxes are all refused apart.\n";
 
 using ft::cli::thread_cpu_ms;
 
@@ -173,7 +176,7 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 
 int run_bench(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--data", "--model", "--profile", "--profile-model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--model-lead", "--mirror", "--mirror-stages",
-                                  "--tilted", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score"});
+                                  "--tilted", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--cnn-roll"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -198,6 +201,12 @@ int run_bench(int argc, char** argv) {
   // The CNN detector (the bundled one unless --cnn 0), timed on the same frames.
   std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args, true);
   std::vector<double> cnn_ms, cnn_cpu;
+  // The CNN search as the tracker's turned-head entry runs it (detect_cnn_and_fit: the
+  // detector, then its boxes' fits in the three views), with the profile model; the
+  // frames on which no fit is accepted apart, where every box gets all its fits.
+  std::unique_ptr<ft::SdmRegressor> profile_regressor;
+  if (cnn && profile_model) profile_regressor = std::make_unique<ft::SdmRegressor>(profile_model);
+  std::vector<double> search_ms, search_cpu, refused_ms, refused_cpu;
   std::vector<double> errors, confidence;
   std::vector<double> fit_ms, fit_cpu, lead_ms, lead_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
   std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
@@ -221,6 +230,13 @@ int run_bench(int argc, char** argv) {
       Timer t_cnn;
       cnn->detect(vga);
       t_cnn.stop_into(cnn_ms, cnn_cpu);
+    }
+    if (profile_regressor) {
+      Timer t_search;
+      const ft::DetectionSearch search =
+          ft::detect_cnn_and_fit(*cnn, ft::ViewRegressors{&regressor, profile_regressor.get()}, vga, min_confidence, mode);
+      if (search.fit.accepted || search.boxes.empty()) t_search.stop_into(search_ms, search_cpu);
+      else t_search.stop_into(refused_ms, refused_cpu);
     }
     // Detection mode as the tracker runs it (boxes largest first, the first accepted fit;
     // tilted searches if no upright box is accepted), timed for the accepted box's fit alone.
@@ -297,6 +313,17 @@ int run_bench(int argc, char** argv) {
     std::printf("CNN detector ms on 640x480   %.2f  (%.2f)  mean %.2f, %dx%d input, %s\n", median(cnn_cpu), median(cnn_ms),
                 mean(cnn_cpu), ft::CnnFaceDetector::kInputSize, ft::CnnFaceDetector::kInputSize,
                 ft::kDefaultCnnDetectorModel);
+  if (!search_ms.empty() || !refused_ms.empty()) {
+    std::vector<double> all_cpu = search_cpu, all_ms = search_ms;
+    all_cpu.insert(all_cpu.end(), refused_cpu.begin(), refused_cpu.end());
+    all_ms.insert(all_ms.end(), refused_ms.begin(), refused_ms.end());
+    std::printf("CNN search + fits ms 640x480 %.2f  (%.2f)  mean %.2f; the %zu frames whose boxes are all refused: "
+                "median %.2f, max %.2f (--cnn-roll %.0f)\n",
+                median(all_cpu), median(all_ms), mean(all_cpu), refused_cpu.size(),
+                refused_cpu.empty() ? 0.0 : median(refused_cpu),
+                refused_cpu.empty() ? 0.0 : *std::max_element(refused_cpu.begin(), refused_cpu.end()),
+                mode.cnn_roll_rad * 180.0 / M_PI);
+  }
   print_stage_steps(*model, stage_steps);
   return 0;
 }

@@ -55,7 +55,7 @@ constexpr const char* kUsage =
     "  fit counts only if one more tracking pass keeps it (1: at the tracking mode's keep share,\n"
     "  eleventh round; 2: at the confidence test itself, twelfth round).\n"
     "  --cnn-roll DEG: a CNN box none of whose upright fits is accepted is fitted again from starts\n"
-    "  turned by +DEG, then -DEG (default 0: not; turned_heads.txt, fourteenth round).\n"
+    "  turned by +DEG, then -DEG (default 30, as the tracker; 0: not; turned_heads.txt, fourteenth round).\n"
     "  --track-refine K (with --hold): a refused tracking fit is fitted again by up to K tracking\n"
     "  passes from its own shape before the refit (turned_heads.txt, tenth round).\n"
     "  --profile-contest M: an accepted frontal fit is fitted by the profile model in both views\n"

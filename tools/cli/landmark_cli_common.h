@@ -110,7 +110,7 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   if (confirm < 0 || confirm > 2) throw UsageError("--cnn-refine-confirm takes 0, 1 or 2");
   constexpr RefineConfirm kConfirms[] = {RefineConfirm::kNone, RefineConfirm::kAtKeepShare, RefineConfirm::kAtMinConfidence};
   mode.cnn_refine_confirm = kConfirms[confirm];
-  const double roll_deg = args.get_double("--cnn-roll", 0.0);
+  const double roll_deg = args.get_double("--cnn-roll", mode.cnn_roll_rad * 180.0 / M_PI);
   if (!(roll_deg >= 0.0 && roll_deg <= 90.0)) throw UsageError("--cnn-roll must be in 0..90 degrees");
   mode.cnn_roll_rad = static_cast<float>(roll_deg * M_PI / 180.0);
   return mode;
