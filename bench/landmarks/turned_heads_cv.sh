@@ -21,6 +21,7 @@
 #   model PREFIXJ.ftlm (trained without fold J) instead of the shipped one.
 #   R30, R45 (fourteenth round): Q0 with --cnn-roll 30 / 45 (R30 is the default since; the CNN
 #   candidates before it say --cnn-roll 0, as they were run).
+#   S10, S05 (fifteenth round): R30 with the CNN's least score 0.1 / 0.05.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
@@ -69,6 +70,8 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     Z3m) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3 --cnn-roll 0" ;;  # twelfth round
     R30) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30" ;;  # fourteenth round
     R45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 45" ;;
+    S10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.1" ;;  # fifteenth round
+    S05) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.05" ;;
     F45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0" ;;  # thirteenth round (FRONTAL)
     V*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
   esac
