@@ -22,6 +22,7 @@
 #   R30, R45 (fourteenth round): Q0 with --cnn-roll 30 / 45 (R30 is the default since; the CNN
 #   candidates before it say --cnn-roll 0, as they were run).
 #   S10, S05 (fifteenth round): R30 with the CNN's least score 0.1 / 0.05.
+#   RZ1, RZ2 (sixteenth round): R30 with Z3's / Z3m's refinement passes.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
@@ -72,6 +73,8 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     R45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 45" ;;
     S10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.1" ;;  # fifteenth round
     S05) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.05" ;;
+    RZ1) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3" ;;  # sixteenth round
+    RZ2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3" ;;
     F45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0" ;;  # thirteenth round (FRONTAL)
     V*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
   esac
