@@ -8,7 +8,7 @@
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; DIR=${2:?DIR}; DEG=${3:-30}; ROUNDS=${4:-3}
 FT="$BUILD/tools/facetrack"
-ARGS="--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0"
+ARGS="--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 0 --cnn-refine-confirm 0"
 images=$(find "$DIR" -maxdepth 1 \( -name '*.jpg' -o -name '*.png' \) | wc -l)
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

@@ -366,7 +366,7 @@ void LandmarkTracker::reset() {
 // the hand-over to the other view if the head has turned across it.
 std::optional<ViewedFit> LandmarkTracker::track_accepted(const cv::Mat& gray, const ViewedFit& previous) {
   return track_and_hand_over(regressors(), gray, previous, kKeepConfidenceShare * min_confidence_,
-                             TrackMode{mirror_when_tracking_, true});
+                             TrackMode{mirror_when_tracking_, true, kRefinePasses});
 }
 
 // Detection mode: one search of the cycle (upright, turned, tilted one way,

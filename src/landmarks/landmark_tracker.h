@@ -173,6 +173,14 @@ constexpr float kCnnSideMargin = 0.1f;
 // (bench/landmarks/turned_heads.txt, fourteenth round).
 constexpr float kCnnRollRad = 0.5235988f;
 
+// Refinement passes (BoxFitMode::cnn_refine_passes, TrackMode::refine_passes):
+// the start a CNN box gives a turned head often ends near the face but not on
+// it, and up to 3 tracking passes from that fit, each confirmed by one more at
+// the keep share, find 0.4 / 3.1 / 10.0 points more of the held-out faces by
+// |yaw| 0-30 / 30-60 / 60-99 (bench/landmarks/turned_heads.txt, ninth to
+// twelfth rounds, shipped with the rolled starts in the sixteenth).
+constexpr int kRefinePasses = 3;
+
 // The confirming pass of BoxFitMode::cnn_refine_confirm: none; at
 // kKeepConfidenceShare x min_confidence (what tracking mode needs on the next
 // frame); at min_confidence (the detection test twice running).
@@ -186,12 +194,12 @@ struct BoxFitMode {
   // detect_cnn_and_fit: a refused profile fit of a CNN box is fitted again by up
   // to this many tracking passes from its own shape (track_in_view), stopping at
   // the first accepted one; with cnn_refine_frontal the frontal fit too.
-  int cnn_refine_passes = 0;
+  int cnn_refine_passes = kRefinePasses;
   bool cnn_refine_frontal = false;
   // A fit only those passes brought to the confidence test counts only if one
   // more tracking pass keeps it (RefineConfirm): a false fit on a background
   // reaches the test at one pass and falls at the next.
-  RefineConfirm cnn_refine_confirm = RefineConfirm::kNone;
+  RefineConfirm cnn_refine_confirm = RefineConfirm::kAtKeepShare;
   // detect_cnn_and_fit: a CNN box none of whose upright fits is accepted is
   // fitted again from starts turned by +cnn_roll_rad, then -cnn_roll_rad; 0: not.
   float cnn_roll_rad = kCnnRollRad;
@@ -278,7 +286,7 @@ struct TrackMode {
   // A refused tracking fit is first fitted again by up to this many tracking
   // passes from its own shape, stopping at the first kept one (as
   // BoxFitMode::cnn_refine_passes does for a CNN box's fits).
-  int refine_passes = 0;
+  int refine_passes = kRefinePasses;
 };
 // A tracked face is kept while its fit's confidence is at least this share of
 // min_confidence (a new face needs min_confidence itself): with the refit, it

@@ -21,6 +21,7 @@ constexpr const char* kUsage =
     "                                [--min-confidence C] [--lead-stages K] [--model-lead 0|1] [--mirror 0|1]\n"
     "                                [--mirror-stages K] [--tilted 0|1] [--profile 0|1] [--profile-model MODEL]\n"    "                                [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
     "                                [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--cnn-roll DEG]\n"
+    "                                [--cnn-refine K] [--cnn-refine-confirm 0|1|2]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
     "  first, each placed by the model's detection lead, or with --model-lead 0 or none by the\n"
     "  cascade's first K stages, default 1, then the whole cascade from the mean shape aligned\n"
@@ -35,7 +36,8 @@ constexpr const char* kUsage =
     "  by the frontal model alone, as before); the profile search's settings as in `facetrack landmarks`.\n"
     "  With the CNN face detector (the bundled one unless --cnn 0; --cnn-model, --cnn-score) its time too,\n"
     "  and with the profile model also the CNN search as the tracker runs it (the detector and its boxes'\n"
-    "  fits; --cnn-roll DEG as in `facetrack landmarks`), the frames whose boxes are all refused apart.\n";
+    "  fits; --cnn-roll, --cnn-refine, --cnn-refine-confirm as in `facetrack landmarks`), the frames whose\n"
+    "  boxes are all refused apart.\n";
 
 using ft::cli::thread_cpu_ms;
 
@@ -176,7 +178,8 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 
 int run_bench(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--data", "--model", "--profile", "--profile-model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--model-lead", "--mirror", "--mirror-stages",
-                                  "--tilted", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--cnn-roll"});
+                                  "--tilted", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--cnn-roll", "--cnn-refine",
+                                  "--cnn-refine-confirm"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;

@@ -50,14 +50,16 @@ constexpr const char* kUsage =
     "  --cnn-side-margin M: a profile fit of a CNN box counts only if its confidence beats the\n"
     "  other side's by M (default 0.1).\n"
     "  --cnn-refine K: a refused profile fit of a CNN box is fitted again by up to K tracking\n"
-    "  passes from its own shape, until one is accepted (--cnn-refine-frontal 1: the frontal\n"
-    "  model's fit of the box too; turned_heads.txt, ninth round); --cnn-refine-confirm 1|2: such a\n"
-    "  fit counts only if one more tracking pass keeps it (1: at the tracking mode's keep share,\n"
-    "  eleventh round; 2: at the confidence test itself, twelfth round).\n"
+    "  passes from its own shape, until one is accepted (default 3, as the tracker; 0: not;\n"
+    "  --cnn-refine-frontal 1: the frontal model's fit of the box too; turned_heads.txt, ninth and\n"
+    "  sixteenth rounds); --cnn-refine-confirm 0|1|2: such a fit counts only if one more tracking pass\n"
+    "  keeps it (1, the default: at the tracking mode's keep share, eleventh round; 2: at the\n"
+    "  confidence test itself, twelfth round; 0: no confirming pass).\n"
     "  --cnn-roll DEG: a CNN box none of whose upright fits is accepted is fitted again from starts\n"
     "  turned by +DEG, then -DEG (default 30, as the tracker; 0: not; turned_heads.txt, fourteenth round).\n"
     "  --track-refine K (with --hold): a refused tracking fit is fitted again by up to K tracking\n"
-    "  passes from its own shape before the refit (turned_heads.txt, tenth round).\n"
+    "  passes from its own shape before the refit (default 3, as the tracker; turned_heads.txt,\n"
+    "  tenth round).\n"
     "  --profile-contest M: an accepted frontal fit is fitted by the profile model in both views\n"
     "  too, and replaced by the better side if that beats the frontal fit's confidence by M\n"
     "  (default 0, as the tracker; negative: no contest; turned_heads.txt, seventh round).\n"
@@ -87,7 +89,7 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
 
 // --track-refine K: TrackMode::refine_passes (0..10).
 int track_refine_passes(const ft::cli::Args& args) {
-  const long k = args.get_int("--track-refine", 0);
+  const long k = args.get_int("--track-refine", ft::TrackMode{}.refine_passes);
   if (k < 0 || k > 10) throw ft::cli::UsageError("--track-refine must be in 0..10");
   return static_cast<int>(k);
 }

@@ -106,9 +106,9 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   if (passes < 0 || passes > 10) throw UsageError("--cnn-refine must be in 0..10");
   mode.cnn_refine_passes = static_cast<int>(passes);
   if (args.has("--cnn-refine-frontal")) mode.cnn_refine_frontal = args.get_int("--cnn-refine-frontal", 0) != 0;
-  const long confirm = args.get_int("--cnn-refine-confirm", 0);
-  if (confirm < 0 || confirm > 2) throw UsageError("--cnn-refine-confirm takes 0, 1 or 2");
   constexpr RefineConfirm kConfirms[] = {RefineConfirm::kNone, RefineConfirm::kAtKeepShare, RefineConfirm::kAtMinConfidence};
+  const long confirm = args.get_int("--cnn-refine-confirm", static_cast<long>(mode.cnn_refine_confirm));
+  if (confirm < 0 || confirm > 2) throw UsageError("--cnn-refine-confirm takes 0, 1 or 2");
   mode.cnn_refine_confirm = kConfirms[confirm];
   const double roll_deg = args.get_double("--cnn-roll", mode.cnn_roll_rad * 180.0 / M_PI);
   if (!(roll_deg >= 0.0 && roll_deg <= 90.0)) throw UsageError("--cnn-roll must be in 0..90 degrees");
