@@ -6,6 +6,7 @@
 #include <new>
 
 #include "capi/firewall.h"
+#include "capi/frame_map.h"
 #include "capi/handle.h"
 #include "common/error.h"
 #include "common/struct_size.h"
@@ -127,8 +128,9 @@ FT_API ft_status ft_push_frame(ft_tracker* tracker, const ft_frame* frame) {
     if (tracker->camera)
       throw Error(ft::Status::kWrongState, "ft_push_frame: a camera is open on this tracker; its thread supplies the "
                                       "frames (ft_camera_close first)");
-    if (tracker->async) tracker->async->submit_copy(*frame);
-    else tracker->impl->push_frame(*frame);
+    const ft::Frame core = ft::core_frame(*frame);
+    if (tracker->async) tracker->async->submit_copy(core);
+    else tracker->impl->push_frame(core);
   });
 }
 

@@ -13,6 +13,7 @@
 
 #include "common/status.h"
 #include "capture/frame_source.h"
+#include "facetrack.h"  // ft_camera_format until the capture stage has its own
 
 namespace ft {
 

@@ -5,9 +5,8 @@
 
 namespace ft {
 
-ft_frame frame_view(const cv::Mat& image, int32_t pixel_format, int64_t timestamp_us) {
-  ft_frame f;
-  ft_frame_init(&f);
+Frame frame_view(const cv::Mat& image, PixelFormat pixel_format, int64_t timestamp_us) {
+  Frame f;
   f.data = image.data;
   f.width = image.cols;
   f.height = image.rows;
@@ -17,7 +16,7 @@ ft_frame frame_view(const cv::Mat& image, int32_t pixel_format, int64_t timestam
   return f;
 }
 
-void CapturedFrame::set_view(int32_t pixel_format, int64_t timestamp_us) {
+void CapturedFrame::set_view(PixelFormat pixel_format, int64_t timestamp_us) {
   frame = frame_view(storage, pixel_format, timestamp_us);
 }
 
@@ -30,10 +29,10 @@ bool decode_yuyv(const uint8_t* data, size_t bytes, int width, int height, int b
   cv::Mat packed(height, width, CV_8UC2, const_cast<uint8_t*>(data), static_cast<size_t>(bytes_per_line));
   if (target == DecodeTarget::kColor) {
     cv::cvtColor(packed, out.storage, cv::COLOR_YUV2BGR_YUYV);
-    out.set_view(FT_PIXEL_BGR24, timestamp_us);
+    out.set_view(PixelFormat::kBgr24, timestamp_us);
   } else {
     packed.copyTo(out.storage);
-    out.set_view(FT_PIXEL_YUYV, timestamp_us);
+    out.set_view(PixelFormat::kYuyv, timestamp_us);
   }
   return true;
 }
@@ -53,7 +52,7 @@ bool decode_mjpeg(const uint8_t* data, size_t bytes, int width, int height, Deco
   }
   if (decoded.empty() || decoded.cols != width || decoded.rows != height) return false;
   out.storage = decoded;
-  out.set_view(color ? FT_PIXEL_BGR24 : FT_PIXEL_GRAY8, timestamp_us);
+  out.set_view(color ? PixelFormat::kBgr24 : PixelFormat::kGray8, timestamp_us);
   return true;
 }
 

@@ -69,7 +69,7 @@ void FakeCamera::grab(CapturedFrame& out, int timeout_ms) {
   uint64_t k = done + 1;
   for (int i = 0; i < 8 && i < script_.width; ++i)
     out.storage.at<uint8_t>(0, i) = static_cast<uint8_t>((k >> (8 * i)) & 0xFF);
-  out.set_view(FT_PIXEL_GRAY8, steady_clock_us() - script_.capture_delay_us);
+  out.set_view(PixelFormat::kGray8, steady_clock_us() - script_.capture_delay_us);
   out.sequence = sequence_;
   out.skipped = skipped;
   counters_->delivered++;

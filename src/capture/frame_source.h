@@ -19,25 +19,25 @@
 
 #include <opencv2/core.hpp>
 
-#include "facetrack.h"
+#include "image/frame.h"
 
 namespace ft {
 
 // One captured image. storage owns the bytes frame.data points to, so a
 // CapturedFrame can be swapped between threads without copying pixels.
-// A view of an 8-bit image (gray, BGR or YUYV, any row step) as an ft_frame;
+// A view of an 8-bit image (gray, BGR or YUYV, any row step) as a Frame;
 // the image must outlive the frame's use.
-ft_frame frame_view(const cv::Mat& image, int32_t pixel_format, int64_t timestamp_us);
+Frame frame_view(const cv::Mat& image, PixelFormat pixel_format, int64_t timestamp_us);
 
 struct CapturedFrame {
   cv::Mat storage;
-  ft_frame frame{};       // the view handed to ft::Tracker; timestamp_us on the steady clock
+  Frame frame{};          // the view handed to ft::Tracker; timestamp_us on the steady clock
   uint64_t sequence = 0;  // the device's frame counter
   uint32_t skipped = 0;   // stale frames the source discarded to return this one
 
   // Points frame at storage, which holds a GRAY8 (CV_8UC1), BGR24 (CV_8UC3) or
   // YUYV (CV_8UC2) image.
-  void set_view(int32_t pixel_format, int64_t timestamp_us);
+  void set_view(PixelFormat pixel_format, int64_t timestamp_us);
 };
 
 // The negotiated (or requested) capture mode.
@@ -55,7 +55,7 @@ class FrameSource {
   // Waits up to timeout_ms for the next frame and fills `out` (reusing its storage).
   virtual void grab(CapturedFrame& out, int timeout_ms) = 0;
   virtual CameraMode mode() const = 0;
-  virtual std::string name() const = 0;  // driver's card name, for ft_camera_info
+  virtual std::string name() const = 0;  // driver's card name, for the camera info
 };
 
 // "YUYV", "MJPG", ... for messages and reports.

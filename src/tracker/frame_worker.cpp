@@ -32,7 +32,7 @@ void FrameWorker::submit(CapturedFrame& frame) {
   if (dropped > 0) tracker_.count_dropped(dropped);
 }
 
-void FrameWorker::submit_copy(const ft_frame& frame) {
+void FrameWorker::submit_copy(const Frame& frame) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (deferred_status_ != Status::kOk) {

@@ -43,7 +43,7 @@ class FrameWorker {
   // the caller's thread), copies it, resolves a zero timestamp to the arrival
   // time and submits it. A processing failure of an earlier frame is thrown
   // here as well, so it reaches the caller.
-  void submit_copy(const ft_frame& frame);
+  void submit_copy(const Frame& frame);
 
   // Runs fn(tracker) while no frame is being processed. Any thread.
   template <typename Fn>

@@ -98,7 +98,7 @@ ft_state Tracker::blank_state(int64_t timestamp_us) {
   return s;
 }
 
-void Tracker::push_frame(const ft_frame& frame) {
+void Tracker::push_frame(const Frame& frame) {
   auto start = std::chrono::steady_clock::now();
   validate_frame(frame);
   int64_t timestamp = resolve_timestamp(frame.timestamp_us);

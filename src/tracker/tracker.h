@@ -25,6 +25,7 @@
 
 #include "blendshapes/blendshape_estimator.h"
 #include "face3d/face_basis.h"
+#include "image/frame.h"
 #include "facetrack.h"
 #include "kernel/face_kernel.h"
 #include "landmarks/landmark_tracker.h"
@@ -42,7 +43,7 @@ class Tracker {
   Tracker(const Tracker&) = delete;
   Tracker& operator=(const Tracker&) = delete;
 
-  void push_frame(const ft_frame& frame);
+  void push_frame(const Frame& frame);
   void push_landmarks(const ft_landmarks& landmarks);
   // For evaluations (eval-pose --replay-landmarks), not the C ABI: the stages
   // after the landmark stage on a recorded landmark-stage output, exactly as

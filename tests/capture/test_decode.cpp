@@ -64,7 +64,7 @@ TEST(Decode, YuyvNativeKeepsPackedBytesAndTrackerReadsLuma) {
   auto buf = to_yuyv(bgr, 32);
   ft::CapturedFrame out;
   ASSERT_TRUE(ft::decode_yuyv(buf.data(), buf.size(), 64, 48, 64 * 2 + 32, ft::DecodeTarget::kTrackerNative, 1234, out));
-  EXPECT_EQ(out.frame.format, FT_PIXEL_YUYV);
+  EXPECT_EQ(out.frame.format, ft::PixelFormat::kYuyv);
   EXPECT_EQ(out.frame.width, 64);
   EXPECT_EQ(out.frame.height, 48);
   EXPECT_EQ(out.frame.timestamp_us, 1234);
@@ -83,7 +83,7 @@ TEST(Decode, YuyvColorMatchesSource) {
   auto buf = to_yuyv(bgr, 0);
   ft::CapturedFrame out;
   ASSERT_TRUE(ft::decode_yuyv(buf.data(), buf.size(), 64, 48, 128, ft::DecodeTarget::kColor, 1, out));
-  EXPECT_EQ(out.frame.format, FT_PIXEL_BGR24);
+  EXPECT_EQ(out.frame.format, ft::PixelFormat::kBgr24);
   ASSERT_EQ(out.storage.type(), CV_8UC3);
   // Chroma is shared by pixel pairs, so allow a few levels.
   EXPECT_LT(mean_abs_diff(out.storage, bgr), 6.0);
@@ -107,8 +107,8 @@ TEST(Decode, MjpegGrayAndColor) {
   ft::CapturedFrame gray, color;
   ASSERT_TRUE(ft::decode_mjpeg(jpeg.data(), jpeg.size(), 96, 64, ft::DecodeTarget::kTrackerNative, 7, gray));
   ASSERT_TRUE(ft::decode_mjpeg(jpeg.data(), jpeg.size(), 96, 64, ft::DecodeTarget::kColor, 7, color));
-  EXPECT_EQ(gray.frame.format, FT_PIXEL_GRAY8);
-  EXPECT_EQ(color.frame.format, FT_PIXEL_BGR24);
+  EXPECT_EQ(gray.frame.format, ft::PixelFormat::kGray8);
+  EXPECT_EQ(color.frame.format, ft::PixelFormat::kBgr24);
   EXPECT_EQ(gray.frame.timestamp_us, 7);
   cv::Mat expected_gray;
   cv::cvtColor(bgr, expected_gray, cv::COLOR_BGR2GRAY);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "facetrack.h"
+#include "capi/frame_map.h"
 #include "image/gray_image.h"
 
 namespace {
@@ -50,7 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::vector<uint8_t> pixels;
   f.data = nullptr;
   if (f.width > 0 && f.height > 0 && f.stride > 0 && !(flags & 2)) {
-    size_t need = ft::frame_byte_size(f);
+    size_t need = ft::frame_byte_size(ft::core_frame(f));
     if (need <= (size_t{64} << 20)) {
       pixels.resize(need);
       for (size_t i = 0; i < need; ++i) pixels[i] = size ? data[i % size] : static_cast<uint8_t>(i);

@@ -26,9 +26,8 @@ std::vector<unsigned char> with_padding(const cv::Mat& packed, int rows, int row
   return buf;
 }
 
-ft_frame make_frame(const void* data, int stride, int32_t format) {
-  ft_frame f{};
-  f.struct_size = sizeof(f);
+ft::Frame make_frame(const void* data, int stride, ft::PixelFormat format) {
+  ft::Frame f;
   f.data = data;
   f.width = kW;
   f.height = kH;
@@ -43,13 +42,13 @@ void expect_same(const cv::Mat& a, const cv::Mat& b) {
   EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
 }
 
-void check_packed(int32_t format, int code_from_bgr, int code_to_gray, int channels) {
+void check_packed(ft::PixelFormat format, int code_from_bgr, int code_to_gray, int channels) {
   cv::Mat bgr = random_bgr(), packed, expected;
   cv::cvtColor(bgr, packed, code_from_bgr);
   cv::cvtColor(packed, expected, code_to_gray);
   int stride = 0;
   auto buf = with_padding(packed, kH, kW * channels, stride);
-  ft_frame f = make_frame(buf.data(), stride, format);
+  ft::Frame f = make_frame(buf.data(), stride, format);
   ft::validate_frame(f);
   cv::Mat scratch;
   expect_same(ft::to_gray(f, scratch), expected);
@@ -60,23 +59,23 @@ TEST(GrayImage, Gray8IsZeroCopy) {
   cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
   int stride = 0;
   auto buf = with_padding(gray, kH, kW, stride);
-  ft_frame f = make_frame(buf.data(), stride, FT_PIXEL_GRAY8);
+  ft::Frame f = make_frame(buf.data(), stride, ft::PixelFormat::kGray8);
   cv::Mat scratch;
   cv::Mat out = ft::to_gray(f, scratch);
   EXPECT_EQ(out.data, buf.data());
   expect_same(out, gray);
 }
 
-TEST(GrayImage, Rgb24) { check_packed(FT_PIXEL_RGB24, cv::COLOR_BGR2RGB, cv::COLOR_RGB2GRAY, 3); }
-TEST(GrayImage, Rgba32) { check_packed(FT_PIXEL_RGBA32, cv::COLOR_BGR2RGBA, cv::COLOR_RGBA2GRAY, 4); }
-TEST(GrayImage, Bgra32) { check_packed(FT_PIXEL_BGRA32, cv::COLOR_BGR2BGRA, cv::COLOR_BGRA2GRAY, 4); }
+TEST(GrayImage, Rgb24) { check_packed(ft::PixelFormat::kRgb24, cv::COLOR_BGR2RGB, cv::COLOR_RGB2GRAY, 3); }
+TEST(GrayImage, Rgba32) { check_packed(ft::PixelFormat::kRgba32, cv::COLOR_BGR2RGBA, cv::COLOR_RGBA2GRAY, 4); }
+TEST(GrayImage, Bgra32) { check_packed(ft::PixelFormat::kBgra32, cv::COLOR_BGR2BGRA, cv::COLOR_BGRA2GRAY, 4); }
 
 TEST(GrayImage, Bgr24MatchesOpenCv) {
   cv::Mat bgr = random_bgr(), expected;
   cv::cvtColor(bgr, expected, cv::COLOR_BGR2GRAY);
   int stride = 0;
   auto buf = with_padding(bgr, kH, kW * 3, stride);
-  ft_frame f = make_frame(buf.data(), stride, FT_PIXEL_BGR24);
+  ft::Frame f = make_frame(buf.data(), stride, ft::PixelFormat::kBgr24);
   cv::Mat scratch;
   expect_same(ft::to_gray(f, scratch), expected);
 }
@@ -87,18 +86,18 @@ TEST(GrayImage, YuyvMatchesOpenCv) {
   cv::cvtColor(yuyv, expected, cv::COLOR_YUV2GRAY_YUYV);
   int stride = 0;
   auto buf = with_padding(yuyv, kH, kW * 2, stride);
-  ft_frame f = make_frame(buf.data(), stride, FT_PIXEL_YUYV);
+  ft::Frame f = make_frame(buf.data(), stride, ft::PixelFormat::kYuyv);
   ft::validate_frame(f);
   cv::Mat scratch;
   expect_same(ft::to_gray(f, scratch), expected);
 }
 
-void check_planar(int32_t format, int code_to_gray) {
+void check_planar(ft::PixelFormat format, int code_to_gray) {
   // Planar YUV as OpenCV stores it: one CV_8UC1 Mat of height * 3 / 2 rows.
   cv::Mat yuv(kH * 3 / 2, kW, CV_8UC1), expected;
   cv::RNG(5).fill(yuv, cv::RNG::UNIFORM, 0, 256);
   cv::cvtColor(yuv, expected, code_to_gray);
-  ft_frame f = make_frame(yuv.data, kW, format);
+  ft::Frame f = make_frame(yuv.data, kW, format);
   ft::validate_frame(f);
   EXPECT_EQ(ft::frame_byte_size(f), yuv.total());
   cv::Mat scratch;
@@ -107,12 +106,12 @@ void check_planar(int32_t format, int code_to_gray) {
   expect_same(out, expected);
 }
 
-TEST(GrayImage, Nv12MatchesOpenCv) { check_planar(FT_PIXEL_NV12, cv::COLOR_YUV2GRAY_NV12); }
-TEST(GrayImage, I420MatchesOpenCv) { check_planar(FT_PIXEL_I420, cv::COLOR_YUV2GRAY_I420); }
+TEST(GrayImage, Nv12MatchesOpenCv) { check_planar(ft::PixelFormat::kNv12, cv::COLOR_YUV2GRAY_NV12); }
+TEST(GrayImage, I420MatchesOpenCv) { check_planar(ft::PixelFormat::kI420, cv::COLOR_YUV2GRAY_I420); }
 
 TEST(GrayImage, ValidationNamesTheProblem) {
   unsigned char px[16] = {};
-  ft_frame f = make_frame(px, 1, FT_PIXEL_GRAY8);
+  ft::Frame f = make_frame(px, 1, ft::PixelFormat::kGray8);
   f.width = 4;
   f.height = 4;
   f.stride = 3;

@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "capi/frame_map.h"
 #include "capi/handle.h"
 #include "facetrack.h"
 #include "mouse_script.h"
@@ -23,7 +24,7 @@ TEST(MouseThreads, AutomaticUpdatesRaceNeitherRecenterNorDestroy) {
   std::atomic<int> calls{0};
   std::thread camera([&] {  // stands in for the capture thread
     ft::test::BlankFrame blank;
-    while (!stop) t->impl->push_frame(blank.frame);
+    while (!stop) t->impl->push_frame(ft::core_frame(blank.frame));
   });
   for (int round = 0; round < 20; ++round) {
     ft_mouse* m = nullptr;

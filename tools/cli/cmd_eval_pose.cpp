@@ -87,7 +87,7 @@ class PoseRunner {
   bool run_image(const cv::Mat& gray, ft_state& state, std::vector<ft::LandmarkResult>* recorded) {
     tracker_.reset();
     for (int k = 0; k < frames_; ++k) {
-      tracker_.push_frame(ft::cli::frame_view(gray, FT_PIXEL_GRAY8, next_timestamp()));
+      tracker_.push_frame(ft::frame_view(gray, ft::PixelFormat::kGray8, next_timestamp()));
       if (recorded != nullptr) recorded->push_back(tracker_.last_landmark_result());
     }
     state = tracker_.state();

@@ -26,14 +26,18 @@
 
 #include <opencv2/core.hpp>
 
+#include "capi/frame_map.h"
 #include "capture/frame_source.h"
 #include "facetrack.h"
 
 namespace ft::cli {
 
-// A view of an 8-bit image for ft_push_frame (capture/frame_source.h); the
-// image must outlive the push.
-using ft::frame_view;
+// A view of an 8-bit image (an FT_PIXEL_* format) for ft_push_frame
+// (ft::frame_view of capture/frame_source.h as the public struct); the image
+// must outlive the push.
+inline ft_frame frame_view(const cv::Mat& image, int32_t pixel_format, int64_t timestamp_us) {
+  return ft::public_frame(ft::frame_view(image, ft::core_pixel_format(pixel_format), timestamp_us));
+}
 
 struct InputFrame {
   cv::Mat bgr;              // the image, 8-bit BGR
