@@ -13,7 +13,7 @@
 //   c = gain * (1 - r / n),  clamped to [-1, 1]
 // (0 = the user's neutral opening, 1 = shut, < 0 wider than neutral). gain is
 // the landmark source's: 1 for landmarks whose lids meet on a shut eye
-// (annotations, ft_push_landmarks); our landmark model's lids stay apart on a
+// (annotations, landmarks pushed by the caller); our landmark model's lids stay apart on a
 // shut eye (r / n about 1/3), so its frames use a larger one (the tracker
 // sets it, bench/eyes/blinks_cv.txt). No
 // filtering over frames: the closure follows the lids on the frame they move.

@@ -65,23 +65,10 @@ Eigen::Vector2d jaw_direction(const KernelInput& in, int i) {
 
 }  // namespace
 
-KernelConfig KernelConfig::from(const ft_config& c) {
-  KernelConfig k;
-  k.focal_length_px = c.focal_length_px;
-  k.principal_x = c.principal_x;
-  k.principal_y = c.principal_y;
-  if (c.interpupillary_mm > 0) k.interpupillary_mm = c.interpupillary_mm;
-  k.motion_model = c.motion_model;
-  if (c.fading_alpha >= 1.0f) k.fading_alpha = c.fading_alpha;
-  k.robust_landmarks = c.robust_landmarks != 0;
-  if (c.registration_frames > 0) k.registration_frames = c.registration_frames;
-  return k;
-}
-
 FaceKernel::FaceKernel(const FaceBasis& basis, const KernelConfig& config)
     : basis_(basis),
       config_(config),
-      projection_(basis, config.interpupillary_mm, config.motion_model == FT_MOTION_CONSTANT_VELOCITY) {
+      projection_(basis, config.interpupillary_mm, config.motion_model == MotionModel::kConstantVelocity) {
   pose_index_ = pose_block();
   shape_index_ = shape_block();
   animation_index_ = animation_block();
@@ -677,7 +664,7 @@ void FaceKernel::measure_eyes(const KernelInput& in, KernelResult& r) {
     sigma_px[i] = std::isfinite(s) ? std::max(config_.min_sigma_px, s) : config_.min_sigma_px;
   }
   const std::array<EyeReading, 2> eyes = eyes_.measure(p, sigma_px);
-  const int au_of_eye[2] = {FT_AU_LEFT_EYE_CLOSED, FT_AU_RIGHT_EYE_CLOSED};
+  const int au_of_eye[2] = {kAuLeftEyeClosed, kAuRightEyeClosed};
   std::array<bool, 2> closed{};
   for (size_t e = 0; e < 2; ++e) {
     if (!eyes[e].measured) continue;  // a lid point missing: the fitted model's closure stays
@@ -687,9 +674,9 @@ void FaceKernel::measure_eyes(const KernelInput& in, KernelResult& r) {
     r.eyelid_mm[e] = r.neutral_eyelid_mm[e] * std::max(0.0, 1.0 - eyes[e].closure);
     closed[e] = eyes[e].closure >= eyes_.config().closed_at;
   }
-  const double sl = r.au_std[FT_AU_LEFT_EYE_CLOSED], sr = r.au_std[FT_AU_RIGHT_EYE_CLOSED];
-  r.au[FT_AU_EYES_CLOSED] = 0.5 * (r.au[FT_AU_LEFT_EYE_CLOSED] + r.au[FT_AU_RIGHT_EYE_CLOSED]);
-  r.au_std[FT_AU_EYES_CLOSED] = 0.5 * std::sqrt(sl * sl + sr * sr);
+  const double sl = r.au_std[kAuLeftEyeClosed], sr = r.au_std[kAuRightEyeClosed];
+  r.au[kAuEyesClosed] = 0.5 * (r.au[kAuLeftEyeClosed] + r.au[kAuRightEyeClosed]);
+  r.au_std[kAuEyesClosed] = 0.5 * std::sqrt(sl * sl + sr * sr);
   blinks_.update(closed, in.timestamp_us);
 }
 
@@ -773,15 +760,15 @@ KernelResult FaceKernel::result(double rms_px, const Eigen::Matrix2Xd& projected
     r.au[static_cast<size_t>(au)] = est(i);
     r.au_std[static_cast<size_t>(au)] = std::sqrt(std::max(0.0, var(i, i)));
   };
-  set(FT_AU_UPPER_LIP_RAISER, kAnimUpperLipRaiser);
-  set(FT_AU_JAW_DROP, kAnimJawDrop);
-  set(FT_AU_LIP_STRETCHER, kAnimLipStretcher);
-  set(FT_AU_BROW_LOWERER, kAnimBrowLowerer);
-  set(FT_AU_LIP_CORNER_DEPRESSOR, kAnimLipCornerDepressor);
-  set(FT_AU_OUTER_BROW_RAISER, kAnimOuterBrowRaiser);
-  set(FT_AU_NOSE_WRINKLER, kAnimNoseWrinkler);
-  set(FT_AU_LIP_PRESSER, kAnimLipPresser);
-  set(FT_AU_UPPER_LID_RAISER, kAnimUpperLidRaiser);
+  set(kAuUpperLipRaiser, kAnimUpperLipRaiser);
+  set(kAuJawDrop, kAnimJawDrop);
+  set(kAuLipStretcher, kAnimLipStretcher);
+  set(kAuBrowLowerer, kAnimBrowLowerer);
+  set(kAuLipCornerDepressor, kAnimLipCornerDepressor);
+  set(kAuOuterBrowRaiser, kAnimOuterBrowRaiser);
+  set(kAuNoseWrinkler, kAnimNoseWrinkler);
+  set(kAuLipPresser, kAnimLipPresser);
+  set(kAuUpperLidRaiser, kAnimUpperLidRaiser);
   // The closures are the lids' net closure, not the closure units: the fit can
   // raise a closure unit and the upper lid raiser together and leave the lids
   // open, and an avatar's blink must follow the lids (FaceBasis).
@@ -793,13 +780,13 @@ KernelResult FaceKernel::result(double rms_px, const Eigen::Matrix2Xd& projected
   };
   const Eigen::RowVectorXd& left = basis_.lid_closure_weights(0);
   const Eigen::RowVectorXd& right = basis_.lid_closure_weights(1);
-  set_combination(FT_AU_LEFT_EYE_CLOSED, left);
-  set_combination(FT_AU_RIGHT_EYE_CLOSED, right);
-  set_combination(FT_AU_EYES_CLOSED, 0.5 * (left + right));  // both eyes: the mean (AUV6 is their sum)
+  set_combination(kAuLeftEyeClosed, left);
+  set_combination(kAuRightEyeClosed, right);
+  set_combination(kAuEyesClosed, 0.5 * (left + right));  // both eyes: the mean (AUV6 is their sum)
   // AUV7 (lid tightener) cannot be told from eye closure + upper lid raiser
   // with 68 landmarks: not measured, so 0 with the prior's uncertainty.
-  r.au[FT_AU_LID_TIGHTENER] = 0;
-  r.au_std[FT_AU_LID_TIGHTENER] = config_.animation_prior_std;
+  r.au[kAuLidTightener] = 0;
+  r.au_std[kAuLidTightener] = config_.animation_prior_std;
 
   // Metric measures on the fitted model (Table 3 measures, in mm).
   Eigen::VectorXd at_origin = x;
@@ -822,26 +809,6 @@ KernelResult FaceKernel::result(double rms_px, const Eigen::Matrix2Xd& projected
   r.mouth_height_mm = distance(mm, ml.inner_lip_middle[0], ml.inner_lip_middle[1]);
   r.projected_landmarks = projected;
   return r;
-}
-
-void KernelResult::fill(ft_state& s) const {
-  s.shape_registered = shape_registered ? 1 : 0;
-  if (!tracking) return;
-  for (int k = 0; k < 3; ++k) {
-    s.rotation_deg[k] = static_cast<float>(rotation_deg[k]);
-    s.rotation_std_deg[k] = static_cast<float>(rotation_std_deg[k]);
-    s.translation_mm[k] = static_cast<float>(translation_mm[k]);
-    s.translation_std_mm[k] = static_cast<float>(translation_std_mm[k]);
-  }
-  for (int k = 0; k < 4; ++k) s.quaternion[k] = static_cast<float>(quaternion[k]);
-  for (int k = 0; k < FT_AU_COUNT; ++k) {
-    s.au[k] = static_cast<float>(au[static_cast<size_t>(k)]);
-    s.au_std[k] = static_cast<float>(au_std[static_cast<size_t>(k)]);
-  }
-  s.eyelid_mm[0] = static_cast<float>(eyelid_mm[0]);
-  s.eyelid_mm[1] = static_cast<float>(eyelid_mm[1]);
-  s.mouth_width_mm = static_cast<float>(mouth_width_mm);
-  s.mouth_height_mm = static_cast<float>(mouth_height_mm);
 }
 
 bool FaceKernel::projected_mesh(std::vector<cv::Point2f>& vertices, std::vector<cv::Vec3i>& triangles) const {

@@ -43,7 +43,7 @@
 #include <opencv2/core.hpp>
 
 #include "face3d/face_basis.h"
-#include "facetrack.h"
+#include "kernel/animation_units.h"
 #include "kernel/ekf.h"
 #include "kernel/eye_closure.h"
 #include "kernel/projection.h"
@@ -61,11 +61,18 @@ struct KernelInput {
   bool arrival_time = false; // the caller gave no timestamp: timestamp_us is the arrival time (steady clock)
 };
 
+// How the pose moves between frames (docs/kernel.md). The values are those of
+// the public ft_motion_model (checked in src/capi/kernel_map.h).
+enum class MotionModel : int32_t {
+  kZeroOrder = 0,         // the paper's model (eq. 14-15): state constant between frames
+  kConstantVelocity = 1,  // pose velocity in the state: less lag for the same jitter
+};
+
 struct KernelConfig {
   float focal_length_px = 0;            // 0 = image width
   float principal_x = 0, principal_y = 0;  // 0 = image centre
   double interpupillary_mm = 63.0;
-  int motion_model = FT_MOTION_ZERO_ORDER;
+  MotionModel motion_model = MotionModel::kZeroOrder;
   double fading_alpha = 1.01;
   bool robust_landmarks = false;
   int registration_frames = 60;          // upper bound: frozen after this many tracked frames anyway
@@ -108,7 +115,7 @@ struct KernelConfig {
   // Measurement noise of each landmark, one standard deviation in units of the
   // inter-ocular distance (outer eye corners). The tracker sets it from the
   // landmark model's measured residuals; the default is a uniform placeholder
-  // for landmarks of unknown origin (ft_push_landmarks).
+  // for landmarks of unknown origin (pushed by the caller).
   std::array<double, kLandmarkCount> landmark_sigma_iod = uniform_sigma(0.02);
   double fixed_sigma_px = 0;     // > 0: use this noise (pixels) for every landmark instead
   double min_sigma_px = 0.3;     // floor, so sub-pixel claims never make the filter rigid
@@ -209,8 +216,6 @@ struct KernelConfig {
     a.fill(v);
     return a;
   }
-  // From the public config (0 fields keep the defaults above).
-  static KernelConfig from(const ft_config& c);
 };
 
 struct KernelResult {
@@ -219,16 +224,13 @@ struct KernelResult {
   Eigen::Vector3d rotation_deg = Eigen::Vector3d::Zero(), rotation_std_deg = Eigen::Vector3d::Zero();
   Eigen::Vector3d translation_mm = Eigen::Vector3d::Zero(), translation_std_mm = Eigen::Vector3d::Zero();
   Eigen::Vector4d quaternion = Eigen::Vector4d::Zero();  // w, x, y, z
-  std::array<double, FT_AU_COUNT> au{}, au_std{};
+  std::array<double, kAuCount> au{}, au_std{};
   double eyelid_mm[2] = {0, 0};  // subject's left, right
   double neutral_eyelid_mm[2] = {0, 0};  // the fitted face's lid opening at neutral animation
   double mouth_width_mm = 0, mouth_height_mm = 0;
   bool shape_registered = false;
   Eigen::Matrix2Xd projected_landmarks;  // model landmarks in the image (2 x 68), empty when lost
   double rms_residual_px = 0;            // over the valid landmarks
-
-  // Copies the fields into a public state (pose, AU, measures, shape_registered).
-  void fill(ft_state& state) const;
 };
 
 // (D + H P H^T)^-1 X for a positive diagonal D (given as its diagonal), an m x k H,

@@ -74,8 +74,8 @@ KernelFigures evaluate_run(const KernelRun& run, const std::vector<SyntheticFram
     if (!r.tracking) continue;
     fig.pose_mae_deg += (r.rotation_deg - frames[static_cast<size_t>(k)].rotation_deg).cwiseAbs();
     ++counted;
-    for (int au = 0; au < FT_AU_COUNT; ++au) {
-      if (au == FT_AU_LID_TIGHTENER) continue;  // not measured (see FaceKernel)
+    for (int au = 0; au < kAuCount; ++au) {
+      if (au == kAuLidTightener) continue;  // not measured (see FaceKernel)
       fig.au_mae += std::abs(r.au[static_cast<size_t>(au)] - frames[static_cast<size_t>(k)].au[static_cast<size_t>(au)]);
       ++au_counted;
     }

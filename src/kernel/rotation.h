@@ -1,4 +1,4 @@
-// Head rotation in the public convention of facetrack.h:
+// Head rotation in the public convention of the C ABI (ft_state.rotation_deg):
 //     R = R0 * Ry(yaw) * Rx(-pitch) * Rz(roll),   R0 = diag(1, -1, -1),
 // head frame -> camera frame (OpenCV axes). Angles in radians here.
 // Thread safety: pure functions.

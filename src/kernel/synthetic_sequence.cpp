@@ -113,21 +113,21 @@ double duration_s(const std::string& scenario) {
   return 20.0;
 }
 
-std::array<double, FT_AU_COUNT> as_public_aus(const FaceBasis& basis, const Eigen::VectorXd& a) {
-  std::array<double, FT_AU_COUNT> au{};
-  au[FT_AU_UPPER_LIP_RAISER] = a[kAnimUpperLipRaiser];
-  au[FT_AU_JAW_DROP] = a[kAnimJawDrop];
-  au[FT_AU_LIP_STRETCHER] = a[kAnimLipStretcher];
-  au[FT_AU_BROW_LOWERER] = a[kAnimBrowLowerer];
-  au[FT_AU_LIP_CORNER_DEPRESSOR] = a[kAnimLipCornerDepressor];
-  au[FT_AU_OUTER_BROW_RAISER] = a[kAnimOuterBrowRaiser];
-  au[FT_AU_NOSE_WRINKLER] = a[kAnimNoseWrinkler];
-  au[FT_AU_LIP_PRESSER] = a[kAnimLipPresser];
-  au[FT_AU_UPPER_LID_RAISER] = a[kAnimUpperLidRaiser];
+std::array<double, kAuCount> as_public_aus(const FaceBasis& basis, const Eigen::VectorXd& a) {
+  std::array<double, kAuCount> au{};
+  au[kAuUpperLipRaiser] = a[kAnimUpperLipRaiser];
+  au[kAuJawDrop] = a[kAnimJawDrop];
+  au[kAuLipStretcher] = a[kAnimLipStretcher];
+  au[kAuBrowLowerer] = a[kAnimBrowLowerer];
+  au[kAuLipCornerDepressor] = a[kAnimLipCornerDepressor];
+  au[kAuOuterBrowRaiser] = a[kAnimOuterBrowRaiser];
+  au[kAuNoseWrinkler] = a[kAnimNoseWrinkler];
+  au[kAuLipPresser] = a[kAnimLipPresser];
+  au[kAuUpperLidRaiser] = a[kAnimUpperLidRaiser];
   // As FaceKernel reports them: the lids' net closure.
-  au[FT_AU_LEFT_EYE_CLOSED] = basis.lid_closure_weights(0).dot(a);
-  au[FT_AU_RIGHT_EYE_CLOSED] = basis.lid_closure_weights(1).dot(a);
-  au[FT_AU_EYES_CLOSED] = 0.5 * (au[FT_AU_LEFT_EYE_CLOSED] + au[FT_AU_RIGHT_EYE_CLOSED]);
+  au[kAuLeftEyeClosed] = basis.lid_closure_weights(0).dot(a);
+  au[kAuRightEyeClosed] = basis.lid_closure_weights(1).dot(a);
+  au[kAuEyesClosed] = 0.5 * (au[kAuLeftEyeClosed] + au[kAuRightEyeClosed]);
   return au;
 }
 

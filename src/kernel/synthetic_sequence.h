@@ -53,7 +53,7 @@ struct SyntheticFrame {
   KernelInput input;
   Eigen::Vector3d rotation_deg, translation_mm;
   Eigen::VectorXd shape, animation;  // s (with c_y, c_z appended), a (FaceBasis order)
-  std::array<double, FT_AU_COUNT> au{};  // the truth in ft_state.au terms
+  std::array<double, kAuCount> au{};  // the truth, indexed by the kAu* constants (kernel/animation_units.h)
 };
 
 // Throws ft::Error(Status::kInvalidArgument) for an unknown scenario or bad sizes.

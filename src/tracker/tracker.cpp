@@ -37,6 +37,41 @@ constexpr bool kLandmarkModelLevelFadesWithYaw = true;
 // (bench/kernel/pose_cv.txt, seventh round).
 constexpr double kLandmarkModelLevelGain = 0.0;
 
+// The kernel's settings from the public config (0 fields keep the defaults).
+KernelConfig kernel_config_from(const ft_config& c) {
+  KernelConfig k;
+  k.focal_length_px = c.focal_length_px;
+  k.principal_x = c.principal_x;
+  k.principal_y = c.principal_y;
+  if (c.interpupillary_mm > 0) k.interpupillary_mm = c.interpupillary_mm;
+  k.motion_model = static_cast<MotionModel>(c.motion_model);  // same values (src/capi/kernel_map.h)
+  if (c.fading_alpha >= 1.0f) k.fading_alpha = c.fading_alpha;
+  k.robust_landmarks = c.robust_landmarks != 0;
+  if (c.registration_frames > 0) k.registration_frames = c.registration_frames;
+  return k;
+}
+
+// Copies a kernel result's pose, AU and measures (and shape_registered) into a state.
+void fill_kernel_measures(const KernelResult& r, ft_state& s) {
+  s.shape_registered = r.shape_registered ? 1 : 0;
+  if (!r.tracking) return;
+  for (int k = 0; k < 3; ++k) {
+    s.rotation_deg[k] = static_cast<float>(r.rotation_deg[k]);
+    s.rotation_std_deg[k] = static_cast<float>(r.rotation_std_deg[k]);
+    s.translation_mm[k] = static_cast<float>(r.translation_mm[k]);
+    s.translation_std_mm[k] = static_cast<float>(r.translation_std_mm[k]);
+  }
+  for (int k = 0; k < 4; ++k) s.quaternion[k] = static_cast<float>(r.quaternion[k]);
+  for (int k = 0; k < kAuCount; ++k) {
+    s.au[k] = static_cast<float>(r.au[static_cast<size_t>(k)]);
+    s.au_std[k] = static_cast<float>(r.au_std[static_cast<size_t>(k)]);
+  }
+  s.eyelid_mm[0] = static_cast<float>(r.eyelid_mm[0]);
+  s.eyelid_mm[1] = static_cast<float>(r.eyelid_mm[1]);
+  s.mouth_width_mm = static_cast<float>(r.mouth_width_mm);
+  s.mouth_height_mm = static_cast<float>(r.mouth_height_mm);
+}
+
 double ms_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
@@ -62,7 +97,7 @@ Tracker::Tracker(const ft_config& config, const Eigen::Matrix3Xd& neutral_landma
   stats_.struct_size = sizeof(ft_stats);
   face_basis_ = std::make_unique<FaceBasis>(load_candide3(locate_model(config_.face_model_path, "candide3.wfm")),
                                             neutral_landmarks);
-  KernelConfig kernel_config = KernelConfig::from(config_);
+  KernelConfig kernel_config = kernel_config_from(config_);
   if (adjust_kernel) adjust_kernel(kernel_config);
   kernel_ = std::make_unique<FaceKernel>(*face_basis_, kernel_config);
   LandmarkStageConfig landmark_stage;
@@ -205,7 +240,7 @@ void Tracker::fill_kernel(const KernelResult& result, ft_state& state) {
     std::memset(state.face_box, 0, sizeof(state.face_box));
     state.confidence = 0.0f;
   }
-  result.fill(state);
+  fill_kernel_measures(result, state);
 }
 
 void Tracker::fill_eye_events(ft_state& state) const {

@@ -37,7 +37,7 @@ std::vector<ft::SyntheticFrame> sequence(const std::string& scenario, double noi
   return ft::make_synthetic_sequence(basis(), spec);
 }
 
-ft::KernelFigures figures(const std::vector<ft::SyntheticFrame>& frames, int motion, double noise,
+ft::KernelFigures figures(const std::vector<ft::SyntheticFrame>& frames, ft::MotionModel motion, double noise,
                           ft::KernelConfig config = ft::KernelConfig{}) {
   config.motion_model = motion;
   config.fixed_sigma_px = noise;
@@ -61,19 +61,19 @@ void expect_all_finite_or_zero(const ft::KernelResult& r) {
 
 // Issue 4 targets at 1.5 px (seed 5; docs/kernel.md reports seeds 1-8).
 TEST(FaceKernel, TracksAPoseSweepWithinOneDegreePerAxis) {
-  for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
+  for (ft::MotionModel motion : {ft::MotionModel::kZeroOrder, ft::MotionModel::kConstantVelocity}) {
     ft::KernelFigures f = figures(sequence("sweep", 1.5), motion, 1.5);
     EXPECT_EQ(f.lost_frames, 0);
-    for (int k = 0; k < 3; ++k) EXPECT_LE(f.pose_mae_deg[k], 1.0) << "motion " << motion << " axis " << k;
+    for (int k = 0; k < 3; ++k) EXPECT_LE(f.pose_mae_deg[k], 1.0) << "motion " << static_cast<int>(motion) << " axis " << k;
     EXPECT_LT(f.au_mae, 0.2);
   }
 }
 
 TEST(FaceKernel, HoldsAStillHeadWithinATenthOfADegree) {
-  for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
+  for (ft::MotionModel motion : {ft::MotionModel::kZeroOrder, ft::MotionModel::kConstantVelocity}) {
     ft::KernelFigures f = figures(sequence("static", 1.5), motion, 1.5);
-    for (int k = 0; k < 3; ++k) EXPECT_LE(f.static_std_deg[k], 0.1) << "motion " << motion << " axis " << k;
-    for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.5) << "motion " << motion << " axis " << k;
+    for (int k = 0; k < 3; ++k) EXPECT_LE(f.static_std_deg[k], 0.1) << "motion " << static_cast<int>(motion) << " axis " << k;
+    for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.5) << "motion " << static_cast<int>(motion) << " axis " << k;
   }
 }
 
@@ -104,16 +104,16 @@ TEST(FaceKernel, EyeClosuresFollowTheLidsNotTheClosureUnits) {
     for (int k = static_cast<int>(h.start_s * 30); k <= static_cast<int>(h.end_s * 30); ++k) {
       const ft::KernelResult& r = run.results[static_cast<size_t>(k)];
       const auto& truth = frames[static_cast<size_t>(k)].au;
-      ASSERT_NEAR(truth[FT_AU_LEFT_EYE_CLOSED], h.left, 1e-9) << "frame " << k;
-      ASSERT_NEAR(truth[FT_AU_RIGHT_EYE_CLOSED], h.right, 1e-9) << "frame " << k;
-      EXPECT_GT(r.au_std[FT_AU_LEFT_EYE_CLOSED], 0.0);
-      EXPECT_LT(r.au_std[FT_AU_LEFT_EYE_CLOSED], 0.35);
-      EXPECT_NEAR(r.au[FT_AU_LEFT_EYE_CLOSED], h.left, 4 * r.au_std[FT_AU_LEFT_EYE_CLOSED]) << "frame " << k;
-      EXPECT_NEAR(r.au[FT_AU_RIGHT_EYE_CLOSED], h.right, 4 * r.au_std[FT_AU_RIGHT_EYE_CLOSED]) << "frame " << k;
-      EXPECT_NEAR(r.au[FT_AU_EYES_CLOSED], 0.5 * (r.au[FT_AU_LEFT_EYE_CLOSED] + r.au[FT_AU_RIGHT_EYE_CLOSED]), 1e-9);
-      left.push_back(r.au[FT_AU_LEFT_EYE_CLOSED]);
-      right.push_back(r.au[FT_AU_RIGHT_EYE_CLOSED]);
-      if (h.start_s > 9) raiser_max = std::max(raiser_max, r.au[FT_AU_UPPER_LID_RAISER]);
+      ASSERT_NEAR(truth[ft::kAuLeftEyeClosed], h.left, 1e-9) << "frame " << k;
+      ASSERT_NEAR(truth[ft::kAuRightEyeClosed], h.right, 1e-9) << "frame " << k;
+      EXPECT_GT(r.au_std[ft::kAuLeftEyeClosed], 0.0);
+      EXPECT_LT(r.au_std[ft::kAuLeftEyeClosed], 0.35);
+      EXPECT_NEAR(r.au[ft::kAuLeftEyeClosed], h.left, 4 * r.au_std[ft::kAuLeftEyeClosed]) << "frame " << k;
+      EXPECT_NEAR(r.au[ft::kAuRightEyeClosed], h.right, 4 * r.au_std[ft::kAuRightEyeClosed]) << "frame " << k;
+      EXPECT_NEAR(r.au[ft::kAuEyesClosed], 0.5 * (r.au[ft::kAuLeftEyeClosed] + r.au[ft::kAuRightEyeClosed]), 1e-9);
+      left.push_back(r.au[ft::kAuLeftEyeClosed]);
+      right.push_back(r.au[ft::kAuRightEyeClosed]);
+      if (h.start_s > 9) raiser_max = std::max(raiser_max, r.au[ft::kAuUpperLidRaiser]);
     }
     std::nth_element(left.begin(), left.begin() + static_cast<long>(left.size() / 2), left.end());
     std::nth_element(right.begin(), right.begin() + static_cast<long>(right.size() / 2), right.end());
@@ -126,7 +126,7 @@ TEST(FaceKernel, EyeClosuresFollowTheLidsNotTheClosureUnits) {
 }
 
 TEST(FaceKernel, NoiselessLandmarksGiveAnAccuratePose) {
-  ft::KernelFigures f = figures(sequence("static", 0.05), FT_MOTION_ZERO_ORDER, 0.3);
+  ft::KernelFigures f = figures(sequence("static", 0.05), ft::MotionModel::kZeroOrder, 0.3);
   for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 0.3) << k;
   EXPECT_LT(f.static_std_deg.maxCoeff(), 0.05);
 }
@@ -189,7 +189,7 @@ TEST(FaceKernel, TheFarMouthCornerSlidesOutwardWithYaw) {
 }
 
 TEST(FaceKernel, ConvergesFromAColdStartWithinTenFrames) {
-  ft::KernelFigures f = figures(sequence("static", 1.5), FT_MOTION_ZERO_ORDER, 1.5);
+  ft::KernelFigures f = figures(sequence("static", 1.5), ft::MotionModel::kZeroOrder, 1.5);
   EXPECT_GE(f.frames_to_pose_2deg, 1);
   EXPECT_LE(f.frames_to_pose_2deg, 10);
 }
@@ -198,17 +198,17 @@ TEST(FaceKernel, ConvergesFromAColdStartWithinTenFrames) {
 // fading the pose by more than d^2 there jumped the pitch 2.5 deg out of the
 // band (settled only at frame 77). The fading is capped at d^2.
 TEST(FaceKernel, ANoiseFalseAlarmDoesNotThrowAStillHeadOutOfTheTwoDegreeBand) {
-  ft::KernelFigures f = figures(sequence("static", 3.0, 6), FT_MOTION_ZERO_ORDER, 3.0);
+  ft::KernelFigures f = figures(sequence("static", 3.0, 6), ft::MotionModel::kZeroOrder, 3.0);
   EXPECT_GE(f.frames_to_pose_2deg, 1);
   EXPECT_LE(f.frames_to_pose_2deg, 10);
 }
 
 TEST(FaceKernel, FollowsAStepWithinAFewFramesWithEitherMotionModel) {
   auto frames = sequence("step", 1.5);
-  for (int motion : {FT_MOTION_ZERO_ORDER, FT_MOTION_CONSTANT_VELOCITY}) {
+  for (ft::MotionModel motion : {ft::MotionModel::kZeroOrder, ft::MotionModel::kConstantVelocity}) {
     ft::KernelFigures f = figures(frames, motion, 1.5);
-    ASSERT_GT(f.step_delay_ms, 0) << motion;
-    EXPECT_LE(f.step_delay_ms, 100) << motion;
+    ASSERT_GT(f.step_delay_ms, 0) << static_cast<int>(motion);
+    EXPECT_LE(f.step_delay_ms, 100) << static_cast<int>(motion);
   }
 }
 
@@ -243,7 +243,7 @@ struct LagAndJitter {
   int lost_frames = 0;
 };
 
-LagAndJitter mean_lag_and_jitter(int motion, const ft::KernelConfig& config) {
+LagAndJitter mean_lag_and_jitter(ft::MotionModel motion, const ft::KernelConfig& config) {
   LagAndJitter m;
   constexpr int kSeeds = 4;
   for (uint32_t seed = 1; seed <= kSeeds; ++seed) {
@@ -258,8 +258,8 @@ LagAndJitter mean_lag_and_jitter(int motion, const ft::KernelConfig& config) {
 // With the manoeuvre gate (the default settings) the zero-order filter's
 // delay is what is left after its fading; the two jitter alike on a still head.
 TEST(FaceKernel, ConstantVelocityLagsLessOnASteadyTurnForTheSameJitter) {
-  const LagAndJitter zero = mean_lag_and_jitter(FT_MOTION_ZERO_ORDER, ft::KernelConfig{});
-  const LagAndJitter cv = mean_lag_and_jitter(FT_MOTION_CONSTANT_VELOCITY, ft::KernelConfig{});
+  const LagAndJitter zero = mean_lag_and_jitter(ft::MotionModel::kZeroOrder, ft::KernelConfig{});
+  const LagAndJitter cv = mean_lag_and_jitter(ft::MotionModel::kConstantVelocity, ft::KernelConfig{});
   EXPECT_EQ(cv.lost_frames, 0);
   EXPECT_LE(cv.still_std_deg, 1.15 * zero.still_std_deg);
   ASSERT_GT(zero.ramp_lag_ms, 5.0);
@@ -274,8 +274,8 @@ TEST(FaceKernel, WithoutTheGateConstantVelocityStillLagsLessForTheSameJitter) {
   zero_config.maneuver_gate_chi2 = cv_config.maneuver_gate_chi2 = 0;
   zero_config.rotation_rate_deg = kUngatedZeroRotationDeg;
   cv_config.rotation_accel_deg = kUngatedCvAccelDeg;
-  const LagAndJitter zero = mean_lag_and_jitter(FT_MOTION_ZERO_ORDER, zero_config);
-  const LagAndJitter cv = mean_lag_and_jitter(FT_MOTION_CONSTANT_VELOCITY, cv_config);
+  const LagAndJitter zero = mean_lag_and_jitter(ft::MotionModel::kZeroOrder, zero_config);
+  const LagAndJitter cv = mean_lag_and_jitter(ft::MotionModel::kConstantVelocity, cv_config);
   EXPECT_LE(cv.still_std_deg, 1.15 * zero.still_std_deg);
   ASSERT_GT(zero.ramp_lag_ms, 20.0);
   EXPECT_LT(std::abs(cv.ramp_lag_ms), 0.5 * zero.ramp_lag_ms);
@@ -299,14 +299,14 @@ TEST(FaceKernel, AdaptiveFadingFiresOnMotionNotOnNoise) {
   EXPECT_GT(fading_at_step, 100.0);
   EXPECT_LE(fired_still, 5);  // 1 % false alarms expected of ~110 still frames
   config.maneuver_gate_chi2 = 0;
-  ft::KernelFigures off = figures(frames, FT_MOTION_ZERO_ORDER, 1.5, config);
+  ft::KernelFigures off = figures(frames, ft::MotionModel::kZeroOrder, 1.5, config);
   EXPECT_GT(off.step_delay_ms, 1000);
 }
 
 // The paper's filter (alternating block updates, fixed fading) stays available.
 TEST(FaceKernel, PaperFilterOptionTracksTheSweep) {
   ft::KernelFigures f =
-      figures(sequence("sweep", 1.5), FT_MOTION_ZERO_ORDER, 1.5, ft::KernelConfig::paper_filter());
+      figures(sequence("sweep", 1.5), ft::MotionModel::kZeroOrder, 1.5, ft::KernelConfig::paper_filter());
   EXPECT_EQ(f.lost_frames, 0);
   for (int k = 0; k < 3; ++k) EXPECT_LT(f.pose_mae_deg[k], 2.0) << k;
 }

@@ -13,6 +13,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "capi/kernel_map.h"
 #include "cli/command.h"
 #include "cli/kernel_config_args.h"
 #include "common/error.h"
@@ -24,7 +25,7 @@ namespace {
 
 ft::KernelConfig filter_config(const ft::KernelConfig& base, int motion, double noise) {
   ft::KernelConfig config = base;
-  config.motion_model = motion;
+  config.motion_model = ft::core_motion_model(motion);
   config.fixed_sigma_px = noise;  // the kernel is told the synthetic noise level
   return config;
 }

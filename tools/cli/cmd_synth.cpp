@@ -8,6 +8,7 @@
 #include "cli/command.h"
 #include "common/error.h"
 #include "common/model_locator.h"
+#include "facetrack.h"
 #include "kernel/synthetic_sequence.h"
 
 namespace {
