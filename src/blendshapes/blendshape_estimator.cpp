@@ -18,7 +18,7 @@ float clamp01(float v) { return std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0
 // scaled by cos(yaw) / cos(pitch) so that both axes keep their frontal units.
 class FaceFrame {
  public:
-  explicit FaceFrame(const ft_state& s) : s_(s) {
+  explicit FaceFrame(const TrackState& s) : s_(s) {
     float dx = s.landmarks[45][0] - s.landmarks[36][0], dy = s.landmarks[45][1] - s.landmarks[36][1];
     iod_ = std::max(std::hypot(dx, dy), 1e-3f);
     ex_[0] = dx / iod_;
@@ -42,7 +42,7 @@ class FaceFrame {
   }
 
  private:
-  const ft_state& s_;
+  const TrackState& s_;
   float iod_ = 1, ex_[2] = {1, 0}, origin_[2] = {0, 0}, v_scale_ = 1;
 };
 
@@ -92,15 +92,15 @@ void BlendshapeEstimator::recapture_neutral() {
   ready_ = false;
 }
 
-BlendshapeEstimator::Measures BlendshapeEstimator::measure(const ft_state& s) {
+BlendshapeEstimator::Measures BlendshapeEstimator::measure(const TrackState& s) {
   FaceFrame f(s);
   Measures m{};
-  m[kCloseLeft] = s.au[FT_AU_LEFT_EYE_CLOSED];
-  m[kCloseRight] = s.au[FT_AU_RIGHT_EYE_CLOSED];
-  m[kLidTightener] = s.au[FT_AU_LID_TIGHTENER];
-  m[kJawDrop] = s.au[FT_AU_JAW_DROP];
-  m[kLipPresser] = s.au[FT_AU_LIP_PRESSER];
-  m[kNoseWrinkler] = s.au[FT_AU_NOSE_WRINKLER];
+  m[kCloseLeft] = s.au[kAuLeftEyeClosed];
+  m[kCloseRight] = s.au[kAuRightEyeClosed];
+  m[kLidTightener] = s.au[kAuLidTightener];
+  m[kJawDrop] = s.au[kAuJawDrop];
+  m[kLipPresser] = s.au[kAuLipPresser];
+  m[kNoseWrinkler] = s.au[kAuNoseWrinkler];
   // The brow lowerer, outer brow raiser, lip corner depressor and upper lip
   // raiser units are not used: on a still face they wander by a third of
   // their range (bench/output/blendshapes_clips.txt, run 1), and the
@@ -236,10 +236,10 @@ void BlendshapeEstimator::follow(const Measures& now) {
   for (int k = 0; k < kMeasureCount; ++k) neutral_[k] += (now[k] - neutral_[k]) / kNeutralFollowFrames;
 }
 
-BlendshapeFrame BlendshapeEstimator::update(const ft_state& s) {
+BlendshapeFrame BlendshapeEstimator::update(const TrackState& s) {
   BlendshapeFrame out;
   out.frame_index = s.frame_index;
-  if (s.tracking != FT_TRACKING_TRACKING) {
+  if (s.tracking != Tracking::kTracking) {
     out.neutral_frames = static_cast<int32_t>(ready_ ? needed_ : collected_.size());
     out.neutral_ready = ready_;
     return out;

@@ -36,7 +36,7 @@
 #include <vector>
 
 #include "blendshapes/blendshape_set.h"
-#include "facetrack.h"
+#include "common/track_state.h"
 
 namespace ft {
 
@@ -70,14 +70,14 @@ class BlendshapeEstimator {
 
   explicit BlendshapeEstimator(int neutral_frames = 30);
 
-  BlendshapeFrame update(const ft_state& state);
+  BlendshapeFrame update(const TrackState& state);
   // The next neutral_frames tracked frames become the new neutral.
   void recapture_neutral();
   // Forgets the neutral (a new person).
   void reset() { recapture_neutral(); }
 
   // The raw measures of one tracked state (exposed for tests).
-  static Measures measure(const ft_state& state);
+  static Measures measure(const TrackState& state);
   // Coefficients from measures, a neutral and the rest band (the half-width of
   // each measure's dead zone around neutral); exposed for tests.
   static BlendshapeValues coefficients(const Measures& now, const Measures& neutral, const Measures& band);

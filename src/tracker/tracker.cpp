@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "capi/state_map.h"  // until the tracker publishes ft::TrackState
 #include "common/error.h"
 #include "common/model_locator.h"
 #include "image/gray_image.h"
@@ -285,7 +286,7 @@ bool Tracker::projected_mesh(std::vector<cv::Point2f>& vertices, std::vector<cv:
 void Tracker::publish(ft_state& state, const ft_stats& frame_stats) {
   state.latency_us = steady_now_us() - state.timestamp_us;
   if (state.latency_us < 0) state.latency_us = 0;  // caller timestamps on another clock
-  BlendshapeFrame blendshapes = blendshape_estimator_.update(state);
+  BlendshapeFrame blendshapes = blendshape_estimator_.update(core_state(state));
   ft_state_callback callback;
   void* user;
   {

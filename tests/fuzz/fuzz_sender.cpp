@@ -10,6 +10,7 @@
 #include <string>
 
 #include "blendshapes/blendshape_estimator.h"
+#include "capi/state_map.h"
 #include "common/error.h"
 #include "facetrack.h"
 #include "output/packets.h"
@@ -37,8 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   f.image_height = 480;
   f.focal_px = (mode & 2) ? 0.0 : 600.0;
   ft::BlendshapeEstimator estimator(1);
-  f.blendshapes = estimator.update(f.state);
-  f.blendshapes = estimator.update(f.state);
+  f.blendshapes = estimator.update(ft::core_state(f.state));
+  f.blendshapes = estimator.update(ft::core_state(f.state));
   for (float v : f.blendshapes.values)
     if (!(v >= 0.0f && v <= 1.0f)) std::abort();
   for (const ft::Datagram& d : ft::encode_vmc(f, ft::VmcOptions{}, 1.0f))

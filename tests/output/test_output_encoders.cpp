@@ -8,6 +8,7 @@
 #include <string>
 
 #include "blendshapes/blendshape_estimator.h"
+#include "capi/state_map.h"
 #include "common/error.h"
 #include "output/osc_writer.h"
 #include "output/packets.h"
@@ -222,15 +223,15 @@ TEST(Blendshapes, NeutralReadsZeroAndTheJawOpenReadsHigh) {
   BlendshapeEstimator est(5);
   ft_state s = tracked_state();
   s.shape_registered = 0;  // the shape is still being fitted: no neutral yet
-  for (int i = 0; i < 10; ++i) EXPECT_EQ(est.update(s).neutral_frames, 0);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(est.update(ft::core_state(s)).neutral_frames, 0);
   s.shape_registered = 1;
-  for (int i = 0; i < 4; ++i) EXPECT_FALSE(est.update(s).valid);
-  BlendshapeFrame rest = est.update(s);
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(est.update(ft::core_state(s)).valid);
+  BlendshapeFrame rest = est.update(ft::core_state(s));
   ASSERT_TRUE(rest.valid);
   for (float v : rest.values) EXPECT_EQ(v, 0.0f);
   s.au[FT_AU_JAW_DROP] = 0.5f;
   s.au[FT_AU_LEFT_EYE_CLOSED] = 1.0f;
-  BlendshapeFrame open = est.update(s);
+  BlendshapeFrame open = est.update(ft::core_state(s));
   EXPECT_GT(open.values[kJawOpen], 0.6f);
   EXPECT_EQ(open.values[kEyeBlinkLeft], 1.0f);
   EXPECT_EQ(open.values[kEyeBlinkRight], 0.0f);
@@ -239,8 +240,8 @@ TEST(Blendshapes, NeutralReadsZeroAndTheJawOpenReadsHigh) {
     EXPECT_LE(open.values[i], 1.0f);
   }
   s.tracking = FT_TRACKING_SEARCHING;
-  EXPECT_FALSE(est.update(s).valid);
-  EXPECT_TRUE(est.update(s).neutral_ready);  // the neutral survives a loss
+  EXPECT_FALSE(est.update(ft::core_state(s)).valid);
+  EXPECT_TRUE(est.update(ft::core_state(s)).neutral_ready);  // the neutral survives a loss
 }
 
 // A tracked state whose 68 points are laid out like a frontal face (a
@@ -272,7 +273,7 @@ void capture_neutral(BlendshapeEstimator& est, ft_state s, int frames, Tweak twe
   for (int i = 0; i < frames; ++i) {
     ft_state t = s;
     tweak(t, i);
-    est.update(t);
+    est.update(ft::core_state(t));
   }
 }
 
@@ -295,13 +296,13 @@ TEST(Blendshapes, ARestingFaceThatWobblesInsideItsOwnRestBandReadsZero) {
   capture_neutral(est, s, 30, [](ft_state& t, int i) { t.landmarks[58][1] += static_cast<float>(i % 3 - 1); });
   ft_state wobble = s;
   wobble.landmarks[58][1] += 1.0f;
-  BlendshapeFrame f = est.update(wobble);
+  BlendshapeFrame f = est.update(ft::core_state(wobble));
   ASSERT_TRUE(f.valid);
   for (int i = 0; i < kBlendshapeCount; ++i) EXPECT_EQ(f.values[i], 0.0f) << blendshape_name(i);
   // Well beyond the band (the lip side drops 12 pixels) it reads.
   ft_state drop = s;
   move(drop, 58, 58, 0, 12);
-  EXPECT_GT(est.update(drop).values[kMouthLowerDownRight], 0.3f);
+  EXPECT_GT(est.update(ft::core_state(drop)).values[kMouthLowerDownRight], 0.3f);
 }
 
 TEST(Blendshapes, TheWanderingBrowAndLipUnitsDoNotMoveTheBrowsOrTheMouth) {
@@ -312,11 +313,11 @@ TEST(Blendshapes, TheWanderingBrowAndLipUnitsDoNotMoveTheBrowsOrTheMouth) {
   s.au[FT_AU_LIP_CORNER_DEPRESSOR] = 0.4f;
   s.au[FT_AU_UPPER_LIP_RAISER] = 0.4f;
   s.au[FT_AU_OUTER_BROW_RAISER] = 0.4f;
-  BlendshapeFrame still = est.update(s);
+  BlendshapeFrame still = est.update(ft::core_state(s));
   for (int i = 0; i < kBlendshapeCount; ++i) EXPECT_EQ(still.values[i], 0.0f) << blendshape_name(i);
   // The brows themselves coming down 8 pixels (0.08 inter-ocular distances) do.
   move(s, 17, 26, 0, 8);
-  BlendshapeFrame down = est.update(s);
+  BlendshapeFrame down = est.update(ft::core_state(s));
   EXPECT_GT(down.values[kBrowDownLeft], 0.5f);
   EXPECT_GT(down.values[kBrowDownRight], 0.5f);
 }
@@ -330,12 +331,12 @@ TEST(Blendshapes, SidewaysMeasuresFollowTheChinNotAHeadTurn) {
   move(turned, 7, 9, 10, 0);
   move(turned, 31, 35, 10, 0);
   move(turned, 48, 67, 10, 0);
-  BlendshapeFrame t = est.update(turned);
+  BlendshapeFrame t = est.update(ft::core_state(turned));
   for (int i : {kJawLeft, kJawRight, kMouthLeft, kMouthRight}) EXPECT_EQ(t.values[i], 0.0f) << blendshape_name(i);
   // The chin alone moving 8 pixels toward the subject's left is jawLeft.
   ft_state jaw = s;
   move(jaw, 8, 8, 8, 0);
-  BlendshapeFrame j = est.update(jaw);
+  BlendshapeFrame j = est.update(ft::core_state(jaw));
   EXPECT_GT(j.values[kJawLeft], 0.4f);
   EXPECT_EQ(j.values[kJawRight], 0.0f);
 }
@@ -345,17 +346,17 @@ TEST(Blendshapes, TheNeutralFollowsAUnitThatDriftsWhileTheFaceRests) {
   BlendshapeEstimator est = rested_on(s);
   ft_state drift = s;
   drift.au[FT_AU_LID_TIGHTENER] = 0.3f;  // the unit moves, the landmarks rest
-  EXPECT_GT(est.update(drift).values[kEyeSquintLeft], 0.3f);
-  for (int i = 0; i < 3 * static_cast<int>(BlendshapeEstimator::kNeutralFollowFrames); ++i) est.update(drift);
-  EXPECT_LT(est.update(drift).values[kEyeSquintLeft], 0.1f);
+  EXPECT_GT(est.update(ft::core_state(drift)).values[kEyeSquintLeft], 0.3f);
+  for (int i = 0; i < 3 * static_cast<int>(BlendshapeEstimator::kNeutralFollowFrames); ++i) est.update(ft::core_state(drift));
+  EXPECT_LT(est.update(ft::core_state(drift)).values[kEyeSquintLeft], 0.1f);
   // With the mouth wide open (landmarks far outside their bands) it does not follow.
   BlendshapeEstimator open_est = rested_on(s);
   ft_state open = drift;
   move(open, 56, 58, 0, 40);
   move(open, 65, 67, 0, 35);
   move(open, 8, 8, 0, 40);
-  for (int i = 0; i < 3 * static_cast<int>(BlendshapeEstimator::kNeutralFollowFrames); ++i) open_est.update(open);
-  EXPECT_GT(open_est.update(open).values[kEyeSquintLeft], 0.3f);
+  for (int i = 0; i < 3 * static_cast<int>(BlendshapeEstimator::kNeutralFollowFrames); ++i) open_est.update(ft::core_state(open));
+  EXPECT_GT(open_est.update(ft::core_state(open)).values[kEyeSquintLeft], 0.3f);
 }
 
 }  // namespace
