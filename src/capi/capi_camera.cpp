@@ -8,6 +8,7 @@
 
 #include "capi/firewall.h"
 #include "capi/handle.h"
+#include "capi/state_map.h"
 #include "capi/status_map.h"
 #include "capture/v4l2_camera.h"
 #include "common/error.h"
@@ -53,7 +54,7 @@ ft_camera_info info_from(const ft::CameraReport& r) {
   info.height = r.mode.height;
   info.fps = r.mode.fps;
   info.format = ft::camera_format_of(r.mode.fourcc);
-  info.status = r.status;
+  info.status = ft::public_camera_status(r.status);
   copy_text(r.card, info.card, sizeof(info.card));
   info.frames_captured = r.frames_captured;
   info.reconnects = r.reconnects;

@@ -8,6 +8,7 @@
 
 #include "capi/firewall.h"
 #include "capi/handle.h"
+#include "capi/state_map.h"
 #include "common/error.h"
 #include "common/struct_size.h"
 #include "mouse/head_mouse.h"
@@ -53,7 +54,7 @@ void detach_from_tracker(ft_mouse* mouse) {
 void attach_to_tracker(ft_mouse* mouse, ft_tracker* tracker) {
   ft::Tracker* t = tracker->impl.get();
   mouse->tracker = t;
-  mouse->observer_id = t->add_observer([mouse](const ft_state& s) { update_from_camera(mouse, s); },
+  mouse->observer_id = t->add_observer([mouse](const ft::TrackState& s) { update_from_camera(mouse, ft::public_state(s)); },
                                        [mouse] { detach_from_tracker(mouse); });
 }
 

@@ -11,6 +11,7 @@
 #include "blendshapes/blendshape_set.h"
 #include "capi/firewall.h"
 #include "capi/handle.h"
+#include "capi/state_map.h"
 #include "capi/status_map.h"
 #include "common/error.h"
 #include "common/struct_size.h"
@@ -55,7 +56,7 @@ void start_senders(ft_tracker* tracker) {
   ft::Tracker* t = tracker->impl.get();
   ft::SenderHub* hub = tracker->senders.get();
   tracker->sender_observer =
-      t->add_observer([t, hub](const ft_state& s) { hub->submit(output_frame(*t, s)); }, nullptr);
+      t->add_observer([t, hub](const ft::TrackState& s) { hub->submit(output_frame(*t, ft::public_state(s))); }, nullptr);
 }
 
 template <size_t N>

@@ -8,6 +8,8 @@
 #include "capi/firewall.h"
 #include "capi/frame_map.h"
 #include "capi/handle.h"
+#include "capi/state_map.h"
+#include "capi/tracker_map.h"
 #include "common/error.h"
 #include "common/struct_size.h"
 
@@ -64,17 +66,7 @@ extern "C" {
 
 FT_API void ft_config_init(ft_config* config) {
   if (config == nullptr) return;
-  std::memset(config, 0, sizeof(*config));
-  config->struct_size = sizeof(ft_config);
-  config->interpupillary_mm = 63.0f;
-  config->motion_model = FT_MOTION_ZERO_ORDER;
-  config->fading_alpha = 1.01f;
-  config->robust_landmarks = 0;
-  config->registration_frames = 60;
-  config->min_confidence = 0.5f;
-  config->min_face_px = 60;
-  config->threading = FT_THREADING_SYNC;
-  config->landmark_views = 1;
+  *config = ft::public_config(ft::TrackerConfig{});  // the defaults live with the tracker
 }
 
 FT_API void ft_frame_init(ft_frame* frame) {
@@ -109,7 +101,7 @@ FT_API ft_status ft_create(const ft_config* config, ft_tracker** out) {
     }
     check_config(full);
     auto handle = std::make_unique<ft_tracker>();
-    handle->impl = std::make_unique<ft::Tracker>(full);
+    handle->impl = std::make_unique<ft::Tracker>(ft::core_config(full));
     if (full.threading == FT_THREADING_ASYNC) handle->async = std::make_unique<ft::FrameWorker>(*handle->impl);
     *out = handle.release();
   });
@@ -149,7 +141,8 @@ FT_API ft_status ft_push_landmarks(ft_tracker* tracker, const ft_landmarks* land
                                                 FT_MAX_DIMENSION));
     if (tracker->camera)
       throw Error(ft::Status::kWrongState, "ft_push_landmarks: a camera is open on this tracker (ft_camera_close first)");
-    tracker->exclusive([&](ft::Tracker& t) { t.push_landmarks(*landmarks); });
+    const ft::PushedLandmarks pushed = ft::core_landmarks(*landmarks);
+    tracker->exclusive([&](ft::Tracker& t) { t.push_landmarks(pushed); });
   });
 }
 
@@ -158,7 +151,7 @@ FT_API ft_status ft_get_state(ft_tracker* tracker, ft_state* state) {
   return guarded(err, [&] {
     require_handle(tracker);
     ft::require_struct_size(state, "ft_state", ft::kOldestStateSize);
-    ft::write_struct_prefix(tracker->impl->state(), *state);
+    ft::write_struct_prefix(ft::public_state(tracker->impl->state()), *state);
   });
 }
 
@@ -167,7 +160,7 @@ FT_API ft_status ft_get_stats(ft_tracker* tracker, ft_stats* stats) {
   return guarded(err, [&] {
     require_handle(tracker);
     ft::require_struct_size(stats, "ft_stats", offsetof(ft_stats, sender_frames_sent));
-    ft_stats full = tracker->impl->stats();
+    ft_stats full = ft::public_stats(tracker->impl->stats());
     std::lock_guard<std::mutex> lock(tracker->senders_mutex);
     if (tracker->senders) {
       ft::SenderTotals t = tracker->senders->totals();
@@ -202,7 +195,14 @@ FT_API ft_status ft_set_state_callback(ft_tracker* tracker, ft_state_callback ca
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
     require_handle(tracker);
-    tracker->impl->set_state_callback(callback, user_data);
+    if (callback == nullptr) {
+      tracker->impl->set_state_callback({});
+      return;
+    }
+    tracker->impl->set_state_callback([callback, user_data](const ft::TrackState& s) {
+      const ft_state state = ft::public_state(s);
+      callback(&state, user_data);
+    });
   });
 }
 

@@ -1,8 +1,8 @@
 #include "capi/state_map.h"
 
-#include <algorithm>
 #include <cstddef>
-#include <cstring>
+
+#include "capi/field_map.h"
 
 namespace ft {
 
@@ -18,37 +18,12 @@ static_assert(kAuCount == FT_AU_COUNT && kLandmarkCount == FT_LANDMARK_COUNT, "a
 
 // The last public field mapped below: a field appended after it grows ft_state
 // and stops the build here until copy_state_fields maps it.
-constexpr size_t kStateEnd = offsetof(ft_state, landmark_visible) + sizeof(ft_state::landmark_visible);
-static_assert(sizeof(ft_state) == (kStateEnd + alignof(ft_state) - 1) / alignof(ft_state) * alignof(ft_state),
+static_assert(field_map::ends_at<ft_state>(offsetof(ft_state, landmark_visible), sizeof(ft_state::landmark_visible)),
               "ft_state gained a field: map it in copy_state_fields (src/capi/state_map.cpp)");
 
-// Same-typed arrays of the same length (a length mismatch does not compile).
-template <typename T, size_t N>
-void copy_array(const T (&from)[N], T (&to)[N]) {
-  std::copy(from, from + N, to);
-}
-template <typename T, size_t N, size_t M>
-void copy_array(const T (&from)[N][M], T (&to)[N][M]) {
-  for (size_t i = 0; i < N; ++i) copy_array(from[i], to[i]);
-}
-// 0/1 flags: the public int32_t, the core's bool.
-void copy_flags(const int32_t (&from)[2], bool (&to)[2]) {
-  for (size_t i = 0; i < 2; ++i) to[i] = from[i] != 0;
-}
-void copy_flags(const bool (&from)[2], int32_t (&to)[2]) {
-  for (size_t i = 0; i < 2; ++i) to[i] = from[i] ? 1 : 0;
-}
-bool mapped(int32_t flag, bool*) { return flag != 0; }
-int32_t mapped(bool flag, int32_t*) { return flag ? 1 : 0; }
-Tracking mapped(int32_t t, Tracking*) { return static_cast<Tracking>(t); }
-int32_t mapped(Tracking t, int32_t*) { return public_tracking(t); }
-CameraStatus mapped(int32_t s, CameraStatus*) { return static_cast<CameraStatus>(s); }
-int32_t mapped(CameraStatus s, int32_t*) { return public_camera_status(s); }
-
-template <typename From, typename To>
-void assign(const From& from, To& to) {
-  to = mapped(from, static_cast<To*>(nullptr));
-}
+using field_map::assign;
+using field_map::assign_array;
+using field_map::copy_array;
 
 // Every field after struct_size, in either direction.
 template <typename From, typename To>
@@ -73,7 +48,7 @@ void copy_state_fields(const From& from, To& to) {
   assign(from.detected, to.detected);
   to.latency_us = from.latency_us;
   assign(from.camera_status, to.camera_status);
-  copy_flags(from.eye_closed_now, to.eye_closed_now);
+  assign_array(from.eye_closed_now, to.eye_closed_now);
   copy_array(from.blink_count, to.blink_count);
   copy_array(from.last_closure_start_us, to.last_closure_start_us);
   copy_array(from.last_closure_ms, to.last_closure_ms);
@@ -83,9 +58,7 @@ void copy_state_fields(const From& from, To& to) {
 }  // namespace
 
 ft_state public_state(const TrackState& state) {
-  ft_state s;
-  std::memset(&s, 0, sizeof(s));  // the padding too: states are compared and copied bytewise
-  s.struct_size = sizeof(ft_state);
+  ft_state s = field_map::blank_public<ft_state>();
   copy_state_fields(state, s);
   return s;
 }

@@ -7,7 +7,7 @@
 // so a format the caller gave passes through unchanged, unknown ones included
 // (validate_frame() refuses those).
 // Requires: data valid for every plane while the frame is used; the layout
-// (stride, planes) is the one facetrack.h documents for ft_frame.
+// (stride, planes) is the one the C ABI documents for ft_frame.
 // Promises: nothing by itself; a plain description, checked by validate_frame().
 // Thread safety: a value type (the pixels it points to are the owner's).
 #pragma once

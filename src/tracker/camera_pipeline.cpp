@@ -19,7 +19,7 @@ CameraPipeline::CameraPipeline(Tracker& tracker, std::unique_ptr<FrameSource> so
     : tracker_(tracker), source_(std::move(source)), timing_(timing), worker_(tracker) {
   report_.mode = source_->mode();
   report_.card = source_->name();
-  tracker_.set_camera_status(FT_CAMERA_STREAMING);
+  tracker_.set_camera_status(CameraStatus::kStreaming);
   capture_thread_ = std::thread([this] { capture_loop(); });
 }
 
@@ -31,7 +31,7 @@ CameraPipeline::~CameraPipeline() {
   stop_cv_.notify_all();
   capture_thread_.join();
   source_->close();
-  tracker_.set_camera_status(FT_CAMERA_NONE);
+  tracker_.set_camera_status(CameraStatus::kNone);
   // worker_ is destroyed after this body: its thread ends before the tracker is touched again.
 }
 
@@ -52,7 +52,7 @@ void CameraPipeline::record_fault(Status status, const std::string& message) {
   if (status == Status::kTimeout) report_.timeouts++;
 }
 
-void CameraPipeline::set_status(int32_t status) {
+void CameraPipeline::set_status(CameraStatus status) {
   {
     std::lock_guard<std::mutex> lock(report_mutex_);
     report_.status = status;
@@ -88,7 +88,7 @@ void CameraPipeline::reconnect() {
   // so nothing from the old stream is published after it.
   worker_.discard_pending();
   worker_.exclusive([](Tracker& t) { t.reset(); });
-  set_status(FT_CAMERA_RECONNECTING);
+  set_status(CameraStatus::kReconnecting);
   while (sleep_unless_stopped(timing_.reconnect_interval_ms)) {
     try {
       source_->open();
@@ -105,7 +105,7 @@ void CameraPipeline::reconnect() {
       report_.mode = source_->mode();
       report_.card = source_->name();
     }
-    set_status(FT_CAMERA_STREAMING);
+    set_status(CameraStatus::kStreaming);
     return;
   }
 }

@@ -5,7 +5,7 @@
 // a FrameWorker (the processing thread) around one ft::Tracker. The newest
 // frame always wins. Faults do not end the stream: a timeout is recorded and
 // waiting goes on; an unplug (or any other device failure) sets the camera
-// status to FT_CAMERA_RECONNECTING in the published state, resets the tracker
+// status to CameraStatus::kReconnecting in the published state, resets the tracker
 // (the face it tracked is stale) and retries open() every
 // reconnect_interval_ms until the device is back.
 // Requires: a source that is already open (so the caller gets open errors
@@ -39,7 +39,7 @@ struct CameraTiming {
 struct CameraReport {
   CameraMode mode;
   std::string card;
-  int32_t status = FT_CAMERA_STREAMING;  // ft_camera_status
+  CameraStatus status = CameraStatus::kStreaming;
   uint64_t frames_captured = 0;
   uint32_t reconnects = 0;
   uint64_t timeouts = 0;
@@ -62,7 +62,7 @@ class CameraPipeline {
   void grab_one(CapturedFrame& frame, int& waited_ms);
   void reconnect();
   void record_fault(Status status, const std::string& message);
-  void set_status(int32_t status);
+  void set_status(CameraStatus status);
   bool sleep_unless_stopped(int ms);  // false when asked to stop
 
   Tracker& tracker_;

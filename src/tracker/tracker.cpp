@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstring>
 
-#include "capi/state_map.h"  // until the tracker publishes ft::TrackState
 #include "common/error.h"
 #include "common/model_locator.h"
 #include "image/gray_image.h"
@@ -39,22 +38,22 @@ constexpr bool kLandmarkModelLevelFadesWithYaw = true;
 constexpr double kLandmarkModelLevelGain = 0.0;
 
 // The kernel's settings from the public config (0 fields keep the defaults).
-KernelConfig kernel_config_from(const ft_config& c) {
+KernelConfig kernel_config_from(const TrackerConfig& c) {
   KernelConfig k;
   k.focal_length_px = c.focal_length_px;
   k.principal_x = c.principal_x;
   k.principal_y = c.principal_y;
   if (c.interpupillary_mm > 0) k.interpupillary_mm = c.interpupillary_mm;
-  k.motion_model = static_cast<MotionModel>(c.motion_model);  // same values (src/capi/kernel_map.h)
+  k.motion_model = c.motion_model;
   if (c.fading_alpha >= 1.0f) k.fading_alpha = c.fading_alpha;
-  k.robust_landmarks = c.robust_landmarks != 0;
+  k.robust_landmarks = c.robust_landmarks;
   if (c.registration_frames > 0) k.registration_frames = c.registration_frames;
   return k;
 }
 
 // Copies a kernel result's pose, AU and measures (and shape_registered) into a state.
-void fill_kernel_measures(const KernelResult& r, ft_state& s) {
-  s.shape_registered = r.shape_registered ? 1 : 0;
+void fill_kernel_measures(const KernelResult& r, TrackState& s) {
+  s.shape_registered = r.shape_registered;
   if (!r.tracking) return;
   for (int k = 0; k < 3; ++k) {
     s.rotation_deg[k] = static_cast<float>(r.rotation_deg[k]);
@@ -85,17 +84,13 @@ int64_t steady_now_us() {
       .count();
 }
 
-Tracker::Tracker(const ft_config& config, const Eigen::Matrix3Xd& neutral_landmarks,
+Tracker::Tracker(const TrackerConfig& config, const Eigen::Matrix3Xd& neutral_landmarks,
                  const std::function<void(KernelConfig&)>& adjust_kernel)
     : config_(config), landmark_model_level_pitch_deg_(kLandmarkModelLevelPitchDeg),
       landmark_model_level_fades_(kLandmarkModelLevelFadesWithYaw),
       landmark_model_level_gain_(kLandmarkModelLevelGain) {
-  // FT_THREADING_ASYNC is served by ft::FrameWorker around this class (src/capi
+  // Threading::kAsync is served by ft::FrameWorker around this class (src/capi
   // creates it): the Tracker itself always processes on the calling thread.
-  std::memset(&published_, 0, sizeof(published_));
-  published_.struct_size = sizeof(ft_state);
-  std::memset(&stats_, 0, sizeof(stats_));
-  stats_.struct_size = sizeof(ft_stats);
   face_basis_ = std::make_unique<FaceBasis>(load_candide3(locate_model(config_.face_model_path, "candide3.wfm")),
                                             neutral_landmarks);
   KernelConfig kernel_config = kernel_config_from(config_);
@@ -123,13 +118,11 @@ int64_t Tracker::resolve_timestamp(int64_t timestamp_us) const {
   return timestamp_us != 0 ? timestamp_us : steady_now_us();
 }
 
-ft_state Tracker::blank_state(int64_t timestamp_us) {
-  ft_state s;
-  std::memset(&s, 0, sizeof(s));
-  s.struct_size = sizeof(ft_state);
+TrackState Tracker::blank_state(int64_t timestamp_us) {
+  TrackState s;  // every pose field zero: nothing measured yet
   s.frame_index = ++frame_index_;
   s.timestamp_us = timestamp_us;
-  s.tracking = FT_TRACKING_NONE;  // memset left every pose field zero: nothing measured yet
+  s.tracking = Tracking::kNone;
   s.camera_status = camera_status_.load();
   return s;
 }
@@ -155,8 +148,8 @@ void Tracker::push_landmark_result(const LandmarkResult& landmarks, int width, i
 
 void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width, int height, int64_t timestamp_us,
                                       bool arrival_time, double convert_ms, const LandmarkTiming& timing) {
-  ft_state state = blank_state(timestamp_us);
-  ft_stats frame_stats{};
+  TrackState state = blank_state(timestamp_us);
+  TrackerStats frame_stats;
   image_size_ = {width, height};
   frame_stats.convert_ms = convert_ms;
   frame_stats.detect_ms = timing.detect_ms;
@@ -164,10 +157,10 @@ void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width
   fill_landmarks(landmarks, state);
   if (landmarks.found) {
     KernelInput input;
-    for (int i = 0; i < FT_LANDMARK_COUNT; ++i)
+    for (int i = 0; i < kLandmarkCount; ++i)
       input.points[static_cast<size_t>(i)] = {landmarks.points[static_cast<size_t>(i)].x,
                                               landmarks.points[static_cast<size_t>(i)].y};
-    for (int i = 0; i < FT_LANDMARK_COUNT; ++i)
+    for (int i = 0; i < kLandmarkCount; ++i)
       input.hidden[static_cast<size_t>(i)] = landmarks.visible[static_cast<size_t>(i)] == 0;
     input.image_width = width;
     input.image_height = height;
@@ -180,18 +173,18 @@ void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width
     fill_kernel(run_kernel(input, frame_stats), state);
   } else {
     kernel_->landmarks_lost();
-    state.shape_registered = kernel_->shape_registered() ? 1 : 0;  // the person is kept
+    state.shape_registered = kernel_->shape_registered();  // the person is kept
   }
   fill_eye_events(state);
   frame_stats.total_ms = convert_ms + timing.detect_ms + timing.landmarks_ms + frame_stats.kernel_ms;
   publish(state, frame_stats);
 }
 
-void Tracker::fill_landmarks(const LandmarkResult& result, ft_state& state) {
-  state.detected = result.detected ? 1 : 0;
-  state.tracking = result.found ? FT_TRACKING_TRACKING : FT_TRACKING_SEARCHING;
+void Tracker::fill_landmarks(const LandmarkResult& result, TrackState& state) {
+  state.detected = result.detected;
+  state.tracking = result.found ? Tracking::kTracking : Tracking::kSearching;
   if (!result.found) return;  // every landmark field stays zero
-  for (int i = 0; i < FT_LANDMARK_COUNT; ++i) {
+  for (int i = 0; i < kLandmarkCount; ++i) {
     state.landmarks[i][0] = result.points[static_cast<size_t>(i)].x;
     state.landmarks[i][1] = result.points[static_cast<size_t>(i)].y;
     state.landmark_visible[i] = result.visible[static_cast<size_t>(i)];
@@ -203,21 +196,21 @@ void Tracker::fill_landmarks(const LandmarkResult& result, ft_state& state) {
   state.confidence = result.confidence;
 }
 
-void Tracker::push_landmarks(const ft_landmarks& landmarks) {
+void Tracker::push_landmarks(const PushedLandmarks& landmarks) {
   KernelInput input;
-  for (int i = 0; i < FT_LANDMARK_COUNT; ++i)
+  for (int i = 0; i < kLandmarkCount; ++i)
     input.points[static_cast<size_t>(i)] = {landmarks.points[i][0], landmarks.points[i][1]};
   input.image_width = landmarks.image_width;
   input.image_height = landmarks.image_height;
   input.timestamp_us = resolve_timestamp(landmarks.timestamp_us);
   input.arrival_time = landmarks.timestamp_us == 0;
   image_size_ = {landmarks.image_width, landmarks.image_height};
-  ft_stats frame_stats{};
+  TrackerStats frame_stats;
   kernel_->set_landmark_sigma_iod(KernelConfig().landmark_sigma_iod);  // unknown origin: the default
   kernel_->set_eye_closure_source(1.0, 1.0);  // lids of unknown origin: taken to meet when shut
   kernel_->set_level_pitch_deg(0.0);          // and their level: the model face's own
   KernelResult result = run_kernel(input, frame_stats);
-  ft_state state = blank_state(input.timestamp_us);
+  TrackState state = blank_state(input.timestamp_us);
   fill_kernel(result, state);
   fill_pushed_landmarks(result, input, state);
   fill_eye_events(state);
@@ -225,15 +218,15 @@ void Tracker::push_landmarks(const ft_landmarks& landmarks) {
   publish(state, frame_stats);
 }
 
-KernelResult Tracker::run_kernel(const KernelInput& input, ft_stats& frame_stats) {
+KernelResult Tracker::run_kernel(const KernelInput& input, TrackerStats& frame_stats) {
   auto start = std::chrono::steady_clock::now();
   KernelResult result = kernel_->process(input);  // throws before any state changes
   frame_stats.kernel_ms = ms_since(start);
   return result;
 }
 
-void Tracker::fill_kernel(const KernelResult& result, ft_state& state) {
-  state.tracking = result.tracking ? FT_TRACKING_TRACKING : FT_TRACKING_SEARCHING;
+void Tracker::fill_kernel(const KernelResult& result, TrackState& state) {
+  state.tracking = result.tracking ? Tracking::kTracking : Tracking::kSearching;
   if (!result.tracking) {
     // No 3D fit: nothing below is measured (the landmarks did not fit a face).
     std::memset(state.landmarks, 0, sizeof(state.landmarks));
@@ -244,22 +237,22 @@ void Tracker::fill_kernel(const KernelResult& result, ft_state& state) {
   fill_kernel_measures(result, state);
 }
 
-void Tracker::fill_eye_events(ft_state& state) const {
+void Tracker::fill_eye_events(TrackState& state) const {
   const std::array<EyeEvents, 2>& eyes = kernel_->eye_events();
   for (size_t e = 0; e < 2; ++e) {
-    state.eye_closed_now[e] = eyes[e].closed_now ? 1 : 0;
+    state.eye_closed_now[e] = eyes[e].closed_now;
     state.blink_count[e] = eyes[e].count;
     state.last_closure_start_us[e] = eyes[e].last_start_us;
     state.last_closure_ms[e] = static_cast<float>(eyes[e].last_ms);
   }
 }
 
-void Tracker::fill_pushed_landmarks(const KernelResult& result, const KernelInput& input, ft_state& state) {
+void Tracker::fill_pushed_landmarks(const KernelResult& result, const KernelInput& input, TrackState& state) {
   if (result.tracking) {
     // Landmarks as given; a missing one is replaced by the fitted model's point.
     int usable = 0;
     float lo[2] = {1e30f, 1e30f}, hi[2] = {-1e30f, -1e30f};
-    for (int i = 0; i < FT_LANDMARK_COUNT; ++i) {
+    for (int i = 0; i < kLandmarkCount; ++i) {
       const auto& p = input.points[static_cast<size_t>(i)];
       bool given = std::isfinite(p[0]) && std::isfinite(p[1]);
       usable += given ? 1 : 0;
@@ -275,7 +268,7 @@ void Tracker::fill_pushed_landmarks(const KernelResult& result, const KernelInpu
     state.face_box[1] = lo[1];
     state.face_box[2] = hi[0] - lo[0];
     state.face_box[3] = hi[1] - lo[1];
-    state.confidence = static_cast<float>(usable) / FT_LANDMARK_COUNT;
+    state.confidence = static_cast<float>(usable) / kLandmarkCount;
   }
 }
 
@@ -283,12 +276,11 @@ bool Tracker::projected_mesh(std::vector<cv::Point2f>& vertices, std::vector<cv:
   return kernel_->projected_mesh(vertices, triangles);
 }
 
-void Tracker::publish(ft_state& state, const ft_stats& frame_stats) {
+void Tracker::publish(TrackState& state, const TrackerStats& frame_stats) {
   state.latency_us = steady_now_us() - state.timestamp_us;
   if (state.latency_us < 0) state.latency_us = 0;  // caller timestamps on another clock
-  BlendshapeFrame blendshapes = blendshape_estimator_.update(core_state(state));
-  ft_state_callback callback;
-  void* user;
+  BlendshapeFrame blendshapes = blendshape_estimator_.update(state);
+  StateCallback callback;
   {
     std::lock_guard<std::mutex> lock(publish_mutex_);
     published_ = state;
@@ -305,13 +297,12 @@ void Tracker::publish(ft_state& state, const ft_stats& frame_stats) {
     latency_sum_us_ += static_cast<double>(state.latency_us);
     stats_.mean_latency_us = latency_sum_us_ / static_cast<double>(stats_.frames_processed);
     callback = callback_;
-    user = callback_user_;
   }
-  if (callback != nullptr) callback(&state, user);
+  if (callback) callback(state);
   notify_observers(state);
 }
 
-void Tracker::notify_observers(const ft_state& state) {
+void Tracker::notify_observers(const TrackState& state) {
   std::lock_guard<std::mutex> lock(observer_mutex_);
   for (Observer& o : observers_) o.on_state(state);
 }
@@ -340,8 +331,7 @@ void Tracker::reset() {
   std::lock_guard<std::mutex> lock(publish_mutex_);
   published_blendshapes_ = BlendshapeFrame{};
   uint64_t index = published_.frame_index;
-  std::memset(&published_, 0, sizeof(published_));
-  published_.struct_size = sizeof(ft_state);
+  published_ = TrackState{};
   published_.frame_index = index;
   published_.camera_status = camera_status_.load();
 }
@@ -363,13 +353,12 @@ std::array<int, 2> Tracker::image_size() const {
   return published_image_size_;
 }
 
-void Tracker::set_state_callback(ft_state_callback callback, void* user_data) {
+void Tracker::set_state_callback(StateCallback callback) {
   std::lock_guard<std::mutex> lock(publish_mutex_);
-  callback_ = callback;
-  callback_user_ = user_data;
+  callback_ = std::move(callback);
 }
 
-void Tracker::set_camera_status(int32_t camera_status) {
+void Tracker::set_camera_status(CameraStatus camera_status) {
   camera_status_.store(camera_status);
   std::lock_guard<std::mutex> lock(publish_mutex_);
   published_.camera_status = camera_status;
@@ -380,12 +369,12 @@ void Tracker::count_dropped(uint64_t frames) {
   stats_.frames_dropped += frames;
 }
 
-ft_state Tracker::state() const {
+TrackState Tracker::state() const {
   std::lock_guard<std::mutex> lock(publish_mutex_);
   return published_;
 }
 
-ft_stats Tracker::stats() const {
+TrackerStats Tracker::stats() const {
   std::lock_guard<std::mutex> lock(publish_mutex_);
   return stats_;
 }

@@ -2,7 +2,7 @@
 //
 // Represents: one tracked face stream. push_frame() validates and converts the
 // frame to gray (src/image), runs the landmark stage and the 3D kernel when they
-// are present, and publishes an ft_state. Data flows one way:
+// are present, and publishes a TrackState. Data flows one way:
 // frame -> landmarks -> kernel -> state.
 // Requires: a config already checked by the C ABI layer.
 // Promises: state() returns the newest complete state (never a torn one) and a
@@ -24,11 +24,12 @@
 #include <opencv2/core.hpp>
 
 #include "blendshapes/blendshape_estimator.h"
+#include "common/track_state.h"
 #include "face3d/face_basis.h"
 #include "image/frame.h"
-#include "facetrack.h"
 #include "kernel/face_kernel.h"
 #include "landmarks/landmark_tracker.h"
+#include "tracker/tracker_config.h"
 
 namespace ft {
 
@@ -36,15 +37,15 @@ class Tracker {
  public:
   // For evaluations (eval-pose), not the C ABI: neutral_landmarks is the face
   // model's landmark geometry (FaceBasis; default the shipped one) and
-  // adjust_kernel may change the kernel's settings after ft_config's.
-  explicit Tracker(const ft_config& config, const Eigen::Matrix3Xd& neutral_landmarks = shipped_neutral_landmarks(),
+  // adjust_kernel may change the kernel's settings after the config's.
+  explicit Tracker(const TrackerConfig& config, const Eigen::Matrix3Xd& neutral_landmarks = shipped_neutral_landmarks(),
                    const std::function<void(KernelConfig&)>& adjust_kernel = {});
   ~Tracker();
   Tracker(const Tracker&) = delete;
   Tracker& operator=(const Tracker&) = delete;
 
   void push_frame(const Frame& frame);
-  void push_landmarks(const ft_landmarks& landmarks);
+  void push_landmarks(const PushedLandmarks& landmarks);
   // For evaluations (eval-pose --replay-landmarks), not the C ABI: the stages
   // after the landmark stage on a recorded landmark-stage output, exactly as
   // push_frame runs them on the stage's own (its noise model, hidden points).
@@ -62,10 +63,13 @@ class Tracker {
   }
   void reset();
   void reset_registration();
-  void set_state_callback(ft_state_callback callback, void* user_data);
+  // Called on the processing thread with every published state, before the
+  // observers (the C ABI wraps the user's callback in one); empty = none.
+  using StateCallback = std::function<void(const TrackState&)>;
+  void set_state_callback(StateCallback callback);
 
-  ft_state state() const;
-  ft_stats stats() const;
+  TrackState state() const;
+  TrackerStats stats() const;
   // The blendshapes of the newest published state (same frame as state() when
   // read from an observer or the state callback). Any thread.
   BlendshapeFrame blendshapes() const;
@@ -78,10 +82,10 @@ class Tracker {
   // Camera side (src/tracker/camera_pipeline): the status every following state
   // carries, also written into the published state at once so readers see a
   // camera that is gone without waiting for a frame. Any thread.
-  void set_camera_status(int32_t camera_status);
+  void set_camera_status(CameraStatus camera_status);
   // Frames replaced by a newer one before processing (ASYNC and camera workers). Any thread.
   void count_dropped(uint64_t frames);
-  const ft_config& config() const { return config_; }
+  const TrackerConfig& config() const { return config_; }
 
   // The fitted Candide-3 mesh projected into the newest processed frame (for
   // overlays); false when no face is tracked. Same thread rules as push_frame
@@ -94,7 +98,7 @@ class Tracker {
   // so its owner may be freed right after. on_detach runs from ~Tracker for
   // observers still registered. Observers must not add or remove observers.
   // Any thread.
-  using StateObserver = std::function<void(const ft_state&)>;
+  using StateObserver = std::function<void(const TrackState&)>;
   int add_observer(StateObserver on_state, std::function<void()> on_detach);
   void remove_observer(int id);
 
@@ -105,26 +109,26 @@ class Tracker {
   // Everything after the landmark stage, on its result for a width x height frame.
   void process_landmark_result(const LandmarkResult& landmarks, int width, int height, int64_t timestamp_us,
                                bool arrival_time, double convert_ms, const LandmarkTiming& timing);
-  void publish(ft_state& state, const ft_stats& frame_stats);
+  void publish(TrackState& state, const TrackerStats& frame_stats);
   int64_t resolve_timestamp(int64_t timestamp_us) const;
-  // Runs the 3D kernel on landmarks (from ft_push_landmarks or the landmark
+  // Runs the 3D kernel on landmarks (from push_landmarks or the landmark
   // stage, with the noise of their origin) and times it. Throws for a
   // non-increasing timestamp, before anything changes.
-  KernelResult run_kernel(const KernelInput& input, ft_stats& frame_stats);
+  KernelResult run_kernel(const KernelInput& input, TrackerStats& frame_stats);
   // Fills the pose/AU/measure fields of this frame's state from a kernel
   // result; a kernel that lost the face leaves SEARCHING with every field zero.
-  static void fill_kernel(const KernelResult& result, ft_state& state);
-  // ft_push_landmarks: the given points (missing ones from the fit), their box
+  static void fill_kernel(const KernelResult& result, TrackState& state);
+  // push_landmarks: the given points (missing ones from the fit), their box
   // and the share of points given as the confidence.
-  static void fill_pushed_landmarks(const KernelResult& result, const KernelInput& input, ft_state& state);
+  static void fill_pushed_landmarks(const KernelResult& result, const KernelInput& input, TrackState& state);
   // The kernel's eye closure events (kept across frames without a face).
-  void fill_eye_events(ft_state& state) const;
-  ft_state blank_state(int64_t timestamp_us);
+  void fill_eye_events(TrackState& state) const;
+  TrackState blank_state(int64_t timestamp_us);
   // Copies the landmark stage's output (points, box, confidence, detected,
   // SEARCHING/TRACKING) into a state.
-  static void fill_landmarks(const LandmarkResult& result, ft_state& state);
+  static void fill_landmarks(const LandmarkResult& result, TrackState& state);
 
-  ft_config config_;
+  TrackerConfig config_;
   cv::Mat gray_scratch_;
   std::unique_ptr<FaceBasis> face_basis_;  // Candide-3, shared by the kernel
   std::unique_ptr<FaceKernel> kernel_;
@@ -139,23 +143,22 @@ class Tracker {
   std::array<int, 2> image_size_{};          // processing thread only
 
   mutable std::mutex publish_mutex_;  // guards published_ and stats_ (copies only)
-  ft_state published_{};
-  ft_stats stats_{};
+  TrackState published_;
+  TrackerStats stats_;
   BlendshapeFrame published_blendshapes_;
   std::array<int, 2> published_image_size_{};
   double latency_sum_us_ = 0.0;
 
-  std::atomic<int32_t> camera_status_{FT_CAMERA_NONE};
+  std::atomic<CameraStatus> camera_status_{CameraStatus::kNone};
 
-  ft_state_callback callback_ = nullptr;
-  void* callback_user_ = nullptr;
+  StateCallback callback_;  // guarded by publish_mutex_
 
   struct Observer {
     int id;
     StateObserver on_state;
     std::function<void()> on_detach;
   };
-  void notify_observers(const ft_state& state);
+  void notify_observers(const TrackState& state);
   std::mutex observer_mutex_;  // guards observers_; held while they run
   std::vector<Observer> observers_;
   int next_observer_id_ = 1;

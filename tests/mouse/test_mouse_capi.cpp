@@ -159,7 +159,7 @@ TEST(MouseCapi, ACameraDrivenTrackerUpdatesTheMouseAfterEveryFrame) {
   ft_mouse_set_callback(m, count_event, &counter);
   push_gray(t);
   EXPECT_EQ(counter.calls, 0) << "pushed frames are the app's to feed to ft_mouse_update";
-  t->impl->set_camera_status(FT_CAMERA_STREAMING);  // what the camera thread sets
+  t->impl->set_camera_status(ft::CameraStatus::kStreaming);  // what the camera thread sets
   for (int i = 0; i < 3; ++i) push_gray(t);
   EXPECT_EQ(counter.calls, 3);
   ft_mouse_destroy(m);

@@ -19,7 +19,7 @@ void count(const ft_mouse_event*, void* user) { static_cast<std::atomic<int>*>(u
 TEST(MouseThreads, AutomaticUpdatesRaceNeitherRecenterNorDestroy) {
   ft_tracker* t = nullptr;
   ASSERT_EQ(ft_create(nullptr, &t), FT_OK);
-  t->impl->set_camera_status(FT_CAMERA_STREAMING);
+  t->impl->set_camera_status(ft::CameraStatus::kStreaming);
   std::atomic<bool> stop{false};
   std::atomic<int> calls{0};
   std::thread camera([&] {  // stands in for the capture thread

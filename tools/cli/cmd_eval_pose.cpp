@@ -14,6 +14,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "capi/state_map.h"
+#include "capi/tracker_map.h"
 #include "cli/command.h"
 #include "cli/frame_source.h"
 #include "cli/kernel_config_args.h"
@@ -79,7 +81,7 @@ double geodesic_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 class PoseRunner {
  public:
   PoseRunner(const Eigen::Matrix3Xd& geometry, int frames, float focal_px, const std::string& kernel_settings)
-      : tracker_(config_with(focal_px), geometry,
+      : tracker_(ft::core_config(config_with(focal_px)), geometry,
                  [&](ft::KernelConfig& k) { if (!kernel_settings.empty()) ft::cli::apply_kernel_config(k, kernel_settings); }),
         frames_(frames) {}
 
@@ -90,7 +92,7 @@ class PoseRunner {
       tracker_.push_frame(ft::frame_view(gray, ft::PixelFormat::kGray8, next_timestamp()));
       if (recorded != nullptr) recorded->push_back(tracker_.last_landmark_result());
     }
-    state = tracker_.state();
+    state = ft::public_state(tracker_.state());
     return state.tracking == FT_TRACKING_TRACKING;
   }
 
@@ -98,7 +100,7 @@ class PoseRunner {
   bool replay(const std::vector<ft::LandmarkResult>& recorded, int width, int height, ft_state& state) {
     tracker_.reset();
     for (const ft::LandmarkResult& r : recorded) tracker_.push_landmark_result(r, width, height, next_timestamp());
-    state = tracker_.state();
+    state = ft::public_state(tracker_.state());
     return state.tracking == FT_TRACKING_TRACKING;
   }
 
@@ -118,9 +120,9 @@ class PoseRunner {
     }
     for (int k = 0; k < frames_; ++k) {
       lm.timestamp_us = next_timestamp();
-      tracker_.push_landmarks(lm);
+      tracker_.push_landmarks(ft::core_landmarks(lm));
     }
-    state = tracker_.state();
+    state = ft::public_state(tracker_.state());
     return state.tracking == FT_TRACKING_TRACKING;
   }
 
