@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "capi/camera_map.h"
 #include "capi/firewall.h"
 #include "capi/handle.h"
 #include "capi/state_map.h"
@@ -53,7 +54,7 @@ ft_camera_info info_from(const ft::CameraReport& r) {
   info.width = r.mode.width;
   info.height = r.mode.height;
   info.fps = r.mode.fps;
-  info.format = ft::camera_format_of(r.mode.fourcc);
+  info.format = ft::public_camera_format(ft::camera_format_of(r.mode.fourcc));
   info.status = ft::public_camera_status(r.status);
   copy_text(r.card, info.card, sizeof(info.card));
   info.frames_captured = r.frames_captured;
@@ -109,7 +110,7 @@ FT_API ft_status ft_camera_open(ft_tracker* tracker, const ft_camera_config* con
     }
     check_camera_config(full);
     if (tracker->camera) throw Error(ft::Status::kWrongState, "ft_camera_open: a camera is already open on this tracker");
-    auto camera = std::make_unique<ft::V4l2Camera>(ft::options_from_config(full));
+    auto camera = std::make_unique<ft::V4l2Camera>(ft::core_camera_options(full));
     camera->open();  // open errors (missing, permission, busy) reach the caller here
     ft::start_camera(*tracker, std::move(camera), {full.reconnect_interval_ms, full.timeout_ms});
   });

@@ -13,9 +13,9 @@ namespace ft {
 
 namespace {
 
-bool format_accepted(uint32_t fourcc, int32_t wanted) {
-  int32_t f = camera_format_of(fourcc);
-  return f != FT_CAMERA_FORMAT_ANY && (wanted == FT_CAMERA_FORMAT_ANY || wanted == f);
+bool format_accepted(uint32_t fourcc, CameraFormat wanted) {
+  CameraFormat f = camera_format_of(fourcc);
+  return f != CameraFormat::kAny && (wanted == CameraFormat::kAny || wanted == f);
 }
 
 double size_cost(const CameraMode& m, const ModeRequest& r) {
@@ -37,7 +37,7 @@ double cost(const CameraMode& m, const ModeRequest& r) {
   // Size dominates: a 10% size error outweighs any frame-rate difference within 2x.
   double c = 10.0 * size_cost(m, r) + fps_cost(m, r);
   // The small MJPEG penalty makes YUYV win ties (no JPEG decode per frame).
-  if (camera_format_of(m.fourcc) == FT_CAMERA_FORMAT_MJPEG && r.format == FT_CAMERA_FORMAT_ANY) c += 1e-3;
+  if (camera_format_of(m.fourcc) == CameraFormat::kMjpeg && r.format == CameraFormat::kAny) c += 1e-3;
   return c;
 }
 
@@ -58,8 +58,8 @@ CameraMode choose_mode(const std::vector<CameraMode>& offered, const ModeRequest
     std::string seen;
     for (const auto& m : offered)
       if (seen.find(fourcc_name(m.fourcc)) == std::string::npos) seen += " " + fourcc_name(m.fourcc);
-    const char* wanted = request.format == FT_CAMERA_FORMAT_YUYV    ? "YUYV"
-                         : request.format == FT_CAMERA_FORMAT_MJPEG ? "MJPEG"
+    const char* wanted = request.format == CameraFormat::kYuyv    ? "YUYV"
+                         : request.format == CameraFormat::kMjpeg ? "MJPEG"
                                                                     : "YUYV or MJPEG";
     throw Error(Status::kUnsupported, format("the camera offers no %s mode (it offers:%s)", wanted,
                                            seen.empty() ? " nothing" : seen.c_str()));
@@ -67,11 +67,11 @@ CameraMode choose_mode(const std::vector<CameraMode>& offered, const ModeRequest
   return *best;
 }
 
-int32_t camera_format_of(uint32_t fourcc) {
-  if (fourcc == V4L2_PIX_FMT_YUYV) return FT_CAMERA_FORMAT_YUYV;
+CameraFormat camera_format_of(uint32_t fourcc) {
+  if (fourcc == V4L2_PIX_FMT_YUYV) return CameraFormat::kYuyv;
   // Some cameras call their motion-JPEG stream "JPEG"; the bytes are the same.
-  if (fourcc == V4L2_PIX_FMT_MJPEG || fourcc == V4L2_PIX_FMT_JPEG) return FT_CAMERA_FORMAT_MJPEG;
-  return FT_CAMERA_FORMAT_ANY;
+  if (fourcc == V4L2_PIX_FMT_MJPEG || fourcc == V4L2_PIX_FMT_JPEG) return CameraFormat::kMjpeg;
+  return CameraFormat::kAny;
 }
 
 Status status_for_errno(int err) {

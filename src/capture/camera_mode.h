@@ -13,24 +13,32 @@
 
 #include "common/status.h"
 #include "capture/frame_source.h"
-#include "facetrack.h"  // ft_camera_format until the capture stage has its own
 
 namespace ft {
 
+// The stream formats the capture stage decodes. Values equal to the public
+// ft_camera_format (checked in src/capi/camera_map.h).
+enum class CameraFormat : int32_t {
+  kAny = 0,    // prefer YUYV at the requested size, else MJPEG
+  kYuyv = 1,
+  kMjpeg = 2,
+};
+
+// What the caller asked for: the nearest offered mode is used.
 struct ModeRequest {
   int width = 640, height = 480;
   float fps = 30.0f;
-  int32_t format = FT_CAMERA_FORMAT_ANY;  // ft_camera_format
+  CameraFormat format = CameraFormat::kAny;
 };
 
 // Nearest supported mode: the size closest in area and aspect ratio first, then
 // the frame rate (falling short of the request costs more than exceeding it).
-// FT_CAMERA_FORMAT_ANY prefers YUYV (no decode cost) when it reaches the
+// CameraFormat::kAny prefers YUYV (no decode cost) when it reaches the
 // requested size and frame rate, and takes MJPEG otherwise.
 CameraMode choose_mode(const std::vector<CameraMode>& offered, const ModeRequest& request);
 
-// The ft_camera_format of a V4L2 fourcc (FT_CAMERA_FORMAT_ANY for others).
-int32_t camera_format_of(uint32_t fourcc);
+// The CameraFormat of a V4L2 fourcc (kAny for the ones not decoded here).
+CameraFormat camera_format_of(uint32_t fourcc);
 
 // Status for an errno from opening or configuring a device, and a message that
 // says what to do about it.

@@ -67,19 +67,6 @@ std::string camera_path(const char* device, int index) {
   return format("/dev/video%d", index);
 }
 
-V4l2Options options_from_config(const ft_camera_config& c) {
-  V4l2Options o;
-  o.path = camera_path(c.device, c.index);
-  o.request.width = c.width;
-  o.request.height = c.height;
-  o.request.fps = static_cast<float>(c.fps);
-  o.request.format = c.format;
-  o.exposure = c.exposure;
-  o.gain = c.gain;
-  o.auto_exposure = c.auto_exposure;
-  return o;
-}
-
 V4l2Camera::V4l2Camera(V4l2Options options) : options_(std::move(options)) {}
 
 V4l2Camera::~V4l2Camera() { close(); }
@@ -150,7 +137,7 @@ std::vector<CameraMode> V4l2Camera::enumerate_modes() {
   for (desc.index = 0; xioctl(fd_, VIDIOC_ENUM_FMT, &desc) == 0; ++desc.index) {
     // libv4l2 adds converted formats; negotiate the camera's own ones only.
     if (desc.flags & V4L2_FMT_FLAG_EMULATED) continue;
-    if (camera_format_of(desc.pixelformat) == FT_CAMERA_FORMAT_ANY) continue;
+    if (camera_format_of(desc.pixelformat) == CameraFormat::kAny) continue;
     std::vector<std::pair<int, int>> sizes;
     v4l2_frmsizeenum fs{};
     fs.pixel_format = desc.pixelformat;
@@ -200,7 +187,7 @@ void V4l2Camera::apply_mode(const CameraMode& wanted) {
   mode_.fourcc = fmt.fmt.pix.pixelformat;
   mode_.width = static_cast<int>(fmt.fmt.pix.width);
   mode_.height = static_cast<int>(fmt.fmt.pix.height);
-  if (camera_format_of(mode_.fourcc) == FT_CAMERA_FORMAT_ANY)
+  if (camera_format_of(mode_.fourcc) == CameraFormat::kAny)
     throw Error(Status::kUnsupported, format("%s switched to format %s instead of %s", options_.path.c_str(),
                                            fourcc_name(mode_.fourcc).c_str(), fourcc_name(wanted.fourcc).c_str()));
   bytes_per_line_ = static_cast<int>(fmt.fmt.pix.bytesperline);
@@ -317,7 +304,7 @@ bool V4l2Camera::decode(const v4l2_buffer& buf, CapturedFrame& out) {
   const auto* data = static_cast<const uint8_t*>(buffers_[buf.index].start);
   size_t used = std::min<size_t>(buf.bytesused, buffers_[buf.index].length);
   int64_t stamp = capture_time_us(buf);
-  if (camera_format_of(mode_.fourcc) == FT_CAMERA_FORMAT_MJPEG)
+  if (camera_format_of(mode_.fourcc) == CameraFormat::kMjpeg)
     return decode_mjpeg(data, used, mode_.width, mode_.height, options_.target, stamp, out);
   return decode_yuyv(data, used, mode_.width, mode_.height, bytes_per_line_, options_.target, stamp, out);
 }

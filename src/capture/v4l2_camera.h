@@ -36,9 +36,6 @@ struct V4l2Options {
 // /dev/video<index> when device is NULL or empty.
 std::string camera_path(const char* device, int index);
 
-// Options from a public ft_camera_config (already range-checked).
-V4l2Options options_from_config(const ft_camera_config& config);
-
 class V4l2Camera : public FrameSource {
  public:
   explicit V4l2Camera(V4l2Options options);

@@ -23,7 +23,7 @@ std::vector<CameraMode> typical_webcam() {
 }
 
 TEST(CameraMode, ExactRequestPrefersYuyv) {
-  CameraMode m = ft::choose_mode(typical_webcam(), {640, 480, 30, FT_CAMERA_FORMAT_ANY});
+  CameraMode m = ft::choose_mode(typical_webcam(), {640, 480, 30, ft::CameraFormat::kAny});
   EXPECT_EQ(m.fourcc, kYuyv);
   EXPECT_EQ(m.width, 640);
   EXPECT_EQ(m.height, 480);
@@ -31,14 +31,14 @@ TEST(CameraMode, ExactRequestPrefersYuyv) {
 }
 
 TEST(CameraMode, AnyTakesMjpegWhenYuyvIsTooSlow) {
-  CameraMode m = ft::choose_mode(typical_webcam(), {1280, 720, 30, FT_CAMERA_FORMAT_ANY});
+  CameraMode m = ft::choose_mode(typical_webcam(), {1280, 720, 30, ft::CameraFormat::kAny});
   EXPECT_EQ(m.fourcc, kMjpg);
   EXPECT_EQ(m.width, 1280);
   EXPECT_FLOAT_EQ(m.fps, 30.0f);
 }
 
 TEST(CameraMode, ForcedYuyvKeepsSizeAndReportsLowerRate) {
-  CameraMode m = ft::choose_mode(typical_webcam(), {1280, 720, 30, FT_CAMERA_FORMAT_YUYV});
+  CameraMode m = ft::choose_mode(typical_webcam(), {1280, 720, 30, ft::CameraFormat::kYuyv});
   EXPECT_EQ(m.fourcc, kYuyv);
   EXPECT_EQ(m.width, 1280);
   EXPECT_FLOAT_EQ(m.fps, 10.0f);
@@ -46,16 +46,16 @@ TEST(CameraMode, ForcedYuyvKeepsSizeAndReportsLowerRate) {
 
 TEST(CameraMode, UnofferedSizeGivesNearestSameAspect) {
   // 800x600 is not offered: 640x480 (4:3, area ratio 0.64) beats 1280x720 (16:9, 1.92).
-  CameraMode m = ft::choose_mode(typical_webcam(), {800, 600, 30, FT_CAMERA_FORMAT_MJPEG});
+  CameraMode m = ft::choose_mode(typical_webcam(), {800, 600, 30, ft::CameraFormat::kMjpeg});
   EXPECT_EQ(m.width, 640);
   EXPECT_EQ(m.height, 480);
 }
 
 TEST(CameraMode, FrameRateNearestWithinSize) {
   std::vector<CameraMode> offered = {{kYuyv, 640, 480, 60}, {kYuyv, 640, 480, 30}, {kYuyv, 640, 480, 15}};
-  EXPECT_FLOAT_EQ(ft::choose_mode(offered, {640, 480, 25, FT_CAMERA_FORMAT_ANY}).fps, 30.0f);
-  EXPECT_FLOAT_EQ(ft::choose_mode(offered, {640, 480, 60, FT_CAMERA_FORMAT_ANY}).fps, 60.0f);
-  EXPECT_FLOAT_EQ(ft::choose_mode(offered, {640, 480, 10, FT_CAMERA_FORMAT_ANY}).fps, 15.0f);
+  EXPECT_FLOAT_EQ(ft::choose_mode(offered, {640, 480, 25, ft::CameraFormat::kAny}).fps, 30.0f);
+  EXPECT_FLOAT_EQ(ft::choose_mode(offered, {640, 480, 60, ft::CameraFormat::kAny}).fps, 60.0f);
+  EXPECT_FLOAT_EQ(ft::choose_mode(offered, {640, 480, 10, ft::CameraFormat::kAny}).fps, 15.0f);
 }
 
 TEST(CameraMode, NoAcceptableFormatIsUnsupported) {
@@ -68,7 +68,7 @@ TEST(CameraMode, NoAcceptableFormatIsUnsupported) {
     EXPECT_NE(std::string(e.what()).find("H264"), std::string::npos) << e.what();
   }
   std::vector<CameraMode> yuyv_only = {{kYuyv, 640, 480, 30}};
-  EXPECT_THROW(ft::choose_mode(yuyv_only, {640, 480, 30, FT_CAMERA_FORMAT_MJPEG}), ft::Error);
+  EXPECT_THROW(ft::choose_mode(yuyv_only, {640, 480, 30, ft::CameraFormat::kMjpeg}), ft::Error);
 }
 
 TEST(CameraMode, ErrnoMapsToDocumentedStatus) {
@@ -87,18 +87,18 @@ TEST(CameraMode, ErrnoMapsToDocumentedStatus) {
 
 TEST(CameraMode, JpegFourccCountsAsMjpeg) {
   std::vector<CameraMode> offered = {{V4L2_PIX_FMT_JPEG, 640, 480, 30}, {kYuyv, 640, 480, 15}};
-  CameraMode m = ft::choose_mode(offered, {640, 480, 30, FT_CAMERA_FORMAT_MJPEG});
+  CameraMode m = ft::choose_mode(offered, {640, 480, 30, ft::CameraFormat::kMjpeg});
   EXPECT_EQ(m.fourcc, static_cast<uint32_t>(V4L2_PIX_FMT_JPEG));
-  EXPECT_EQ(ft::camera_format_of(V4L2_PIX_FMT_JPEG), FT_CAMERA_FORMAT_MJPEG);
-  EXPECT_EQ(ft::choose_mode(offered, {640, 480, 30, FT_CAMERA_FORMAT_ANY}).fourcc,
+  EXPECT_EQ(ft::camera_format_of(V4L2_PIX_FMT_JPEG), ft::CameraFormat::kMjpeg);
+  EXPECT_EQ(ft::choose_mode(offered, {640, 480, 30, ft::CameraFormat::kAny}).fourcc,
             static_cast<uint32_t>(V4L2_PIX_FMT_JPEG));  // YUYV only reaches 15 fps here
 }
 
 TEST(CameraMode, FourccNames) {
   EXPECT_EQ(ft::fourcc_name(kYuyv), "YUYV");
   EXPECT_EQ(ft::fourcc_name(kMjpg), "MJPG");
-  EXPECT_EQ(ft::camera_format_of(kMjpg), FT_CAMERA_FORMAT_MJPEG);
-  EXPECT_EQ(ft::camera_format_of(V4L2_PIX_FMT_H264), FT_CAMERA_FORMAT_ANY);
+  EXPECT_EQ(ft::camera_format_of(kMjpg), ft::CameraFormat::kMjpeg);
+  EXPECT_EQ(ft::camera_format_of(V4L2_PIX_FMT_H264), ft::CameraFormat::kAny);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "capi/camera_map.h"
 #include "capture/reconnecting_source.h"
 #include "capture/v4l2_camera.h"
 #include "common/clock.h"
@@ -77,7 +78,7 @@ class CameraInput : public FrameInput {
   static V4l2Options options(const std::string& path, const InputOptions& o) {
     V4l2Options v;
     v.path = path;
-    v.request = {o.width, o.height, static_cast<float>(o.fps), o.format};
+    v.request = {o.width, o.height, static_cast<float>(o.fps), ft::core_camera_format(o.format)};
     v.target = DecodeTarget::kColor;
     return v;
   }
