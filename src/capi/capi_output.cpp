@@ -11,7 +11,6 @@
 #include "blendshapes/blendshape_set.h"
 #include "capi/firewall.h"
 #include "capi/handle.h"
-#include "capi/state_map.h"
 #include "capi/status_map.h"
 #include "common/error.h"
 #include "common/struct_size.h"
@@ -35,7 +34,7 @@ ft_blendshapes to_public(const ft::BlendshapeFrame& b) {
   return out;
 }
 
-ft::OutputFrame output_frame(const ft::Tracker& t, const ft_state& s) {
+ft::OutputFrame output_frame(const ft::Tracker& t, const ft::TrackState& s) {
   ft::OutputFrame f;
   f.state = s;
   f.blendshapes = t.blendshapes();
@@ -56,7 +55,7 @@ void start_senders(ft_tracker* tracker) {
   ft::Tracker* t = tracker->impl.get();
   ft::SenderHub* hub = tracker->senders.get();
   tracker->sender_observer =
-      t->add_observer([t, hub](const ft::TrackState& s) { hub->submit(output_frame(*t, ft::public_state(s))); }, nullptr);
+      t->add_observer([t, hub](const ft::TrackState& s) { hub->submit(output_frame(*t, s)); }, nullptr);
 }
 
 template <size_t N>

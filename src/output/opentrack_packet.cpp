@@ -7,10 +7,10 @@
 namespace ft {
 
 Datagram encode_opentrack(const OutputFrame& frame) {
-  const ft_state& s = frame.state;
-  if (s.tracking != FT_TRACKING_TRACKING) return {};
+  const TrackState& s = frame.state;
+  if (s.tracking != Tracking::kTracking) return {};
   // Position in cm with y up (camera frame's y is down); angles as
-  // facetrack.h defines them (yaw > 0 turning to the subject's own left,
+  // the C ABI defines them (yaw > 0 turning to the subject's own left,
   // pitch > 0 up, roll > 0 toward the right shoulder).
   const double values[6] = {s.translation_mm[0] / 10.0, -s.translation_mm[1] / 10.0, s.translation_mm[2] / 10.0,
                             s.rotation_deg[0],          s.rotation_deg[1],           s.rotation_deg[2]};

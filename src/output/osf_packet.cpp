@@ -66,12 +66,12 @@ struct OsfPose {
   Eigen::Matrix3d to_model;   // facetrack camera -> OpenSeeFace model axes (before scaling)
 };
 
-OsfPose osf_pose(const ft_state& s) {
+OsfPose osf_pose(const TrackState& s) {
   Eigen::Quaterniond q(s.quaternion[0], s.quaternion[1], s.quaternion[2], s.quaternion[3]);
-  Eigen::Matrix3d r = q.normalized().toRotationMatrix();      // facetrack head -> camera
+  Eigen::Matrix3d r = q.normalized().toRotationMatrix();      // our head frame -> camera
   Eigen::Matrix3d swap_xy;                                     // camera (x, y, z) -> (row, column, depth)
   swap_xy << 0, 1, 0, 1, 0, 0, 0, 0, 1;
-  Eigen::Matrix3d mirror_x = Eigen::Vector3d(-1, 1, 1).asDiagonal();  // facetrack head <-> OSF model
+  Eigen::Matrix3d mirror_x = Eigen::Vector3d(-1, 1, 1).asDiagonal();  // our head frame <-> OSF model
   OsfPose p;
   p.rotation = swap_xy * r * mirror_x;
   p.to_model = mirror_x * r.transpose();
@@ -110,8 +110,8 @@ void write_features(Writer& w, const OutputFrame& f) {
 }  // namespace
 
 Datagram encode_osf(const OutputFrame& f) {
-  const ft_state& s = f.state;
-  if (s.tracking != FT_TRACKING_TRACKING || f.image_width <= 0 || !(s.translation_mm[2] > 0)) return {};
+  const TrackState& s = f.state;
+  if (s.tracking != Tracking::kTracking || f.image_width <= 0 || !(s.translation_mm[2] > 0)) return {};
   double qnorm = std::sqrt(static_cast<double>(s.quaternion[0]) * s.quaternion[0] +
                            static_cast<double>(s.quaternion[1]) * s.quaternion[1] +
                            static_cast<double>(s.quaternion[2]) * s.quaternion[2] +
@@ -156,8 +156,8 @@ Datagram encode_osf(const OutputFrame& f) {
   w.i32(0);  // face id
   w.f32(f.image_width);
   w.f32(f.image_height);
-  w.f32(open(kEyeBlinkRight, FT_AU_RIGHT_EYE_CLOSED));
-  w.f32(open(kEyeBlinkLeft, FT_AU_LEFT_EYE_CLOSED));
+  w.f32(open(kEyeBlinkRight, kAuRightEyeClosed));
+  w.f32(open(kEyeBlinkLeft, kAuLeftEyeClosed));
   w.u8(1);
   w.f32(0.0);  // fit error: not measured by facetrack's filter
   Eigen::Quaterniond q(pose.rotation);

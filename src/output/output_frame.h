@@ -7,16 +7,16 @@
 #pragma once
 
 #include "blendshapes/blendshape_estimator.h"
-#include "facetrack.h"
+#include "common/track_state.h"
 
 namespace ft {
 
 struct OutputFrame {
-  ft_state state{};
+  TrackState state;
   BlendshapeFrame blendshapes;
   int image_width = 0, image_height = 0;
   double focal_px = 0;          // the tracker's camera; image width when it was left 0
-  double interpupillary_mm = 63;  // the tracker's metric scale (ft_config)
+  double interpupillary_mm = 63;  // the tracker's metric scale (TrackerConfig)
   double wall_time_s = 0;       // system clock when the state was published (OSF's time field)
 };
 

@@ -8,7 +8,7 @@ namespace ft {
 
 namespace {
 
-Eigen::Quaterniond state_rotation(const ft_state& s) {
+Eigen::Quaterniond state_rotation(const TrackState& s) {
   Eigen::Quaterniond q(s.quaternion[0], s.quaternion[1], s.quaternion[2], s.quaternion[3]);
   if (q.norm() < 1e-6) return Eigen::Quaterniond(1, 0, 0, 0) * Eigen::Quaterniond(0, 1, 0, 0);  // no pose: facing
   return q.normalized();
@@ -24,7 +24,7 @@ UnityQuaternion mirrored_x(const Eigen::Quaterniond& q) {
 
 }  // namespace
 
-UnityQuaternion unity_head_rotation(const ft_state& s) {
+UnityQuaternion unity_head_rotation(const TrackState& s) {
   // R = R0 * R_head with R0 = diag(1, -1, -1) (a half turn about x): the
   // head's own turn is R0^T R, in head-frame axes.
   const Eigen::Quaterniond r0(0, 1, 0, 0);
@@ -38,7 +38,7 @@ UnityQuaternion half_rotation(const UnityQuaternion& q) {
           static_cast<float>(half.w())};
 }
 
-UnityHeadInCamera unity_head_in_camera(const ft_state& s) {
+UnityHeadInCamera unity_head_in_camera(const TrackState& s) {
   // p_unity = F (R G p_object + t), F = diag(1, -1, 1), G = diag(-1, 1, 1):
   // the rotation F R G as a matrix, then as a quaternion.
   Eigen::Matrix3d r = state_rotation(s).toRotationMatrix();

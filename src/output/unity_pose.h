@@ -12,7 +12,7 @@
 
 #include <array>
 
-#include "facetrack.h"
+#include "common/track_state.h"
 
 namespace ft {
 
@@ -23,7 +23,7 @@ using UnityQuaternion = std::array<float, 4>;
 // of an avatar's head bone: identity when the subject looks straight into the
 // camera; a subject turning to their own left turns the avatar to its own left
 // (a negative rotation about Unity's +Y).
-UnityQuaternion unity_head_rotation(const ft_state& state);
+UnityQuaternion unity_head_rotation(const TrackState& state);
 
 // Half of a rotation (same axis, half the angle): the neck takes half of the
 // head's turn and the head bone the other half.
@@ -35,6 +35,6 @@ struct UnityHeadInCamera {
   std::array<float, 3> position_m;
   UnityQuaternion rotation;
 };
-UnityHeadInCamera unity_head_in_camera(const ft_state& state);
+UnityHeadInCamera unity_head_in_camera(const TrackState& state);
 
 }  // namespace ft

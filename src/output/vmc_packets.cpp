@@ -53,7 +53,7 @@ OscMessage available(bool tracking) {
 std::vector<Datagram> encode_vmc(const OutputFrame& frame, const VmcOptions& options, float time_s) {
   std::vector<OscMessage> messages;
   messages.push_back(OscMessage("/VMC/Ext/T").add(time_s));
-  const bool tracking = frame.state.tracking == FT_TRACKING_TRACKING;
+  const bool tracking = frame.state.tracking == Tracking::kTracking;
   if (tracking) {
     const std::array<float, 3> origin{0, 0, 0};
     const UnityQuaternion identity{0, 0, 0, 1};

@@ -32,14 +32,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   ft::OutputFrame f;
-  std::memcpy(&f.state, data, std::min(size, sizeof(f.state)));
-  f.state.struct_size = sizeof(f.state);
+  ft_state raw;  // arbitrary bytes as a caller's state, read as the C ABI reads one
+  std::memset(&raw, 0, sizeof(raw));
+  std::memcpy(&raw, data, std::min(size, sizeof(raw)));
+  raw.struct_size = sizeof(raw);
+  f.state = ft::core_state(raw);
   f.image_width = 640;
   f.image_height = 480;
   f.focal_px = (mode & 2) ? 0.0 : 600.0;
   ft::BlendshapeEstimator estimator(1);
-  f.blendshapes = estimator.update(ft::core_state(f.state));
-  f.blendshapes = estimator.update(ft::core_state(f.state));
+  f.blendshapes = estimator.update(f.state);
+  f.blendshapes = estimator.update(f.state);
   for (float v : f.blendshapes.values)
     if (!(v >= 0.0f && v <= 1.0f)) std::abort();
   for (const ft::Datagram& d : ft::encode_vmc(f, ft::VmcOptions{}, 1.0f))

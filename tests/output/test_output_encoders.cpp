@@ -8,7 +8,6 @@
 #include <string>
 
 #include "blendshapes/blendshape_estimator.h"
-#include "capi/state_map.h"
 #include "common/error.h"
 #include "output/osc_writer.h"
 #include "output/packets.h"
@@ -18,11 +17,10 @@
 namespace ft {
 namespace {
 
-ft_state tracked_state(float yaw_deg = 0) {
-  ft_state s{};
-  s.struct_size = sizeof(s);
-  s.tracking = FT_TRACKING_TRACKING;
-  s.shape_registered = 1;
+TrackState tracked_state(float yaw_deg = 0) {
+  TrackState s;
+  s.tracking = Tracking::kTracking;
+  s.shape_registered = true;
   s.confidence = 0.9f;
   s.timestamp_us = 1000000;
   // R = R0 * Ry(yaw): q = q0 * qy, q0 = (0, 1, 0, 0).
@@ -35,14 +33,14 @@ ft_state tracked_state(float yaw_deg = 0) {
   s.translation_mm[0] = 12;
   s.translation_mm[1] = -30;
   s.translation_mm[2] = 600;
-  for (int i = 0; i < FT_LANDMARK_COUNT; ++i) {
+  for (int i = 0; i < kLandmarkCount; ++i) {
     s.landmarks[i][0] = 150.0f + 2.0f * static_cast<float>(i % 17);
     s.landmarks[i][1] = 100.0f + 1.5f * static_cast<float>(i / 17);
   }
   return s;
 }
 
-OutputFrame frame_of(const ft_state& s) {
+OutputFrame frame_of(const TrackState& s) {
   OutputFrame f;
   f.state = s;
   f.image_width = 400;
@@ -153,8 +151,8 @@ TEST(VmcPackets, EveryBundleFitsOneDatagramAndCarriesEveryName) {
 }
 
 TEST(VmcPackets, WithoutAFaceOnlyTimeAndStatus) {
-  ft_state s{};
-  s.tracking = FT_TRACKING_SEARCHING;
+  TrackState s{};
+  s.tracking = Tracking::kSearching;
   std::vector<Datagram> d = encode_vmc(frame_of(s), VmcOptions{}, 0.0f);
   ASSERT_EQ(d.size(), 1u);
   std::string all(reinterpret_cast<const char*>(d[0].data()), d[0].size());
@@ -176,10 +174,10 @@ TEST(OpentrackPacket, SixLittleEndianDoublesInCmAndDegrees) {
   EXPECT_DOUBLE_EQ(v[1], 3.0);
   EXPECT_DOUBLE_EQ(v[2], 60.0);
   EXPECT_DOUBLE_EQ(v[3], 20.0);
-  ft_state lost = tracked_state();
-  lost.tracking = FT_TRACKING_SEARCHING;
+  TrackState lost = tracked_state();
+  lost.tracking = Tracking::kSearching;
   EXPECT_TRUE(encode_opentrack(frame_of(lost)).empty());
-  ft_state nan = tracked_state();
+  TrackState nan = tracked_state();
   nan.rotation_deg[1] = NAN;
   EXPECT_TRUE(encode_opentrack(frame_of(nan)).empty());
 }
@@ -221,17 +219,17 @@ TEST(Blendshapes, NamesAreApplesAndTheUnobservableAreListed) {
 
 TEST(Blendshapes, NeutralReadsZeroAndTheJawOpenReadsHigh) {
   BlendshapeEstimator est(5);
-  ft_state s = tracked_state();
+  TrackState s = tracked_state();
   s.shape_registered = 0;  // the shape is still being fitted: no neutral yet
-  for (int i = 0; i < 10; ++i) EXPECT_EQ(est.update(ft::core_state(s)).neutral_frames, 0);
-  s.shape_registered = 1;
-  for (int i = 0; i < 4; ++i) EXPECT_FALSE(est.update(ft::core_state(s)).valid);
-  BlendshapeFrame rest = est.update(ft::core_state(s));
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(est.update(s).neutral_frames, 0);
+  s.shape_registered = true;
+  for (int i = 0; i < 4; ++i) EXPECT_FALSE(est.update(s).valid);
+  BlendshapeFrame rest = est.update(s);
   ASSERT_TRUE(rest.valid);
   for (float v : rest.values) EXPECT_EQ(v, 0.0f);
-  s.au[FT_AU_JAW_DROP] = 0.5f;
-  s.au[FT_AU_LEFT_EYE_CLOSED] = 1.0f;
-  BlendshapeFrame open = est.update(ft::core_state(s));
+  s.au[kAuJawDrop] = 0.5f;
+  s.au[kAuLeftEyeClosed] = 1.0f;
+  BlendshapeFrame open = est.update(s);
   EXPECT_GT(open.values[kJawOpen], 0.6f);
   EXPECT_EQ(open.values[kEyeBlinkLeft], 1.0f);
   EXPECT_EQ(open.values[kEyeBlinkRight], 0.0f);
@@ -239,15 +237,15 @@ TEST(Blendshapes, NeutralReadsZeroAndTheJawOpenReadsHigh) {
     EXPECT_GE(open.values[i], 0.0f);
     EXPECT_LE(open.values[i], 1.0f);
   }
-  s.tracking = FT_TRACKING_SEARCHING;
-  EXPECT_FALSE(est.update(ft::core_state(s)).valid);
-  EXPECT_TRUE(est.update(ft::core_state(s)).neutral_ready);  // the neutral survives a loss
+  s.tracking = Tracking::kSearching;
+  EXPECT_FALSE(est.update(s).valid);
+  EXPECT_TRUE(est.update(s).neutral_ready);  // the neutral survives a loss
 }
 
 // A tracked state whose 68 points are laid out like a frontal face (a
 // 100-pixel inter-ocular distance), so that every landmark measure is defined.
-ft_state face_state() {
-  ft_state s = tracked_state();
+TrackState face_state() {
+  TrackState s = tracked_state();
   // Double arguments, so the integer offsets below convert without a narrowing warning.
   auto put = [&](int i, double x, double y) {
     s.landmarks[i][0] = static_cast<float>(300 + x);
@@ -269,94 +267,94 @@ ft_state face_state() {
 
 // Feeds the same state (with an optional per-frame tweak) until the neutral is captured.
 template <typename Tweak>
-void capture_neutral(BlendshapeEstimator& est, ft_state s, int frames, Tweak tweak) {
+void capture_neutral(BlendshapeEstimator& est, TrackState s, int frames, Tweak tweak) {
   for (int i = 0; i < frames; ++i) {
-    ft_state t = s;
+    TrackState t = s;
     tweak(t, i);
-    est.update(ft::core_state(t));
+    est.update(t);
   }
 }
 
 // Moves the points first..last (inclusive) by (dx, dy) pixels.
-void move(ft_state& s, int first, int last, float dx, float dy) {
+void move(TrackState& s, int first, int last, float dx, float dy) {
   for (int i = first; i <= last; ++i) s.landmarks[i][0] += dx, s.landmarks[i][1] += dy;
 }
 
 // An estimator whose neutral is the given state, captured over 5 frames.
-BlendshapeEstimator rested_on(const ft_state& s) {
+BlendshapeEstimator rested_on(const TrackState& s) {
   BlendshapeEstimator est(5);
-  capture_neutral(est, s, 5, [](ft_state&, int) {});
+  capture_neutral(est, s, 5, [](TrackState&, int) {});
   return est;
 }
 
 TEST(Blendshapes, ARestingFaceThatWobblesInsideItsOwnRestBandReadsZero) {
   BlendshapeEstimator est(30);
-  ft_state s = face_state();
+  TrackState s = face_state();
   // The neutral window sees the lower lip side (58) jitter by a pixel.
-  capture_neutral(est, s, 30, [](ft_state& t, int i) { t.landmarks[58][1] += static_cast<float>(i % 3 - 1); });
-  ft_state wobble = s;
+  capture_neutral(est, s, 30, [](TrackState& t, int i) { t.landmarks[58][1] += static_cast<float>(i % 3 - 1); });
+  TrackState wobble = s;
   wobble.landmarks[58][1] += 1.0f;
-  BlendshapeFrame f = est.update(ft::core_state(wobble));
+  BlendshapeFrame f = est.update(wobble);
   ASSERT_TRUE(f.valid);
   for (int i = 0; i < kBlendshapeCount; ++i) EXPECT_EQ(f.values[i], 0.0f) << blendshape_name(i);
   // Well beyond the band (the lip side drops 12 pixels) it reads.
-  ft_state drop = s;
+  TrackState drop = s;
   move(drop, 58, 58, 0, 12);
-  EXPECT_GT(est.update(ft::core_state(drop)).values[kMouthLowerDownRight], 0.3f);
+  EXPECT_GT(est.update(drop).values[kMouthLowerDownRight], 0.3f);
 }
 
 TEST(Blendshapes, TheWanderingBrowAndLipUnitsDoNotMoveTheBrowsOrTheMouth) {
-  ft_state s = face_state();
+  TrackState s = face_state();
   BlendshapeEstimator est = rested_on(s);
   // Units that flip on a still face (run 1 of bench/output/blendshapes_clips.txt).
-  s.au[FT_AU_BROW_LOWERER] = 0.4f;
-  s.au[FT_AU_LIP_CORNER_DEPRESSOR] = 0.4f;
-  s.au[FT_AU_UPPER_LIP_RAISER] = 0.4f;
-  s.au[FT_AU_OUTER_BROW_RAISER] = 0.4f;
-  BlendshapeFrame still = est.update(ft::core_state(s));
+  s.au[kAuBrowLowerer] = 0.4f;
+  s.au[kAuLipCornerDepressor] = 0.4f;
+  s.au[kAuUpperLipRaiser] = 0.4f;
+  s.au[kAuOuterBrowRaiser] = 0.4f;
+  BlendshapeFrame still = est.update(s);
   for (int i = 0; i < kBlendshapeCount; ++i) EXPECT_EQ(still.values[i], 0.0f) << blendshape_name(i);
   // The brows themselves coming down 8 pixels (0.08 inter-ocular distances) do.
   move(s, 17, 26, 0, 8);
-  BlendshapeFrame down = est.update(ft::core_state(s));
+  BlendshapeFrame down = est.update(s);
   EXPECT_GT(down.values[kBrowDownLeft], 0.5f);
   EXPECT_GT(down.values[kBrowDownRight], 0.5f);
 }
 
 TEST(Blendshapes, SidewaysMeasuresFollowTheChinNotAHeadTurn) {
-  ft_state s = face_state();
+  TrackState s = face_state();
   BlendshapeEstimator est = rested_on(s);
   // A head turn shifts the lower face (nose base, lips, chin: all at about one
   // depth) against the eye line.
-  ft_state turned = s;
+  TrackState turned = s;
   move(turned, 7, 9, 10, 0);
   move(turned, 31, 35, 10, 0);
   move(turned, 48, 67, 10, 0);
-  BlendshapeFrame t = est.update(ft::core_state(turned));
+  BlendshapeFrame t = est.update(turned);
   for (int i : {kJawLeft, kJawRight, kMouthLeft, kMouthRight}) EXPECT_EQ(t.values[i], 0.0f) << blendshape_name(i);
   // The chin alone moving 8 pixels toward the subject's left is jawLeft.
-  ft_state jaw = s;
+  TrackState jaw = s;
   move(jaw, 8, 8, 8, 0);
-  BlendshapeFrame j = est.update(ft::core_state(jaw));
+  BlendshapeFrame j = est.update(jaw);
   EXPECT_GT(j.values[kJawLeft], 0.4f);
   EXPECT_EQ(j.values[kJawRight], 0.0f);
 }
 
 TEST(Blendshapes, TheNeutralFollowsAUnitThatDriftsWhileTheFaceRests) {
-  ft_state s = face_state();
+  TrackState s = face_state();
   BlendshapeEstimator est = rested_on(s);
-  ft_state drift = s;
-  drift.au[FT_AU_LID_TIGHTENER] = 0.3f;  // the unit moves, the landmarks rest
-  EXPECT_GT(est.update(ft::core_state(drift)).values[kEyeSquintLeft], 0.3f);
-  for (int i = 0; i < 3 * static_cast<int>(BlendshapeEstimator::kNeutralFollowFrames); ++i) est.update(ft::core_state(drift));
-  EXPECT_LT(est.update(ft::core_state(drift)).values[kEyeSquintLeft], 0.1f);
+  TrackState drift = s;
+  drift.au[kAuLidTightener] = 0.3f;  // the unit moves, the landmarks rest
+  EXPECT_GT(est.update(drift).values[kEyeSquintLeft], 0.3f);
+  for (int i = 0; i < 3 * static_cast<int>(BlendshapeEstimator::kNeutralFollowFrames); ++i) est.update(drift);
+  EXPECT_LT(est.update(drift).values[kEyeSquintLeft], 0.1f);
   // With the mouth wide open (landmarks far outside their bands) it does not follow.
   BlendshapeEstimator open_est = rested_on(s);
-  ft_state open = drift;
+  TrackState open = drift;
   move(open, 56, 58, 0, 40);
   move(open, 65, 67, 0, 35);
   move(open, 8, 8, 0, 40);
-  for (int i = 0; i < 3 * static_cast<int>(BlendshapeEstimator::kNeutralFollowFrames); ++i) open_est.update(ft::core_state(open));
-  EXPECT_GT(open_est.update(ft::core_state(open)).values[kEyeSquintLeft], 0.3f);
+  for (int i = 0; i < 3 * static_cast<int>(BlendshapeEstimator::kNeutralFollowFrames); ++i) open_est.update(open);
+  EXPECT_GT(open_est.update(open).values[kEyeSquintLeft], 0.3f);
 }
 
 }  // namespace
