@@ -8,6 +8,7 @@
 
 #include "capi/firewall.h"
 #include "capi/handle.h"
+#include "capi/mouse_map.h"
 #include "capi/state_map.h"
 #include "common/error.h"
 #include "common/struct_size.h"
@@ -33,8 +34,8 @@ void require_mouse(const ft_mouse* mouse) {
   if (mouse == nullptr || !mouse->impl) throw Error(ft::Status::kNullPointer, "mouse handle is NULL");
 }
 
-void update_from_camera(ft_mouse* mouse, const ft_state& state) {
-  if (state.camera_status == FT_CAMERA_NONE) return;  // a pushed frame: ft_mouse_update's job
+void update_from_camera(ft_mouse* mouse, const ft::TrackState& state) {
+  if (state.camera_status == ft::CameraStatus::kNone) return;  // a pushed frame: ft_mouse_update's job
   std::string error;
   if (guarded(&error, [&] { mouse->impl->update(state); }) != FT_OK) {
     std::lock_guard<std::mutex> lock(mouse->attach_mutex);
@@ -54,7 +55,7 @@ void detach_from_tracker(ft_mouse* mouse) {
 void attach_to_tracker(ft_mouse* mouse, ft_tracker* tracker) {
   ft::Tracker* t = tracker->impl.get();
   mouse->tracker = t;
-  mouse->observer_id = t->add_observer([mouse](const ft::TrackState& s) { update_from_camera(mouse, ft::public_state(s)); },
+  mouse->observer_id = t->add_observer([mouse](const ft::TrackState& s) { update_from_camera(mouse, s); },
                                        [mouse] { detach_from_tracker(mouse); });
 }
 
@@ -64,7 +65,7 @@ extern "C" {
 
 FT_API void ft_mouse_config_init(ft_mouse_config* config) {
   if (config == nullptr) return;
-  *config = ft::default_mouse_config();
+  *config = ft::public_mouse_config(ft::default_mouse_config());  // the defaults live with the mouse
 }
 
 FT_API ft_status ft_mouse_create(ft_tracker* tracker, const ft_mouse_config* config, ft_mouse** out) {
@@ -72,13 +73,13 @@ FT_API ft_status ft_mouse_create(ft_tracker* tracker, const ft_mouse_config* con
   return guarded(err, [&] {
     if (out == nullptr) throw Error(ft::Status::kNullPointer, "ft_mouse_create: out is NULL");
     if (tracker != nullptr && !tracker->impl) throw Error(ft::Status::kNullPointer, "tracker handle is not valid");
-    ft_mouse_config full = ft::default_mouse_config();
+    ft_mouse_config full = ft::public_mouse_config(ft::default_mouse_config());
     if (config != nullptr) {
       ft::require_struct_size(config, "ft_mouse_config");
       ft::read_struct_prefix(*config, full);
     }
     auto mouse = std::make_unique<ft_mouse>();
-    mouse->impl = ft::HeadMouse::open(full);
+    mouse->impl = ft::HeadMouse::open(ft::core_mouse_config(full));
     if (tracker != nullptr) attach_to_tracker(mouse.get(), tracker);
     *out = mouse.release();
   });
@@ -124,7 +125,7 @@ FT_API ft_status ft_mouse_update(ft_mouse* mouse, const ft_state* state, ft_mous
     if (out != nullptr) ft::require_struct_size(out, "ft_mouse_event");
     ft_state full{};
     ft::read_struct_prefix(*state, full);
-    ft_mouse_event event = mouse->impl->update(full);
+    ft_mouse_event event = ft::public_mouse_event(mouse->impl->update(ft::core_state(full)));
     if (out != nullptr) ft::write_struct_prefix(event, *out);
   });
 }
@@ -133,7 +134,7 @@ FT_API ft_status ft_mouse_set_callback(ft_mouse* mouse, ft_mouse_callback callba
   std::string* err = mouse ? &mouse->last_error : nullptr;
   return guarded(err, [&] {
     require_mouse(mouse);
-    mouse->impl->set_callback(callback, user_data);
+    mouse->impl->set_callback(ft::field_map::c_callback<ft::MouseEvent>(callback, user_data, ft::public_mouse_event));
   });
 }
 

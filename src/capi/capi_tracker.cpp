@@ -195,14 +195,7 @@ FT_API ft_status ft_set_state_callback(ft_tracker* tracker, ft_state_callback ca
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
     require_handle(tracker);
-    if (callback == nullptr) {
-      tracker->impl->set_state_callback({});
-      return;
-    }
-    tracker->impl->set_state_callback([callback, user_data](const ft::TrackState& s) {
-      const ft_state state = ft::public_state(s);
-      callback(&state, user_data);
-    });
+    tracker->impl->set_state_callback(ft::field_map::c_callback<ft::TrackState>(callback, user_data, ft::public_state));
   });
 }
 

@@ -9,6 +9,9 @@
 // Thread safety: pure functions.
 #pragma once
 
+#include <cstddef>
+
+#include "capi/field_map.h"
 #include "facetrack.h"
 #include "image/frame.h"
 
@@ -26,40 +29,28 @@ FT_PIXEL_SAME(kI420, FT_PIXEL_I420);
 #undef FT_PIXEL_SAME
 static_assert(kMaxDimension == FT_MAX_DIMENSION, "FT_MAX_DIMENSION");
 
-// ft_frame's fields after struct_size, mapped one by one below: a field
-// appended to ft_frame changes its size and stops this until it is mapped.
-static_assert(sizeof(ft_frame) == 40, "ft_frame gained a field: map it in core_frame/public_frame");
+// The last field mapped below: a field appended to ft_frame stops the build
+// here until it is mapped.
+static_assert(field_map::ends_at<ft_frame>(offsetof(ft_frame, timestamp_us), sizeof(int64_t)),
+              "ft_frame gained a field: map it in CopyFrameFields");
 
 inline PixelFormat core_pixel_format(int32_t format) { return static_cast<PixelFormat>(format); }
 inline int32_t public_pixel_format(PixelFormat format) { return static_cast<int32_t>(format); }
 
-namespace frame_map_detail {
-inline PixelFormat mapped_format(int32_t format) { return core_pixel_format(format); }
-inline int32_t mapped_format(PixelFormat format) { return public_pixel_format(format); }
+// Every field after struct_size, in either direction.
+struct CopyFrameFields {
+  template <typename From, typename To>
+  void operator()(const From& from, To& to) const {
+    to.data = from.data;
+    to.width = from.width;
+    to.height = from.height;
+    to.stride = from.stride;
+    field_map::assign(from.format, to.format);
+    to.timestamp_us = from.timestamp_us;
+  }
+};
 
-// The fields both structs share, in either direction (struct_size aside).
-template <typename From, typename To>
-void copy_frame_fields(const From& from, To& to) {
-  to.data = from.data;
-  to.width = from.width;
-  to.height = from.height;
-  to.stride = from.stride;
-  to.format = mapped_format(from.format);
-  to.timestamp_us = from.timestamp_us;
-}
-}  // namespace frame_map_detail
-
-inline Frame core_frame(const ft_frame& f) {
-  Frame frame;
-  frame_map_detail::copy_frame_fields(f, frame);
-  return frame;
-}
-
-inline ft_frame public_frame(const Frame& frame) {
-  ft_frame f;
-  ft_frame_init(&f);
-  frame_map_detail::copy_frame_fields(frame, f);
-  return f;
-}
+inline Frame core_frame(const ft_frame& f) { return field_map::to_core<Frame>(f, CopyFrameFields{}); }
+inline ft_frame public_frame(const Frame& frame) { return field_map::to_public<ft_frame>(frame, CopyFrameFields{}); }
 
 }  // namespace ft

@@ -24,10 +24,4 @@ TrackState core_state(const ft_state& state);
 inline int32_t public_tracking(Tracking t) { return static_cast<int32_t>(t); }
 inline int32_t public_camera_status(CameraStatus s) { return static_cast<int32_t>(s); }
 
-// For field_map::assign (found by argument-dependent lookup).
-inline Tracking mapped(int32_t t, Tracking*) { return static_cast<Tracking>(t); }
-inline int32_t mapped(Tracking t, int32_t*) { return public_tracking(t); }
-inline CameraStatus mapped(int32_t s, CameraStatus*) { return static_cast<CameraStatus>(s); }
-inline int32_t mapped(CameraStatus s, int32_t*) { return public_camera_status(s); }
-
 }  // namespace ft

@@ -27,52 +27,37 @@ static_assert(static_cast<int32_t>(Threading::kSync) == FT_THREADING_SYNC, "FT_T
 static_assert(static_cast<int32_t>(Threading::kAsync) == FT_THREADING_ASYNC, "FT_THREADING_ASYNC");
 
 static_assert(field_map::ends_at<ft_config>(offsetof(ft_config, landmark_views), sizeof(int32_t)),
-              "ft_config gained a field: map it in copy_config_fields");
+              "ft_config gained a field: map it in CopyConfigFields");
 static_assert(field_map::ends_at<ft_stats>(offsetof(ft_stats, sender_bytes_sent), sizeof(uint64_t)),
               "ft_stats gained a field: map it in public_stats (or fill it in ft_get_stats)");
 static_assert(field_map::ends_at<ft_landmarks>(offsetof(ft_landmarks, timestamp_us), sizeof(int64_t)),
               "ft_landmarks gained a field: map it in core_landmarks");
 
-inline MotionModel mapped(int32_t m, MotionModel*) { return core_motion_model(m); }
-inline int32_t mapped(MotionModel m, int32_t*) { return public_motion_model(m); }
-inline Threading mapped(int32_t t, Threading*) { return static_cast<Threading>(t); }
-inline int32_t mapped(Threading t, int32_t*) { return static_cast<int32_t>(t); }
-
-namespace tracker_map_detail {
-using field_map::assign;
-
 // Every field after struct_size, in either direction.
-template <typename From, typename To>
-void copy_config_fields(const From& from, To& to) {
-  to.landmark_model_path = from.landmark_model_path;
-  to.face_model_path = from.face_model_path;
-  to.detector_path = from.detector_path;
-  to.focal_length_px = from.focal_length_px;
-  to.principal_x = from.principal_x;
-  to.principal_y = from.principal_y;
-  to.interpupillary_mm = from.interpupillary_mm;
-  assign(from.motion_model, to.motion_model);
-  to.fading_alpha = from.fading_alpha;
-  assign(from.robust_landmarks, to.robust_landmarks);
-  to.registration_frames = from.registration_frames;
-  to.min_confidence = from.min_confidence;
-  to.min_face_px = from.min_face_px;
-  assign(from.threading, to.threading);
-  to.landmark_views = from.landmark_views;
-}
-}  // namespace tracker_map_detail
+struct CopyConfigFields {
+  template <typename From, typename To>
+  void operator()(const From& from, To& to) const {
+    using field_map::assign;
+    to.landmark_model_path = from.landmark_model_path;
+    to.face_model_path = from.face_model_path;
+    to.detector_path = from.detector_path;
+    to.focal_length_px = from.focal_length_px;
+    to.principal_x = from.principal_x;
+    to.principal_y = from.principal_y;
+    to.interpupillary_mm = from.interpupillary_mm;
+    assign(from.motion_model, to.motion_model);
+    to.fading_alpha = from.fading_alpha;
+    assign(from.robust_landmarks, to.robust_landmarks);
+    to.registration_frames = from.registration_frames;
+    to.min_confidence = from.min_confidence;
+    to.min_face_px = from.min_face_px;
+    assign(from.threading, to.threading);
+    to.landmark_views = from.landmark_views;
+  }
+};
 
-inline TrackerConfig core_config(const ft_config& c) {
-  TrackerConfig config;
-  tracker_map_detail::copy_config_fields(c, config);
-  return config;
-}
-
-inline ft_config public_config(const TrackerConfig& config) {
-  ft_config c = field_map::blank_public<ft_config>();
-  tracker_map_detail::copy_config_fields(config, c);
-  return c;
-}
+inline TrackerConfig core_config(const ft_config& c) { return field_map::to_core<TrackerConfig>(c, CopyConfigFields{}); }
+inline ft_config public_config(const TrackerConfig& c) { return field_map::to_public<ft_config>(c, CopyConfigFields{}); }
 
 // The tracker's counters; the sender_* fields stay zero (ft_get_stats adds them).
 inline ft_stats public_stats(const TrackerStats& t) {

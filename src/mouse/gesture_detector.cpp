@@ -45,8 +45,8 @@ float eye_closure(const float* au, int own) {
   // The two eyes' mean would carry half of a wink's closure into the open eye
   // (a wink read as a blink): the eyes' own closures decide whenever the state
   // has any.
-  const bool per_eye = au[FT_AU_LEFT_EYE_CLOSED] != 0.0f || au[FT_AU_RIGHT_EYE_CLOSED] != 0.0f;
-  return per_eye ? au[own] : au[FT_AU_EYES_CLOSED];
+  const bool per_eye = au[kAuLeftEyeClosed] != 0.0f || au[kAuRightEyeClosed] != 0.0f;
+  return per_eye ? au[own] : au[kAuEyesClosed];
 }
 
 bool Hysteresis::update(float value) {
@@ -55,7 +55,7 @@ bool Hysteresis::update(float value) {
   return active_;
 }
 
-GestureDetector::GestureDetector(const ft_mouse_config& config)
+GestureDetector::GestureDetector(const MouseConfig& config)
     : config_(config),
       left_eye_(config.eye_closed_on, config.eye_closed_off),
       right_eye_(config.eye_closed_on, config.eye_closed_off),
@@ -81,9 +81,9 @@ Gesture GestureDetector::update_face(const GestureInput& in) {
   }
   const float left_mm = in.eyelid_mm != nullptr ? in.eyelid_mm[0] : 0.0f;
   const float right_mm = in.eyelid_mm != nullptr ? in.eyelid_mm[1] : 0.0f;
-  left_eye_.update(eye_closure(in.au, FT_AU_LEFT_EYE_CLOSED), left_mm, in.dt_s);
-  right_eye_.update(eye_closure(in.au, FT_AU_RIGHT_EYE_CLOSED), right_mm, in.dt_s);
-  mouth_.update(in.au[FT_AU_JAW_DROP]);
+  left_eye_.update(eye_closure(in.au, kAuLeftEyeClosed), left_mm, in.dt_s);
+  right_eye_.update(eye_closure(in.au, kAuRightEyeClosed), right_mm, in.dt_s);
+  mouth_.update(in.au[kAuJawDrop]);
   Gesture eyes = update_eyes(in.dt_s);
   Gesture jaw = update_mouth(in.dt_s);
   return eyes != Gesture::None ? eyes : jaw;
@@ -131,7 +131,7 @@ Gesture GestureDetector::update_mouth(double dt_s) {
 }
 
 Gesture GestureDetector::update_dwell(int x, int y, double dt_s, bool enabled) {
-  if (config_.dwell_action == FT_ACTION_NONE) return Gesture::None;
+  if (config_.dwell_action == MouseAction::kNone) return Gesture::None;
   if (!enabled) {
     dwell_elapsed_s_ = 0;
     return Gesture::None;

@@ -7,7 +7,7 @@
 //  - mouth open: jaw drop held for mouth_open_ms;
 //  - dwell: the pointer within dwell_radius_px for dwell_ms (armed again only
 //    after it leaves that radius, so a resting pointer clicks once, not forever).
-// An eye's closure is its own (FT_AU_LEFT/RIGHT_EYE_CLOSED), or FT_AU_EYES_CLOSED
+// An eye's closure is its own (kAuLeftEyeClosed / kAuRightEyeClosed), or kAuEyesClosed
 // when the state carries no per-eye closure at all (a state from elsewhere
 // with only the both-eyes unit; never the two summed or maxed, which would
 // read half of a wink into the open eye: eye_closure()), read
@@ -23,7 +23,8 @@
 // Thread safety: none; the head mouse serialises calls.
 #pragma once
 
-#include "facetrack.h"
+#include "kernel/animation_units.h"
+#include "mouse/mouse_config.h"
 
 namespace ft {
 
@@ -49,7 +50,7 @@ class Hysteresis {
 
 // One eye: the latch on its closure (1 = shut, measured on the frame's lid
 // landmarks against the user's neutral), confirmed by its lid opening
-// (ft_state.eyelid_mm) against its own open-eye opening, averaged over the
+// (TrackState.eyelid_mm) against its own open-eye opening, averaged over the
 // frames its latch reads open (time constant kOpenAverageS). The tracker's
 // opening is the same measurement in mm, so the confirmation matters for
 // states from elsewhere (a replayed CSV, another tracker's closure). On the
@@ -77,7 +78,7 @@ class Eye {
 };
 
 struct GestureInput {
-  const float* au = nullptr;  // FT_AU_COUNT animation units of the state
+  const float* au = nullptr;  // kAuCount animation units of the state
   const float* eyelid_mm = nullptr;  // the state's eyelid_mm[2] (subject's left, right); may be null
   double dt_s = 0;
   bool usable = false;        // face tracked with enough confidence
@@ -85,7 +86,7 @@ struct GestureInput {
 
 class GestureDetector {
  public:
-  explicit GestureDetector(const ft_mouse_config& config);
+  explicit GestureDetector(const MouseConfig& config);
   // Eyes and mouth; call once per state, before the pointer moves.
   Gesture update_face(const GestureInput& in);
   // Dwell, from the pointer position after this state's motion.
@@ -101,7 +102,7 @@ class GestureDetector {
   Gesture update_mouth(double dt_s);
   void reset();
 
-  ft_mouse_config config_;
+  MouseConfig config_;
   Eye left_eye_, right_eye_;
   Hysteresis mouth_;
   Gesture eye_pose_ = Gesture::None;  // what the eyes are doing now

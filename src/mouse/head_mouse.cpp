@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "common/error.h"
 #include "mouse/mouse_config.h"
@@ -21,33 +20,33 @@ constexpr double kSteeringFraction = 0.25;
 
 // A tracked state without a measured pose (landmarks only, no 3D stage) has an
 // all-zero quaternion: it cannot steer the pointer.
-bool has_pose(const ft_state& s) {
+bool has_pose(const TrackState& s) {
   const float* q = s.quaternion;
   return q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] > 0.5f;
 }
 
-bool usable_state(const ft_state& s, float min_confidence) {
-  return s.tracking == FT_TRACKING_TRACKING && s.confidence >= min_confidence && has_pose(s);
+bool usable_state(const TrackState& s, float min_confidence) {
+  return s.tracking == Tracking::kTracking && s.confidence >= min_confidence && has_pose(s);
 }
 
-void check_state(const ft_state& s) {
-  if (s.tracking != FT_TRACKING_TRACKING) return;  // nothing of it is read
+void check_state(const TrackState& s) {
+  if (s.tracking != Tracking::kTracking) return;  // nothing of it is read
   if (!std::isfinite(s.confidence)) throw Error(Status::kInvalidArgument, "state.confidence is not finite");
   for (int i = 0; i < 2; ++i)
     if (!std::isfinite(s.rotation_deg[i]))
       throw Error(Status::kInvalidArgument, format("state.rotation_deg[%d] is not finite", i));
-  for (int i = 0; i < FT_AU_COUNT; ++i)
+  for (int i = 0; i < kAuCount; ++i)
     if (!std::isfinite(s.au[i])) throw Error(Status::kInvalidArgument, format("state.au[%d] is not finite", i));
 }
 
 }  // namespace
 
-HeadMouse::HeadMouse(const ft_mouse_config& config, std::unique_ptr<MouseSink> sink)
+HeadMouse::HeadMouse(const MouseConfig& config, std::unique_ptr<MouseSink> sink)
     : config_(config), sink_(std::move(sink)), pointer_(config), gestures_(config) {
   config_.hid_path = nullptr;  // used only to open the sink; the caller's string is not kept
 }
 
-std::unique_ptr<HeadMouse> HeadMouse::open(const ft_mouse_config& config) {
+std::unique_ptr<HeadMouse> HeadMouse::open(const MouseConfig& config) {
   check_mouse_config(config);
   return std::make_unique<HeadMouse>(config, open_mouse_sink(config));
 }
@@ -61,7 +60,7 @@ double HeadMouse::step_seconds(int64_t timestamp_us) {
   return dt;
 }
 
-int32_t HeadMouse::action_for(Gesture g) const {
+MouseAction HeadMouse::action_for(Gesture g) const {
   switch (g) {
     case Gesture::LongBlink: return config_.long_blink_action;
     case Gesture::WinkLeft: return config_.wink_left_action;
@@ -70,39 +69,39 @@ int32_t HeadMouse::action_for(Gesture g) const {
     case Gesture::Dwell: return config_.dwell_action;
     case Gesture::None: break;
   }
-  return FT_ACTION_NONE;
+  return MouseAction::kNone;
 }
 
-void HeadMouse::apply(int32_t action, Outcome& out) {
-  bool allowed_while_paused = action == FT_ACTION_PAUSE_TOGGLE || action == FT_ACTION_RECENTER;
-  if (action == FT_ACTION_NONE || (paused_ && !allowed_while_paused)) return;
+void HeadMouse::apply(MouseAction action, Outcome& out) {
+  bool allowed_while_paused = action == MouseAction::kPauseToggle || action == MouseAction::kRecenter;
+  if (action == MouseAction::kNone || (paused_ && !allowed_while_paused)) return;
   out.action = action;
   PointerFrame& f = out.frame;
   switch (action) {
-    case FT_ACTION_LEFT_CLICK:
-      if (held_ & FT_MOUSE_BUTTON_LEFT) {
-        held_ &= ~static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT);  // a click during a drag drops it
+    case MouseAction::kLeftClick:
+      if (held_ & kMouseButtonLeft) {
+        held_ &= ~static_cast<uint32_t>(kMouseButtonLeft);  // a click during a drag drops it
       } else {
-        f.click_buttons = FT_MOUSE_BUTTON_LEFT;
+        f.click_buttons = kMouseButtonLeft;
         f.click_count = 1;
       }
       break;
-    case FT_ACTION_RIGHT_CLICK:
-      f.click_buttons = FT_MOUSE_BUTTON_RIGHT;
+    case MouseAction::kRightClick:
+      f.click_buttons = kMouseButtonRight;
       f.click_count = 1;
       break;
-    case FT_ACTION_DOUBLE_CLICK:
-      held_ &= ~static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT);
-      f.click_buttons = FT_MOUSE_BUTTON_LEFT;
+    case MouseAction::kDoubleClick:
+      held_ &= ~static_cast<uint32_t>(kMouseButtonLeft);
+      f.click_buttons = kMouseButtonLeft;
       f.click_count = 2;
       break;
-    case FT_ACTION_DRAG_TOGGLE:
-      held_ ^= FT_MOUSE_BUTTON_LEFT;
+    case MouseAction::kDragToggle:
+      held_ ^= kMouseButtonLeft;
       break;
-    case FT_ACTION_PAUSE_TOGGLE:
+    case MouseAction::kPauseToggle:
       paused_ = !paused_;
       break;
-    case FT_ACTION_RECENTER:
+    case MouseAction::kRecenter:
       pointer_.recenter();
       break;
     default:
@@ -112,27 +111,24 @@ void HeadMouse::apply(int32_t action, Outcome& out) {
   gestures_.disarm_dwell();
 }
 
-ft_mouse_event HeadMouse::to_event(const Outcome& out, bool frozen) const {
-  ft_mouse_event e;
-  std::memset(&e, 0, sizeof(e));
-  e.struct_size = sizeof(ft_mouse_event);
+MouseEvent HeadMouse::to_event(const Outcome& out, bool frozen) const {
+  MouseEvent e;
   e.dx = out.frame.dx;
   e.dy = out.frame.dy;
   e.x = out.frame.x;
   e.y = out.frame.y;
   e.buttons = out.frame.held_after;
   e.clicks = out.frame.click_buttons;
-  e.frozen = frozen ? 1 : 0;
-  e.paused = paused_ ? 1 : 0;
+  e.frozen = frozen;
+  e.paused = paused_;
   e.gesture = out.action;
   return e;
 }
 
-ft_mouse_event HeadMouse::update(const ft_state& state) {
+MouseEvent HeadMouse::update(const TrackState& state) {
   check_state(state);
-  ft_mouse_event event;
-  ft_mouse_callback callback;
-  void* user;
+  MouseEvent event;
+  EventCallback callback;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     double dt = step_seconds(state.timestamp_us);
@@ -162,10 +158,9 @@ ft_mouse_event HeadMouse::update(const ft_state& state) {
     apply(action_for(face != Gesture::None ? face : dwell), out);
     event = to_event(out, !usable);
     callback = callback_;
-    user = callback_user_;
     if (sink_) sink_->emit(out.frame);
   }
-  if (callback != nullptr) callback(&event, user);
+  if (callback) callback(event);
   return event;
 }
 
@@ -174,10 +169,9 @@ void HeadMouse::recenter() {
   pointer_.recenter();
 }
 
-void HeadMouse::set_callback(ft_mouse_callback callback, void* user_data) {
+void HeadMouse::set_callback(EventCallback callback) {
   std::lock_guard<std::mutex> lock(mutex_);
-  callback_ = callback;
-  callback_user_ = user_data;
+  callback_ = std::move(callback);
 }
 
 void HeadMouse::release_buttons() {

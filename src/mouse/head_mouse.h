@@ -3,7 +3,7 @@
 // Represents: one head mouse: PointerMapper (pose -> motion) + GestureDetector
 // (eyes, mouth, dwell -> gestures) + the configured action of each gesture
 // (click, double click, drag toggle, pause toggle, recentre) + an optional
-// output sink. Each update() takes one ft_state and yields one ft_mouse_event.
+// output sink. Each update() takes one TrackState and yields one MouseEvent.
 // The pointer freezes while tracking is lost, confidence is below
 // min_confidence or the state carries no pose (zero quaternion), and is held still while the pause toggle is on or an eye /
 // mouth gesture is in progress. Face gestures count only while the head is not
@@ -21,10 +21,12 @@
 // calling update(), outside that mutex, so it may call recenter().
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <mutex>
 
-#include "facetrack.h"
+#include "common/track_state.h"
+#include "mouse/mouse_config.h"
 #include "mouse/gesture_detector.h"
 #include "mouse/mouse_sink.h"
 #include "mouse/pointer_mapper.h"
@@ -34,26 +36,28 @@ namespace ft {
 class HeadMouse {
  public:
   // sink may be null (poll / callback output only).
-  HeadMouse(const ft_mouse_config& config, std::unique_ptr<MouseSink> sink);
+  HeadMouse(const MouseConfig& config, std::unique_ptr<MouseSink> sink);
   // Checks the config and opens the sink it names.
-  static std::unique_ptr<HeadMouse> open(const ft_mouse_config& config);
+  static std::unique_ptr<HeadMouse> open(const MouseConfig& config);
 
-  ft_mouse_event update(const ft_state& state);
+  MouseEvent update(const TrackState& state);
   void recenter();
-  void set_callback(ft_mouse_callback callback, void* user_data);
+  // Called with every event on the thread calling update(); empty = none.
+  using EventCallback = std::function<void(const MouseEvent&)>;
+  void set_callback(EventCallback callback);
   void release_buttons();
 
  private:
   struct Outcome {
     PointerFrame frame;
-    int32_t action = FT_ACTION_NONE;
+    MouseAction action = MouseAction::kNone;
   };
   double step_seconds(int64_t timestamp_us);
-  int32_t action_for(Gesture g) const;
-  void apply(int32_t action, Outcome& out);
-  ft_mouse_event to_event(const Outcome& out, bool frozen) const;
+  MouseAction action_for(Gesture g) const;
+  void apply(MouseAction action, Outcome& out);
+  MouseEvent to_event(const Outcome& out, bool frozen) const;
 
-  ft_mouse_config config_;
+  MouseConfig config_;
   std::unique_ptr<MouseSink> sink_;
   PointerMapper pointer_;
   GestureDetector gestures_;
@@ -63,8 +67,7 @@ class HeadMouse {
   int64_t last_timestamp_us_ = 0;
 
   std::mutex mutex_;
-  ft_mouse_callback callback_ = nullptr;
-  void* callback_user_ = nullptr;
+  EventCallback callback_;  // guarded by mutex_
 };
 
 }  // namespace ft

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "facetrack.h"
+#include "mouse/mouse_config.h"
 
 namespace ft {
 
@@ -26,7 +26,7 @@ int chunk(int remaining) { return std::clamp(remaining, -kBootMotionLimit, kBoot
 }  // namespace
 
 BootReport boot_report(uint32_t buttons, int dx, int dy) {
-  const uint32_t known = FT_MOUSE_BUTTON_LEFT | FT_MOUSE_BUTTON_RIGHT | FT_MOUSE_BUTTON_MIDDLE;
+  const uint32_t known = kMouseButtonLeft | kMouseButtonRight | kMouseButtonMiddle;
   return {static_cast<uint8_t>(buttons & known), motion_byte(dx), motion_byte(dy)};
 }
 

@@ -1,55 +1,23 @@
 #include "mouse/mouse_config.h"
 
 #include <cmath>
-#include <cstring>
 
 #include "common/error.h"
+#include "image/frame.h"
 
 namespace ft {
 
-ft_mouse_config default_mouse_config() {
-  ft_mouse_config c;
-  std::memset(&c, 0, sizeof(c));
-  c.struct_size = sizeof(ft_mouse_config);
-  c.sink = FT_MOUSE_SINK_POLL;
-  c.mode = FT_MOUSE_RELATIVE;
-  c.screen_width = 1920;
-  c.screen_height = 1080;
-  c.dead_zone_deg = 2.0f;
-  c.range_deg = 15.0f;
-  c.exponent = 1.5f;
-  c.max_speed_px_s = 1200.0f;
-  c.absolute_span_deg[0] = 30.0f;
-  c.absolute_span_deg[1] = 20.0f;
-  c.smoothing = 0.5f;
-  c.auto_recenter_s = 0.0f;
-  c.min_confidence = 0.5f;
-  c.dwell_ms = 1000;
-  c.dwell_radius_px = 15.0f;
-  c.dwell_action = FT_ACTION_NONE;
-  c.long_blink_ms = 700;
-  c.long_blink_action = FT_ACTION_LEFT_CLICK;
-  c.wink_ms = 250;
-  c.wink_left_action = FT_ACTION_LEFT_CLICK;
-  c.wink_right_action = FT_ACTION_RIGHT_CLICK;
-  c.mouth_open_ms = 400;
-  c.mouth_open_action = FT_ACTION_PAUSE_TOGGLE;
-  c.eye_closed_on = FT_EYE_CLOSED_AT;
-  c.eye_closed_off = 0.45f;
-  c.mouth_open_on = 0.5f;
-  c.mouth_open_off = 0.3f;
-  return c;
-}
+MouseConfig default_mouse_config() { return MouseConfig{}; }
 
-const char* mouse_action_name(int action) {
+const char* mouse_action_name(MouseAction action) {
   switch (action) {
-    case FT_ACTION_NONE: return "none";
-    case FT_ACTION_LEFT_CLICK: return "left";
-    case FT_ACTION_RIGHT_CLICK: return "right";
-    case FT_ACTION_DOUBLE_CLICK: return "double";
-    case FT_ACTION_DRAG_TOGGLE: return "drag";
-    case FT_ACTION_PAUSE_TOGGLE: return "pause";
-    case FT_ACTION_RECENTER: return "recenter";
+    case MouseAction::kNone: return "none";
+    case MouseAction::kLeftClick: return "left";
+    case MouseAction::kRightClick: return "right";
+    case MouseAction::kDoubleClick: return "double";
+    case MouseAction::kDragToggle: return "drag";
+    case MouseAction::kPauseToggle: return "pause";
+    case MouseAction::kRecenter: return "recenter";
     default: return nullptr;
   }
 }
@@ -67,9 +35,9 @@ void require_int_range(long v, long lo, long hi, const char* field) {
     throw Error(Status::kInvalidArgument, format("mouse config.%s = %ld: must be in %ld..%ld", field, v, lo, hi));
 }
 
-void require_action(int32_t action, const char* field) {
+void require_action(MouseAction action, const char* field) {
   if (mouse_action_name(action) == nullptr)
-    throw Error(Status::kInvalidArgument, format("mouse config.%s = %d is not an ft_mouse_action", field, action));
+    throw Error(Status::kInvalidArgument, format("mouse config.%s = %d is not an ft_mouse_action", field, static_cast<int>(action)));
 }
 
 void require_hysteresis(float on, float off, const char* on_field, const char* off_field) {
@@ -82,17 +50,17 @@ void require_hysteresis(float on, float off, const char* on_field, const char* o
 
 }  // namespace
 
-void check_mouse_config(const ft_mouse_config& c) {
-  if (c.sink != FT_MOUSE_SINK_POLL && c.sink != FT_MOUSE_SINK_UINPUT && c.sink != FT_MOUSE_SINK_HID)
-    throw Error(Status::kInvalidArgument, format("mouse config.sink = %d is not an ft_mouse_sink", c.sink));
-  if (c.mode != FT_MOUSE_RELATIVE && c.mode != FT_MOUSE_ABSOLUTE)
-    throw Error(Status::kInvalidArgument, format("mouse config.mode = %d is not an ft_mouse_mode", c.mode));
+void check_mouse_config(const MouseConfig& c) {
+  if (c.sink != MouseSinkKind::kPoll && c.sink != MouseSinkKind::kUinput && c.sink != MouseSinkKind::kHid)
+    throw Error(Status::kInvalidArgument, format("mouse config.sink = %d is not an ft_mouse_sink", static_cast<int>(c.sink)));
+  if (c.mode != MouseMode::kRelative && c.mode != MouseMode::kAbsolute)
+    throw Error(Status::kInvalidArgument, format("mouse config.mode = %d is not an ft_mouse_mode", static_cast<int>(c.mode)));
   bool hid_path = c.hid_path != nullptr && c.hid_path[0] != '\0';
-  if (c.sink == FT_MOUSE_SINK_HID && !hid_path && (c.hid_vendor_id == 0 || c.hid_product_id == 0))
+  if (c.sink == MouseSinkKind::kHid && !hid_path && (c.hid_vendor_id == 0 || c.hid_product_id == 0))
     throw Error(Status::kInvalidArgument,
                 "mouse config: the HID sink needs hid_path, or both hid_vendor_id and hid_product_id");
-  require_int_range(c.screen_width, 1, FT_MAX_DIMENSION, "screen_width");
-  require_int_range(c.screen_height, 1, FT_MAX_DIMENSION, "screen_height");
+  require_int_range(c.screen_width, 1, kMaxDimension, "screen_width");
+  require_int_range(c.screen_height, 1, kMaxDimension, "screen_height");
   require_range(c.dead_zone_deg, 0.0, 45.0, "dead_zone_deg");
   require_range(c.range_deg, 0.5, 90.0, "range_deg");
   require_range(c.exponent, 0.1, 5.0, "exponent");

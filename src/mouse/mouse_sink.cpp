@@ -6,17 +6,17 @@
 
 namespace ft {
 
-std::unique_ptr<MouseSink> open_mouse_sink(const ft_mouse_config& config) {
+std::unique_ptr<MouseSink> open_mouse_sink(const MouseConfig& config) {
   switch (config.sink) {
-    case FT_MOUSE_SINK_POLL:
+    case MouseSinkKind::kPoll:
       return nullptr;
-    case FT_MOUSE_SINK_UINPUT:
+    case MouseSinkKind::kUinput:
       return std::make_unique<UinputSink>("/dev/uinput", config.mode, config.screen_width, config.screen_height);
-    case FT_MOUSE_SINK_HID:
+    case MouseSinkKind::kHid:
       return std::make_unique<HidSink>(config.hid_path != nullptr ? config.hid_path : "", config.hid_vendor_id,
                                        config.hid_product_id);
     default:
-      throw Error(Status::kInvalidArgument, format("mouse config.sink = %d is not an ft_mouse_sink", config.sink));
+      throw Error(Status::kInvalidArgument, format("mouse config.sink = %d is not an ft_mouse_sink", static_cast<int>(config.sink)));
   }
 }
 

@@ -2,7 +2,7 @@
 //
 // Represents: one opened output device (Linux uinput virtual pointer, or a HID
 // device receiving boot-protocol reports). The poll/callback output needs no
-// sink: open_mouse_sink() returns nullptr for FT_MOUSE_SINK_POLL.
+// sink: open_mouse_sink() returns nullptr for MouseSinkKind::kPoll.
 // Requires: a config already checked by check_mouse_config().
 // Promises: opening fails with ft::Error whose status is Status::kNotFound,
 // Status::kPermission or Status::kDevice and whose message says what is missing (the
@@ -14,7 +14,7 @@
 
 #include <memory>
 
-#include "facetrack.h"
+#include "mouse/mouse_config.h"
 #include "mouse/pointer_frame.h"
 
 namespace ft {
@@ -38,6 +38,6 @@ class MouseSink {
   }
 };
 
-std::unique_ptr<MouseSink> open_mouse_sink(const ft_mouse_config& config);
+std::unique_ptr<MouseSink> open_mouse_sink(const MouseConfig& config);
 
 }  // namespace ft

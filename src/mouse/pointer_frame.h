@@ -17,7 +17,7 @@ namespace ft {
 struct PointerFrame {
   int dx = 0, dy = 0;            // relative motion, pixels
   int x = 0, y = 0;              // absolute position after the motion, pixels
-  uint32_t held_before = 0;      // FT_MOUSE_BUTTON_* held when the update began
+  uint32_t held_before = 0;      // kMouseButton* held when the update began
   uint32_t held_after = 0;       // ... and when it ended (drag toggles change it)
   uint32_t click_buttons = 0;    // buttons clicked in this update
   int click_count = 0;           // 1 = click, 2 = double click

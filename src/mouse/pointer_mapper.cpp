@@ -14,7 +14,7 @@ constexpr double kNeutralWindowS = 0.3;
 double wrap_deg(double a) { return std::remainder(a, 360.0); }
 }  // namespace
 
-PointerMapper::PointerMapper(const ft_mouse_config& config) : config_(config) {
+PointerMapper::PointerMapper(const MouseConfig& config) : config_(config) {
   x_ = config_.screen_width / 2;
   y_ = config_.screen_height / 2;
   fx_ = x_;
@@ -46,7 +46,7 @@ bool PointerMapper::collect_neutral(const PointerInput& in) {
   neutral_pitch_ = first_pitch_ + sum_pitch_ / samples_;
   recenter_pending_ = collecting_ = false;
   vx_ = vy_ = carry_x_ = carry_y_ = 0;
-  if (config_.mode == FT_MOUSE_ABSOLUTE) {
+  if (config_.mode == MouseMode::kAbsolute) {
     fx_ = config_.screen_width / 2;
     fy_ = config_.screen_height / 2;
   }
@@ -54,7 +54,7 @@ bool PointerMapper::collect_neutral(const PointerInput& in) {
 }
 
 double PointerMapper::commanded_speed(double yaw_deg, double pitch_deg) const {
-  if (config_.mode != FT_MOUSE_RELATIVE || recenter_pending_) return 0.0;
+  if (config_.mode != MouseMode::kRelative || recenter_pending_) return 0.0;
   return std::hypot(gain(wrap_deg(yaw_deg - neutral_yaw_)), gain(wrap_deg(pitch_deg - neutral_pitch_)));
 }
 
@@ -79,13 +79,13 @@ PointerMotion PointerMapper::update(const PointerInput& in) {
   double off_pitch = -wrap_deg(in.pitch_deg - neutral_pitch_);
   if (in.hold) {
     vx_ = vy_ = 0;
-    if (config_.mode == FT_MOUSE_ABSOLUTE) {
+    if (config_.mode == MouseMode::kAbsolute) {
       fx_ = x_;
       fy_ = y_;
     }
     return move_by(0, 0);
   }
-  return config_.mode == FT_MOUSE_ABSOLUTE ? move_absolute(off_yaw, off_pitch)
+  return config_.mode == MouseMode::kAbsolute ? move_absolute(off_yaw, off_pitch)
                                            : move_relative(off_yaw, off_pitch, in.dt_s);
 }
 

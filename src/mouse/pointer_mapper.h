@@ -18,7 +18,7 @@
 // Thread safety: none; the head mouse serialises calls.
 #pragma once
 
-#include "facetrack.h"
+#include "mouse/mouse_config.h"
 
 namespace ft {
 
@@ -36,7 +36,7 @@ struct PointerMotion {
 
 class PointerMapper {
  public:
-  explicit PointerMapper(const ft_mouse_config& config);
+  explicit PointerMapper(const MouseConfig& config);
   PointerMotion update(const PointerInput& in);
   void recenter() { recenter_pending_ = true; }
   // Relative mode: how fast the pose asks the pointer to move, px/s (0 before
@@ -55,7 +55,7 @@ class PointerMapper {
   PointerMotion move_by(int dx, int dy);
   double smoothing_coefficient() const { return 0.5 * config_.smoothing; }
 
-  ft_mouse_config config_;
+  MouseConfig config_;
   bool recenter_pending_ = true;
   double neutral_yaw_ = 0, neutral_pitch_ = 0;
   bool collecting_ = false;

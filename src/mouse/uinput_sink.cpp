@@ -23,9 +23,9 @@ struct ButtonCode {
   uint32_t bit;
   uint16_t code;
 };
-constexpr ButtonCode kButtons[] = {{FT_MOUSE_BUTTON_LEFT, BTN_LEFT},
-                                   {FT_MOUSE_BUTTON_RIGHT, BTN_RIGHT},
-                                   {FT_MOUSE_BUTTON_MIDDLE, BTN_MIDDLE}};
+constexpr ButtonCode kButtons[] = {{kMouseButtonLeft, BTN_LEFT},
+                                   {kMouseButtonRight, BTN_RIGHT},
+                                   {kMouseButtonMiddle, BTN_MIDDLE}};
 
 input_event make_event(uint16_t type, uint16_t code, int value) {
   input_event e;
@@ -41,8 +41,8 @@ void append_buttons(std::vector<input_event>& out, uint32_t before, uint32_t aft
     if ((before & b.bit) != (after & b.bit)) out.push_back(make_event(EV_KEY, b.code, (after & b.bit) ? 1 : 0));
 }
 
-void append_motion(std::vector<input_event>& out, const PointerStep& s, int mode, bool first) {
-  if (mode == FT_MOUSE_ABSOLUTE) {
+void append_motion(std::vector<input_event>& out, const PointerStep& s, MouseMode mode, bool first) {
+  if (mode == MouseMode::kAbsolute) {
     // Each update states the position in its first batch (the kernel drops
     // repeated values), so the device never drifts from where we think it is.
     if (first || s.dx != 0) out.push_back(make_event(EV_ABS, ABS_X, s.x));
@@ -55,7 +55,7 @@ void append_motion(std::vector<input_event>& out, const PointerStep& s, int mode
 
 }  // namespace
 
-std::vector<input_event> uinput_events(const std::vector<PointerStep>& steps, int mode) {
+std::vector<input_event> uinput_events(const std::vector<PointerStep>& steps, MouseMode mode) {
   std::vector<input_event> out;
   uint32_t held = steps.empty() ? 0 : steps.front().buttons;
   for (size_t i = 0; i < steps.size(); ++i) {
@@ -80,7 +80,7 @@ Error uinput_open_error(int err, const std::string& path) {
   return Error(Status::kDevice, format("uinput sink: cannot open %s (%s)", path.c_str(), why));
 }
 
-UinputSink::UinputSink(const std::string& path, int mode, int screen_width, int screen_height)
+UinputSink::UinputSink(const std::string& path, MouseMode mode, int screen_width, int screen_height)
     : path_(path), mode_(mode) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd_ < 0) throw uinput_open_error(errno, path);
@@ -100,7 +100,7 @@ void UinputSink::configure(int screen_width, int screen_height) {
   };
   control(UI_SET_EVBIT, EV_KEY, "UI_SET_EVBIT EV_KEY");
   for (const ButtonCode& b : kButtons) control(UI_SET_KEYBIT, b.code, "UI_SET_KEYBIT");
-  if (mode_ == FT_MOUSE_ABSOLUTE) {
+  if (mode_ == MouseMode::kAbsolute) {
     control(UI_SET_EVBIT, EV_ABS, "UI_SET_EVBIT EV_ABS");
     const int extent[2] = {screen_width, screen_height};
     for (int axis = ABS_X; axis <= ABS_Y; ++axis) {

@@ -21,17 +21,17 @@
 
 namespace ft {
 
-std::vector<input_event> uinput_events(const std::vector<PointerStep>& steps, int mode);
+std::vector<input_event> uinput_events(const std::vector<PointerStep>& steps, MouseMode mode);
 
 // The ft::Error a failed open(2) of the uinput node turns into.
 Error uinput_open_error(int err, const std::string& path);
 
 class UinputSink : public MouseSink {
  public:
-  UinputSink(const std::string& path, int mode, int screen_width, int screen_height);
+  UinputSink(const std::string& path, MouseMode mode, int screen_width, int screen_height);
   // Adopts a descriptor that is already a created device (tests: a pipe, to
   // read back what is written). Closed by the destructor.
-  UinputSink(int fd, int mode) : path_("fd " + std::to_string(fd)), mode_(mode), fd_(fd) {}
+  UinputSink(int fd, MouseMode mode) : path_("fd " + std::to_string(fd)), mode_(mode), fd_(fd) {}
   ~UinputSink() override;
   UinputSink(const UinputSink&) = delete;
   UinputSink& operator=(const UinputSink&) = delete;
@@ -42,7 +42,7 @@ class UinputSink : public MouseSink {
   void write_events(const std::vector<input_event>& events);
 
   std::string path_;
-  int mode_;
+  MouseMode mode_;
   int fd_ = -1;
   uint32_t held_ = 0;  // buttons this device reported down, released on close
 };

@@ -9,17 +9,16 @@
 #include "facetrack.h"
 #include "mouse/head_mouse.h"
 #include "mouse/mouse_config.h"
+#include "common/track_state.h"
 
 namespace ft::test {
 
 constexpr int64_t kFrameUs = 40000;  // 25 fps, the bundled videos' rate
 
-inline ft_state face_state(int64_t t_us, float yaw, float pitch) {
-  ft_state s;
-  std::memset(&s, 0, sizeof(s));
-  s.struct_size = sizeof(s);
+inline TrackState face_state(int64_t t_us, float yaw, float pitch) {
+  TrackState s;
   s.timestamp_us = t_us;
-  s.tracking = FT_TRACKING_TRACKING;
+  s.tracking = Tracking::kTracking;
   s.confidence = 0.9f;
   s.rotation_deg[0] = yaw;
   s.rotation_deg[1] = pitch;
@@ -30,35 +29,33 @@ inline ft_state face_state(int64_t t_us, float yaw, float pitch) {
 // Drives a HeadMouse through states one frame apart and collects the events.
 class Script {
  public:
-  explicit Script(const ft_mouse_config& c) : mouse_(c, nullptr) {}
+  explicit Script(const MouseConfig& c) : mouse_(c, nullptr) {}
   // One frame with the face at (yaw, pitch) and the animation units in `au`.
-  ft_mouse_event frame(float yaw, float pitch, const std::vector<std::pair<int, float>>& au = {}) {
-    ft_state s = face_state(t_, yaw, pitch);
+  MouseEvent frame(float yaw, float pitch, const std::vector<std::pair<int, float>>& au = {}) {
+    TrackState s = face_state(t_, yaw, pitch);
     for (auto [index, value] : au) s.au[index] = value;
     s.eyelid_mm[0] = eyelid_mm_[0];
     s.eyelid_mm[1] = eyelid_mm_[1];
     return push(s);
   }
   // Holds still long enough for the neutral pose to be taken (0.3 s window).
-  ft_mouse_event settle(float yaw, float pitch) { return hold(10, yaw, pitch); }
-  ft_mouse_event lost() {
-    ft_state s;
-    std::memset(&s, 0, sizeof(s));
-    s.struct_size = sizeof(s);
+  MouseEvent settle(float yaw, float pitch) { return hold(10, yaw, pitch); }
+  MouseEvent lost() {
+    TrackState s;
     s.timestamp_us = t_;
-    s.tracking = FT_TRACKING_SEARCHING;
+    s.tracking = Tracking::kSearching;
     return push(s);
   }
-  ft_mouse_event push(const ft_state& s) {
+  MouseEvent push(const TrackState& s) {
     t_ += kFrameUs;
     events_.push_back(mouse_.update(s));
     return events_.back();
   }
   // n frames of the same face; returns the summed motion and every click.
-  ft_mouse_event hold(int n, float yaw, float pitch, const std::vector<std::pair<int, float>>& au = {}) {
-    ft_mouse_event sum{};
+  MouseEvent hold(int n, float yaw, float pitch, const std::vector<std::pair<int, float>>& au = {}) {
+    MouseEvent sum{};
     for (int i = 0; i < n; ++i) {
-      ft_mouse_event e = frame(yaw, pitch, au);
+      MouseEvent e = frame(yaw, pitch, au);
       sum.dx += e.dx;
       sum.dy += e.dy;
       sum.clicks |= e.clicks;
@@ -66,11 +63,11 @@ class Script {
       sum.y = e.y;
       sum.buttons = e.buttons;
       sum.paused = e.paused;
-      if (e.gesture != FT_ACTION_NONE) sum.gesture = e.gesture;
+      if (e.gesture != MouseAction::kNone) sum.gesture = e.gesture;
     }
     return sum;
   }
-  int count_gestures(int action) const {
+  int count_gestures(MouseAction action) const {
     int n = 0;
     for (const auto& e : events_) n += e.gesture == action ? 1 : 0;
     return n;
@@ -86,7 +83,7 @@ class Script {
   HeadMouse mouse_;
   float eyelid_mm_[2] = {0.0f, 0.0f};
   int64_t t_ = 1000000;
-  std::vector<ft_mouse_event> events_;
+  std::vector<MouseEvent> events_;
 };
 
 // A blank 64x48 gray frame (no face in it) for pushing through a tracker.

@@ -12,8 +12,8 @@ namespace ft::test {
 namespace {
 
 // A linear curve with no smoothing, so expected speeds are easy to state.
-ft_mouse_config linear_config() {
-  ft_mouse_config c = default_mouse_config();
+MouseConfig linear_config() {
+  MouseConfig c = default_mouse_config();
   c.dead_zone_deg = 2.0f;
   c.range_deg = 10.0f;
   c.exponent = 1.0f;
@@ -27,7 +27,7 @@ ft_mouse_config linear_config() {
 TEST(MouseMapping, InsideTheDeadZoneThePointerStaysStill) {
   Script s(linear_config());
   s.settle(0, 0);  // neutral
-  ft_mouse_event sum = s.hold(50, 1.9f, -1.9f);
+  MouseEvent sum = s.hold(50, 1.9f, -1.9f);
   EXPECT_EQ(sum.dx, 0);
   EXPECT_EQ(sum.dy, 0);
 }
@@ -35,10 +35,10 @@ TEST(MouseMapping, InsideTheDeadZoneThePointerStaysStill) {
 TEST(MouseMapping, TurningLeftOrLookingUpMovesThePointerLeftOrUp) {
   Script s(linear_config());
   s.settle(0, 0);
-  ft_mouse_event left_up = s.hold(10, 6.0f, 6.0f);  // own left, up
+  MouseEvent left_up = s.hold(10, 6.0f, 6.0f);  // own left, up
   EXPECT_LT(left_up.dx, 0);
   EXPECT_LT(left_up.dy, 0);
-  ft_mouse_event right_down = s.hold(10, -6.0f, -6.0f);
+  MouseEvent right_down = s.hold(10, -6.0f, -6.0f);
   EXPECT_GT(right_down.dx, 0);
   EXPECT_GT(right_down.dy, 0);
 }
@@ -53,7 +53,7 @@ TEST(MouseMapping, SpeedFollowsTheGainCurveAndStopsAtMaxSpeed) {
 }
 
 TEST(MouseMapping, ExponentBendsTheCurve) {
-  ft_mouse_config c = linear_config();
+  MouseConfig c = linear_config();
   c.exponent = 2.0f;
   Script s(c);
   s.settle(0, 0);
@@ -61,7 +61,7 @@ TEST(MouseMapping, ExponentBendsTheCurve) {
 }
 
 TEST(MouseMapping, SlowSpeedsStillMoveThroughCarriedSubpixels) {
-  ft_mouse_config c = linear_config();
+  MouseConfig c = linear_config();
   c.max_speed_px_s = 10.0f;  // 0.4 px per frame at full range
   Script s(c);
   s.settle(0, 0);
@@ -74,7 +74,7 @@ TEST(MouseMapping, TheFirstTrackedPoseIsNeutralAndRecenterTakesANewOne) {
   EXPECT_EQ(s.hold(25, 10.0f, 5.0f).dx, 0);
   EXPECT_LT(s.hold(25, 20.0f, 5.0f).dx, 0);  // turned 10 deg further
   s.mouse().recenter();
-  ft_mouse_event after = s.hold(25, 20.0f, 5.0f);
+  MouseEvent after = s.hold(25, 20.0f, 5.0f);
   EXPECT_EQ(after.dx, 0);
   EXPECT_EQ(after.dy, 0);
 }
@@ -93,7 +93,7 @@ TEST(MouseMapping, AnglesWrapAroundTheCircle) {
 }
 
 TEST(MouseMapping, AutoRecenterDriftsNeutralTowardAHeldPose) {
-  ft_mouse_config c = linear_config();
+  MouseConfig c = linear_config();
   c.auto_recenter_s = 1.0f;
   Script drifting(c);
   Script fixed(linear_config());
@@ -109,11 +109,11 @@ TEST(MouseMapping, LosingTheFaceFreezesThePointerAndResumesWithoutAJump) {
   Script s(linear_config());
   s.settle(0, 0);
   s.hold(10, -12.0f, 0);  // moving right at 40 px / frame
-  ft_mouse_event e = s.lost();
+  MouseEvent e = s.lost();
   EXPECT_EQ(e.frozen, 1);
   EXPECT_EQ(e.dx, 0);
   for (int i = 0; i < 10; ++i) EXPECT_EQ(s.lost().dx, 0);
-  ft_mouse_event back = s.frame(-12.0f, 0);
+  MouseEvent back = s.frame(-12.0f, 0);
   EXPECT_EQ(back.frozen, 0);
   EXPECT_LE(back.dx, 40);
 }
@@ -121,9 +121,9 @@ TEST(MouseMapping, LosingTheFaceFreezesThePointerAndResumesWithoutAJump) {
 TEST(MouseMapping, LowConfidenceFreezesThePointer) {
   Script s(linear_config());
   s.settle(0, 0);
-  ft_state weak = face_state(5000000, -12.0f, 0);
+  TrackState weak = face_state(5000000, -12.0f, 0);
   weak.confidence = 0.3f;  // below the default 0.5
-  ft_mouse_event e = s.push(weak);
+  MouseEvent e = s.push(weak);
   EXPECT_EQ(e.frozen, 1);
   EXPECT_EQ(e.dx, 0);
 }
@@ -131,16 +131,16 @@ TEST(MouseMapping, LowConfidenceFreezesThePointer) {
 TEST(MouseMapping, ATrackedStateWithoutAPoseFreezesThePointer) {
   Script s(linear_config());
   s.settle(0, 0);
-  ft_state landmarks_only = face_state(9000000, -12.0f, 0);
+  TrackState landmarks_only = face_state(9000000, -12.0f, 0);
   std::memset(landmarks_only.quaternion, 0, sizeof(landmarks_only.quaternion));
-  ft_mouse_event e = s.push(landmarks_only);
+  MouseEvent e = s.push(landmarks_only);
   EXPECT_EQ(e.frozen, 1);
   EXPECT_EQ(e.dx, 0);
 }
 
 TEST(MouseMapping, SmoothingAddsAtMostOneFrameOfLag) {
   for (float smoothing : {0.0f, 0.5f, 1.0f}) {
-    ft_mouse_config c = linear_config();
+    MouseConfig c = linear_config();
     c.smoothing = smoothing;
     Script s(c);
     s.settle(0, 0);
@@ -158,22 +158,22 @@ TEST(MouseMapping, SmoothingAddsAtMostOneFrameOfLag) {
 }
 
 TEST(MouseMapping, AbsoluteModeMapsTheSpanToTheScreen) {
-  ft_mouse_config c = default_mouse_config();
-  c.mode = FT_MOUSE_ABSOLUTE;
+  MouseConfig c = default_mouse_config();
+  c.mode = MouseMode::kAbsolute;
   c.smoothing = 0.0f;
   Script s(c);  // 1920x1080, 30 x 20 degrees
-  ft_mouse_event centre = s.settle(3.0f, -2.0f);
+  MouseEvent centre = s.settle(3.0f, -2.0f);
   EXPECT_EQ(centre.x, 960);
   EXPECT_EQ(centre.y, 540);
-  ft_mouse_event e = s.frame(3.0f - 7.5f, -2.0f - 5.0f);  // a quarter span right and down
+  MouseEvent e = s.frame(3.0f - 7.5f, -2.0f - 5.0f);  // a quarter span right and down
   EXPECT_EQ(e.x, 960 + 480);
   EXPECT_EQ(e.y, 540 + 270);
   EXPECT_EQ(e.dx, 480);
-  ft_mouse_event edge = s.frame(-60.0f, 40.0f);  // far off: clamped to the screen
+  MouseEvent edge = s.frame(-60.0f, 40.0f);  // far off: clamped to the screen
   EXPECT_EQ(edge.x, 1919);
   EXPECT_EQ(edge.y, 0);
   s.mouse().recenter();
-  ft_mouse_event re = s.settle(-60.0f, 40.0f);
+  MouseEvent re = s.settle(-60.0f, 40.0f);
   EXPECT_EQ(re.x, 960);
   EXPECT_EQ(re.y, 540);
 }
@@ -181,7 +181,7 @@ TEST(MouseMapping, AbsoluteModeMapsTheSpanToTheScreen) {
 TEST(MouseMapping, NonFiniteStateIsRefusedWithoutChangingAnything) {
   Script s(linear_config());
   s.settle(0, 0);
-  ft_state bad = face_state(9000000, NAN, 0);
+  TrackState bad = face_state(9000000, NAN, 0);
   try {
     s.push(bad);
     FAIL() << "a NaN yaw was accepted";

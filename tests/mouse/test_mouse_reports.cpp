@@ -20,15 +20,15 @@ TEST(MouseReports, BootReportBytesForEveryButtonCombination) {
     EXPECT_EQ(r[1], 0);
     EXPECT_EQ(r[2], 0);
   }
-  EXPECT_EQ(boot_report(FT_MOUSE_BUTTON_LEFT, 0, 0)[0], 0x01);
-  EXPECT_EQ(boot_report(FT_MOUSE_BUTTON_RIGHT, 0, 0)[0], 0x02);
-  EXPECT_EQ(boot_report(FT_MOUSE_BUTTON_MIDDLE, 0, 0)[0], 0x04);
-  EXPECT_EQ(boot_report(0xF8u | FT_MOUSE_BUTTON_LEFT, 0, 0)[0], 0x01) << "bits 3-7 must stay zero";
+  EXPECT_EQ(boot_report(kMouseButtonLeft, 0, 0)[0], 0x01);
+  EXPECT_EQ(boot_report(kMouseButtonRight, 0, 0)[0], 0x02);
+  EXPECT_EQ(boot_report(kMouseButtonMiddle, 0, 0)[0], 0x04);
+  EXPECT_EQ(boot_report(0xF8u | kMouseButtonLeft, 0, 0)[0], 0x01) << "bits 3-7 must stay zero";
 }
 
 TEST(MouseReports, MotionIsTwosComplementAndClampedPerReport) {
   EXPECT_EQ(boot_report(0, 5, -3), (BootReport{0x00, 0x05, 0xFD}));
-  EXPECT_EQ(boot_report(FT_MOUSE_BUTTON_RIGHT, -1, 1), (BootReport{0x02, 0xFF, 0x01}));
+  EXPECT_EQ(boot_report(kMouseButtonRight, -1, 1), (BootReport{0x02, 0xFF, 0x01}));
   EXPECT_EQ(boot_report(0, 127, -127), (BootReport{0x00, 0x7F, 0x81}));
   EXPECT_EQ(boot_report(0, 500, -500), (BootReport{0x00, 0x7F, 0x81}));
 }
@@ -37,7 +37,7 @@ TEST(MouseReports, LargeMotionIsSplitOverReportsWithTheSameButtons) {
   PointerStep s;
   s.dx = 300;
   s.dy = -50;
-  s.buttons = FT_MOUSE_BUTTON_LEFT;
+  s.buttons = kMouseButtonLeft;
   std::vector<BootReport> r = boot_reports({s});
   ASSERT_EQ(r.size(), 3u);
   EXPECT_EQ(r[0], (BootReport{0x01, 127, static_cast<uint8_t>(-50)}));
@@ -57,7 +57,7 @@ TEST(MouseReports, AClickMovesFirstThenPressesAndReleases) {
   PointerFrame f;
   f.dx = 4;
   f.dy = -2;
-  f.click_buttons = FT_MOUSE_BUTTON_RIGHT;
+  f.click_buttons = kMouseButtonRight;
   f.click_count = 1;
   std::vector<BootReport> r = boot_reports(expand_steps(f));
   ASSERT_EQ(r.size(), 3u);
@@ -68,7 +68,7 @@ TEST(MouseReports, AClickMovesFirstThenPressesAndReleases) {
 
 TEST(MouseReports, DoubleClickAndDragSteps) {
   PointerFrame dbl;
-  dbl.click_buttons = FT_MOUSE_BUTTON_LEFT;
+  dbl.click_buttons = kMouseButtonLeft;
   dbl.click_count = 2;
   std::vector<BootReport> r = boot_reports(expand_steps(dbl));
   ASSERT_EQ(r.size(), 5u);
@@ -78,19 +78,19 @@ TEST(MouseReports, DoubleClickAndDragSteps) {
   EXPECT_EQ(r[4][0], 0);
 
   PointerFrame drag;
-  drag.held_after = FT_MOUSE_BUTTON_LEFT;
+  drag.held_after = kMouseButtonLeft;
   std::vector<PointerStep> steps = expand_steps(drag);
   ASSERT_EQ(steps.size(), 2u);
-  EXPECT_EQ(steps[1].buttons, static_cast<uint32_t>(FT_MOUSE_BUTTON_LEFT));
+  EXPECT_EQ(steps[1].buttons, static_cast<uint32_t>(kMouseButtonLeft));
 }
 
 TEST(MouseReports, UinputRelativeEventsForMotionAndClick) {
   PointerFrame f;
   f.dx = 3;
   f.dy = -7;
-  f.click_buttons = FT_MOUSE_BUTTON_LEFT;
+  f.click_buttons = kMouseButtonLeft;
   f.click_count = 1;
-  std::vector<input_event> e = uinput_events(expand_steps(f), FT_MOUSE_RELATIVE);
+  std::vector<input_event> e = uinput_events(expand_steps(f), MouseMode::kRelative);
   struct Want {
     uint16_t type, code;
     int value;
@@ -107,15 +107,15 @@ TEST(MouseReports, UinputRelativeEventsForMotionAndClick) {
 }
 
 TEST(MouseReports, UinputIdleRelativeFrameWritesNothing) {
-  EXPECT_TRUE(uinput_events(expand_steps(PointerFrame{}), FT_MOUSE_RELATIVE).empty());
+  EXPECT_TRUE(uinput_events(expand_steps(PointerFrame{}), MouseMode::kRelative).empty());
 }
 
 TEST(MouseReports, UinputAbsoluteEventsStateThePosition) {
   PointerFrame f;
   f.x = 100;
   f.y = 200;
-  f.held_before = f.held_after = FT_MOUSE_BUTTON_LEFT;  // mid-drag: no key change
-  std::vector<input_event> e = uinput_events(expand_steps(f), FT_MOUSE_ABSOLUTE);
+  f.held_before = f.held_after = kMouseButtonLeft;  // mid-drag: no key change
+  std::vector<input_event> e = uinput_events(expand_steps(f), MouseMode::kAbsolute);
   ASSERT_EQ(e.size(), 3u);
   EXPECT_EQ(e[0].type, EV_ABS);
   EXPECT_EQ(e[0].code, ABS_X);
@@ -151,14 +151,14 @@ TEST(MouseReports, UinputSinkWritesTheEventsAndReleasesADragOnClose) {
   ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
   PointerFrame click;
   click.dx = -5;
-  click.click_buttons = FT_MOUSE_BUTTON_RIGHT;
+  click.click_buttons = kMouseButtonRight;
   click.click_count = 1;
   PointerFrame drag;
-  drag.held_after = FT_MOUSE_BUTTON_LEFT;
+  drag.held_after = kMouseButtonLeft;
   {
-    UinputSink sink(fds[1], FT_MOUSE_RELATIVE);
+    UinputSink sink(fds[1], MouseMode::kRelative);
     sink.emit(click);
-    EXPECT_TRUE(same_events(read_events(fds[0]), uinput_events(expand_steps(click), FT_MOUSE_RELATIVE)));
+    EXPECT_TRUE(same_events(read_events(fds[0]), uinput_events(expand_steps(click), MouseMode::kRelative)));
     sink.emit(drag);
     read_events(fds[0]);
   }  // closing with the left button down releases it
@@ -176,7 +176,7 @@ TEST(MouseReports, UinputSinkThatStopsAcceptingThrowsADeviceError) {
   int fds[2];
   ASSERT_EQ(::pipe(fds), 0);
   ::close(fds[0]);
-  UinputSink sink(fds[1], FT_MOUSE_RELATIVE);
+  UinputSink sink(fds[1], MouseMode::kRelative);
   PointerFrame f;
   f.dx = 1;
   try {

@@ -29,13 +29,13 @@ Error open_failure(Open open) {
 }
 
 TEST(MouseSinks, MissingUinputNodeSaysToLoadTheModule) {
-  Error e = open_failure([] { UinputSink("/dev/uinput-not-here", FT_MOUSE_RELATIVE, 1920, 1080); });
+  Error e = open_failure([] { UinputSink("/dev/uinput-not-here", MouseMode::kRelative, 1920, 1080); });
   EXPECT_EQ(e.status(), ft::Status::kNotFound);
   EXPECT_TRUE(contains(e.what(), "modprobe uinput")) << e.what();
 }
 
 TEST(MouseSinks, ANodeThatIsNotUinputIsADeviceError) {
-  Error e = open_failure([] { UinputSink("/dev/null", FT_MOUSE_ABSOLUTE, 1920, 1080); });
+  Error e = open_failure([] { UinputSink("/dev/null", MouseMode::kAbsolute, 1920, 1080); });
   EXPECT_EQ(e.status(), ft::Status::kDevice);
   EXPECT_TRUE(contains(e.what(), "not a usable uinput device")) << e.what();
 }

@@ -18,6 +18,7 @@
 #include "common/clock.h"
 #include "common/error.h"
 #include "facetrack.h"
+#include "capi/mouse_map.h"
 #include "mouse/mouse_config.h"
 
 namespace {
@@ -48,7 +49,7 @@ constexpr const char* kUsage =
 
 int32_t parse_action(const std::string& name) {
   for (int32_t a = FT_ACTION_NONE; a <= FT_ACTION_RECENTER; ++a)
-    if (name == ft::mouse_action_name(a)) return a;
+    if (name == ft::mouse_action_name(ft::core_mouse_action(a))) return a;
   throw ft::cli::UsageError("--click: unknown action '" + name + "' (none, left, right, double, drag, pause, recenter)");
 }
 
@@ -158,7 +159,7 @@ void print_line(const ft_state& s, const ft_mouse_event& e, bool pose) {
   std::printf("%llu %d %d %u", static_cast<unsigned long long>(s.frame_index), e.dx, e.dy, e.buttons | e.clicks);
   if (pose)
     std::printf(" %.3f %.3f %d %s", static_cast<double>(s.rotation_deg[0]), static_cast<double>(s.rotation_deg[1]),
-                s.tracking, ft::mouse_action_name(e.gesture));
+                s.tracking, ft::mouse_action_name(ft::core_mouse_action(e.gesture)));
   std::printf("\n");
 }
 
