@@ -11,9 +11,9 @@
 #include "capi/handle.h"
 #include "capi/state_map.h"
 #include "capi/status_map.h"
+#include "capi/struct_size.h"
 #include "capture/v4l2_camera.h"
 #include "common/error.h"
-#include "common/struct_size.h"
 
 using ft::Error;
 using ft::format;

@@ -10,8 +10,8 @@
 #include "capi/handle.h"
 #include "capi/mouse_map.h"
 #include "capi/state_map.h"
+#include "capi/struct_size.h"
 #include "common/error.h"
-#include "common/struct_size.h"
 #include "mouse/head_mouse.h"
 #include "mouse/mouse_config.h"
 

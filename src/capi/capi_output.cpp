@@ -12,8 +12,8 @@
 #include "capi/firewall.h"
 #include "capi/handle.h"
 #include "capi/status_map.h"
+#include "capi/struct_size.h"
 #include "common/error.h"
-#include "common/struct_size.h"
 
 using ft::Error;
 using ft::format;

@@ -9,9 +9,9 @@
 #include "capi/frame_map.h"
 #include "capi/handle.h"
 #include "capi/state_map.h"
+#include "capi/struct_size.h"
 #include "capi/tracker_map.h"
 #include "common/error.h"
-#include "common/struct_size.h"
 
 namespace ft {
 const char* thread_last_error();
