@@ -56,8 +56,12 @@ struct CopyConfigFields {
   }
 };
 
-inline TrackerConfig core_config(const ft_config& c) { return field_map::to_core<TrackerConfig>(c, CopyConfigFields{}); }
-inline ft_config public_config(const TrackerConfig& c) { return field_map::to_public<ft_config>(c, CopyConfigFields{}); }
+inline TrackerConfig core_config(const ft_config& c) {
+  return field_map::to_core<TrackerConfig>(c, CopyConfigFields{});
+}
+inline ft_config public_config(const TrackerConfig& c) {
+  return field_map::to_public<ft_config>(c, CopyConfigFields{});
+}
 
 // The tracker's counters; the sender_* fields stay zero (ft_get_stats adds them).
 inline ft_stats public_stats(const TrackerStats& t) {

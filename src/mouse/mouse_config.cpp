@@ -37,7 +37,8 @@ void require_int_range(long v, long lo, long hi, const char* field) {
 
 void require_action(MouseAction action, const char* field) {
   if (mouse_action_name(action) == nullptr)
-    throw Error(Status::kInvalidArgument, format("mouse config.%s = %d is not an ft_mouse_action", field, static_cast<int>(action)));
+    throw Error(Status::kInvalidArgument,
+                format("mouse config.%s = %d is not an ft_mouse_action", field, static_cast<int>(action)));
 }
 
 void require_hysteresis(float on, float off, const char* on_field, const char* off_field) {
@@ -52,9 +53,11 @@ void require_hysteresis(float on, float off, const char* on_field, const char* o
 
 void check_mouse_config(const MouseConfig& c) {
   if (c.sink != MouseSinkKind::kPoll && c.sink != MouseSinkKind::kUinput && c.sink != MouseSinkKind::kHid)
-    throw Error(Status::kInvalidArgument, format("mouse config.sink = %d is not an ft_mouse_sink", static_cast<int>(c.sink)));
+    throw Error(Status::kInvalidArgument,
+                format("mouse config.sink = %d is not an ft_mouse_sink", static_cast<int>(c.sink)));
   if (c.mode != MouseMode::kRelative && c.mode != MouseMode::kAbsolute)
-    throw Error(Status::kInvalidArgument, format("mouse config.mode = %d is not an ft_mouse_mode", static_cast<int>(c.mode)));
+    throw Error(Status::kInvalidArgument,
+                format("mouse config.mode = %d is not an ft_mouse_mode", static_cast<int>(c.mode)));
   bool hid_path = c.hid_path != nullptr && c.hid_path[0] != '\0';
   if (c.sink == MouseSinkKind::kHid && !hid_path && (c.hid_vendor_id == 0 || c.hid_product_id == 0))
     throw Error(Status::kInvalidArgument,

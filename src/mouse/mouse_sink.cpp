@@ -16,7 +16,8 @@ std::unique_ptr<MouseSink> open_mouse_sink(const MouseConfig& config) {
       return std::make_unique<HidSink>(config.hid_path != nullptr ? config.hid_path : "", config.hid_vendor_id,
                                        config.hid_product_id);
     default:
-      throw Error(Status::kInvalidArgument, format("mouse config.sink = %d is not an ft_mouse_sink", static_cast<int>(config.sink)));
+      throw Error(Status::kInvalidArgument,
+                  format("mouse config.sink = %d is not an ft_mouse_sink", static_cast<int>(config.sink)));
   }
 }
 
