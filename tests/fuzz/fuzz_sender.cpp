@@ -10,6 +10,7 @@
 #include <string>
 
 #include "blendshapes/blendshape_estimator.h"
+#include "capi/state_map.h"
 #include "common/error.h"
 #include "facetrack.h"
 #include "output/packets.h"
@@ -31,8 +32,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   ft::OutputFrame f;
-  std::memcpy(&f.state, data, std::min(size, sizeof(f.state)));
-  f.state.struct_size = sizeof(f.state);
+  ft_state raw;  // arbitrary bytes as a caller's state, read as the C ABI reads one
+  std::memset(&raw, 0, sizeof(raw));
+  std::memcpy(&raw, data, std::min(size, sizeof(raw)));
+  raw.struct_size = sizeof(raw);
+  f.state = ft::core_state(raw);
   f.image_width = 640;
   f.image_height = 480;
   f.focal_px = (mode & 2) ? 0.0 : 600.0;

@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "capi/frame_map.h"
 #include "capi/handle.h"
 #include "facetrack.h"
 #include "mouse_script.h"
@@ -18,12 +19,12 @@ void count(const ft_mouse_event*, void* user) { static_cast<std::atomic<int>*>(u
 TEST(MouseThreads, AutomaticUpdatesRaceNeitherRecenterNorDestroy) {
   ft_tracker* t = nullptr;
   ASSERT_EQ(ft_create(nullptr, &t), FT_OK);
-  t->impl->set_camera_status(FT_CAMERA_STREAMING);
+  t->impl->set_camera_status(ft::CameraStatus::kStreaming);
   std::atomic<bool> stop{false};
   std::atomic<int> calls{0};
   std::thread camera([&] {  // stands in for the capture thread
     ft::test::BlankFrame blank;
-    while (!stop) t->impl->push_frame(blank.frame);
+    while (!stop) t->impl->push_frame(ft::core_frame(blank.frame));
   });
   for (int round = 0; round < 20; ++round) {
     ft_mouse* m = nullptr;
