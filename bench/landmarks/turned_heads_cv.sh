@@ -25,6 +25,7 @@
 #   RZ1, RZ2 (sixteenth round): R30 with Z3's / Z3m's refinement passes (RZ1 is the default since;
 #   the CNN candidates before it say --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 where
 #   they ran without them).
+#   RB (seventeenth round): RZ1 with --cnn-roll-best 1.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
@@ -77,6 +78,7 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     S05) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.05 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;
     RZ1) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3" ;;  # sixteenth round
     RZ2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3" ;;
+    RB) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-roll-best 1" ;;  # seventeenth round
     F45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # thirteenth round (FRONTAL)
     V*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
   esac

@@ -285,15 +285,20 @@ DetectionFit fit_cnn_box_at_roll(const ViewRegressors& regressors, const cv::Mat
 // is set) from starts turned each way by it: the cascade follows a start's roll,
 // and a tilted head is where the upright start most often fails
 // (bench/landmarks/turned_heads.txt, fourteenth round).
+// With mode.cnn_roll_best both rolls are fitted and the more confident accepted
+// fit wins (seventeenth round); otherwise the first accepted one, +roll first.
 DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
                          float min_confidence, const BoxFitMode& mode, DetectionFit tally) {
   tally = fit_cnn_box_at_roll(regressors, gray, points_box, min_confidence, mode, 0.0f, tally);
   if (tally.accepted || mode.cnn_roll_rad == 0.0f) return tally;
+  std::optional<DetectionFit> best;
   for (const float roll : {mode.cnn_roll_rad, -mode.cnn_roll_rad}) {
-    tally = fit_cnn_box_at_roll(regressors, gray, points_box, min_confidence, mode, roll, tally);
-    if (tally.accepted) return tally;
+    const DetectionFit rolled = fit_cnn_box_at_roll(regressors, gray, points_box, min_confidence, mode, roll, tally);
+    if (!rolled.accepted) continue;
+    if (!mode.cnn_roll_best) return rolled;
+    if (!best || rolled.accepted->confidence > best->accepted->confidence) best = rolled;
   }
-  return tally;
+  return best ? *best : tally;
 }
 
 }  // namespace

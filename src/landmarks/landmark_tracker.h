@@ -203,6 +203,9 @@ struct BoxFitMode {
   // detect_cnn_and_fit: a CNN box none of whose upright fits is accepted is
   // fitted again from starts turned by +cnn_roll_rad, then -cnn_roll_rad; 0: not.
   float cnn_roll_rad = kCnnRollRad;
+  // Both rolled starts are fitted and the more confident accepted fit wins
+  // (instead of the first accepted one, +cnn_roll_rad first).
+  bool cnn_roll_best = false;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;

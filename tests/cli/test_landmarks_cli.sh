@@ -150,7 +150,9 @@ PY
     [ "$rc" -eq 2 ] && grep -q "track-refine must be in 0..10" "$out/err" || fail "--track-refine -1: exit $rc, $(cat "$out/err")"
     set +e; "$bin" landmarks --out "$out/p" --cnn-refine 3 --cnn-refine-confirm 3 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "cnn-refine-confirm takes 0, 1 or 2" "$out/err" || fail "--cnn-refine-confirm 3: exit $rc, $(cat "$out/err")"
-    [ ! -e "$out/p" ] || fail "nothing is written after a --cnn-refine / --track-refine usage error"
+    set +e; "$bin" landmarks --out "$out/p" --cnn-roll 95 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "cnn-roll must be in 0..90 degrees" "$out/err" || fail "--cnn-roll 95: exit $rc, $(cat "$out/err")"
+    [ ! -e "$out/p" ] || fail "nothing is written after a --cnn-refine / --track-refine / --cnn-roll usage error"
     ;;
   hold_and_lose)
     # --hold: the turned test face (yaw about 61) and the frontal one are found by the

@@ -56,7 +56,8 @@ constexpr const char* kUsage =
     "  keeps it (1, the default: at the tracking mode's keep share, eleventh round; 2: at the\n"
     "  confidence test itself, twelfth round; 0: no confirming pass).\n"
     "  --cnn-roll DEG: a CNN box none of whose upright fits is accepted is fitted again from starts\n"
-    "  turned by +DEG, then -DEG (default 30, as the tracker; 0: not; turned_heads.txt, fourteenth round).\n"
+    "  turned by +DEG, then -DEG (default 30, as the tracker; 0: not; turned_heads.txt, fourteenth round);\n"
+    "  --cnn-roll-best 1: both turns are fitted and the more confident accepted fit wins (seventeenth).\n"
     "  --track-refine K (with --hold): a refused tracking fit is fitted again by up to K tracking\n"
     "  passes from its own shape before the refit (default 3, as the tracker; turned_heads.txt,\n"
     "  tenth round).\n"
@@ -173,7 +174,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

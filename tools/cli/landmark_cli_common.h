@@ -113,6 +113,7 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   const double roll_deg = args.get_double("--cnn-roll", mode.cnn_roll_rad * 180.0 / M_PI);
   if (!(roll_deg >= 0.0 && roll_deg <= 90.0)) throw UsageError("--cnn-roll must be in 0..90 degrees");
   mode.cnn_roll_rad = static_cast<float>(roll_deg * M_PI / 180.0);
+  mode.cnn_roll_best = args.get_int("--cnn-roll-best", mode.cnn_roll_best ? 1 : 0) != 0;
   return mode;
 }
 
