@@ -13,11 +13,10 @@ mirrors every face itself. --folds K --exclude-fold J leaves out AFLW fold J (fa
 the name-sorted list is in fold i % K, as bench/landmarks/aflw_yaw.py counts them).
 """
 import argparse
-import csv
 import sys
 from pathlib import Path
 
-from profile_faces import put
+from profile_faces import image_of, protocol_yaws, put, training_fold_faces
 
 
 def main():
@@ -34,19 +33,15 @@ def main():
     w300 = Path(args.w300)
     kept_w300 = 0
     for pts in sorted(w300.glob("*.pts")):
-        image = next((p for p in (pts.with_suffix(".jpg"), pts.with_suffix(".png")) if p.exists()), None)
+        image = image_of(pts)
         if image is not None:
             put(out, pts.stem, image, pts, False)
             kept_w300 += 1
     aflw = Path(args.aflw)
-    with open(aflw / "labels.csv") as f:
-        angles = {r["name"]: [float(r[k]) for k in ("yaw_deg", "pitch_deg", "roll_deg")] for r in csv.DictReader(f)}
+    yaw = protocol_yaws(aflw)
     kept_aflw = 0
-    for i, n in enumerate(sorted(p.stem for p in aflw.glob("*.pts"))):
-        if args.folds > 1 and i % args.folds == args.exclude_fold:
-            continue
-        a = angles.get(n)
-        if a is None or any(abs(v) > 99.0 for v in a) or abs(a[0]) > args.max_yaw:
+    for n in training_fold_faces(aflw, args.folds, args.exclude_fold):
+        if n not in yaw or abs(yaw[n]) > args.max_yaw:
             continue
         put(out, "zz_aflw_" + n, aflw / f"{n}.jpg", aflw / f"{n}.pts", False)
         kept_aflw += 1

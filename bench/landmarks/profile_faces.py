@@ -47,6 +47,28 @@ def estimated_yaw_deg(pts):
     return -66.0 * ((pts[30, 0] - jaw.min()) / span - 0.5)
 
 
+def protocol_yaws(aflw):
+    """Yaw (labels.csv) of each AFLW2000 face of the usual protocol: all three angles within +-99."""
+    yaw = {}
+    with open(aflw / "labels.csv") as f:
+        for row in csv.DictReader(f):
+            a = [float(row[k]) for k in ("yaw_deg", "pitch_deg", "roll_deg")]
+            if all(abs(v) <= 99.0 for v in a):
+                yaw[row["name"]] = a[0]
+    return yaw
+
+
+def training_fold_faces(aflw, folds, exclude_fold):
+    """The AFLW2000 faces by name, less fold exclude_fold (face i of the name-sorted list is in fold i % folds)."""
+    names = sorted(p.stem for p in aflw.glob("*.pts"))
+    return [n for i, n in enumerate(names) if not (folds > 1 and i % folds == exclude_fold)]
+
+
+def image_of(pts):
+    """The image beside a .pts file (NAME.jpg or NAME.png), or None."""
+    return next((p for p in (pts.with_suffix(".jpg"), pts.with_suffix(".png")) if p.exists()), None)
+
+
 def put(out, name, image, pts, flip):
     if not flip:
         for ext, src in ((".pts", pts), (image.suffix, image)):
@@ -77,18 +99,10 @@ def main():
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     aflw = Path(args.aflw)
-    yaw = {}
-    with open(aflw / "labels.csv") as f:
-        for row in csv.DictReader(f):
-            a = [float(row[k]) for k in ("yaw_deg", "pitch_deg", "roll_deg")]
-            if all(abs(v) <= 99.0 for v in a):
-                yaw[row["name"]] = a[0]
-    names = sorted(p.stem for p in aflw.glob("*.pts"))
+    yaw = protocol_yaws(aflw)
     kept = {"aflw": 0, "w300": 0, "mirrored": 0}
     want_left = args.nose == "left"
-    for i, n in enumerate(names):
-        if args.folds > 1 and i % args.folds == args.exclude_fold:
-            continue
+    for n in training_fold_faces(aflw, args.folds, args.exclude_fold):
         if n not in yaw or abs(yaw[n]) < args.min_yaw:
             continue
         flip = (yaw[n] > 0) != want_left
@@ -101,7 +115,7 @@ def main():
             y = estimated_yaw_deg(read_pts(pts))
             if abs(y) < args.min_yaw:
                 continue
-            image = next((p for p in (pts.with_suffix(".jpg"), pts.with_suffix(".png")) if p.exists()), None)
+            image = image_of(pts)
             if image is None:
                 continue
             flip = (y > 0) != want_left
