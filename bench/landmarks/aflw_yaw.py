@@ -34,19 +34,30 @@ def read_pts(path):
     return np.asarray(pts)
 
 
-def read_yaw(data):
+def protocol_yaws(data):
+    """Yaw (labels.csv, signed) of each face of the usual protocol: all three angles within +-99."""
     yaw = {}
     with open(data / "labels.csv") as f:
         for row in csv.DictReader(f):
             angles = [float(row[k]) for k in ("yaw_deg", "pitch_deg", "roll_deg")]
             if all(abs(a) <= 99.0 for a in angles):
-                yaw[row["name"]] = abs(angles[0])
+                yaw[row["name"]] = angles[0]
     return yaw
+
+
+def read_yaw(data):
+    return {name: abs(y) for name, y in protocol_yaws(data).items()}
 
 
 def fold_names(data, folds, fold):
     names = sorted(p.stem for p in data.glob("*.pts"))
     return [n for i, n in enumerate(names) if folds <= 1 or i % folds == fold]
+
+
+def training_fold_faces(data, folds, exclude_fold):
+    """The faces by name less fold exclude_fold (face i of the name-sorted list is in fold i % folds)."""
+    names = sorted(p.stem for p in data.glob("*.pts"))
+    return [n for i, n in enumerate(names) if not (folds > 1 and i % folds == exclude_fold)]
 
 
 def errors(pred_dir, data, names):

@@ -16,7 +16,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from profile_faces import image_of, protocol_yaws, put, training_fold_faces
+from aflw_yaw import protocol_yaws, training_fold_faces
+from profile_faces import image_of, put
 
 
 def main():

@@ -16,13 +16,14 @@ view; the others are linked. --folds K --exclude-fold J leaves out AFLW fold J
 counts them): the faces that fold's model is measured on.
 """
 import argparse
-import csv
 import os
 import sys
 from pathlib import Path
 
 import cv2
 import numpy as np
+
+from aflw_yaw import protocol_yaws, training_fold_faces
 
 MIRROR = (list(range(16, -1, -1)) + list(range(26, 16, -1)) + [27, 28, 29, 30] + [35, 34, 33, 32, 31]
           + [45, 44, 43, 42, 47, 46, 39, 38, 37, 36, 41, 40]
@@ -45,23 +46,6 @@ def estimated_yaw_deg(pts):
     jaw = pts[0:17, 0]
     span = max(jaw.max() - jaw.min(), 1e-6)
     return -66.0 * ((pts[30, 0] - jaw.min()) / span - 0.5)
-
-
-def protocol_yaws(aflw):
-    """Yaw (labels.csv) of each AFLW2000 face of the usual protocol: all three angles within +-99."""
-    yaw = {}
-    with open(aflw / "labels.csv") as f:
-        for row in csv.DictReader(f):
-            a = [float(row[k]) for k in ("yaw_deg", "pitch_deg", "roll_deg")]
-            if all(abs(v) <= 99.0 for v in a):
-                yaw[row["name"]] = a[0]
-    return yaw
-
-
-def training_fold_faces(aflw, folds, exclude_fold):
-    """The AFLW2000 faces by name, less fold exclude_fold (face i of the name-sorted list is in fold i % folds)."""
-    names = sorted(p.stem for p in aflw.glob("*.pts"))
-    return [n for i, n in enumerate(names) if not (folds > 1 and i % folds == exclude_fold)]
 
 
 def image_of(pts):
