@@ -175,10 +175,10 @@ constexpr float kCnnRollRad = 0.5235988f;
 
 // Refinement passes (BoxFitMode::cnn_refine_passes, TrackMode::refine_passes):
 // the start a CNN box gives a turned head often ends near the face but not on
-// it, and up to 3 tracking passes from that fit, each confirmed by one more at
-// the keep share, find 0.4 / 3.1 / 10.0 points more of the held-out faces by
-// |yaw| 0-30 / 30-60 / 60-99 (bench/landmarks/turned_heads.txt, ninth to
-// twelfth rounds, shipped with the rolled starts in the sixteenth).
+// it (bench/landmarks/turned_heads.txt, ninth to twelfth rounds). With the
+// rolled starts, up to 3 tracking passes from that fit, each confirmed by one
+// more at the keep share, find 0.4 / 3.1 / 10.0 points more of the held-out
+// faces by |yaw| 0-30 / 30-60 / 60-99 than the rolled starts alone (sixteenth).
 constexpr int kRefinePasses = 3;
 
 // The confirming pass of BoxFitMode::cnn_refine_confirm: none; at
