@@ -2,7 +2,7 @@
 """Found share and NME by |yaw| bin on AFLW2000-3D faces (the shared dev half).
 
 usage: bench/landmarks/aflw_yaw.py PRED_DIR [PRED_DIR ...] [--data DIR] [--folds K --fold J]
-                                    [--names FILE]
+                                    [--match D]
 
 PRED_DIR holds NAME.pts predictions (300-W format, 1-based), e.g. written by
 `facetrack landmarks --out PRED_DIR ../shared/data/aflw2000/dev`; a face without a
@@ -15,6 +15,13 @@ within +-99 degrees count. --folds K --fold J keeps the J-th of K folds (face i
 of the name-sorted list is in fold i % K), the faces a fold model never trained
 on. Several PRED_DIRs print one table each, then their paired difference on
 the faces both found.
+
+--match D scores the labelled face rather than the first one found (the
+labelled-face protocol, bench/landmarks/turned_heads.txt, eighteenth round):
+of NAME.pts and NAME.faceK.pts (`facetrack landmarks --faces N`), the fit whose
+points' box centre is nearest the labelled points' box centre is the face's,
+if it is within D x sqrt(w*h) of that box; else the face is a miss. Without
+it, NAME.pts is the face's fit whatever person it is on (the tracker's face).
 """
 import argparse
 import csv
@@ -60,21 +67,36 @@ def training_fold_faces(data, folds, exclude_fold):
     return [n for i, n in enumerate(names) if not (folds > 1 and i % folds == exclude_fold)]
 
 
-def errors(pred_dir, data, names):
+def box_centre(pts):
+    return 0.5 * (pts.min(0) + pts.max(0))
+
+
+def readable_fits(pred_dir, name, all_faces):
+    """The fits written for one image: NAME.pts, and with all_faces its NAME.faceK.pts too."""
+    paths = [pred_dir / f"{name}.pts"]
+    if all_faces:
+        paths += sorted(pred_dir.glob(f"{name}.face*.pts"))
+    fits = []
+    for p in paths:
+        try:
+            fits.append(read_pts(p))
+        except (OSError, ValueError, IndexError):
+            continue
+    return fits
+
+
+def errors(pred_dir, data, names, match=None):
+    """NME of each face (None: a miss); with `match`, of the fit matched to the labelled face."""
     out = {}
     for n in names:
-        p = pred_dir / f"{n}.pts"
-        if not p.exists():
-            out[n] = None
-            continue
-        try:
-            pred = read_pts(p)
-        except (ValueError, IndexError):
-            out[n] = None
-            continue
         gt = read_pts(data / f"{n}.pts")
         w, h = gt.max(0) - gt.min(0)
-        out[n] = float(np.linalg.norm(pred - gt, axis=1).mean() / math.sqrt(w * h))
+        scale = math.sqrt(w * h)
+        fits = readable_fits(pred_dir, n, match is not None)
+        if match is not None:
+            off = [np.linalg.norm(box_centre(f) - box_centre(gt)) / scale for f in fits]
+            fits = [fits[int(np.argmin(off))]] if off and min(off) < match else []
+        out[n] = float(np.linalg.norm(fits[0] - gt, axis=1).mean() / scale) if fits else None
     return out
 
 
@@ -101,6 +123,8 @@ def main():
     ap.add_argument("--data", default=str(Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "aflw2000" / "dev"))
     ap.add_argument("--folds", type=int, default=1)
     ap.add_argument("--fold", type=int, default=0)
+    ap.add_argument("--match", type=float, default=None,
+                    help="score the fit matched to the labelled face (centre within D x its size)")
     args = ap.parse_args()
     data = Path(args.data)
     if not (data / "labels.csv").exists():
@@ -109,7 +133,7 @@ def main():
     names = [n for n in fold_names(data, args.folds, args.fold) if n in yaw]
     all_err = []
     for p in args.pred:
-        err = errors(Path(p), data, names)
+        err = errors(Path(p), data, names, args.match)
         all_err.append(err)
         table(f"{p} (fold {args.fold} of {args.folds})" if args.folds > 1 else p, err, yaw)
     if len(all_err) > 1:

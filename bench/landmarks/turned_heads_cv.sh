@@ -27,6 +27,8 @@
 #   they ran without them).
 #   RB (seventeenth round): RZ1 with --cnn-roll-best 1.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
+#   FACES=N (eighteenth round: 3) runs every candidate with --faces N; MATCH=D then prints each table
+#   by the labelled-face protocol too (aflw_yaw.py --match D), and the paired lines by it.
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
 CANDIDATES=${*:-A B C D E}
@@ -91,8 +93,9 @@ for c in $CANDIDATES; do
     # shellcheck disable=SC2046
     hold=""; [ -n "${HOLD:-}" ] && hold="--hold $HOLD"
     frontal=""; [ -n "${FRONTAL:-}" ] && frontal="--model ${FRONTAL}$j.ftlm"
+    faces=""; [ -n "${FACES:-}" ] && faces="--faces $FACES"
     # shellcheck disable=SC2046,SC2086
-    nice "$FT" landmarks --out "$out" --profile-model "$WORK/fold$j.ftlm" $frontal $(args_of $c) $hold "$WORK/dev_fold$j" 2> "$out.log" || true
+    nice "$FT" landmarks --out "$out" --profile-model "$WORK/fold$j.ftlm" $frontal $(args_of $c) $hold $faces "$WORK/dev_fold$j" 2> "$out.log" || true
     grep "^held" "$out.log" | sed "s/^/fold $j: /" || true
     find "$out" -name '*.pts' -exec mv {} "$pooled/" \;
     bg="$WORK/bg_${c}_fold$j"; rm -rf "$bg"
@@ -103,7 +106,11 @@ for c in $CANDIDATES; do
   done
   echo "## candidate $c: facetrack landmarks $(args_of $c) (pooled held-out faces of both folds)"
   python3 "$HERE/aflw_yaw.py" "$pooled" --data "$DEV" | tail -n +2
-  echo "face-free crops accepted: $crops of $((2 * $(find "$WORK/background" -name '*.png' | wc -l))) (both fold models)"
+  if [ -n "${MATCH:-}" ]; then
+    echo "## the same, the labelled face (--match $MATCH)"
+    python3 "$HERE/aflw_yaw.py" "$pooled" --data "$DEV" --match "$MATCH" | tail -n +2
+  fi
+  echo "face-free crops accepted: $crops of $((2 * $(find "$WORK/background/" -name '*.png' | wc -l))) (both fold models)"
 done
 BASE=${BASELINE:-A}
 if [ -d "$WORK/pred_$BASE" ]; then
@@ -111,5 +118,9 @@ if [ -d "$WORK/pred_$BASE" ]; then
     [ "$c" = "$BASE" ] && continue
     echo "## paired against $BASE: $c"
     python3 "$HERE/aflw_yaw.py" "$WORK/pred_$BASE" "$WORK/pred_$c" --data "$DEV" | grep paired
+    if [ -n "${MATCH:-}" ]; then
+      python3 "$HERE/aflw_yaw.py" "$WORK/pred_$BASE" "$WORK/pred_$c" --data "$DEV" --match "$MATCH" | grep paired |
+        sed 's/^/labelled face: /'
+    fi
   done
 fi

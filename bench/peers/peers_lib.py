@@ -140,14 +140,14 @@ class DlibPeer:
         self.predictor = dlib.shape_predictor(self.model_path)
         self.box_ratio = None  # detector box relative to the shape's bbox, for tracking
 
+    def detect_all(self, gray):
+        """Every HOG detection at the image's own scale (no upsampling: the test faces are large)."""
+        return [(d.left(), d.top(), d.width(), d.height()) for d in self.detector(gray, 0)]
+
     def detect(self, gray, rgb):
-        """HOG at the image's own scale (no upsampling: the test faces are large); of
-        several detections, the one PICK_RULE chooses."""
-        dets = self.detector(gray, 0)
-        if len(dets) == 0:
-            return None
-        boxes = [(d.left(), d.top(), d.width(), d.height()) for d in dets]
-        return pick_face(boxes, gray.shape)
+        """Of several detections, the one PICK_RULE chooses."""
+        boxes = self.detect_all(gray)
+        return pick_face(boxes, gray.shape) if boxes else None
 
     def fit(self, gray, rgb, box):
         x, y, w, h = box

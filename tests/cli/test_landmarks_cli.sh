@@ -154,6 +154,34 @@ PY
     [ "$rc" -eq 2 ] && grep -q "cnn-roll must be in 0..90 degrees" "$out/err" || fail "--cnn-roll 95: exit $rc, $(cat "$out/err")"
     [ ! -e "$out/p" ] || fail "nothing is written after a --cnn-refine / --track-refine / --cnn-roll usage error"
     ;;
+  faces_per_image)
+    # --faces N: the test face beside its mirror image gives one face by default and
+    # both with --faces 3, one in each half (the second search runs with the first
+    # face filled in); out of 1..8 it is a usage error that writes nothing.
+    mkdir "$out/in"
+    "$bin" decode "$face.jpg" --gray > "$out/one.pgm"
+    python3 - "$out/one.pgm" "$out/in/two.pgm" <<'PY'
+import sys
+import numpy as np
+magic, w, h, top, pixels = open(sys.argv[1], "rb").read().split(maxsplit=4)
+img = np.frombuffer(pixels[:int(w) * int(h)], np.uint8).reshape(int(h), int(w))
+two = np.hstack([img, img[:, ::-1]])
+open(sys.argv[2], "wb").write(b"P5 %d %d 255\n" % (two.shape[1], two.shape[0]) + two.tobytes())
+PY
+    "$bin" landmarks --out "$out/one" "$out/in" 2> "$out/err" || fail "exit $?: $(cat "$out/err")"
+    [ "$(ls "$out/one")" = "two.pts" ] || fail "default wrote: $(ls "$out/one")"
+    "$bin" landmarks --faces 3 --out "$out/all" "$out/in" 2> "$out/err" || fail "exit $?: $(cat "$out/err")"
+    [ "$(ls "$out/all" | tr '\n' ' ')" = "two.face2.pts two.pts " ] || fail "--faces 3 wrote: $(ls "$out/all")"
+    cmp -s "$out/one/two.pts" "$out/all/two.pts" || fail "--faces changed the first face"
+    mean_x() { sed -n '/{/,/}/p' "$1" | awk 'NF == 2 { s += $1; n++ } END { print s / n }'; }
+    x1=$(mean_x "$out/all/two.pts"); x2=$(mean_x "$out/all/two.face2.pts")
+    awk -v a="$x1" -v b="$x2" 'BEGIN { exit !((a < 448) != (b < 448)) }' || fail "both faces in one half: x $x1, $x2"
+    for n in 0 9; do
+      set +e; "$bin" landmarks --faces $n --out "$out/bad" "$out/in" > /dev/null 2> "$out/err"; rc=$?; set -e
+      [ "$rc" -eq 2 ] && grep -q "faces must be in 1..8" "$out/err" || fail "--faces $n: exit $rc, $(cat "$out/err")"
+    done
+    [ ! -e "$out/bad" ] || fail "a --faces usage error wrote output"
+    ;;
   hold_and_lose)
     # --hold: the turned test face (yaw about 61) and the frontal one are found by the
     # default pipeline, tracked 10 frames on their photos and kept; --lose-on: tracked

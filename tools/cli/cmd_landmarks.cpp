@@ -22,7 +22,7 @@ constexpr const char* kUsage =
     "                           [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--haar-profile 0|1]"
     " [--views FILE.csv]\n"
     "                           [--hold N [--keep-confidence K] [--refit 0|1] [--held-out DIR] [--lose-on DIR]]\n"
-    "                           IMAGE_OR_DIR...\n"
+    "                           [--faces N] IMAGE_OR_DIR...\n"
     "  Writes OUTDIR/NAME.pts (300-W format, 1-based) for every image with a face; an image\n"
     "  without a face gets no file and a line on stderr. As in the tracker, the detector's boxes\n"
     "  are fitted largest first and the first fit with confidence >= C (default 0.5, 0 = keep the\n"
@@ -73,6 +73,11 @@ constexpr const char* kUsage =
     "  fitted again as detection mode does from the last shape (--refit 0: not); --held-out DIR\n"
     "  writes the last shape of each held face; --lose-on DIR then tracks each held face N frames\n"
     "  more on a face-free image of DIR (resized to the photo) and prints how many it keeps.\n"
+    "  --faces N (1..8, default 1): up to N faces per image, for scoring a labelled face in a photo of\n"
+    "  several people: the search runs again with each found face's landmark hull filled with its mean\n"
+    "  grey, and a further accepted face whose box centre is outside every earlier face's box is\n"
+    "  written as NAME.face2.pts, NAME.face3.pts, ... (NAME.pts stays the first, the tracker's face;\n"
+    "  --views and --hold see the first only; turned_heads.txt, eighteenth round).\n"
     "  --init-from-pts starts from the box of NAME.pts next to the\n"
     "  image instead of running the detector (protocol comparisons; no confidence test).\n";
 
@@ -86,6 +91,37 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
     s[i] = {box.x + (model.frame.reference[i].x - ref.x) * box.width / ref.width,
             box.y + (model.frame.reference[i].y - ref.y) * box.height / ref.height};
   return s;
+}
+
+// The image with each face's landmark hull filled with the hull's mean grey: the
+// detectors find nothing there, so the next search finds the next face (--faces).
+cv::Mat with_faces_filled(const cv::Mat& gray, const std::vector<ft::Shape>& faces) {
+  cv::Mat out = gray.clone();
+  for (const ft::Shape& face : faces) {
+    std::vector<cv::Point> points, hull;
+    for (const cv::Point2f& p : face) points.emplace_back(cvRound(p.x), cvRound(p.y));
+    cv::convexHull(points, hull);
+    cv::Mat mask = cv::Mat::zeros(gray.size(), CV_8U);
+    cv::fillConvexPoly(mask, hull, cv::Scalar(255));
+    out.setTo(cv::mean(gray, mask), mask);
+  }
+  return out;
+}
+
+// A fit is a further face when its box centre is outside every earlier face's box.
+bool is_another_face(const ft::Shape& shape, const std::vector<ft::Shape>& earlier) {
+  const cv::Rect2f box = ft::bounding_box(shape);
+  const cv::Point2f centre(box.x + 0.5f * box.width, box.y + 0.5f * box.height);
+  for (const ft::Shape& face : earlier)
+    if (ft::bounding_box(face).contains(centre)) return false;
+  return true;
+}
+
+// --faces N (1..8): the faces written per image.
+int faces_per_image(const ft::cli::Args& args) {
+  const long n = args.get_int("--faces", 1);
+  if (n < 1 || n > 8) throw ft::cli::UsageError("--faces must be in 1..8");
+  return static_cast<int>(n);
 }
 
 // --track-refine K: TrackMode::refine_passes (0..10).
@@ -174,7 +210,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -196,6 +232,7 @@ int run_landmarks(int argc, char** argv) {
   const bool tilted = ft::cli::tilted_from_args(args);
   const ft::ViewSwitch rule = ft::cli::view_switch_from_args(args);
   HoldCheck hold(args, min_confidence, mode, rule);
+  const int faces = faces_per_image(args);
   auto model = ft::cli::load_landmark_model(args);
   auto profile_model = ft::cli::load_profile_model(args);
   ft::DetectorOptions detector_options = ft::cli::detector_from_args(args, *model);
@@ -265,6 +302,16 @@ int run_landmarks(int argc, char** argv) {
     }
     ft::write_pts((fs::path(out) / (ft::stem_of(path) + ".pts")).string(), fit.shape);
     ++written;
+    std::vector<ft::Shape> found_faces{fit.shape};
+    while (!from_pts && static_cast<int>(found_faces.size()) < faces) {
+      const ft::cli::StillDetection next =
+          ft::cli::detect_still(detector, regressor, with_faces_filled(gray, found_faces), tilted, min_confidence,
+                                mode, profile ? &*profile : nullptr, rule, turned);
+      if (!next.fit.accepted || !is_another_face(next.fit.accepted->shape, found_faces)) break;
+      found_faces.push_back(next.fit.accepted->shape);
+      const std::string name = ft::stem_of(path) + ".face" + std::to_string(found_faces.size()) + ".pts";
+      ft::write_pts((fs::path(out) / name).string(), found_faces.back());
+    }
   }
   if (views != nullptr) std::fclose(views);
   std::fprintf(stderr, "%d of %zu images: landmarks written to %s\n", written, images.size(), out.c_str());
