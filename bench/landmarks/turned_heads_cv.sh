@@ -26,6 +26,7 @@
 #   the CNN candidates before it say --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 where
 #   they ran without them).
 #   RB (seventeenth round): RZ1 with --cnn-roll-best 1.
+#   C1 (nineteenth round): RZ1 with --cnn-colour 1.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 #   FACES=N (eighteenth round: 3) runs every candidate with --faces N; MATCH=D then prints each table
 #   by the labelled-face protocol too (aflw_yaw.py --match D), and the paired lines by it.
@@ -79,6 +80,7 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     S10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.1 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # fifteenth round
     S05) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.05 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;
     RZ1) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3" ;;  # sixteenth round
+    C1) echo "$(args_of RZ1) --cnn-colour 1" ;;  # nineteenth round
     RZ2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3" ;;
     RB) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-roll-best 1" ;;  # seventeenth round
     F45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # thirteenth round (FRONTAL)

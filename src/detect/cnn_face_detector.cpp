@@ -93,16 +93,20 @@ CnnFaceDetector::CnnFaceDetector(const CnnDetectorOptions& options) : options_(o
 }
 
 // The padded, reduced frame through the network: outputs_ holds its maps.
-void CnnFaceDetector::run_network(const cv::Mat& gray) {
-  const int side = std::max(gray.cols, gray.rows);
+// Gray feeds every channel; BGR feeds the network's R, G, B channels from
+// planes 2, 1, 0.
+void CnnFaceDetector::run_network(const cv::Mat& image) {
+  const int side = std::max(image.cols, image.rows);
   cv::Mat square;
-  cv::copyMakeBorder(gray, square, 0, side - gray.rows, 0, side - gray.cols, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::copyMakeBorder(image, square, 0, side - image.rows, 0, side - image.cols, cv::BORDER_CONSTANT, cv::Scalar::all(0));
   cv::resize(square, small_, cv::Size(kInputSize, kInputSize), 0, 0, cv::INTER_LINEAR);  // as upstream feeds it
   const int dims[4] = {1, 3, kInputSize, kInputSize};
   blob_.create(4, dims, CV_32F);
+  if (small_.channels() == 3) cv::split(small_, planes_);
   for (int c = 0; c < 3; ++c) {
     cv::Mat plane(kInputSize, kInputSize, CV_32F, blob_.ptr<float>(0, c));
-    small_.convertTo(plane, CV_32F, 1.0 / (255.0 * kStd[c]), -kMean[c] / kStd[c]);
+    const cv::Mat& source = small_.channels() == 3 ? planes_[static_cast<size_t>(2 - c)] : small_;
+    source.convertTo(plane, CV_32F, 1.0 / (255.0 * kStd[c]), -kMean[c] / kStd[c]);
   }
   net_.setInput(blob_);
   net_.forward(outputs_, std::vector<cv::String>{"output", "maxpool"});
@@ -110,17 +114,18 @@ void CnnFaceDetector::run_network(const cv::Mat& gray) {
 
 // The frame is padded to a square (bottom or right) before it is reduced, so a
 // face keeps its shape as on the square images the box was calibrated on.
-std::vector<CnnFace> CnnFaceDetector::detect(const cv::Mat& gray) {
-  CV_Assert(gray.type() == CV_8UC1);
+std::vector<CnnFace> CnnFaceDetector::detect(const cv::Mat& image) {
+  if (image.type() != CV_8UC1 && image.type() != CV_8UC3)
+    throw Error(Status::kInvalidArgument, "the face detector takes 8-bit gray or BGR images");
   std::vector<CnnFace> faces;
-  if (gray.empty()) return faces;
+  if (image.empty()) return faces;
   // A frame without contrast (a covered lens, a camera's first black frames)
   // holds no face: the network is not run on it.
   double lo = 0, hi = 0;
-  cv::minMaxLoc(gray, &lo, &hi);
+  cv::minMaxLoc(image.reshape(1), &lo, &hi);
   if (hi - lo < kFlatRange) return faces;
-  run_network(gray);
-  const int side = std::max(gray.cols, gray.rows);
+  run_network(image);
+  const int side = std::max(image.cols, image.rows);
   const float* score = outputs_[0].ptr<float>(0, 0);
   const float* radius = outputs_[0].ptr<float>(0, 1);
   const float* pooled = outputs_[1].ptr<float>(0, 0);

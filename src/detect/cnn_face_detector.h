@@ -8,7 +8,9 @@
 // the Haar cascades mostly miss (bench/landmarks/turned_heads.txt, "CNN detector").
 // The box says nothing about which way the face is turned: its view is frontal,
 // and the landmark stage tries its views on it.
-// Requires: a CV_8UC1 image (gray is replicated to the network's three channels);
+// Requires: a CV_8UC1 image (gray is replicated to the network's three channels)
+// or a CV_8UC3 one in BGR order, as the network was trained (each plane normalised
+// as the network's own channel; bench/landmarks/turned_heads.txt, nineteenth round);
 // a readable model file (checked at construction, which also runs the network
 // once so its buffers exist before the first frame: Status::kNotFound / Status::kBadModel).
 // Promises: at most `max_faces` boxes in the input image's pixels, best score first,
@@ -68,7 +70,7 @@ std::vector<FaceBox> largest_first(const std::vector<CnnFace>& faces);
 class CnnFaceDetector {
  public:
   explicit CnnFaceDetector(const CnnDetectorOptions& options);
-  std::vector<CnnFace> detect(const cv::Mat& gray);
+  std::vector<CnnFace> detect(const cv::Mat& image);
   const CnnDetectorOptions& options() const { return options_; }
 
   static constexpr int kInputSize = 224;
@@ -76,11 +78,12 @@ class CnnFaceDetector {
   static constexpr double kFlatRange = 8.0;
 
  private:
-  void run_network(const cv::Mat& gray);
+  void run_network(const cv::Mat& image);
 
   CnnDetectorOptions options_;
   cv::dnn::Net net_;
   cv::Mat small_, blob_;
+  std::vector<cv::Mat> planes_;
   std::vector<cv::Mat> outputs_;
 };
 

@@ -304,10 +304,10 @@ DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, 
 }  // namespace
 
 DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
-                                   float min_confidence, const BoxFitMode& mode) {
+                                   float min_confidence, const BoxFitMode& mode, const cv::Mat* colour) {
   DetectionSearch out;
   const auto start = std::chrono::steady_clock::now();
-  out.boxes = largest_first(detector.detect(gray));
+  out.boxes = largest_first(detector.detect(colour != nullptr && !colour->empty() ? *colour : gray));
   out.search_ms = ms_between(start, std::chrono::steady_clock::now());
   for (size_t i = 0; i < out.boxes.size() && out.fit.tried < kMaxDetectionCandidates; ++i) {
     ++out.fit.tried;

@@ -245,9 +245,11 @@ DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegress
 // fit is refused, by the profile model in both views (start_for_points_box):
 // the box says nothing about which way the head is turned. A profile fit
 // counts only if it is clearly better than the other side's. The first box
-// with an accepted fit is the face.
+// with an accepted fit is the face. With `colour` (the same frame in BGR, may be
+// null) the CNN runs on it, the fits on `gray`: the network was trained on colour
+// photos (bench/landmarks/turned_heads.txt, nineteenth round).
 DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
-                                   float min_confidence, const BoxFitMode& mode);
+                                   float min_confidence, const BoxFitMode& mode, const cv::Mat* colour = nullptr);
 
 // Detection mode's fit from a fitted shape in a view: the start a detector box
 // on that shape gives (box_start_for), the detection lead, then the cascade.

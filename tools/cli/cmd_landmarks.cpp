@@ -47,6 +47,8 @@ constexpr const char* kUsage =
     "  boxes are fitted by the frontal model, and where that fit is refused by the profile model in\n"
     "  both views; --haar-profile 0 then leaves the profile cascade out. It finds more turned\n"
     "  faces, fits them worse, and costs 13 ms a frame against the cascade's 94 (turned_heads.txt).\n"
+    "  --cnn-colour 1: the CNN runs on the colour image (the fits on gray as ever; default 0;\n"
+    "  turned_heads.txt, nineteenth round).\n"
     "  --cnn-side-margin M: a profile fit of a CNN box counts only if its confidence beats the\n"
     "  other side's by M (default 0.1).\n"
     "  --cnn-refine K: a refused profile fit of a CNN box is fitted again by up to K tracking\n"
@@ -93,17 +95,17 @@ ft::Shape start_from_points_box(const ft::SdmModel& model, const ft::Shape& poin
   return s;
 }
 
-// The image with each face's landmark hull filled with the hull's mean grey: the
+// The image with each face's landmark hull filled with the hull's mean colour: the
 // detectors find nothing there, so the next search finds the next face (--faces).
-cv::Mat with_faces_filled(const cv::Mat& gray, const std::vector<ft::Shape>& faces) {
-  cv::Mat out = gray.clone();
+cv::Mat with_faces_filled(const cv::Mat& image, const std::vector<ft::Shape>& faces) {
+  cv::Mat out = image.clone();
   for (const ft::Shape& face : faces) {
     std::vector<cv::Point> points, hull;
     for (const cv::Point2f& p : face) points.emplace_back(cvRound(p.x), cvRound(p.y));
     cv::convexHull(points, hull);
-    cv::Mat mask = cv::Mat::zeros(gray.size(), CV_8U);
+    cv::Mat mask = cv::Mat::zeros(image.size(), CV_8U);
     cv::fillConvexPoly(mask, hull, cv::Scalar(255));
-    out.setTo(cv::mean(gray, mask), mask);
+    out.setTo(cv::mean(image, mask), mask);
   }
   return out;
 }
@@ -210,7 +212,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces", "--cnn-colour"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -246,7 +248,8 @@ int run_landmarks(int argc, char** argv) {
   // fitted to its boxes (bench/landmarks/turned_heads.txt, fourth round).
   const bool cnn_fitted = profile_model && ft::is_cnn_detector_name(profile_model->detector_cascade);
   std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args, cnn_fitted);
-  const ft::cli::TurnedSearch turned{cnn.get(), args.get_int("--haar-profile", 1) != 0};
+  ft::cli::TurnedSearch turned{cnn.get(), args.get_int("--haar-profile", 1) != 0};
+  const bool cnn_colour = args.get_int("--cnn-colour", 0) != 0;
   ft::SdmRegressor regressor(model);
   std::optional<ft::SdmRegressor> profile;
   if (profile_model) profile.emplace(profile_model);
@@ -262,6 +265,9 @@ int run_landmarks(int argc, char** argv) {
   int written = 0, failed = 0;
   for (const auto& path : images) {
     cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    // The colour image is read apart so the gray one stays what it was without it.
+    const cv::Mat colour = cnn_colour ? cv::imread(path, cv::IMREAD_COLOR) : cv::Mat();
+    turned.colour = colour.empty() ? nullptr : &colour;
     if (gray.empty()) {
       std::fprintf(stderr, "%s: unreadable image, skipped\n", path.c_str());
       ++failed;
@@ -304,9 +310,12 @@ int run_landmarks(int argc, char** argv) {
     ++written;
     std::vector<ft::Shape> found_faces{fit.shape};
     while (!from_pts && static_cast<int>(found_faces.size()) < faces) {
+      const cv::Mat colour_filled = colour.empty() ? cv::Mat() : with_faces_filled(colour, found_faces);
+      ft::cli::TurnedSearch turned_filled = turned;
+      turned_filled.colour = colour.empty() ? nullptr : &colour_filled;
       const ft::cli::StillDetection next =
           ft::cli::detect_still(detector, regressor, with_faces_filled(gray, found_faces), tilted, min_confidence,
-                                mode, profile ? &*profile : nullptr, rule, turned);
+                                mode, profile ? &*profile : nullptr, rule, turned_filled);
       if (!next.fit.accepted || !is_another_face(next.fit.accepted->shape, found_faces)) break;
       found_faces.push_back(next.fit.accepted->shape);
       const std::string name = ft::stem_of(path) + ".face" + std::to_string(found_faces.size()) + ".pts";
