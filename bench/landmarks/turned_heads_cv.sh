@@ -26,7 +26,8 @@
 #   the CNN candidates before it say --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 where
 #   they ran without them).
 #   RB (seventeenth round): RZ1 with --cnn-roll-best 1.
-#   C1 (nineteenth round): RZ1 with --cnn-colour 1.
+#   C1 (nineteenth round): RZ1 with --cnn-colour 1; C2 (twentieth): with --cnn-colour 2 (the default
+#   since; the CNN candidates before it say --cnn-colour 0, as they were run).
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 #   FACES=N (eighteenth round: 3) runs every candidate with --faces N; MATCH=D then prints each table
 #   by the labelled-face protocol too (aflw_yaw.py --match D), and the paired lines by it.
@@ -62,29 +63,30 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     D) echo "--profile-from 55 --frontal-below 25 --cnn 0 --profile-contest -1" ;;
     E) echo "--profile-from 999 --frontal-below 25 --cnn 0 --profile-contest -1" ;;
     F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2 --cnn 0 --profile-contest -1" ;;  # as run (B + min_neighbors 2)
-    G) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.5 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;
-    H) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 1 --cnn-side-margin 0.5 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;
-    I|J*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.5 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # G's search, fold models fitted to the CNN (PROFILE_DETECTOR)
-    N25) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.25 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # sixth round
-    N10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.1 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;
-    N0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;
-    Q0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # seventh round
-    Q2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0.2 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;
-    X3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-roll 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # ninth round
-    X3F) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-frontal 1 --cnn-roll 0 --cnn-refine-confirm 0 --track-refine 0" ;;
-    Y3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --track-refine 3 --cnn-roll 0 --cnn-refine-confirm 0" ;;  # tenth round
-    Z3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-roll 0" ;;  # eleventh round
-    Z3m) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3 --cnn-roll 0" ;;  # twelfth round
-    R30) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # fourteenth round
-    R45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 45 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;
-    S10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.1 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # fifteenth round
-    S05) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.05 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;
-    RZ1) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3" ;;  # sixteenth round
-    C1) echo "$(args_of RZ1) --cnn-colour 1" ;;  # nineteenth round
-    RZ2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3" ;;
-    RB) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-roll-best 1" ;;  # seventeenth round
-    F45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # thirteenth round (FRONTAL)
-    V*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
+    G) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.5 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    H) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 1 --cnn-side-margin 0.5 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    I|J*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.5 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # G's search, fold models fitted to the CNN (PROFILE_DETECTOR)
+    N25) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.25 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # sixth round
+    N10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.1 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    N0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    Q0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # seventh round
+    Q2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0.2 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    X3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-roll 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # ninth round
+    X3F) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-frontal 1 --cnn-roll 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    Y3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --track-refine 3 --cnn-roll 0 --cnn-refine-confirm 0 --cnn-colour 0" ;;  # tenth round
+    Z3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-roll 0 --cnn-colour 0" ;;  # eleventh round
+    Z3m) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3 --cnn-roll 0 --cnn-colour 0" ;;  # twelfth round
+    R30) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # fourteenth round
+    R45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 45 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    S10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.1 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # fifteenth round
+    S05) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.05 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    RZ1) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-colour 0" ;;  # sixteenth round
+    C1) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-colour 1" ;;  # nineteenth round
+    C2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-colour 2" ;;  # twentieth round
+    RZ2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3 --cnn-colour 0" ;;
+    RB) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-roll-best 1 --cnn-colour 0" ;;  # seventeenth round
+    F45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # thirteenth round (FRONTAL)
+    V*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
   esac
 }
 for c in $CANDIDATES; do

@@ -1,1 +1,1 @@
-target_sources(ft_core PRIVATE gray_image.cpp )
+target_sources(ft_core PRIVATE gray_image.cpp colour_image.cpp)

@@ -321,6 +321,23 @@ DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegresso
   return out;
 }
 
+DetectionSearch detect_cnn_gray_then_colour(CnnFaceDetector& detector, const ViewRegressors& regressors,
+                                            const cv::Mat& gray, const std::function<cv::Mat()>& colour,
+                                            float min_confidence, const BoxFitMode& mode) {
+  DetectionSearch search = detect_cnn_and_fit(detector, regressors, gray, min_confidence, mode);
+  if (search.fit.accepted || !colour) return search;
+  const cv::Mat bgr = colour();
+  if (bgr.empty()) return search;
+  DetectionSearch again = detect_cnn_and_fit(detector, regressors, gray, min_confidence, mode, &bgr);
+  // The gray run's boxes and fits count too (after the colour ones, so
+  // accepted_box still indexes the colour box it names).
+  again.search_ms += search.search_ms;
+  again.boxes.insert(again.boxes.end(), search.boxes.begin(), search.boxes.end());
+  again.fit.tried += search.fit.tried;
+  if (search.fit.first) again.fit.first = search.fit.first;
+  return again;
+}
+
 ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
                                 float min_confidence, const ViewSwitch& rule) {
   if (regressors.profile == nullptr) return current;
@@ -379,7 +396,8 @@ std::optional<ViewedFit> LandmarkTracker::track_accepted(const cv::Mat& gray, co
 // detector's, else the profile cascade's, and are left out without either
 // search), its boxes fitted in their views, then the view settled.
 std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
-                                                          std::chrono::steady_clock::time_point since) {
+                                                          std::chrono::steady_clock::time_point since,
+                                                          const ColourSource& colour) {
   const bool profile = profile_regressor_.has_value() || cnn_.has_value();
   const int count = profile ? kTrackerSearchCount : kTrackerRollCount;
   const int entry = next_search_ % count;
@@ -389,7 +407,7 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   const cv::Rect* hint = last_box_ ? &*last_box_ : nullptr;
   DetectionSearch search;
   if (profile && kTrackerSearches[entry].profile) {
-    search = cnn_ ? detect_cnn_and_fit(*cnn_, regressors(), gray, min_confidence_, mode)
+    search = cnn_ ? detect_cnn_gray_then_colour(*cnn_, regressors(), gray, colour, min_confidence_, mode)
                   : detect_profile_and_fit(detector_, regressors(), gray, hint, min_confidence_, mode);
   } else {
     const float roll = profile ? kTrackerSearches[entry].roll : kTrackerRolls[entry];
@@ -401,7 +419,7 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   return settle_detected_view(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_, mode);
 }
 
-LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* timing) {
+LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* timing, const ColourSource& colour) {
   LandmarkResult result;
   LandmarkTiming t;
   auto t0 = std::chrono::steady_clock::now();
@@ -412,7 +430,7 @@ LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* tim
   if (!fit) {
     previous_.reset();
     result.detected = true;
-    fit = detect_accepted(gray, t, t1);
+    fit = detect_accepted(gray, t, t1, colour);
   }
   if (fit) {
     next_search_ = 0;

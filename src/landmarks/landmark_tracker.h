@@ -34,6 +34,7 @@
 
 #include <array>
 #include <chrono>
+#include <functional>
 #include <iterator>
 #include <memory>
 #include <optional>
@@ -93,7 +94,11 @@ class LandmarkTracker {
                   int views_when_tracking = 1, std::shared_ptr<const SdmModel> profile_model = nullptr,
                   const CnnDetectorOptions* cnn = nullptr);
 
-  LandmarkResult process(const cv::Mat& gray, LandmarkTiming* timing = nullptr);
+  // colour (may be empty): gives the frame in BGR (an empty Mat when it has no
+  // colour); called only on a CNN search whose gray boxes are all refused, which
+  // then runs again on colour (bench/landmarks/turned_heads.txt, twentieth round).
+  using ColourSource = std::function<cv::Mat()>;
+  LandmarkResult process(const cv::Mat& gray, LandmarkTiming* timing = nullptr, const ColourSource& colour = {});
   void reset();  // forget the face: the next frame detects anew
 
   bool tracking() const { return previous_.has_value(); }
@@ -105,7 +110,7 @@ class LandmarkTracker {
  private:
   std::optional<ViewedFit> track_accepted(const cv::Mat& gray, const ViewedFit& previous);
   std::optional<ViewedFit> detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
-                                           std::chrono::steady_clock::time_point since);
+                                           std::chrono::steady_clock::time_point since, const ColourSource& colour);
   ViewRegressors regressors() { return {&regressor_, profile_regressor_ ? &*profile_regressor_ : nullptr}; }
 
   std::shared_ptr<const SdmModel> model_;
@@ -250,6 +255,18 @@ DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegress
 // photos (bench/landmarks/turned_heads.txt, nineteenth round).
 DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
                                    float min_confidence, const BoxFitMode& mode, const cv::Mat* colour = nullptr);
+
+// The CNN search of the tracker and of the still commands: detect_cnn_and_fit
+// on gray, and when none of its boxes gives an accepted fit, again on the
+// frame's colour, if `colour` (may be empty) gives a BGR image (an empty Mat:
+// no colour). The network was trained on colour photos and finds more turned
+// heads there, but its colour boxes alone move faces the gray ones fit well
+// (bench/landmarks/turned_heads.txt, nineteenth and twentieth rounds).
+// search_ms is both runs' detector time; boxes, tried and first count both runs
+// (the gray run's first fit is `first`).
+DetectionSearch detect_cnn_gray_then_colour(CnnFaceDetector& detector, const ViewRegressors& regressors,
+                                            const cv::Mat& gray, const std::function<cv::Mat()>& colour,
+                                            float min_confidence, const BoxFitMode& mode);
 
 // Detection mode's fit from a fitted shape in a view: the start a detector box
 // on that shape gives (box_start_for), the detection lead, then the cascade.

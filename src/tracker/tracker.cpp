@@ -6,6 +6,7 @@
 
 #include "common/error.h"
 #include "common/model_locator.h"
+#include "image/colour_image.h"
 #include "image/gray_image.h"
 
 namespace ft {
@@ -132,12 +133,15 @@ void Tracker::push_frame(const Frame& frame) {
   validate_frame(frame);
   int64_t timestamp = resolve_timestamp(frame.timestamp_us);
   cv::Mat gray = to_gray(frame, gray_scratch_);
-  process_gray(gray, timestamp, frame.timestamp_us == 0, ms_since(start));
+  // Only a CNN search whose gray boxes are all refused asks for colour.
+  const LandmarkTracker::ColourSource colour = [&]() { return to_bgr(frame, colour_scratch_); };
+  process_gray(gray, timestamp, frame.timestamp_us == 0, ms_since(start), colour);
 }
 
-void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arrival_time, double convert_ms) {
+void Tracker::process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arrival_time, double convert_ms,
+                           const LandmarkTracker::ColourSource& colour) {
   LandmarkTiming timing;
-  last_landmarks_ = landmarks_->process(gray, &timing);
+  last_landmarks_ = landmarks_->process(gray, &timing, colour);
   process_landmark_result(last_landmarks_, gray.cols, gray.rows, timestamp_us, arrival_time, convert_ms, timing);
 }
 

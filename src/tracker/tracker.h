@@ -103,9 +103,11 @@ class Tracker {
   void remove_observer(int id);
 
  private:
-  // Runs every stage after the image stage on one gray frame.
+  // Runs every stage after the image stage on one gray frame (colour: the
+  // frame in BGR on demand, for the landmark stage's CNN search).
   // arrival_time: the frame had no timestamp and was stamped on arrival.
-  void process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arrival_time, double convert_ms);
+  void process_gray(const cv::Mat& gray, int64_t timestamp_us, bool arrival_time, double convert_ms,
+                    const LandmarkTracker::ColourSource& colour);
   // Everything after the landmark stage, on its result for a width x height frame.
   void process_landmark_result(const LandmarkResult& landmarks, int width, int height, int64_t timestamp_us,
                                bool arrival_time, double convert_ms, const LandmarkTiming& timing);
@@ -129,7 +131,7 @@ class Tracker {
   static void fill_landmarks(const LandmarkResult& result, TrackState& state);
 
   TrackerConfig config_;
-  cv::Mat gray_scratch_;
+  cv::Mat gray_scratch_, colour_scratch_;
   std::unique_ptr<FaceBasis> face_basis_;  // Candide-3, shared by the kernel
   std::unique_ptr<FaceKernel> kernel_;
   std::unique_ptr<LandmarkTracker> landmarks_;  // detector + SDM (src/detect, src/landmarks)

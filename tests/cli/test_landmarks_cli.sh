@@ -152,7 +152,9 @@ PY
     [ "$rc" -eq 2 ] && grep -q "cnn-refine-confirm takes 0, 1 or 2" "$out/err" || fail "--cnn-refine-confirm 3: exit $rc, $(cat "$out/err")"
     set +e; "$bin" landmarks --out "$out/p" --cnn-roll 95 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "cnn-roll must be in 0..90 degrees" "$out/err" || fail "--cnn-roll 95: exit $rc, $(cat "$out/err")"
-    [ ! -e "$out/p" ] || fail "nothing is written after a --cnn-refine / --track-refine / --cnn-roll usage error"
+    set +e; "$bin" landmarks --out "$out/p" --cnn-colour 3 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "cnn-colour must be 0, 1 or 2" "$out/err" || fail "--cnn-colour 3: exit $rc, $(cat "$out/err")"
+    [ ! -e "$out/p" ] || fail "nothing is written after a --cnn-refine / --track-refine / --cnn-roll / --cnn-colour usage error"
     ;;
   faces_per_image)
     # --faces N: the test face beside its mirror image gives one face by default and

@@ -1,7 +1,8 @@
 // The 3D kernel behind ft_push_frame: after the landmark stage finds a face,
 // the tracker fits Candide-3 to its points (noise = the landmark model's
 // measured residuals); the pose agrees with a fit to the annotated points of
-// the same face; a frame without a face reports SEARCHING with zero pose.
+// the same face; a frame without a face reports SEARCHING with zero pose; a turned
+// face only the colour CNN pass finds is found in BGR frames, not in gray ones.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -106,6 +107,26 @@ TEST(TrackerKernel, PushFrameFitsTheModelToTheLandmarkStagesPoints) {
 
 // A frame stamped with its arrival time (timestamp_us = 0) followed by one with a
 // small explicit timestamp: refused, and the message says why the earlier one is large.
+// ft_push_frame hands the landmark stage the frame's colour (image/colour_image.h):
+// this face turned about 63 degrees (tests/data/aflw_image01846) is found within the
+// search cycle in BGR24 frames, and not in the same photo as GRAY8 frames.
+TEST(TrackerKernel, ATurnedFaceIsFoundInColourFramesNotInTheirGray) {
+  const std::string face = std::string(FT_TEST_DATA_DIR) + "/aflw_image01846";
+  cv::Mat bgr = cv::imread(face + ".jpg", cv::IMREAD_COLOR), gray = cv::imread(face + ".jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(bgr.empty()) << face;
+  Handle colour, mono;
+  ASSERT_EQ(ft_create(nullptr, &colour.t), FT_OK) << ft_last_error();
+  ASSERT_EQ(ft_create(nullptr, &mono.t), FT_OK) << ft_last_error();
+  bool found_in_colour = false, found_in_gray = false;
+  for (int k = 0; k < 12; ++k) {
+    const int64_t ts = 1000000 + 33333LL * k;
+    found_in_colour |= push_image(colour.t, bgr, FT_PIXEL_BGR24, ts).tracking == FT_TRACKING_TRACKING;
+    found_in_gray |= push_image(mono.t, gray, FT_PIXEL_GRAY8, ts).tracking == FT_TRACKING_TRACKING;
+  }
+  EXPECT_TRUE(found_in_colour);
+  EXPECT_FALSE(found_in_gray);
+}
+
 TEST(TrackerKernel, ATimestampBeforeAnArrivalStampedFrameSaysSo) {
   cv::Mat img = cv::imread(kFace + ".jpg", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(img.empty()) << kFace;

@@ -3,7 +3,8 @@
 // with the shipped profile model on a real face turned about 61 degrees
 // (tests/data/aflw_image02615) and on its mirror image; the CNN search, its
 // rolled starts on a tilted face (tests/data/aflw_image01874) and the profile
-// contest.
+// contest, and its colour pass on a face turned about 63 degrees that the CNN
+// finds on the colour photo only (tests/data/aflw_image01846).
 //
 // What the tracker test shows and cannot: there is no annotated video of a
 // turning head here, so the "sequence" is the still profile face repeated, then
@@ -30,6 +31,7 @@ namespace {
 const std::string kFrontal = std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001";
 const std::string kProfile = std::string(FT_TEST_DATA_DIR) + "/aflw_image02615";
 const std::string kTilted = std::string(FT_TEST_DATA_DIR) + "/aflw_image01874";
+const std::string kColourOnly = std::string(FT_TEST_DATA_DIR) + "/aflw_image01846";
 
 std::shared_ptr<const ft::SdmModel> model_file(const char* name) {
   return std::make_shared<const ft::SdmModel>(ft::load_model(std::string(FT_SOURCE_DIR) + "/models/" + name));
@@ -267,4 +269,53 @@ TEST(TurnedHeads, TheCnnBoxOfATiltedFaceIsFittedFromARolledStart) {
   ASSERT_TRUE(with.fit.accepted.has_value());
   EXPECT_EQ(with.fit.view, ft::FaceView::kFrontal);
   EXPECT_LT(box_nme(with.fit.accepted->shape, s.truth), 0.05f);
+}
+
+// The colour pass (detect_cnn_gray_then_colour): on the gray photo none of the
+// CNN's boxes of this turned face gives an accepted fit; without colour the
+// search stays empty, with the colour photo the face is fitted in a profile view.
+TEST(TurnedHeads, TheColourPassFindsATurnedFaceTheGrayCnnMisses) {
+  BundledCnnSearch search;
+  const Still s = still(kColourOnly);
+  const cv::Mat bgr = cv::imread(kColourOnly + ".jpg", cv::IMREAD_COLOR);
+  ASSERT_FALSE(bgr.empty());
+  const ft::ViewRegressors views{&search.frontal, &search.profile};
+  EXPECT_FALSE(search.run(s.image).fit.accepted.has_value());
+  const auto no_colour = [] { return cv::Mat(); };
+  EXPECT_FALSE(ft::detect_cnn_gray_then_colour(search.cnn, views, s.image, no_colour, 0.5f, {}).fit.accepted);
+  const auto colour = [&bgr] { return bgr; };
+  const ft::DetectionSearch found = ft::detect_cnn_gray_then_colour(search.cnn, views, s.image, colour, 0.5f, {});
+  ASSERT_TRUE(found.fit.accepted.has_value());
+  EXPECT_NE(found.fit.view, ft::FaceView::kFrontal);
+  EXPECT_LT(box_nme(found.fit.accepted->shape, s.truth), 0.05f);
+}
+
+// The tracker asks for colour only where the gray CNN search fails: given the
+// colour photo it finds the face within the search cycle, given nothing it does not.
+TEST(TurnedHeads, TrackerFindsTheColourOnlyFaceWhenGivenColour) {
+  auto frontal = model_file(ft::kDefaultLandmarkModel);
+  auto profile = model_file(ft::kDefaultProfileModel);
+  const ft::CnnDetectorOptions cnn = bundled_cnn();
+  const Still s = still(kColourOnly);
+  const cv::Mat bgr = cv::imread(kColourOnly + ".jpg", cv::IMREAD_COLOR);
+  int asked = 0;
+  const auto colour = [&bgr, &asked] {
+    ++asked;
+    return bgr;
+  };
+  ft::LandmarkTracker gray_only(frontal, ft::detector_options_for(*frontal, nullptr, 60), 0.5f, 1, profile, &cnn);
+  ft::LandmarkTracker with_colour(frontal, ft::detector_options_for(*frontal, nullptr, 60), 0.5f, 1, profile, &cnn);
+  ft::LandmarkResult r;
+  EXPECT_EQ(frames_to_find(gray_only, s.image, 12, r), -1);
+  int k = 0;
+  for (k = 1; k <= 12 && !r.found; ++k) r = with_colour.process(s.image, nullptr, colour);
+  ASSERT_TRUE(r.found);
+  EXPECT_LT(box_nme(r.points, s.truth), 0.05f);
+  EXPECT_GE(asked, 1);
+  EXPECT_LT(asked, k);  // only the CNN entries of the cycle ask
+  const int asked_when_found = asked;
+  r = with_colour.process(s.image, nullptr, colour);
+  EXPECT_TRUE(r.found);
+  EXPECT_FALSE(r.detected);
+  EXPECT_EQ(asked, asked_when_found);  // tracking never asks
 }

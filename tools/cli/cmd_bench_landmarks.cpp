@@ -19,9 +19,10 @@ namespace {
 constexpr const char* kUsage =
     "usage: facetrack bench-landmarks --data DIR [--model MODEL] [--detector CASCADE.xml] [--repeat N]\n"
     "                                [--min-confidence C] [--lead-stages K] [--model-lead 0|1] [--mirror 0|1]\n"
-    "                                [--mirror-stages K] [--tilted 0|1] [--profile 0|1] [--profile-model MODEL]\n"    "                                [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
+    "                                [--mirror-stages K] [--tilted 0|1] [--profile 0|1] [--profile-model MODEL]\n"
+    "                                [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
     "                                [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--cnn-roll DEG]\n"
-    "                                [--cnn-refine K] [--cnn-refine-confirm 0|1|2]\n"
+    "                                [--cnn-refine K] [--cnn-refine-confirm 0|1|2] [--cnn-colour 0|2]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
     "  first, each placed by the model's detection lead, or with --model-lead 0 or none by the\n"
     "  cascade's first K stages, default 1, then the whole cascade from the mean shape aligned\n"
@@ -37,7 +38,8 @@ constexpr const char* kUsage =
     "  With the CNN face detector (the bundled one unless --cnn 0; --cnn-model, --cnn-score) its time too,\n"
     "  and with the profile model also the CNN search as the tracker runs it (the detector and its boxes'\n"
     "  fits; --cnn-roll, --cnn-refine, --cnn-refine-confirm as in `facetrack landmarks`), the frames whose\n"
-    "  boxes are all refused apart.\n";
+    "  boxes are all refused apart; with the colour pass where the gray boxes are all refused, as the\n"
+    "  tracker (its 640x480 colour frame made before the timer starts; --cnn-colour 0: without).\n";
 
 using ft::cli::thread_cpu_ms;
 
@@ -73,12 +75,12 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
-// The image scaled to 480 rows (at most 640 columns) centred on a 640x480 gray frame.
-cv::Mat vga_frame(const cv::Mat& gray) {
-  cv::Mat frame(480, 640, CV_8UC1, cv::Scalar(128));
-  double s = std::min(480.0 / gray.rows, 640.0 / gray.cols);
+// The image (gray or BGR) scaled to 480 rows (at most 640 columns) centred on a 640x480 mid-gray frame.
+cv::Mat vga_frame(const cv::Mat& image) {
+  cv::Mat frame(480, 640, image.type(), cv::Scalar::all(128));
+  double s = std::min(480.0 / image.rows, 640.0 / image.cols);
   cv::Mat scaled;
-  cv::resize(gray, scaled, cv::Size(), s, s, cv::INTER_LINEAR);
+  cv::resize(image, scaled, cv::Size(), s, s, cv::INTER_LINEAR);
   scaled.copyTo(frame(cv::Rect((640 - scaled.cols) / 2, (480 - scaled.rows) / 2, scaled.cols, scaled.rows)));
   return frame;
 }
@@ -179,7 +181,7 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 int run_bench(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--data", "--model", "--profile", "--profile-model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--model-lead", "--mirror", "--mirror-stages",
                                   "--tilted", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--cnn-roll", "--cnn-refine",
-                                  "--cnn-refine-confirm"});
+                                  "--cnn-refine-confirm", "--cnn-colour"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -210,6 +212,10 @@ int run_bench(int argc, char** argv) {
   std::unique_ptr<ft::SdmRegressor> profile_regressor;
   if (cnn && profile_model) profile_regressor = std::make_unique<ft::SdmRegressor>(profile_model);
   std::vector<double> search_ms, search_cpu, refused_ms, refused_cpu;
+  // --cnn-colour 2 (the tracker's): the search runs the CNN again on the colour frame where the gray
+  // boxes are all refused.
+  const long cnn_colour = args.get_int("--cnn-colour", 2);
+  if (cnn_colour != 0 && cnn_colour != 2) throw ft::cli::UsageError("--cnn-colour must be 0 or 2");
   std::vector<double> errors, confidence;
   std::vector<double> fit_ms, fit_cpu, lead_ms, lead_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
   std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
@@ -235,9 +241,13 @@ int run_bench(int argc, char** argv) {
       t_cnn.stop_into(cnn_ms, cnn_cpu);
     }
     if (profile_regressor) {
+      // The colour frame is made before the timer starts (the tracker converts a frame in
+      // memory, a fraction of a millisecond; decoding the file again would dwarf that).
+      const cv::Mat vga_colour = cnn_colour == 2 ? vga_frame(cv::imread(face.image_path, cv::IMREAD_COLOR)) : cv::Mat();
+      const auto colour = [&vga_colour]() { return vga_colour; };
       Timer t_search;
-      const ft::DetectionSearch search =
-          ft::detect_cnn_and_fit(*cnn, ft::ViewRegressors{&regressor, profile_regressor.get()}, vga, min_confidence, mode);
+      const ft::DetectionSearch search = ft::detect_cnn_gray_then_colour(
+          *cnn, ft::ViewRegressors{&regressor, profile_regressor.get()}, vga, colour, min_confidence, mode);
       if (search.fit.accepted || search.boxes.empty()) t_search.stop_into(search_ms, search_cpu);
       else t_search.stop_into(refused_ms, refused_cpu);
     }

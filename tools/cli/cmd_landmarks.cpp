@@ -19,7 +19,7 @@ constexpr const char* kUsage =
     " [--tilted 0|1] [--init-from-pts]\n"
     "                           [--profile 0|1] [--profile-model MODEL] [--profile-from DEG] [--frontal-below DEG]\n"
     "                           [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
-    "                           [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--haar-profile 0|1]"
+    "                           [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--cnn-colour 0|1|2] [--haar-profile 0|1]"
     " [--views FILE.csv]\n"
     "                           [--hold N [--keep-confidence K] [--refit 0|1] [--held-out DIR] [--lose-on DIR]]\n"
     "                           [--faces N] IMAGE_OR_DIR...\n"
@@ -47,8 +47,9 @@ constexpr const char* kUsage =
     "  boxes are fitted by the frontal model, and where that fit is refused by the profile model in\n"
     "  both views; --haar-profile 0 then leaves the profile cascade out. It finds more turned\n"
     "  faces, fits them worse, and costs 13 ms a frame against the cascade's 94 (turned_heads.txt).\n"
-    "  --cnn-colour 1: the CNN runs on the colour image (the fits on gray as ever; default 0;\n"
-    "  turned_heads.txt, nineteenth round).\n"
+    "  --cnn-colour 2 (the default, as the tracker): the CNN runs on gray, and again on the colour image\n"
+    "  when none of the gray boxes gives an accepted fit (the fits are on gray as ever; turned_heads.txt,\n"
+    "  twentieth round); 1: on colour only (nineteenth round); 0: on gray only.\n"
     "  --cnn-side-margin M: a profile fit of a CNN box counts only if its confidence beats the\n"
     "  other side's by M (default 0.1).\n"
     "  --cnn-refine K: a refused profile fit of a CNN box is fitted again by up to K tracking\n"
@@ -249,7 +250,9 @@ int run_landmarks(int argc, char** argv) {
   const bool cnn_fitted = profile_model && ft::is_cnn_detector_name(profile_model->detector_cascade);
   std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args, cnn_fitted);
   ft::cli::TurnedSearch turned{cnn.get(), args.get_int("--haar-profile", 1) != 0};
-  const bool cnn_colour = args.get_int("--cnn-colour", 0) != 0;
+  const long cnn_colour = args.get_int("--cnn-colour", 2);
+  if (cnn_colour < 0 || cnn_colour > 2) throw ft::cli::UsageError("--cnn-colour must be 0, 1 or 2");
+  turned.colour_after_gray = cnn_colour == 2;
   ft::SdmRegressor regressor(model);
   std::optional<ft::SdmRegressor> profile;
   if (profile_model) profile.emplace(profile_model);
@@ -266,7 +269,7 @@ int run_landmarks(int argc, char** argv) {
   for (const auto& path : images) {
     cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
     // The colour image is read apart so the gray one stays what it was without it.
-    const cv::Mat colour = cnn_colour ? cv::imread(path, cv::IMREAD_COLOR) : cv::Mat();
+    const cv::Mat colour = cnn_colour != 0 ? cv::imread(path, cv::IMREAD_COLOR) : cv::Mat();
     turned.colour = colour.empty() ? nullptr : &colour;
     if (gray.empty()) {
       std::fprintf(stderr, "%s: unreadable image, skipped\n", path.c_str());

@@ -138,7 +138,8 @@ struct StillDetection {
 struct TurnedSearch {
   CnnFaceDetector* cnn = nullptr;
   bool haar_profile = true;
-  const cv::Mat* colour = nullptr;  // the image in BGR for the CNN (--cnn-colour 1); null: gray
+  const cv::Mat* colour = nullptr;  // the image in BGR for the CNN (--cnn-colour 1|2); null: gray
+  bool colour_after_gray = false;   // --cnn-colour 2: the CNN on gray first, on colour if that finds none
 };
 
 inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, bool tilted,
@@ -158,7 +159,15 @@ inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regress
   };
   // Upright, then the CNN detector, then profile (with a profile model), then tilted each way.
   bool found = take(detect_and_fit(detector, regressor, gray, kSearchRolls[0], nullptr, min_confidence, mode));
-  if (!found && turned.cnn != nullptr) found = take(detect_cnn_and_fit(*turned.cnn, regressors, gray, min_confidence, mode, turned.colour));
+  if (!found && turned.cnn != nullptr) {
+    if (turned.colour_after_gray) {
+      const cv::Mat* colour = turned.colour;
+      const auto colour_image = [colour]() { return colour != nullptr ? *colour : cv::Mat(); };
+      found = take(detect_cnn_gray_then_colour(*turned.cnn, regressors, gray, colour_image, min_confidence, mode));
+    } else {
+      found = take(detect_cnn_and_fit(*turned.cnn, regressors, gray, min_confidence, mode, turned.colour));
+    }
+  }
   if (!found && profile != nullptr && turned.haar_profile)
     found = take(detect_profile_and_fit(detector, regressors, gray, nullptr, min_confidence, mode));
   for (int i = 1; !found && tilted && i < kSearchRollCount; ++i)
