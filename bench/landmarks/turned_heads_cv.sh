@@ -56,6 +56,11 @@ for j in 0 1; do  # fold J's images, linked
 done
 [ -d "$WORK/background" ] || python3 "$ROOT/bench/detect/background_crops.py" "$W300" "$WORK/background" > /dev/null
 args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G-H the third's
+  # Every CNN candidate's hand-over and search; the options of later rounds, off (as the candidates
+  # before them ran); RZ1's search (the rolled starts and the refinement passes) for its successors.
+  local cnn="--profile-from 30 --frontal-below 20 --cnn 1"
+  local off="--cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0"
+  local rz="$cnn --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --track-refine 3"
   case $1 in
     A) echo "--profile 0 --cnn 0 --profile-contest -1" ;;
     B) echo "--profile-from 40 --frontal-below 25 --cnn 0 --profile-contest -1" ;;
@@ -63,30 +68,30 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     D) echo "--profile-from 55 --frontal-below 25 --cnn 0 --profile-contest -1" ;;
     E) echo "--profile-from 999 --frontal-below 25 --cnn 0 --profile-contest -1" ;;
     F) echo "${F_ARGS:---profile-from 40 --frontal-below 25} --profile-neighbors 2 --cnn 0 --profile-contest -1" ;;  # as run (B + min_neighbors 2)
-    G) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.5 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
-    H) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 1 --cnn-side-margin 0.5 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
-    I|J*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.5 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # G's search, fold models fitted to the CNN (PROFILE_DETECTOR)
-    N25) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.25 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # sixth round
-    N10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0.1 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
-    N0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --cnn-side-margin 0 --profile-contest -1 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
-    Q0) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # seventh round
-    Q2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0.2 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
-    X3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-roll 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # ninth round
-    X3F) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-frontal 1 --cnn-roll 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
-    Y3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --track-refine 3 --cnn-roll 0 --cnn-refine-confirm 0 --cnn-colour 0" ;;  # tenth round
-    Z3) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-roll 0 --cnn-colour 0" ;;  # eleventh round
-    Z3m) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3 --cnn-roll 0 --cnn-colour 0" ;;  # twelfth round
-    R30) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # fourteenth round
-    R45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 45 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
-    S10) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.1 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # fifteenth round
-    S05) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.05 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
-    RZ1) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-colour 0" ;;  # sixteenth round
-    C1) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-colour 1" ;;  # nineteenth round
-    C2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-colour 2" ;;  # twentieth round
-    RZ2) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3 --cnn-colour 0" ;;
-    RB) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-roll-best 1 --cnn-colour 0" ;;  # seventeenth round
-    F45) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # thirteenth round (FRONTAL)
-    V*) echo "--profile-from 30 --frontal-below 20 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 0 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
+    G) echo "$cnn --haar-profile 0 --cnn-side-margin 0.5 --profile-contest -1 $off" ;;
+    H) echo "$cnn --haar-profile 1 --cnn-side-margin 0.5 --profile-contest -1 $off" ;;
+    I|J*) echo "$cnn --haar-profile 0 --cnn-side-margin 0.5 --profile-contest -1 $off" ;;  # G's search, fold models fitted to the CNN (PROFILE_DETECTOR)
+    N25) echo "$cnn --haar-profile 0 --cnn-side-margin 0.25 --profile-contest -1 $off" ;;  # sixth round
+    N10) echo "$cnn --haar-profile 0 --cnn-side-margin 0.1 --profile-contest -1 $off" ;;
+    N0) echo "$cnn --haar-profile 0 --cnn-side-margin 0 --profile-contest -1 $off" ;;
+    Q0) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # seventh round
+    Q2) echo "$cnn --haar-profile 0 --profile-contest 0.2 $off" ;;
+    X3) echo "$cnn --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-roll 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # ninth round
+    X3F) echo "$cnn --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-frontal 1 --cnn-roll 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    Y3) echo "$cnn --haar-profile 0 --profile-contest 0 --cnn-refine 3 --track-refine 3 --cnn-roll 0 --cnn-refine-confirm 0 --cnn-colour 0" ;;  # tenth round
+    Z3) echo "$cnn --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 1 --track-refine 3 --cnn-roll 0 --cnn-colour 0" ;;  # eleventh round
+    Z3m) echo "$cnn --haar-profile 0 --profile-contest 0 --cnn-refine 3 --cnn-refine-confirm 2 --track-refine 3 --cnn-roll 0 --cnn-colour 0" ;;  # twelfth round
+    R30) echo "$cnn --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # fourteenth round
+    R45) echo "$cnn --haar-profile 0 --profile-contest 0 --cnn-roll 45 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    S10) echo "$cnn --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.1 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;  # fifteenth round
+    S05) echo "$cnn --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-score 0.05 --cnn-refine 0 --cnn-refine-confirm 0 --track-refine 0 --cnn-colour 0" ;;
+    RZ1) echo "$rz --cnn-refine-confirm 1 --cnn-colour 0" ;;  # sixteenth round
+    C1) echo "$rz --cnn-refine-confirm 1 --cnn-colour 1" ;;  # nineteenth round
+    C2) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2" ;;  # twentieth round
+    RZ2) echo "$rz --cnn-refine-confirm 2 --cnn-colour 0" ;;
+    RB) echo "$rz --cnn-refine-confirm 1 --cnn-roll-best 1 --cnn-colour 0" ;;  # seventeenth round
+    F45) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # thirteenth round (FRONTAL)
+    V*) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
   esac
 }
 for c in $CANDIDATES; do

@@ -28,6 +28,13 @@ cv::Mat i420_to_bgr(const Frame& frame, cv::Mat& scratch) {
   return scratch;
 }
 
+// A packed frame of `type` pixels converted by OpenCV's `code` into scratch.
+cv::Mat converted(const Frame& frame, int type, int code, cv::Mat& scratch) {
+  void* data = const_cast<void*>(frame.data);  // cv::Mat wants non-const; we never write through it
+  cv::cvtColor(cv::Mat(frame.height, frame.width, type, data, static_cast<size_t>(frame.stride)), scratch, code);
+  return scratch;
+}
+
 }  // namespace
 
 cv::Mat to_bgr(const Frame& frame, cv::Mat& scratch) {
@@ -40,17 +47,13 @@ cv::Mat to_bgr(const Frame& frame, cv::Mat& scratch) {
     case PixelFormat::kBgr24:
       return cv::Mat(h, w, CV_8UC3, data, step);
     case PixelFormat::kRgb24:
-      cv::cvtColor(cv::Mat(h, w, CV_8UC3, data, step), scratch, cv::COLOR_RGB2BGR);
-      return scratch;
+      return converted(frame, CV_8UC3, cv::COLOR_RGB2BGR, scratch);
     case PixelFormat::kRgba32:
-      cv::cvtColor(cv::Mat(h, w, CV_8UC4, data, step), scratch, cv::COLOR_RGBA2BGR);
-      return scratch;
+      return converted(frame, CV_8UC4, cv::COLOR_RGBA2BGR, scratch);
     case PixelFormat::kBgra32:
-      cv::cvtColor(cv::Mat(h, w, CV_8UC4, data, step), scratch, cv::COLOR_BGRA2BGR);
-      return scratch;
+      return converted(frame, CV_8UC4, cv::COLOR_BGRA2BGR, scratch);
     case PixelFormat::kYuyv:
-      cv::cvtColor(cv::Mat(h, w, CV_8UC2, data, step), scratch, cv::COLOR_YUV2BGR_YUYV);
-      return scratch;
+      return converted(frame, CV_8UC2, cv::COLOR_YUV2BGR_YUYV, scratch);
     case PixelFormat::kNv12: {
       const cv::Mat y(h, w, CV_8UC1, data, step);
       const cv::Mat uv(h / 2, w / 2, CV_8UC2, static_cast<unsigned char*>(data) + step * static_cast<size_t>(h), step);

@@ -7,28 +7,20 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "frame_test_util.h"
 #include "image/colour_image.h"
 #include "image/gray_image.h"
 
 namespace {
 
-constexpr int kW = 38, kH = 26, kPad = 10;
+using ft::test::kH;
+using ft::test::kPad;
+using ft::test::kW;
 
-cv::Mat random_bgr() {
-  cv::Mat bgr(kH, kW, CV_8UC3);
-  cv::RNG rng(11);
-  rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
-  return bgr;
-}
+cv::Mat random_bgr() { return ft::test::random_bgr(11); }
 
 ft::Frame make_frame(const std::vector<unsigned char>& buf, int stride, ft::PixelFormat format) {
-  ft::Frame f;
-  f.data = buf.data();
-  f.width = kW;
-  f.height = kH;
-  f.stride = stride;
-  f.format = format;
-  return f;
+  return ft::test::make_frame(buf.data(), stride, format);
 }
 
 // Rows of `row_bytes` from `src` (packed) into `dst` at `stride`, from byte `at`.

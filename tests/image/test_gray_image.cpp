@@ -5,18 +5,17 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/error.h"
+#include "frame_test_util.h"
 #include "image/gray_image.h"
 
 namespace {
 
-constexpr int kW = 38, kH = 26, kPad = 10;
+using ft::test::kH;
+using ft::test::kPad;
+using ft::test::kW;
+using ft::test::make_frame;
 
-cv::Mat random_bgr() {
-  cv::Mat bgr(kH, kW, CV_8UC3);
-  cv::RNG rng(7);
-  rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
-  return bgr;
-}
+cv::Mat random_bgr() { return ft::test::random_bgr(7); }
 
 // Copies `packed` (rows of row_bytes) into a buffer with kPad bytes after each row.
 std::vector<unsigned char> with_padding(const cv::Mat& packed, int rows, int row_bytes, int& stride) {
@@ -24,16 +23,6 @@ std::vector<unsigned char> with_padding(const cv::Mat& packed, int rows, int row
   std::vector<unsigned char> buf(static_cast<size_t>(stride) * rows, 0xEE);
   for (int y = 0; y < rows; ++y) std::memcpy(&buf[static_cast<size_t>(y) * stride], packed.ptr(y), row_bytes);
   return buf;
-}
-
-ft::Frame make_frame(const void* data, int stride, ft::PixelFormat format) {
-  ft::Frame f;
-  f.data = data;
-  f.width = kW;
-  f.height = kH;
-  f.stride = stride;
-  f.format = format;
-  return f;
 }
 
 void expect_same(const cv::Mat& a, const cv::Mat& b) {
