@@ -38,9 +38,12 @@ constexpr const char* kUsage =
     "                           [--config KEY=V,...] [--pose-frame camera|ray]\n"
     "                           [--record-landmarks DIR | --replay-landmarks DIR]\n"
     "                           [--other-folds] [--level-pitch DEG [--level-fade none|cos2] [--level-gain K]]\n"
+    "                           [--gray]\n"
     "  DIR holds NAME.jpg and labels.csv (name,yaw_deg,pitch_deg,roll_deg,x0,y0,z0,...,z67).\n"
     "  Each image is shown to a fresh tracker as K frames at 30 fps (default 30: the kernel has\n"
-    "  converged well before); the last frame's pose counts. --gt-landmarks feeds the labelled\n"
+    "  converged well before); the last frame's pose counts. The frames are the photo in colour\n"
+    "  (BGR24, as a camera gives them: the landmark stage's CNN search reads colour); --gray pushes\n"
+    "  it as GRAY8 instead (the figures before the colour pass). --gt-landmarks feeds the labelled\n"
     "  points to the 3D kernel instead (NAME.pts, 1-based, or with --gt-source labels the\n"
     "  x,y of labels.csv). --convention: the labels' angles, aflw (default: AFLW2000-3D's,\n"
     "  R = Rx(-pitch) Ry(-yaw) Rz(-roll) with x right, y up, z to the camera: yaw and roll\n"
@@ -86,10 +89,12 @@ class PoseRunner {
         frames_(frames) {}
 
   // recorded (may be null) receives the landmark stage's output of every frame.
-  bool run_image(const cv::Mat& gray, ft_state& state, std::vector<ft::LandmarkResult>* recorded) {
+  // image: 8-bit gray or BGR.
+  bool run_image(const cv::Mat& image, ft_state& state, std::vector<ft::LandmarkResult>* recorded) {
     tracker_.reset();
+    const ft::PixelFormat format = image.channels() == 3 ? ft::PixelFormat::kBgr24 : ft::PixelFormat::kGray8;
     for (int k = 0; k < frames_; ++k) {
-      tracker_.push_frame(ft::frame_view(gray, ft::PixelFormat::kGray8, next_timestamp()));
+      tracker_.push_frame(ft::frame_view(image, format, next_timestamp()));
       if (recorded != nullptr) recorded->push_back(tracker_.last_landmark_result());
     }
     state = ft::public_state(tracker_.state());
@@ -252,7 +257,7 @@ int run_eval_pose(int argc, char** argv) {
                      {"--images", "--frames", "--plot", "--out", "--convention", "--geometry", "--gt-source", "--folds",
                       "--fold", "--focal", "--config", "--pose-frame", "--record-landmarks", "--replay-landmarks",
                       "--level-pitch", "--level-fade", "--level-gain"},
-                     {"--gt-landmarks", "--other-folds"});
+                     {"--gt-landmarks", "--other-folds", "--gray"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -293,6 +298,7 @@ int run_eval_pose(int argc, char** argv) {
     throw ft::cli::UsageError("--level-gain needs --level-pitch DEG");
   }
   const bool other_folds = args.has("--other-folds");
+  const bool push_gray = args.has("--gray");
   if (other_folds && folds == 0) throw ft::cli::UsageError("--other-folds needs --folds N --fold J");
   std::vector<FaceResult> results;
   std::ofstream csv;
@@ -306,17 +312,17 @@ int run_eval_pose(int argc, char** argv) {
     const ft::cli::PoseLabel& label = labels[index];
     if (ft::cli::in_fold(index, folds, fold) == other_folds || !ft::cli::within_protocol(label)) continue;
     const std::string image_path = (fs::path(dir) / (label.name + ".jpg")).string();
-    cv::Mat gray = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
-    if (gray.empty()) throw ft::Error(ft::Status::kIo, ft::format("%s: cannot read the image", image_path.c_str()));
+    const cv::Mat image = cv::imread(image_path, push_gray ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    if (image.empty()) throw ft::Error(ft::Status::kIo, ft::format("%s: cannot read the image", image_path.c_str()));
     ft_state state;
     FaceResult r;
     r.truth = label.angles_deg;
     if (!replay_dir.empty()) {
-      r.found = runner.replay(read_landmark_record((fs::path(replay_dir) / (label.name + ".lmk")).string()), gray.cols,
-                              gray.rows, state);
+      r.found = runner.replay(read_landmark_record((fs::path(replay_dir) / (label.name + ".lmk")).string()), image.cols,
+                              image.rows, state);
     } else if (!gt) {
       std::vector<ft::LandmarkResult> recorded;
-      r.found = runner.run_image(gray, state, record_dir.empty() ? nullptr : &recorded);
+      r.found = runner.run_image(image, state, record_dir.empty() ? nullptr : &recorded);
       if (!record_dir.empty()) write_landmark_record((fs::path(record_dir) / (label.name + ".lmk")).string(), recorded);
     } else {
       ft::Shape points;
@@ -326,11 +332,11 @@ int run_eval_pose(int argc, char** argv) {
         for (int i = 0; i < ft::kShapePoints; ++i)
           points[static_cast<size_t>(i)] = cv::Point2f(static_cast<float>(label.points(0, i)), static_cast<float>(label.points(1, i)));
       }
-      r.found = runner.run_landmarks(points, gray.cols, gray.rows, state);
+      r.found = runner.run_landmarks(points, image.cols, image.rows, state);
     }
     if (r.found) {
       Eigen::Matrix3d estimated = ft::cli::rotation_from_facetrack(state.rotation_deg);
-      if (pose_frame == "ray") estimated = relative_to_line_of_sight(estimated, state, gray.cols, gray.rows, focal);
+      if (pose_frame == "ray") estimated = relative_to_line_of_sight(estimated, state, image.cols, image.rows, focal);
       r.estimate = ft::cli::angles_from_rotation(estimated, convention);
       for (int a = 0; a < 3; ++a) r.error[a] = wrap_deg(r.estimate[a] - r.truth[a]);
       r.geodesic_deg = geodesic_deg(estimated, ft::cli::rotation_from_angles(r.truth, convention));
