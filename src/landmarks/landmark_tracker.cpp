@@ -18,13 +18,16 @@ constexpr int kFramesToForgetBox = 15;
 // The rolls of the frames that need a detection, in turn (see the class comment).
 constexpr float kTrackerRolls[] = {0.0f, kTiltedSearchRad, 0.0f, -kTiltedSearchRad};
 constexpr int kTrackerRollCount = static_cast<int>(std::size(kTrackerRolls));
-// The same cycle with a profile model: a profile search after each upright one.
+// The same cycle with a profile model: a profile search after each upright one;
+// with the CNN, the first on gray and the second on the frame's colour (one
+// network per frame; the still pipeline's detect_cnn_gray_then_colour in two frames).
 struct TrackerSearch {
   bool profile;
   float roll;
+  bool colour = false;
 };
 constexpr TrackerSearch kTrackerSearches[] = {{false, 0.0f}, {true, 0.0f}, {false, kTiltedSearchRad},
-                                              {false, 0.0f}, {true, 0.0f}, {false, -kTiltedSearchRad}};
+                                              {false, 0.0f}, {true, 0.0f, true}, {false, -kTiltedSearchRad}};
 constexpr int kTrackerSearchCount = static_cast<int>(std::size(kTrackerSearches));
 
 double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
@@ -393,8 +396,9 @@ std::optional<ViewedFit> LandmarkTracker::track_accepted(const cv::Mat& gray, co
 
 // Detection mode: one search of the cycle (upright, turned, tilted one way,
 // upright, turned, tilted the other way; the turned entries are the CNN
-// detector's, else the profile cascade's, and are left out without either
-// search), its boxes fitted in their views, then the view settled.
+// detector's, on gray and then on colour, else the profile cascade's, and are
+// left out without either search), its boxes fitted in their views, then the
+// view settled.
 std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
                                                           std::chrono::steady_clock::time_point since,
                                                           const ColourSource& colour) {
@@ -406,9 +410,11 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   if (mirror_when_tracking_) mode.mirror_stages = SdmRegressor::kAllStages;  // two views on every frame
   const cv::Rect* hint = last_box_ ? &*last_box_ : nullptr;
   DetectionSearch search;
-  if (profile && kTrackerSearches[entry].profile) {
-    search = cnn_ ? detect_cnn_gray_then_colour(*cnn_, regressors(), gray, colour, min_confidence_, mode)
-                  : detect_profile_and_fit(detector_, regressors(), gray, hint, min_confidence_, mode);
+  if (profile && kTrackerSearches[entry].profile && cnn_) {
+    const cv::Mat bgr = kTrackerSearches[entry].colour && colour ? colour() : cv::Mat();
+    search = detect_cnn_and_fit(*cnn_, regressors(), gray, min_confidence_, mode, bgr.empty() ? nullptr : &bgr);
+  } else if (profile && kTrackerSearches[entry].profile) {
+    search = detect_profile_and_fit(detector_, regressors(), gray, hint, min_confidence_, mode);
   } else {
     const float roll = profile ? kTrackerSearches[entry].roll : kTrackerRolls[entry];
     search = detect_and_fit(detector_, regressor_, gray, roll, hint, min_confidence_, mode);

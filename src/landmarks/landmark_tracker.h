@@ -21,7 +21,11 @@
 // view, the tracked face keeps the model of its view from frame to frame, and
 // hands over to the other model when its estimated yaw crosses the thresholds
 // of ViewSwitch (switch_view_if_turned). With the CNN detector the turned-head
-// search is the CNN's (detect_cnn_and_fit), with or without a profile model. LandmarkResult.visible marks the
+// search is the CNN's (detect_cnn_and_fit), with or without a profile model:
+// the first of its two entries runs it on gray, the second on the frame's
+// colour (gray again for a frame without colour), so that a frame runs at most
+// one network; the still commands run both in one search
+// (detect_cnn_gray_then_colour). LandmarkResult.visible marks the
 // points the turned head hides (visibility.h).
 // Requires: a loaded model and detector (constructed by the caller).
 // Promises: LandmarkResult.points are finite; when found is false they are
@@ -95,8 +99,8 @@ class LandmarkTracker {
                   const CnnDetectorOptions* cnn = nullptr);
 
   // colour (may be empty): gives the frame in BGR (an empty Mat when it has no
-  // colour); called only on a CNN search whose gray boxes are all refused, which
-  // then runs again on colour (bench/landmarks/turned_heads.txt, twentieth round).
+  // colour); called only by the colour entry of the search cycle
+  // (bench/landmarks/turned_heads.txt, twentieth round).
   using ColourSource = std::function<cv::Mat()>;
   LandmarkResult process(const cv::Mat& gray, LandmarkTiming* timing = nullptr, const ColourSource& colour = {});
   void reset();  // forget the face: the next frame detects anew

@@ -290,8 +290,9 @@ TEST(TurnedHeads, TheColourPassFindsATurnedFaceTheGrayCnnMisses) {
   EXPECT_LT(box_nme(found.fit.accepted->shape, s.truth), 0.05f);
 }
 
-// The tracker asks for colour only where the gray CNN search fails: given the
-// colour photo it finds the face within the search cycle, given nothing it does not.
+// The tracker asks for colour only on the colour entry of its search cycle (the
+// second CNN entry): given the colour photo it finds the face within the cycle,
+// given nothing it does not; once tracking, it never asks.
 TEST(TurnedHeads, TrackerFindsTheColourOnlyFaceWhenGivenColour) {
   auto frontal = model_file(ft::kDefaultLandmarkModel);
   auto profile = model_file(ft::kDefaultProfileModel);
@@ -312,7 +313,7 @@ TEST(TurnedHeads, TrackerFindsTheColourOnlyFaceWhenGivenColour) {
   ASSERT_TRUE(r.found);
   EXPECT_LT(box_nme(r.points, s.truth), 0.05f);
   EXPECT_GE(asked, 1);
-  EXPECT_LT(asked, k);  // only the CNN entries of the cycle ask
+  EXPECT_LT(asked, k);  // only the colour entries of the cycle ask
   const int asked_when_found = asked;
   r = with_colour.process(s.image, nullptr, colour);
   EXPECT_TRUE(r.found);

@@ -22,7 +22,7 @@ constexpr const char* kUsage =
     "                                [--mirror-stages K] [--tilted 0|1] [--profile 0|1] [--profile-model MODEL]\n"
     "                                [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
     "                                [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--cnn-roll DEG]\n"
-    "                                [--cnn-refine K] [--cnn-refine-confirm 0|1|2] [--cnn-colour 0|2]\n"
+    "                                [--cnn-refine K] [--cnn-refine-confirm 0|1|2] [--cnn-colour 0|1|2]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
     "  first, each placed by the model's detection lead, or with --model-lead 0 or none by the\n"
     "  cascade's first K stages, default 1, then the whole cascade from the mean shape aligned\n"
@@ -39,7 +39,8 @@ constexpr const char* kUsage =
     "  and with the profile model also the CNN search as the tracker runs it (the detector and its boxes'\n"
     "  fits; --cnn-roll, --cnn-refine, --cnn-refine-confirm as in `facetrack landmarks`), the frames whose\n"
     "  boxes are all refused apart; with the colour pass where the gray boxes are all refused, as the\n"
-    "  tracker (its 640x480 colour frame made before the timer starts; --cnn-colour 0: without).\n";
+    "  still commands (its 640x480 colour frame made before the timer starts; --cnn-colour 0: the gray\n"
+    "  search alone, the tracker's first CNN entry; 1: the colour search alone, its second).\n";
 
 using ft::cli::thread_cpu_ms;
 
@@ -212,10 +213,11 @@ int run_bench(int argc, char** argv) {
   std::unique_ptr<ft::SdmRegressor> profile_regressor;
   if (cnn && profile_model) profile_regressor = std::make_unique<ft::SdmRegressor>(profile_model);
   std::vector<double> search_ms, search_cpu, refused_ms, refused_cpu;
-  // --cnn-colour 2 (the tracker's): the search runs the CNN again on the colour frame where the gray
-  // boxes are all refused.
+  // --cnn-colour 2 (the still commands'): the search runs the CNN again on the colour frame where
+  // the gray boxes are all refused; 0 / 1: the gray / the colour search alone (the tracker's two
+  // CNN entries of the search cycle).
   const long cnn_colour = args.get_int("--cnn-colour", 2);
-  if (cnn_colour != 0 && cnn_colour != 2) throw ft::cli::UsageError("--cnn-colour must be 0 or 2");
+  if (cnn_colour < 0 || cnn_colour > 2) throw ft::cli::UsageError("--cnn-colour must be 0, 1 or 2");
   std::vector<double> errors, confidence;
   std::vector<double> fit_ms, fit_cpu, lead_ms, lead_cpu, mirror_ms, mirror_cpu, track_ms, track_cpu, detect_ms, detect_cpu;
   std::vector<double> all_errors;  // every detected face's largest-box fit, rejected or not
@@ -243,11 +245,13 @@ int run_bench(int argc, char** argv) {
     if (profile_regressor) {
       // The colour frame is made before the timer starts (the tracker converts a frame in
       // memory, a fraction of a millisecond; decoding the file again would dwarf that).
-      const cv::Mat vga_colour = cnn_colour == 2 ? vga_frame(cv::imread(face.image_path, cv::IMREAD_COLOR)) : cv::Mat();
+      const cv::Mat vga_colour = cnn_colour != 0 ? vga_frame(cv::imread(face.image_path, cv::IMREAD_COLOR)) : cv::Mat();
       const auto colour = [&vga_colour]() { return vga_colour; };
+      const ft::ViewRegressors views{&regressor, profile_regressor.get()};
       Timer t_search;
-      const ft::DetectionSearch search = ft::detect_cnn_gray_then_colour(
-          *cnn, ft::ViewRegressors{&regressor, profile_regressor.get()}, vga, colour, min_confidence, mode);
+      const ft::DetectionSearch search =
+          cnn_colour == 1 ? ft::detect_cnn_and_fit(*cnn, views, vga, min_confidence, mode, &vga_colour)
+                          : ft::detect_cnn_gray_then_colour(*cnn, views, vga, colour, min_confidence, mode);
       if (search.fit.accepted || search.boxes.empty()) t_search.stop_into(search_ms, search_cpu);
       else t_search.stop_into(refused_ms, refused_cpu);
     }
