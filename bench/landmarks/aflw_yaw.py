@@ -2,7 +2,7 @@
 """Found share and NME by |yaw| bin on AFLW2000-3D faces (the shared dev half).
 
 usage: bench/landmarks/aflw_yaw.py PRED_DIR [PRED_DIR ...] [--data DIR] [--folds K --fold J]
-                                    [--match D]
+                                    [--match D] [--regions]
 
 PRED_DIR holds NAME.pts predictions (300-W format, 1-based), e.g. written by
 `facetrack landmarks --out PRED_DIR ../shared/data/aflw2000/dev`; a face without a
@@ -22,6 +22,9 @@ of NAME.pts and NAME.faceK.pts (`facetrack landmarks --faces N`), the fit whose
 points' box centre is nearest the labelled points' box centre is the face's,
 if it is within D x sqrt(w*h) of that box; else the face is a miss. Without
 it, NAME.pts is the face's fit whatever person it is on (the tracker's face).
+
+--regions adds, per bin, the NME of the jaw (points 1-17), brows, nose, eyes
+and mouth separately (each region's mean point error over the same sqrt(w*h)).
 """
 import argparse
 import csv
@@ -32,6 +35,8 @@ from pathlib import Path
 import numpy as np
 
 BINS = [(0.0, 30.0), (30.0, 60.0), (60.0, 99.0)]
+REGIONS = {"jaw": range(0, 17), "brows": range(17, 27), "nose": range(27, 36), "eyes": range(36, 48),
+           "mouth": range(48, 68)}
 
 
 def read_pts(path):
@@ -87,6 +92,11 @@ def readable_fits(pred_dir, name, all_faces):
 
 def errors(pred_dir, data, names, match=None):
     """NME of each face (None: a miss); with `match`, of the fit matched to the labelled face."""
+    return {n: (None if e is None else float(e.mean())) for n, e in point_errors(pred_dir, data, names, match).items()}
+
+
+def point_errors(pred_dir, data, names, match=None):
+    """Each face's 68 point errors over sqrt(w*h) (None: a miss), the fit chosen as errors() does."""
     out = {}
     for n in names:
         gt = read_pts(data / f"{n}.pts")
@@ -96,8 +106,18 @@ def errors(pred_dir, data, names, match=None):
         if match is not None:
             off = [np.linalg.norm(box_centre(f) - box_centre(gt)) / scale for f in fits]
             fits = [fits[int(np.argmin(off))]] if off and min(off) < match else []
-        out[n] = float(np.linalg.norm(fits[0] - gt, axis=1).mean() / scale) if fits else None
+        out[n] = np.linalg.norm(fits[0] - gt, axis=1) / scale if fits else None
     return out
+
+
+def region_table(point_err, yaw):
+    print("| |yaw| | " + " | ".join(REGIONS) + " |")
+    print("|---|" + "---|" * len(REGIONS))
+    for lo, hi in BINS:
+        found = [e for n, e in point_err.items()
+                 if e is not None and (lo <= yaw[n] < hi or (hi == BINS[-1][1] and yaw[n] == hi))]
+        cells = [f"{100.0 * np.mean([e[list(r)].mean() for e in found]):.2f}%" if found else "nan" for r in REGIONS.values()]
+        print(f"| {lo:.0f}-{hi:.0f} | " + " | ".join(cells) + " |")
 
 
 def table(label, err, yaw):
@@ -125,6 +145,7 @@ def main():
     ap.add_argument("--fold", type=int, default=0)
     ap.add_argument("--match", type=float, default=None,
                     help="score the fit matched to the labelled face (centre within D x its size)")
+    ap.add_argument("--regions", action="store_true", help="also the NME of each face region by bin")
     args = ap.parse_args()
     data = Path(args.data)
     if not (data / "labels.csv").exists():
@@ -136,6 +157,8 @@ def main():
         err = errors(Path(p), data, names, args.match)
         all_err.append(err)
         table(f"{p} (fold {args.fold} of {args.folds})" if args.folds > 1 else p, err, yaw)
+        if args.regions:
+            region_table(point_errors(Path(p), data, names, args.match), yaw)
     if len(all_err) > 1:
         a, b = all_err[0], all_err[-1]
         for lo, hi in BINS:
