@@ -2,7 +2,7 @@
 """Found share and NME by |yaw| bin on AFLW2000-3D faces (the shared dev half).
 
 usage: bench/landmarks/aflw_yaw.py PRED_DIR [PRED_DIR ...] [--data DIR] [--folds K --fold J]
-                                    [--match D] [--regions]
+                                    [--match D] [--regions] [--views CSV,... --sweep T,...]
 
 PRED_DIR holds NAME.pts predictions (300-W format, 1-based), e.g. written by
 `facetrack landmarks --out PRED_DIR ../shared/data/aflw2000/dev`; a face without a
@@ -25,6 +25,11 @@ it, NAME.pts is the face's fit whatever person it is on (the tracker's face).
 
 --regions adds, per bin, the NME of the jaw (points 1-17), brows, nose, eyes
 and mouth separately (each region's mean point error over the same sqrt(w*h)).
+
+--views (the CSVs `facetrack landmarks --views` wrote for the faces of PRED_DIR,
+comma-separated) with --sweep T1,T2,...: per bin, the found share and NME if a
+fit counted only at confidence >= T (what a stricter confidence test would
+give; the first face of each photo, NAME.pts).
 """
 import argparse
 import csv
@@ -110,6 +115,28 @@ def point_errors(pred_dir, data, names, match=None):
     return out
 
 
+def read_confidences(view_files):
+    conf = {}
+    for path in view_files.split(","):
+        with open(path) as f:
+            for row in csv.DictReader(f):
+                conf[row["name"]] = float(row["confidence"])
+    return conf
+
+
+def sweep_table(err, yaw, conf, thresholds):
+    print("| confidence >= | " + " | ".join(f"{lo:.0f}-{hi:.0f} found, NME" for lo, hi in BINS) + " |")
+    print("|---|" + "---|" * len(BINS))
+    for t in thresholds:
+        cells = []
+        for lo, hi in BINS:
+            names = [n for n in err if lo <= yaw[n] < hi or (hi == BINS[-1][1] and yaw[n] == hi)]
+            kept = [err[n] for n in names if err[n] is not None and conf.get(n, -1.0) >= t]
+            mean = 100.0 * np.mean(kept) if kept else float("nan")
+            cells.append(f"{100.0 * len(kept) / max(1, len(names)):.1f}%, {mean:.2f}%")
+        print(f"| {t:g} | " + " | ".join(cells) + " |")
+
+
 def region_table(point_err, yaw):
     print("| |yaw| | " + " | ".join(REGIONS) + " |")
     print("|---|" + "---|" * len(REGIONS))
@@ -146,7 +173,11 @@ def main():
     ap.add_argument("--match", type=float, default=None,
                     help="score the fit matched to the labelled face (centre within D x its size)")
     ap.add_argument("--regions", action="store_true", help="also the NME of each face region by bin")
+    ap.add_argument("--views", help="landmarks --views CSVs of the predictions, comma-separated (with --sweep)")
+    ap.add_argument("--sweep", help="confidence thresholds, comma-separated: found and NME at each")
     args = ap.parse_args()
+    if bool(args.views) != bool(args.sweep):
+        sys.exit("--views and --sweep go together")
     data = Path(args.data)
     if not (data / "labels.csv").exists():
         sys.exit(f"{data}: no labels.csv (AFLW2000 dev folder expected)")
@@ -159,6 +190,8 @@ def main():
         table(f"{p} (fold {args.fold} of {args.folds})" if args.folds > 1 else p, err, yaw)
         if args.regions:
             region_table(point_errors(Path(p), data, names, args.match), yaw)
+        if args.sweep:
+            sweep_table(err, yaw, read_confidences(args.views), [float(t) for t in args.sweep.split(",")])
     if len(all_err) > 1:
         a, b = all_err[0], all_err[-1]
         for lo, hi in BINS:
