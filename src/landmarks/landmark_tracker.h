@@ -260,7 +260,8 @@ DetectionSearch detect_profile_and_fit(FaceDetector& detector, const ViewRegress
 DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
                                    float min_confidence, const BoxFitMode& mode, const cv::Mat* colour = nullptr);
 
-// The CNN search of the tracker and of the still commands: detect_cnn_and_fit
+// The CNN search of the still commands (the tracker runs the two halves on
+// different frames of its search cycle): detect_cnn_and_fit
 // on gray, and when none of its boxes gives an accepted fit, again on the
 // frame's colour, if `colour` (may be empty) gives a BGR image (an empty Mat:
 // no colour). The network was trained on colour photos and finds more turned

@@ -133,7 +133,7 @@ void Tracker::push_frame(const Frame& frame) {
   validate_frame(frame);
   int64_t timestamp = resolve_timestamp(frame.timestamp_us);
   cv::Mat gray = to_gray(frame, gray_scratch_);
-  // Only a CNN search whose gray boxes are all refused asks for colour.
+  // Only the colour entry of the landmark stage's search cycle asks for colour.
   const LandmarkTracker::ColourSource colour = [&]() { return to_bgr(frame, colour_scratch_); };
   process_gray(gray, timestamp, frame.timestamp_us == 0, ms_since(start), colour);
 }

@@ -105,8 +105,6 @@ TEST(TrackerKernel, PushFrameFitsTheModelToTheLandmarkStagesPoints) {
 
 }  // namespace
 
-// A frame stamped with its arrival time (timestamp_us = 0) followed by one with a
-// small explicit timestamp: refused, and the message says why the earlier one is large.
 // ft_push_frame hands the landmark stage the frame's colour (image/colour_image.h):
 // this face turned about 63 degrees (tests/data/aflw_image01846) is found within the
 // search cycle in BGR24 frames, and not in the same photo as GRAY8 frames.
@@ -127,6 +125,8 @@ TEST(TrackerKernel, ATurnedFaceIsFoundInColourFramesNotInTheirGray) {
   EXPECT_FALSE(found_in_gray);
 }
 
+// A frame stamped with its arrival time (timestamp_us = 0) followed by one with a
+// small explicit timestamp: refused, and the message says why the earlier one is large.
 TEST(TrackerKernel, ATimestampBeforeAnArrivalStampedFrameSaysSo) {
   cv::Mat img = cv::imread(kFace + ".jpg", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(img.empty()) << kFace;

@@ -156,8 +156,6 @@ TEST(TurnedHeads, ProfileFaceIsFoundTrackedAndFoundAgainOnTheOtherSide) {
   }
 }
 
-// The CNN search: a CNN box is fitted by the frontal model first, and
-// a face the frontal model accepts stays frontal.
 // The CNN search (detect_cnn_and_fit) with the bundled models.
 struct BundledCnnSearch {
   ft::SdmRegressor frontal{model_file(ft::kDefaultLandmarkModel)};
@@ -168,6 +166,8 @@ struct BundledCnnSearch {
   }
 };
 
+// The CNN search: a CNN box is fitted by the frontal model first, and
+// a face the frontal model accepts stays frontal.
 TEST(TurnedHeads, CnnSearchFitsAFrontalFaceInTheFrontalView) {
   BundledCnnSearch search;
   const Still s = still(kFrontal);

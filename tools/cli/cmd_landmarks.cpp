@@ -1,6 +1,7 @@
 // `facetrack landmarks`: detector + SDM regressor on images, one 300-W .pts per face.
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 #include <opencv2/imgcodecs.hpp>
@@ -249,7 +250,9 @@ int run_landmarks(int argc, char** argv) {
   // fitted to its boxes (bench/landmarks/turned_heads.txt, fourth round).
   const bool cnn_fitted = profile_model && ft::is_cnn_detector_name(profile_model->detector_cascade);
   std::unique_ptr<ft::CnnFaceDetector> cnn = ft::cli::cnn_detector_from_args(args, cnn_fitted);
-  ft::cli::TurnedSearch turned{cnn.get(), args.get_int("--haar-profile", 1) != 0};
+  ft::cli::TurnedSearch turned;
+  turned.cnn = cnn.get();
+  turned.haar_profile = args.get_int("--haar-profile", 1) != 0;
   const long cnn_colour = args.get_int("--cnn-colour", 2);
   if (cnn_colour < 0 || cnn_colour > 2) throw ft::cli::UsageError("--cnn-colour must be 0, 1 or 2");
   turned.colour_after_gray = cnn_colour == 2;
@@ -268,9 +271,14 @@ int run_landmarks(int argc, char** argv) {
   int written = 0, failed = 0;
   for (const auto& path : images) {
     cv::Mat gray = cv::imread(path, cv::IMREAD_GRAYSCALE);
-    // The colour image is read apart so the gray one stays what it was without it.
-    const cv::Mat colour = cnn_colour != 0 ? cv::imread(path, cv::IMREAD_COLOR) : cv::Mat();
-    turned.colour = colour.empty() ? nullptr : &colour;
+    // The colour image is read apart (so the gray one stays what it was without it),
+    // once, and only if a CNN search asks for it.
+    std::optional<cv::Mat> colour;
+    const auto colour_image = [&colour, &path]() {
+      if (!colour) colour = cv::imread(path, cv::IMREAD_COLOR);
+      return *colour;
+    };
+    turned.colour = cnn_colour != 0 ? std::function<cv::Mat()>(colour_image) : std::function<cv::Mat()>();
     if (gray.empty()) {
       std::fprintf(stderr, "%s: unreadable image, skipped\n", path.c_str());
       ++failed;
@@ -313,9 +321,12 @@ int run_landmarks(int argc, char** argv) {
     ++written;
     std::vector<ft::Shape> found_faces{fit.shape};
     while (!from_pts && static_cast<int>(found_faces.size()) < faces) {
-      const cv::Mat colour_filled = colour.empty() ? cv::Mat() : with_faces_filled(colour, found_faces);
       ft::cli::TurnedSearch turned_filled = turned;
-      turned_filled.colour = colour.empty() ? nullptr : &colour_filled;
+      if (turned.colour)
+        turned_filled.colour = [&turned, &found_faces]() {
+          const cv::Mat bgr = turned.colour();
+          return bgr.empty() ? bgr : with_faces_filled(bgr, found_faces);
+        };
       const ft::cli::StillDetection next =
           ft::cli::detect_still(detector, regressor, with_faces_filled(gray, found_faces), tilted, min_confidence,
                                 mode, profile ? &*profile : nullptr, rule, turned_filled);

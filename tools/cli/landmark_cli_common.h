@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -138,8 +139,10 @@ struct StillDetection {
 struct TurnedSearch {
   CnnFaceDetector* cnn = nullptr;
   bool haar_profile = true;
-  const cv::Mat* colour = nullptr;  // the image in BGR for the CNN (--cnn-colour 1|2); null: gray
-  bool colour_after_gray = false;   // --cnn-colour 2: the CNN on gray first, on colour if that finds none
+  // The image in BGR for the CNN (--cnn-colour 1|2), asked for only when the CNN
+  // search needs it; empty (or giving an empty Mat): gray.
+  std::function<cv::Mat()> colour;
+  bool colour_after_gray = false;  // --cnn-colour 2: the CNN on gray first, on colour if that finds none
 };
 
 inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, bool tilted,
@@ -161,11 +164,10 @@ inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regress
   bool found = take(detect_and_fit(detector, regressor, gray, kSearchRolls[0], nullptr, min_confidence, mode));
   if (!found && turned.cnn != nullptr) {
     if (turned.colour_after_gray) {
-      const cv::Mat* colour = turned.colour;
-      const auto colour_image = [colour]() { return colour != nullptr ? *colour : cv::Mat(); };
-      found = take(detect_cnn_gray_then_colour(*turned.cnn, regressors, gray, colour_image, min_confidence, mode));
+      found = take(detect_cnn_gray_then_colour(*turned.cnn, regressors, gray, turned.colour, min_confidence, mode));
     } else {
-      found = take(detect_cnn_and_fit(*turned.cnn, regressors, gray, min_confidence, mode, turned.colour));
+      const cv::Mat bgr = turned.colour ? turned.colour() : cv::Mat();
+      found = take(detect_cnn_and_fit(*turned.cnn, regressors, gray, min_confidence, mode, bgr.empty() ? nullptr : &bgr));
     }
   }
   if (!found && profile != nullptr && turned.haar_profile)
