@@ -95,13 +95,14 @@ def readable_fits(pred_dir, name, all_faces):
     return fits
 
 
-def errors(pred_dir, data, names, match=None):
-    """NME of each face (None: a miss); with `match`, of the fit matched to the labelled face."""
-    return {n: (None if e is None else float(e.mean())) for n, e in point_errors(pred_dir, data, names, match).items()}
+def face_means(point_err):
+    """Each face's NME from its point errors (None: a miss)."""
+    return {n: (None if e is None else float(e.mean())) for n, e in point_err.items()}
 
 
 def point_errors(pred_dir, data, names, match=None):
-    """Each face's 68 point errors over sqrt(w*h) (None: a miss), the fit chosen as errors() does."""
+    """Each face's 68 point errors over sqrt(w*h) (None: a miss); with `match`, of the fit matched to
+    the labelled face."""
     out = {}
     for n in names:
         gt = read_pts(data / f"{n}.pts")
@@ -185,11 +186,12 @@ def main():
     names = [n for n in fold_names(data, args.folds, args.fold) if n in yaw]
     all_err = []
     for p in args.pred:
-        err = errors(Path(p), data, names, args.match)
+        point_err = point_errors(Path(p), data, names, args.match)
+        err = face_means(point_err)
         all_err.append(err)
         table(f"{p} (fold {args.fold} of {args.folds})" if args.folds > 1 else p, err, yaw)
         if args.regions:
-            region_table(point_errors(Path(p), data, names, args.match), yaw)
+            region_table(point_err, yaw)
         if args.sweep:
             sweep_table(err, yaw, read_confidences(args.views), [float(t) for t in args.sweep.split(",")])
     if len(all_err) > 1:
