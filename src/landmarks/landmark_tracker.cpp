@@ -255,20 +255,26 @@ FitResult fit_box_in_view(const ViewRegressors& regressors, FaceView view, const
 // (if it is refused) the two profile sides' by the side rule.
 DetectionFit fit_cnn_box_at_roll(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
                                  float min_confidence, const BoxFitMode& mode, float roll_rad, DetectionFit tally) {
-  const float confirm_at = mode.cnn_refine_confirm == RefineConfirm::kAtMinConfidence ? min_confidence
-                           : mode.cnn_refine_confirm == RefineConfirm::kAtKeepShare    ? kKeepConfidenceShare * min_confidence
-                                                                                         : -1.0f;
+  const float frontal_bar = mode.cnn_frontal_confidence.value_or(min_confidence);
+  const float profile_bar = mode.cnn_profile_confidence.value_or(min_confidence);
+  // A pass-brought fit is confirmed at its own view's bar, or at what tracking
+  // mode keeps on the next frame (that share of min_confidence, not of the bar).
+  auto confirm_at = [&](float bar) {
+    return mode.cnn_refine_confirm == RefineConfirm::kAtMinConfidence ? bar
+           : mode.cnn_refine_confirm == RefineConfirm::kAtKeepShare    ? kKeepConfidenceShare * min_confidence
+                                                                         : -1.0f;
+  };
   auto fit_side = [&](FaceView view) {
     return refined_until_accepted(regressors, view, gray,
-                                  fit_box_in_view(regressors, view, gray, points_box, mode, roll_rad), min_confidence,
-                                  mode.cnn_refine_passes, confirm_at);
+                                  fit_box_in_view(regressors, view, gray, points_box, mode, roll_rad), profile_bar,
+                                  mode.cnn_refine_passes, confirm_at(profile_bar));
   };
   FitResult frontal = fit_box_in_view(regressors, FaceView::kFrontal, gray, points_box, mode, roll_rad);
   if (mode.cnn_refine_frontal)
-    frontal = refined_until_accepted(regressors, FaceView::kFrontal, gray, frontal, min_confidence,
-                                     mode.cnn_refine_passes, confirm_at);
+    frontal = refined_until_accepted(regressors, FaceView::kFrontal, gray, frontal, frontal_bar,
+                                     mode.cnn_refine_passes, confirm_at(frontal_bar));
   if (!tally.first) tally.first = frontal;
-  if (accepted(frontal, min_confidence)) {
+  if (accepted(frontal, frontal_bar)) {
     tally.accepted = frontal;
     tally.view = FaceView::kFrontal;
     return tally;
@@ -276,7 +282,7 @@ DetectionFit fit_cnn_box_at_roll(const ViewRegressors& regressors, const cv::Mat
   if (regressors.profile == nullptr) return tally;
   const FitResult left = fit_side(FaceView::kNoseLeft);
   const FitResult right = fit_side(FaceView::kNoseRight);
-  const std::optional<ViewedFit> best = better_profile_side(left, right, min_confidence, mode.cnn_side_margin);
+  const std::optional<ViewedFit> best = better_profile_side(left, right, profile_bar, mode.cnn_side_margin);
   if (best) {
     tally.accepted = best->fit;
     tally.view = best->view;

@@ -215,6 +215,12 @@ struct BoxFitMode {
   // Both rolled starts are fitted and the more confident accepted fit wins
   // (instead of the first accepted one, +cnn_roll_rad first).
   bool cnn_roll_best = false;
+  // detect_cnn_and_fit: the confidence a fit of a CNN box needs in the frontal
+  // view and in the profile views (none: the search's min_confidence). A CNN box
+  // is a face test of its own, so its fits may be held to a lower bar than the
+  // cascade's (bench/landmarks/turned_heads.txt, twenty-second round).
+  std::optional<float> cnn_frontal_confidence;
+  std::optional<float> cnn_profile_confidence;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;

@@ -115,6 +115,13 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   if (!(roll_deg >= 0.0 && roll_deg <= 90.0)) throw UsageError("--cnn-roll must be in 0..90 degrees");
   mode.cnn_roll_rad = static_cast<float>(roll_deg * M_PI / 180.0);
   mode.cnn_roll_best = args.get_int("--cnn-roll-best", mode.cnn_roll_best ? 1 : 0) != 0;
+  for (auto [flag, bar] : {std::pair{"--cnn-frontal-confidence", &mode.cnn_frontal_confidence},
+                           std::pair{"--cnn-profile-confidence", &mode.cnn_profile_confidence}}) {
+    if (!args.has(flag)) continue;
+    const double c = args.get_double(flag, 0.0);
+    if (!(c > 0.0 && c <= 1.0)) throw UsageError(std::string(flag) + " must be in (0, 1]");
+    *bar = static_cast<float>(c);
+  }
   return mode;
 }
 
