@@ -310,6 +310,21 @@ DetectionFit fit_cnn_box(const ViewRegressors& regressors, const cv::Mat& gray, 
   return best ? *best : tally;
 }
 
+// The largest CNN box's moved and scaled copies (BoxFitMode::cnn_shift_starts,
+// cnn_scale_starts), in the order they are fitted.
+std::vector<cv::Rect2f> moved_starts(const cv::Rect2f& box, const BoxFitMode& mode) {
+  std::vector<cv::Rect2f> out;
+  if (mode.cnn_shift_starts > 0.0f)
+    for (const float side : {1.0f, -1.0f}) out.emplace_back(box.x + side * mode.cnn_shift_starts * box.width, box.y,
+                                                            box.width, box.height);
+  if (mode.cnn_scale_starts > 0.0f)
+    for (const float k : {1.0f - mode.cnn_scale_starts, 1.0f + mode.cnn_scale_starts}) {
+      const cv::Point2f c(box.x + 0.5f * box.width, box.y + 0.5f * box.height);
+      out.emplace_back(c.x - 0.5f * k * box.width, c.y - 0.5f * k * box.height, k * box.width, k * box.height);
+    }
+  return out;
+}
+
 }  // namespace
 
 DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
@@ -324,6 +339,15 @@ DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegresso
     if (out.fit.accepted) {
       out.fit.accepted_box = static_cast<int>(i);
       out.boxes[i].view = out.fit.view;
+      return out;
+    }
+  }
+  if (out.boxes.empty()) return out;
+  for (const cv::Rect2f& moved : moved_starts(out.boxes[0].box, mode)) {
+    out.fit = fit_cnn_box_at_roll(regressors, gray, moved, min_confidence, mode, 0.0f, out.fit);
+    if (out.fit.accepted) {
+      out.fit.accepted_box = 0;
+      out.boxes[0].view = out.fit.view;
       break;
     }
   }

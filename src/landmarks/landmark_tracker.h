@@ -221,6 +221,14 @@ struct BoxFitMode {
   // cascade's (bench/landmarks/turned_heads.txt, twenty-second round).
   std::optional<float> cnn_frontal_confidence;
   std::optional<float> cnn_profile_confidence;
+  // detect_cnn_and_fit: when no box gives an accepted fit, the largest box is
+  // fitted again (upright, every view) with its start moved sideways by
+  // +-cnn_shift_starts of its width, then (cnn_scale_starts) with the box scaled
+  // by 1 -+ cnn_scale_starts about its centre; the first accepted fit wins; 0: not.
+  // A turned face's CNN box sits off the face by a share of its width that the
+  // box mapping cannot know (twenty-third round).
+  float cnn_shift_starts = 0.0f;
+  float cnn_scale_starts = 0.0f;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;

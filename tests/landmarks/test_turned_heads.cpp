@@ -271,6 +271,32 @@ TEST(TurnedHeads, TheCnnBoxOfATiltedFaceIsFittedFromARolledStart) {
   EXPECT_LT(box_nme(with.fit.accepted->shape, s.truth), 0.05f);
 }
 
+// The bars a CNN box's fits must clear, by view (BoxFitMode::cnn_frontal_confidence,
+// cnn_profile_confidence): at the found fit's own confidence the same fit is
+// accepted in the same view; at 1 (no fit's confidence reaches it) no fit of
+// that view is, while the other view's bar stays min_confidence.
+TEST(TurnedHeads, ACnnBoxFitMustClearItsViewsBar) {
+  BundledCnnSearch search;
+  for (const std::string& name : {kFrontal, kProfile}) {
+    SCOPED_TRACE(name);
+    const ft::DetectionSearch found = search.run(still(name).image);
+    ASSERT_TRUE(found.fit.accepted.has_value());
+    const bool frontal = found.fit.view == ft::FaceView::kFrontal;
+    EXPECT_EQ(frontal, name == kFrontal);
+    auto with_bar = [&](float bar) {
+      ft::BoxFitMode mode;
+      (frontal ? mode.cnn_frontal_confidence : mode.cnn_profile_confidence) = bar;
+      return search.run(still(name).image, mode);
+    };
+    const ft::DetectionSearch at = with_bar(found.fit.accepted->confidence);
+    ASSERT_TRUE(at.fit.accepted.has_value());
+    EXPECT_EQ(at.fit.view, found.fit.view);
+    EXPECT_EQ(at.fit.accepted->shape, found.fit.accepted->shape);
+    const ft::DetectionSearch above = with_bar(1.0f);
+    if (above.fit.accepted) EXPECT_NE(above.fit.view == ft::FaceView::kFrontal, frontal);
+  }
+}
+
 // The colour pass (detect_cnn_gray_then_colour): on the gray photo none of the
 // CNN's boxes of this turned face gives an accepted fit; without colour the
 // search stays empty, with the colour photo the face is fitted in a profile view.

@@ -122,6 +122,11 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
     if (!(c > 0.0 && c <= 1.0)) throw UsageError(std::string(flag) + " must be in (0, 1]");
     *bar = static_cast<float>(c);
   }
+  for (auto [flag, share] : {std::pair{"--cnn-shift-starts", &mode.cnn_shift_starts},
+                             std::pair{"--cnn-scale-starts", &mode.cnn_scale_starts}}) {
+    *share = static_cast<float>(args.get_double(flag, *share));
+    if (!(*share >= 0.0f && *share <= 0.5f)) throw UsageError(std::string(flag) + " must be in 0..0.5");
+  }
   return mode;
 }
 
