@@ -116,7 +116,15 @@ struct KernelConfig {
   // inter-ocular distance (outer eye corners). The tracker sets it from the
   // landmark model's measured residuals; the default is a uniform placeholder
   // for landmarks of unknown origin (pushed by the caller).
-  std::array<double, kLandmarkCount> landmark_sigma_iod = uniform_sigma(0.02);
+  std::array<double, kLandmarkCount> landmark_sigma_iod = uniform_sigma(kUnknownOriginSigmaIod);
+  // The noise assumed for landmarks of unknown origin (unknown_origin_sigma_iod(),
+  // what ft_push_landmarks' points get): the uniform 0.02 IOD times these on the
+  // jaw's sides (iBUG 0-5, 11-16), the chin (6-10) and the brows (17-26), where
+  // 68-point conventions and annotators differ most (bench/kernel/pose_cv.txt,
+  // eleventh and twelfth rounds).
+  double unknown_origin_jaw_scale = 1.0;
+  double unknown_origin_chin_scale = 1.0;
+  double unknown_origin_brow_scale = 1.0;
   double fixed_sigma_px = 0;     // > 0: use this noise (pixels) for every landmark instead
   double min_sigma_px = 0.3;     // floor, so sub-pixel claims never make the filter rigid
   // Jaw contour points (iBUG 0-16) slide along the jaw line as the head turns,
@@ -216,6 +224,15 @@ struct KernelConfig {
     a.fill(v);
     return a;
   }
+
+  std::array<double, kLandmarkCount> unknown_origin_sigma_iod() const {
+    std::array<double, kLandmarkCount> a = uniform_sigma(kUnknownOriginSigmaIod);
+    for (int i = 0; i <= 16; ++i)
+      a[static_cast<size_t>(i)] *= i >= 6 && i <= 10 ? unknown_origin_chin_scale : unknown_origin_jaw_scale;
+    for (int i = 17; i <= 26; ++i) a[static_cast<size_t>(i)] *= unknown_origin_brow_scale;
+    return a;
+  }
+  static constexpr double kUnknownOriginSigmaIod = 0.02;
 };
 
 struct KernelResult {

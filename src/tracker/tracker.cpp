@@ -210,7 +210,7 @@ void Tracker::push_landmarks(const PushedLandmarks& landmarks) {
   input.arrival_time = landmarks.timestamp_us == 0;
   image_size_ = {landmarks.image_width, landmarks.image_height};
   TrackerStats frame_stats;
-  kernel_->set_landmark_sigma_iod(KernelConfig().landmark_sigma_iod);  // unknown origin: the default
+  kernel_->set_landmark_sigma_iod(kernel_->config().unknown_origin_sigma_iod());
   kernel_->set_eye_closure_source(1.0, 1.0);  // lids of unknown origin: taken to meet when shut
   kernel_->set_level_pitch_deg(0.0);          // and their level: the model face's own
   KernelResult result = run_kernel(input, frame_stats);

@@ -297,7 +297,8 @@ void faces_report(const ft::FaceBasis& basis, const std::string& dir, const std:
     if (img.empty()) continue;
     ft::KernelConfig config = base;
     // Annotations are landmarks of unknown origin: the noise ft_push_landmarks
-    // assumes for them (0.02 IOD per landmark), unless --sigma-px fixes it.
+    // assumes for them, unless --sigma-px fixes it.
+    config.landmark_sigma_iod = config.unknown_origin_sigma_iod();
     config.fixed_sigma_px = sigma_px;
     config.registration_frames = 30;
     ft::FaceKernel kernel(basis, config);
