@@ -121,10 +121,12 @@ struct KernelConfig {
   // what ft_push_landmarks' points get): the uniform 0.02 IOD times these on the
   // jaw's sides (iBUG 0-5, 11-16), the chin (6-10) and the brows (17-26), where
   // 68-point conventions and annotators differ most (bench/kernel/pose_cv.txt,
-  // eleventh and twelfth rounds).
+  // eleventh to thirteenth rounds: the brows at 2, chosen on held-out folds of
+  // labelled real faces; a looser jaw helps those too but costs the metric
+  // mouth height on 300-W's annotations, whose jaw is a silhouette).
   double unknown_origin_jaw_scale = 1.0;
   double unknown_origin_chin_scale = 1.0;
-  double unknown_origin_brow_scale = 1.0;
+  double unknown_origin_brow_scale = 2.0;
   double fixed_sigma_px = 0;     // > 0: use this noise (pixels) for every landmark instead
   double min_sigma_px = 0.3;     // floor, so sub-pixel claims never make the filter rigid
   // Jaw contour points (iBUG 0-16) slide along the jaw line as the head turns,
