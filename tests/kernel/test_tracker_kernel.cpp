@@ -71,9 +71,14 @@ TEST(TrackerKernel, PushFrameFitsTheModelToTheLandmarkStagesPoints) {
   const double yaw_rad = s.rotation_deg[0] * M_PI / 180.0;
   const float level_deg = static_cast<float>(kLandmarkModelLevelPitchDeg * std::cos(yaw_rad) * std::cos(yaw_rad));
   const float fitted[3] = {s.rotation_deg[0], s.rotation_deg[1] + level_deg, s.rotation_deg[2]};
+  // Neither fit is a label: the bound is how far two estimates of one unlabelled
+  // face may part. Pitch gets 8 degrees, since the pushed points' brows weigh less
+  // (KernelConfig::unknown_origin_brow_scale, bench/kernel/pose_cv.txt thirteenth
+  // round), which moves this face's pushed pitch by +2.4 (the two read 5.1 apart before, 7.5 since).
+  constexpr double kBoundDeg[3] = {6.0, 8.0, 6.0};
   for (int k = 0; k < 3; ++k) {
     EXPECT_TRUE(std::isfinite(s.rotation_deg[k]));
-    EXPECT_NEAR(fitted[k], truth.rotation_deg[k], 6.0) << "axis " << k;
+    EXPECT_NEAR(fitted[k], truth.rotation_deg[k], kBoundDeg[k]) << "axis " << k;
     EXPECT_GT(s.rotation_std_deg[k], 0.0f) << k;
   }
   EXPECT_NEAR(s.translation_mm[2], truth.translation_mm[2], 0.15f * truth.translation_mm[2]);
