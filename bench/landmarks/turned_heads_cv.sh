@@ -31,6 +31,7 @@
 #   P40, P30 (twenty-second round): C2 with the CNN box's profile fits accepted at confidence 0.4 / 0.3;
 #   K40: its frontal fits at 0.4 too. T15, T15S (twenty-third round): C2 with the largest refused CNN box
 #   fitted again from starts moved sideways by 0.15 of its width / and scaled by 0.85, 1.15.
+#   FR60 (twenty-sixth round): C2 with the CNN also on the frame turned by +-60 degrees.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 #   FACES=N (eighteenth round: 3) runs every candidate with --faces N; MATCH=D then prints each table
 #   by the labelled-face protocol too (aflw_yaw.py --match D), and the paired lines by it.
@@ -97,6 +98,7 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     P30) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-profile-confidence 0.3" ;;
     T15) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-shift-starts 0.15" ;;  # twenty-third round
     T15S) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-shift-starts 0.15 --cnn-scale-starts 0.15" ;;
+    FR60) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60" ;;  # twenty-sixth round
     K40) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-profile-confidence 0.4 --cnn-frontal-confidence 0.4" ;;
     F45) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # thirteenth round (FRONTAL)
     V*) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <iterator>
 
+#include <opencv2/imgproc.hpp>
+
 #include "common/error.h"
 #include "common/model_locator.h"
 #include "landmarks/visibility.h"
@@ -371,6 +373,40 @@ DetectionSearch detect_cnn_gray_then_colour(CnnFaceDetector& detector, const Vie
   return again;
 }
 
+DetectionSearch detect_cnn_turned_frame_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors,
+                                                const cv::Mat& gray, float min_confidence, const BoxFitMode& mode) {
+  DetectionSearch out;
+  if (mode.cnn_frame_roll_rad == 0.0f || gray.empty()) return out;
+  const cv::Point2f centre(0.5f * static_cast<float>(gray.cols - 1), 0.5f * static_cast<float>(gray.rows - 1));
+  for (const float roll : {mode.cnn_frame_roll_rad, -mode.cnn_frame_roll_rad}) {
+    // OpenCV's positive angle turns the picture anticlockwise on screen, so a
+    // head upright there is turned clockwise here: a positive roll in image
+    // coordinates (y down), the sense rolled_in_box turns a start.
+    const cv::Mat to_turned = cv::getRotationMatrix2D(centre, roll * 180.0 / M_PI, 1.0);
+    cv::Mat turned, back;
+    cv::warpAffine(gray, turned, to_turned, gray.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::invertAffineTransform(to_turned, back);
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<FaceBox> boxes = largest_first(detector.detect(turned));
+    out.search_ms += ms_between(start, std::chrono::steady_clock::now());
+    for (size_t i = 0; i < boxes.size() && out.fit.tried < kMaxDetectionCandidates; ++i) {
+      const cv::Rect2f& b = boxes[i].box;
+      const cv::Point2f c(b.x + 0.5f * b.width, b.y + 0.5f * b.height);
+      const cv::Point2f here(static_cast<float>(back.at<double>(0, 0) * c.x + back.at<double>(0, 1) * c.y + back.at<double>(0, 2)),
+                             static_cast<float>(back.at<double>(1, 0) * c.x + back.at<double>(1, 1) * c.y + back.at<double>(1, 2)));
+      const cv::Rect2f box_here(here.x - 0.5f * b.width, here.y - 0.5f * b.height, b.width, b.height);
+      ++out.fit.tried;
+      out.fit = fit_cnn_box_at_roll(regressors, gray, box_here, min_confidence, mode, roll, out.fit);
+      out.boxes.push_back(FaceBox{box_here, roll, out.fit.accepted ? out.fit.view : FaceView::kFrontal});
+      if (out.fit.accepted) {
+        out.fit.accepted_box = static_cast<int>(out.boxes.size()) - 1;
+        return out;
+      }
+    }
+  }
+  return out;
+}
+
 ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
                                 float min_confidence, const ViewSwitch& rule) {
   if (regressors.profile == nullptr) return current;
@@ -443,6 +479,14 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   if (profile && kTrackerSearches[entry].profile && cnn_) {
     const cv::Mat bgr = kTrackerSearches[entry].colour && colour ? colour() : cv::Mat();
     search = detect_cnn_and_fit(*cnn_, regressors(), gray, min_confidence_, mode, bgr.empty() ? nullptr : &bgr);
+    // A head on its side gets no CNN box upright: the gray entry also searches
+    // the turned frame when its own boxes are refused (mode.cnn_frame_roll_rad).
+    if (!search.fit.accepted && !kTrackerSearches[entry].colour) {
+      const DetectionSearch turned = detect_cnn_turned_frame_and_fit(*cnn_, regressors(), gray, min_confidence_, mode);
+      const double search_ms = search.search_ms + turned.search_ms;
+      if (turned.fit.accepted) search = turned;
+      search.search_ms = search_ms;
+    }
   } else if (profile && kTrackerSearches[entry].profile) {
     search = detect_profile_and_fit(detector_, regressors(), gray, hint, min_confidence_, mode);
   } else {

@@ -229,6 +229,9 @@ struct BoxFitMode {
   // box mapping cannot know (twenty-third round).
   float cnn_shift_starts = 0.0f;
   float cnn_scale_starts = 0.0f;
+  // detect_cnn_turned_frame_and_fit: the turn of the frame the CNN also searches,
+  // each way (0: not). The network gives a head on its side no box upright.
+  float cnn_frame_roll_rad = 0.0f;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;
@@ -286,6 +289,15 @@ DetectionSearch detect_cnn_and_fit(CnnFaceDetector& detector, const ViewRegresso
 DetectionSearch detect_cnn_gray_then_colour(CnnFaceDetector& detector, const ViewRegressors& regressors,
                                             const cv::Mat& gray, const std::function<cv::Mat()>& colour,
                                             float min_confidence, const BoxFitMode& mode);
+
+// The CNN on the gray frame turned by +mode.cnn_frame_roll_rad, then by -it,
+// about its centre (nothing if that is 0): each box it gives there is the box
+// turned back in this frame, fitted here from starts turned by the same angle
+// (frontal, then the profile sides, as a rolled start of detect_cnn_and_fit).
+// The accepted box carries that roll (FaceBox::roll_rad); search_ms is both runs'
+// detector time (bench/landmarks/turned_heads.txt, twenty-sixth round).
+DetectionSearch detect_cnn_turned_frame_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors,
+                                                const cv::Mat& gray, float min_confidence, const BoxFitMode& mode);
 
 // Detection mode's fit from a fitted shape in a view: the start a detector box
 // on that shape gives (box_start_for), the detection lead, then the cascade.

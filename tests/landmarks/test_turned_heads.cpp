@@ -20,6 +20,7 @@
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "landmarks/landmark_tracker.h"
 #include "landmarks/pts_io.h"
@@ -295,6 +296,34 @@ TEST(TurnedHeads, ACnnBoxFitMustClearItsViewsBar) {
     const ft::DetectionSearch above = with_bar(1.0f);
     if (above.fit.accepted) EXPECT_NE(above.fit.view == ft::FaceView::kFrontal, frontal);
   }
+}
+
+// A real face turned 70 degrees in the image plane (the frontal test face, picture
+// and points turned together): the CNN's upright boxes give no accepted fit, and the
+// CNN on the frame turned back by 60 degrees (BoxFitMode::cnn_frame_roll_rad) finds
+// it; the fit lands on the turned points, and the accepted box carries the roll.
+TEST(TurnedHeads, AHeadOnItsSideIsFoundOnTheTurnedFrame) {
+  BundledCnnSearch search;
+  const Still upright = still(kFrontal);
+  const cv::Point2f centre(0.5f * static_cast<float>(upright.image.cols - 1),
+                           0.5f * static_cast<float>(upright.image.rows - 1));
+  const cv::Mat turn = cv::getRotationMatrix2D(centre, -70.0, 1.0);  // clockwise on screen
+  Still s;
+  cv::warpAffine(upright.image, s.image, turn, upright.image.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  std::vector<cv::Point2f> points(upright.truth.begin(), upright.truth.end()), turned_points;
+  cv::transform(points, turned_points, turn);
+  std::copy(turned_points.begin(), turned_points.end(), s.truth.begin());
+  const ft::ViewRegressors views{&search.frontal, &search.profile};
+  EXPECT_FALSE(search.run(s.image).fit.accepted.has_value());
+  ft::BoxFitMode off;
+  EXPECT_FALSE(ft::detect_cnn_turned_frame_and_fit(search.cnn, views, s.image, 0.5f, off).fit.accepted);
+  ft::BoxFitMode on;
+  on.cnn_frame_roll_rad = static_cast<float>(60.0 * M_PI / 180.0);
+  const ft::DetectionSearch found = ft::detect_cnn_turned_frame_and_fit(search.cnn, views, s.image, 0.5f, on);
+  ASSERT_TRUE(found.fit.accepted.has_value());
+  EXPECT_LT(box_nme(found.fit.accepted->shape, s.truth), 0.05f);
+  ASSERT_GE(found.fit.accepted_box, 0);
+  EXPECT_NEAR(found.boxes[static_cast<size_t>(found.fit.accepted_box)].roll_rad, on.cnn_frame_roll_rad, 1e-6);
 }
 
 // The colour pass (detect_cnn_gray_then_colour): on the gray photo none of the

@@ -122,6 +122,9 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
     if (!(c > 0.0 && c <= 1.0)) throw UsageError(std::string(flag) + " must be in (0, 1]");
     *bar = static_cast<float>(c);
   }
+  const double frame_roll_deg = args.get_double("--cnn-frame-roll", mode.cnn_frame_roll_rad * 180.0 / M_PI);
+  if (!(frame_roll_deg >= 0.0 && frame_roll_deg <= 180.0)) throw UsageError("--cnn-frame-roll must be in 0..180 degrees");
+  mode.cnn_frame_roll_rad = static_cast<float>(frame_roll_deg * M_PI / 180.0);
   for (auto [flag, share] : {std::pair{"--cnn-shift-starts", &mode.cnn_shift_starts},
                              std::pair{"--cnn-scale-starts", &mode.cnn_scale_starts}}) {
     *share = static_cast<float>(args.get_double(flag, *share));
@@ -186,6 +189,8 @@ inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regress
     found = take(detect_profile_and_fit(detector, regressors, gray, nullptr, min_confidence, mode));
   for (int i = 1; !found && tilted && i < kSearchRollCount; ++i)
     found = take(detect_and_fit(detector, regressor, gray, kSearchRolls[i], nullptr, min_confidence, mode));
+  if (!found && turned.cnn != nullptr)  // a head on its side: the CNN on the frame turned (off by default)
+    found = take(detect_cnn_turned_frame_and_fit(*turned.cnn, regressors, gray, min_confidence, mode));
   if (found && profile != nullptr) {  // the CNN's fit is in its best view already; a frontal one may still hand over
     const ViewedFit now =
         settle_detected_view(regressors, gray, {*out.fit.accepted, out.fit.view}, min_confidence, mode, rule);
