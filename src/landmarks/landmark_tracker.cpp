@@ -373,6 +373,19 @@ DetectionSearch detect_cnn_gray_then_colour(CnnFaceDetector& detector, const Vie
   return again;
 }
 
+namespace {
+
+// A box found on a turned frame, in the unturned one: its centre taken back by
+// the inverse turn `back` (2x3), its size kept; the turn itself goes to the
+// start's roll.
+cv::Rect2f box_turned_back(const cv::Rect2f& b, const cv::Mat& back) {
+  std::vector<cv::Point2f> centre{{b.x + 0.5f * b.width, b.y + 0.5f * b.height}}, here;
+  cv::transform(centre, here, back);
+  return {here[0].x - 0.5f * b.width, here[0].y - 0.5f * b.height, b.width, b.height};
+}
+
+}  // namespace
+
 DetectionSearch detect_cnn_turned_frame_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors,
                                                 const cv::Mat& gray, float min_confidence, const BoxFitMode& mode) {
   DetectionSearch out;
@@ -390,11 +403,7 @@ DetectionSearch detect_cnn_turned_frame_and_fit(CnnFaceDetector& detector, const
     const std::vector<FaceBox> boxes = largest_first(detector.detect(turned));
     out.search_ms += ms_between(start, std::chrono::steady_clock::now());
     for (size_t i = 0; i < boxes.size() && out.fit.tried < kMaxDetectionCandidates; ++i) {
-      const cv::Rect2f& b = boxes[i].box;
-      const cv::Point2f c(b.x + 0.5f * b.width, b.y + 0.5f * b.height);
-      const cv::Point2f here(static_cast<float>(back.at<double>(0, 0) * c.x + back.at<double>(0, 1) * c.y + back.at<double>(0, 2)),
-                             static_cast<float>(back.at<double>(1, 0) * c.x + back.at<double>(1, 1) * c.y + back.at<double>(1, 2)));
-      const cv::Rect2f box_here(here.x - 0.5f * b.width, here.y - 0.5f * b.height, b.width, b.height);
+      const cv::Rect2f box_here = box_turned_back(boxes[i].box, back);
       ++out.fit.tried;
       out.fit = fit_cnn_box_at_roll(regressors, gray, box_here, min_confidence, mode, roll, out.fit);
       out.boxes.push_back(FaceBox{box_here, roll, out.fit.accepted ? out.fit.view : FaceView::kFrontal});
