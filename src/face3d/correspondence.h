@@ -27,6 +27,9 @@ struct LandmarkVertex {
 };
 
 constexpr int kLandmarkCount = 68;
+// iBUG 68-point regions (0-based): the jaw contour 0-16, its chin 6-10, the brows 17-26.
+constexpr int kLastJawPoint = 16, kFirstChinPoint = 6, kLastChinPoint = 10;
+constexpr int kFirstBrowPoint = 17, kLastBrowPoint = 26;
 
 const std::array<LandmarkVertex, kLandmarkCount>& ibug68_to_candide3();
 

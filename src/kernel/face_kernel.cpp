@@ -24,7 +24,6 @@ constexpr double kNominalFrameS = 1.0 / 30.0;
 constexpr double kMaxFrameGapS = 0.5;     // longer gaps are predicted as this long
 constexpr double kLostResidualSigmas = 8; // RMS residual (in noise sigmas) that means a wrong fit
 constexpr double kRobustHuberK = 2.5;
-constexpr int kFirstBrow = 17, kLastBrow = 26;  // iBUG eyebrow landmarks
 constexpr double kMaxManeuverFading = 1e4;  // bounds the adaptive fading factor
 // The manoeuvre test measures the landmark noise actually seen (post-fit
 // residuals of quiet frames, averaged over ~20 frames), so that a wrong
@@ -191,7 +190,7 @@ bool FaceKernel::collect(const KernelInput& in, Measurements& m, std::string& re
     double sigma = config_.fixed_sigma_px > 0 ? config_.fixed_sigma_px
                                               : config_.landmark_sigma_iod[static_cast<size_t>(i)] * iod_px;
     sigma = std::max(sigma, config_.min_sigma_px);
-    if (i >= kFirstBrow && i <= kLastBrow) sigma *= config_.brow_noise_factor;
+    if (i >= kFirstBrowPoint && i <= kLastBrowPoint) sigma *= config_.brow_noise_factor;
     double sigma_along = sigma;
     if (lv.contour) {
       // The side turning away from the camera (+X is the subject's left, which

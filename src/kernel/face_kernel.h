@@ -229,9 +229,10 @@ struct KernelConfig {
 
   std::array<double, kLandmarkCount> unknown_origin_sigma_iod() const {
     std::array<double, kLandmarkCount> a = uniform_sigma(kUnknownOriginSigmaIod);
-    for (int i = 0; i <= 16; ++i)
-      a[static_cast<size_t>(i)] *= i >= 6 && i <= 10 ? unknown_origin_chin_scale : unknown_origin_jaw_scale;
-    for (int i = 17; i <= 26; ++i) a[static_cast<size_t>(i)] *= unknown_origin_brow_scale;
+    for (int i = 0; i <= kLastJawPoint; ++i)
+      a[static_cast<size_t>(i)] *= i >= kFirstChinPoint && i <= kLastChinPoint ? unknown_origin_chin_scale
+                                                                                 : unknown_origin_jaw_scale;
+    for (int i = kFirstBrowPoint; i <= kLastBrowPoint; ++i) a[static_cast<size_t>(i)] *= unknown_origin_brow_scale;
     return a;
   }
   static constexpr double kUnknownOriginSigmaIod = 0.02;

@@ -319,11 +319,10 @@ std::vector<cv::Rect2f> moved_starts(const cv::Rect2f& box, const BoxFitMode& mo
   if (mode.cnn_shift_starts > 0.0f)
     for (const float side : {1.0f, -1.0f}) out.emplace_back(box.x + side * mode.cnn_shift_starts * box.width, box.y,
                                                             box.width, box.height);
+  const cv::Point2f c(box.x + 0.5f * box.width, box.y + 0.5f * box.height);
   if (mode.cnn_scale_starts > 0.0f)
-    for (const float k : {1.0f - mode.cnn_scale_starts, 1.0f + mode.cnn_scale_starts}) {
-      const cv::Point2f c(box.x + 0.5f * box.width, box.y + 0.5f * box.height);
+    for (const float k : {1.0f - mode.cnn_scale_starts, 1.0f + mode.cnn_scale_starts})
       out.emplace_back(c.x - 0.5f * k * box.width, c.y - 0.5f * k * box.height, k * box.width, k * box.height);
-    }
   return out;
 }
 

@@ -26,8 +26,9 @@
 // colour (gray again for a frame without colour), so that a frame runs at most
 // one network; the still commands run both in one search
 // (detect_cnn_gray_then_colour). With BoxFitMode::cnn_frame_roll_rad set (off by
-// default) the gray entry also searches the turned frame when its boxes are refused. LandmarkResult.visible marks the
-// points the turned head hides (visibility.h).
+// default) the gray entry also searches the turned frame when its boxes are
+// refused. LandmarkResult.visible marks the points the turned head hides
+// (visibility.h).
 // Requires: a loaded model and detector (constructed by the caller).
 // Promises: LandmarkResult.points are finite; when found is false they are
 // zero, box and confidence too (the library never reports unmeasured values).

@@ -294,7 +294,9 @@ TEST(TurnedHeads, ACnnBoxFitMustClearItsViewsBar) {
     EXPECT_EQ(at.fit.view, found.fit.view);
     EXPECT_EQ(at.fit.accepted->shape, found.fit.accepted->shape);
     const ft::DetectionSearch above = with_bar(1.0f);
-    if (above.fit.accepted) EXPECT_NE(above.fit.view == ft::FaceView::kFrontal, frontal);
+    if (above.fit.accepted) {
+      EXPECT_NE(above.fit.view == ft::FaceView::kFrontal, frontal);
+    }
   }
 }
 
