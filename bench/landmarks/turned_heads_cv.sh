@@ -32,6 +32,8 @@
 #   K40: its frontal fits at 0.4 too. T15, T15S (twenty-third round): C2 with the largest refused CNN box
 #   fitted again from starts moved sideways by 0.15 of its width / and scaled by 0.85, 1.15.
 #   FR60 (twenty-sixth round): C2 with the CNN also on the frame turned by +-60 degrees.
+#   SG, FR60G (twenty-seventh round): C2 / FR60 with a CNN box's fit refused when its points' box is
+#   under half the box's size.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 #   FACES=N (eighteenth round: 3) runs every candidate with --faces N; MATCH=D then prints each table
 #   by the labelled-face protocol too (aflw_yaw.py --match D), and the paired lines by it.
@@ -99,6 +101,8 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     T15) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-shift-starts 0.15" ;;  # twenty-third round
     T15S) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-shift-starts 0.15 --cnn-scale-starts 0.15" ;;
     FR60) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60" ;;  # twenty-sixth round
+    SG) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-min-fit-share 0.5" ;;  # twenty-seventh round
+    FR60G) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --cnn-min-fit-share 0.5" ;;
     K40) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-profile-confidence 0.4 --cnn-frontal-confidence 0.4" ;;
     F45) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # thirteenth round (FRONTAL)
     V*) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR

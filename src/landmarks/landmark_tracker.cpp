@@ -253,8 +253,16 @@ FitResult fit_box_in_view(const ViewRegressors& regressors, FaceView view, const
                                mode);
 }
 
+// Whether a fit of a CNN box keeps the box's size (BoxFitMode::cnn_min_fit_share).
+bool keeps_box_size(const FitResult& fit, const cv::Rect2f& box, float min_share) {
+  if (min_share <= 0.0f) return true;
+  const cv::Rect2f points = bounding_box(fit.shape);
+  return std::max(points.width, points.height) >= min_share * std::max(box.width, box.height);
+}
+
 // One CNN box's fits from starts turned by roll_rad: the frontal model's, then
-// (if it is refused) the two profile sides' by the side rule.
+// (if it is refused) the two profile sides' by the side rule. A fit that has
+// shrunk off the box's size is refused like one under the bar.
 DetectionFit fit_cnn_box_at_roll(const ViewRegressors& regressors, const cv::Mat& gray, const cv::Rect2f& points_box,
                                  float min_confidence, const BoxFitMode& mode, float roll_rad, DetectionFit tally) {
   const float frontal_bar = mode.cnn_frontal_confidence.value_or(min_confidence);
@@ -276,7 +284,7 @@ DetectionFit fit_cnn_box_at_roll(const ViewRegressors& regressors, const cv::Mat
     frontal = refined_until_accepted(regressors, FaceView::kFrontal, gray, frontal, frontal_bar,
                                      mode.cnn_refine_passes, confirm_at(frontal_bar));
   if (!tally.first) tally.first = frontal;
-  if (accepted(frontal, frontal_bar)) {
+  if (accepted(frontal, frontal_bar) && keeps_box_size(frontal, points_box, mode.cnn_min_fit_share)) {
     tally.accepted = frontal;
     tally.view = FaceView::kFrontal;
     return tally;
@@ -285,7 +293,7 @@ DetectionFit fit_cnn_box_at_roll(const ViewRegressors& regressors, const cv::Mat
   const FitResult left = fit_side(FaceView::kNoseLeft);
   const FitResult right = fit_side(FaceView::kNoseRight);
   const std::optional<ViewedFit> best = better_profile_side(left, right, profile_bar, mode.cnn_side_margin);
-  if (best) {
+  if (best && keeps_box_size(best->fit, points_box, mode.cnn_min_fit_share)) {
     tally.accepted = best->fit;
     tally.view = best->view;
   }

@@ -234,6 +234,12 @@ struct BoxFitMode {
   // detect_cnn_turned_frame_and_fit: the turn of the frame the CNN also searches,
   // each way (0: not). The network gives a head on its side no box upright.
   float cnn_frame_roll_rad = 0.0f;
+  // A CNN box's accepted fit counts only if the longer side of its points' box
+  // is at least this share of the box's longer side (0: no check). The box is
+  // calibrated to frame the 68 points, so a fit that has shrunk to a fraction
+  // of it has left the face (e.g. a whole face fitted onto one eye:
+  // turned_heads.txt, twenty-sixth and twenty-seventh rounds).
+  float cnn_min_fit_share = 0.0f;
   // contest_frontal_fit's margin over the frontal fit's confidence; none: no contest.
   // 0: the more confident model wins (turned_heads.txt, seventh round: candidate Q0).
   std::optional<float> profile_contest_margin = 0.0f;

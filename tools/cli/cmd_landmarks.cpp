@@ -69,6 +69,8 @@ constexpr const char* kUsage =
     "  twenty-third round).\n"
     "  --cnn-frame-roll DEG: when every other search is refused, the CNN also runs on the frame turned\n"
     "  by +DEG and -DEG, for heads on their side (default 0: not; twenty-sixth round).\n"
+    "  --cnn-min-fit-share S: a CNN box's fit counts only if the longer side of its points' box is\n"
+    "  at least S of the box's (default 0: no check; twenty-seventh round).\n"
     "  --track-refine K (with --hold): a refused tracking fit is fitted again by up to K tracking\n"
     "  passes from its own shape before the refit (default 3, as the tracker; turned_heads.txt,\n"
     "  tenth round).\n"
@@ -221,7 +223,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces", "--cnn-colour", "--cnn-frontal-confidence", "--cnn-profile-confidence", "--cnn-shift-starts", "--cnn-scale-starts", "--cnn-frame-roll"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces", "--cnn-colour", "--cnn-frontal-confidence", "--cnn-profile-confidence", "--cnn-shift-starts", "--cnn-scale-starts", "--cnn-frame-roll", "--cnn-min-fit-share"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

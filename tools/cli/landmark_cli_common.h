@@ -125,6 +125,9 @@ inline BoxFitMode box_fit_mode_from_args(const Args& args) {
   const double frame_roll_deg = args.get_double("--cnn-frame-roll", mode.cnn_frame_roll_rad * 180.0 / M_PI);
   if (!(frame_roll_deg >= 0.0 && frame_roll_deg <= 180.0)) throw UsageError("--cnn-frame-roll must be in 0..180 degrees");
   mode.cnn_frame_roll_rad = static_cast<float>(frame_roll_deg * M_PI / 180.0);
+  mode.cnn_min_fit_share = static_cast<float>(args.get_double("--cnn-min-fit-share", mode.cnn_min_fit_share));
+  if (!(mode.cnn_min_fit_share >= 0.0f && mode.cnn_min_fit_share <= 1.0f))
+    throw UsageError("--cnn-min-fit-share must be in 0..1");
   for (auto [flag, share] : {std::pair{"--cnn-shift-starts", &mode.cnn_shift_starts},
                              std::pair{"--cnn-scale-starts", &mode.cnn_scale_starts}}) {
     *share = static_cast<float>(args.get_double(flag, *share));
