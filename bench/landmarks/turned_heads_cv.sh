@@ -32,6 +32,8 @@
 #   K40: its frontal fits at 0.4 too. T15, T15S (twenty-third round): C2 with the largest refused CNN box
 #   fitted again from starts moved sideways by 0.15 of its width / and scaled by 0.85, 1.15.
 #   FR60 (twenty-sixth round): C2 with the CNN also on the frame turned by +-60 degrees.
+#   PAR, PA80 (twenty-eighth round): C2 with fold models trained with "--augment 40 --train-restart" /
+#   "--augment 80" added to PROFILE_DETECTOR, each in a WORK of its own.
 #   SG, FR60G (twenty-seventh round): C2 / FR60 with a CNN box's fit refused when its points' box is
 #   under half the box's size.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
