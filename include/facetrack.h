@@ -305,6 +305,17 @@ FT_API ft_status ft_reset_registration(ft_tracker *tracker);
  * Thread safety: one thread per handle. */
 FT_API ft_status ft_reset(ft_tracker *tracker);
 
+/* Where a 68-point source puts the jaw (points 0-16), so the kernel weighs it
+ * right (docs/kernel.md, "Jaw conventions"). */
+typedef enum ft_jaw_convention {
+  /* On the face's outline as seen, sliding over the cheek as the head turns:
+   * 300-W / iBUG hand annotation, dlib, facetrack's own landmark stage. */
+  FT_JAW_OUTLINE = 0,
+  /* Fixed points of the 3D face, drawn where they project even where the cheek
+   * hides them: a fitted 3D face's (AFLW2000-3D, 300W-LP, 3DDFA). */
+  FT_JAW_SURFACE = 1
+} ft_jaw_convention;
+
 /* Bring your own landmarks: 68 points from another detector, run through the 3D
  * kernel without the image stage. A point with a NaN coordinate is missing. */
 typedef struct ft_landmarks {
@@ -313,6 +324,8 @@ typedef struct ft_landmarks {
   float points[FT_LANDMARK_COUNT][2];     /* image pixels, 0-based; NaN = missing */
   int32_t image_width, image_height;      /* the image the points belong to */
   int64_t timestamp_us;                   /* 0 = arrival time */
+  /* appended in 0.2.0 (a caller's older, shorter struct gets FT_JAW_OUTLINE) */
+  int32_t jaw_convention;                 /* ft_jaw_convention, default FT_JAW_OUTLINE */
 } ft_landmarks;
 
 /* Sets struct_size, count = 68, every point NaN, the rest zero. Thread safety: any thread. */

@@ -130,18 +130,24 @@ FT_API ft_status ft_push_landmarks(ft_tracker* tracker, const ft_landmarks* land
   std::string* err = tracker ? &tracker->last_error : nullptr;
   return guarded(err, [&] {
     require_handle(tracker);
-    ft::require_struct_size(landmarks, "ft_landmarks");
-    if (landmarks->count != FT_LANDMARK_COUNT)
+    ft::require_struct_size(landmarks, "ft_landmarks", ft::kOldestLandmarksSize);
+    ft_landmarks full;
+    ft_landmarks_init(&full);  // an older caller's layout gets FT_JAW_OUTLINE
+    ft::read_struct_prefix(*landmarks, full);
+    if (full.count != FT_LANDMARK_COUNT)
       throw Error(ft::Status::kInvalidArgument, format("landmarks.count = %d: must be %d (iBUG 68-point markup)",
-                                                  landmarks->count, FT_LANDMARK_COUNT));
-    if (landmarks->image_width <= 0 || landmarks->image_height <= 0 ||
-        landmarks->image_width > FT_MAX_DIMENSION || landmarks->image_height > FT_MAX_DIMENSION)
+                                                  full.count, FT_LANDMARK_COUNT));
+    if (full.image_width <= 0 || full.image_height <= 0 || full.image_width > FT_MAX_DIMENSION ||
+        full.image_height > FT_MAX_DIMENSION)
       throw Error(ft::Status::kBadDimensions, format("landmarks image size %dx%d: must be in 1..%d",
-                                                landmarks->image_width, landmarks->image_height,
-                                                FT_MAX_DIMENSION));
+                                                full.image_width, full.image_height, FT_MAX_DIMENSION));
+    if (full.jaw_convention != FT_JAW_OUTLINE && full.jaw_convention != FT_JAW_SURFACE)
+      throw Error(ft::Status::kInvalidArgument,
+                  format("landmarks.jaw_convention = %d: must be FT_JAW_OUTLINE (0) or FT_JAW_SURFACE (1)",
+                         full.jaw_convention));
     if (tracker->camera)
       throw Error(ft::Status::kWrongState, "ft_push_landmarks: a camera is open on this tracker (ft_camera_close first)");
-    const ft::PushedLandmarks pushed = ft::core_landmarks(*landmarks);
+    const ft::PushedLandmarks pushed = ft::core_landmarks(full);
     tracker->exclusive([&](ft::Tracker& t) { t.push_landmarks(pushed); });
   });
 }

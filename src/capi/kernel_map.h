@@ -1,10 +1,10 @@
-// The C ABI's animation-unit indices and motion models as the kernel's.
+// The C ABI's animation-unit indices, motion models and jaw conventions as the kernel's.
 //
 // Represents: the one place FT_AU_* and ft_motion_model meet the kernel's
-// kAu* constants (kernel/animation_units.h) and ft::MotionModel. Each has the
+// kAu* constants (kernel/animation_units.h), ft::MotionModel and ft::JawConvention. Each has the
 // numeric value of its public counterpart, checked here at compile time, so
-// ft_state.au is the kernel's array in the same order and a motion model maps
-// by a cast.
+// ft_state.au is the kernel's array in the same order and a motion model or a
+// jaw convention maps by a cast.
 // Thread safety: pure functions.
 #pragma once
 
@@ -34,6 +34,11 @@ FT_AU_SAME(kAuCount, FT_AU_COUNT);
 static_assert(static_cast<int32_t>(MotionModel::kZeroOrder) == FT_MOTION_ZERO_ORDER, "FT_MOTION_ZERO_ORDER");
 static_assert(static_cast<int32_t>(MotionModel::kConstantVelocity) == FT_MOTION_CONSTANT_VELOCITY,
               "FT_MOTION_CONSTANT_VELOCITY");
+
+static_assert(static_cast<int32_t>(JawConvention::kOutline) == FT_JAW_OUTLINE, "FT_JAW_OUTLINE");
+static_assert(static_cast<int32_t>(JawConvention::kSurface) == FT_JAW_SURFACE, "FT_JAW_SURFACE");
+
+inline JawConvention core_jaw_convention(int32_t jaw) { return static_cast<JawConvention>(jaw); }
 
 inline MotionModel core_motion_model(int32_t model) { return static_cast<MotionModel>(model); }
 inline int32_t public_motion_model(MotionModel model) { return static_cast<int32_t>(model); }

@@ -30,8 +30,11 @@ static_assert(field_map::ends_at<ft_config>(offsetof(ft_config, landmark_views),
               "ft_config gained a field: map it in CopyConfigFields");
 static_assert(field_map::ends_at<ft_stats>(offsetof(ft_stats, sender_bytes_sent), sizeof(uint64_t)),
               "ft_stats gained a field: map it in public_stats (or fill it in ft_get_stats)");
-static_assert(field_map::ends_at<ft_landmarks>(offsetof(ft_landmarks, timestamp_us), sizeof(int64_t)),
+static_assert(field_map::ends_at<ft_landmarks>(offsetof(ft_landmarks, jaw_convention), sizeof(int32_t)),
               "ft_landmarks gained a field: map it in core_landmarks");
+// ft_landmarks as laid out before jaw_convention (up to timestamp_us): the
+// oldest layout ft_push_landmarks accepts.
+constexpr size_t kOldestLandmarksSize = offsetof(ft_landmarks, timestamp_us) + sizeof(int64_t);
 
 // Every field after struct_size, in either direction.
 struct CopyConfigFields {
@@ -86,6 +89,7 @@ inline PushedLandmarks core_landmarks(const ft_landmarks& l) {
   p.image_width = l.image_width;
   p.image_height = l.image_height;
   p.timestamp_us = l.timestamp_us;
+  p.jaw = core_jaw_convention(l.jaw_convention);
   return p;
 }
 

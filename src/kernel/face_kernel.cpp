@@ -179,6 +179,7 @@ bool FaceKernel::collect(const KernelInput& in, Measurements& m, std::string& re
   else
     iod_px = 0.9 * major_px;  // the landmark cloud's main spread is about one inter-ocular distance
   const double yaw = tracking_ ? turned_away_yaw() : 0.0;
+  const bool jaw_slides = jaw_convention_ == JawConvention::kOutline || config_.surface_jaw_as_contour;
 
   m.rows.resize(2 * static_cast<Eigen::Index>(valid.size()));
   m.z.resize(m.rows.size());
@@ -192,7 +193,7 @@ bool FaceKernel::collect(const KernelInput& in, Measurements& m, std::string& re
     sigma = std::max(sigma, config_.min_sigma_px);
     if (i >= kFirstBrowPoint && i <= kLastBrowPoint) sigma *= config_.brow_noise_factor;
     double sigma_along = sigma;
-    if (lv.contour) {
+    if (lv.contour && jaw_slides) {
       // The side turning away from the camera (+X is the subject's left, which
       // turns away for yaw > 0) shows its silhouette, not the jaw line.
       const double side = basis_.landmark_mean()[3 * i];

@@ -68,6 +68,17 @@ enum class MotionModel : int32_t {
   kConstantVelocity = 1,  // pose velocity in the state: less lag for the same jitter
 };
 
+// Where a landmark source puts the jaw (iBUG 0-16). The values are those of the
+// public ft_jaw_convention (checked in src/capi/kernel_map.h).
+enum class JawConvention : int32_t {
+  // On the face's outline as seen: the silhouette, which slides over the cheek
+  // as the head turns (300-W's hand annotation, dlib, our landmark stage).
+  kOutline = 0,
+  // Fixed points of the 3D face, drawn where they project even when the cheek
+  // hides them (a fitted 3D face's: AFLW2000-3D, 300W-LP, 3DDFA).
+  kSurface = 1,
+};
+
 struct KernelConfig {
   float focal_length_px = 0;            // 0 = image width
   float principal_x = 0, principal_y = 0;  // 0 = image centre
@@ -127,6 +138,16 @@ struct KernelConfig {
   double unknown_origin_jaw_scale = 1.0;
   double unknown_origin_chin_scale = 1.0;
   double unknown_origin_brow_scale = 2.0;
+  // The same for pushed landmarks whose jaw is JawConvention::kSurface (the
+  // brows as above), and whether their jaw still gets the contour treatment
+  // below (its noise along the jaw line and growing on the side turning away),
+  // which a jaw that does not slide does not need. Chosen by nested CV on the
+  // labelled AFLW2000 dev faces (bench/kernel/pose_cv.txt, fourteenth round):
+  // the jaw's sides at 16x (all but off: a fitted 3D face's jaw, seen through
+  // the cheek, tells the pose little), the chin at 2x, no contour treatment.
+  double surface_jaw_scale = 16.0;
+  double surface_chin_scale = 2.0;
+  bool surface_jaw_as_contour = false;
   double fixed_sigma_px = 0;     // > 0: use this noise (pixels) for every landmark instead
   double min_sigma_px = 0.3;     // floor, so sub-pixel claims never make the filter rigid
   // Jaw contour points (iBUG 0-16) slide along the jaw line as the head turns,
@@ -227,11 +248,13 @@ struct KernelConfig {
     return a;
   }
 
-  std::array<double, kLandmarkCount> unknown_origin_sigma_iod() const {
+  std::array<double, kLandmarkCount> unknown_origin_sigma_iod(JawConvention jaw = JawConvention::kOutline) const {
+    const bool surface = jaw == JawConvention::kSurface;
+    const double jaw_scale = surface ? surface_jaw_scale : unknown_origin_jaw_scale;
+    const double chin_scale = surface ? surface_chin_scale : unknown_origin_chin_scale;
     std::array<double, kLandmarkCount> a = uniform_sigma(kUnknownOriginSigmaIod);
     for (int i = 0; i <= kLastJawPoint; ++i)
-      a[static_cast<size_t>(i)] *= i >= kFirstChinPoint && i <= kLastChinPoint ? unknown_origin_chin_scale
-                                                                                 : unknown_origin_jaw_scale;
+      a[static_cast<size_t>(i)] *= i >= kFirstChinPoint && i <= kLastChinPoint ? chin_scale : jaw_scale;
     for (int i = kFirstBrowPoint; i <= kLastBrowPoint; ++i) a[static_cast<size_t>(i)] *= unknown_origin_brow_scale;
     return a;
   }
@@ -273,6 +296,9 @@ class FaceKernel {
     blinks_.lost();
   }
   void set_landmark_sigma_iod(const std::array<double, kLandmarkCount>& sigma) { config_.landmark_sigma_iod = sigma; }
+  // The landmark source's jaw convention: with kSurface (and not
+  // config.surface_jaw_as_contour) the jaw points are measured like the inner ones.
+  void set_jaw_convention(JawConvention jaw) { jaw_convention_ = jaw; }
   // The landmark source's level reference (degrees): the reported rotation is
   // the fitted one turned by Rx(level_pitch_deg) in the head frame, so > 0
   // lowers the reported pitch of a level head. It calibrates where a landmark
@@ -411,6 +437,7 @@ class FaceKernel {
   bool maneuver_before_ = false;  // the manoeuvre test fired on the previous frame
   double noise_scale_ = 1.0;  // seen / assumed landmark noise variance (manoeuvre test only)
   double level_pitch_deg_ = 0;  // the landmark source's level reference (set_level_pitch_deg)
+  JawConvention jaw_convention_ = JawConvention::kOutline;  // set_jaw_convention
   bool level_fades_with_yaw_ = false;
   double level_gain_ = 0;  // the level reference's gain on the line-of-sight pitch
   bool have_timestamp_ = false;

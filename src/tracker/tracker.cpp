@@ -171,6 +171,7 @@ void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width
     input.timestamp_us = timestamp_us;
     input.arrival_time = arrival_time;
     kernel_->set_landmark_sigma_iod(image_sigma_iod_);
+    kernel_->set_jaw_convention(JawConvention::kOutline);  // the landmark stage's jaw is the outline
     kernel_->set_eye_closure_source(kLandmarkModelEyeClosureGain, kLandmarkModelEyeStdScale);
     kernel_->set_level_pitch_deg(landmark_model_level_pitch_deg_, landmark_model_level_fades_,
                                  landmark_model_level_gain_);
@@ -210,7 +211,8 @@ void Tracker::push_landmarks(const PushedLandmarks& landmarks) {
   input.arrival_time = landmarks.timestamp_us == 0;
   image_size_ = {landmarks.image_width, landmarks.image_height};
   TrackerStats frame_stats;
-  kernel_->set_landmark_sigma_iod(kernel_->config().unknown_origin_sigma_iod());
+  kernel_->set_landmark_sigma_iod(kernel_->config().unknown_origin_sigma_iod(landmarks.jaw));
+  kernel_->set_jaw_convention(landmarks.jaw);
   kernel_->set_eye_closure_source(1.0, 1.0);  // lids of unknown origin: taken to meet when shut
   kernel_->set_level_pitch_deg(0.0);          // and their level: the model face's own
   KernelResult result = run_kernel(input, frame_stats);

@@ -57,6 +57,7 @@ struct PushedLandmarks {
   float points[kLandmarkCount][2] = {};  // image pixels, 0-based; NaN = missing
   int32_t image_width = 0, image_height = 0;
   int64_t timestamp_us = 0;  // 0 = arrival time
+  JawConvention jaw = JawConvention::kOutline;  // where the source puts the jaw
 };
 
 }  // namespace ft

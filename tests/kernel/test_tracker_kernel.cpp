@@ -2,10 +2,13 @@
 // the tracker fits Candide-3 to its points (noise = the landmark model's
 // measured residuals); the pose agrees with a fit to the annotated points of
 // the same face; a frame without a face reports SEARCHING with zero pose; a turned
-// face only the colour CNN pass finds is found in BGR frames, not in gray ones.
+// face only the colour CNN pass finds is found in BGR frames, not in gray ones;
+// pushed landmarks say where their jaw is (ft_landmarks.jaw_convention).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <fstream>
 #include <string>
 
@@ -108,7 +111,6 @@ TEST(TrackerKernel, PushFrameFitsTheModelToTheLandmarkStagesPoints) {
   EXPECT_NEAR(s.rotation_deg[0], truth.rotation_deg[0], 8.0);
 }
 
-}  // namespace
 
 // ft_push_frame hands the landmark stage the frame's colour (image/colour_image.h):
 // this face turned about 63 degrees (tests/data/aflw_image01846) is found within the
@@ -155,3 +157,51 @@ TEST(TrackerKernel, ATimestampBeforeAnArrivalStampedFrameSaysSo) {
   EXPECT_EQ(ft_push_landmarks(e.t, &lm), FT_ERR_INVALID_ARGUMENT);
   EXPECT_EQ(std::string(ft_tracker_error(e.t)).find("arrival"), std::string::npos) << ft_tracker_error(e.t);
 }
+
+// The pose of the annotated face after 10 pushes of its points with `jaw`, and
+// the call's status on every push.
+ft_status push_annotated(ft_landmarks lm, int32_t jaw, ft_state& out) {
+  Handle h;
+  if (ft_create(nullptr, &h.t) != FT_OK) return FT_ERR_INTERNAL;
+  lm.jaw_convention = jaw;
+  for (int k = 1; k <= 10; ++k) {
+    lm.timestamp_us = k * 40000;
+    const ft_status s = ft_push_landmarks(h.t, &lm);
+    if (s != FT_OK) return s;
+  }
+  out = state_of(h.t);
+  return FT_OK;
+}
+
+// ft_landmarks.jaw_convention (appended): a caller's older struct, without it, is
+// taken as FT_JAW_OUTLINE; FT_JAW_SURFACE weighs the jaw otherwise (the same points
+// fit to another pose); an unknown value is refused by name.
+TEST(TrackerKernel, PushedLandmarksSayWhereTheirJawIs) {
+  cv::Mat img = cv::imread(kFace + ".jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(img.empty()) << kFace;
+  ft_landmarks lm;
+  ASSERT_TRUE(annotated(kFace + ".pts", img.cols, img.rows, lm));
+  ft_state outline{}, older{}, surface{};
+  ASSERT_EQ(push_annotated(lm, FT_JAW_OUTLINE, outline), FT_OK);
+  ft_landmarks old_layout = lm;
+  old_layout.struct_size = static_cast<uint32_t>(offsetof(ft_landmarks, jaw_convention));
+  ASSERT_EQ(push_annotated(old_layout, FT_JAW_SURFACE, older), FT_OK);  // past its struct_size: not read
+  ASSERT_EQ(push_annotated(lm, FT_JAW_SURFACE, surface), FT_OK);
+  ASSERT_EQ(outline.tracking, FT_TRACKING_TRACKING);
+  ASSERT_EQ(surface.tracking, FT_TRACKING_TRACKING);
+  for (int a = 0; a < 3; ++a) EXPECT_EQ(older.rotation_deg[a], outline.rotation_deg[a]) << "axis " << a;
+  double moved = 0;
+  for (int a = 0; a < 3; ++a) moved = std::max(moved, std::abs(double(surface.rotation_deg[a] - outline.rotation_deg[a])));
+  EXPECT_GT(moved, 0.01) << "the surface jaw is weighed as the outline one";
+  EXPECT_LT(moved, 10.0) << "the same near-frontal face";
+
+  Handle h;
+  ASSERT_EQ(ft_create(nullptr, &h.t), FT_OK);
+  lm.jaw_convention = 2;
+  EXPECT_EQ(ft_push_landmarks(h.t, &lm), FT_ERR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(ft_tracker_error(h.t)).find("jaw_convention"), std::string::npos) << ft_tracker_error(h.t);
+  old_layout.struct_size = static_cast<uint32_t>(offsetof(ft_landmarks, timestamp_us));  // older than any layout
+  EXPECT_EQ(ft_push_landmarks(h.t, &old_layout), FT_ERR_STRUCT_SIZE);
+}
+
+}  // namespace

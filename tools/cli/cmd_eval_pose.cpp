@@ -38,14 +38,16 @@ constexpr const char* kUsage =
     "                           [--config KEY=V,...] [--pose-frame camera|ray]\n"
     "                           [--record-landmarks DIR | --replay-landmarks DIR]\n"
     "                           [--other-folds] [--level-pitch DEG [--level-fade none|cos2] [--level-gain K]]\n"
-    "                           [--gray]\n"
+    "                           [--gray] [--jaw-convention outline|surface]\n"
     "  DIR holds NAME.jpg and labels.csv (name,yaw_deg,pitch_deg,roll_deg,x0,y0,z0,...,z67).\n"
     "  Each image is shown to a fresh tracker as K frames at 30 fps (default 30: the kernel has\n"
     "  converged well before); the last frame's pose counts. The frames are the photo in colour\n"
     "  (BGR24, as a camera gives them: the landmark stage's CNN search reads colour); --gray pushes\n"
     "  it as GRAY8 instead (the figures before the colour pass). --gt-landmarks feeds the labelled\n"
     "  points to the 3D kernel instead (NAME.pts, 1-based, or with --gt-source labels the\n"
-    "  x,y of labels.csv). --convention: the labels' angles, aflw (default: AFLW2000-3D's,\n"
+    "  x,y of labels.csv), pushed as ft_push_landmarks does with --jaw-convention: where the labels\n"
+    "  put the jaw (facetrack.h's ft_jaw_convention: outline, the default, 300-W's visible outline;\n"
+    "  surface, a fitted 3D face's points, as AFLW2000-3D's). --convention: the labels' angles, aflw (default: AFLW2000-3D's,\n"
     "  R = Rx(-pitch) Ry(-yaw) Rz(-roll) with x right, y up, z to the camera: yaw and roll\n"
     "  opposite to facetrack.h) or facetrack (facetrack.h's). Errors are in the labels'\n"
     "  convention. Bins by |yaw| [0,30] (30,60] (60,99]; 'all' = all three angles within +-99.\n"
@@ -109,6 +111,8 @@ class PoseRunner {
     return state.tracking == FT_TRACKING_TRACKING;
   }
 
+  void set_jaw_convention(int32_t jaw) { jaw_convention_ = jaw; }
+
   void set_level_pitch(double deg, bool fades_with_yaw, double gain) {
     tracker_.set_landmark_model_level_pitch(deg, fades_with_yaw, gain);
   }
@@ -123,6 +127,7 @@ class PoseRunner {
       lm.points[i][0] = points[static_cast<size_t>(i)].x;
       lm.points[i][1] = points[static_cast<size_t>(i)].y;
     }
+    lm.jaw_convention = jaw_convention_;
     for (int k = 0; k < frames_; ++k) {
       lm.timestamp_us = next_timestamp();
       tracker_.push_landmarks(ft::core_landmarks(lm));
@@ -143,6 +148,7 @@ class PoseRunner {
   ft::Tracker tracker_;
   int frames_;
   int64_t timestamp_us_ = 0;
+  int32_t jaw_convention_ = FT_JAW_OUTLINE;
 };
 
 // NAME.lmk: one line per frame, "0" (no face) or "1" then x y visible for each of the
@@ -256,7 +262,7 @@ int run_eval_pose(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--images", "--frames", "--plot", "--out", "--convention", "--geometry", "--gt-source", "--folds",
                       "--fold", "--focal", "--config", "--pose-frame", "--record-landmarks", "--replay-landmarks",
-                      "--level-pitch", "--level-fade", "--level-gain"},
+                      "--level-pitch", "--level-fade", "--level-gain", "--jaw-convention"},
                      {"--gt-landmarks", "--other-folds", "--gray"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -297,6 +303,10 @@ int run_eval_pose(int argc, char** argv) {
   } else if (args.has("--level-gain")) {
     throw ft::cli::UsageError("--level-gain needs --level-pitch DEG");
   }
+  const std::string jaw = args.get("--jaw-convention", "outline");
+  if (jaw != "outline" && jaw != "surface") throw ft::cli::UsageError("--jaw-convention takes outline or surface");
+  if (jaw == "surface" && !gt) throw ft::cli::UsageError("--jaw-convention is for --gt-landmarks (the pushed points)");
+  runner.set_jaw_convention(jaw == "surface" ? FT_JAW_SURFACE : FT_JAW_OUTLINE);
   const bool other_folds = args.has("--other-folds");
   const bool push_gray = args.has("--gray");
   if (other_folds && folds == 0) throw ft::cli::UsageError("--other-folds needs --folds N --fold J");

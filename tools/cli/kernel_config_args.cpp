@@ -30,6 +30,8 @@ void apply_kernel_config(ft::KernelConfig& c, const std::string& list) {
       {"unknown_origin_jaw_scale", &c.unknown_origin_jaw_scale},
       {"unknown_origin_chin_scale", &c.unknown_origin_chin_scale},
       {"unknown_origin_brow_scale", &c.unknown_origin_brow_scale},
+      {"surface_jaw_scale", &c.surface_jaw_scale},
+      {"surface_chin_scale", &c.surface_chin_scale},
       {"animation_prior_std", &c.animation_prior_std},
       {"mouth_corner_far_slide", &c.mouth_corner_far_slide},
       {"mouth_corner_blend", &c.mouth_corner_blend},
@@ -39,7 +41,8 @@ void apply_kernel_config(ft::KernelConfig& c, const std::string& list) {
                                               {"registration_window", &c.registration_window}};
   const std::map<std::string, bool*> flags = {{"fade_rates", &c.fade_rates},
                                               {"turn_from_line_of_sight", &c.turn_from_line_of_sight},
-                                              {"rate_boost_needs_repeat", &c.rate_boost_needs_repeat}};
+                                              {"rate_boost_needs_repeat", &c.rate_boost_needs_repeat},
+                                              {"surface_jaw_as_contour", &c.surface_jaw_as_contour}};
   size_t start = 0;
   while (start < list.size()) {
     const size_t comma = std::min(list.find(',', start), list.size());

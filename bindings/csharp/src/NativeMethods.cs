@@ -90,6 +90,8 @@ namespace Facetrack
         public int image_width;
         public int image_height;
         public long timestamp_us;
+        // appended in 0.2.0
+        public int jaw_convention;
     }
 
     [StructLayout(LayoutKind.Sequential)]
@@ -298,6 +300,8 @@ namespace Facetrack
         public const int FT_MOTION_CONSTANT_VELOCITY = 1;
         public const int FT_THREADING_SYNC = 0;
         public const int FT_THREADING_ASYNC = 1;
+        public const int FT_JAW_OUTLINE = 0;
+        public const int FT_JAW_SURFACE = 1;
         public const int FT_TRACKING_NONE = 0;
         public const int FT_TRACKING_SEARCHING = 1;
         public const int FT_TRACKING_TRACKING = 2;

@@ -21,6 +21,13 @@ namespace Facetrack
         I420 = NativeMethods.FT_PIXEL_I420,
     }
 
+    // Where a landmark source puts the jaw (points 0-16): facetrack.h's ft_jaw_convention.
+    public enum JawConvention
+    {
+        Outline = NativeMethods.FT_JAW_OUTLINE,  // the visible outline (300-W, dlib)
+        Surface = NativeMethods.FT_JAW_SURFACE,  // a fitted 3D face's points (AFLW2000-3D, 300W-LP)
+    }
+
     public enum Tracking
     {
         None = NativeMethods.FT_TRACKING_NONE,
@@ -254,8 +261,10 @@ namespace Facetrack
         }
 
         /// <summary>Runs the 3D kernel on 68 points from another detector: xy = x0, y0, x1, y1, ...
-        /// (NaN = missing), in pixels of an imageWidth x imageHeight image.</summary>
-        public void PushLandmarks(float[] xy, int imageWidth, int imageHeight, long timestampUs = 0)
+        /// (NaN = missing), in pixels of an imageWidth x imageHeight image; jaw: where that
+        /// detector puts the jaw (points 0-16).</summary>
+        public void PushLandmarks(float[] xy, int imageWidth, int imageHeight, long timestampUs = 0,
+                                  JawConvention jaw = JawConvention.Outline)
         {
             if (xy == null) throw new ArgumentNullException("xy");
             if (xy.Length != 2 * NativeMethods.FT_LANDMARK_COUNT)
@@ -267,6 +276,7 @@ namespace Facetrack
             lm.image_width = imageWidth;
             lm.image_height = imageHeight;
             lm.timestamp_us = timestampUs;
+            lm.jaw_convention = (int)jaw;
             Check(NativeMethods.ft_push_landmarks(handle, ref lm));
         }
 

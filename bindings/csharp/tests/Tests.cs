@@ -195,6 +195,29 @@ static class Tests
         return xy;
     }
 
+    public static void Test_push_landmarks_takes_the_jaw_convention()
+    {
+        float[] xy = ReadPts(Environment.GetEnvironmentVariable("FT_FACE_PTS"));
+        var yaw = new float[2];
+        foreach (JawConvention jaw in new[] { JawConvention.Outline, JawConvention.Surface })
+        {
+            using (var t = new Tracker())
+            {
+                for (int i = 0; i < 10; i++) t.PushLandmarks(xy, 448, 448, (i + 1) * 40000, jaw);
+                FaceState s = t.GetState();
+                Assert(s.IsTracking, "tracking with jaw " + jaw);
+                yaw[(int)jaw] = s.Yaw;
+            }
+        }
+        Assert(yaw[0] != yaw[1], "the jaw is weighed otherwise: " + yaw[0] + " " + yaw[1]);
+        using (var t = new Tracker())
+        {
+            var e = Throws(() => t.PushLandmarks(xy, 448, 448, 0, (JawConvention)7));
+            Assert(e.Status == NativeMethods.FT_ERR_INVALID_ARGUMENT && e.Message.Contains("jaw_convention"),
+                   "unknown convention refused: " + e.Message);
+        }
+    }
+
     public static void Test_push_landmarks_of_a_real_face_gives_a_tracked_pose()
     {
         string pts = Environment.GetEnvironmentVariable("FT_FACE_PTS");

@@ -160,6 +160,10 @@ class ft_tracker(Structure):
     """Opaque: only ever used through POINTER(ft_tracker)."""
 
 
+FT_JAW_OUTLINE = 0
+FT_JAW_SURFACE = 1
+
+
 class ft_landmarks(Structure):
     _fields_ = [
         ("struct_size", c_uint32),
@@ -168,6 +172,8 @@ class ft_landmarks(Structure):
         ("image_width", c_int32),
         ("image_height", c_int32),
         ("timestamp_us", c_int64),
+        # appended in 0.2.0
+        ("jaw_convention", c_int32),
     ]
 
 

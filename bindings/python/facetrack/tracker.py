@@ -218,10 +218,7 @@ def _pixel_format(frame, fmt):
             raise ValueError(f"frame of shape {frame.shape}: expected HxW, HxWx3 or HxWx4")
         return _DEFAULT_FORMAT[channels]
     if isinstance(fmt, str):
-        try:
-            return _FORMAT_NAMES[fmt.lower()]
-        except KeyError:
-            raise ValueError(f"format {fmt!r}: expected one of {sorted(_FORMAT_NAMES)}") from None
+        return _word("format", fmt, _FORMAT_NAMES)
     return PixelFormat(fmt)
 
 
@@ -309,9 +306,12 @@ class Tracker(OwnedHandle):
         f.format, f.timestamp_us = int(fmt), int(timestamp_us)
         self._check(self._lib.ft_push_frame(h, ctypes.byref(f)))
 
-    def push_landmarks(self, points, image_size, timestamp_us=0):
+    def push_landmarks(self, points, image_size, timestamp_us=0, jaw="outline"):
         """Runs the 3D kernel on 68 (x, y) points from another detector; NaN = missing.
-        image_size = (width, height) of the image the points belong to."""
+        image_size = (width, height) of the image the points belong to. jaw: where the
+        source puts the jaw (points 0-16), "outline" (the visible outline: 300-W, dlib) or
+        "surface" (a fitted 3D face's points: AFLW2000-3D, 300W-LP); facetrack.h's
+        ft_jaw_convention."""
         h = self._h()
         pts = np.asarray(points, dtype=np.float32)
         if pts.shape != (n.FT_LANDMARK_COUNT, 2):
@@ -321,6 +321,7 @@ class Tracker(OwnedHandle):
         np.ctypeslib.as_array(lm.points)[:] = pts
         lm.image_width, lm.image_height = int(image_size[0]), int(image_size[1])
         lm.timestamp_us = int(timestamp_us)
+        lm.jaw_convention = _word("jaw", jaw, _JAW_WORDS)
         self._check(self._lib.ft_push_landmarks(h, ctypes.byref(lm)))
 
     # --------------------------------------------------------------- results
@@ -431,13 +432,23 @@ _CONFIG_WORDS = {"threading": {"sync": n.FT_THREADING_SYNC, "async": n.FT_THREAD
                                   "constant_velocity": n.FT_MOTION_CONSTANT_VELOCITY}}
 
 
+_JAW_WORDS = {"outline": n.FT_JAW_OUTLINE, "surface": n.FT_JAW_SURFACE}
+
+
+def _word(key, value, words):
+    """A named constant: one of words' keys, or the number itself."""
+    if isinstance(value, str):
+        try:
+            return words[value.lower()]
+        except KeyError:
+            raise ValueError(f"{key}={value!r}: expected one of {sorted(words)}") from None
+    return int(value)
+
+
 def _apply_config(c, config):
     for key, words in _CONFIG_WORDS.items():
         if isinstance(config.get(key), str):
-            try:
-                config[key] = words[config[key].lower()]
-            except KeyError:
-                raise ValueError(f"{key}={config[key]!r}: expected one of {sorted(words)}") from None
+            config[key] = _word(key, config[key], words)
     _apply_fields(c, config, "config")
 
 

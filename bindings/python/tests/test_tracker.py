@@ -161,6 +161,25 @@ def read_pts(path):
     return np.array(body.split(), np.float32).reshape(68, 2) - 1
 
 
+def test_push_landmarks_takes_the_jaw_convention():
+    points = read_pts(FACE_PTS)
+    yaws = {}
+    for jaw in ("outline", "surface"):
+        with facetrack.Tracker() as t:
+            for i in range(10):
+                t.push_landmarks(points, (448, 448), timestamp_us=(i + 1) * 40000, jaw=jaw)
+            s = t.state()
+        assert s.is_tracking
+        yaws[jaw] = s.rotation_deg.copy()
+    assert not np.allclose(yaws["outline"], yaws["surface"])  # the jaw is weighed otherwise
+    with facetrack.Tracker() as t:
+        with pytest.raises(ValueError):
+            t.push_landmarks(points, (448, 448), jaw="silhouette")
+        with pytest.raises(facetrack.Error) as e:
+            t.push_landmarks(points, (448, 448), jaw=7)
+        assert e.value.status == n.FT_ERR_INVALID_ARGUMENT and "jaw_convention" in str(e.value)
+
+
 def test_push_landmarks_of_a_real_face_gives_a_tracked_pose():
     points = read_pts(FACE_PTS)
     with facetrack.Tracker() as t:
