@@ -34,6 +34,8 @@
 #   FR60 (twenty-sixth round): C2 with the CNN also on the frame turned by +-60 degrees.
 #   PAR, PA80 (twenty-eighth round): C2 with fold models trained with "--augment 40 --train-restart" /
 #   "--augment 80" added to PROFILE_DETECTOR, each in a WORK of its own.
+#   PARL1, PAR60 (twenty-ninth round): PAR's way with "--augment 40 --train-restart --lambda 1" /
+#   "--augment 60 --train-restart".
 #   SG, FR60G (twenty-seventh round): C2 / FR60 with a CNN box's fit refused when its points' box is
 #   under half the box's size.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
