@@ -2,7 +2,7 @@ ft_add_gtest(test_projection SOURCES test_projection.cpp LABELS kernel)
 ft_add_gtest(test_face_kernel SOURCES test_face_kernel.cpp LABELS kernel)
 # CLI end-to-end tests of synth and fit; only when the CLI is built.
 if(TARGET facetrack_cli)
-  foreach(c synth_files fit_follows_truth fit_bad_input fit_crlf_and_bad_cell kernel_eval_options)
+  foreach(c synth_files fit_follows_truth fit_bad_input fit_crlf_and_bad_cell fit_jaw_convention kernel_eval_options)
     add_test(NAME cli.fit.${c}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_fit_cli.sh $<TARGET_FILE:facetrack_cli> ${c})
     set_tests_properties(cli.fit.${c} PROPERTIES LABELS "cli;kernel" TIMEOUT 120)

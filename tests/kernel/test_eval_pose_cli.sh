@@ -32,6 +32,12 @@ case "$case_name" in
     # the bound above can fail.
     "$bin" eval-pose --images "$data" --gt-landmarks --geometry candide > "$out/candide"
     all_row "$out/candide" | awk '{ exit !($8 > 5.0) }' || fail "Candide-3 geometry was not worse: $(all_row "$out/candide")"
+    # The labels' jaw is a fitted 3D face's (AFLW2000-3D): said so, at a long focal (the
+    # crops' own), the pose must be within bounds and differ from the outline reading.
+    "$bin" eval-pose --images "$data" --gt-landmarks --focal 1800 --pose-frame ray > "$out/outline"
+    "$bin" eval-pose --images "$data" --gt-landmarks --focal 1800 --pose-frame ray --jaw-convention surface > "$out/surface"
+    check "$out/surface" 3.0 6.0
+    [ "$(all_row "$out/outline")" != "$(all_row "$out/surface")" ] || fail "--jaw-convention surface changed nothing"
     ;;
   own_detector)
     # The four faces with |yaw| < 30 (one of the two turned faces is mis-fitted by the
@@ -81,6 +87,10 @@ PY
     [ "$rc" -eq 2 ] || fail "--convention sideways: exit $rc"
     "$bin" eval-pose --images "$data" --fold 7 --folds 5 > /dev/null 2>&1; rc=$?
     [ "$rc" -eq 2 ] || fail "--fold 7 --folds 5: exit $rc"
+    "$bin" eval-pose --images "$data" --gt-landmarks --jaw-convention chin > /dev/null 2> "$out/err"; rc=$?
+    [ "$rc" -eq 2 ] && grep -q "outline or surface" "$out/err" || fail "--jaw-convention chin: exit $rc, $(cat "$out/err")"
+    "$bin" eval-pose --images "$data" --jaw-convention surface > /dev/null 2> "$out/err"; rc=$?
+    [ "$rc" -eq 2 ] && grep -q "for --gt-landmarks" "$out/err" || fail "--jaw-convention without --gt-landmarks: exit $rc"
     set -e
     ;;
   learn_pts_dir)

@@ -73,6 +73,18 @@ case "$case_name" in
     [ "$rc" -ne 0 ] || fail "a bad cell was accepted"
     grep -q "line 3, column x5: 'oops' is not a number" "$out/err" || fail "bad cell message: $(cat "$out/err")"
     ;;
+  fit_jaw_convention)
+    # fit --jaw-convention: surface weighs the jaw otherwise (other states), a wrong word is refused.
+    "$bin" synth --out "$out/lm.csv" --scenario sweep --noise 1.5 --seed 3
+    head -61 "$out/lm.csv" > "$out/short.csv"
+    "$bin" fit --in "$out/short.csv" --out "$out/outline.csv" --width 640 --height 480 2> /dev/null
+    "$bin" fit --in "$out/short.csv" --out "$out/surface.csv" --width 640 --height 480 --jaw-convention surface 2> "$out/err" ||
+      fail "surface refused: $(cat "$out/err")"
+    grep -q "fit: 60 frames, 60 tracked" "$out/err" || fail "summary: $(cat "$out/err")"
+    cmp -s <(column "$out/outline.csv" yaw) <(column "$out/surface.csv" yaw) && fail "--jaw-convention surface changed nothing"
+    set +e; "$bin" fit --in "$out/short.csv" --out "$out/s.csv" --width 640 --height 480 --jaw-convention chin 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -ne 0 ] && grep -q "outline or surface" "$out/err" || fail "--jaw-convention chin: exit $rc, $(cat "$out/err")"
+    ;;
   kernel_eval_options)
     # --motion picks the models, --config sets KernelConfig fields by name,
     # and the ramp scenario's delay is reported.

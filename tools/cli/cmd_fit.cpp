@@ -48,11 +48,13 @@ int64_t parse_timestamp(const std::string& cell, size_t line_no, const std::stri
 }
 
 int run_fit(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--in", "--out", "--width", "--height", "--focal", "--motion", "--ipd"},
+  ft::cli::Args args(argc, argv, {"--in", "--out", "--width", "--height", "--focal", "--motion", "--ipd", "--jaw-convention"},
                      {"--robust"});
   if (args.has("--help") || !args.has("--in") || !args.has("--out") || !args.has("--width") || !args.has("--height")) {
     std::printf("usage: facetrack fit --in LM.csv --out STATES.csv --width W --height H [--focal F]\n"
-                "                     [--motion zero|cv] [--robust] [--ipd MM]\n");
+                "                     [--motion zero|cv] [--robust] [--ipd MM] [--jaw-convention outline|surface]\n"
+                "  --jaw-convention: where the points put the jaw (facetrack.h's ft_jaw_convention): outline\n"
+                "  (default; 300-W, dlib) or surface (a fitted 3D face's, as AFLW2000-3D).\n");
     return args.has("--help") ? 0 : 2;
   }
   ft_config config;
@@ -61,6 +63,8 @@ int run_fit(int argc, char** argv) {
   config.interpupillary_mm = static_cast<float>(args.get_double("--ipd", 63));
   config.motion_model = args.get("--motion", "zero") == "cv" ? FT_MOTION_CONSTANT_VELOCITY : FT_MOTION_ZERO_ORDER;
   config.robust_landmarks = args.has("--robust") ? 1 : 0;
+  const std::string jaw = args.get("--jaw-convention", "outline");
+  if (jaw != "outline" && jaw != "surface") throw ft::cli::UsageError("--jaw-convention takes outline or surface");
   ft_tracker* tracker = nullptr;
   if (ft_create(&config, &tracker) != FT_OK) throw ft::Error(ft::Status::kInvalidArgument, ft_last_error());
   std::unique_ptr<ft_tracker, void (*)(ft_tracker*)> guard(tracker, ft_destroy);
@@ -84,6 +88,7 @@ int run_fit(int argc, char** argv) {
     lm.image_width = static_cast<int32_t>(args.get_int("--width", 0));
     lm.image_height = static_cast<int32_t>(args.get_int("--height", 0));
     lm.timestamp_us = parse_timestamp(cells[1], line_no, column_name(header, 1));
+    lm.jaw_convention = jaw == "surface" ? FT_JAW_SURFACE : FT_JAW_OUTLINE;
     for (int i = 0; i < FT_LANDMARK_COUNT; ++i)
       for (int axis = 0; axis < 2; ++axis) {
         const size_t column = static_cast<size_t>(2 + 2 * i + axis);
