@@ -6,17 +6,22 @@
 // contest, and its colour pass on a face turned about 63 degrees that the CNN
 // finds on the colour photo only (tests/data/aflw_image01846).
 //
-// What the tracker test shows and cannot: there is no annotated video of a
-// turning head here, so the "sequence" is the still profile face repeated, then
-// its mirror image (a jump from one side to the other): it shows that a profile
-// face is found by the detection cycle, tracked by the profile model without
-// drifting, lost when the face jumps to the other side and re-detected there in
-// the other view. It cannot show how a real turn hands over between the views.
+// What the tracker tests show and cannot: there is no annotated video of a
+// turning head here. One "sequence" is the still profile face repeated, then
+// its mirror image (a jump from one side to the other): a profile face is found
+// by the detection cycle, tracked by the profile model without drifting, lost
+// when the face jumps to the other side and re-detected there in the other view.
+// The other is a real face warped by yaw one degree a frame (turned_photo.h):
+// the hand-over between the views on a turn, on a face whose hair and ears do
+// not turn with it. Neither shows a real head turning.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -26,6 +31,7 @@
 #include "landmarks/pts_io.h"
 #include "landmarks/view_fit.h"
 #include "landmarks/visibility.h"
+#include "turned_photo.h"
 
 namespace {
 
@@ -376,4 +382,79 @@ TEST(TurnedHeads, TrackerFindsTheColourOnlyFaceWhenGivenColour) {
   EXPECT_TRUE(r.found);
   EXPECT_FALSE(r.detected);
   EXPECT_EQ(asked, asked_when_found);  // tracking never asks
+}
+
+namespace {
+
+// Mean error of the inner points (17-67: the jaw's convention differs between the
+// fit and the labels' 3D face) over sqrt(w * h) of the truth's box.
+float inner_nme(const ft::Shape& fit, const std::array<cv::Point2f, 68>& truth) {
+  ft::Shape t;
+  std::copy(truth.begin(), truth.end(), t.begin());
+  const cv::Rect2f b = ft::bounding_box(t);
+  double sum = 0;
+  for (int i = 17; i < ft::kShapePoints; ++i) sum += cv::norm(fit[i] - truth[i]);
+  return static_cast<float>(sum / (ft::kShapePoints - 17) / std::sqrt(b.width * b.height));
+}
+
+}  // namespace
+
+// A turning head, from stills warped by yaw (turned_photo.h): a real face at 25 degrees of
+// yaw (tests/data/aflw2000/image00026) turned on by 35 (to about 60), held, turned back 55 (to
+// about 5) and part of the way out again, one degree per frame. Once found, the tracker keeps it
+// on every frame without a new detection, the fit stays on the turned points, its estimated yaw
+// follows the turn without a jump, and the view hands over: profile at the far end, frontal near
+// frontal. The warp turns the face but not the hair and ears, and stretches the far cheek it
+// uncovers, so it shows the hand-over's logic on a real texture, not a real turning head.
+TEST(TurnedHeads, AWarpedTurnIsTrackedAcrossTheHandOver) {
+  const std::string dir = std::string(FT_TEST_DATA_DIR) + "/aflw2000";
+  const cv::Mat photo = cv::imread(dir + "/image00026.jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(photo.empty());
+  ft::test::Points3d p3;
+  ASSERT_TRUE(ft::test::read_label_points(dir + "/labels.csv", "image00026", p3));
+  std::vector<float> turns;
+  for (int d = 0; d <= 35; ++d) turns.push_back(static_cast<float>(d));
+  for (int k = 0; k < 5; ++k) turns.push_back(35.0f);
+  for (int d = 34; d >= -20; --d) turns.push_back(static_cast<float>(d));
+  for (int d = -19; d <= 0; ++d) turns.push_back(static_cast<float>(d));
+  ft::LandmarkTracker t = profile_tracker();
+  std::vector<float> applied, estimated;
+  int handovers = 0;
+  std::optional<ft::FaceView> last_view;
+  for (size_t k = 0; k < turns.size(); ++k) {
+    const float d = turns[k];
+    SCOPED_TRACE("frame " + std::to_string(k) + ", turned by " + std::to_string(d));
+    const ft::test::TurnedPhoto f = ft::test::turned_photo(photo, p3, d);
+    const ft::LandmarkResult r = t.process(f.image);
+    if (!last_view && !r.found) {
+      ASSERT_LT(k, 6u) << "not found within the detection cycle";
+      continue;
+    }
+    ASSERT_TRUE(r.found) << "lost";
+    if (last_view) {
+      EXPECT_FALSE(r.detected) << "found again instead of tracked";
+    }
+    EXPECT_LT(inner_nme(r.points, f.points), 0.06f);
+    if (d >= 25.0f) {
+      EXPECT_NE(r.view, ft::FaceView::kFrontal) << "about 50 degrees and more: the profile model";
+    }
+    if (d <= -10.0f) {
+      EXPECT_EQ(r.view, ft::FaceView::kFrontal) << "about 15 degrees and less: the frontal model";
+    }
+    if (last_view && r.view != *last_view) ++handovers;
+    last_view = r.view;
+    applied.push_back(d);
+    estimated.push_back(ft::estimated_yaw_deg(r.points));
+    if (estimated.size() >= 2) {
+      EXPECT_LT(std::abs(estimated.back() - estimated[estimated.size() - 2]), 10.0f) << "a jump (1 degree a frame)";
+    }
+  }
+  EXPECT_GE(handovers, 1);
+  ASSERT_GT(applied.size(), 100u);
+  cv::Mat a(applied, false), e(estimated, false), mean_a, sd_a, mean_e, sd_e;
+  cv::meanStdDev(a, mean_a, sd_a);
+  cv::meanStdDev(e, mean_e, sd_e);
+  const double corr = cv::mean((a - mean_a.at<double>(0)).mul(e - mean_e.at<double>(0)))[0] /
+                      (sd_a.at<double>(0) * sd_e.at<double>(0));
+  EXPECT_GT(std::abs(corr), 0.95) << "the estimated yaw does not follow the turn";
 }

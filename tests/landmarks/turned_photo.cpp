@@ -1,0 +1,112 @@
+#include "turned_photo.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace ft::test {
+
+bool read_label_points(const std::string& labels_csv, const std::string& name, Points3d& out) {
+  std::ifstream in(labels_csv);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.compare(0, name.size() + 1, name + ",") != 0) continue;
+    std::stringstream cells(line);
+    std::string cell;
+    std::vector<float> v;
+    std::getline(cells, cell, ',');  // the name
+    while (std::getline(cells, cell, ',')) v.push_back(std::stof(cell));
+    if (v.size() != 3 + 3 * out.size()) return false;
+    for (size_t i = 0; i < out.size(); ++i) out[i] = {v[3 + 3 * i], v[4 + 3 * i], v[5 + 3 * i]};
+    return true;
+  }
+  return false;
+}
+
+namespace {
+
+// Points turned by angle (radians) about the vertical line through their centroid.
+Points3d turned(const Points3d& p, float angle) {
+  cv::Point3f c(0, 0, 0);
+  for (const auto& q : p) c += q;
+  c *= 1.0f / static_cast<float>(p.size());
+  const float co = std::cos(angle), si = std::sin(angle);
+  Points3d out;
+  for (size_t i = 0; i < p.size(); ++i) {
+    const float x = p[i].x - c.x, z = p[i].z - c.z;
+    out[i] = {c.x + co * x - si * z, p[i].y, c.z + si * x + co * z};
+  }
+  return out;
+}
+
+// How far the nose tip (30) sits sideways from the outer eye corners' midpoint.
+float nose_offset(const Points3d& p) { return p[30].x - 0.5f * (p[36].x + p[45].x); }
+
+}  // namespace
+
+TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float delta_deg) {
+  // The sense that moves the nose further out is "further from frontal".
+  const float probe = 10.0f * static_cast<float>(CV_PI) / 180.0f;
+  const float sense = std::abs(nose_offset(turned(points, probe))) > std::abs(nose_offset(points)) ? 1.0f : -1.0f;
+  const Points3d to = turned(points, sense * delta_deg * static_cast<float>(CV_PI) / 180.0f);
+
+  const float w = static_cast<float>(photo.cols - 1), h = static_cast<float>(photo.rows - 1);
+  std::vector<cv::Point2f> src, dst;
+  std::vector<float> depth;
+  float far = points[0].z;
+  for (const auto& q : points) far = std::min(far, q.z);
+  for (size_t i = 0; i < points.size(); ++i) {
+    src.emplace_back(points[i].x, points[i].y);
+    dst.emplace_back(to[i].x, to[i].y);
+    depth.push_back(to[i].z);
+  }
+  for (const cv::Point2f a : {cv::Point2f(0, 0), cv::Point2f(w / 2, 0), cv::Point2f(w, 0), cv::Point2f(w, h / 2),
+                              cv::Point2f(w, h), cv::Point2f(w / 2, h), cv::Point2f(0, h), cv::Point2f(0, h / 2)}) {
+    src.push_back(a);  // the border stays where it is, behind the face
+    dst.push_back(a);
+    depth.push_back(far - 1000.0f);
+  }
+  cv::Subdiv2D subdiv(cv::Rect(0, 0, photo.cols, photo.rows));
+  std::vector<int> vertex_of(src.size());
+  for (size_t i = 0; i < src.size(); ++i) vertex_of[i] = subdiv.insert(src[i]);
+  std::vector<cv::Vec6f> tris;
+  subdiv.getTriangleList(tris);
+  // Each triangle as three point indices (the first point inserted at a vertex).
+  auto index_of = [&](float x, float y) {
+    for (size_t i = 0; i < src.size(); ++i)
+      if (src[i].x == x && src[i].y == y) return static_cast<int>(i);
+    return -1;
+  };
+  std::vector<std::array<int, 3>> faces;
+  for (const cv::Vec6f& t : tris) {
+    const std::array<int, 3> f{index_of(t[0], t[1]), index_of(t[2], t[3]), index_of(t[4], t[5])};
+    if (f[0] >= 0 && f[1] >= 0 && f[2] >= 0) faces.push_back(f);
+  }
+  std::sort(faces.begin(), faces.end(), [&](const auto& a, const auto& b) {
+    return depth[a[0]] + depth[a[1]] + depth[a[2]] < depth[b[0]] + depth[b[1]] + depth[b[2]];
+  });
+  TurnedPhoto out;
+  out.image = photo.clone();
+  for (const auto& f : faces) {
+    const cv::Point2f s3[3] = {src[f[0]], src[f[1]], src[f[2]]};
+    cv::Point2f d3[3] = {dst[f[0]], dst[f[1]], dst[f[2]]};
+    const cv::Rect box = cv::boundingRect(std::vector<cv::Point2f>(d3, d3 + 3)) & cv::Rect(0, 0, photo.cols, photo.rows);
+    if (box.area() == 0) continue;
+    for (cv::Point2f& d : d3) d -= cv::Point2f(static_cast<float>(box.x), static_cast<float>(box.y));
+    cv::Mat patch, mask = cv::Mat::zeros(box.size(), CV_8UC1);
+    cv::warpAffine(photo, patch, cv::getAffineTransform(s3, d3), box.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    std::vector<cv::Point> poly;
+    for (const cv::Point2f& d : d3) poly.emplace_back(cvRound(d.x), cvRound(d.y));
+    cv::fillConvexPoly(mask, poly, cv::Scalar(255));
+    patch.copyTo(out.image(box), mask);
+  }
+  for (size_t i = 0; i < points.size(); ++i) out.points[i] = dst[i];
+  return out;
+}
+
+}  // namespace ft::test

@@ -1,0 +1,40 @@
+// Test helper: a labelled photo's face turned about the vertical image axis.
+//
+// Represents: the stills-warped-by-yaw stand-in for a video of a turning head
+// (there is none annotated here). A face's 68 fitted 3D points (AFLW2000-3D
+// labels.csv: image x, y and depth z, larger = nearer, weak perspective) are
+// turned about their centroid's vertical axis, and the photo is warped piecewise
+// affinely over a Delaunay triangulation of the points and eight fixed anchors on
+// the frame's border, farther triangles drawn first, so the far cheek folds under
+// the near one. Hair, ears and the head's outline beyond the jaw do not turn: it
+// shows a face turning in a head that does not, and says nothing of the
+// occluded side's texture (it is stretched, not revealed).
+// Requires: a CV_8UC1 or CV_8UC3 photo; the points inside it.
+// Promises: an image of the photo's size and type, and the turned points'
+// projections (the labels' own 3D convention: the jaw follows the 3D face).
+// Thread safety: pure functions.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace ft::test {
+
+using Points3d = std::array<cv::Point3f, 68>;
+
+// The 68 3D points of NAME in an AFLW2000-3D labels.csv; false if it is absent or malformed.
+bool read_label_points(const std::string& labels_csv, const std::string& name, Points3d& out);
+
+struct TurnedPhoto {
+  cv::Mat image;
+  std::array<cv::Point2f, 68> points;
+};
+
+// The face turned by delta_deg about the vertical axis through the points'
+// centroid; delta_deg > 0 turns it further toward the side its nose already
+// points to (further from frontal), < 0 back toward frontal and beyond.
+TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float delta_deg);
+
+}  // namespace ft::test
