@@ -13,6 +13,7 @@ set(FT_CLI_SOURCES
   cli/pose_labels.cpp
   cli/kernel_config_args.cpp
   cli/cmd_eval_pose.cpp
+  cli/cmd_eval_turns.cpp
   cli/cmd_learn_geometry.cpp
   cli/frame_source.cpp
   cli/cmd_mouse.cpp

@@ -11,6 +11,7 @@ target_sources(ft_core PRIVATE
   shape.cpp
   shape_features.cpp
   shape_prior.cpp
+  turned_photo.cpp
   view_fit.cpp
   visibility.cpp)
 # The descriptor's gradient loops vectorise only when sqrt need not set errno and

@@ -2,8 +2,8 @@
 # End-to-end test of `facetrack landmarks` and `facetrack eval-landmarks` on the
 # bundled test face: the .pts contract (300-W format, 1-based, one file per face),
 # --tilted on an upright face, images without a face or unreadable, and the
-# evaluator's counting of misses and malformed predictions, and the reports of
-# `facetrack bench-landmarks`.
+# evaluator's counting of misses and malformed predictions, the reports of
+# `facetrack bench-landmarks`, and `facetrack eval-turns` on two warped turns.
 # usage: test_landmarks_cli.sh FACETRACK_BINARY TEST_DATA_DIR CASE
 set -euo pipefail
 bin="$1"; data="$2"; case_name="$3"
@@ -203,6 +203,19 @@ PY
       [ "$rc" -eq 2 ] || fail "'$bad': exit $rc, $(cat "$out/err")"
     done
     [ ! -e "$out/p" ] || fail "nothing is written after a usage error"
+    ;;
+  eval_turns)
+    # facetrack eval-turns on the two labelled faces turned 20-30 degrees (tests/data/aflw2000):
+    # each warped out to about 60 degrees and back to about 5, one degree a frame; both must be
+    # found, kept on every frame, handed to a profile view at the far end and back.
+    "$bin" eval-turns --images "$data/aflw2000" --from-yaw 20 --to-yaw 30 --csv "$out/frames.csv" > "$out/report" 2> "$out/err" ||
+      fail "exit $?: $(cat "$out/err")"
+    grep -q "^faces 2, found within the search cycle 2 " "$out/report" || fail "$(cat "$out/report")"
+    grep -Eq "^frames tracked after that ([0-9]+) of \1 \(100.0%\); faces never lost 2 " "$out/report" || fail "$(cat "$out/report")"
+    grep -q "^faces handed over between the views 2 " "$out/report" || fail "$(cat "$out/report")"
+    [ "$(($(wc -l < "$out/frames.csv") - 1))" -eq 232 ] || fail "one CSV row per frame (2 x 116)"
+    set +e; "$bin" eval-turns --images "$data/aflw2000" --from-yaw 40 --to-yaw 20 > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] || fail "--from-yaw above --to-yaw: exit $rc"
     ;;
   *) fail "unknown case $case_name" ;;
 esac

@@ -19,7 +19,9 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <fstream>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -31,7 +33,7 @@
 #include "landmarks/pts_io.h"
 #include "landmarks/view_fit.h"
 #include "landmarks/visibility.h"
-#include "turned_photo.h"
+#include "landmarks/turned_photo.h"
 
 namespace {
 
@@ -386,15 +388,22 @@ TEST(TurnedHeads, TrackerFindsTheColourOnlyFaceWhenGivenColour) {
 
 namespace {
 
-// Mean error of the inner points (17-67: the jaw's convention differs between the
-// fit and the labels' 3D face) over sqrt(w * h) of the truth's box.
-float inner_nme(const ft::Shape& fit, const std::array<cv::Point2f, 68>& truth) {
-  ft::Shape t;
-  std::copy(truth.begin(), truth.end(), t.begin());
-  const cv::Rect2f b = ft::bounding_box(t);
-  double sum = 0;
-  for (int i = 17; i < ft::kShapePoints; ++i) sum += cv::norm(fit[i] - truth[i]);
-  return static_cast<float>(sum / (ft::kShapePoints - 17) / std::sqrt(b.width * b.height));
+// The 68 3D points of NAME in an AFLW2000-3D labels.csv; false if it is absent or malformed.
+bool read_label_points(const std::string& labels_csv, const std::string& name, ft::Points3d& out) {
+  std::ifstream in(labels_csv);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.compare(0, name.size() + 1, name + ",") != 0) continue;
+    std::stringstream cells(line);
+    std::string cell;
+    std::vector<float> v;
+    std::getline(cells, cell, ',');  // the name
+    while (std::getline(cells, cell, ',')) v.push_back(std::stof(cell));
+    if (v.size() != 3 + 3 * out.size()) return false;
+    for (size_t i = 0; i < out.size(); ++i) out[i] = {v[3 + 3 * i], v[4 + 3 * i], v[5 + 3 * i]};
+    return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -410,8 +419,8 @@ TEST(TurnedHeads, AWarpedTurnIsTrackedAcrossTheHandOver) {
   const std::string dir = std::string(FT_TEST_DATA_DIR) + "/aflw2000";
   const cv::Mat photo = cv::imread(dir + "/image00026.jpg", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(photo.empty());
-  ft::test::Points3d p3;
-  ASSERT_TRUE(ft::test::read_label_points(dir + "/labels.csv", "image00026", p3));
+  ft::Points3d p3;
+  ASSERT_TRUE(read_label_points(dir + "/labels.csv", "image00026", p3));
   std::vector<float> turns;
   for (int d = 0; d <= 35; ++d) turns.push_back(static_cast<float>(d));
   for (int k = 0; k < 5; ++k) turns.push_back(35.0f);
@@ -424,7 +433,7 @@ TEST(TurnedHeads, AWarpedTurnIsTrackedAcrossTheHandOver) {
   for (size_t k = 0; k < turns.size(); ++k) {
     const float d = turns[k];
     SCOPED_TRACE("frame " + std::to_string(k) + ", turned by " + std::to_string(d));
-    const ft::test::TurnedPhoto f = ft::test::turned_photo(photo, p3, d);
+    const ft::TurnedPhoto f = ft::turned_photo(photo, p3, d);
     const ft::LandmarkResult r = t.process(f.image);
     if (!last_view && !r.found) {
       ASSERT_LT(k, 6u) << "not found within the detection cycle";
@@ -434,7 +443,7 @@ TEST(TurnedHeads, AWarpedTurnIsTrackedAcrossTheHandOver) {
     if (last_view) {
       EXPECT_FALSE(r.detected) << "found again instead of tracked";
     }
-    EXPECT_LT(inner_nme(r.points, f.points), 0.06f);
+    EXPECT_LT(ft::inner_points_nme(r.points, f.points), 0.06f);
     if (d >= 25.0f) {
       EXPECT_NE(r.view, ft::FaceView::kFrontal) << "about 50 degrees and more: the profile model";
     }

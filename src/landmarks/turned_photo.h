@@ -1,4 +1,4 @@
-// Test helper: a labelled photo's face turned about the vertical image axis.
+// A labelled photo's face turned about the vertical image axis (evaluation data).
 //
 // Represents: the stills-warped-by-yaw stand-in for a video of a turning head
 // (there is none annotated here). A face's 68 fitted 3D points (AFLW2000-3D
@@ -16,20 +16,18 @@
 #pragma once
 
 #include <array>
-#include <string>
 
 #include <opencv2/core.hpp>
 
-namespace ft::test {
+#include "landmarks/shape.h"
+
+namespace ft {
 
 using Points3d = std::array<cv::Point3f, 68>;
 
-// The 68 3D points of NAME in an AFLW2000-3D labels.csv; false if it is absent or malformed.
-bool read_label_points(const std::string& labels_csv, const std::string& name, Points3d& out);
-
 struct TurnedPhoto {
   cv::Mat image;
-  std::array<cv::Point2f, 68> points;
+  Shape points;  // the turned 3D points' projections
 };
 
 // The face turned by delta_deg about the vertical axis through the points'
@@ -37,4 +35,9 @@ struct TurnedPhoto {
 // points to (further from frontal), < 0 back toward frontal and beyond.
 TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float delta_deg);
 
-}  // namespace ft::test
+// A fit's error on such a photo: the mean distance of the inner points (17-67;
+// the jaw's convention differs between a 68-point fit and a 3D face's points)
+// over sqrt(w * h) of the truth's box (the AFLW2000 protocol's unit).
+double inner_points_nme(const Shape& fit, const Shape& truth);
+
+}  // namespace ft

@@ -1,32 +1,12 @@
-#include "turned_photo.h"
+#include "landmarks/turned_photo.h"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <numeric>
-#include <sstream>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
-namespace ft::test {
-
-bool read_label_points(const std::string& labels_csv, const std::string& name, Points3d& out) {
-  std::ifstream in(labels_csv);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.compare(0, name.size() + 1, name + ",") != 0) continue;
-    std::stringstream cells(line);
-    std::string cell;
-    std::vector<float> v;
-    std::getline(cells, cell, ',');  // the name
-    while (std::getline(cells, cell, ',')) v.push_back(std::stof(cell));
-    if (v.size() != 3 + 3 * out.size()) return false;
-    for (size_t i = 0; i < out.size(); ++i) out[i] = {v[3 + 3 * i], v[4 + 3 * i], v[5 + 3 * i]};
-    return true;
-  }
-  return false;
-}
+namespace ft {
 
 namespace {
 
@@ -109,4 +89,13 @@ TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float del
   return out;
 }
 
-}  // namespace ft::test
+double inner_points_nme(const Shape& fit, const Shape& truth) {
+  constexpr int kFirstInnerPoint = 17;  // iBUG: the jaw is 0-16
+  const cv::Rect2f b = bounding_box(truth);
+  double sum = 0;
+  for (int i = kFirstInnerPoint; i < kShapePoints; ++i)
+    sum += cv::norm(fit[static_cast<size_t>(i)] - truth[static_cast<size_t>(i)]);
+  return sum / (kShapePoints - kFirstInnerPoint) / std::sqrt(static_cast<double>(b.width) * b.height);
+}
+
+}  // namespace ft

@@ -1,0 +1,220 @@
+// `facetrack eval-turns`: the landmark stage's tracking mode on turning heads made from
+// labelled stills (landmarks/turned_photo.h: each face warped by yaw one degree a frame),
+// for issue 23's "keep a face as it turns, hand over between views without a jump".
+// There is no annotated video of a turning head here; what the warp can and cannot
+// show is in turned_photo.h.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "cli/command.h"
+#include "cli/landmark_cli_common.h"
+#include "cli/pose_labels.h"
+#include "common/error.h"
+#include "landmarks/shape.h"
+#include "landmarks/turned_photo.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kUsage =
+    "usage: facetrack eval-turns --images DIR [--folds N --fold J] [--model MODEL] [--profile-model MODEL]\n"
+    "                            [--from-yaw A] [--to-yaw B] [--out] [--turn D] [--back E] [--csv FILE]\n"
+    "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
+    "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
+    "  fitted 3D points turned about the vertical axis (landmarks/turned_photo.h) one degree a frame,\n"
+    "  out by D (default 35: further from frontal), held 5 frames, back by D + E (default E 20: past\n"
+    "  the photo toward frontal) and out again to the photo's own pose. A fresh landmark tracker (the\n"
+    "  tracker's search cycle and tracking mode, the views' hand-over) sees the frames in order.\n"
+    "  Prints per face and in all: found within the 6-frame search cycle, frames tracked after that,\n"
+    "  losses, new detections, hand-overs between the views, whether the far end (applied |yaw| >= 50)\n"
+    "  is fitted in a profile view and the near end (<= 15) in the frontal one, the largest step of\n"
+    "  the fit's estimated yaw between frames (the turn moves 1 degree a frame), and the inner points'\n"
+    "  (17-67) mean error over sqrt(w*h) of the turned points' box. --folds N --fold J: only faces with\n"
+    "  index mod N = J (with --profile-model, a fold model trained without them). --csv: per frame.\n";
+
+struct FaceSummary {
+  std::string name;
+  bool found = false;      // within the search cycle
+  int tracked = 0, frames = 0, losses = 0, detections = 0, handovers = 0;
+  int far_frames = 0, far_profile = 0, near_frames = 0, near_frontal = 0;
+  double max_step_deg = 0, nme_sum = 0;
+};
+
+constexpr int kSearchCycleFrames = 6;
+constexpr int kHeldFrames = 5;
+
+// The applied turn per frame (degrees, > 0 = further from frontal).
+std::vector<float> turn_schedule(int out, int back) {
+  std::vector<float> t;
+  for (int d = 0; d <= out; ++d) t.push_back(static_cast<float>(d));
+  for (int k = 0; k < kHeldFrames; ++k) t.push_back(static_cast<float>(out));
+  for (int d = out - 1; d >= -back; --d) t.push_back(static_cast<float>(d));
+  for (int d = -back + 1; d <= 0; ++d) t.push_back(static_cast<float>(d));
+  return t;
+}
+
+class TurnRunner {
+ public:
+  explicit TurnRunner(const ft::cli::Args& args)
+      : frontal_(ft::cli::load_landmark_model(args)), profile_(ft::cli::load_profile_model(args)) {
+    if (!profile_) throw ft::Error(ft::Status::kNotFound, "eval-turns needs a profile model (--profile-model)");
+    options_ = ft::detector_options_for(*frontal_, nullptr, 60);
+    if (ft::is_cnn_detector_name(profile_->detector_cascade)) cnn_.emplace();
+    else options_.profile_cascade_path = ft::profile_cascade_path_for(*profile_);
+  }
+
+  FaceSummary run(const std::string& name, const cv::Mat& photo, const ft::Points3d& points,
+                  const std::vector<float>& turns, double labelled_abs_yaw, std::FILE* csv) {
+    ft::LandmarkTracker t(frontal_, options_, 0.5f, 1, profile_, cnn_ ? &*cnn_ : nullptr);
+    FaceSummary s;
+    s.name = name;
+    bool have_last = false;  // the previous frame's fit, while the face is kept
+    float last_yaw = 0.0f;
+    ft::FaceView last_view = ft::FaceView::kFrontal;
+    for (size_t k = 0; k < turns.size(); ++k) {
+      const ft::TurnedPhoto f = ft::turned_photo(photo, points, turns[k]);
+      const ft::LandmarkResult r = t.process(f.image);
+      const double applied = labelled_abs_yaw + turns[k];
+      const double nme = r.found ? ft::inner_points_nme(r.points, f.points) : 0.0;
+      const float yaw = r.found ? ft::estimated_yaw_deg(r.points) : 0.0f;
+      if (csv != nullptr)
+        std::fprintf(csv, "%s,%zu,%.1f,%d,%d,%d,%.2f,%.4f\n", name.c_str(), k, applied, r.found ? 1 : 0,
+                     r.detected ? 1 : 0, static_cast<int>(r.view), yaw, nme);
+      if (!s.found) {
+        if (!r.found && static_cast<int>(k) + 1 < kSearchCycleFrames) continue;
+        if (!r.found) break;  // not found within the cycle: the sequence says nothing of tracking
+        s.found = true;
+      } else {
+        ++s.frames;
+        if (!r.found) {
+          if (have_last) ++s.losses;
+          have_last = false;
+          continue;
+        }
+        ++s.tracked;
+        if (r.detected) ++s.detections;
+      }
+      if (have_last && r.view != last_view) ++s.handovers;
+      if (have_last) s.max_step_deg = std::max(s.max_step_deg, static_cast<double>(std::abs(yaw - last_yaw)));
+      have_last = true;
+      last_view = r.view;
+      last_yaw = yaw;
+      s.nme_sum += nme;
+      if (applied >= 50.0) {
+        ++s.far_frames;
+        s.far_profile += r.view != ft::FaceView::kFrontal;
+      }
+      if (applied <= 15.0) {
+        ++s.near_frames;
+        s.near_frontal += r.view == ft::FaceView::kFrontal;
+      }
+    }
+    return s;
+  }
+
+ private:
+  std::shared_ptr<const ft::SdmModel> frontal_, profile_;
+  ft::DetectorOptions options_;
+  std::optional<ft::CnnDetectorOptions> cnn_;
+};
+
+void print_summary(const std::vector<FaceSummary>& faces) {
+  int found = 0, tracked = 0, frames = 0, never_lost = 0, losses = 0, detections = 0, handed = 0;
+  int far_frames = 0, far_profile = 0, near_frames = 0, near_frontal = 0, fits = 0;
+  double nme = 0;
+  std::vector<double> steps;
+  for (const FaceSummary& f : faces) {
+    if (!f.found) continue;
+    ++found;
+    tracked += f.tracked;
+    frames += f.frames;
+    never_lost += f.losses == 0 && f.tracked == f.frames;
+    losses += f.losses;
+    detections += f.detections;
+    handed += f.handovers > 0;
+    far_frames += f.far_frames;
+    far_profile += f.far_profile;
+    near_frames += f.near_frames;
+    near_frontal += f.near_frontal;
+    nme += f.nme_sum;
+    fits += f.tracked + 1;
+    steps.push_back(f.max_step_deg);
+  }
+  std::sort(steps.begin(), steps.end());
+  auto share = [](int a, int b) { return b > 0 ? 100.0 * a / b : 0.0; };
+  std::printf("faces %zu, found within the search cycle %d (%.1f%%)\n", faces.size(), found, share(found, static_cast<int>(faces.size())));
+  std::printf("frames tracked after that %d of %d (%.1f%%); faces never lost %d (%.1f%%); losses %d; new detections %d\n",
+              tracked, frames, share(tracked, frames), never_lost, share(never_lost, found), losses, detections);
+  std::printf("faces handed over between the views %d (%.1f%%); far end (|yaw| >= 50) in a profile view %.1f%% of %d frames; "
+              "near end (<= 15) frontal %.1f%% of %d\n",
+              handed, share(handed, found), share(far_profile, far_frames), far_frames, share(near_frontal, near_frames),
+              near_frames);
+  if (!steps.empty())
+    std::printf("largest estimated-yaw step per face (1 degree a frame applied): median %.1f, 90th percentile %.1f, worst %.1f deg\n",
+                steps[steps.size() / 2], steps[std::min(steps.size() - 1, steps.size() * 9 / 10)], steps.back());
+  std::printf("inner points' NME over the tracked frames: %.2f%%\n", fits > 0 ? 100.0 * nme / fits : 0.0);
+}
+
+int run_eval_turns(int argc, char** argv) {
+  ft::cli::Args args(argc, argv,
+                     {"--images", "--folds", "--fold", "--model", "--profile-model", "--from-yaw", "--to-yaw", "--turn",
+                      "--back", "--csv"},
+                     {});
+  if (args.has("--help")) {
+    std::printf("%s", kUsage);
+    return 0;
+  }
+  if (!args.has("--images")) throw ft::cli::UsageError(std::string("--images is required\n") + kUsage);
+  const std::string dir = args.get("--images");
+  const int folds = static_cast<int>(args.get_int("--folds", 0)), fold = static_cast<int>(args.get_int("--fold", 0));
+  if (folds < 0 || (folds > 0 && (fold < 0 || fold >= folds))) throw ft::cli::UsageError("--fold must be in 0..folds-1");
+  const double from = args.get_double("--from-yaw", 15), to = args.get_double("--to-yaw", 35);
+  if (!(from >= 0 && from <= to && to <= 90)) throw ft::cli::UsageError("--from-yaw and --to-yaw must satisfy 0 <= A <= B <= 90");
+  const long out = args.get_int("--turn", 35), back = args.get_int("--back", 20);
+  if (out < 1 || out > 60 || back < 0 || back > 60) throw ft::cli::UsageError("--turn must be 1..60 and --back 0..60");
+  const std::vector<float> turns = turn_schedule(static_cast<int>(out), static_cast<int>(back));
+  std::FILE* csv = nullptr;
+  if (args.has("--csv")) {
+    csv = std::fopen(args.get("--csv").c_str(), "w");
+    if (csv == nullptr) throw ft::Error(ft::Status::kIo, "cannot write " + args.get("--csv"));
+    std::fprintf(csv, "name,frame,applied_abs_yaw_deg,found,detected,view,estimated_yaw_deg,inner_nme\n");
+  }
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_guard(csv, csv ? std::fclose : [](std::FILE*) { return 0; });
+  TurnRunner runner(args);
+  const std::vector<ft::cli::PoseLabel> labels = ft::cli::read_pose_labels((fs::path(dir) / "labels.csv").string());
+  std::vector<FaceSummary> faces;
+  for (size_t i = 0; i < labels.size(); ++i) {
+    const ft::cli::PoseLabel& l = labels[i];
+    const double yaw = std::abs(l.angles_deg[0]);
+    if (!ft::cli::in_fold(i, folds, fold) || yaw < from || yaw > to || std::abs(l.angles_deg[1]) > 30 ||
+        std::abs(l.angles_deg[2]) > 30)
+      continue;
+    const std::string path = (fs::path(dir) / (l.name + ".jpg")).string();
+    const cv::Mat photo = cv::imread(path, cv::IMREAD_GRAYSCALE);
+    if (photo.empty()) throw ft::Error(ft::Status::kIo, path + ": cannot read the image");
+    ft::Points3d p;
+    for (int k = 0; k < 68; ++k)
+      p[static_cast<size_t>(k)] = cv::Point3f(static_cast<float>(l.points(0, k)), static_cast<float>(l.points(1, k)),
+                                              static_cast<float>(l.points(2, k)));
+    faces.push_back(runner.run(l.name, photo, p, turns, yaw, csv));
+    const FaceSummary& f = faces.back();
+    std::fprintf(stderr, "%s |yaw| %.0f: %s, tracked %d/%d, losses %d, hand-overs %d, largest step %.1f\n", l.name.c_str(),
+                 yaw, f.found ? "found" : "not found", f.tracked, f.frames, f.losses, f.handovers, f.max_step_deg);
+  }
+  print_summary(faces);
+  return 0;
+}
+
+}  // namespace
+
+FT_REGISTER_COMMAND("eval-turns", "tracking mode on turning heads made from labelled stills warped by yaw", run_eval_turns);
