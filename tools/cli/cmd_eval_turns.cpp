@@ -15,12 +15,14 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "capi/tracker_map.h"
 #include "cli/command.h"
 #include "cli/landmark_cli_common.h"
 #include "cli/pose_labels.h"
 #include "common/error.h"
 #include "landmarks/shape.h"
 #include "landmarks/turned_photo.h"
+#include "tracker/tracker.h"
 
 namespace {
 
@@ -39,7 +41,9 @@ constexpr const char* kUsage =
     "  losses, new detections, hand-overs between the views, whether the far end (applied |yaw| >= 50)\n"
     "  is fitted in a profile view and the near end (<= 15) in the frontal one, the largest step of\n"
     "  the fit's estimated yaw between frames (the turn moves 1 degree a frame), and the inner points'\n"
-    "  (17-67) mean error over sqrt(w*h) of the turned points' box. --folds N --fold J: only faces with\n"
+    "  (17-67) mean error over sqrt(w*h) of the turned points' box. Each frame's landmarks also go\n"
+    "  through the 3D kernel as the tracker runs it (Tracker::push_landmark_result): the steps of its\n"
+    "  yaw, what an avatar follows, at the hand-overs and elsewhere. --folds N --fold J: only faces with\n"
     "  index mod N = J (with --profile-model, a fold model trained without them). --csv: per frame.\n";
 
 struct FaceSummary {
@@ -48,6 +52,8 @@ struct FaceSummary {
   int tracked = 0, frames = 0, losses = 0, detections = 0, handovers = 0;
   int far_frames = 0, far_profile = 0, near_frames = 0, near_frontal = 0;
   double max_step_deg = 0, nme_sum = 0;
+  // The kernel's yaw steps between consecutive tracked frames: at a hand-over, and otherwise.
+  std::vector<double> kernel_steps_at_handover, kernel_steps_elsewhere;
 };
 
 constexpr int kSearchCycleFrames = 6;
@@ -76,20 +82,26 @@ class TurnRunner {
   FaceSummary run(const std::string& name, const cv::Mat& photo, const ft::Points3d& points,
                   const std::vector<float>& turns, double labelled_abs_yaw, std::FILE* csv) {
     ft::LandmarkTracker t(frontal_, options_, 0.5f, 1, profile_, cnn_ ? &*cnn_ : nullptr);
+    pose_.reset();
     FaceSummary s;
     s.name = name;
     bool have_last = false;  // the previous frame's fit, while the face is kept
-    float last_yaw = 0.0f;
+    bool last_posed = false;  // and the kernel's pose of it
+    float last_yaw = 0.0f, last_kernel_yaw = 0.0f;
     ft::FaceView last_view = ft::FaceView::kFrontal;
     for (size_t k = 0; k < turns.size(); ++k) {
       const ft::TurnedPhoto f = ft::turned_photo(photo, points, turns[k]);
       const ft::LandmarkResult r = t.process(f.image);
+      pose_.push_landmark_result(r, f.image.cols, f.image.rows, static_cast<int64_t>(k + 1) * kFrameUs);
+      const ft::TrackState state = pose_.state();
+      const bool posed = r.found && state.tracking == ft::Tracking::kTracking;
+      const float kernel_yaw = posed ? state.rotation_deg[0] : 0.0f;
       const double applied = labelled_abs_yaw + turns[k];
       const double nme = r.found ? ft::inner_points_nme(r.points, f.points) : 0.0;
       const float yaw = r.found ? ft::estimated_yaw_deg(r.points) : 0.0f;
       if (csv != nullptr)
-        std::fprintf(csv, "%s,%zu,%.1f,%d,%d,%d,%.2f,%.4f\n", name.c_str(), k, applied, r.found ? 1 : 0,
-                     r.detected ? 1 : 0, static_cast<int>(r.view), yaw, nme);
+        std::fprintf(csv, "%s,%zu,%.1f,%d,%d,%d,%.2f,%.4f,%.2f\n", name.c_str(), k, applied, r.found ? 1 : 0,
+                     r.detected ? 1 : 0, static_cast<int>(r.view), yaw, nme, kernel_yaw);
       if (!s.found) {
         if (!r.found && static_cast<int>(k) + 1 < kSearchCycleFrames) continue;
         if (!r.found) break;  // not found within the cycle: the sequence says nothing of tracking
@@ -98,7 +110,7 @@ class TurnRunner {
         ++s.frames;
         if (!r.found) {
           if (have_last) ++s.losses;
-          have_last = false;
+          have_last = last_posed = false;
           continue;
         }
         ++s.tracked;
@@ -106,9 +118,14 @@ class TurnRunner {
       }
       if (have_last && r.view != last_view) ++s.handovers;
       if (have_last) s.max_step_deg = std::max(s.max_step_deg, static_cast<double>(std::abs(yaw - last_yaw)));
+      if (have_last && last_posed && posed && !r.detected)
+        (r.view != last_view ? s.kernel_steps_at_handover : s.kernel_steps_elsewhere)
+            .push_back(std::abs(kernel_yaw - last_kernel_yaw));
       have_last = true;
+      last_posed = posed;
       last_view = r.view;
       last_yaw = yaw;
+      last_kernel_yaw = kernel_yaw;
       s.nme_sum += nme;
       if (applied >= 50.0) {
         ++s.far_frames;
@@ -123,9 +140,17 @@ class TurnRunner {
   }
 
  private:
+  static constexpr int64_t kFrameUs = 33333;  // 30 fps
+  static ft::TrackerConfig pose_config() {
+    ft_config c;
+    ft_config_init(&c);
+    return ft::core_config(c);
+  }
+
   std::shared_ptr<const ft::SdmModel> frontal_, profile_;
   ft::DetectorOptions options_;
   std::optional<ft::CnnDetectorOptions> cnn_;
+  ft::Tracker pose_{pose_config()};  // the 3D kernel as the tracker runs it, fed the landmarks above
 };
 
 void print_summary(const std::vector<FaceSummary>& faces) {
@@ -150,6 +175,11 @@ void print_summary(const std::vector<FaceSummary>& faces) {
     fits += f.tracked + 1;
     steps.push_back(f.max_step_deg);
   }
+  std::vector<double> at_handover, elsewhere;
+  for (const FaceSummary& f : faces) {
+    at_handover.insert(at_handover.end(), f.kernel_steps_at_handover.begin(), f.kernel_steps_at_handover.end());
+    elsewhere.insert(elsewhere.end(), f.kernel_steps_elsewhere.begin(), f.kernel_steps_elsewhere.end());
+  }
   std::sort(steps.begin(), steps.end());
   auto share = [](int a, int b) { return b > 0 ? 100.0 * a / b : 0.0; };
   std::printf("faces %zu, found within the search cycle %d (%.1f%%)\n", faces.size(), found, share(found, static_cast<int>(faces.size())));
@@ -163,6 +193,14 @@ void print_summary(const std::vector<FaceSummary>& faces) {
     std::printf("largest estimated-yaw step per face (1 degree a frame applied): median %.1f, 90th percentile %.1f, worst %.1f deg\n",
                 steps[steps.size() / 2], steps[std::min(steps.size() - 1, steps.size() * 9 / 10)], steps.back());
   std::printf("inner points' NME over the tracked frames: %.2f%%\n", fits > 0 ? 100.0 * nme / fits : 0.0);
+  for (auto* v : {&at_handover, &elsewhere}) {
+    if (v->empty()) continue;
+    std::sort(v->begin(), v->end());
+    const auto over10 = std::count_if(v->begin(), v->end(), [](double d) { return d > 10.0; });
+    std::printf("the kernel's yaw step %s: %zu steps, median %.2f, 90th percentile %.2f, worst %.1f deg, over 10: %ld\n",
+                v == &at_handover ? "at a hand-over" : "elsewhere (same view)", v->size(), (*v)[v->size() / 2],
+                (*v)[std::min(v->size() - 1, v->size() * 9 / 10)], v->back(), static_cast<long>(over10));
+  }
 }
 
 int run_eval_turns(int argc, char** argv) {
@@ -187,7 +225,7 @@ int run_eval_turns(int argc, char** argv) {
   if (args.has("--csv")) {
     csv = std::fopen(args.get("--csv").c_str(), "w");
     if (csv == nullptr) throw ft::Error(ft::Status::kIo, "cannot write " + args.get("--csv"));
-    std::fprintf(csv, "name,frame,applied_abs_yaw_deg,found,detected,view,estimated_yaw_deg,inner_nme\n");
+    std::fprintf(csv, "name,frame,applied_abs_yaw_deg,found,detected,view,estimated_yaw_deg,inner_nme,kernel_yaw_deg\n");
   }
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> csv_guard(csv, csv ? std::fclose : [](std::FILE*) { return 0; });
   TurnRunner runner(args);
