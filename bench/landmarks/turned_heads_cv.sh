@@ -36,6 +36,7 @@
 #   "--augment 80" added to PROFILE_DETECTOR, each in a WORK of its own.
 #   PARL1, PAR60 (twenty-ninth round): PAR's way with "--augment 40 --train-restart --lambda 1" /
 #   "--augment 60 --train-restart".
+#   FB25, FB28 (thirty-first round): C2 with the hand-over back to frontal below 25 / 28 degrees.
 #   SG, FR60G (twenty-seventh round): C2 / FR60 with a CNN box's fit refused when its points' box is
 #   under half the box's size.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
@@ -107,6 +108,8 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     FR60) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60" ;;  # twenty-sixth round
     SG) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-min-fit-share 0.5" ;;  # twenty-seventh round
     FR60G) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --cnn-min-fit-share 0.5" ;;
+    FB25) echo "--profile-from 30 --frontal-below 25 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --track-refine 3 --cnn-refine-confirm 1 --cnn-colour 2" ;;  # thirty-first round
+    FB28) echo "--profile-from 30 --frontal-below 28 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --track-refine 3 --cnn-refine-confirm 1 --cnn-colour 2" ;;
     K40) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-profile-confidence 0.4 --cnn-frontal-confidence 0.4" ;;
     F45) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # thirteenth round (FRONTAL)
     V*) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR

@@ -473,7 +473,7 @@ void LandmarkTracker::reset() {
 // the hand-over to the other view if the head has turned across it.
 std::optional<ViewedFit> LandmarkTracker::track_accepted(const cv::Mat& gray, const ViewedFit& previous) {
   return track_and_hand_over(regressors(), gray, previous, kKeepConfidenceShare * min_confidence_,
-                             TrackMode{mirror_when_tracking_, true, kRefinePasses});
+                             TrackMode{mirror_when_tracking_, true, kRefinePasses}, view_switch_);
 }
 
 // Detection mode: one search of the cycle (upright, turned, tilted one way,
@@ -512,7 +512,8 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   t.detect_ms = search.search_ms;
   t.landmarks_ms += ms_between(since, std::chrono::steady_clock::now()) - search.search_ms;
   if (!search.fit.accepted) return std::nullopt;
-  return settle_detected_view(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_, mode);
+  return settle_detected_view(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_, mode,
+                              view_switch_);
 }
 
 LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* timing, const ColourSource& colour) {

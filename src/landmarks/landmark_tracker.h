@@ -112,6 +112,8 @@ class LandmarkTracker {
   const SdmModel& model() const { return *model_; }
   // The view of the face tracked (kFrontal when none).
   FaceView view() const { return previous_ ? previous_->view : FaceView::kFrontal; }
+  // The hand-over rule between the views (default ViewSwitch{}).
+  void set_view_switch(const ViewSwitch& rule) { view_switch_ = rule; }
 
  private:
   std::optional<ViewedFit> track_accepted(const cv::Mat& gray, const ViewedFit& previous);
@@ -126,6 +128,7 @@ class LandmarkTracker {
   std::optional<CnnFaceDetector> cnn_;
   float min_confidence_;
   bool mirror_when_tracking_;
+  ViewSwitch view_switch_;
   std::optional<ViewedFit> previous_;  // the last frame's fit and view, while a face is tracked
   std::optional<cv::Rect> last_box_;
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more

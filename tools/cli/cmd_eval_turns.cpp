@@ -30,7 +30,8 @@ namespace fs = std::filesystem;
 
 constexpr const char* kUsage =
     "usage: facetrack eval-turns --images DIR [--folds N --fold J] [--model MODEL] [--profile-model MODEL]\n"
-    "                            [--from-yaw A] [--to-yaw B] [--out] [--turn D] [--back E] [--csv FILE]\n"
+    "                            [--from-yaw A] [--to-yaw B] [--turn D] [--back E] [--csv FILE]\n"
+    "                            [--profile-from DEG] [--frontal-below DEG]\n"
     "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
     "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
     "  fitted 3D points turned about the vertical axis (landmarks/turned_photo.h) one degree a frame,\n"
@@ -44,7 +45,8 @@ constexpr const char* kUsage =
     "  (17-67) mean error over sqrt(w*h) of the turned points' box. Each frame's landmarks also go\n"
     "  through the 3D kernel as the tracker runs it (Tracker::push_landmark_result): the steps of its\n"
     "  yaw, what an avatar follows, at the hand-overs and elsewhere. --folds N --fold J: only faces with\n"
-    "  index mod N = J (with --profile-model, a fold model trained without them). --csv: per frame.\n";
+    "  index mod N = J (with --profile-model, a fold model trained without them). --csv: per frame.\n"
+    "  --profile-from, --frontal-below: the hand-over between the views (as `landmarks`; 30 and 20).\n";
 
 struct FaceSummary {
   std::string name;
@@ -72,7 +74,9 @@ std::vector<float> turn_schedule(int out, int back) {
 class TurnRunner {
  public:
   explicit TurnRunner(const ft::cli::Args& args)
-      : frontal_(ft::cli::load_landmark_model(args)), profile_(ft::cli::load_profile_model(args)) {
+      : frontal_(ft::cli::load_landmark_model(args)),
+        profile_(ft::cli::load_profile_model(args)),
+        rule_(ft::cli::view_switch_from_args(args)) {
     if (!profile_) throw ft::Error(ft::Status::kNotFound, "eval-turns needs a profile model (--profile-model)");
     options_ = ft::detector_options_for(*frontal_, nullptr, 60);
     if (ft::is_cnn_detector_name(profile_->detector_cascade)) cnn_.emplace();
@@ -82,6 +86,7 @@ class TurnRunner {
   FaceSummary run(const std::string& name, const cv::Mat& photo, const ft::Points3d& points,
                   const std::vector<float>& turns, double labelled_abs_yaw, std::FILE* csv) {
     ft::LandmarkTracker t(frontal_, options_, 0.5f, 1, profile_, cnn_ ? &*cnn_ : nullptr);
+    t.set_view_switch(rule_);
     pose_.reset();
     FaceSummary s;
     s.name = name;
@@ -148,6 +153,7 @@ class TurnRunner {
   }
 
   std::shared_ptr<const ft::SdmModel> frontal_, profile_;
+  ft::ViewSwitch rule_;
   ft::DetectorOptions options_;
   std::optional<ft::CnnDetectorOptions> cnn_;
   ft::Tracker pose_{pose_config()};  // the 3D kernel as the tracker runs it, fed the landmarks above
@@ -206,7 +212,7 @@ void print_summary(const std::vector<FaceSummary>& faces) {
 int run_eval_turns(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--images", "--folds", "--fold", "--model", "--profile-model", "--from-yaw", "--to-yaw", "--turn",
-                      "--back", "--csv"},
+                      "--back", "--csv", "--profile-from", "--frontal-below"},
                      {});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
