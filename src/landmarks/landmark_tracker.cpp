@@ -115,25 +115,11 @@ DetectorOptions detector_options_for(const SdmModel& model, const char* override
   return o;
 }
 
-std::unique_ptr<LandmarkTracker> make_landmark_tracker(const LandmarkStageConfig& config) {
-  std::string path = locate_model(config.landmark_model_path, kDefaultLandmarkModel);
-  if (path.empty()) {
-    std::string dirs;
-    for (const auto& d : model_search_dirs()) dirs += (dirs.empty() ? "" : ", ") + d;
-    throw Error(Status::kNotFound, format("landmark model %s not found (searched: %s); set "
-                                         "ft_config.landmark_model_path or $FACETRACK_MODEL_DIR",
-                                         kDefaultLandmarkModel, dirs.c_str()));
-  }
-  auto model = std::make_shared<const SdmModel>(load_model(path));
-  DetectorOptions detector = detector_options_for(*model, config.detector_path, config.min_face_px);
-  // The bundled profile model, where it is installed next to the frontal one,
-  // found by the search its box mapping was fitted to: the CNN detector's or
-  // the profile cascade's (bench/landmarks/turned_heads.txt, fourth round).
-  std::shared_ptr<const SdmModel> profile;
+std::unique_ptr<LandmarkTracker> make_landmark_tracker(std::shared_ptr<const SdmModel> model, DetectorOptions detector,
+                                                       std::shared_ptr<const SdmModel> profile, float min_confidence,
+                                                       int landmark_views) {
   std::optional<CnnDetectorOptions> cnn;
-  const std::string profile_path = locate_model(nullptr, kDefaultProfileModel);
-  if (!profile_path.empty()) {
-    profile = std::make_shared<const SdmModel>(load_model(profile_path));
+  if (profile) {
     if (is_cnn_detector_name(profile->detector_cascade)) {
       const std::string cnn_path = locate_model(nullptr, kDefaultCnnDetectorModel);
       if (!cnn_path.empty()) cnn.emplace().model_path = cnn_path;
@@ -144,8 +130,28 @@ std::unique_ptr<LandmarkTracker> make_landmark_tracker(const LandmarkStageConfig
     // detector's file not installed) the model is of no use.
     if (detector.profile_cascade_path.empty() && !cnn) profile.reset();
   }
-  return std::make_unique<LandmarkTracker>(model, detector, config.min_confidence, config.landmark_views, profile,
+  return std::make_unique<LandmarkTracker>(model, detector, min_confidence, landmark_views, profile,
                                            cnn ? &*cnn : nullptr);
+}
+
+std::unique_ptr<LandmarkTracker> make_landmark_tracker(const LandmarkStageConfig& config) {
+  std::string path = locate_model(config.landmark_model_path, kDefaultLandmarkModel);
+  if (path.empty()) {
+    std::string dirs;
+    for (const auto& d : model_search_dirs()) dirs += (dirs.empty() ? "" : ", ") + d;
+    throw Error(Status::kNotFound, format("landmark model %s not found (searched: %s); set "
+                                         "ft_config.landmark_model_path or $FACETRACK_MODEL_DIR",
+                                         kDefaultLandmarkModel, dirs.c_str()));
+  }
+  auto model = std::make_shared<const SdmModel>(load_model(path));
+  // The bundled profile model, where it is installed next to the frontal one,
+  // found by the search its box mapping was fitted to: the CNN detector's or
+  // the profile cascade's (bench/landmarks/turned_heads.txt, fourth round).
+  std::shared_ptr<const SdmModel> profile;
+  const std::string profile_path = locate_model(nullptr, kDefaultProfileModel);
+  if (!profile_path.empty()) profile = std::make_shared<const SdmModel>(load_model(profile_path));
+  return make_landmark_tracker(model, detector_options_for(*model, config.detector_path, config.min_face_px), profile,
+                               config.min_confidence, config.landmark_views);
 }
 
 std::string profile_cascade_path_for(const SdmModel& profile) {
@@ -495,14 +501,6 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   if (profile && kTrackerSearches[entry].profile && cnn_) {
     const cv::Mat bgr = kTrackerSearches[entry].colour && colour ? colour() : cv::Mat();
     search = detect_cnn_and_fit(*cnn_, regressors(), gray, min_confidence_, mode, bgr.empty() ? nullptr : &bgr);
-    // A head on its side gets no CNN box upright: the gray entry also searches
-    // the turned frame when its own boxes are refused (mode.cnn_frame_roll_rad).
-    if (!search.fit.accepted && !kTrackerSearches[entry].colour) {
-      const DetectionSearch turned = detect_cnn_turned_frame_and_fit(*cnn_, regressors(), gray, min_confidence_, mode);
-      const double search_ms = search.search_ms + turned.search_ms;
-      if (turned.fit.accepted) search = turned;
-      search.search_ms = search_ms;
-    }
   } else if (profile && kTrackerSearches[entry].profile) {
     search = detect_profile_and_fit(detector_, regressors(), gray, hint, min_confidence_, mode);
   } else {

@@ -25,10 +25,8 @@
 // the first of its two entries runs it on gray, the second on the frame's
 // colour (gray again for a frame without colour), so that a frame runs at most
 // one network; the still commands run both in one search
-// (detect_cnn_gray_then_colour). With BoxFitMode::cnn_frame_roll_rad set (off by
-// default) the gray entry also searches the turned frame when its boxes are
-// refused. LandmarkResult.visible marks the points the turned head hides
-// (visibility.h).
+// (detect_cnn_gray_then_colour). LandmarkResult.visible marks the points the
+// turned head hides (visibility.h).
 // Requires: a loaded model and detector (constructed by the caller).
 // Promises: LandmarkResult.points are finite; when found is false they are
 // zero, box and confidence too (the library never reports unmeasured values).
@@ -385,5 +383,10 @@ struct LandmarkStageConfig {
 // to (the CNN detector or the profile cascade; none if that is not installed).
 // Throws Status::kNotFound / Status::kBadModel with a message naming the file.
 std::unique_ptr<LandmarkTracker> make_landmark_tracker(const LandmarkStageConfig& config);
+// The same from loaded models: `profile` (may be null) gets the search its box
+// mapping was fitted to, and is left out when that search is not installed.
+std::unique_ptr<LandmarkTracker> make_landmark_tracker(std::shared_ptr<const SdmModel> model, DetectorOptions detector,
+                                                       std::shared_ptr<const SdmModel> profile, float min_confidence,
+                                                       int landmark_views);
 
 }  // namespace ft

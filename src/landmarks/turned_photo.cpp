@@ -52,8 +52,7 @@ TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float del
     depth.push_back(far - 1000.0f);
   }
   cv::Subdiv2D subdiv(cv::Rect(0, 0, photo.cols, photo.rows));
-  std::vector<int> vertex_of(src.size());
-  for (size_t i = 0; i < src.size(); ++i) vertex_of[i] = subdiv.insert(src[i]);
+  for (const cv::Point2f& p : src) subdiv.insert(p);
   std::vector<cv::Vec6f> tris;
   subdiv.getTriangleList(tris);
   // Each triangle as three point indices (the first point inserted at a vertex).
@@ -87,6 +86,15 @@ TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float del
   }
   for (size_t i = 0; i < points.size(); ++i) out.points[i] = dst[i];
   return out;
+}
+
+std::vector<float> turn_schedule(int out, int back) {
+  std::vector<float> t;
+  for (int d = 0; d <= out; ++d) t.push_back(static_cast<float>(d));
+  for (int k = 0; k < kTurnHeldFrames; ++k) t.push_back(static_cast<float>(out));
+  for (int d = out - 1; d >= -back; --d) t.push_back(static_cast<float>(d));
+  for (int d = -back + 1; d <= 0; ++d) t.push_back(static_cast<float>(d));
+  return t;
 }
 
 double inner_points_nme(const Shape& fit, const Shape& truth) {

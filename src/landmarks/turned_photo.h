@@ -16,6 +16,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -23,7 +24,7 @@
 
 namespace ft {
 
-using Points3d = std::array<cv::Point3f, 68>;
+using Points3d = std::array<cv::Point3f, kShapePoints>;
 
 struct TurnedPhoto {
   cv::Mat image;
@@ -34,6 +35,11 @@ struct TurnedPhoto {
 // centroid; delta_deg > 0 turns it further toward the side its nose already
 // points to (further from frontal), < 0 back toward frontal and beyond.
 TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float delta_deg);
+
+// A turn one degree a frame (delta_deg per frame, > 0 = further from frontal):
+// out to +out, held kTurnHeldFrames frames, back to -back, and out again to 0.
+constexpr int kTurnHeldFrames = 5;
+std::vector<float> turn_schedule(int out, int back);
 
 // A fit's error on such a photo: the mean distance of the inner points (17-67;
 // the jaw's convention differs between a 68-point fit and a 3D face's points)

@@ -421,11 +421,7 @@ TEST(TurnedHeads, AWarpedTurnIsTrackedAcrossTheHandOver) {
   ASSERT_FALSE(photo.empty());
   ft::Points3d p3;
   ASSERT_TRUE(read_label_points(dir + "/labels.csv", "image00026", p3));
-  std::vector<float> turns;
-  for (int d = 0; d <= 35; ++d) turns.push_back(static_cast<float>(d));
-  for (int k = 0; k < 5; ++k) turns.push_back(35.0f);
-  for (int d = 34; d >= -20; --d) turns.push_back(static_cast<float>(d));
-  for (int d = -19; d <= 0; ++d) turns.push_back(static_cast<float>(d));
+  const std::vector<float> turns = ft::turn_schedule(35, 20);
   ft::LandmarkTracker t = profile_tracker();
   std::vector<float> applied, estimated;
   int handovers = 0;

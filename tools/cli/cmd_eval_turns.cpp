@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,17 +58,6 @@ struct FaceSummary {
 };
 
 constexpr int kSearchCycleFrames = 6;
-constexpr int kHeldFrames = 5;
-
-// The applied turn per frame (degrees, > 0 = further from frontal).
-std::vector<float> turn_schedule(int out, int back) {
-  std::vector<float> t;
-  for (int d = 0; d <= out; ++d) t.push_back(static_cast<float>(d));
-  for (int k = 0; k < kHeldFrames; ++k) t.push_back(static_cast<float>(out));
-  for (int d = out - 1; d >= -back; --d) t.push_back(static_cast<float>(d));
-  for (int d = -back + 1; d <= 0; ++d) t.push_back(static_cast<float>(d));
-  return t;
-}
 
 class TurnRunner {
  public:
@@ -78,14 +66,14 @@ class TurnRunner {
         profile_(ft::cli::load_profile_model(args)),
         rule_(ft::cli::view_switch_from_args(args)) {
     if (!profile_) throw ft::Error(ft::Status::kNotFound, "eval-turns needs a profile model (--profile-model)");
-    options_ = ft::detector_options_for(*frontal_, nullptr, 60);
-    if (ft::is_cnn_detector_name(profile_->detector_cascade)) cnn_.emplace();
-    else options_.profile_cascade_path = ft::profile_cascade_path_for(*profile_);
   }
 
   FaceSummary run(const std::string& name, const cv::Mat& photo, const ft::Points3d& points,
                   const std::vector<float>& turns, double labelled_abs_yaw, std::FILE* csv) {
-    ft::LandmarkTracker t(frontal_, options_, 0.5f, 1, profile_, cnn_ ? &*cnn_ : nullptr);
+    const std::unique_ptr<ft::LandmarkTracker> tracker = ft::make_landmark_tracker(
+        frontal_, ft::detector_options_for(*frontal_, nullptr, kMinFacePx), profile_,
+        static_cast<float>(ft::cli::kDefaultMinConfidence), 1);
+    ft::LandmarkTracker& t = *tracker;
     t.set_view_switch(rule_);
     pose_.reset();
     FaceSummary s;
@@ -152,10 +140,9 @@ class TurnRunner {
     return ft::core_config(c);
   }
 
+  static constexpr int kMinFacePx = 60;  // ft_config.min_face_px's default
   std::shared_ptr<const ft::SdmModel> frontal_, profile_;
   ft::ViewSwitch rule_;
-  ft::DetectorOptions options_;
-  std::optional<ft::CnnDetectorOptions> cnn_;
   ft::Tracker pose_{pose_config()};  // the 3D kernel as the tracker runs it, fed the landmarks above
 };
 
@@ -226,7 +213,7 @@ int run_eval_turns(int argc, char** argv) {
   if (!(from >= 0 && from <= to && to <= 90)) throw ft::cli::UsageError("--from-yaw and --to-yaw must satisfy 0 <= A <= B <= 90");
   const long out = args.get_int("--turn", 35), back = args.get_int("--back", 20);
   if (out < 1 || out > 60 || back < 0 || back > 60) throw ft::cli::UsageError("--turn must be 1..60 and --back 0..60");
-  const std::vector<float> turns = turn_schedule(static_cast<int>(out), static_cast<int>(back));
+  const std::vector<float> turns = ft::turn_schedule(static_cast<int>(out), static_cast<int>(back));
   std::FILE* csv = nullptr;
   if (args.has("--csv")) {
     csv = std::fopen(args.get("--csv").c_str(), "w");
