@@ -453,7 +453,12 @@ std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& regressors, c
   if (!accepted(fit, min_confidence) && mode.refit) fit = refit_from_shape(regressors, previous.view, gray, previous.fit.shape);
   if (!accepted(fit, min_confidence)) return std::nullopt;
   if (mode.mirror && previous.view == FaceView::kFrontal) fit = regressors.frontal->mirror_refine(gray, fit);
-  return switch_view_if_turned(regressors, gray, {fit, previous.view}, min_confidence, rule);
+  const ViewedFit kept{fit, previous.view};
+  ViewedFit next = switch_view_if_turned(regressors, gray, kept, min_confidence, rule);
+  if (next.view != kept.view && rule.tracked_max_disagreement > 0.0f &&
+      inner_points_nme(next.fit.shape, kept.fit.shape) > rule.tracked_max_disagreement)
+    return kept;
+  return next;
 }
 
 LandmarkTracker::LandmarkTracker(std::shared_ptr<const SdmModel> model, const DetectorOptions& detector,

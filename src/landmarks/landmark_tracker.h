@@ -74,9 +74,19 @@ struct LandmarkTiming {
 // The defaults were chosen on two folds of the AFLW2000 dev half
 // (bench/landmarks/turned_heads.txt: candidate C; at 40 or 55 degrees a frontal
 // fit is never handed over, since its estimated yaw stays lower).
+//
+// tracked_max_disagreement (0 = off): in tracking mode the new view's fit
+// replaces the current one only when their inner points agree, the mean
+// distance (inner_points_nme) at most this share of sqrt(w * h) of the current
+// fit's box; otherwise the face stays in its view and the hand-over is tried
+// again on the next frame. The two models read a turned face differently, and
+// a hand-over between disagreeing fits is a jump in the reported pose
+// (bench/landmarks/turned_heads.txt, thirty-second round). Detection mode is
+// not held back: a new face has no previous output to jump from.
 struct ViewSwitch {
   float profile_from_deg = 30.0f;
   float frontal_below_deg = 20.0f;
+  float tracked_max_disagreement = 0.0f;
 };
 // A fit and the view (model) that made it.
 struct ViewedFit {

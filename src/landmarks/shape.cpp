@@ -143,6 +143,15 @@ cv::Rect2f bounding_box(const Shape& s) {
   return {x0, y0, x1 - x0, y1 - y0};
 }
 
+double inner_points_nme(const Shape& fit, const Shape& truth) {
+  constexpr int kFirstInnerPoint = 17;  // iBUG: the jaw is 0-16
+  const cv::Rect2f b = bounding_box(truth);
+  double sum = 0;
+  for (int i = kFirstInnerPoint; i < kShapePoints; ++i)
+    sum += cv::norm(fit[static_cast<size_t>(i)] - truth[static_cast<size_t>(i)]);
+  return sum / (kShapePoints - kFirstInnerPoint) / std::sqrt(static_cast<double>(b.width) * b.height);
+}
+
 bool is_finite(const Shape& s) {
   for (const auto& p : s)
     if (!std::isfinite(p.x) || !std::isfinite(p.y)) return false;

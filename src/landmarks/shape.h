@@ -76,6 +76,12 @@ float nme(const Shape& predicted, const Shape& truth);
 
 cv::Rect2f bounding_box(const Shape& s);
 
+// The mean distance of the inner points (17-67) of `fit` from `truth`'s over
+// sqrt(w * h) of truth's box (the AFLW2000 protocol's unit). The jaw is left
+// out: its convention differs between a 68-point fit and a 3D face's points,
+// and between the frontal and the profile model on a turned face.
+double inner_points_nme(const Shape& fit, const Shape& truth);
+
 // True when every coordinate is finite.
 bool is_finite(const Shape& s);
 

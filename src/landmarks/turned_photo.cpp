@@ -97,13 +97,4 @@ std::vector<float> turn_schedule(int out, int back) {
   return t;
 }
 
-double inner_points_nme(const Shape& fit, const Shape& truth) {
-  constexpr int kFirstInnerPoint = 17;  // iBUG: the jaw is 0-16
-  const cv::Rect2f b = bounding_box(truth);
-  double sum = 0;
-  for (int i = kFirstInnerPoint; i < kShapePoints; ++i)
-    sum += cv::norm(fit[static_cast<size_t>(i)] - truth[static_cast<size_t>(i)]);
-  return sum / (kShapePoints - kFirstInnerPoint) / std::sqrt(static_cast<double>(b.width) * b.height);
-}
-
 }  // namespace ft

@@ -41,9 +41,4 @@ TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float del
 constexpr int kTurnHeldFrames = 5;
 std::vector<float> turn_schedule(int out, int back);
 
-// A fit's error on such a photo: the mean distance of the inner points (17-67;
-// the jaw's convention differs between a 68-point fit and a 3D face's points)
-// over sqrt(w * h) of the truth's box (the AFLW2000 protocol's unit).
-double inner_points_nme(const Shape& fit, const Shape& truth);
-
 }  // namespace ft

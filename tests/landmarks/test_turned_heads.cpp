@@ -406,6 +406,13 @@ bool read_label_points(const std::string& labels_csv, const std::string& name, f
   return false;
 }
 
+// The face the warped turns start from: tests/data/aflw2000/image00026, at 25 degrees of yaw.
+bool load_turning_face(cv::Mat& photo, ft::Points3d& points) {
+  const std::string dir = std::string(FT_TEST_DATA_DIR) + "/aflw2000";
+  photo = cv::imread(dir + "/image00026.jpg", cv::IMREAD_GRAYSCALE);
+  return !photo.empty() && read_label_points(dir + "/labels.csv", "image00026", points);
+}
+
 }  // namespace
 
 // A turning head, from stills warped by yaw (turned_photo.h): a real face at 25 degrees of
@@ -416,11 +423,9 @@ bool read_label_points(const std::string& labels_csv, const std::string& name, f
 // frontal. The warp turns the face but not the hair and ears, and stretches the far cheek it
 // uncovers, so it shows the hand-over's logic on a real texture, not a real turning head.
 TEST(TurnedHeads, AWarpedTurnIsTrackedAcrossTheHandOver) {
-  const std::string dir = std::string(FT_TEST_DATA_DIR) + "/aflw2000";
-  const cv::Mat photo = cv::imread(dir + "/image00026.jpg", cv::IMREAD_GRAYSCALE);
-  ASSERT_FALSE(photo.empty());
+  cv::Mat photo;
   ft::Points3d p3;
-  ASSERT_TRUE(read_label_points(dir + "/labels.csv", "image00026", p3));
+  ASSERT_TRUE(load_turning_face(photo, p3));
   const std::vector<float> turns = ft::turn_schedule(35, 20);
   ft::LandmarkTracker t = profile_tracker();
   std::vector<float> applied, estimated;
@@ -462,4 +467,32 @@ TEST(TurnedHeads, AWarpedTurnIsTrackedAcrossTheHandOver) {
   const double corr = cv::mean((a - mean_a.at<double>(0)).mul(e - mean_e.at<double>(0)))[0] /
                       (sd_a.at<double>(0) * sd_e.at<double>(0));
   EXPECT_GT(std::abs(corr), 0.95) << "the estimated yaw does not follow the turn";
+}
+
+// The hand-over's agreement (ViewSwitch::tracked_max_disagreement): with a bound no two
+// models' fits meet, tracking mode never changes the view; only a new detection may. With
+// it off (the test above) the same turn hands over while tracked.
+TEST(TurnedHeads, TrackingModeHandsOverOnlyWhereTheViewsAgree) {
+  cv::Mat photo;
+  ft::Points3d p3;
+  ASSERT_TRUE(load_turning_face(photo, p3));
+  ft::LandmarkTracker t = profile_tracker();
+  ft::ViewSwitch rule;
+  rule.tracked_max_disagreement = 1e-5f;
+  t.set_view_switch(rule);
+  std::optional<ft::FaceView> last_view;
+  int tracked = 0;
+  for (const float d : ft::turn_schedule(35, 20)) {
+    const ft::LandmarkResult r = t.process(ft::turned_photo(photo, p3, d).image);
+    if (!r.found) {
+      last_view.reset();
+      continue;
+    }
+    if (last_view && !r.detected) {
+      ++tracked;
+      EXPECT_EQ(r.view, *last_view) << "a tracked face changed its view at turn " << d;
+    }
+    last_view = r.view;
+  }
+  EXPECT_GT(tracked, 50);
 }

@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 constexpr const char* kUsage =
     "usage: facetrack eval-turns --images DIR [--folds N --fold J] [--model MODEL] [--profile-model MODEL]\n"
     "                            [--from-yaw A] [--to-yaw B] [--turn D] [--back E] [--csv FILE]\n"
-    "                            [--profile-from DEG] [--frontal-below DEG]\n"
+    "                            [--profile-from DEG] [--frontal-below DEG] [--hand-over-agreement A]\n"
     "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
     "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
     "  fitted 3D points turned about the vertical axis (landmarks/turned_photo.h) one degree a frame,\n"
@@ -45,7 +45,8 @@ constexpr const char* kUsage =
     "  through the 3D kernel as the tracker runs it (Tracker::push_landmark_result): the steps of its\n"
     "  yaw, what an avatar follows, at the hand-overs and elsewhere. --folds N --fold J: only faces with\n"
     "  index mod N = J (with --profile-model, a fold model trained without them). --csv: per frame.\n"
-    "  --profile-from, --frontal-below: the hand-over between the views (as `landmarks`; 30 and 20).\n";
+    "  --profile-from, --frontal-below, --hand-over-agreement: the hand-over between the views (as\n"
+    "  `landmarks`).\n";
 
 struct FaceSummary {
   std::string name;
@@ -199,7 +200,7 @@ void print_summary(const std::vector<FaceSummary>& faces) {
 int run_eval_turns(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--images", "--folds", "--fold", "--model", "--profile-model", "--from-yaw", "--to-yaw", "--turn",
-                      "--back", "--csv", "--profile-from", "--frontal-below"},
+                      "--back", "--csv", "--profile-from", "--frontal-below", "--hand-over-agreement"},
                      {});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

@@ -49,13 +49,18 @@ inline std::unique_ptr<CnnFaceDetector> cnn_detector_from_args(const Args& args,
   return std::make_unique<CnnFaceDetector>(o);
 }
 
-// The hand-over rule between the views: --profile-from DEG, --frontal-below DEG.
+// The hand-over rule between the views: --profile-from DEG, --frontal-below DEG,
+// --hand-over-agreement A (tracking mode's ViewSwitch::tracked_max_disagreement).
 inline ViewSwitch view_switch_from_args(const Args& args) {
   ViewSwitch rule;
   rule.profile_from_deg = static_cast<float>(args.get_double("--profile-from", rule.profile_from_deg));
   rule.frontal_below_deg = static_cast<float>(args.get_double("--frontal-below", rule.frontal_below_deg));
   if (!(rule.frontal_below_deg >= 0.0f && rule.frontal_below_deg <= rule.profile_from_deg))
     throw UsageError("--frontal-below must be in 0..--profile-from");
+  rule.tracked_max_disagreement =
+      static_cast<float>(args.get_double("--hand-over-agreement", rule.tracked_max_disagreement));
+  if (!(rule.tracked_max_disagreement >= 0.0f && rule.tracked_max_disagreement <= 1.0f))
+    throw UsageError("--hand-over-agreement must be in 0..1 (0 = off)");
   return rule;
 }
 
