@@ -37,6 +37,8 @@
 #   PARL1, PAR60 (twenty-ninth round): PAR's way with "--augment 40 --train-restart --lambda 1" /
 #   "--augment 60 --train-restart".
 #   FB25, FB28 (thirty-first round): C2 with the hand-over back to frontal below 25 / 28 degrees.
+#   AG02, AG03, AG05 (thirty-second round): C2 with tracking mode's hand-over only where the two views'
+#   fits agree within 0.02 / 0.03 / 0.05 (--hand-over-agreement; only the held frames change).
 #   SG, FR60G (twenty-seventh round): C2 / FR60 with a CNN box's fit refused when its points' box is
 #   under half the box's size.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
@@ -110,6 +112,7 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     FR60G) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --cnn-min-fit-share 0.5" ;;
     FB25) echo "--profile-from 30 --frontal-below 25 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --track-refine 3 --cnn-refine-confirm 1 --cnn-colour 2" ;;  # thirty-first round
     FB28) echo "--profile-from 30 --frontal-below 28 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --track-refine 3 --cnn-refine-confirm 1 --cnn-colour 2" ;;
+    AG02|AG03|AG05) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --hand-over-agreement 0.${1#AG}" ;;  # thirty-second round
     K40) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-profile-confidence 0.4 --cnn-frontal-confidence 0.4" ;;
     F45) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # thirteenth round (FRONTAL)
     V*) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # eighth round: Q0's search, fold models per PROFILE_DETECTOR
