@@ -75,7 +75,8 @@ struct LandmarkTiming {
 // (bench/landmarks/turned_heads.txt: candidate C; at 40 or 55 degrees a frontal
 // fit is never handed over, since its estimated yaw stays lower).
 //
-// tracked_max_disagreement (0 = off): in tracking mode the new view's fit
+// tracked_max_disagreement (0 = off; 0.03 chosen on the two folds, the
+// thirty-second round's AG03): in tracking mode the new view's fit
 // replaces the current one only when their inner points agree, the mean
 // distance (inner_points_nme) at most this share of sqrt(w * h) of the current
 // fit's box; otherwise the face stays in its view and the hand-over is tried
@@ -86,7 +87,7 @@ struct LandmarkTiming {
 struct ViewSwitch {
   float profile_from_deg = 30.0f;
   float frontal_below_deg = 20.0f;
-  float tracked_max_disagreement = 0.0f;
+  float tracked_max_disagreement = 0.03f;
 };
 // A fit and the view (model) that made it.
 struct ViewedFit {

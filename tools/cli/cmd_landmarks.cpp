@@ -39,7 +39,7 @@ constexpr const char* kUsage =
     "  search, and a fit whose estimated yaw reaches --profile-from DEG (default 30) is fitted\n"
     "  again by the profile model, a profile fit below --frontal-below DEG (default 20) by the\n"
     "  frontal one; in tracking mode (--hold) only if the two fits' inner points agree within A of\n"
-    "  sqrt(w*h) of the face's box (--hand-over-agreement, default 0 = always).\n"
+    "  sqrt(w*h) of the face's box (--hand-over-agreement, default 0.03; 0 = always).\n"
     "  --views FILE.csv writes name,view,estimated_yaw_deg,confidence per face;\n"
     "  --profile-neighbors N: the profile cascade's min_neighbors (default 3); --profile-min-face PX\n"
     "  and --profile-step S: its smallest face over the whole image (default 0 = --min-face) and\n"
