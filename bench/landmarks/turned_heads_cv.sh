@@ -39,6 +39,9 @@
 #   FB25, FB28 (thirty-first round): C2 with the hand-over back to frontal below 25 / 28 degrees.
 #   AG02, AG03, AG05 (thirty-second round): C2 with tracking mode's hand-over only where the two views'
 #   fits agree within 0.02 / 0.03 / 0.05 (--hand-over-agreement; only the held frames change).
+#   D33: the defaults since the thirty-third round (C2 with FR60's turned frame and AG03's agreement).
+#   Every candidate runs with --cnn-frame-roll 0 --hand-over-agreement 0 before its own options (as
+#   the candidates before those defaults were run).
 #   SG, FR60G (twenty-seventh round): C2 / FR60 with a CNN box's fit refused when its points' box is
 #   under half the box's size.
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
@@ -68,7 +71,10 @@ for j in 0 1; do  # fold J's images, linked
   done
 done
 [ -d "$WORK/background" ] || python3 "$ROOT/bench/detect/background_crops.py" "$W300" "$WORK/background" > /dev/null
-args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G-H the third's
+args_of() {  # every candidate as it was run: the options later rounds made defaults, off
+  echo "--cnn-frame-roll 0 --hand-over-agreement 0 $(candidate_args "$1")"
+}
+candidate_args() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G-H the third's
   # Every CNN candidate's hand-over and search; the options of later rounds, off (as the candidates
   # before them ran); RZ1's search (the rolled starts and the refinement passes) for its successors.
   local cnn="--profile-from 30 --frontal-below 20 --cnn 1"
@@ -112,6 +118,7 @@ args_of() {  # A-F are the first round's (Haar profile cascade only: --cnn 0), G
     FR60G) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --cnn-min-fit-share 0.5" ;;
     FB25) echo "--profile-from 30 --frontal-below 25 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --track-refine 3 --cnn-refine-confirm 1 --cnn-colour 2" ;;  # thirty-first round
     FB28) echo "--profile-from 30 --frontal-below 28 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --track-refine 3 --cnn-refine-confirm 1 --cnn-colour 2" ;;
+    D33) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --hand-over-agreement 0.03" ;;  # the defaults since the thirty-third round
     AG02|AG03|AG05) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --hand-over-agreement 0.${1#AG}" ;;  # thirty-second round
     K40) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-profile-confidence 0.4 --cnn-frontal-confidence 0.4" ;;
     F45) echo "$cnn --haar-profile 0 --profile-contest 0 $off" ;;  # thirteenth round (FRONTAL)

@@ -31,6 +31,16 @@ struct TrackerSearch {
 constexpr TrackerSearch kTrackerSearches[] = {{false, 0.0f}, {true, 0.0f}, {false, kTiltedSearchRad},
                                               {false, 0.0f}, {true, 0.0f, true}, {false, -kTiltedSearchRad}};
 constexpr int kTrackerSearchCount = static_cast<int>(std::size(kTrackerSearches));
+// With the CNN, also the frame turned by +-BoxFitMode::cnn_frame_roll_rad, one
+// side per entry (detect_cnn_frame_turned_by_and_fit), for a head on its side.
+struct CnnTrackerSearch {
+  TrackerSearch search;
+  int frame_turn = 0;  // +1 / -1: the CNN on the frame turned by +- cnn_frame_roll_rad instead
+};
+constexpr CnnTrackerSearch kCnnTrackerSearches[] = {
+    {{false, 0.0f}}, {{true, 0.0f}},       {{false, kTiltedSearchRad}},  {{true, 0.0f}, 1},
+    {{false, 0.0f}}, {{true, 0.0f, true}}, {{false, -kTiltedSearchRad}}, {{true, 0.0f}, -1}};
+constexpr int kCnnTrackerSearchCount = static_cast<int>(std::size(kCnnTrackerSearches));
 
 double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -399,33 +409,53 @@ cv::Rect2f box_turned_back(const cv::Rect2f& b, const cv::Mat& back) {
 
 }  // namespace
 
+namespace {
+
+// One side of the turned-frame search: the CNN on the gray frame turned by
+// roll_rad about its centre, each box fitted on the unturned frame. Adds its
+// boxes, fits and time to `out`; true when a fit is accepted.
+bool search_frame_turned_by(CnnFaceDetector& detector, const ViewRegressors& regressors, const cv::Mat& gray,
+                            float min_confidence, const BoxFitMode& mode, float roll, DetectionSearch& out) {
+  const cv::Point2f centre(0.5f * static_cast<float>(gray.cols - 1), 0.5f * static_cast<float>(gray.rows - 1));
+  // OpenCV's positive angle turns the picture anticlockwise on screen, so a
+  // head upright there is turned clockwise here: a positive roll in image
+  // coordinates (y down), the sense rolled_in_box turns a start.
+  const cv::Mat to_turned = cv::getRotationMatrix2D(centre, roll * 180.0 / M_PI, 1.0);
+  cv::Mat turned, back;
+  cv::warpAffine(gray, turned, to_turned, gray.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  cv::invertAffineTransform(to_turned, back);
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<FaceBox> boxes = largest_first(detector.detect(turned));
+  out.search_ms += ms_between(start, std::chrono::steady_clock::now());
+  for (size_t i = 0; i < boxes.size() && out.fit.tried < kMaxDetectionCandidates; ++i) {
+    const cv::Rect2f box_here = box_turned_back(boxes[i].box, back);
+    ++out.fit.tried;
+    out.fit = fit_cnn_box_at_roll(regressors, gray, box_here, min_confidence, mode, roll, out.fit);
+    out.boxes.push_back(FaceBox{box_here, roll, out.fit.accepted ? out.fit.view : FaceView::kFrontal});
+    if (out.fit.accepted) {
+      out.fit.accepted_box = static_cast<int>(out.boxes.size()) - 1;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
 DetectionSearch detect_cnn_turned_frame_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors,
                                                 const cv::Mat& gray, float min_confidence, const BoxFitMode& mode) {
   DetectionSearch out;
   if (mode.cnn_frame_roll_rad == 0.0f || gray.empty()) return out;
-  const cv::Point2f centre(0.5f * static_cast<float>(gray.cols - 1), 0.5f * static_cast<float>(gray.rows - 1));
-  for (const float roll : {mode.cnn_frame_roll_rad, -mode.cnn_frame_roll_rad}) {
-    // OpenCV's positive angle turns the picture anticlockwise on screen, so a
-    // head upright there is turned clockwise here: a positive roll in image
-    // coordinates (y down), the sense rolled_in_box turns a start.
-    const cv::Mat to_turned = cv::getRotationMatrix2D(centre, roll * 180.0 / M_PI, 1.0);
-    cv::Mat turned, back;
-    cv::warpAffine(gray, turned, to_turned, gray.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-    cv::invertAffineTransform(to_turned, back);
-    const auto start = std::chrono::steady_clock::now();
-    const std::vector<FaceBox> boxes = largest_first(detector.detect(turned));
-    out.search_ms += ms_between(start, std::chrono::steady_clock::now());
-    for (size_t i = 0; i < boxes.size() && out.fit.tried < kMaxDetectionCandidates; ++i) {
-      const cv::Rect2f box_here = box_turned_back(boxes[i].box, back);
-      ++out.fit.tried;
-      out.fit = fit_cnn_box_at_roll(regressors, gray, box_here, min_confidence, mode, roll, out.fit);
-      out.boxes.push_back(FaceBox{box_here, roll, out.fit.accepted ? out.fit.view : FaceView::kFrontal});
-      if (out.fit.accepted) {
-        out.fit.accepted_box = static_cast<int>(out.boxes.size()) - 1;
-        return out;
-      }
-    }
-  }
+  for (const float roll : {mode.cnn_frame_roll_rad, -mode.cnn_frame_roll_rad})
+    if (search_frame_turned_by(detector, regressors, gray, min_confidence, mode, roll, out)) break;
+  return out;
+}
+
+DetectionSearch detect_cnn_frame_turned_by_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors,
+                                                   const cv::Mat& gray, float min_confidence, const BoxFitMode& mode,
+                                                   float roll_rad) {
+  DetectionSearch out;
+  if (roll_rad != 0.0f && !gray.empty()) search_frame_turned_by(detector, regressors, gray, min_confidence, mode, roll_rad, out);
   return out;
 }
 
@@ -490,26 +520,31 @@ std::optional<ViewedFit> LandmarkTracker::track_accepted(const cv::Mat& gray, co
 // Detection mode: one search of the cycle (upright, turned, tilted one way,
 // upright, turned, tilted the other way; the turned entries are the CNN
 // detector's, on gray and then on colour, else the profile cascade's, and are
-// left out without either search), its boxes fitted in their views, then the
-// view settled.
+// left out without either search; with the CNN also the frame turned each way
+// after the tilted entries), its boxes fitted in their views, then the view
+// settled.
 std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
                                                           std::chrono::steady_clock::time_point since,
                                                           const ColourSource& colour) {
   const bool profile = profile_regressor_.has_value() || cnn_.has_value();
-  const int count = profile ? kTrackerSearchCount : kTrackerRollCount;
+  const int count = search_cycle_frames();
   const int entry = next_search_ % count;
   next_search_ = (entry + 1) % count;
+  const CnnTrackerSearch step = cnn_ ? kCnnTrackerSearches[entry] : CnnTrackerSearch{kTrackerSearches[entry % kTrackerSearchCount]};
   BoxFitMode mode;
   if (mirror_when_tracking_) mode.mirror_stages = SdmRegressor::kAllStages;  // two views on every frame
   const cv::Rect* hint = last_box_ ? &*last_box_ : nullptr;
   DetectionSearch search;
-  if (profile && kTrackerSearches[entry].profile && cnn_) {
-    const cv::Mat bgr = kTrackerSearches[entry].colour && colour ? colour() : cv::Mat();
+  if (step.frame_turn != 0) {
+    search = detect_cnn_frame_turned_by_and_fit(*cnn_, regressors(), gray, min_confidence_, mode,
+                                                static_cast<float>(step.frame_turn) * mode.cnn_frame_roll_rad);
+  } else if (profile && step.search.profile && cnn_) {
+    const cv::Mat bgr = step.search.colour && colour ? colour() : cv::Mat();
     search = detect_cnn_and_fit(*cnn_, regressors(), gray, min_confidence_, mode, bgr.empty() ? nullptr : &bgr);
-  } else if (profile && kTrackerSearches[entry].profile) {
+  } else if (profile && step.search.profile) {
     search = detect_profile_and_fit(detector_, regressors(), gray, hint, min_confidence_, mode);
   } else {
-    const float roll = profile ? kTrackerSearches[entry].roll : kTrackerRolls[entry];
+    const float roll = profile ? step.search.roll : kTrackerRolls[entry];
     search = detect_and_fit(detector_, regressor_, gray, roll, hint, min_confidence_, mode);
   }
   t.detect_ms = search.search_ms;
@@ -517,6 +552,11 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   if (!search.fit.accepted) return std::nullopt;
   return settle_detected_view(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_, mode,
                               view_switch_);
+}
+
+int LandmarkTracker::search_cycle_frames() const {
+  if (cnn_) return kCnnTrackerSearchCount;
+  return profile_regressor_ ? kTrackerSearchCount : kTrackerRollCount;
 }
 
 LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* timing, const ColourSource& colour) {

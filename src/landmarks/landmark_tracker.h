@@ -25,7 +25,10 @@
 // the first of its two entries runs it on gray, the second on the frame's
 // colour (gray again for a frame without colour), so that a frame runs at most
 // one network; the still commands run both in one search
-// (detect_cnn_gray_then_colour). LandmarkResult.visible marks the points the
+// (detect_cnn_gray_then_colour). The CNN's cycle has two more entries, after
+// each tilted one: the CNN on the frame turned by +60 degrees, then by -60
+// (detect_cnn_frame_turned_by_and_fit), for a head on its side, which the
+// network gives no box upright (8 frames; search_cycle_frames). LandmarkResult.visible marks the points the
 // turned head hides (visibility.h).
 // Requires: a loaded model and detector (constructed by the caller).
 // Promises: LandmarkResult.points are finite; when found is false they are
@@ -121,6 +124,10 @@ class LandmarkTracker {
   const SdmModel& model() const { return *model_; }
   // The view of the face tracked (kFrontal when none).
   FaceView view() const { return previous_ ? previous_->view : FaceView::kFrontal; }
+  // The frames of the search cycle while no face is tracked: 4 upright and
+  // tilted, 6 with a profile model's search, 8 with the CNN's (its turned-frame
+  // entries too); a face any of them finds is found within that many frames.
+  int search_cycle_frames() const;
   // The hand-over rule between the views (default ViewSwitch{}).
   void set_view_switch(const ViewSwitch& rule) { view_switch_ = rule; }
 
@@ -245,7 +252,10 @@ struct BoxFitMode {
   float cnn_scale_starts = 0.0f;
   // detect_cnn_turned_frame_and_fit: the turn of the frame the CNN also searches,
   // each way (0: not). The network gives a head on its side no box upright.
-  float cnn_frame_roll_rad = 0.0f;
+  // 60 degrees: on PAR's fold models it finds 3 more faces at 0-30 degrees of
+  // yaw and 1 at 30-60, moves no other fit and accepts no more face-free crops
+  // (bench/landmarks/turned_heads.txt, thirty-third round).
+  float cnn_frame_roll_rad = 1.04719755f;  // 60 degrees
   // A CNN box's accepted fit counts only if the longer side of its points' box
   // is at least this share of the box's longer side (0: no check). The box is
   // calibrated to frame the 68 points, so a fit that has shrunk to a fraction
@@ -318,6 +328,11 @@ DetectionSearch detect_cnn_gray_then_colour(CnnFaceDetector& detector, const Vie
 // detector time (bench/landmarks/turned_heads.txt, twenty-sixth round).
 DetectionSearch detect_cnn_turned_frame_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors,
                                                 const cv::Mat& gray, float min_confidence, const BoxFitMode& mode);
+// One side of it, the frame turned by roll_rad alone: the tracker's turned-frame
+// entries of the search cycle, one side each, so that a frame runs one network.
+DetectionSearch detect_cnn_frame_turned_by_and_fit(CnnFaceDetector& detector, const ViewRegressors& regressors,
+                                                   const cv::Mat& gray, float min_confidence, const BoxFitMode& mode,
+                                                   float roll_rad);
 
 // Detection mode's fit from a fitted shape in a view: the start a detector box
 // on that shape gives (box_start_for), the detection lead, then the cascade.

@@ -326,14 +326,24 @@ TEST(TurnedHeads, AHeadOnItsSideIsFoundOnTheTurnedFrame) {
   const ft::ViewRegressors views{&search.frontal, &search.profile};
   EXPECT_FALSE(search.run(s.image).fit.accepted.has_value());
   ft::BoxFitMode off;
+  off.cnn_frame_roll_rad = 0.0f;
   EXPECT_FALSE(ft::detect_cnn_turned_frame_and_fit(search.cnn, views, s.image, 0.5f, off).fit.accepted);
-  ft::BoxFitMode on;
-  on.cnn_frame_roll_rad = static_cast<float>(60.0 * M_PI / 180.0);
+  const ft::BoxFitMode on;  // the default: 60 degrees each way
+  EXPECT_NEAR(on.cnn_frame_roll_rad, 60.0 * M_PI / 180.0, 1e-6);
   const ft::DetectionSearch found = ft::detect_cnn_turned_frame_and_fit(search.cnn, views, s.image, 0.5f, on);
   ASSERT_TRUE(found.fit.accepted.has_value());
   EXPECT_LT(box_nme(found.fit.accepted->shape, s.truth), 0.05f);
   ASSERT_GE(found.fit.accepted_box, 0);
   EXPECT_NEAR(found.boxes[static_cast<size_t>(found.fit.accepted_box)].roll_rad, on.cnn_frame_roll_rad, 1e-6);
+  // The tracker runs one side per frame of its search cycle: found within the
+  // cycle, on the fit the search gives, and tracked from the next frame.
+  ft::LandmarkTracker t = profile_tracker();
+  ft::LandmarkResult r;
+  const int k = frames_to_find(t, s.image, t.search_cycle_frames(), r);
+  ASSERT_GT(k, 0) << "not found within the search cycle of " << t.search_cycle_frames() << " frames";
+  EXPECT_LT(box_nme(r.points, s.truth), 0.05f);
+  r = t.process(s.image);
+  EXPECT_TRUE(r.found && !r.detected);
 }
 
 // The colour pass (detect_cnn_gray_then_colour): on the gray photo none of the

@@ -22,7 +22,7 @@ constexpr const char* kUsage =
     "                                [--mirror-stages K] [--tilted 0|1] [--profile 0|1] [--profile-model MODEL]\n"
     "                                [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
     "                                [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--cnn-roll DEG]\n"
-    "                                [--cnn-refine K] [--cnn-refine-confirm 0|1|2] [--cnn-colour 0|1|2]\n"
+    "                                [--cnn-refine K] [--cnn-refine-confirm 0|1|2] [--cnn-colour 0|1|2] [--cnn-frame-roll DEG]\n"
     "  On every NAME.jpg + NAME.pts of DIR: detector -> SDM as the tracker runs it (boxes largest\n"
     "  first, each placed by the model's detection lead, or with --model-lead 0 or none by the\n"
     "  cascade's first K stages, default 1, then the whole cascade from the mean shape aligned\n"
@@ -40,7 +40,9 @@ constexpr const char* kUsage =
     "  fits; --cnn-roll, --cnn-refine, --cnn-refine-confirm as in `facetrack landmarks`), the frames whose\n"
     "  boxes are all refused apart; with the colour pass where the gray boxes are all refused, as the\n"
     "  still commands (its 640x480 colour frame made before the timer starts; --cnn-colour 0: the gray\n"
-    "  search alone, the tracker's first CNN entry; 1: the colour search alone, its second).\n";
+    "  search alone, the tracker's first CNN entry; 1: the colour search alone, its second); and the\n"
+    "  tracker's turned-frame entry (the frame turned by --cnn-frame-roll DEG, default 60, the CNN on it\n"
+    "  and its boxes' fits; 0: not timed).\n";
 
 using ft::cli::thread_cpu_ms;
 
@@ -182,7 +184,7 @@ void print_stage_steps(const ft::SdmModel& model, const std::vector<StageSteps>&
 int run_bench(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--data", "--model", "--profile", "--profile-model", "--detector", "--min-face", "--scale-step", "--coarse-step", "--repeat", "--min-confidence", "--lead-stages", "--model-lead", "--mirror", "--mirror-stages",
                                   "--tilted", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--cnn-roll", "--cnn-refine",
-                                  "--cnn-refine-confirm", "--cnn-colour"});
+                                  "--cnn-refine-confirm", "--cnn-colour", "--cnn-frame-roll"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -213,6 +215,9 @@ int run_bench(int argc, char** argv) {
   std::unique_ptr<ft::SdmRegressor> profile_regressor;
   if (cnn && profile_model) profile_regressor = std::make_unique<ft::SdmRegressor>(profile_model);
   std::vector<double> search_ms, search_cpu, refused_ms, refused_cpu;
+  // The tracker's turned-frame entry (detect_cnn_frame_turned_by_and_fit at +cnn_frame_roll_rad):
+  // the frame turned, the CNN on it and its boxes' fits.
+  std::vector<double> turned_ms, turned_cpu;
   // --cnn-colour 2 (the still commands'): the search runs the CNN again on the colour frame where
   // the gray boxes are all refused; 0 / 1: the gray / the colour search alone (the tracker's two
   // CNN entries of the search cycle).
@@ -254,6 +259,11 @@ int run_bench(int argc, char** argv) {
                           : ft::detect_cnn_gray_then_colour(*cnn, views, vga, colour, min_confidence, mode);
       if (search.fit.accepted || search.boxes.empty()) t_search.stop_into(search_ms, search_cpu);
       else t_search.stop_into(refused_ms, refused_cpu);
+      if (mode.cnn_frame_roll_rad != 0.0f) {
+        Timer t_turned;
+        ft::detect_cnn_frame_turned_by_and_fit(*cnn, views, vga, min_confidence, mode, mode.cnn_frame_roll_rad);
+        t_turned.stop_into(turned_ms, turned_cpu);
+      }
     }
     // Detection mode as the tracker runs it (boxes largest first, the first accepted fit;
     // tilted searches if no upright box is accepted), timed for the accepted box's fit alone.
@@ -341,6 +351,11 @@ int run_bench(int argc, char** argv) {
                 refused_cpu.empty() ? 0.0 : *std::max_element(refused_cpu.begin(), refused_cpu.end()),
                 mode.cnn_roll_rad * 180.0 / M_PI);
   }
+  if (!turned_ms.empty())
+    std::printf("turned-frame entry ms 640x480 %.2f  (%.2f)  mean %.2f, max %.2f (the frame turned by %.0f degrees, "
+                "the CNN on it, its boxes' fits)\n",
+                median(turned_cpu), median(turned_ms), mean(turned_cpu),
+                *std::max_element(turned_cpu.begin(), turned_cpu.end()), mode.cnn_frame_roll_rad * 180.0 / M_PI);
   print_stage_steps(*model, stage_steps);
   return 0;
 }

@@ -37,7 +37,7 @@ constexpr const char* kUsage =
     "  out by D (default 35: further from frontal), held 5 frames, back by D + E (default E 20: past\n"
     "  the photo toward frontal) and out again to the photo's own pose. A fresh landmark tracker (the\n"
     "  tracker's search cycle and tracking mode, the views' hand-over) sees the frames in order.\n"
-    "  Prints per face and in all: found within the 6-frame search cycle, frames tracked after that,\n"
+    "  Prints per face and in all: found within the search cycle, frames tracked after that,\n"
     "  losses, new detections, hand-overs between the views, whether the far end (applied |yaw| >= 50)\n"
     "  is fitted in a profile view and the near end (<= 15) in the frontal one, the largest step of\n"
     "  the fit's estimated yaw between frames (the turn moves 1 degree a frame), and the inner points'\n"
@@ -57,8 +57,6 @@ struct FaceSummary {
   // The kernel's yaw steps between consecutive tracked frames: at a hand-over, and otherwise.
   std::vector<double> kernel_steps_at_handover, kernel_steps_elsewhere;
 };
-
-constexpr int kSearchCycleFrames = 6;
 
 class TurnRunner {
  public:
@@ -97,7 +95,7 @@ class TurnRunner {
         std::fprintf(csv, "%s,%zu,%.1f,%d,%d,%d,%.2f,%.4f,%.2f\n", name.c_str(), k, applied, r.found ? 1 : 0,
                      r.detected ? 1 : 0, static_cast<int>(r.view), yaw, nme, kernel_yaw);
       if (!s.found) {
-        if (!r.found && static_cast<int>(k) + 1 < kSearchCycleFrames) continue;
+        if (!r.found && static_cast<int>(k) + 1 < t.search_cycle_frames()) continue;
         if (!r.found) break;  // not found within the cycle: the sequence says nothing of tracking
         s.found = true;
       } else {

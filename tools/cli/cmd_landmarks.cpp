@@ -71,7 +71,7 @@ constexpr const char* kUsage =
     "  box is fitted again moved sideways by +-S of its width / scaled by 1 -+ S (default 0: not;\n"
     "  twenty-third round).\n"
     "  --cnn-frame-roll DEG: when every other search is refused, the CNN also runs on the frame turned\n"
-    "  by +DEG and -DEG, for heads on their side (default 0: not; twenty-sixth round).\n"
+    "  by +DEG and -DEG, for heads on their side (default 60, the thirty-third round; 0: not).\n"
     "  --cnn-min-fit-share S: a CNN box's fit counts only if the longer side of its points' box is\n"
     "  at least S of the box's (default 0: no check; twenty-seventh round).\n"
     "  --track-refine K (with --hold): a refused tracking fit is fitted again by up to K tracking\n"
