@@ -170,7 +170,7 @@ void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width
     input.image_height = height;
     input.timestamp_us = timestamp_us;
     input.arrival_time = arrival_time;
-    kernel_->set_landmark_sigma_iod(image_sigma_iod_);
+    kernel_->set_landmark_sigma_iod(glided_sigma_iod(landmarks.view));
     kernel_->set_jaw_convention(JawConvention::kOutline);  // the landmark stage's jaw is the outline
     kernel_->set_eye_closure_source(kLandmarkModelEyeClosureGain, kLandmarkModelEyeStdScale);
     kernel_->set_level_pitch_deg(landmark_model_level_pitch_deg_, landmark_model_level_fades_,
@@ -178,11 +178,25 @@ void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width
     fill_kernel(run_kernel(input, frame_stats), state);
   } else {
     kernel_->landmarks_lost();
+    last_view_.reset();  // a face found again is a new detection, not a hand-over
     state.shape_registered = kernel_->shape_registered();  // the person is kept
   }
   fill_eye_events(state);
   frame_stats.total_ms = convert_ms + timing.detect_ms + timing.landmarks_ms + frame_stats.kernel_ms;
   publish(state, frame_stats);
+}
+
+std::array<double, kLandmarkCount> Tracker::glided_sigma_iod(FaceView view) {
+  if (!last_view_) frames_since_view_change_ = glide_.frames;  // a new face: no glide
+  else if (*last_view_ != view) frames_since_view_change_ = 0;
+  else if (frames_since_view_change_ < glide_.frames) ++frames_since_view_change_;
+  last_view_ = view;
+  std::array<double, kLandmarkCount> sigma = image_sigma_iod_;
+  const int k = frames_since_view_change_;
+  if (k >= glide_.frames) return sigma;
+  const double scale = 1.0 + (glide_.peak_scale - 1.0) * (glide_.frames - k) / glide_.frames;
+  for (double& s : sigma) s *= scale;
+  return sigma;
 }
 
 void Tracker::fill_landmarks(const LandmarkResult& result, TrackState& state) {
@@ -333,6 +347,7 @@ void Tracker::reset() {
   kernel_->reset();
   landmarks_->reset();
   last_landmarks_ = LandmarkResult{};
+  last_view_.reset();
   blendshape_estimator_.reset();
   std::lock_guard<std::mutex> lock(publish_mutex_);
   published_blendshapes_ = BlendshapeFrame{};

@@ -19,6 +19,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -32,6 +33,18 @@
 #include "tracker/tracker_config.h"
 
 namespace ft {
+
+// A glide at the hand-over between the landmark stage's views: on the frame a
+// tracked face's view changes and the frames - 1 after it, the landmark noise
+// given to the kernel is scaled by 1 + (peak_scale - 1)(frames - k) / frames
+// (k = 0 on the change), so that the kernel moves to the new model's reading of
+// the face over those frames rather than at once (the two models place a turned
+// face's jaw differently; bench/landmarks/turned_heads.txt, thirty-fourth
+// round). frames = 0: none.
+struct HandOverGlide {
+  float peak_scale = 1.0f;
+  int frames = 0;
+};
 
 class Tracker {
  public:
@@ -51,6 +64,8 @@ class Tracker {
   // push_frame runs them on the stage's own (its noise model, hidden points).
   // The landmark stage itself is neither run nor moved.
   void push_landmark_result(const LandmarkResult& landmarks, int width, int height, int64_t timestamp_us);
+  // The glide at the views' hand-over (default HandOverGlide{}). Same thread as push_frame.
+  void set_hand_over_glide(const HandOverGlide& glide) { glide_ = glide; }
   // What the landmark stage gave on the last push_frame (or the last replayed
   // result); a default (not found) result before any. Same thread as push_frame.
   const LandmarkResult& last_landmark_result() const { return last_landmarks_; }
@@ -129,6 +144,9 @@ class Tracker {
   // Copies the landmark stage's output (points, box, confidence, detected,
   // SEARCHING/TRACKING) into a state.
   static void fill_landmarks(const LandmarkResult& result, TrackState& state);
+  // The landmark noise for this frame of a face in `view` (the glide after a
+  // change of view, HandOverGlide); counts the frames since the change.
+  std::array<double, kLandmarkCount> glided_sigma_iod(FaceView view);
 
   TrackerConfig config_;
   cv::Mat gray_scratch_, colour_scratch_;
@@ -137,6 +155,10 @@ class Tracker {
   std::unique_ptr<LandmarkTracker> landmarks_;  // detector + SDM (src/detect, src/landmarks)
   std::array<double, kLandmarkCount> image_sigma_iod_{};  // landmark noise of frames (fixed per model)
   LandmarkResult last_landmarks_;  // the landmark stage's last output (processing thread only)
+  HandOverGlide glide_;
+  // The view of the last frame with a face, and the frames since it changed (processing thread only).
+  std::optional<FaceView> last_view_;
+  int frames_since_view_change_ = 0;
   double landmark_model_level_pitch_deg_;  // level reference of the landmark stage's points
   bool landmark_model_level_fades_;        // ... and whether it fades with yaw
   double landmark_model_level_gain_;       // ... and its gain on the pitch (FaceKernel::set_level_pitch_deg)

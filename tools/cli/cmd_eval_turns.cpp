@@ -31,6 +31,7 @@ constexpr const char* kUsage =
     "usage: facetrack eval-turns --images DIR [--folds N --fold J] [--model MODEL] [--profile-model MODEL]\n"
     "                            [--from-yaw A] [--to-yaw B] [--turn D] [--back E] [--csv FILE]\n"
     "                            [--profile-from DEG] [--frontal-below DEG] [--hand-over-agreement A]\n"
+    "                            [--glide S,N]\n"
     "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
     "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
     "  fitted 3D points turned about the vertical axis (landmarks/turned_photo.h) one degree a frame,\n"
@@ -46,7 +47,8 @@ constexpr const char* kUsage =
     "  yaw, what an avatar follows, at the hand-overs and elsewhere. --folds N --fold J: only faces with\n"
     "  index mod N = J (with --profile-model, a fold model trained without them). --csv: per frame.\n"
     "  --profile-from, --frontal-below, --hand-over-agreement: the hand-over between the views (as\n"
-    "  `landmarks`).\n";
+    "  `landmarks`). --glide S,N: the kernel's landmark noise scaled by up to S over the N frames from a\n"
+    "  change of view (the tracker's HandOverGlide; default none).\n";
 
 struct FaceSummary {
   std::string name;
@@ -65,6 +67,7 @@ class TurnRunner {
         profile_(ft::cli::load_profile_model(args)),
         rule_(ft::cli::view_switch_from_args(args)) {
     if (!profile_) throw ft::Error(ft::Status::kNotFound, "eval-turns needs a profile model (--profile-model)");
+    if (args.has("--glide")) pose_.set_hand_over_glide(glide_from(args.get("--glide")));
   }
 
   FaceSummary run(const std::string& name, const cv::Mat& photo, const ft::Points3d& points,
@@ -139,6 +142,16 @@ class TurnRunner {
     return ft::core_config(c);
   }
 
+  // --glide S,N: the tracker's HandOverGlide{S, N}.
+  static ft::HandOverGlide glide_from(const std::string& text) {
+    ft::HandOverGlide g;
+    char tail = 0;
+    if (std::sscanf(text.c_str(), "%f,%d%c", &g.peak_scale, &g.frames, &tail) != 2 || !(g.peak_scale >= 1.0f) ||
+        g.peak_scale > 100.0f || g.frames < 0 || g.frames > 100)
+      throw ft::cli::UsageError("--glide must be S,N with 1 <= S <= 100 and 0 <= N <= 100");
+    return g;
+  }
+
   static constexpr int kMinFacePx = 60;  // ft_config.min_face_px's default
   std::shared_ptr<const ft::SdmModel> frontal_, profile_;
   ft::ViewSwitch rule_;
@@ -198,7 +211,7 @@ void print_summary(const std::vector<FaceSummary>& faces) {
 int run_eval_turns(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--images", "--folds", "--fold", "--model", "--profile-model", "--from-yaw", "--to-yaw", "--turn",
-                      "--back", "--csv", "--profile-from", "--frontal-below", "--hand-over-agreement"},
+                      "--back", "--csv", "--profile-from", "--frontal-below", "--hand-over-agreement", "--glide"},
                      {});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
