@@ -37,10 +37,12 @@ namespace ft {
 // A glide at the hand-over between the landmark stage's views: on the frame a
 // tracked face's view changes and the frames - 1 after it, the landmark noise
 // given to the kernel is scaled by 1 + (peak_scale - 1)(frames - k) / frames
-// (k = 0 on the change), so that the kernel moves to the new model's reading of
+// (k = 0 on the change), meant to move the kernel to the new model's reading of
 // the face over those frames rather than at once (the two models place a turned
-// face's jaw differently; bench/landmarks/turned_heads.txt, thirty-fourth
-// round). frames = 0: none.
+// face's jaw differently). Off (frames = 0) by default: measured, the kernel all
+// but stops during the glide and catches up after it, and where the views change
+// back and forth it falls behind the turn (bench/landmarks/turned_heads.txt,
+// thirty-fourth round).
 struct HandOverGlide {
   float peak_scale = 1.0f;
   int frames = 0;

@@ -1,0 +1,68 @@
+// The tracker's glide at the views' hand-over (HandOverGlide, tracker.h): the
+// kernel fed a landmark stage whose view changes, with and without the glide.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "landmarks/pts_io.h"
+#include "landmarks/shape.h"
+#include "tracker/tracker.h"
+
+namespace {
+
+const std::string kFace = std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001";
+constexpr int kBefore = 90, kAfter = 20;
+
+// The kernel's yaw per frame: kBefore frames of `a` in the frontal view, then
+// kAfter frames of `b` in a profile view (the same face read by another model).
+std::vector<float> kernel_yaws(const ft::HandOverGlide& glide, const ft::Shape& a, const ft::Shape& b,
+                               const cv::Size& size) {
+  ft::Tracker tracker{ft::TrackerConfig{}};
+  tracker.set_hand_over_glide(glide);
+  std::vector<float> yaws;
+  for (int k = 0; k < kBefore + kAfter; ++k) {
+    ft::LandmarkResult r;
+    r.found = true;
+    r.confidence = 1.0f;
+    r.points = k < kBefore ? a : b;
+    r.box = ft::bounding_box(r.points);
+    r.view = k < kBefore ? ft::FaceView::kFrontal : ft::FaceView::kNoseLeft;
+    r.visible.fill(1);
+    tracker.push_landmark_result(r, size.width, size.height, static_cast<int64_t>(k + 1) * 33333);
+    const ft::TrackState s = tracker.state();
+    EXPECT_EQ(s.tracking, ft::Tracking::kTracking) << "frame " << k;
+    yaws.push_back(s.rotation_deg[0]);
+  }
+  return yaws;
+}
+
+}  // namespace
+
+// The other model's reading of the same face puts the nose further to one side
+// (as the frontal and the profile model read a turned face differently), after
+// the shape has registered. Without the glide the kernel's yaw steps at the
+// change; with it the step there is small, and both end at the same reading.
+// What the glide does in between is why it is off: the kernel all but stops for
+// the glide's frames and catches up after them (turned_heads.txt, thirty-fourth
+// round).
+TEST(HandOverGlide, TheKernelMovesToTheNewViewsReadingOverTheGlidesFrames) {
+  const cv::Mat image = cv::imread(kFace + ".jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(image.empty());
+  const ft::Shape a = ft::read_pts(kFace + ".pts");
+  ft::Shape b = a;
+  const float shift = 0.1f * ft::inter_ocular(a);
+  for (int i = 27; i <= 35; ++i) b[static_cast<size_t>(i)].x += shift;  // iBUG 27-35: the nose
+
+  const std::vector<float> plain = kernel_yaws({}, a, b, image.size());
+  const std::vector<float> glided = kernel_yaws({3.0f, 3}, a, b, image.size());
+  const float plain_step = std::abs(plain[kBefore] - plain[kBefore - 1]);
+  const float glided_step = std::abs(glided[kBefore] - glided[kBefore - 1]);
+  ASSERT_GT(plain_step, 1.0f) << "the nose's shift must move the pose for the test to say anything";
+  EXPECT_LT(glided_step, 0.5f * plain_step);
+  EXPECT_FLOAT_EQ(glided[kBefore - 1], plain[kBefore - 1]) << "no glide before the change";
+  EXPECT_NEAR(glided.back(), plain.back(), 0.5f) << "the same reading once the glide is over";
+}
