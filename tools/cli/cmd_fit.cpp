@@ -48,13 +48,17 @@ int64_t parse_timestamp(const std::string& cell, size_t line_no, const std::stri
 }
 
 int run_fit(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--in", "--out", "--width", "--height", "--focal", "--motion", "--ipd", "--jaw-convention"},
+  ft::cli::Args args(argc, argv, {"--in", "--out", "--width", "--height", "--focal", "--motion", "--ipd", "--jaw-convention",
+                                   "--registration-frames"},
                      {"--robust"});
   if (args.has("--help") || !args.has("--in") || !args.has("--out") || !args.has("--width") || !args.has("--height")) {
     std::printf("usage: facetrack fit --in LM.csv --out STATES.csv --width W --height H [--focal F]\n"
                 "                     [--motion zero|cv] [--robust] [--ipd MM] [--jaw-convention outline|surface]\n"
+                "                     [--registration-frames N]\n"
                 "  --jaw-convention: where the points put the jaw (facetrack.h's ft_jaw_convention): outline\n"
-                "  (default; 300-W, dlib) or surface (a fitted 3D face's, as AFLW2000-3D).\n");
+                "  (default; 300-W, dlib) or surface (a fitted 3D face's, as AFLW2000-3D).\n"
+                "  --registration-frames: ft_config.registration_frames (the shape is frozen after at most N\n"
+                "  tracked frames; default 60).\n");
     return args.has("--help") ? 0 : 2;
   }
   ft_config config;
@@ -63,6 +67,7 @@ int run_fit(int argc, char** argv) {
   config.interpupillary_mm = static_cast<float>(args.get_double("--ipd", 63));
   config.motion_model = args.get("--motion", "zero") == "cv" ? FT_MOTION_CONSTANT_VELOCITY : FT_MOTION_ZERO_ORDER;
   config.robust_landmarks = args.has("--robust") ? 1 : 0;
+  config.registration_frames = static_cast<int32_t>(args.get_int("--registration-frames", config.registration_frames));
   const std::string jaw = args.get("--jaw-convention", "outline");
   if (jaw != "outline" && jaw != "surface") throw ft::cli::UsageError("--jaw-convention takes outline or surface");
   ft_tracker* tracker = nullptr;
