@@ -9,7 +9,8 @@ Rz_image(applied) * R(0): the error per frame is the geodesic angle between R(t)
 that, over the frames after the first second (the fitted rotation of the still start is
 the reference, so the face's own pose does not count). Also the pitch of the still
 start (how far a near-frontal photo reads from level is in eval-pose, not here).
-usage: bench/kernel/inplane_sweep.py --build build --faces DIR [--every N] [--offset J]"""
+usage: bench/kernel/inplane_sweep.py --build build --faces DIR [--every N] [--offset J]
+                                    [--registration-frames N]   (fit's; default the library's)"""
 import argparse
 import csv
 import glob
@@ -54,7 +55,7 @@ def geodesic(a, b):
     return math.degrees(math.acos(max(-1.0, min(1.0, c))))
 
 
-def run_face(ft, pts, width, height, tmp):
+def run_face(ft, pts, width, height, tmp, fit_args=()):
     angles = applied_angles()
     centre = np.array([(width - 1) / 2.0, (height - 1) / 2.0])
     lm = os.path.join(tmp, "lm.csv")
@@ -68,7 +69,8 @@ def run_face(ft, pts, width, height, tmp):
             p = (pts - centre) @ r.T + centre
             w.writerow([k + 1, 1000000 + k * 33333] + [f"{v:.3f}" for v in p.reshape(-1)])
     states = os.path.join(tmp, "states.csv")
-    subprocess.run([ft, "fit", "--in", lm, "--out", states, "--width", str(width), "--height", str(height)],
+    subprocess.run([ft, "fit", "--in", lm, "--out", states, "--width", str(width), "--height", str(height),
+                    *fit_args],
                    check=True, stderr=subprocess.DEVNULL)
     rows = list(csv.DictReader(open(states)))
     rot = [head_rotation(float(r["yaw"]), float(r["pitch"]), float(r["roll"])) for r in rows]
@@ -84,6 +86,7 @@ def main():
     ap.add_argument("--faces", required=True)
     ap.add_argument("--every", type=int, default=1)
     ap.add_argument("--offset", type=int, default=0)
+    ap.add_argument("--registration-frames", type=int)
     args = ap.parse_args()
     ft = os.path.join(args.build, "tools", "facetrack")
     import cv2
@@ -94,7 +97,8 @@ def main():
             stem = p[:-4]
             img = next((stem + e for e in (".jpg", ".png") if os.path.exists(stem + e)), None)
             h, w = cv2.imread(img, cv2.IMREAD_GRAYSCALE).shape
-            m, mx, pitch, tracked = run_face(ft, read_pts(p), w, h, tmp)
+            fit_args = () if args.registration_frames is None else ("--registration-frames", str(args.registration_frames))
+            m, mx, pitch, tracked = run_face(ft, read_pts(p), w, h, tmp, fit_args)
             means.append(m)
             maxes.append(mx)
             pitches.append(pitch)
