@@ -493,6 +493,7 @@ double FaceKernel::turned_away_yaw() const {
 
 bool FaceKernel::view_teaches_shape(const Eigen::Vector3d& now) const {
   if (config_.registration_view_change_deg <= 0) return true;
+  if (registration_count_ < config_.registration_first_frames_teach) return true;
   const double min_cos = std::cos(config_.registration_view_change_deg * kDeg);
   return std::none_of(registration_views_.begin(), registration_views_.end(),
                       [&](const Eigen::Vector3d& seen) { return seen.dot(now) > min_cos; });

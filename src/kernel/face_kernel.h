@@ -123,6 +123,12 @@ struct KernelConfig {
   // full size, repeating ones not at all). The alternating filter learns from
   // new views only.
   double repeated_view_white_fraction = 0;
+  // With registration_view_change_deg > 0: the first this many tracked frames
+  // of a registration teach the shape whatever their view, as every frame does
+  // without the view test (0 = the first frame only). A still face then
+  // registers from a few frames rather than one, and stops there; a moving one
+  // goes on learning from its new views (pose_cv.txt, nineteenth round).
+  int registration_first_frames_teach = 0;
   // Measurement noise of each landmark, one standard deviation in units of the
   // inter-ocular distance (outer eye corners). The tracker sets it from the
   // landmark model's measured residuals; the default is a uniform placeholder

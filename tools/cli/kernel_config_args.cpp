@@ -38,7 +38,8 @@ void apply_kernel_config(ft::KernelConfig& c, const std::string& list) {
       {"shape_prior_std", &c.shape_prior_std},
       {"aspect_prior_std", &c.aspect_prior_std}};
   const std::map<std::string, int*> counts = {{"registration_frames", &c.registration_frames},
-                                              {"registration_window", &c.registration_window}};
+                                              {"registration_window", &c.registration_window},
+                                              {"registration_first_frames_teach", &c.registration_first_frames_teach}};
   const std::map<std::string, bool*> flags = {{"fade_rates", &c.fade_rates},
                                               {"turn_from_line_of_sight", &c.turn_from_line_of_sight},
                                               {"rate_boost_needs_repeat", &c.rate_boost_needs_repeat},
