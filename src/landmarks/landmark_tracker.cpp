@@ -27,19 +27,16 @@ struct TrackerSearch {
   bool profile;
   float roll;
   bool colour = false;
+  int frame_turn = 0;  // +1 / -1: the CNN on the frame turned by +- BoxFitMode::cnn_frame_roll_rad instead
 };
 constexpr TrackerSearch kTrackerSearches[] = {{false, 0.0f}, {true, 0.0f}, {false, kTiltedSearchRad},
                                               {false, 0.0f}, {true, 0.0f, true}, {false, -kTiltedSearchRad}};
 constexpr int kTrackerSearchCount = static_cast<int>(std::size(kTrackerSearches));
-// With the CNN, also the frame turned by +-BoxFitMode::cnn_frame_roll_rad, one
-// side per entry (detect_cnn_frame_turned_by_and_fit), for a head on its side.
-struct CnnTrackerSearch {
-  TrackerSearch search;
-  int frame_turn = 0;  // +1 / -1: the CNN on the frame turned by +- cnn_frame_roll_rad instead
-};
-constexpr CnnTrackerSearch kCnnTrackerSearches[] = {
-    {{false, 0.0f}}, {{true, 0.0f}},       {{false, kTiltedSearchRad}},  {{true, 0.0f}, 1},
-    {{false, 0.0f}}, {{true, 0.0f, true}}, {{false, -kTiltedSearchRad}}, {{true, 0.0f}, -1}};
+// With the CNN, also the frame turned each way after each tilted entry, one side
+// per entry (detect_cnn_frame_turned_by_and_fit), for a head on its side.
+constexpr TrackerSearch kCnnTrackerSearches[] = {
+    {false, 0.0f}, {true, 0.0f},       {false, kTiltedSearchRad},  {true, 0.0f, false, 1},
+    {false, 0.0f}, {true, 0.0f, true}, {false, -kTiltedSearchRad}, {true, 0.0f, false, -1}};
 constexpr int kCnnTrackerSearchCount = static_cast<int>(std::size(kCnnTrackerSearches));
 
 double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
@@ -407,10 +404,6 @@ cv::Rect2f box_turned_back(const cv::Rect2f& b, const cv::Mat& back) {
   return {here[0].x - 0.5f * b.width, here[0].y - 0.5f * b.height, b.width, b.height};
 }
 
-}  // namespace
-
-namespace {
-
 // One side of the turned-frame search: the CNN on the gray frame turned by
 // roll_rad about its centre, each box fitted on the unturned frame. Adds its
 // boxes, fits and time to `out`; true when a fit is accepted.
@@ -530,7 +523,7 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   const int count = search_cycle_frames();
   const int entry = next_search_ % count;
   next_search_ = (entry + 1) % count;
-  const CnnTrackerSearch step = cnn_ ? kCnnTrackerSearches[entry] : CnnTrackerSearch{kTrackerSearches[entry % kTrackerSearchCount]};
+  const TrackerSearch& step = cnn_ ? kCnnTrackerSearches[entry] : kTrackerSearches[entry % kTrackerSearchCount];
   BoxFitMode mode;
   if (mirror_when_tracking_) mode.mirror_stages = SdmRegressor::kAllStages;  // two views on every frame
   const cv::Rect* hint = last_box_ ? &*last_box_ : nullptr;
@@ -538,13 +531,13 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   if (step.frame_turn != 0) {
     search = detect_cnn_frame_turned_by_and_fit(*cnn_, regressors(), gray, min_confidence_, mode,
                                                 static_cast<float>(step.frame_turn) * mode.cnn_frame_roll_rad);
-  } else if (profile && step.search.profile && cnn_) {
-    const cv::Mat bgr = step.search.colour && colour ? colour() : cv::Mat();
+  } else if (profile && step.profile && cnn_) {
+    const cv::Mat bgr = step.colour && colour ? colour() : cv::Mat();
     search = detect_cnn_and_fit(*cnn_, regressors(), gray, min_confidence_, mode, bgr.empty() ? nullptr : &bgr);
-  } else if (profile && step.search.profile) {
+  } else if (profile && step.profile) {
     search = detect_profile_and_fit(detector_, regressors(), gray, hint, min_confidence_, mode);
   } else {
-    const float roll = profile ? step.search.roll : kTrackerRolls[entry];
+    const float roll = profile ? step.roll : kTrackerRolls[entry];
     search = detect_and_fit(detector_, regressor_, gray, roll, hint, min_confidence_, mode);
   }
   t.detect_ms = search.search_ms;

@@ -73,7 +73,7 @@ class TurnRunner {
   FaceSummary run(const std::string& name, const cv::Mat& photo, const ft::Points3d& points,
                   const std::vector<float>& turns, double labelled_abs_yaw, std::FILE* csv) {
     const std::unique_ptr<ft::LandmarkTracker> tracker = ft::make_landmark_tracker(
-        frontal_, ft::detector_options_for(*frontal_, nullptr, kMinFacePx), profile_,
+        frontal_, ft::detector_options_for(*frontal_, nullptr, pose_config().min_face_px), profile_,
         static_cast<float>(ft::cli::kDefaultMinConfidence), 1);
     ft::LandmarkTracker& t = *tracker;
     t.set_view_switch(rule_);
@@ -136,6 +136,7 @@ class TurnRunner {
 
  private:
   static constexpr int64_t kFrameUs = 33333;  // 30 fps
+  // The tracker's defaults (ft_config_init), for the kernel and the detector's least face.
   static ft::TrackerConfig pose_config() {
     ft_config c;
     ft_config_init(&c);
@@ -152,7 +153,6 @@ class TurnRunner {
     return g;
   }
 
-  static constexpr int kMinFacePx = 60;  // ft_config.min_face_px's default
   std::shared_ptr<const ft::SdmModel> frontal_, profile_;
   ft::ViewSwitch rule_;
   ft::Tracker pose_{pose_config()};  // the 3D kernel as the tracker runs it, fed the landmarks above
@@ -162,7 +162,7 @@ void print_summary(const std::vector<FaceSummary>& faces) {
   int found = 0, tracked = 0, frames = 0, never_lost = 0, losses = 0, detections = 0, handed = 0;
   int far_frames = 0, far_profile = 0, near_frames = 0, near_frontal = 0, fits = 0;
   double nme = 0;
-  std::vector<double> steps;
+  std::vector<double> steps, at_handover, elsewhere;
   for (const FaceSummary& f : faces) {
     if (!f.found) continue;
     ++found;
@@ -179,14 +179,15 @@ void print_summary(const std::vector<FaceSummary>& faces) {
     nme += f.nme_sum;
     fits += f.tracked + 1;
     steps.push_back(f.max_step_deg);
-  }
-  std::vector<double> at_handover, elsewhere;
-  for (const FaceSummary& f : faces) {
     at_handover.insert(at_handover.end(), f.kernel_steps_at_handover.begin(), f.kernel_steps_at_handover.end());
     elsewhere.insert(elsewhere.end(), f.kernel_steps_elsewhere.begin(), f.kernel_steps_elsewhere.end());
   }
   std::sort(steps.begin(), steps.end());
   auto share = [](int a, int b) { return b > 0 ? 100.0 * a / b : 0.0; };
+  // The percent-th percentile of sorted, non-empty values (the lower one).
+  auto percentile = [](const std::vector<double>& sorted, size_t percent) {
+    return sorted[std::min(sorted.size() - 1, sorted.size() * percent / 100)];
+  };
   std::printf("faces %zu, found within the search cycle %d (%.1f%%)\n", faces.size(), found, share(found, static_cast<int>(faces.size())));
   std::printf("frames tracked after that %d of %d (%.1f%%); faces never lost %d (%.1f%%); losses %d; new detections %d\n",
               tracked, frames, share(tracked, frames), never_lost, share(never_lost, found), losses, detections);
@@ -196,15 +197,15 @@ void print_summary(const std::vector<FaceSummary>& faces) {
               near_frames);
   if (!steps.empty())
     std::printf("largest estimated-yaw step per face (1 degree a frame applied): median %.1f, 90th percentile %.1f, worst %.1f deg\n",
-                steps[steps.size() / 2], steps[std::min(steps.size() - 1, steps.size() * 9 / 10)], steps.back());
+                percentile(steps, 50), percentile(steps, 90), steps.back());
   std::printf("inner points' NME over the tracked frames: %.2f%%\n", fits > 0 ? 100.0 * nme / fits : 0.0);
   for (auto* v : {&at_handover, &elsewhere}) {
     if (v->empty()) continue;
     std::sort(v->begin(), v->end());
     const auto over10 = std::count_if(v->begin(), v->end(), [](double d) { return d > 10.0; });
     std::printf("the kernel's yaw step %s: %zu steps, median %.2f, 90th percentile %.2f, worst %.1f deg, over 10: %ld\n",
-                v == &at_handover ? "at a hand-over" : "elsewhere (same view)", v->size(), (*v)[v->size() / 2],
-                (*v)[std::min(v->size() - 1, v->size() * 9 / 10)], v->back(), static_cast<long>(over10));
+                v == &at_handover ? "at a hand-over" : "elsewhere (same view)", v->size(), percentile(*v, 50),
+                percentile(*v, 90), v->back(), static_cast<long>(over10));
   }
 }
 
