@@ -116,8 +116,7 @@ candidate_args() {  # A-F are the first round's (Haar profile cascade only: --cn
     FR60) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60" ;;  # twenty-sixth round
     SG) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-min-fit-share 0.5" ;;  # twenty-seventh round
     FR60G) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --cnn-min-fit-share 0.5" ;;
-    FB25) echo "--profile-from 30 --frontal-below 25 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --track-refine 3 --cnn-refine-confirm 1 --cnn-colour 2" ;;  # thirty-first round
-    FB28) echo "--profile-from 30 --frontal-below 28 --cnn 1 --haar-profile 0 --profile-contest 0 --cnn-roll 30 --cnn-refine 3 --track-refine 3 --cnn-refine-confirm 1 --cnn-colour 2" ;;
+    FB25|FB28) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --frontal-below ${1#FB}" ;;  # thirty-first round (the last --frontal-below counts)
     D33) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --hand-over-agreement 0.03" ;;  # the defaults since the thirty-third round
     AG02|AG03|AG05) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --hand-over-agreement 0.${1#AG}" ;;  # thirty-second round
     K40) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-profile-confidence 0.4 --cnn-frontal-confidence 0.4" ;;

@@ -49,7 +49,7 @@ std::vector<float> kernel_yaws(const ft::HandOverGlide& glide, const ft::Shape& 
 // What the glide does in between is why it is off: the kernel all but stops for
 // the glide's frames and catches up after them (turned_heads.txt, thirty-fourth
 // round).
-TEST(HandOverGlide, TheKernelMovesToTheNewViewsReadingOverTheGlidesFrames) {
+TEST(HandOverGlide, TheKernelHardlyStepsAtTheChangeAndEndsAtTheSameReading) {
   const cv::Mat image = cv::imread(kFace + ".jpg", cv::IMREAD_GRAYSCALE);
   ASSERT_FALSE(image.empty());
   const ft::Shape a = ft::read_pts(kFace + ".pts");
