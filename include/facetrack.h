@@ -168,7 +168,7 @@ typedef struct ft_config {
   int32_t motion_model;         /* ft_motion_model, default FT_MOTION_ZERO_ORDER */
   float fading_alpha;           /* fading-memory factor of the prediction (paper eq. 15c), default 1.01 */
   int32_t robust_landmarks;     /* 1 = down-weight outlier landmarks (default 0: the paper's filter) */
-  int32_t registration_frames;  /* at most this many frames before the person's shape is frozen (earlier once it has converged), default 60 */
+  int32_t registration_frames;  /* at most this many frames before the person's shape is frozen (earlier once it has converged; a still head teaches it on its first 10 frames, then only new views of the head do), default 60 */
   /* Landmark tracking: below this confidence (0..1) tracking is declared lost. Default 0.5. */
   float min_confidence;
   /* Smallest face searched by the detector, in pixels. Default 60. */

@@ -10,7 +10,9 @@ that, over the frames after the first second (the fitted rotation of the still s
 the reference, so the face's own pose does not count). Also the pitch of the still
 start (how far a near-frontal photo reads from level is in eval-pose, not here).
 usage: bench/kernel/inplane_sweep.py --build build --faces DIR [--every N] [--offset J]
-                                    [--registration-frames N]   (fit's; default the library's)"""
+                                    [--registration-frames N]   (fit's; default the library's)
+                                    [--still-walk]   (also each face held still 2 s: how far
+                                                      its pitch moves, frames 10 -> 30 -> 60)"""
 import argparse
 import csv
 import glob
@@ -55,8 +57,8 @@ def geodesic(a, b):
     return math.degrees(math.acos(max(-1.0, min(1.0, c))))
 
 
-def run_face(ft, pts, width, height, tmp, fit_args=()):
-    angles = applied_angles()
+def fit_sequence(ft, pts, width, height, tmp, angles, fit_args=()):
+    """The points turned by `angles` (one per frame, degrees) through `facetrack fit`: its rows."""
     centre = np.array([(width - 1) / 2.0, (height - 1) / 2.0])
     lm = os.path.join(tmp, "lm.csv")
     with open(lm, "w", newline="") as f:
@@ -72,12 +74,24 @@ def run_face(ft, pts, width, height, tmp, fit_args=()):
     subprocess.run([ft, "fit", "--in", lm, "--out", states, "--width", str(width), "--height", str(height),
                     *fit_args],
                    check=True, stderr=subprocess.DEVNULL)
-    rows = list(csv.DictReader(open(states)))
+    return list(csv.DictReader(open(states)))
+
+
+def run_face(ft, pts, width, height, tmp, fit_args=()):
+    angles = applied_angles()
+    rows = fit_sequence(ft, pts, width, height, tmp, angles, fit_args)
     rot = [head_rotation(float(r["yaw"]), float(r["pitch"]), float(r["roll"])) for r in rows]
     ref = rot[FPS - 1]
     errors = [geodesic(rot[k], rot_z(angles[k]) @ ref) for k in range(FPS, len(rows))]
     tracked = all(r["tracking"] == "2" for r in rows)
     return float(np.mean(errors)), float(np.max(errors)), float(rows[FPS - 1]["pitch"]), tracked
+
+
+def still_walk(ft, pts, width, height, tmp, fit_args=()):
+    """How far a still face's pitch moves from frame 10 to 30 and from 30 to 60 (degrees)."""
+    rows = fit_sequence(ft, pts, width, height, tmp, [0.0] * (2 * FPS), fit_args)
+    pitch = [float(r["pitch"]) for r in rows]
+    return abs(pitch[FPS - 1] - pitch[9]), abs(pitch[2 * FPS - 1] - pitch[FPS - 1])
 
 
 def main():
@@ -87,11 +101,13 @@ def main():
     ap.add_argument("--every", type=int, default=1)
     ap.add_argument("--offset", type=int, default=0)
     ap.add_argument("--registration-frames", type=int)
+    ap.add_argument("--still-walk", action="store_true",
+                    help="also show each face still for 2 s and report how far its pitch walks")
     args = ap.parse_args()
     ft = os.path.join(args.build, "tools", "facetrack")
     import cv2
     paths = sorted(glob.glob(os.path.join(args.faces, "*.pts")))[args.offset::args.every]
-    means, maxes, pitches, lost = [], [], [], 0
+    means, maxes, pitches, walks, lost = [], [], [], [], 0
     with tempfile.TemporaryDirectory() as tmp:
         for p in paths:
             stem = p[:-4]
@@ -103,11 +119,18 @@ def main():
             maxes.append(mx)
             pitches.append(pitch)
             lost += 0 if tracked else 1
+            if args.still_walk:
+                walks.append(still_walk(ft, read_pts(p), w, h, tmp, fit_args))
     means = np.array(means)
     print(f"in-plane sweep +-25 deg on {len(paths)} faces of {args.faces} (every {args.every}, offset {args.offset}): "
           f"geodesic error mean {means.mean():.3f} deg (median face {np.median(means):.3f}, worst face "
           f"{means.max():.3f}, worst frame {max(maxes):.3f}); faces with a lost frame {lost}; still-start pitch "
           f"median {np.median(pitches):+.1f}, faces beyond +-20: {int(np.sum(np.abs(pitches) > 20))}")
+    if walks:
+        walks = np.array(walks)
+        print(f"still face, pitch walk |p(30) - p(10)| median {np.median(walks[:, 0]):.2f} deg (worst "
+              f"{walks[:, 0].max():.2f}), |p(60) - p(30)| median {np.median(walks[:, 1]):.2f} (worst "
+              f"{walks[:, 1].max():.2f}) (frames 1-based)")
 
 
 if __name__ == "__main__":

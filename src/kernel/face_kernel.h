@@ -106,8 +106,11 @@ struct KernelConfig {
   // its pose (docs/kernel.md, "Registration"). Turns in the image plane do not
   // change the line of sight. The convergence test above counts these frames
   // only; registration_frames still counts every tracked frame.
-  // 0 = every tracked frame teaches the shape.
-  double registration_view_change_deg = 0;
+  // 0 = every tracked frame teaches the shape. Default 2 with the first 10
+  // frames teaching and the measured white share below (W10, pose_cv.txt,
+  // twentieth and twenty-second rounds): a still face's pose settles within
+  // a second instead of walking while the shape registers.
+  double registration_view_change_deg = 2;
   // With registration_view_change_deg > 0, what a frame whose view repeats one
   // that taught the shape still teaches it. Its landmark error is taken as a
   // part that repeats with the view plus a white part, this fraction of the
@@ -122,13 +125,13 @@ struct KernelConfig {
   // inner landmarks change from frame to frame (white errors change by their
   // full size, repeating ones not at all). The alternating filter learns from
   // new views only.
-  double repeated_view_white_fraction = 0;
+  double repeated_view_white_fraction = -1;
   // With registration_view_change_deg > 0: the first this many tracked frames
   // of a registration teach the shape whatever their view, as every frame does
   // without the view test (0 = the first frame only). A still face then
   // registers from a few frames rather than one, and stops there; a moving one
   // goes on learning from its new views (pose_cv.txt, nineteenth round).
-  int registration_first_frames_teach = 0;
+  int registration_first_frames_teach = 10;
   // Measurement noise of each landmark, one standard deviation in units of the
   // inter-ocular distance (outer eye corners). The tracker sets it from the
   // landmark model's measured residuals; the default is a uniform placeholder
@@ -239,6 +242,7 @@ struct KernelConfig {
   static KernelConfig paper_filter() {
     KernelConfig k;
     k.alternating_updates = true;
+    k.registration_view_change_deg = 0;  // the paper registers from every frame
     k.maneuver_gate_chi2 = 0;
     k.rotation_rate_deg = 6.0;
     k.translation_rate_mm = 30.0;

@@ -312,12 +312,15 @@ TEST(FaceKernel, PaperFilterOptionTracksTheSweep) {
 }
 
 // Registration ends when the shape has converged (docs/kernel.md), not after a
-// fixed count: on a still head it flips after the test's window has filled and
-// well before the 60-frame bound; reset_registration starts it again.
+// fixed count: where every frame teaches (no view test), on a still head it
+// flips after the test's window has filled and well before the 60-frame bound;
+// reset_registration starts it again. (With the default view test a still
+// teaches on its first frames only, and ends at the bound: the test below.)
 TEST(FaceKernel, RegistersTheShapeWhenItConvergesAndResets) {
   auto frames = sequence("static", 1.0);
   ft::KernelConfig config;
   config.fixed_sigma_px = 1.0;
+  config.registration_view_change_deg = 0;
   ft::FaceKernel kernel(basis(), config);
   int flipped = 0;
   for (int k = 0; k < 60 && flipped == 0; ++k)
@@ -335,15 +338,18 @@ TEST(FaceKernel, RegistersTheShapeWhenItConvergesAndResets) {
   EXPECT_EQ(kernel.registered_at_frame(), 0);
 }
 
-// registration_view_change_deg (an experiment, off by default: docs/kernel.md,
-// "Registration"): a still head shows one view; after the frames on which the
-// cold start's pose settles, its repeated landmarks teach the shape nothing new,
-// and the registration ends at the bound with the shape those frames gave.
+// registration_view_change_deg (docs/kernel.md, "Registration"), here alone
+// (no first frames teaching, no white share): a still head shows one view;
+// after the frames on which the cold start's pose settles, its repeated
+// landmarks teach the shape nothing new, and the registration ends at the
+// bound with the shape those frames gave.
 TEST(FaceKernel, WithNewViewsOnlyAStillHeadTeachesTheShapeOnlyWhileItsViewSettles) {
   auto frames = sequence("static", 1.0);
   ft::KernelConfig config;
   config.fixed_sigma_px = 1.0;
   config.registration_view_change_deg = 2.0;
+  config.registration_first_frames_teach = 0;
+  config.repeated_view_white_fraction = 0;
   ft::FaceKernel kernel(basis(), config);
   for (int k = 0; k < 60; ++k) ASSERT_TRUE(kernel.process(frames[static_cast<size_t>(k)].input).tracking) << k;
   EXPECT_GE(kernel.shape_teaching_frames(), 1);
@@ -358,10 +364,11 @@ TEST(FaceKernel, WithNewViewsOnlyAStillHeadTeachesTheShapeOnlyWhileItsViewSettle
 
 // A real face's annotated points (LFPW), shown as a still and then turned in the
 // image plane about the principal point (the camera rolling): the points do not
-// match Candide-3 exactly, and when every frame teaches the shape (the default)
-// the repeated mismatch trades against the pose, which walks for seconds
-// (docs/kernel.md, "Registration"). With registration_view_change_deg the pose
-// holds, and the turn, which does not change the line of sight, teaches no new view.
+// match Candide-3 exactly, and when every frame teaches the shape (the default
+// before W10) the repeated mismatch trades against the pose, which walks for
+// seconds (docs/kernel.md, "Registration"). With registration_view_change_deg
+// the pose holds, and the turn, which does not change the line of sight,
+// teaches no new view.
 TEST(FaceKernel, WithNewViewsOnlyARealStillFacesPoseHoldsAndAnImageTurnTeachesNoNewView) {
   constexpr double kNewViewDeg = 2.0;
   const std::string face = std::string(FT_TEST_DATA_DIR) + "/lfpw_image_0001";
@@ -381,10 +388,7 @@ TEST(FaceKernel, WithNewViewsOnlyARealStillFacesPoseHoldsAndAnImageTurnTeachesNo
     }
     return in;
   };
-  auto drift_deg = [&](double view_change_deg, double white_fraction) {
-    ft::KernelConfig config;
-    config.registration_view_change_deg = view_change_deg;
-    config.repeated_view_white_fraction = white_fraction;
+  auto drift_with = [&](const ft::KernelConfig& config) {
     ft::FaceKernel kernel(basis(), config);
     Eigen::Matrix3d at_1s;
     for (int k = 0; k < 150; ++k) {
@@ -395,7 +399,17 @@ TEST(FaceKernel, WithNewViewsOnlyARealStillFacesPoseHoldsAndAnImageTurnTeachesNo
     }
     return 0.0;
   };
+  auto drift_deg = [&](double view_change_deg, double white_fraction) {
+    ft::KernelConfig config;
+    config.registration_view_change_deg = view_change_deg;
+    config.repeated_view_white_fraction = white_fraction;
+    config.registration_first_frames_teach = 0;
+    return drift_with(config);
+  };
   const double every_frame = drift_deg(0, 0), new_views = drift_deg(kNewViewDeg, 0);
+  // The default (the first 10 frames teach, then new views and the measured
+  // white share: pose_cv.txt, twenty-second round) holds the pose as well.
+  EXPECT_LT(drift_with(ft::KernelConfig{}), 0.5);
   EXPECT_LT(new_views, 0.5);
   EXPECT_GT(every_frame, 2.0 * new_views);  // what counting every frame did to the same face
   // The measured white share finds these repeated points' errors repeating.
