@@ -195,7 +195,8 @@ std::array<double, kLandmarkCount> Tracker::glided_sigma_iod(FaceView view) {
   const int k = frames_since_view_change_;
   if (k >= glide_.frames) return sigma;
   const double scale = 1.0 + (glide_.peak_scale - 1.0) * (glide_.frames - k) / glide_.frames;
-  for (double& s : sigma) s *= scale;
+  const size_t glided = glide_.jaw_only ? static_cast<size_t>(kLastJawPoint + 1) : sigma.size();
+  for (size_t i = 0; i < glided; ++i) sigma[i] *= scale;
   return sigma;
 }
 

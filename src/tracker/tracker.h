@@ -42,10 +42,15 @@ namespace ft {
 // face's jaw differently). Off (frames = 0) by default: measured, the kernel all
 // but stops during the glide and catches up after it, and where the views change
 // back and forth it falls behind the turn (bench/landmarks/turned_heads.txt,
-// thirty-fourth round).
+// thirty-fourth round). jaw_only scales the jaw outline's noise (iBUG 0-16)
+// alone, so that the inner points, on which the views agree where they hand
+// over (ViewSwitch::tracked_max_disagreement), keep driving the pose through
+// the change; measured, it leaves the same hand-overs jumping, so the jaw is
+// not what moves the kernel there (thirty-fifth round). Both off by default.
 struct HandOverGlide {
   float peak_scale = 1.0f;
   int frames = 0;
+  bool jaw_only = false;
 };
 
 class Tracker {

@@ -66,3 +66,34 @@ TEST(HandOverGlide, TheKernelHardlyStepsAtTheChangeAndEndsAtTheSameReading) {
   EXPECT_FLOAT_EQ(glided[kBefore - 1], plain[kBefore - 1]) << "no glide before the change";
   EXPECT_NEAR(glided.back(), plain.back(), 0.5f) << "the same reading once the glide is over";
 }
+
+// The jaw-only glide (turned_heads.txt, thirty-fifth round): at the change the
+// other model's reading moves the nose (the head turned) and places the jaw
+// elsewhere (the models' outlines differ). With the jaw's noise glided the
+// kernel still follows the inner points at the change (the glide of every
+// point all but stops it) but takes less of the jaw's pull, and once the
+// glide is over it reads as without it.
+TEST(HandOverGlide, AJawOnlyGlideFollowsTheInnerPointsAndHoldsBackTheJaw) {
+  const cv::Mat image = cv::imread(kFace + ".jpg", cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(image.empty());
+  const ft::Shape a = ft::read_pts(kFace + ".pts");
+  const float iod = ft::inter_ocular(a);
+  ft::Shape nose_moved = a;
+  for (int i = 27; i <= 35; ++i) nose_moved[static_cast<size_t>(i)].x += 0.2f * iod;  // iBUG 27-35: the nose
+  ft::Shape jaw_too = nose_moved;
+  for (int i = 0; i <= 16; ++i) jaw_too[static_cast<size_t>(i)].x -= 0.15f * iod;  // the jaw outline
+
+  // Steps signed so that the nose's own step is positive.
+  const std::vector<float> nose_only = kernel_yaws({}, a, nose_moved, image.size());
+  const float sign = nose_only[kBefore] > nose_only[kBefore - 1] ? 1.0f : -1.0f;
+  auto step_at_change = [&](const std::vector<float>& yaws) { return sign * (yaws[kBefore] - yaws[kBefore - 1]); };
+  const float nose_step = step_at_change(nose_only);
+  const std::vector<float> plain = kernel_yaws({}, a, jaw_too, image.size());
+  const std::vector<float> glided = kernel_yaws({10.0f, 10, true}, a, jaw_too, image.size());
+  const float jaw_pull = step_at_change(plain) - nose_step;
+  ASSERT_GT(nose_step, 1.0f) << "the nose's shift must move the pose for the test to say anything";
+  ASSERT_GT(jaw_pull, 1.0f) << "the jaw's shift must move the pose for the test to say anything";
+  EXPECT_GT(step_at_change(glided), 0.5f * nose_step) << "the kernel follows the inner points at the change";
+  EXPECT_LT(step_at_change(glided), step_at_change(plain) - 0.3f * jaw_pull) << "less of the jaw's pull";
+  EXPECT_NEAR(glided.back(), plain.back(), 0.5f) << "the same reading once the glide is over";
+}

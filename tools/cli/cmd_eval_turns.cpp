@@ -31,7 +31,7 @@ constexpr const char* kUsage =
     "usage: facetrack eval-turns --images DIR [--folds N --fold J] [--model MODEL] [--profile-model MODEL]\n"
     "                            [--from-yaw A] [--to-yaw B] [--turn D] [--back E] [--csv FILE]\n"
     "                            [--profile-from DEG] [--frontal-below DEG] [--hand-over-agreement A]\n"
-    "                            [--glide S,N]\n"
+    "                            [--glide S,N[,jaw]]\n"
     "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
     "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
     "  fitted 3D points turned about the vertical axis (landmarks/turned_photo.h) one degree a frame,\n"
@@ -48,7 +48,7 @@ constexpr const char* kUsage =
     "  index mod N = J (with --profile-model, a fold model trained without them). --csv: per frame.\n"
     "  --profile-from, --frontal-below, --hand-over-agreement: the hand-over between the views (as\n"
     "  `landmarks`). --glide S,N: the kernel's landmark noise scaled by up to S over the N frames from a\n"
-    "  change of view (the tracker's HandOverGlide; default none).\n";
+    "  change of view (the tracker's HandOverGlide; default none); S,N,jaw: the jaw outline's (0-16) only.\n";
 
 struct FaceSummary {
   std::string name;
@@ -143,13 +143,20 @@ class TurnRunner {
     return ft::core_config(c);
   }
 
-  // --glide S,N: the tracker's HandOverGlide{S, N}.
+  // --glide S,N[,jaw]: the tracker's HandOverGlide{S, N, jaw_only}.
   static ft::HandOverGlide glide_from(const std::string& text) {
     ft::HandOverGlide g;
+    std::string numbers = text;
+    const std::string jaw_suffix = ",jaw";
+    if (numbers.size() > jaw_suffix.size() &&
+        numbers.compare(numbers.size() - jaw_suffix.size(), jaw_suffix.size(), jaw_suffix) == 0) {
+      g.jaw_only = true;
+      numbers.resize(numbers.size() - jaw_suffix.size());
+    }
     char tail = 0;
-    if (std::sscanf(text.c_str(), "%f,%d%c", &g.peak_scale, &g.frames, &tail) != 2 || !(g.peak_scale >= 1.0f) ||
+    if (std::sscanf(numbers.c_str(), "%f,%d%c", &g.peak_scale, &g.frames, &tail) != 2 || !(g.peak_scale >= 1.0f) ||
         g.peak_scale > 100.0f || g.frames < 0 || g.frames > 100)
-      throw ft::cli::UsageError("--glide must be S,N with 1 <= S <= 100 and 0 <= N <= 100");
+      throw ft::cli::UsageError("--glide must be S,N or S,N,jaw with 1 <= S <= 100 and 0 <= N <= 100");
     return g;
   }
 
