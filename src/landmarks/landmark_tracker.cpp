@@ -478,7 +478,8 @@ std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& regressors, c
   if (mode.mirror && previous.view == FaceView::kFrontal) fit = regressors.frontal->mirror_refine(gray, fit);
   const ViewedFit kept{fit, previous.view};
   ViewedFit next = switch_view_if_turned(regressors, gray, kept, min_confidence, rule);
-  if (next.view != kept.view && rule.tracked_max_disagreement > 0.0f &&
+  const bool turning_back = next.view == FaceView::kFrontal;
+  if (next.view != kept.view && rule.tracked_max_disagreement > 0.0f && (rule.agree_turning_back || !turning_back) &&
       inner_points_nme(next.fit.shape, kept.fit.shape) > rule.tracked_max_disagreement)
     return kept;
   return next;

@@ -87,10 +87,15 @@ struct LandmarkTiming {
 // a hand-over between disagreeing fits is a jump in the reported pose
 // (bench/landmarks/turned_heads.txt, thirty-second round). Detection mode is
 // not held back: a new face has no previous output to jump from.
+// agree_turning_back false asks the agreement only of a turn away from
+// frontal: a hand-back to frontal takes the frontal refit whenever it is
+// accepted (turned_heads.txt, thirty-sixth round: held back, a profile fit
+// that has gone poor near frontal was lost and re-detected instead).
 struct ViewSwitch {
   float profile_from_deg = 30.0f;
   float frontal_below_deg = 20.0f;
   float tracked_max_disagreement = 0.03f;
+  bool agree_turning_back = true;
 };
 // A fit and the view (model) that made it.
 struct ViewedFit {

@@ -506,3 +506,32 @@ TEST(TurnedHeads, TrackingModeHandsOverOnlyWhereTheViewsAgree) {
   }
   EXPECT_GT(tracked, 50);
 }
+
+// agree_turning_back = false (turned_heads.txt, thirty-sixth round): a bound no
+// two fits meet still keeps a tracked face from turning away into a profile
+// view, but no longer from being handed back to the frontal one.
+TEST(TurnedHeads, WithoutTheAgreementTurningBackATrackedFaceIsHandedBackToFrontal) {
+  cv::Mat photo;
+  ft::Points3d p3;
+  ASSERT_TRUE(load_turning_face(photo, p3));
+  ft::LandmarkTracker t = profile_tracker();
+  ft::ViewSwitch rule;
+  rule.tracked_max_disagreement = 1e-5f;
+  rule.agree_turning_back = false;
+  t.set_view_switch(rule);
+  std::optional<ft::FaceView> last_view;
+  int handed_back = 0;
+  for (const float d : ft::turn_schedule(35, 20)) {
+    const ft::LandmarkResult r = t.process(ft::turned_photo(photo, p3, d).image);
+    if (!r.found) {
+      last_view.reset();
+      continue;
+    }
+    if (last_view && !r.detected && r.view != *last_view) {
+      EXPECT_EQ(r.view, ft::FaceView::kFrontal) << "a tracked face turned into a profile view at turn " << d;
+      ++handed_back;
+    }
+    last_view = r.view;
+  }
+  EXPECT_GE(handed_back, 1) << "with the agreement asked both ways (the test above) no hand-back happens";
+}

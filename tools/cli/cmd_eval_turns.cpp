@@ -31,6 +31,7 @@ constexpr const char* kUsage =
     "usage: facetrack eval-turns --images DIR [--folds N --fold J] [--model MODEL] [--profile-model MODEL]\n"
     "                            [--from-yaw A] [--to-yaw B] [--turn D] [--back E] [--csv FILE]\n"
     "                            [--profile-from DEG] [--frontal-below DEG] [--hand-over-agreement A]\n"
+    "                            [--agreement-turning-back 0|1]\n"
     "                            [--glide S,N[,jaw]]\n"
     "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
     "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
@@ -46,7 +47,7 @@ constexpr const char* kUsage =
     "  through the 3D kernel as the tracker runs it (Tracker::push_landmark_result): the steps of its\n"
     "  yaw, what an avatar follows, at the hand-overs and elsewhere. --folds N --fold J: only faces with\n"
     "  index mod N = J (with --profile-model, a fold model trained without them). --csv: per frame.\n"
-    "  --profile-from, --frontal-below, --hand-over-agreement: the hand-over between the views (as\n"
+    "  --profile-from, --frontal-below, --hand-over-agreement, --agreement-turning-back: the hand-over between the views (as\n"
     "  `landmarks`). --glide S,N: the kernel's landmark noise scaled by up to S over the N frames from a\n"
     "  change of view (the tracker's HandOverGlide; default none); S,N,jaw: the jaw outline's (0-16) only.\n";
 
@@ -56,8 +57,9 @@ struct FaceSummary {
   int tracked = 0, frames = 0, losses = 0, detections = 0, handovers = 0;
   int far_frames = 0, far_profile = 0, near_frames = 0, near_frontal = 0;
   double max_step_deg = 0, nme_sum = 0;
-  // The kernel's yaw steps between consecutive tracked frames: at a hand-over, and otherwise.
-  std::vector<double> kernel_steps_at_handover, kernel_steps_elsewhere;
+  // The kernel's yaw steps between consecutive tracked frames: at a hand-over, and otherwise;
+  // and onto a frame where tracking failed and the face was detected again at once.
+  std::vector<double> kernel_steps_at_handover, kernel_steps_elsewhere, kernel_steps_at_redetection;
 };
 
 class TurnRunner {
@@ -113,8 +115,9 @@ class TurnRunner {
       }
       if (have_last && r.view != last_view) ++s.handovers;
       if (have_last) s.max_step_deg = std::max(s.max_step_deg, static_cast<double>(std::abs(yaw - last_yaw)));
-      if (have_last && last_posed && posed && !r.detected)
-        (r.view != last_view ? s.kernel_steps_at_handover : s.kernel_steps_elsewhere)
+      if (have_last && last_posed && posed)
+        (r.detected ? s.kernel_steps_at_redetection
+                    : r.view != last_view ? s.kernel_steps_at_handover : s.kernel_steps_elsewhere)
             .push_back(std::abs(kernel_yaw - last_kernel_yaw));
       have_last = true;
       last_posed = posed;
@@ -169,7 +172,7 @@ void print_summary(const std::vector<FaceSummary>& faces) {
   int found = 0, tracked = 0, frames = 0, never_lost = 0, losses = 0, detections = 0, handed = 0;
   int far_frames = 0, far_profile = 0, near_frames = 0, near_frontal = 0, fits = 0;
   double nme = 0;
-  std::vector<double> steps, at_handover, elsewhere;
+  std::vector<double> steps, at_handover, elsewhere, at_redetection;
   for (const FaceSummary& f : faces) {
     if (!f.found) continue;
     ++found;
@@ -188,6 +191,8 @@ void print_summary(const std::vector<FaceSummary>& faces) {
     steps.push_back(f.max_step_deg);
     at_handover.insert(at_handover.end(), f.kernel_steps_at_handover.begin(), f.kernel_steps_at_handover.end());
     elsewhere.insert(elsewhere.end(), f.kernel_steps_elsewhere.begin(), f.kernel_steps_elsewhere.end());
+    at_redetection.insert(at_redetection.end(), f.kernel_steps_at_redetection.begin(),
+                          f.kernel_steps_at_redetection.end());
   }
   std::sort(steps.begin(), steps.end());
   auto share = [](int a, int b) { return b > 0 ? 100.0 * a / b : 0.0; };
@@ -206,12 +211,15 @@ void print_summary(const std::vector<FaceSummary>& faces) {
     std::printf("largest estimated-yaw step per face (1 degree a frame applied): median %.1f, 90th percentile %.1f, worst %.1f deg\n",
                 percentile(steps, 50), percentile(steps, 90), steps.back());
   std::printf("inner points' NME over the tracked frames: %.2f%%\n", fits > 0 ? 100.0 * nme / fits : 0.0);
-  for (auto* v : {&at_handover, &elsewhere}) {
+  for (auto* v : {&at_handover, &elsewhere, &at_redetection}) {
     if (v->empty()) continue;
     std::sort(v->begin(), v->end());
     const auto over10 = std::count_if(v->begin(), v->end(), [](double d) { return d > 10.0; });
     std::printf("the kernel's yaw step %s: %zu steps, median %.2f, 90th percentile %.2f, worst %.1f deg, over 10: %ld\n",
-                v == &at_handover ? "at a hand-over" : "elsewhere (same view)", v->size(), percentile(*v, 50),
+                v == &at_handover ? "at a hand-over"
+                : v == &elsewhere ? "elsewhere (same view)"
+                                  : "at a new detection (tracking failed, found again on the frame)",
+                v->size(), percentile(*v, 50),
                 percentile(*v, 90), v->back(), static_cast<long>(over10));
   }
 }
@@ -219,7 +227,7 @@ void print_summary(const std::vector<FaceSummary>& faces) {
 int run_eval_turns(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--images", "--folds", "--fold", "--model", "--profile-model", "--from-yaw", "--to-yaw", "--turn",
-                      "--back", "--csv", "--profile-from", "--frontal-below", "--hand-over-agreement", "--glide"},
+                      "--back", "--csv", "--profile-from", "--frontal-below", "--hand-over-agreement", "--agreement-turning-back", "--glide"},
                      {});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

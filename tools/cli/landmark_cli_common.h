@@ -50,7 +50,8 @@ inline std::unique_ptr<CnnFaceDetector> cnn_detector_from_args(const Args& args,
 }
 
 // The hand-over rule between the views: --profile-from DEG, --frontal-below DEG,
-// --hand-over-agreement A (tracking mode's ViewSwitch::tracked_max_disagreement).
+// --hand-over-agreement A (tracking mode's ViewSwitch::tracked_max_disagreement),
+// --agreement-turning-back 0|1 (ViewSwitch::agree_turning_back).
 inline ViewSwitch view_switch_from_args(const Args& args) {
   ViewSwitch rule;
   rule.profile_from_deg = static_cast<float>(args.get_double("--profile-from", rule.profile_from_deg));
@@ -61,6 +62,9 @@ inline ViewSwitch view_switch_from_args(const Args& args) {
       static_cast<float>(args.get_double("--hand-over-agreement", rule.tracked_max_disagreement));
   if (!(rule.tracked_max_disagreement >= 0.0f && rule.tracked_max_disagreement <= 1.0f))
     throw UsageError("--hand-over-agreement must be in 0..1 (0 = off)");
+  const long back = args.get_int("--agreement-turning-back", rule.agree_turning_back ? 1 : 0);
+  if (back != 0 && back != 1) throw UsageError("--agreement-turning-back must be 0 or 1");
+  rule.agree_turning_back = back == 1;
   return rule;
 }
 
