@@ -23,6 +23,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -479,19 +480,22 @@ TEST(TurnedHeads, AWarpedTurnIsTrackedAcrossTheHandOver) {
   EXPECT_GT(std::abs(corr), 0.95) << "the estimated yaw does not follow the turn";
 }
 
-// The hand-over's agreement (ViewSwitch::tracked_max_disagreement): with a bound no two
-// models' fits meet, tracking mode never changes the view; only a new detection may. With
-// it off (the test above) the same turn hands over while tracked.
-TEST(TurnedHeads, TrackingModeHandsOverOnlyWhereTheViewsAgree) {
+// The views of a tracked face on the frames where tracking kept it (no new
+// detection), as the test turn goes out and back under `rule`: each frame's
+// (previous view, view), and how many frames were tracked.
+struct TrackedViews {
+  std::vector<std::pair<ft::FaceView, ft::FaceView>> changes;
+  int tracked = 0;
+};
+TrackedViews tracked_views_on_the_turn(const ft::ViewSwitch& rule) {
+  TrackedViews out;
   cv::Mat photo;
   ft::Points3d p3;
-  ASSERT_TRUE(load_turning_face(photo, p3));
+  EXPECT_TRUE(load_turning_face(photo, p3));
+  if (photo.empty()) return out;
   ft::LandmarkTracker t = profile_tracker();
-  ft::ViewSwitch rule;
-  rule.tracked_max_disagreement = 1e-5f;
   t.set_view_switch(rule);
   std::optional<ft::FaceView> last_view;
-  int tracked = 0;
   for (const float d : ft::turn_schedule(35, 20)) {
     const ft::LandmarkResult r = t.process(ft::turned_photo(photo, p3, d).image);
     if (!r.found) {
@@ -499,39 +503,33 @@ TEST(TurnedHeads, TrackingModeHandsOverOnlyWhereTheViewsAgree) {
       continue;
     }
     if (last_view && !r.detected) {
-      ++tracked;
-      EXPECT_EQ(r.view, *last_view) << "a tracked face changed its view at turn " << d;
+      ++out.tracked;
+      if (r.view != *last_view) out.changes.emplace_back(*last_view, r.view);
     }
     last_view = r.view;
   }
-  EXPECT_GT(tracked, 50);
+  return out;
+}
+
+// The hand-over's agreement (ViewSwitch::tracked_max_disagreement): with a bound no two
+// models' fits meet, tracking mode never changes the view; only a new detection may. With
+// it off (the test above) the same turn hands over while tracked.
+TEST(TurnedHeads, TrackingModeHandsOverOnlyWhereTheViewsAgree) {
+  ft::ViewSwitch rule;
+  rule.tracked_max_disagreement = 1e-5f;
+  const TrackedViews v = tracked_views_on_the_turn(rule);
+  EXPECT_TRUE(v.changes.empty()) << "a tracked face changed its view " << v.changes.size() << " times";
+  EXPECT_GT(v.tracked, 50);
 }
 
 // agree_turning_back = false (turned_heads.txt, thirty-sixth round): a bound no
 // two fits meet still keeps a tracked face from turning away into a profile
 // view, but no longer from being handed back to the frontal one.
 TEST(TurnedHeads, WithoutTheAgreementTurningBackATrackedFaceIsHandedBackToFrontal) {
-  cv::Mat photo;
-  ft::Points3d p3;
-  ASSERT_TRUE(load_turning_face(photo, p3));
-  ft::LandmarkTracker t = profile_tracker();
   ft::ViewSwitch rule;
   rule.tracked_max_disagreement = 1e-5f;
   rule.agree_turning_back = false;
-  t.set_view_switch(rule);
-  std::optional<ft::FaceView> last_view;
-  int handed_back = 0;
-  for (const float d : ft::turn_schedule(35, 20)) {
-    const ft::LandmarkResult r = t.process(ft::turned_photo(photo, p3, d).image);
-    if (!r.found) {
-      last_view.reset();
-      continue;
-    }
-    if (last_view && !r.detected && r.view != *last_view) {
-      EXPECT_EQ(r.view, ft::FaceView::kFrontal) << "a tracked face turned into a profile view at turn " << d;
-      ++handed_back;
-    }
-    last_view = r.view;
-  }
-  EXPECT_GE(handed_back, 1) << "with the agreement asked both ways (the test above) no hand-back happens";
+  const TrackedViews v = tracked_views_on_the_turn(rule);
+  for (const auto& [from, to] : v.changes) EXPECT_EQ(to, ft::FaceView::kFrontal) << "a tracked face turned into a profile view";
+  EXPECT_GE(v.changes.size(), 1u) << "with the agreement asked both ways (the test above) no hand-back happens";
 }
