@@ -467,6 +467,22 @@ ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat&
   return {refit, next};
 }
 
+namespace {
+
+// ViewSwitch::hand_back_contest_below_deg: the frontal model's fit of a tracked
+// profile face near frontal, where it is accepted and more confident.
+std::optional<ViewedFit> frontal_wins_hand_back(const ViewRegressors& regressors, const cv::Mat& gray,
+                                                const ViewedFit& kept, float min_confidence, const ViewSwitch& rule) {
+  if (regressors.profile == nullptr || kept.view == FaceView::kFrontal || rule.hand_back_contest_below_deg <= 0.0f ||
+      std::fabs(estimated_yaw_deg(kept.fit.shape)) >= rule.hand_back_contest_below_deg)
+    return std::nullopt;
+  FitResult frontal = track_in_view(regressors, FaceView::kFrontal, gray, kept.fit.shape);
+  if (!accepted(frontal, min_confidence) || frontal.confidence <= kept.fit.confidence) return std::nullopt;
+  return ViewedFit{frontal, FaceView::kFrontal};
+}
+
+}  // namespace
+
 std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& regressors, const cv::Mat& gray,
                                              const ViewedFit& previous, float min_confidence, const TrackMode& mode,
                                              const ViewSwitch& rule) {
@@ -477,6 +493,7 @@ std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& regressors, c
   if (!accepted(fit, min_confidence)) return std::nullopt;
   if (mode.mirror && previous.view == FaceView::kFrontal) fit = regressors.frontal->mirror_refine(gray, fit);
   const ViewedFit kept{fit, previous.view};
+  if (std::optional<ViewedFit> back = frontal_wins_hand_back(regressors, gray, kept, min_confidence, rule)) return back;
   ViewedFit next = switch_view_if_turned(regressors, gray, kept, min_confidence, rule);
   const bool turning_back = next.view == FaceView::kFrontal;
   if (next.view != kept.view && rule.tracked_max_disagreement > 0.0f && (rule.agree_turning_back || !turning_back) &&

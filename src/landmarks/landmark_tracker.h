@@ -96,6 +96,10 @@ struct ViewSwitch {
   float frontal_below_deg = 20.0f;
   float tracked_max_disagreement = 0.03f;
   bool agree_turning_back = true;
+  // > 0: a tracked face in a profile view whose fit's estimated |yaw| is below
+  // this is also refitted by the frontal model, and handed back when that fit
+  // is accepted and more confident (thirty-seventh round; 0 = off).
+  float hand_back_contest_below_deg = 0.0f;
 };
 // A fit and the view (model) that made it.
 struct ViewedFit {

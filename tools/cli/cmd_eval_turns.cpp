@@ -31,7 +31,7 @@ constexpr const char* kUsage =
     "usage: facetrack eval-turns --images DIR [--folds N --fold J] [--model MODEL] [--profile-model MODEL]\n"
     "                            [--from-yaw A] [--to-yaw B] [--turn D] [--back E] [--csv FILE]\n"
     "                            [--profile-from DEG] [--frontal-below DEG] [--hand-over-agreement A]\n"
-    "                            [--agreement-turning-back 0|1]\n"
+    "                            [--agreement-turning-back 0|1] [--hand-back-contest DEG]\n"
     "                            [--glide S,N[,jaw]]\n"
     "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
     "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
@@ -47,9 +47,10 @@ constexpr const char* kUsage =
     "  through the 3D kernel as the tracker runs it (Tracker::push_landmark_result): the steps of its\n"
     "  yaw, what an avatar follows, at the hand-overs and elsewhere. --folds N --fold J: only faces with\n"
     "  index mod N = J (with --profile-model, a fold model trained without them). --csv: per frame.\n"
-    "  --profile-from, --frontal-below, --hand-over-agreement, --agreement-turning-back: the hand-over between the views (as\n"
-    "  `landmarks`). --glide S,N: the kernel's landmark noise scaled by up to S over the N frames from a\n"
-    "  change of view (the tracker's HandOverGlide; default none); S,N,jaw: the jaw outline's (0-16) only.\n";
+    "  --profile-from, --frontal-below, --hand-over-agreement, --agreement-turning-back, --hand-back-contest:\n"
+    "  the hand-over between the views (as `landmarks`). --glide S,N: the kernel's landmark noise\n"
+    "  scaled by up to S over the N frames from a change of view (the tracker's HandOverGlide; default\n"
+    "  none); S,N,jaw: the jaw outline's (0-16) only.\n";
 
 struct FaceSummary {
   std::string name;
@@ -227,7 +228,7 @@ void print_summary(const std::vector<FaceSummary>& faces) {
 int run_eval_turns(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--images", "--folds", "--fold", "--model", "--profile-model", "--from-yaw", "--to-yaw", "--turn",
-                      "--back", "--csv", "--profile-from", "--frontal-below", "--hand-over-agreement", "--agreement-turning-back", "--glide"},
+                      "--back", "--csv", "--profile-from", "--frontal-below", "--hand-over-agreement", "--agreement-turning-back", "--hand-back-contest", "--glide"},
                      {});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

@@ -19,7 +19,7 @@ constexpr const char* kUsage =
     "                           [--mirror-stages K]"
     " [--tilted 0|1] [--init-from-pts]\n"
     "                           [--profile 0|1] [--profile-model MODEL] [--profile-from DEG] [--frontal-below DEG]\n"
-    "                           [--hand-over-agreement A] [--agreement-turning-back 0|1]\n"
+    "                           [--hand-over-agreement A] [--agreement-turning-back 0|1] [--hand-back-contest DEG]\n"
     "                           [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
     "                           [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--cnn-colour 0|1|2] [--haar-profile 0|1]"
     " [--views FILE.csv]\n"
@@ -40,7 +40,9 @@ constexpr const char* kUsage =
     "  again by the profile model, a profile fit below --frontal-below DEG (default 20) by the\n"
     "  frontal one; in tracking mode (--hold) only if the two fits' inner points agree within A of\n"
     "  sqrt(w*h) of the face's box (--hand-over-agreement, default 0.03; 0 = always); with\n"
-    "  --agreement-turning-back 0 only a turn away from frontal is held to it (default 1: both ways).\n"
+    "  --agreement-turning-back 0 only a turn away from frontal is held to it (default 1: both ways);\n"
+    "  --hand-back-contest DEG (default 0, off): a tracked profile fit whose estimated |yaw| is below\n"
+    "  DEG is also fitted by the frontal model, and handed back when that fit is more confident.\n"
     "  --views FILE.csv writes name,view,estimated_yaw_deg,confidence per face;\n"
     "  --profile-neighbors N: the profile cascade's min_neighbors (default 3); --profile-min-face PX\n"
     "  and --profile-step S: its smallest face over the whole image (default 0 = --min-face) and\n"
@@ -227,7 +229,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--hand-over-agreement", "--agreement-turning-back", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces", "--cnn-colour", "--cnn-frontal-confidence", "--cnn-profile-confidence", "--cnn-shift-starts", "--cnn-scale-starts", "--cnn-frame-roll", "--cnn-min-fit-share"},
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--hand-over-agreement", "--agreement-turning-back", "--hand-back-contest", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces", "--cnn-colour", "--cnn-frontal-confidence", "--cnn-profile-confidence", "--cnn-shift-starts", "--cnn-scale-starts", "--cnn-frame-roll", "--cnn-min-fit-share"},
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

@@ -51,7 +51,8 @@ inline std::unique_ptr<CnnFaceDetector> cnn_detector_from_args(const Args& args,
 
 // The hand-over rule between the views: --profile-from DEG, --frontal-below DEG,
 // --hand-over-agreement A (tracking mode's ViewSwitch::tracked_max_disagreement),
-// --agreement-turning-back 0|1 (ViewSwitch::agree_turning_back).
+// --agreement-turning-back 0|1 (ViewSwitch::agree_turning_back), --hand-back-contest DEG
+// (ViewSwitch::hand_back_contest_below_deg).
 inline ViewSwitch view_switch_from_args(const Args& args) {
   ViewSwitch rule;
   rule.profile_from_deg = static_cast<float>(args.get_double("--profile-from", rule.profile_from_deg));
@@ -65,6 +66,10 @@ inline ViewSwitch view_switch_from_args(const Args& args) {
   const long back = args.get_int("--agreement-turning-back", rule.agree_turning_back ? 1 : 0);
   if (back != 0 && back != 1) throw UsageError("--agreement-turning-back must be 0 or 1");
   rule.agree_turning_back = back == 1;
+  rule.hand_back_contest_below_deg =
+      static_cast<float>(args.get_double("--hand-back-contest", rule.hand_back_contest_below_deg));
+  if (!(rule.hand_back_contest_below_deg >= 0.0f && rule.hand_back_contest_below_deg <= 90.0f))
+    throw UsageError("--hand-back-contest must be in 0..90 degrees (0 = off)");
   return rule;
 }
 
