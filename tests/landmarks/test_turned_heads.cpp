@@ -533,3 +533,15 @@ TEST(TurnedHeads, WithoutTheAgreementTurningBackATrackedFaceIsHandedBackToFronta
   for (const auto& [from, to] : v.changes) EXPECT_EQ(to, ft::FaceView::kFrontal) << "a tracked face turned into a profile view";
   EXPECT_GE(v.changes.size(), 1u) << "with the agreement asked both ways (the test above) no hand-back happens";
 }
+
+// hand_back_contest_below_deg (turned_heads.txt, thirty-seventh round, off by
+// default): a tracked profile face near frontal is handed back where the
+// frontal model's fit is the more confident, the views' agreement not asked.
+TEST(TurnedHeads, AHandBackContestHandsBackWhereTheFrontalFitIsMoreConfident) {
+  ft::ViewSwitch rule;
+  rule.tracked_max_disagreement = 1e-5f;
+  rule.hand_back_contest_below_deg = 90.0f;
+  const TrackedViews v = tracked_views_on_the_turn(rule);
+  for (const auto& [from, to] : v.changes) EXPECT_EQ(to, ft::FaceView::kFrontal) << "a tracked face turned into a profile view";
+  EXPECT_GE(v.changes.size(), 1u) << "without the contest (TrackingModeHandsOverOnlyWhereTheViewsAgree) no hand-back happens";
+}
