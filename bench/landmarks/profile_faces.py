@@ -2,14 +2,16 @@
 """The training faces of the profile model: turned faces, all turned one way.
 
 usage: bench/landmarks/profile_faces.py OUT_DIR --aflw DIR [--w300 DIR] [--min-yaw DEG]
-                                        [--nose left|right] [--folds K --exclude-fold J]
+                                        [--w300-min-yaw DEG] [--nose left|right] [--folds K --exclude-fold J]
 
 Keeps the AFLW2000 faces of --aflw whose |yaw| (labels.csv; all three angles
 within +-99 degrees) is at least --min-yaw (default 25), and, with --w300, the
 300-W faces whose yaw estimated from their annotated points is (the nose tip's
 place between the jaw outline's extremes, as facetrack's estimated_yaw_deg()
-does). A face whose nose points the other way than --nose (default left: the
-side opencv-data's profile cascade finds) is written mirrored (image flipped,
+does; --w300-min-yaw sets their bound apart, since the 300-W set holds many faces
+turned 10-25 degrees that would swamp a profile model). A face whose nose points
+the other way than --nose (default left: the side opencv-data's profile cascade
+finds) is written mirrored (image flipped,
 points mirrored with the 68-point left/right map), so the model trains on one
 view; the others are linked. --folds K --exclude-fold J leaves out AFLW fold J
 (face i of the name-sorted list is in fold i % K, as bench/landmarks/aflw_yaw.py
@@ -76,6 +78,7 @@ def main():
     ap.add_argument("--aflw", required=True)
     ap.add_argument("--w300")
     ap.add_argument("--min-yaw", type=float, default=25.0)
+    ap.add_argument("--w300-min-yaw", type=float, help="the 300-W faces' least |yaw| (default --min-yaw)")
     ap.add_argument("--nose", choices=("left", "right"), default="left")
     ap.add_argument("--folds", type=int, default=1)
     ap.add_argument("--exclude-fold", type=int, default=-1)
@@ -97,7 +100,7 @@ def main():
         w300 = Path(args.w300)
         for pts in sorted(w300.glob("*.pts")):
             y = estimated_yaw_deg(read_pts(pts))
-            if abs(y) < args.min_yaw:
+            if abs(y) < (args.min_yaw if args.w300_min_yaw is None else args.w300_min_yaw):
                 continue
             image = image_of(pts)
             if image is None:
