@@ -114,13 +114,14 @@ def main():
             img = next((stem + e for e in (".jpg", ".png") if os.path.exists(stem + e)), None)
             h, w = cv2.imread(img, cv2.IMREAD_GRAYSCALE).shape
             fit_args = () if args.registration_frames is None else ("--registration-frames", str(args.registration_frames))
-            m, mx, pitch, tracked = run_face(ft, read_pts(p), w, h, tmp, fit_args)
+            pts = read_pts(p)
+            m, mx, pitch, tracked = run_face(ft, pts, w, h, tmp, fit_args)
             means.append(m)
             maxes.append(mx)
             pitches.append(pitch)
             lost += 0 if tracked else 1
             if args.still_walk:
-                walks.append(still_walk(ft, read_pts(p), w, h, tmp, fit_args))
+                walks.append(still_walk(ft, pts, w, h, tmp, fit_args))
     means = np.array(means)
     print(f"in-plane sweep +-25 deg on {len(paths)} faces of {args.faces} (every {args.every}, offset {args.offset}): "
           f"geodesic error mean {means.mean():.3f} deg (median face {np.median(means):.3f}, worst face "

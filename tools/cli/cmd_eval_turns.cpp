@@ -212,23 +212,23 @@ void print_summary(const std::vector<FaceSummary>& faces) {
     std::printf("largest estimated-yaw step per face (1 degree a frame applied): median %.1f, 90th percentile %.1f, worst %.1f deg\n",
                 percentile(steps, 50), percentile(steps, 90), steps.back());
   std::printf("inner points' NME over the tracked frames: %.2f%%\n", fits > 0 ? 100.0 * nme / fits : 0.0);
-  for (auto* v : {&at_handover, &elsewhere, &at_redetection}) {
+  const std::pair<const char*, std::vector<double>*> kernel_steps[] = {
+      {"at a hand-over", &at_handover},
+      {"elsewhere (same view)", &elsewhere},
+      {"at a new detection (tracking failed, found again on the frame)", &at_redetection}};
+  for (const auto& [where, v] : kernel_steps) {
     if (v->empty()) continue;
     std::sort(v->begin(), v->end());
     const auto over10 = std::count_if(v->begin(), v->end(), [](double d) { return d > 10.0; });
     std::printf("the kernel's yaw step %s: %zu steps, median %.2f, 90th percentile %.2f, worst %.1f deg, over 10: %ld\n",
-                v == &at_handover ? "at a hand-over"
-                : v == &elsewhere ? "elsewhere (same view)"
-                                  : "at a new detection (tracking failed, found again on the frame)",
-                v->size(), percentile(*v, 50),
-                percentile(*v, 90), v->back(), static_cast<long>(over10));
+                where, v->size(), percentile(*v, 50), percentile(*v, 90), v->back(), static_cast<long>(over10));
   }
 }
 
 int run_eval_turns(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
-                     {"--images", "--folds", "--fold", "--model", "--profile-model", "--from-yaw", "--to-yaw", "--turn",
-                      "--back", "--csv", "--profile-from", "--frontal-below", "--hand-over-agreement", "--agreement-turning-back", "--hand-back-contest", "--glide"},
+                     ft::cli::with_view_switch_flags({"--images", "--folds", "--fold", "--model", "--profile-model",
+                                                      "--from-yaw", "--to-yaw", "--turn", "--back", "--csv", "--glide"}),
                      {});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

@@ -228,8 +228,8 @@ class HoldCheck {
 };
 
 int run_landmarks(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--profile-from", "--frontal-below", "--hand-over-agreement", "--agreement-turning-back", "--hand-back-contest", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces", "--cnn-colour", "--cnn-frontal-confidence", "--cnn-profile-confidence", "--cnn-shift-starts", "--cnn-scale-starts", "--cnn-frame-roll", "--cnn-min-fit-share"},
+  ft::cli::Args args(argc, argv, ft::cli::with_view_switch_flags({"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces", "--cnn-colour", "--cnn-frontal-confidence", "--cnn-profile-confidence", "--cnn-shift-starts", "--cnn-scale-starts", "--cnn-frame-roll", "--cnn-min-fit-share"}),
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

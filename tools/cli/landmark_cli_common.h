@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli/command.h"
 #include "common/model_locator.h"
@@ -47,6 +48,13 @@ inline std::unique_ptr<CnnFaceDetector> cnn_detector_from_args(const Args& args,
   if (!(o.min_score >= 0.0f && o.min_score <= 1.0f)) throw UsageError("--cnn-score must be in 0..1");
   if (o.model_path.empty() && locate_model(nullptr, kDefaultCnnDetectorModel).empty()) return nullptr;
   return std::make_unique<CnnFaceDetector>(o);
+}
+
+// The options view_switch_from_args reads, added to a command's own (they take values).
+inline std::vector<std::string> with_view_switch_flags(std::vector<std::string> flags) {
+  flags.insert(flags.end(), {"--profile-from", "--frontal-below", "--hand-over-agreement", "--agreement-turning-back",
+                             "--hand-back-contest"});
+  return flags;
 }
 
 // The hand-over rule between the views: --profile-from DEG, --frontal-below DEG,
