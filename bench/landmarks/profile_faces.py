@@ -2,7 +2,8 @@
 """The training faces of the profile model: turned faces, all turned one way.
 
 usage: bench/landmarks/profile_faces.py OUT_DIR --aflw DIR [--w300 DIR] [--min-yaw DEG]
-                                        [--w300-min-yaw DEG] [--nose left|right] [--folds K --exclude-fold J]
+                                        [--w300-min-yaw DEG] [--twice-from DEG] [--nose left|right]
+                                        [--folds K --exclude-fold J]
 
 Keeps the AFLW2000 faces of --aflw whose |yaw| (labels.csv; all three angles
 within +-99 degrees) is at least --min-yaw (default 25), and, with --w300, the
@@ -15,7 +16,10 @@ finds) is written mirrored (image flipped,
 points mirrored with the 68-point left/right map), so the model trains on one
 view; the others are linked. --folds K --exclude-fold J leaves out AFLW fold J
 (face i of the name-sorted list is in fold i % K, as bench/landmarks/aflw_yaw.py
-counts them): the faces that fold's model is measured on.
+counts them): the faces that fold's model is measured on. --twice-from DEG writes
+every kept face whose |yaw| is at least DEG twice (the copy as NAME_2): the
+trainer gives each copy its own starts, so those faces weigh twice in the
+regression (turned_heads.txt, forty-first round).
 """
 import argparse
 import os
@@ -79,6 +83,7 @@ def main():
     ap.add_argument("--w300")
     ap.add_argument("--min-yaw", type=float, default=25.0)
     ap.add_argument("--w300-min-yaw", type=float, help="the 300-W faces' least |yaw| (default --min-yaw)")
+    ap.add_argument("--twice-from", type=float, help="write faces at |yaw| >= this twice (default: once)")
     ap.add_argument("--nose", choices=("left", "right"), default="left")
     ap.add_argument("--folds", type=int, default=1)
     ap.add_argument("--exclude-fold", type=int, default=-1)
@@ -87,15 +92,21 @@ def main():
     out.mkdir(parents=True, exist_ok=True)
     aflw = Path(args.aflw)
     yaw = protocol_yaws(aflw)
-    kept = {"aflw": 0, "w300": 0, "mirrored": 0}
+    kept = {"aflw": 0, "w300": 0, "mirrored": 0, "twice": 0}
     want_left = args.nose == "left"
+
+    def keep(name, image, pts, y):
+        flip = (y > 0) != want_left
+        twice = args.twice_from is not None and abs(y) >= args.twice_from
+        for copy in ([name, name + "_2"] if twice else [name]):
+            put(out, copy, image, pts, flip)
+        kept["mirrored"] += flip
+        kept["twice"] += twice
     for n in training_fold_faces(aflw, args.folds, args.exclude_fold):
         if n not in yaw or abs(yaw[n]) < args.min_yaw:
             continue
-        flip = (yaw[n] > 0) != want_left
-        put(out, n, aflw / f"{n}.jpg", aflw / f"{n}.pts", flip)
+        keep(n, aflw / f"{n}.jpg", aflw / f"{n}.pts", yaw[n])
         kept["aflw"] += 1
-        kept["mirrored"] += flip
     if args.w300:
         w300 = Path(args.w300)
         for pts in sorted(w300.glob("*.pts")):
@@ -105,12 +116,10 @@ def main():
             image = image_of(pts)
             if image is None:
                 continue
-            flip = (y > 0) != want_left
-            put(out, "w300_" + pts.stem, image, pts, flip)
+            keep("w300_" + pts.stem, image, pts, y)
             kept["w300"] += 1
-            kept["mirrored"] += flip
-    print(f"{out}: {kept['aflw']} AFLW faces, {kept['w300']} 300-W faces, {kept['mirrored']} of them mirrored",
-          file=sys.stderr)
+    print(f"{out}: {kept['aflw']} AFLW faces, {kept['w300']} 300-W faces, {kept['mirrored']} of them mirrored"
+          + (f", {kept['twice']} written twice" if args.twice_from is not None else ""), file=sys.stderr)
 
 
 if __name__ == "__main__":
