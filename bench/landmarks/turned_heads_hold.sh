@@ -7,6 +7,7 @@
 #   KEEP: the tracking-mode least confidence (default: the tracker's, 0.6 x min_confidence);
 #   REFIT 0|1: the detection-mode refit of a refused tracking fit (default 1, the tracker's).
 #   FRONTAL=PREFIX: fold J's frontal model is PREFIXJ.ftlm (turned_heads.txt, thirteenth round).
+#   NEAR=PREFIX: fold J's near-profile model is PREFIXJ.ftlm (--near-profile-model; forty-second round).
 set -euo pipefail
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; ARGS=${3:?LANDMARKS_ARGS}
 keep=""; [ -n "${4:-}" ] && keep="--keep-confidence $4"
@@ -20,8 +21,9 @@ if [ ! -d "$FREE" ]; then
   done
 fi
 for j in 0 1; do
-  frontal=""; [ -n "${FRONTAL:-}" ] && frontal="--model ${FRONTAL}$j.ftlm"
+  models=""; [ -n "${FRONTAL:-}" ] && models="--model ${FRONTAL}$j.ftlm"
+  [ -n "${NEAR:-}" ] && models="$models --near-profile-model ${NEAR}$j.ftlm"
   # shellcheck disable=SC2086
-  "$BUILD/tools/facetrack" landmarks --out "$WORK/hold_out$j" --profile-model "$WORK/fold$j.ftlm" $frontal $ARGS --hold 10 \
+  "$BUILD/tools/facetrack" landmarks --out "$WORK/hold_out$j" --profile-model "$WORK/fold$j.ftlm" $models $ARGS --hold 10 \
     --refit "${5:-1}" $keep --lose-on "$FREE" "$WORK/dev_fold$j" 2>&1 | grep "^held\|kept" | sed "s/^/fold $j: /"
 done

@@ -483,9 +483,10 @@ std::optional<ViewedFit> frontal_wins_hand_back(const ViewRegressors& regressors
 
 }  // namespace
 
-std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& regressors, const cv::Mat& gray,
+std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& all, const cv::Mat& gray,
                                              const ViewedFit& previous, float min_confidence, const TrackMode& mode,
                                              const ViewSwitch& rule) {
+  const ViewRegressors regressors = all.for_tracking(previous.fit.shape, rule.near_profile_below_deg);
   FitResult fit = refined_until_accepted(regressors, previous.view, gray,
                                          track_in_view(regressors, previous.view, gray, previous.fit.shape),
                                          min_confidence, mode.refine_passes);
@@ -514,6 +515,11 @@ LandmarkTracker::LandmarkTracker(std::shared_ptr<const SdmModel> model, const De
   if (cnn != nullptr) cnn_.emplace(*cnn);
 }
 
+void LandmarkTracker::set_near_profile_model(std::shared_ptr<const SdmModel> near_profile) {
+  near_profile_regressor_.reset();
+  if (near_profile) near_profile_regressor_.emplace(near_profile);
+}
+
 void LandmarkTracker::reset() {
   previous_.reset();
   last_box_.reset();
@@ -521,8 +527,9 @@ void LandmarkTracker::reset() {
   next_search_ = 0;
 }
 
-// Tracking mode: the previous frame's view's model from the previous fit, then
-// the hand-over to the other view if the head has turned across it.
+// Tracking mode: the previous frame's view's model from the previous fit (a
+// turned head near frontal: the near-profile model's), then the hand-over to
+// the other view if the head has turned across it.
 std::optional<ViewedFit> LandmarkTracker::track_accepted(const cv::Mat& gray, const ViewedFit& previous) {
   return track_and_hand_over(regressors(), gray, previous, kKeepConfidenceShare * min_confidence_,
                              TrackMode{mirror_when_tracking_, true, kRefinePasses}, view_switch_);

@@ -100,6 +100,15 @@ struct ViewSwitch {
   // this is also refitted by the frontal model, and handed back when that fit
   // is accepted and more confident (thirty-seventh round; 0 = off).
   float hand_back_contest_below_deg = 0.0f;
+  // > 0, with a near-profile model (LandmarkTracker::set_near_profile_model):
+  // tracking mode fits the profile view with that model wherever the previous
+  // fit's estimated |yaw| is below this, and with the profile model beyond it.
+  // The profile model, trained on faces from 25 degrees, reads a face turning
+  // back through 10-30 degrees as turned 25-45 and fits it poorly until it is
+  // lost (turned_heads.txt, thirty-sixth round); one trained from 10 degrees
+  // reads it right but fits the far profiles worse (thirty-ninth round), so
+  // each tracks where it is good (forty-second round; 0 = off).
+  float near_profile_below_deg = 0.0f;
 };
 // A fit and the view (model) that made it.
 struct ViewedFit {
@@ -139,16 +148,23 @@ class LandmarkTracker {
   int search_cycle_frames() const;
   // The hand-over rule between the views (default ViewSwitch{}).
   void set_view_switch(const ViewSwitch& rule) { view_switch_ = rule; }
+  // The model that tracks turned heads near frontal (ViewSwitch::near_profile_below_deg;
+  // null: none). It must be a one-view model of the profile model's view.
+  void set_near_profile_model(std::shared_ptr<const SdmModel> near_profile);
 
  private:
   std::optional<ViewedFit> track_accepted(const cv::Mat& gray, const ViewedFit& previous);
   std::optional<ViewedFit> detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
                                            std::chrono::steady_clock::time_point since, const ColourSource& colour);
-  ViewRegressors regressors() { return {&regressor_, profile_regressor_ ? &*profile_regressor_ : nullptr}; }
+  ViewRegressors regressors() {
+    return {&regressor_, profile_regressor_ ? &*profile_regressor_ : nullptr,
+            near_profile_regressor_ ? &*near_profile_regressor_ : nullptr};
+  }
 
   std::shared_ptr<const SdmModel> model_;
   SdmRegressor regressor_;
   std::optional<SdmRegressor> profile_regressor_;
+  std::optional<SdmRegressor> near_profile_regressor_;
   FaceDetector detector_;
   std::optional<CnnFaceDetector> cnn_;
   float min_confidence_;

@@ -37,6 +37,13 @@ cv::Rect2f FlippedRegion::into(const cv::Rect2f& box) const {
           box.height};
 }
 
+ViewRegressors ViewRegressors::for_tracking(const Shape& previous, float near_below_deg) const {
+  ViewRegressors r = *this;
+  if (profile != nullptr && near_profile != nullptr && std::fabs(estimated_yaw_deg(previous)) < near_below_deg)
+    r.profile = near_profile;
+  return r;
+}
+
 FaceView view_of_shape(const Shape& s, float profile_from_deg) {
   const float yaw = estimated_yaw_deg(s);
   if (std::fabs(yaw) < profile_from_deg) return FaceView::kFrontal;

@@ -43,10 +43,15 @@ class FlippedRegion {
 FaceView view_of_shape(const Shape& s, float profile_from_deg);
 
 // The frontal regressor and, optionally, the profile one (null: turned heads
-// are fitted by the frontal model only).
+// are fitted by the frontal model only) and the near-profile one, which tracks
+// a turned head near frontal in the profile's place (ViewSwitch::near_profile_below_deg).
 struct ViewRegressors {
   SdmRegressor* frontal = nullptr;
   SdmRegressor* profile = nullptr;
+  SdmRegressor* near_profile = nullptr;
+  // These regressors with the near-profile one in the profile's place when the
+  // shape's estimated |yaw| is below near_below_deg (and it and a profile one exist).
+  ViewRegressors for_tracking(const Shape& previous, float near_below_deg) const;
   bool has(FaceView v) const { return v == FaceView::kFrontal ? frontal != nullptr : profile != nullptr; }
   SdmRegressor& of(FaceView v) const { return v == FaceView::kFrontal ? *frontal : *profile; }
 };

@@ -32,6 +32,7 @@ constexpr const char* kUsage =
     "                            [--from-yaw A] [--to-yaw B] [--turn D] [--back E] [--csv FILE]\n"
     "                            [--profile-from DEG] [--frontal-below DEG] [--hand-over-agreement A]\n"
     "                            [--agreement-turning-back 0|1] [--hand-back-contest DEG]\n"
+    "                            [--near-profile-model MODEL --near-profile-below DEG]\n"
     "                            [--glide S,N[,jaw]]\n"
     "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
     "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
@@ -48,9 +49,10 @@ constexpr const char* kUsage =
     "  yaw, what an avatar follows, at the hand-overs and elsewhere. --folds N --fold J: only faces with\n"
     "  index mod N = J (with --profile-model, a fold model trained without them). --csv: per frame.\n"
     "  --profile-from, --frontal-below, --hand-over-agreement, --agreement-turning-back, --hand-back-contest:\n"
-    "  the hand-over between the views (as `landmarks`). --glide S,N: the kernel's landmark noise\n"
-    "  scaled by up to S over the N frames from a change of view (the tracker's HandOverGlide; default\n"
-    "  none); S,N,jaw: the jaw outline's (0-16) only.\n";
+    "  the hand-over between the views (as `landmarks`); --near-profile-model with --near-profile-below:\n"
+    "  tracking fits a profile view with that model where the last fit's |yaw| is below DEG.\n"
+    "  --glide S,N: the kernel's landmark noise scaled by up to S over the N frames from a change of\n"
+    "  view (the tracker's HandOverGlide; default none); S,N,jaw: the jaw outline's (0-16) only.\n";
 
 struct FaceSummary {
   std::string name;
@@ -68,6 +70,7 @@ class TurnRunner {
   explicit TurnRunner(const ft::cli::Args& args)
       : frontal_(ft::cli::load_landmark_model(args)),
         profile_(ft::cli::load_profile_model(args)),
+        near_profile_(ft::cli::load_near_profile_model(args)),
         rule_(ft::cli::view_switch_from_args(args)) {
     if (!profile_) throw ft::Error(ft::Status::kNotFound, "eval-turns needs a profile model (--profile-model)");
     if (args.has("--glide")) pose_.set_hand_over_glide(glide_from(args.get("--glide")));
@@ -80,6 +83,7 @@ class TurnRunner {
         static_cast<float>(ft::cli::kDefaultMinConfidence), 1);
     ft::LandmarkTracker& t = *tracker;
     t.set_view_switch(rule_);
+    t.set_near_profile_model(near_profile_);
     pose_.reset();
     FaceSummary s;
     s.name = name;
@@ -164,7 +168,7 @@ class TurnRunner {
     return g;
   }
 
-  std::shared_ptr<const ft::SdmModel> frontal_, profile_;
+  std::shared_ptr<const ft::SdmModel> frontal_, profile_, near_profile_;
   ft::ViewSwitch rule_;
   ft::Tracker pose_{pose_config()};  // the 3D kernel as the tracker runs it, fed the landmarks above
 };

@@ -20,6 +20,7 @@ constexpr const char* kUsage =
     " [--tilted 0|1] [--init-from-pts]\n"
     "                           [--profile 0|1] [--profile-model MODEL] [--profile-from DEG] [--frontal-below DEG]\n"
     "                           [--hand-over-agreement A] [--agreement-turning-back 0|1] [--hand-back-contest DEG]\n"
+    "                           [--near-profile-model MODEL --near-profile-below DEG]\n"
     "                           [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
     "                           [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--cnn-colour 0|1|2] [--haar-profile 0|1]"
     " [--views FILE.csv]\n"
@@ -43,6 +44,8 @@ constexpr const char* kUsage =
     "  --agreement-turning-back 0 only a turn away from frontal is held to it (default 1: both ways);\n"
     "  --hand-back-contest DEG (default 0, off): a tracked profile fit whose estimated |yaw| is below\n"
     "  DEG is also fitted by the frontal model, and handed back when that fit is more confident.\n"
+    "  --near-profile-model with --near-profile-below DEG (default 0, off): in tracking mode a profile\n"
+    "  view whose last fit's estimated |yaw| is below DEG is fitted by that model instead.\n"
     "  --views FILE.csv writes name,view,estimated_yaw_deg,confidence per face;\n"
     "  --profile-neighbors N: the profile cascade's min_neighbors (default 3); --profile-min-face PX\n"
     "  and --profile-step S: its smallest face over the whole image (default 0 = --min-face) and\n"
@@ -272,8 +275,9 @@ int run_landmarks(int argc, char** argv) {
   if (cnn_colour < 0 || cnn_colour > 2) throw ft::cli::UsageError("--cnn-colour must be 0, 1 or 2");
   turned.colour_after_gray = cnn_colour == 2;
   ft::SdmRegressor regressor(model);
-  std::optional<ft::SdmRegressor> profile;
+  std::optional<ft::SdmRegressor> profile, near_profile;
   if (profile_model) profile.emplace(profile_model);
+  if (auto near_model = ft::cli::load_near_profile_model(args)) near_profile.emplace(near_model);
   std::FILE* views = nullptr;
   if (args.has("--views")) {
     views = std::fopen(args.get("--views").c_str(), "w");
@@ -323,7 +327,7 @@ int run_landmarks(int argc, char** argv) {
         continue;
       }
       fit = *found.fit.accepted;
-      const ft::ViewRegressors regs{&regressor, profile ? &*profile : nullptr};
+      const ft::ViewRegressors regs{&regressor, profile ? &*profile : nullptr, near_profile ? &*near_profile : nullptr};
       const int held = hold.enabled() ? hold.run(regs, gray, {fit, found.fit.view}, path) : 0;
       if (views != nullptr) {
         std::fprintf(views, "%s,%s,%.1f,%.3f", ft::stem_of(path).c_str(), ft::view_name(found.fit.view),

@@ -37,6 +37,14 @@ inline std::shared_ptr<const SdmModel> load_profile_model(const Args& args) {
   return std::make_shared<const SdmModel>(load_model(path));
 }
 
+// The model that tracks turned heads near frontal: --near-profile-model PATH
+// (ViewSwitch::near_profile_below_deg); none without it.
+inline std::shared_ptr<const SdmModel> load_near_profile_model(const Args& args) {
+  const std::string given = args.get("--near-profile-model");
+  if (given.empty()) return nullptr;
+  return std::make_shared<const SdmModel>(load_model(given));
+}
+
 // The CNN face detector for turned heads: --cnn 0|1 (default `by_default`: the
 // bundled face_detector_mnv3.onnx, if installed), --cnn-model PATH, --cnn-score S
 // (its min_score, default 0.2). Null with --cnn 0 or when no model is found.
@@ -50,17 +58,18 @@ inline std::unique_ptr<CnnFaceDetector> cnn_detector_from_args(const Args& args,
   return std::make_unique<CnnFaceDetector>(o);
 }
 
-// The options view_switch_from_args reads, added to a command's own (they take values).
+// The options view_switch_from_args and load_near_profile_model read, added to a command's own (they take values).
 inline std::vector<std::string> with_view_switch_flags(std::vector<std::string> flags) {
   flags.insert(flags.end(), {"--profile-from", "--frontal-below", "--hand-over-agreement", "--agreement-turning-back",
-                             "--hand-back-contest"});
+                             "--hand-back-contest", "--near-profile-below", "--near-profile-model"});
   return flags;
 }
 
 // The hand-over rule between the views: --profile-from DEG, --frontal-below DEG,
 // --hand-over-agreement A (tracking mode's ViewSwitch::tracked_max_disagreement),
 // --agreement-turning-back 0|1 (ViewSwitch::agree_turning_back), --hand-back-contest DEG
-// (ViewSwitch::hand_back_contest_below_deg).
+// (ViewSwitch::hand_back_contest_below_deg), --near-profile-below DEG
+// (ViewSwitch::near_profile_below_deg; with --near-profile-model).
 inline ViewSwitch view_switch_from_args(const Args& args) {
   ViewSwitch rule;
   rule.profile_from_deg = static_cast<float>(args.get_double("--profile-from", rule.profile_from_deg));
@@ -78,6 +87,10 @@ inline ViewSwitch view_switch_from_args(const Args& args) {
       static_cast<float>(args.get_double("--hand-back-contest", rule.hand_back_contest_below_deg));
   if (!(rule.hand_back_contest_below_deg >= 0.0f && rule.hand_back_contest_below_deg <= 90.0f))
     throw UsageError("--hand-back-contest must be in 0..90 degrees (0 = off)");
+  rule.near_profile_below_deg =
+      static_cast<float>(args.get_double("--near-profile-below", rule.near_profile_below_deg));
+  if (!(rule.near_profile_below_deg >= 0.0f && rule.near_profile_below_deg <= 90.0f))
+    throw UsageError("--near-profile-below must be in 0..90 degrees (0 = off)");
   return rule;
 }
 
