@@ -545,3 +545,36 @@ TEST(TurnedHeads, AHandBackContestHandsBackWhereTheFrontalFitIsMoreConfident) {
   for (const auto& [from, to] : v.changes) EXPECT_EQ(to, ft::FaceView::kFrontal) << "a tracked face turned into a profile view";
   EXPECT_GE(v.changes.size(), 1u) << "without the contest (TrackingModeHandsOverOnlyWhereTheViewsAgree) no hand-back happens";
 }
+
+// near_profile_below_deg (turned_heads.txt, forty-second round; off by default): tracking mode
+// fits a profile view with the near-profile model where the last fit's estimated |yaw| is below
+// the bound and with the profile model beyond it; without a near-profile model the bound does
+// nothing. The frontal model stands in for a near-profile model here, so that the two fits differ.
+TEST(TurnedHeads, TheNearProfileModelTracksAProfileViewBelowItsBound) {
+  auto frontal = model_file(ft::kDefaultLandmarkModel);
+  auto profile = model_file(ft::kDefaultProfileModel);
+  ft::SdmRegressor f(frontal), p(profile), near(frontal);
+  const Still s = still(kProfile);
+  const float yaw = std::fabs(ft::estimated_yaw_deg(s.truth));
+  ASSERT_GT(yaw, 30.0f);
+  ft::FitResult last;
+  last.shape = s.truth;
+  const ft::ViewedFit previous{last, ft::FaceView::kNoseLeft};
+  ft::ViewSwitch rule;
+  rule.tracked_max_disagreement = 1e-5f;  // no change of view: the fit is the tracking fit itself
+  const ft::TrackMode mode{false, false, 0};
+  const ft::FitResult by_near = ft::track_in_view(ft::ViewRegressors{&f, &near}, previous.view, s.image, s.truth);
+  const ft::FitResult by_profile = ft::track_in_view(ft::ViewRegressors{&f, &p}, previous.view, s.image, s.truth);
+  ASSERT_GT(ft::inner_points_nme(by_near.shape, by_profile.shape), 1e-3f);
+  for (const float bound : {yaw + 5.0f, yaw - 5.0f}) {
+    SCOPED_TRACE("bound " + std::to_string(bound) + ", yaw " + std::to_string(yaw));
+    rule.near_profile_below_deg = bound;
+    const auto out = ft::track_and_hand_over(ft::ViewRegressors{&f, &p, &near}, s.image, previous, 0.0f, mode, rule);
+    ASSERT_TRUE(out.has_value());
+    EXPECT_EQ(out->view, ft::FaceView::kNoseLeft);
+    EXPECT_EQ(out->fit.shape, bound > yaw ? by_near.shape : by_profile.shape);
+    const auto without = ft::track_and_hand_over(ft::ViewRegressors{&f, &p}, s.image, previous, 0.0f, mode, rule);
+    ASSERT_TRUE(without.has_value());
+    EXPECT_EQ(without->fit.shape, by_profile.shape);
+  }
+}
