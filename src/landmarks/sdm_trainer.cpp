@@ -76,11 +76,29 @@ struct Face {
 struct Sample {
   int face = 0;
   Shape start, current;
-  PreparedFace prepared;
+  // The face region the stages read is prepared from these each time it is
+  // read (prepared_region), not kept: kept, the regions of all starts took most
+  // of a large training's memory (12.4 GB for 1149 faces at 40 starts each,
+  // against the 8 GB the trainer is allowed; turned_heads.txt, forty-third round).
+  cv::Mat source;          // the face's gray image (its pixels shared, not copied)
+  Shape prepared_around;   // the shape the region is prepared around
   bool shut_eye_extra = false;  // one of a shut-eye face's shut_eye_starts
   bool from_box = false;        // started from a detector box (not a tracking-mode start)
   std::optional<PhotometricJitter> jitter;  // the webcam look of this start's face region, if any
 };
+
+// The face region a sample's stages read: prepared around prepared_around, then
+// given the sample's webcam look (after the reduction, so the blur and the
+// noise are in the scale the canvas sees). Deterministic: the same region each time.
+PreparedFace prepared_region(const Sample& s, const FaceFrame& frame) {
+  PreparedFace face = prepare_face(s.source, s.prepared_around, frame);
+  if (s.jitter && face.image.cols >= 2 && face.image.rows >= 2) {
+    cv::Mat degraded;
+    apply_photometric_jitter(face.image, *s.jitter, degraded);
+    face.image = degraded;
+  }
+  return face;
+}
 
 // Deterministic random stream per (seed, a, b): independent of thread timing.
 std::mt19937 rng_for(uint32_t seed, uint32_t a, uint32_t b) {
@@ -129,7 +147,8 @@ std::vector<Sample> make_probes(const std::vector<Face>& from, int faces, int pe
       Sample& s = probes[static_cast<size_t>(fi) * per_face + k];
       s.face = fi;
       s.start = s.current = transform(to_face.then(move), frame.reference);
-      s.prepared = prepare_face(f.gray, s.start, frame);
+      s.source = f.gray;
+      s.prepared_around = s.start;
     }
   });
   return probes;
@@ -356,7 +375,7 @@ class Trainer {
   void add_small_faces();
   void make_samples();
   std::optional<PhotometricJitter> draw_jitter(int face, int start) const;
-  PreparedFace prepare_sample(const Sample& s) const;
+  void prepare_at_current(Sample& s) const;
   float mean_nme(const std::vector<Sample>& samples) const;
   SdmStage fit_stage(SdmStage stage, const std::vector<Sample>& samples, bool lids_only, RowMatF& x,
                      std::vector<StageInput>& inputs) const;
@@ -627,7 +646,7 @@ void Trainer::make_samples() {
       s.from_box = from_box;
       s.start = s.current = start;
       s.jitter = draw_jitter(fi, l);
-      s.prepared = prepare_sample(s);
+      prepare_at_current(s);
     }
   });
 }
@@ -642,17 +661,10 @@ std::optional<PhotometricJitter> Trainer::draw_jitter(int face, int start) const
   return draw_photometric_jitter(rng);
 }
 
-// The face region a sample's stages read: prepared around its current shape,
-// then given the sample's webcam look (after the reduction, so the blur and the
-// noise are in the scale the canvas sees).
-PreparedFace Trainer::prepare_sample(const Sample& s) const {
-  PreparedFace face = prepare_face(train_[static_cast<size_t>(s.face)].gray, s.current, model_.frame);
-  if (s.jitter && face.image.cols >= 2 && face.image.rows >= 2) {
-    cv::Mat degraded;
-    apply_photometric_jitter(face.image, *s.jitter, degraded);
-    face.image = degraded;
-  }
-  return face;
+// The sample's stages read its face region as prepared around its current shape.
+void Trainer::prepare_at_current(Sample& s) const {
+  s.source = train_[static_cast<size_t>(s.face)].gray;
+  s.prepared_around = s.current;
 }
 
 // Webcam-size copies: training faces are large (median 123 px between the outer
@@ -721,7 +733,7 @@ SdmStage Trainer::fit_stage(SdmStage stage, const std::vector<Sample>& samples, 
   std::vector<float> pca_data(static_cast<size_t>(pca_samples) * values);
   parallel_for(pca_samples, opt_.threads, [&](int i, int tid) {
     const Sample& s = samples[static_cast<size_t>(static_cast<int64_t>(i) * n / pca_samples)];
-    describe_shape(s.prepared, s.current, stage.frame, stage.cell, stage.norm, scratch[static_cast<size_t>(tid)],
+    describe_shape(prepared_region(s, model_.frame), s.current, stage.frame, stage.cell, stage.norm, scratch[static_cast<size_t>(tid)],
                    &pca_data[static_cast<size_t>(i) * values], stage.points);
   });
   fit_pca(pca_data, opt_.pca_dims, stage);
@@ -734,7 +746,7 @@ SdmStage Trainer::fit_stage(SdmStage stage, const std::vector<Sample>& samples, 
   parallel_for(n, opt_.threads, [&](int i, int tid) {
     const Sample& s = samples[static_cast<size_t>(i)];
     float* d = desc[static_cast<size_t>(tid)].data();
-    StageInput in = describe_shape(s.prepared, s.current, stage.frame, stage.cell, stage.norm,
+    StageInput in = describe_shape(prepared_region(s, model_.frame), s.current, stage.frame, stage.cell, stage.norm,
                                    scratch[static_cast<size_t>(tid)], d, stage.points);
     project_descriptors(stage, d, x.row(i).data());
     Shape target = transform(in.to_canvas, train_[static_cast<size_t>(s.face)].truth);
@@ -834,7 +846,7 @@ void Trainer::restart_box_starts(std::vector<Sample>& samples) const {
     Sample& s = moved[static_cast<size_t>(i)];
     s = *restarted[static_cast<size_t>(i)];
     s.current = aligned_reference(model_.frame, s.current);
-    s.prepared = prepare_sample(s);
+    prepare_at_current(s);
   });
   RowMatF unused;
   run_stages(model_.stages, moved, &unused);
@@ -853,9 +865,10 @@ void Trainer::run_stages(const std::vector<SdmStage>& stages, std::vector<Sample
   parallel_for(n, opt_.threads, [&](int i, int tid) {
     Sample& s = samples[static_cast<size_t>(i)];
     std::vector<float> phi(static_cast<size_t>(stages.back().feature_size()));
+    const PreparedFace region = prepared_region(s, model_.frame);
     for (size_t t = 0; t < stages.size(); ++t) {
       float* d = desc[static_cast<size_t>(tid)].data();
-      StageInput in = describe_shape(s.prepared, s.current, stages[t].frame, stages[t].cell, stages[t].norm,
+      StageInput in = describe_shape(region, s.current, stages[t].frame, stages[t].cell, stages[t].norm,
                                      scratch[static_cast<size_t>(tid)], d);
       phi.resize(static_cast<size_t>(stages[t].feature_size()));
       project_descriptors(stages[t], d, phi.data());
