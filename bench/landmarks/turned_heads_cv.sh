@@ -51,7 +51,14 @@
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 #   FACES=N (eighteenth round: 3) runs every candidate with --faces N; MATCH=D then prints each table
 #   by the labelled-face protocol too (aflw_yaw.py --match D), and the paired lines by it.
+#   PROFILE=shipped: the fold models trained as the bundled profile model is (models/README.md; the
+#   forty-first round's MY10W): PROFILE_MIN_YAW=10 PROFILE_W300_MIN_YAW=25 PROFILE_TWICE_FROM=25 and
+#   PROFILE_DETECTOR="--cnn-detector models/face_detector_mnv3.onnx --confidence-ridge 10 --augment 40 --train-restart".
 set -euo pipefail
+if [ "${PROFILE:-}" = shipped ]; then
+  PROFILE_MIN_YAW=10; PROFILE_W300_MIN_YAW=25; PROFILE_TWICE_FROM=25
+  PROFILE_DETECTOR="--cnn-detector models/face_detector_mnv3.onnx --confidence-ridge 10 --augment 40 --train-restart"
+fi
 BUILD=${1:?BUILD_DIR}; WORK=${2:?WORK_DIR}; shift 2
 CANDIDATES=${*:-A B C D E}
 HERE=$(cd "$(dirname "$0")" && pwd); ROOT=$(cd "$HERE/../.." && pwd)
