@@ -1,0 +1,29 @@
+#!/bin/sh
+# Head pose on real faces with no face seen by the profile model that fits it: two folds of the AFLW2000
+# dev half (face i in fold i % 2, as bench/landmarks/turned_heads_cv.sh counts them), each fold's faces
+# fitted with that script's fold model (trained without them) as the profile model and the kernel's
+# landmark geometry learned on the other fold. pose_cv.sh uses the bundled profile model, which is
+# trained on all dev faces (turned_heads.txt, forty-first round).
+# usage: bench/kernel/pose_profile_folds.sh BUILD_DIR WORK_DIR... (run from the project root)
+#   each WORK_DIR is a turned_heads_cv.sh work folder (fold0.ftlm, fold1.ftlm); per-fold CSVs and model
+#   folders go to BUILD_DIR/pose_profile_folds. Focal 1800 in the labels' frame, as the pose_cv headline.
+set -e
+BUILD=$1; shift
+FT="$BUILD/tools/facetrack"; DEV=../shared/data/aflw2000/dev; OUT="$BUILD/pose_profile_folds"; ROOT=$(pwd)
+mkdir -p "$OUT"
+for j in 0 1; do
+  [ -f "$OUT/geometry.$j.txt" ] || "$FT" learn-geometry --images $DEV --variant refined --folds 2 --fold $j \
+    --out "$OUT/geometry.$j.txt" > /dev/null
+done
+for work in "$@"; do
+  name=$(basename "$work")
+  for j in 0 1; do
+    models="$OUT/models_${name}_$j"; mkdir -p "$models"
+    for f in landmarks68.ftlm candide3.wfm face_detector_mnv3.onnx; do ln -sf "$ROOT/models/$f" "$models/$f"; done
+    ln -sf "$(cd "$work" && pwd)/fold$j.ftlm" "$models/landmarks68_profile.ftlm"
+    FACETRACK_MODEL_DIR="$models" "$FT" eval-pose --images $DEV --folds 2 --fold $j --geometry "$OUT/geometry.$j.txt" \
+      --focal 1800 --pose-frame ray --out "$OUT/$name.$j.csv" > /dev/null
+  done
+  echo; echo "profile models of $work, focal 1800, detector --pose-frame ray, pooled held-out folds:"
+  python3 bench/kernel/pose_pool.py "$OUT/$name".?.csv
+done
