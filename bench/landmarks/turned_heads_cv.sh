@@ -52,7 +52,7 @@
 #   FACES=N (eighteenth round: 3) runs every candidate with --faces N; MATCH=D then prints each table
 #   by the labelled-face protocol too (aflw_yaw.py --match D), and the paired lines by it.
 #   PF25, PF20 (forty-fourth round): D33 with the hand-over to the profile view from 25 / 20 degrees (PF20:
-#   back to frontal below 15).
+#   back to frontal below 15). PF22, PF23 (forty-fifth round): from 22 / 23, back below 17 / 18.
 #   PROFILE=shipped: the fold models trained as the bundled profile model is (models/README.md; the
 #   forty-first round's MY10W): PROFILE_MIN_YAW=10 PROFILE_W300_MIN_YAW=25 PROFILE_TWICE_FROM=25 and
 #   PROFILE_DETECTOR="--cnn-detector models/face_detector_mnv3.onnx --confidence-ridge 10 --augment 40 --train-restart".
@@ -131,6 +131,7 @@ candidate_args() {  # A-F are the first round's (Haar profile cascade only: --cn
     FR60G) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --cnn-min-fit-share 0.5" ;;
     PF25) echo "$(candidate_args D33) --profile-from 25" ;;  # forty-fourth round (the last --profile-from counts)
     PF20) echo "$(candidate_args D33) --profile-from 20 --frontal-below 15" ;;
+    PF22|PF23) echo "$(candidate_args D33) --profile-from ${1#PF} --frontal-below $((${1#PF} - 5))" ;;  # forty-fifth round
     FB25|FB28) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --frontal-below ${1#FB}" ;;  # thirty-first round (the last --frontal-below counts)
     D33) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --hand-over-agreement 0.03" ;;  # the defaults since the thirty-third round
     AG02|AG03|AG05) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --hand-over-agreement 0.${1#AG}" ;;  # thirty-second round
