@@ -495,7 +495,12 @@ std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& all, const cv
   if (mode.mirror && previous.view == FaceView::kFrontal) fit = regressors.frontal->mirror_refine(gray, fit);
   const ViewedFit kept{fit, previous.view};
   if (std::optional<ViewedFit> back = frontal_wins_hand_back(regressors, gray, kept, min_confidence, rule)) return back;
-  ViewedFit next = switch_view_if_turned(regressors, gray, kept, min_confidence, rule);
+  ViewSwitch tracked = rule;
+  if (rule.tracked_profile_from_deg > 0.0f) {
+    tracked.profile_from_deg = rule.tracked_profile_from_deg;
+    tracked.frontal_below_deg = rule.tracked_frontal_below_deg;
+  }
+  ViewedFit next = switch_view_if_turned(regressors, gray, kept, min_confidence, tracked);
   const bool turning_back = next.view == FaceView::kFrontal;
   if (next.view != kept.view && rule.tracked_max_disagreement > 0.0f && (rule.agree_turning_back || !turning_back) &&
       inner_points_nme(next.fit.shape, kept.fit.shape) > rule.tracked_max_disagreement)

@@ -109,6 +109,13 @@ struct ViewSwitch {
   // reads it right but fits the far profiles worse (thirty-ninth round), so
   // each tracks where it is good (forty-second round; 0 = off).
   float near_profile_below_deg = 0.0f;
+  // > 0: tracking mode changes to a profile view from this estimated |yaw|, and
+  // back below tracked_frontal_below_deg, while detection mode keeps
+  // profile_from_deg / frontal_below_deg: an earlier change fits turning faces
+  // better, but on stills it hands frontal-annotated faces at 20-30 degrees to
+  // the profile model (turned_heads.txt, forty-fifth and forty-sixth rounds; 0 = off).
+  float tracked_profile_from_deg = 0.0f;
+  float tracked_frontal_below_deg = 0.0f;
 };
 // A fit and the view (model) that made it.
 struct ViewedFit {

@@ -578,3 +578,18 @@ TEST(TurnedHeads, TheNearProfileModelTracksAProfileViewBelowItsBound) {
     EXPECT_EQ(without->fit.shape, by_profile.shape);
   }
 }
+
+// tracked_profile_from_deg (turned_heads.txt, forty-sixth round; off by default): tracking mode
+// changes the view at its own angles. With the agreement off the test turn changes view while
+// tracked; with tracking's angles set where no fit reaches (from 89 degrees, back below 0) it
+// never does, and only a new detection may.
+TEST(TurnedHeads, TrackingModeChangesTheViewAtItsOwnAngles) {
+  ft::ViewSwitch rule;
+  rule.tracked_max_disagreement = 0.0f;
+  EXPECT_GE(tracked_views_on_the_turn(rule).changes.size(), 1u);
+  rule.tracked_profile_from_deg = 89.0f;
+  rule.tracked_frontal_below_deg = 0.0f;
+  const TrackedViews v = tracked_views_on_the_turn(rule);
+  EXPECT_TRUE(v.changes.empty()) << "a tracked face changed its view " << v.changes.size() << " times";
+  EXPECT_GT(v.tracked, 50);
+}

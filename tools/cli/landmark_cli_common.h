@@ -61,7 +61,8 @@ inline std::unique_ptr<CnnFaceDetector> cnn_detector_from_args(const Args& args,
 // The options view_switch_from_args and load_near_profile_model read, added to a command's own (they take values).
 inline std::vector<std::string> with_view_switch_flags(std::vector<std::string> flags) {
   flags.insert(flags.end(), {"--profile-from", "--frontal-below", "--hand-over-agreement", "--agreement-turning-back",
-                             "--hand-back-contest", "--near-profile-below", "--near-profile-model"});
+                             "--hand-back-contest", "--near-profile-below", "--near-profile-model",
+                             "--tracked-profile-from", "--tracked-frontal-below"});
   return flags;
 }
 
@@ -69,7 +70,8 @@ inline std::vector<std::string> with_view_switch_flags(std::vector<std::string> 
 // --hand-over-agreement A (tracking mode's ViewSwitch::tracked_max_disagreement),
 // --agreement-turning-back 0|1 (ViewSwitch::agree_turning_back), --hand-back-contest DEG
 // (ViewSwitch::hand_back_contest_below_deg), --near-profile-below DEG
-// (ViewSwitch::near_profile_below_deg; with --near-profile-model).
+// (ViewSwitch::near_profile_below_deg; with --near-profile-model), --tracked-profile-from DEG
+// --tracked-frontal-below DEG (ViewSwitch::tracked_profile_from_deg, tracked_frontal_below_deg).
 inline ViewSwitch view_switch_from_args(const Args& args) {
   ViewSwitch rule;
   rule.profile_from_deg = static_cast<float>(args.get_double("--profile-from", rule.profile_from_deg));
@@ -91,6 +93,15 @@ inline ViewSwitch view_switch_from_args(const Args& args) {
       static_cast<float>(args.get_double("--near-profile-below", rule.near_profile_below_deg));
   if (!(rule.near_profile_below_deg >= 0.0f && rule.near_profile_below_deg <= 90.0f))
     throw UsageError("--near-profile-below must be in 0..90 degrees (0 = off)");
+  rule.tracked_profile_from_deg =
+      static_cast<float>(args.get_double("--tracked-profile-from", rule.tracked_profile_from_deg));
+  rule.tracked_frontal_below_deg =
+      static_cast<float>(args.get_double("--tracked-frontal-below", rule.tracked_frontal_below_deg));
+  if (!(rule.tracked_profile_from_deg >= 0.0f && rule.tracked_profile_from_deg <= 90.0f))
+    throw UsageError("--tracked-profile-from must be in 0..90 degrees (0 = off)");
+  if (rule.tracked_profile_from_deg > 0.0f &&
+      !(rule.tracked_frontal_below_deg >= 0.0f && rule.tracked_frontal_below_deg <= rule.tracked_profile_from_deg))
+    throw UsageError("--tracked-frontal-below must be in 0..--tracked-profile-from");
   return rule;
 }
 
