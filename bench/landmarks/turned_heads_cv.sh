@@ -129,9 +129,7 @@ candidate_args() {  # A-F are the first round's (Haar profile cascade only: --cn
     FR60) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60" ;;  # twenty-sixth round
     SG) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-min-fit-share 0.5" ;;  # twenty-seventh round
     FR60G) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --cnn-min-fit-share 0.5" ;;
-    PF25) echo "$(candidate_args D33) --profile-from 25" ;;  # forty-fourth round (the last --profile-from counts)
-    PF20) echo "$(candidate_args D33) --profile-from 20 --frontal-below 15" ;;
-    PF22|PF23) echo "$(candidate_args D33) --profile-from ${1#PF} --frontal-below $((${1#PF} - 5))" ;;  # forty-fifth round
+    PF20|PF22|PF23|PF25) echo "$(candidate_args D33) --profile-from ${1#PF} --frontal-below $((${1#PF} - 5))" ;;  # forty-fourth / fifth rounds (the last of each option counts)
     FB25|FB28) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --frontal-below ${1#FB}" ;;  # thirty-first round (the last --frontal-below counts)
     D33) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --cnn-frame-roll 60 --hand-over-agreement 0.03" ;;  # the defaults since the thirty-third round
     AG02|AG03|AG05) echo "$rz --cnn-refine-confirm 1 --cnn-colour 2 --hand-over-agreement 0.${1#AG}" ;;  # thirty-second round

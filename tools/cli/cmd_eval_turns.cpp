@@ -33,6 +33,7 @@ constexpr const char* kUsage =
     "                            [--profile-from DEG] [--frontal-below DEG] [--hand-over-agreement A]\n"
     "                            [--agreement-turning-back 0|1] [--hand-back-contest DEG]\n"
     "                            [--near-profile-model MODEL --near-profile-below DEG]\n"
+    "                            [--tracked-profile-from DEG --tracked-frontal-below DEG]\n"
     "                            [--glide S,N[,jaw]]\n"
     "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
     "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
@@ -51,6 +52,7 @@ constexpr const char* kUsage =
     "  --profile-from, --frontal-below, --hand-over-agreement, --agreement-turning-back, --hand-back-contest:\n"
     "  the hand-over between the views (as `landmarks`); --near-profile-model with --near-profile-below:\n"
     "  tracking fits a profile view with that model where the last fit's |yaw| is below DEG.\n"
+    "  --tracked-profile-from, --tracked-frontal-below: tracking mode's own angles for the change of view.\n"
     "  --glide S,N: the kernel's landmark noise scaled by up to S over the N frames from a change of\n"
     "  view (the tracker's HandOverGlide; default none); S,N,jaw: the jaw outline's (0-16) only.\n";
 
