@@ -14,7 +14,12 @@
 #        folds (replayed with LEARN_OPTIONS, b = 0), then fold J scored with b = 0 (K0)
 #        and b_J (K1) with the options given; pooled. FADE=cos2: candidate K3, the offset
 #        b cos^2(yaw), b fitted over all found training faces; GAIN=1 (with FADE=cos2): candidate G
-#        (seventh round), b and the level gain k learned together, fold J scored with both
+#        (seventh round), b and the level gain k learned together, fold J scored with both.
+#        LEARN_PTS=1 (twenty-fourth round, candidate PG): the fold geometry refined on the
+#        recording's own points (each face's last recorded frame, written as NAME.pts)
+#        instead of the hand-annotated ones; LEARN_PTS_MAX_YAW=D (twenty-fifth round): only of
+#        the faces labelled |yaw| <= D, the others adding no 2D points, or with
+#        LEARN_PTS_OTHERS=hand their hand-annotated NAME.pts
 set -e
 BUILD=$1; STEP=$2; shift 2
 FT="$BUILD/tools/facetrack"
@@ -51,6 +56,29 @@ else:
     c = [math.cos(math.radians(float(r['yaw_est']))) ** 2 for r in rows]
     print('%.3f' % (sum(ci * float(r['pitch_err']) for ci, r in zip(c, rows)) / sum(ci * ci for ci in c)))" "$1" "$FADE"
 }
+# each recorded face's last frame with a face, as a 300-W NAME.pts (one-based pixels), for
+# the faces labelled |yaw| <= \$3; the others get their hand-annotated NAME.pts if \$4 = hand
+recorded_points_as_pts() {
+  python3 -c "
+import csv, os, shutil, sys
+rec, out, max_yaw, others = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4]
+yaw = {r['name']: abs(float(r['yaw_deg'])) for r in csv.DictReader(open(os.path.join('$DEV', 'labels.csv')))}
+os.makedirs(out, exist_ok=True)
+for name in sorted(os.listdir(rec)):
+    if not name.endswith('.lmk'):
+        continue
+    if yaw.get(name[:-4], 999.0) > max_yaw:
+        if others == 'hand' and os.path.exists(os.path.join('$DEV', name[:-4] + '.pts')):
+            shutil.copy(os.path.join('$DEV', name[:-4] + '.pts'), out)
+        continue
+    found = [l.split() for l in open(os.path.join(rec, name)) if l.startswith('1 ')]
+    if not found:
+        continue
+    v = found[-1][1:]
+    pts = ['%s %s' % (float(v[3 * i]) + 1.0, float(v[3 * i + 1]) + 1.0) for i in range(68)]
+    with open(os.path.join(out, name[:-4] + '.pts'), 'w') as f:
+        f.write('version: 1\\nn_points: 68\\n{\\n' + '\\n'.join(pts) + '\\n}\\n')" "$1" "$2" "$3" "$4"
+}
 case "$STEP" in
   record)
     for j in "$@"; do
@@ -68,9 +96,17 @@ case "$STEP" in
     ;;
   level)
     NAME=$1; LEARN=$2; shift 2
+    if [ "${LEARN_PTS:-0}" = 1 ]; then
+      pts="$OUT/rec_pts${LEARN_PTS_MAX_YAW:+_$LEARN_PTS_MAX_YAW}${LEARN_PTS_OTHERS:+_$LEARN_PTS_OTHERS}"
+      recorded_points_as_pts "$REC" "$pts" "${LEARN_PTS_MAX_YAW:-999}" "${LEARN_PTS_OTHERS:-none}"
+      learn_from="--pts-dir $pts"; gname=$(basename "$pts")
+    else
+      learn_from=""; gname=refined
+    fi
     for j in 0 1 2 3 4; do
-      g="$OUT/refined.$j.txt"
-      [ -f "$g" ] || "$FT" learn-geometry --images $DEV --variant refined --folds 5 --fold $j --out "$g" > /dev/null
+      g="$OUT/$gname.$j.txt"
+      # shellcheck disable=SC2086
+      [ -f "$g" ] || "$FT" learn-geometry --images $DEV --variant refined --folds 5 --fold $j $learn_from --out "$g" > /dev/null
       "$FT" eval-pose --images $DEV --folds 5 --fold $j --other-folds --geometry "$g" --replay-landmarks "$REC" \
         --level-pitch 0 $LEARN --out "$OUT/level.$NAME.train.$j.csv" > /dev/null
       if [ "$GAIN" = 1 ]; then
