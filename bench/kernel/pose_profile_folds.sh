@@ -7,6 +7,10 @@
 # usage: bench/kernel/pose_profile_folds.sh BUILD_DIR WORK_DIR... (run from the project root)
 #   each WORK_DIR is a turned_heads_cv.sh work folder (fold0.ftlm, fold1.ftlm); per-fold CSVs and model
 #   folders go to BUILD_DIR/pose_profile_folds. Focal 1800 in the labels' frame, as the pose_cv headline.
+# LEVEL=1 (pose_cv.txt, twenty-sixth round): each fold's landmark stage recorded, and the level reference
+#   learned (K3's way, bench/kernel/pose_level.py) on the other fold's replay instead of the shipped
+#   constant; with STAGE=1 the landmark stage's near-frontal table too (eval-pose --stage-geometry),
+#   learned on the other fold's recorded points (bench/kernel/recorded_points.py).
 set -e
 BUILD=$1; shift
 FT="$BUILD/tools/facetrack"; DEV=../shared/data/aflw2000/dev; OUT="$BUILD/pose_profile_folds"; ROOT=$(pwd)
@@ -21,9 +25,38 @@ for work in "$@"; do
     models="$OUT/models_${name}_$j"; mkdir -p "$models"
     for f in landmarks68.ftlm candide3.wfm face_detector_mnv3.onnx; do ln -sf "$ROOT/models/$f" "$models/$f"; done
     ln -sf "$(cd "$work" && pwd)/fold$j.ftlm" "$models/landmarks68_profile.ftlm"
-    FACETRACK_MODEL_DIR="$models" "$FT" eval-pose --images $DEV --folds 2 --fold $j --geometry "$OUT/geometry.$j.txt" \
-      --focal 1800 --pose-frame ray --out "$OUT/$name.$j.csv" > /dev/null
+    if [ "${LEVEL:-0}" = 1 ]; then
+      FACETRACK_MODEL_DIR="$models" "$FT" eval-pose --images $DEV --folds 2 --fold $j --record-landmarks "$OUT/rec_$name" \
+        --out "$OUT/$name.record.$j.csv" > /dev/null
+    else
+      FACETRACK_MODEL_DIR="$models" "$FT" eval-pose --images $DEV --folds 2 --fold $j --geometry "$OUT/geometry.$j.txt" \
+        --focal 1800 --pose-frame ray --out "$OUT/$name.$j.csv" > /dev/null
+    fi
   done
+  if [ "${LEVEL:-0}" = 1 ]; then
+    tag=$name
+    if [ "${STAGE:-0}" = 1 ]; then
+      tag=${name}_stage
+      python3 bench/kernel/recorded_points.py "$OUT/rec_$name" "$OUT/pts_$name" $DEV
+    fi
+    for j in 0 1; do
+      tables="--geometry $OUT/geometry.$j.txt"
+      if [ "${STAGE:-0}" = 1 ]; then
+        [ -f "$OUT/stage_$name.$j.txt" ] || "$FT" learn-geometry --images $DEV --variant refined --folds 2 --fold $j \
+          --pts-dir "$OUT/pts_$name" --out "$OUT/stage_$name.$j.txt" > /dev/null
+        tables="$tables --stage-geometry $OUT/stage_$name.$j.txt"
+      fi
+      # shellcheck disable=SC2086
+      "$FT" eval-pose --images $DEV --folds 2 --fold $j --other-folds $tables --replay-landmarks "$OUT/rec_$name" \
+        --level-pitch 0 --focal 1800 --pose-frame ray --out "$OUT/$tag.train.$j.csv" > /dev/null
+      b=$(python3 bench/kernel/pose_level.py "$OUT/$tag.train.$j.csv" cos2)
+      echo "fold $j: b = $b (the other fold's replay)"
+      # shellcheck disable=SC2086
+      "$FT" eval-pose --images $DEV --folds 2 --fold $j $tables --replay-landmarks "$OUT/rec_$name" \
+        --level-pitch "$b" --level-fade cos2 --focal 1800 --pose-frame ray --out "$OUT/$tag.$j.csv" > /dev/null
+    done
+    name=$tag
+  fi
   echo; echo "profile models of $work, focal 1800, detector --pose-frame ray, pooled held-out folds:"
   python3 bench/kernel/pose_pool.py "$OUT/$name".?.csv
 done

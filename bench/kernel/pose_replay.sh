@@ -19,7 +19,9 @@
 #        recording's own points (each face's last recorded frame, written as NAME.pts)
 #        instead of the hand-annotated ones; LEARN_PTS_MAX_YAW=D (twenty-fifth round): only of
 #        the faces labelled |yaw| <= D, the others adding no 2D points, or with
-#        LEARN_PTS_OTHERS=hand their hand-annotated NAME.pts
+#        LEARN_PTS_OTHERS=hand their hand-annotated NAME.pts; STAGE_GEOMETRY=1 (with LEARN_PTS,
+#        twenty-sixth round, PGF): that table as the landmark stage's near-frontal one
+#        (eval-pose --stage-geometry), the hand-annotated points' table as the base
 set -e
 BUILD=$1; STEP=$2; shift 2
 FT="$BUILD/tools/facetrack"
@@ -34,51 +36,9 @@ FADE=${FADE:-none}
 # GAIN=1 (pose_cv.txt, seventh round, candidate G): b and the gain k together, the least squares
 # of pitch_err = b cos^2(yaw_est) + k cos^2(yaw_est) pitch_est over all found faces ("b k")
 GAIN=${GAIN:-0}
-level_and_gain_of() {
-  python3 -c "
-import csv, math, sys
-import numpy as np
-rows = [r for r in csv.DictReader(open(sys.argv[1])) if r['found'] == '1']
-c = np.array([math.cos(math.radians(float(r['yaw_est']))) ** 2 for r in rows])
-p = np.array([float(r['pitch_est']) for r in rows])
-e = np.array([float(r['pitch_err']) for r in rows])
-b, k = np.linalg.lstsq(np.stack([c, c * p], 1), e, rcond=None)[0]
-print('%.3f %.4f' % (b, k))" "$1"
-}
-level_of() {
-  python3 -c "
-import csv, math, sys
-rows = [r for r in csv.DictReader(open(sys.argv[1])) if r['found'] == '1']
-if sys.argv[2] == 'none':
-    e = [float(r['pitch_err']) for r in rows if abs(float(r['yaw_true'])) <= 30]
-    print('%.3f' % (sum(e) / len(e)))
-else:
-    c = [math.cos(math.radians(float(r['yaw_est']))) ** 2 for r in rows]
-    print('%.3f' % (sum(ci * float(r['pitch_err']) for ci, r in zip(c, rows)) / sum(ci * ci for ci in c)))" "$1" "$FADE"
-}
-# each recorded face's last frame with a face, as a 300-W NAME.pts (one-based pixels), for
-# the faces labelled |yaw| <= \$3; the others get their hand-annotated NAME.pts if \$4 = hand
-recorded_points_as_pts() {
-  python3 -c "
-import csv, os, shutil, sys
-rec, out, max_yaw, others = sys.argv[1], sys.argv[2], float(sys.argv[3]), sys.argv[4]
-yaw = {r['name']: abs(float(r['yaw_deg'])) for r in csv.DictReader(open(os.path.join('$DEV', 'labels.csv')))}
-os.makedirs(out, exist_ok=True)
-for name in sorted(os.listdir(rec)):
-    if not name.endswith('.lmk'):
-        continue
-    if yaw.get(name[:-4], 999.0) > max_yaw:
-        if others == 'hand' and os.path.exists(os.path.join('$DEV', name[:-4] + '.pts')):
-            shutil.copy(os.path.join('$DEV', name[:-4] + '.pts'), out)
-        continue
-    found = [l.split() for l in open(os.path.join(rec, name)) if l.startswith('1 ')]
-    if not found:
-        continue
-    v = found[-1][1:]
-    pts = ['%s %s' % (float(v[3 * i]) + 1.0, float(v[3 * i + 1]) + 1.0) for i in range(68)]
-    with open(os.path.join(out, name[:-4] + '.pts'), 'w') as f:
-        f.write('version: 1\\nn_points: 68\\n{\\n' + '\\n'.join(pts) + '\\n}\\n')" "$1" "$2" "$3" "$4"
-}
+level_and_gain_of() { python3 bench/kernel/pose_level.py "$1" cos2 --gain; }
+level_of() { python3 bench/kernel/pose_level.py "$1" "$FADE"; }
+recorded_points_as_pts() { python3 bench/kernel/recorded_points.py "$1" "$2" $DEV "$3" "$4"; }
 case "$STEP" in
   record)
     for j in "$@"; do
@@ -107,7 +67,15 @@ case "$STEP" in
       g="$OUT/$gname.$j.txt"
       # shellcheck disable=SC2086
       [ -f "$g" ] || "$FT" learn-geometry --images $DEV --variant refined --folds 5 --fold $j $learn_from --out "$g" > /dev/null
-      "$FT" eval-pose --images $DEV --folds 5 --fold $j --other-folds --geometry "$g" --replay-landmarks "$REC" \
+      if [ "${STAGE_GEOMETRY:-0}" = 1 ]; then
+        base="$OUT/refined.$j.txt"
+        [ -f "$base" ] || "$FT" learn-geometry --images $DEV --variant refined --folds 5 --fold $j --out "$base" > /dev/null
+        tables="--geometry $base --stage-geometry $g"
+      else
+        tables="--geometry $g"
+      fi
+      # shellcheck disable=SC2086
+      "$FT" eval-pose --images $DEV --folds 5 --fold $j --other-folds $tables --replay-landmarks "$REC" \
         --level-pitch 0 $LEARN --out "$OUT/level.$NAME.train.$j.csv" > /dev/null
       if [ "$GAIN" = 1 ]; then
         set -- $(level_and_gain_of "$OUT/level.$NAME.train.$j.csv") "$@"; b=$1; k=$2; shift 2
@@ -117,10 +85,11 @@ case "$STEP" in
         b=$(level_of "$OUT/level.$NAME.train.$j.csv"); gain=""
         echo "fold $j: b = $b (training folds, $LEARN)"
       fi
-      "$FT" eval-pose --images $DEV --folds 5 --fold $j --geometry "$g" --replay-landmarks "$REC" \
+      # shellcheck disable=SC2086
+      "$FT" eval-pose --images $DEV --folds 5 --fold $j $tables --replay-landmarks "$REC" \
         --level-pitch 0 --level-fade "$FADE" "$@" --out "$OUT/level.$NAME.b0.$j.csv" > /dev/null
       # shellcheck disable=SC2086
-      "$FT" eval-pose --images $DEV --folds 5 --fold $j --geometry "$g" --replay-landmarks "$REC" \
+      "$FT" eval-pose --images $DEV --folds 5 --fold $j $tables --replay-landmarks "$REC" \
         --level-pitch "$b" --level-fade "$FADE" $gain "$@" --out "$OUT/level.$NAME.bJ.$j.csv" > /dev/null
     done
     echo "K0 ($NAME: fold geometry, b = 0, $*), pooled held-out folds:"

@@ -66,11 +66,20 @@ Eigen::Matrix3Xd learn_neutral_landmarks(const std::vector<PosedLandmarks3d>& fa
 // The positions shipped with the library (learned_landmarks.cpp, written by
 // `facetrack learn-geometry --cpp`).
 Eigen::Matrix3Xd shipped_neutral_landmarks();
+// The positions the kernel fits the landmark stage's own points with on
+// near-frontal faces (learned_stage_landmarks.cpp, written by `facetrack
+// learn-geometry --pts-dir PREDICTIONS --cpp F --cpp-function
+// landmark_stage_neutral_landmarks`): the same learner on the landmark model's
+// predictions, whose points follow a nod at less of its swing than the
+// annotation's (docs/kernel.md, "Real faces"; FaceKernel::set_source_geometry).
+Eigen::Matrix3Xd landmark_stage_neutral_landmarks();
 
 // Text form: 68 lines "x y z" (model units), '#' comments.
 void write_landmark_geometry(const std::string& path, const Eigen::Matrix3Xd& positions, const std::string& comment);
 Eigen::Matrix3Xd read_landmark_geometry(const std::string& path);
 // C++ source form of the shipped table (learned_landmarks.cpp).
-void write_landmark_geometry_cpp(const std::string& path, const Eigen::Matrix3Xd& positions, const std::string& comment);
+// function: the name of the function it defines (shipped_neutral_landmarks or landmark_stage_neutral_landmarks).
+void write_landmark_geometry_cpp(const std::string& path, const Eigen::Matrix3Xd& positions, const std::string& comment,
+                                 const std::string& function = "shipped_neutral_landmarks");
 
 }  // namespace ft

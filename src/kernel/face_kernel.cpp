@@ -568,6 +568,19 @@ void FaceKernel::slide_far_mouth_corner() {
   projection_.set_corner_shift(dw);
 }
 
+void FaceKernel::place_source_geometry() {
+  if (source_offset_.cols() == 0) {
+    projection_.set_neutral_offset(Eigen::Matrix3Xd());
+    return;
+  }
+  // Before the first pose the head is taken as frontal (the cold start's PnP
+  // uses the inner points, which the offset hardly moves).
+  const double turn_deg = tracking_ ? std::abs(turned_away_yaw()) / kDeg : 0.0;
+  const double span = std::max(1e-6, source_zero_from_deg_ - source_full_below_deg_);
+  const double w = std::clamp((source_zero_from_deg_ - turn_deg) / span, 0.0, 1.0);
+  projection_.set_neutral_offset(w * source_offset_);
+}
+
 KernelResult FaceKernel::process(const KernelInput& in) {
   if (have_timestamp_ && in.timestamp_us <= last_timestamp_us_)
     throw Error(Status::kInvalidArgument,
@@ -587,6 +600,7 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   std::string reason;
   if (!collect(in, m, reason)) return lose(reason);
   const bool cold = !tracking_;
+  place_source_geometry();
   if (!tracking_) {
     last_residual_.setConstant(std::numeric_limits<double>::quiet_NaN());  // (a new sighting: nothing to compare)
     if (!initialise(m)) return lose("pose initialisation (PnP) failed");
@@ -596,6 +610,7 @@ KernelResult FaceKernel::process(const KernelInput& in) {
     predict(dt);
   }
   slide_far_mouth_corner();
+  place_source_geometry();
   // While registering: is this frame's view new, and what share of the frame's
   // evidence does the shape get?
   const bool registering = !registered_;

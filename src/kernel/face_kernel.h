@@ -326,6 +326,19 @@ class FaceKernel {
     level_fades_with_yaw_ = fades_with_yaw;
     level_gain_ = gain;
   }
+  // The landmark source's own neutral geometry near frontal: the model's 68
+  // landmarks move by w x offset (3 x 68, model units), w = 1 while the fitted
+  // turn from the line of sight is below full_below_deg, falling linearly to 0
+  // at zero_from_deg (set per frame from the state before its update). For a
+  // source whose points follow a convention of their own on near-frontal faces
+  // (the landmark model's points swing less with a nod than the annotation's:
+  // docs/kernel.md, "Real faces"), fitted there with a table learned on its own
+  // points, while turned heads keep the shared table. Empty offset = none.
+  void set_source_geometry(const Eigen::Matrix3Xd& offset, double full_below_deg, double zero_from_deg) {
+    source_offset_ = offset;
+    source_full_below_deg_ = full_below_deg;
+    source_zero_from_deg_ = zero_from_deg;
+  }
   // The landmark source's eye closure gain and std scale (EyeClosureConfig): 1, 1 for lids that
   // meet when shut and independent landmark errors.
   void set_eye_closure_source(double gain, double std_scale) { eyes_.set_source(gain, std_scale); }
@@ -367,6 +380,8 @@ class FaceKernel {
   void predict(double dt);
   // Sets the far mouth corner's blend shift from the current pose estimate.
   void slide_far_mouth_corner();
+  // Sets the projection's neutral offset for the current pose (set_source_geometry).
+  void place_source_geometry();
   // The landmarks' projection of the current state and its Jacobian (2 rows per landmark).
   struct Linearisation {
     Eigen::Matrix2Xd uv;
@@ -447,6 +462,8 @@ class FaceKernel {
   bool maneuver_before_ = false;  // the manoeuvre test fired on the previous frame
   double noise_scale_ = 1.0;  // seen / assumed landmark noise variance (manoeuvre test only)
   double level_pitch_deg_ = 0;  // the landmark source's level reference (set_level_pitch_deg)
+  Eigen::Matrix3Xd source_offset_;       // set_source_geometry (3 x 68 or empty)
+  double source_full_below_deg_ = 0, source_zero_from_deg_ = 0;
   JawConvention jaw_convention_ = JawConvention::kOutline;  // set_jaw_convention
   bool level_fades_with_yaw_ = false;
   double level_gain_ = 0;  // the level reference's gain on the line-of-sight pitch

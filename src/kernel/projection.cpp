@@ -38,6 +38,7 @@ Eigen::Matrix3Xd FaceProjection::model_landmarks(const Eigen::VectorXd& x, bool 
   const Eigen::VectorXd s = x.segment(layout_.shape(), layout_.shape_count);
   const Eigen::VectorXd a = x.segment(layout_.animation(), layout_.animation_count);
   Eigen::Matrix3Xd model = basis_.landmarks(s, a);
+  if (neutral_offset_.cols() == model.cols()) model += neutral_offset_;
   if (!view_dependent) return model;
   const Eigen::VectorXd slide =
       basis_.corner_slide_mean() + basis_.corner_slide_shape() * s + basis_.corner_slide_animation() * a;

@@ -62,6 +62,10 @@ class FaceProjection {
   // fixed blends.
   void set_corner_shift(const Eigen::Vector2d& dw) { corner_shift_ = dw; }
   const Eigen::Vector2d& corner_shift() const { return corner_shift_; }
+  // Offset of the 68 neutral landmarks (3 x 68, model units), another parameter
+  // of h(x) the kernel sets per frame: the landmark source's own geometry near
+  // frontal (FaceKernel::set_source_geometry). Empty = the basis's table alone.
+  void set_neutral_offset(const Eigen::Matrix3Xd& offset) { neutral_offset_ = offset; }
 
   // Landmarks in the model (model units) and camera frame (3 x 68, mm), with
   // the corner shift unless view_dependent is false.
@@ -81,6 +85,7 @@ class FaceProjection {
   double ipd_mm_;
   StateLayout layout_;
   Eigen::Vector2d corner_shift_ = Eigen::Vector2d::Zero();
+  Eigen::Matrix3Xd neutral_offset_;  // 3 x 68 or empty
 };
 
 // Pinhole projection of camera-frame points (no Jacobian).

@@ -25,18 +25,26 @@ constexpr double kLandmarkModelEyeClosureGain = 1.5;
 // other subjects' open frames; held-out coverage in bench/eyes/blinks_cv.txt).
 constexpr double kLandmarkModelEyeStdScale = 0.069;
 // Where our landmark model's points put a level head (FaceKernel::set_level_pitch_deg):
-// fitted to its own points, the kernel reads AFLW2000-3D dev faces ~3.9 degrees more
+// fitted to its own points, the kernel read AFLW2000-3D dev faces ~3.9 degrees more
 // pitched up than from the hand-annotated points of the same faces (brows, jaw and nose
-// placed differently), most on frontal faces. The offset b cos^2(yaw), b = 3.47: the
-// least-squares b over the 802 faces it finds, at focal 1800 (close to the labels' weak
-// perspective) and relative to the line of sight; chosen over a constant offset by
-// 5-fold CV (bench/kernel/pose_cv.txt, third round). A new landmark model must
-// re-measure it (bench/kernel/pose_replay.sh).
-constexpr double kLandmarkModelLevelPitchDeg = 3.47;
+// placed differently), most on frontal faces. The offset b cos^2(yaw) (chosen over a
+// constant by 5-fold CV, bench/kernel/pose_cv.txt, third round) is the least-squares b
+// over the faces found, at focal 1800 (close to the labels' weak perspective) and
+// relative to the line of sight. With the landmark stage's own near-frontal table
+// (landmark_stage_neutral_landmarks, twenty-sixth round), which takes in most of that
+// convention, b = 1.32 on the replay of all 979 dev faces (3.47 before). A new landmark
+// model must re-learn both (bench/kernel/pose_replay.sh, docs/kernel.md).
+constexpr double kLandmarkModelLevelPitchDeg = 1.32;
 constexpr bool kLandmarkModelLevelFadesWithYaw = true;
 // The level reference's gain on the pitch (FaceKernel::set_level_pitch_deg): 0, none
 // (bench/kernel/pose_cv.txt, seventh round).
 constexpr double kLandmarkModelLevelGain = 0.0;
+// Where the landmark stage's own geometry applies (FaceKernel::set_source_geometry):
+// fully while the fitted head is turned less than 20 degrees from the line of
+// sight, fading out by 35, where the views hand over (bench/kernel/pose_cv.txt,
+// twenty-sixth round).
+constexpr double kLandmarkStageGeometryFullBelowDeg = 20.0;
+constexpr double kLandmarkStageGeometryZeroFromDeg = 35.0;
 
 // The kernel's settings from the public config (0 fields keep the defaults).
 KernelConfig kernel_config_from(const TrackerConfig& c) {
@@ -86,7 +94,7 @@ int64_t steady_now_us() {
 }
 
 Tracker::Tracker(const TrackerConfig& config, const Eigen::Matrix3Xd& neutral_landmarks,
-                 const std::function<void(KernelConfig&)>& adjust_kernel)
+                 const std::function<void(KernelConfig&)>& adjust_kernel, const Eigen::Matrix3Xd& stage_neutral_landmarks)
     : config_(config), landmark_model_level_pitch_deg_(kLandmarkModelLevelPitchDeg),
       landmark_model_level_fades_(kLandmarkModelLevelFadesWithYaw),
       landmark_model_level_gain_(kLandmarkModelLevelGain) {
@@ -94,6 +102,13 @@ Tracker::Tracker(const TrackerConfig& config, const Eigen::Matrix3Xd& neutral_la
   // creates it): the Tracker itself always processes on the calling thread.
   face_basis_ = std::make_unique<FaceBasis>(load_candide3(locate_model(config_.face_model_path, "candide3.wfm")),
                                             neutral_landmarks);
+  if (stage_neutral_landmarks.cols() != 0) {
+    if (stage_neutral_landmarks.cols() != kLandmarkCount || !stage_neutral_landmarks.allFinite())
+      throw Error(Status::kInvalidArgument, format("the landmark stage's geometry has %d finite points, not %d",
+                                                   static_cast<int>(stage_neutral_landmarks.cols()), kLandmarkCount));
+    const Eigen::Map<const Eigen::Matrix3Xd> base(face_basis_->landmark_mean().data(), 3, kLandmarkCount);
+    landmark_stage_offset_ = stage_neutral_landmarks - base;
+  }
   KernelConfig kernel_config = kernel_config_from(config_);
   if (adjust_kernel) adjust_kernel(kernel_config);
   kernel_ = std::make_unique<FaceKernel>(*face_basis_, kernel_config);
@@ -175,6 +190,8 @@ void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width
     kernel_->set_eye_closure_source(kLandmarkModelEyeClosureGain, kLandmarkModelEyeStdScale);
     kernel_->set_level_pitch_deg(landmark_model_level_pitch_deg_, landmark_model_level_fades_,
                                  landmark_model_level_gain_);
+    kernel_->set_source_geometry(landmark_stage_offset_, kLandmarkStageGeometryFullBelowDeg,
+                                 kLandmarkStageGeometryZeroFromDeg);
     fill_kernel(run_kernel(input, frame_stats), state);
   } else {
     kernel_->landmarks_lost();
@@ -230,6 +247,7 @@ void Tracker::push_landmarks(const PushedLandmarks& landmarks) {
   kernel_->set_jaw_convention(landmarks.jaw);
   kernel_->set_eye_closure_source(1.0, 1.0);  // lids of unknown origin: taken to meet when shut
   kernel_->set_level_pitch_deg(0.0);          // and their level: the model face's own
+  kernel_->set_source_geometry(Eigen::Matrix3Xd(), 0.0, 0.0);  // and their geometry: the shared table
   KernelResult result = run_kernel(input, frame_stats);
   TrackState state = blank_state(input.timestamp_us);
   fill_kernel(result, state);

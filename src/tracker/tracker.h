@@ -56,10 +56,14 @@ struct HandOverGlide {
 class Tracker {
  public:
   // For evaluations (eval-pose), not the C ABI: neutral_landmarks is the face
-  // model's landmark geometry (FaceBasis; default the shipped one) and
-  // adjust_kernel may change the kernel's settings after the config's.
+  // model's landmark geometry (FaceBasis; default the shipped one),
+  // adjust_kernel may change the kernel's settings after the config's, and
+  // stage_neutral_landmarks is the geometry the kernel fits the landmark
+  // stage's own points with near frontal (FaceKernel::set_source_geometry;
+  // default the shipped one; empty = neutral_landmarks throughout).
   explicit Tracker(const TrackerConfig& config, const Eigen::Matrix3Xd& neutral_landmarks = shipped_neutral_landmarks(),
-                   const std::function<void(KernelConfig&)>& adjust_kernel = {});
+                   const std::function<void(KernelConfig&)>& adjust_kernel = {},
+                   const Eigen::Matrix3Xd& stage_neutral_landmarks = landmark_stage_neutral_landmarks());
   ~Tracker();
   Tracker(const Tracker&) = delete;
   Tracker& operator=(const Tracker&) = delete;
@@ -166,6 +170,7 @@ class Tracker {
   // The view of the last frame with a face, and the frames since it changed (processing thread only).
   std::optional<FaceView> last_view_;
   int frames_since_view_change_ = 0;
+  Eigen::Matrix3Xd landmark_stage_offset_;  // the stage's geometry minus the basis's (3 x 68 or empty)
   double landmark_model_level_pitch_deg_;  // level reference of the landmark stage's points
   bool landmark_model_level_fades_;        // ... and whether it fades with yaw
   double landmark_model_level_gain_;       // ... and its gain on the pitch (FaceKernel::set_level_pitch_deg)

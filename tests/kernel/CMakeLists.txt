@@ -7,7 +7,7 @@ if(TARGET facetrack_cli)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_fit_cli.sh $<TARGET_FILE:facetrack_cli> ${c})
     set_tests_properties(cli.fit.${c} PROPERTIES LABELS "cli;kernel" TIMEOUT 120)
   endforeach()
-  foreach(c labelled_landmarks own_detector conventions bad_input learn_pts_dir record_replay)
+  foreach(c labelled_landmarks own_detector conventions bad_input learn_pts_dir record_replay stage_geometry)
     add_test(NAME cli.eval_pose.${c}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_eval_pose_cli.sh $<TARGET_FILE:facetrack_cli>
                      ${CMAKE_SOURCE_DIR}/tests/data/aflw2000 ${c})

@@ -93,6 +93,24 @@ PY
     [ "$rc" -eq 2 ] && grep -q "for --gt-landmarks" "$out/err" || fail "--jaw-convention without --gt-landmarks: exit $rc"
     set -e
     ;;
+  stage_geometry)
+    # The landmark stage's near-frontal table (--stage-geometry; shipped by default with the
+    # shipped --geometry) changes the own detector's near-frontal poses; a stage table equal to
+    # the base one is no change at all; a missing file is an error naming it.
+    "$bin" eval-pose --images "$data" --record-landmarks "$out/rec" > "$out/shipped"
+    "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --stage-geometry same > "$out/same"
+    row() { awk '$1 == "[0,30]" { print }' "$1"; }
+    [ "$(row "$out/shipped")" != "$(row "$out/same")" ] || fail "the shipped stage table changed nothing: $(row "$out/same")"
+    "$bin" learn-geometry --images "$data" --out "$out/table.txt" > /dev/null
+    "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --geometry "$out/table.txt" --out "$out/a.csv" > /dev/null
+    "$bin" eval-pose --images "$data" --replay-landmarks "$out/rec" --geometry "$out/table.txt" \
+      --stage-geometry "$out/table.txt" --out "$out/b.csv" > /dev/null
+    cmp -s "$out/a.csv" "$out/b.csv" || fail "a stage table equal to the base changed the poses"
+    set +e
+    "$bin" eval-pose --images "$data" --stage-geometry "$out/none.txt" > /dev/null 2> "$out/err"; rc=$?
+    set -e
+    [ "$rc" -ne 0 ] && grep -q "none.txt" "$out/err" || fail "missing stage table: exit $rc, $(cat "$out/err")"
+    ;;
   learn_pts_dir)
     # learn-geometry --pts-dir: the 2D targets come from another folder (e.g. the landmark
     # model's predictions). A copy of the labelled points gives the same table as the

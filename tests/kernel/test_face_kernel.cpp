@@ -686,3 +686,68 @@ TEST(FaceKernel, TheLevelGainWidensTheReportedPitchAboutTheLineOfSight) {
   EXPECT_NEAR(b.rotation_std_deg[1], (1.0 - kGain) * a.rotation_std_deg[1], 1e-12);
   EXPECT_EQ(b.rotation_std_deg[0], a.rotation_std_deg[0]);
 }
+
+namespace {
+
+// A landmark source whose points follow a geometry of their own: the shipped
+// table with the nose and mouth points moved forward and the brows up (model
+// units), so a kernel on the shared table alone misreads the head's pitch.
+Eigen::Matrix3Xd source_offset() {
+  Eigen::Matrix3Xd d = Eigen::Matrix3Xd::Zero(3, ft::kLandmarkCount);
+  for (int i = 27; i <= 35; ++i) d(2, i) = 0.12;  // nose
+  for (int i = 48; i <= 67; ++i) d(2, i) = 0.06;  // mouth
+  for (int i = 17; i <= 26; ++i) d(1, i) = 0.05;  // brows
+  return d;
+}
+
+const ft::FaceBasis& source_basis() {
+  const Eigen::Map<const Eigen::Matrix3Xd> shared(basis().landmark_mean().data(), 3, ft::kLandmarkCount);
+  static const ft::FaceBasis b(ft::load_candide3(kModelPath), Eigen::Matrix3Xd(shared + source_offset()));
+  return b;
+}
+
+ft::KernelResult last_of(ft::FaceKernel& kernel, const std::vector<ft::SyntheticFrame>& frames, size_t count) {
+  ft::KernelResult r;
+  for (size_t k = 0; k < count; ++k) r = kernel.process(frames[k].input);
+  return r;
+}
+
+}  // namespace
+
+// Near frontal, the source's own geometry (the shared table plus the offset) is
+// what the kernel fits: a head drawn with that geometry reads as a kernel built
+// on it reads it, and not as the shared table alone does.
+TEST(FaceKernel, TheSourceGeometryFitsNearFrontalHeadsWithTheSourcesTable) {
+  ft::SyntheticSpec spec;
+  spec.scenario = "static";  // yaw 10, pitch -5, roll 3: below the 20 degrees of full weight
+  spec.noise_px = 0.3;
+  const std::vector<ft::SyntheticFrame> frames = ft::make_synthetic_sequence(source_basis(), spec);
+  ft::FaceKernel shared(basis(), ft::KernelConfig{}), with_source(basis(), ft::KernelConfig{}),
+      own(source_basis(), ft::KernelConfig{});
+  with_source.set_source_geometry(source_offset(), 20.0, 35.0);
+  const ft::KernelResult a = last_of(shared, frames, 60), b = last_of(with_source, frames, 60),
+                         c = last_of(own, frames, 60);
+  ASSERT_TRUE(a.tracking && b.tracking && c.tracking);
+  const Eigen::Vector3d truth = frames[59].rotation_deg;
+  EXPECT_LT((b.rotation_deg - c.rotation_deg).norm(), 0.05);
+  EXPECT_LT((b.rotation_deg - truth).norm(), 0.5 * (a.rotation_deg - truth).norm());
+}
+
+// Turned beyond zero_from_deg the offset has no weight: a head drawn with the
+// shared table reads nearly as the shared kernel reads it (only the cold
+// start's PnP, which takes the head as frontal, saw the offset), far closer
+// than with the offset at full weight there.
+TEST(FaceKernel, TheSourceGeometryFadesOutAsTheHeadTurns) {
+  ft::SyntheticSpec spec;
+  spec.scenario = "ramp";  // still at yaw -36 for 2 s
+  spec.noise_px = 0.3;
+  const std::vector<ft::SyntheticFrame> frames = ft::make_synthetic_sequence(basis(), spec);
+  ft::FaceKernel shared(basis(), ft::KernelConfig{}), faded(basis(), ft::KernelConfig{}), full(basis(), ft::KernelConfig{});
+  faded.set_source_geometry(source_offset(), 20.0, 35.0);
+  full.set_source_geometry(source_offset(), 80.0, 90.0);
+  const ft::KernelResult a = last_of(shared, frames, 60), b = last_of(faded, frames, 60), c = last_of(full, frames, 60);
+  ASSERT_TRUE(a.tracking && b.tracking && c.tracking);
+  const double faded_moves = (b.rotation_deg - a.rotation_deg).norm(), full_moves = (c.rotation_deg - a.rotation_deg).norm();
+  EXPECT_GT(full_moves, 1.0);
+  EXPECT_LT(faded_moves, 0.1 * full_moves);
+}

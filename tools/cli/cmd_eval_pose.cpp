@@ -34,7 +34,8 @@ using ft::cli::PoseConvention;
 constexpr const char* kUsage =
     "usage: facetrack eval-pose --images DIR [--frames K] [--gt-landmarks] [--gt-source pts|labels]\n"
     "                           [--plot FILE.png] [--out FILE.csv] [--convention aflw|facetrack]\n"
-    "                           [--geometry shipped|candide|FILE] [--folds N --fold J] [--focal F]\n"
+    "                           [--geometry shipped|candide|FILE] [--stage-geometry shipped|same|FILE]\n"
+    "                           [--folds N --fold J] [--focal F]\n"
     "                           [--config KEY=V,...] [--pose-frame camera|ray]\n"
     "                           [--record-landmarks DIR | --replay-landmarks DIR]\n"
     "                           [--other-folds] [--level-pitch DEG [--level-fade none|cos2] [--level-gain K]]\n"
@@ -53,6 +54,10 @@ constexpr const char* kUsage =
     "  convention. Bins by |yaw| [0,30] (30,60] (60,99]; 'all' = all three angles within +-99.\n"
     "  --geometry: the kernel's landmark positions (shipped default, Candide-3's own, or a\n"
     "  file from learn-geometry); --folds N --fold J evaluates only faces with index mod N = J.\n"
+    "  --stage-geometry: the positions the kernel fits the landmark stage's own points with near\n"
+    "  frontal (FaceKernel::set_source_geometry; learn-geometry --pts-dir on its predictions);\n"
+    "  shipped (the default with the shipped --geometry), same (the default with any other:\n"
+    "  --geometry's throughout) or a file. Not used by --gt-landmarks.\n"
     "  --focal: the camera's focal length in pixels (default 0 = the image width, the tracker's).\n"
     "  --config: kernel settings by name, as kernel-eval's (experiments).\n"
     "  --pose-frame: which rotation is compared with the label: camera (default), the head's\n"
@@ -85,9 +90,11 @@ double geodesic_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 // Runs K frames of one face through the tracker; true when it tracks a face at the end.
 class PoseRunner {
  public:
-  PoseRunner(const Eigen::Matrix3Xd& geometry, int frames, float focal_px, const std::string& kernel_settings)
+  PoseRunner(const Eigen::Matrix3Xd& geometry, const Eigen::Matrix3Xd& stage_geometry, int frames, float focal_px,
+             const std::string& kernel_settings)
       : tracker_(ft::core_config(config_with(focal_px)), geometry,
-                 [&](ft::KernelConfig& k) { if (!kernel_settings.empty()) ft::cli::apply_kernel_config(k, kernel_settings); }),
+                 [&](ft::KernelConfig& k) { if (!kernel_settings.empty()) ft::cli::apply_kernel_config(k, kernel_settings); },
+                 stage_geometry),
         frames_(frames) {}
 
   // recorded (may be null) receives the landmark stage's output of every frame.
@@ -260,7 +267,7 @@ void plot_scatter(const std::vector<FaceResult>& results, const std::string& pat
 
 int run_eval_pose(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
-                     {"--images", "--frames", "--plot", "--out", "--convention", "--geometry", "--gt-source", "--folds",
+                     {"--images", "--frames", "--plot", "--out", "--convention", "--geometry", "--stage-geometry", "--gt-source", "--folds",
                       "--fold", "--focal", "--config", "--pose-frame", "--record-landmarks", "--replay-landmarks",
                       "--level-pitch", "--level-fade", "--level-gain", "--jaw-convention"},
                      {"--gt-landmarks", "--other-folds", "--gray"});
@@ -290,8 +297,15 @@ int run_eval_pose(int argc, char** argv) {
   const std::vector<ft::cli::PoseLabel> labels = ft::cli::read_pose_labels((fs::path(dir) / "labels.csv").string());
   const double focal = args.get_double("--focal", 0);
   if (!(focal >= 0 && focal < 1e6)) throw ft::cli::UsageError("--focal must be 0 (= image width) or a focal length in pixels");
-  PoseRunner runner(geometry_from(args.get("--geometry", "shipped")), static_cast<int>(frames), static_cast<float>(focal),
-                    args.get("--config"));
+  // The shipped stage table belongs with the shipped shared one: a fold's own --geometry
+  // runs without it unless a stage table of the same fold is given.
+  const std::string geometry_choice = args.get("--geometry", "shipped");
+  const std::string stage_choice = args.get("--stage-geometry", geometry_choice == "shipped" ? "shipped" : "same");
+  const Eigen::Matrix3Xd stage_geometry = stage_choice == "same"      ? Eigen::Matrix3Xd()
+                                          : stage_choice == "shipped" ? ft::landmark_stage_neutral_landmarks()
+                                                                      : ft::read_landmark_geometry(stage_choice);
+  PoseRunner runner(geometry_from(geometry_choice), stage_geometry, static_cast<int>(frames),
+                    static_cast<float>(focal), args.get("--config"));
   if (args.has("--level-pitch")) {
     const double level = args.get_double("--level-pitch", 0);
     if (!(std::abs(level) <= 45)) throw ft::cli::UsageError("--level-pitch must be within +-45 degrees");

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 constexpr const char* kUsage =
     "usage: facetrack learn-geometry --images DIR [--out FILE.txt] [--cpp FILE.cpp]\n"
     "                                [--variant refined|positions|level] [--folds N --fold J]\n"
-    "                                [--pts-dir DIR]\n"
+    "                                [--pts-dir DIR] [--cpp-function NAME]\n"
     "  Learns from every face of DIR/labels.csv with all angles within +-99 (with --folds:\n"
     "  every face NOT in fold J, index mod N = J, so eval-pose --folds N --fold J scores it on\n"
     "  held-out faces). positions: the mean real face's 3D landmarks (labels.csv), scaled and\n"
@@ -28,10 +28,14 @@ constexpr const char* kUsage =
     "  NAME.pts under each face's known pose; level: Candide-3's own landmarks turned to the\n"
     "  real faces' level. --pts-dir DIR: refine on DIR/NAME.pts instead of the hand-annotated\n"
     "  points (e.g. `facetrack landmarks`' predictions, so the geometry follows the landmark\n"
-    "  model's convention); a face without DIR/NAME.pts adds no 2D points.\n";
+    "  model's convention); a face without DIR/NAME.pts adds no 2D points. --cpp-function: the\n"
+    "  function the C++ table defines, shipped_neutral_landmarks (default: the shared table,\n"
+    "  src/face3d/learned_landmarks.cpp) or landmark_stage_neutral_landmarks (the landmark\n"
+    "  stage's near-frontal table, src/face3d/learned_stage_landmarks.cpp).\n";
 
 int run_learn_geometry(int argc, char** argv) {
-  ft::cli::Args args(argc, argv, {"--images", "--out", "--cpp", "--variant", "--folds", "--fold", "--pts-dir"});
+  ft::cli::Args args(argc, argv, {"--images", "--out", "--cpp", "--variant", "--folds", "--fold", "--pts-dir",
+                                  "--cpp-function"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
     return 0;
@@ -71,7 +75,10 @@ int run_learn_geometry(int argc, char** argv) {
                  folds > 0 ? ft::format(" (all but fold %d of %d)", fold, folds).c_str() : "",
                  args.has("--pts-dir") ? ft::format(", 2D points of %s", fs::path(args.get("--pts-dir")).filename().string().c_str()).c_str() : "");
   if (args.has("--out")) ft::write_landmark_geometry(args.get("--out"), positions, comment);
-  if (args.has("--cpp")) ft::write_landmark_geometry_cpp(args.get("--cpp"), positions, comment);
+  const std::string function = args.get("--cpp-function", "shipped_neutral_landmarks");
+  if (function != "shipped_neutral_landmarks" && function != "landmark_stage_neutral_landmarks")
+    throw ft::cli::UsageError("--cpp-function takes shipped_neutral_landmarks or landmark_stage_neutral_landmarks");
+  if (args.has("--cpp")) ft::write_landmark_geometry_cpp(args.get("--cpp"), positions, comment, function);
   const Eigen::Matrix3Xd candide = ft::candide_landmarks(model);
   std::printf("%s: mean move from Candide-3's landmarks %.4f model units (jaw %.4f)\n", comment.c_str(),
               (positions - candide).rightCols(51).colwise().norm().mean(),
