@@ -73,15 +73,36 @@ struct Face {
   std::optional<cv::Rect> largest;  // the largest detection (what inference would use)
 };
 
+// Bytes of prepared face regions the trainer may keep (TrainOptions::region_cache_mb):
+// taken when a region is kept, given back when the last copy of it goes.
+// Thread safety: take() and give() may be called from any thread.
+class RegionBudget {
+ public:
+  explicit RegionBudget(int64_t bytes) : left_(bytes) {}
+  bool take(int64_t bytes) {
+    int64_t left = left_.load();
+    while (left >= bytes)
+      if (left_.compare_exchange_weak(left, left - bytes)) return true;
+    return false;
+  }
+  void give(int64_t bytes) { left_ += bytes; }
+
+ private:
+  std::atomic<int64_t> left_;
+};
+
 struct Sample {
   int face = 0;
   Shape start, current;
-  // The face region the stages read is prepared from these each time it is
-  // read (prepared_region), not kept: kept, the regions of all starts took most
-  // of a large training's memory (12.4 GB for 1149 faces at 40 starts each,
-  // against the 8 GB the trainer is allowed; turned_heads.txt, forty-third round).
+  // The face region the stages read is prepared from these (prepared_region) and
+  // kept in `kept` while the trainer's RegionBudget allows: kept for every start,
+  // the regions took most of a large training's memory (12.4 GB for 1149 faces at
+  // 40 starts each, against the 8 GB the trainer is allowed; turned_heads.txt,
+  // forty-third round), and prepared again at every read, 2.3x the time.
   cv::Mat source;          // the face's gray image (its pixels shared, not copied)
-  Shape prepared_around;   // the shape the region is prepared around
+  Shape prepared_around;   // the shape the region is prepared around (reset `kept` when it moves)
+  // The region as prepared, while the budget holds it; shared by copies of the sample.
+  mutable std::shared_ptr<const PreparedFace> kept;
   bool shut_eye_extra = false;  // one of a shut-eye face's shut_eye_starts
   bool from_box = false;        // started from a detector box (not a tracking-mode start)
   std::optional<PhotometricJitter> jitter;  // the webcam look of this start's face region, if any
@@ -90,12 +111,25 @@ struct Sample {
 // The face region a sample's stages read: prepared around prepared_around, then
 // given the sample's webcam look (after the reduction, so the blur and the
 // noise are in the scale the canvas sees). Deterministic: the same region each time.
-PreparedFace prepared_region(const Sample& s, const FaceFrame& frame) {
+// With a budget, the region is kept in the sample while the budget has room (a region
+// that borrows the source image's pixels costs nothing); each sample is read by one
+// thread at a time, so `kept` needs no lock.
+PreparedFace prepared_region(const Sample& s, const FaceFrame& frame, RegionBudget* budget = nullptr) {
+  if (s.kept) return *s.kept;
   PreparedFace face = prepare_face(s.source, s.prepared_around, frame);
   if (s.jitter && face.image.cols >= 2 && face.image.rows >= 2) {
     cv::Mat degraded;
     apply_photometric_jitter(face.image, *s.jitter, degraded);
     face.image = degraded;
+  }
+  if (budget != nullptr) {
+    const bool borrowed = face.image.datastart >= s.source.datastart && face.image.dataend <= s.source.dataend;
+    const int64_t bytes = borrowed ? 0 : static_cast<int64_t>(face.image.total() * face.image.elemSize());
+    if (budget->take(bytes))
+      s.kept = std::shared_ptr<const PreparedFace>(new PreparedFace(face), [budget, bytes](const PreparedFace* p) {
+        budget->give(bytes);
+        delete p;
+      });
   }
   return face;
 }
@@ -354,7 +388,8 @@ std::string join_ints(const std::vector<int>& v) {
 
 class Trainer {
  public:
-  explicit Trainer(const TrainOptions& o) : opt_(o) {}
+  explicit Trainer(const TrainOptions& o)
+      : opt_(o), region_budget_(static_cast<int64_t>(std::max(0, o.region_cache_mb)) << 20) {}
 
   SdmModel run(TrainReport& report);
 
@@ -393,6 +428,8 @@ class Trainer {
                                  RowMatF& weights, Eigen::VectorXf& bias) const;
 
   TrainOptions opt_;
+  // Before the samples: their kept regions give their bytes back to it when they go.
+  mutable RegionBudget region_budget_;
   std::vector<Face> train_, holdout_;  // train_ holds each face and then its mirror image
   std::vector<BoxError> box_errors_;
   std::vector<Sample> samples_;
@@ -665,6 +702,7 @@ std::optional<PhotometricJitter> Trainer::draw_jitter(int face, int start) const
 void Trainer::prepare_at_current(Sample& s) const {
   s.source = train_[static_cast<size_t>(s.face)].gray;
   s.prepared_around = s.current;
+  s.kept.reset();
 }
 
 // Webcam-size copies: training faces are large (median 123 px between the outer
@@ -733,7 +771,7 @@ SdmStage Trainer::fit_stage(SdmStage stage, const std::vector<Sample>& samples, 
   std::vector<float> pca_data(static_cast<size_t>(pca_samples) * values);
   parallel_for(pca_samples, opt_.threads, [&](int i, int tid) {
     const Sample& s = samples[static_cast<size_t>(static_cast<int64_t>(i) * n / pca_samples)];
-    describe_shape(prepared_region(s, model_.frame), s.current, stage.frame, stage.cell, stage.norm, scratch[static_cast<size_t>(tid)],
+    describe_shape(prepared_region(s, model_.frame, &region_budget_), s.current, stage.frame, stage.cell, stage.norm, scratch[static_cast<size_t>(tid)],
                    &pca_data[static_cast<size_t>(i) * values], stage.points);
   });
   fit_pca(pca_data, opt_.pca_dims, stage);
@@ -746,7 +784,7 @@ SdmStage Trainer::fit_stage(SdmStage stage, const std::vector<Sample>& samples, 
   parallel_for(n, opt_.threads, [&](int i, int tid) {
     const Sample& s = samples[static_cast<size_t>(i)];
     float* d = desc[static_cast<size_t>(tid)].data();
-    StageInput in = describe_shape(prepared_region(s, model_.frame), s.current, stage.frame, stage.cell, stage.norm,
+    StageInput in = describe_shape(prepared_region(s, model_.frame, &region_budget_), s.current, stage.frame, stage.cell, stage.norm,
                                    scratch[static_cast<size_t>(tid)], d, stage.points);
     project_descriptors(stage, d, x.row(i).data());
     Shape target = transform(in.to_canvas, train_[static_cast<size_t>(s.face)].truth);
@@ -865,7 +903,7 @@ void Trainer::run_stages(const std::vector<SdmStage>& stages, std::vector<Sample
   parallel_for(n, opt_.threads, [&](int i, int tid) {
     Sample& s = samples[static_cast<size_t>(i)];
     std::vector<float> phi(static_cast<size_t>(stages.back().feature_size()));
-    const PreparedFace region = prepared_region(s, model_.frame);
+    const PreparedFace region = prepared_region(s, model_.frame, &region_budget_);
     for (size_t t = 0; t < stages.size(); ++t) {
       float* d = desc[static_cast<size_t>(tid)].data();
       StageInput in = describe_shape(region, s.current, stages[t].frame, stages[t].cell, stages[t].norm,

@@ -78,6 +78,10 @@ struct TrainOptions {
   // Share of the starts (0-1) whose face region is degraded like a webcam frame
   // (blur, contrast, tone curve, noise, JPEG: photometric.h), drawn per start.
   float photometric_share = 0.0f;
+  // Memory (MB) for keeping the starts' prepared face regions between the stages
+  // that read them; beyond it a region is prepared again each time it is read.
+  // The weights do not depend on it, only the time and the peak memory do.
+  int region_cache_mb = 4096;
   // Ridge strength of the confidence classifier (on the last stage's inputs, not
   // whitened): 0.1 is what the bundled models were trained with.
   double confidence_ridge = 0.1;

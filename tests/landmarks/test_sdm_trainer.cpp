@@ -406,3 +406,21 @@ TEST_F(SdmTrainerTest, TheBoxMappingCanBeFittedToTheCnnDetector) {
 }
 
 }  // namespace
+
+// The region cache (TrainOptions::region_cache_mb) changes the time and the memory,
+// never the weights: no cache, a budget too small for every region, and one that keeps
+// them all give the same model, with the webcam look and the box restarts (whose
+// regions are prepared again around their new shapes) in play.
+TEST_F(SdmTrainerTest, TheRegionCacheDoesNotChangeTheModel) {
+  ft::TrainOptions o = small_options();
+  o.photometric_share = 0.5f;
+  o.train_restart = true;
+  o.region_cache_mb = 0;
+  const std::string none = bytes_without_clock(ft::train_sdm(o));
+  o.region_cache_mb = 1;
+  const std::string some = bytes_without_clock(ft::train_sdm(o));
+  o.region_cache_mb = 4096;
+  const std::string all = bytes_without_clock(ft::train_sdm(o));
+  EXPECT_EQ(none, some);
+  EXPECT_EQ(none, all);
+}

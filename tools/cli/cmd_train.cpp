@@ -20,7 +20,8 @@ constexpr const char* kUsage =
     "                       [--small-starts K] [--small-iod LO,HI] [--shut-eye-starts K] [--shut-eye-lids-only]\n"
     "                       [--descriptor sift|rootsift]\n"
     "                       [--shape-prior NOISE] [--prior-every-stage] [--train-restart] [--detections CACHE.txt]\n"
-    "                       [--photometric SHARE] [--lead-points P1,P2,... [--lead-iod I] [--lead-cell C]]\n"
+    "                       [--photometric SHARE] [--region-cache-mb MB]\n"
+    "                       [--lead-points P1,P2,... [--lead-iod I] [--lead-cell C]]\n"
     "                       [--one-view] [--confidence-ridge R] [--confidence-yaw DEG]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
@@ -42,6 +43,9 @@ constexpr const char* kUsage =
     "  again), so the later stages train on what detection mode gives them.\n"
     "  --photometric SHARE: that share of the starts (0-1, default 0) sees its face region\n"
     "  degraded like a webcam frame: blur, contrast, tone curve, noise, JPEG.\n"
+    "  --region-cache-mb MB: memory for keeping the starts' prepared face regions between the\n"
+    "  stages (default 4096; 0 prepares each region again at every read): time and peak memory\n"
+    "  only, the weights are the same.\n"
     "  --lead-points: train a detection lead on these landmarks (0-based, ascending), on a\n"
     "  canvas of I px between the outer eye corners (default 16) with cells of C px (default\n"
     "  2): detection mode then places a detector box's start with it, not with the first\n"
@@ -82,7 +86,7 @@ int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
                       "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--cnn-detector", "--min-face", "--detections", "--photometric",
-                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge", "--confidence-yaw"},
+                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge", "--confidence-yaw", "--region-cache-mb"},
                      {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart", "--one-view"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -125,6 +129,9 @@ int run_train(int argc, char** argv) {
   o.train_restart = args.has("--train-restart");
   o.one_view = args.has("--one-view");
   o.photometric_share = static_cast<float>(args.get_double("--photometric", o.photometric_share));
+  const long cache_mb = args.get_int("--region-cache-mb", o.region_cache_mb);
+  if (cache_mb < 0 || cache_mb > (1L << 20)) throw ft::cli::UsageError("--region-cache-mb wants 0 (none) to 1048576 MB");
+  o.region_cache_mb = static_cast<int>(cache_mb);
   o.confidence_ridge = args.get_double("--confidence-ridge", o.confidence_ridge);
   if (!(o.confidence_ridge > 0.0)) throw ft::cli::UsageError("--confidence-ridge wants a positive number");
   if (args.has("--confidence-yaw")) {
