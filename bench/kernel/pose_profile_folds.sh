@@ -7,10 +7,12 @@
 # usage: bench/kernel/pose_profile_folds.sh BUILD_DIR WORK_DIR... (run from the project root)
 #   each WORK_DIR is a turned_heads_cv.sh work folder (fold0.ftlm, fold1.ftlm); per-fold CSVs and model
 #   folders go to BUILD_DIR/pose_profile_folds. Focal 1800 in the labels' frame, as the pose_cv headline.
-# LEVEL=1 (pose_cv.txt, twenty-sixth round): each fold's landmark stage recorded, and the level reference
-#   learned (K3's way, bench/kernel/pose_level.py) on the other fold's replay instead of the shipped
-#   constant; with STAGE=1 the landmark stage's near-frontal table too (eval-pose --stage-geometry),
-#   learned on the other fold's recorded points (bench/kernel/recorded_points.py).
+# LEVEL=1 (the default since pose_cv.txt's twenty-sixth round): each fold's landmark stage recorded, and
+#   the level reference learned (K3's way, bench/kernel/pose_level.py) on the other fold's replay; with
+#   STAGE=1 the landmark stage's near-frontal table too (eval-pose --stage-geometry), learned on the
+#   other fold's recorded points (bench/kernel/recorded_points.py), as the tracker ships them together.
+#   LEVEL=0: the twenty-third round's runs, the compiled level constant with the fold's table alone
+#   (since the twenty-sixth round that constant belongs with the stage table, so this mixes the two).
 set -e
 BUILD=$1; shift
 FT="$BUILD/tools/facetrack"; DEV=../shared/data/aflw2000/dev; OUT="$BUILD/pose_profile_folds"; ROOT=$(pwd)
@@ -25,7 +27,7 @@ for work in "$@"; do
     models="$OUT/models_${name}_$j"; mkdir -p "$models"
     for f in landmarks68.ftlm candide3.wfm face_detector_mnv3.onnx; do ln -sf "$ROOT/models/$f" "$models/$f"; done
     ln -sf "$(cd "$work" && pwd)/fold$j.ftlm" "$models/landmarks68_profile.ftlm"
-    if [ "${LEVEL:-0}" = 1 ]; then
+    if [ "${LEVEL:-1}" = 1 ]; then
       FACETRACK_MODEL_DIR="$models" "$FT" eval-pose --images $DEV --folds 2 --fold $j --record-landmarks "$OUT/rec_$name" \
         --out "$OUT/$name.record.$j.csv" > /dev/null
     else
@@ -33,7 +35,7 @@ for work in "$@"; do
         --focal 1800 --pose-frame ray --out "$OUT/$name.$j.csv" > /dev/null
     fi
   done
-  if [ "${LEVEL:-0}" = 1 ]; then
+  if [ "${LEVEL:-1}" = 1 ]; then
     tag=$name
     if [ "${STAGE:-0}" = 1 ]; then
       tag=${name}_stage
