@@ -3,7 +3,8 @@
 # then kernel settings and the level reference compared on the recording.
 # usage (from the project root):
 #   bench/kernel/pose_replay.sh BUILD_DIR record J...      detector runs of folds J (shipped
-#        geometry, 30 frames) that also write BUILD_DIR/pose_cv/rec/NAME.lmk
+#        geometry, 30 frames) that also write BUILD_DIR/pose_cv/rec/NAME.lmk (RECORD_OPTIONS:
+#        more eval-pose options for the landmark stage, e.g. --track-start-modes K)
 #   bench/kernel/pose_replay.sh BUILD_DIR replay NAME [eval-pose options]
 #        every fold replayed with the shipped geometry, pooled (NAME labels the CSVs)
 #   bench/kernel/pose_replay.sh BUILD_DIR gt NAME [eval-pose options]
@@ -42,7 +43,9 @@ recorded_points_as_pts() { python3 bench/kernel/recorded_points.py "$1" "$2" $DE
 case "$STEP" in
   record)
     for j in "$@"; do
-      "$FT" eval-pose --images $DEV --folds 5 --fold "$j" --record-landmarks "$REC" --out "$OUT/record.$j.csv" > /dev/null
+      # shellcheck disable=SC2086
+      "$FT" eval-pose --images $DEV --folds 5 --fold "$j" --record-landmarks "$REC" ${RECORD_OPTIONS:-} \
+        --out "$OUT/record.$j.csv" > /dev/null
     done
     ;;
   replay|gt)

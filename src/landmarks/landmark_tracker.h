@@ -155,6 +155,8 @@ class LandmarkTracker {
   int search_cycle_frames() const;
   // The hand-over rule between the views (default ViewSwitch{}).
   void set_view_switch(const ViewSwitch& rule) { view_switch_ = rule; }
+  // For evaluations: TrackMode::start_modes of the frontal view's tracking (default 0).
+  void set_tracking_start_modes(int modes) { tracking_start_modes_ = modes; }
   // The model that tracks turned heads near frontal (ViewSwitch::near_profile_below_deg;
   // null: none). It must be a one-view model of the profile model's view.
   void set_near_profile_model(std::shared_ptr<const SdmModel> near_profile);
@@ -177,6 +179,7 @@ class LandmarkTracker {
   float min_confidence_;
   bool mirror_when_tracking_;
   ViewSwitch view_switch_;
+  int tracking_start_modes_ = 0;
   std::optional<ViewedFit> previous_;  // the last frame's fit and view, while a face is tracked
   std::optional<cv::Rect> last_box_;
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more
@@ -407,6 +410,10 @@ struct TrackMode {
   // passes from its own shape, stopping at the first kept one (as
   // BoxFitMode::cnn_refine_passes does for a CNN box's fits).
   int refine_passes = kRefinePasses;
+  // The frontal view's tracking start keeps the previous shape's deviation along
+  // this many of the shape prior's largest modes (tracking_start; 0 = the aligned
+  // mean shape, the default).
+  int start_modes = 0;
 };
 // A tracked face is kept while its fit's confidence is at least this share of
 // min_confidence (a new face needs min_confidence itself): with the refit, it

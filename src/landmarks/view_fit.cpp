@@ -6,6 +6,7 @@
 #include <opencv2/core.hpp>
 
 #include "landmarks/landmark_tracker.h"
+#include "landmarks/shape_prior.h"
 
 namespace ft {
 
@@ -96,9 +97,30 @@ Shape start_for_points_box(const ViewRegressors& regressors, FaceView view, cons
   return s;
 }
 
-FitResult track_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& previous) {
-  return fit_in_view(regressors, view, gray, previous, [](SdmRegressor& r, const cv::Mat& image, const Shape& prev) {
-    return r.fit(image, aligned_reference(r.model().frame, prev));
+Shape tracking_start(const SdmModel& model, const Shape& previous, int start_modes) {
+  Shape start = aligned_reference(model.frame, previous);
+  const ShapePrior& prior = model.shape_prior;
+  if (start_modes <= 0 || prior.empty() || !is_finite(previous)) return start;
+  Shape mean;
+  as_vector(mean) = prior.mean();
+  const Similarity to_mean = estimate_similarity(previous, mean);
+  if (!(std::isfinite(to_mean.scale()) && to_mean.scale() > 0.0f)) return start;
+  const Eigen::Index k = std::min<Eigen::Index>(start_modes, prior.modes().rows());
+  const auto top = prior.modes().topRows(k);
+  const Eigen::VectorXf deviation = as_vector(transform(to_mean, previous)) - prior.mean();
+  Shape kept;
+  as_vector(kept) = prior.mean() + top.transpose() * (top * deviation);
+  // The kept deviation, mapped back into the image as the previous shape's own frame.
+  const Similarity back = to_mean.inverse();
+  const Shape moved = transform(back, kept), at_mean = transform(back, mean);
+  for (int i = 0; i < kShapePoints; ++i) start[static_cast<size_t>(i)] += moved[static_cast<size_t>(i)] - at_mean[static_cast<size_t>(i)];
+  return start;
+}
+
+FitResult track_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& previous,
+                        int start_modes) {
+  return fit_in_view(regressors, view, gray, previous, [start_modes](SdmRegressor& r, const cv::Mat& image, const Shape& prev) {
+    return r.fit(image, tracking_start(r.model(), prev, start_modes));
   });
 }
 

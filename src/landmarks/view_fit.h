@@ -72,7 +72,16 @@ Shape start_for_box(const ViewRegressors& regressors, const FaceBox& box);
 // so that its points span the box's width, centred on the box.
 Shape start_for_points_box(const ViewRegressors& regressors, FaceView view, const cv::Rect2f& points_box);
 
-// A tracking-mode fit in a view: the view's model's reference aligned to `previous`.
-FitResult track_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& previous);
+// A tracking-mode start for `model`: its reference shape similarity-aligned to
+// `previous`, plus (start_modes > 0) previous's deviation from the shape prior's
+// mean along the prior's start_modes largest modes, so that the head's turn and
+// nod carry over from frame to frame while the rest is fitted anew (an option,
+// off by default: bench/kernel/pose_cv.txt, twenty-eighth round). A model
+// without a prior gives the aligned reference.
+Shape tracking_start(const SdmModel& model, const Shape& previous, int start_modes = 0);
+
+// A tracking-mode fit in a view from tracking_start(view's model, previous, start_modes).
+FitResult track_in_view(const ViewRegressors& regressors, FaceView view, const cv::Mat& gray, const Shape& previous,
+                        int start_modes = 0);
 
 }  // namespace ft

@@ -39,7 +39,7 @@ constexpr const char* kUsage =
     "                           [--config KEY=V,...] [--pose-frame camera|ray]\n"
     "                           [--record-landmarks DIR | --replay-landmarks DIR]\n"
     "                           [--other-folds] [--level-pitch DEG [--level-fade none|cos2] [--level-gain K]]\n"
-    "                           [--gray] [--jaw-convention outline|surface]\n"
+    "                           [--gray] [--jaw-convention outline|surface] [--track-start-modes K]\n"
     "  DIR holds NAME.jpg and labels.csv (name,yaw_deg,pitch_deg,roll_deg,x0,y0,z0,...,z67).\n"
     "  Each image is shown to a fresh tracker as K frames at 30 fps (default 30: the kernel has\n"
     "  converged well before); the last frame's pose counts. The frames are the photo in colour\n"
@@ -73,7 +73,10 @@ constexpr const char* kUsage =
     "  --level-pitch DEG: the level reference for the landmark stage's points instead of the\n"
     "  shipped model's (FaceKernel::set_level_pitch_deg; experiments); --level-fade cos2: the\n"
     "  offset times cos^2 of the fitted yaw; --level-gain K: the offset grows by K x the fitted\n"
-    "  pitch away from the line of sight (the reported pitch about (1 - K) x the fitted one).\n";
+    "  pitch away from the line of sight (the reported pitch about (1 - K) x the fitted one).\n"
+    "  --track-start-modes K: the landmark stage's frontal tracking starts keep the previous\n"
+    "  shape's deviation along the shape prior's K largest modes (default 0, the aligned mean\n"
+    "  shape; an experiment, bench/kernel/pose_cv.txt twenty-eighth round).\n";
 
 struct FaceResult {
   Eigen::Vector3d truth = Eigen::Vector3d::Zero(), estimate = Eigen::Vector3d::Zero(), error = Eigen::Vector3d::Zero();
@@ -123,6 +126,7 @@ class PoseRunner {
   void set_level_pitch(double deg, bool fades_with_yaw, double gain) {
     tracker_.set_landmark_model_level_pitch(deg, fades_with_yaw, gain);
   }
+  void set_tracking_start_modes(int modes) { tracker_.set_tracking_start_modes(modes); }
 
   bool run_landmarks(const ft::Shape& points, int width, int height, ft_state& state) {
     tracker_.reset();
@@ -269,7 +273,7 @@ int run_eval_pose(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--images", "--frames", "--plot", "--out", "--convention", "--geometry", "--stage-geometry", "--gt-source", "--folds",
                       "--fold", "--focal", "--config", "--pose-frame", "--record-landmarks", "--replay-landmarks",
-                      "--level-pitch", "--level-fade", "--level-gain", "--jaw-convention"},
+                      "--level-pitch", "--level-fade", "--level-gain", "--jaw-convention", "--track-start-modes"},
                      {"--gt-landmarks", "--other-folds", "--gray"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -321,6 +325,9 @@ int run_eval_pose(int argc, char** argv) {
   if (jaw != "outline" && jaw != "surface") throw ft::cli::UsageError("--jaw-convention takes outline or surface");
   if (jaw == "surface" && !gt) throw ft::cli::UsageError("--jaw-convention is for --gt-landmarks (the pushed points)");
   runner.set_jaw_convention(jaw == "surface" ? FT_JAW_SURFACE : FT_JAW_OUTLINE);
+  const long start_modes = args.get_int("--track-start-modes", 0);
+  if (start_modes < 0 || start_modes > 136) throw ft::cli::UsageError("--track-start-modes must be 0..136");
+  runner.set_tracking_start_modes(static_cast<int>(start_modes));
   const bool other_folds = args.has("--other-folds");
   const bool push_gray = args.has("--gray");
   if (other_folds && folds == 0) throw ft::cli::UsageError("--other-folds needs --folds N --fold J");
