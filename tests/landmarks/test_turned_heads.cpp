@@ -593,3 +593,45 @@ TEST(TurnedHeads, TrackingModeChangesTheViewAtItsOwnAngles) {
   EXPECT_TRUE(v.changes.empty()) << "a tracked face changed its view " << v.changes.size() << " times";
   EXPECT_GT(v.tracked, 50);
 }
+
+namespace {
+
+// A shape whose deviation from the shipped model's prior mean lies along one prior mode
+// (`size` times the unit mode; the mean's inter-ocular distance is about 1), placed in the
+// image by a turn, a scale of 100 and a shift.
+ft::Shape along_mode(const ft::SdmModel& model, int mode, float size) {
+  ft::Shape s;
+  ft::as_vector(s) = model.shape_prior.mean() + size * model.shape_prior.modes().row(mode).transpose();
+  ft::Similarity place;
+  place.a = 100.0f * std::cos(0.2f);
+  place.b = 100.0f * std::sin(0.2f);
+  place.tx = 320.0f;
+  place.ty = 240.0f;
+  return ft::transform(place, s);
+}
+
+float largest_move(const ft::Shape& a, const ft::Shape& b) {
+  float m = 0.0f;
+  for (int i = 0; i < ft::kShapePoints; ++i) m = std::max(m, static_cast<float>(cv::norm(a[static_cast<size_t>(i)] - b[static_cast<size_t>(i)])));
+  return m;
+}
+
+}  // namespace
+
+// The tracking start with start_modes K keeps a previous shape's deviation along the
+// prior's K largest modes and none along the others; K = 0 is the aligned reference.
+TEST(TurnedHeads, TheTrackingStartKeepsOnlyTheLargestModes) {
+  const auto model = model_file("landmarks68.ftlm");
+  ASSERT_FALSE(model->shape_prior.empty());
+  const ft::Shape first_mode = along_mode(*model, 0, 0.3f), sixth_mode = along_mode(*model, 5, 0.3f);
+  for (const ft::Shape& previous : {first_mode, sixth_mode}) {
+    const ft::Shape aligned = ft::aligned_reference(model->frame, previous);
+    EXPECT_EQ(largest_move(ft::tracking_start(*model, previous, 0), aligned), 0.0f);
+  }
+  // Along the first mode the start moves with it; along the sixth it stays where K = 0 puts
+  // it, but for what the similarity fit of the deviated shape mixes into the first modes.
+  const float kept = largest_move(ft::tracking_start(*model, first_mode, 3), ft::aligned_reference(model->frame, first_mode));
+  const float not_kept = largest_move(ft::tracking_start(*model, sixth_mode, 3), ft::aligned_reference(model->frame, sixth_mode));
+  EXPECT_GT(kept, 1.0f) << kept;
+  EXPECT_LT(not_kept, 0.1f * kept) << not_kept << " against " << kept;
+}
