@@ -55,6 +55,15 @@
 
 namespace ft {
 
+// How many of the shape prior's largest modes the frontal view's tracking start
+// keeps from the previous shape (TrackMode::start_modes, tracking_start): 0, the
+// aligned mean shape. Two modes read near-frontal pitch better (AFLW2000 dev
+// folds: 3.55 against 3.70) but the kernel's yaw jumps more on a turning head
+// (eval-turns: 12 steps over 10 degrees at a change of view against 10, 11
+// elsewhere against 8), so it is not the default (bench/kernel/pose_cv.txt,
+// twenty-eighth and twenty-ninth rounds).
+constexpr int kTrackingStartModes = 0;
+
 struct LandmarkResult {
   bool found = false;     // a face is tracked on this frame
   bool detected = false;  // the detector ran on this frame
@@ -155,7 +164,8 @@ class LandmarkTracker {
   int search_cycle_frames() const;
   // The hand-over rule between the views (default ViewSwitch{}).
   void set_view_switch(const ViewSwitch& rule) { view_switch_ = rule; }
-  // For evaluations: TrackMode::start_modes of the frontal view's tracking (default 0).
+  // For evaluations: TrackMode::start_modes of the frontal view's tracking
+  // (default kTrackingStartModes).
   void set_tracking_start_modes(int modes) { tracking_start_modes_ = modes; }
   // The model that tracks turned heads near frontal (ViewSwitch::near_profile_below_deg;
   // null: none). It must be a one-view model of the profile model's view.
@@ -179,7 +189,7 @@ class LandmarkTracker {
   float min_confidence_;
   bool mirror_when_tracking_;
   ViewSwitch view_switch_;
-  int tracking_start_modes_ = 0;
+  int tracking_start_modes_ = kTrackingStartModes;
   std::optional<ViewedFit> previous_;  // the last frame's fit and view, while a face is tracked
   std::optional<cv::Rect> last_box_;
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more
@@ -413,7 +423,7 @@ struct TrackMode {
   // The frontal view's tracking start keeps the previous shape's deviation along
   // this many of the shape prior's largest modes (tracking_start; 0 = the aligned
   // mean shape, the default).
-  int start_modes = 0;
+  int start_modes = kTrackingStartModes;
 };
 // A tracked face is kept while its fit's confidence is at least this share of
 // min_confidence (a new face needs min_confidence itself): with the refit, it

@@ -13,6 +13,7 @@
 
 #include "../detect/turned_face.h"
 #include "landmarks/landmark_tracker.h"
+#include "landmarks/view_fit.h"
 #include "landmarks/pts_io.h"
 #include "landmarks/shape_prior.h"
 
@@ -145,8 +146,9 @@ TEST(LandmarkTracker, TwoViewsWhenTrackingAddTheMirroredViewToEveryFrame) {
   EXPECT_FALSE(tracked_two.detected);
   EXPECT_NE(tracked_one.points, tracked_two.points);
   EXPECT_LT(ft::nme(tracked_two.points, truth), 0.08f);
-  // The same as refining the one-view fit by hand.
-  ft::FitResult fit = regressor.fit(img, ft::aligned_reference(model->frame, first_two.points));
+  // The same as refining the one-view fit by hand (from the tracking start, which keeps
+  // the previous shape's kTrackingStartModes largest modes).
+  ft::FitResult fit = regressor.fit(img, ft::tracking_start(*model, first_two.points, ft::kTrackingStartModes));
   ft::FitResult refined = regressor.mirror_refine(img, fit);
   for (int i = 0; i < ft::kShapePoints; ++i) {
     EXPECT_FLOAT_EQ(tracked_two.points[i].x, refined.shape[i].x);
