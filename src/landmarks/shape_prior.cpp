@@ -95,16 +95,35 @@ void ShapePrior::build_filter() {
   filter_ = modes_.transpose() * shrink_.asDiagonal() * modes_;
 }
 
-Shape ShapePrior::apply(const Shape& s) const {
-  if (empty() || !is_finite(s)) return s;
+bool ShapePrior::aligned_deviation(const Shape& s, Similarity& to_mean, float* deviation) const {
+  if (empty() || !is_finite(s)) return false;
   const cv::Rect2f extent = bounding_box(s);
-  if (extent.width + extent.height < 1e-3f) return s;  // a collapsed shape: nothing to align
-  const Similarity to_mean = estimate_similarity(s, mean_shape_);
+  if (extent.width + extent.height < 1e-3f) return false;  // a collapsed shape: nothing to align
+  to_mean = estimate_similarity(s, mean_shape_);
   const float scale = to_mean.scale();
-  if (!(std::isfinite(scale) && scale > 0.0f)) return s;
-  const Shape aligned = transform(to_mean, s);
+  if (!(std::isfinite(scale) && scale > 0.0f)) return false;
+  Eigen::Map<Eigen::VectorXf>(deviation, kDims) = as_vector(transform(to_mean, s)) - mean_;
+  return true;
+}
+
+Shape ShapePrior::largest_modes_offset(const Shape& s, int modes) const {
+  Shape offset{};
+  Similarity to_mean;
   float deviation[kDims];
-  Eigen::Map<Eigen::VectorXf>(deviation, kDims) = as_vector(aligned) - mean_;
+  if (modes <= 0 || !aligned_deviation(s, to_mean, deviation)) return offset;
+  const auto top = modes_.topRows(std::min<Eigen::Index>(modes, modes_.rows()));
+  Shape kept;
+  as_vector(kept) = mean_ + top.transpose() * (top * Eigen::Map<const Eigen::VectorXf>(deviation, kDims));
+  const Similarity back = to_mean.inverse();
+  const Shape moved = transform(back, kept), at_mean = transform(back, mean_shape_);
+  for (int i = 0; i < kShapePoints; ++i) offset[static_cast<size_t>(i)] = moved[static_cast<size_t>(i)] - at_mean[static_cast<size_t>(i)];
+  return offset;
+}
+
+Shape ShapePrior::apply(const Shape& s) const {
+  Similarity to_mean;
+  float deviation[kDims];
+  if (!aligned_deviation(s, to_mean, deviation)) return s;
   Shape pulled;
   as_vector(pulled) = mean_;
   accumulate_linear(deviation, filter_.data(), kDims, kDims, &pulled[0].x);

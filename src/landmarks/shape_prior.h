@@ -46,6 +46,11 @@ class ShapePrior {
 
   bool empty() const { return shrink_.size() == 0; }
   Shape apply(const Shape& s) const;
+  // How far each point of s is from where the mean puts it, counting only s's
+  // deviation along the `modes` largest modes: displacements in s's own image
+  // frame (the mean aligned to s), all zero for an empty prior, modes <= 0 or an
+  // s that cannot be aligned (not finite, collapsed).
+  Shape largest_modes_offset(const Shape& s, int modes) const;
 
   const Eigen::VectorXf& mean() const { return mean_; }
   const Modes& modes() const { return modes_; }
@@ -53,6 +58,9 @@ class ShapePrior {
 
  private:
   void build_filter();
+  // s similarity-aligned to the mean (to_mean) and its deviation from it; false
+  // when s cannot be aligned (not finite, collapsed, or a degenerate fit).
+  bool aligned_deviation(const Shape& s, Similarity& to_mean, float* deviation) const;
 
   Eigen::VectorXf mean_;   // 136, the aligned shapes' mean
   Modes modes_;            // K x 136, orthonormal rows

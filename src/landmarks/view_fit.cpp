@@ -99,21 +99,9 @@ Shape start_for_points_box(const ViewRegressors& regressors, FaceView view, cons
 
 Shape tracking_start(const SdmModel& model, const Shape& previous, int start_modes) {
   Shape start = aligned_reference(model.frame, previous);
-  const ShapePrior& prior = model.shape_prior;
-  if (start_modes <= 0 || prior.empty() || !is_finite(previous)) return start;
-  Shape mean;
-  as_vector(mean) = prior.mean();
-  const Similarity to_mean = estimate_similarity(previous, mean);
-  if (!(std::isfinite(to_mean.scale()) && to_mean.scale() > 0.0f)) return start;
-  const Eigen::Index k = std::min<Eigen::Index>(start_modes, prior.modes().rows());
-  const auto top = prior.modes().topRows(k);
-  const Eigen::VectorXf deviation = as_vector(transform(to_mean, previous)) - prior.mean();
-  Shape kept;
-  as_vector(kept) = prior.mean() + top.transpose() * (top * deviation);
-  // The kept deviation, mapped back into the image as the previous shape's own frame.
-  const Similarity back = to_mean.inverse();
-  const Shape moved = transform(back, kept), at_mean = transform(back, mean);
-  for (int i = 0; i < kShapePoints; ++i) start[static_cast<size_t>(i)] += moved[static_cast<size_t>(i)] - at_mean[static_cast<size_t>(i)];
+  if (start_modes <= 0) return start;
+  const Shape offset = model.shape_prior.largest_modes_offset(previous, start_modes);
+  for (int i = 0; i < kShapePoints; ++i) start[static_cast<size_t>(i)] += offset[static_cast<size_t>(i)];
   return start;
 }
 
