@@ -600,9 +600,9 @@ KernelResult FaceKernel::process(const KernelInput& in) {
   std::string reason;
   if (!collect(in, m, reason)) return lose(reason);
   const bool cold = !tracking_;
-  place_source_geometry();
   if (!tracking_) {
     last_residual_.setConstant(std::numeric_limits<double>::quiet_NaN());  // (a new sighting: nothing to compare)
+    place_source_geometry();  // for the PnP, which reads the model's landmarks (predict does not)
     if (!initialise(m)) return lose("pose initialisation (PnP) failed");
     tracking_ = true;
     maneuver_before_ = false;
