@@ -111,10 +111,10 @@ struct Sample {
 // The face region a sample's stages read: prepared around prepared_around, then
 // given the sample's webcam look (after the reduction, so the blur and the
 // noise are in the scale the canvas sees). Deterministic: the same region each time.
-// With a budget, the region is kept in the sample while the budget has room (a region
-// that borrows the source image's pixels costs nothing); each sample is read by one
-// thread at a time, so `kept` needs no lock.
-PreparedFace prepared_region(const Sample& s, const FaceFrame& frame, RegionBudget* budget = nullptr) {
+// The region is kept in the sample while the budget has room (a region that borrows
+// the source image's pixels costs nothing); each sample is read by one thread at a
+// time, so `kept` needs no lock.
+PreparedFace prepared_region(const Sample& s, const FaceFrame& frame, RegionBudget& budget) {
   if (s.kept) return *s.kept;
   PreparedFace face = prepare_face(s.source, s.prepared_around, frame);
   if (s.jitter && face.image.cols >= 2 && face.image.rows >= 2) {
@@ -122,15 +122,13 @@ PreparedFace prepared_region(const Sample& s, const FaceFrame& frame, RegionBudg
     apply_photometric_jitter(face.image, *s.jitter, degraded);
     face.image = degraded;
   }
-  if (budget != nullptr) {
-    const bool borrowed = face.image.datastart >= s.source.datastart && face.image.dataend <= s.source.dataend;
-    const int64_t bytes = borrowed ? 0 : static_cast<int64_t>(face.image.total() * face.image.elemSize());
-    if (budget->take(bytes))
-      s.kept = std::shared_ptr<const PreparedFace>(new PreparedFace(face), [budget, bytes](const PreparedFace* p) {
-        budget->give(bytes);
-        delete p;
-      });
-  }
+  const bool borrowed = face.image.datastart >= s.source.datastart && face.image.dataend <= s.source.dataend;
+  const int64_t bytes = borrowed ? 0 : static_cast<int64_t>(face.image.total() * face.image.elemSize());
+  if (budget.take(bytes))
+    s.kept = std::shared_ptr<const PreparedFace>(new PreparedFace(face), [&budget, bytes](const PreparedFace* p) {
+      budget.give(bytes);
+      delete p;
+    });
   return face;
 }
 
@@ -771,7 +769,7 @@ SdmStage Trainer::fit_stage(SdmStage stage, const std::vector<Sample>& samples, 
   std::vector<float> pca_data(static_cast<size_t>(pca_samples) * values);
   parallel_for(pca_samples, opt_.threads, [&](int i, int tid) {
     const Sample& s = samples[static_cast<size_t>(static_cast<int64_t>(i) * n / pca_samples)];
-    describe_shape(prepared_region(s, model_.frame, &region_budget_), s.current, stage.frame, stage.cell, stage.norm, scratch[static_cast<size_t>(tid)],
+    describe_shape(prepared_region(s, model_.frame, region_budget_), s.current, stage.frame, stage.cell, stage.norm, scratch[static_cast<size_t>(tid)],
                    &pca_data[static_cast<size_t>(i) * values], stage.points);
   });
   fit_pca(pca_data, opt_.pca_dims, stage);
@@ -784,7 +782,7 @@ SdmStage Trainer::fit_stage(SdmStage stage, const std::vector<Sample>& samples, 
   parallel_for(n, opt_.threads, [&](int i, int tid) {
     const Sample& s = samples[static_cast<size_t>(i)];
     float* d = desc[static_cast<size_t>(tid)].data();
-    StageInput in = describe_shape(prepared_region(s, model_.frame, &region_budget_), s.current, stage.frame, stage.cell, stage.norm,
+    StageInput in = describe_shape(prepared_region(s, model_.frame, region_budget_), s.current, stage.frame, stage.cell, stage.norm,
                                    scratch[static_cast<size_t>(tid)], d, stage.points);
     project_descriptors(stage, d, x.row(i).data());
     Shape target = transform(in.to_canvas, train_[static_cast<size_t>(s.face)].truth);
@@ -903,7 +901,7 @@ void Trainer::run_stages(const std::vector<SdmStage>& stages, std::vector<Sample
   parallel_for(n, opt_.threads, [&](int i, int tid) {
     Sample& s = samples[static_cast<size_t>(i)];
     std::vector<float> phi(static_cast<size_t>(stages.back().feature_size()));
-    const PreparedFace region = prepared_region(s, model_.frame, &region_budget_);
+    const PreparedFace region = prepared_region(s, model_.frame, region_budget_);
     for (size_t t = 0; t < stages.size(); ++t) {
       float* d = desc[static_cast<size_t>(tid)].data();
       StageInput in = describe_shape(region, s.current, stages[t].frame, stages[t].cell, stages[t].norm,
