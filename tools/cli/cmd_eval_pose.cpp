@@ -75,8 +75,9 @@ constexpr const char* kUsage =
     "  offset times cos^2 of the fitted yaw; --level-gain K: the offset grows by K x the fitted\n"
     "  pitch away from the line of sight (the reported pitch about (1 - K) x the fitted one).\n"
     "  --track-start-modes K: the landmark stage's frontal tracking starts keep the previous\n"
-    "  shape's deviation along the shape prior's K largest modes (default 0, the aligned mean\n"
-    "  shape; an experiment, bench/kernel/pose_cv.txt twenty-eighth round).\n";
+    "  shape's deviation along the shape prior's K largest modes (default the tracker's\n"
+    "  kTrackingStartModes, 0: the aligned mean shape; bench/kernel/pose_cv.txt, twenty-eighth\n"
+    "  and twenty-ninth rounds).\n";
 
 struct FaceResult {
   Eigen::Vector3d truth = Eigen::Vector3d::Zero(), estimate = Eigen::Vector3d::Zero(), error = Eigen::Vector3d::Zero();
@@ -325,7 +326,7 @@ int run_eval_pose(int argc, char** argv) {
   if (jaw != "outline" && jaw != "surface") throw ft::cli::UsageError("--jaw-convention takes outline or surface");
   if (jaw == "surface" && !gt) throw ft::cli::UsageError("--jaw-convention is for --gt-landmarks (the pushed points)");
   runner.set_jaw_convention(jaw == "surface" ? FT_JAW_SURFACE : FT_JAW_OUTLINE);
-  const long start_modes = args.get_int("--track-start-modes", 0);
+  const long start_modes = args.get_int("--track-start-modes", ft::kTrackingStartModes);
   if (start_modes < 0 || start_modes > 136) throw ft::cli::UsageError("--track-start-modes must be 0..136");
   runner.set_tracking_start_modes(static_cast<int>(start_modes));
   const bool other_folds = args.has("--other-folds");
