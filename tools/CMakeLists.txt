@@ -14,6 +14,7 @@ set(FT_CLI_SOURCES
   cli/kernel_config_args.cpp
   cli/cmd_eval_pose.cpp
   cli/cmd_eval_turns.cpp
+  cli/cmd_turn_stills.cpp
   cli/cmd_learn_geometry.cpp
   cli/frame_source.cpp
   cli/cmd_mouse.cpp

@@ -3,7 +3,7 @@
 
 usage: bench/landmarks/profile_faces.py OUT_DIR --aflw DIR [--w300 DIR] [--min-yaw DEG]
                                         [--w300-min-yaw DEG] [--twice-from DEG] [--nose left|right]
-                                        [--folds K --exclude-fold J]
+                                        [--folds K --exclude-fold J] [--turned DIR]
 
 Keeps the AFLW2000 faces of --aflw whose |yaw| (labels.csv; all three angles
 within +-99 degrees) is at least --min-yaw (default 25), and, with --w300, the
@@ -19,9 +19,13 @@ view; the others are linked. --folds K --exclude-fold J leaves out AFLW fold J
 counts them): the faces that fold's model is measured on. --twice-from DEG writes
 every kept face whose |yaw| is at least DEG twice (the copy as NAME_2): the
 trainer gives each copy its own starts, so those faces weigh twice in the
-regression (turned_heads.txt, forty-first round).
+regression (turned_heads.txt, forty-first round). --turned DIR adds the faces
+`facetrack turn-stills` wrote there (DIR/turned.csv: name, source, yaw_deg) whose
+source face is one of the kept folds' and whose turned |yaw| is at least --min-yaw,
+each once (turned_heads.txt, forty-eighth round).
 """
 import argparse
+import csv
 import os
 import sys
 from pathlib import Path
@@ -87,26 +91,38 @@ def main():
     ap.add_argument("--nose", choices=("left", "right"), default="left")
     ap.add_argument("--folds", type=int, default=1)
     ap.add_argument("--exclude-fold", type=int, default=-1)
+    ap.add_argument("--turned", help="a `facetrack turn-stills` output directory to add from")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     aflw = Path(args.aflw)
     yaw = protocol_yaws(aflw)
-    kept = {"aflw": 0, "w300": 0, "mirrored": 0, "twice": 0}
+    kept = {"aflw": 0, "w300": 0, "turned": 0, "mirrored": 0, "twice": 0}
     want_left = args.nose == "left"
 
-    def keep(name, image, pts, y):
+    def keep(name, image, pts, y, once=False):
         flip = (y > 0) != want_left
-        twice = args.twice_from is not None and abs(y) >= args.twice_from
+        twice = not once and args.twice_from is not None and abs(y) >= args.twice_from
         for copy in ([name, name + "_2"] if twice else [name]):
             put(out, copy, image, pts, flip)
         kept["mirrored"] += flip
         kept["twice"] += twice
-    for n in training_fold_faces(aflw, args.folds, args.exclude_fold):
+    training = training_fold_faces(aflw, args.folds, args.exclude_fold)
+    for n in training:
         if n not in yaw or abs(yaw[n]) < args.min_yaw:
             continue
         keep(n, aflw / f"{n}.jpg", aflw / f"{n}.pts", yaw[n])
         kept["aflw"] += 1
+    if args.turned:
+        turned = Path(args.turned)
+        sources = set(training)
+        with open(turned / "turned.csv") as f:
+            for row in csv.DictReader(f):
+                y = float(row["yaw_deg"])
+                if row["source"] not in sources or abs(y) < args.min_yaw:
+                    continue
+                keep(row["name"], turned / f"{row['name']}.jpg", turned / f"{row['name']}.pts", y, once=True)
+                kept["turned"] += 1
     if args.w300:
         w300 = Path(args.w300)
         for pts in sorted(w300.glob("*.pts")):
@@ -118,7 +134,8 @@ def main():
                 continue
             keep("w300_" + pts.stem, image, pts, y)
             kept["w300"] += 1
-    print(f"{out}: {kept['aflw']} AFLW faces, {kept['w300']} 300-W faces, {kept['mirrored']} of them mirrored"
+    print(f"{out}: {kept['aflw']} AFLW faces, {kept['turned']} turned copies, {kept['w300']} 300-W faces, "
+          f"{kept['mirrored']} of them mirrored"
           + (f", {kept['twice']} written twice" if args.twice_from is not None else ""), file=sys.stderr)
 
 

@@ -48,6 +48,9 @@
 #   --min-yaw; default its 25); PROFILE_W300_MIN_YAW=DEG the 300-W faces' bound apart (--w300-min-yaw).
 #   PROFILE_TWICE_FROM=DEG (forty-first round): the fold models' training faces at |yaw| >= DEG written twice
 #   (profile_faces.py --twice-from).
+#   PROFILE_TURNED=DIR (forty-eighth round): the fold models' training faces with the turned copies of
+#   `facetrack turn-stills --images DEV --out DIR` whose source is a training fold's face (profile_faces.py
+#   --turned).
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 #   FACES=N (eighteenth round: 3) runs every candidate with --faces N; MATCH=D then prints each table
 #   by the labelled-face protocol too (aflw_yaw.py --match D), and the paired lines by it.
@@ -71,7 +74,7 @@ SETTINGS="--stages 4 --augment 20 --lambda 0.5 --iods 24,48,56,64 --cells 3,4,4,
 mkdir -p "$WORK"
 for j in 0 1; do
   if [ ! -f "$WORK/fold$j.ftlm" ]; then
-    python3 "$HERE/profile_faces.py" "$WORK/fold$j" --aflw "$DEV" --w300 "$W300" --folds 2 --exclude-fold $j ${PROFILE_MIN_YAW:+--min-yaw $PROFILE_MIN_YAW} ${PROFILE_W300_MIN_YAW:+--w300-min-yaw $PROFILE_W300_MIN_YAW} ${PROFILE_TWICE_FROM:+--twice-from $PROFILE_TWICE_FROM}
+    python3 "$HERE/profile_faces.py" "$WORK/fold$j" --aflw "$DEV" --w300 "$W300" --folds 2 --exclude-fold $j ${PROFILE_MIN_YAW:+--min-yaw $PROFILE_MIN_YAW} ${PROFILE_W300_MIN_YAW:+--w300-min-yaw $PROFILE_W300_MIN_YAW} ${PROFILE_TWICE_FROM:+--twice-from $PROFILE_TWICE_FROM} ${PROFILE_TURNED:+--turned $PROFILE_TURNED}
     # shellcheck disable=SC2086
     nice "$FT" train --data "$WORK/fold$j" --out "$WORK/fold$j.ftlm" $SETTINGS --threads 2 > "$WORK/fold$j.log" 2>&1
   fi

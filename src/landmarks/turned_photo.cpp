@@ -24,12 +24,22 @@ Points3d turned(const Points3d& p, float angle) {
   return out;
 }
 
+// Barycentric coordinates of p in triangle t; all >= -eps inside (or on an edge).
+cv::Vec3f barycentric(const cv::Point2f t[3], const cv::Point2f& p) {
+  const cv::Point2f a = t[1] - t[0], b = t[2] - t[0], q = p - t[0];
+  const float det = a.x * b.y - a.y * b.x;
+  if (std::abs(det) < 1e-9f) return {-1, -1, -1};  // degenerate: never contains a point
+  const float u = (q.x * b.y - q.y * b.x) / det, v = (a.x * q.y - a.y * q.x) / det;
+  return {1 - u - v, u, v};
+}
+
 // How far the nose tip (30) sits sideways from the outer eye corners' midpoint.
 float nose_offset(const Points3d& p) { return p[30].x - 0.5f * (p[36].x + p[45].x); }
 
 }  // namespace
 
-TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float delta_deg) {
+TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float delta_deg,
+                         const std::vector<cv::Point2f>& carried) {
   // The sense that moves the nose further out is "further from frontal".
   const float probe = 10.0f * static_cast<float>(CV_PI) / 180.0f;
   const float sense = std::abs(nose_offset(turned(points, probe))) > std::abs(nose_offset(points)) ? 1.0f : -1.0f;
@@ -85,6 +95,22 @@ TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float del
     patch.copyTo(out.image(box), mask);
   }
   for (size_t i = 0; i < points.size(); ++i) out.points[i] = dst[i];
+  // Each carried point moves with the source triangle that holds it (the triangulation
+  // covers the frame, so one does; the most inside one wins on a shared edge).
+  for (const cv::Point2f& p : carried) {
+    cv::Point2f moved = p;
+    float best = -1e9f;
+    for (const auto& f : faces) {
+      const cv::Point2f s3[3] = {src[f[0]], src[f[1]], src[f[2]]};
+      const cv::Vec3f b = barycentric(s3, p);
+      const float inside = std::min({b[0], b[1], b[2]});
+      if (inside > best) {
+        best = inside;
+        moved = b[0] * dst[f[0]] + b[1] * dst[f[1]] + b[2] * dst[f[2]];
+      }
+    }
+    out.carried.push_back(moved);
+  }
   return out;
 }
 

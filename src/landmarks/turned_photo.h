@@ -10,8 +10,12 @@
 // shows a face turning in a head that does not, and says nothing of the
 // occluded side's texture (it is stretched, not revealed).
 // Requires: a CV_8UC1 or CV_8UC3 photo; the points inside it.
-// Promises: an image of the photo's size and type, and the turned points'
-// projections (the labels' own 3D convention: the jaw follows the 3D face).
+// Promises: an image of the photo's size and type, the turned points'
+// projections (the labels' own 3D convention: the jaw follows the 3D face), and
+// any other 2D points of the photo (another annotation of the same face) carried
+// by the same piecewise affine map as the pixels under them, so they stay on
+// the image features they marked (a point the fold hides goes where its
+// triangle goes, under the near side).
 // Thread safety: pure functions.
 #pragma once
 
@@ -28,13 +32,16 @@ using Points3d = std::array<cv::Point3f, kShapePoints>;
 
 struct TurnedPhoto {
   cv::Mat image;
-  Shape points;  // the turned 3D points' projections
+  Shape points;                         // the turned 3D points' projections
+  std::vector<cv::Point2f> carried;     // the `carried` points moved with the pixels under them
 };
 
 // The face turned by delta_deg about the vertical axis through the points'
 // centroid; delta_deg > 0 turns it further toward the side its nose already
 // points to (further from frontal), < 0 back toward frontal and beyond.
-TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float delta_deg);
+// `carried`: further points of the photo to move with it (e.g. a hand annotation).
+TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float delta_deg,
+                         const std::vector<cv::Point2f>& carried = {});
 
 // A turn one degree a frame (delta_deg per frame, > 0 = further from frontal):
 // out to +out, held kTurnHeldFrames frames, back to -back, and out again to 0.

@@ -217,6 +217,34 @@ PY
     set +e; "$bin" eval-turns --images "$data/aflw2000" --from-yaw 40 --to-yaw 20 > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] || fail "--from-yaw above --to-yaw: exit $rc"
     ;;
+  turn_stills)
+    # facetrack turn-stills: the labelled faces turned 25-65 degrees, each written turned 15 further
+    # with its hand points carried (both files and a turned.csv row per face, the yaw moved by 15
+    # with its sign); the turned points stay near the face's own and are not the same; bad options exit 2.
+    "$bin" turn-stills --images "$data/aflw2000" --out "$out/t" --from-yaw 25 --to-yaw 65 --by 15 2> "$out/err" ||
+      fail "exit $?: $(cat "$out/err")"
+    rows=$(($(wc -l < "$out/t/turned.csv") - 1))
+    [ "$rows" -ge 2 ] || fail "expected at least 2 turned faces: $(cat "$out/t/turned.csv")"
+    [ "$(find "$out/t" -name '*_t15.jpg' | wc -l)" -eq "$rows" ] || fail "one image per row"
+    [ "$(find "$out/t" -name '*_t15.pts' | wc -l)" -eq "$rows" ] || fail "one .pts per row"
+    python3 - "$data/aflw2000" "$out/t" <<'PY' || fail "turned points or yaw wrong"
+import csv, sys
+from pathlib import Path
+def pts(p):
+    lines = Path(p).read_text().split("\n"); s = lines.index("{") + 1
+    return [tuple(float(v) for v in l.split()[:2]) for l in lines[s:s + 68]]
+src, out = Path(sys.argv[1]), Path(sys.argv[2])
+labels = {r["name"]: float(r["yaw_deg"]) for r in csv.DictReader(open(src / "labels.csv"))}
+for r in csv.DictReader(open(out / "turned.csv")):
+    y0, y1 = labels[r["source"]], float(r["yaw_deg"])
+    assert 25 <= abs(y0) <= 65 and abs(abs(y1) - abs(y0) - 15) < 1e-3 and (y0 > 0) == (y1 > 0), r
+    a, b = pts(src / (r["source"] + ".pts")), pts(out / (r["name"] + ".pts"))
+    moved = [((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2) ** 0.5 for p, q in zip(a, b)]
+    assert 1.0 < max(moved) < 100.0, (r, max(moved))
+PY
+    set +e; "$bin" turn-stills --images "$data/aflw2000" --out "$out/t2" --by 0 > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] || fail "--by 0: exit $rc"
+    ;;
   *) fail "unknown case $case_name" ;;
 esac
 echo "ok: $case_name"

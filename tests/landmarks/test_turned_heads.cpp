@@ -426,6 +426,31 @@ bool load_turning_face(cv::Mat& photo, ft::Points3d& points) {
 
 }  // namespace
 
+// Points carried through the warp (turned_photo's `carried`, what `turn-stills` moves a
+// hand annotation with): the fitted points themselves land on their turned projections, a
+// turn of 0 moves nothing, and a point off the face moves less than the face does.
+TEST(TurnedHeads, CarriedPointsMoveWithThePixelsUnderThem) {
+  cv::Mat photo;
+  ft::Points3d p3;
+  ASSERT_TRUE(load_turning_face(photo, p3));
+  std::vector<cv::Point2f> carried;
+  for (const cv::Point3f& q : p3) carried.emplace_back(q.x, q.y);
+  const cv::Point2f corner(3.0f, 3.0f);
+  carried.push_back(corner);
+  const ft::TurnedPhoto still = ft::turned_photo(photo, p3, 0.0f, carried);
+  ASSERT_EQ(still.carried.size(), carried.size());
+  for (size_t i = 0; i < carried.size(); ++i) EXPECT_LT(cv::norm(still.carried[i] - carried[i]), 1e-3) << i;
+  const ft::TurnedPhoto t = ft::turned_photo(photo, p3, 20.0f, carried);
+  ASSERT_EQ(t.carried.size(), carried.size());
+  float face_moved = 0;
+  for (size_t i = 0; i < p3.size(); ++i) {
+    EXPECT_LT(cv::norm(t.carried[i] - t.points[i]), 1e-2) << i;
+    face_moved = std::max(face_moved, static_cast<float>(cv::norm(t.points[i] - carried[i])));
+  }
+  EXPECT_GT(face_moved, 5.0f) << "a turn of 20 degrees moves the face";
+  EXPECT_LT(cv::norm(t.carried.back() - corner), 1.0) << "the frame's corner stays behind the face";
+}
+
 // A turning head, from stills warped by yaw (turned_photo.h): a real face at 25 degrees of
 // yaw (tests/data/aflw2000/image00026) turned on by 35 (to about 60), held, turned back 55 (to
 // about 5) and part of the way out again, one degree per frame. Once found, the tracker keeps it
