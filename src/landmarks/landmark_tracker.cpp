@@ -489,7 +489,7 @@ std::optional<ViewedFit> track_and_hand_over(const ViewRegressors& all, const cv
   const ViewRegressors regressors = all.for_tracking(previous.fit.shape, rule.near_profile_below_deg);
   FitResult fit = refined_until_accepted(regressors, previous.view, gray,
                                          track_in_view(regressors, previous.view, gray, previous.fit.shape,
-                                                       previous.view == FaceView::kFrontal ? mode.start_modes : 0),
+                                                       mode.start_modes_for(previous.fit.shape, previous.view)),
                                          min_confidence, mode.refine_passes);
   if (!accepted(fit, min_confidence) && mode.refit) fit = refit_from_shape(regressors, previous.view, gray, previous.fit.shape);
   if (!accepted(fit, min_confidence)) return std::nullopt;
@@ -538,7 +538,8 @@ void LandmarkTracker::reset() {
 // the other view if the head has turned across it.
 std::optional<ViewedFit> LandmarkTracker::track_accepted(const cv::Mat& gray, const ViewedFit& previous) {
   return track_and_hand_over(regressors(), gray, previous, kKeepConfidenceShare * min_confidence_,
-                             TrackMode{mirror_when_tracking_, true, kRefinePasses, tracking_start_modes_}, view_switch_);
+                             TrackMode{mirror_when_tracking_, true, kRefinePasses, tracking_start_modes_,
+                                       tracking_start_modes_below_deg_}, view_switch_);
 }
 
 // Detection mode: one search of the cycle (upright, turned, tilted one way,

@@ -41,6 +41,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <iterator>
 #include <memory>
@@ -63,6 +64,11 @@ namespace ft {
 // elsewhere against 8), so it is not the default (bench/kernel/pose_cv.txt,
 // twenty-eighth and twenty-ninth rounds).
 constexpr int kTrackingStartModes = 0;
+// The previous fit's |estimated yaw| below which those modes are kept (TrackMode::
+// start_modes_below_deg; 0 = at any yaw): kept only well short of the change of
+// view, so a turning face reaches the hand-over from the aligned mean shape as
+// today (bench/kernel/pose_cv.txt, thirtieth round).
+constexpr float kTrackingStartModesBelowDeg = 0.0f;
 
 struct LandmarkResult {
   bool found = false;     // a face is tracked on this frame
@@ -164,9 +170,12 @@ class LandmarkTracker {
   int search_cycle_frames() const;
   // The hand-over rule between the views (default ViewSwitch{}).
   void set_view_switch(const ViewSwitch& rule) { view_switch_ = rule; }
-  // For evaluations: TrackMode::start_modes of the frontal view's tracking
-  // (default kTrackingStartModes).
-  void set_tracking_start_modes(int modes) { tracking_start_modes_ = modes; }
+  // For evaluations: TrackMode::start_modes and start_modes_below_deg of the
+  // frontal view's tracking (default kTrackingStartModes, kTrackingStartModesBelowDeg).
+  void set_tracking_start_modes(int modes, float below_deg = kTrackingStartModesBelowDeg) {
+    tracking_start_modes_ = modes;
+    tracking_start_modes_below_deg_ = below_deg;
+  }
   // The model that tracks turned heads near frontal (ViewSwitch::near_profile_below_deg;
   // null: none). It must be a one-view model of the profile model's view.
   void set_near_profile_model(std::shared_ptr<const SdmModel> near_profile);
@@ -190,6 +199,7 @@ class LandmarkTracker {
   bool mirror_when_tracking_;
   ViewSwitch view_switch_;
   int tracking_start_modes_ = kTrackingStartModes;
+  float tracking_start_modes_below_deg_ = kTrackingStartModesBelowDeg;
   std::optional<ViewedFit> previous_;  // the last frame's fit and view, while a face is tracked
   std::optional<cv::Rect> last_box_;
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more
@@ -422,8 +432,15 @@ struct TrackMode {
   int refine_passes = kRefinePasses;
   // The frontal view's tracking start keeps the previous shape's deviation along
   // this many of the shape prior's largest modes (tracking_start; 0 = the aligned
-  // mean shape, the default).
+  // mean shape, the default), while the previous fit's |estimated yaw| is below
+  // start_modes_below_deg (0 = at any yaw).
   int start_modes = kTrackingStartModes;
+  float start_modes_below_deg = kTrackingStartModesBelowDeg;
+  int start_modes_for(const Shape& previous, FaceView view) const {
+    if (view != FaceView::kFrontal || start_modes <= 0) return 0;
+    if (start_modes_below_deg > 0.0f && std::abs(estimated_yaw_deg(previous)) >= start_modes_below_deg) return 0;
+    return start_modes;
+  }
 };
 // A tracked face is kept while its fit's confidence is at least this share of
 // min_confidence (a new face needs min_confidence itself): with the refit, it

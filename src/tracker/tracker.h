@@ -87,9 +87,10 @@ class Tracker {
     landmark_model_level_fades_ = fades_with_yaw;
     landmark_model_level_gain_ = gain;
   }
-  // For evaluations (eval-pose --track-start-modes): TrackMode::start_modes of
-  // the landmark stage's frontal tracking. Same thread as push_frame.
-  void set_tracking_start_modes(int modes) { landmarks_->set_tracking_start_modes(modes); }
+  // For evaluations (eval-pose --track-start-modes, --track-start-below):
+  // TrackMode::start_modes and start_modes_below_deg of the landmark stage's
+  // frontal tracking. Same thread as push_frame.
+  void set_tracking_start_modes(int modes, float below_deg) { landmarks_->set_tracking_start_modes(modes, below_deg); }
   void reset();
   void reset_registration();
   // Called on the processing thread with every published state, before the

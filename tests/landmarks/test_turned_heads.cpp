@@ -660,3 +660,27 @@ TEST(TurnedHeads, TheTrackingStartKeepsOnlyTheLargestModes) {
   EXPECT_GT(kept, 1.0f) << kept;
   EXPECT_LT(not_kept, 0.1f * kept) << not_kept << " against " << kept;
 }
+
+// TrackMode::start_modes_for: the modes are kept in the frontal view only, and with a yaw
+// bound only while the previous fit's estimated yaw is below it (either side).
+TEST(TurnedHeads, TheTrackingStartKeepsItsModesOnlyBelowTheYawBound) {
+  const auto model = model_file("landmarks68.ftlm");
+  const ft::Shape frontal = along_mode(*model, 0, 0.0f);
+  ft::Shape turned = frontal, turned_other_way = frontal;
+  const float span = turned[16].x - turned[0].x;
+  turned[30].x -= 0.25f * span;  // the nose tip moved a quarter of the jaw's width: about 16 degrees
+  turned_other_way[30].x += 0.25f * span;
+  ASSERT_LT(std::abs(ft::estimated_yaw_deg(frontal)), 5.0f);
+  ASSERT_GT(std::abs(ft::estimated_yaw_deg(turned)), 12.0f);
+  ft::TrackMode mode;
+  mode.start_modes = 2;
+  mode.start_modes_below_deg = 0.0f;
+  EXPECT_EQ(mode.start_modes_for(turned, ft::FaceView::kFrontal), 2) << "no bound: at any yaw";
+  EXPECT_EQ(mode.start_modes_for(frontal, ft::FaceView::kNoseLeft), 0) << "never in a profile view";
+  mode.start_modes_below_deg = 10.0f;
+  EXPECT_EQ(mode.start_modes_for(frontal, ft::FaceView::kFrontal), 2);
+  EXPECT_EQ(mode.start_modes_for(turned, ft::FaceView::kFrontal), 0);
+  EXPECT_EQ(mode.start_modes_for(turned_other_way, ft::FaceView::kFrontal), 0);
+  mode.start_modes = 0;
+  EXPECT_EQ(mode.start_modes_for(frontal, ft::FaceView::kFrontal), 0);
+}

@@ -40,6 +40,7 @@ constexpr const char* kUsage =
     "                           [--record-landmarks DIR | --replay-landmarks DIR]\n"
     "                           [--other-folds] [--level-pitch DEG [--level-fade none|cos2] [--level-gain K]]\n"
     "                           [--gray] [--jaw-convention outline|surface] [--track-start-modes K]\n"
+    "                           [--track-start-below DEG]\n"
     "  DIR holds NAME.jpg and labels.csv (name,yaw_deg,pitch_deg,roll_deg,x0,y0,z0,...,z67).\n"
     "  Each image is shown to a fresh tracker as K frames at 30 fps (default 30: the kernel has\n"
     "  converged well before); the last frame's pose counts. The frames are the photo in colour\n"
@@ -77,7 +78,8 @@ constexpr const char* kUsage =
     "  --track-start-modes K: the landmark stage's frontal tracking starts keep the previous\n"
     "  shape's deviation along the shape prior's K largest modes (default the tracker's\n"
     "  kTrackingStartModes, 0: the aligned mean shape; bench/kernel/pose_cv.txt, twenty-eighth\n"
-    "  and twenty-ninth rounds).\n";
+    "  and twenty-ninth rounds); --track-start-below DEG: only while the previous fit's |estimated\n"
+    "  yaw| is below DEG (default kTrackingStartModesBelowDeg, 0: at any yaw; thirtieth round).\n";
 
 struct FaceResult {
   Eigen::Vector3d truth = Eigen::Vector3d::Zero(), estimate = Eigen::Vector3d::Zero(), error = Eigen::Vector3d::Zero();
@@ -127,7 +129,7 @@ class PoseRunner {
   void set_level_pitch(double deg, bool fades_with_yaw, double gain) {
     tracker_.set_landmark_model_level_pitch(deg, fades_with_yaw, gain);
   }
-  void set_tracking_start_modes(int modes) { tracker_.set_tracking_start_modes(modes); }
+  void set_tracking_start_modes(int modes, float below_deg) { tracker_.set_tracking_start_modes(modes, below_deg); }
 
   bool run_landmarks(const ft::Shape& points, int width, int height, ft_state& state) {
     tracker_.reset();
@@ -274,7 +276,7 @@ int run_eval_pose(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--images", "--frames", "--plot", "--out", "--convention", "--geometry", "--stage-geometry", "--gt-source", "--folds",
                       "--fold", "--focal", "--config", "--pose-frame", "--record-landmarks", "--replay-landmarks",
-                      "--level-pitch", "--level-fade", "--level-gain", "--jaw-convention", "--track-start-modes"},
+                      "--level-pitch", "--level-fade", "--level-gain", "--jaw-convention", "--track-start-modes", "--track-start-below"},
                      {"--gt-landmarks", "--other-folds", "--gray"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -328,7 +330,9 @@ int run_eval_pose(int argc, char** argv) {
   runner.set_jaw_convention(jaw == "surface" ? FT_JAW_SURFACE : FT_JAW_OUTLINE);
   const long start_modes = args.get_int("--track-start-modes", ft::kTrackingStartModes);
   if (start_modes < 0 || start_modes > 136) throw ft::cli::UsageError("--track-start-modes must be 0..136");
-  runner.set_tracking_start_modes(static_cast<int>(start_modes));
+  const double start_below = args.get_double("--track-start-below", ft::kTrackingStartModesBelowDeg);
+  if (!(start_below >= 0 && start_below <= 90)) throw ft::cli::UsageError("--track-start-below must be 0..90");
+  runner.set_tracking_start_modes(static_cast<int>(start_modes), static_cast<float>(start_below));
   const bool other_folds = args.has("--other-folds");
   const bool push_gray = args.has("--gray");
   if (other_folds && folds == 0) throw ft::cli::UsageError("--other-folds needs --folds N --fold J");

@@ -34,7 +34,7 @@ constexpr const char* kUsage =
     "                            [--agreement-turning-back 0|1] [--hand-back-contest DEG]\n"
     "                            [--near-profile-model MODEL --near-profile-below DEG]\n"
     "                            [--tracked-profile-from DEG --tracked-frontal-below DEG]\n"
-    "                            [--glide S,N[,jaw]]\n"
+    "                            [--glide S,N[,jaw]] [--track-start-modes K [--track-start-below DEG]]\n"
     "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
     "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
     "  fitted 3D points turned about the vertical axis (landmarks/turned_photo.h) one degree a frame,\n"
@@ -54,7 +54,8 @@ constexpr const char* kUsage =
     "  tracking fits a profile view with that model where the last fit's |yaw| is below DEG.\n"
     "  --tracked-profile-from, --tracked-frontal-below: tracking mode's own angles for the change of view.\n"
     "  --glide S,N: the kernel's landmark noise scaled by up to S over the N frames from a change of\n"
-    "  view (the tracker's HandOverGlide; default none); S,N,jaw: the jaw outline's (0-16) only.\n";
+    "  view (the tracker's HandOverGlide; default none); S,N,jaw: the jaw outline's (0-16) only.\n"
+    "  --track-start-modes K, --track-start-below DEG: the frontal view's tracking start (as eval-pose).\n";
 
 struct FaceSummary {
   std::string name;
@@ -76,6 +77,10 @@ class TurnRunner {
         rule_(ft::cli::view_switch_from_args(args)) {
     if (!profile_) throw ft::Error(ft::Status::kNotFound, "eval-turns needs a profile model (--profile-model)");
     if (args.has("--glide")) pose_.set_hand_over_glide(glide_from(args.get("--glide")));
+    start_modes_ = static_cast<int>(args.get_int("--track-start-modes", ft::kTrackingStartModes));
+    start_below_deg_ = static_cast<float>(args.get_double("--track-start-below", ft::kTrackingStartModesBelowDeg));
+    if (start_modes_ < 0 || start_modes_ > 136) throw ft::cli::UsageError("--track-start-modes must be 0..136");
+    if (!(start_below_deg_ >= 0 && start_below_deg_ <= 90)) throw ft::cli::UsageError("--track-start-below must be 0..90");
   }
 
   FaceSummary run(const std::string& name, const cv::Mat& photo, const ft::Points3d& points,
@@ -86,6 +91,7 @@ class TurnRunner {
     ft::LandmarkTracker& t = *tracker;
     t.set_view_switch(rule_);
     t.set_near_profile_model(near_profile_);
+    t.set_tracking_start_modes(start_modes_, start_below_deg_);
     pose_.reset();
     FaceSummary s;
     s.name = name;
@@ -172,6 +178,8 @@ class TurnRunner {
 
   std::shared_ptr<const ft::SdmModel> frontal_, profile_, near_profile_;
   ft::ViewSwitch rule_;
+  int start_modes_ = ft::kTrackingStartModes;
+  float start_below_deg_ = ft::kTrackingStartModesBelowDeg;
   ft::Tracker pose_{pose_config()};  // the 3D kernel as the tracker runs it, fed the landmarks above
 };
 
@@ -234,7 +242,8 @@ void print_summary(const std::vector<FaceSummary>& faces) {
 int run_eval_turns(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      ft::cli::with_view_switch_flags({"--images", "--folds", "--fold", "--model", "--profile-model",
-                                                      "--from-yaw", "--to-yaw", "--turn", "--back", "--csv", "--glide"}),
+                                                      "--from-yaw", "--to-yaw", "--turn", "--back", "--csv", "--glide",
+                                                      "--track-start-modes", "--track-start-below"}),
                      {});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
