@@ -62,7 +62,9 @@ namespace ft {
 // folds: 3.55 against 3.70) but the kernel's yaw jumps more on a turning head
 // (eval-turns: 12 steps over 10 degrees at a change of view against 10, 11
 // elsewhere against 8), so it is not the default (bench/kernel/pose_cv.txt,
-// twenty-eighth and twenty-ninth rounds).
+// twenty-eighth and twenty-ninth rounds). Kept only below 20 degrees of yaw, two
+// modes still read 3.56 but drift frontal 300-W fits over 10 tracked frames
+// (+0.074 points; thirtieth round).
 constexpr int kTrackingStartModes = 0;
 // The previous fit's |estimated yaw| below which those modes are kept (TrackMode::
 // start_modes_below_deg; 0 = at any yaw): kept only well short of the change of
