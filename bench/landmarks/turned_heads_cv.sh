@@ -51,6 +51,7 @@
 #   PROFILE_TURNED=DIR (forty-eighth round): the fold models' training faces with the turned copies of
 #   `facetrack turn-stills --images DEV --out DIR` whose source is a training fold's face (profile_faces.py
 #   --turned).
+#   PROFILE_EXTRA="OPTIONS" (forty-ninth round): more `train` options for the fold models (after PROFILE=shipped's).
 #   HOLD=N (fourth round: 10) runs every candidate with --hold N and prints each fold's held line.
 #   FACES=N (eighteenth round: 3) runs every candidate with --faces N; MATCH=D then prints each table
 #   by the labelled-face protocol too (aflw_yaw.py --match D), and the paired lines by it.
@@ -70,7 +71,7 @@ HERE=$(cd "$(dirname "$0")" && pwd); ROOT=$(cd "$HERE/../.." && pwd)
 FT="$BUILD/tools/facetrack"; DEV="$ROOT/../shared/data/aflw2000/dev"; W300="$ROOT/../shared/data/faces300w/train"
 SETTINGS="--stages 4 --augment 20 --lambda 0.5 --iods 24,48,56,64 --cells 3,4,4,3 --rank 40 --pca-dims 32
   --small-starts 6 --descriptor rootsift --shape-prior 0.02 --prior-every-stage --photometric 0.75
-  --one-view ${PROFILE_DETECTOR:---detector haarcascade_profileface.xml}"
+  --one-view ${PROFILE_DETECTOR:---detector haarcascade_profileface.xml} ${PROFILE_EXTRA:-}"
 mkdir -p "$WORK"
 for j in 0 1; do
   if [ ! -f "$WORK/fold$j.ftlm" ]; then

@@ -928,8 +928,14 @@ void Trainer::train_confidence(const RowMatF& positives_features) {
   const int fsize = static_cast<int>(positives_features.cols());
   // Labels follow where the final shape ends: on the face (< 0.08) or far off (> 0.25).
   int positives = 0, negatives = 0;
+  int skipped = 0;
   auto add = [&](const Sample& s, const float* features) {
-    float e = nme(s.current, train_[static_cast<size_t>(s.face)].truth);
+    const Face& face = train_[static_cast<size_t>(s.face)];
+    if (!opt_.confidence_skip.empty() && face.name.find(opt_.confidence_skip) != std::string::npos) {
+      ++skipped;
+      return;
+    }
+    float e = nme(s.current, face.truth);
     if (e > 0.25f) {
       rows.emplace_back(features, 0.0f);
       ++negatives;
@@ -965,6 +971,7 @@ void Trainer::train_confidence(const RowMatF& positives_features) {
     right += ((confidence_of(model_.confidence, rows[i].first) >= 0.5f) == (labels[i] > 0.5f)) ? 1 : 0;
   log(format("confidence classifier: %d aligned, %d misaligned samples, %d of %d features; %.1f%% classified right",
              positives, negatives, static_cast<int>(used), fsize, 100.0 * right / static_cast<double>(rows.size())));
+  if (skipped > 0) log(format("confidence classifier: %d rows of faces named *%s* left out", skipped, opt_.confidence_skip.c_str()));
 }
 
 // The last stage's feature columns the confidence classifier reads: all, or

@@ -90,6 +90,10 @@ struct TrainOptions {
   // one-view profile model's view); its weights for the hidden points are zero.
   // Beyond 60 degrees those points show hair or background on a well-fitted face.
   std::optional<float> confidence_yaw_deg;
+  // If not empty, the faces whose name holds this text (e.g. turn-stills' "_t15"
+  // copies) train the regression only: neither their starts nor their probes are
+  // rows of the confidence classifier, which then learns from the other faces.
+  std::string confidence_skip;
   // The detection lead (SdmModel::lead), if lead_points is not empty: a stage
   // on these landmarks (ascending, 0-based) on a canvas of lead_iod px between
   // the outer eye corners, cells of lead_cell px, trained on the first stage's

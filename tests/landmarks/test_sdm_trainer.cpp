@@ -424,3 +424,21 @@ TEST_F(SdmTrainerTest, TheRegionCacheDoesNotChangeTheModel) {
   EXPECT_EQ(none, some);
   EXPECT_EQ(none, all);
 }
+
+// TrainOptions::confidence_skip: faces whose name holds the text train the cascade but
+// not the confidence classifier. A text no face holds changes nothing; one that names
+// some of the views leaves every stage's weights as they were and changes the classifier.
+TEST_F(SdmTrainerTest, SkippedFacesTrainTheCascadeButNotTheClassifier) {
+  const ft::SdmModel plain = ft::train_sdm(small_options());
+  ft::TrainOptions o = small_options();
+  o.confidence_skip = "no_such_face";
+  EXPECT_EQ(bytes_without_clock(ft::train_sdm(o)), bytes_without_clock(plain));
+  o.confidence_skip = "view_1";  // view_10 .. view_19: 10 of the 12 views
+  const ft::SdmModel skipped = ft::train_sdm(o);
+  ASSERT_EQ(skipped.stages.size(), plain.stages.size());
+  for (size_t t = 0; t < plain.stages.size(); ++t) {
+    EXPECT_TRUE(skipped.stages[t].weights == plain.stages[t].weights) << "stage " << t;
+    EXPECT_TRUE(skipped.stages[t].bias == plain.stages[t].bias) << "stage " << t;
+  }
+  EXPECT_FALSE(skipped.confidence.weights == plain.confidence.weights) << "the classifier learns from fewer faces";
+}

@@ -23,6 +23,7 @@ constexpr const char* kUsage =
     "                       [--photometric SHARE] [--region-cache-mb MB]\n"
     "                       [--lead-points P1,P2,... [--lead-iod I] [--lead-cell C]]\n"
     "                       [--one-view] [--confidence-ridge R] [--confidence-yaw DEG]\n"
+    "                       [--confidence-skip TEXT]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
     "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
@@ -58,7 +59,9 @@ constexpr const char* kUsage =
     "  bundled profile model uses 10: at 0.1 its scores of good tracked fits swing from 0 to 1).\n"
     "  --confidence-yaw DEG (with --one-view): the classifier reads only the points visible at\n"
     "  |yaw| DEG with the nose to the image's left; beyond 60 degrees the hidden points show hair\n"
-    "  or background on a well-fitted face (bench/landmarks/turned_heads.txt, eighth round).\n";
+    "  or background on a well-fitted face (bench/landmarks/turned_heads.txt, eighth round).\n"
+    "  --confidence-skip TEXT: faces whose name holds TEXT (e.g. turn-stills' _t15 copies) train the\n"
+    "  regression only, not the confidence classifier (turned_heads.txt, forty-ninth round).\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -86,7 +89,7 @@ int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
                       "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--cnn-detector", "--min-face", "--detections", "--photometric",
-                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge", "--confidence-yaw", "--region-cache-mb"},
+                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge", "--confidence-yaw", "--region-cache-mb", "--confidence-skip"},
                      {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart", "--one-view"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -140,6 +143,9 @@ int run_train(int argc, char** argv) {
     if (!o.one_view) throw ft::cli::UsageError("--confidence-yaw needs --one-view (a model of one turned view)");
     o.confidence_yaw_deg = static_cast<float>(yaw);
   }
+  o.confidence_skip = args.get("--confidence-skip", "");
+  if (args.has("--confidence-skip") && o.confidence_skip.empty())
+    throw ft::cli::UsageError("--confidence-skip wants the text of the names to leave out");
   if (!(o.photometric_share >= 0.0f && o.photometric_share <= 1.0f))
     throw ft::cli::UsageError("--photometric wants a share between 0 and 1");
   if (o.prior_every_stage && !(o.shape_prior_noise > 0.0f))
