@@ -19,6 +19,7 @@
 #include "cli/command.h"
 #include "cli/frame_source.h"
 #include "cli/kernel_config_args.h"
+#include "cli/landmark_cli_common.h"
 #include "cli/pose_labels.h"
 #include "common/error.h"
 #include "common/model_locator.h"
@@ -328,11 +329,8 @@ int run_eval_pose(int argc, char** argv) {
   if (jaw != "outline" && jaw != "surface") throw ft::cli::UsageError("--jaw-convention takes outline or surface");
   if (jaw == "surface" && !gt) throw ft::cli::UsageError("--jaw-convention is for --gt-landmarks (the pushed points)");
   runner.set_jaw_convention(jaw == "surface" ? FT_JAW_SURFACE : FT_JAW_OUTLINE);
-  const long start_modes = args.get_int("--track-start-modes", ft::kTrackingStartModes);
-  if (start_modes < 0 || start_modes > 136) throw ft::cli::UsageError("--track-start-modes must be 0..136");
-  const double start_below = args.get_double("--track-start-below", ft::kTrackingStartModesBelowDeg);
-  if (!(start_below >= 0 && start_below <= 90)) throw ft::cli::UsageError("--track-start-below must be 0..90");
-  runner.set_tracking_start_modes(static_cast<int>(start_modes), static_cast<float>(start_below));
+  const ft::cli::TrackingStartArgs start = ft::cli::tracking_start_from_args(args);
+  runner.set_tracking_start_modes(start.modes, start.below_deg);
   const bool other_folds = args.has("--other-folds");
   const bool push_gray = args.has("--gray");
   if (other_folds && folds == 0) throw ft::cli::UsageError("--other-folds needs --folds N --fold J");

@@ -74,13 +74,10 @@ class TurnRunner {
       : frontal_(ft::cli::load_landmark_model(args)),
         profile_(ft::cli::load_profile_model(args)),
         near_profile_(ft::cli::load_near_profile_model(args)),
-        rule_(ft::cli::view_switch_from_args(args)) {
+        rule_(ft::cli::view_switch_from_args(args)),
+        start_(ft::cli::tracking_start_from_args(args)) {
     if (!profile_) throw ft::Error(ft::Status::kNotFound, "eval-turns needs a profile model (--profile-model)");
     if (args.has("--glide")) pose_.set_hand_over_glide(glide_from(args.get("--glide")));
-    start_modes_ = static_cast<int>(args.get_int("--track-start-modes", ft::kTrackingStartModes));
-    start_below_deg_ = static_cast<float>(args.get_double("--track-start-below", ft::kTrackingStartModesBelowDeg));
-    if (start_modes_ < 0 || start_modes_ > 136) throw ft::cli::UsageError("--track-start-modes must be 0..136");
-    if (!(start_below_deg_ >= 0 && start_below_deg_ <= 90)) throw ft::cli::UsageError("--track-start-below must be 0..90");
   }
 
   FaceSummary run(const std::string& name, const cv::Mat& photo, const ft::Points3d& points,
@@ -91,7 +88,7 @@ class TurnRunner {
     ft::LandmarkTracker& t = *tracker;
     t.set_view_switch(rule_);
     t.set_near_profile_model(near_profile_);
-    t.set_tracking_start_modes(start_modes_, start_below_deg_);
+    t.set_tracking_start_modes(start_.modes, start_.below_deg);
     pose_.reset();
     FaceSummary s;
     s.name = name;
@@ -178,8 +175,7 @@ class TurnRunner {
 
   std::shared_ptr<const ft::SdmModel> frontal_, profile_, near_profile_;
   ft::ViewSwitch rule_;
-  int start_modes_ = ft::kTrackingStartModes;
-  float start_below_deg_ = ft::kTrackingStartModesBelowDeg;
+  ft::cli::TrackingStartArgs start_;
   ft::Tracker pose_{pose_config()};  // the 3D kernel as the tracker runs it, fed the landmarks above
 };
 
@@ -277,11 +273,7 @@ int run_eval_turns(int argc, char** argv) {
     const std::string path = (fs::path(dir) / (l.name + ".jpg")).string();
     const cv::Mat photo = cv::imread(path, cv::IMREAD_GRAYSCALE);
     if (photo.empty()) throw ft::Error(ft::Status::kIo, path + ": cannot read the image");
-    ft::Points3d p;
-    for (int k = 0; k < 68; ++k)
-      p[static_cast<size_t>(k)] = cv::Point3f(static_cast<float>(l.points(0, k)), static_cast<float>(l.points(1, k)),
-                                              static_cast<float>(l.points(2, k)));
-    faces.push_back(runner.run(l.name, photo, p, turns, yaw, csv));
+    faces.push_back(runner.run(l.name, photo, ft::cli::fitted_points(l), turns, yaw, csv));
     const FaceSummary& f = faces.back();
     std::fprintf(stderr, "%s |yaw| %.0f: %s, tracked %d/%d, losses %d, hand-overs %d, largest step %.1f\n", l.name.c_str(),
                  yaw, f.found ? "found" : "not found", f.tracked, f.frames, f.losses, f.handovers, f.max_step_deg);

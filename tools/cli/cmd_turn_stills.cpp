@@ -18,6 +18,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli/command.h"
+#include "cli/landmark_cli_common.h"
 #include "cli/pose_labels.h"
 #include "common/error.h"
 #include "landmarks/pts_io.h"
@@ -45,14 +46,6 @@ bool inside(const ft::Points3d& p, const cv::Mat& photo) {
   });
 }
 
-ft::Points3d fitted_points(const ft::cli::PoseLabel& l) {
-  ft::Points3d p;
-  for (int k = 0; k < ft::kShapePoints; ++k)
-    p[static_cast<size_t>(k)] = cv::Point3f(static_cast<float>(l.points(0, k)), static_cast<float>(l.points(1, k)),
-                                            static_cast<float>(l.points(2, k)));
-  return p;
-}
-
 int run_turn_stills(int argc, char** argv) {
   const ft::cli::Args args(argc, argv, {"--images", "--out", "--from-yaw", "--to-yaw", "--by"});
   if (args.has("--help")) {
@@ -78,7 +71,7 @@ int run_turn_stills(int argc, char** argv) {
     const std::string image_path = (dir / (l.name + ".jpg")).string();
     const cv::Mat photo = cv::imread(image_path, cv::IMREAD_COLOR);
     if (photo.empty()) throw ft::Error(ft::Status::kIo, image_path + ": cannot read the image");
-    const ft::Points3d fitted = fitted_points(l);
+    const ft::Points3d fitted = ft::cli::fitted_points(l);
     if (!inside(fitted, photo)) {
       ++outside;
       continue;

@@ -1,5 +1,6 @@
-// Helpers shared by the landmark subcommands (landmarks, bench-landmarks):
-// loading the model and detector the same way the tracker does.
+// Helpers shared by the landmark subcommands (landmarks, bench-landmarks, eval-turns,
+// turn-stills, eval-pose): loading the model and detector the same way the tracker does,
+// the tracking start's options, a labelled face's fitted 3D points.
 #pragma once
 
 #include <algorithm>
@@ -10,12 +11,38 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/pose_labels.h"
 #include "common/model_locator.h"
 #include "landmarks/landmark_tracker.h"
+#include "landmarks/turned_photo.h"
 
 namespace ft::cli {
 
 constexpr double kDefaultMinConfidence = 0.5;  // ft_config.min_confidence's default
+
+// The frontal view's tracking start (TrackMode::start_modes, start_modes_below_deg) from
+// --track-start-modes K and --track-start-below DEG (eval-pose, eval-turns); the tracker's
+// defaults when not given.
+struct TrackingStartArgs {
+  int modes = kTrackingStartModes;
+  float below_deg = kTrackingStartModesBelowDeg;
+};
+inline TrackingStartArgs tracking_start_from_args(const Args& args) {
+  const long modes = args.get_int("--track-start-modes", kTrackingStartModes);
+  const double below = args.get_double("--track-start-below", kTrackingStartModesBelowDeg);
+  if (modes < 0 || modes > 136) throw UsageError("--track-start-modes must be 0..136");
+  if (!(below >= 0 && below <= 90)) throw UsageError("--track-start-below must be 0..90");
+  return {static_cast<int>(modes), static_cast<float>(below)};
+}
+
+// A labelled face's fitted 3D points (labels.csv's x, y, z) as turned_photo() takes them.
+inline Points3d fitted_points(const PoseLabel& l) {
+  Points3d p;
+  for (int k = 0; k < kShapePoints; ++k)
+    p[static_cast<size_t>(k)] = cv::Point3f(static_cast<float>(l.points(0, k)), static_cast<float>(l.points(1, k)),
+                                            static_cast<float>(l.points(2, k)));
+  return p;
+}
 
 inline std::shared_ptr<const SdmModel> load_landmark_model(const Args& args) {
   std::string given = args.get("--model");
