@@ -13,6 +13,8 @@
 #   other fold's recorded points (bench/kernel/recorded_points.py), as the tracker ships them together.
 #   LEVEL=0: the twenty-third round's runs, the compiled level constant with the fold's table alone
 #   (since the twenty-sixth round that constant belongs with the stage table, so this mixes the two).
+# FRONTAL=PREFIX (turned_heads.txt, fifty-first round): fold J's faces also fitted by the frontal model
+#   PREFIXJ.ftlm (trained without them) instead of the bundled one.
 set -e
 BUILD=$1; shift
 FT="$BUILD/tools/facetrack"; DEV=../shared/data/aflw2000/dev; OUT="$BUILD/pose_profile_folds"; ROOT=$(pwd)
@@ -26,6 +28,7 @@ for work in "$@"; do
   for j in 0 1; do
     models="$OUT/models_${name}_$j"; mkdir -p "$models"
     for f in landmarks68.ftlm candide3.wfm face_detector_mnv3.onnx; do ln -sf "$ROOT/models/$f" "$models/$f"; done
+    if [ -n "${FRONTAL:-}" ]; then ln -sf "$(cd "$(dirname "$FRONTAL")" && pwd)/$(basename "$FRONTAL")$j.ftlm" "$models/landmarks68.ftlm"; fi
     ln -sf "$(cd "$work" && pwd)/fold$j.ftlm" "$models/landmarks68_profile.ftlm"
     if [ "${LEVEL:-1}" = 1 ]; then
       FACETRACK_MODEL_DIR="$models" "$FT" eval-pose --images $DEV --folds 2 --fold $j --record-landmarks "$OUT/rec_$name" \

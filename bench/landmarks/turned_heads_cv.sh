@@ -18,7 +18,8 @@
 #   Y3 (tenth round): X3 with --track-refine 3 (the passes in tracking mode too: HOLD only).
 #   Z3 (eleventh round): Y3 with --cnn-refine-confirm 1; Z3m (twelfth): with --cnn-refine-confirm 2.
 #   F45 (thirteenth round): Q0's search with FRONTAL=PREFIX set: fold J's faces fitted by the frontal
-#   model PREFIXJ.ftlm (trained without fold J) instead of the shipped one.
+#   model PREFIXJ.ftlm (trained without fold J) instead of the shipped one (FRONTAL applies to every
+#   candidate; the fifty-first round runs D33 with it).
 #   R30, R45 (fourteenth round): Q0 with --cnn-roll 30 / 45 (R30 is the default since; the CNN
 #   candidates before it say --cnn-roll 0, as they were run).
 #   S10, S05 (fifteenth round): R30 with the CNN's least score 0.1 / 0.05.

@@ -295,6 +295,17 @@ void fit_pca(const std::vector<float>& descriptors, int dims, SdmStage& stage) {
   set_pca_offset(stage);
 }
 
+// The jaw outline (0-16) and the brows (17-26): the points data sets place by
+// conventions of their own (TrainOptions::outline_skip).
+constexpr int kOutlinePoints = 27;
+
+bool is_lid_point(int p) {
+  for (const auto& eye : kEyes)
+    for (const auto& pair : eye.lids)
+      if (p == pair[0] || p == pair[1]) return true;
+  return false;
+}
+
 // Ridge regression of Y on [X, 1]: returns W (features x outputs) and the bias.
 // X^T X is accumulated over row blocks (float products, double sums) on `threads`.
 void ridge(const RowMatF& x, const RowMatF& y, double lambda, int threads, RowMatF& weights,
@@ -422,8 +433,10 @@ class Trainer {
   void check_confidence_on_holdout(const std::vector<std::optional<FitResult>>& fitted) const;
   void log_lead_on_holdout(const std::shared_ptr<const SdmModel>& shared) const;
   void fit_shape_prior();
-  void keep_extras_for_lids_only(const std::vector<Sample>& samples, const RowMatF& x, const RowMatF& y,
-                                 RowMatF& weights, Eigen::VectorXf& bias) const;
+  void refit_points(const std::vector<Sample>& samples, const RowMatF& x, const RowMatF& y,
+                    const std::function<bool(const Sample&)>& counted, const std::function<bool(int)>& refitted,
+                    RowMatF& weights, Eigen::VectorXf& bias) const;
+  bool skips_outline(const Sample& s) const;
 
   TrainOptions opt_;
   // Before the samples: their kept regions give their bytes back to it when they go.
@@ -794,7 +807,12 @@ SdmStage Trainer::fit_stage(SdmStage stage, const std::vector<Sample>& samples, 
   progress(n, n);
   RowMatF full;
   ridge(x, y, opt_.lambda, opt_.threads, full, stage.bias);
-  if (lids_only) keep_extras_for_lids_only(samples, x, y, full, stage.bias);
+  if (lids_only) refit_points(samples, x, y, [](const Sample& s) { return !s.shut_eye_extra; },
+                              [](int p) { return !is_lid_point(p); }, full, stage.bias);
+  if (!opt_.outline_skip.empty())
+    refit_points(samples, x, y,
+                 [&](const Sample& s) { return !skips_outline(s) && !(lids_only && s.shut_eye_extra); },
+                 [](int p) { return p < kOutlinePoints; }, full, stage.bias);
   reduce_rank(x, full, opt_.rank, stage);
   // The training error and the held-out figures are then those of the loaded model.
   if (!pack_half_weights(stage)) throw Error(Status::kInternal, "stage weights beyond the half-float range");
@@ -839,33 +857,38 @@ void Trainer::train_lead(const std::vector<Sample>& samples) {
              opt_.lead_iod, opt_.lead_cell, 100.0 * sum / static_cast<double>(samples.size())));
 }
 
-// With shut_eye_lids_only: every output but the lid points' is fitted again
-// without the shut-eye faces' extra starts, so those starts teach the lids and
-// leave the other points as the regular starts alone would fit them.
-void Trainer::keep_extras_for_lids_only(const std::vector<Sample>& samples, const RowMatF& x, const RowMatF& y,
-                                        RowMatF& weights, Eigen::VectorXf& bias) const {
-  std::vector<Eigen::Index> regular;
+// The outputs of the points `refitted` names fitted again on the samples `counted`
+// keeps, in place of the fit on all samples, so that the other samples teach the
+// other points only. With shut_eye_lids_only: every point but the lids without the
+// shut-eye faces' extra starts. With outline_skip: the jaw and brows without the
+// named faces' starts (and without the extra starts, if those teach the lids only).
+void Trainer::refit_points(const std::vector<Sample>& samples, const RowMatF& x, const RowMatF& y,
+                           const std::function<bool(const Sample&)>& counted,
+                           const std::function<bool(int)>& refitted, RowMatF& weights, Eigen::VectorXf& bias) const {
+  std::vector<Eigen::Index> kept;
   for (size_t i = 0; i < samples.size(); ++i)
-    if (!samples[i].shut_eye_extra) regular.push_back(static_cast<Eigen::Index>(i));
-  if (regular.size() == samples.size()) return;
-  RowMatF xr(static_cast<Eigen::Index>(regular.size()), x.cols()), yr(static_cast<Eigen::Index>(regular.size()), y.cols());
-  for (size_t r = 0; r < regular.size(); ++r) {
-    xr.row(static_cast<Eigen::Index>(r)) = x.row(regular[r]);
-    yr.row(static_cast<Eigen::Index>(r)) = y.row(regular[r]);
+    if (counted(samples[i])) kept.push_back(static_cast<Eigen::Index>(i));
+  if (kept.size() == samples.size()) return;
+  if (kept.empty()) throw Error(Status::kInvalidArgument, "no training start is left to fit the refitted points");
+  RowMatF xr(static_cast<Eigen::Index>(kept.size()), x.cols()), yr(static_cast<Eigen::Index>(kept.size()), y.cols());
+  for (size_t r = 0; r < kept.size(); ++r) {
+    xr.row(static_cast<Eigen::Index>(r)) = x.row(kept[r]);
+    yr.row(static_cast<Eigen::Index>(r)) = y.row(kept[r]);
   }
-  RowMatF plain_weights;
-  Eigen::VectorXf plain_bias;
-  ridge(xr, yr, opt_.lambda, opt_.threads, plain_weights, plain_bias);
-  std::array<bool, kShapePoints> lid{};
-  for (const auto& eye : kEyes)
-    for (const auto& pair : eye.lids) lid[static_cast<size_t>(pair[0])] = lid[static_cast<size_t>(pair[1])] = true;
+  RowMatF part_weights;
+  Eigen::VectorXf part_bias;
+  ridge(xr, yr, opt_.lambda, opt_.threads, part_weights, part_bias);
   for (int p = 0; p < kShapePoints; ++p) {
-    if (lid[static_cast<size_t>(p)]) continue;
+    if (!refitted(p)) continue;
     for (int c = 2 * p; c < 2 * p + 2; ++c) {
-      weights.col(c) = plain_weights.col(c);
-      bias[c] = plain_bias[c];
+      weights.col(c) = part_weights.col(c);
+      bias[c] = part_bias[c];
     }
   }
+}
+
+bool Trainer::skips_outline(const Sample& s) const {
+  return train_[static_cast<size_t>(s.face)].name.find(opt_.outline_skip) != std::string::npos;
 }
 
 // Detection mode's restart (SdmRegressor::fit_restarted) of the starts from a
@@ -1177,6 +1200,13 @@ SdmModel Trainer::run(TrainReport& report) {
     model_.set_meta("shut_eye_starts", format("%d more starts on each face with an eye's lid gap under %g of its width%s",
                                               opt_.shut_eye_starts, kShutEyeAspect,
                                               opt_.shut_eye_lids_only ? ", for the lid points' updates only" : ""));
+  if (!opt_.outline_skip.empty()) {
+    int named = 0;
+    for (int f = 0; f < originals_; ++f) named += train_[static_cast<size_t>(f)].name.find(opt_.outline_skip) != std::string::npos;
+    if (named > 0)
+      model_.set_meta("outline_skip", format("%d faces named *%s* train the inner points only (not 0-26)", named,
+                                             opt_.outline_skip.c_str()));
+  }
   model_.set_meta("holdout_faces", std::to_string(holdout_.size()));
   if (opt_.holdout_offset != 0)
     model_.set_meta("holdout", format("faces %d, %d + K, ... by name, K = %d", opt_.holdout_offset,

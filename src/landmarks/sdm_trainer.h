@@ -94,6 +94,12 @@ struct TrainOptions {
   // copies) train the regression only: neither their starts nor their probes are
   // rows of the confidence classifier, which then learns from the other faces.
   std::string confidence_skip;
+  // If not empty, the faces whose name holds this text (e.g. frontal_faces.py's
+  // "zz_aflw_" faces) train the inner points only: each stage's updates of the jaw
+  // outline and the brows (points 0-26) are fitted without their starts. Data sets
+  // annotate those points by conventions of their own (AFLW2000-3D's re-annotation
+  // against 300-W's), while the eyes, nose and mouth agree.
+  std::string outline_skip;
   // The detection lead (SdmModel::lead), if lead_points is not empty: a stage
   // on these landmarks (ascending, 0-based) on a canvas of lead_iod px between
   // the outer eye corners, cells of lead_cell px, trained on the first stage's

@@ -442,3 +442,24 @@ TEST_F(SdmTrainerTest, SkippedFacesTrainTheCascadeButNotTheClassifier) {
   }
   EXPECT_FALSE(skipped.confidence.weights == plain.confidence.weights) << "the classifier learns from fewer faces";
 }
+
+// TrainOptions::outline_skip: faces whose name holds the text train the inner points
+// only. A text no face holds changes nothing. One that names some views leaves the
+// first stage's updates of the inner points as they were (the same starts, the same
+// joint fit) and fits the jaw and brows (0-26) without those views' starts.
+TEST_F(SdmTrainerTest, SkippedOutlineFacesTrainTheInnerPointsOnly) {
+  const ft::SdmModel plain = ft::train_sdm(small_options());
+  ft::TrainOptions o = small_options();
+  o.outline_skip = "no_such_face";
+  EXPECT_EQ(bytes_without_clock(ft::train_sdm(o)), bytes_without_clock(plain));
+  o.outline_skip = "view_1";  // view_10 .. view_19: 10 of the 12 views
+  const ft::SdmModel skipped = ft::train_sdm(o);
+  ASSERT_EQ(skipped.stages.size(), plain.stages.size());
+  const Eigen::VectorXf& a = plain.stages[0].bias;
+  const Eigen::VectorXf& b = skipped.stages[0].bias;
+  ASSERT_EQ(a.size(), 136);
+  ASSERT_EQ(b.size(), 136);
+  EXPECT_TRUE(a.tail(136 - 54) == b.tail(136 - 54)) << "the inner points' updates are the joint fit's";
+  EXPECT_GT((a.head(54) - b.head(54)).cwiseAbs().maxCoeff(), 1e-4f) << "the outline is fitted without the named views";
+  EXPECT_NE(skipped.meta("outline_skip").find("view_1"), std::string::npos);
+}

@@ -23,7 +23,7 @@ constexpr const char* kUsage =
     "                       [--photometric SHARE] [--region-cache-mb MB]\n"
     "                       [--lead-points P1,P2,... [--lead-iod I] [--lead-cell C]]\n"
     "                       [--one-view] [--confidence-ridge R] [--confidence-yaw DEG]\n"
-    "                       [--confidence-skip TEXT]\n"
+    "                       [--confidence-skip TEXT] [--outline-skip TEXT]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
     "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
@@ -61,7 +61,10 @@ constexpr const char* kUsage =
     "  |yaw| DEG with the nose to the image's left; beyond 60 degrees the hidden points show hair\n"
     "  or background on a well-fitted face (bench/landmarks/turned_heads.txt, eighth round).\n"
     "  --confidence-skip TEXT: faces whose name holds TEXT (e.g. turn-stills' _t15 copies) train the\n"
-    "  regression only, not the confidence classifier (turned_heads.txt, forty-ninth round).\n";
+    "  regression only, not the confidence classifier (turned_heads.txt, forty-ninth round).\n"
+    "  --outline-skip TEXT: faces whose name holds TEXT (e.g. frontal_faces.py's zz_aflw_ faces) train\n"
+    "  the inner points only: the jaw outline and brows (0-26), which data sets annotate by their own\n"
+    "  conventions, are fitted without them (turned_heads.txt, fifty-first round).\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -89,7 +92,7 @@ int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
                       "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--cnn-detector", "--min-face", "--detections", "--photometric",
-                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge", "--confidence-yaw", "--region-cache-mb", "--confidence-skip"},
+                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge", "--confidence-yaw", "--region-cache-mb", "--confidence-skip", "--outline-skip"},
                      {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart", "--one-view"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -146,6 +149,9 @@ int run_train(int argc, char** argv) {
   o.confidence_skip = args.get("--confidence-skip", "");
   if (args.has("--confidence-skip") && o.confidence_skip.empty())
     throw ft::cli::UsageError("--confidence-skip wants the text of the names to leave out");
+  o.outline_skip = args.get("--outline-skip", "");
+  if (args.has("--outline-skip") && o.outline_skip.empty())
+    throw ft::cli::UsageError("--outline-skip wants the text of the names whose jaw and brows to leave out");
   if (!(o.photometric_share >= 0.0f && o.photometric_share <= 1.0f))
     throw ft::cli::UsageError("--photometric wants a share between 0 and 1");
   if (o.prior_every_stage && !(o.shape_prior_noise > 0.0f))
