@@ -2,22 +2,32 @@
 """The training faces of a frontal model that also learns from AFLW2000 faces.
 
 usage: bench/landmarks/frontal_faces.py OUT_DIR --w300 DIR --aflw DIR [--max-yaw DEG]
-                                        [--folds K --exclude-fold J]
+                                        [--max-tilt DEG] [--folds K --exclude-fold J]
 
 Links every 300-W face of --w300 under its own name, then adds the AFLW2000 faces of
 --aflw whose three angles (labels.csv) are within +-99 degrees and whose |yaw| is at most
---max-yaw (default 45), with their hand-annotated points, as zz_aflw_NAME: the prefix
+--max-yaw (default 45) and, with --max-tilt, whose |pitch| and |roll| are at most it
+(turned_heads.txt, fifty-first round: a face on its side starts upright from its
+box; F30's fold model whose AFLW faces held 7 with |roll| > 45 fitted the 300-W
+faces 0.42 points worse, the other, with 1, 0.04), with their hand-annotated points, as zz_aflw_NAME: the prefix
 sorts them after every 300-W name, so the trainer's held-out tenth of the 300-W faces
 (every 10th face by name) is the same 202 faces as the shipped model's. The trainer
 mirrors every face itself. --folds K --exclude-fold J leaves out AFLW fold J (face i of
 the name-sorted list is in fold i % K, as bench/landmarks/aflw_yaw.py counts them).
 """
 import argparse
+import csv
 import sys
 from pathlib import Path
 
 from aflw_yaw import protocol_yaws, training_fold_faces
 from profile_faces import image_of, put
+
+
+def label_tilts(data):
+    """The larger of |pitch| and |roll| of each face (labels.csv)."""
+    with open(data / "labels.csv") as f:
+        return {row["name"]: max(abs(float(row["pitch_deg"])), abs(float(row["roll_deg"]))) for row in csv.DictReader(f)}
 
 
 def main():
@@ -26,6 +36,7 @@ def main():
     ap.add_argument("--w300", required=True)
     ap.add_argument("--aflw", required=True)
     ap.add_argument("--max-yaw", type=float, default=45.0)
+    ap.add_argument("--max-tilt", type=float, default=99.0)
     ap.add_argument("--folds", type=int, default=1)
     ap.add_argument("--exclude-fold", type=int, default=-1)
     args = ap.parse_args()
@@ -40,9 +51,10 @@ def main():
             kept_w300 += 1
     aflw = Path(args.aflw)
     yaw = protocol_yaws(aflw)
+    tilt = label_tilts(aflw)
     kept_aflw = 0
     for n in training_fold_faces(aflw, args.folds, args.exclude_fold):
-        if n not in yaw or abs(yaw[n]) > args.max_yaw:
+        if n not in yaw or abs(yaw[n]) > args.max_yaw or tilt[n] > args.max_tilt:
             continue
         put(out, "zz_aflw_" + n, aflw / f"{n}.jpg", aflw / f"{n}.pts", False)
         kept_aflw += 1
