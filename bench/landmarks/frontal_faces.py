@@ -2,7 +2,7 @@
 """The training faces of a frontal model that also learns from AFLW2000 faces.
 
 usage: bench/landmarks/frontal_faces.py OUT_DIR --w300 DIR --aflw DIR [--max-yaw DEG]
-                                        [--max-tilt DEG] [--folds K --exclude-fold J]
+                                        [--max-tilt DEG] [--w300-twice] [--folds K --exclude-fold J]
 
 Links every 300-W face of --w300 under its own name, then adds the AFLW2000 faces of
 --aflw whose three angles (labels.csv) are within +-99 degrees and whose |yaw| is at most
@@ -12,7 +12,10 @@ box; F30's fold model whose AFLW faces held 7 with |roll| > 45 fitted the 300-W
 faces 0.42 points worse, the other, with 1, 0.04), with their hand-annotated points, as zz_aflw_NAME: the prefix
 sorts them after every 300-W name, so the trainer's held-out tenth of the 300-W faces
 (every 10th face by name) is the same 202 faces as the shipped model's. The trainer
-mirrors every face itself. --folds K --exclude-fold J leaves out AFLW fold J (face i of
+mirrors every face itself. --w300-twice links each 300-W face a second time as
+zy_again_NAME (sorted after the 300-W names, before the AFLW ones), except the faces of
+the trainer's held-out tenth, so that the AFLW faces' share halves (turned_heads.txt,
+fifty-third round) and no held-out face is trained on. --folds K --exclude-fold J leaves out AFLW fold J (face i of
 the name-sorted list is in fold i % K, as bench/landmarks/aflw_yaw.py counts them).
 """
 import argparse
@@ -37,6 +40,7 @@ def main():
     ap.add_argument("--aflw", required=True)
     ap.add_argument("--max-yaw", type=float, default=45.0)
     ap.add_argument("--max-tilt", type=float, default=99.0)
+    ap.add_argument("--w300-twice", action="store_true")
     ap.add_argument("--folds", type=int, default=1)
     ap.add_argument("--exclude-fold", type=int, default=-1)
     args = ap.parse_args()
@@ -48,6 +52,8 @@ def main():
         image = image_of(pts)
         if image is not None:
             put(out, pts.stem, image, pts, False)
+            if args.w300_twice and kept_w300 % 10 != 0:  # every 10th by name is the trainer's held-out face
+                put(out, "zy_again_" + pts.stem, image, pts, False)
             kept_w300 += 1
     aflw = Path(args.aflw)
     yaw = protocol_yaws(aflw)
