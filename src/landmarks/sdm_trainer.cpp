@@ -299,6 +299,12 @@ void fit_pca(const std::vector<float>& descriptors, int dims, SdmStage& stage) {
 // conventions of their own (TrainOptions::outline_skip).
 constexpr int kOutlinePoints = 27;
 
+// TrainOptions::confidence_skip and outline_skip: whether a face's name holds the text
+// (an empty text names no face).
+bool name_holds(const std::string& name, const std::string& text) {
+  return !text.empty() && name.find(text) != std::string::npos;
+}
+
 bool is_lid_point(int p) {
   for (const auto& eye : kEyes)
     for (const auto& pair : eye.lids)
@@ -888,7 +894,7 @@ void Trainer::refit_points(const std::vector<Sample>& samples, const RowMatF& x,
 }
 
 bool Trainer::skips_outline(const Sample& s) const {
-  return train_[static_cast<size_t>(s.face)].name.find(opt_.outline_skip) != std::string::npos;
+  return name_holds(train_[static_cast<size_t>(s.face)].name, opt_.outline_skip);
 }
 
 // Detection mode's restart (SdmRegressor::fit_restarted) of the starts from a
@@ -954,7 +960,7 @@ void Trainer::train_confidence(const RowMatF& positives_features) {
   int skipped = 0;
   auto add = [&](const Sample& s, const float* features) {
     const Face& face = train_[static_cast<size_t>(s.face)];
-    if (!opt_.confidence_skip.empty() && face.name.find(opt_.confidence_skip) != std::string::npos) {
+    if (name_holds(face.name, opt_.confidence_skip)) {
       ++skipped;
       return;
     }
@@ -1202,7 +1208,7 @@ SdmModel Trainer::run(TrainReport& report) {
                                               opt_.shut_eye_lids_only ? ", for the lid points' updates only" : ""));
   if (!opt_.outline_skip.empty()) {
     int named = 0;
-    for (int f = 0; f < originals_; ++f) named += train_[static_cast<size_t>(f)].name.find(opt_.outline_skip) != std::string::npos;
+    for (int f = 0; f < originals_; ++f) named += name_holds(train_[static_cast<size_t>(f)].name, opt_.outline_skip);
     if (named > 0)
       model_.set_meta("outline_skip", format("%d faces named *%s* train the inner points only (not 0-26)", named,
                                              opt_.outline_skip.c_str()));
