@@ -314,11 +314,22 @@ bool is_lid_point(int p) {
 
 // Ridge regression of Y on [X, 1]: returns W (features x outputs) and the bias.
 // X^T X is accumulated over row blocks (float products, double sums) on `threads`.
+// With row_weights (one per row, > 0; empty: all 1) each row counts that many times:
+// the means are weighted, the centred rows scaled by the weights' roots, and lambda
+// scales with the weights' sum instead of the row count.
 void ridge(const RowMatF& x, const RowMatF& y, double lambda, int threads, RowMatF& weights,
-           Eigen::VectorXf& bias) {
+           Eigen::VectorXf& bias, const Eigen::VectorXf& row_weights = Eigen::VectorXf()) {
   const Eigen::Index n = x.rows(), f = x.cols(), o = y.cols();
-  Eigen::VectorXd xm = x.cast<double>().colwise().mean().transpose();
-  Eigen::VectorXd ym = y.cast<double>().colwise().mean().transpose();
+  const bool weighted = row_weights.size() > 0;
+  const double total = weighted ? row_weights.cast<double>().sum() : static_cast<double>(n);
+  Eigen::VectorXd xm, ym;
+  if (weighted) {
+    xm = (x.cast<double>().transpose() * row_weights.cast<double>()) / total;
+    ym = (y.cast<double>().transpose() * row_weights.cast<double>()) / total;
+  } else {
+    xm = x.cast<double>().colwise().mean().transpose();
+    ym = y.cast<double>().colwise().mean().transpose();
+  }
   Eigen::RowVectorXf xmf = xm.cast<float>().transpose(), ymf = ym.cast<float>().transpose();
   constexpr Eigen::Index kBlock = 2048;
   const int blocks = static_cast<int>((n + kBlock - 1) / kBlock);
@@ -328,6 +339,11 @@ void ridge(const RowMatF& x, const RowMatF& y, double lambda, int threads, RowMa
     Eigen::Index r0 = b * kBlock, rows = std::min(kBlock, n - r0);
     Eigen::MatrixXf xc = x.middleRows(r0, rows).rowwise() - xmf;
     Eigen::MatrixXf yc = y.middleRows(r0, rows).rowwise() - ymf;
+    if (weighted) {
+      const Eigen::VectorXf root = row_weights.segment(r0, rows).cwiseSqrt();
+      xc = root.asDiagonal() * xc;
+      yc = root.asDiagonal() * yc;
+    }
     Eigen::MatrixXf g(f, f);
     g.setZero();
     g.selfadjointView<Eigen::Lower>().rankUpdate(xc.transpose());
@@ -339,16 +355,19 @@ void ridge(const RowMatF& x, const RowMatF& y, double lambda, int threads, RowMa
     a += xtx[static_cast<size_t>(t)];
     rhs += xty[static_cast<size_t>(t)];
   }
-  a.diagonal().array() += lambda * static_cast<double>(n);
+  a.diagonal().array() += lambda * total;
   Eigen::MatrixXd w = a.selfadjointView<Eigen::Lower>().llt().solve(rhs);  // f x o
   weights = w.cast<float>();
   bias = (ym - w.transpose() * xm).cast<float>();
 }
 
 // Reduced-rank update: the top `rank` principal directions V of the fitted
-// updates X W (uncentred second moment); W ~ (W V) V^T.
-void reduce_rank(const RowMatF& x, const RowMatF& w, int rank, SdmStage& stage) {
+// updates X W (uncentred second moment, each row counted row_weights times);
+// W ~ (W V) V^T.
+void reduce_rank(const RowMatF& x, const RowMatF& w, int rank, SdmStage& stage,
+                 const Eigen::VectorXf& row_weights = Eigen::VectorXf()) {
   Eigen::MatrixXf fitted = x * w;  // n x 136
+  if (row_weights.size() > 0) fitted = row_weights.cwiseSqrt().asDiagonal() * fitted;
   Eigen::MatrixXd moment = (fitted.transpose() * fitted).cast<double>();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(moment);
   const int outputs = static_cast<int>(w.cols());
@@ -440,9 +459,10 @@ class Trainer {
   void log_lead_on_holdout(const std::shared_ptr<const SdmModel>& shared) const;
   void fit_shape_prior();
   void refit_points(const std::vector<Sample>& samples, const RowMatF& x, const RowMatF& y,
-                    const std::function<bool(const Sample&)>& counted, const std::function<bool(int)>& refitted,
-                    RowMatF& weights, Eigen::VectorXf& bias) const;
+                    const Eigen::VectorXf& row_weights, const std::function<bool(const Sample&)>& counted,
+                    const std::function<bool(int)>& refitted, RowMatF& weights, Eigen::VectorXf& bias) const;
   bool skips_outline(const Sample& s) const;
+  Eigen::VectorXf sample_weights(const std::vector<Sample>& samples) const;
 
   TrainOptions opt_;
   // Before the samples: their kept regions give their bytes back to it when they go.
@@ -812,14 +832,15 @@ SdmStage Trainer::fit_stage(SdmStage stage, const std::vector<Sample>& samples, 
   });
   progress(n, n);
   RowMatF full;
-  ridge(x, y, opt_.lambda, opt_.threads, full, stage.bias);
-  if (lids_only) refit_points(samples, x, y, [](const Sample& s) { return !s.shut_eye_extra; },
+  const Eigen::VectorXf row_weights = sample_weights(samples);
+  ridge(x, y, opt_.lambda, opt_.threads, full, stage.bias, row_weights);
+  if (lids_only) refit_points(samples, x, y, row_weights, [](const Sample& s) { return !s.shut_eye_extra; },
                               [](int p) { return !is_lid_point(p); }, full, stage.bias);
   if (!opt_.outline_skip.empty())
-    refit_points(samples, x, y,
+    refit_points(samples, x, y, row_weights,
                  [&](const Sample& s) { return !skips_outline(s) && !(lids_only && s.shut_eye_extra); },
                  [](int p) { return p < kOutlinePoints; }, full, stage.bias);
-  reduce_rank(x, full, opt_.rank, stage);
+  reduce_rank(x, full, opt_.rank, stage, row_weights);
   // The training error and the held-out figures are then those of the loaded model.
   if (!pack_half_weights(stage)) throw Error(Status::kInternal, "stage weights beyond the half-float range");
   return stage;
@@ -868,8 +889,9 @@ void Trainer::train_lead(const std::vector<Sample>& samples) {
 // other points only. With shut_eye_lids_only: every point but the lids without the
 // shut-eye faces' extra starts. With outline_skip: the jaw and brows without the
 // named faces' starts (and without the extra starts, if those teach the lids only).
+// row_weights are the joint fit's (sample_weights), each kept sample's weight kept.
 void Trainer::refit_points(const std::vector<Sample>& samples, const RowMatF& x, const RowMatF& y,
-                           const std::function<bool(const Sample&)>& counted,
+                           const Eigen::VectorXf& row_weights, const std::function<bool(const Sample&)>& counted,
                            const std::function<bool(int)>& refitted, RowMatF& weights, Eigen::VectorXf& bias) const {
   std::vector<Eigen::Index> kept;
   for (size_t i = 0; i < samples.size(); ++i)
@@ -877,13 +899,15 @@ void Trainer::refit_points(const std::vector<Sample>& samples, const RowMatF& x,
   if (kept.size() == samples.size()) return;
   if (kept.empty()) throw Error(Status::kInvalidArgument, "no training start is left to fit the refitted points");
   RowMatF xr(static_cast<Eigen::Index>(kept.size()), x.cols()), yr(static_cast<Eigen::Index>(kept.size()), y.cols());
+  Eigen::VectorXf kept_weights(row_weights.size() > 0 ? static_cast<Eigen::Index>(kept.size()) : 0);
   for (size_t r = 0; r < kept.size(); ++r) {
     xr.row(static_cast<Eigen::Index>(r)) = x.row(kept[r]);
     yr.row(static_cast<Eigen::Index>(r)) = y.row(kept[r]);
+    if (kept_weights.size() > 0) kept_weights[static_cast<Eigen::Index>(r)] = row_weights[kept[r]];
   }
   RowMatF part_weights;
   Eigen::VectorXf part_bias;
-  ridge(xr, yr, opt_.lambda, opt_.threads, part_weights, part_bias);
+  ridge(xr, yr, opt_.lambda, opt_.threads, part_weights, part_bias, kept_weights);
   for (int p = 0; p < kShapePoints; ++p) {
     if (!refitted(p)) continue;
     for (int c = 2 * p; c < 2 * p + 2; ++c) {
@@ -895,6 +919,20 @@ void Trainer::refit_points(const std::vector<Sample>& samples, const RowMatF& x,
 
 bool Trainer::skips_outline(const Sample& s) const {
   return name_holds(train_[static_cast<size_t>(s.face)].name, opt_.outline_skip);
+}
+
+// Each sample's weight in the stages' regressions (TrainOptions::weighted_faces), or an
+// empty vector when every weight is 1 (the unweighted fit, unchanged to the bit).
+Eigen::VectorXf Trainer::sample_weights(const std::vector<Sample>& samples) const {
+  if (opt_.weighted_faces.empty() || opt_.weighted_faces_weight == 1.0f) return {};
+  Eigen::VectorXf w = Eigen::VectorXf::Ones(static_cast<Eigen::Index>(samples.size()));
+  bool any = false;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (!name_holds(train_[static_cast<size_t>(samples[i].face)].name, opt_.weighted_faces)) continue;
+    w[static_cast<Eigen::Index>(i)] = opt_.weighted_faces_weight;
+    any = true;
+  }
+  return any ? w : Eigen::VectorXf();
 }
 
 // Detection mode's restart (SdmRegressor::fit_restarted) of the starts from a
@@ -1124,6 +1162,8 @@ SdmModel Trainer::run(TrainReport& report) {
   if (opt_.stages < 1 || opt_.stages > 16) throw Error(Status::kInvalidArgument, "stages must be in 1..16");
   if (opt_.augment < 1 || opt_.augment > 100) throw Error(Status::kInvalidArgument, "augment must be in 1..100");
   if (!(opt_.lambda >= 0.0f)) throw Error(Status::kInvalidArgument, "lambda must be >= 0");
+  if (!(opt_.weighted_faces_weight > 0.0f && std::isfinite(opt_.weighted_faces_weight)))
+    throw Error(Status::kInvalidArgument, "weighted_faces_weight must be a finite number > 0");
   if (!(opt_.photometric_share >= 0.0f && opt_.photometric_share <= 1.0f))
     throw Error(Status::kInvalidArgument, "photometric_share must be in 0..1");
   if (opt_.threads < 1 || opt_.threads > 64) throw Error(Status::kInvalidArgument, "threads must be in 1..64");
@@ -1206,6 +1246,13 @@ SdmModel Trainer::run(TrainReport& report) {
     model_.set_meta("shut_eye_starts", format("%d more starts on each face with an eye's lid gap under %g of its width%s",
                                               opt_.shut_eye_starts, kShutEyeAspect,
                                               opt_.shut_eye_lids_only ? ", for the lid points' updates only" : ""));
+  if (!opt_.weighted_faces.empty() && opt_.weighted_faces_weight != 1.0f) {
+    int named = 0;
+    for (int f = 0; f < originals_; ++f) named += name_holds(train_[static_cast<size_t>(f)].name, opt_.weighted_faces);
+    if (named > 0)
+      model_.set_meta("weighted_faces", format("%d faces named *%s* weigh %g in the stages' regressions", named,
+                                               opt_.weighted_faces.c_str(), opt_.weighted_faces_weight));
+  }
   if (!opt_.outline_skip.empty()) {
     int named = 0;
     for (int f = 0; f < originals_; ++f) named += name_holds(train_[static_cast<size_t>(f)].name, opt_.outline_skip);

@@ -100,6 +100,14 @@ struct TrainOptions {
   // annotate those points by conventions of their own (AFLW2000-3D's re-annotation
   // against 300-W's), while the eyes, nose and mouth agree.
   std::string outline_skip;
+  // If weighted_faces is not empty, the starts of the faces whose name holds it (and
+  // their mirror images) weigh weighted_faces_weight (> 0) in every stage's ridge
+  // regression and rank reduction, instead of 1: a data set's share of the fit set
+  // without copying its faces (copies cost the trainer's memory; turned_heads.txt,
+  // fifty-third and fifty-fourth rounds). A weight of 1 or a text naming no face
+  // trains exactly the model trained without it.
+  std::string weighted_faces;
+  float weighted_faces_weight = 1.0f;
   // The detection lead (SdmModel::lead), if lead_points is not empty: a stage
   // on these landmarks (ascending, 0-based) on a canvas of lead_iod px between
   // the outer eye corners, cells of lead_cell px, trained on the first stage's

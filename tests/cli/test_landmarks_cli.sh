@@ -144,6 +144,11 @@ PY
     set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --one-view --confidence-yaw 120 > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "confidence-yaw wants degrees in 0..99" "$out/err" || fail "--confidence-yaw 120: exit $rc, $(cat "$out/err")"
     [ ! -e "$out/m.ftlm" ] || fail "no model is written after a --confidence-yaw usage error"
+    for w in zz_aflw_ =0.5 zz_aflw_=0 zz_aflw_=x zz_aflw_=101; do
+      set +e; "$bin" train --data "$data" --out "$out/m.ftlm" --face-weight "$w" > /dev/null 2> "$out/err"; rc=$?; set -e
+      [ "$rc" -eq 2 ] && grep -q "face-weight wants" "$out/err" || fail "--face-weight $w: exit $rc, $(cat "$out/err")"
+    done
+    [ ! -e "$out/m.ftlm" ] || fail "no model is written after a --face-weight usage error"
     set +e; "$bin" landmarks --out "$out/p" --cnn-refine 11 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] && grep -q "cnn-refine must be in 0..10" "$out/err" || fail "--cnn-refine 11: exit $rc, $(cat "$out/err")"
     set +e; "$bin" landmarks --out "$out/p" --hold 2 --track-refine -1 "$face.png" > /dev/null 2> "$out/err"; rc=$?; set -e

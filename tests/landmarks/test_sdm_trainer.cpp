@@ -463,3 +463,26 @@ TEST_F(SdmTrainerTest, SkippedOutlineFacesTrainTheInnerPointsOnly) {
   EXPECT_GT((a.head(54) - b.head(54)).cwiseAbs().maxCoeff(), 1e-4f) << "the outline is fitted without the named views";
   EXPECT_NE(skipped.meta("outline_skip").find("view_1"), std::string::npos);
 }
+
+// TrainOptions::weighted_faces: the named faces' starts weigh weighted_faces_weight in the
+// stages' regressions. A weight of 1, or a text no face holds, trains the same model byte
+// for byte; a weight of 0.5 on some views moves every stage's fit and says so in the metadata;
+// a weight that is not positive is refused.
+TEST_F(SdmTrainerTest, WeightedFacesCountByTheirWeight) {
+  const std::string plain = bytes_without_clock(ft::train_sdm(small_options()));
+  ft::TrainOptions o = small_options();
+  o.weighted_faces = "no_such_face";
+  o.weighted_faces_weight = 0.5f;
+  EXPECT_EQ(bytes_without_clock(ft::train_sdm(o)), plain);
+  o.weighted_faces = "view_1";
+  o.weighted_faces_weight = 1.0f;
+  EXPECT_EQ(bytes_without_clock(ft::train_sdm(o)), plain);
+  o.weighted_faces_weight = 0.5f;
+  const ft::SdmModel weighted = ft::train_sdm(o);
+  const ft::SdmModel unweighted = ft::train_sdm(small_options());
+  ASSERT_EQ(weighted.stages.size(), unweighted.stages.size());
+  EXPECT_FALSE(weighted.stages[0].bias == unweighted.stages[0].bias) << "the named views count half";
+  EXPECT_NE(weighted.meta("weighted_faces").find("weigh 0.5"), std::string::npos);
+  o.weighted_faces_weight = 0.0f;
+  EXPECT_THROW(ft::train_sdm(o), ft::Error);
+}

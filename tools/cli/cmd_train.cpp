@@ -1,5 +1,6 @@
 // `facetrack train`: fits the SDM landmark model on a directory of annotated faces.
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -23,7 +24,7 @@ constexpr const char* kUsage =
     "                       [--photometric SHARE] [--region-cache-mb MB]\n"
     "                       [--lead-points P1,P2,... [--lead-iod I] [--lead-cell C]]\n"
     "                       [--one-view] [--confidence-ridge R] [--confidence-yaw DEG]\n"
-    "                       [--confidence-skip TEXT] [--outline-skip TEXT]\n"
+    "                       [--confidence-skip TEXT] [--outline-skip TEXT] [--face-weight TEXT=W]\n"
     "  DIR holds NAME.jpg|png + NAME.pts (300-W, 68 points). Every K-th face (default 10;\n"
     "  0 = none), from the J-th by name (default 0), is held out to measure the per-landmark\n"
     "  residual and NME. --cells: descriptor cell size per stage; --iods: each stage's canvas\n"
@@ -64,7 +65,9 @@ constexpr const char* kUsage =
     "  regression only, not the confidence classifier (turned_heads.txt, forty-ninth round).\n"
     "  --outline-skip TEXT: faces whose name holds TEXT (e.g. frontal_faces.py's zz_aflw_ faces) train\n"
     "  the inner points only: the jaw outline and brows (0-26), which data sets annotate by their own\n"
-    "  conventions, are fitted without them (turned_heads.txt, fifty-first round).\n";
+    "  conventions, are fitted without them (turned_heads.txt, fifty-first round).\n"
+    "  --face-weight TEXT=W: the starts of faces whose name holds TEXT weigh W (> 0) in every stage's\n"
+    "  regression instead of 1: a data set's share without copying its faces (fifty-fourth round).\n";
 
 std::vector<int> parse_cells(const std::string& text) {
   std::vector<int> cells;
@@ -92,7 +95,7 @@ int run_train(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      {"--data", "--out", "--stages", "--augment", "--lambda", "--threads", "--seed", "--holdout-every", "--holdout-offset",
                       "--pca-dims", "--rank", "--small-starts", "--small-iod", "--shut-eye-starts", "--cells", "--iods", "--descriptor", "--shape-prior", "--detector", "--cnn-detector", "--min-face", "--detections", "--photometric",
-                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge", "--confidence-yaw", "--region-cache-mb", "--confidence-skip", "--outline-skip"},
+                      "--lead-points", "--lead-iod", "--lead-cell", "--confidence-ridge", "--confidence-yaw", "--region-cache-mb", "--confidence-skip", "--outline-skip", "--face-weight"},
                      {"--prior-every-stage", "--shut-eye-lids-only", "--train-restart", "--one-view"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -152,6 +155,18 @@ int run_train(int argc, char** argv) {
   o.outline_skip = args.get("--outline-skip", "");
   if (args.has("--outline-skip") && o.outline_skip.empty())
     throw ft::cli::UsageError("--outline-skip wants the text of the names whose jaw and brows to leave out");
+  if (args.has("--face-weight")) {
+    const std::string spec = args.get("--face-weight");
+    const size_t eq = spec.rfind('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+      throw ft::cli::UsageError("--face-weight wants TEXT=W, e.g. zz_aflw_=0.5");
+    char* end = nullptr;
+    const double w = std::strtod(spec.c_str() + eq + 1, &end);
+    if (end == nullptr || *end != '\0' || !(w > 0.0 && w <= 100.0))
+      throw ft::cli::UsageError("--face-weight wants a weight W in (0, 100] after the '='");
+    o.weighted_faces = spec.substr(0, eq);
+    o.weighted_faces_weight = static_cast<float>(w);
+  }
   if (!(o.photometric_share >= 0.0f && o.photometric_share <= 1.0f))
     throw ft::cli::UsageError("--photometric wants a share between 0 and 1");
   if (o.prior_every_stage && !(o.shape_prior_noise > 0.0f))
