@@ -2,7 +2,8 @@
 """The training faces of a frontal model that also learns from AFLW2000 faces.
 
 usage: bench/landmarks/frontal_faces.py OUT_DIR --w300 DIR --aflw DIR [--max-yaw DEG]
-                                        [--max-tilt DEG] [--w300-twice] [--folds K --exclude-fold J]
+                                        [--max-tilt DEG] [--w300-twice] [--convention-offsets FILE]
+                                        [--folds K --exclude-fold J]
 
 Links every 300-W face of --w300 under its own name, then adds the AFLW2000 faces of
 --aflw whose three angles (labels.csv) are within +-99 degrees and whose |yaw| is at most
@@ -15,7 +16,10 @@ sorts them after every 300-W name, so the trainer's held-out tenth of the 300-W 
 mirrors every face itself. --w300-twice links each 300-W face a second time as
 zy_again_NAME (sorted after the 300-W names, before the AFLW ones), except the faces of
 the trainer's held-out tenth, so that the AFLW faces' share halves (turned_heads.txt,
-fifty-third round) and no held-out face is trained on. --folds K --exclude-fold J leaves out AFLW fold J (face i of
+fifty-third round) and no held-out face is trained on. --convention-offsets FILE (written by
+bench/landmarks/aflw_convention.py learn) moves each AFLW face's labelled points to where 300-W
+annotates them (fifty-fourth round; with a yaw term, at the face's labelled yaw), so the model learns those faces' poses and shapes without
+the two annotations' difference. --folds K --exclude-fold J leaves out AFLW fold J (face i of
 the name-sorted list is in fold i % K, as bench/landmarks/aflw_yaw.py counts them).
 """
 import argparse
@@ -23,8 +27,9 @@ import csv
 import sys
 from pathlib import Path
 
-from aflw_yaw import protocol_yaws, training_fold_faces
-from profile_faces import image_of, put
+from aflw_convention import map_to_300w, read_offsets
+from aflw_yaw import protocol_yaws, read_pts, training_fold_faces
+from profile_faces import image_of, put, write_pts
 
 
 def label_tilts(data):
@@ -41,6 +46,7 @@ def main():
     ap.add_argument("--max-yaw", type=float, default=45.0)
     ap.add_argument("--max-tilt", type=float, default=99.0)
     ap.add_argument("--w300-twice", action="store_true")
+    ap.add_argument("--convention-offsets")
     ap.add_argument("--folds", type=int, default=1)
     ap.add_argument("--exclude-fold", type=int, default=-1)
     args = ap.parse_args()
@@ -58,11 +64,14 @@ def main():
     aflw = Path(args.aflw)
     yaw = protocol_yaws(aflw)
     tilt = label_tilts(aflw)
+    offsets = read_offsets(args.convention_offsets) if args.convention_offsets else None
     kept_aflw = 0
     for n in training_fold_faces(aflw, args.folds, args.exclude_fold):
         if n not in yaw or abs(yaw[n]) > args.max_yaw or tilt[n] > args.max_tilt:
             continue
         put(out, "zz_aflw_" + n, aflw / f"{n}.jpg", aflw / f"{n}.pts", False)
+        if offsets is not None:
+            write_pts(out / f"zz_aflw_{n}.pts", map_to_300w(read_pts(aflw / f"{n}.pts"), offsets, yaw[n]))
         kept_aflw += 1
     print(f"{out}: {kept_w300} 300-W faces, {kept_aflw} AFLW faces", file=sys.stderr)
 

@@ -33,17 +33,11 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from aflw_yaw import protocol_yaws, training_fold_faces
+from aflw_yaw import protocol_yaws, read_pts, training_fold_faces
 
 MIRROR = (list(range(16, -1, -1)) + list(range(26, 16, -1)) + [27, 28, 29, 30] + [35, 34, 33, 32, 31]
           + [45, 44, 43, 42, 47, 46, 39, 38, 37, 36, 41, 40]
           + [54, 53, 52, 51, 50, 49, 48, 59, 58, 57, 56, 55] + [64, 63, 62, 61, 60, 67, 66, 65])
-
-
-def read_pts(path):
-    lines = Path(path).read_text().split("\n")
-    start = lines.index("{") + 1
-    return np.asarray([[float(v) for v in line.split()[:2]] for line in lines[start:start + 68]])
 
 
 def write_pts(path, pts):
