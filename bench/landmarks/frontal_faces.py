@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""The training faces of a frontal model that also learns from AFLW2000 faces.
+"""The training faces of a frontal model that also learns from AFLW2000 faces or nodded copies.
 
-usage: bench/landmarks/frontal_faces.py OUT_DIR --w300 DIR --aflw DIR [--max-yaw DEG]
+usage: bench/landmarks/frontal_faces.py OUT_DIR --w300 DIR [--aflw DIR] [--max-yaw DEG]
                                         [--max-tilt DEG] [--w300-twice] [--convention-offsets FILE]
-                                        [--folds K --exclude-fold J]
+                                        [--folds K --exclude-fold J] [--nodded DIR]
 
 Links every 300-W face of --w300 under its own name, then adds the AFLW2000 faces of
 --aflw whose three angles (labels.csv) are within +-99 degrees and whose |yaw| is at most
@@ -21,6 +21,9 @@ bench/landmarks/aflw_convention.py learn) moves each AFLW face's labelled points
 annotates them (fifty-fourth round; with a yaw term, at the face's labelled yaw), so the model learns those faces' poses and shapes without
 the two annotations' difference. --folds K --exclude-fold J leaves out AFLW fold J (face i of
 the name-sorted list is in fold i % K, as bench/landmarks/aflw_yaw.py counts them).
+--nodded DIR adds the copies `facetrack turn-stills --nod` wrote there (DIR/turned.csv) from
+300-W faces outside the trainer's held-out tenth, as zx_nod_NAME (sorted after the 300-W names,
+before the others; fifty-fifth round); without --aflw no AFLW face is added.
 """
 import argparse
 import csv
@@ -38,11 +41,24 @@ def label_tilts(data):
         return {row["name"]: max(abs(float(row["pitch_deg"])), abs(float(row["roll_deg"]))) for row in csv.DictReader(f)}
 
 
+def add_nodded(out, nodded, held_out):
+    """Links turn-stills' copies whose source face is not held out; returns how many."""
+    kept = 0
+    with open(nodded / "turned.csv") as f:
+        for row in csv.DictReader(f):
+            if row["source"] in held_out:
+                continue
+            put(out, "zx_nod_" + row["name"], nodded / f"{row['name']}.jpg", nodded / f"{row['name']}.pts", False)
+            kept += 1
+    return kept
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("out")
     ap.add_argument("--w300", required=True)
-    ap.add_argument("--aflw", required=True)
+    ap.add_argument("--aflw")
+    ap.add_argument("--nodded")
     ap.add_argument("--max-yaw", type=float, default=45.0)
     ap.add_argument("--max-tilt", type=float, default=99.0)
     ap.add_argument("--w300-twice", action="store_true")
@@ -53,14 +69,20 @@ def main():
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     w300 = Path(args.w300)
-    kept_w300 = 0
+    kept_w300, held_out = 0, set()
     for pts in sorted(w300.glob("*.pts")):
         image = image_of(pts)
         if image is not None:
             put(out, pts.stem, image, pts, False)
-            if args.w300_twice and kept_w300 % 10 != 0:  # every 10th by name is the trainer's held-out face
+            if kept_w300 % 10 == 0:  # every 10th by name is the trainer's held-out face
+                held_out.add(pts.stem)
+            elif args.w300_twice:
                 put(out, "zy_again_" + pts.stem, image, pts, False)
             kept_w300 += 1
+    kept_nodded = add_nodded(out, Path(args.nodded), held_out) if args.nodded else 0
+    if args.aflw is None:
+        print(f"{out}: {kept_w300} 300-W faces, {kept_nodded} nodded copies", file=sys.stderr)
+        return
     aflw = Path(args.aflw)
     yaw = protocol_yaws(aflw)
     tilt = label_tilts(aflw)
@@ -73,7 +95,7 @@ def main():
         if offsets is not None:
             write_pts(out / f"zz_aflw_{n}.pts", map_to_300w(read_pts(aflw / f"{n}.pts"), offsets, yaw[n]))
         kept_aflw += 1
-    print(f"{out}: {kept_w300} 300-W faces, {kept_aflw} AFLW faces", file=sys.stderr)
+    print(f"{out}: {kept_w300} 300-W faces, {kept_nodded} nodded copies, {kept_aflw} AFLW faces", file=sys.stderr)
 
 
 if __name__ == "__main__":

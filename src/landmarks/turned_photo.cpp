@@ -10,18 +10,32 @@ namespace ft {
 
 namespace {
 
-// Points turned by angle (radians) about the vertical line through their centroid.
-Points3d turned(const Points3d& p, float angle) {
+cv::Point3f centroid(const Points3d& p) {
   cv::Point3f c(0, 0, 0);
   for (const auto& q : p) c += q;
-  c *= 1.0f / static_cast<float>(p.size());
-  const float co = std::cos(angle), si = std::sin(angle);
+  return c * (1.0f / static_cast<float>(p.size()));
+}
+
+// Points rotated by r (image x, y down, z nearer) about their centroid.
+Points3d rotated(const Points3d& p, const cv::Matx33f& r) {
+  const cv::Point3f c = centroid(p);
   Points3d out;
-  for (size_t i = 0; i < p.size(); ++i) {
-    const float x = p[i].x - c.x, z = p[i].z - c.z;
-    out[i] = {c.x + co * x - si * z, p[i].y, c.z + si * x + co * z};
-  }
+  for (size_t i = 0; i < p.size(); ++i) out[i] = c + cv::Point3f(r * cv::Vec3f(p[i] - c));
   return out;
+}
+
+// Points turned by angle (radians) about the vertical line through their centroid.
+Points3d turned(const Points3d& p, float angle) {
+  const float co = std::cos(angle), si = std::sin(angle);
+  return rotated(p, cv::Matx33f(co, 0, -si, 0, 1, 0, si, 0, co));
+}
+
+// Points turned by angle (radians) about the horizontal line through their centroid;
+// angle > 0 lifts the face: the nearer points (the nose) rise in the image (y down)
+// and the chin comes forward.
+Points3d nodded(const Points3d& p, float angle) {
+  const float co = std::cos(angle), si = std::sin(angle);
+  return rotated(p, cv::Matx33f(1, 0, 0, 0, co, -si, 0, si, co));
 }
 
 // Barycentric coordinates of p in triangle t; all >= -eps inside (or on an edge).
@@ -36,15 +50,10 @@ cv::Vec3f barycentric(const cv::Point2f t[3], const cv::Point2f& p) {
 // How far the nose tip (30) sits sideways from the outer eye corners' midpoint.
 float nose_offset(const Points3d& p) { return p[30].x - 0.5f * (p[36].x + p[45].x); }
 
-}  // namespace
-
-TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float delta_deg,
+// The photo warped so that `points` move to `to` (their projections), the triangles
+// nearest the camera (largest z of `to`) drawn last.
+TurnedPhoto warped_photo(const cv::Mat& photo, const Points3d& points, const Points3d& to,
                          const std::vector<cv::Point2f>& carried) {
-  // The sense that moves the nose further out is "further from frontal".
-  const float probe = 10.0f * static_cast<float>(CV_PI) / 180.0f;
-  const float sense = std::abs(nose_offset(turned(points, probe))) > std::abs(nose_offset(points)) ? 1.0f : -1.0f;
-  const Points3d to = turned(points, sense * delta_deg * static_cast<float>(CV_PI) / 180.0f);
-
   const float w = static_cast<float>(photo.cols - 1), h = static_cast<float>(photo.rows - 1);
   std::vector<cv::Point2f> src, dst;
   std::vector<float> depth;
@@ -112,6 +121,21 @@ TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float del
     out.carried.push_back(moved);
   }
   return out;
+}
+
+}  // namespace
+
+TurnedPhoto turned_photo(const cv::Mat& photo, const Points3d& points, float delta_deg,
+                         const std::vector<cv::Point2f>& carried) {
+  // The sense that moves the nose further out is "further from frontal".
+  const float probe = 10.0f * static_cast<float>(CV_PI) / 180.0f;
+  const float sense = std::abs(nose_offset(turned(points, probe))) > std::abs(nose_offset(points)) ? 1.0f : -1.0f;
+  return warped_photo(photo, points, turned(points, sense * delta_deg * static_cast<float>(CV_PI) / 180.0f), carried);
+}
+
+TurnedPhoto nodded_photo(const cv::Mat& photo, const Points3d& points, float delta_deg,
+                         const std::vector<cv::Point2f>& carried) {
+  return warped_photo(photo, points, nodded(points, delta_deg * static_cast<float>(CV_PI) / 180.0f), carried);
 }
 
 std::vector<float> turn_schedule(int out, int back) {

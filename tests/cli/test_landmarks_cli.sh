@@ -249,6 +249,28 @@ for r in csv.DictReader(open(out / "turned.csv")):
 PY
     set +e; "$bin" turn-stills --images "$data/aflw2000" --out "$out/t2" --by 0 > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] || fail "--by 0: exit $rc"
+    # --nod 10: each face within 0-30 degrees of yaw written nodded up (_u10, pitch + 10) and down
+    # (_d10, pitch - 10), the yaw kept; --nod with --by, or out of 1..45, exits 2.
+    "$bin" turn-stills --images "$data/aflw2000" --out "$out/n" --nod 10 2> "$out/err" || fail "--nod: exit $?: $(cat "$out/err")"
+    python3 - "$data/aflw2000" "$out/n" <<'PY' || fail "nodded copies or angles wrong"
+import csv, sys
+from pathlib import Path
+src, out = Path(sys.argv[1]), Path(sys.argv[2])
+labels = {r["name"]: r for r in csv.DictReader(open(src / "labels.csv"))}
+rows = list(csv.DictReader(open(out / "turned.csv")))
+sources = {n for n, r in labels.items() if abs(float(r["yaw_deg"])) <= 30}
+assert {r["source"] for r in rows} == sources and len(rows) == 2 * len(sources), rows
+for r in rows:
+    l = labels[r["source"]]
+    sense = 1 if r["name"].endswith("_u10") else -1
+    assert r["name"] == r["source"] + ("_u10" if sense > 0 else "_d10"), r
+    assert abs(float(r["pitch_deg"]) - float(l["pitch_deg"]) - 10 * sense) < 1e-3 and abs(float(r["yaw_deg"]) - float(l["yaw_deg"])) < 1e-3, r
+    assert (out / (r["name"] + ".jpg")).exists() and (out / (r["name"] + ".pts")).exists(), r
+PY
+    for bad in "--nod 0" "--nod 46" "--nod 10 --by 15"; do
+      set +e; "$bin" turn-stills --images "$data/aflw2000" --out "$out/t3" $bad > /dev/null 2> "$out/err"; rc=$?; set -e
+      [ "$rc" -eq 2 ] || fail "$bad: exit $rc"
+    done
     ;;
   *) fail "unknown case $case_name" ;;
 esac

@@ -424,6 +424,13 @@ bool load_turning_face(cv::Mat& photo, ft::Points3d& points) {
   return !photo.empty() && read_label_points(dir + "/labels.csv", "image00026", points);
 }
 
+// The fitted points' image positions, as the hand points `turn-stills` carries.
+std::vector<cv::Point2f> image_points(const ft::Points3d& p3) {
+  std::vector<cv::Point2f> points;
+  for (const cv::Point3f& q : p3) points.emplace_back(q.x, q.y);
+  return points;
+}
+
 }  // namespace
 
 // Points carried through the warp (turned_photo's `carried`, what `turn-stills` moves a
@@ -433,8 +440,7 @@ TEST(TurnedHeads, CarriedPointsMoveWithThePixelsUnderThem) {
   cv::Mat photo;
   ft::Points3d p3;
   ASSERT_TRUE(load_turning_face(photo, p3));
-  std::vector<cv::Point2f> carried;
-  for (const cv::Point3f& q : p3) carried.emplace_back(q.x, q.y);
+  std::vector<cv::Point2f> carried = image_points(p3);
   const cv::Point2f corner(3.0f, 3.0f);
   carried.push_back(corner);
   const ft::TurnedPhoto still = ft::turned_photo(photo, p3, 0.0f, carried);
@@ -449,6 +455,31 @@ TEST(TurnedHeads, CarriedPointsMoveWithThePixelsUnderThem) {
   }
   EXPECT_GT(face_moved, 5.0f) << "a turn of 20 degrees moves the face";
   EXPECT_LT(cv::norm(t.carried.back() - corner), 1.0) << "the frame's corner stays behind the face";
+}
+
+// A nod (nodded_photo, what `turn-stills --nod` writes): 0 moves nothing; lifting the face
+// brings the nose tip (30) nearer the eyes' line in the image and lowering it takes the tip
+// farther, while the nodded points keep their x (the axis is horizontal) and the carried hand
+// points follow the pixels as in a turn.
+TEST(TurnedHeads, NoddedFaceMovesTheNoseAlongTheImageVertical) {
+  cv::Mat photo;
+  ft::Points3d p3;
+  ASSERT_TRUE(load_turning_face(photo, p3));
+  const std::vector<cv::Point2f> carried = image_points(p3);
+  const ft::TurnedPhoto still = ft::nodded_photo(photo, p3, 0.0f, carried);
+  for (size_t i = 0; i < carried.size(); ++i) EXPECT_LT(cv::norm(still.carried[i] - carried[i]), 1e-3) << i;
+  EXPECT_EQ(cv::norm(still.image, photo, cv::NORM_INF), 0.0) << "a nod of 0 leaves the photo as it is";
+  auto nose_below_eyes = [](const ft::Shape& s) { return s[30].y - 0.5f * (s[36].y + s[45].y); };
+  const float level = nose_below_eyes(still.points);
+  const ft::TurnedPhoto up = ft::nodded_photo(photo, p3, 15.0f, carried);
+  const ft::TurnedPhoto down = ft::nodded_photo(photo, p3, -15.0f, carried);
+  EXPECT_LT(nose_below_eyes(up.points), level - 2.0f) << "lifted: the nose tip rises toward the eyes";
+  EXPECT_GT(nose_below_eyes(down.points), level + 2.0f) << "lowered: the nose tip drops";
+  for (size_t i = 0; i < p3.size(); ++i) {
+    EXPECT_NEAR(up.points[i].x, p3[i].x, 1e-3) << i;
+    EXPECT_LT(cv::norm(up.carried[i] - up.points[i]), 1e-2) << i;
+  }
+  EXPECT_GT(cv::norm(up.image, photo, cv::NORM_L1), 0.0) << "the nodded photo differs";
 }
 
 // A turning head, from stills warped by yaw (turned_photo.h): a real face at 25 degrees of
