@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Paired comparison of landmark predictions on the same faces.
 
-usage: bench/landmarks/landmarks_paired.py [--below X] GT_DIR PRED_DIR [PRED_DIR ...]
+usage: bench/landmarks/landmarks_paired.py [--below X] [--regions] GT_DIR PRED_DIR [PRED_DIR ...]
 
 Every PRED_DIR holds NAME.pts files (as `facetrack landmarks` writes them) for
 faces of GT_DIR. Only faces predicted in every directory are compared, so the
@@ -13,6 +13,9 @@ NME: mean point-to-point error over the 68 points / outer-eye-corner distance.
 is under X (e.g. 0.05): the typical faces, without the hard ones whose large
 errors dominate a mean (the test faces are mostly of that kind). The choice
 is symmetric in the directories, so it favours none of them.
+--regions adds each directory's paired difference by region (jaw 0-16, brows 17-26, nose
+27-35, eyes 36-47, mouth 48-67: the region's mean point error over the same distance), to
+tell where a change moves the fits.
 """
 import sys
 from pathlib import Path
@@ -39,17 +42,43 @@ def eye_aspect(points: np.ndarray, eye: str) -> float:
     return float(np.mean(gaps) / width) if width > 0 else 0.0
 
 
+REGIONS = {"jaw": range(0, 17), "brows": range(17, 27), "nose": range(27, 36), "eyes": range(36, 48),
+           "mouth": range(48, 68)}
+
+
+def point_errors(pred: np.ndarray, truth: np.ndarray) -> np.ndarray:
+    """Each point's error over the outer-eye-corner distance."""
+    return np.linalg.norm(pred - truth, axis=1) / np.linalg.norm(truth[36] - truth[45])
+
+
 def nme(pred: np.ndarray, truth: np.ndarray) -> float:
-    iod = np.linalg.norm(truth[36] - truth[45])
-    return float(np.mean(np.linalg.norm(pred - truth, axis=1)) / iod)
+    return float(np.mean(point_errors(pred, truth)))
+
+
+def paired(diff: np.ndarray) -> str:
+    se = diff.std(ddof=1) / np.sqrt(len(diff)) if len(diff) > 1 else 0.0
+    return f"{100 * diff.mean():+.3f} +- {100 * se:.3f}"
+
+
+def print_regions(dirs, common, truth) -> None:
+    """Per region, each later directory's paired difference to the first."""
+    per_point = {d: np.array([point_errors(read_pts(d / n), truth[n]) for n in common]) for d in dirs}
+    print(f"by region, paired difference to the first (points): {' / '.join(REGIONS)}")
+    for d in dirs[1:]:
+        diff = per_point[d] - per_point[dirs[0]]
+        print(f"{str(d):40s} " + " / ".join(paired(diff[:, list(r)].mean(1)) for r in REGIONS.values()))
 
 
 def main() -> int:
     args = sys.argv[1:]
-    below = None
-    if args[:1] == ["--below"] and len(args) > 1:
-        below = float(args[1])
-        args = args[2:]
+    below, regions = None, False
+    while args[:1] in (["--below"], ["--regions"]):
+        if args[0] == "--regions":
+            regions, args = True, args[1:]
+        elif len(args) > 1:
+            below, args = float(args[1]), args[2:]
+        else:
+            break
     if len(args) < 2:
         print(__doc__.strip(), file=sys.stderr)
         return 2
@@ -77,10 +106,9 @@ def main() -> int:
     print(f"{'predictions':40s} {'mean NME':>9s} {'median':>8s}  {'paired difference to the first':s}")
     for d in dirs:
         e = errors[d]
-        diff = e - base
-        se = diff.std(ddof=1) / np.sqrt(len(diff)) if len(diff) > 1 else 0.0
-        print(f"{str(d):40s} {100 * e.mean():8.3f}% {100 * np.median(e):7.3f}%  "
-              f"{100 * diff.mean():+.3f} +- {100 * se:.3f} points")
+        print(f"{str(d):40s} {100 * e.mean():8.3f}% {100 * np.median(e):7.3f}%  {paired(e - base)} points")
+    if regions and len(dirs) > 1:
+        print_regions(dirs, common, truth)
     return 0
 
 
