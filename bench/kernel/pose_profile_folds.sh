@@ -15,6 +15,9 @@
 #   (since the twenty-sixth round that constant belongs with the stage table, so this mixes the two).
 # FRONTAL=PREFIX (turned_heads.txt, fifty-first round): fold J's faces also fitted by the frontal model
 #   PREFIXJ.ftlm (trained without them) instead of the bundled one.
+# RECORD_OPTIONS="..." (LEVEL=1; turned_heads.txt, fifty-sixth round's diagnostic): more eval-pose options for
+#   the landmark stage's recording, e.g. "--track-start-modes 2"; give each setting a WORK_DIR name of its own
+#   (the stage tables are kept by that name).
 set -e
 BUILD=$1; shift
 FT="$BUILD/tools/facetrack"; DEV=../shared/data/aflw2000/dev; OUT="$BUILD/pose_profile_folds"; ROOT=$(pwd)
@@ -31,8 +34,9 @@ for work in "$@"; do
     if [ -n "${FRONTAL:-}" ]; then ln -sf "$(cd "$(dirname "$FRONTAL")" && pwd)/$(basename "$FRONTAL")$j.ftlm" "$models/landmarks68.ftlm"; fi
     ln -sf "$(cd "$work" && pwd)/fold$j.ftlm" "$models/landmarks68_profile.ftlm"
     if [ "${LEVEL:-1}" = 1 ]; then
+      # shellcheck disable=SC2086
       FACETRACK_MODEL_DIR="$models" "$FT" eval-pose --images $DEV --folds 2 --fold $j --record-landmarks "$OUT/rec_$name" \
-        --out "$OUT/$name.record.$j.csv" > /dev/null
+        ${RECORD_OPTIONS:-} --out "$OUT/$name.record.$j.csv" > /dev/null
     else
       FACETRACK_MODEL_DIR="$models" "$FT" eval-pose --images $DEV --folds 2 --fold $j --geometry "$OUT/geometry.$j.txt" \
         --focal 1800 --pose-frame ray --out "$OUT/$name.$j.csv" > /dev/null
