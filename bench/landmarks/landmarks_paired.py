@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from aflw_yaw import REGIONS
+
 
 def read_pts(path: Path) -> np.ndarray:
     text = path.read_text()
@@ -42,10 +44,6 @@ def eye_aspect(points: np.ndarray, eye: str) -> float:
     return float(np.mean(gaps) / width) if width > 0 else 0.0
 
 
-REGIONS = {"jaw": range(0, 17), "brows": range(17, 27), "nose": range(27, 36), "eyes": range(36, 48),
-           "mouth": range(48, 68)}
-
-
 def point_errors(pred: np.ndarray, truth: np.ndarray) -> np.ndarray:
     """Each point's error over the outer-eye-corner distance."""
     return np.linalg.norm(pred - truth, axis=1) / np.linalg.norm(truth[36] - truth[45])
@@ -60,9 +58,8 @@ def paired(diff: np.ndarray) -> str:
     return f"{100 * diff.mean():+.3f} +- {100 * se:.3f}"
 
 
-def print_regions(dirs, common, truth) -> None:
-    """Per region, each later directory's paired difference to the first."""
-    per_point = {d: np.array([point_errors(read_pts(d / n), truth[n]) for n in common]) for d in dirs}
+def print_regions(dirs, per_point) -> None:
+    """Per region, each later directory's paired difference to the first (per_point: faces x 68)."""
     print(f"by region, paired difference to the first (points): {' / '.join(REGIONS)}")
     for d in dirs[1:]:
         diff = per_point[d] - per_point[dirs[0]]
@@ -90,11 +87,13 @@ def main() -> int:
         print("no face is predicted in every directory", file=sys.stderr)
         return 1
     truth = {n: read_pts(gt / n) for n in common}
-    errors = {d: np.array([nme(read_pts(d / n), truth[n]) for n in common]) for d in dirs}
+    per_point = {d: np.array([point_errors(read_pts(d / n), truth[n]) for n in common]) for d in dirs}
+    errors = {d: e.mean(1) for d, e in per_point.items()}
     predicted = len(common)
     if below is not None:
         keep = np.mean([errors[d] for d in dirs], axis=0) < below
         errors = {d: e[keep] for d, e in errors.items()}
+        per_point = {d: e[keep] for d, e in per_point.items()}
         common = [n for n, k in zip(common, keep) if k]
         if len(common) < 2:
             print(f"fewer than 2 faces with a mean NME under {below}", file=sys.stderr)
@@ -108,7 +107,7 @@ def main() -> int:
         e = errors[d]
         print(f"{str(d):40s} {100 * e.mean():8.3f}% {100 * np.median(e):7.3f}%  {paired(e - base)} points")
     if regions and len(dirs) > 1:
-        print_regions(dirs, common, truth)
+        print_regions(dirs, per_point)
     return 0
 
 
