@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from aflw_yaw import REGIONS, fold_names, protocol_yaws, read_pts, training_fold_faces
+from aflw_yaw import REGIONS, fold_names, label_scale, protocol_yaws, read_pts, training_fold_faces
 from profile_faces import estimated_yaw_deg
 
 
@@ -83,8 +83,7 @@ def kept_faces(pred_dir, data, names, max_yaw):
 
 
 def nme(points_err, label_pts):
-    w, h = label_pts.max(0) - label_pts.min(0)
-    return points_err / np.sqrt(w * h)
+    return points_err / label_scale(label_pts)
 
 
 def learn(args, data):

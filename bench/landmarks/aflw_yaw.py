@@ -100,14 +100,19 @@ def face_means(point_err):
     return {n: (None if e is None else float(e.mean())) for n, e in point_err.items()}
 
 
+def label_scale(gt):
+    """sqrt(w*h) of the labelled points' box: the protocol's normalisation."""
+    w, h = gt.max(0) - gt.min(0)
+    return math.sqrt(w * h)
+
+
 def point_errors(pred_dir, data, names, match=None):
     """Each face's 68 point errors over sqrt(w*h) (None: a miss); with `match`, of the fit matched to
     the labelled face."""
     out = {}
     for n in names:
         gt = read_pts(data / f"{n}.pts")
-        w, h = gt.max(0) - gt.min(0)
-        scale = math.sqrt(w * h)
+        scale = label_scale(gt)
         fits = readable_fits(pred_dir, n, match is not None)
         if match is not None:
             off = [np.linalg.norm(box_centre(f) - box_centre(gt)) / scale for f in fits]
