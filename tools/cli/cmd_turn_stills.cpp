@@ -69,9 +69,8 @@ struct WarpedCopy {
   double yaw_deg, pitch_deg;
 };
 
-std::vector<WarpedCopy> copies_of(const ft::cli::PoseLabel& l, const cv::Mat& photo, const std::vector<cv::Point2f>& hand,
-                                  long by, long nod) {
-  const ft::Points3d fitted = ft::cli::fitted_points(l);
+std::vector<WarpedCopy> copies_of(const ft::cli::PoseLabel& l, const ft::Points3d& fitted, const cv::Mat& photo,
+                                  const std::vector<cv::Point2f>& hand, long by, long nod) {
   const double yaw = l.angles_deg[0], pitch = l.angles_deg[1];
   const float n = static_cast<float>(nod);
   if (nod > 0)
@@ -117,12 +116,13 @@ int run_turn_stills(int argc, char** argv) {
     if (std::abs(yaw) < from || std::abs(yaw) > to || std::abs(l.angles_deg[1]) > 45 || std::abs(l.angles_deg[2]) > 45)
       continue;
     const cv::Mat photo = read_photo(dir, l.name);
-    if (!inside(ft::cli::fitted_points(l), photo)) {
+    const ft::Points3d fitted = ft::cli::fitted_points(l);
+    if (!inside(fitted, photo)) {
       ++outside;
       continue;
     }
     const ft::Shape hand = ft::read_pts((dir / (l.name + ".pts")).string());
-    for (const WarpedCopy& c : copies_of(l, photo, std::vector<cv::Point2f>(hand.begin(), hand.end()), by, nod)) {
+    for (const WarpedCopy& c : copies_of(l, fitted, photo, std::vector<cv::Point2f>(hand.begin(), hand.end()), by, nod)) {
       write_copy(out, c, l.name, csv);
       ++written;
     }
