@@ -36,7 +36,12 @@ for spec in "$@"; do
       *) model=$(cd "$(dirname "$prefix")" && pwd)/$(basename "$prefix")$j.ftlm ;;
     esac
     ln -sf "$model" "$work/frontal$j.ftlm"
-    fits "$model" "$OUT/${name}_$j"
+    if [ "$j" = 1 ] && [ "$model" = "$first" ]; then  # one model for both folds: fitted once
+      rm -rf "$OUT/${name}_1"; ln -s "$OUT/${name}_0" "$OUT/${name}_1"
+    else
+      fits "$model" "$OUT/${name}_$j"
+    fi
+    first=$model
   done
   echo "## $name: the 300-W tenth against the shipped model (fold 0's model, then fold 1's)"
   for kind in still held; do
