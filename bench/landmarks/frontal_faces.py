@@ -3,7 +3,7 @@
 
 usage: bench/landmarks/frontal_faces.py OUT_DIR --w300 DIR [--aflw DIR] [--max-yaw DEG]
                                         [--max-tilt DEG] [--w300-twice] [--convention-offsets FILE]
-                                        [--folds K --exclude-fold J] [--nodded DIR]
+                                        [--folds K --exclude-fold J] [--nodded DIR] [--lids-from FITS]
 
 Links every 300-W face of --w300 under its own name, then adds the AFLW2000 faces of
 --aflw whose three angles (labels.csv) are within +-99 degrees and whose |yaw| is at most
@@ -24,6 +24,11 @@ the name-sorted list is in fold i % K, as bench/landmarks/aflw_yaw.py counts the
 --nodded DIR adds the copies `facetrack turn-stills --nod` wrote there (DIR/turned.csv) from
 300-W faces outside the trainer's held-out tenth, as zx_nod_NAME (sorted after the 300-W names,
 before the others; fifty-fifth round); without --aflw no AFLW face is added.
+--lids-from FITS (fifty-eighth round) gives each AFLW face the eyelids of FITS/NAME.pts (a 300-W
+model's fits, `facetrack landmarks --out FITS`): AFLW2000-3D's lids are a fitted 3D face's and read
+open whatever the photo shows, so the model would learn to read shut eyes as open. Each eye's four lid
+points are carried onto the face's own eye corners by the similarity that maps the fit's corners onto
+them; a face without a fit keeps its labelled lids.
 """
 import argparse
 import csv
@@ -34,11 +39,28 @@ from aflw_convention import map_to_300w, read_offsets
 from aflw_yaw import protocol_yaws, read_pts, training_fold_faces
 from profile_faces import image_of, put, write_pts
 
+# Per eye: its two corners, then its four lid points (iBUG order, 0-based).
+EYES = ((36, 39, (37, 38, 40, 41)), (42, 45, (43, 44, 46, 47)))
+
 
 def label_tilts(data):
     """The larger of |pitch| and |roll| of each face (labels.csv)."""
     with open(data / "labels.csv") as f:
         return {row["name"]: max(abs(float(row["pitch_deg"])), abs(float(row["roll_deg"]))) for row in csv.DictReader(f)}
+
+
+def with_fitted_lids(label_pts, fit_pts):
+    """label_pts with each eye's lids taken from fit_pts, mapped by the similarity fit corners -> label corners."""
+    out = label_pts.copy()
+    for a, b, lids in EYES:
+        fit_a, fit_b = complex(*fit_pts[a]), complex(*fit_pts[b])
+        if abs(fit_b - fit_a) < 1e-6:
+            continue
+        scale = (complex(*label_pts[b]) - complex(*label_pts[a])) / (fit_b - fit_a)
+        for i in lids:
+            z = complex(*label_pts[a]) + scale * (complex(*fit_pts[i]) - fit_a)
+            out[i] = (z.real, z.imag)
+    return out
 
 
 def add_nodded(out, nodded, held_out):
@@ -65,6 +87,7 @@ def main():
     ap.add_argument("--convention-offsets")
     ap.add_argument("--folds", type=int, default=1)
     ap.add_argument("--exclude-fold", type=int, default=-1)
+    ap.add_argument("--lids-from")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -87,15 +110,25 @@ def main():
     yaw = protocol_yaws(aflw)
     tilt = label_tilts(aflw)
     offsets = read_offsets(args.convention_offsets) if args.convention_offsets else None
-    kept_aflw = 0
+    fits = Path(args.lids_from) if args.lids_from else None
+    kept_aflw, labelled_lids = 0, 0
     for n in training_fold_faces(aflw, args.folds, args.exclude_fold):
         if n not in yaw or abs(yaw[n]) > args.max_yaw or tilt[n] > args.max_tilt:
             continue
         put(out, "zz_aflw_" + n, aflw / f"{n}.jpg", aflw / f"{n}.pts", False)
+        pts = read_pts(aflw / f"{n}.pts")
         if offsets is not None:
-            write_pts(out / f"zz_aflw_{n}.pts", map_to_300w(read_pts(aflw / f"{n}.pts"), offsets, yaw[n]))
+            pts = map_to_300w(pts, offsets, yaw[n])
+        if fits is not None:
+            if (fits / f"{n}.pts").exists():
+                pts = with_fitted_lids(pts, read_pts(fits / f"{n}.pts"))
+            else:
+                labelled_lids += 1
+        if offsets is not None or fits is not None:
+            write_pts(out / f"zz_aflw_{n}.pts", pts)
         kept_aflw += 1
-    print(f"{out}: {kept_w300} 300-W faces, {kept_nodded} nodded copies, {kept_aflw} AFLW faces", file=sys.stderr)
+    lids = f" ({labelled_lids} without a fit keep their labelled lids)" if fits is not None else ""
+    print(f"{out}: {kept_w300} 300-W faces, {kept_nodded} nodded copies, {kept_aflw} AFLW faces{lids}", file=sys.stderr)
 
 
 if __name__ == "__main__":
