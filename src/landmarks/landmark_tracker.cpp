@@ -105,6 +105,13 @@ ViewedFit contest_frontal_fit(const ViewRegressors& regressors, const cv::Mat& g
   return *best;
 }
 
+bool is_nearer_other_face(const Shape& candidate, const Shape& current) {
+  const cv::Rect2f a = bounding_box(candidate), b = bounding_box(current);
+  const auto centre = [](const cv::Rect2f& r) { return cv::Point2f(r.x + 0.5f * r.width, r.y + 0.5f * r.height); };
+  if (a.contains(centre(b)) || b.contains(centre(a))) return false;
+  return a.area() >= kNearerFaceAreaRatio * b.area();
+}
+
 ViewedFit settle_detected_view(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& found,
                                float min_confidence, const BoxFitMode& mode, const ViewSwitch& rule) {
   const ViewedFit contested = contest_frontal_fit(regressors, gray, found, min_confidence, mode);
@@ -531,6 +538,7 @@ void LandmarkTracker::reset() {
   last_box_.reset();
   frames_without_face_ = 0;
   next_search_ = 0;
+  look_for_nearer_face_ = false;
 }
 
 // Tracking mode: the previous frame's view's model from the previous fit (a
@@ -575,6 +583,20 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   t.detect_ms = search.search_ms;
   t.landmarks_ms += ms_between(since, std::chrono::steady_clock::now()) - search.search_ms;
   if (!search.fit.accepted) return std::nullopt;
+  look_for_nearer_face_ = cnn_.has_value() && !step.profile && step.frame_turn == 0;
+  return settle_detected_view(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_, mode,
+                              view_switch_);
+}
+
+std::optional<ViewedFit> LandmarkTracker::nearer_face(const cv::Mat& gray, const ViewedFit& tracked,
+                                                       LandmarkTiming& t) {
+  BoxFitMode mode;
+  if (mirror_when_tracking_) mode.mirror_stages = SdmRegressor::kAllStages;
+  const auto since = std::chrono::steady_clock::now();
+  const DetectionSearch search = detect_cnn_and_fit(*cnn_, regressors(), gray, min_confidence_, mode);
+  t.detect_ms += search.search_ms;
+  t.landmarks_ms += ms_between(since, std::chrono::steady_clock::now()) - search.search_ms;
+  if (!search.fit.accepted || !is_nearer_other_face(search.fit.accepted->shape, tracked.fit.shape)) return std::nullopt;
   return settle_detected_view(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_, mode,
                               view_switch_);
 }
@@ -592,10 +614,20 @@ LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* tim
   if (previous_) fit = track_accepted(gray, *previous_);
   auto t1 = std::chrono::steady_clock::now();
   t.landmarks_ms = ms_between(t0, t1);
+  if (fit && look_for_nearer_face_) {
+    look_for_nearer_face_ = false;
+    result.detected = true;
+    if (std::optional<ViewedFit> nearer = nearer_face(gray, *fit, t)) {
+      fit = nearer;
+      result.new_face = true;
+    }
+  }
   if (!fit) {
+    look_for_nearer_face_ = false;
     previous_.reset();
     result.detected = true;
     fit = detect_accepted(gray, t, t1, colour);
+    result.new_face = fit.has_value();
   }
   if (fit) {
     next_search_ = 0;

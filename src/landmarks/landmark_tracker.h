@@ -28,8 +28,10 @@
 // (detect_cnn_gray_then_colour). The CNN's cycle has two more entries, after
 // each tilted one: the CNN on the frame turned by +60 degrees, then by -60
 // (detect_cnn_frame_turned_by_and_fit), for a head on its side, which the
-// network gives no box upright (8 frames; search_cycle_frames). LandmarkResult.visible marks the points the
-// turned head hides (visibility.h).
+// network gives no box upright (8 frames; search_cycle_frames). A face found by
+// an upright search is tracked, and on the next frame the CNN searches once
+// more: a nearer other face it accepts (is_nearer_other_face) is tracked
+// instead. LandmarkResult.visible marks the points the turned head hides (visibility.h).
 // Requires: a loaded model and detector (constructed by the caller).
 // Promises: LandmarkResult.points are finite; when found is false they are
 // zero, box and confidence too (the library never reports unmeasured values).
@@ -75,6 +77,9 @@ constexpr float kTrackingStartModesBelowDeg = 0.0f;
 struct LandmarkResult {
   bool found = false;     // a face is tracked on this frame
   bool detected = false;  // the detector ran on this frame
+  // The face is not the one tracked on the previous frame: the detector found it
+  // while none was tracked, or it is a nearer face taken instead (is_nearer_other_face).
+  bool new_face = false;
   std::array<cv::Point2f, kShapePoints> points{};
   cv::Rect2f box;         // box of the points
   float confidence = 0.0f;
@@ -186,6 +191,8 @@ class LandmarkTracker {
   std::optional<ViewedFit> track_accepted(const cv::Mat& gray, const ViewedFit& previous);
   std::optional<ViewedFit> detect_accepted(const cv::Mat& gray, LandmarkTiming& t,
                                            std::chrono::steady_clock::time_point since, const ColourSource& colour);
+  // The CNN search after an upright acquisition: the nearer other face it accepts, if any.
+  std::optional<ViewedFit> nearer_face(const cv::Mat& gray, const ViewedFit& tracked, LandmarkTiming& t);
   ViewRegressors regressors() {
     return {&regressor_, profile_regressor_ ? &*profile_regressor_ : nullptr,
             near_profile_regressor_ ? &*near_profile_regressor_ : nullptr};
@@ -207,6 +214,8 @@ class LandmarkTracker {
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more
   // Where the next detection is in the cycle of rolls (upright first).
   int next_search_ = 0;
+  // Set when an upright search found the face: the next frame looks for a nearer one.
+  bool look_for_nearer_face_ = false;
 };
 
 // The head tilts detection mode searches at, in this order: upright, then the
@@ -409,6 +418,15 @@ ViewedFit switch_view_if_turned(const ViewRegressors& regressors, const cv::Mat&
 // (bench/landmarks/turned_heads.txt, seventh round).
 ViewedFit contest_frontal_fit(const ViewRegressors& regressors, const cv::Mat& gray, const ViewedFit& current,
                               float min_confidence, const BoxFitMode& mode);
+
+// Whether `candidate` is another face than `current` and the nearer one: its
+// points' box at least kNearerFaceAreaRatio times the area of `current`'s, and
+// neither box's centre inside the other box. At acquisition the face followed is
+// the nearer one: the upright search runs first and can take a small frontal
+// face in the background of the large turned face of the user, which only the
+// CNN search finds (bench/landmarks/turned_heads.txt, sixty-first round).
+constexpr float kNearerFaceAreaRatio = 2.0f;
+bool is_nearer_other_face(const Shape& candidate, const Shape& current);
 
 // What detection mode does with an accepted fit before it reports it, in the
 // tracker and in the still commands alike: the profile contest

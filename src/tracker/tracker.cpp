@@ -174,6 +174,10 @@ void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width
   frame_stats.detect_ms = timing.detect_ms;
   frame_stats.landmarks_ms = timing.landmarks_ms;
   fill_landmarks(landmarks, state);
+  if (landmarks.found && landmarks.new_face && kernel_->tracking()) {
+    kernel_->landmarks_lost();  // another face than the one tracked: its pose starts over
+    last_view_.reset();
+  }
   if (landmarks.found) {
     KernelInput input;
     for (int i = 0; i < kLandmarkCount; ++i)

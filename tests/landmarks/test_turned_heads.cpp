@@ -245,7 +245,79 @@ TEST(TurnedHeads, WithoutAProfileModelTheProfileFaceIsNotFound) {
   EXPECT_EQ(r.view, ft::FaceView::kFrontal);
 }
 
+// A photo with two people: the turned face of tests/data/aflw_image02615 at the
+// right, full size, and the frontal face of lfpw_image_0001 at 0.4 of its size in
+// the top left corner, where the upright search finds it first.
+Still two_people() {
+  const Still turned = still(kProfile), frontal = still(kFrontal);
+  Still s{cv::Mat(turned.image.rows, turned.image.cols + 190, CV_8UC1, cv::Scalar(128)), turned.truth};
+  turned.image.copyTo(s.image(cv::Rect(190, 0, turned.image.cols, turned.image.rows)));
+  cv::Mat small;
+  cv::resize(frontal.image, small, cv::Size(), 0.4, 0.4, cv::INTER_AREA);
+  small.copyTo(s.image(cv::Rect(5, 5, small.cols, small.rows)));
+  for (cv::Point2f& q : s.truth) q.x += 190.0f;
+  return s;
+}
+
+// At acquisition the tracker follows the nearer face: the upright search takes
+// the small frontal face, and on the next frame the CNN search finds the large
+// turned one, which is then the face (a new face: the kernel starts over); the
+// frame after that is tracked as usual.
+TEST(TurnedHeads, TheTrackerTakesTheNearerTurnedFaceOnTheFrameAfterAnUprightFind) {
+  ft::LandmarkTracker t = profile_tracker();
+  const Still s = two_people();
+  ft::LandmarkResult r = t.process(s.image);
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(r.new_face);
+  EXPECT_EQ(r.view, ft::FaceView::kFrontal);
+  EXPECT_LT(r.box.x + r.box.width, 190.0f);  // the small face in the corner
+  r = t.process(s.image);
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(r.detected);
+  EXPECT_TRUE(r.new_face);
+  EXPECT_EQ(r.view, ft::FaceView::kNoseLeft);
+  EXPECT_LT(box_nme(r.points, s.truth), 0.08f);
+  r = t.process(s.image);
+  ASSERT_TRUE(r.found);
+  EXPECT_FALSE(r.detected);
+  EXPECT_FALSE(r.new_face);
+  EXPECT_LT(box_nme(r.points, s.truth), 0.08f);
+}
+
+// A face alone stays the face through the one CNN search after its upright find,
+// and the frame after that runs no detector.
+TEST(TurnedHeads, AFaceAloneStaysTheFaceAfterTheOneNearerFaceSearch) {
+  ft::LandmarkTracker t = profile_tracker();
+  const Still s = still(kFrontal);
+  ft::LandmarkResult r = t.process(s.image);
+  ASSERT_TRUE(r.found);
+  r = t.process(s.image);  // the one CNN search after the upright find: the same face
+  ASSERT_TRUE(r.found);
+  EXPECT_FALSE(r.new_face);
+  EXPECT_LT(box_nme(r.points, s.truth), 0.05f);
+  r = t.process(s.image);
+  EXPECT_FALSE(r.detected);
+}
+
 }  // namespace
+
+// is_nearer_other_face: at least twice the area and apart, else not.
+TEST(TurnedHeads, ANearerOtherFaceIsTwiceTheAreaAndApart) {
+  ft::Shape face;
+  for (int i = 0; i < ft::kShapePoints; ++i) {
+    const float a = 0.1f * static_cast<float>(i);
+    face[i] = cv::Point2f(100.0f + 40.0f * std::cos(a), 100.0f + 50.0f * std::sin(a));
+  }
+  const auto scaled_at = [&](float k, cv::Point2f to) {
+    ft::Shape s;
+    for (int i = 0; i < ft::kShapePoints; ++i) s[i] = to + k * (face[i] - cv::Point2f(100.0f, 100.0f));
+    return s;
+  };
+  EXPECT_TRUE(ft::is_nearer_other_face(scaled_at(1.5f, {400.0f, 300.0f}), face));   // area x 2.25, apart
+  EXPECT_FALSE(ft::is_nearer_other_face(scaled_at(1.3f, {400.0f, 300.0f}), face));  // area x 1.69
+  EXPECT_FALSE(ft::is_nearer_other_face(face, scaled_at(1.5f, {400.0f, 300.0f})));   // the smaller one
+  EXPECT_FALSE(ft::is_nearer_other_face(scaled_at(3.0f, {110.0f, 105.0f}), face));   // the same face, larger
+}
 
 // rolled_in_box turns a shape about the box's centre: distances to the centre
 // are kept and a point right of the centre moves by the roll's angle.

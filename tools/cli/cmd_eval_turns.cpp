@@ -121,12 +121,12 @@ class TurnRunner {
           continue;
         }
         ++s.tracked;
-        if (r.detected) ++s.detections;
+        if (r.new_face) ++s.detections;
       }
       if (have_last && r.view != last_view) ++s.handovers;
       if (have_last) s.max_step_deg = std::max(s.max_step_deg, static_cast<double>(std::abs(yaw - last_yaw)));
       if (have_last && last_posed && posed)
-        (r.detected ? s.kernel_steps_at_redetection
+        (r.new_face ? s.kernel_steps_at_redetection
                     : r.view != last_view ? s.kernel_steps_at_handover : s.kernel_steps_elsewhere)
             .push_back(std::abs(kernel_yaw - last_kernel_yaw));
       have_last = true;

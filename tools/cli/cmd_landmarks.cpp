@@ -23,7 +23,8 @@ constexpr const char* kUsage =
     "                           [--near-profile-model MODEL --near-profile-below DEG]\n"
     "                           [--tracked-profile-from DEG --tracked-frontal-below DEG]\n"
     "                           [--profile-neighbors N] [--profile-min-face PX] [--profile-step S]\n"
-    "                           [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--cnn-colour 0|1|2] [--haar-profile 0|1]"
+    "                           [--cnn 0|1] [--cnn-model MODEL.onnx] [--cnn-score S] [--cnn-colour 0|1|2] [--nearer-face 0|1]"
+    " [--haar-profile 0|1]"
     " [--views FILE.csv]\n"
     "                           [--hold N [--keep-confidence K] [--refit 0|1] [--held-out DIR] [--lose-on DIR]]\n"
     "                           [--faces N] IMAGE_OR_DIR...\n"
@@ -63,6 +64,9 @@ constexpr const char* kUsage =
     "  --cnn-colour 2 (the default, as the tracker): the CNN runs on gray, and again on the colour image\n"
     "  when none of the gray boxes gives an accepted fit (the fits are on gray as ever; turned_heads.txt,\n"
     "  twentieth round); 1: on colour only (nineteenth round); 0: on gray only.\n"
+    "  --nearer-face 1 (the default, as the tracker): when the upright search finds a face, the CNN\n"
+    "  runs on gray once more, and another face it accepts with at least twice the box area is the\n"
+    "  face instead (the nearer person; turned_heads.txt, sixty-first round); 0: the first found.\n"
     "  --cnn-side-margin M: a profile fit of a CNN box counts only if its confidence beats the\n"
     "  other side's by M (default 0.1).\n"
     "  --cnn-refine K: a refused profile fit of a CNN box is fitted again by up to K tracking\n"
@@ -235,7 +239,7 @@ class HoldCheck {
 
 int run_landmarks(int argc, char** argv) {
   ft::cli::Args args(argc, argv, ft::cli::with_view_switch_flags({"--out", "--model", "--detector", "--min-face", "--min-confidence", "--lead-stages", "--model-lead", "--mirror",
-                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces", "--cnn-colour", "--cnn-frontal-confidence", "--cnn-profile-confidence", "--cnn-shift-starts", "--cnn-scale-starts", "--cnn-frame-roll", "--cnn-min-fit-share"}),
+                      "--mirror-stages", "--tilted", "--profile", "--profile-model", "--views", "--profile-neighbors", "--profile-min-face", "--profile-step", "--cnn", "--cnn-model", "--cnn-score", "--haar-profile", "--hold", "--keep-confidence", "--held-out", "--refit", "--lose-on", "--cnn-side-margin", "--profile-contest", "--cnn-refine", "--cnn-refine-frontal", "--cnn-refine-confirm", "--track-refine", "--cnn-roll", "--cnn-roll-best", "--faces", "--cnn-colour", "--nearer-face", "--cnn-frontal-confidence", "--cnn-profile-confidence", "--cnn-shift-starts", "--cnn-scale-starts", "--cnn-frame-roll", "--cnn-min-fit-share"}),
                      {"--init-from-pts"});
   if (args.has("--help")) {
     std::printf("%s", kUsage);
@@ -277,6 +281,7 @@ int run_landmarks(int argc, char** argv) {
   const long cnn_colour = args.get_int("--cnn-colour", 2);
   if (cnn_colour < 0 || cnn_colour > 2) throw ft::cli::UsageError("--cnn-colour must be 0, 1 or 2");
   turned.colour_after_gray = cnn_colour == 2;
+  turned.nearer_face = args.get_int("--nearer-face", 1) != 0;
   ft::SdmRegressor regressor(model);
   std::optional<ft::SdmRegressor> profile, near_profile;
   if (profile_model) profile.emplace(profile_model);
@@ -344,6 +349,7 @@ int run_landmarks(int argc, char** argv) {
     std::vector<ft::Shape> found_faces{fit.shape};
     while (!from_pts && static_cast<int>(found_faces.size()) < faces) {
       ft::cli::TurnedSearch turned_filled = turned;
+      turned_filled.nearer_face = false;  // the faces after the first are any others, not nearer ones
       if (turned.colour)
         turned_filled.colour = [&turned, &found_faces]() {
           const cv::Mat bgr = turned.colour();

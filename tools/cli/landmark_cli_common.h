@@ -234,6 +234,10 @@ struct TurnedSearch {
   // search needs it; empty (or giving an empty Mat): gray.
   std::function<cv::Mat()> colour;
   bool colour_after_gray = false;  // --cnn-colour 2: the CNN on gray first, on colour if that finds none
+  // After the upright search found a face, the CNN on gray once more, and a
+  // nearer other face it accepts is the face (is_nearer_other_face; the tracker
+  // does the same on the next frame). --nearer-face 0 turns it off.
+  bool nearer_face = true;
 };
 
 inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, bool tilted,
@@ -251,8 +255,13 @@ inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regress
     out.accepted_box = search.boxes[static_cast<size_t>(search.fit.accepted_box)];
     return true;
   };
-  // Upright, then the CNN detector, then profile (with a profile model), then tilted each way.
+  // Upright (then the CNN for a nearer face), else the CNN detector, then profile (with a profile
+  // model), then tilted each way.
   bool found = take(detect_and_fit(detector, regressor, gray, kSearchRolls[0], nullptr, min_confidence, mode));
+  if (found && turned.cnn != nullptr && turned.nearer_face) {
+    const DetectionSearch search = detect_cnn_and_fit(*turned.cnn, regressors, gray, min_confidence, mode);
+    if (search.fit.accepted && is_nearer_other_face(search.fit.accepted->shape, out.fit.accepted->shape)) take(search);
+  }
   if (!found && turned.cnn != nullptr) {
     if (turned.colour_after_gray) {
       found = take(detect_cnn_gray_then_colour(*turned.cnn, regressors, gray, turned.colour, min_confidence, mode));
