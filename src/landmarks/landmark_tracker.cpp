@@ -583,7 +583,7 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   t.detect_ms = search.search_ms;
   t.landmarks_ms += ms_between(since, std::chrono::steady_clock::now()) - search.search_ms;
   if (!search.fit.accepted) return std::nullopt;
-  look_for_nearer_face_ = cnn_.has_value() && !step.profile && step.frame_turn == 0;
+  look_for_nearer_face_ = look_for_nearer_face_after_upright_ && cnn_.has_value() && !step.profile && step.frame_turn == 0;
   return settle_detected_view(regressors(), gray, {*search.fit.accepted, search.fit.view}, min_confidence_, mode,
                               view_switch_);
 }

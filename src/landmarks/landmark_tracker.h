@@ -28,10 +28,11 @@
 // (detect_cnn_gray_then_colour). The CNN's cycle has two more entries, after
 // each tilted one: the CNN on the frame turned by +60 degrees, then by -60
 // (detect_cnn_frame_turned_by_and_fit), for a head on its side, which the
-// network gives no box upright (8 frames; search_cycle_frames). A face found by
-// an upright search is tracked, and on the next frame the CNN searches once
-// more: a nearer other face it accepts (is_nearer_other_face) is tracked
-// instead. LandmarkResult.visible marks the points the turned head hides (visibility.h).
+// network gives no box upright (8 frames; search_cycle_frames). With
+// set_look_for_nearer_face (off by default), a face found by an upright search
+// is tracked, and on the next frame the CNN searches once more: a nearer other
+// face it accepts (is_nearer_other_face) is tracked instead. LandmarkResult.visible
+// marks the points the turned head hides (visibility.h).
 // Requires: a loaded model and detector (constructed by the caller).
 // Promises: LandmarkResult.points are finite; when found is false they are
 // zero, box and confidence too (the library never reports unmeasured values).
@@ -183,6 +184,11 @@ class LandmarkTracker {
     tracking_start_modes_ = modes;
     tracking_start_modes_below_deg_ = below_deg;
   }
+  // After an upright search finds a face, one CNN search on the next frame for a
+  // nearer other face (is_nearer_other_face), which is then the face; needs the
+  // CNN. Off by default: it did not meet its shipping rule (bench/landmarks/
+  // turned_heads.txt, sixty-first round).
+  void set_look_for_nearer_face(bool on) { look_for_nearer_face_after_upright_ = on; }
   // The model that tracks turned heads near frontal (ViewSwitch::near_profile_below_deg;
   // null: none). It must be a one-view model of the profile model's view.
   void set_near_profile_model(std::shared_ptr<const SdmModel> near_profile);
@@ -214,7 +220,8 @@ class LandmarkTracker {
   int frames_without_face_ = 0;  // after a few, the last box says nothing any more
   // Where the next detection is in the cycle of rolls (upright first).
   int next_search_ = 0;
-  // Set when an upright search found the face: the next frame looks for a nearer one.
+  bool look_for_nearer_face_after_upright_ = false;
+  // Set when an upright search found the face (with the option): the next frame looks for a nearer one.
   bool look_for_nearer_face_ = false;
 };
 

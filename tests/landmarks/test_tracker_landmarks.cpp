@@ -45,13 +45,9 @@ TEST(TrackerLandmarks, FaceIsDetectedThenTrackedAndResetDetectsAgain) {
   EXPECT_GT(st.landmarks_ms, 0.0);
   EXPECT_EQ(st.detections, 1u);
 
-  // The frame after an upright find: tracked, and the CNN searches once for a nearer face.
-  ft_state s2 = push_gray(h.t, img, 2000);
+  ft_state s2 = push_gray(h.t, img, 2000);  // tracking mode: no detector
   EXPECT_EQ(s2.tracking, FT_TRACKING_TRACKING);
-  EXPECT_EQ(s2.detected, 1);
-  ft_state s2b = push_gray(h.t, img, 2500);  // tracking mode: no detector
-  EXPECT_EQ(s2b.tracking, FT_TRACKING_TRACKING);
-  EXPECT_EQ(s2b.detected, 0);
+  EXPECT_EQ(s2.detected, 0);
 
   ASSERT_EQ(ft_reset(h.t), FT_OK);
   ft_state s3 = push_gray(h.t, img, 3000);

@@ -259,12 +259,13 @@ Still two_people() {
   return s;
 }
 
-// At acquisition the tracker follows the nearer face: the upright search takes
+// With set_look_for_nearer_face, the tracker follows the nearer face: the upright search takes
 // the small frontal face, and on the next frame the CNN search finds the large
 // turned one, which is then the face (a new face: the kernel starts over); the
 // frame after that is tracked as usual.
 TEST(TurnedHeads, TheTrackerTakesTheNearerTurnedFaceOnTheFrameAfterAnUprightFind) {
   ft::LandmarkTracker t = profile_tracker();
+  t.set_look_for_nearer_face(true);
   const Still s = two_people();
   ft::LandmarkResult r = t.process(s.image);
   ASSERT_TRUE(r.found);
@@ -288,6 +289,7 @@ TEST(TurnedHeads, TheTrackerTakesTheNearerTurnedFaceOnTheFrameAfterAnUprightFind
 // and the frame after that runs no detector.
 TEST(TurnedHeads, AFaceAloneStaysTheFaceAfterTheOneNearerFaceSearch) {
   ft::LandmarkTracker t = profile_tracker();
+  t.set_look_for_nearer_face(true);
   const Still s = still(kFrontal);
   ft::LandmarkResult r = t.process(s.image);
   ASSERT_TRUE(r.found);
@@ -300,6 +302,19 @@ TEST(TurnedHeads, AFaceAloneStaysTheFaceAfterTheOneNearerFaceSearch) {
 }
 
 }  // namespace
+
+// By default (the option off) the upright find is the face, and the next frame runs no detector.
+TEST(TurnedHeads, WithoutTheOptionTheUprightFindStaysTheFace) {
+  ft::LandmarkTracker t = profile_tracker();
+  const Still s = two_people();
+  ft::LandmarkResult r = t.process(s.image);
+  ASSERT_TRUE(r.found);
+  r = t.process(s.image);
+  ASSERT_TRUE(r.found);
+  EXPECT_FALSE(r.detected);
+  EXPECT_FALSE(r.new_face);
+  EXPECT_LT(r.box.x + r.box.width, 190.0f);
+}
 
 // is_nearer_other_face: at least twice the area and apart, else not.
 TEST(TurnedHeads, ANearerOtherFaceIsTwiceTheAreaAndApart) {

@@ -35,6 +35,7 @@ constexpr const char* kUsage =
     "                            [--near-profile-model MODEL --near-profile-below DEG]\n"
     "                            [--tracked-profile-from DEG --tracked-frontal-below DEG]\n"
     "                            [--glide S,N[,jaw]] [--track-start-modes K [--track-start-below DEG]]\n"
+    "                            [--nearer-face 0|1]\n"
     "  DIR holds NAME.jpg and labels.csv (AFLW2000-3D format, as eval-pose). Each face whose labelled\n"
     "  |yaw| is within [A, B] (default 15..35) and |pitch|, |roll| <= 30 becomes a sequence: its\n"
     "  fitted 3D points turned about the vertical axis (landmarks/turned_photo.h) one degree a frame,\n"
@@ -55,7 +56,9 @@ constexpr const char* kUsage =
     "  --tracked-profile-from, --tracked-frontal-below: tracking mode's own angles for the change of view.\n"
     "  --glide S,N: the kernel's landmark noise scaled by up to S over the N frames from a change of\n"
     "  view (the tracker's HandOverGlide; default none); S,N,jaw: the jaw outline's (0-16) only.\n"
-    "  --track-start-modes K, --track-start-below DEG: the frontal view's tracking start (as eval-pose).\n";
+    "  --track-start-modes K, --track-start-below DEG: the frontal view's tracking start (as eval-pose).\n"
+    "  --nearer-face 1: after an upright find, one CNN search on the next frame for a nearer face\n"
+    "  (LandmarkTracker::set_look_for_nearer_face; default 0, as the tracker).\n";
 
 struct FaceSummary {
   std::string name;
@@ -75,7 +78,8 @@ class TurnRunner {
         profile_(ft::cli::load_profile_model(args)),
         near_profile_(ft::cli::load_near_profile_model(args)),
         rule_(ft::cli::view_switch_from_args(args)),
-        start_(ft::cli::tracking_start_from_args(args)) {
+        start_(ft::cli::tracking_start_from_args(args)),
+        nearer_face_(args.get_int("--nearer-face", 0) != 0) {
     if (!profile_) throw ft::Error(ft::Status::kNotFound, "eval-turns needs a profile model (--profile-model)");
     if (args.has("--glide")) pose_.set_hand_over_glide(glide_from(args.get("--glide")));
   }
@@ -89,6 +93,7 @@ class TurnRunner {
     t.set_view_switch(rule_);
     t.set_near_profile_model(near_profile_);
     t.set_tracking_start_modes(start_.modes, start_.below_deg);
+    t.set_look_for_nearer_face(nearer_face_);
     pose_.reset();
     FaceSummary s;
     s.name = name;
@@ -176,6 +181,7 @@ class TurnRunner {
   std::shared_ptr<const ft::SdmModel> frontal_, profile_, near_profile_;
   ft::ViewSwitch rule_;
   ft::cli::TrackingStartArgs start_;
+  bool nearer_face_;
   ft::Tracker pose_{pose_config()};  // the 3D kernel as the tracker runs it, fed the landmarks above
 };
 
@@ -239,7 +245,7 @@ int run_eval_turns(int argc, char** argv) {
   ft::cli::Args args(argc, argv,
                      ft::cli::with_view_switch_flags({"--images", "--folds", "--fold", "--model", "--profile-model",
                                                       "--from-yaw", "--to-yaw", "--turn", "--back", "--csv", "--glide",
-                                                      "--track-start-modes", "--track-start-below"}),
+                                                      "--track-start-modes", "--track-start-below", "--nearer-face"}),
                      {});
   if (args.has("--help")) {
     std::printf("%s", kUsage);

@@ -64,9 +64,9 @@ constexpr const char* kUsage =
     "  --cnn-colour 2 (the default, as the tracker): the CNN runs on gray, and again on the colour image\n"
     "  when none of the gray boxes gives an accepted fit (the fits are on gray as ever; turned_heads.txt,\n"
     "  twentieth round); 1: on colour only (nineteenth round); 0: on gray only.\n"
-    "  --nearer-face 1 (the default, as the tracker): when the upright search finds a face, the CNN\n"
-    "  runs on gray once more, and another face it accepts with at least twice the box area is the\n"
-    "  face instead (the nearer person; turned_heads.txt, sixty-first round); 0: the first found.\n"
+    "  --nearer-face 1 (default 0): when the upright search finds a face, the CNN runs on gray once\n"
+    "  more, and another face it accepts with at least twice the box area is the face instead (the\n"
+    "  nearer person; turned_heads.txt, sixty-first round; eval-turns --nearer-face 1 for the tracker).\n"
     "  --cnn-side-margin M: a profile fit of a CNN box counts only if its confidence beats the\n"
     "  other side's by M (default 0.1).\n"
     "  --cnn-refine K: a refused profile fit of a CNN box is fitted again by up to K tracking\n"
@@ -281,7 +281,7 @@ int run_landmarks(int argc, char** argv) {
   const long cnn_colour = args.get_int("--cnn-colour", 2);
   if (cnn_colour < 0 || cnn_colour > 2) throw ft::cli::UsageError("--cnn-colour must be 0, 1 or 2");
   turned.colour_after_gray = cnn_colour == 2;
-  turned.nearer_face = args.get_int("--nearer-face", 1) != 0;
+  turned.nearer_face = args.get_int("--nearer-face", 0) != 0;
   ft::SdmRegressor regressor(model);
   std::optional<ft::SdmRegressor> profile, near_profile;
   if (profile_model) profile.emplace(profile_model);

@@ -235,9 +235,9 @@ struct TurnedSearch {
   std::function<cv::Mat()> colour;
   bool colour_after_gray = false;  // --cnn-colour 2: the CNN on gray first, on colour if that finds none
   // After the upright search found a face, the CNN on gray once more, and a
-  // nearer other face it accepts is the face (is_nearer_other_face; the tracker
-  // does the same on the next frame). --nearer-face 0 turns it off.
-  bool nearer_face = true;
+  // nearer other face it accepts is the face (is_nearer_other_face; the tracker's
+  // set_look_for_nearer_face does the same on the next frame). --nearer-face 1; off by default.
+  bool nearer_face = false;
 };
 
 inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, bool tilted,
