@@ -28,7 +28,7 @@ def main():
             if others == 'hand' and os.path.exists(os.path.join(dev, face + '.pts')):
                 shutil.copy(os.path.join(dev, face + '.pts'), out)
             continue
-        # a frame line starts with 1 (a face) or 2 (a new face, from the detector); 0 is no face
+        # a frame line starts with 1 (a face) or 2 (another person than the last frame's); 0 is no face
         found = [line.split() for line in open(os.path.join(rec, name)) if line[:2] in ('1 ', '2 ')]
         if not found:
             continue

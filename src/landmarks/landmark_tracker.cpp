@@ -619,7 +619,7 @@ LandmarkResult LandmarkTracker::process(const cv::Mat& gray, LandmarkTiming* tim
     result.detected = true;
     if (std::optional<ViewedFit> nearer = nearer_face(gray, *fit, t)) {
       fit = nearer;
-      result.new_face = true;
+      result.new_face = result.other_face = true;
     }
   }
   if (!fit) {

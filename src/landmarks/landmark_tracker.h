@@ -81,6 +81,10 @@ struct LandmarkResult {
   // The face is not the one tracked on the previous frame: the detector found it
   // while none was tracked, or it is a nearer face taken instead (is_nearer_other_face).
   bool new_face = false;
+  // The face is another person than the one tracked on the previous frame (a
+  // nearer face taken instead): the 3D kernel starts its pose over. A face the
+  // detector finds again on the frame tracking lost it is taken for the same one.
+  bool other_face = false;
   std::array<cv::Point2f, kShapePoints> points{};
   cv::Rect2f box;         // box of the points
   float confidence = 0.0f;

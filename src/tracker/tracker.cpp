@@ -174,8 +174,8 @@ void Tracker::process_landmark_result(const LandmarkResult& landmarks, int width
   frame_stats.detect_ms = timing.detect_ms;
   frame_stats.landmarks_ms = timing.landmarks_ms;
   fill_landmarks(landmarks, state);
-  if (landmarks.found && landmarks.new_face && kernel_->tracking()) {
-    kernel_->landmarks_lost();  // another face than the one tracked: its pose starts over
+  if (landmarks.found && landmarks.other_face && kernel_->tracking()) {
+    kernel_->landmarks_lost();  // another person than the one tracked: the pose starts over
     last_view_.reset();
   }
   if (landmarks.found) {

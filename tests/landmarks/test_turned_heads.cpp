@@ -270,18 +270,21 @@ TEST(TurnedHeads, TheTrackerTakesTheNearerTurnedFaceOnTheFrameAfterAnUprightFind
   ft::LandmarkResult r = t.process(s.image);
   ASSERT_TRUE(r.found);
   EXPECT_TRUE(r.new_face);
+  EXPECT_FALSE(r.other_face);
   EXPECT_EQ(r.view, ft::FaceView::kFrontal);
   EXPECT_LT(r.box.x + r.box.width, 190.0f);  // the small face in the corner
   r = t.process(s.image);
   ASSERT_TRUE(r.found);
   EXPECT_TRUE(r.detected);
   EXPECT_TRUE(r.new_face);
+  EXPECT_TRUE(r.other_face);
   EXPECT_EQ(r.view, ft::FaceView::kNoseLeft);
   EXPECT_LT(box_nme(r.points, s.truth), 0.08f);
   r = t.process(s.image);
   ASSERT_TRUE(r.found);
   EXPECT_FALSE(r.detected);
   EXPECT_FALSE(r.new_face);
+  EXPECT_FALSE(r.other_face);
   EXPECT_LT(box_nme(r.points, s.truth), 0.08f);
 }
 

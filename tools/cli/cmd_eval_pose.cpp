@@ -166,14 +166,14 @@ class PoseRunner {
   int32_t jaw_convention_ = FT_JAW_OUTLINE;
 };
 
-// NAME.lmk: one line per frame, "0" (no face) or "1" (a face; "2": a new face, from the
-// detector, LandmarkResult::new_face) then x y visible for each of the 68 points
-// (floats written to round-trip exactly).
+// NAME.lmk: one line per frame, "0" (no face) or "1" (a face; "2": another person than
+// the previous frame's, LandmarkResult::other_face) then x y visible for each of the 68
+// points (floats written to round-trip exactly).
 void write_landmark_record(const std::string& path, const std::vector<ft::LandmarkResult>& frames) {
   std::ofstream out(path);
   if (!out) throw ft::Error(ft::Status::kIo, ft::format("%s: cannot write", path.c_str()));
   for (const ft::LandmarkResult& r : frames) {
-    out << (r.found ? (r.new_face ? 2 : 1) : 0);
+    out << (r.found ? (r.other_face ? 2 : 1) : 0);
     if (r.found)
       for (size_t i = 0; i < r.points.size(); ++i)
         out << ' ' << ft::format("%.9g %.9g", r.points[i].x, r.points[i].y) << ' ' << int{r.visible[i]};
@@ -194,7 +194,7 @@ std::vector<ft::LandmarkResult> read_landmark_record(const std::string& path) {
     if (!(fields >> found) || found < 0 || found > 2)
       throw ft::Error(ft::Status::kBadModel, ft::format("%s:%zu: a frame line starts with 0, 1 or 2", path.c_str(), frames.size() + 1));
     r.found = found > 0;
-    r.new_face = found == 2;
+    r.other_face = found == 2;
     for (size_t i = 0; r.found && i < r.points.size(); ++i) {
       int visible = 0;
       if (!(fields >> r.points[i].x >> r.points[i].y >> visible) || (visible != 0 && visible != 1))
