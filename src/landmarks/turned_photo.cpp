@@ -16,27 +16,30 @@ cv::Point3f centroid(const Points3d& p) {
   return c * (1.0f / static_cast<float>(p.size()));
 }
 
-// Points rotated by r (image x, y down, z nearer) about their centroid.
-Points3d rotated(const Points3d& p, const cv::Matx33f& r) {
-  const cv::Point3f c = centroid(p);
+// Points turned by angle (radians) in the plane of their axes a and b (0 = x, 1 = y
+// down, 2 = z nearer) about their centroid, the third coordinate kept exactly as it
+// is (so a turn's y is the photo's own, to the last bit).
+Points3d rotated_in_plane(const Points3d& p, int a, int b, float angle) {
+  const cv::Vec3f c(centroid(p));
+  const float co = std::cos(angle), si = std::sin(angle);
   Points3d out;
-  for (size_t i = 0; i < p.size(); ++i) out[i] = c + cv::Point3f(r * cv::Vec3f(p[i] - c));
+  for (size_t i = 0; i < p.size(); ++i) {
+    cv::Vec3f q(p[i]);
+    const float u = q[a] - c[a], v = q[b] - c[b];
+    q[a] = c[a] + co * u - si * v;
+    q[b] = c[b] + si * u + co * v;
+    out[i] = cv::Point3f(q);
+  }
   return out;
 }
 
 // Points turned by angle (radians) about the vertical line through their centroid.
-Points3d turned(const Points3d& p, float angle) {
-  const float co = std::cos(angle), si = std::sin(angle);
-  return rotated(p, cv::Matx33f(co, 0, -si, 0, 1, 0, si, 0, co));
-}
+Points3d turned(const Points3d& p, float angle) { return rotated_in_plane(p, 0, 2, angle); }
 
 // Points turned by angle (radians) about the horizontal line through their centroid;
 // angle > 0 lifts the face: the nearer points (the nose) rise in the image (y down)
 // and the chin comes forward.
-Points3d nodded(const Points3d& p, float angle) {
-  const float co = std::cos(angle), si = std::sin(angle);
-  return rotated(p, cv::Matx33f(1, 0, 0, 0, co, -si, 0, si, co));
-}
+Points3d nodded(const Points3d& p, float angle) { return rotated_in_plane(p, 1, 2, angle); }
 
 // Barycentric coordinates of p in triangle t; all >= -eps inside (or on an edge).
 cv::Vec3f barycentric(const cv::Point2f t[3], const cv::Point2f& p) {
