@@ -3,3 +3,4 @@ ft_add_gtest(test_camera_pipeline SOURCES test_camera_pipeline.cpp LABELS "track
 ft_add_gtest(test_camera_threads SOURCES test_camera_threads.cpp LABELS "tracker;capture;tsan")
 ft_add_gtest(test_camera_soak SOURCES test_camera_soak.cpp LABELS "tracker;capture")
 ft_add_gtest(test_hand_over_glide SOURCES test_hand_over_glide.cpp LABELS tracker)
+ft_add_gtest(test_other_face SOURCES test_other_face.cpp LABELS tracker)
