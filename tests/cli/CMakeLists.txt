@@ -7,7 +7,7 @@ if(TARGET facetrack_cli)
     set_tests_properties(cli.track.${c} PROPERTIES LABELS "cli;capture" TIMEOUT 600)
   endforeach()
   foreach(c writes_pts upright_face_same_with_and_without_tilted_search no_face_and_unreadable eval_counts_misses
-            unknown_options bench_landmarks_reports hold_and_lose faces_per_image eval_turns turn_stills)
+            unknown_options bench_landmarks_reports hold_and_lose faces_per_image nearer_face eval_turns turn_stills)
     add_test(NAME cli.landmarks.${c}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_landmarks_cli.sh $<TARGET_FILE:facetrack_cli>
                      ${CMAKE_SOURCE_DIR}/tests/data ${c})

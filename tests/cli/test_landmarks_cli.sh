@@ -189,6 +189,37 @@ PY
     done
     [ ! -e "$out/bad" ] || fail "a --faces usage error wrote output"
     ;;
+  nearer_face)
+    # --nearer-face 1: a photo with the turned test face (yaw about 61) at the right and the
+    # frontal one at 0.4 of its size in the corner. By default the upright search's find,
+    # the small frontal face, is the face; with the option the CNN's larger turned one is.
+    # A value other than 0 or 1 is a usage error.
+    mkdir "$out/in"
+    "$bin" decode "$face.jpg" --gray > "$out/small.pgm"
+    "$bin" decode "$data/aflw_image02615.jpg" --gray > "$out/big.pgm"
+    python3 - "$out/small.pgm" "$out/big.pgm" "$out/in/two.pgm" <<'PY'
+import sys
+import numpy as np
+def read(path):
+    magic, w, h, top, pixels = open(path, "rb").read().split(maxsplit=4)
+    return np.frombuffer(pixels[:int(w) * int(h)], np.uint8).reshape(int(h), int(w))
+small, big = read(sys.argv[1]), read(sys.argv[2])
+two = np.full((big.shape[0], big.shape[1] + 190), 128, np.uint8)
+two[:, 190:] = big
+rows = (np.arange(int(small.shape[0] * 0.4)) / 0.4).astype(int)  # 0.4 of the size, nearest pixel
+cols = (np.arange(int(small.shape[1] * 0.4)) / 0.4).astype(int)
+corner = small[rows][:, cols]
+two[5:5 + corner.shape[0], 5:5 + corner.shape[1]] = corner
+open(sys.argv[3], "wb").write(b"P5 %d %d 255\n" % (two.shape[1], two.shape[0]) + two.tobytes())
+PY
+    "$bin" landmarks --out "$out/first" --views "$out/first.csv" "$out/in" 2> "$out/err" || fail "exit $?: $(cat "$out/err")"
+    grep -q "^two,frontal," "$out/first.csv" || fail "default: $(cat "$out/first.csv")"
+    "$bin" landmarks --nearer-face 1 --out "$out/near" --views "$out/near.csv" "$out/in" 2> "$out/err" ||
+      fail "exit $?: $(cat "$out/err")"
+    grep -q "^two,nose_left," "$out/near.csv" || fail "--nearer-face 1: $(cat "$out/near.csv")"
+    set +e; "$bin" landmarks --nearer-face 2 --out "$out/bad" "$out/in" > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "nearer-face takes 0 or 1" "$out/err" || fail "--nearer-face 2: exit $rc, $(cat "$out/err")"
+    ;;
   hold_and_lose)
     # --hold: the turned test face (yaw about 61) and the frontal one are found by the
     # default pipeline, tracked 10 frames on their photos and kept; --lose-on: tracked
@@ -221,6 +252,8 @@ PY
     [ "$(($(wc -l < "$out/frames.csv") - 1))" -eq 232 ] || fail "one CSV row per frame (2 x 116)"
     set +e; "$bin" eval-turns --images "$data/aflw2000" --from-yaw 40 --to-yaw 20 > /dev/null 2> "$out/err"; rc=$?; set -e
     [ "$rc" -eq 2 ] || fail "--from-yaw above --to-yaw: exit $rc"
+    set +e; "$bin" eval-turns --images "$data/aflw2000" --nearer-face 3 > /dev/null 2> "$out/err"; rc=$?; set -e
+    [ "$rc" -eq 2 ] && grep -q "nearer-face takes 0 or 1" "$out/err" || fail "--nearer-face 3: exit $rc, $(cat "$out/err")"
     ;;
   turn_stills)
     # facetrack turn-stills: the labelled faces turned 25-65 degrees, each written turned 15 further
