@@ -116,6 +116,9 @@ def main():
         if n not in yaw or abs(yaw[n]) > args.max_yaw or tilt[n] > args.max_tilt:
             continue
         put(out, "zz_aflw_" + n, aflw / f"{n}.jpg", aflw / f"{n}.pts", False)
+        kept_aflw += 1
+        if offsets is None and fits is None:
+            continue  # the labels as they are (put linked them)
         pts = read_pts(aflw / f"{n}.pts")
         if offsets is not None:
             pts = map_to_300w(pts, offsets, yaw[n])
@@ -124,9 +127,7 @@ def main():
                 pts = with_fitted_lids(pts, read_pts(fits / f"{n}.pts"))
             else:
                 labelled_lids += 1
-        if offsets is not None or fits is not None:
-            write_pts(out / f"zz_aflw_{n}.pts", pts)
-        kept_aflw += 1
+        write_pts(out / f"zz_aflw_{n}.pts", pts)
     lids = f" ({labelled_lids} without a fit keep their labelled lids)" if fits is not None else ""
     print(f"{out}: {kept_w300} 300-W faces, {kept_nodded} nodded copies, {kept_aflw} AFLW faces{lids}", file=sys.stderr)
 

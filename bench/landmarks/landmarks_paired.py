@@ -49,10 +49,6 @@ def point_errors(pred: np.ndarray, truth: np.ndarray) -> np.ndarray:
     return np.linalg.norm(pred - truth, axis=1) / np.linalg.norm(truth[36] - truth[45])
 
 
-def nme(pred: np.ndarray, truth: np.ndarray) -> float:
-    return float(np.mean(point_errors(pred, truth)))
-
-
 def paired(diff: np.ndarray) -> str:
     se = diff.std(ddof=1) / np.sqrt(len(diff)) if len(diff) > 1 else 0.0
     return f"{100 * diff.mean():+.3f} +- {100 * se:.3f}"

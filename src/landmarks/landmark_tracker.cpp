@@ -39,6 +39,14 @@ constexpr TrackerSearch kCnnTrackerSearches[] = {
     {false, 0.0f}, {true, 0.0f, true}, {false, -kTiltedSearchRad}, {true, 0.0f, false, -1}};
 constexpr int kCnnTrackerSearchCount = static_cast<int>(std::size(kCnnTrackerSearches));
 
+// How the tracker's detection mode fits a box: with `mirror` (two views when
+// tracking), the mirrored view on every stage as well.
+BoxFitMode tracker_box_fit_mode(bool mirror) {
+  BoxFitMode mode;
+  if (mirror) mode.mirror_stages = SdmRegressor::kAllStages;
+  return mode;
+}
+
 double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
@@ -564,8 +572,7 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
   const int entry = next_search_ % count;
   next_search_ = (entry + 1) % count;
   const TrackerSearch& step = cnn_ ? kCnnTrackerSearches[entry] : kTrackerSearches[entry % kTrackerSearchCount];
-  BoxFitMode mode;
-  if (mirror_when_tracking_) mode.mirror_stages = SdmRegressor::kAllStages;  // two views on every frame
+  const BoxFitMode mode = tracker_box_fit_mode(mirror_when_tracking_);
   const cv::Rect* hint = last_box_ ? &*last_box_ : nullptr;
   DetectionSearch search;
   if (step.frame_turn != 0) {
@@ -590,8 +597,7 @@ std::optional<ViewedFit> LandmarkTracker::detect_accepted(const cv::Mat& gray, L
 
 std::optional<ViewedFit> LandmarkTracker::nearer_face(const cv::Mat& gray, const ViewedFit& tracked,
                                                        LandmarkTiming& t) {
-  BoxFitMode mode;
-  if (mirror_when_tracking_) mode.mirror_stages = SdmRegressor::kAllStages;
+  const BoxFitMode mode = tracker_box_fit_mode(mirror_when_tracking_);
   const auto since = std::chrono::steady_clock::now();
   const DetectionSearch search = detect_cnn_and_fit(*cnn_, regressors(), gray, min_confidence_, mode);
   t.detect_ms += search.search_ms;

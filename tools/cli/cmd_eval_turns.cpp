@@ -79,8 +79,7 @@ class TurnRunner {
         near_profile_(ft::cli::load_near_profile_model(args)),
         rule_(ft::cli::view_switch_from_args(args)),
         start_(ft::cli::tracking_start_from_args(args)),
-        nearer_face_(args.get_int("--nearer-face", 0) == 1) {
-    if (args.get_int("--nearer-face", 0) != 0 && !nearer_face_) throw ft::cli::UsageError("--nearer-face takes 0 or 1");
+        nearer_face_(ft::cli::nearer_face_from_args(args)) {
     if (!profile_) throw ft::Error(ft::Status::kNotFound, "eval-turns needs a profile model (--profile-model)");
     if (args.has("--glide")) pose_.set_hand_over_glide(glide_from(args.get("--glide")));
   }

@@ -281,9 +281,7 @@ int run_landmarks(int argc, char** argv) {
   const long cnn_colour = args.get_int("--cnn-colour", 2);
   if (cnn_colour < 0 || cnn_colour > 2) throw ft::cli::UsageError("--cnn-colour must be 0, 1 or 2");
   turned.colour_after_gray = cnn_colour == 2;
-  const long nearer = args.get_int("--nearer-face", 0);
-  if (nearer != 0 && nearer != 1) throw ft::cli::UsageError("--nearer-face takes 0 or 1");
-  turned.nearer_face = nearer == 1;
+  turned.nearer_face = ft::cli::nearer_face_from_args(args);
   ft::SdmRegressor regressor(model);
   std::optional<ft::SdmRegressor> profile, near_profile;
   if (profile_model) profile.emplace(profile_model);

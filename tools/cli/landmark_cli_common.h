@@ -240,6 +240,13 @@ struct TurnedSearch {
   bool nearer_face = false;
 };
 
+// --nearer-face 0|1 (default 0): TurnedSearch::nearer_face, LandmarkTracker::set_look_for_nearer_face.
+inline bool nearer_face_from_args(const Args& args) {
+  const long on = args.get_int("--nearer-face", 0);
+  if (on != 0 && on != 1) throw UsageError("--nearer-face takes 0 or 1");
+  return on == 1;
+}
+
 inline StillDetection detect_still(FaceDetector& detector, SdmRegressor& regressor, const cv::Mat& gray, bool tilted,
                                    float min_confidence, const BoxFitMode& mode, SdmRegressor* profile = nullptr,
                                    const ViewSwitch& rule = {}, const TurnedSearch& turned = {}) {
